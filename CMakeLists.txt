@@ -1,0 +1,24 @@
+cmake_minimum_required(VERSION 3.16)
+project(driftlab VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+# Determinism: no -ffast-math anywhere; contraction of a*b+c into FMA would
+# make results depend on the instruction set the compiler picks.
+add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
+
+option(DRIFTLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+# Modules in dependency order: estimators (Eigen only) <- sim <- tools.
+add_subdirectory(estimators)
+add_subdirectory(sim)
+add_subdirectory(tools)
+
+if(DRIFTLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,14 @@
+# The estimators must build without Bullet, urdfdom or yaml-cpp, so that they
+# can run on a real robot's logs: Eigen is their only dependency.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(driftlab_estimators STATIC
+  pose2.cpp
+  trajectory.cpp
+  diff_drive_geometry.cpp
+  dead_reckoning.cpp
+  trajectory_metrics.cpp
+  random_stream.cpp
+)
+target_include_directories(driftlab_estimators PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(driftlab_estimators PUBLIC Eigen3::Eigen)

@@ -1,0 +1,50 @@
+#include "estimators/dead_reckoning.h"
+
+#include <cmath>
+#include <utility>
+
+namespace driftlab {
+
+Pose2 integrate_increment(const Pose2& X_map_base, double delta_s_m, double delta_theta_rad,
+                          OdometryIntegration integration) {
+  const double theta = X_map_base.theta_rad;
+  Pose2 next = X_map_base;
+  if (integration == OdometryIntegration::kArc) {
+    // Chord of the arc: length Δs·sin(Δθ/2)/(Δθ/2), at heading θ + Δθ/2.
+    const double half_turn = 0.5 * delta_theta_rad;
+    const double sinc = std::abs(half_turn) < 1e-4 ? 1.0 - half_turn * half_turn / 6.0
+                                                   : std::sin(half_turn) / half_turn;
+    next.x_m += delta_s_m * sinc * std::cos(theta + half_turn);
+    next.y_m += delta_s_m * sinc * std::sin(theta + half_turn);
+  } else {
+    // The seed's step: straight at the old heading θ, then turn.
+    next.x_m += delta_s_m * std::cos(theta);
+    next.y_m += delta_s_m * std::sin(theta);
+  }
+  next.theta_rad = wrap_angle(theta + delta_theta_rad);
+  return next;
+}
+
+DeadReckoning::DeadReckoning(std::string name, DiffDriveGeometry geometry, Pose2 X_map_base_start,
+                             OdometryIntegration integration)
+    : name_(std::move(name)),
+      geometry_(geometry),
+      integration_(integration),
+      X_map_base_(X_map_base_start) {}
+
+void DeadReckoning::on_encoder(const EncoderReading& reading) {
+  if (previous_) {
+    const double delta_left_m = geometry_.ticks_to_metres(reading.left_ticks - previous_->left_ticks);
+    const double delta_right_m =
+        geometry_.ticks_to_metres(reading.right_ticks - previous_->right_ticks);
+    // Eq 1.1.
+    const double delta_theta_rad = (delta_right_m - delta_left_m) / geometry_.wheel_separation_m;
+    const double delta_s_m = 0.5 * (delta_right_m + delta_left_m);
+    X_map_base_ = integrate_increment(X_map_base_, delta_s_m, delta_theta_rad, integration_);
+    travelled_m_ += std::abs(delta_s_m);
+    turned_rad_ += std::abs(delta_theta_rad);
+  }
+  previous_ = reading;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,55 @@
+// Dead reckoning (§1.3.3): integrates wheel-encoder increments into a pose with
+// the nominal geometry, by Eq 1.1:
+//   Δθ = (Δr − Δl) / d,   Δs = (Δr + Δl) / 2.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "estimators/diff_drive_geometry.h"
+#include "estimators/encoder_reading.h"
+#include "estimators/pose2.h"
+#include "estimators/pose_estimator.h"
+
+namespace driftlab {
+
+// How one increment (Δs, Δθ) moves the pose.
+enum class OdometryIntegration {
+  // The seed's model (§1.3.3): travel Δs straight at the old heading θ, then
+  // turn Δθ. Exact for straight runs and pure turns; on arcs its error per
+  // step is O(Δs·Δθ).
+  kStraightThenTurn,
+  // Travel along the circular arc of length Δs that turns Δθ: exact for any
+  // increment with constant wheel speeds.
+  kArc,
+};
+
+// Moves X_map_base by one increment along the robot's x axis.
+Pose2 integrate_increment(const Pose2& X_map_base, double delta_s_m, double delta_theta_rad,
+                          OdometryIntegration integration);
+
+class DeadReckoning final : public PoseEstimator {
+ public:
+  DeadReckoning(std::string name, DiffDriveGeometry geometry, Pose2 X_map_base_start,
+                OdometryIntegration integration = OdometryIntegration::kStraightThenTurn);
+
+  const std::string& name() const override { return name_; }
+  // The first reading only sets the tick reference; later ones move the pose.
+  void on_encoder(const EncoderReading& reading) override;
+  Pose2 pose_map_base() const override { return X_map_base_; }
+
+  // Distance travelled (Σ|Δs|) and amount turned (Σ|Δθ|) so far, by the encoders.
+  double travelled_m() const { return travelled_m_; }
+  double turned_rad() const { return turned_rad_; }
+
+ private:
+  std::string name_;
+  DiffDriveGeometry geometry_;
+  OdometryIntegration integration_;
+  Pose2 X_map_base_;
+  std::optional<EncoderReading> previous_;
+  double travelled_m_ = 0.0;
+  double turned_rad_ = 0.0;
+};
+
+}  // namespace driftlab

@@ -1,0 +1,24 @@
+// The interface every pose estimator implements. Estimators see only sensor
+// readings (and, later, a map and their own model parameters): never ground
+// truth or simulator state. The runner and log replay drive them the same way.
+#pragma once
+
+#include <string>
+
+#include "estimators/encoder_reading.h"
+#include "estimators/pose2.h"
+
+namespace driftlab {
+
+class PoseEstimator {
+ public:
+  virtual ~PoseEstimator() = default;
+  // Name under which the estimate is recorded and scored (a scenario key).
+  virtual const std::string& name() const = 0;
+  // Called for every encoder sample, in time order.
+  virtual void on_encoder(const EncoderReading& reading) = 0;
+  // Current estimate of X_map_base.
+  virtual Pose2 pose_map_base() const = 0;
+};
+
+}  // namespace driftlab

@@ -1,0 +1,50 @@
+#include "estimators/random_stream.h"
+
+#include <cmath>
+
+namespace driftlab {
+
+namespace {
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+}  // namespace
+
+std::uint64_t derive_seed(std::uint64_t scenario_seed, std::string_view component_name) {
+  std::uint64_t hash = 0xCBF29CE484222325ULL;  // FNV-1a offset basis
+  for (const char c : component_name) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 0x100000001B3ULL;
+  }
+  return splitmix64(splitmix64(scenario_seed) ^ hash);
+}
+
+RandomStream::RandomStream(std::uint64_t scenario_seed, std::string_view component_name)
+    : engine_(derive_seed(scenario_seed, component_name)) {}
+
+double RandomStream::uniform01() {
+  return static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);  // 2^-53
+}
+
+double RandomStream::normal(double mean, double stddev) {
+  if (has_spare_) {
+    has_spare_ = false;
+    return mean + stddev * spare_normal_;
+  }
+  // Marsaglia's polar method: two independent standard normals per accepted pair.
+  double u, v, s;
+  do {
+    u = 2.0 * uniform01() - 1.0;
+    v = 2.0 * uniform01() - 1.0;
+    s = u * u + v * v;
+  } while (s >= 1.0 || s == 0.0);
+  const double factor = std::sqrt(-2.0 * std::log(s) / s);
+  spare_normal_ = v * factor;
+  has_spare_ = true;
+  return mean + stddev * u * factor;
+}
+
+}  // namespace driftlab

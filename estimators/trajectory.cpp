@@ -1,0 +1,21 @@
+#include "estimators/trajectory.h"
+
+#include <cstring>
+
+namespace driftlab {
+
+std::uint64_t hash_trajectory(const Trajectory& trajectory, std::uint64_t hash) {
+  for (const TimedPose& sample : trajectory) {
+    for (const double value : {sample.t_s, sample.pose.x_m, sample.pose.y_m, sample.pose.theta_rad}) {
+      std::uint64_t bits = 0;
+      std::memcpy(&bits, &value, sizeof bits);
+      for (int byte = 0; byte < 8; ++byte) {
+        hash ^= (bits >> (8 * byte)) & 0xFFu;
+        hash *= 0x100000001B3ULL;
+      }
+    }
+  }
+  return hash;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,78 @@
+#include "estimators/trajectory_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace driftlab {
+
+const std::vector<std::string>& TrajectoryMetrics::names() {
+  static const std::vector<std::string> kNames = {
+      "ate_rmse_m",           "rpe_trans_m_per_m",       "rpe_rot_rad_per_m",
+      "final_position_error_m", "final_heading_error_rad", "max_position_error_m",
+      "max_heading_error_rad"};
+  return kNames;
+}
+
+std::vector<std::pair<std::string, double>> TrajectoryMetrics::named_values() const {
+  const double values[] = {ate_rmse_m,           rpe_trans_m_per_m,       rpe_rot_rad_per_m,
+                           final_position_error_m, final_heading_error_rad, max_position_error_m,
+                           max_heading_error_rad};
+  std::vector<std::pair<std::string, double>> out;
+  for (std::size_t i = 0; i < names().size(); ++i) out.emplace_back(names()[i], values[i]);
+  return out;
+}
+
+TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
+                                             double rpe_segment_m) {
+  if (truth.empty() || truth.size() != estimate.size()) {
+    throw std::invalid_argument("trajectory metrics need two non-empty trajectories of equal length");
+  }
+  if (!(rpe_segment_m > 0.0)) throw std::invalid_argument("rpe_segment_m must be > 0");
+  const std::size_t n = truth.size();
+  TrajectoryMetrics m;
+  std::vector<double> path_length_m(n, 0.0);
+  double sum_sq = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (truth[i].t_s != estimate[i].t_s) {
+      throw std::invalid_argument("trajectory metrics need samples at the same instants");
+    }
+    if (i > 0) path_length_m[i] = path_length_m[i - 1] + truth[i - 1].pose.distance_to(truth[i].pose);
+    const double position_error = truth[i].pose.distance_to(estimate[i].pose);
+    const double heading_error =
+        std::abs(wrap_angle(estimate[i].pose.theta_rad - truth[i].pose.theta_rad));
+    sum_sq += position_error * position_error;
+    m.max_position_error_m = std::max(m.max_position_error_m, position_error);
+    m.max_heading_error_rad = std::max(m.max_heading_error_rad, heading_error);
+    m.final_position_error_m = position_error;
+    m.final_heading_error_rad = heading_error;
+  }
+  m.ate_rmse_m = std::sqrt(sum_sq / static_cast<double>(n));
+  m.truth_path_length_m = path_length_m.back();
+
+  // RPE: for every start i, the first j whose true path is one stretch further.
+  double trans_sq = 0.0, rot_sq = 0.0;
+  std::size_t pairs = 0;
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    j = std::max(j, i);
+    while (j < n && path_length_m[j] - path_length_m[i] < rpe_segment_m) ++j;
+    if (j == n) break;
+    const double stretch_m = path_length_m[j] - path_length_m[i];
+    const Pose2 true_step = truth[i].pose.between(truth[j].pose);
+    const Pose2 estimated_step = estimate[i].pose.between(estimate[j].pose);
+    const Pose2 error = true_step.between(estimated_step);
+    const double trans = std::hypot(error.x_m, error.y_m) / stretch_m;
+    const double rot = std::abs(error.theta_rad) / stretch_m;
+    trans_sq += trans * trans;
+    rot_sq += rot * rot;
+    ++pairs;
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.rpe_trans_m_per_m = pairs ? std::sqrt(trans_sq / static_cast<double>(pairs)) : nan;
+  m.rpe_rot_rad_per_m = pairs ? std::sqrt(rot_sq / static_cast<double>(pairs)) : nan;
+  return m;
+}
+
+}  // namespace driftlab

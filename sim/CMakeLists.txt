@@ -1,0 +1,28 @@
+find_package(PkgConfig REQUIRED)
+# CMake's FindBullet only finds the single-precision build and Bullet's own
+# config file is broken on Debian 12; bullet-float64 gives the double build
+# together with -DBT_USE_DOUBLE_PRECISION.
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+find_package(yaml-cpp REQUIRED)
+find_package(urdfdom REQUIRED)
+
+add_library(driftlab_sim STATIC
+  config_error.cpp
+  yaml_reader.cpp
+  world_description.cpp
+  robot_description.cpp
+  physics_world.cpp
+  robot_body.cpp
+  wheel_encoders.cpp
+  drive_controller.cpp
+  command_script.cpp
+  scenario.cpp
+  expectations.cpp
+  scenario_runner.cpp
+  run_folder.cpp
+)
+target_include_directories(driftlab_sim PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(driftlab_sim
+  PUBLIC driftlab_estimators PkgConfig::BULLET
+  PRIVATE yaml-cpp urdfdom::urdfdom_model PkgConfig::TINYXML)

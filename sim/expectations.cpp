@@ -1,0 +1,38 @@
+#include "sim/expectations.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace driftlab {
+
+std::string ExpectationOutcome::describe() const {
+  std::ostringstream out;
+  out << expectation.estimator << "." << expectation.metric << " = " << value << ", expected ";
+  if (expectation.min) out << ">= " << *expectation.min;
+  if (expectation.min && expectation.max) out << " and ";
+  if (expectation.max) out << "<= " << *expectation.max;
+  out << " (" << format_position(expectation.where) << ")";
+  return out.str();
+}
+
+std::vector<ExpectationOutcome> check_expectations(const std::vector<Expectation>& expectations,
+                                                   const RunResult& result) {
+  std::vector<ExpectationOutcome> outcomes;
+  for (const Expectation& expectation : expectations) {
+    ExpectationOutcome outcome;
+    outcome.expectation = expectation;
+    outcome.value = std::nan("");
+    for (const EstimateResult& estimate : result.estimates) {
+      if (estimate.name != expectation.estimator) continue;
+      for (const auto& [name, value] : estimate.metrics.named_values()) {
+        if (name == expectation.metric) outcome.value = value;
+      }
+    }
+    outcome.passed = std::isfinite(outcome.value) && (!expectation.min || outcome.value >= *expectation.min) &&
+                     (!expectation.max || outcome.value <= *expectation.max);
+    outcomes.push_back(outcome);
+  }
+  return outcomes;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,23 @@
+// Checks a run against its scenario's accuracy thresholds (`expect:`).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "sim/scenario.h"
+#include "sim/scenario_runner.h"
+
+namespace driftlab {
+
+struct ExpectationOutcome {
+  Expectation expectation;
+  double value = 0.0;  // NaN (e.g. RPE of a run shorter than one stretch) never passes
+  bool passed = false;
+  // "dead_reckoning.final_position_error_m = 0.4213, expected <= 0.3 (scenarios/x.yaml:40:9)"
+  std::string describe() const;
+};
+
+std::vector<ExpectationOutcome> check_expectations(const std::vector<Expectation>& expectations,
+                                                   const RunResult& result);
+
+}  // namespace driftlab

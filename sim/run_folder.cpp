@@ -1,0 +1,159 @@
+#include "sim/run_folder.h"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace driftlab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string json_number(double value) {
+  if (!std::isfinite(value)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+std::string json_string(const std::string& text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04x", c);
+      out += buffer;
+    } else {
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write file");
+}
+
+std::string tum_text(const Trajectory& trajectory) {
+  std::string text = "# timestamp tx ty tz qx qy qz qw (map frame; planar: z = 0, rotation about z)\n";
+  char line[256];
+  for (const TimedPose& sample : trajectory) {
+    const double half = 0.5 * sample.pose.theta_rad;
+    std::snprintf(line, sizeof line, "%.6f %.9f %.9f 0 0 0 %.12f %.12f\n", sample.t_s, sample.pose.x_m,
+                  sample.pose.y_m, std::sin(half), std::cos(half));
+    text += line;
+  }
+  return text;
+}
+
+std::string csv_text(const RunResult& result) {
+  std::string text = "t_s,truth_x_m,truth_y_m,truth_theta_rad";
+  for (const EstimateResult& estimate : result.estimates) {
+    text += "," + estimate.name + "_x_m," + estimate.name + "_y_m," + estimate.name + "_theta_rad";
+  }
+  text += "\n";
+  char cell[64];
+  for (std::size_t i = 0; i < result.truth.size(); ++i) {
+    std::snprintf(cell, sizeof cell, "%.6f", result.truth[i].t_s);
+    text += cell;
+    auto add_pose = [&](const Pose2& pose) {
+      std::snprintf(cell, sizeof cell, ",%.9f,%.9f,%.9f", pose.x_m, pose.y_m, pose.theta_rad);
+      text += cell;
+    };
+    add_pose(result.truth[i].pose);
+    for (const EstimateResult& estimate : result.estimates) add_pose(estimate.trajectory[i].pose);
+    text += "\n";
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string metrics_json(const Scenario& scenario, const RunResult& result,
+                         const std::vector<ExpectationOutcome>& outcomes) {
+  std::ostringstream out;
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016" PRIx64, result.trajectory_hash);
+  bool passed = !result.robot_tipped;
+  for (const auto& outcome : outcomes) passed = passed && outcome.passed;
+  out << "{\n";
+  out << "  \"scenario\": " << json_string(scenario.name) << ",\n";
+  out << "  \"scenario_file\": " << json_string(scenario.source_file) << ",\n";
+  out << "  \"seed\": " << result.seed << ",\n";
+  out << "  \"sim_time_s\": " << json_number(result.sim_time_s) << ",\n";
+  out << "  \"wall_time_s\": " << json_number(result.wall_time_s) << ",\n";
+  out << "  \"real_time_factor\": " << json_number(result.real_time_factor()) << ",\n";
+  out << "  \"physics_steps\": " << result.physics_steps << ",\n";
+  out << "  \"trajectory_hash\": \"" << hash << "\",\n";
+  out << "  \"robot_tipped\": " << (result.robot_tipped ? "true" : "false") << ",\n";
+  out << "  \"truth_path_length_m\": "
+      << json_number(result.estimates.empty() ? 0.0 : result.estimates[0].metrics.truth_path_length_m) << ",\n";
+  out << "  \"estimators\": {";
+  for (std::size_t i = 0; i < result.estimates.size(); ++i) {
+    out << (i ? ",\n" : "\n") << "    " << json_string(result.estimates[i].name) << ": {";
+    const auto values = result.estimates[i].metrics.named_values();
+    for (std::size_t j = 0; j < values.size(); ++j) {
+      out << (j ? ", " : "") << json_string(values[j].first) << ": " << json_number(values[j].second);
+    }
+    out << "}";
+  }
+  out << "\n  },\n";
+  out << "  \"expectations\": [";
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const auto& e = outcomes[i].expectation;
+    out << (i ? ",\n" : "\n") << "    {\"estimator\": " << json_string(e.estimator)
+        << ", \"metric\": " << json_string(e.metric) << ", \"value\": " << json_number(outcomes[i].value)
+        << ", \"min\": " << (e.min ? json_number(*e.min) : "null")
+        << ", \"max\": " << (e.max ? json_number(*e.max) : "null")
+        << ", \"passed\": " << (outcomes[i].passed ? "true" : "false") << "}";
+  }
+  out << (outcomes.empty() ? "],\n" : "\n  ],\n");
+  out << "  \"passed\": " << (passed ? "true" : "false") << "\n";
+  out << "}\n";
+  return out.str();
+}
+
+void write_run_folder(const std::string& directory, const Scenario& scenario, const RunResult& result,
+                      const std::vector<ExpectationOutcome>& outcomes) {
+  const fs::path target = fs::path(directory).lexically_normal();
+  std::error_code error;
+  if (fs::exists(target) && !(fs::is_directory(target) && fs::exists(target / "metrics.json"))) {
+    throw std::runtime_error(target.string() +
+                             ": exists and is not a driftlab run folder (no metrics.json); refusing to replace it");
+  }
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), error);
+  const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(staging, error);
+  if (!fs::create_directory(staging, error)) {
+    throw std::runtime_error(staging.string() + ": cannot create directory: " + error.message());
+  }
+  try {
+    write_file(staging / "truth.tum", tum_text(result.truth));
+    for (const EstimateResult& estimate : result.estimates) {
+      write_file(staging / (estimate.name + ".tum"), tum_text(estimate.trajectory));
+    }
+    write_file(staging / "trajectory.csv", csv_text(result));
+    fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
+    write_file(staging / "metrics.json", metrics_json(scenario, result, outcomes));
+    if (fs::exists(target)) fs::remove_all(target);
+    fs::rename(staging, target);
+  } catch (const std::exception& e) {
+    fs::remove_all(staging, error);
+    throw std::runtime_error(std::string(e.what()));
+  }
+}
+
+}  // namespace driftlab

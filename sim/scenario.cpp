@@ -1,0 +1,256 @@
+#include "sim/scenario.h"
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "estimators/trajectory_metrics.h"
+#include "sim/yaml_reader.h"
+
+namespace driftlab {
+
+namespace {
+
+std::int64_t whole_steps(double period_s, double step_s) {
+  return static_cast<std::int64_t>(std::llround(period_s / step_s));
+}
+
+bool is_whole_multiple(double period_s, double step_s) {
+  const double ratio = period_s / step_s;
+  const double rounded = std::round(ratio);
+  return rounded >= 1.0 && std::abs(ratio - rounded) <= 1e-6 * rounded;
+}
+
+// Every period must be a whole number of physics steps, so that events fall on
+// steps; records must follow an encoder update, so that every estimate is current.
+void check_periods(YamlMap& root, const Scenario& s) {
+  const auto where = [&](const char* key) { return root.has(key) ? key : "physics"; };
+  if (!is_whole_multiple(1.0 / s.controller.rate_hz, s.physics.step_s)) {
+    root.fail(where("controller"), "rate_hz: the control period 1/rate_hz must be a whole multiple of physics.step_s (" +
+                                       std::to_string(s.physics.step_s) + " s)");
+  }
+  if (!is_whole_multiple(s.encoder_period_s, s.physics.step_s)) {
+    root.fail(where("encoders"), "period_s must be a whole multiple of physics.step_s (" +
+                                     std::to_string(s.physics.step_s) + " s), got " + std::to_string(s.encoder_period_s));
+  }
+  if (!is_whole_multiple(s.record_period_s, s.encoder_period_s)) {
+    root.fail(where("record"), "period_s must be a whole multiple of encoders.period_s (" +
+                                   std::to_string(s.encoder_period_s) + " s), got " + std::to_string(s.record_period_s));
+  }
+}
+
+std::string resolve(const std::string& scenario_path, const std::string& relative) {
+  const std::filesystem::path base = std::filesystem::path(scenario_path).parent_path();
+  return (base / relative).lexically_normal().string();
+}
+
+void read_physics(YamlMap map, PhysicsSettings* physics) {
+  physics->step_s = map.number("step_s", physics->step_s, {1e-5, 0.1, false});
+  physics->solver_iterations =
+      static_cast<int>(map.integer("solver_iterations", physics->solver_iterations, 1));
+  const std::string solver = map.string("solver", "dantzig");
+  if (solver == "dantzig") {
+    physics->solver = ConstraintSolverKind::kDantzig;
+  } else if (solver == "sequential_impulse") {
+    physics->solver = ConstraintSolverKind::kSequentialImpulse;
+  } else {
+    map.fail("solver", "must be 'dantzig' or 'sequential_impulse', got '" + solver + "'");
+  }
+  map.finish();
+}
+
+void read_controller(YamlMap map, ControllerSettings* c) {
+  c->rate_hz = map.number("rate_hz", c->rate_hz, kPositive);
+  c->max_speed_m_s = map.number("max_speed_m_s", c->max_speed_m_s, kPositive);
+  c->max_rot_speed_rad_s = map.number("max_rot_speed_rad_s", c->max_rot_speed_rad_s, kPositive);
+  c->accel_m_s2 = map.number("accel_m_s2", c->accel_m_s2, kPositive);
+  c->rot_accel_rad_s2 = map.number("rot_accel_rad_s2", c->rot_accel_rad_s2, kPositive);
+  c->position_tolerance_m = map.number("position_tolerance_m", c->position_tolerance_m, kPositive);
+  c->heading_tolerance_rad = map.number("heading_tolerance_rad", c->heading_tolerance_rad, kPositive);
+  map.finish();
+}
+
+ScriptCommand read_command(YamlMap entry) {
+  ScriptCommand command;
+  command.where = position_of(entry.node(), entry.file());
+  const bool has_at = entry.has("at"), has_after = entry.has("after");
+  if (has_at == has_after) entry.fail("at", "exactly one of 'at' (a time in s) or 'after: previous' is required");
+  if (has_at) {
+    command.trigger = ScriptCommand::Trigger::kAtTime;
+    command.at_s = entry.required_number("at", kNonNegative);
+  } else {
+    command.trigger = ScriptCommand::Trigger::kAfterPrevious;
+    if (entry.required_string("after") != "previous") entry.fail("after", "must be 'previous'");
+  }
+  command.delay_s = entry.number("delay", 0.0, kNonNegative);
+
+  const char* translation_keys[] = {"speed", "move"};
+  const char* rotation_keys[] = {"rotate", "turn", "turnto"};
+  for (int i = 0; i < 2; ++i) {
+    if (!entry.has(translation_keys[i])) continue;
+    if (command.translation) entry.fail(translation_keys[i], "conflicts with another translation command in the same entry");
+    command.translation = TranslationCommand{i == 0 ? TranslationCommand::Kind::kSpeed : TranslationCommand::Kind::kMove,
+                                             entry.required_number(translation_keys[i])};
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!entry.has(rotation_keys[i])) continue;
+    if (command.rotation) entry.fail(rotation_keys[i], "conflicts with another rotation command in the same entry");
+    const RotationCommand::Kind kinds[] = {RotationCommand::Kind::kRotate, RotationCommand::Kind::kTurn,
+                                           RotationCommand::Kind::kTurnTo};
+    command.rotation = RotationCommand{kinds[i], entry.required_number(rotation_keys[i])};
+  }
+  if (entry.has("stop")) {
+    if (!entry.boolean("stop", false)) entry.fail("stop", "must be true when given");
+    if (command.translation || command.rotation) entry.fail("stop", "cannot be combined with other commands");
+    command.translation = TranslationCommand{TranslationCommand::Kind::kSpeed, 0.0};
+    command.rotation = RotationCommand{RotationCommand::Kind::kRotate, 0.0};
+  }
+  if (!command.translation && !command.rotation) {
+    throw ConfigError(command.where, entry.path() + " needs a command: speed, move, rotate, turn, turnto or stop");
+  }
+  entry.finish();
+  return command;
+}
+
+EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
+  // The name becomes a file name (<name>.tum) and a CSV column prefix.
+  bool safe = !name.empty() && name != "truth";
+  for (const char c : name) safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!safe) parent.fail(name, "is not a usable estimator name (letters, digits and '_' only; not 'truth')");
+  YamlMap map = parent.map(name);
+  EstimatorConfig config;
+  config.name = name;
+  const std::string type = map.string("type", name);
+  if (type != "dead_reckoning") map.fail("type", "must be 'dead_reckoning' (the only estimator so far), got '" + type + "'");
+  config.type = EstimatorConfig::Type::kDeadReckoning;
+  const std::string integration = map.string("integration", "straight_then_turn");
+  if (integration == "straight_then_turn") {
+    config.integration = OdometryIntegration::kStraightThenTurn;
+  } else if (integration == "arc") {
+    config.integration = OdometryIntegration::kArc;
+  } else {
+    map.fail("integration", "must be 'straight_then_turn' or 'arc', got '" + integration + "'");
+  }
+  map.finish();
+  return config;
+}
+
+}  // namespace
+
+std::int64_t Scenario::steps_per_encoder_sample() const { return whole_steps(encoder_period_s, physics.step_s); }
+std::int64_t Scenario::steps_per_control_update() const { return whole_steps(1.0 / controller.rate_hz, physics.step_s); }
+std::int64_t Scenario::steps_per_record() const { return whole_steps(record_period_s, physics.step_s); }
+std::int64_t Scenario::total_steps() const { return whole_steps(duration_s, physics.step_s); }
+
+Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override) {
+  Scenario s;
+  s.source_file = path;
+  YamlMap root(load_yaml_file(path), path, "");
+  s.name = root.string("name", std::filesystem::path(path).stem().string());
+  s.description = root.string("description", "");
+
+  // World and robot first: later keys refer to them.
+  const std::string world_file = resolve(path, root.required_string("world"));
+  const std::string robot_file = resolve(path, root.required_string("robot"));
+  s.world = load_world(world_file);
+  s.robot = load_robot(robot_file);
+
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0));
+  if (seed_override) s.seed = *seed_override;
+  s.duration_s = root.required_number("duration_s", kPositive);
+
+  if (root.has("start")) {
+    YamlMap start = root.map("start");
+    s.X_map_base_start = {start.number("x", 0.0), start.number("y", 0.0), wrap_angle(start.number("theta", 0.0))};
+    start.finish();
+  }
+
+  if (root.has("surfaces")) {
+    YamlMap surfaces = root.map("surfaces");
+    for (const std::string& name : surfaces.keys()) {
+      const std::size_t index = s.world.find_surface(name);
+      if (index == s.world.surfaces.size()) {
+        surfaces.fail(name, "is not a surface of world '" + s.world.name + "'");
+      }
+      YamlMap entry = surfaces.map(name);
+      s.world.surfaces[index].friction = entry.number("friction", s.world.surfaces[index].friction, kNonNegative);
+      entry.finish();
+    }
+  }
+
+  if (root.has("physics")) read_physics(root.map("physics"), &s.physics);
+  if (root.has("controller")) read_controller(root.map("controller"), &s.controller);
+
+  if (root.has("encoders")) {
+    YamlMap encoders = root.map("encoders");
+    s.encoder_period_s = encoders.number("period_s", s.encoder_period_s, kPositive);
+    s.encoder_noise.wheel_noise_m2_per_m =
+        encoders.number("wheel_noise_m2_per_m", s.encoder_noise.wheel_noise_m2_per_m, kNonNegative);
+    encoders.finish();
+  }
+  if (root.has("robot_errors")) {
+    YamlMap errors = root.map("robot_errors");
+    const NumberRule scale{0.5, 1.5, false};
+    s.robot_errors.left_wheel_radius_scale = errors.number("left_wheel_radius_scale", 1.0, scale);
+    s.robot_errors.right_wheel_radius_scale = errors.number("right_wheel_radius_scale", 1.0, scale);
+    s.robot_errors.wheel_separation_scale = errors.number("wheel_separation_scale", 1.0, scale);
+    errors.finish();
+  }
+  if (root.has("record")) {
+    YamlMap record = root.map("record");
+    s.record_period_s = record.number("period_s", s.record_period_s, kPositive);
+    record.finish();
+  }
+
+  const auto commands = root.sequence("commands");
+  double last_at_s = 0.0;
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    YamlMap entry(commands[i], path, "commands[" + std::to_string(i) + "]");
+    ScriptCommand command = read_command(entry);
+    if (command.trigger == ScriptCommand::Trigger::kAtTime) {
+      if (command.at_s < last_at_s) {
+        throw ConfigError(command.where, "commands[" + std::to_string(i) + "].at must not be earlier than an earlier entry's (" +
+                                             std::to_string(last_at_s) + " s)");
+      }
+      last_at_s = command.at_s;
+    }
+    s.commands.push_back(command);
+  }
+
+  YamlMap estimators = root.map("estimators");
+  for (const std::string& name : estimators.keys()) s.estimators.push_back(read_estimator(name, estimators));
+  if (s.estimators.empty()) root.fail("estimators", "must name at least one estimator");
+
+  if (root.has("expect")) {
+    YamlMap expect = root.map("expect");
+    for (const std::string& estimator : expect.keys()) {
+      bool known = false;
+      for (const auto& config : s.estimators) known = known || config.name == estimator;
+      if (!known) expect.fail(estimator, "is not one of this scenario's estimators");
+      YamlMap metrics = expect.map(estimator);
+      for (const std::string& metric : metrics.keys()) {
+        bool metric_known = false;
+        for (const auto& name : TrajectoryMetrics::names()) metric_known = metric_known || name == metric;
+        if (!metric_known) metrics.fail(metric, "is not a metric (see the README's list)");
+        YamlMap bounds = metrics.map(metric);
+        Expectation expectation;
+        expectation.estimator = estimator;
+        expectation.metric = metric;
+        expectation.where = position_of(bounds.node(), path);
+        if (bounds.has("min")) expectation.min = bounds.required_number("min");
+        if (bounds.has("max")) expectation.max = bounds.required_number("max");
+        if (!expectation.min && !expectation.max) bounds.fail("max", "an expectation needs 'min', 'max' or both");
+        if (expectation.min && expectation.max && *expectation.min > *expectation.max) {
+          bounds.fail("min", "must not exceed max");
+        }
+        bounds.finish();
+        s.expectations.push_back(expectation);
+      }
+    }
+  }
+  root.finish();
+  check_periods(root, s);
+  return s;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,71 @@
+// A scenario: everything one headless run needs, loaded from scenarios/*.yaml
+// and validated (see the README for every key, its unit and default). Paths
+// inside a scenario are relative to the scenario file.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimators/dead_reckoning.h"
+#include "estimators/pose2.h"
+#include "sim/command_script.h"
+#include "sim/config_error.h"
+#include "sim/drive_controller.h"
+#include "sim/physics_world.h"
+#include "sim/robot_body.h"
+#include "sim/robot_description.h"
+#include "sim/wheel_encoders.h"
+#include "sim/world_description.h"
+
+namespace driftlab {
+
+struct EstimatorConfig {
+  enum class Type { kDeadReckoning };
+  std::string name;  // the key under `estimators:`, used in outputs and `expect:`
+  Type type = Type::kDeadReckoning;
+  OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;
+};
+
+// A bound on one metric of one estimator: min <= value <= max.
+struct Expectation {
+  std::string estimator;
+  std::string metric;
+  std::optional<double> min;
+  std::optional<double> max;
+  SourcePosition where;
+};
+
+struct Scenario {
+  std::string name;
+  std::string description;
+  std::string source_file;
+  WorldDescription world;  // with the scenario's surface overrides applied
+  RobotDescription robot;
+  std::uint64_t seed = 1;
+  double duration_s = 60.0;
+  Pose2 X_map_base_start;
+  PhysicsSettings physics;
+  ControllerSettings controller;
+  double encoder_period_s = 0.01;  // Pioneer II: every 10 ms
+  EncoderNoise encoder_noise;
+  RobotBuildErrors robot_errors;
+  double record_period_s = 0.1;
+  std::vector<ScriptCommand> commands;
+  std::vector<EstimatorConfig> estimators;
+  std::vector<Expectation> expectations;
+
+  // Periods as whole numbers of physics steps (validated on load).
+  std::int64_t steps_per_encoder_sample() const;
+  std::int64_t steps_per_control_update() const;
+  std::int64_t steps_per_record() const;
+  std::int64_t total_steps() const;
+};
+
+// Loads and validates a scenario and the world and robot it names; throws
+// ConfigError with file, line, column and field. `seed_override` replaces the
+// file's seed (the command line's --seed).
+Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override = {});
+
+}  // namespace driftlab

@@ -1,0 +1,91 @@
+#include "sim/scenario_runner.h"
+
+#include <chrono>
+
+#include "estimators/dead_reckoning.h"
+#include "estimators/random_stream.h"
+#include "sim/command_script.h"
+#include "sim/drive_controller.h"
+#include "sim/physics_world.h"
+#include "sim/robot_body.h"
+#include "sim/wheel_encoders.h"
+
+namespace driftlab {
+
+std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scenario) {
+  std::vector<std::unique_ptr<PoseEstimator>> estimators;
+  const DiffDriveGeometry nominal = scenario.robot.nominal_geometry();
+  for (const EstimatorConfig& config : scenario.estimators) {
+    switch (config.type) {
+      case EstimatorConfig::Type::kDeadReckoning:
+        estimators.push_back(std::make_unique<DeadReckoning>(config.name, nominal, scenario.X_map_base_start,
+                                                             config.integration));
+        break;
+    }
+  }
+  return estimators;
+}
+
+RunResult run_scenario(const Scenario& scenario) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  PhysicsWorld physics(scenario.world, scenario.physics);
+  RobotBody robot(physics, scenario.robot, scenario.X_map_base_start, scenario.robot_errors);
+  const DiffDriveGeometry nominal = scenario.robot.nominal_geometry();
+  WheelEncoders encoders(nominal.ticks_per_wheel_rev, nominal.wheel_radius_m, scenario.encoder_noise,
+                         RandomStream(scenario.seed, "wheel_encoders"));
+  DriveController controller(scenario.controller, nominal, scenario.robot.drive.max_wheel_speed_rad_s,
+                             scenario.X_map_base_start);
+  CommandScript script(scenario.commands);
+  std::vector<std::unique_ptr<PoseEstimator>> estimators = make_estimators(scenario);
+
+  RunResult result;
+  result.scenario_name = scenario.name;
+  result.seed = scenario.seed;
+  result.estimates.resize(estimators.size());
+  for (std::size_t i = 0; i < estimators.size(); ++i) result.estimates[i].name = estimators[i]->name();
+
+  const std::int64_t encoder_every = scenario.steps_per_encoder_sample();
+  const std::int64_t control_every = scenario.steps_per_control_update();
+  const std::int64_t record_every = scenario.steps_per_record();
+  const std::int64_t total_steps = scenario.total_steps();
+  EncoderReading latest_reading;
+  std::int64_t step = 0;
+  for (;; ++step) {
+    const double t_s = static_cast<double>(step) * scenario.physics.step_s;
+    if (step % encoder_every == 0) {
+      latest_reading = encoders.sample(t_s, robot.left_wheel_angle_rad(), robot.right_wheel_angle_rad());
+      for (auto& estimator : estimators) estimator->on_encoder(latest_reading);
+    }
+    if (step % control_every == 0) {
+      script.advance(t_s, controller);
+      const WheelSpeedSetpoints setpoints = controller.update(latest_reading);
+      robot.set_wheel_speed_targets(setpoints.left_rad_s, setpoints.right_rad_s);
+    }
+    const bool last = step == total_steps || !robot.upright();
+    if (step % record_every == 0 || last) {
+      result.truth.push_back({t_s, robot.X_map_base()});
+      for (std::size_t i = 0; i < estimators.size(); ++i) {
+        result.estimates[i].trajectory.push_back({t_s, estimators[i]->pose_map_base()});
+      }
+    }
+    if (last) {
+      result.robot_tipped = !robot.upright();
+      result.sim_time_s = t_s;
+      break;
+    }
+    physics.step();
+    robot.after_step();
+  }
+  result.physics_steps = step;
+
+  result.trajectory_hash = hash_trajectory(result.truth);
+  for (EstimateResult& estimate : result.estimates) {
+    estimate.metrics = compute_trajectory_metrics(result.truth, estimate.trajectory);
+    result.trajectory_hash = hash_trajectory(estimate.trajectory, result.trajectory_hash);
+  }
+  result.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace driftlab

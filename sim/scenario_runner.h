@@ -1,0 +1,44 @@
+// Runs a scenario headless in simulated time: a fixed-step lock-step loop of
+// physics, encoders, controller and estimators, recording ground truth and
+// every estimate at the record period, then scoring each estimate.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "estimators/pose_estimator.h"
+#include "estimators/trajectory.h"
+#include "estimators/trajectory_metrics.h"
+#include "sim/scenario.h"
+
+namespace driftlab {
+
+struct EstimateResult {
+  std::string name;
+  Trajectory trajectory;
+  TrajectoryMetrics metrics;
+};
+
+struct RunResult {
+  std::string scenario_name;
+  std::uint64_t seed = 0;
+  Trajectory truth;
+  std::vector<EstimateResult> estimates;
+  double sim_time_s = 0.0;
+  double wall_time_s = 0.0;  // measured, for the real-time factor only
+  std::int64_t physics_steps = 0;
+  std::uint64_t trajectory_hash = 0;  // over truth then each estimate, in order
+  bool robot_tipped = false;          // the run stopped early: the chassis tipped over
+
+  double real_time_factor() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
+};
+
+// The estimators a scenario asks for, starting from its start pose with the
+// robot's nominal geometry.
+std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scenario);
+
+RunResult run_scenario(const Scenario& scenario);
+
+}  // namespace driftlab

@@ -1,0 +1,19 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test binary per module; DRIFTLAB_SOURCE_DIR lets tests find robots/,
+# worlds/ and scenarios/, DRIFTLAB_EXE the command line.
+function(driftlab_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE driftlab_sim GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    DRIFTLAB_EXE="$<TARGET_FILE:driftlab>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+driftlab_test(estimators_test
+  pose2_test.cpp
+  dead_reckoning_test.cpp
+  trajectory_metrics_test.cpp
+  random_stream_test.cpp)

@@ -1,0 +1,12 @@
+// `driftlab bench`: the real-time factor of a scenario beside that of a bare
+// loop stepping the same Bullet world (world, robot, time step) with nothing
+// else, and the runner's overhead over that loop.
+#pragma once
+
+#include <string>
+
+namespace driftlab {
+
+int run_bench(const std::string& scenario_path, int repeats);
+
+}  // namespace driftlab
