@@ -78,6 +78,11 @@ RobotBody::RobotBody(PhysicsWorld& physics, const RobotDescription& robot, const
   shapes_.push_back(std::move(compound));
   chassis_ = std::make_unique<btRigidBody>(chassis_info);
   chassis_->setActivationState(DISABLE_DEACTIVATION);
+  // Bullet's implicit gyroscopic term damps a spinning wheel's yaw and made a
+  // spin in place turn 0.6% less than its wheels rolled (1.2% at 4 rad/s,
+  // measured). The gyroscopic torque of a wheel is carried by its axle and
+  // cannot move a planar robot, so the robot's bodies go without it.
+  chassis_->setFlags(0);
   physics_.dynamics().addRigidBody(chassis_.get(), kChassisGroup, kFloorGroup | kObstacleGroup);
 
   const WheelDescription* wheel_descriptions[2] = {&robot_.left_wheel, &robot_.right_wheel};
@@ -102,6 +107,7 @@ RobotBody::RobotBody(PhysicsWorld& physics, const RobotDescription& robot, const
     info.m_restitution = 0.0;
     wheels_[i] = std::make_unique<btRigidBody>(info);
     wheels_[i]->setActivationState(DISABLE_DEACTIVATION);
+    wheels_[i]->setFlags(0);  // no gyroscopic term, as for the chassis
     physics_.dynamics().addRigidBody(wheels_[i].get(), kWheelGroup, kFloorGroup);
 
     // Bullet's hinge motor and hinge angle turn B relative to A in the negative

@@ -17,3 +17,8 @@ driftlab_test(estimators_test
   dead_reckoning_test.cpp
   trajectory_metrics_test.cpp
   random_stream_test.cpp)
+
+driftlab_test(physics_test physics_test.cpp)
+driftlab_test(robot_description_test robot_description_test.cpp)
+driftlab_test(wheel_encoders_test wheel_encoders_test.cpp)
+driftlab_test(drive_controller_test drive_controller_test.cpp)
