@@ -1,6 +1,8 @@
 #include "sim/robot_description.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -154,9 +156,14 @@ class RobotLoader {
     drive->max_wheel_torque_nm = positive_attribute(where_, element, "max_wheel_torque_nm");
     drive->max_wheel_speed_rad_s = positive_attribute(where_, element, "max_wheel_speed_rad_s");
     for (const std::string& joint : {left_joint_, right_joint_}) {
-      if (!model_.getJoint(joint)) {
+      const auto found = model_.getJoint(joint);
+      if (!found) {
         throw ConfigError(where_.element(element), "driftlab.drive names joint '" + joint +
                                                        "', which the robot does not have");
+      }
+      if (found->type != urdf::Joint::CONTINUOUS) {
+        throw ConfigError(where_.of("joint", joint),
+                          "joint '" + joint + "': a drive wheel's joint must be of type continuous");
       }
     }
     if (left_joint_ == right_joint_) {
@@ -172,11 +179,7 @@ class RobotLoader {
       const Eigen::Isometry3d X_base_child = X_base_link * to_isometry(joint->parent_to_joint_origin_transform);
       if (joint->type == urdf::Joint::FIXED) {
         collect_chassis(model_.getLink(joint->child_link_name), X_base_child);
-      } else if (joint->name == left_joint_ || joint->name == right_joint_) {
-        if (joint->type != urdf::Joint::CONTINUOUS) {
-          throw ConfigError(where_.of("joint", joint->name),
-                            "joint '" + joint->name + "': a drive wheel's joint must be continuous");
-        }
+      } else if (joint->name == left_joint_ || joint->name == right_joint_) {  // continuous, checked
         wheel_joint_poses_[joint->name] = X_base_child;
         if (!model_.getLink(joint->child_link_name)->child_joints.empty()) {
           throw ConfigError(where_.of("link", joint->child_link_name),
@@ -330,7 +333,7 @@ class RobotLoader {
 
 RobotDescription load_robot(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError({path, 0, 0}, "cannot open file");
+  if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
   std::ostringstream text_stream;
   text_stream << in.rdbuf();
   const std::string text = text_stream.str();

@@ -1,6 +1,8 @@
 #include "sim/yaml_reader.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -31,7 +33,7 @@ SourcePosition position_of(const YAML::Node& node, const std::string& file) {
 
 YAML::Node load_yaml_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError({path, 0, 0}, "cannot open file");
+  if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
   std::ostringstream text;
   text << in.rdbuf();
   try {

@@ -1,0 +1,144 @@
+// Bad input gets one line naming file, line, column and field, never a crash.
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/config_error.h"
+#include "sim/robot_description.h"
+#include "sim/scenario.h"
+#include "sim/world_description.h"
+#include "test_support.h"
+
+namespace driftlab {
+namespace {
+
+using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
+
+// A valid scenario whose lines the cases below replace.
+std::string scenario_text(const std::string& extra = "", const std::string& world = "",
+                          const std::string& robot = "") {
+  return "name: probe\n"
+         "world: " + (world.empty() ? source_path("worlds/room.yaml") : world) + "\n"
+         "robot: " + (robot.empty() ? source_path("robots/pioneer3dx.urdf") : robot) + "\n"
+         "duration_s: 5.0\n"
+         "commands:\n"
+         "  - {at: 1.0, move: 0.5}\n"
+         "estimators:\n"
+         "  dead_reckoning: {}\n" + extra;
+}
+
+struct BadInput {
+  const char* name;
+  const char* file;      // scenario.yaml, world.yaml or robot.urdf
+  std::string text;
+  std::string position;  // ":line:column:" (or ":" alone when the file cannot be read)
+  std::string message;   // a substring naming the field and what was expected
+};
+
+std::string world_text(const std::string& walls) {
+  return "surfaces:\n  tile: {friction: 0.9}\nfloor:\n  surface: tile\nwalls:\n" + walls;
+}
+
+std::string urdf_with(const std::string& wheel_joint_type, const std::string& extension) {
+  std::string text = driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf"));
+  const std::string joint = "<joint name=\"left_wheel_joint\" type=\"continuous\">";
+  text.replace(text.find(joint), joint.size(), "<joint name=\"left_wheel_joint\" type=\"" + wheel_joint_type + "\">");
+  if (!extension.empty()) {
+    const auto begin = text.find("  <driftlab>");
+    const auto end = text.find("</driftlab>") + std::string("</driftlab>").size();
+    text.replace(begin, end - begin, extension);
+  }
+  return text;
+}
+
+std::vector<BadInput> bad_inputs() {
+  return {
+      {"yaml_syntax", "scenario.yaml", "name: probe\nduration_s: [1, 2\n", ":3:1:", "YAML syntax error"},
+      {"unknown_key", "scenario.yaml", scenario_text("durration: 3\n"), ":9:1:", "durration is not a known key"},
+      {"wrong_type", "scenario.yaml", scenario_text("seed: lots\n"), ":9:7:", "seed must be an integer, got 'lots'"},
+      {"negative_duration", "scenario.yaml", scenario_text().replace(scenario_text().find("5.0"), 3, "-2"), ":4:13:",
+       "duration_s must be > 0, got -2"},
+      {"nan_parameter", "scenario.yaml", scenario_text("controller: {max_speed_m_s: .nan}\n"), ":9:29:",
+       "controller.max_speed_m_s must be a finite number, got .nan"},
+      {"infinite_parameter", "scenario.yaml", scenario_text("encoders: {wheel_noise_m2_per_m: .inf}\n"), ":9:34:",
+       "encoders.wheel_noise_m2_per_m must be a finite number"},
+      {"missing_world", "scenario.yaml", scenario_text("", "/nonexistent/world.yaml"), ":", "cannot open file"},
+      {"duplicate_key", "scenario.yaml", scenario_text("seed: 1\nseed: 2\n"), ":10:1:", "seed is given twice"},
+      {"missing_required", "scenario.yaml", "name: x\nworld: a\n", ":1:1:", "robot is required"},
+      {"at_and_after", "scenario.yaml",
+       scenario_text("").replace(scenario_text("").find("{at: 1.0, move: 0.5}"), 20, "{at: 1.0, after: previous, move: 0.5}"),
+       ":6:10:", "exactly one of 'at'"},
+      {"two_translations", "scenario.yaml",
+       scenario_text("").replace(scenario_text("").find("{at: 1.0, move: 0.5}"), 20, "{at: 1.0, move: 0.5, speed: 0.2}"),
+       ":6:21:", "commands[0].move conflicts"},
+      {"unknown_estimator_type", "scenario.yaml", scenario_text("").replace(scenario_text("").find("dead_reckoning: {}"), 18, "dr: {type: kalman}"),
+       ":8:14:", "estimators.dr.type must be 'dead_reckoning'"},
+      {"expect_unknown_estimator", "scenario.yaml", scenario_text("expect:\n  mcl: {ate_rmse_m: {max: 1}}\n"), ":10:8:",
+       "expect.mcl is not one of this scenario's estimators"},
+      {"expect_unknown_metric", "scenario.yaml", scenario_text("expect:\n  dead_reckoning: {speed: {max: 1}}\n"), ":10:27:",
+       "expect.dead_reckoning.speed is not a metric"},
+      {"period_not_multiple", "scenario.yaml", scenario_text("encoders: {period_s: 0.0123}\n"), ":9:11:",
+       "encoders period_s must be a whole multiple of physics.step_s"},
+      {"empty_file", "scenario.yaml", "", ":1:1:", "expected a map of settings at the top level"},
+      {"binary_junk", "scenario.yaml", std::string("\x01\xff\xfe{{[[::", 10), ":", "YAML syntax error"},
+      {"negative_wall_thickness", "world.yaml", world_text("  - {from: [0, 0], to: [1, 0], thickness: -2}\n"), ":6:43:",
+       "walls[0].thickness must be > 0, got -2"},
+      {"zero_length_wall", "world.yaml", world_text("  - {from: [1, 1], to: [1, 1]}\n"), ":6:24:",
+       "walls[0].to must differ from 'from'"},
+      {"unknown_surface", "world.yaml", "surfaces:\n  tile: {friction: 0.9}\nfloor:\n  surface: ice\n", ":4:12:",
+       "floor.surface names surface 'ice'"},
+      {"urdf_syntax", "robot.urdf", "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", ":", "XML syntax error"},
+      {"urdf_no_extension", "robot.urdf", urdf_with("continuous", " "), ":", "<driftlab> extension element"},
+      {"urdf_fixed_wheel", "robot.urdf", urdf_with("fixed", ""), ":", "joint 'left_wheel_joint': a drive wheel's joint must be of type continuous"},
+      {"urdf_negative_torque", "robot.urdf",
+       urdf_with("continuous", "<driftlab><drive left_wheel_joint=\"left_wheel_joint\" right_wheel_joint=\"right_wheel_joint\" "
+                               "encoder_ticks_per_motor_rev=\"2000\" gear_ratio=\"38.3\" max_wheel_torque_nm=\"-3\" "
+                               "max_wheel_speed_rad_s=\"12\"/></driftlab>"),
+       ":", "drive.max_wheel_torque_nm must be a finite number > 0, got '-3'"},
+      {"urdf_same_joint_twice", "robot.urdf",
+       urdf_with("continuous", "<driftlab><drive left_wheel_joint=\"left_wheel_joint\" right_wheel_joint=\"left_wheel_joint\" "
+                               "encoder_ticks_per_motor_rev=\"2000\" gear_ratio=\"38.3\" max_wheel_torque_nm=\"3\" "
+                               "max_wheel_speed_rad_s=\"12\"/></driftlab>"),
+       ":", "two different joints"},
+  };
+}
+
+void PrintTo(const BadInput& bad, std::ostream* out) { *out << bad.name; }
+
+class BadInputTest : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
+  const BadInput& bad = GetParam();
+  TempDir dir;
+  const std::string file = dir.write(bad.file, bad.text);
+  std::string scenario_file = file;
+  if (std::string(bad.file) == "world.yaml") scenario_file = dir.write("scenario.yaml", scenario_text("", file));
+  if (std::string(bad.file) == "robot.urdf") scenario_file = dir.write("scenario.yaml", scenario_text("", "", file));
+  try {
+    load_scenario(scenario_file);
+    FAIL() << "accepted bad input " << bad.name;
+  } catch (const ConfigError& e) {
+    const std::string message = e.what();
+    const std::string named_file = std::string(bad.name) == "missing_world" ? "/nonexistent/world.yaml" : file;
+    EXPECT_EQ(message.rfind(named_file + bad.position, 0), 0u) << message;
+    EXPECT_NE(message.find(bad.message), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+    if (bad.position.size() > 1) {
+      EXPECT_GT(e.where().line, 0);
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, BadInputTest, ::testing::ValuesIn(bad_inputs()),
+                         [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
+
+TEST(GoodInput, TheShippedScenariosWorldsAndRobotLoad) {
+  EXPECT_NO_THROW(load_scenario(source_path("scenarios/quickstart.yaml")));
+  EXPECT_NO_THROW(load_world(source_path("worlds/corridor.yaml")));
+  EXPECT_NO_THROW(load_robot(source_path("robots/pioneer3dx.urdf")));
+}
+
+}  // namespace
+}  // namespace driftlab

@@ -1,0 +1,142 @@
+// End-to-end: scenarios run headless, score themselves, write run folders,
+// stay deterministic, and the command line's exit codes tell CI what happened.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+#include "sim/expectations.h"
+#include "sim/scenario.h"
+#include "sim/scenario_runner.h"
+#include "test_support.h"
+
+namespace driftlab {
+namespace {
+
+using driftlab::testing::read_file;
+using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+CommandResult run_driftlab(const std::string& arguments) {
+  CommandResult result;
+  const std::string command = std::string(DRIFTLAB_EXE) + " " + arguments + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) result.out += buffer;
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+std::size_t count_lines(const std::string& text) {
+  std::size_t lines = 0;
+  for (const char c : text) lines += c == '\n';
+  return lines;
+}
+
+TEST(Quickstart, PassesItsThresholds) {
+  const Scenario scenario = load_scenario(source_path("scenarios/quickstart.yaml"));
+  const RunResult result = run_scenario(scenario);
+  ASSERT_FALSE(result.robot_tipped);
+  for (const auto& outcome : check_expectations(scenario.expectations, result)) {
+    EXPECT_TRUE(outcome.passed) << outcome.describe();
+  }
+  for (const auto& estimate : result.estimates) {
+    std::cout << "[ figure ] quickstart " << estimate.name << ": ATE " << estimate.metrics.ate_rmse_m
+              << " m, final " << estimate.metrics.final_position_error_m << " m over "
+              << estimate.metrics.truth_path_length_m << " m\n";
+  }
+  // Three laps of a 3 m square: 36 m of travel, give or take the drift.
+  EXPECT_NEAR(result.estimates[0].metrics.truth_path_length_m, 36.0, 0.5);
+  EXPECT_NEAR(result.sim_time_s, scenario.duration_s, 1e-9);
+}
+
+TEST(Determinism, TheSameSeedGivesBitIdenticalTrajectoriesAndAnotherSeedDoesNot) {
+  const Scenario scenario = load_scenario(source_path("scenarios/quickstart.yaml"));
+  const RunResult first = run_scenario(scenario);
+  const RunResult second = run_scenario(scenario);
+  EXPECT_EQ(first.trajectory_hash, second.trajectory_hash);
+  ASSERT_EQ(first.truth.size(), second.truth.size());
+  for (std::size_t i = 0; i < first.truth.size(); ++i) {
+    ASSERT_EQ(first.truth[i].pose.x_m, second.truth[i].pose.x_m) << "sample " << i;
+    ASSERT_EQ(first.estimates[0].trajectory[i].pose.theta_rad, second.estimates[0].trajectory[i].pose.theta_rad);
+  }
+  const RunResult other = run_scenario(load_scenario(source_path("scenarios/quickstart.yaml"), 2));
+  EXPECT_NE(first.trajectory_hash, other.trajectory_hash);
+}
+
+TEST(CommandLine, RunWritesACompleteRunFolderAndExitsZero) {
+  TempDir dir;
+  const CommandResult run =
+      run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --seed 3 --out " + dir.path("run"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_NE(run.out.find("dead_reckoning"), std::string::npos) << run.out;
+  const std::string truth = read_file(dir.path("run/truth.tum"));
+  const std::string estimate = read_file(dir.path("run/dead_reckoning.tum"));
+  // 140 s at 10 Hz: 1401 samples and a comment line.
+  EXPECT_EQ(count_lines(truth), 1402u);
+  EXPECT_EQ(count_lines(estimate), 1402u);
+  EXPECT_EQ(truth.substr(truth.find('\n') + 1, 44), "0.000000 0.000000000 0.000000000 0 0 0 0.000");
+  const std::string csv = read_file(dir.path("run/trajectory.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "t_s,truth_x_m,truth_y_m,truth_theta_rad,dead_reckoning_x_m,dead_reckoning_y_m,dead_reckoning_theta_rad,"
+            "dead_reckoning_arc_x_m,dead_reckoning_arc_y_m,dead_reckoning_arc_theta_rad");
+  const std::string metrics = read_file(dir.path("run/metrics.json"));
+  EXPECT_NE(metrics.find("\"seed\": 3,"), std::string::npos);
+  EXPECT_NE(metrics.find("\"passed\": true"), std::string::npos);
+  EXPECT_NE(metrics.find("\"trajectory_hash\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir.path("run/scenario.yaml")));
+}
+
+TEST(CommandLine, AMissedThresholdExitsOneAndSaysWhich) {
+  TempDir dir;
+  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
+  const std::string bound = "final_position_error_m: {max: 0.70}";
+  scenario.replace(scenario.find(bound), bound.size(), "final_position_error_m: {max: 0.0001}");
+  // Paths in a scenario are relative to its own folder: point the copy at the sources.
+  scenario.replace(scenario.find("../worlds/"), 10, source_path("worlds") + "/");
+  scenario.replace(scenario.find("../robots/"), 10, source_path("robots") + "/");
+  const std::string copy = dir.write("impossible.yaml", scenario);
+  const CommandResult run = run_driftlab("run " + copy + " --out " + dir.path("run"));
+  EXPECT_EQ(run.exit_code, 1) << run.out;
+  EXPECT_NE(run.out.find("FAILED dead_reckoning.final_position_error_m"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("expected <= 0.0001"), std::string::npos) << run.out;
+  EXPECT_NE(read_file(dir.path("run/metrics.json")).find("\"passed\": false"), std::string::npos);
+}
+
+TEST(CommandLine, BadInputExitsTwoWithOneLineAndWritesNothing) {
+  TempDir dir;
+  const std::string bad = dir.write("bad.yaml", "name: bad\nduration_s: -1\n");
+  const CommandResult run = run_driftlab("run " + bad + " --out " + dir.path("run"));
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_EQ(count_lines(run.out), 1u) << run.out;
+  EXPECT_EQ(run.out.rfind(bad + ":", 0), 0u) << run.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("run")));
+
+  EXPECT_EQ(run_driftlab("run").exit_code, 2);
+  EXPECT_EQ(run_driftlab("fly " + bad).exit_code, 2);
+  EXPECT_EQ(run_driftlab("run " + dir.path("missing.yaml")).exit_code, 2);
+}
+
+TEST(CommandLine, RefusesToReplaceAFolderThatIsNotARunFolder) {
+  TempDir dir;
+  dir.write("precious/notes.txt", "keep me");
+  const CommandResult run =
+      run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --out " + dir.path("precious"));
+  EXPECT_EQ(run.exit_code, 2) << run.out;
+  EXPECT_EQ(read_file(dir.path("precious/notes.txt")), "keep me");
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
+    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos) << entry.path();
+  }
+}
+
+}  // namespace
+}  // namespace driftlab
