@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# driftlab's set-up, build and run in one place; the README's Quick start and
+# CI (.ci/run) call it.
+#   bash tools/dev.sh quickstart   install, build, run scenarios/quickstart.yaml
+#   bash tools/dev.sh test         install, build, run the whole test suite
+#   bash tools/dev.sh build        install and build only
+# Installs Debian 12 packages with apt-get (through sudo when not root) only
+# when one is missing. Builds into ./build (Release).
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$here"
+
+packages=(
+  build-essential cmake pkg-config
+  libbullet-dev libeigen3-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
+  libosmesa6-dev libyaml-cpp-dev libgtest-dev libcli11-dev
+)
+
+install_packages() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "driftlab: installing ${missing[*]}" >&2
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+}
+
+# build [TARGET]: configure and build everything, or one target.
+build() {
+  install_packages
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build build -j "$(nproc)" ${1:+--target "$1"}
+}
+
+case "${1:-}" in
+  quickstart)
+    build driftlab
+    exec ./build/tools/driftlab run scenarios/quickstart.yaml
+    ;;
+  test)
+    build
+    exec ctest --test-dir build --output-on-failure -j "$(nproc)"
+    ;;
+  build)
+    build
+    ;;
+  *)
+    echo "usage: bash tools/dev.sh quickstart|test|build" >&2
+    exit 2
+    ;;
+esac
