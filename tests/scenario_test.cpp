@@ -140,3 +140,25 @@ TEST(CommandLine, RefusesToReplaceAFolderThatIsNotARunFolder) {
 
 }  // namespace
 }  // namespace driftlab
+
+namespace driftlab {
+namespace {
+
+TEST(CorridorSlip, TheWaxedPatchMakesDeadReckoningMisjudgeTheRange) {
+  Scenario scenario = load_scenario(source_path("scenarios/corridor_slip.yaml"));
+  const RunResult with_wax = run_scenario(scenario);
+  for (const auto& outcome : check_expectations(scenario.expectations, with_wax)) {
+    EXPECT_TRUE(outcome.passed) << outcome.describe();
+  }
+  // The same run with the patch as grippy as tile: the slip, and the error, go.
+  scenario.world.surfaces[scenario.world.find_surface("waxed_tile")].friction = 0.9;
+  const RunResult without_wax = run_scenario(scenario);
+  const double rpe_wax = with_wax.estimates[0].metrics.rpe_trans_m_per_m;
+  const double rpe_tile = without_wax.estimates[0].metrics.rpe_trans_m_per_m;
+  std::cout << "[ figure ] corridor RPE: waxed patch " << rpe_wax << " m/m, patch as tile " << rpe_tile << " m/m\n";
+  EXPECT_LT(rpe_tile, 0.005);
+  EXPECT_GT(rpe_wax, 5.0 * rpe_tile);
+}
+
+}  // namespace
+}  // namespace driftlab
