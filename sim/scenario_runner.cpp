@@ -26,7 +26,7 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scen
   return estimators;
 }
 
-RunResult run_scenario(const Scenario& scenario) {
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   PhysicsWorld physics(scenario.world, scenario.physics);
   RobotBody robot(physics, scenario.robot, scenario.X_map_base_start, scenario.robot_errors);
@@ -60,6 +60,7 @@ RunResult run_scenario(const Scenario& scenario) {
       script.advance(t_s, controller);
       const WheelSpeedSetpoints setpoints = controller.update(latest_reading);
       robot.set_wheel_speed_targets(setpoints.left_rad_s, setpoints.right_rad_s);
+      if (options.keep_wheel_setpoints) result.wheel_setpoints.push_back(setpoints);
     }
     const bool last = step == total_steps || !robot.upright();
     if (step % record_every == 0 || last) {

@@ -31,6 +31,9 @@ struct RunResult {
   std::int64_t physics_steps = 0;
   std::uint64_t trajectory_hash = 0;  // over truth then each estimate, in order
   bool robot_tipped = false;          // the run stopped early: the chassis tipped over
+  // The motor setpoints of every control update, kept only when asked (the
+  // bench replays them through a bare physics loop).
+  std::vector<WheelSpeedSetpoints> wheel_setpoints;
 
   double real_time_factor() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
 };
@@ -39,6 +42,10 @@ struct RunResult {
 // robot's nominal geometry.
 std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scenario);
 
-RunResult run_scenario(const Scenario& scenario);
+struct RunOptions {
+  bool keep_wheel_setpoints = false;
+};
+
+RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
 
 }  // namespace driftlab

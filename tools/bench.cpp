@@ -14,16 +14,20 @@ namespace driftlab {
 
 namespace {
 
-// The same world and robot stepped for the same number of steps, wheels held
-// at a constant speed (so contacts roll as in a run): no controller, encoders,
-// estimators or recording.
-double bare_loop_seconds(const Scenario& scenario) {
+// The same world and robot stepped for the same number of steps, the motors
+// fed the run's own setpoints (so contacts and collisions are the run's): no
+// controller, encoders, estimators or recording.
+double bare_loop_seconds(const Scenario& scenario, const std::vector<WheelSpeedSetpoints>& setpoints) {
   const auto start = std::chrono::steady_clock::now();
   PhysicsWorld physics(scenario.world, scenario.physics);
   RobotBody robot(physics, scenario.robot, scenario.X_map_base_start, scenario.robot_errors);
-  robot.set_wheel_speed_targets(2.0, 3.0);  // a circle of about 0.8 m radius
   const std::int64_t steps = scenario.total_steps();
+  const std::int64_t control_every = scenario.steps_per_control_update();
   for (std::int64_t i = 0; i < steps; ++i) {
+    if (i % control_every == 0) {
+      const WheelSpeedSetpoints& next = setpoints[static_cast<std::size_t>(i / control_every)];
+      robot.set_wheel_speed_targets(next.left_rad_s, next.right_rad_s);
+    }
     physics.step();
     robot.after_step();
   }
@@ -40,10 +44,13 @@ double median(std::vector<double> values) {
 
 int run_bench(const std::string& scenario_path, int repeats) {
   const Scenario scenario = load_scenario(scenario_path);
+  RunOptions keep;
+  keep.keep_wheel_setpoints = true;
+  const std::vector<WheelSpeedSetpoints> setpoints = run_scenario(scenario, keep).wheel_setpoints;
   std::vector<double> runner_s, bare_s;
   for (int i = 0; i < repeats; ++i) {
     runner_s.push_back(run_scenario(scenario).wall_time_s);
-    bare_s.push_back(bare_loop_seconds(scenario));
+    bare_s.push_back(bare_loop_seconds(scenario, setpoints));
   }
   const double runner = median(runner_s), bare = median(bare_s);
   const double steps = static_cast<double>(scenario.total_steps());
