@@ -156,20 +156,24 @@ std::string YamlMap::required_string(const std::string& key) {
   return string(key, "");
 }
 
-std::array<double, 2> YamlMap::required_vec2(const std::string& key, const NumberRule& rule) {
+std::vector<double> YamlMap::required_numbers(const std::string& key, std::size_t count, const NumberRule& rule) {
   const YAML::Node found = value(key);
-  if (!found.IsSequence() || found.size() != 2) fail(key, "must be a list of 2 numbers [x, y], got " + describe(found));
-  std::array<double, 2> out{};
-  for (std::size_t i = 0; i < 2; ++i) out[i] = to_number(found[i], key, rule);
+  if (!found.IsSequence() || found.size() != count) {
+    fail(key, "must be a list of " + std::to_string(count) + " numbers, got " + describe(found));
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < count; ++i) out.push_back(to_number(found[i], key, rule));
   return out;
 }
 
+std::array<double, 2> YamlMap::required_vec2(const std::string& key, const NumberRule& rule) {
+  const std::vector<double> v = required_numbers(key, 2, rule);
+  return {v[0], v[1]};
+}
+
 std::array<double, 3> YamlMap::required_vec3(const std::string& key, const NumberRule& rule) {
-  const YAML::Node found = value(key);
-  if (!found.IsSequence() || found.size() != 3) fail(key, "must be a list of 3 numbers, got " + describe(found));
-  std::array<double, 3> out{};
-  for (std::size_t i = 0; i < 3; ++i) out[i] = to_number(found[i], key, rule);
-  return out;
+  const std::vector<double> v = required_numbers(key, 3, rule);
+  return {v[0], v[1], v[2]};
 }
 
 YamlMap YamlMap::map(const std::string& key) {

@@ -66,6 +66,7 @@ class YamlMap {
 
  private:
   double to_number(const YAML::Node& value, const std::string& key, const NumberRule& rule) const;
+  std::vector<double> required_numbers(const std::string& key, std::size_t count, const NumberRule& rule);
 
   YAML::Node node_;
   std::string file_;
