@@ -30,12 +30,15 @@ namespace {
 class CapturingOutputHandler : public console_bridge::OutputHandler {
  public:
   void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
-    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN && first_error_.empty()) first_error_ = text;
+    if (level == console_bridge::CONSOLE_BRIDGE_LOG_ERROR && first_error_.empty()) first_error_ = text;
+    if (level == console_bridge::CONSOLE_BRIDGE_LOG_WARN && first_warning_.empty()) first_warning_ = text;
   }
-  const std::string& first_error() const { return first_error_; }
+  // The first error, or failing that the first warning.
+  const std::string& first_error() const { return first_error_.empty() ? first_warning_ : first_error_; }
 
  private:
   std::string first_error_;
+  std::string first_warning_;
 };
 
 urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, std::string* error) {
@@ -47,6 +50,14 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, std::st
   console_bridge::restorePreviousOutputHandler();
   *error = handler.first_error();
   return model;
+}
+
+bool is_finite(const urdf::Pose& pose) {
+  for (const double v : {pose.position.x, pose.position.y, pose.position.z, pose.rotation.x, pose.rotation.y,
+                         pose.rotation.z, pose.rotation.w}) {
+    if (!std::isfinite(v)) return false;
+  }
+  return true;
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -176,6 +187,9 @@ class RobotLoader {
     chassis_links_.push_back({link, X_base_link});
     link_poses_[link->name] = X_base_link;
     for (const auto& joint : link->child_joints) {
+      if (!is_finite(joint->parent_to_joint_origin_transform)) {
+        throw ConfigError(where_.of("joint", joint->name), "joint '" + joint->name + "': origin must be finite");
+      }
       const Eigen::Isometry3d X_base_child = X_base_link * to_isometry(joint->parent_to_joint_origin_transform);
       if (joint->type == urdf::Joint::FIXED) {
         collect_chassis(model_.getLink(joint->child_link_name), X_base_child);
@@ -196,6 +210,9 @@ class RobotLoader {
   CollisionShape read_shape(const urdf::Collision& collision, const Eigen::Isometry3d& X_base_link,
                             const std::string& link_name) const {
     CollisionShape shape;
+    if (!is_finite(collision.origin)) {
+      throw ConfigError(where_.of("link", link_name), "link '" + link_name + "': collision origin must be finite");
+    }
     shape.X_base_shape = X_base_link * to_isometry(collision.origin);
     const urdf::Geometry* geometry = collision.geometry.get();
     if (!geometry) {
@@ -242,8 +259,10 @@ class RobotLoader {
     }
     if (!part.link->inertial) return;
     const urdf::Inertial& inertial = *part.link->inertial;
-    if (!(inertial.mass >= 0.0)) {
-      throw ConfigError(where_.of("link", part.link->name), "link '" + part.link->name + "': mass must be >= 0");
+    if (!(inertial.mass >= 0.0) || !std::isfinite(inertial.mass) || !is_finite(inertial.origin) ||
+        !inertia_matrix(inertial).allFinite()) {
+      throw ConfigError(where_.of("link", part.link->name),
+                        "link '" + part.link->name + "': inertial mass must be finite and >= 0, origin and inertia finite");
     }
     // Combine about the joint centre of mass (parallel-axis theorem).
     const Eigen::Isometry3d X_base_inertial = part.X_base_link * to_isometry(inertial.origin);
@@ -280,7 +299,7 @@ class RobotLoader {
                         "joint '" + joint_name + "': the wheel axis must lie along base_link's y axis");
     }
     wheel.axis_base = Eigen::Vector3d::UnitY();  // positive rotation about +y rolls the robot forward
-    if (link->collision_array.size() != 1 ||
+    if (link->collision_array.size() != 1 || !link->collision_array[0]->geometry ||
         link->collision_array[0]->geometry->type != urdf::Geometry::CYLINDER) {
       throw ConfigError(where_.of("link", link->name),
                         "link '" + link->name + "': a drive wheel needs exactly one cylinder collision");
@@ -294,7 +313,8 @@ class RobotLoader {
     wheel.p_base_wheel_m = tyre.X_base_shape.translation();
     wheel.radius_m = tyre.radius_m;
     wheel.width_m = tyre.length_m;
-    if (!link->inertial || !(link->inertial->mass > 0.0)) {
+    if (!link->inertial || !(link->inertial->mass > 0.0) || !std::isfinite(link->inertial->mass) ||
+        !is_finite(link->inertial->origin)) {
       throw ConfigError(where_.of("link", link->name), "link '" + link->name + "': a wheel needs an <inertial> with mass > 0");
     }
     wheel.mass_kg = link->inertial->mass;
@@ -302,7 +322,7 @@ class RobotLoader {
     const Eigen::Matrix3d I = R * inertia_matrix(*link->inertial) * R.transpose();
     wheel.axial_inertia_kgm2 = I(1, 1);
     wheel.radial_inertia_kgm2 = 0.5 * (I(0, 0) + I(2, 2));
-    if (!(wheel.axial_inertia_kgm2 > 0.0 && wheel.radial_inertia_kgm2 > 0.0)) {
+    if (!(wheel.axial_inertia_kgm2 > 0.0 && wheel.radial_inertia_kgm2 > 0.0) || !I.allFinite()) {
       throw ConfigError(where_.of("link", link->name), "link '" + link->name + "': wheel inertia must be > 0");
     }
     return wheel;

@@ -128,7 +128,9 @@ std::string metrics_json(const Scenario& scenario, const RunResult& result,
 
 void write_run_folder(const std::string& directory, const Scenario& scenario, const RunResult& result,
                       const std::vector<ExpectationOutcome>& outcomes) {
-  const fs::path target = fs::path(directory).lexically_normal();
+  fs::path target = fs::path(directory).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "runs/x/" names runs/x
+  if (target.empty()) throw std::runtime_error("the run folder path is empty");
   std::error_code error;
   if (fs::exists(target) && !(fs::is_directory(target) && fs::exists(target / "metrics.json"))) {
     throw std::runtime_error(target.string() +

@@ -147,6 +147,10 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   s.source_file = path;
   YamlMap root(load_yaml_file(path), path, "");
   s.name = root.string("name", std::filesystem::path(path).stem().string());
+  // The name becomes part of the default run folder's path.
+  bool safe_name = s.name[0] != '.';
+  for (const char c : s.name) safe_name = safe_name && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+  if (!safe_name) root.fail("name", "must use letters, digits, '_', '-' and '.' only, and not start with '.'");
   s.description = root.string("description", "");
 
   // World and robot first: later keys refer to them.

@@ -89,6 +89,12 @@ std::vector<BadInput> bad_inputs() {
        "walls[0].to must differ from 'from'"},
       {"unknown_surface", "world.yaml", "surfaces:\n  tile: {friction: 0.9}\nfloor:\n  surface: ice\n", ":4:12:",
        "floor.surface names surface 'ice'"},
+      {"unsafe_name", "scenario.yaml", "name: ../../etc\n", ":1:7:", "name must use letters, digits"},
+      {"urdf_nan_mass", "robot.urdf",
+       driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).replace(
+           driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).find("<mass value=\"8.0\"/>"), 20,
+           "<mass value=\"nan\"/>"),
+       ":", "link 'base_link': "},
       {"urdf_syntax", "robot.urdf", "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", ":", "XML syntax error"},
       {"urdf_no_extension", "robot.urdf", urdf_with("continuous", " "), ":", "<driftlab> extension element"},
       {"urdf_fixed_wheel", "robot.urdf", urdf_with("fixed", ""), ":", "joint 'left_wheel_joint': a drive wheel's joint must be of type continuous"},

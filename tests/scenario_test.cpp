@@ -126,6 +126,15 @@ TEST(CommandLine, BadInputExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_EQ(run_driftlab("run " + dir.path("missing.yaml")).exit_code, 2);
 }
 
+TEST(CommandLine, ReplacesAnEarlierRunFolderEvenWhenNamedWithATrailingSlash) {
+  TempDir dir;
+  const std::string scenario = source_path("scenarios/corridor_slip.yaml");
+  ASSERT_EQ(run_driftlab("run " + scenario + " --out " + dir.path("run")).exit_code, 0);
+  const CommandResult again = run_driftlab("run " + scenario + " --seed 2 --out " + dir.path("run") + "/");
+  ASSERT_EQ(again.exit_code, 0) << again.out;
+  EXPECT_NE(read_file(dir.path("run/metrics.json")).find("\"seed\": 2,"), std::string::npos);
+}
+
 TEST(CommandLine, RefusesToReplaceAFolderThatIsNotARunFolder) {
   TempDir dir;
   dir.write("precious/notes.txt", "keep me");
