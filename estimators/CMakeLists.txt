@@ -6,7 +6,15 @@ add_library(driftlab_estimators STATIC
   pose2.cpp
   trajectory.cpp
   diff_drive_geometry.cpp
+  wheel_odometry.cpp
   dead_reckoning.cpp
+  odometry_error_model.cpp
+  statistics.cpp
+  calibration.cpp
+  gaussian_pose.cpp
+  sample_set.cpp
+  inverse_cdf_table.cpp
+  sampled_pose.cpp
   trajectory_metrics.cpp
   random_stream.cpp
 )

@@ -26,23 +26,19 @@ Pose2 integrate_increment(const Pose2& X_map_base, double delta_s_m, double delt
 }
 
 DeadReckoning::DeadReckoning(std::string name, DiffDriveGeometry geometry, Pose2 X_map_base_start,
-                             OdometryIntegration integration)
+                             OdometryIntegration integration, OdometryCorrection correction)
     : name_(std::move(name)),
       geometry_(geometry),
       integration_(integration),
+      correction_(correction),
       X_map_base_(X_map_base_start) {}
 
 void DeadReckoning::on_encoder(const EncoderReading& reading) {
   if (previous_) {
-    const double delta_left_m = geometry_.ticks_to_metres(reading.left_ticks - previous_->left_ticks);
-    const double delta_right_m =
-        geometry_.ticks_to_metres(reading.right_ticks - previous_->right_ticks);
-    // Eq 1.1.
-    const double delta_theta_rad = (delta_right_m - delta_left_m) / geometry_.wheel_separation_m;
-    const double delta_s_m = 0.5 * (delta_right_m + delta_left_m);
-    X_map_base_ = integrate_increment(X_map_base_, delta_s_m, delta_theta_rad, integration_);
-    travelled_m_ += std::abs(delta_s_m);
-    turned_rad_ += std::abs(delta_theta_rad);
+    const OdometryIncrement step = wheel_increment(geometry_, *previous_, reading, correction_);  // Eq 1.1
+    X_map_base_ = integrate_increment(X_map_base_, step.delta_s_m, step.delta_theta_rad, integration_);
+    travelled_m_ += std::abs(step.delta_s_m);
+    turned_rad_ += std::abs(step.delta_theta_rad);
   }
   previous_ = reading;
 }

@@ -10,6 +10,7 @@
 #include "estimators/encoder_reading.h"
 #include "estimators/pose2.h"
 #include "estimators/pose_estimator.h"
+#include "estimators/wheel_odometry.h"
 
 namespace driftlab {
 
@@ -31,7 +32,8 @@ Pose2 integrate_increment(const Pose2& X_map_base, double delta_s_m, double delt
 class DeadReckoning final : public PoseEstimator {
  public:
   DeadReckoning(std::string name, DiffDriveGeometry geometry, Pose2 X_map_base_start,
-                OdometryIntegration integration = OdometryIntegration::kStraightThenTurn);
+                OdometryIntegration integration = OdometryIntegration::kStraightThenTurn,
+                OdometryCorrection correction = {});
 
   const std::string& name() const override { return name_; }
   // The first reading only sets the tick reference; later ones move the pose.
@@ -46,6 +48,7 @@ class DeadReckoning final : public PoseEstimator {
   std::string name_;
   DiffDriveGeometry geometry_;
   OdometryIntegration integration_;
+  OdometryCorrection correction_;
   Pose2 X_map_base_;
   std::optional<EncoderReading> previous_;
   double travelled_m_ = 0.0;

@@ -3,7 +3,10 @@
 // truth or simulator state. The runner and log replay drive them the same way.
 #pragma once
 
+#include <optional>
 #include <string>
+
+#include <Eigen/Core>
 
 #include "estimators/encoder_reading.h"
 #include "estimators/pose2.h"
@@ -19,6 +22,8 @@ class PoseEstimator {
   virtual void on_encoder(const EncoderReading& reading) = 0;
   // Current estimate of X_map_base.
   virtual Pose2 pose_map_base() const = 0;
+  // Covariance of (x, y, θ) in the map frame, for estimators that keep one.
+  virtual std::optional<Eigen::Matrix3d> covariance_map() const { return std::nullopt; }
 };
 
 }  // namespace driftlab

@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "estimators/pose2.h"
 
 namespace driftlab {
@@ -23,5 +25,7 @@ namespace driftlab {
 // equal hashes mean bit-identical trajectories.
 std::uint64_t hash_trajectory(const Trajectory& trajectory,
                               std::uint64_t hash = 0xCBF29CE484222325ULL);
+// The same over the nine entries of each covariance.
+std::uint64_t hash_covariances(const std::vector<Eigen::Matrix3d>& covariances, std::uint64_t hash);
 
 }  // namespace driftlab

@@ -5,29 +5,55 @@
 #include <limits>
 #include <stdexcept>
 
+#include <Eigen/Cholesky>
+
 namespace driftlab {
 
 const std::vector<std::string>& TrajectoryMetrics::names() {
   static const std::vector<std::string> kNames = {
       "ate_rmse_m",           "rpe_trans_m_per_m",       "rpe_rot_rad_per_m",
       "final_position_error_m", "final_heading_error_rad", "max_position_error_m",
-      "max_heading_error_rad"};
+      "max_heading_error_rad", "nees_mean", "nees_final", "in_95_ellipse_fraction"};
   return kNames;
 }
 
 std::vector<std::pair<std::string, double>> TrajectoryMetrics::named_values() const {
   const double values[] = {ate_rmse_m,           rpe_trans_m_per_m,       rpe_rot_rad_per_m,
                            final_position_error_m, final_heading_error_rad, max_position_error_m,
-                           max_heading_error_rad};
+                           max_heading_error_rad, nees_mean, nees_final, in_95_ellipse_fraction};
   std::vector<std::pair<std::string, double>> out;
   for (std::size_t i = 0; i < names().size(); ++i) out.emplace_back(names()[i], values[i]);
   return out;
 }
 
+double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance) {
+  const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
+  if (llt.info() != Eigen::Success || !(covariance.diagonal().minCoeff() > 0.0)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  const Eigen::Vector3d e(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m,
+                          wrap_angle(estimate.theta_rad - truth.theta_rad));
+  return e.dot(llt.solve(e));
+}
+
+namespace {
+// Mahalanobis distance² of the position error in the x-y block, NaN if singular.
+double position_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance) {
+  const Eigen::Matrix2d C = covariance.topLeftCorner<2, 2>();
+  const Eigen::LLT<Eigen::Matrix2d> llt(C);
+  if (llt.info() != Eigen::Success || !(C.diagonal().minCoeff() > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const Eigen::Vector2d e(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
+  return e.dot(llt.solve(e));
+}
+}  // namespace
+
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
-                                             double rpe_segment_m) {
+                                             const std::vector<Eigen::Matrix3d>& covariances, double rpe_segment_m) {
   if (truth.empty() || truth.size() != estimate.size()) {
     throw std::invalid_argument("trajectory metrics need two non-empty trajectories of equal length");
+  }
+  if (!covariances.empty() && covariances.size() != truth.size()) {
+    throw std::invalid_argument("trajectory metrics need one covariance per sample");
   }
   if (!(rpe_segment_m > 0.0)) throw std::invalid_argument("rpe_segment_m must be > 0");
   const std::size_t n = truth.size();
@@ -72,6 +98,28 @@ TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Traj
   const double nan = std::numeric_limits<double>::quiet_NaN();
   m.rpe_trans_m_per_m = pairs ? std::sqrt(trans_sq / static_cast<double>(pairs)) : nan;
   m.rpe_rot_rad_per_m = pairs ? std::sqrt(rot_sq / static_cast<double>(pairs)) : nan;
+
+  m.nees_mean = m.nees_final = m.in_95_ellipse_fraction = nan;
+  if (!covariances.empty()) {
+    const double chi2_2_95 = -2.0 * std::log(0.05);  // χ²₂ 95% quantile
+    double nees_sum = 0.0;
+    std::size_t nees_count = 0, ellipse_count = 0, inside = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double nees = normalized_error_squared(truth[i].pose, estimate[i].pose, covariances[i]);
+      if (std::isfinite(nees)) {
+        nees_sum += nees;
+        ++nees_count;
+      }
+      const double d2 = position_error_squared(truth[i].pose, estimate[i].pose, covariances[i]);
+      if (std::isfinite(d2)) {
+        ++ellipse_count;
+        inside += d2 <= chi2_2_95;
+      }
+    }
+    if (nees_count) m.nees_mean = nees_sum / static_cast<double>(nees_count);
+    m.nees_final = normalized_error_squared(truth.back().pose, estimate.back().pose, covariances.back());
+    if (ellipse_count) m.in_95_ellipse_fraction = static_cast<double>(inside) / static_cast<double>(ellipse_count);
+  }
   return m;
 }
 

@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "estimators/trajectory.h"
 
 namespace driftlab {
@@ -23,6 +25,13 @@ struct TrajectoryMetrics {
   double final_heading_error_rad = 0.0;  // |wrapped difference|
   double max_position_error_m = 0.0;
   double max_heading_error_rad = 0.0;
+  // For estimators with a covariance (NaN otherwise): the normalized
+  // estimation error squared eᵀC⁻¹e over (x, y, θ), averaged over the samples
+  // where C is positive definite, and at the last sample; and the fraction of
+  // those samples whose true position lies inside the 95% error ellipse.
+  double nees_mean = 0.0;
+  double nees_final = 0.0;
+  double in_95_ellipse_fraction = 0.0;
   double truth_path_length_m = 0.0;
 
   // Every metric by the name a scenario's `expect:` block uses, in a fixed order.
@@ -30,9 +39,13 @@ struct TrajectoryMetrics {
   static const std::vector<std::string>& names();
 };
 
-// Requires truth.size() == estimate.size() > 0 and equal time stamps; throws
-// std::invalid_argument otherwise.
+// eᵀC⁻¹e for e = estimate − truth (θ wrapped); NaN when C is not positive definite.
+double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance);
+
+// Requires truth.size() == estimate.size() > 0 and equal time stamps, and
+// `covariances` empty or of the same size; throws std::invalid_argument otherwise.
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
+                                             const std::vector<Eigen::Matrix3d>& covariances = {},
                                              double rpe_segment_m = 1.0);
 
 }  // namespace driftlab

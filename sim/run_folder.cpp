@@ -59,10 +59,35 @@ std::string tum_text(const Trajectory& trajectory) {
   return text;
 }
 
+// The six distinct entries of a symmetric (x, y, θ) covariance.
+const char* const kCovarianceNames[] = {"cov_xx_m2", "cov_xy_m2", "cov_xtheta_m_rad",
+                                        "cov_yy_m2", "cov_ytheta_m_rad", "cov_thetatheta_rad2"};
+const int kCovarianceIndex[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+
+std::string covariance_text(const EstimateResult& estimate) {
+  std::string text = "# t";
+  for (const char* name : kCovarianceNames) text += std::string(" ") + name;
+  text += " (map frame, the covariance of " + estimate.name + ".tum at the same instants)\n";
+  char cell[48];
+  for (std::size_t i = 0; i < estimate.covariances.size(); ++i) {
+    std::snprintf(cell, sizeof cell, "%.6f", estimate.trajectory[i].t_s);
+    text += cell;
+    for (const auto& rc : kCovarianceIndex) {
+      std::snprintf(cell, sizeof cell, " %.9e", estimate.covariances[i](rc[0], rc[1]));
+      text += cell;
+    }
+    text += "\n";
+  }
+  return text;
+}
+
 std::string csv_text(const RunResult& result) {
   std::string text = "t_s,truth_x_m,truth_y_m,truth_theta_rad";
   for (const EstimateResult& estimate : result.estimates) {
     text += "," + estimate.name + "_x_m," + estimate.name + "_y_m," + estimate.name + "_theta_rad";
+    if (estimate.covariances.empty()) continue;
+    for (const char* name : kCovarianceNames) text += "," + estimate.name + "_" + name;
+    text += "," + estimate.name + "_nees";
   }
   text += "\n";
   char cell[64];
@@ -74,7 +99,20 @@ std::string csv_text(const RunResult& result) {
       text += cell;
     };
     add_pose(result.truth[i].pose);
-    for (const EstimateResult& estimate : result.estimates) add_pose(estimate.trajectory[i].pose);
+    for (const EstimateResult& estimate : result.estimates) {
+      add_pose(estimate.trajectory[i].pose);
+      if (estimate.covariances.empty()) continue;
+      for (const auto& rc : kCovarianceIndex) {
+        std::snprintf(cell, sizeof cell, ",%.9e", estimate.covariances[i](rc[0], rc[1]));
+        text += cell;
+      }
+      if (std::isfinite(estimate.nees[i])) {
+        std::snprintf(cell, sizeof cell, ",%.6g", estimate.nees[i]);
+        text += cell;
+      } else {
+        text += ",";
+      }
+    }
     text += "\n";
   }
   return text;
@@ -146,6 +184,7 @@ void write_run_folder(const std::string& directory, const Scenario& scenario, co
     write_file(staging / "truth.tum", tum_text(result.truth));
     for (const EstimateResult& estimate : result.estimates) {
       write_file(staging / (estimate.name + ".tum"), tum_text(estimate.trajectory));
+      if (!estimate.covariances.empty()) write_file(staging / (estimate.name + ".cov"), covariance_text(estimate));
     }
     write_file(staging / "trajectory.csv", csv_text(result));
     fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);

@@ -121,15 +121,41 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
   EstimatorConfig config;
   config.name = name;
   const std::string type = map.string("type", name);
-  if (type != "dead_reckoning") map.fail("type", "must be 'dead_reckoning' (the only estimator so far), got '" + type + "'");
-  config.type = EstimatorConfig::Type::kDeadReckoning;
-  const std::string integration = map.string("integration", "straight_then_turn");
-  if (integration == "straight_then_turn") {
-    config.integration = OdometryIntegration::kStraightThenTurn;
-  } else if (integration == "arc") {
-    config.integration = OdometryIntegration::kArc;
+  if (type == "dead_reckoning") {
+    config.type = EstimatorConfig::Type::kDeadReckoning;
+  } else if (type == "gaussian") {
+    config.type = EstimatorConfig::Type::kGaussian;
+  } else if (type == "samples") {
+    config.type = EstimatorConfig::Type::kSamples;
   } else {
-    map.fail("integration", "must be 'straight_then_turn' or 'arc', got '" + integration + "'");
+    map.fail("type", "must be 'dead_reckoning', 'gaussian' or 'samples', got '" + type + "'");
+  }
+  if (map.has("correction")) {
+    YamlMap correction = map.map("correction");
+    config.correction.distance_scale = correction.number("distance_scale", 1.0, kPositive);
+    config.correction.turn_scale = correction.number("turn_scale", 1.0, kPositive);
+    correction.finish();
+  }
+  if (config.type == EstimatorConfig::Type::kDeadReckoning) {
+    const std::string integration = map.string("integration", "straight_then_turn");
+    if (integration == "straight_then_turn") {
+      config.integration = OdometryIntegration::kStraightThenTurn;
+    } else if (integration == "arc") {
+      config.integration = OdometryIntegration::kArc;
+    } else {
+      map.fail("integration", "must be 'straight_then_turn' or 'arc', got '" + integration + "'");
+    }
+  } else {
+    YamlMap model = map.map("error_model");
+    config.error_model.k_range_m2_per_m = model.required_number("k_range_m2_per_m", kNonNegative);
+    config.error_model.k_turn_rad2_per_rad = model.required_number("k_turn_rad2_per_rad", kNonNegative);
+    config.error_model.k_drift_rad2_per_m = model.required_number("k_drift_rad2_per_m", kNonNegative);
+    model.finish();
+  }
+  if (config.type == EstimatorConfig::Type::kSamples) {
+    config.samples.count = static_cast<std::size_t>(map.integer("count", 1000, 2));
+    config.samples.update_distance_m = map.number("update_distance_m", config.samples.update_distance_m, kNonNegative);
+    config.samples.update_angle_rad = map.number("update_angle_rad", config.samples.update_angle_rad, kNonNegative);
   }
   map.finish();
   return config;

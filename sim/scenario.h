@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "estimators/dead_reckoning.h"
+#include "estimators/odometry_error_model.h"
+#include "estimators/sampled_pose.h"
 #include "estimators/pose2.h"
 #include "sim/command_script.h"
 #include "sim/config_error.h"
@@ -22,10 +24,13 @@
 namespace driftlab {
 
 struct EstimatorConfig {
-  enum class Type { kDeadReckoning };
+  enum class Type { kDeadReckoning, kGaussian, kSamples };
   std::string name;  // the key under `estimators:`, used in outputs and `expect:`
   Type type = Type::kDeadReckoning;
-  OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;
+  OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;  // dead_reckoning
+  OdometryCorrection correction;    // every type
+  OdometryErrorModel error_model;   // gaussian, samples: the estimator's own belief
+  SampledPoseSettings samples;      // samples
 };
 
 // A bound on one metric of one estimator: min <= value <= max.

@@ -3,6 +3,8 @@
 #include <chrono>
 
 #include "estimators/dead_reckoning.h"
+#include "estimators/gaussian_pose.h"
+#include "estimators/sampled_pose.h"
 #include "estimators/random_stream.h"
 #include "sim/command_script.h"
 #include "sim/drive_controller.h"
@@ -19,7 +21,16 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scen
     switch (config.type) {
       case EstimatorConfig::Type::kDeadReckoning:
         estimators.push_back(std::make_unique<DeadReckoning>(config.name, nominal, scenario.X_map_base_start,
-                                                             config.integration));
+                                                             config.integration, config.correction));
+        break;
+      case EstimatorConfig::Type::kGaussian:
+        estimators.push_back(std::make_unique<GaussianPoseEstimator>(
+            config.name, nominal, config.error_model, config.correction, GaussianPose{scenario.X_map_base_start, Eigen::Matrix3d::Zero()}));
+        break;
+      case EstimatorConfig::Type::kSamples:
+        estimators.push_back(std::make_unique<SampledPoseEstimator>(
+            config.name, nominal, config.error_model, config.correction, scenario.X_map_base_start, config.samples,
+            RandomStream(scenario.seed, "estimator/" + config.name)));
         break;
     }
   }
@@ -67,6 +78,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       result.truth.push_back({t_s, robot.X_map_base()});
       for (std::size_t i = 0; i < estimators.size(); ++i) {
         result.estimates[i].trajectory.push_back({t_s, estimators[i]->pose_map_base()});
+        if (const auto covariance = estimators[i]->covariance_map()) result.estimates[i].covariances.push_back(*covariance);
       }
     }
     if (last) {
@@ -81,8 +93,13 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
 
   result.trajectory_hash = hash_trajectory(result.truth);
   for (EstimateResult& estimate : result.estimates) {
-    estimate.metrics = compute_trajectory_metrics(result.truth, estimate.trajectory);
+    estimate.metrics = compute_trajectory_metrics(result.truth, estimate.trajectory, estimate.covariances);
+    for (std::size_t i = 0; i < estimate.covariances.size(); ++i) {
+      estimate.nees.push_back(
+          normalized_error_squared(result.truth[i].pose, estimate.trajectory[i].pose, estimate.covariances[i]));
+    }
     result.trajectory_hash = hash_trajectory(estimate.trajectory, result.trajectory_hash);
+    result.trajectory_hash = hash_covariances(estimate.covariances, result.trajectory_hash);
   }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -18,6 +18,9 @@ namespace driftlab {
 struct EstimateResult {
   std::string name;
   Trajectory trajectory;
+  // One per trajectory sample for estimators with a covariance, else empty.
+  std::vector<Eigen::Matrix3d> covariances;
+  std::vector<double> nees;  // per sample, NaN where the covariance is singular
   TrajectoryMetrics metrics;
 };
 

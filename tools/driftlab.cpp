@@ -23,14 +23,18 @@ constexpr int kExitThresholdMissed = 1;
 constexpr int kExitBadInput = 2;
 
 void print_table(const driftlab::RunResult& result) {
-  std::printf("%-18s %10s %10s %10s %16s %10s %16s\n", "estimator", "ATE m", "RPE m/m", "final m",
-              "final heading", "max m", "max heading");
+  std::printf("%-18s %9s %9s %9s %16s %9s %8s %6s\n", "estimator", "ATE m", "RPE m/m", "final m", "final heading",
+              "max m", "NEES", "in95");
   for (const auto& estimate : result.estimates) {
     const auto& m = estimate.metrics;
-    std::printf("%-18s %10.4f %10.4f %10.4f %7.4f rad %4.1f° %10.4f %7.4f rad %4.1f°\n", estimate.name.c_str(),
-                m.ate_rmse_m, m.rpe_trans_m_per_m, m.final_position_error_m, m.final_heading_error_rad,
-                m.final_heading_error_rad * 180.0 / M_PI, m.max_position_error_m, m.max_heading_error_rad,
-                m.max_heading_error_rad * 180.0 / M_PI);
+    std::printf("%-18s %9.4f %9.4f %9.4f %7.4f rad %4.1f° %9.4f", estimate.name.c_str(), m.ate_rmse_m,
+                m.rpe_trans_m_per_m, m.final_position_error_m, m.final_heading_error_rad,
+                m.final_heading_error_rad * 180.0 / M_PI, m.max_position_error_m);
+    if (std::isfinite(m.nees_mean)) {
+      std::printf(" %8.2f %5.0f%%\n", m.nees_mean, 100.0 * m.in_95_ellipse_fraction);
+    } else {
+      std::printf(" %8s %6s\n", "-", "-");
+    }
   }
 }
 

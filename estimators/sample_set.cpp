@@ -1,0 +1,118 @@
+#include "estimators/sample_set.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace driftlab {
+
+CumulativeTable::CumulativeTable(const std::vector<double>& weights) {
+  cumulative_.reserve(weights.size());
+  double sum = 0.0;
+  for (const double w : weights) {
+    if (!(std::isfinite(w) && w >= 0.0)) throw std::invalid_argument("weights must be finite and >= 0");
+    sum += w;
+    cumulative_.push_back(sum);
+  }
+  if (cumulative_.empty() || !(sum > 0.0)) throw std::invalid_argument("weights must have a positive sum");
+}
+
+std::size_t CumulativeTable::pick(double u) const {
+  const double target = u * total();
+  const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), target);
+  return std::min(static_cast<std::size_t>(it - cumulative_.begin()), cumulative_.size() - 1);
+}
+
+SampleSet::SampleSet(std::vector<Pose2> poses)
+    : poses_(std::move(poses)), weights_(poses_.size(), poses_.empty() ? 0.0 : 1.0 / static_cast<double>(poses_.size())) {}
+
+SampleSet::SampleSet(std::vector<Pose2> poses, std::vector<double> weights)
+    : poses_(std::move(poses)), weights_(std::move(weights)) {
+  if (poses_.size() != weights_.size()) throw std::invalid_argument("a sample set needs one weight per pose");
+}
+
+void SampleSet::normalize() {
+  double sum = 0.0;
+  for (const double w : weights_) sum += w;
+  if (!(sum > 0.0)) throw std::invalid_argument("cannot normalize weights that sum to zero");
+  for (double& w : weights_) w /= sum;
+}
+
+Pose2 SampleSet::mean() const {
+  double w_sum = 0.0, x = 0.0, y = 0.0, s = 0.0, c = 0.0;
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    const double w = weights_[i];
+    w_sum += w;
+    x += w * poses_[i].x_m;
+    y += w * poses_[i].y_m;
+    s += w * std::sin(poses_[i].theta_rad);
+    c += w * std::cos(poses_[i].theta_rad);
+  }
+  return {x / w_sum, y / w_sum, std::atan2(s, c)};
+}
+
+Eigen::Matrix3d SampleSet::covariance() const {
+  const Pose2 m = mean();
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  double w_sum = 0.0, w_sq = 0.0;
+  for (std::size_t i = 0; i < poses_.size(); ++i) {
+    const double w = weights_[i];
+    const Eigen::Vector3d d(poses_[i].x_m - m.x_m, poses_[i].y_m - m.y_m, wrap_angle(poses_[i].theta_rad - m.theta_rad));
+    sum += w * d * d.transpose();
+    w_sum += w;
+    w_sq += w * w;
+  }
+  const double unbiased_divisor = (w_sum * w_sum - w_sq) / w_sum;
+  return unbiased_divisor > 0.0 ? Eigen::Matrix3d(sum / unbiased_divisor) : Eigen::Matrix3d(sum / w_sum);
+}
+
+double SampleSet::effective_sample_size() const {
+  double w_sum = 0.0, w_sq = 0.0;
+  for (const double w : weights_) {
+    w_sum += w;
+    w_sq += w * w;
+  }
+  return w_sum * w_sum / w_sq;
+}
+
+SampleSet SampleSet::resample_importance(RandomStream& random) const {
+  const CumulativeTable table(weights_);
+  std::vector<Pose2> picked;
+  picked.reserve(poses_.size());
+  for (std::size_t i = 0; i < poses_.size(); ++i) picked.push_back(poses_[table.pick(random.uniform01())]);
+  return SampleSet(std::move(picked));
+}
+
+SampleSet SampleSet::resample_systematic(RandomStream& random) const {
+  const CumulativeTable table(weights_);  // validates the weights
+  double total = 0.0;
+  for (const double w : weights_) total += w;
+  const std::size_t n = poses_.size();
+  const double step = total / static_cast<double>(n);
+  double pointer = random.uniform01() * step, cumulative = weights_[0];
+  std::vector<Pose2> picked;
+  picked.reserve(n);
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < n; ++i, pointer += step) {
+    while (pointer >= cumulative && j + 1 < n) cumulative += weights_[++j];
+    picked.push_back(poses_[j]);
+  }
+  return SampleSet(std::move(picked));
+}
+
+std::vector<std::pair<double, double>> pick_joint(const ScalarSampleSet& x, const ScalarSampleSet& y,
+                                                  std::size_t count, RandomStream& random) {
+  const CumulativeTable x_table(x.weights), y_table(y.weights);
+  if (x.values.size() != x.weights.size() || y.values.size() != y.weights.size()) {
+    throw std::invalid_argument("a sample set needs one weight per value");
+  }
+  std::vector<std::pair<double, double>> joint;
+  joint.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const double xi = x.values[x_table.pick(random.uniform01())];
+    joint.emplace_back(xi, y.values[y_table.pick(random.uniform01())]);
+  }
+  return joint;
+}
+
+}  // namespace driftlab

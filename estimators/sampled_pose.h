@@ -1,0 +1,73 @@
+// The sampled pose of §3.3-3.4: a sample set moved by the sampling motion
+// model (Eq 3-4 to 3-7). For each sample i, draw
+//   Δs_j ~ N(Δs, kR·s),   Δθ_j ~ N(Δθ, kθ·|Δθ|_turned + kD·s)     (Eq 3-4)
+// and move it by Δs_j along θ_i + α, then turn it by Δθ_j        (Eq 3-7),
+// where α is the extended motion's direction off the heading (§3.4). s and the
+// amount turned enter only the variances: for a motion gathered over several
+// encoder readings they are the distance travelled and the total turn, which
+// the seed notes are approximations.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "estimators/diff_drive_geometry.h"
+#include "estimators/odometry_error_model.h"
+#include "estimators/pose_estimator.h"
+#include "estimators/random_stream.h"
+#include "estimators/sample_set.h"
+#include "estimators/wheel_odometry.h"
+
+namespace driftlab {
+
+struct SampledMotion {
+  OdometryIncrement increment;  // the mean motion, as one extended move
+  double travelled_m = 0.0;     // s of Eq 3-4
+  double turned_rad = 0.0;      // |Δθ| of Eq 3-4
+};
+
+// Moves every sample of `samples` by an independent draw of the motion.
+void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
+                   RandomStream& random);
+
+struct SampledPoseSettings {
+  std::size_t count = 1000;
+  // The set moves once the robot has travelled or turned this far since the
+  // last move (as AMCL's update thresholds); between moves the estimate is
+  // the set's mean carried along by the pending odometry.
+  double update_distance_m = 0.05;
+  double update_angle_rad = 0.05;
+};
+
+class SampledPoseEstimator final : public PoseEstimator {
+ public:
+  SampledPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
+                       OdometryCorrection correction, const Pose2& start, const SampledPoseSettings& settings,
+                       RandomStream random);
+  const std::string& name() const override { return name_; }
+  void on_encoder(const EncoderReading& reading) override;
+  Pose2 pose_map_base() const override;
+  std::optional<Eigen::Matrix3d> covariance_map() const override { return covariance_; }
+  const SampleSet& samples() const { return samples_; }
+
+ private:
+  void move_samples();
+
+  std::string name_;
+  DiffDriveGeometry geometry_;
+  OdometryErrorModel model_;
+  OdometryCorrection correction_;
+  SampledPoseSettings settings_;
+  RandomStream random_;
+  SampleSet samples_;
+  Pose2 mean_;
+  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
+  std::optional<EncoderReading> previous_;
+  // Odometry since the last move of the set, in the odometry's own frame.
+  Pose2 odometry_at_move_;
+  Pose2 odometry_now_;
+  double travelled_since_move_m_ = 0.0;
+  double turned_since_move_rad_ = 0.0;
+};
+
+}  // namespace driftlab

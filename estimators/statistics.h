@@ -1,0 +1,17 @@
+// The distributions the estimators and their tests need: the standard normal
+// (Eq 2-3, Eq 3-10) and chi-square laws, exact to near double precision.
+#pragma once
+
+namespace driftlab {
+
+// Φ(z) = (erf(z/√2) + 1)/2, Eq 3-10.
+double normal_cdf(double z);
+// Φ⁻¹(p) for 0 < p < 1: Acklam's rational approximation refined by one
+// Halley step on erfc, relative error below 1e-13.
+double normal_quantile(double p);
+// P(χ²_k ≤ x): the regularized lower incomplete gamma function P(k/2, x/2).
+double chi_square_cdf(double x, double degrees_of_freedom);
+// The x with P(χ²_k ≤ x) = p, 0 < p < 1 (bracketing and bisection to 1e-12).
+double chi_square_quantile(double p, double degrees_of_freedom);
+
+}  // namespace driftlab

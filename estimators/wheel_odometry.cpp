@@ -1,0 +1,41 @@
+#include "estimators/wheel_odometry.h"
+
+#include <cmath>
+
+namespace driftlab {
+
+OdometryIncrement wheel_increment(const DiffDriveGeometry& geometry, const EncoderReading& previous,
+                                  const EncoderReading& current, const OdometryCorrection& correction) {
+  const double delta_left_m = geometry.ticks_to_metres(current.left_ticks - previous.left_ticks);
+  const double delta_right_m = geometry.ticks_to_metres(current.right_ticks - previous.right_ticks);
+  OdometryIncrement increment;
+  increment.delta_theta_rad = correction.turn_scale * (delta_right_m - delta_left_m) / geometry.wheel_separation_m;
+  increment.delta_s_m = correction.distance_scale * 0.5 * (delta_right_m + delta_left_m);
+  return increment;
+}
+
+OdometryIncrement increment_between(const Pose2& X_map_a, const Pose2& X_map_b) {
+  OdometryIncrement increment;
+  const double dx = X_map_b.x_m - X_map_a.x_m, dy = X_map_b.y_m - X_map_a.y_m;
+  increment.delta_theta_rad = wrap_angle(X_map_b.theta_rad - X_map_a.theta_rad);
+  const double distance = std::hypot(dx, dy);
+  if (distance == 0.0) return increment;
+  double alpha = wrap_angle(std::atan2(dy, dx) - X_map_a.theta_rad);
+  double s = distance;
+  if (std::abs(alpha) > M_PI / 2.0) {
+    s = -distance;
+    alpha = wrap_angle(alpha + M_PI);
+  }
+  increment.delta_s_m = s;
+  increment.alpha_rad = alpha;
+  return increment;
+}
+
+Pose2 apply_increment(const Pose2& X_map_base, const OdometryIncrement& increment) {
+  const double direction = X_map_base.theta_rad + increment.alpha_rad;
+  return {X_map_base.x_m + increment.delta_s_m * std::cos(direction),
+          X_map_base.y_m + increment.delta_s_m * std::sin(direction),
+          wrap_angle(X_map_base.theta_rad + increment.delta_theta_rad)};
+}
+
+}  // namespace driftlab

@@ -1,0 +1,33 @@
+// Wheel odometry increments (Eq 1.1) and how an increment moves a pose
+// (§1.3.3; §3.4's extended motion, whose direction differs from the heading).
+#pragma once
+
+#include "estimators/diff_drive_geometry.h"
+#include "estimators/encoder_reading.h"
+#include "estimators/odometry_error_model.h"
+#include "estimators/pose2.h"
+
+namespace driftlab {
+
+// A motion in the robot's frame: travel Δs in the direction α off the heading
+// (α = 0 for a short move, §1.3.3), and turn by Δθ.
+struct OdometryIncrement {
+  double delta_s_m = 0.0;
+  double delta_theta_rad = 0.0;
+  double alpha_rad = 0.0;
+};
+
+// Eq 1.1 from two encoder readings: Δθ = (Δr − Δl)/d, Δs = (Δr + Δl)/2, then
+// the systematic correction.
+OdometryIncrement wheel_increment(const DiffDriveGeometry& geometry, const EncoderReading& previous,
+                                  const EncoderReading& current, const OdometryCorrection& correction = {});
+
+// The increment that takes X_map_a to X_map_b as one extended motion (§3.4):
+// α is the direction of travel minus θ_a; a motion that points backwards
+// (|α| > π/2) gets a negative Δs and α measured from the rear.
+OdometryIncrement increment_between(const Pose2& X_map_a, const Pose2& X_map_b);
+
+// Eq 3-7 without noise: x + Δs·cos(θ + α), y + Δs·sin(θ + α), θ + Δθ.
+Pose2 apply_increment(const Pose2& X_map_base, const OdometryIncrement& increment);
+
+}  // namespace driftlab
