@@ -16,7 +16,13 @@ driftlab_test(estimators_test
   pose2_test.cpp
   dead_reckoning_test.cpp
   trajectory_metrics_test.cpp
-  random_stream_test.cpp)
+  random_stream_test.cpp
+  statistics_test.cpp
+  calibration_test.cpp
+  gaussian_pose_test.cpp
+  sample_set_test.cpp
+  inverse_cdf_table_test.cpp
+  sampled_pose_test.cpp)
 
 driftlab_test(physics_test physics_test.cpp)
 driftlab_test(robot_description_test robot_description_test.cpp)

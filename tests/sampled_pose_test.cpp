@@ -1,0 +1,139 @@
+// The sampled pose against the Gaussian pose and against itself: seeded, so
+// the statistical bounds below (stated with their confidence) never flake.
+#include "estimators/sampled_pose.h"
+
+#include <cmath>
+#include <iostream>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "estimators/gaussian_pose.h"
+
+namespace driftlab {
+namespace {
+
+// One motion of the odometry, for both representations.
+std::vector<OdometryIncrement> straight(double metres, int steps) {
+  return std::vector<OdometryIncrement>(steps, {metres / steps, 0.0, 0.0});
+}
+std::vector<OdometryIncrement> turn_in_place(double radians, int steps) {
+  return std::vector<OdometryIncrement>(steps, {0.0, radians / steps, 0.0});
+}
+std::vector<OdometryIncrement> arc(double metres, double radians, int steps) {
+  return std::vector<OdometryIncrement>(steps, {metres / steps, radians / steps, 0.0});
+}
+std::vector<OdometryIncrement> operator+(std::vector<OdometryIncrement> a, const std::vector<OdometryIncrement>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+void run_samples(SampleSet& set, const std::vector<OdometryIncrement>& steps, const OdometryErrorModel& model,
+                 RandomStream& random) {
+  for (const OdometryIncrement& step : steps) {
+    sample_motion(set, {step, std::abs(step.delta_s_m), std::abs(step.delta_theta_rad)}, model, random);
+  }
+}
+
+GaussianPose run_gaussian(GaussianPose pose, const std::vector<OdometryIncrement>& steps,
+                          const OdometryErrorModel& model) {
+  for (const OdometryIncrement& step : steps) pose = propagate(pose, step, model);
+  return pose;
+}
+
+TEST(SampledPose, RangeVarianceAfterTwoMetresIsTwiceThatAfterOne) {
+  // n = 20,000 samples; the log of a ratio of two sample variances has standard
+  // error √(2/(n−1) + 2/(n−1)) = 1.4%: the ±7% bound is 5 of them (p < 6e-7).
+  const OdometryErrorModel range_only{1e-4, 0.0, 0.0};
+  RandomStream random(1, "variances_add");
+  SampleSet set(std::vector<Pose2>(20000));
+  run_samples(set, straight(1.0, 1), range_only, random);
+  const double after_one = set.covariance()(0, 0);
+  run_samples(set, straight(1.0, 1), range_only, random);
+  const double after_two = set.covariance()(0, 0);
+  std::cout << "[ figure ] sampled range variance: 1 m " << after_one << " m², 2 m " << after_two
+            << " m², ratio " << after_two / after_one << ", deviation ratio " << std::sqrt(after_two / after_one) << "\n";
+  EXPECT_NEAR(after_two / after_one, 2.0, 2.0 * 0.07);
+  EXPECT_NEAR(after_one, 1e-4, 1e-4 * 5 * std::sqrt(2.0 / 19999));  // var(s) = kR·s, 5 standard errors
+}
+
+struct Path {
+  const char* name;
+  std::vector<OdometryIncrement> steps;
+};
+
+TEST(SampledPose, AgreesWithTheGaussianWhileTheHeadingSpreadIsSmall) {
+  // 10,000 samples against Eq 4.19 along the same odometry. The sampling error
+  // of a standard deviation is 1/√(2n) = 0.71%: 3% is 4.2 of them (p < 3e-5
+  // per comparison), and the linearization error at these spreads is < 1%.
+  const OdometryErrorModel model{1e-4, 1e-3, 2e-4};
+  const std::vector<Path> paths = {
+      {"straight 5 m", straight(5.0, 500)},
+      {"90 degree turn", turn_in_place(M_PI / 2.0, 100)},
+      {"arc", arc(2.0, M_PI / 2.0, 200)},
+      {"1 m square", straight(1.0, 100) + turn_in_place(M_PI / 2, 50) + straight(1.0, 100) +
+                         turn_in_place(M_PI / 2, 50) + straight(1.0, 100) + turn_in_place(M_PI / 2, 50) +
+                         straight(1.0, 100) + turn_in_place(M_PI / 2, 50)},
+  };
+  for (const Path& path : paths) {
+    RandomStream random(2, path.name);
+    SampleSet set(std::vector<Pose2>(10000));
+    run_samples(set, path.steps, model, random);
+    const GaussianPose gaussian = run_gaussian({}, path.steps, model);
+    const Eigen::Matrix3d sampled = set.covariance();
+    const double heading_sd_deg = std::sqrt(gaussian.covariance(2, 2)) * 180.0 / M_PI;
+    ASSERT_LT(heading_sd_deg, 10.0) << path.name;
+    for (int axis = 0; axis < 3; ++axis) {
+      const double expected = std::sqrt(gaussian.covariance(axis, axis));
+      if (expected < 1e-9) continue;  // e.g. no y spread on a pure turn
+      EXPECT_NEAR(std::sqrt(sampled(axis, axis)) / expected, 1.0, 0.03)
+          << path.name << ", axis " << axis << ", heading sd " << heading_sd_deg << " deg";
+    }
+  }
+}
+
+TEST(SampledPose, PartsFromTheGaussianAsTheHeadingSpreadGrows) {
+  // Figure 4-1's banana: from a known position with heading spread σ, an
+  // exact 1 m move. The Gaussian keeps var(y) = σ² and var(x) = 0; the samples
+  // lie on the unit arc, var(y) = (1 − e^{−2σ²})/2 and x spreads too.
+  const OdometryErrorModel exact{0.0, 0.0, 0.0};
+  double last_gap = 0.0;
+  for (const double sigma : {0.05, 0.2, 0.5, 1.0}) {
+    RandomStream random(4, "banana");
+    std::vector<Pose2> start;
+    for (int i = 0; i < 10000; ++i) start.push_back({0.0, 0.0, random.normal(0.0, sigma)});
+    SampleSet set(start);
+    GaussianPose gaussian;
+    gaussian.covariance(2, 2) = sigma * sigma;
+    run_samples(set, straight(1.0, 1), exact, random);
+    gaussian = run_gaussian(gaussian, straight(1.0, 1), exact);
+    const double gap = 1.0 - std::sqrt(set.covariance()(1, 1) / gaussian.covariance(1, 1));
+    std::cout << "[ figure ] heading sd " << sigma * 180.0 / M_PI << " deg: samples' y spread is " << gap * 100.0
+              << " % below the Gaussian's, x spread " << std::sqrt(set.covariance()(0, 0)) << " m vs 0\n";
+    EXPECT_NEAR(set.covariance()(1, 1), (1.0 - std::exp(-2.0 * sigma * sigma)) / 2.0,
+                0.05 * (1.0 - std::exp(-2.0 * sigma * sigma)) / 2.0);
+    EXPECT_GT(gap, last_gap - 0.01);
+    last_gap = gap;
+  }
+  EXPECT_GT(last_gap, 0.3);
+}
+
+TEST(SampledPose, ExtendedMotionMovesAlongTheDirectionOffTheHeading) {
+  // Eq 3-7 with α: a sample facing +y that moves 1 m at α = −90° goes to +x.
+  SampleSet set({{0.0, 0.0, M_PI / 2.0}});
+  RandomStream random(1, "alpha");
+  sample_motion(set, {{1.0, 0.25, -M_PI / 2.0}, 1.0, 0.25}, OdometryErrorModel{}, random);
+  EXPECT_NEAR(set.poses()[0].x_m, 1.0, 1e-15);
+  EXPECT_NEAR(set.poses()[0].y_m, 0.0, 1e-15);
+  EXPECT_NEAR(set.poses()[0].theta_rad, M_PI / 2.0 + 0.25, 1e-15);
+  // And increment_between recovers α from two odometry poses.
+  const OdometryIncrement step = increment_between({0, 0, M_PI / 2.0}, {1.0, 0.0, M_PI / 2.0 + 0.25});
+  EXPECT_NEAR(step.delta_s_m, 1.0, 1e-15);
+  EXPECT_NEAR(step.alpha_rad, -M_PI / 2.0, 1e-15);
+  const OdometryIncrement backwards = increment_between({0, 0, 0}, {-1.0, 0.0, 0.0});
+  EXPECT_NEAR(backwards.delta_s_m, -1.0, 1e-15);
+  EXPECT_NEAR(backwards.alpha_rad, 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace driftlab

@@ -1,0 +1,35 @@
+#include "estimators/statistics.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+namespace driftlab {
+namespace {
+
+TEST(NormalDistribution, QuantileInvertsTheCdf) {
+  EXPECT_NEAR(normal_quantile(0.975), 1.959963984540054, 1e-13);
+  EXPECT_NEAR(normal_quantile(0.5), 0.0, 1e-15);
+  EXPECT_NEAR(normal_quantile(0.001), -3.090232306167813, 1e-12);
+  for (double p = 1e-6; p < 1.0; p += 0.0137) EXPECT_NEAR(normal_cdf(normal_quantile(p)), p, 1e-14 + 1e-12 * p);
+  EXPECT_NEAR(normal_cdf(1.0), 0.8413447460685429, 1e-15);
+}
+
+TEST(ChiSquareDistribution, TwoDegreesOfFreedomIsExponential) {
+  for (const double x : {0.1, 1.0, 5.991464547107979, 20.0}) {
+    EXPECT_NEAR(chi_square_cdf(x, 2.0), 1.0 - std::exp(-x / 2.0), 1e-14);
+  }
+  EXPECT_NEAR(chi_square_quantile(0.95, 2.0), -2.0 * std::log(0.05), 1e-9);
+}
+
+TEST(ChiSquareDistribution, TheNeesBandForFiftyRunsOfThreeDegrees) {
+  // Two-sided 95% band of the mean NEES of N = 50 runs: χ²(150) quantiles / 50.
+  const double low = chi_square_quantile(0.025, 150.0) / 50.0;
+  const double high = chi_square_quantile(0.975, 150.0) / 50.0;
+  EXPECT_NEAR(low, 2.36, 0.005);
+  EXPECT_NEAR(high, 3.72, 0.005);
+  EXPECT_NEAR(chi_square_cdf(chi_square_quantile(0.3, 7.5), 7.5), 0.3, 1e-10);
+}
+
+}  // namespace
+}  // namespace driftlab
