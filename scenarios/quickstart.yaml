@@ -58,12 +58,12 @@ estimators:
   dead_reckoning: {}                      # Eq 1.1, the seed's straight-then-turn steps
   dead_reckoning_arc: {type: dead_reckoning, integration: arc}
 
-# Seeds 1-10 gave final errors of 0.08-0.48 m, ATE 0.06-0.24 m, heading
-# errors up to 0.22 rad and RPE up to 0.0062 m/m; a broken odometry or
+# Seeds 1-10 gave final errors of 0.05-0.30 m, ATE 0.06-0.18 m, heading
+# errors up to 0.17 rad and RPE up to 0.0055 m/m; a broken odometry or
 # controller misses these by metres.
 expect:
   dead_reckoning:
-    final_position_error_m: {max: 0.70}
-    ate_rmse_m: {max: 0.35}
-    max_heading_error_rad: {max: 0.30}
-    rpe_trans_m_per_m: {max: 0.012}
+    final_position_error_m: {max: 0.50}
+    ate_rmse_m: {max: 0.30}
+    max_heading_error_rad: {max: 0.25}
+    rpe_trans_m_per_m: {max: 0.010}

@@ -21,6 +21,7 @@ add_library(driftlab_sim STATIC
   expectations.cpp
   scenario_runner.cpp
   run_folder.cpp
+  odometry_calibration.cpp
 )
 target_include_directories(driftlab_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(driftlab_sim

@@ -133,11 +133,24 @@ RobotBody::~RobotBody() {
   physics_.dynamics().removeRigidBody(chassis_.get());
 }
 
-void RobotBody::set_wheel_speed_targets(double left_rad_s, double right_rad_s) {
+void RobotBody::set_wheel_speed_targets(double left_rad_s, double right_rad_s, int ramp_steps) {
   const double limit = robot_.drive.max_wheel_speed_rad_s;
-  const double max_impulse = robot_.drive.max_wheel_torque_nm * physics_.step_s();
   const double targets[2] = {std::clamp(left_rad_s, -limit, limit), std::clamp(right_rad_s, -limit, limit)};
-  for (int i = 0; i < 2; ++i) hinges_[i]->enableAngularMotor(true, targets[i], max_impulse);
+  ramp_steps_left_ = std::max(1, ramp_steps);
+  for (int i = 0; i < 2; ++i) {
+    motor_ramp_rad_s_[i] = (targets[i] - motor_setpoint_rad_s_[i]) / ramp_steps_left_;
+  }
+  advance_ramp();
+}
+
+void RobotBody::advance_ramp() {
+  if (ramp_steps_left_ == 0) return;
+  --ramp_steps_left_;
+  const double max_impulse = robot_.drive.max_wheel_torque_nm * physics_.step_s();
+  for (int i = 0; i < 2; ++i) {
+    motor_setpoint_rad_s_[i] += motor_ramp_rad_s_[i];
+    hinges_[i]->enableAngularMotor(true, motor_setpoint_rad_s_[i], max_impulse);
+  }
 }
 
 void RobotBody::after_step() {
@@ -147,6 +160,7 @@ void RobotBody::after_step() {
     wheel_angle_rad_[i] += wrap_angle(angle - last_hinge_angle_rad_[i]);
     last_hinge_angle_rad_[i] = angle;
   }
+  advance_ramp();
 }
 
 Eigen::Isometry3d RobotBody::X_map_base_3d() const {

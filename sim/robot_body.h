@@ -45,9 +45,14 @@ class RobotBody {
   // Motor setpoints for the wheels' angular velocity (forward positive),
   // clamped to the drive's maximum wheel speed. Each motor reaches its setpoint
   // within the torque limit: Bullet's hinge motor is the motor driver's speed
-  // loop, solved implicitly every physics step.
-  void set_wheel_speed_targets(double left_rad_s, double right_rad_s);
-  // Must follow every PhysicsWorld::step(): accumulates the wheel angles.
+  // loop, solved implicitly every physics step. With ramp_steps > 1 the driver
+  // slews linearly from its present setpoint to the new one over that many
+  // steps (a controller slower than the physics gets a smooth profile rather
+  // than a staircase, whose steps made Bullet's single-direction contact
+  // friction yaw a robot with mismatched tyres by 0.3° a stop, measured).
+  void set_wheel_speed_targets(double left_rad_s, double right_rad_s, int ramp_steps = 1);
+  // Must follow every PhysicsWorld::step(): accumulates the wheel angles and
+  // advances the setpoint ramp.
   void after_step();
 
   // Cumulative rotation of each wheel relative to the chassis since the start.
@@ -76,6 +81,11 @@ class RobotBody {
   double wheel_radius_m_[2] = {0.0, 0.0};
   double wheel_angle_rad_[2] = {0.0, 0.0};
   double last_hinge_angle_rad_[2] = {0.0, 0.0};
+  double motor_setpoint_rad_s_[2] = {0.0, 0.0};  // applied this step
+  double motor_ramp_rad_s_[2] = {0.0, 0.0};      // change per step while ramping
+  int ramp_steps_left_ = 0;
+
+  void advance_ramp();
 };
 
 }  // namespace driftlab

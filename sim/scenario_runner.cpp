@@ -70,7 +70,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     if (step % control_every == 0) {
       script.advance(t_s, controller);
       const WheelSpeedSetpoints setpoints = controller.update(latest_reading);
-      robot.set_wheel_speed_targets(setpoints.left_rad_s, setpoints.right_rad_s);
+      robot.set_wheel_speed_targets(setpoints.left_rad_s, setpoints.right_rad_s, static_cast<int>(control_every));
       if (options.keep_wheel_setpoints) result.wheel_setpoints.push_back(setpoints);
     }
     const bool last = step == total_steps || !robot.upright();

@@ -99,7 +99,7 @@ TEST(CommandLine, RunWritesACompleteRunFolderAndExitsZero) {
 TEST(CommandLine, AMissedThresholdExitsOneAndSaysWhich) {
   TempDir dir;
   std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
-  const std::string bound = "final_position_error_m: {max: 0.70}";
+  const std::string bound = "final_position_error_m: {max: 0.50}";
   scenario.replace(scenario.find(bound), bound.size(), "final_position_error_m: {max: 0.0001}");
   // Paths in a scenario are relative to its own folder: point the copy at the sources.
   scenario.replace(scenario.find("../worlds/"), 10, source_path("worlds") + "/");

@@ -26,7 +26,7 @@ double bare_loop_seconds(const Scenario& scenario, const std::vector<WheelSpeedS
   for (std::int64_t i = 0; i < steps; ++i) {
     if (i % control_every == 0) {
       const WheelSpeedSetpoints& next = setpoints[static_cast<std::size_t>(i / control_every)];
-      robot.set_wheel_speed_targets(next.left_rad_s, next.right_rad_s);
+      robot.set_wheel_speed_targets(next.left_rad_s, next.right_rad_s, static_cast<int>(control_every));
     }
     physics.step();
     robot.after_step();

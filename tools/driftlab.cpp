@@ -1,15 +1,21 @@
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--out DIR]   run, score, write a run folder
+//   driftlab calibrate ...                         §1.4.6 from measurements or in the simulator
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed, 2 bad input or usage.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <vector>
 #include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "estimators/calibration.h"
 #include "sim/config_error.h"
+#include "sim/odometry_calibration.h"
 #include "sim/expectations.h"
 #include "sim/run_folder.h"
 #include "sim/scenario.h"
@@ -67,6 +73,66 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
   return failed ? kExitThresholdMissed : kExitPassed;
 }
 
+// Reads "encoder measured" pairs, one per line, '#' starting a comment.
+std::vector<driftlab::CalibrationPair> read_pairs(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw driftlab::ConfigError({path, 0, 0}, "cannot open file");
+  std::vector<driftlab::CalibrationPair> pairs;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string content = line.substr(0, line.find('#'));
+    if (content.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream fields(content);
+    driftlab::CalibrationPair pair;
+    std::string rest;
+    if (!(fields >> pair.encoder >> pair.measured) || (fields >> rest) || !std::isfinite(pair.encoder) ||
+        !std::isfinite(pair.measured) || pair.encoder == 0.0) {
+      throw driftlab::ConfigError({path, number, 1},
+                                  "expected two finite numbers 'encoder measured' (encoder nonzero), got '" + content + "'");
+    }
+    pairs.push_back(pair);
+  }
+  if (pairs.size() < 2) throw driftlab::ConfigError({path, 0, 0}, "needs at least two measurement lines");
+  return pairs;
+}
+
+void print_calibration(const char* what, const driftlab::CalibrationResult& r, double nominal, double to_seed_unit,
+                       const char* unit, const char* seed_unit) {
+  std::printf("%s, normalized to %g:", what, nominal);
+  for (const double x : r.normalized) std::printf(" %.6g", x);
+  std::printf("\n  mean %.6g, systematic scale (measured/encoder) %.6g [%.6g, %.6g]\n", r.mean_normalized,
+              r.systematic_scale, r.systematic_scale_low, r.systematic_scale_high);
+  std::printf("  sample variance (n-1) %.6g, per unit %.6g %s [%.6g, %.6g] = %.6g %s\n", r.sample_variance,
+              r.variance_per_unit, unit, r.variance_per_unit_low, r.variance_per_unit_high,
+              r.variance_per_unit * to_seed_unit, seed_unit);
+}
+
+int calibrate_command(const std::string& scenario_path, int trials, const std::string& surface,
+                      const std::string& range_pairs, double range_nominal, const std::string& turn_pairs,
+                      double turn_nominal) {
+  if (!scenario_path.empty()) {
+    driftlab::SimulatedCalibrationSettings settings;
+    settings.trials = trials;
+    if (!surface.empty()) settings.surface = surface;
+    const auto calibration = driftlab::calibrate_in_simulation(driftlab::load_scenario(scenario_path), settings);
+    std::printf("%s", calibration.report().c_str());
+    return kExitPassed;
+  }
+  if (range_pairs.empty() && turn_pairs.empty()) {
+    std::fprintf(stderr, "driftlab calibrate: give --scenario, or --range-pairs and/or --turn-pairs\n");
+    return kExitBadInput;
+  }
+  if (!range_pairs.empty()) {
+    print_calibration("range", driftlab::calibrate(read_pairs(range_pairs), range_nominal), range_nominal, 1e6,
+                      "m²/m", "mm²/m");
+  }
+  if (!turn_pairs.empty()) {
+    print_calibration("turn", driftlab::calibrate(read_pairs(turn_pairs), turn_nominal), turn_nominal,
+                      180.0 / M_PI, "rad²/rad", "deg²/deg");
+  }
+  return kExitPassed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -80,6 +146,20 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
   run->add_option("--seed", seed, "Replace the scenario's seed");
   run->add_option("--out", out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
+
+  std::string calibrate_scenario, surface, range_pairs, turn_pairs;
+  int trials = 50;
+  double range_nominal = 1.0, turn_nominal = 2.0 * M_PI;
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "Odometry error model by the seed's §1.4.6, from measurements or in the simulator");
+  calibrate->add_option("--scenario", calibrate_scenario, "Measure this scenario's robot in the simulator");
+  calibrate->add_option("--trials", trials, "Simulated 1 m moves and full turns, each with a fresh seed")
+      ->capture_default_str()->check(CLI::Range(2, 100000));
+  calibrate->add_option("--surface", surface, "Surface of the scenario's world to calibrate on (default: its floor)");
+  calibrate->add_option("--range-pairs", range_pairs, "File of 'encoder_m measured_m' lines");
+  calibrate->add_option("--range-nominal", range_nominal, "Nominal move of the range pairs, m")->capture_default_str();
+  calibrate->add_option("--turn-pairs", turn_pairs, "File of 'encoder_rad measured_rad' lines");
+  calibrate->add_option("--turn-nominal", turn_nominal, "Nominal turn of the turn pairs, rad")->capture_default_str();
 
   std::string bench_scenario = "scenarios/quickstart.yaml";
   int repeats = 5;
@@ -98,6 +178,9 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return run_command(scenario_path, seed, out_dir);
+    if (*calibrate) {
+      return calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
+    }
     if (*bench) return driftlab::run_bench(bench_scenario, repeats);
   } catch (const driftlab::ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
