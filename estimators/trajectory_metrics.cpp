@@ -26,9 +26,13 @@ std::vector<std::pair<std::string, double>> TrajectoryMetrics::named_values() co
   return out;
 }
 
+// Variances below (1 µm)² or (1 µrad)² are numerical dust (a set of identical
+// samples, a covariance that has not grown yet), not an estimate of error.
+constexpr double kSmallestVariance = 1e-12;
+
 double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance) {
   const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
-  if (llt.info() != Eigen::Success || !(covariance.diagonal().minCoeff() > 0.0)) {
+  if (llt.info() != Eigen::Success || !(covariance.diagonal().minCoeff() > kSmallestVariance)) {
     return std::numeric_limits<double>::quiet_NaN();
   }
   const Eigen::Vector3d e(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m,
@@ -41,7 +45,9 @@ namespace {
 double position_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance) {
   const Eigen::Matrix2d C = covariance.topLeftCorner<2, 2>();
   const Eigen::LLT<Eigen::Matrix2d> llt(C);
-  if (llt.info() != Eigen::Success || !(C.diagonal().minCoeff() > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  if (llt.info() != Eigen::Success || !(C.diagonal().minCoeff() > kSmallestVariance)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
   const Eigen::Vector2d e(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
   return e.dot(llt.solve(e));
 }

@@ -39,7 +39,8 @@ struct TrajectoryMetrics {
   static const std::vector<std::string>& names();
 };
 
-// eᵀC⁻¹e for e = estimate − truth (θ wrapped); NaN when C is not positive definite.
+// eᵀC⁻¹e for e = estimate − truth (θ wrapped); NaN when C is not positive
+// definite or a variance is below (1 µm)², (1 µrad)².
 double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance);
 
 // Requires truth.size() == estimate.size() > 0 and equal time stamps, and

@@ -42,21 +42,32 @@ std::size_t count_lines(const std::string& text) {
   return lines;
 }
 
-TEST(Quickstart, PassesItsThresholds) {
-  const Scenario scenario = load_scenario(source_path("scenarios/quickstart.yaml"));
+class ShippedScenario : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedScenario, PassesItsThresholds) {
+  const Scenario scenario = load_scenario(source_path("scenarios/" + GetParam() + ".yaml"));
   const RunResult result = run_scenario(scenario);
   ASSERT_FALSE(result.robot_tipped);
+  ASSERT_FALSE(scenario.expectations.empty());
   for (const auto& outcome : check_expectations(scenario.expectations, result)) {
     EXPECT_TRUE(outcome.passed) << outcome.describe();
   }
   for (const auto& estimate : result.estimates) {
-    std::cout << "[ figure ] quickstart " << estimate.name << ": ATE " << estimate.metrics.ate_rmse_m
+    std::cout << "[ figure ] " << GetParam() << " " << estimate.name << ": ATE " << estimate.metrics.ate_rmse_m
               << " m, final " << estimate.metrics.final_position_error_m << " m over "
-              << estimate.metrics.truth_path_length_m << " m\n";
+              << estimate.metrics.truth_path_length_m << " m, NEES " << estimate.metrics.nees_mean << "\n";
   }
+  EXPECT_NEAR(result.sim_time_s, scenario.duration_s, 1e-9);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
+                         ::testing::Values("quickstart", "corridor_slip", "square_tile", "square_carpet",
+                                           "corridor_long"));
+
+TEST(Quickstart, DrivesThreeLapsOfTheSquare) {
+  const RunResult result = run_scenario(load_scenario(source_path("scenarios/quickstart.yaml")));
   // Three laps of a 3 m square: 36 m of travel, give or take the drift.
   EXPECT_NEAR(result.estimates[0].metrics.truth_path_length_m, 36.0, 0.5);
-  EXPECT_NEAR(result.sim_time_s, scenario.duration_s, 1e-9);
 }
 
 TEST(Determinism, TheSameSeedGivesBitIdenticalTrajectoriesAndAnotherSeedDoesNot) {

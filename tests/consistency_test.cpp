@@ -1,0 +1,84 @@
+// The seed's error model against the simulator: calibrated in simulation
+// (§1.4.6), the Gaussian pose's uncertainty must cover its error.
+#include <cmath>
+#include <iostream>
+
+#include <gtest/gtest.h>
+
+#include "estimators/statistics.h"
+#include "sim/odometry_calibration.h"
+#include "sim/scenario.h"
+#include "sim/scenario_runner.h"
+#include "test_support.h"
+
+namespace driftlab {
+namespace {
+
+using driftlab::testing::source_path;
+
+TEST(SimulatedCalibration, RecoversTheErrorModelOfTheEncoderNoise) {
+  // Each wheel's distance has variance k·|distance| (the encoders' noise), so
+  // Eq 1.1 gives kR = k/2 for straight moves, kD = 2k/d² for their heading,
+  // and kθ = k/d for turns in place. With 200 trials a variance estimate lies
+  // within [0.73, 1.33] of the truth with probability 0.999 (χ², 199 dof).
+  Scenario scenario = load_scenario(source_path("scenarios/square_tile.yaml"));
+  const double k = scenario.encoder_noise.wheel_noise_m2_per_m;
+  const double d = scenario.robot.nominal_geometry().wheel_separation_m;
+  SimulatedCalibrationSettings settings;
+  settings.trials = 200;
+  const SimulatedCalibration c = calibrate_in_simulation(scenario, settings);
+  std::cout << "[ figure ] calibrated " << c.model.describe() << "; from the encoder noise kR = " << k / 2
+            << ", kθ = " << k / d << ", kD = " << 2 * k / (d * d) << "\n";
+  const double low = chi_square_quantile(0.0005, 199) / 199, high = chi_square_quantile(0.9995, 199) / 199;
+  EXPECT_GT(c.model.k_range_m2_per_m / (k / 2), low);
+  EXPECT_LT(c.model.k_range_m2_per_m / (k / 2), high);
+  EXPECT_GT(c.model.k_turn_rad2_per_rad / (k / d), low);
+  EXPECT_LT(c.model.k_turn_rad2_per_rad / (k / d), high);
+  EXPECT_GT(c.model.k_drift_rad2_per_m / (2 * k / (d * d)), low);
+  EXPECT_LT(c.model.k_drift_rad2_per_m / (2 * k / (d * d)), high);
+  // A robot built as its URDF says has no systematic error to speak of.
+  EXPECT_NEAR(c.correction.distance_scale, 1.0, 1e-3);
+  EXPECT_NEAR(c.correction.turn_scale, 1.0, 1e-3);
+}
+
+TEST(SimulatedCalibration, FindsASystematicAxleError) {
+  // An axle 1% longer than nominal: the robot turns 1% less than its encoders say.
+  Scenario scenario = load_scenario(source_path("scenarios/square_tile.yaml"));
+  scenario.robot_errors.wheel_separation_scale = 1.01;
+  scenario.encoder_noise.wheel_noise_m2_per_m = 0.0;
+  SimulatedCalibrationSettings settings;
+  settings.trials = 3;
+  const SimulatedCalibration c = calibrate_in_simulation(scenario, settings);
+  EXPECT_NEAR(c.correction.turn_scale, 1.0 / 1.01, 1e-3);
+  EXPECT_NEAR(c.correction.distance_scale, 1.0, 1e-3);
+}
+
+TEST(Consistency, MeanFinalNeesOfTheGaussianOverFiftySeedsLiesInTheChiSquareBand) {
+  // square_tile's Gaussian uses the model `driftlab calibrate` measured for it.
+  // Under consistency the sum of N final NEES values is χ² with 3N degrees of
+  // freedom: the mean lies in [χ²₀.₀₂₅(3N), χ²₀.₉₇₅(3N)]/N with probability 0.95.
+  Scenario scenario = load_scenario(source_path("scenarios/square_tile.yaml"));
+  std::vector<EstimatorConfig> gaussian_only;
+  for (const auto& config : scenario.estimators) {
+    if (config.type == EstimatorConfig::Type::kGaussian) gaussian_only.push_back(config);
+  }
+  ASSERT_EQ(gaussian_only.size(), 1u);
+  scenario.estimators = gaussian_only;
+  scenario.expectations.clear();
+  const int runs = 50;
+  double sum = 0.0;
+  for (int i = 0; i < runs; ++i) {
+    scenario.seed = 1000 + static_cast<std::uint64_t>(i);
+    sum += run_scenario(scenario).estimates[0].metrics.nees_final;
+  }
+  const double mean = sum / runs;
+  const double low = chi_square_quantile(0.025, 3.0 * runs) / runs;
+  const double high = chi_square_quantile(0.975, 3.0 * runs) / runs;
+  std::cout << "[ figure ] mean final NEES over " << runs << " seeds: " << mean << ", 95% band [" << low << ", "
+            << high << "]\n";
+  EXPECT_GT(mean, low);
+  EXPECT_LT(mean, high);
+}
+
+}  // namespace
+}  // namespace driftlab
