@@ -28,10 +28,12 @@ struct OdometryErrorModel {
 };
 
 // Systematic correction of odometry (§1.4.6): multiply the encoder distance
-// and turn by these to remove calibrated systematic error.
+// and turn by the scales, and add the heading the robot drifts by per metre
+// driven (signed: tyres of unequal size drift the opposite way in reverse).
 struct OdometryCorrection {
   double distance_scale = 1.0;
   double turn_scale = 1.0;
+  double drift_rad_per_m = 0.0;
 };
 
 }  // namespace driftlab

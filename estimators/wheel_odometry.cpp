@@ -9,8 +9,9 @@ OdometryIncrement wheel_increment(const DiffDriveGeometry& geometry, const Encod
   const double delta_left_m = geometry.ticks_to_metres(current.left_ticks - previous.left_ticks);
   const double delta_right_m = geometry.ticks_to_metres(current.right_ticks - previous.right_ticks);
   OdometryIncrement increment;
-  increment.delta_theta_rad = correction.turn_scale * (delta_right_m - delta_left_m) / geometry.wheel_separation_m;
   increment.delta_s_m = correction.distance_scale * 0.5 * (delta_right_m + delta_left_m);
+  increment.delta_theta_rad = correction.turn_scale * (delta_right_m - delta_left_m) / geometry.wheel_separation_m +
+                              correction.drift_rad_per_m * increment.delta_s_m;
   return increment;
 }
 

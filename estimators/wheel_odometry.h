@@ -18,7 +18,7 @@ struct OdometryIncrement {
 };
 
 // Eq 1.1 from two encoder readings: Δθ = (Δr − Δl)/d, Δs = (Δr + Δl)/2, then
-// the systematic correction.
+// the systematic correction: Δs·distance_scale, Δθ·turn_scale + drift·Δs.
 OdometryIncrement wheel_increment(const DiffDriveGeometry& geometry, const EncoderReading& previous,
                                   const EncoderReading& current, const OdometryCorrection& correction = {});
 

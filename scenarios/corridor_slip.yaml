@@ -24,8 +24,14 @@ commands:
   - {after: previous, delay: 0.5, move: 0.9}   # start and stop on wax
   - {after: previous, delay: 0.5, move: 2.0}   # and off it again
 
+# The Gaussian uses the model `driftlab calibrate --scenario
+# scenarios/corridor_slip.yaml --trials 500` measured on tile: it does not
+# know about the wax, and its NEES shows it.
 estimators:
   dead_reckoning: {}
+  gaussian:
+    type: gaussian
+    error_model: {k_range_m2_per_m: 4.94121e-08, k_turn_rad2_per_rad: 2.98021e-07, k_drift_rad2_per_m: 1.89308e-06}
 
 # Seeds 1-5: RPE 0.031 m/m and a largest error of 0.14-0.15 m, made on the
 # wax; the same run with the patch given tile's friction has RPE 0.0015 m/m

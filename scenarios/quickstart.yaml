@@ -54,16 +54,32 @@ commands:
   - {after: previous, delay: 0.5, move: 3.0}
   - {after: previous, delay: 0.5, turn: 1.5707963}
 
+# The Gaussian and sampled poses use what `driftlab calibrate --scenario
+# scenarios/quickstart.yaml --trials 500` measured for this robot on tile,
+# the systematic correction included.
 estimators:
   dead_reckoning: {}                      # Eq 1.1, the seed's straight-then-turn steps
   dead_reckoning_arc: {type: dead_reckoning, integration: arc}
+  gaussian:
+    type: gaussian
+    error_model: {k_range_m2_per_m: 9.59228e-07, k_turn_rad2_per_rad: 5.55744e-06, k_drift_rad2_per_m: 3.50712e-05}
+    correction: {distance_scale: 0.99973999, turn_scale: 0.9965425, drift_rad_per_m: -0.00173271}
+  samples:
+    type: samples
+    count: 1000
+    error_model: {k_range_m2_per_m: 9.59228e-07, k_turn_rad2_per_rad: 5.55744e-06, k_drift_rad2_per_m: 3.50712e-05}
+    correction: {distance_scale: 0.99973999, turn_scale: 0.9965425, drift_rad_per_m: -0.00173271}
 
-# Seeds 1-10 gave final errors of 0.05-0.30 m, ATE 0.06-0.18 m, heading
-# errors up to 0.17 rad and RPE up to 0.0055 m/m; a broken odometry or
-# controller misses these by metres.
+# Seeds 1-10 gave dead reckoning final errors of 0.05-0.30 m, ATE 0.06-0.18 m,
+# heading errors up to 0.17 rad and RPE up to 0.0055 m/m; a broken odometry
+# or controller misses these by metres. The calibrated Gaussian's NEES over
+# time ran from 1.2 to 11 (3 is consistent).
 expect:
   dead_reckoning:
     final_position_error_m: {max: 0.50}
     ate_rmse_m: {max: 0.30}
     max_heading_error_rad: {max: 0.25}
     rpe_trans_m_per_m: {max: 0.010}
+  gaussian:
+    ate_rmse_m: {max: 0.30}
+    nees_mean: {min: 0.5, max: 25.0}

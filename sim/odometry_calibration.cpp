@@ -156,6 +156,7 @@ SimulatedCalibration calibrate_in_simulation(const Scenario& scenario, const Sim
   result.model.k_drift_rad2_per_m = result.drift_variance_rad2_per_m;
   result.correction.distance_scale = result.range.systematic_scale;
   result.correction.turn_scale = result.turn.systematic_scale;
+  result.correction.drift_rad_per_m = result.drift_mean_rad_per_m;
   return result;
 }
 
@@ -163,9 +164,9 @@ std::string SimulatedCalibration::yaml_block() const {
   char text[512];
   std::snprintf(text, sizeof text,
                 "error_model: {k_range_m2_per_m: %.6g, k_turn_rad2_per_rad: %.6g, k_drift_rad2_per_m: %.6g}\n"
-                "correction: {distance_scale: %.8g, turn_scale: %.8g}\n",
+                "correction: {distance_scale: %.8g, turn_scale: %.8g, drift_rad_per_m: %.6g}\n",
                 model.k_range_m2_per_m, model.k_turn_rad2_per_rad, model.k_drift_rad2_per_m,
-                correction.distance_scale, correction.turn_scale);
+                correction.distance_scale, correction.turn_scale, correction.drift_rad_per_m);
   return text;
 }
 

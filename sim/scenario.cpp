@@ -134,6 +134,7 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
     YamlMap correction = map.map("correction");
     config.correction.distance_scale = correction.number("distance_scale", 1.0, kPositive);
     config.correction.turn_scale = correction.number("turn_scale", 1.0, kPositive);
+    config.correction.drift_rad_per_m = correction.number("drift_rad_per_m", 0.0);
     correction.finish();
   }
   if (config.type == EstimatorConfig::Type::kDeadReckoning) {
