@@ -97,9 +97,21 @@ TEST(CommandLine, RunWritesACompleteRunFolderAndExitsZero) {
   EXPECT_EQ(count_lines(estimate), 1402u);
   EXPECT_EQ(truth.substr(truth.find('\n') + 1, 44), "0.000000 0.000000000 0.000000000 0 0 0 0.000");
   const std::string csv = read_file(dir.path("run/trajectory.csv"));
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "t_s,truth_x_m,truth_y_m,truth_theta_rad,dead_reckoning_x_m,dead_reckoning_y_m,dead_reckoning_theta_rad,"
-            "dead_reckoning_arc_x_m,dead_reckoning_arc_y_m,dead_reckoning_arc_theta_rad");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.rfind("t_s,truth_x_m,truth_y_m,truth_theta_rad,dead_reckoning_x_m,dead_reckoning_y_m,"
+                         "dead_reckoning_theta_rad,dead_reckoning_arc_x_m,dead_reckoning_arc_y_m,"
+                         "dead_reckoning_arc_theta_rad,gaussian_x_m,gaussian_y_m,gaussian_theta_rad,"
+                         "gaussian_cov_xx_m2,gaussian_cov_xy_m2,gaussian_cov_xtheta_m_rad,gaussian_cov_yy_m2,"
+                         "gaussian_cov_ytheta_m_rad,gaussian_cov_thetatheta_rad2,gaussian_nees,samples_x_m",
+                         0),
+            0u)
+      << header;
+  // The covariance the TUM layout cannot hold, beside it.
+  const std::string covariance = read_file(dir.path("run/gaussian.cov"));
+  EXPECT_EQ(count_lines(covariance), 1402u);
+  EXPECT_EQ(covariance.rfind("# t cov_xx_m2 cov_xy_m2 cov_xtheta_m_rad cov_yy_m2 cov_ytheta_m_rad cov_thetatheta_rad2", 0),
+            0u);
+  EXPECT_FALSE(std::filesystem::exists(dir.path("run/dead_reckoning.cov")));
   const std::string metrics = read_file(dir.path("run/metrics.json"));
   EXPECT_NE(metrics.find("\"seed\": 3,"), std::string::npos);
   EXPECT_NE(metrics.find("\"passed\": true"), std::string::npos);
