@@ -51,8 +51,7 @@ Pose2 SampleSet::mean() const {
   return {x / w_sum, y / w_sum, std::atan2(s, c)};
 }
 
-Eigen::Matrix3d SampleSet::covariance() const {
-  const Pose2 m = mean();
+Eigen::Matrix3d SampleSet::covariance_about(const Pose2& m) const {
   Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
   double w_sum = 0.0, w_sq = 0.0;
   for (std::size_t i = 0; i < poses_.size(); ++i) {

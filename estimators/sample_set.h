@@ -46,7 +46,9 @@ class SampleSet {
   Pose2 mean() const;
   // Weighted covariance of (x, y, θ) about the mean, θ deviations wrapped; with
   // the unbiased divisor (Σw)² − Σw² over Σw, which is n − 1 for equal weights (Eq 1-6).
-  Eigen::Matrix3d covariance() const;
+  Eigen::Matrix3d covariance() const { return covariance_about(mean()); }
+  // The same about a mean already computed.
+  Eigen::Matrix3d covariance_about(const Pose2& mean) const;
   // (Σw)²/Σw²: N for equal weights, 1 when one sample holds all the weight.
   double effective_sample_size() const;
 

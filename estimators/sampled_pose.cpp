@@ -56,7 +56,7 @@ void SampledPoseEstimator::move_samples() {
   motion.turned_rad = turned_since_move_rad_;
   sample_motion(samples_, motion, model_, random_);
   mean_ = samples_.mean();
-  covariance_ = samples_.covariance();
+  covariance_ = samples_.covariance_about(mean_);
   odometry_at_move_ = odometry_now_;
   travelled_since_move_m_ = 0.0;
   turned_since_move_rad_ = 0.0;

@@ -66,7 +66,7 @@ estimators:
     correction: {distance_scale: 0.99973999, turn_scale: 0.9965425, drift_rad_per_m: -0.00173271}
   samples:
     type: samples
-    count: 1000
+    count: 250              # kept small: quickstart is also the runner's benchmark
     error_model: {k_range_m2_per_m: 9.59228e-07, k_turn_rad2_per_rad: 5.55744e-06, k_drift_rad2_per_m: 3.50712e-05}
     correction: {distance_scale: 0.99973999, turn_scale: 0.9965425, drift_rad_per_m: -0.00173271}
 

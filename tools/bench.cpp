@@ -1,10 +1,13 @@
 #include "tools/bench.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <vector>
 
+#include "estimators/gaussian_pose.h"
+#include "estimators/sampled_pose.h"
 #include "sim/physics_world.h"
 #include "sim/robot_body.h"
 #include "sim/scenario.h"
@@ -34,6 +37,37 @@ double bare_loop_seconds(const Scenario& scenario, const std::vector<WheelSpeedS
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Eq 4.19 on 10 million encoder increments of a gentle arc.
+double gaussian_updates_per_second() {
+  const OdometryErrorModel model{1e-6, 6e-6, 3.6e-5};
+  const OdometryIncrement increment{0.004, 0.001, 0.0};
+  GaussianPose pose;
+  const int updates = 10'000'000;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < updates; ++i) pose = propagate(pose, increment, model);
+  const double seconds = seconds_since(start);
+  if (!std::isfinite(pose.covariance.trace())) std::printf("(non-finite covariance)\n");  // keeps the loop
+  return updates / seconds;
+}
+
+// Eq 3-4 to 3-7: 1000 samples moved 20,000 times.
+double sampled_motions_per_second() {
+  const OdometryErrorModel model{1e-6, 6e-6, 3.6e-5};
+  const SampledMotion motion{{0.05, 0.01, 0.005}, 0.05, 0.01};
+  SampleSet samples(std::vector<Pose2>(1000));
+  RandomStream random(1, "bench");
+  const int moves = 20'000;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < moves; ++i) sample_motion(samples, motion, model, random);
+  const double seconds = seconds_since(start);
+  if (!std::isfinite(samples.poses()[0].x_m)) std::printf("(non-finite sample)\n");
+  return static_cast<double>(moves) * static_cast<double>(samples.size()) / seconds;
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -61,6 +95,15 @@ int run_bench(const std::string& scenario_path, int repeats) {
               scenario.duration_s / runner);
   std::printf("  %-28s %10.3f %12.0f %12.1f\n", "bare Bullet loop", bare, steps / bare, scenario.duration_s / bare);
   std::printf("  runner overhead over the bare loop: %+.1f%%\n", 100.0 * (runner / bare - 1.0));
+  std::vector<double> gaussian, sampled;
+  for (int i = 0; i < repeats; ++i) {
+    gaussian.push_back(gaussian_updates_per_second());
+    sampled.push_back(sampled_motions_per_second());
+  }
+  std::printf("  Gaussian pose, Eq 4.19:           %6.1f million increments per second (one core)\n",
+              median(gaussian) / 1e6);
+  std::printf("  sampling motion model, Eq 3-4-7:  %6.1f million samples per second (one core)\n",
+              median(sampled) / 1e6);
   return 0;
 }
 

@@ -1,6 +1,7 @@
 // `driftlab bench`: the real-time factor of a scenario beside that of a bare
 // loop stepping the same Bullet world (world, robot, time step, and the run's
-// own motor setpoints) with nothing else, and the runner's overhead over it.
+// own motor setpoints) with nothing else, and the runner's overhead over it;
+// then the Gaussian update and the sampling motion model, per core.
 #pragma once
 
 #include <string>
