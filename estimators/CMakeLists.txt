@@ -4,6 +4,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_library(driftlab_estimators STATIC
   pose2.cpp
+  frame_change.cpp
+  artifact.cpp
+  local_perceptual_space.cpp
+  map2d.cpp
   trajectory.cpp
   diff_drive_geometry.cpp
   wheel_odometry.cpp

@@ -11,6 +11,8 @@ add_library(driftlab_sim STATIC
   config_error.cpp
   yaml_reader.cpp
   world_description.cpp
+  world_artifacts.cpp
+  world_map.cpp
   robot_description.cpp
   physics_world.cpp
   robot_body.cpp

@@ -6,6 +6,8 @@
 #include <BulletDynamics/MLCPSolvers/btMLCPSolver.h>
 #include <btBulletDynamicsCommon.h>
 
+#include "sim/world_map.h"
+
 namespace driftlab {
 
 namespace {
@@ -65,16 +67,9 @@ PhysicsWorld::PhysicsWorld(WorldDescription world, const PhysicsSettings& settin
   floor.setUserPointer(&world_);
   dynamics_->addRigidBody(&floor, kFloorGroup, kChassisGroup | kWheelGroup);
 
-  for (const Wall& wall : world_.walls) {
-    const double dx = wall.to_m[0] - wall.from_m[0], dy = wall.to_m[1] - wall.from_m[1];
-    add_static_box(0.5 * std::hypot(dx, dy), 0.5 * wall.thickness_m, 0.5 * wall.height_m,
-                   wall.from_m[0] + 0.5 * dx, wall.from_m[1] + 0.5 * dy, 0.5 * wall.height_m,
-                   std::atan2(dy, dx));
-  }
-  for (const Box& box : world_.boxes) {
-    add_static_box(0.5 * box.size_m[0], 0.5 * box.size_m[1], 0.5 * box.size_m[2], box.center_m[0],
-                   box.center_m[1], 0.5 * box.size_m[2], box.yaw_rad);
-  }
+  // The same rectangles as the estimators' map (world_map.h), given heights.
+  for (const Wall& wall : world_.walls) add_static_box(wall_rectangle(wall), wall.height_m);
+  for (const Box& box : world_.boxes) add_static_box(box_rectangle(box), box.size_m[2]);
 }
 
 PhysicsWorld::~PhysicsWorld() {
@@ -82,15 +77,32 @@ PhysicsWorld::~PhysicsWorld() {
   for (auto& body : static_bodies_) dynamics_->removeRigidBody(body.get());
 }
 
-void PhysicsWorld::add_static_box(double half_x, double half_y, double half_z, double x, double y,
-                                  double z, double yaw) {
-  shapes_.push_back(std::make_unique<btBoxShape>(btVector3(half_x, half_y, half_z)));
+void PhysicsWorld::add_static_box(const MapRectangle& footprint, double height_m) {
+  shapes_.push_back(std::make_unique<btBoxShape>(
+      btVector3(footprint.half_extents_m.x(), footprint.half_extents_m.y(), 0.5 * height_m)));
   btRigidBody::btRigidBodyConstructionInfo info(0.0, nullptr, shapes_.back().get());
-  info.m_startWorldTransform.setOrigin(btVector3(x, y, z));
-  info.m_startWorldTransform.setRotation(btQuaternion(btVector3(0, 0, 1), yaw));
+  info.m_startWorldTransform.setOrigin(btVector3(footprint.center_m.x(), footprint.center_m.y(), 0.5 * height_m));
+  info.m_startWorldTransform.setRotation(btQuaternion(btVector3(0, 0, 1), footprint.yaw_rad));
   info.m_friction = 0.5;
   static_bodies_.push_back(std::make_unique<btRigidBody>(info));
   dynamics_->addRigidBody(static_bodies_.back().get(), kObstacleGroup, kChassisGroup);
+}
+
+std::vector<MapRectangle> PhysicsWorld::obstacle_footprints() const {
+  std::vector<MapRectangle> out;
+  for (std::size_t i = 1; i < static_bodies_.size(); ++i) {  // [0] is the floor
+    const btRigidBody& body = *static_bodies_[i];
+    const btVector3 half = static_cast<const btBoxShape*>(body.getCollisionShape())->getHalfExtentsWithMargin();
+    const btTransform& T = body.getWorldTransform();
+    MapRectangle r;
+    r.center_m = {T.getOrigin().x(), T.getOrigin().y()};
+    r.half_extents_m = {half.x(), half.y()};
+    btScalar yaw, pitch, roll;
+    T.getBasis().getEulerZYX(yaw, pitch, roll);
+    r.yaw_rad = yaw;
+    out.push_back(r);
+  }
+  return out;
 }
 
 void PhysicsWorld::step() {

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "estimators/map2d.h"
 #include "sim/world_description.h"
 
 class btBroadphaseInterface;
@@ -55,10 +56,11 @@ class PhysicsWorld {
   double step_s() const { return settings_.step_s; }
   btDiscreteDynamicsWorld& dynamics() { return *dynamics_; }
   const WorldDescription& world() const { return world_; }
+  // The footprints of the static walls and boxes, read back from Bullet.
+  std::vector<MapRectangle> obstacle_footprints() const;
 
  private:
-  void add_static_box(double half_x, double half_y, double half_z, double x, double y, double z,
-                      double yaw);
+  void add_static_box(const MapRectangle& footprint, double height_m);
 
   WorldDescription world_;
   PhysicsSettings settings_;

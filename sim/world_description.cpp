@@ -1,5 +1,6 @@
 #include "sim/world_description.h"
 
+#include "sim/world_artifacts.h"
 #include "sim/yaml_reader.h"
 
 namespace driftlab {
@@ -18,6 +19,13 @@ std::size_t WorldDescription::find_surface(const std::string& name) const {
     if (surfaces[i].name == name) return i;
   }
   return surfaces.size();
+}
+
+const Artifact* WorldDescription::find_artifact(const std::string& name) const {
+  for (const Artifact& artifact : artifacts) {
+    if (artifact.name == name) return &artifact;
+  }
+  return nullptr;
 }
 
 namespace {
@@ -85,6 +93,33 @@ WorldDescription load_world(const std::string& path) {
     entry.finish();
     world.boxes.push_back(box);
   }
+  ArtifactWallStyle style;
+  if (root.has("artifact_walls")) {
+    YamlMap walls_style = root.map("artifact_walls");
+    style.thickness_m = walls_style.number("thickness", style.thickness_m, kPositive);
+    style.height_m = walls_style.number("height", style.height_m, kPositive);
+    walls_style.finish();
+  }
+  const auto artifacts = root.sequence("artifacts");
+  for (std::size_t i = 0; i < artifacts.size(); ++i) {
+    YamlMap entry(artifacts[i], path, "artifacts[" + std::to_string(i) + "]");
+    Artifact artifact;
+    artifact.name = entry.required_string("name");
+    if (world.find_artifact(artifact.name)) entry.fail("name", "'" + artifact.name + "' names an earlier artifact too");
+    const std::string kind = entry.required_string("kind");
+    if (!parse_artifact_kind(kind, &artifact.kind)) {
+      entry.fail("kind", "must be point, wall, corridor, lane, door or junction, got '" + kind + "'");
+    }
+    const auto pose = entry.required_vec3("pose");
+    artifact.pose = {pose[0], pose[1], wrap_angle(pose[2])};
+    artifact.width_m = entry.number("width", 0.0, kPositive);
+    artifact.length_m = entry.number("length", 0.0, kPositive);
+    const std::string problem = artifact.validate();
+    if (!problem.empty()) entry.fail("kind", "(" + kind + "): " + problem);
+    entry.finish();
+    world.artifacts.push_back(artifact);
+  }
+  world.walls = walls_with_artifacts(world.walls, world.artifacts, style);
   root.finish();
   return world;
 }

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "estimators/artifact.h"
+
 namespace driftlab {
 
 struct Surface {
@@ -41,8 +43,12 @@ struct WorldDescription {
   std::vector<Surface> surfaces;
   std::size_t floor_surface_index = 0;
   std::vector<FloorRegion> floor_regions;
-  std::vector<Wall> walls;
+  std::vector<Wall> walls;  // plain walls and the walls the artifacts make, openings cut
   std::vector<Box> boxes;
+  std::vector<Artifact> artifacts;  // poses in the map frame
+
+  // The named artifact, or nullptr.
+  const Artifact* find_artifact(const std::string& name) const;
 
   // The surface under a point of the floor (map frame).
   const Surface& surface_at(double x_m, double y_m) const;

@@ -22,7 +22,9 @@ driftlab_test(estimators_test
   gaussian_pose_test.cpp
   sample_set_test.cpp
   inverse_cdf_table_test.cpp
-  sampled_pose_test.cpp)
+  sampled_pose_test.cpp
+  frame_change_test.cpp
+  local_perceptual_space_test.cpp)
 
 driftlab_test(physics_test physics_test.cpp)
 driftlab_test(robot_description_test robot_description_test.cpp)
@@ -32,3 +34,4 @@ driftlab_test(config_errors_test config_errors_test.cpp)
 driftlab_test(scenario_test scenario_test.cpp)
 add_dependencies(scenario_test driftlab)
 driftlab_test(consistency_test consistency_test.cpp)
+driftlab_test(world_artifacts_test world_artifacts_test.cpp)

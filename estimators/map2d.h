@@ -1,0 +1,39 @@
+// The 2-D map the estimators see: obstacle outlines in the map frame, as
+// closed polygons (walls and boxes are rectangles). Built from the same world
+// description as the simulator's Bullet geometry (sim/world_map.h), so the
+// two cannot disagree.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace driftlab {
+
+struct Segment2 {
+  Eigen::Vector2d from_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d to_m = Eigen::Vector2d::Zero();
+};
+
+// A rectangle: centre, half extents along its own axes, and yaw.
+struct MapRectangle {
+  Eigen::Vector2d center_m = Eigen::Vector2d::Zero();
+  Eigen::Vector2d half_extents_m = Eigen::Vector2d::Zero();
+  double yaw_rad = 0.0;
+
+  // Corners counter-clockwise, starting at (+x, +y) of the rectangle's own frame.
+  std::vector<Eigen::Vector2d> corners() const;
+};
+
+class Map2D {
+ public:
+  void add_rectangle(const MapRectangle& rectangle) { rectangles_.push_back(rectangle); }
+  const std::vector<MapRectangle>& rectangles() const { return rectangles_; }
+  // Every edge of every outline.
+  std::vector<Segment2> segments() const;
+
+ private:
+  std::vector<MapRectangle> rectangles_;
+};
+
+}  // namespace driftlab
