@@ -2,11 +2,21 @@
 // two channels (§1.2.3). Each entry fires either at an absolute time (`at`) or
 // once the motion it follows has finished (`after: previous`), optionally
 // `delay` seconds later. Entries fire strictly in order.
+//
+// A `goto` entry drives to a goal pose (an artifact's pose composed with an
+// offset in its frame, §6.1.4) with the same channels, steering on an
+// estimated pose: turn towards the goal, move the distance to it, turn to the
+// goal's heading, each leg computed from the estimate when it starts. Later
+// entries wait until the goal is reached.
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <optional>
+#include <string>
 #include <vector>
+
+#include "estimators/pose2.h"
 
 #include "sim/config_error.h"
 #include "sim/drive_controller.h"
@@ -25,6 +35,13 @@ struct RotationCommand {
   double value = 0.0;  // rad/s or rad
 };
 
+struct GotoCommand {
+  std::string artifact;
+  Pose2 X_artifact_goal;  // the offset, in the artifact's frame
+  Pose2 X_map_goal;       // resolved against the world's artifact
+  std::string estimator;  // whose estimate steers; empty: the controller's own odometry
+};
+
 struct ScriptCommand {
   enum class Trigger { kAtTime, kAfterPrevious };
   Trigger trigger = Trigger::kAtTime;
@@ -32,23 +49,36 @@ struct ScriptCommand {
   double delay_s = 0.0;  // added to the trigger's moment
   std::optional<TranslationCommand> translation;
   std::optional<RotationCommand> rotation;
+  std::optional<GotoCommand> go_to;
   SourcePosition where;  // the entry in the scenario file
 };
+
+// The estimated X_map_base of the named estimator ("" for the controller's odometry).
+using PoseSource = std::function<Pose2(const std::string& estimator)>;
 
 class CommandScript {
  public:
   explicit CommandScript(std::vector<ScriptCommand> commands);
 
-  // Issues to `controller` every command that is due at time t. Call once per
-  // control period, before DriveController::update.
-  void advance(double t_s, DriveController& controller);
-  bool finished() const { return next_ == commands_.size(); }
+  // Issues to `controller` every command that is due at time t, and drives an
+  // active goto through its legs. Call once per control period, before
+  // DriveController::update. Returns the index of the goto entry whose goal
+  // was reached during this call, if any.
+  std::optional<std::size_t> advance(double t_s, DriveController& controller, const PoseSource& estimate = {});
+  bool finished() const { return next_ == commands_.size() && !active_goto_; }
   std::size_t issued() const { return next_; }
+  const std::vector<ScriptCommand>& commands() const { return commands_; }
 
  private:
+  enum class GotoLeg { kAim, kDrive, kFace };
+  // Issues the leg of the active goto, computed from the estimate now.
+  void begin_goto_leg(GotoLeg leg, DriveController& controller, const PoseSource& estimate);
+
   std::vector<ScriptCommand> commands_;
   std::size_t next_ = 0;
   std::optional<double> previous_done_at_s_;  // when the last issued motion finished
+  std::optional<std::size_t> active_goto_;   // the goto entry under way
+  GotoLeg goto_leg_ = GotoLeg::kAim;
 };
 
 }  // namespace driftlab

@@ -1,5 +1,6 @@
 #include "sim/expectations.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -22,6 +23,15 @@ std::vector<ExpectationOutcome> check_expectations(const std::vector<Expectation
     ExpectationOutcome outcome;
     outcome.expectation = expectation;
     outcome.value = std::nan("");
+    if (expectation.estimator == kGoalsExpectationKey) {
+      // The worst goal; NaN (a failure) when there are none or one was not reached.
+      double worst = result.goals.empty() ? std::nan("") : 0.0;
+      for (const GoalResult& goal : result.goals) {
+        worst = std::max(worst, expectation.metric == "max_position_error_m" ? goal.position_error_m : goal.heading_error_rad);
+        if (!goal.reached) worst = std::nan("");
+      }
+      outcome.value = worst;
+    }
     for (const EstimateResult& estimate : result.estimates) {
       if (estimate.name != expectation.estimator) continue;
       for (const auto& [name, value] : estimate.metrics.named_values()) {

@@ -149,6 +149,20 @@ std::string metrics_json(const Scenario& scenario, const RunResult& result,
     out << "}";
   }
   out << "\n  },\n";
+  out << "  \"goals\": [";
+  for (std::size_t i = 0; i < result.goals.size(); ++i) {
+    const GoalResult& g = result.goals[i];
+    auto pose = [](const Pose2& p) {
+      return "[" + json_number(p.x_m) + ", " + json_number(p.y_m) + ", " + json_number(p.theta_rad) + "]";
+    };
+    out << (i ? ",\n" : "\n") << "    {\"artifact\": " << json_string(g.artifact) << ", \"goal\": " << pose(g.X_map_goal)
+        << ", \"reached\": " << (g.reached ? "true" : "false")
+        << ", \"reached_at_s\": " << (g.reached ? json_number(g.reached_at_s) : "null")
+        << ", \"truth\": " << (g.reached ? pose(g.X_map_truth) : "null")
+        << ", \"position_error_m\": " << json_number(g.position_error_m)
+        << ", \"heading_error_rad\": " << json_number(g.heading_error_rad) << "}";
+  }
+  out << (result.goals.empty() ? "],\n" : "\n  ],\n");
   out << "  \"expectations\": [";
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const auto& e = outcomes[i].expectation;

@@ -70,7 +70,7 @@ void read_controller(YamlMap map, ControllerSettings* c) {
   map.finish();
 }
 
-ScriptCommand read_command(YamlMap entry) {
+ScriptCommand read_command(YamlMap entry, const WorldDescription& world) {
   ScriptCommand command;
   command.where = position_of(entry.node(), entry.file());
   const bool has_at = entry.has("at"), has_after = entry.has("after");
@@ -99,14 +99,30 @@ ScriptCommand read_command(YamlMap entry) {
                                            RotationCommand::Kind::kTurnTo};
     command.rotation = RotationCommand{kinds[i], entry.required_number(rotation_keys[i])};
   }
+  if (entry.has("goto")) {
+    if (command.translation || command.rotation) entry.fail("goto", "cannot be combined with other commands");
+    YamlMap go_to = entry.map("goto");
+    GotoCommand goal;
+    goal.artifact = go_to.required_string("artifact");
+    const Artifact* artifact = world.find_artifact(goal.artifact);
+    if (!artifact) go_to.fail("artifact", "names '" + goal.artifact + "', which world '" + world.name + "' does not have");
+    if (go_to.has("offset")) {
+      const auto offset = go_to.required_vec3("offset");
+      goal.X_artifact_goal = {offset[0], offset[1], wrap_angle(offset[2])};
+    }
+    goal.X_map_goal = artifact->pose.compose(goal.X_artifact_goal);  // §6.1.4: from the artifact's frame
+    goal.estimator = go_to.string("estimator", "");
+    go_to.finish();
+    command.go_to = goal;
+  }
   if (entry.has("stop")) {
     if (!entry.boolean("stop", false)) entry.fail("stop", "must be true when given");
-    if (command.translation || command.rotation) entry.fail("stop", "cannot be combined with other commands");
+    if (command.translation || command.rotation || command.go_to) entry.fail("stop", "cannot be combined with other commands");
     command.translation = TranslationCommand{TranslationCommand::Kind::kSpeed, 0.0};
     command.rotation = RotationCommand{RotationCommand::Kind::kRotate, 0.0};
   }
-  if (!command.translation && !command.rotation) {
-    throw ConfigError(command.where, entry.path() + " needs a command: speed, move, rotate, turn, turnto or stop");
+  if (!command.translation && !command.rotation && !command.go_to) {
+    throw ConfigError(command.where, entry.path() + " needs a command: speed, move, rotate, turn, turnto, goto or stop");
   }
   entry.finish();
   return command;
@@ -114,9 +130,9 @@ ScriptCommand read_command(YamlMap entry) {
 
 EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
   // The name becomes a file name (<name>.tum) and a CSV column prefix.
-  bool safe = !name.empty() && name != "truth";
+  bool safe = !name.empty() && name != "truth" && name != kGoalsExpectationKey;
   for (const char c : name) safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
-  if (!safe) parent.fail(name, "is not a usable estimator name (letters, digits and '_' only; not 'truth')");
+  if (!safe) parent.fail(name, "is not a usable estimator name (letters, digits and '_' only; not 'truth' or 'goals')");
   YamlMap map = parent.map(name);
   EstimatorConfig config;
   config.name = name;
@@ -163,6 +179,11 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
 }
 
 }  // namespace
+
+const std::vector<std::string>& goal_metric_names() {
+  static const std::vector<std::string> kNames = {"max_position_error_m", "max_heading_error_rad"};
+  return kNames;
+}
 
 std::int64_t Scenario::steps_per_encoder_sample() const { return whole_steps(encoder_period_s, physics.step_s); }
 std::int64_t Scenario::steps_per_control_update() const { return whole_steps(1.0 / controller.rate_hz, physics.step_s); }
@@ -237,7 +258,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   double last_at_s = 0.0;
   for (std::size_t i = 0; i < commands.size(); ++i) {
     YamlMap entry(commands[i], path, "commands[" + std::to_string(i) + "]");
-    ScriptCommand command = read_command(entry);
+    ScriptCommand command = read_command(entry, s.world);
     if (command.trigger == ScriptCommand::Trigger::kAtTime) {
       if (command.at_s < last_at_s) {
         throw ConfigError(command.where, "commands[" + std::to_string(i) + "].at must not be earlier than an earlier entry's (" +
@@ -251,17 +272,29 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   YamlMap estimators = root.map("estimators");
   for (const std::string& name : estimators.keys()) s.estimators.push_back(read_estimator(name, estimators));
   if (s.estimators.empty()) root.fail("estimators", "must name at least one estimator");
+  for (const ScriptCommand& command : s.commands) {
+    if (!command.go_to || command.go_to->estimator.empty()) continue;
+    bool known = false;
+    for (const auto& config : s.estimators) known = known || config.name == command.go_to->estimator;
+    if (!known) {
+      throw ConfigError(command.where, "goto.estimator '" + command.go_to->estimator + "' is not one of this scenario's estimators");
+    }
+  }
 
   if (root.has("expect")) {
     YamlMap expect = root.map("expect");
     for (const std::string& estimator : expect.keys()) {
-      bool known = false;
+      // `goals` is the reserved key for the goto commands' goal errors.
+      const bool goals = estimator == kGoalsExpectationKey;
+      bool known = goals;
       for (const auto& config : s.estimators) known = known || config.name == estimator;
-      if (!known) expect.fail(estimator, "is not one of this scenario's estimators");
+      if (!known) expect.fail(estimator, "is not one of this scenario's estimators (nor 'goals')");
       YamlMap metrics = expect.map(estimator);
       for (const std::string& metric : metrics.keys()) {
         bool metric_known = false;
-        for (const auto& name : TrajectoryMetrics::names()) metric_known = metric_known || name == metric;
+        for (const auto& name : goals ? goal_metric_names() : TrajectoryMetrics::names()) {
+          metric_known = metric_known || name == metric;
+        }
         if (!metric_known) metrics.fail(metric, "is not a metric (see the README's list)");
         YamlMap bounds = metrics.map(metric);
         Expectation expectation;

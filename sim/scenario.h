@@ -33,7 +33,11 @@ struct EstimatorConfig {
   SampledPoseSettings samples;      // samples
 };
 
-// A bound on one metric of one estimator: min <= value <= max.
+// `expect: {goals: {...}}` bounds the goto commands' goal errors over all goals.
+inline constexpr const char* kGoalsExpectationKey = "goals";
+const std::vector<std::string>& goal_metric_names();
+
+// A bound on one metric of one estimator (or of the goals): min <= value <= max.
 struct Expectation {
   std::string estimator;
   std::string metric;

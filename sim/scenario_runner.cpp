@@ -1,6 +1,7 @@
 #include "sim/scenario_runner.h"
 
 #include <chrono>
+#include <cmath>
 
 #include "estimators/dead_reckoning.h"
 #include "estimators/gaussian_pose.h"
@@ -55,6 +56,24 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   result.estimates.resize(estimators.size());
   for (std::size_t i = 0; i < estimators.size(); ++i) result.estimates[i].name = estimators[i]->name();
 
+  // Goals, and the estimates that steer towards them.
+  std::vector<std::size_t> goal_of_command(scenario.commands.size(), 0);
+  for (std::size_t i = 0; i < scenario.commands.size(); ++i) {
+    if (!scenario.commands[i].go_to) continue;
+    goal_of_command[i] = result.goals.size();
+    GoalResult goal;
+    goal.artifact = scenario.commands[i].go_to->artifact;
+    goal.X_map_goal = scenario.commands[i].go_to->X_map_goal;
+    goal.position_error_m = goal.heading_error_rad = std::nan("");
+    result.goals.push_back(goal);
+  }
+  const PoseSource estimate = [&](const std::string& name) {
+    for (const auto& estimator : estimators) {
+      if (estimator->name() == name) return estimator->pose_map_base();
+    }
+    return controller.odometry();
+  };
+
   const std::int64_t encoder_every = scenario.steps_per_encoder_sample();
   const std::int64_t control_every = scenario.steps_per_control_update();
   const std::int64_t record_every = scenario.steps_per_record();
@@ -68,7 +87,14 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       for (auto& estimator : estimators) estimator->on_encoder(latest_reading);
     }
     if (step % control_every == 0) {
-      script.advance(t_s, controller);
+      if (const auto reached = script.advance(t_s, controller, estimate)) {
+        GoalResult& goal = result.goals[goal_of_command[*reached]];
+        goal.reached = true;
+        goal.reached_at_s = t_s;
+        goal.X_map_truth = robot.X_map_base();
+        goal.position_error_m = goal.X_map_truth.distance_to(goal.X_map_goal);
+        goal.heading_error_rad = std::abs(wrap_angle(goal.X_map_truth.theta_rad - goal.X_map_goal.theta_rad));
+      }
       const WheelSpeedSetpoints setpoints = controller.update(latest_reading);
       robot.set_wheel_speed_targets(setpoints.left_rad_s, setpoints.right_rad_s, static_cast<int>(control_every));
       if (options.keep_wheel_setpoints) result.wheel_setpoints.push_back(setpoints);

@@ -24,11 +24,23 @@ struct EstimateResult {
   TrajectoryMetrics metrics;
 };
 
+// How close a goto command got the robot to its goal, by ground truth.
+struct GoalResult {
+  std::string artifact;
+  Pose2 X_map_goal;
+  bool reached = false;  // the goto's last leg finished before the run ended
+  double reached_at_s = 0.0;
+  Pose2 X_map_truth;     // where the robot really was then
+  double position_error_m = 0.0;   // NaN when not reached
+  double heading_error_rad = 0.0;  // |wrapped|, NaN when not reached
+};
+
 struct RunResult {
   std::string scenario_name;
   std::uint64_t seed = 0;
   Trajectory truth;
   std::vector<EstimateResult> estimates;
+  std::vector<GoalResult> goals;  // one per goto command, in script order
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;  // measured, for the real-time factor only
   std::int64_t physics_steps = 0;

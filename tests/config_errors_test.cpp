@@ -89,6 +89,13 @@ std::vector<BadInput> bad_inputs() {
        "walls[0].to must differ from 'from'"},
       {"unknown_surface", "world.yaml", "surfaces:\n  tile: {friction: 0.9}\nfloor:\n  surface: ice\n", ":4:12:",
        "floor.surface names surface 'ice'"},
+      {"goto_unknown_artifact", "scenario.yaml",
+       scenario_text("").replace(scenario_text("").find("{at: 1.0, move: 0.5}"), 20, "{at: 1.0, goto: {artifact: door_9}}"),
+       ":6:32:", "goto.artifact names 'door_9', which world 'room' does not have"},
+      {"artifact_unknown_kind", "world.yaml", world_text("  - {from: [0, 0], to: [1, 0]}\nartifacts:\n  - {name: w, kind: window, pose: [0, 0, 0]}\n"),
+       ":8:21:", "artifacts[0].kind must be point, wall, corridor, lane, door or junction"},
+      {"artifact_missing_width", "world.yaml", world_text("  - {from: [0, 0], to: [1, 0]}\nartifacts:\n  - {name: c, kind: corridor, pose: [0, 0, 0], length: 3}\n"),
+       ":8:21:", "corridor needs a width > 0"},
       {"unsafe_name", "scenario.yaml", "name: ../../etc\n", ":1:7:", "name must use letters, digits"},
       {"urdf_nan_mass", "robot.urdf",
        driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).replace(

@@ -166,5 +166,28 @@ TEST(CommandScript, AfterPreviousWaitsForTheMotionToFinish) {
   EXPECT_NEAR(robot.turn_rad(), 1.0, 0.003);
 }
 
+TEST(CommandScript, GotoTurnsDrivesAndFacesTheGoalOnTheEstimate) {
+  // A goal at (1, 1) facing −x, steered on the controller's odometry of a
+  // perfect robot: aim (45°), drive √2 m, face (turn to π).
+  ScriptCommand go;
+  go.trigger = ScriptCommand::Trigger::kAtTime;
+  go.go_to = GotoCommand{"p", {}, {1.0, 1.0, M_PI}, ""};
+  CommandScript script({go});
+  KinematicRobot robot;
+  std::optional<std::size_t> reached;
+  const double period = 1.0 / ControllerSettings{}.rate_hz;
+  for (int i = 0; i < 3000 && !reached; ++i) {
+    reached = script.advance(robot.t(), robot.controller());
+    robot.run(period);
+  }
+  ASSERT_TRUE(reached.has_value());
+  EXPECT_EQ(*reached, 0u);
+  EXPECT_TRUE(script.finished());
+  const Pose2 end = robot.controller().odometry();
+  EXPECT_NEAR(end.x_m, 1.0, 0.01);
+  EXPECT_NEAR(end.y_m, 1.0, 0.01);
+  EXPECT_NEAR(std::abs(end.theta_rad), M_PI, 0.005);
+}
+
 }  // namespace
 }  // namespace driftlab

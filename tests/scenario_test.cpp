@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/expectations.h"
+#include "sim/run_folder.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 #include "test_support.h"
@@ -62,7 +63,27 @@ TEST_P(ShippedScenario, PassesItsThresholds) {
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
                          ::testing::Values("quickstart", "corridor_slip", "square_tile", "square_carpet",
-                                           "corridor_long"));
+                                           "corridor_long", "office_goto"));
+
+TEST(OfficeGoto, ReportsHowFarTheRobotEndedFromEachGoal) {
+  const Scenario scenario = load_scenario(source_path("scenarios/office_goto.yaml"));
+  const RunResult result = run_scenario(scenario);
+  ASSERT_EQ(result.goals.size(), 5u);
+  // 1 m in front of door 2 (−2.5, 1, heading 0 along its wall), facing it.
+  EXPECT_NEAR(result.goals[0].X_map_goal.x_m, -2.5, 1e-12);
+  EXPECT_NEAR(result.goals[0].X_map_goal.y_m, 0.0, 1e-12);
+  EXPECT_NEAR(result.goals[0].X_map_goal.theta_rad, M_PI / 2.0, 1e-7);
+  double last_reached = 0.0;
+  for (const GoalResult& goal : result.goals) {
+    EXPECT_TRUE(goal.reached) << goal.artifact;
+    EXPECT_GT(goal.reached_at_s, last_reached);
+    last_reached = goal.reached_at_s;
+    EXPECT_NEAR(goal.position_error_m, goal.X_map_truth.distance_to(goal.X_map_goal), 1e-12);
+  }
+  EXPECT_LT(result.goals[0].position_error_m, 0.1);  // 5.5 m of odometry from the start
+  const std::string json = metrics_json(scenario, result, check_expectations(scenario.expectations, result));
+  EXPECT_NE(json.find("\"artifact\": \"junction_1\""), std::string::npos);
+}
 
 TEST(Quickstart, DrivesThreeLapsOfTheSquare) {
   const RunResult result = run_scenario(load_scenario(source_path("scenarios/quickstart.yaml")));

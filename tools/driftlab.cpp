@@ -56,6 +56,15 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
               result.wall_time_s, result.real_time_factor(),
               static_cast<unsigned long long>(result.trajectory_hash));
   print_table(result);
+  for (const auto& goal : result.goals) {
+    if (goal.reached) {
+      std::printf("goal %-14s reached at %6.1f s: %.3f m and %.3f rad (%.1f°) from it by ground truth\n",
+                  goal.artifact.c_str(), goal.reached_at_s, goal.position_error_m, goal.heading_error_rad,
+                  goal.heading_error_rad * 180.0 / M_PI);
+    } else {
+      std::printf("goal %-14s not reached\n", goal.artifact.c_str());
+    }
+  }
   int failed = 0;
   for (const auto& outcome : outcomes) {
     if (!outcome.passed) {
