@@ -99,7 +99,9 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       robot.set_wheel_speed_targets(setpoints.left_rad_s, setpoints.right_rad_s, static_cast<int>(control_every));
       if (options.keep_wheel_setpoints) result.wheel_setpoints.push_back(setpoints);
     }
-    const bool last = step == total_steps || !robot.upright();
+    // A tipped robot ends the run; looked for at the control rate, off the physics' hot path.
+    const bool tipped = step % control_every == 0 && !robot.upright();
+    const bool last = step == total_steps || tipped;
     if (step % record_every == 0 || last) {
       result.truth.push_back({t_s, robot.X_map_base()});
       for (std::size_t i = 0; i < estimators.size(); ++i) {
@@ -108,7 +110,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       }
     }
     if (last) {
-      result.robot_tipped = !robot.upright();
+      result.robot_tipped = tipped;
       result.sim_time_s = t_s;
       break;
     }
