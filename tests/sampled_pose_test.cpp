@@ -2,6 +2,7 @@
 // the statistical bounds below (stated with their confidence) never flake.
 #include "estimators/sampled_pose.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <vector>
@@ -83,12 +84,16 @@ TEST(SampledPose, AgreesWithTheGaussianWhileTheHeadingSpreadIsSmall) {
     const Eigen::Matrix3d sampled = set.covariance();
     const double heading_sd_deg = std::sqrt(gaussian.covariance(2, 2)) * 180.0 / M_PI;
     ASSERT_LT(heading_sd_deg, 10.0) << path.name;
+    double worst = 0.0;
     for (int axis = 0; axis < 3; ++axis) {
       const double expected = std::sqrt(gaussian.covariance(axis, axis));
       if (expected < 1e-9) continue;  // e.g. no y spread on a pure turn
+      worst = std::max(worst, std::abs(std::sqrt(sampled(axis, axis)) / expected - 1.0));
       EXPECT_NEAR(std::sqrt(sampled(axis, axis)) / expected, 1.0, 0.03)
           << path.name << ", axis " << axis << ", heading sd " << heading_sd_deg << " deg";
     }
+    std::cout << "[ figure ] " << path.name << ": heading sd " << heading_sd_deg
+              << " deg, largest gap between the samples' and Eq 4.19's standard deviations " << worst * 100.0 << " %\n";
   }
 }
 
