@@ -35,3 +35,7 @@ driftlab_test(scenario_test scenario_test.cpp)
 add_dependencies(scenario_test driftlab)
 driftlab_test(consistency_test consistency_test.cpp)
 driftlab_test(world_artifacts_test world_artifacts_test.cpp)
+
+# The dependency rule of DESIGN.md §2, checked on every run.
+add_test(NAME EstimatorsDependOnlyOnEigen
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/estimators_dependencies.cmake)
