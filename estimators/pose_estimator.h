@@ -12,6 +12,10 @@
 #include "estimators/pose2.h"
 
 namespace driftlab {
+class SampleSet;
+}
+
+namespace driftlab {
 
 class PoseEstimator {
  public:
@@ -24,6 +28,8 @@ class PoseEstimator {
   virtual Pose2 pose_map_base() const = 0;
   // Covariance of (x, y, θ) in the map frame, for estimators that keep one.
   virtual std::optional<Eigen::Matrix3d> covariance_map() const { return std::nullopt; }
+  // The sample set of a sampled estimator (for pictures), else nullptr.
+  virtual const SampleSet* sample_set() const { return nullptr; }
 };
 
 }  // namespace driftlab

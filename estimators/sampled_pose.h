@@ -48,7 +48,7 @@ class SampledPoseEstimator final : public PoseEstimator {
   void on_encoder(const EncoderReading& reading) override;
   Pose2 pose_map_base() const override;
   std::optional<Eigen::Matrix3d> covariance_map() const override { return covariance_; }
-  const SampleSet& samples() const { return samples_; }
+  const SampleSet* sample_set() const override { return &samples_; }
 
  private:
   void move_samples();

@@ -26,6 +26,7 @@ robot_errors:
   right_wheel_radius_scale: 0.9995
   wheel_separation_scale: 1.003
 record: {period_s: 0.1}
+snapshots: [{at: end}]   # written to the run folder, rendered off-screen with OSMesa
 
 # Each side: move 3 m, then turn 90° left (1.5707963 rad), each once the previous motion is done.
 commands:

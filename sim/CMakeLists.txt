@@ -4,6 +4,9 @@ find_package(PkgConfig REQUIRED)
 # together with -DBT_USE_DOUBLE_PRECISION.
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 find_package(yaml-cpp REQUIRED)
 find_package(urdfdom REQUIRED)
 
@@ -24,8 +27,11 @@ add_library(driftlab_sim STATIC
   scenario_runner.cpp
   run_folder.cpp
   odometry_calibration.cpp
+  png_writer.cpp
+  text_rasterizer.cpp
+  snapshot_renderer.cpp
 )
 target_include_directories(driftlab_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(driftlab_sim
   PUBLIC driftlab_estimators PkgConfig::BULLET
-  PRIVATE yaml-cpp urdfdom::urdfdom_model PkgConfig::TINYXML)
+  PRIVATE yaml-cpp urdfdom::urdfdom_model PkgConfig::TINYXML PkgConfig::OSMESA PkgConfig::FREETYPE PkgConfig::PNG)

@@ -201,6 +201,7 @@ void write_run_folder(const std::string& directory, const Scenario& scenario, co
       if (!estimate.covariances.empty()) write_file(staging / (estimate.name + ".cov"), covariance_text(estimate));
     }
     write_file(staging / "trajectory.csv", csv_text(result));
+    for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
     fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
     write_file(staging / "metrics.json", metrics_json(scenario, result, outcomes));
     if (fs::exists(target)) fs::remove_all(target);

@@ -312,6 +312,39 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       }
     }
   }
+  const auto snapshots = root.sequence("snapshots");
+  for (std::size_t i = 0; i < snapshots.size(); ++i) {
+    YamlMap entry(snapshots[i], path, "snapshots[" + std::to_string(i) + "]");
+    SnapshotRequest request;
+    if (entry.has("at") == entry.has("every")) entry.fail("at", "exactly one of 'at' (a time in s, or 'end') or 'every' is required");
+    if (entry.has("every")) {
+      request.kind = SnapshotRequest::Kind::kEvery;
+      request.time_s = entry.required_number("every", kPositive);
+    } else if (entry.value("at").IsScalar() && entry.value("at").Scalar() == "end") {
+      request.kind = SnapshotRequest::Kind::kEnd;
+    } else {
+      request.kind = SnapshotRequest::Kind::kAt;
+      request.time_s = entry.required_number("at", {0.0, s.duration_s, false});
+    }
+    entry.finish();
+    s.snapshots.push_back(request);
+  }
+  if (root.has("snapshot")) {
+    YamlMap options = root.map("snapshot");
+    s.snapshot_options.width_px = static_cast<int>(options.integer("width", s.snapshot_options.width_px, 16));
+    s.snapshot_options.height_px = static_cast<int>(options.integer("height", s.snapshot_options.height_px, 16));
+    if (s.snapshot_options.width_px > 8192 || s.snapshot_options.height_px > 8192) options.fail("width", "must be at most 8192");
+    const std::string view = options.string("view", "map");
+    if (view == "map") {
+      s.snapshot_options.view = SnapshotView::kMap;
+    } else if (view == "robot") {
+      s.snapshot_options.view = SnapshotView::kRobot;
+    } else {
+      options.fail("view", "must be 'map' or 'robot', got '" + view + "'");
+    }
+    s.snapshot_options.robot_view_span_m = options.number("robot_view_span_m", s.snapshot_options.robot_view_span_m, kPositive);
+    options.finish();
+  }
   root.finish();
   check_periods(root, s);
   return s;

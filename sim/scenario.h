@@ -18,6 +18,7 @@
 #include "sim/physics_world.h"
 #include "sim/robot_body.h"
 #include "sim/robot_description.h"
+#include "sim/snapshot_renderer.h"
 #include "sim/wheel_encoders.h"
 #include "sim/world_description.h"
 
@@ -46,6 +47,13 @@ struct Expectation {
   SourcePosition where;
 };
 
+// When to take a snapshot: at a time, at the end, or every so often.
+struct SnapshotRequest {
+  enum class Kind { kAt, kEnd, kEvery };
+  Kind kind = Kind::kEnd;
+  double time_s = 0.0;  // kAt: the time; kEvery: the interval
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -64,6 +72,8 @@ struct Scenario {
   std::vector<ScriptCommand> commands;
   std::vector<EstimatorConfig> estimators;
   std::vector<Expectation> expectations;
+  std::vector<SnapshotRequest> snapshots;
+  SnapshotOptions snapshot_options;
 
   // Periods as whole numbers of physics steps (validated on load).
   std::int64_t steps_per_encoder_sample() const;

@@ -1,6 +1,8 @@
 #include "sim/scenario_runner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 
 #include "estimators/dead_reckoning.h"
@@ -9,7 +11,9 @@
 #include "estimators/random_stream.h"
 #include "sim/command_script.h"
 #include "sim/drive_controller.h"
+#include "estimators/sample_set.h"
 #include "sim/physics_world.h"
+#include "sim/png_writer.h"
 #include "sim/robot_body.h"
 #include "sim/wheel_encoders.h"
 
@@ -37,6 +41,66 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scen
   }
   return estimators;
 }
+
+namespace {
+
+// The record steps at which the scenario wants a snapshot.
+std::vector<std::int64_t> snapshot_steps(const Scenario& scenario) {
+  const std::int64_t record_every = scenario.steps_per_record();
+  const std::int64_t total = scenario.total_steps();
+  auto on_record = [&](double t_s) {
+    const auto step = static_cast<std::int64_t>(std::llround(t_s / scenario.physics.step_s));
+    return std::min(total, (step + record_every / 2) / record_every * record_every);
+  };
+  std::vector<std::int64_t> steps;
+  for (const SnapshotRequest& request : scenario.snapshots) {
+    switch (request.kind) {
+      case SnapshotRequest::Kind::kAt: steps.push_back(on_record(request.time_s)); break;
+      case SnapshotRequest::Kind::kEnd: steps.push_back(total); break;
+      case SnapshotRequest::Kind::kEvery:
+        for (double t = request.time_s; t <= scenario.duration_s + 1e-9; t += request.time_s) steps.push_back(on_record(t));
+        break;
+    }
+  }
+  std::sort(steps.begin(), steps.end());
+  steps.erase(std::unique(steps.begin(), steps.end()), steps.end());
+  return steps;
+}
+
+Snapshot take_snapshot(SnapshotRenderer& renderer, const Scenario& scenario, const RunResult& result,
+                       const std::vector<std::unique_ptr<PoseEstimator>>& estimators, double t_s) {
+  const auto start = std::chrono::steady_clock::now();
+  SnapshotScene scene;
+  scene.world = &scenario.world;
+  scene.robot_footprint_base = robot_footprint(scenario.robot);
+  scene.title = scenario.name + " (seed " + std::to_string(scenario.seed) + ")";
+  scene.t_s = t_s;
+  scene.truth = result.truth.back().pose;
+  for (const TimedPose& sample : result.truth) scene.truth_trail.push_back(sample.pose);
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    SnapshotEstimate estimate;
+    estimate.name = estimators[i]->name();
+    estimate.pose = estimators[i]->pose_map_base();
+    estimate.covariance = estimators[i]->covariance_map();
+    if (const SampleSet* samples = estimators[i]->sample_set()) {
+      estimate.samples = samples->poses();
+      estimate.weights = samples->weights();
+    }
+    for (const TimedPose& sample : result.estimates[i].trajectory) estimate.trail.push_back(sample.pose);
+    scene.estimates.push_back(std::move(estimate));
+  }
+  const RgbaImage image = renderer.render(scene, scenario.snapshot_options);
+  Snapshot snapshot;
+  snapshot.t_s = t_s;
+  snapshot.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  snapshot.png = encode_png(image);
+  char name[64];
+  std::snprintf(name, sizeof name, "snapshot_t%06.1f.png", t_s);
+  snapshot.file_name = name;
+  return snapshot;
+}
+
+}  // namespace
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -74,6 +138,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     return controller.odometry();
   };
 
+  // Rendering only when asked: a run without snapshots needs no GL context.
+  const std::vector<std::int64_t> snapshots_at = snapshot_steps(scenario);
+  std::size_t next_snapshot = 0;
+  std::unique_ptr<SnapshotRenderer> renderer;
+
   const std::int64_t encoder_every = scenario.steps_per_encoder_sample();
   const std::int64_t control_every = scenario.steps_per_control_update();
   const std::int64_t record_every = scenario.steps_per_record();
@@ -108,6 +177,13 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
         result.estimates[i].trajectory.push_back({t_s, estimators[i]->pose_map_base()});
         if (const auto covariance = estimators[i]->covariance_map()) result.estimates[i].covariances.push_back(*covariance);
       }
+    }
+    if (next_snapshot < snapshots_at.size() && (step == snapshots_at[next_snapshot] || last)) {
+      if (!renderer) {
+        renderer = std::make_unique<SnapshotRenderer>(scenario.snapshot_options.width_px, scenario.snapshot_options.height_px);
+      }
+      result.snapshots.push_back(take_snapshot(*renderer, scenario, result, estimators, t_s));
+      while (next_snapshot < snapshots_at.size() && snapshots_at[next_snapshot] <= step) ++next_snapshot;
     }
     if (last) {
       result.robot_tipped = tipped;

@@ -35,12 +35,20 @@ struct GoalResult {
   double heading_error_rad = 0.0;  // |wrapped|, NaN when not reached
 };
 
+struct Snapshot {
+  std::string file_name;  // snapshot_t0012.5.png
+  double t_s = 0.0;
+  std::string png;        // the file's bytes
+  double render_ms = 0.0; // wall time of the rendering, PNG encoding aside
+};
+
 struct RunResult {
   std::string scenario_name;
   std::uint64_t seed = 0;
   Trajectory truth;
   std::vector<EstimateResult> estimates;
   std::vector<GoalResult> goals;  // one per goto command, in script order
+  std::vector<Snapshot> snapshots;
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;  // measured, for the real-time factor only
   std::int64_t physics_steps = 0;

@@ -39,3 +39,4 @@ driftlab_test(world_artifacts_test world_artifacts_test.cpp)
 # The dependency rule of DESIGN.md §2, checked on every run.
 add_test(NAME EstimatorsDependOnlyOnEigen
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/estimators_dependencies.cmake)
+driftlab_test(snapshot_test snapshot_test.cpp)

@@ -14,7 +14,8 @@ cd "$here"
 packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
-  libosmesa6-dev libyaml-cpp-dev libgtest-dev libcli11-dev
+  libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
+  libyaml-cpp-dev libgtest-dev libcli11-dev python3-matplotlib
 )
 
 install_packages() {

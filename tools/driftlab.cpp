@@ -78,6 +78,9 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
   }
   std::printf("thresholds: %zu of %zu held\n", outcomes.size() - (failed - (result.robot_tipped ? 1 : 0)),
               outcomes.size());
+  for (const auto& snapshot : result.snapshots) {
+    std::printf("snapshot: %s/%s (rendered in %.0f ms)\n", out_dir.c_str(), snapshot.file_name.c_str(), snapshot.render_ms);
+  }
   std::printf("run folder: %s\n", out_dir.c_str());
   return failed ? kExitThresholdMissed : kExitPassed;
 }

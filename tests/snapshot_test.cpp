@@ -1,0 +1,89 @@
+// Pixels of a tiny known scene: walls where the map says, the robot where
+// its pose projects, a covariance ellipse of the right extent.
+#include "sim/snapshot_renderer.h"
+
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "estimators/gaussian_pose.h"
+#include "sim/png_writer.h"
+
+namespace driftlab {
+namespace {
+
+WorldDescription tiny_world() {
+  WorldDescription world;
+  world.name = "tiny";
+  world.surfaces = {{"tile", 0.9}};
+  world.walls.push_back({{0.0, 0.0}, {10.0, 0.0}, 0.2, 0.5});
+  world.walls.push_back({{0.0, 5.0}, {10.0, 5.0}, 0.2, 0.5});
+  return world;
+}
+
+bool same_colour(Rgba a, Rgba b, int tolerance = 12) {
+  return std::abs(a.r - b.r) <= tolerance && std::abs(a.g - b.g) <= tolerance && std::abs(a.b - b.b) <= tolerance;
+}
+
+class SnapshotTest : public ::testing::Test {
+ protected:
+  WorldDescription world_ = tiny_world();
+  SnapshotRenderer renderer_{400, 240};
+};
+
+TEST_F(SnapshotTest, HasTheRequestedSizeAndDrawsWallsAndRobotWhereTheyProject) {
+  SnapshotScene scene;
+  scene.world = &world_;
+  scene.robot_footprint_base = {{0.2, 0.2}, {-0.2, 0.2}, {-0.2, -0.2}, {0.2, -0.2}};
+  scene.truth = {5.0, 2.5, 0.0};
+  const RgbaImage image = renderer_.render(scene, {});
+  ASSERT_EQ(image.width, 400);
+  ASSERT_EQ(image.height, 240);
+  // The middle of the lower wall.
+  const Eigen::Vector2d wall = renderer_.to_pixel({5.0, 0.0});
+  EXPECT_TRUE(same_colour(image.at(static_cast<int>(wall.x()), static_cast<int>(wall.y())), kWallColour));
+  // The robot's centre: on its heading line (truth colour), 2 px ahead of the centre.
+  const Eigen::Vector2d centre = renderer_.to_pixel({5.0, 2.5});
+  EXPECT_NEAR(centre.x(), 200.0, 1.0);  // the tiny world is centred
+  const Rgba on_heading = image.at(static_cast<int>(std::lround(centre.x())) + 2, static_cast<int>(std::lround(centre.y())));
+  EXPECT_TRUE(same_colour(on_heading, kTruthColour, 60)) << int(on_heading.r) << "," << int(on_heading.g);
+  // Far from everything: the floor.
+  EXPECT_FALSE(same_colour(image.at(20, 200), kWallColour));
+  // And it encodes as a PNG.
+  const std::string png = encode_png(image);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+}
+
+TEST_F(SnapshotTest, AnEllipseSpansItsCovarianceWithinAPixel) {
+  SnapshotScene scene;
+  scene.world = &world_;
+  scene.truth = {1.0, 1.0, 0.0};
+  SnapshotEstimate estimate;
+  estimate.name = "gaussian";
+  estimate.pose = {6.0, 2.5, M_PI / 2.0};  // the arrow points up, off the ellipse's horizontal axis
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  C(0, 0) = 0.25;  // σx = 0.5 m
+  C(1, 1) = 0.04;
+  C(2, 2) = 0.01;
+  estimate.covariance = C;
+  scene.estimates.push_back(estimate);
+  const RgbaImage image = renderer_.render(scene, {});
+  const double semi_major_px = error_ellipse(C.topLeftCorner<2, 2>(), 0.95).semi_major_m * renderer_.pixels_per_metre();
+  const Eigen::Vector2d centre = renderer_.to_pixel({6.0, 2.5});
+  const int row = static_cast<int>(std::lround(centre.y()));
+  // The outermost pixels of the ellipse's colour on its horizontal axis.
+  int left = image.width, right = -1;
+  for (int x = 0; x < image.width; ++x) {
+    if (same_colour(image.at(x, row), estimate_colour(0), 70)) {
+      left = std::min(left, x);
+      right = std::max(right, x);
+    }
+  }
+  ASSERT_LT(left, right);
+  // Measured between pixel centres (pixel x covers [x, x + 1)).
+  EXPECT_NEAR(right + 0.5 - centre.x(), semi_major_px, 1.0);
+  EXPECT_NEAR(centre.x() - (left + 0.5), semi_major_px, 1.0);
+}
+
+}  // namespace
+}  // namespace driftlab
