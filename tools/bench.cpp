@@ -78,17 +78,27 @@ double median(std::vector<double> values) {
 
 int run_bench(const std::string& scenario_path, int repeats) {
   const Scenario scenario = load_scenario(scenario_path);
+  // Snapshot rendering: 21 frames of the scenario at its snapshot size; the
+  // first (which warms up Mesa's shader compiler) is left out.
+  Scenario with_snapshots = scenario;
+  with_snapshots.snapshots = {{SnapshotRequest::Kind::kEvery, scenario.duration_s / 20.0}};
+  std::vector<double> render_ms;
+  for (const Snapshot& snapshot : run_scenario(with_snapshots).snapshots) render_ms.push_back(snapshot.render_ms);
+  if (!render_ms.empty()) render_ms.erase(render_ms.begin());
+  Scenario plain = scenario;
+  plain.snapshots.clear();
+
   RunOptions keep;
   keep.keep_wheel_setpoints = true;
-  const std::vector<WheelSpeedSetpoints> setpoints = run_scenario(scenario, keep).wheel_setpoints;
+  const std::vector<WheelSpeedSetpoints> setpoints = run_scenario(plain, keep).wheel_setpoints;
   std::vector<double> runner_s, bare_s;
   for (int i = 0; i < repeats; ++i) {
-    runner_s.push_back(run_scenario(scenario).wall_time_s);
+    runner_s.push_back(run_scenario(plain).wall_time_s);
     bare_s.push_back(bare_loop_seconds(scenario, setpoints));
   }
   const double runner = median(runner_s), bare = median(bare_s);
   const double steps = static_cast<double>(scenario.total_steps());
-  std::printf("driftlab bench: %s, %.1f s simulated, %.0f steps of %.4f s, median of %d\n",
+  std::printf("driftlab bench: %s, %.1f s simulated, %.0f steps of %.4f s, median of %d (runs without snapshots)\n",
               scenario.name.c_str(), scenario.duration_s, steps, scenario.physics.step_s, repeats);
   std::printf("  %-28s %10s %12s %12s\n", "", "wall s", "steps/s", "x real time");
   std::printf("  %-28s %10.3f %12.0f %12.1f\n", "scenario (full runner)", runner, steps / runner,
@@ -104,6 +114,11 @@ int run_bench(const std::string& scenario_path, int repeats) {
               median(gaussian) / 1e6);
   std::printf("  sampling motion model, Eq 3-4-7:  %6.1f million samples per second (one core)\n",
               median(sampled) / 1e6);
+  if (!render_ms.empty()) {
+    std::printf("  snapshot %dx%d:                 %6.1f ms a frame, PNG encoding aside (median of %zu)\n",
+                scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, median(render_ms),
+                render_ms.size());
+  }
   return 0;
 }
 

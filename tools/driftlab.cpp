@@ -1,8 +1,10 @@
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--out DIR]   run, score, write a run folder
 //   driftlab calibrate ...                         §1.4.6 from measurements or in the simulator
+//   driftlab render SCENARIO --at T [...]          one off-screen snapshot at time T
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed, 2 bad input or usage.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -145,6 +147,43 @@ int calibrate_command(const std::string& scenario_path, int trials, const std::s
   return kExitPassed;
 }
 
+int render_command(const std::string& scenario_path, double at_s, const std::string& size, const std::string& view,
+                   std::string out_file) {
+  driftlab::Scenario scenario = driftlab::load_scenario(scenario_path);
+  if (!(at_s >= 0.0 && at_s <= scenario.duration_s)) {
+    std::fprintf(stderr, "driftlab render: --at must lie in [0, %g] s (the scenario's duration)\n", scenario.duration_s);
+    return kExitBadInput;
+  }
+  if (!size.empty()) {
+    int w = 0, h = 0;
+    char x = 0;
+    std::istringstream parse(size);
+    if (!(parse >> w >> x >> h) || x != 'x' || w < 16 || h < 16 || w > 8192 || h > 8192) {
+      std::fprintf(stderr, "driftlab render: --size must be WxH with 16 to 8192 pixels a side, got '%s'\n", size.c_str());
+      return kExitBadInput;
+    }
+    scenario.snapshot_options.width_px = w;
+    scenario.snapshot_options.height_px = h;
+  }
+  if (view == "robot") {
+    scenario.snapshot_options.view = driftlab::SnapshotView::kRobot;
+  } else if (view != "map") {
+    std::fprintf(stderr, "driftlab render: --view must be map or robot, got '%s'\n", view.c_str());
+    return kExitBadInput;
+  }
+  scenario.duration_s = std::max(at_s, scenario.physics.step_s);
+  scenario.snapshots = {{driftlab::SnapshotRequest::Kind::kEnd, 0.0}};
+  const driftlab::RunResult result = driftlab::run_scenario(scenario);
+  if (out_file.empty()) out_file = scenario.name + "-t" + std::to_string(static_cast<int>(std::lround(at_s))) + ".png";
+  std::ofstream out(out_file, std::ios::binary);
+  out << result.snapshots.at(0).png;
+  out.close();
+  if (!out) throw std::runtime_error(out_file + ": cannot write file");
+  std::printf("%s: %s at t = %.2f s, %dx%d, %s view\n", out_file.c_str(), scenario.name.c_str(), result.sim_time_s,
+              scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, view.c_str());
+  return kExitPassed;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -173,6 +212,15 @@ int main(int argc, char** argv) {
   calibrate->add_option("--turn-pairs", turn_pairs, "File of 'encoder_rad measured_rad' lines");
   calibrate->add_option("--turn-nominal", turn_nominal, "Nominal turn of the turn pairs, rad")->capture_default_str();
 
+  std::string render_scenario, render_size, render_view = "map", render_out;
+  double render_at = 0.0;
+  CLI::App* render = app.add_subcommand("render", "Render one off-screen snapshot of a scenario at a time");
+  render->add_option("scenario", render_scenario, "Scenario YAML file")->required();
+  render->add_option("--at", render_at, "Simulated time of the snapshot, s")->required();
+  render->add_option("--size", render_size, "Image size WxH (default the scenario's, 1024x1024)");
+  render->add_option("--view", render_view, "map, or robot (the seed's LPS view: robot-centred, x up)")->capture_default_str();
+  render->add_option("--out", render_out, "PNG file to write (default <scenario>-t<T>.png)");
+
   std::string bench_scenario = "scenarios/quickstart.yaml";
   int repeats = 5;
   CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
@@ -193,6 +241,7 @@ int main(int argc, char** argv) {
     if (*calibrate) {
       return calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
     }
+    if (*render) return render_command(render_scenario, render_at, render_size, render_view, render_out);
     if (*bench) return driftlab::run_bench(bench_scenario, repeats);
   } catch (const driftlab::ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
