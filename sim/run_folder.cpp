@@ -10,6 +10,8 @@
 
 #include <unistd.h>
 
+#include "sim/world_map.h"
+
 namespace driftlab {
 
 namespace fs = std::filesystem;
@@ -118,6 +120,17 @@ std::string csv_text(const RunResult& result) {
   return text;
 }
 
+// The 2-D map's outline, one segment a row, for plots.
+std::string map_text(const WorldDescription& world) {
+  std::string text = "x1_m,y1_m,x2_m,y2_m\n";
+  char row[128];
+  for (const Segment2& s : build_map(world).segments()) {
+    std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f,%.6f\n", s.from_m.x(), s.from_m.y(), s.to_m.x(), s.to_m.y());
+    text += row;
+  }
+  return text;
+}
+
 }  // namespace
 
 std::string metrics_json(const Scenario& scenario, const RunResult& result,
@@ -201,6 +214,7 @@ void write_run_folder(const std::string& directory, const Scenario& scenario, co
       if (!estimate.covariances.empty()) write_file(staging / (estimate.name + ".cov"), covariance_text(estimate));
     }
     write_file(staging / "trajectory.csv", csv_text(result));
+    write_file(staging / "map.csv", map_text(scenario.world));
     for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
     fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
     write_file(staging / "metrics.json", metrics_json(scenario, result, outcomes));

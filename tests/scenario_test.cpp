@@ -138,6 +138,8 @@ TEST(CommandLine, RunWritesACompleteRunFolderAndExitsZero) {
   EXPECT_NE(metrics.find("\"passed\": true"), std::string::npos);
   EXPECT_NE(metrics.find("\"trajectory_hash\""), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir.path("run/scenario.yaml")));
+  EXPECT_EQ(read_file(dir.path("run/snapshot_t0140.0.png")).substr(1, 3), "PNG");  // quickstart asks for one at the end
+  EXPECT_EQ(read_file(dir.path("run/map.csv")).rfind("x1_m,y1_m,x2_m,y2_m\n", 0), 0u);
 }
 
 TEST(CommandLine, AMissedThresholdExitsOneAndSaysWhich) {
@@ -177,6 +179,33 @@ TEST(CommandLine, ReplacesAnEarlierRunFolderEvenWhenNamedWithATrailingSlash) {
   const CommandResult again = run_driftlab("run " + scenario + " --seed 2 --out " + dir.path("run") + "/");
   ASSERT_EQ(again.exit_code, 0) << again.out;
   EXPECT_NE(read_file(dir.path("run/metrics.json")).find("\"seed\": 2,"), std::string::npos);
+}
+
+TEST(CommandLine, RenderWritesOneSnapshotAndPlotWritesThreePlots) {
+  TempDir dir;
+  const std::string scenario = source_path("scenarios/office_goto.yaml");
+  const CommandResult render =
+      run_driftlab("render " + scenario + " --at 12 --size 320x200 --view robot --out " + dir.path("at12.png"));
+  ASSERT_EQ(render.exit_code, 0) << render.out;
+  const std::string png = read_file(dir.path("at12.png"));
+  ASSERT_GT(png.size(), 24u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  // Width and height, big-endian, in the IHDR chunk.
+  const auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned char>(png[at]) << 24) | (static_cast<unsigned char>(png[at + 1]) << 16) |
+           (static_cast<unsigned char>(png[at + 2]) << 8) | static_cast<unsigned char>(png[at + 3]);
+  };
+  EXPECT_EQ(be32(16), 320u);
+  EXPECT_EQ(be32(20), 200u);
+  EXPECT_EQ(run_driftlab("render " + scenario + " --at 1000").exit_code, 2);
+  EXPECT_EQ(run_driftlab("render " + scenario + " --at 1 --size 10x10000").exit_code, 2);
+
+  ASSERT_EQ(run_driftlab("run " + source_path("scenarios/square_tile.yaml") + " --out " + dir.path("run")).exit_code, 0);
+  const CommandResult plot = run_driftlab("plot " + dir.path("run"));
+  ASSERT_EQ(plot.exit_code, 0) << plot.out;
+  for (const char* name : {"errors.png", "nees.png", "trajectories.png"}) {
+    EXPECT_EQ(read_file(dir.path(std::string("run/") + name)).substr(1, 3), "PNG") << name;
+  }
 }
 
 TEST(CommandLine, RefusesToReplaceAFolderThatIsNotARunFolder) {

@@ -2,6 +2,7 @@
 //   driftlab run SCENARIO [--seed N] [--out DIR]   run, score, write a run folder
 //   driftlab calibrate ...                         §1.4.6 from measurements or in the simulator
 //   driftlab render SCENARIO --at T [...]          one off-screen snapshot at time T
+//   driftlab plot RUN_DIR                          error, NEES and trajectory plots (matplotlib)
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed, 2 bad input or usage.
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include "estimators/calibration.h"
 #include "sim/config_error.h"
@@ -184,6 +186,15 @@ int render_command(const std::string& scenario_path, double at_s, const std::str
   return kExitPassed;
 }
 
+// Runs tools/plot_run.py with Debian's python3 (which has python3-matplotlib).
+int plot_command(const std::string& run_dir) {
+  const std::string script = std::string(DRIFTLAB_SOURCE_DIR) + "/tools/plot_run.py";
+  const char* python = std::ifstream("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  execl(python, python, script.c_str(), run_dir.c_str(), static_cast<char*>(nullptr));
+  std::fprintf(stderr, "driftlab plot: cannot run %s %s\n", python, script.c_str());
+  return kExitBadInput;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -221,6 +232,10 @@ int main(int argc, char** argv) {
   render->add_option("--view", render_view, "map, or robot (the seed's LPS view: robot-centred, x up)")->capture_default_str();
   render->add_option("--out", render_out, "PNG file to write (default <scenario>-t<T>.png)");
 
+  std::string plot_dir;
+  CLI::App* plot = app.add_subcommand("plot", "Plots of a run folder: errors with ±2σ, NEES, trajectories");
+  plot->add_option("run_dir", plot_dir, "Run folder written by driftlab run")->required();
+
   std::string bench_scenario = "scenarios/quickstart.yaml";
   int repeats = 5;
   CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
@@ -241,6 +256,7 @@ int main(int argc, char** argv) {
     if (*calibrate) {
       return calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
     }
+    if (*plot) return plot_command(plot_dir);
     if (*render) return render_command(render_scenario, render_at, render_size, render_view, render_out);
     if (*bench) return driftlab::run_bench(bench_scenario, repeats);
   } catch (const driftlab::ConfigError& e) {
