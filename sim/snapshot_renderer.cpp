@@ -1,6 +1,5 @@
 #include "sim/snapshot_renderer.h"
 
-#define GL_GLEXT_PROTOTYPES
 #include <GL/osmesa.h>
 #include <GL/gl.h>
 
