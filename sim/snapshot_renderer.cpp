@@ -78,7 +78,10 @@ SnapshotRenderer::SnapshotRenderer(int width_px, int height_px)
 }
 
 SnapshotRenderer::~SnapshotRenderer() {
-  if (context_ && context_->gl) OSMesaDestroyContext(context_->gl);
+  if (context_ && context_->gl) {
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // releases the framebuffer bound to our buffer
+    OSMesaDestroyContext(context_->gl);
+  }
 }
 
 Eigen::Vector2d SnapshotRenderer::to_pixel(const Eigen::Vector2d& p_map) const {
