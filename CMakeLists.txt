@@ -12,6 +12,14 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 
 option(DRIFTLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+# AddressSanitizer and UndefinedBehaviorSanitizer for everything built here.
+# ctest then runs with tests/lsan.supp, which silences the allocations Mesa's
+# OSMesa driver keeps for the life of the process.
+option(DRIFTLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+if(DRIFTLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Modules in dependency order: estimators (Eigen only) <- sim <- tools.
 add_subdirectory(estimators)
