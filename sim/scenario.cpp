@@ -320,6 +320,12 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     if (entry.has("every")) {
       request.kind = SnapshotRequest::Kind::kEvery;
       request.time_s = entry.required_number("every", kPositive);
+      // Each frame stays in memory until the run folder is written.
+      constexpr double kMostFrames = 1000.0;
+      if (s.duration_s / request.time_s > kMostFrames) {
+        entry.fail("every", "would take " + std::to_string(static_cast<long long>(s.duration_s / request.time_s)) +
+                                " snapshots; at most 1000 per run");
+      }
     } else if (entry.value("at").IsScalar() && entry.value("at").Scalar() == "end") {
       request.kind = SnapshotRequest::Kind::kEnd;
     } else {

@@ -96,6 +96,8 @@ std::vector<BadInput> bad_inputs() {
        ":8:21:", "artifacts[0].kind must be point, wall, corridor, lane, door or junction"},
       {"artifact_missing_width", "world.yaml", world_text("  - {from: [0, 0], to: [1, 0]}\nartifacts:\n  - {name: c, kind: corridor, pose: [0, 0, 0], length: 3}\n"),
        ":8:21:", "corridor needs a width > 0"},
+      {"too_many_snapshots", "scenario.yaml", scenario_text("snapshots: [{every: 0.001}]\n"), ":9:21:",
+       "snapshots[0].every would take 5000 snapshots; at most 1000 per run"},
       {"unsafe_name", "scenario.yaml", "name: ../../etc\n", ":1:7:", "name must use letters, digits"},
       {"urdf_nan_mass", "robot.urdf",
        driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).replace(
