@@ -8,6 +8,7 @@ add_library(driftlab_estimators STATIC
   artifact.cpp
   local_perceptual_space.cpp
   map2d.cpp
+  map_ray_caster.cpp
   trajectory.cpp
   diff_drive_geometry.cpp
   wheel_odometry.cpp

@@ -7,6 +7,9 @@
 #include <vector>
 
 #include "estimators/gaussian_pose.h"
+#include "estimators/map_ray_caster.h"
+#include "estimators/random_stream.h"
+#include "sim/world_map.h"
 #include "estimators/sampled_pose.h"
 #include "sim/physics_world.h"
 #include "sim/robot_body.h"
@@ -68,6 +71,32 @@ double sampled_motions_per_second() {
   return static_cast<double>(moves) * static_cast<double>(samples.size()) / seconds;
 }
 
+// Rays per second through the world's 2-D map: random origins in the map's
+// bounds, random directions, 8 m range; by the grid walk or by every segment.
+double rays_per_second(const WorldDescription& world, bool grid) {
+  const Map2D map = build_map(world);
+  const MapRayCaster caster(map);
+  Eigen::Vector2d lo(0, 0), hi(0, 0);
+  for (const Segment2& s : map.segments()) {
+    lo = lo.cwiseMin(s.from_m).cwiseMin(s.to_m);
+    hi = hi.cwiseMax(s.from_m).cwiseMax(s.to_m);
+  }
+  RandomStream random(1, "bench_rays");
+  std::vector<std::pair<Eigen::Vector2d, double>> rays(grid ? 2'000'000 : 200'000);
+  for (auto& ray : rays) {
+    ray.first = lo + Eigen::Vector2d(random.uniform01() * (hi - lo).x(), random.uniform01() * (hi - lo).y());
+    ray.second = 2.0 * M_PI * random.uniform01();
+  }
+  double checksum = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (const auto& [origin, angle] : rays) {
+    checksum += (grid ? caster.cast(origin, angle, 8.0) : caster.cast_every_segment(origin, angle, 8.0)).distance_m;
+  }
+  const double seconds = seconds_since(start);
+  if (!std::isfinite(checksum)) std::printf("(non-finite distance)\n");
+  return static_cast<double>(rays.size()) / seconds;
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -114,6 +143,9 @@ int run_bench(const std::string& scenario_path, int repeats) {
               median(gaussian) / 1e6);
   std::printf("  sampling motion model, Eq 3-4-7:  %6.1f million samples per second (one core)\n",
               median(sampled) / 1e6);
+  std::printf("  ray casting in '%s' (%zu segments): grid walk %.1f, every segment %.2f million rays per second\n",
+              scenario.world.name.c_str(), build_map(scenario.world).segments().size(),
+              rays_per_second(scenario.world, true) / 1e6, rays_per_second(scenario.world, false) / 1e6);
   if (!render_ms.empty()) {
     std::printf("  snapshot %dx%d:                 %6.1f ms a frame, PNG encoding aside (median of %zu)\n",
                 scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, median(render_ms),
