@@ -9,6 +9,7 @@ add_library(driftlab_estimators STATIC
   local_perceptual_space.cpp
   map2d.cpp
   map_ray_caster.cpp
+  sonar_model.cpp
   trajectory.cpp
   diff_drive_geometry.cpp
   wheel_odometry.cpp

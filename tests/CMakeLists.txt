@@ -25,7 +25,8 @@ driftlab_test(estimators_test
   inverse_cdf_table_test.cpp
   sampled_pose_test.cpp
   frame_change_test.cpp
-  local_perceptual_space_test.cpp)
+  local_perceptual_space_test.cpp
+  sonar_model_test.cpp)
 
 driftlab_test(physics_test physics_test.cpp)
 driftlab_test(robot_description_test robot_description_test.cpp)

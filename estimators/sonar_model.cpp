@@ -1,0 +1,89 @@
+#include "estimators/sonar_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "estimators/statistics.h"
+
+namespace driftlab {
+
+std::string SonarModelParameters::validate() const {
+  const std::pair<const char*, double> positive[] = {{"max_range_m", max_range_m},
+                                                     {"range_sigma_m", range_sigma_m},
+                                                     {"reflection_limit_rad", reflection_limit_rad}};
+  for (const auto& [name, value] : positive) {
+    if (!(std::isfinite(value) && value > 0.0)) return std::string(name) + " must be a finite number > 0";
+  }
+  const std::pair<const char*, double> non_negative[] = {{"false_positive_rate_per_m", false_positive_rate_per_m},
+                                                         {"multi_reflection_rate_per_m", multi_reflection_rate_per_m}};
+  for (const auto& [name, value] : non_negative) {
+    if (!(std::isfinite(value) && value >= 0.0)) return std::string(name) + " must be a finite number >= 0";
+  }
+  if (!std::isfinite(beta_at_zero) || !std::isfinite(beta_slope_per_m)) return "beta_at_zero and beta_slope_per_m must be finite";
+  if (!(uniform_weight >= 0.0 && uniform_weight <= 1.0)) return "uniform_weight must lie in [0, 1]";
+  return {};
+}
+
+double SonarModelParameters::beta(double d_m) const {
+  return std::clamp(beta_at_zero + beta_slope_per_m * d_m, 0.0, 1.0);
+}
+
+SonarModel::SonarModel(const SonarModelParameters& parameters) : p_(parameters) {
+  const std::string problem = p_.validate();
+  if (!problem.empty()) throw std::invalid_argument("sonar model: " + problem);
+}
+
+double SonarModel::echo_cdf(double s, double d) const {
+  // β(d)·P(0 ≤ echo ≤ s) for an echo ~ N(d, σ²); its mass below 0 never arrives.
+  const double sigma = p_.range_sigma_m;
+  return p_.beta(d) * std::max(0.0, normal_cdf((s - d) / sigma) - normal_cdf(-d / sigma));
+}
+
+double SonarModel::on_axis_survival(double s, double d) const {
+  return std::exp(-p_.false_positive_rate_per_m * std::min(s, d)) * (1.0 - echo_cdf(s, d));
+}
+
+double SonarModel::on_axis_density(double s, double d) const {
+  const double sigma = p_.range_sigma_m;
+  const double echo = p_.beta(d) * std::exp(-0.5 * (s - d) * (s - d) / (sigma * sigma)) / (std::sqrt(2.0 * M_PI) * sigma);
+  if (s < d) {
+    const double no_false_yet = std::exp(-p_.false_positive_rate_per_m * s);
+    return p_.false_positive_rate_per_m * no_false_yet * (1.0 - echo_cdf(s, d)) + echo * no_false_yet;
+  }
+  return echo * std::exp(-p_.false_positive_rate_per_m * d);  // Eq 5-10, second line
+}
+
+double SonarModel::off_axis_survival(double s, double d) const {
+  if (s < d) return std::exp(-p_.false_positive_rate_per_m * s);
+  return std::exp(-p_.false_positive_rate_per_m * d - p_.multi_reflection_rate_per_m * (s - d));
+}
+
+double SonarModel::off_axis_density(double s, double d) const {
+  if (s < d) return p_.false_positive_rate_per_m * std::exp(-p_.false_positive_rate_per_m * s);
+  return p_.multi_reflection_rate_per_m * off_axis_survival(s, d);
+}
+
+double SonarModel::off_axis_share(double incidence_rad) const {
+  return std::min(1.0, std::abs(incidence_rad) / p_.reflection_limit_rad);
+}
+
+double SonarModel::density(double s_m, double d_m, double incidence_rad) const {
+  if (!(s_m >= 0.0 && s_m < p_.max_range_m)) return 0.0;
+  const double w = off_axis_share(incidence_rad);
+  const double model = (1.0 - w) * on_axis_density(s_m, d_m) + w * off_axis_density(s_m, d_m);
+  return (1.0 - p_.uniform_weight) * model + p_.uniform_weight / p_.max_range_m;
+}
+
+double SonarModel::max_range_mass(double d_m, double incidence_rad) const {
+  const double m = p_.max_range_m;
+  const double w = off_axis_share(incidence_rad);
+  const double model = (1.0 - w) * on_axis_survival(m, d_m) + w * off_axis_survival(m, d_m);
+  return (1.0 - p_.uniform_weight) * model;
+}
+
+double SonarModel::likelihood(double s_m, double d_m, double incidence_rad) const {
+  return s_m >= p_.max_range_m ? max_range_mass(d_m, incidence_rad) : density(s_m, d_m, incidence_rad);
+}
+
+}  // namespace driftlab

@@ -1,0 +1,62 @@
+// The sonar sensor model of §5.4: p(s | d, φ), the probability of a reading s
+// from a transducer whose nearest surface along the beam is at distance d and
+// incidence φ, with a probability mass at the maximum range m (no echo).
+//
+// Built, as the seed describes, from competing Poisson processes, but written
+// through the survival function S(s) = P(no return before s) so that every
+// piece is non-negative and the density plus the max-range mass S(m) is one:
+//  - on-axis (φ = 0, Eq 5-10): false positives at rate λF before d; the true
+//    echo with probability β(d), normal around d. For s < d the false
+//    positive's density carries the factor 1 − G(s) (no true echo yet), which
+//    Eq 5-10's first line leaves out; for d ≤ s < m it is Eq 5-10's
+//    β(d)·N(s)·P(NHI > d) exactly. G(s) = β(d)·∫₀ˢ N.
+//  - off-axis (|φ| ≥ the reflection limit, Eq 5-11): false positives before d,
+//    then a multi-reflection at rate λR counted from d: λR·e^{−λR(s−d)}·P(NHI > d)
+//    (the seed writes e^{−λR·s}, which would not integrate to the mass it leaves).
+//  - in between, a linear blend by |φ|/limit (§5.4.3), and a uniform
+//    no-information share mixed in against over-confidence (§5.4.3).
+#pragma once
+
+#include <string>
+
+namespace driftlab {
+
+struct SonarModelParameters {
+  double max_range_m = 5.0;                  // m: the reading when no echo returns
+  double range_sigma_m = 0.03;               // σ of the direct echo
+  double false_positive_rate_per_m = 0.05;   // λF
+  double multi_reflection_rate_per_m = 0.5;  // λR
+  double beta_at_zero = 0.95;                // β(d) = clamp(β0 + β1·d, 0, 1): the direct
+  double beta_slope_per_m = -0.05;           //   echo's chance of being detected
+  double reflection_limit_rad = 0.2617993877991494;  // 15°: beyond it, no direct echo
+  double uniform_weight = 0.05;              // share of the no-information model
+
+  // Empty when valid, else a message naming the first bad field.
+  std::string validate() const;
+  double beta(double d_m) const;
+};
+
+class SonarModel {
+ public:
+  explicit SonarModel(const SonarModelParameters& parameters);
+
+  // Density (1/m) of a reading s in [0, m); zero outside it.
+  double density(double s_m, double d_m, double incidence_rad) const;
+  // Probability of the max-range reading.
+  double max_range_mass(double d_m, double incidence_rad) const;
+  // What a filter multiplies in: the density for s < m, the mass for s ≥ m.
+  double likelihood(double s_m, double d_m, double incidence_rad) const;
+  const SonarModelParameters& parameters() const { return p_; }
+
+ private:
+  double on_axis_density(double s, double d) const;
+  double on_axis_survival(double s, double d) const;
+  double off_axis_density(double s, double d) const;
+  double off_axis_survival(double s, double d) const;
+  double off_axis_share(double incidence_rad) const;
+  double echo_cdf(double s, double d) const;  // G(s)
+
+  SonarModelParameters p_;
+};
+
+}  // namespace driftlab
