@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "estimators/statistics.h"
@@ -80,6 +81,25 @@ double SonarModel::max_range_mass(double d_m, double incidence_rad) const {
   const double w = off_axis_share(incidence_rad);
   const double model = (1.0 - w) * on_axis_survival(m, d_m) + w * off_axis_survival(m, d_m);
   return (1.0 - p_.uniform_weight) * model;
+}
+
+double SonarModel::sample(double d_m, double incidence_rad, RandomStream& random) const {
+  const double m = p_.max_range_m;
+  if (random.uniform01() < p_.uniform_weight) return m * random.uniform01();
+  const auto exponential = [&](double rate) {
+    return rate > 0.0 ? -std::log(1.0 - random.uniform01()) / rate : std::numeric_limits<double>::infinity();
+  };
+  double first = exponential(p_.false_positive_rate_per_m);
+  if (first >= d_m) first = std::numeric_limits<double>::infinity();  // no false positives past the target
+  double echo = std::numeric_limits<double>::infinity();
+  if (random.uniform01() < off_axis_share(incidence_rad)) {
+    echo = d_m + exponential(p_.multi_reflection_rate_per_m);
+  } else if (random.uniform01() < p_.beta(d_m)) {
+    echo = random.normal(d_m, p_.range_sigma_m);
+    if (echo < 0.0) echo = std::numeric_limits<double>::infinity();  // G counts only echoes at s >= 0
+  }
+  const double reading = std::min(first, echo);
+  return reading < m ? reading : m;
 }
 
 double SonarModel::likelihood(double s_m, double d_m, double incidence_rad) const {

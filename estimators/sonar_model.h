@@ -19,6 +19,8 @@
 
 #include <string>
 
+#include "estimators/random_stream.h"
+
 namespace driftlab {
 
 struct SonarModelParameters {
@@ -46,6 +48,11 @@ class SonarModel {
   double max_range_mass(double d_m, double incidence_rad) const;
   // What a filter multiplies in: the density for s < m, the mass for s ≥ m.
   double likelihood(double s_m, double d_m, double incidence_rad) const;
+  // A reading drawn from the model by its generative story: the uniform
+  // share, else the first of a false positive (Exp(λF), before d) and the
+  // echo (direct: N(d, σ²) with probability β(d); multi-reflection: d +
+  // Exp(λR)), the max range m when neither comes before m.
+  double sample(double d_m, double incidence_rad, RandomStream& random) const;
   const SonarModelParameters& parameters() const { return p_; }
 
  private:

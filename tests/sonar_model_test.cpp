@@ -1,7 +1,10 @@
 #include "estimators/sonar_model.h"
+#include "estimators/statistics.h"
 
 #include <cmath>
 #include <iostream>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -65,6 +68,51 @@ TEST(SonarModel, OnAxisPeaksAtTheTargetAndOffAxisDoesNot) {
   // A target beyond the range: mostly the max-range reading.
   EXPECT_GT(model.likelihood(5.0, 6.0, 0.0), 0.7);
   EXPECT_EQ(model.density(5.0, 2.0, 0.0), 0.0);  // s = m is the mass, not the density
+}
+
+TEST(SonarModel, ItsSamplerMatchesItsDensity) {
+  // 40,000 draws at each of six (d, φ) settings, on axis, blended and off
+  // axis, binned in 25 cm (and the max-range reading on its own); Pearson's
+  // χ² against the density's bin masses stays below the 1% critical value
+  // for its degrees of freedom (bins with expected counts under 5 merged).
+  const SonarModel model(SonarModelParameters{});
+  const double m = model.parameters().max_range_m;
+  for (const auto& [d, phi_deg] : std::vector<std::pair<double, double>>{{1.0, 0.0}, {2.5, 0.0}, {4.0, 3.0},
+                                                                       {2.0, 8.0}, {1.5, 25.0}, {3.0, 60.0}}) {
+    const double phi = phi_deg * M_PI / 180.0;
+    RandomStream random(17, "sonar_sampler");
+    const int n = 40000, bins = 20;
+    std::vector<double> counts(bins + 1, 0.0), expected(bins + 1, 0.0);
+    for (int i = 0; i < n; ++i) {
+      const double s = model.sample(d, phi, random);
+      counts[s >= m ? bins : std::min(bins - 1, static_cast<int>(s / (m / bins)))] += 1.0;
+    }
+    for (int b = 0; b < bins; ++b) {
+      // The bin's mass, split at d where the density may jump.
+      const double lo = b * m / bins, hi = (b + 1) * m / bins;
+      double mass = 0.0;
+      for (const auto& [a, z] : {std::pair<double, double>{lo, std::min(hi, std::max(lo, d))},
+                                 std::pair<double, double>{std::max(lo, std::min(hi, d)), hi}}) {
+        if (z > a) mass += simpson(model, d, phi, a, z, 2000);
+      }
+      expected[b] = n * mass;
+    }
+    expected[bins] = n * model.max_range_mass(d, phi);
+    double chi2 = 0.0, pooled_count = 0.0, pooled_expected = 0.0;
+    int cells = 0;
+    for (int b = 0; b <= bins; ++b) {
+      pooled_count += counts[b];
+      pooled_expected += expected[b];
+      if (pooled_expected < 5.0 && b < bins) continue;
+      chi2 += (pooled_count - pooled_expected) * (pooled_count - pooled_expected) / pooled_expected;
+      pooled_count = pooled_expected = 0.0;
+      ++cells;
+    }
+    const double critical = chi_square_quantile(0.99, cells - 1);
+    std::cout << "[ figure ] sonar sampler at d " << d << " m, phi " << phi_deg << " deg: chi2 " << chi2 << " over "
+              << cells - 1 << " dof (1% critical " << critical << ")\n";
+    EXPECT_LT(chi2, critical) << "d " << d << ", phi " << phi_deg;
+  }
 }
 
 TEST(SonarModel, RejectsParametersThatMakeNoDistribution) {
