@@ -10,6 +10,7 @@ add_library(driftlab_estimators STATIC
   map2d.cpp
   map_ray_caster.cpp
   sonar_model.cpp
+  sonar_beam.cpp
   trajectory.cpp
   diff_drive_geometry.cpp
   wheel_odometry.cpp

@@ -10,6 +10,7 @@
 
 #include "estimators/encoder_reading.h"
 #include "estimators/pose2.h"
+#include "estimators/sonar_reading.h"
 
 namespace driftlab {
 class SampleSet;
@@ -24,6 +25,8 @@ class PoseEstimator {
   virtual const std::string& name() const = 0;
   // Called for every encoder sample, in time order.
   virtual void on_encoder(const EncoderReading& reading) = 0;
+  // Called for every sonar reading, in time order, when the robot's sonars run.
+  virtual void on_sonar(const SonarReading& /*reading*/) {}
   // Current estimate of X_map_base.
   virtual Pose2 pose_map_base() const = 0;
   // Covariance of (x, y, θ) in the map frame, for estimators that keep one.

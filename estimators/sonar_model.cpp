@@ -83,23 +83,34 @@ double SonarModel::max_range_mass(double d_m, double incidence_rad) const {
   return (1.0 - p_.uniform_weight) * model;
 }
 
-double SonarModel::sample(double d_m, double incidence_rad, RandomStream& random) const {
+double SonarModel::sample(double d_m, double incidence_rad, RandomStream& random, SonarReturnKind* kind) const {
+  SonarReturnKind unused;
+  if (!kind) kind = &unused;
   const double m = p_.max_range_m;
-  if (random.uniform01() < p_.uniform_weight) return m * random.uniform01();
-  const auto exponential = [&](double rate) {
-    return rate > 0.0 ? -std::log(1.0 - random.uniform01()) / rate : std::numeric_limits<double>::infinity();
-  };
-  double first = exponential(p_.false_positive_rate_per_m);
-  if (first >= d_m) first = std::numeric_limits<double>::infinity();  // no false positives past the target
-  double echo = std::numeric_limits<double>::infinity();
+  if (random.uniform01() < p_.uniform_weight) {
+    *kind = SonarReturnKind::kUniform;
+    return m * random.uniform01();
+  }
+  const double never = std::numeric_limits<double>::infinity();
+  const auto exponential = [&](double rate) { return rate > 0.0 ? -std::log(1.0 - random.uniform01()) / rate : never; };
+  double false_positive = exponential(p_.false_positive_rate_per_m);
+  if (false_positive >= d_m) false_positive = never;  // no false positives past the target
+  double echo = never;
+  SonarReturnKind echo_kind = SonarReturnKind::kDirect;
   if (random.uniform01() < off_axis_share(incidence_rad)) {
     echo = d_m + exponential(p_.multi_reflection_rate_per_m);
+    echo_kind = SonarReturnKind::kMultiReflection;
   } else if (random.uniform01() < p_.beta(d_m)) {
     echo = random.normal(d_m, p_.range_sigma_m);
-    if (echo < 0.0) echo = std::numeric_limits<double>::infinity();  // G counts only echoes at s >= 0
+    if (echo < 0.0) echo = never;  // G counts only echoes at s >= 0
   }
-  const double reading = std::min(first, echo);
-  return reading < m ? reading : m;
+  const double reading = std::min(false_positive, echo);
+  if (reading >= m) {
+    *kind = SonarReturnKind::kMaxRange;
+    return m;
+  }
+  *kind = false_positive <= echo ? SonarReturnKind::kFalsePositive : echo_kind;
+  return reading;
 }
 
 double SonarModel::likelihood(double s_m, double d_m, double incidence_rad) const {

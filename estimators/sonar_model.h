@@ -38,6 +38,9 @@ struct SonarModelParameters {
   double beta(double d_m) const;
 };
 
+// Which part of the model produced a sampled reading.
+enum class SonarReturnKind { kUniform, kFalsePositive, kDirect, kMultiReflection, kMaxRange };
+
 class SonarModel {
  public:
   explicit SonarModel(const SonarModelParameters& parameters);
@@ -52,7 +55,7 @@ class SonarModel {
   // share, else the first of a false positive (Exp(λF), before d) and the
   // echo (direct: N(d, σ²) with probability β(d); multi-reflection: d +
   // Exp(λR)), the max range m when neither comes before m.
-  double sample(double d_m, double incidence_rad, RandomStream& random) const;
+  double sample(double d_m, double incidence_rad, RandomStream& random, SonarReturnKind* kind = nullptr) const;
   const SonarModelParameters& parameters() const { return p_; }
 
  private:

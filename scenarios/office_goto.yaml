@@ -13,6 +13,7 @@ seed: 1
 duration_s: 110.0
 start: {x: -8.0, y: 0.0, theta: 0.0}
 controller: {max_speed_m_s: 0.4, accel_m_s2: 0.5, max_rot_speed_rad_s: 1.0, rot_accel_rad_s2: 2.0}
+sonar: {enabled: true}   # the 16-transducer ring, one firing each 40 ms (readings in sonar.csv)
 encoders:
   wheel_noise_m2_per_m: 2.0e-6
 

@@ -27,6 +27,7 @@ add_library(driftlab_sim STATIC
   scenario_runner.cpp
   run_folder.cpp
   odometry_calibration.cpp
+  sonar_ring.cpp
   png_writer.cpp
   text_rasterizer.cpp
   snapshot_renderer.cpp

@@ -120,6 +120,29 @@ std::string csv_text(const RunResult& result) {
   return text;
 }
 
+const char* kind_name(SonarReturnKind kind) {
+  switch (kind) {
+    case SonarReturnKind::kUniform: return "uniform";
+    case SonarReturnKind::kFalsePositive: return "false_positive";
+    case SonarReturnKind::kDirect: return "direct";
+    case SonarReturnKind::kMultiReflection: return "multi_reflection";
+    case SonarReturnKind::kMaxRange: return "max_range";
+  }
+  return "";
+}
+
+std::string sonar_text(const RunResult& result) {
+  std::string text = "t_s,transducer,range_m,max_range,kind,sonar_x_m,sonar_y_m,sonar_theta_rad\n";
+  char row[192];
+  for (const SonarRecord& r : result.sonar) {
+    std::snprintf(row, sizeof row, "%.6f,%d,%.6f,%d,%s,%.6f,%.6f,%.6f\n", r.reading.t_s, r.reading.transducer,
+                  r.reading.range_m, r.reading.max_range ? 1 : 0, kind_name(r.kind), r.X_map_sonar.x_m,
+                  r.X_map_sonar.y_m, r.X_map_sonar.theta_rad);
+    text += row;
+  }
+  return text;
+}
+
 // The 2-D map's outline, one segment a row, for plots.
 std::string map_text(const WorldDescription& world) {
   std::string text = "x1_m,y1_m,x2_m,y2_m\n";
@@ -215,6 +238,7 @@ void write_run_folder(const std::string& directory, const Scenario& scenario, co
     }
     write_file(staging / "trajectory.csv", csv_text(result));
     write_file(staging / "map.csv", map_text(scenario.world));
+    if (!result.sonar.empty()) write_file(staging / "sonar.csv", sonar_text(result));
     for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
     fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
     write_file(staging / "metrics.json", metrics_json(scenario, result, outcomes));

@@ -188,6 +188,7 @@ const std::vector<std::string>& goal_metric_names() {
 std::int64_t Scenario::steps_per_encoder_sample() const { return whole_steps(encoder_period_s, physics.step_s); }
 std::int64_t Scenario::steps_per_control_update() const { return whole_steps(1.0 / controller.rate_hz, physics.step_s); }
 std::int64_t Scenario::steps_per_record() const { return whole_steps(record_period_s, physics.step_s); }
+std::int64_t Scenario::steps_per_sonar_slot() const { return whole_steps(sonar.slot_s, physics.step_s); }
 std::int64_t Scenario::total_steps() const { return whole_steps(duration_s, physics.step_s); }
 
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override) {
@@ -311,6 +312,25 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
         s.expectations.push_back(expectation);
       }
     }
+  }
+  if (root.has("sonar")) {
+    YamlMap sonar = root.map("sonar");
+    SonarSettings& so = s.sonar;
+    so.enabled = sonar.boolean("enabled", true);
+    so.slot_s = sonar.number("slot_s", so.slot_s, kPositive);
+    if (!is_whole_multiple(so.slot_s, s.physics.step_s)) sonar.fail("slot_s", "must be a whole multiple of physics.step_s");
+    so.cone_half_angle_rad = sonar.number("cone_half_angle_rad", so.cone_half_angle_rad, {0.0, M_PI / 2.0, false});
+    so.rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so.rays_per_cone, 1));
+    SonarModelParameters& m = so.model;
+    m.max_range_m = sonar.number("max_range_m", m.max_range_m, kPositive);
+    m.range_sigma_m = sonar.number("range_sigma_m", m.range_sigma_m, kPositive);
+    m.false_positive_rate_per_m = sonar.number("false_positive_rate_per_m", m.false_positive_rate_per_m, kNonNegative);
+    m.multi_reflection_rate_per_m = sonar.number("multi_reflection_rate_per_m", m.multi_reflection_rate_per_m, kNonNegative);
+    m.beta_at_zero = sonar.number("beta_at_zero", m.beta_at_zero, {0.0, 1.0, false});
+    m.beta_slope_per_m = sonar.number("beta_slope_per_m", m.beta_slope_per_m);
+    m.reflection_limit_rad = sonar.number("reflection_limit_rad", m.reflection_limit_rad, {0.0, M_PI / 2.0, true});
+    sonar.finish();
+    if (s.robot.sonars.empty()) root.fail("sonar", "needs a robot whose URDF names sonar transducers");
   }
   const auto snapshots = root.sequence("snapshots");
   for (std::size_t i = 0; i < snapshots.size(); ++i) {

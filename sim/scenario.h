@@ -19,6 +19,7 @@
 #include "sim/robot_body.h"
 #include "sim/robot_description.h"
 #include "sim/snapshot_renderer.h"
+#include "sim/sonar_ring.h"
 #include "sim/wheel_encoders.h"
 #include "sim/world_description.h"
 
@@ -72,6 +73,7 @@ struct Scenario {
   std::vector<ScriptCommand> commands;
   std::vector<EstimatorConfig> estimators;
   std::vector<Expectation> expectations;
+  SonarSettings sonar;
   std::vector<SnapshotRequest> snapshots;
   SnapshotOptions snapshot_options;
 
@@ -79,6 +81,7 @@ struct Scenario {
   std::int64_t steps_per_encoder_sample() const;
   std::int64_t steps_per_control_update() const;
   std::int64_t steps_per_record() const;
+  std::int64_t steps_per_sonar_slot() const;
   std::int64_t total_steps() const;
 };
 

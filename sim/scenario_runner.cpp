@@ -77,6 +77,12 @@ Snapshot take_snapshot(SnapshotRenderer& renderer, const Scenario& scenario, con
   scene.t_s = t_s;
   scene.truth = result.truth.back().pose;
   for (const TimedPose& sample : result.truth) scene.truth_trail.push_back(sample.pose);
+  // The most recent reading of each transducer, as cones.
+  const std::size_t ring = scenario.robot.sonars.size();
+  for (std::size_t k = result.sonar.size() > ring ? result.sonar.size() - ring : 0; k < result.sonar.size(); ++k) {
+    const SonarRecord& r = result.sonar[k];
+    scene.sonar.push_back({r.X_map_sonar, r.reading.range_m, r.kind, scenario.sonar.cone_half_angle_rad});
+  }
   for (std::size_t i = 0; i < estimators.size(); ++i) {
     SnapshotEstimate estimate;
     estimate.name = estimators[i]->name();
@@ -142,6 +148,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const std::vector<std::int64_t> snapshots_at = snapshot_steps(scenario);
   std::size_t next_snapshot = 0;
   std::unique_ptr<SnapshotRenderer> renderer;
+  std::unique_ptr<SonarRing> sonar;
+  if (scenario.sonar.enabled) {
+    sonar = std::make_unique<SonarRing>(physics, scenario.robot, scenario.sonar, RandomStream(scenario.seed, "sonar"));
+  }
+  const std::int64_t sonar_every = scenario.steps_per_sonar_slot();
 
   const std::int64_t encoder_every = scenario.steps_per_encoder_sample();
   const std::int64_t control_every = scenario.steps_per_control_update();
@@ -154,6 +165,17 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     if (step % encoder_every == 0) {
       latest_reading = encoders.sample(t_s, robot.left_wheel_angle_rad(), robot.right_wheel_angle_rad());
       for (auto& estimator : estimators) estimator->on_encoder(latest_reading);
+    }
+    if (sonar && step % sonar_every == 0) {
+      const Eigen::Isometry3d X_map_base = robot.X_map_base_3d();
+      SonarRecord record;
+      record.reading = sonar->fire(t_s, X_map_base, &record.kind);
+      const Eigen::Isometry3d X_map_sonar =
+          X_map_base * scenario.robot.sonars[static_cast<std::size_t>(record.reading.transducer)].X_base_sonar;
+      record.X_map_sonar = {X_map_sonar.translation().x(), X_map_sonar.translation().y(),
+                            std::atan2(X_map_sonar.linear()(1, 0), X_map_sonar.linear()(0, 0))};
+      for (auto& estimator : estimators) estimator->on_sonar(record.reading);
+      result.sonar.push_back(record);
     }
     if (step % control_every == 0) {
       if (const auto reached = script.advance(t_s, controller, estimate)) {
@@ -205,6 +227,12 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     result.trajectory_hash = hash_trajectory(estimate.trajectory, result.trajectory_hash);
     result.trajectory_hash = hash_covariances(estimate.covariances, result.trajectory_hash);
   }
+  Trajectory sonar_ranges;  // the readings enter the hash as (t, range, transducer, kind)
+  for (const SonarRecord& r : result.sonar) {
+    sonar_ranges.push_back({r.reading.t_s, {r.reading.range_m, static_cast<double>(r.reading.transducer),
+                                            static_cast<double>(static_cast<int>(r.kind))}});
+  }
+  result.trajectory_hash = hash_trajectory(sonar_ranges, result.trajectory_hash);
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

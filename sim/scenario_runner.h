@@ -35,6 +35,13 @@ struct GoalResult {
   double heading_error_rad = 0.0;  // |wrapped|, NaN when not reached
 };
 
+// A sonar reading with what produced it and where the transducer was.
+struct SonarRecord {
+  SonarReading reading;
+  SonarReturnKind kind = SonarReturnKind::kMaxRange;
+  Pose2 X_map_sonar;  // true pose of the transducer when it fired
+};
+
 struct Snapshot {
   std::string file_name;  // snapshot_t0012.5.png
   double t_s = 0.0;
@@ -49,6 +56,7 @@ struct RunResult {
   std::vector<EstimateResult> estimates;
   std::vector<GoalResult> goals;  // one per goto command, in script order
   std::vector<Snapshot> snapshots;
+  std::vector<SonarRecord> sonar;  // every reading, in time order
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;  // measured, for the real-time factor only
   std::int64_t physics_steps = 0;

@@ -244,6 +244,30 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     glEnd();
   }
 
+  // Sonar readings: each cone's edges and the arc at the range it read;
+  // direct echoes green, multi-reflections orange, false positives red,
+  // max-range readings (no echo) grey.
+  for (const SnapshotSonar& r : scene.sonar) {
+    switch (r.kind) {
+      case SonarReturnKind::kDirect: glColor4ub(40, 160, 70, 150); break;
+      case SonarReturnKind::kMultiReflection: glColor4ub(230, 140, 20, 150); break;
+      case SonarReturnKind::kFalsePositive:
+      case SonarReturnKind::kUniform: glColor4ub(220, 40, 40, 150); break;
+      case SonarReturnKind::kMaxRange: glColor4ub(120, 120, 120, 70); break;
+    }
+    const Eigen::Vector2d at = pose_point(r.X_map_sonar);
+    auto on_arc = [&](double offset) {
+      const double a = r.X_map_sonar.theta_rad + offset;
+      return Eigen::Vector2d(at + r.range_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    };
+    glLineWidth(1.0f);
+    glBegin(GL_LINE_STRIP);
+    vertex(at);
+    for (int k = 0; k <= 12; ++k) vertex(on_arc(-r.half_angle_rad + 2.0 * r.half_angle_rad * k / 12.0));
+    vertex(at);
+    glEnd();
+  }
+
   // Sample clouds, shaded by weight.
   glPointSize(2.0f);
   for (std::size_t i = 0; i < scene.estimates.size(); ++i) {

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "estimators/pose2.h"
+#include "estimators/sonar_model.h"
 #include "sim/rgba_image.h"
 #include "sim/robot_description.h"
 #include "sim/world_description.h"
@@ -33,6 +34,13 @@ struct SnapshotEstimate {
   std::vector<Pose2> trail;
 };
 
+struct SnapshotSonar {
+  Pose2 X_map_sonar;
+  double range_m = 0.0;
+  SonarReturnKind kind = SonarReturnKind::kMaxRange;
+  double half_angle_rad = 0.0;
+};
+
 struct SnapshotScene {
   const WorldDescription* world = nullptr;
   std::vector<Eigen::Vector2d> robot_footprint_base;  // polygon in base_link, m
@@ -41,6 +49,7 @@ struct SnapshotScene {
   Pose2 truth;
   std::vector<Pose2> truth_trail;
   std::vector<SnapshotEstimate> estimates;
+  std::vector<SnapshotSonar> sonar;  // the latest readings, drawn as cones
 };
 
 enum class SnapshotView { kMap, kRobot };

@@ -43,3 +43,4 @@ add_test(NAME EstimatorsDependOnlyOnEigen
          COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/estimators_dependencies.cmake)
 driftlab_test(snapshot_test snapshot_test.cpp)
 driftlab_test(map_ray_caster_test map_ray_caster_test.cpp)
+driftlab_test(sonar_ring_test sonar_ring_test.cpp)
