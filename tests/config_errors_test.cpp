@@ -98,6 +98,12 @@ std::vector<BadInput> bad_inputs() {
        ":8:21:", "corridor needs a width > 0"},
       {"too_many_snapshots", "scenario.yaml", scenario_text("snapshots: [{every: 0.001}]\n"), ":9:21:",
        "snapshots[0].every would take 5000 snapshots; at most 1000 per run"},
+      {"sonar_slot_not_multiple", "scenario.yaml", scenario_text("sonar: {slot_s: 0.0123}\n"), ":9:17:",
+       "sonar.slot_s must be a whole multiple of physics.step_s"},
+      {"sonar_unknown_key", "scenario.yaml", scenario_text("sonar: {beam_width: 0.3}\n"), ":9:9:",
+       "sonar.beam_width is not a known key"},
+      {"sonar_negative_sigma", "scenario.yaml", scenario_text("sonar: {range_sigma_m: -0.01}\n"), ":9:24:",
+       "sonar.range_sigma_m must be > 0, got -0.01"},
       {"unsafe_name", "scenario.yaml", "name: ../../etc\n", ":1:7:", "name must use letters, digits"},
       {"urdf_nan_mass", "robot.urdf",
        driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).replace(
