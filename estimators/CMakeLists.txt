@@ -22,6 +22,7 @@ add_library(driftlab_estimators STATIC
   sample_set.cpp
   inverse_cdf_table.cpp
   sampled_pose.cpp
+  monte_carlo_localization.cpp
   trajectory_metrics.cpp
   random_stream.cpp
 )

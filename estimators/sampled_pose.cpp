@@ -55,11 +55,15 @@ void SampledPoseEstimator::move_samples() {
   motion.travelled_m = travelled_since_move_m_;
   motion.turned_rad = turned_since_move_rad_;
   sample_motion(samples_, motion, model_, random_);
-  mean_ = samples_.mean();
-  covariance_ = samples_.covariance_about(mean_);
+  refresh_estimate();
   odometry_at_move_ = odometry_now_;
   travelled_since_move_m_ = 0.0;
   turned_since_move_rad_ = 0.0;
+}
+
+void SampledPoseEstimator::refresh_estimate() {
+  mean_ = samples_.mean();
+  covariance_ = samples_.covariance_about(mean_);
 }
 
 Pose2 SampledPoseEstimator::pose_map_base() const {

@@ -39,7 +39,7 @@ struct SampledPoseSettings {
   double update_angle_rad = 0.05;
 };
 
-class SampledPoseEstimator final : public PoseEstimator {
+class SampledPoseEstimator : public PoseEstimator {
  public:
   SampledPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                        OdometryCorrection correction, const Pose2& start, const SampledPoseSettings& settings,
@@ -50,9 +50,17 @@ class SampledPoseEstimator final : public PoseEstimator {
   std::optional<Eigen::Matrix3d> covariance_map() const override { return covariance_; }
   const SampleSet* sample_set() const override { return &samples_; }
 
- private:
+ protected:
+  // Moves the set by the odometry gathered since its last move (if any).
   void move_samples();
+  // For subclasses that reweight the set: the set, and a refresh of the
+  // cached mean and covariance after they change it.
+  SampleSet& mutable_samples() { return samples_; }
+  RandomStream& random() { return random_; }
+  void refresh_estimate();
+  bool motion_pending() const { return travelled_since_move_m_ > 0.0 || turned_since_move_rad_ > 0.0; }
 
+ private:
   std::string name_;
   DiffDriveGeometry geometry_;
   OdometryErrorModel model_;

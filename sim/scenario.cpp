@@ -128,7 +128,7 @@ ScriptCommand read_command(YamlMap entry, const WorldDescription& world) {
   return command;
 }
 
-EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
+EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const SonarSettings& sonar) {
   // The name becomes a file name (<name>.tum) and a CSV column prefix.
   bool safe = !name.empty() && name != "truth" && name != kGoalsExpectationKey;
   for (const char c : name) safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
@@ -143,8 +143,10 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
     config.type = EstimatorConfig::Type::kGaussian;
   } else if (type == "samples") {
     config.type = EstimatorConfig::Type::kSamples;
+  } else if (type == "mcl") {
+    config.type = EstimatorConfig::Type::kMcl;
   } else {
-    map.fail("type", "must be 'dead_reckoning', 'gaussian' or 'samples', got '" + type + "'");
+    map.fail("type", "must be 'dead_reckoning', 'gaussian', 'samples' or 'mcl', got '" + type + "'");
   }
   if (map.has("correction")) {
     YamlMap correction = map.map("correction");
@@ -169,10 +171,31 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent) {
     config.error_model.k_drift_rad2_per_m = model.required_number("k_drift_rad2_per_m", kNonNegative);
     model.finish();
   }
-  if (config.type == EstimatorConfig::Type::kSamples) {
+  if (config.type == EstimatorConfig::Type::kSamples || config.type == EstimatorConfig::Type::kMcl) {
     config.samples.count = static_cast<std::size_t>(map.integer("count", 1000, 2));
     config.samples.update_distance_m = map.number("update_distance_m", config.samples.update_distance_m, kNonNegative);
     config.samples.update_angle_rad = map.number("update_angle_rad", config.samples.update_angle_rad, kNonNegative);
+  }
+  if (config.type == EstimatorConfig::Type::kMcl) {
+    // The filter's sonar model: the simulated sonar's, with a uniform share,
+    // unless the scenario says otherwise (set wrong on purpose, say).
+    MclSettings& m = config.mcl;
+    m.sonar_model = sonar.model;
+    m.sonar_model.uniform_weight = 0.05;
+    m.cone_half_angle_rad = sonar.cone_half_angle_rad;
+    m.rays_per_cone = sonar.rays_per_cone;
+    if (map.has("sonar_model")) {
+      YamlMap sm = map.map("sonar_model");
+      SonarModelParameters& p = m.sonar_model;
+      p.range_sigma_m = sm.number("range_sigma_m", p.range_sigma_m, kPositive);
+      p.false_positive_rate_per_m = sm.number("false_positive_rate_per_m", p.false_positive_rate_per_m, kNonNegative);
+      p.multi_reflection_rate_per_m = sm.number("multi_reflection_rate_per_m", p.multi_reflection_rate_per_m, kNonNegative);
+      p.beta_at_zero = sm.number("beta_at_zero", p.beta_at_zero, {0.0, 1.0, false});
+      p.beta_slope_per_m = sm.number("beta_slope_per_m", p.beta_slope_per_m);
+      p.uniform_weight = sm.number("uniform_weight", p.uniform_weight, {0.0, 1.0, false});
+      sm.finish();
+    }
+    m.resample_ess_fraction = map.number("resample_ess_fraction", m.resample_ess_fraction, {0.0, 1.0, false});
   }
   map.finish();
   return config;
@@ -270,9 +293,33 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     s.commands.push_back(command);
   }
 
+  if (root.has("sonar")) {
+    YamlMap sonar = root.map("sonar");
+    SonarSettings& so = s.sonar;
+    so.enabled = sonar.boolean("enabled", true);
+    so.slot_s = sonar.number("slot_s", so.slot_s, kPositive);
+    if (!is_whole_multiple(so.slot_s, s.physics.step_s)) sonar.fail("slot_s", "must be a whole multiple of physics.step_s");
+    so.cone_half_angle_rad = sonar.number("cone_half_angle_rad", so.cone_half_angle_rad, {0.0, M_PI / 2.0, false});
+    so.rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so.rays_per_cone, 1));
+    SonarModelParameters& m = so.model;
+    m.max_range_m = sonar.number("max_range_m", m.max_range_m, kPositive);
+    m.range_sigma_m = sonar.number("range_sigma_m", m.range_sigma_m, kPositive);
+    m.false_positive_rate_per_m = sonar.number("false_positive_rate_per_m", m.false_positive_rate_per_m, kNonNegative);
+    m.multi_reflection_rate_per_m = sonar.number("multi_reflection_rate_per_m", m.multi_reflection_rate_per_m, kNonNegative);
+    m.beta_at_zero = sonar.number("beta_at_zero", m.beta_at_zero, {0.0, 1.0, false});
+    m.beta_slope_per_m = sonar.number("beta_slope_per_m", m.beta_slope_per_m);
+    m.reflection_limit_rad = sonar.number("reflection_limit_rad", m.reflection_limit_rad, {0.0, M_PI / 2.0, true});
+    sonar.finish();
+    if (s.robot.sonars.empty()) root.fail("sonar", "needs a robot whose URDF names sonar transducers");
+  }
   YamlMap estimators = root.map("estimators");
-  for (const std::string& name : estimators.keys()) s.estimators.push_back(read_estimator(name, estimators));
+  for (const std::string& name : estimators.keys()) s.estimators.push_back(read_estimator(name, estimators, s.sonar));
   if (s.estimators.empty()) root.fail("estimators", "must name at least one estimator");
+  for (const auto& config : s.estimators) {
+    if (config.type == EstimatorConfig::Type::kMcl && !s.sonar.enabled) {
+      root.fail("estimators", config.name + ": an mcl estimator needs the robot's sonars (a `sonar:` block)");
+    }
+  }
   for (const ScriptCommand& command : s.commands) {
     if (!command.go_to || command.go_to->estimator.empty()) continue;
     bool known = false;
@@ -312,25 +359,6 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
         s.expectations.push_back(expectation);
       }
     }
-  }
-  if (root.has("sonar")) {
-    YamlMap sonar = root.map("sonar");
-    SonarSettings& so = s.sonar;
-    so.enabled = sonar.boolean("enabled", true);
-    so.slot_s = sonar.number("slot_s", so.slot_s, kPositive);
-    if (!is_whole_multiple(so.slot_s, s.physics.step_s)) sonar.fail("slot_s", "must be a whole multiple of physics.step_s");
-    so.cone_half_angle_rad = sonar.number("cone_half_angle_rad", so.cone_half_angle_rad, {0.0, M_PI / 2.0, false});
-    so.rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so.rays_per_cone, 1));
-    SonarModelParameters& m = so.model;
-    m.max_range_m = sonar.number("max_range_m", m.max_range_m, kPositive);
-    m.range_sigma_m = sonar.number("range_sigma_m", m.range_sigma_m, kPositive);
-    m.false_positive_rate_per_m = sonar.number("false_positive_rate_per_m", m.false_positive_rate_per_m, kNonNegative);
-    m.multi_reflection_rate_per_m = sonar.number("multi_reflection_rate_per_m", m.multi_reflection_rate_per_m, kNonNegative);
-    m.beta_at_zero = sonar.number("beta_at_zero", m.beta_at_zero, {0.0, 1.0, false});
-    m.beta_slope_per_m = sonar.number("beta_slope_per_m", m.beta_slope_per_m);
-    m.reflection_limit_rad = sonar.number("reflection_limit_rad", m.reflection_limit_rad, {0.0, M_PI / 2.0, true});
-    sonar.finish();
-    if (s.robot.sonars.empty()) root.fail("sonar", "needs a robot whose URDF names sonar transducers");
   }
   const auto snapshots = root.sequence("snapshots");
   for (std::size_t i = 0; i < snapshots.size(); ++i) {

@@ -10,6 +10,7 @@
 
 #include "estimators/dead_reckoning.h"
 #include "estimators/odometry_error_model.h"
+#include "estimators/monte_carlo_localization.h"
 #include "estimators/sampled_pose.h"
 #include "estimators/pose2.h"
 #include "sim/command_script.h"
@@ -26,13 +27,14 @@
 namespace driftlab {
 
 struct EstimatorConfig {
-  enum class Type { kDeadReckoning, kGaussian, kSamples };
+  enum class Type { kDeadReckoning, kGaussian, kSamples, kMcl };
   std::string name;  // the key under `estimators:`, used in outputs and `expect:`
   Type type = Type::kDeadReckoning;
   OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;  // dead_reckoning
   OdometryCorrection correction;    // every type
   OdometryErrorModel error_model;   // gaussian, samples: the estimator's own belief
-  SampledPoseSettings samples;      // samples
+  SampledPoseSettings samples;      // samples, mcl
+  MclSettings mcl;                  // mcl
 };
 
 // `expect: {goals: {...}}` bounds the goto commands' goal errors over all goals.

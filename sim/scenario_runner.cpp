@@ -7,6 +7,8 @@
 
 #include "estimators/dead_reckoning.h"
 #include "estimators/gaussian_pose.h"
+#include "estimators/monte_carlo_localization.h"
+#include "sim/world_map.h"
 #include "estimators/sampled_pose.h"
 #include "estimators/random_stream.h"
 #include "sim/command_script.h"
@@ -22,6 +24,12 @@ namespace driftlab {
 std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scenario) {
   std::vector<std::unique_ptr<PoseEstimator>> estimators;
   const DiffDriveGeometry nominal = scenario.robot.nominal_geometry();
+  std::shared_ptr<const Map2D> map;  // built once, for the estimators that read the map
+  std::vector<Pose2> sonars_base;
+  for (const SonarMount& mount : scenario.robot.sonars) {
+    const Eigen::Isometry3d& X = mount.X_base_sonar;
+    sonars_base.push_back({X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
+  }
   for (const EstimatorConfig& config : scenario.estimators) {
     switch (config.type) {
       case EstimatorConfig::Type::kDeadReckoning:
@@ -36,6 +44,12 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scen
         estimators.push_back(std::make_unique<SampledPoseEstimator>(
             config.name, nominal, config.error_model, config.correction, scenario.X_map_base_start, config.samples,
             RandomStream(scenario.seed, "estimator/" + config.name)));
+        break;
+      case EstimatorConfig::Type::kMcl:
+        if (!map) map = std::make_shared<const Map2D>(build_map(scenario.world));
+        estimators.push_back(std::make_unique<MonteCarloLocalization>(
+            config.name, nominal, config.error_model, config.correction, scenario.X_map_base_start, config.samples,
+            RandomStream(scenario.seed, "estimator/" + config.name), map, sonars_base, config.mcl));
         break;
     }
   }

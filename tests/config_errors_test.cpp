@@ -104,6 +104,10 @@ std::vector<BadInput> bad_inputs() {
        "sonar.beam_width is not a known key"},
       {"sonar_negative_sigma", "scenario.yaml", scenario_text("sonar: {range_sigma_m: -0.01}\n"), ":9:24:",
        "sonar.range_sigma_m must be > 0, got -0.01"},
+      {"mcl_without_sonar", "scenario.yaml",
+       scenario_text("").replace(scenario_text("").find("dead_reckoning: {}"), 18,
+                                 "m: {type: mcl, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}}"),
+       ":8:3:", "estimators m: an mcl estimator needs the robot's sonars"},
       {"unsafe_name", "scenario.yaml", "name: ../../etc\n", ":1:7:", "name must use letters, digits"},
       {"urdf_nan_mass", "robot.urdf",
        driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).replace(
