@@ -1,5 +1,6 @@
 #include "estimators/sonar_model.h"
 #include "estimators/statistics.h"
+#include "test_support.h"
 
 #include <cmath>
 #include <iostream>
@@ -98,17 +99,9 @@ TEST(SonarModel, ItsSamplerMatchesItsDensity) {
       expected[b] = n * mass;
     }
     expected[bins] = n * model.max_range_mass(d, phi);
-    double chi2 = 0.0, pooled_count = 0.0, pooled_expected = 0.0;
-    int cells = 0;
-    for (int b = 0; b <= bins; ++b) {
-      pooled_count += counts[b];
-      pooled_expected += expected[b];
-      if (pooled_expected < 5.0 && b < bins) continue;
-      chi2 += (pooled_count - pooled_expected) * (pooled_count - pooled_expected) / pooled_expected;
-      pooled_count = pooled_expected = 0.0;
-      ++cells;
-    }
-    const double critical = chi_square_quantile(0.99, cells - 1);
+    const auto [chi2, dof] = driftlab::testing::pearson_chi_square(counts, expected);
+    const int cells = dof + 1;
+    const double critical = chi_square_quantile(0.99, dof);
     std::cout << "[ figure ] sonar sampler at d " << d << " m, phi " << phi_deg << " deg: chi2 " << chi2 << " over "
               << cells - 1 << " dof (1% critical " << critical << ")\n";
     EXPECT_LT(chi2, critical) << "d " << d << ", phi " << phi_deg;

@@ -101,17 +101,9 @@ TEST(SonarRing, ReadingsFollowTheSonarModel) {
       expected[b] = n * mass * (hi - lo) / steps;
     }
     expected[bins] = n * model.max_range_mass(echo.distance_m, echo.incidence_rad);
-    double chi2 = 0.0, pooled_count = 0.0, pooled_expected = 0.0;
-    int cells = 0;
-    for (int b = 0; b <= bins; ++b) {
-      pooled_count += counts[b];
-      pooled_expected += expected[b];
-      if (pooled_expected < 5.0 && b < bins) continue;
-      chi2 += (pooled_count - pooled_expected) * (pooled_count - pooled_expected) / pooled_expected;
-      pooled_count = pooled_expected = 0.0;
-      ++cells;
-    }
-    const double critical = chi_square_quantile(0.99, cells - 1);
+    const auto [chi2, dof] = driftlab::testing::pearson_chi_square(counts, expected);
+    const int cells = dof + 1;
+    const double critical = chi_square_quantile(0.99, dof);
     std::cout << "[ figure ] simulated sonar, wall turned " << wall_turn_deg << " deg: cone d " << echo.distance_m
               << " m, phi " << echo.incidence_rad * 180.0 / M_PI << " deg, chi2 " << chi2 << " over " << cells - 1
               << " dof (1% critical " << critical << ")\n";

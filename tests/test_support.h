@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <unistd.h>
 
@@ -42,6 +43,29 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// Pearson's χ² of counts against expected counts, pooling each bin whose
+// expected count is under 5 into the next (the last bin closes the pool).
+struct ChiSquare {
+  double statistic = 0.0;
+  int degrees_of_freedom = 0;
+};
+
+inline ChiSquare pearson_chi_square(const std::vector<double>& counts, const std::vector<double>& expected) {
+  ChiSquare result;
+  double pooled_count = 0.0, pooled_expected = 0.0;
+  int cells = 0;
+  for (std::size_t b = 0; b < counts.size(); ++b) {
+    pooled_count += counts[b];
+    pooled_expected += expected[b];
+    if (pooled_expected < 5.0 && b + 1 < counts.size()) continue;
+    result.statistic += (pooled_count - pooled_expected) * (pooled_count - pooled_expected) / pooled_expected;
+    pooled_count = pooled_expected = 0.0;
+    ++cells;
+  }
+  result.degrees_of_freedom = cells - 1;
+  return result;
+}
 
 inline std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
