@@ -25,7 +25,7 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
       !std::isfinite(reading.range_m)) {
     return;
   }
-  if (motion_pending()) move_samples();  // the set at the reading's time
+  if (motion_pending()) move_samples(/*refresh=*/false);  // the set at the reading's time; refreshed below
   SampleSet& set = mutable_samples();
   const std::size_t n = set.size();
   const Pose2& mount = sonars_base_[static_cast<std::size_t>(reading.transducer)];

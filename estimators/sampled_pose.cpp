@@ -47,7 +47,7 @@ void SampledPoseEstimator::on_encoder(const EncoderReading& reading) {
   previous_ = reading;
 }
 
-void SampledPoseEstimator::move_samples() {
+void SampledPoseEstimator::move_samples(bool refresh) {
   // §3.4: the odometry's net motion as one extended move, its direction α
   // taken relative to the heading so it applies to samples of any heading.
   SampledMotion motion;
@@ -55,7 +55,7 @@ void SampledPoseEstimator::move_samples() {
   motion.travelled_m = travelled_since_move_m_;
   motion.turned_rad = turned_since_move_rad_;
   sample_motion(samples_, motion, model_, random_);
-  refresh_estimate();
+  if (refresh) refresh_estimate();
   odometry_at_move_ = odometry_now_;
   travelled_since_move_m_ = 0.0;
   turned_since_move_rad_ = 0.0;

@@ -51,8 +51,10 @@ class SampledPoseEstimator : public PoseEstimator {
   const SampleSet* sample_set() const override { return &samples_; }
 
  protected:
-  // Moves the set by the odometry gathered since its last move (if any).
-  void move_samples();
+  // Moves the set by the odometry gathered since its last move (if any);
+  // a caller that reweights the set right after can skip the refresh of the
+  // cached mean and covariance, two passes over every sample.
+  void move_samples(bool refresh = true);
   // For subclasses that reweight the set: the set, and a refresh of the
   // cached mean and covariance after they change it.
   SampleSet& mutable_samples() { return samples_; }

@@ -54,7 +54,8 @@ double position_error_squared(const Pose2& truth, const Pose2& estimate, const E
 }  // namespace
 
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
-                                             const std::vector<Eigen::Matrix3d>& covariances, double rpe_segment_m) {
+                                             const std::vector<Eigen::Matrix3d>& covariances, double rpe_segment_m,
+                                             std::vector<double>* nees_per_sample) {
   if (truth.empty() || truth.size() != estimate.size()) {
     throw std::invalid_argument("trajectory metrics need two non-empty trajectories of equal length");
   }
@@ -110,8 +111,11 @@ TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Traj
     const double chi2_2_95 = -2.0 * std::log(0.05);  // χ²₂ 95% quantile
     double nees_sum = 0.0;
     std::size_t nees_count = 0, ellipse_count = 0, inside = 0;
+    if (nees_per_sample) nees_per_sample->assign(n, nan);
     for (std::size_t i = 0; i < n; ++i) {
       const double nees = normalized_error_squared(truth[i].pose, estimate[i].pose, covariances[i]);
+      if (nees_per_sample) (*nees_per_sample)[i] = nees;
+      if (i + 1 == n) m.nees_final = nees;
       if (std::isfinite(nees)) {
         nees_sum += nees;
         ++nees_count;
@@ -123,7 +127,6 @@ TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Traj
       }
     }
     if (nees_count) m.nees_mean = nees_sum / static_cast<double>(nees_count);
-    m.nees_final = normalized_error_squared(truth.back().pose, estimate.back().pose, covariances.back());
     if (ellipse_count) m.in_95_ellipse_fraction = static_cast<double>(inside) / static_cast<double>(ellipse_count);
   }
   return m;

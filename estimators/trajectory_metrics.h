@@ -45,8 +45,10 @@ double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const
 
 // Requires truth.size() == estimate.size() > 0 and equal time stamps, and
 // `covariances` empty or of the same size; throws std::invalid_argument otherwise.
+// With covariances, `nees_per_sample` (if given) receives each sample's NEES.
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
                                              const std::vector<Eigen::Matrix3d>& covariances = {},
-                                             double rpe_segment_m = 1.0);
+                                             double rpe_segment_m = 1.0,
+                                             std::vector<double>* nees_per_sample = nullptr);
 
 }  // namespace driftlab

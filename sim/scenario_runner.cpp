@@ -233,11 +233,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
 
   result.trajectory_hash = hash_trajectory(result.truth);
   for (EstimateResult& estimate : result.estimates) {
-    estimate.metrics = compute_trajectory_metrics(result.truth, estimate.trajectory, estimate.covariances);
-    for (std::size_t i = 0; i < estimate.covariances.size(); ++i) {
-      estimate.nees.push_back(
-          normalized_error_squared(result.truth[i].pose, estimate.trajectory[i].pose, estimate.covariances[i]));
-    }
+    estimate.metrics =
+        compute_trajectory_metrics(result.truth, estimate.trajectory, estimate.covariances, 1.0, &estimate.nees);
     result.trajectory_hash = hash_trajectory(estimate.trajectory, result.trajectory_hash);
     result.trajectory_hash = hash_covariances(estimate.covariances, result.trajectory_hash);
   }
