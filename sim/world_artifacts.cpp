@@ -32,12 +32,17 @@ struct Region {
 Eigen::Vector2d vec(const std::array<double, 2>& a) { return {a[0], a[1]}; }
 
 // Narrows `range` to where p(t) = a + t·d has |n·(p − c)| < h. Crossing
-// segments are cut exactly at the edge; a segment parallel to the edge is
-// inside when strictly within it, or, for a closed region, on it too (to 1 µm).
+// segments are cut exactly at the edge; a segment parallel to the edge (to
+// 1 µm) is inside when strictly within it, or, for a closed region, on it too.
 bool slab(const Eigen::Vector2d& a, const Eigen::Vector2d& d, const Eigen::Vector2d& c, const Eigen::Vector2d& n,
           double h, bool closed, Interval* range) {
   const double p0 = n.dot(a - c), dp = n.dot(d);
-  if (std::abs(dp) < 1e-12) return std::abs(p0) < (closed ? h + kTolerance_m : h - kTolerance_m);
+  // Parallel to the edge to within the tolerance over the segment's length:
+  // an artifact's yaw written to 7 digits (1.5707963) must not tilt a wall
+  // lying on the edge across it.
+  if (std::abs(dp) < kTolerance_m) {
+    return std::abs(p0 + 0.5 * dp) < (closed ? h + kTolerance_m : h - kTolerance_m);
+  }
   double t0 = (-h - p0) / dp, t1 = (h - p0) / dp;
   if (t0 > t1) std::swap(t0, t1);
   range->first = std::max(range->first, t0);

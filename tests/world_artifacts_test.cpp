@@ -37,6 +37,17 @@ TEST(WorldArtifacts, ADoorCutsAnOpeningOfItsWidth) {
   EXPECT_NEAR(walls[2].from_m[0], 1.45, 1e-12);
 }
 
+TEST(WorldArtifacts, AWallAcrossACorridorsEndStaysWholeWhenTheYawIsRounded) {
+  // office.yaml's north corridor: yaw 1.5707963 (π/2 to 7 digits) and a
+  // plain wall closing its end. The rounding tilts the corridor by 3e-8 rad;
+  // the end wall once lost half its length to it, leaving the corridor open.
+  const Wall end{{5.0, 11.0}, {7.0, 11.0}, 0.1, 0.6};
+  const auto walls =
+      walls_with_artifacts({end}, {{"c", ArtifactKind::kCorridor, {6.0, 5.5, 1.5707963}, 2.0, 11.0}}, {});
+  ASSERT_EQ(walls.size(), 3u);
+  EXPECT_NEAR(total_length(walls), 2.0 + 2.0 * 11.0, 1e-6);
+}
+
 TEST(WorldArtifacts, ATJunctionOpensOneCorridorIntoTheOther) {
   // Main corridor along x; a branch north from a junction at x = 6.
   const auto walls = walls_with_artifacts(
