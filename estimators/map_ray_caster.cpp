@@ -67,7 +67,10 @@ RayHit MapRayCaster::make_hit(const Eigen::Vector2d& direction, double t, std::u
   hit.hit = true;
   hit.distance_m = t;
   // |cos φ| = |direction · normal| = |direction × edge|.
-  hit.incidence_rad = std::acos(std::min(1.0, std::abs(cross(direction, e))));
+  const double cos_incidence = cross(direction, e);
+  hit.incidence_rad = std::acos(std::min(1.0, std::abs(cos_incidence)));
+  // The normal (−e_y, e_x) or its opposite, whichever faces the ray's origin.
+  hit.normal_rad = cos_incidence > 0.0 ? std::atan2(e.x(), -e.y()) : std::atan2(-e.x(), e.y());
   return hit;
 }
 
@@ -83,14 +86,21 @@ RayHit MapRayCaster::cast_every_segment(const Eigen::Vector2d& origin_m, double 
 
 RayHit MapRayCaster::cast(const Eigen::Vector2d& origin_m, double angle_rad, double range_m) const {
   const Eigen::Vector2d direction(std::cos(angle_rad), std::sin(angle_rad));
-  const RayHit miss{false, range_m, 0.0};
-  if (segments_.empty()) return miss;
+  double t = 0.0;
+  std::uint32_t segment = 0;
+  if (first_hit(origin_m, direction, range_m, &t, &segment)) return make_hit(direction, t, segment);
+  return {false, range_m, 0.0};
+}
+
+bool MapRayCaster::first_hit(const Eigen::Vector2d& origin_m, const Eigen::Vector2d& direction, double range_m,
+                             double* t_hit, std::uint32_t* segment) const {
+  if (segments_.empty()) return false;
   // Clip the ray to the grid (slab method), so a ray from outside still works.
   const Eigen::Vector2d grid_max = grid_min_m_ + cell_m_ * Eigen::Vector2d(columns_, rows_);
   double t_enter = 0.0, t_leave = range_m;
   for (int axis = 0; axis < 2; ++axis) {
     if (std::abs(direction(axis)) < 1e-300) {
-      if (origin_m(axis) < grid_min_m_(axis) || origin_m(axis) > grid_max(axis)) return miss;
+      if (origin_m(axis) < grid_min_m_(axis) || origin_m(axis) > grid_max(axis)) return false;
       continue;
     }
     double t0 = (grid_min_m_(axis) - origin_m(axis)) / direction(axis);
@@ -99,7 +109,7 @@ RayHit MapRayCaster::cast(const Eigen::Vector2d& origin_m, double angle_rad, dou
     t_enter = std::max(t_enter, t0);
     t_leave = std::min(t_leave, t1);
   }
-  if (t_enter > t_leave) return miss;
+  if (t_enter > t_leave) return false;
   // Amanatides-Woo: step cell to cell along the ray.
   const Eigen::Vector2d start = (origin_m + t_enter * direction - grid_min_m_) / cell_m_;
   int cx = std::clamp(static_cast<int>(std::floor(start.x())), 0, columns_ - 1);
@@ -135,7 +145,10 @@ RayHit MapRayCaster::cast(const Eigen::Vector2d& origin_m, double angle_rad, dou
       cy += step_y;
     }
   }
-  return best_t <= range_m ? make_hit(direction, best_t, best) : miss;
+  if (!(best_t <= range_m)) return false;
+  *t_hit = best_t;
+  *segment = best;
+  return true;
 }
 
 }  // namespace driftlab

@@ -22,6 +22,7 @@ struct RayHit {
   bool hit = false;            // false: nothing within the range
   double distance_m = 0.0;     // to the hit, or the range when nothing was hit
   double incidence_rad = 0.0;  // between the ray and the surface normal, in [0, π/2]
+  double normal_rad = 0.0;     // direction of the surface normal on the ray's side (map frame)
 };
 
 class MapRayCaster {
@@ -33,13 +34,20 @@ class MapRayCaster {
   // The same by testing every segment: the reference for tests and the bench.
   RayHit cast_every_segment(const Eigen::Vector2d& origin_m, double angle_rad, double range_m) const;
 
+  // The same for a unit `direction`, as the hit's distance and segment index
+  // (false when nothing lies within range): for callers that cast many rays
+  // and need the incidence of only some.
+  bool first_hit(const Eigen::Vector2d& origin_m, const Eigen::Vector2d& direction, double range_m, double* t_hit,
+                 std::uint32_t* segment) const;
+  // The RayHit of a first_hit() answer.
+  RayHit make_hit(const Eigen::Vector2d& direction, double t, std::uint32_t segment) const;
   std::size_t segment_count() const { return segments_.size(); }
+  const std::vector<Segment2>& segments() const { return segments_; }
 
  private:
   // Nearest hit of the ray among `candidates`, with t in [t_min, t_max].
   bool nearest(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, const std::uint32_t* candidates,
                std::size_t count, double t_max, double* t_hit, std::uint32_t* which) const;
-  RayHit make_hit(const Eigen::Vector2d& direction, double t, std::uint32_t segment) const;
 
   std::vector<Segment2> segments_;
   Eigen::Vector2d grid_min_m_ = Eigen::Vector2d::Zero();

@@ -2,15 +2,22 @@
 
 namespace driftlab {
 
-BeamEcho cone_echo(const std::vector<RayHit>& rays, double reflection_limit_rad) {
+BeamEcho cone_echo(const std::vector<RayHit>& rays, double reflection_limit_rad, std::size_t* returning) {
   BeamEcho direct, any;
-  for (const RayHit& ray : rays) {
+  std::size_t direct_index = 0, any_index = 0;
+  for (std::size_t k = 0; k < rays.size(); ++k) {
+    const RayHit& ray = rays[k];
     if (!ray.hit) continue;
-    if (!any.surface || ray.distance_m < any.distance_m) any = {true, ray.distance_m, ray.incidence_rad};
+    if (!any.surface || ray.distance_m < any.distance_m) {
+      any = {true, ray.distance_m, ray.incidence_rad, ray.normal_rad};
+      any_index = k;
+    }
     if (ray.incidence_rad <= reflection_limit_rad && (!direct.surface || ray.distance_m < direct.distance_m)) {
-      direct = {true, ray.distance_m, ray.incidence_rad};
+      direct = {true, ray.distance_m, ray.incidence_rad, ray.normal_rad};
+      direct_index = k;
     }
   }
+  if (returning) *returning = direct.surface ? direct_index : any_index;
   return direct.surface ? direct : any;
 }
 

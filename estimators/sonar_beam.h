@@ -7,6 +7,7 @@
 // and localization (rays from the map), so both read the cone the same way.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include "estimators/map_ray_caster.h"
@@ -17,9 +18,11 @@ struct BeamEcho {
   bool surface = false;       // some ray hit something within range
   double distance_m = 0.0;    // d
   double incidence_rad = 0.0; // φ: within the limit for a direct return, beyond it otherwise
+  double normal_rad = 0.0;    // that surface's normal, facing the sonar (map frame)
 };
 
-BeamEcho cone_echo(const std::vector<RayHit>& rays, double reflection_limit_rad);
+// `returning`, if given, receives the index of the ray that gave the echo.
+BeamEcho cone_echo(const std::vector<RayHit>& rays, double reflection_limit_rad, std::size_t* returning = nullptr);
 
 // Offsets of `count` rays spread evenly across a cone of the given half-angle
 // (one ray on the axis when count is 1).

@@ -27,6 +27,10 @@ TEST(MapRayCaster, DistanceAndIncidenceToAWall) {
   ASSERT_TRUE(hit.hit);
   EXPECT_NEAR(hit.distance_m, 1.5, 1e-12);
   EXPECT_NEAR(hit.incidence_rad, 0.0, 1e-7);
+  EXPECT_NEAR(std::abs(hit.normal_rad), M_PI, 1e-9);  // the east wall's inner face looks west, back at the ray
+  hit = caster.cast({0.0, 0.5}, -M_PI / 2.0 + 0.3, 10.0);
+  ASSERT_TRUE(hit.hit);
+  EXPECT_NEAR(hit.normal_rad, M_PI / 2.0, 1e-9);  // the south wall's inner face looks north
   hit = caster.cast({0.0, 0.0}, M_PI / 6.0, 10.0);  // 30° off the east wall's normal
   ASSERT_TRUE(hit.hit);
   EXPECT_NEAR(hit.distance_m, 2.0 / std::cos(M_PI / 6.0), 1e-12);
