@@ -11,6 +11,9 @@ add_library(driftlab_estimators STATIC
   map_ray_caster.cpp
   sonar_model.cpp
   sonar_beam.cpp
+  free_space.cpp
+  sonar_cone_table.cpp
+  sonar_likelihood_row.cpp
   trajectory.cpp
   diff_drive_geometry.cpp
   wheel_odometry.cpp
@@ -27,4 +30,5 @@ add_library(driftlab_estimators STATIC
   random_stream.cpp
 )
 target_include_directories(driftlab_estimators PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(driftlab_estimators PUBLIC Eigen3::Eigen)
+find_package(Threads REQUIRED)
+target_link_libraries(driftlab_estimators PUBLIC Eigen3::Eigen Threads::Threads)

@@ -57,13 +57,14 @@ class SonarModel {
   // Exp(λR)), the max range m when neither comes before m.
   double sample(double d_m, double incidence_rad, RandomStream& random, SonarReturnKind* kind = nullptr) const;
   const SonarModelParameters& parameters() const { return p_; }
+  // How far the model is blended from on-axis (0) to off-axis (1) at incidence φ (§5.4.3).
+  double off_axis_share(double incidence_rad) const;
 
  private:
   double on_axis_density(double s, double d) const;
   double on_axis_survival(double s, double d) const;
   double off_axis_density(double s, double d) const;
   double off_axis_survival(double s, double d) const;
-  double off_axis_share(double incidence_rad) const;
   double echo_cdf(double s, double d) const;  // G(s)
 
   SonarModelParameters p_;

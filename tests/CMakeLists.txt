@@ -44,3 +44,4 @@ add_test(NAME EstimatorsDependOnlyOnEigen
 driftlab_test(snapshot_test snapshot_test.cpp)
 driftlab_test(map_ray_caster_test map_ray_caster_test.cpp)
 driftlab_test(sonar_ring_test sonar_ring_test.cpp)
+driftlab_test(localization_test localization_test.cpp)

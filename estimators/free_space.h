@@ -1,0 +1,55 @@
+// Where the robot can be, on a grid over the map: the cells enclosed by the
+// map's walls (not reachable from outside its bounding box) and, among them,
+// the free ones, whose centres lie outside every obstacle and at least a
+// clearance (the robot's radius) from every surface. Global localization
+// spreads its samples uniformly over the free cells (§5.1's uniform prior
+// "over the space of poses"); the sonar cone table covers the enclosed ones.
+// A map that encloses nothing (an open floor) counts its whole bounding box.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "estimators/map2d.h"
+#include "estimators/pose2.h"
+#include "estimators/random_stream.h"
+
+namespace driftlab {
+
+class FreeSpace {
+ public:
+  // `cell_m` > 0, `clearance_m` ≥ 0 (std::invalid_argument otherwise).
+  FreeSpace(const Map2D& map, double cell_m = 0.05, double clearance_m = 0.2);
+
+  double cell_m() const { return cell_m_; }
+  int columns() const { return columns_; }
+  int rows() const { return rows_; }
+  const Eigen::Vector2d& origin_m() const { return origin_m_; }
+  // The cell holding a point, or -1 outside the grid.
+  std::int64_t cell_of(const Eigen::Vector2d& p_map_m) const;
+  Eigen::Vector2d cell_center(std::int64_t cell) const;
+  bool enclosed(std::int64_t cell) const { return cell >= 0 && enclosed_[static_cast<std::size_t>(cell)]; }
+  bool free(std::int64_t cell) const { return cell >= 0 && free_[static_cast<std::size_t>(cell)]; }
+  // The cell's centre lies inside a wall or a box.
+  bool solid(std::int64_t cell) const { return cell >= 0 && solid_[static_cast<std::size_t>(cell)]; }
+  bool is_free(const Eigen::Vector2d& p_map_m) const { return free(cell_of(p_map_m)); }
+  std::size_t free_cell_count() const { return free_cells_.size(); }
+  double free_area_m2() const { return static_cast<double>(free_cells_.size()) * cell_m_ * cell_m_; }
+  // A pose uniform over the free area (a free cell, then a point within it)
+  // and over headings (-π, π]. Needs at least one free cell.
+  Pose2 sample_pose(RandomStream& random) const;
+
+ private:
+  double cell_m_;
+  Eigen::Vector2d origin_m_ = Eigen::Vector2d::Zero();  // the grid's lower-left corner
+  int columns_ = 0, rows_ = 0;
+  std::vector<bool> solid_;
+  std::vector<bool> enclosed_;
+  std::vector<bool> free_;
+  std::vector<std::int64_t> free_cells_;
+};
+
+}  // namespace driftlab

@@ -1,0 +1,187 @@
+#include "estimators/sonar_cone_table.h"
+
+#include <algorithm>
+#include "estimators/sine_table.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+
+namespace driftlab {
+
+SonarConeTable::SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr<const FreeSpace> space,
+                               const SonarConeTableSettings& settings)
+    : map_(std::move(map)),
+      space_(std::move(space)),
+      settings_(settings),
+      caster_(*map_),
+      offsets_(cone_ray_offsets(settings.cone_half_angle_rad, settings.rays_per_cone)) {
+  if (!(settings.heading_step_rad > 0.0) || !(settings.range_m > 0.0)) {
+    throw std::invalid_argument("sonar cone table: heading step and range must be > 0");
+  }
+  if (offsets_.size() >= kNotPlane) throw std::invalid_argument("sonar cone table: at most 127 rays per cone");
+  for (int i = 0; i < 256; ++i) {
+    normal_cos_sin_[static_cast<std::size_t>(2 * i)] = std::cos(i * (2.0 * M_PI / 256.0));
+    normal_cos_sin_[static_cast<std::size_t>(2 * i + 1)] = std::sin(i * (2.0 * M_PI / 256.0));
+  }
+  headings_ = static_cast<int>(std::lround(2.0 * M_PI / settings.heading_step_rad));
+  if (headings_ < 4) headings_ = 4;
+  heading_step_rad_ = 2.0 * M_PI / headings_;
+  inverse_heading_step_ = 1.0 / heading_step_rad_;
+  distance_unit_m_ = settings_.range_m / 65534.0;
+  columns_ = space_->columns();
+  rows_ = space_->rows();
+  cell_m_ = space_->cell_m();
+  inverse_cell_m_ = 1.0 / cell_m_;
+  grid_origin_x_m_ = space_->origin_m().x();
+  grid_origin_y_m_ = space_->origin_m().y();
+
+  // One ray per heading from each cell centre, then each cone from its rays.
+  std::vector<int> ray_index_offsets;
+  for (double offset : offsets_) ray_index_offsets.push_back(static_cast<int>(std::lround(offset / heading_step_rad_)));
+  const std::size_t cells = static_cast<std::size_t>(space_->columns()) * static_cast<std::size_t>(space_->rows());
+  row_of_cell_.assign(cells, -1);
+  std::int32_t rows = 0;
+  // The enclosed cells and, for a sonar right up against a wall, their
+  // neighbours that are not inside an obstacle.
+  const int columns = space_->columns(), grid_rows = space_->rows();
+  for (std::size_t c = 0; c < cells; ++c) {
+    const auto cell = static_cast<std::int64_t>(c);
+    bool covered = space_->enclosed(cell);
+    if (!covered && !space_->solid(cell)) {
+      const int x = static_cast<int>(cell % columns), y = static_cast<int>(cell / columns);
+      for (int dy = -1; dy <= 1 && !covered; ++dy) {
+        for (int dx = -1; dx <= 1 && !covered; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          covered = nx >= 0 && ny >= 0 && nx < columns && ny < grid_rows &&
+                    space_->enclosed(static_cast<std::int64_t>(ny) * columns + nx);
+        }
+      }
+    }
+    if (covered) row_of_cell_[c] = rows++;
+  }
+  entries_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(headings_));
+  // cone_echo()'s choice, made on first_hit()'s bare answers: a ray returns
+  // directly when |cos φ| = |direction × edge| reaches cos(limit), and only
+  // the chosen ray's incidence and normal are worked out.
+  struct BareRay {
+    bool hit = false;
+    double t = 0.0;
+    std::uint32_t segment = 0;
+    bool direct = false;
+  };
+  std::vector<Eigen::Vector2d> directions, edges;
+  for (int h = 0; h < headings_; ++h) directions.emplace_back(std::cos(h * heading_step_rad_), std::sin(h * heading_step_rad_));
+  for (const Segment2& segment : caster_.segments()) edges.push_back((segment.to_m - segment.from_m).normalized());
+  const double cos_limit = std::cos(settings_.reflection_limit_rad);
+  auto fill_cells = [&](std::size_t first, std::size_t last) {
+    std::vector<BareRay> rays(static_cast<std::size_t>(headings_));
+    for (std::size_t c = first; c < last; ++c) {
+      if (row_of_cell_[c] < 0) continue;
+      const Eigen::Vector2d origin = space_->cell_center(static_cast<std::int64_t>(c));
+      for (int h = 0; h < headings_; ++h) {
+        BareRay& ray = rays[static_cast<std::size_t>(h)];
+        const Eigen::Vector2d& u = directions[static_cast<std::size_t>(h)];
+        ray.hit = caster_.first_hit(origin, u, settings_.range_m, &ray.t, &ray.segment);
+        if (ray.hit) {
+          const Eigen::Vector2d& e = edges[ray.segment];
+          ray.direct = std::abs(u.x() * e.y() - u.y() * e.x()) >= cos_limit;
+        }
+      }
+      Entry* row = &entries_[static_cast<std::size_t>(row_of_cell_[c]) * static_cast<std::size_t>(headings_)];
+      for (int h = 0; h < headings_; ++h) {
+        int direct = -1, any = -1;
+        std::size_t direct_k = 0, any_k = 0;
+        for (std::size_t k = 0; k < offsets_.size(); ++k) {
+          int index = (h + ray_index_offsets[k]) % headings_;
+          if (index < 0) index += headings_;
+          const BareRay& ray = rays[static_cast<std::size_t>(index)];
+          if (!ray.hit) continue;
+          if (any < 0 || ray.t < rays[static_cast<std::size_t>(any)].t) any = index, any_k = k;
+          if (ray.direct && (direct < 0 || ray.t < rays[static_cast<std::size_t>(direct)].t)) direct = index, direct_k = k;
+        }
+        const int chosen = direct >= 0 ? direct : any;
+        const std::size_t returning = direct >= 0 ? direct_k : any_k;
+        BeamEcho echo;
+        if (chosen >= 0) {
+          const BareRay& ray = rays[static_cast<std::size_t>(chosen)];
+          const RayHit hit = caster_.make_hit(directions[static_cast<std::size_t>(chosen)], ray.t, ray.segment);
+          echo = {true, hit.distance_m, hit.incidence_rad, hit.normal_rad};
+        }
+        Entry& entry = row[h];
+        if (!echo.surface) {
+          entry = {kNoSurface, 0, 0};
+          continue;
+        }
+        auto quantized_range = [&](double value_m) {
+          return static_cast<std::uint16_t>(std::lround(std::clamp(value_m / settings_.range_m, 0.0, 1.0) * 65534.0));
+        };
+        if (echo.incidence_rad <= kPlaneLimit_rad) {
+          long normal = std::lround(echo.normal_rad / (2.0 * M_PI) * 256.0) % 256;
+          if (normal < 0) normal += 256;
+          entry.distance = quantized_range(echo.distance_m * std::cos(echo.incidence_rad));
+          entry.angle = static_cast<std::uint8_t>(normal);
+          entry.ray = static_cast<std::uint8_t>(returning);
+        } else {
+          entry.distance = quantized_range(echo.distance_m);
+          entry.angle = static_cast<std::uint8_t>(std::lround(std::min(1.0, echo.incidence_rad / (0.5 * M_PI)) * 255.0));
+          entry.ray = kNotPlane;
+        }
+      }
+    }
+  };
+  // Cells are independent: fill slices of them on a few threads, each
+  // writing only its own entries, so the table is the same on any machine.
+  const std::size_t workers = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 4);
+  std::vector<std::thread> threads;
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(fill_cells, cells * w / workers, cells * (w + 1) / workers);
+  fill_cells(0, cells / workers);
+  for (std::thread& thread : threads) thread.join();
+}
+
+bool SonarConeTable::lookup(double x_m, double y_m, double heading_rad, double cos_heading, double sin_heading,
+                            BeamEcho* out) const {
+  // The cell, and the pose's offset from its centre, without a division.
+  const double fx = (x_m - grid_origin_x_m_) * inverse_cell_m_, fy = (y_m - grid_origin_y_m_) * inverse_cell_m_;
+  if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return false;
+  const auto ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy);
+  const std::int32_t row = row_of_cell_[iy * static_cast<std::size_t>(columns_) + ix];
+  if (row < 0) return false;
+  const double offset_x = (fx - static_cast<double>(ix) - 0.5) * cell_m_, offset_y = (fy - static_cast<double>(iy) - 0.5) * cell_m_;
+  // The nearest heading: heading_rad is a sample's (-π, π] plus a mount's, within ±3π.
+  auto h = static_cast<std::size_t>(heading_rad * inverse_heading_step_ + 0.5 + 2.0 * headings_);
+  while (h >= static_cast<std::size_t>(headings_)) h -= static_cast<std::size_t>(headings_);
+  const Entry entry = entries_[static_cast<std::size_t>(row) * static_cast<std::size_t>(headings_) + h];
+  if (entry.distance == kNoSurface) {
+    *out = BeamEcho{};
+    return true;
+  }
+  const double stored_m = entry.distance * distance_unit_m_;
+  BeamEcho& echo = *out;
+  echo = BeamEcho{};
+  echo.surface = true;
+  if (!(entry.ray & kNotPlane)) {
+    const double normal_rad = entry.angle * (2.0 * M_PI / 256.0);
+    double incidence = heading_rad + offsets_[entry.ray] - normal_rad - M_PI;
+    incidence = std::abs(incidence - 2.0 * M_PI * std::nearbyint(incidence * (0.5 / M_PI)));
+    // Within the table's half step of heading, so φ stays under 62.5°.
+    const double plane_m =
+        stored_m + offset_x * normal_cos_sin_[2u * entry.angle] + offset_y * normal_cos_sin_[2u * entry.angle + 1];
+    echo.distance_m = std::max(0.0, plane_m / SineTable::instance().cos(incidence));
+    echo.incidence_rad = incidence;
+    echo.normal_rad = normal_rad;
+    return true;
+  }
+  echo.distance_m = std::max(0.0, stored_m - (offset_x * cos_heading + offset_y * sin_heading));
+  echo.incidence_rad = entry.angle * (0.5 * M_PI / 255.0);
+  return true;
+}
+
+BeamEcho SonarConeTable::cast(double x_m, double y_m, double heading_rad) const {
+  std::vector<RayHit> hits(offsets_.size());
+  for (std::size_t k = 0; k < offsets_.size(); ++k) hits[k] = caster_.cast({x_m, y_m}, heading_rad + offsets_[k], settings_.range_m);
+  return cone_echo(hits, settings_.reflection_limit_rad);
+}
+
+}  // namespace driftlab

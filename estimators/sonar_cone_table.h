@@ -1,0 +1,96 @@
+// The sonar cone's (d, φ) of §5.4 precomputed, for localization's sensor
+// update: a filter with thousands of samples asks for the same cones over
+// and over, and a lookup is an order of magnitude faster than casting the
+// cone's rays (RangeLibc's lookup-table idea, here for a whole cone).
+//
+// For every cell of a FreeSpace grid it covers (below) and every beam heading on a
+// fixed step, the table holds cone_echo() of the cone from the cell's centre,
+// cast once with the grid ray caster: which ray of the cone returned, the
+// surface's normal n and its distance D from the cell centre along n. A
+// lookup takes the nearest heading's entry and meets that plane again from
+// the pose itself, with the pose's own heading: φ is the ray's angle to −n,
+// d = (D + δ·n) / cos φ for the offset δ from the cell centre. That is exact
+// while the same ray meets the same plane; it differs from casting where a
+// nearer edge enters the cone or another ray returns first. Beyond 60° of
+// incidence (a multi-reflection, where 1/cos φ grows unstable) the entry
+// holds d and φ instead, moved by δ along the beam. The cone's rays are
+// those of cone_ray_offsets(), each put on the nearest heading of the table.
+//
+// The table covers the enclosed cells and their neighbours outside obstacles
+// (for a sonar pressed against a wall); elsewhere echo() casts exactly and
+// lookup() reports a pose no robot can have.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "estimators/free_space.h"
+#include "estimators/map2d.h"
+#include "estimators/map_ray_caster.h"
+#include "estimators/sonar_beam.h"
+
+namespace driftlab {
+
+struct SonarConeTableSettings {
+  double range_m = 5.0;                              // rays reach this far
+  double cone_half_angle_rad = 0.2617993877991494;   // 15°
+  int rays_per_cone = 7;
+  double reflection_limit_rad = 0.2617993877991494;  // cone_echo()'s limit
+  double heading_step_rad = 0.08726646259971647;     // 5°: the 7-ray cone's own spacing
+};
+
+class SonarConeTable {
+ public:
+  // Casts every cone of the table: about 1 s for the office map at 5 cm.
+  SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr<const FreeSpace> space,
+                 const SonarConeTableSettings& settings);
+
+  // The cone from a sonar at (x, y) pointing along `heading_rad` (map frame);
+  // the second form takes the heading's cosine and sine already computed.
+  BeamEcho echo(double x_m, double y_m, double heading_rad) const {
+    return echo(x_m, y_m, heading_rad, std::cos(heading_rad), std::sin(heading_rad));
+  }
+  BeamEcho echo(double x_m, double y_m, double heading_rad, double cos_heading, double sin_heading) const {
+    BeamEcho looked_up;
+    return lookup(x_m, y_m, heading_rad, cos_heading, sin_heading, &looked_up) ? looked_up : cast(x_m, y_m, heading_rad);
+  }
+  // The table alone: false (and `echo` untouched) where it has no cell, that
+  // is outside the map's enclosed space, where no robot can be.
+  bool lookup(double x_m, double y_m, double heading_rad, double cos_heading, double sin_heading, BeamEcho* echo) const;
+  // The same, always by casting the cone's rays: the reference the table is tested against.
+  BeamEcho cast(double x_m, double y_m, double heading_rad) const;
+
+  int heading_count() const { return headings_; }
+  std::size_t entry_count() const { return entries_.size(); }
+  std::size_t memory_bytes() const { return entries_.size() * sizeof(Entry) + row_of_cell_.size() * sizeof(std::int32_t); }
+
+ private:
+  struct Entry {
+    std::uint16_t distance;  // D (plane) or d, / range · 65534; kNoSurface when no ray hit
+    std::uint8_t angle;      // plane: n's direction, 256 steps round the circle; else φ / (π/2) · 255
+    std::uint8_t ray;        // the returning ray's index, | kNotPlane when the entry holds d and φ
+  };
+  static constexpr std::uint8_t kNotPlane = 0x80;
+  static constexpr double kPlaneLimit_rad = 1.0471975511965976;  // 60°
+  static constexpr std::uint16_t kNoSurface = 65535;
+
+  std::shared_ptr<const Map2D> map_;
+  std::shared_ptr<const FreeSpace> space_;
+  SonarConeTableSettings settings_;
+  MapRayCaster caster_;
+  std::vector<double> offsets_;        // the cone's rays, off its axis
+  int headings_ = 0;
+  double heading_step_rad_ = 0.0, inverse_heading_step_ = 0.0;
+  double distance_unit_m_ = 0.0;
+  // The free-space grid's geometry, copied for the lookup's arithmetic.
+  int columns_ = 0, rows_ = 0;
+  double cell_m_ = 0.0, inverse_cell_m_ = 0.0, grid_origin_x_m_ = 0.0, grid_origin_y_m_ = 0.0;
+  std::array<double, 512> normal_cos_sin_{};  // n's (cos, sin) by its code
+  std::vector<std::int32_t> row_of_cell_;  // -1 for cells not in the table
+  std::vector<Entry> entries_;             // row · headings + heading
+};
+
+}  // namespace driftlab
