@@ -1,21 +1,37 @@
 // Markov localization with samples (§5.1-5.2): the sampled pose (prediction,
 // Eq 5-2, by the sampling motion model) plus an update by every sonar
 // reading (Eq 5-3/5-4): each sample's weight is multiplied by p(s | d, φ) of
-// the sonar model, with d and φ read from the map by the same cone as the
-// simulator's sonar, in log space. The set is resampled (systematic, O(N))
-// when its effective size falls below a fraction of N; when every weight
-// underflows, the weights are reset and the count kept. It tracks from a
-// known start. Global localization and kidnapped-robot recovery (mixing in
-// samples from free space) are not built yet: a first w_slow/w_fast try
-// let mirrored poses in a symmetric corridor take the set over.
+// the sonar model, with d and φ those of the same cone as the simulator's
+// sonar, looked up in a table precomputed from the map (SonarConeTable), in
+// log space. A reading between moves of the set is weighed at each sample's
+// pose carried along by the odometry since its last move; a sample whose
+// sonar would lie inside a wall or outside the building (where the cone table
+// has no cell) gets weight zero, the map's prior. The set is
+// resampled (systematic, O(N)) when its effective size falls below a
+// fraction of N; when every weight underflows, the weights are reset and the
+// count kept.
+//
+// Global localization starts from samples uniform over the map's free space.
+// Kidnapped-robot recovery replaces a share of the samples by free-space
+// ones when the readings say the set is lost. Two tests say so: augmented
+// MCL (Thrun, Burgard and Fox, Probabilistic Robotics, Table 8.3: short- and
+// long-term averages of the readings' likelihood, w_fast and w_slow, as
+// AMCL), and, the default, a consistency test in the manner of a Kalman
+// filter's innovation test: each reading's log-likelihood at the samples
+// against the mean and variance the sonar model predicts for it there. The
+// averages of sonar likelihoods mix densities (echoes) with probabilities
+// (max-range readings) and barely move when the robot is carried from one
+// corridor to a similar one; the test, measured against its own expectation,
+// does, and one-sided it stays quiet under a model broader than the sensor.
 #pragma once
 
 #include <memory>
 #include <vector>
 
-#include "estimators/map_ray_caster.h"
+#include "estimators/free_space.h"
 #include "estimators/sampled_pose.h"
-#include "estimators/sonar_beam.h"
+#include "estimators/sonar_cone_table.h"
+#include "estimators/sonar_likelihood_row.h"
 #include "estimators/sonar_model.h"
 
 namespace driftlab {
@@ -25,6 +41,44 @@ struct MclSettings {
   double cone_half_angle_rad = 0.2617993877991494;
   int rays_per_cone = 7;
   double resample_ess_fraction = 0.5;
+  // After each resampling, jitter the samples by a fraction of the
+  // regularized filter's kernel (see resample_and_roughen): without it a set
+  // that collapses onto the few samples near a pose loses the diversity to
+  // find the true one. 0 turns it off.
+  double roughening = 0.5;
+  // Start from samples uniform over free space instead of the known start.
+  bool global = false;
+  double clearance_m = 0.2;       // free space keeps the robot's centre this far from surfaces
+  double map_cell_m = 0.1;        // the free-space grid and the cone table's cells
+  double heading_step_rad = 0.08726646259971647;  // the cone table's headings (5°)
+  // Kidnapped-robot recovery: replace samples by free-space ones when the
+  // readings say the set is lost.
+  enum class RecoveryMethod { kNone, kConsistencyTest, kAugmentedMcl };
+  RecoveryMethod recovery = RecoveryMethod::kNone;
+  // kConsistencyTest: each reading's log-likelihood against what the sonar
+  // model expects it to be where the samples are; lost when the sum over
+  // about `window` readings lies `z` standard deviations below its mean.
+  double recovery_window_readings = 32.0;    // two turns of a 16-sonar ring
+  double recovery_z = 3.09;                  // one-sided 0.1%
+  double recovery_injected_share = 0.5;
+  double recovery_spread_m = 1.0;  // tested only while the samples' position spread (RMS) is under this
+  // kAugmentedMcl (Table 8.3): averages of the readings' likelihood; lost
+  // when w_fast/w_slow falls below the threshold (Table 8.3 uses 1).
+  double recovery_alpha_slow = 0.001;
+  double recovery_alpha_fast = 0.1;
+  double recovery_ratio_threshold = 0.5;
+};
+
+// What the filter did during a run, for the run's events.
+struct MclEvents {
+  int underflows = 0;       // readings after which every weight had underflowed
+  int resamplings = 0;
+  int injections = 0;       // recoveries that replaced samples by free-space ones
+  long injected_samples = 0;
+  int rejected_readings = 0;  // NaN, negative or unknown transducer
+  double last_rejected_t_s = 0.0;
+  std::vector<EstimatorEvent> log;  // the first kMostLogged of them, each with its time
+  static constexpr std::size_t kMostLogged = 200;
 };
 
 class MonteCarloLocalization final : public SampledPoseEstimator {
@@ -36,18 +90,35 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
                          const MclSettings& settings);
 
   void on_sonar(const SonarReading& reading) override;
-  // Readings after which every weight had underflowed.
-  int underflows() const { return underflows_; }
+  const MclEvents& counts() const { return events_; }
+  std::vector<EstimatorEvent> events() const override;
+  int underflows() const { return events_.underflows; }
+  const FreeSpace& free_space() const { return *free_space_; }
+  const SonarConeTable& cone_table() const { return *cone_table_; }
 
  private:
+  // Systematic resampling, then the roughening jitter.
+  void resample_and_roughen();
+  // The recovery tests, fed once per reading; true means lost.
+  bool consistency_test_says_lost(double deviation, double variance);
+  bool augmented_mcl_says_lost(double log_mean_likelihood);
+  void inject_free_space_samples(double t_s);
+  void log_event(double t_s, std::string what);
+
   std::shared_ptr<const Map2D> map_;
-  MapRayCaster caster_;
   std::vector<Pose2> sonars_base_;
   MclSettings settings_;
   SonarModel sonar_model_;
-  std::vector<double> cone_offsets_;
-  std::vector<double> log_weights_;
-  int underflows_ = 0;
+  std::shared_ptr<const FreeSpace> free_space_;
+  std::shared_ptr<const SonarConeTable> cone_table_;
+  SonarLikelihoodRow likelihood_row_;
+  std::vector<double> log_weights_;  // relative to the largest, kept with the set's weights
+  double log_weight_sum_ = 0.0;      // Σ exp(log_weights_)
+  static constexpr std::size_t kTestedSamples = 256;  // the consistency test looks at about this many
+  double w_slow_ = 0.0, w_fast_ = 0.0;
+  double test_deviation_ = 0.0, test_variance_ = 0.0, last_test_z_ = 0.0;
+  int readings_tested_ = 0;
+  MclEvents events_;
 };
 
 }  // namespace driftlab

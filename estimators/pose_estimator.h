@@ -5,6 +5,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -14,6 +15,12 @@
 
 namespace driftlab {
 class SampleSet;
+
+// Something an estimator did that a run should report (a recovery, a reset).
+struct EstimatorEvent {
+  double t_s = 0.0;
+  std::string what;
+};
 }
 
 namespace driftlab {
@@ -33,6 +40,8 @@ class PoseEstimator {
   virtual std::optional<Eigen::Matrix3d> covariance_map() const { return std::nullopt; }
   // The sample set of a sampled estimator (for pictures), else nullptr.
   virtual const SampleSet* sample_set() const { return nullptr; }
+  // What it did during the run, in time order (at most a few hundred entries).
+  virtual std::vector<EstimatorEvent> events() const { return {}; }
 };
 
 }  // namespace driftlab

@@ -47,20 +47,21 @@ class SampledPoseEstimator : public PoseEstimator {
   const std::string& name() const override { return name_; }
   void on_encoder(const EncoderReading& reading) override;
   Pose2 pose_map_base() const override;
-  std::optional<Eigen::Matrix3d> covariance_map() const override { return covariance_; }
+  std::optional<Eigen::Matrix3d> covariance_map() const override;
   const SampleSet* sample_set() const override { return &samples_; }
 
  protected:
-  // Moves the set by the odometry gathered since its last move (if any);
-  // a caller that reweights the set right after can skip the refresh of the
-  // cached mean and covariance, two passes over every sample.
-  void move_samples(bool refresh = true);
-  // For subclasses that reweight the set: the set, and a refresh of the
-  // cached mean and covariance after they change it.
+  // Moves the set by the odometry gathered since its last move (if any).
+  void move_samples();
+  // For subclasses that reweight or replace the set: the set, and a mark
+  // that it changed (the mean and covariance are recomputed when next asked).
   SampleSet& mutable_samples() { return samples_; }
   RandomStream& random() { return random_; }
-  void refresh_estimate();
+  void samples_changed() { estimate_stale_ = true; }
   bool motion_pending() const { return travelled_since_move_m_ > 0.0 || turned_since_move_rad_ > 0.0; }
+  // The odometry's motion since the set last moved, as a relative pose: a
+  // sample's pose now, before the motion's noise is drawn, is sample ∘ this.
+  Pose2 pending_motion() const { return odometry_at_move_.between(odometry_now_); }
 
  private:
   std::string name_;
@@ -70,8 +71,12 @@ class SampledPoseEstimator : public PoseEstimator {
   SampledPoseSettings settings_;
   RandomStream random_;
   SampleSet samples_;
-  Pose2 mean_;
-  Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
+  void refresh_estimate() const;
+  // The set's mean and covariance, computed when asked after a change: a
+  // filter changes the set at every reading, a run asks at its record rate.
+  mutable bool estimate_stale_ = false;
+  mutable Pose2 mean_;
+  mutable Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
   std::optional<EncoderReading> previous_;
   // Odometry since the last move of the set, in the odometry's own frame.
   Pose2 odometry_at_move_;

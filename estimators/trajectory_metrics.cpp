@@ -13,14 +13,16 @@ const std::vector<std::string>& TrajectoryMetrics::names() {
   static const std::vector<std::string> kNames = {
       "ate_rmse_m",           "rpe_trans_m_per_m",       "rpe_rot_rad_per_m",
       "final_position_error_m", "final_heading_error_rad", "max_position_error_m",
-      "max_heading_error_rad", "nees_mean", "nees_final", "in_95_ellipse_fraction"};
+      "max_heading_error_rad", "nees_mean", "nees_final", "in_95_ellipse_fraction",
+      "converged",            "convergence_time_s",      "ate_after_convergence_m"};
   return kNames;
 }
 
 std::vector<std::pair<std::string, double>> TrajectoryMetrics::named_values() const {
   const double values[] = {ate_rmse_m,           rpe_trans_m_per_m,       rpe_rot_rad_per_m,
                            final_position_error_m, final_heading_error_rad, max_position_error_m,
-                           max_heading_error_rad, nees_mean, nees_final, in_95_ellipse_fraction};
+                           max_heading_error_rad, nees_mean, nees_final, in_95_ellipse_fraction,
+                           converged,            convergence_time_s,      ate_after_convergence_m};
   std::vector<std::pair<std::string, double>> out;
   for (std::size_t i = 0; i < names().size(); ++i) out.emplace_back(names()[i], values[i]);
   return out;
@@ -67,6 +69,8 @@ TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Traj
   TrajectoryMetrics m;
   std::vector<double> path_length_m(n, 0.0);
   double sum_sq = 0.0;
+  std::size_t settled_from = 0;  // the first sample after the last one outside the convergence bounds
+  std::vector<double> squared_error_m2(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (truth[i].t_s != estimate[i].t_s) {
       throw std::invalid_argument("trajectory metrics need samples at the same instants");
@@ -76,6 +80,8 @@ TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Traj
     const double heading_error =
         std::abs(wrap_angle(estimate[i].pose.theta_rad - truth[i].pose.theta_rad));
     sum_sq += position_error * position_error;
+    squared_error_m2[i] = position_error * position_error;
+    if (!(position_error < kConvergedPositionError_m && heading_error < kConvergedHeadingError_rad)) settled_from = i + 1;
     m.max_position_error_m = std::max(m.max_position_error_m, position_error);
     m.max_heading_error_rad = std::max(m.max_heading_error_rad, heading_error);
     m.final_position_error_m = position_error;
@@ -103,6 +109,14 @@ TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Traj
     ++pairs;
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.converged = settled_from < n ? 1.0 : 0.0;
+  m.convergence_time_s = m.ate_after_convergence_m = nan;
+  if (settled_from < n) {
+    m.convergence_time_s = truth[settled_from].t_s - truth[0].t_s;
+    double settled_sq = 0.0;
+    for (std::size_t i = settled_from; i < n; ++i) settled_sq += squared_error_m2[i];
+    m.ate_after_convergence_m = std::sqrt(settled_sq / static_cast<double>(n - settled_from));
+  }
   m.rpe_trans_m_per_m = pairs ? std::sqrt(trans_sq / static_cast<double>(pairs)) : nan;
   m.rpe_rot_rad_per_m = pairs ? std::sqrt(rot_sq / static_cast<double>(pairs)) : nan;
 

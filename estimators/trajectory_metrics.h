@@ -32,6 +32,14 @@ struct TrajectoryMetrics {
   double nees_mean = 0.0;
   double nees_final = 0.0;
   double in_95_ellipse_fraction = 0.0;
+  // Localization (§5): the estimate has converged from the first sample
+  // after which its error stays under 0.3 m and 10° to the end of the run.
+  // `converged` is 1 when that happened (the last sample is within both),
+  // else 0; the time is from the run's first sample, and the ATE is over the
+  // samples from then on (both NaN when it never converged).
+  double converged = 0.0;
+  double convergence_time_s = 0.0;
+  double ate_after_convergence_m = 0.0;
   double truth_path_length_m = 0.0;
 
   // Every metric by the name a scenario's `expect:` block uses, in a fixed order.
@@ -46,6 +54,9 @@ double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const
 // Requires truth.size() == estimate.size() > 0 and equal time stamps, and
 // `covariances` empty or of the same size; throws std::invalid_argument otherwise.
 // With covariances, `nees_per_sample` (if given) receives each sample's NEES.
+constexpr double kConvergedPositionError_m = 0.3;
+constexpr double kConvergedHeadingError_rad = 10.0 * 3.14159265358979323846 / 180.0;
+
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
                                              const std::vector<Eigen::Matrix3d>& covariances = {},
                                              double rpe_segment_m = 1.0,

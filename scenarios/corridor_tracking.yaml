@@ -34,15 +34,32 @@ estimators:
     count: 500
     error_model: {k_range_m2_per_m: 9.45902e-07, k_turn_rad2_per_rad: 5.83784e-06, k_drift_rad2_per_m: 3.57285e-05}
     correction: {distance_scale: 0.99995398, turn_scale: 0.99978606}
+  # The same filter as office_global's and kidnapped's: a broadened sonar
+  # model and the consistency test armed. A corridor looks the same all
+  # along, the case where injected samples could settle on a mirrored pose;
+  # the test must stay quiet while the robot is where the samples are.
+  mcl_robust:
+    type: mcl
+    count: 500
+    error_model: {k_range_m2_per_m: 9.45902e-07, k_turn_rad2_per_rad: 5.83784e-06, k_drift_rad2_per_m: 3.57285e-05}
+    correction: {distance_scale: 0.99995398, turn_scale: 0.99978606}
+    sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
+    recovery: {method: consistency_test}
 
-# Seeds 1-10: the filter's ATE 6.7-9.8 mm and largest error 17-29 mm, with
-# NEES over time 2.3-3.8, while dead reckoning's ATE is 0.13 m. Bound: ATE
-# under the sonar's own range noise, σ = 0.03 m, which many readings
-# averaged should beat; a largest error under 0.1 m.
+# Seeds 1-10: mcl's ATE 8.3-12.3 mm and largest error 25-37 mm, NEES over
+# time 2.8-6.2; mcl_robust's ATE 10-21 mm (the price of its broader model),
+# largest error 28-70 mm, NEES 1.6-5.4, and its consistency test never
+# fired; dead
+# reckoning's ATE 0.03-0.35 m (seed 1: 0.13 m). Bound: ATE under the sonar's
+# own range noise, σ = 0.03 m, which many readings averaged should beat; a
+# largest error under 0.1 m.
 expect:
   mcl:
     ate_rmse_m: {max: 0.03}
     max_position_error_m: {max: 0.10}
     nees_mean: {min: 0.5, max: 10.0}
+  mcl_robust:
+    ate_rmse_m: {max: 0.05}
+    max_position_error_m: {max: 0.15}
   dead_reckoning:
     ate_rmse_m: {min: 0.05}

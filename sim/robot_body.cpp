@@ -172,6 +172,24 @@ Pose2 RobotBody::X_map_base() const {
   return {X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))};
 }
 
+void RobotBody::teleport(const Pose2& X_map_base) {
+  const Eigen::Isometry3d X_old = X_map_base_3d();
+  Eigen::Isometry3d X_new = Eigen::Isometry3d::Identity();
+  X_new.translation() = Eigen::Vector3d(X_map_base.x_m, X_map_base.y_m, X_old.translation().z());
+  X_new.linear() = Eigen::AngleAxisd(X_map_base.theta_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const btTransform move = to_bt(X_new * X_old.inverse());
+  for (btRigidBody* body : {chassis_.get(), wheels_[0].get(), wheels_[1].get()}) {
+    const btTransform moved = move * body->getCenterOfMassTransform();
+    body->setCenterOfMassTransform(moved);
+    body->setInterpolationWorldTransform(moved);
+    body->setLinearVelocity(btVector3(0, 0, 0));
+    body->setAngularVelocity(btVector3(0, 0, 0));
+    body->setInterpolationLinearVelocity(btVector3(0, 0, 0));
+    body->setInterpolationAngularVelocity(btVector3(0, 0, 0));
+    body->activate(true);
+  }
+}
+
 bool RobotBody::upright() const { return X_map_base_3d().linear()(2, 2) > std::cos(M_PI / 4.0); }
 
 }  // namespace driftlab

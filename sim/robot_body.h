@@ -65,6 +65,10 @@ class RobotBody {
   // Ground truth: base_link in the map frame, and its planar projection.
   Eigen::Isometry3d X_map_base_3d() const;
   Pose2 X_map_base() const;
+  // Kidnapping: lifts the robot and sets it down with base_link at `X_map_base`
+  // (same height, level), every body at rest. The wheels keep their angles
+  // relative to the chassis, so the encoders see nothing.
+  void teleport(const Pose2& X_map_base);
   // False once the chassis has tipped more than 45° from upright.
   bool upright() const;
 

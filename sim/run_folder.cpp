@@ -199,6 +199,13 @@ std::string metrics_json(const Scenario& scenario, const RunResult& result,
         << ", \"heading_error_rad\": " << json_number(g.heading_error_rad) << "}";
   }
   out << (result.goals.empty() ? "],\n" : "\n  ],\n");
+  out << "  \"events\": [";
+  for (std::size_t i = 0; i < result.events.size(); ++i) {
+    const RunEvent& e = result.events[i];
+    out << (i ? ",\n" : "\n") << "    {\"t_s\": " << json_number(e.t_s) << ", \"source\": " << json_string(e.source)
+        << ", \"what\": " << json_string(e.what) << "}";
+  }
+  out << (result.events.empty() ? "],\n" : "\n  ],\n");
   out << "  \"expectations\": [";
   for (std::size_t i = 0; i < outcomes.size(); ++i) {
     const auto& e = outcomes[i].expectation;

@@ -196,6 +196,31 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
       sm.finish();
     }
     m.resample_ess_fraction = map.number("resample_ess_fraction", m.resample_ess_fraction, {0.0, 1.0, false});
+    m.roughening = map.number("roughening", m.roughening, kNonNegative);
+    m.global = map.boolean("global", m.global);
+    m.clearance_m = map.number("clearance_m", m.clearance_m, kNonNegative);
+    if (map.has("recovery")) {
+      YamlMap recovery = map.map("recovery");
+      const std::string method = recovery.string("method", "consistency_test");
+      if (method == "consistency_test") {
+        m.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
+        m.recovery_window_readings = recovery.number("window_readings", m.recovery_window_readings, {2.0, 1e6, false});
+        m.recovery_z = recovery.number("z", m.recovery_z, kPositive);
+        m.recovery_injected_share = recovery.number("injected_share", m.recovery_injected_share, {0.0, 1.0, true});
+        m.recovery_spread_m = recovery.number("spread_m", m.recovery_spread_m, kPositive);
+      } else if (method == "augmented_mcl") {
+        m.recovery = MclSettings::RecoveryMethod::kAugmentedMcl;
+        m.recovery_alpha_slow = recovery.number("alpha_slow", m.recovery_alpha_slow, {0.0, 1.0, true});
+        m.recovery_alpha_fast = recovery.number("alpha_fast", m.recovery_alpha_fast, {0.0, 1.0, true});
+        m.recovery_ratio_threshold = recovery.number("ratio_threshold", m.recovery_ratio_threshold, {0.0, 1.0, true});
+        if (!(m.recovery_alpha_fast > m.recovery_alpha_slow)) {
+          recovery.fail("alpha_fast", "must be larger than alpha_slow");
+        }
+      } else if (method != "none") {
+        recovery.fail("method", "must be 'consistency_test', 'augmented_mcl' or 'none', got '" + method + "'");
+      }
+      recovery.finish();
+    }
   }
   map.finish();
   return config;
@@ -359,6 +384,21 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
         s.expectations.push_back(expectation);
       }
     }
+  }
+  const auto kidnappings = root.sequence("kidnap");
+  for (std::size_t i = 0; i < kidnappings.size(); ++i) {
+    YamlMap entry(kidnappings[i], path, "kidnap[" + std::to_string(i) + "]");
+    Kidnapping kidnapping;
+    kidnapping.where = position_of(entry.node(), entry.file());
+    kidnapping.at_s = entry.required_number("at", {0.0, s.duration_s, false});
+    YamlMap to = entry.map("to");
+    kidnapping.X_map_base_to = {to.required_number("x"), to.required_number("y"), wrap_angle(to.number("theta", 0.0))};
+    to.finish();
+    entry.finish();
+    if (!s.kidnappings.empty() && kidnapping.at_s < s.kidnappings.back().at_s) {
+      entry.fail("at", "kidnappings must be listed in time order");
+    }
+    s.kidnappings.push_back(kidnapping);
   }
   const auto snapshots = root.sequence("snapshots");
   for (std::size_t i = 0; i < snapshots.size(); ++i) {

@@ -57,6 +57,14 @@ struct SnapshotRequest {
   double time_s = 0.0;  // kAt: the time; kEvery: the interval
 };
 
+// The robot picked up and set down elsewhere (§5's kidnapped robot): a world
+// event, unseen by the estimators except through what their sensors read.
+struct Kidnapping {
+  double at_s = 0.0;
+  Pose2 X_map_base_to;
+  SourcePosition where;
+};
+
 struct Scenario {
   std::string name;
   std::string description;
@@ -77,6 +85,7 @@ struct Scenario {
   std::vector<Expectation> expectations;
   SonarSettings sonar;
   std::vector<SnapshotRequest> snapshots;
+  std::vector<Kidnapping> kidnappings;  // in time order
   SnapshotOptions snapshot_options;
 
   // Periods as whole numbers of physics steps (validated on load).

@@ -173,6 +173,9 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const std::int64_t record_every = scenario.steps_per_record();
   const std::int64_t total_steps = scenario.total_steps();
   EncoderReading latest_reading;
+  std::vector<std::int64_t> kidnap_steps;
+  for (const Kidnapping& k : scenario.kidnappings) kidnap_steps.push_back(std::llround(k.at_s / scenario.physics.step_s));
+  std::size_t next_kidnapping = 0;
   std::int64_t step = 0;
   for (;; ++step) {
     const double t_s = static_cast<double>(step) * scenario.physics.step_s;
@@ -226,10 +229,24 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       result.sim_time_s = t_s;
       break;
     }
+    while (next_kidnapping < scenario.kidnappings.size() && step == kidnap_steps[next_kidnapping]) {
+      const Pose2 from = robot.X_map_base(), to = scenario.kidnappings[next_kidnapping].X_map_base_to;
+      robot.teleport(to);
+      char what[160];
+      std::snprintf(what, sizeof what, "kidnapped: from (%.3f, %.3f, %.3f) to (%.3f, %.3f, %.3f)", from.x_m, from.y_m,
+                    from.theta_rad, to.x_m, to.y_m, to.theta_rad);
+      result.events.push_back({t_s, "world", what});
+      ++next_kidnapping;
+    }
     physics.step();
     robot.after_step();
   }
   result.physics_steps = step;
+  for (const auto& estimator : estimators) {
+    for (const EstimatorEvent& event : estimator->events()) result.events.push_back({event.t_s, estimator->name(), event.what});
+  }
+  std::stable_sort(result.events.begin(), result.events.end(),
+                   [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
 
   result.trajectory_hash = hash_trajectory(result.truth);
   for (EstimateResult& estimate : result.estimates) {

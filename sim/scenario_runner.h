@@ -49,6 +49,14 @@ struct Snapshot {
   double render_ms = 0.0; // wall time of the rendering, PNG encoding aside
 };
 
+// Something that happened during a run: a world event (a kidnapping) or an
+// estimator's (a recovery), in the run folder's metrics.json and the summary.
+struct RunEvent {
+  double t_s = 0.0;
+  std::string source;  // "world" or an estimator's name
+  std::string what;
+};
+
 struct RunResult {
   std::string scenario_name;
   std::uint64_t seed = 0;
@@ -57,6 +65,7 @@ struct RunResult {
   std::vector<GoalResult> goals;  // one per goto command, in script order
   std::vector<Snapshot> snapshots;
   std::vector<SonarRecord> sonar;  // every reading, in time order
+  std::vector<RunEvent> events;    // in time order
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;  // measured, for the real-time factor only
   std::int64_t physics_steps = 0;

@@ -109,6 +109,20 @@ std::vector<BadInput> bad_inputs() {
                                  "m: {type: mcl, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}}"),
        ":8:3:", "estimators m: an mcl estimator needs the robot's sonars"},
       {"unsafe_name", "scenario.yaml", "name: ../../etc\n", ":1:7:", "name must use letters, digits"},
+      {"kidnap_after_the_end", "scenario.yaml", scenario_text("kidnap: [{at: 9.0, to: {x: 0, y: 0}}]\n"), ":9:15:",
+       "kidnap[0].at must be >= 0 and <= 5, got 9.0"},
+      {"kidnap_nowhere", "scenario.yaml", scenario_text("kidnap: [{at: 1.0}]\n"), ":9:10:", "kidnap[0].to is required"},
+      {"kidnap_out_of_order", "scenario.yaml",
+       scenario_text("kidnap: [{at: 2.0, to: {x: 0, y: 0}}, {at: 1.0, to: {x: 1, y: 0}}]\n"), ":9:",
+       "kidnap[1].at kidnappings must be listed in time order"},
+      {"mcl_unknown_recovery", "scenario.yaml",
+       scenario_text("  m: {type: mcl, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}, "
+                     "recovery: {method: magic}}\nsonar: {enabled: true}\n"),
+       ":9:120:", "estimators.m.recovery.method must be 'consistency_test', 'augmented_mcl' or 'none', got 'magic'"},
+      {"mcl_negative_roughening", "scenario.yaml",
+       scenario_text("  m: {type: mcl, roughening: -1, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, "
+                     "k_drift_rad2_per_m: 0}}\nsonar: {enabled: true}\n"),
+       ":9:30:", "estimators.m.roughening must be >= 0, got -1"},
       {"urdf_nan_mass", "robot.urdf",
        driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).replace(
            driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).find("<mass value=\"8.0\"/>"), 20,

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -134,6 +136,182 @@ TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPoints) {
     EXPECT_NEAR(row.log_likelihood(false, 0.0, 0.0), std::log(model.likelihood(s, INFINITY, 0.0)), 1e-12);
   }
   EXPECT_LT(std::sqrt(sum_sq / count), 0.005);
+}
+
+
+// A 6 m × 4 m room (inner faces at x = ±3, y = ±2) with a cabinet in its
+// north-east corner and a pillar west of the middle: no two poses see the same.
+std::shared_ptr<const Map2D> room_with_cabinet() {
+  auto map = std::make_shared<Map2D>();
+  map->add_rectangle({{0.0, 2.05}, {3.1, 0.05}, 0.0});
+  map->add_rectangle({{0.0, -2.05}, {3.1, 0.05}, 0.0});
+  map->add_rectangle({{3.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
+  map->add_rectangle({{-3.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
+  map->add_rectangle({{2.4, 1.5}, {0.6, 0.5}, 0.0});
+  map->add_rectangle({{-0.8, 0.9}, {0.2, 0.2}, 0.0});
+  return map;
+}
+
+// Sixteen sonars round a 0.2 m ring, facing out.
+std::vector<Pose2> sonar_ring() {
+  std::vector<Pose2> ring;
+  for (int k = 0; k < 16; ++k) {
+    const double a = k * M_PI / 8.0;
+    ring.push_back({0.2 * std::cos(a), 0.2 * std::sin(a), a});
+  }
+  return ring;
+}
+
+// Readings of a robot standing at `truth`, drawn from the sonar model's own
+// story (σ = 3 cm, no uniform share) through the exactly cast cone.
+class StandingRobot {
+ public:
+  StandingRobot(std::shared_ptr<const Map2D> map, std::uint64_t seed)
+      : space_(std::make_shared<const FreeSpace>(*map, 0.1, 0.2)),
+        cones_(map, space_, SonarConeTableSettings{}),
+        model_([] {
+          SonarModelParameters p;
+          p.uniform_weight = 0.0;
+          return p;
+        }()),
+        random_(seed, "standing robot") {}
+  SonarReading fire(const Pose2& truth, int transducer, double t_s) {
+    const Pose2 sonar = truth.compose(sonar_ring()[static_cast<std::size_t>(transducer)]);
+    const BeamEcho echo = cones_.cast(sonar.x_m, sonar.y_m, sonar.theta_rad);
+    const double d = echo.surface ? echo.distance_m : INFINITY;
+    const double s = model_.sample(d, echo.surface ? echo.incidence_rad : 0.0, random_);
+    return {t_s, transducer, s, s >= model_.parameters().max_range_m};
+  }
+
+ private:
+  std::shared_ptr<const FreeSpace> space_;
+  SonarConeTable cones_;
+  SonarModel model_;
+  RandomStream random_;
+};
+
+MclSettings broadened_settings() {
+  MclSettings settings;
+  settings.sonar_model.range_sigma_m = 0.1;
+  settings.sonar_model.uniform_weight = 0.2;
+  return settings;
+}
+
+MonteCarloLocalization make_filter(std::shared_ptr<const Map2D> map, const Pose2& start, std::size_t count,
+                                   const MclSettings& settings, std::uint64_t seed) {
+  SampledPoseSettings samples;
+  samples.count = count;
+  return MonteCarloLocalization("mcl", DiffDriveGeometry{}, OdometryErrorModel{1e-4, 1e-3, 1e-3}, OdometryCorrection{},
+                                start, samples, RandomStream(seed, "mcl"), std::move(map), sonar_ring(), settings);
+}
+
+bool within(const Pose2& estimate, const Pose2& truth, double metres, double radians) {
+  return estimate.distance_to(truth) < metres && std::abs(wrap_angle(estimate.theta_rad - truth.theta_rad)) < radians;
+}
+
+TEST(MonteCarloLocalization, GlobalLocalizationFindsAStandingRobot) {
+  // 3000 samples over the room's free space, thirty turns of the ring: each
+  // of ten seeds ends within 0.1 m and 0.1 rad of the robot.
+  const auto map = room_with_cabinet();
+  const Pose2 truth{-1.2, 0.6, 2.0};
+  MclSettings settings = broadened_settings();
+  settings.global = true;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    MonteCarloLocalization filter = make_filter(map, {}, 3000, settings, seed);
+    StandingRobot robot(map, seed);
+    for (int k = 0; k < 480; ++k) filter.on_sonar(robot.fire(truth, k % 16, 0.04 * k));
+    const Pose2 estimate = filter.pose_map_base();
+    EXPECT_TRUE(within(estimate, truth, 0.1, 0.1))
+        << "seed " << seed << ": (" << estimate.x_m << ", " << estimate.y_m << ", " << estimate.theta_rad << ")";
+    EXPECT_EQ(filter.underflows(), 0);
+  }
+}
+
+TEST(MonteCarloLocalization, TheConsistencyTestNoticesAKidnappingAndTheFilterRecovers) {
+  // Tracked at A for ten turns of the ring, then (unseen by the filter)
+  // standing at B across the room for twenty more: nine seeds of ten, or
+  // more, end within 0.1 m and 0.1 rad of B. (A standing robot's heading
+  // settles 0.05-0.07 rad off here; 0.01-0.05 with every cone cast exactly.)
+  const auto map = room_with_cabinet();
+  const Pose2 a{-1.5, -1.0, 0.0}, b{1.0, -0.8, 2.5};
+  MclSettings settings = broadened_settings();
+  settings.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
+  int recovered = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    MonteCarloLocalization filter = make_filter(map, a, 3000, settings, seed);
+    StandingRobot robot(map, seed);
+    int k = 0;
+    for (; k < 160; ++k) filter.on_sonar(robot.fire(a, k % 16, 0.04 * k));
+    ASSERT_TRUE(within(filter.pose_map_base(), a, 0.1, 0.1)) << "seed " << seed;
+    EXPECT_EQ(filter.counts().injections, 0) << "a false alarm while the robot stood where the filter thought, seed " << seed;
+    for (; k < 960; ++k) filter.on_sonar(robot.fire(b, k % 16, 0.04 * k));
+    EXPECT_GE(filter.counts().injections, 1) << "seed " << seed;
+    ASSERT_FALSE(filter.events().empty());
+    EXPECT_NE(filter.events().front().what.find("recovery"), std::string::npos);
+    recovered += within(filter.pose_map_base(), b, 0.1, 0.1);
+    const Pose2 p = filter.pose_map_base();
+    std::printf("seed %d: recovered to (%.3f, %.3f, %.3f) after %d injection(s)\n", static_cast<int>(seed), p.x_m, p.y_m,
+                p.theta_rad, filter.counts().injections);
+  }
+  EXPECT_GE(recovered, 9);
+}
+
+TEST(MonteCarloLocalization, EveryWeightUnderflowingResetsTheWeightsAndSaysSo) {
+  // No false positives and no uniform share: a 1 cm reading, with every
+  // surface a metre or more away, has probability zero at every sample.
+  MclSettings settings;
+  settings.sonar_model.false_positive_rate_per_m = 0.0;
+  settings.sonar_model.uniform_weight = 0.0;
+  MonteCarloLocalization filter = make_filter(room_with_cabinet(), {-1.0, 0.0, 0.0}, 200, settings, 1);
+  filter.on_sonar({0.0, 0, 0.01, false});
+  EXPECT_EQ(filter.underflows(), 1);
+  ASSERT_EQ(filter.events().size(), 1u);
+  EXPECT_NE(filter.events()[0].what.find("underflowed"), std::string::npos);
+  for (double w : filter.sample_set()->weights()) ASSERT_DOUBLE_EQ(w, 1.0 / 200.0);
+  EXPECT_TRUE(std::isfinite(filter.pose_map_base().x_m));
+}
+
+TEST(MonteCarloLocalization, ARobotOutsideTheMapHasNoPossiblePoseAndStaysFinite) {
+  // Every sample's sonars lie outside the room: each reading underflows.
+  MonteCarloLocalization filter = make_filter(room_with_cabinet(), {10.0, 10.0, 0.0}, 200, MclSettings{}, 1);
+  for (int k = 0; k < 16; ++k) filter.on_sonar({0.04 * k, k, 1.0, false});
+  EXPECT_EQ(filter.underflows(), 16);
+  EXPECT_NEAR(filter.pose_map_base().x_m, 10.0, 1e-9);
+  EXPECT_TRUE(filter.covariance_map()->allFinite());
+}
+
+TEST(MonteCarloLocalization, BadReadingsAreRejectedAndCounted) {
+  MonteCarloLocalization filter = make_filter(room_with_cabinet(), {-1.0, 0.0, 0.0}, 200, MclSettings{}, 1);
+  filter.on_sonar({0.0, 0, std::nan(""), false});
+  filter.on_sonar({0.04, 1, -0.5, false});
+  filter.on_sonar({0.08, 16, 1.0, false});  // no transducer 16
+  filter.on_sonar({0.12, 2, INFINITY, false});
+  EXPECT_EQ(filter.counts().rejected_readings, 4);
+  ASSERT_EQ(filter.events().size(), 2u);  // the first, then the count
+  EXPECT_NE(filter.events()[1].what.find("4 sonar readings rejected"), std::string::npos);
+  for (double w : filter.sample_set()->weights()) ASSERT_DOUBLE_EQ(w, 1.0 / 200.0);
+}
+
+TEST(SonarLikelihoodRow, ItsMomentsAreThoseOfTheModelsOwnReadings) {
+  // Readings drawn from the model at (d, φ): their mean log-likelihood and its
+  // variance match the tabulated moments within 4 standard errors.
+  SonarModelParameters parameters;
+  parameters.uniform_weight = 0.05;
+  const SonarModel model(parameters);
+  const SonarLikelihoodRow row(model);
+  RandomStream random(11, "moments");
+  for (const auto& [d, phi] : std::vector<std::pair<double, double>>{{0.8, 0.0}, {2.5, 0.1}, {3.0, 0.5}}) {
+    const int n = 20000;
+    double sum = 0.0, sum_sq = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const double l = std::log(model.likelihood(model.sample(d, phi, random), d, phi));
+      sum += l, sum_sq += l * l;
+    }
+    const double mean = sum / n, variance = sum_sq / n - mean * mean;
+    const LogLikelihoodMoments tabulated = row.moments(true, d, phi);
+    EXPECT_NEAR(tabulated.mean, mean, 4.0 * std::sqrt(variance / n)) << d << " " << phi;
+    EXPECT_NEAR(tabulated.variance, variance, 0.1 * variance) << d << " " << phi;
+  }
 }
 
 }  // namespace

@@ -26,6 +26,31 @@ TEST(TrajectoryMetrics, AConstantOffsetIsAllAbsoluteAndNoRelativeError) {
   EXPECT_NEAR(m.truth_path_length_m, 10.0, 1e-12);
 }
 
+TEST(TrajectoryMetrics, ConvergenceIsTheFirstSampleAfterWhichTheErrorStaysSmall) {
+  // Lost by 2 m until 3 s, within bounds at 3.5 s, out again at 4 s (0.35 m),
+  // then 0.1 m off for good: converged from 4.1 s, ATE over those samples 0.1.
+  const Trajectory truth = straight_line(10.0);
+  Trajectory estimate = straight_line(10.0, 0.1);
+  for (TimedPose& p : estimate) {
+    if (p.t_s < 3.0 - 1e-9) p.pose.y_m = 2.0;
+  }
+  estimate[40].pose.y_m = 0.35;
+  const TrajectoryMetrics m = compute_trajectory_metrics(truth, estimate);
+  EXPECT_EQ(m.converged, 1.0);
+  EXPECT_NEAR(m.convergence_time_s, 4.1, 1e-12);
+  EXPECT_NEAR(m.ate_after_convergence_m, 0.1, 1e-12);
+}
+
+TEST(TrajectoryMetrics, AHeadingOffByMoreThanTenDegreesHasNotConverged) {
+  const TrajectoryMetrics m = compute_trajectory_metrics(straight_line(5.0), straight_line(5.0, 0.0, 0.18));
+  EXPECT_EQ(m.converged, 0.0);  // 10.3°
+  EXPECT_TRUE(std::isnan(m.convergence_time_s));
+  EXPECT_TRUE(std::isnan(m.ate_after_convergence_m));
+  const TrajectoryMetrics within = compute_trajectory_metrics(straight_line(5.0), straight_line(5.0, 0.29, 0.17));
+  EXPECT_EQ(within.converged, 1.0);  // 9.7° and 0.29 m, from the first sample
+  EXPECT_EQ(within.convergence_time_s, 0.0);
+}
+
 TEST(TrajectoryMetrics, ScaleErrorShowsAsRelativeErrorPerMetre) {
   // An estimate that reads 2% long: every metre of truth is 1.02 m estimated.
   Trajectory estimate = straight_line(10.0);

@@ -46,6 +46,24 @@ void print_table(const driftlab::RunResult& result) {
       std::printf(" %8s %6s\n", "-", "-");
     }
   }
+  // Localization: when an estimate first settled within 0.3 m and 10° for good.
+  for (const auto& estimate : result.estimates) {
+    const auto& m = estimate.metrics;
+    if (m.converged == 0.0) {
+      std::printf("%s never settled within 0.3 m and 10 deg for the rest of the run\n", estimate.name.c_str());
+    } else if (m.convergence_time_s > 0.0) {
+      std::printf("%s converged at %.1f s (within 0.3 m and 10 deg from then on); ATE after that %.4f m\n",
+                  estimate.name.c_str(), m.convergence_time_s, m.ate_after_convergence_m);
+    }
+  }
+  constexpr std::size_t kEventsShown = 8;
+  for (std::size_t i = 0; i < result.events.size() && i < kEventsShown; ++i) {
+    const auto& e = result.events[i];
+    std::printf("event %7.2f s %s: %s\n", e.t_s, e.source.c_str(), e.what.c_str());
+  }
+  if (result.events.size() > kEventsShown) {
+    std::printf("... and %zu more events (metrics.json)\n", result.events.size() - kEventsShown);
+  }
 }
 
 int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed, std::string out_dir) {
