@@ -162,7 +162,7 @@ void MonteCarloLocalization::resample_and_roughen() {
       sc += w * c, ss += w * s;
     }
   }
-  set = set.resample_systematic(random());
+  set.resample_systematic_in_place(random(), &scratch_poses_);
   if (!(settings_.roughening > 0.0) || !(sw > 0.0)) return;
   const double mx = sx / sw, my = sy / sw;
   const double sd_x = std::sqrt(std::max(0.0, sxx / sw - mx * mx)), sd_y = std::sqrt(std::max(0.0, syy / sw - my * my));
@@ -218,9 +218,8 @@ void MonteCarloLocalization::inject_free_space_samples(double t_s) {
                            ? 1.0 - w_fast_ / w_slow_  // Table 8.3's max(0, 1 − w_fast/w_slow)
                            : settings_.recovery_injected_share;
   const auto injected = std::min(n, static_cast<std::size_t>(std::lround(share * static_cast<double>(n))));
-  std::vector<Pose2> poses = set.resample_systematic(random()).poses();
-  for (std::size_t k = 0; k < injected; ++k) poses[k * n / injected] = free_space_->sample_pose(random());
-  set = SampleSet(std::move(poses));
+  set.resample_systematic_in_place(random(), &scratch_poses_);
+  for (std::size_t k = 0; k < injected; ++k) set.mutable_poses()[k * n / injected] = free_space_->sample_pose(random());
   std::fill(log_weights_.begin(), log_weights_.end(), 0.0);
   log_weight_sum_ = static_cast<double>(n);
   samples_changed();

@@ -114,6 +114,7 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   SonarLikelihoodRow likelihood_row_;
   std::vector<double> log_weights_;  // relative to the largest, kept with the set's weights
   double log_weight_sum_ = 0.0;      // Σ exp(log_weights_)
+  std::vector<Pose2> scratch_poses_;  // resampling's second pose array, kept between resamplings
   static constexpr std::size_t kTestedSamples = 256;  // the consistency test looks at about this many
   double w_slow_ = 0.0, w_fast_ = 0.0;
   double test_deviation_ = 0.0, test_variance_ = 0.0, last_test_z_ = 0.0;

@@ -83,20 +83,30 @@ SampleSet SampleSet::resample_importance(RandomStream& random) const {
 }
 
 SampleSet SampleSet::resample_systematic(RandomStream& random) const {
-  const CumulativeTable table(weights_);  // validates the weights
+  SampleSet copy = *this;
+  std::vector<Pose2> scratch;
+  copy.resample_systematic_in_place(random, &scratch);
+  return copy;
+}
+
+void SampleSet::resample_systematic_in_place(RandomStream& random, std::vector<Pose2>* scratch) {
   double total = 0.0;
-  for (const double w : weights_) total += w;
+  for (const double w : weights_) {
+    if (!(w >= 0.0) || !std::isfinite(w)) throw std::invalid_argument("resampling needs finite weights >= 0");
+    total += w;
+  }
+  if (!(total > 0.0)) throw std::invalid_argument("resampling needs a positive total weight");
   const std::size_t n = poses_.size();
   const double step = total / static_cast<double>(n);
   double pointer = random.uniform01() * step, cumulative = weights_[0];
-  std::vector<Pose2> picked;
-  picked.reserve(n);
+  scratch->resize(n);
   std::size_t j = 0;
   for (std::size_t i = 0; i < n; ++i, pointer += step) {
     while (pointer >= cumulative && j + 1 < n) cumulative += weights_[++j];
-    picked.push_back(poses_[j]);
+    (*scratch)[i] = poses_[j];
   }
-  return SampleSet(std::move(picked));
+  poses_.swap(*scratch);
+  std::fill(weights_.begin(), weights_.end(), 1.0 / static_cast<double>(n));
 }
 
 std::vector<std::pair<double, double>> pick_joint(const ScalarSampleSet& x, const ScalarSampleSet& y,

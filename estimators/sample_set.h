@@ -56,6 +56,10 @@ class SampleSet {
   SampleSet resample_importance(RandomStream& random) const;
   // Low-variance resampling: one uniform offset, N evenly spaced pointers, O(N).
   SampleSet resample_systematic(RandomStream& random) const;
+  // The same, in place: the picks go to `scratch`, which then swaps with the
+  // poses, so a filter resampling every few readings allocates nothing and
+  // holds two pose arrays, not two sets and a cumulative table.
+  void resample_systematic_in_place(RandomStream& random, std::vector<Pose2>* scratch);
 
  private:
   std::vector<Pose2> poses_;
