@@ -1,7 +1,6 @@
 #include "estimators/sonar_cone_table.h"
 
 #include <algorithm>
-#include "estimators/sine_table.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -21,6 +20,10 @@ SonarConeTable::SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr
     throw std::invalid_argument("sonar cone table: heading step and range must be > 0");
   }
   if (offsets_.size() >= kNotPlane) throw std::invalid_argument("sonar cone table: at most 127 rays per cone");
+  for (double offset : offsets_) {
+    ray_cos_sin_.push_back(std::cos(offset));
+    ray_cos_sin_.push_back(std::sin(offset));
+  }
   for (int i = 0; i < 256; ++i) {
     normal_cos_sin_[static_cast<std::size_t>(2 * i)] = std::cos(i * (2.0 * M_PI / 256.0));
     normal_cos_sin_[static_cast<std::size_t>(2 * i + 1)] = std::sin(i * (2.0 * M_PI / 256.0));
@@ -140,43 +143,6 @@ SonarConeTable::SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr
   for (std::thread& thread : threads) thread.join();
 }
 
-bool SonarConeTable::lookup(double x_m, double y_m, double heading_rad, double cos_heading, double sin_heading,
-                            BeamEcho* out) const {
-  // The cell, and the pose's offset from its centre, without a division.
-  const double fx = (x_m - grid_origin_x_m_) * inverse_cell_m_, fy = (y_m - grid_origin_y_m_) * inverse_cell_m_;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return false;
-  const auto ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy);
-  const std::int32_t row = row_of_cell_[iy * static_cast<std::size_t>(columns_) + ix];
-  if (row < 0) return false;
-  const double offset_x = (fx - static_cast<double>(ix) - 0.5) * cell_m_, offset_y = (fy - static_cast<double>(iy) - 0.5) * cell_m_;
-  // The nearest heading: heading_rad is a sample's (-π, π] plus a mount's, within ±3π.
-  auto h = static_cast<std::size_t>(heading_rad * inverse_heading_step_ + 0.5 + 2.0 * headings_);
-  while (h >= static_cast<std::size_t>(headings_)) h -= static_cast<std::size_t>(headings_);
-  const Entry entry = entries_[static_cast<std::size_t>(row) * static_cast<std::size_t>(headings_) + h];
-  if (entry.distance == kNoSurface) {
-    *out = BeamEcho{};
-    return true;
-  }
-  const double stored_m = entry.distance * distance_unit_m_;
-  BeamEcho& echo = *out;
-  echo = BeamEcho{};
-  echo.surface = true;
-  if (!(entry.ray & kNotPlane)) {
-    const double normal_rad = entry.angle * (2.0 * M_PI / 256.0);
-    double incidence = heading_rad + offsets_[entry.ray] - normal_rad - M_PI;
-    incidence = std::abs(incidence - 2.0 * M_PI * std::nearbyint(incidence * (0.5 / M_PI)));
-    // Within the table's half step of heading, so φ stays under 62.5°.
-    const double plane_m =
-        stored_m + offset_x * normal_cos_sin_[2u * entry.angle] + offset_y * normal_cos_sin_[2u * entry.angle + 1];
-    echo.distance_m = std::max(0.0, plane_m / SineTable::instance().cos(incidence));
-    echo.incidence_rad = incidence;
-    echo.normal_rad = normal_rad;
-    return true;
-  }
-  echo.distance_m = std::max(0.0, stored_m - (offset_x * cos_heading + offset_y * sin_heading));
-  echo.incidence_rad = entry.angle * (0.5 * M_PI / 255.0);
-  return true;
-}
 
 BeamEcho SonarConeTable::cast(double x_m, double y_m, double heading_rad) const {
   std::vector<RayHit> hits(offsets_.size());

@@ -59,7 +59,44 @@ class SonarConeTable {
   }
   // The table alone: false (and `echo` untouched) where it has no cell, that
   // is outside the map's enclosed space, where no robot can be.
-  bool lookup(double x_m, double y_m, double heading_rad, double cos_heading, double sin_heading, BeamEcho* echo) const;
+  // Inline: it is the sensor update's inner loop.
+  bool lookup(double x_m, double y_m, double heading_rad, double cos_heading, double sin_heading, BeamEcho* echo) const {
+    // The cell, and the pose's offset from its centre, without a division.
+    const double fx = (x_m - grid_origin_x_m_) * inverse_cell_m_, fy = (y_m - grid_origin_y_m_) * inverse_cell_m_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return false;
+    const auto ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy);
+    const std::int32_t row = row_of_cell_[iy * static_cast<std::size_t>(columns_) + ix];
+    if (row < 0) return false;
+    // The nearest heading: heading_rad is a sample's (-π, π] plus a mount's, within ±3π.
+    auto h = static_cast<std::size_t>(heading_rad * inverse_heading_step_ + 0.5 + 2.0 * headings_);
+    while (h >= static_cast<std::size_t>(headings_)) h -= static_cast<std::size_t>(headings_);
+    const Entry entry = entries_[static_cast<std::size_t>(row) * static_cast<std::size_t>(headings_) + h];
+    *echo = BeamEcho{};
+    if (entry.distance == kNoSurface) return true;
+    const double offset_x = (fx - static_cast<double>(ix) - 0.5) * cell_m_;
+    const double offset_y = (fy - static_cast<double>(iy) - 0.5) * cell_m_;
+    const double stored_m = entry.distance * distance_unit_m_;
+    echo->surface = true;
+    if (!(entry.ray & kNotPlane)) {
+      // The returning ray at the pose's own heading, u, against the plane's
+      // normal n (facing the sonar): cos φ = −u·n, d = (D + δ·n) / cos φ.
+      // Within half the table's heading step of its entry, φ stays under 62.5°.
+      const double nx = normal_cos_sin_[2u * entry.angle], ny = normal_cos_sin_[2u * entry.angle + 1];
+      const double ray_cos = ray_cos_sin_[2u * entry.ray], ray_sin = ray_cos_sin_[2u * entry.ray + 1];
+      const double ux = cos_heading * ray_cos - sin_heading * ray_sin, uy = sin_heading * ray_cos + cos_heading * ray_sin;
+      const double cos_incidence = -(ux * nx + uy * ny);
+      echo->distance_m = std::max(0.0, (stored_m + offset_x * nx + offset_y * ny) / cos_incidence);
+      double incidence = heading_rad + offsets_[entry.ray] - entry.angle * (2.0 * M_PI / 256.0) - M_PI;
+      while (incidence > M_PI) incidence -= 2.0 * M_PI;
+      while (incidence < -M_PI) incidence += 2.0 * M_PI;
+      echo->incidence_rad = std::abs(incidence);
+      echo->normal_rad = entry.angle * (2.0 * M_PI / 256.0);
+      return true;
+    }
+    echo->distance_m = std::max(0.0, stored_m - (offset_x * cos_heading + offset_y * sin_heading));
+    echo->incidence_rad = entry.angle * (0.5 * M_PI / 255.0);
+    return true;
+  }
   // The same, always by casting the cone's rays: the reference the table is tested against.
   BeamEcho cast(double x_m, double y_m, double heading_rad) const;
 
@@ -89,6 +126,7 @@ class SonarConeTable {
   int columns_ = 0, rows_ = 0;
   double cell_m_ = 0.0, inverse_cell_m_ = 0.0, grid_origin_x_m_ = 0.0, grid_origin_y_m_ = 0.0;
   std::array<double, 512> normal_cos_sin_{};  // n's (cos, sin) by its code
+  std::vector<double> ray_cos_sin_;           // each cone ray's offset as (cos, sin)
   std::vector<std::int32_t> row_of_cell_;  // -1 for cells not in the table
   std::vector<Entry> entries_;             // row · headings + heading
 };

@@ -4,14 +4,19 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <memory>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "estimators/gaussian_pose.h"
 #include "estimators/map_ray_caster.h"
+#include "estimators/monte_carlo_localization.h"
 #include "estimators/random_stream.h"
 #include "sim/world_map.h"
 #include "estimators/sampled_pose.h"
 #include "sim/physics_world.h"
+#include "sim/robot_description.h"
 #include "sim/robot_body.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
@@ -97,6 +102,53 @@ double rays_per_second(const WorldDescription& world, bool grid) {
   return static_cast<double>(rays.size()) / seconds;
 }
 
+// The sonar sensor update of Markov localization on the office map with
+// 10,000 samples, no resampling, so every reading weighs the same set:
+// spread over the free space (the hardest case for the cone table's cache)
+// or all at one pose in the main corridor (the easiest). Returns
+// particle-beam evaluations per second; `table_s` and `table_bytes` receive
+// the cone table's build time and size.
+double beam_evaluations_per_second(bool spread, double* table_s, std::size_t* table_bytes) {
+  const WorldDescription world = load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml");
+  const auto map = std::make_shared<const Map2D>(build_map(world));
+  const RobotDescription robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
+  std::vector<Pose2> sonars;
+  for (const SonarMount& mount : robot.sonars) {
+    const Eigen::Isometry3d& X = mount.X_base_sonar;
+    sonars.push_back({X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
+  }
+  MclSettings settings;
+  settings.global = spread;
+  settings.resample_ess_fraction = 0.0;
+  settings.sonar_model.range_sigma_m = 0.1;
+  settings.sonar_model.uniform_weight = 0.2;
+  SampledPoseSettings samples;
+  samples.count = 10'000;
+  const auto built = std::chrono::steady_clock::now();
+  MonteCarloLocalization filter("bench", robot.nominal_geometry(), {1e-4, 1e-3, 1e-3}, {}, {-4.0, 0.2, 0.0}, samples,
+                                RandomStream(1, "bench_mcl"), map, sonars, settings);
+  *table_s = seconds_since(built);
+  *table_bytes = filter.cone_table().memory_bytes();
+  const int readings = 400;
+  RandomStream random(2, "bench_readings");
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < readings; ++k) {
+    filter.on_sonar({0.04 * k, k % static_cast<int>(sonars.size()), 0.3 + 4.0 * random.uniform01(), false});
+  }
+  const double seconds = seconds_since(start);
+  return static_cast<double>(readings) * static_cast<double>(samples.count) / seconds;
+}
+
+// A full run of office_global (global localization with every sonar reading
+// used) at a given sample count: its real-time factor, the cone table's build included.
+double office_global_real_time_factor(std::size_t count) {
+  Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
+  for (EstimatorConfig& estimator : scenario.estimators) {
+    if (estimator.type == EstimatorConfig::Type::kMcl) estimator.samples.count = count;
+  }
+  return run_scenario(scenario).real_time_factor();
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
@@ -146,6 +198,24 @@ int run_bench(const std::string& scenario_path, int repeats) {
   std::printf("  ray casting in '%s' (%zu segments): grid walk %.1f, every segment %.2f million rays per second\n",
               scenario.world.name.c_str(), build_map(scenario.world).segments().size(),
               rays_per_second(scenario.world, true) / 1e6, rays_per_second(scenario.world, false) / 1e6);
+  std::vector<double> beams_spread, beams_gathered, table_s, global_10k;
+  std::size_t table_bytes = 0;
+  for (int i = 0; i < repeats; ++i) {
+    double seconds = 0.0;
+    beams_spread.push_back(beam_evaluations_per_second(true, &seconds, &table_bytes));
+    beams_gathered.push_back(beam_evaluations_per_second(false, &seconds, &table_bytes));
+    table_s.push_back(seconds);
+    global_10k.push_back(office_global_real_time_factor(10'000));
+  }
+  std::printf("  sonar sensor update, office.yaml: %6.1f million particle-beam evaluations per second (one core)\n"
+              "                                    with 10,000 samples spread over free space, %.1f with them at one pose\n",
+              median(beams_spread) / 1e6, median(beams_gathered) / 1e6);
+  std::printf("  sonar cone table, office.yaml:    %6.2f s to build (%u threads), %.1f MB\n", median(table_s),
+              std::max(1u, std::min(4u, std::thread::hardware_concurrency())), static_cast<double>(table_bytes) / 1e6);
+  std::printf("  localization sample:              %6zu bytes held (pose %zu, weight and log weight %zu), %zu at a resampling\n",
+              sizeof(Pose2) + 2 * sizeof(double), sizeof(Pose2), 2 * sizeof(double), 2 * sizeof(Pose2) + 2 * sizeof(double));
+  std::printf("  office_global, full run:          %6.1fx real time with 10,000 samples, %.1fx with 50,000 (once)\n",
+              median(global_10k), office_global_real_time_factor(50'000));
   if (!render_ms.empty()) {
     std::printf("  snapshot %dx%d:                 %6.1f ms a frame, PNG encoding aside (median of %zu)\n",
                 scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, median(render_ms),

@@ -1,7 +1,9 @@
 // `driftlab bench`: the real-time factor of a scenario beside that of a bare
 // loop stepping the same Bullet world (world, robot, time step, and the run's
 // own motor setpoints) with nothing else, and the runner's overhead over it;
-// then the Gaussian update and the sampling motion model, per core.
+// then the Gaussian update and the sampling motion model, per core; the
+// sonar sensor update of localization, its cone table, a sample's memory and
+// office_global's real-time factor at 10,000 and 50,000 samples.
 #pragma once
 
 #include <string>
