@@ -39,11 +39,11 @@ estimators:
     sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
     recovery: {method: consistency_test}
 
-# Seeds 1-20: the test fires within a second of the kidnapping in all 20;
-# 19 re-converge, at 25.9-30.4 s (once the robot drives out of its turn);
-# seed 15 settles first in the room next door (the same 7 m × 4 m), fires
-# again at 35.8 s and has not re-converged when the run ends. ATE after
-# re-convergence 0.017-0.064 m.
+# Seeds 1-20: the test fires 0.7-2.0 s after the kidnapping in all 20, and
+# all 20 re-converge, at 21.9-30.4 s (mostly once the robot drives out of its
+# turn). The look-alike room next door (the same 7 m × 4 m) can catch the
+# re-converging set; the test then fires again once the readings disagree
+# (one seed in 20 of an earlier build, 20 s later).
 expect:
   mcl:
     converged: {min: 1}

@@ -4,6 +4,7 @@
 #   bash tools/dev.sh quickstart   install, build, run scenarios/quickstart.yaml
 #   bash tools/dev.sh test         install, build, run the whole test suite
 #   bash tools/dev.sh build        install and build only
+#   bash tools/dev.sh readme-images  regenerate the README's pictures in tools/readme/
 # Installs Debian 12 packages with apt-get (through sudo when not root) only
 # when one is missing. Builds into ./build (Release).
 set -euo pipefail
@@ -50,8 +51,19 @@ case "${1:-}" in
   build)
     build
     ;;
+  readme-images)
+    # The README's two pictures: office_global mid-convergence, and its errors.
+    build driftlab
+    out=$(mktemp -d)
+    ./build/tools/driftlab render scenarios/office_global.yaml --at 2.5 --size 1024x800 --out tools/readme/office_global_t2.5.png
+    ./build/tools/driftlab run scenarios/office_global.yaml --out "$out/run" >/dev/null
+    ./build/tools/driftlab plot "$out/run" >/dev/null
+    cp "$out/run/errors.png" tools/readme/office_global_errors.png
+    rm -rf "$out"
+    ls -l tools/readme
+    ;;
   *)
-    echo "usage: bash tools/dev.sh quickstart|test|build" >&2
+    echo "usage: bash tools/dev.sh quickstart|test|build|readme-images" >&2
     exit 2
     ;;
 esac
