@@ -30,12 +30,8 @@ FreeSpace::FreeSpace(const Map2D& map, double cell_m, double clearance_m) : cell
     throw std::invalid_argument("free space: clearance must be >= 0");
   }
   const std::vector<Segment2> segments = map.segments();
-  if (segments.empty()) return;
-  Eigen::Vector2d lo = segments[0].from_m, hi = lo;
-  for (const Segment2& s : segments) {
-    lo = lo.cwiseMin(s.from_m).cwiseMin(s.to_m);
-    hi = hi.cwiseMax(s.from_m).cwiseMax(s.to_m);
-  }
+  Eigen::Vector2d lo, hi;
+  if (!map.bounds(&lo, &hi)) return;
   // One spare cell all round, so the outside is connected along the border.
   origin_m_ = lo - Eigen::Vector2d(cell_m_, cell_m_);
   columns_ = static_cast<int>(std::ceil((hi.x() - origin_m_.x()) / cell_m_)) + 1;

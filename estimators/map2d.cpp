@@ -21,4 +21,17 @@ std::vector<Segment2> Map2D::segments() const {
   return out;
 }
 
+bool Map2D::bounds(Eigen::Vector2d* lo_m, Eigen::Vector2d* hi_m) const {
+  const std::vector<Segment2> all = segments();
+  if (all.empty()) return false;
+  Eigen::Vector2d lo = all[0].from_m, hi = lo;
+  for (const Segment2& s : all) {
+    lo = lo.cwiseMin(s.from_m).cwiseMin(s.to_m);
+    hi = hi.cwiseMax(s.from_m).cwiseMax(s.to_m);
+  }
+  *lo_m = lo;
+  *hi_m = hi;
+  return true;
+}
+
 }  // namespace driftlab

@@ -31,6 +31,8 @@ class Map2D {
   const std::vector<MapRectangle>& rectangles() const { return rectangles_; }
   // Every edge of every outline.
   std::vector<Segment2> segments() const;
+  // The bounding box of every outline; false (and lo, hi untouched) for an empty map.
+  bool bounds(Eigen::Vector2d* lo_m, Eigen::Vector2d* hi_m) const;
 
  private:
   std::vector<MapRectangle> rectangles_;

@@ -12,12 +12,8 @@ double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() 
 }  // namespace
 
 MapRayCaster::MapRayCaster(const Map2D& map, double cell_m) : segments_(map.segments()), cell_m_(cell_m) {
-  if (segments_.empty()) return;
-  Eigen::Vector2d lo = segments_[0].from_m, hi = lo;
-  for (const Segment2& s : segments_) {
-    lo = lo.cwiseMin(s.from_m).cwiseMin(s.to_m);
-    hi = hi.cwiseMax(s.from_m).cwiseMax(s.to_m);
-  }
+  Eigen::Vector2d lo, hi;
+  if (!map.bounds(&lo, &hi)) return;
   grid_min_m_ = lo - Eigen::Vector2d(cell_m_, cell_m_);
   columns_ = static_cast<int>(std::ceil((hi.x() - grid_min_m_.x()) / cell_m_)) + 2;
   rows_ = static_cast<int>(std::ceil((hi.y() - grid_min_m_.y()) / cell_m_)) + 2;

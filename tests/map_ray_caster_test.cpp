@@ -11,15 +11,7 @@
 namespace driftlab {
 namespace {
 
-// A 4 m × 4 m room inside 0.1 m walls: inner faces at x, y = ±2.
-Map2D square_room() {
-  Map2D map;
-  map.add_rectangle({{0.0, 2.05}, {2.1, 0.05}, 0.0});
-  map.add_rectangle({{0.0, -2.05}, {2.1, 0.05}, 0.0});
-  map.add_rectangle({{2.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
-  map.add_rectangle({{-2.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
-  return map;
-}
+using driftlab::testing::square_room;
 
 TEST(MapRayCaster, DistanceAndIncidenceToAWall) {
   const MapRayCaster caster(square_room());

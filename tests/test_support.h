@@ -2,6 +2,7 @@
 // files for inline scenarios, worlds and robots.
 #pragma once
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -10,6 +11,8 @@
 #include <unistd.h>
 
 #include <gtest/gtest.h>
+
+#include "estimators/map2d.h"
 
 namespace driftlab::testing {
 
@@ -70,6 +73,16 @@ inline ChiSquare pearson_chi_square(const std::vector<double>& counts, const std
 inline std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A 4 m × 4 m room inside 0.1 m walls: inner faces at x, y = ±2.
+inline Map2D square_room() {
+  Map2D map;
+  map.add_rectangle({{0.0, 2.05}, {2.1, 0.05}, 0.0});
+  map.add_rectangle({{0.0, -2.05}, {2.1, 0.05}, 0.0});
+  map.add_rectangle({{2.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
+  map.add_rectangle({{-2.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
+  return map;
 }
 
 }  // namespace driftlab::testing

@@ -82,10 +82,7 @@ double rays_per_second(const WorldDescription& world, bool grid) {
   const Map2D map = build_map(world);
   const MapRayCaster caster(map);
   Eigen::Vector2d lo(0, 0), hi(0, 0);
-  for (const Segment2& s : map.segments()) {
-    lo = lo.cwiseMin(s.from_m).cwiseMin(s.to_m);
-    hi = hi.cwiseMax(s.from_m).cwiseMax(s.to_m);
-  }
+  map.bounds(&lo, &hi);
   RandomStream random(1, "bench_rays");
   std::vector<std::pair<Eigen::Vector2d, double>> rays(grid ? 2'000'000 : 200'000);
   for (auto& ray : rays) {
