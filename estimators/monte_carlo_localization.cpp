@@ -45,11 +45,15 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
 }
 
 void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
+  // A sonar reads no 0 and nothing below its minimum range; such readings
+  // (and NaN, infinite, or an unknown transducer) are faults, not evidence.
   if (reading.transducer < 0 || static_cast<std::size_t>(reading.transducer) >= sonars_base_.size() ||
-      !std::isfinite(reading.range_m) || reading.range_m < 0.0) {
+      !std::isfinite(reading.range_m) || !(reading.range_m > 0.0) ||
+      reading.range_m < sonar_model_.parameters().min_range_m) {
     events_.last_rejected_t_s = reading.t_s;
     if (events_.rejected_readings++ == 0) {
-      log_event(reading.t_s, "rejected a sonar reading (NaN, negative or of an unknown transducer); later ones are counted");
+      log_event(reading.t_s,
+                "rejected a sonar reading (NaN, 0, below the minimum range or of an unknown transducer); later ones are counted");
     }
     return;
   }
@@ -128,7 +132,7 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     if (spread_m2 < settings_.recovery_spread_m * settings_.recovery_spread_m) {
       lost = consistency_test_says_lost(tested_deviation / tested_weight, tested_variance / tested_weight);
     } else {
-      test_deviation_ = test_variance_ = 0.0;
+      test_deviation_ = test_variance_ = {0.0, 0.0};
       readings_tested_ = 0;
     }
   }
@@ -190,11 +194,24 @@ bool MonteCarloLocalization::consistency_test_says_lost(double deviation, double
   // samples are.
   constexpr double kClip = 2.5;
   const double standardized = variance > 0.0 ? std::clamp(deviation / std::sqrt(variance), -kClip, kClip) : 0.0;
-  const double keep = 1.0 - 1.0 / settings_.recovery_window_readings;
-  test_deviation_ = keep * test_deviation_ + standardized;
-  test_variance_ = keep * keep * test_variance_ + 1.0;
-  last_test_z_ = test_variance_ > 0.0 ? test_deviation_ / std::sqrt(test_variance_) : 0.0;
-  return ++readings_tested_ >= settings_.recovery_window_readings && last_test_z_ < -settings_.recovery_z;
+  // Two memories: about a window of readings (a sudden loss), and a longer
+  // one with a laxer bound (a few sonars out of place, turn after turn, as in
+  // a look-alike room: its z sits near −2.7 there, and near +3.5 while the
+  // samples are right).
+  const double windows[2] = {settings_.recovery_window_readings, settings_.recovery_slow_window_readings};
+  const double bounds[2] = {settings_.recovery_z, settings_.recovery_slow_z};
+  bool lost = false;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double keep = 1.0 - 1.0 / windows[k];
+    test_deviation_[k] = keep * test_deviation_[k] + standardized;
+    test_variance_[k] = keep * keep * test_variance_[k] + 1.0;
+    const double z = test_deviation_[k] / std::sqrt(test_variance_[k]);
+    if (z < -bounds[k]) {
+      lost = true;
+      last_test_z_ = z;
+    }
+  }
+  return ++readings_tested_ >= settings_.recovery_window_readings && lost;
 }
 
 bool MonteCarloLocalization::augmented_mcl_says_lost(double log_mean_likelihood) {
@@ -236,7 +253,7 @@ void MonteCarloLocalization::inject_free_space_samples(double t_s) {
   log_event(t_s, what);
   // Start the tests again, so one loss injects once.
   w_slow_ = w_fast_ = 0.0;
-  test_deviation_ = test_variance_ = 0.0;
+  test_deviation_ = test_variance_ = {0.0, 0.0};
   readings_tested_ = 0;
 }
 

@@ -25,6 +25,7 @@
 // does, and one-sided it stays quiet under a model broader than the sensor.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -57,9 +58,12 @@ struct MclSettings {
   RecoveryMethod recovery = RecoveryMethod::kNone;
   // kConsistencyTest: each reading's log-likelihood against what the sonar
   // model expects it to be where the samples are; lost when the sum over
-  // about `window` readings lies `z` standard deviations below its mean.
+  // about `window` readings lies `z` standard deviations below its mean, or
+  // the sum over about `slow_window` readings `slow_z` below.
   double recovery_window_readings = 32.0;    // two turns of a 16-sonar ring
   double recovery_z = 3.09;                  // one-sided 0.1%
+  double recovery_slow_window_readings = 512.0;  // and a longer memory, 32 turns
+  double recovery_slow_z = 2.33;                 // one-sided 1%
   double recovery_injected_share = 0.5;
   double recovery_spread_m = 1.0;  // tested only while the samples' position spread (RMS) is under this
   // kAugmentedMcl (Table 8.3): averages of the readings' likelihood; lost
@@ -75,7 +79,7 @@ struct MclEvents {
   int resamplings = 0;
   int injections = 0;       // recoveries that replaced samples by free-space ones
   long injected_samples = 0;
-  int rejected_readings = 0;  // NaN, negative or unknown transducer
+  int rejected_readings = 0;  // NaN, infinite, 0, below the minimum range, or of an unknown transducer
   double last_rejected_t_s = 0.0;
   std::vector<EstimatorEvent> log;  // the first kMostLogged of them, each with its time
   static constexpr std::size_t kMostLogged = 200;
@@ -117,7 +121,8 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   std::vector<Pose2> scratch_poses_;  // resampling's second pose array, kept between resamplings
   static constexpr std::size_t kTestedSamples = 256;  // the consistency test looks at about this many
   double w_slow_ = 0.0, w_fast_ = 0.0;
-  double test_deviation_ = 0.0, test_variance_ = 0.0, last_test_z_ = 0.0;
+  std::array<double, 2> test_deviation_{}, test_variance_{};  // the consistency test's two memories
+  double last_test_z_ = 0.0;
   int readings_tested_ = 0;
   MclEvents events_;
 };

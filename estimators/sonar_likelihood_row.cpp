@@ -36,11 +36,11 @@ void SonarLikelihoodRow::tabulate_moments() {
     set_reading(s);
     for (std::size_t k = 0; k < rows_.size(); ++k) {
       const double p = std::exp(rows_[k]) * width;
-      mass[k] += p, sum[k] += p * rows_[k], sum_sq[k] += p * rows_[k] * rows_[k];
+      if (p > 0.0) mass[k] += p, sum[k] += p * rows_[k], sum_sq[k] += p * rows_[k] * rows_[k];  // not below s_min
     }
     for (std::size_t l = 0; l < levels; ++l) {
       const double p = std::exp(no_surface_[l]) * width;
-      none_mass[l] += p, none_sum[l] += p * no_surface_[l], none_sum_sq[l] += p * no_surface_[l] * no_surface_[l];
+      if (p > 0.0) none_mass[l] += p, none_sum[l] += p * no_surface_[l], none_sum_sq[l] += p * no_surface_[l] * no_surface_[l];
     }
   };
   for (std::size_t k = 0; k < cells; ++k) {

@@ -23,6 +23,7 @@ std::string SonarModelParameters::validate() const {
   }
   if (!std::isfinite(beta_at_zero) || !std::isfinite(beta_slope_per_m)) return "beta_at_zero and beta_slope_per_m must be finite";
   if (!(uniform_weight >= 0.0 && uniform_weight <= 1.0)) return "uniform_weight must lie in [0, 1]";
+  if (!(min_range_m >= 0.0 && min_range_m < max_range_m)) return "min_range_m must lie in [0, max_range_m)";
   return {};
 }
 
@@ -36,33 +37,41 @@ SonarModel::SonarModel(const SonarModelParameters& parameters) : p_(parameters) 
 }
 
 double SonarModel::echo_cdf(double s, double d) const {
-  // β(d)·P(0 ≤ echo ≤ s) for an echo ~ N(d, σ²); its mass below 0 never arrives.
+  // β(d)·P(s_min ≤ echo ≤ s) for an echo ~ N(d, σ²); its mass below the
+  // minimum range arrives while the receiver is blanked and is lost.
   const double sigma = p_.range_sigma_m;
-  return p_.beta(d) * std::max(0.0, normal_cdf((s - d) / sigma) - normal_cdf(-d / sigma));
+  return p_.beta(d) * std::max(0.0, normal_cdf((s - d) / sigma) - normal_cdf((p_.min_range_m - d) / sigma));
+}
+
+double SonarModel::no_false_positive(double s, double d) const {
+  // False positives come at rate λF between the minimum range and the target.
+  return std::exp(-p_.false_positive_rate_per_m * std::max(0.0, std::min(s, d) - p_.min_range_m));
 }
 
 double SonarModel::on_axis_survival(double s, double d) const {
-  return std::exp(-p_.false_positive_rate_per_m * std::min(s, d)) * (1.0 - echo_cdf(s, d));
+  return no_false_positive(s, d) * (1.0 - echo_cdf(s, d));
 }
 
 double SonarModel::on_axis_density(double s, double d) const {
   const double sigma = p_.range_sigma_m;
   const double echo = p_.beta(d) * std::exp(-0.5 * (s - d) * (s - d) / (sigma * sigma)) / (std::sqrt(2.0 * M_PI) * sigma);
-  if (s < d) {
-    const double no_false_yet = std::exp(-p_.false_positive_rate_per_m * s);
-    return p_.false_positive_rate_per_m * no_false_yet * (1.0 - echo_cdf(s, d)) + echo * no_false_yet;
-  }
-  return echo * std::exp(-p_.false_positive_rate_per_m * d);  // Eq 5-10, second line
+  if (s < d) return (p_.false_positive_rate_per_m * (1.0 - echo_cdf(s, d)) + echo) * no_false_positive(s, d);
+  return echo * no_false_positive(s, d);  // Eq 5-10, second line
 }
 
 double SonarModel::off_axis_survival(double s, double d) const {
-  if (s < d) return std::exp(-p_.false_positive_rate_per_m * s);
-  return std::exp(-p_.false_positive_rate_per_m * d - p_.multi_reflection_rate_per_m * (s - d));
+  // The multi-reflection comes at d + Exp(λR); one due before the minimum
+  // range is lost, so it is first heard from a = max(d, s_min).
+  const double a = std::max(d, p_.min_range_m);
+  if (s <= a) return no_false_positive(s, d);
+  const double lambda = p_.multi_reflection_rate_per_m;
+  return no_false_positive(s, d) * (1.0 - (std::exp(-lambda * (a - d)) - std::exp(-lambda * (s - d))));
 }
 
 double SonarModel::off_axis_density(double s, double d) const {
-  if (s < d) return p_.false_positive_rate_per_m * std::exp(-p_.false_positive_rate_per_m * s);
-  return p_.multi_reflection_rate_per_m * off_axis_survival(s, d);
+  if (s < d) return p_.false_positive_rate_per_m * no_false_positive(s, d);
+  if (s < p_.min_range_m) return 0.0;
+  return p_.multi_reflection_rate_per_m * std::exp(-p_.multi_reflection_rate_per_m * (s - d)) * no_false_positive(s, d);
 }
 
 double SonarModel::off_axis_share(double incidence_rad) const {
@@ -70,10 +79,10 @@ double SonarModel::off_axis_share(double incidence_rad) const {
 }
 
 double SonarModel::density(double s_m, double d_m, double incidence_rad) const {
-  if (!(s_m >= 0.0 && s_m < p_.max_range_m)) return 0.0;
+  if (!(s_m >= p_.min_range_m && s_m < p_.max_range_m)) return 0.0;
   const double w = off_axis_share(incidence_rad);
   const double model = (1.0 - w) * on_axis_density(s_m, d_m) + w * off_axis_density(s_m, d_m);
-  return (1.0 - p_.uniform_weight) * model + p_.uniform_weight / p_.max_range_m;
+  return (1.0 - p_.uniform_weight) * model + p_.uniform_weight / (p_.max_range_m - p_.min_range_m);
 }
 
 double SonarModel::max_range_mass(double d_m, double incidence_rad) const {
@@ -86,14 +95,16 @@ double SonarModel::max_range_mass(double d_m, double incidence_rad) const {
 double SonarModel::sample(double d_m, double incidence_rad, RandomStream& random, SonarReturnKind* kind) const {
   SonarReturnKind unused;
   if (!kind) kind = &unused;
-  const double m = p_.max_range_m;
+  const double m = p_.max_range_m, s_min = p_.min_range_m;
   if (random.uniform01() < p_.uniform_weight) {
     *kind = SonarReturnKind::kUniform;
-    return m * random.uniform01();
+    return s_min + (m - s_min) * random.uniform01();
   }
   const double never = std::numeric_limits<double>::infinity();
   const auto exponential = [&](double rate) { return rate > 0.0 ? -std::log(1.0 - random.uniform01()) / rate : never; };
-  double false_positive = exponential(p_.false_positive_rate_per_m);
+  // The receiver is blanked below the minimum range: false positives start
+  // there, and an echo due earlier is lost.
+  double false_positive = s_min + exponential(p_.false_positive_rate_per_m);
   if (false_positive >= d_m) false_positive = never;  // no false positives past the target
   double echo = never;
   SonarReturnKind echo_kind = SonarReturnKind::kDirect;
@@ -102,8 +113,8 @@ double SonarModel::sample(double d_m, double incidence_rad, RandomStream& random
     echo_kind = SonarReturnKind::kMultiReflection;
   } else if (random.uniform01() < p_.beta(d_m)) {
     echo = random.normal(d_m, p_.range_sigma_m);
-    if (echo < 0.0) echo = never;  // G counts only echoes at s >= 0
   }
+  if (echo < s_min) echo = never;
   const double reading = std::min(false_positive, echo);
   if (reading >= m) {
     *kind = SonarReturnKind::kMaxRange;

@@ -15,6 +15,10 @@
 //    (the seed writes e^{−λR·s}, which would not integrate to the mass it leaves).
 //  - in between, a linear blend by |φ|/limit (§5.4.3), and a uniform
 //    no-information share mixed in against over-confidence (§5.4.3).
+//  - a minimum range s_min (not in the seed; real transducers have one):
+//    nothing is heard before it. False positives run from s_min, G(s) =
+//    β(d)·∫ N from s_min to s, and a multi-reflection due before s_min is
+//    lost; with s_min = 0 every formula above is unchanged.
 #pragma once
 
 #include <string>
@@ -32,6 +36,11 @@ struct SonarModelParameters {
   double beta_slope_per_m = -0.05;           //   echo's chance of being detected
   double reflection_limit_rad = 0.2617993877991494;  // 15°: beyond it, no direct echo
   double uniform_weight = 0.05;              // share of the no-information model
+  // The receiver is blanked while the transducer rings after its pulse:
+  // nothing is heard before this range (a Polaroid 6500 ranges from about
+  // 15 cm). Every return due earlier is lost; the uniform share covers
+  // [min_range, m).
+  double min_range_m = 0.0;
 
   // Empty when valid, else a message naming the first bad field.
   std::string validate() const;
@@ -64,6 +73,7 @@ class SonarModel {
   double on_axis_density(double s, double d) const;
   double on_axis_survival(double s, double d) const;
   double off_axis_density(double s, double d) const;
+  double no_false_positive(double s, double d) const;  // P(no false positive in [s_min, min(s, d)))
   double off_axis_survival(double s, double d) const;
   double echo_cdf(double s, double d) const;  // G(s)
 

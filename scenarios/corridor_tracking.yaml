@@ -46,9 +46,9 @@ estimators:
     sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
     recovery: {method: consistency_test}
 
-# Seeds 1-10: mcl's ATE 8.3-12.3 mm and largest error 25-37 mm, NEES over
-# time 2.8-6.2; mcl_robust's ATE 10-21 mm (the price of its broader model),
-# largest error 28-70 mm, NEES 1.6-5.4, and its consistency test never
+# Seeds 1-10: mcl's ATE 8.3-11.9 mm and largest error 21-38 mm, NEES over
+# time 2.9-7.9; mcl_robust's ATE 10-21 mm (the price of its broader model),
+# largest error 27-64 mm, NEES 1.8-4.1, and its consistency test never
 # fired; dead
 # reckoning's ATE 0.03-0.35 m (seed 1: 0.13 m). Bound: ATE under the sonar's
 # own range noise, σ = 0.03 m, which many readings averaged should beat; a

@@ -42,9 +42,8 @@ estimators:
     recovery: {method: consistency_test}
     sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
 
-# Seeds 1-20: all 20 converge (within 0.3 m and 10° for good), 18 of them by
-# 6.7 s, the slowest at 19.2 s; ATE after convergence 0.024-0.055 m; no
-# recovery fired.
+# Seeds 1-20: all 20 converge (within 0.3 m and 10° for good), at
+# 3.9-7.6 s; ATE after convergence 0.025-0.056 m; no recovery fired.
 expect:
   mcl:
     converged: {min: 1}

@@ -206,6 +206,9 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
         m.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
         m.recovery_window_readings = recovery.number("window_readings", m.recovery_window_readings, {2.0, 1e6, false});
         m.recovery_z = recovery.number("z", m.recovery_z, kPositive);
+        m.recovery_slow_window_readings =
+            recovery.number("slow_window_readings", m.recovery_slow_window_readings, {2.0, 1e6, false});
+        m.recovery_slow_z = recovery.number("slow_z", m.recovery_slow_z, kPositive);
         m.recovery_injected_share = recovery.number("injected_share", m.recovery_injected_share, {0.0, 1.0, true});
         m.recovery_spread_m = recovery.number("spread_m", m.recovery_spread_m, kPositive);
       } else if (method == "augmented_mcl") {
@@ -328,6 +331,8 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     so.rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so.rays_per_cone, 1));
     SonarModelParameters& m = so.model;
     m.max_range_m = sonar.number("max_range_m", m.max_range_m, kPositive);
+    m.min_range_m = sonar.number("min_range_m", m.min_range_m, {0.0, m.max_range_m, false});
+    if (!(m.min_range_m < m.max_range_m)) sonar.fail("min_range_m", "must be below max_range_m");
     m.range_sigma_m = sonar.number("range_sigma_m", m.range_sigma_m, kPositive);
     m.false_positive_rate_per_m = sonar.number("false_positive_rate_per_m", m.false_positive_rate_per_m, kNonNegative);
     m.multi_reflection_rate_per_m = sonar.number("multi_reflection_rate_per_m", m.multi_reflection_rate_per_m, kNonNegative);

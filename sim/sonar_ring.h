@@ -32,6 +32,7 @@ struct SonarSettings {
   SonarModelParameters model = [] {
     SonarModelParameters p;
     p.uniform_weight = 0.0;
+    p.min_range_m = 0.15;  // a Polaroid 6500's blanking
     return p;
   }();
 };

@@ -104,6 +104,8 @@ std::vector<BadInput> bad_inputs() {
        "sonar.beam_width is not a known key"},
       {"sonar_negative_sigma", "scenario.yaml", scenario_text("sonar: {range_sigma_m: -0.01}\n"), ":9:24:",
        "sonar.range_sigma_m must be > 0, got -0.01"},
+      {"sonar_blind_to_its_range", "scenario.yaml", scenario_text("sonar: {min_range_m: 5.0}\n"), ":9:22:",
+       "sonar.min_range_m must be below max_range_m"},
       {"mcl_without_sonar", "scenario.yaml",
        scenario_text("").replace(scenario_text("").find("dead_reckoning: {}"), 18,
                                  "m: {type: mcl, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}}"),

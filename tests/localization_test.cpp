@@ -26,15 +26,7 @@ std::shared_ptr<const Map2D> office_map() {
   return map;
 }
 
-// A 4 m × 4 m room inside 0.1 m walls: inner faces at x, y = ±2.
-Map2D square_room() {
-  Map2D map;
-  map.add_rectangle({{0.0, 2.05}, {2.1, 0.05}, 0.0});
-  map.add_rectangle({{0.0, -2.05}, {2.1, 0.05}, 0.0});
-  map.add_rectangle({{2.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
-  map.add_rectangle({{-2.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
-  return map;
-}
+using driftlab::testing::square_room;
 
 TEST(FreeSpace, ASquareRoomIsFreeInsideItsClearance) {
   // Inside the faces at ±2, with 0.2 m clearance: the centres within ±1.8.
@@ -281,14 +273,18 @@ TEST(MonteCarloLocalization, ARobotOutsideTheMapHasNoPossiblePoseAndStaysFinite)
 }
 
 TEST(MonteCarloLocalization, BadReadingsAreRejectedAndCounted) {
-  MonteCarloLocalization filter = make_filter(room_with_cabinet(), {-1.0, 0.0, 0.0}, 200, MclSettings{}, 1);
+  MclSettings settings;
+  settings.sonar_model.min_range_m = 0.15;
+  MonteCarloLocalization filter = make_filter(room_with_cabinet(), {-1.0, 0.0, 0.0}, 200, settings, 1);
   filter.on_sonar({0.0, 0, std::nan(""), false});
   filter.on_sonar({0.04, 1, -0.5, false});
   filter.on_sonar({0.08, 16, 1.0, false});  // no transducer 16
   filter.on_sonar({0.12, 2, INFINITY, false});
-  EXPECT_EQ(filter.counts().rejected_readings, 4);
+  filter.on_sonar({0.16, 3, 0.0, false});
+  filter.on_sonar({0.20, 4, 0.1, false});  // inside the minimum range
+  EXPECT_EQ(filter.counts().rejected_readings, 6);
   ASSERT_EQ(filter.events().size(), 2u);  // the first, then the count
-  EXPECT_NE(filter.events()[1].what.find("4 sonar readings rejected"), std::string::npos);
+  EXPECT_NE(filter.events()[1].what.find("6 sonar readings rejected"), std::string::npos);
   for (double w : filter.sample_set()->weights()) ASSERT_DOUBLE_EQ(w, 1.0 / 200.0);
 }
 

@@ -2,6 +2,7 @@
 #include "estimators/statistics.h"
 #include "test_support.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <utility>
@@ -20,27 +21,65 @@ double simpson(const SonarModel& model, double d, double phi, double a, double b
   return sum * h / 3.0;
 }
 
-// ∫₀^m density ds, split at d, where the density jumps (off axis) or bends.
+// ∫ density ds over [a, b), split where the density jumps or bends: at d
+// (off axis it jumps there) and at the minimum range (nothing before it).
+double mass_between(const SonarModel& model, double d, double phi, double a, double b, int n) {
+  std::vector<double> cuts = {a};
+  for (const double cut : {model.parameters().min_range_m, d}) {
+    if (cut > a && cut < b) cuts.push_back(cut);
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.push_back(b);
+  double sum = 0.0;
+  for (std::size_t i = 0; i + 1 < cuts.size(); ++i) sum += simpson(model, d, phi, cuts[i], cuts[i + 1], n);
+  return sum;
+}
+
 double integral(const SonarModel& model, double d, double phi) {
-  const double m = model.parameters().max_range_m;
-  if (d >= m) return simpson(model, d, phi, 0.0, m, 200000);
-  return simpson(model, d, phi, 0.0, d, 100000) + simpson(model, d, phi, d, m, 100000);
+  return mass_between(model, d, phi, 0.0, model.parameters().max_range_m, 100000);
+}
+
+SonarModelParameters with_minimum_range(double min_range_m) {
+  SonarModelParameters p;
+  p.min_range_m = min_range_m;
+  return p;
 }
 
 TEST(SonarModel, DensityPlusMaxRangeMassIsOneAndNeverNegative) {
-  const SonarModel model(SonarModelParameters{});
-  double worst = 0.0;
-  for (const double d : {0.2, 0.8, 2.0, 3.7, 4.95, 7.0}) {
-    for (const double phi_deg : {0.0, 5.0, 10.0, 15.0, 40.0, -60.0}) {
-      const double phi = phi_deg * M_PI / 180.0;
-      const double total = integral(model, d, phi) + model.max_range_mass(d, phi);
-      worst = std::max(worst, std::abs(total - 1.0));
-      EXPECT_NEAR(total, 1.0, 1e-6) << "d " << d << ", phi " << phi_deg;
-      EXPECT_GE(model.max_range_mass(d, phi), 0.0);
-      for (double s = 0.0; s < 5.0; s += 0.01) ASSERT_GE(model.density(s, d, phi), 0.0) << s;
+  // Without a minimum range and with the Polaroid's 15 cm.
+  for (const double min_range : {0.0, 0.15}) {
+    const SonarModel model(with_minimum_range(min_range));
+    double worst = 0.0;
+    for (const double d : {0.1, 0.2, 0.8, 2.0, 3.7, 4.95, 7.0}) {
+      for (const double phi_deg : {0.0, 5.0, 10.0, 15.0, 40.0, -60.0}) {
+        const double phi = phi_deg * M_PI / 180.0;
+        const double total = integral(model, d, phi) + model.max_range_mass(d, phi);
+        worst = std::max(worst, std::abs(total - 1.0));
+        EXPECT_NEAR(total, 1.0, 1e-6) << "d " << d << ", phi " << phi_deg << ", min range " << min_range;
+        EXPECT_GE(model.max_range_mass(d, phi), 0.0);
+        for (double s = 0.0; s < 5.0; s += 0.01) ASSERT_GE(model.density(s, d, phi), 0.0) << s;
+      }
     }
+    std::cout << "[ figure ] sonar model, min range " << min_range << " m: worst |∫p + P(max) − 1| over 42 (d, φ) "
+              << worst << "\n";
   }
-  std::cout << "[ figure ] sonar model: worst |∫p + P(max) − 1| over 36 (d, φ) settings " << worst << "\n";
+}
+
+TEST(SonarModel, NothingIsHeardBeforeTheMinimumRange) {
+  const SonarModel model(with_minimum_range(0.15));
+  RandomStream random(5, "blanked");
+  for (const double d : {0.05, 0.14, 0.3}) {
+    for (double s = 0.0; s < 0.15; s += 0.005) ASSERT_EQ(model.density(s, d, 0.0), 0.0) << s;
+    for (int i = 0; i < 20000; ++i) ASSERT_GE(model.sample(d, 0.0, random), 0.15);
+  }
+  // A wall closer than the minimum range is heard on axis only through the
+  // tail of its echo past the blanking; no false positive comes past the
+  // wall, so the rest is the max-range reading.
+  const SonarModelParameters& p = model.parameters();
+  const double heard = p.beta(0.05) * (1.0 - normal_cdf((0.15 - 0.05) / p.range_sigma_m));
+  EXPECT_NEAR(model.max_range_mass(0.05, 0.0), (1.0 - p.uniform_weight) * (1.0 - heard), 1e-12);
+  // Off axis its multi-reflection can still come back after the blanking.
+  EXPECT_LT(model.max_range_mass(0.05, 0.5), 0.5);
 }
 
 TEST(SonarModel, BeyondTheTargetTheOnAxisDensityIsEq510sSecondLine) {
@@ -76,10 +115,16 @@ TEST(SonarModel, ItsSamplerMatchesItsDensity) {
   // axis, binned in 25 cm (and the max-range reading on its own); Pearson's
   // χ² against the density's bin masses stays below the 1% critical value
   // for its degrees of freedom (bins with expected counts under 5 merged).
-  const SonarModel model(SonarModelParameters{});
-  const double m = model.parameters().max_range_m;
-  for (const auto& [d, phi_deg] : std::vector<std::pair<double, double>>{{1.0, 0.0}, {2.5, 0.0}, {4.0, 3.0},
-                                                                       {2.0, 8.0}, {1.5, 25.0}, {3.0, 60.0}}) {
+  // Then three more with a 15 cm minimum range: a wall inside it, on and
+  // off axis, and one just beyond it.
+  struct Setting {
+    double d, phi_deg, min_range;
+  };
+  for (const auto& [d, phi_deg, min_range] :
+       std::vector<Setting>{{1.0, 0.0, 0.0}, {2.5, 0.0, 0.0}, {4.0, 3.0, 0.0}, {2.0, 8.0, 0.0}, {1.5, 25.0, 0.0},
+                            {3.0, 60.0, 0.0}, {0.1, 0.0, 0.15}, {0.1, 40.0, 0.15}, {0.2, 5.0, 0.15}}) {
+    const SonarModel model(with_minimum_range(min_range));
+    const double m = model.parameters().max_range_m;
     const double phi = phi_deg * M_PI / 180.0;
     RandomStream random(17, "sonar_sampler");
     const int n = 40000, bins = 20;
@@ -89,20 +134,14 @@ TEST(SonarModel, ItsSamplerMatchesItsDensity) {
       counts[s >= m ? bins : std::min(bins - 1, static_cast<int>(s / (m / bins)))] += 1.0;
     }
     for (int b = 0; b < bins; ++b) {
-      // The bin's mass, split at d where the density may jump.
-      const double lo = b * m / bins, hi = (b + 1) * m / bins;
-      double mass = 0.0;
-      for (const auto& [a, z] : {std::pair<double, double>{lo, std::min(hi, std::max(lo, d))},
-                                 std::pair<double, double>{std::max(lo, std::min(hi, d)), hi}}) {
-        if (z > a) mass += simpson(model, d, phi, a, z, 2000);
-      }
-      expected[b] = n * mass;
+      expected[b] = n * mass_between(model, d, phi, b * m / bins, (b + 1) * m / bins, 2000);
     }
     expected[bins] = n * model.max_range_mass(d, phi);
     const auto [chi2, dof] = driftlab::testing::pearson_chi_square(counts, expected);
     const int cells = dof + 1;
     const double critical = chi_square_quantile(0.99, dof);
-    std::cout << "[ figure ] sonar sampler at d " << d << " m, phi " << phi_deg << " deg: chi2 " << chi2 << " over "
+    std::cout << "[ figure ] sonar sampler at d " << d << " m, phi " << phi_deg << " deg, min range " << min_range
+              << " m: chi2 " << chi2 << " over "
               << cells - 1 << " dof (1% critical " << critical << ")\n";
     EXPECT_LT(chi2, critical) << "d " << d << ", phi " << phi_deg;
   }
@@ -117,6 +156,11 @@ TEST(SonarModel, RejectsParametersThatMakeNoDistribution) {
   EXPECT_THROW(SonarModel{p}, std::invalid_argument);
   p = {};
   p.false_positive_rate_per_m = NAN;
+  EXPECT_THROW(SonarModel{p}, std::invalid_argument);
+  p = {};
+  p.min_range_m = 5.0;  // not below the maximum range
+  EXPECT_THROW(SonarModel{p}, std::invalid_argument);
+  p.min_range_m = -0.1;
   EXPECT_THROW(SonarModel{p}, std::invalid_argument);
 }
 
