@@ -1,16 +1,15 @@
 #include "estimators/monte_carlo_localization.h"
 
-#include "estimators/sine_table.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <limits>
+#include <string>
 #include <utility>
 
-namespace driftlab {
+#include "estimators/sine_table.h"
 
+namespace driftlab {
 
 MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                                                OdometryCorrection correction, const Pose2& start,

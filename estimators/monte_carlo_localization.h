@@ -20,9 +20,12 @@
 // filter's innovation test: each reading's log-likelihood at the samples
 // against the mean and variance the sonar model predicts for it there. The
 // averages of sonar likelihoods mix densities (echoes) with probabilities
-// (max-range readings) and barely move when the robot is carried from one
-// corridor to a similar one; the test, measured against its own expectation,
-// does, and one-sided it stays quiet under a model broader than the sensor.
+// (max-range readings) and wander: in `kidnapped` they also fired while the
+// samples were right. The test is measured against its own expectation and,
+// one-sided, stays quiet under a model broader than the sensor; under the
+// sensor's own model the set's spread makes readings score below it and it
+// fires falsely. Neither notices a carry between look-alike corridors, where
+// the readings fit both.
 #pragma once
 
 #include <array>

@@ -1,20 +1,21 @@
 // The sonar cone's (d, φ) of §5.4 precomputed, for localization's sensor
 // update: a filter with thousands of samples asks for the same cones over
-// and over, and a lookup is an order of magnitude faster than casting the
-// cone's rays (RangeLibc's lookup-table idea, here for a whole cone).
+// and over, and a lookup is 20 to 40 times faster than casting the cone's
+// seven rays (RangeLibc's lookup-table idea, here for a whole cone).
 //
-// For every cell of a FreeSpace grid it covers (below) and every beam heading on a
-// fixed step, the table holds cone_echo() of the cone from the cell's centre,
-// cast once with the grid ray caster: which ray of the cone returned, the
-// surface's normal n and its distance D from the cell centre along n. A
-// lookup takes the nearest heading's entry and meets that plane again from
-// the pose itself, with the pose's own heading: φ is the ray's angle to −n,
-// d = (D + δ·n) / cos φ for the offset δ from the cell centre. That is exact
-// while the same ray meets the same plane; it differs from casting where a
-// nearer edge enters the cone or another ray returns first. Beyond 60° of
-// incidence (a multi-reflection, where 1/cos φ grows unstable) the entry
-// holds d and φ instead, moved by δ along the beam. The cone's rays are
-// those of cone_ray_offsets(), each put on the nearest heading of the table.
+// For every cell of a FreeSpace grid it covers (below) and every beam
+// heading on a fixed step, the table holds cone_echo() of the cone from the
+// cell's centre, cast once with the grid ray caster: which ray of the cone
+// returned, the surface's normal n and its distance D from the cell centre
+// along n. A lookup takes the nearest heading's entry and meets that plane
+// again from the pose itself, with the pose's own heading: φ is the ray's
+// angle to −n, d = (D + δ·n) / cos φ for the offset δ from the cell centre.
+// That is exact while the same ray meets the same plane; it differs from
+// casting where a nearer edge enters the cone or another ray returns first.
+// Beyond 60° of incidence (a multi-reflection, where 1/cos φ grows unstable)
+// the entry holds d and φ instead, moved by δ along the beam. The cone's
+// rays are those of cone_ray_offsets(), each put on the nearest heading of
+// the table.
 //
 // The table covers the enclosed cells and their neighbours outside obstacles
 // (for a sonar pressed against a wall); elsewhere echo() casts exactly and

@@ -138,7 +138,10 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   result.scenario_name = scenario.name;
   result.seed = scenario.seed;
   result.estimates.resize(estimators.size());
-  for (std::size_t i = 0; i < estimators.size(); ++i) result.estimates[i].name = estimators[i]->name();
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    result.estimates[i].name = estimators[i]->name();
+    result.estimates[i].localizes = scenario.estimators[i].type == EstimatorConfig::Type::kMcl;
+  }
 
   // Goals, and the estimates that steer towards them.
   std::vector<std::size_t> goal_of_command(scenario.commands.size(), 0);

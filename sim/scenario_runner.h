@@ -17,6 +17,7 @@ namespace driftlab {
 
 struct EstimateResult {
   std::string name;
+  bool localizes = false;  // reads the map (mcl): its convergence is worth reporting
   Trajectory trajectory;
   // One per trajectory sample for estimators with a covariance, else empty.
   std::vector<Eigen::Matrix3d> covariances;

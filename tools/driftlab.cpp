@@ -49,6 +49,7 @@ void print_table(const driftlab::RunResult& result) {
   // Localization: when an estimate first settled within 0.3 m and 10° for good.
   for (const auto& estimate : result.estimates) {
     const auto& m = estimate.metrics;
+    if (!estimate.localizes) continue;
     if (m.converged == 0.0) {
       std::printf("%s never settled within 0.3 m and 10 deg for the rest of the run\n", estimate.name.c_str());
     } else if (m.convergence_time_s > 0.0) {
