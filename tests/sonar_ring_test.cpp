@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <iostream>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -61,20 +63,26 @@ TEST(SonarRing, BulletAndTheMapSeeTheSameConeForEveryTransducer) {
 }
 
 TEST(SonarRing, ReadingsFollowTheSonarModel) {
-  // A wall 2 m ahead of sonar 3 (heading 10°), straight across it, turned 8°
-  // and turned 40°; 20,000 readings each, binned in 25 cm plus the max-range
-  // reading, against the model's bin masses at the cone's (d, φ): Pearson's
-  // χ² below its 1% critical value.
+  // A wall ahead of sonar 3 (heading 10°): 2 m away straight across it,
+  // turned 8° and turned 40°; 3.5 m away turned 12°; 1 m away turned 20°;
+  // and 0.1 m away, inside the 15 cm minimum range. 20,000 readings each,
+  // binned in 25 cm plus the max-range reading, against the model's bin
+  // masses at the cone's (d, φ): Pearson's χ² below its critical value at
+  // 1% for the six together (Bonferroni: 1/6 % each).
   const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
   const SonarSettings settings;
   const Eigen::Isometry3d& X_base_sonar = robot.sonars[3].X_base_sonar;
   const double sonar_heading = std::atan2(X_base_sonar.linear()(1, 0), X_base_sonar.linear()(0, 0));
-  for (const double wall_turn_deg : {0.0, 8.0, 40.0}) {
+  const std::vector<std::pair<double, double>> walls = {{2.0, 0.0}, {2.0, 8.0},  {2.0, 40.0},
+                                                        {3.5, 12.0}, {1.0, 20.0}, {0.1, 0.0}};
+  const double each_level = 0.01 / static_cast<double>(walls.size());
+  for (const auto& [wall_distance_m, wall_turn_deg] : walls) {
     WorldDescription world;
     world.name = "wall";
     world.surfaces = {{"tile", 0.9}};
     const Eigen::Vector2d sonar(X_base_sonar.translation().x(), X_base_sonar.translation().y());
-    const Eigen::Vector2d ahead = sonar + 2.0 * Eigen::Vector2d(std::cos(sonar_heading), std::sin(sonar_heading));
+    const Eigen::Vector2d ahead =
+        sonar + wall_distance_m * Eigen::Vector2d(std::cos(sonar_heading), std::sin(sonar_heading));
     const double wall_direction = sonar_heading + M_PI / 2.0 + wall_turn_deg * M_PI / 180.0;
     const Eigen::Vector2d along(std::cos(wall_direction), std::sin(wall_direction));
     world.walls.push_back({{ahead.x() - 3.0 * along.x(), ahead.y() - 3.0 * along.y()},
@@ -103,10 +111,11 @@ TEST(SonarRing, ReadingsFollowTheSonarModel) {
     expected[bins] = n * model.max_range_mass(echo.distance_m, echo.incidence_rad);
     const auto [chi2, dof] = driftlab::testing::pearson_chi_square(counts, expected);
     const int cells = dof + 1;
-    const double critical = chi_square_quantile(0.99, dof);
-    std::cout << "[ figure ] simulated sonar, wall turned " << wall_turn_deg << " deg: cone d " << echo.distance_m
+    const double critical = chi_square_quantile(1.0 - each_level, dof);
+    std::cout << "[ figure ] simulated sonar, wall " << wall_distance_m << " m away turned " << wall_turn_deg
+              << " deg: cone d " << echo.distance_m
               << " m, phi " << echo.incidence_rad * 180.0 / M_PI << " deg, chi2 " << chi2 << " over " << cells - 1
-              << " dof (1% critical " << critical << ")\n";
+              << " dof (critical " << critical << " at 1/6 %)\n";
     EXPECT_LT(chi2, critical);
   }
 }
