@@ -4,12 +4,18 @@
 #include <cmath>
 #include <filesystem>
 
+#include "estimators/free_space.h"
 #include "estimators/trajectory_metrics.h"
+#include "sim/world_map.h"
 #include "sim/yaml_reader.h"
 
 namespace driftlab {
 
 namespace {
+
+// A kidnapped robot is set down with its centre this far from every surface
+// (the Pioneer's half-width is 0.19 m).
+constexpr double kKidnapClearance_m = 0.2;
 
 std::int64_t whole_steps(double period_s, double step_s) {
   return static_cast<std::int64_t>(std::llround(period_s / step_s));
@@ -391,6 +397,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     }
   }
   const auto kidnappings = root.sequence("kidnap");
+  std::optional<FreeSpace> free_space;  // built only when a kidnapping needs checking
   for (std::size_t i = 0; i < kidnappings.size(); ++i) {
     YamlMap entry(kidnappings[i], path, "kidnap[" + std::to_string(i) + "]");
     Kidnapping kidnapping;
@@ -398,6 +405,11 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     kidnapping.at_s = entry.required_number("at", {0.0, s.duration_s, false});
     YamlMap to = entry.map("to");
     kidnapping.X_map_base_to = {to.required_number("x"), to.required_number("y"), wrap_angle(to.number("theta", 0.0))};
+    // Set down inside a wall, Bullet would throw the robot out of it.
+    if (!free_space) free_space.emplace(build_map(s.world), 0.05, kKidnapClearance_m);
+    if (!free_space->is_free({kidnapping.X_map_base_to.x_m, kidnapping.X_map_base_to.y_m})) {
+      entry.fail("to", "must be a free place: at least 0.2 m from every wall and box, inside the world's walls");
+    }
     to.finish();
     entry.finish();
     if (!s.kidnappings.empty() && kidnapping.at_s < s.kidnappings.back().at_s) {

@@ -114,6 +114,8 @@ std::vector<BadInput> bad_inputs() {
       {"kidnap_after_the_end", "scenario.yaml", scenario_text("kidnap: [{at: 9.0, to: {x: 0, y: 0}}]\n"), ":9:15:",
        "kidnap[0].at must be >= 0 and <= 5, got 9.0"},
       {"kidnap_nowhere", "scenario.yaml", scenario_text("kidnap: [{at: 1.0}]\n"), ":9:10:", "kidnap[0].to is required"},
+      {"kidnap_into_a_wall", "scenario.yaml", scenario_text("kidnap: [{at: 1.0, to: {x: 50, y: 0}}]\n"), ":9:",
+       "kidnap[0].to must be a free place"},
       {"kidnap_out_of_order", "scenario.yaml",
        scenario_text("kidnap: [{at: 2.0, to: {x: 0, y: 0}}, {at: 1.0, to: {x: 1, y: 0}}]\n"), ":9:",
        "kidnap[1].at kidnappings must be listed in time order"},
