@@ -17,23 +17,22 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                                                std::shared_ptr<const Map2D> map, std::vector<Pose2> sonars_base,
                                                const MclSettings& settings)
     : SampledPoseEstimator(std::move(name), geometry, model, correction, start, samples, std::move(random)),
-      map_(std::move(map)),
       sonars_base_(std::move(sonars_base)),
       settings_(settings),
       sonar_model_(settings.sonar_model),
-      free_space_(std::make_shared<const FreeSpace>(*map_, settings.map_cell_m, settings.clearance_m)),
-      cone_table_(std::make_shared<const SonarConeTable>(
-          map_, free_space_,
-          SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad, settings.rays_per_cone,
-                                 settings.sonar_model.reflection_limit_rad, settings.heading_step_rad})),
+      free_space_(*map, settings.map_cell_m, settings.clearance_m),
+      cone_table_(*map, free_space_,
+                  SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad,
+                                         settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
+                                         settings.heading_step_rad}),
       likelihood_row_(sonar_model_) {
   SampleSet& set = mutable_samples();
-  if (settings_.global && free_space_->free_cell_count() > 0) {
-    for (Pose2& pose : set.mutable_poses()) pose = free_space_->sample_pose(this->random());
+  if (settings_.global && free_space_.free_cell_count() > 0) {
+    for (Pose2& pose : set.mutable_poses()) pose = free_space_.sample_pose(this->random());
     // In map order (cell, then heading), so the sensor update walks the cone
     // table roughly in memory order; resampling keeps the order.
     auto key = [&](const Pose2& p) {
-      return free_space_->cell_of({p.x_m, p.y_m}) * 64 + static_cast<std::int64_t>((p.theta_rad + M_PI) * (32.0 / M_PI));
+      return free_space_.cell_of({p.x_m, p.y_m}) * 64 + static_cast<std::int64_t>((p.theta_rad + M_PI) * (32.0 / M_PI));
     };
     std::stable_sort(set.mutable_poses().begin(), set.mutable_poses().end(),
                      [&](const Pose2& a, const Pose2& b) { return key(a) < key(b); });
@@ -79,7 +78,7 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     const double y = p.y_m + s * X_sample_sonar.x_m + c * X_sample_sonar.y_m;
     const double heading_cos = c * mount_cos - s * mount_sin, heading_sin = s * mount_cos + c * mount_sin;
     BeamEcho echo;
-    if (!cone_table_->lookup(x, y, p.theta_rad + X_sample_sonar.theta_rad, heading_cos, heading_sin, &echo)) {
+    if (!cone_table_.lookup(x, y, p.theta_rad + X_sample_sonar.theta_rad, heading_cos, heading_sin, &echo)) {
       // Inside a wall or outside the building: a pose the robot cannot have.
       log_weights_[i] = -std::numeric_limits<double>::infinity();
       continue;
@@ -135,7 +134,7 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
       readings_tested_ = 0;
     }
   }
-  if (lost && free_space_->free_cell_count() > 0) {
+  if (lost && free_space_.free_cell_count() > 0) {
     inject_free_space_samples(reading.t_s);
     return;
   }
@@ -143,7 +142,6 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     resample_and_roughen();
     std::fill(log_weights_.begin(), log_weights_.end(), 0.0);
     log_weight_sum_ = static_cast<double>(n);
-    ++events_.resamplings;
   }
 }
 
@@ -235,12 +233,11 @@ void MonteCarloLocalization::inject_free_space_samples(double t_s) {
                            : settings_.recovery_injected_share;
   const auto injected = std::min(n, static_cast<std::size_t>(std::lround(share * static_cast<double>(n))));
   set.resample_systematic_in_place(random(), &scratch_poses_);
-  for (std::size_t k = 0; k < injected; ++k) set.mutable_poses()[k * n / injected] = free_space_->sample_pose(random());
+  for (std::size_t k = 0; k < injected; ++k) set.mutable_poses()[k * n / injected] = free_space_.sample_pose(random());
   std::fill(log_weights_.begin(), log_weights_.end(), 0.0);
   log_weight_sum_ = static_cast<double>(n);
   samples_changed();
   ++events_.injections;
-  events_.injected_samples += static_cast<long>(injected);
   char what[200];
   if (settings_.recovery == MclSettings::RecoveryMethod::kAugmentedMcl) {
     std::snprintf(what, sizeof what, "recovery: w_fast/w_slow = %.3f; %zu of %zu samples replaced from free space",

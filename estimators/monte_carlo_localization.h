@@ -79,9 +79,7 @@ struct MclSettings {
 // What the filter did during a run, for the run's events.
 struct MclEvents {
   int underflows = 0;       // readings after which every weight had underflowed
-  int resamplings = 0;
   int injections = 0;       // recoveries that replaced samples by free-space ones
-  long injected_samples = 0;
   int rejected_readings = 0;  // NaN, infinite, 0, below the minimum range, or of an unknown transducer
   double last_rejected_t_s = 0.0;
   std::vector<EstimatorEvent> log;  // the first kMostLogged of them, each with its time
@@ -99,9 +97,8 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   void on_sonar(const SonarReading& reading) override;
   const MclEvents& counts() const { return events_; }
   std::vector<EstimatorEvent> events() const override;
-  int underflows() const { return events_.underflows; }
-  const FreeSpace& free_space() const { return *free_space_; }
-  const SonarConeTable& cone_table() const { return *cone_table_; }
+  const FreeSpace& free_space() const { return free_space_; }
+  const SonarConeTable& cone_table() const { return cone_table_; }
 
  private:
   // Systematic resampling, then the roughening jitter.
@@ -112,12 +109,11 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   void inject_free_space_samples(double t_s);
   void log_event(double t_s, std::string what);
 
-  std::shared_ptr<const Map2D> map_;
   std::vector<Pose2> sonars_base_;
   MclSettings settings_;
   SonarModel sonar_model_;
-  std::shared_ptr<const FreeSpace> free_space_;
-  std::shared_ptr<const SonarConeTable> cone_table_;
+  FreeSpace free_space_;
+  SonarConeTable cone_table_;
   SonarLikelihoodRow likelihood_row_;
   std::vector<double> log_weights_;  // relative to the largest, kept with the set's weights
   double log_weight_sum_ = 0.0;      // Σ exp(log_weights_)

@@ -58,7 +58,6 @@ class SampledPoseEstimator : public PoseEstimator {
   SampleSet& mutable_samples() { return samples_; }
   RandomStream& random() { return random_; }
   void samples_changed() { estimate_stale_ = true; }
-  bool motion_pending() const { return travelled_since_move_m_ > 0.0 || turned_since_move_rad_ > 0.0; }
   // The odometry's motion since the set last moved, as a relative pose: a
   // sample's pose now, before the motion's noise is drawn, is sample ∘ this.
   Pose2 pending_motion() const { return odometry_at_move_.between(odometry_now_); }

@@ -5,16 +5,12 @@
 #include <cmath>
 #include <stdexcept>
 #include <thread>
-#include <utility>
 
 namespace driftlab {
 
-SonarConeTable::SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr<const FreeSpace> space,
-                               const SonarConeTableSettings& settings)
-    : map_(std::move(map)),
-      space_(std::move(space)),
-      settings_(settings),
-      caster_(*map_),
+SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings)
+    : settings_(settings),
+      caster_(map),
       offsets_(cone_ray_offsets(settings.cone_half_angle_rad, settings.rays_per_cone)) {
   if (!(settings.heading_step_rad > 0.0) || !(settings.range_m > 0.0)) {
     throw std::invalid_argument("sonar cone table: heading step and range must be > 0");
@@ -33,32 +29,32 @@ SonarConeTable::SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr
   heading_step_rad_ = 2.0 * M_PI / headings_;
   inverse_heading_step_ = 1.0 / heading_step_rad_;
   distance_unit_m_ = settings_.range_m / 65534.0;
-  columns_ = space_->columns();
-  rows_ = space_->rows();
-  cell_m_ = space_->cell_m();
+  columns_ = space.columns();
+  rows_ = space.rows();
+  cell_m_ = space.cell_m();
   inverse_cell_m_ = 1.0 / cell_m_;
-  grid_origin_x_m_ = space_->origin_m().x();
-  grid_origin_y_m_ = space_->origin_m().y();
+  grid_origin_x_m_ = space.origin_m().x();
+  grid_origin_y_m_ = space.origin_m().y();
 
   // One ray per heading from each cell centre, then each cone from its rays.
   std::vector<int> ray_index_offsets;
   for (double offset : offsets_) ray_index_offsets.push_back(static_cast<int>(std::lround(offset / heading_step_rad_)));
-  const std::size_t cells = static_cast<std::size_t>(space_->columns()) * static_cast<std::size_t>(space_->rows());
+  const std::size_t cells = static_cast<std::size_t>(space.columns()) * static_cast<std::size_t>(space.rows());
   row_of_cell_.assign(cells, -1);
   std::int32_t rows = 0;
   // The enclosed cells and, for a sonar right up against a wall, their
   // neighbours that are not inside an obstacle.
-  const int columns = space_->columns(), grid_rows = space_->rows();
+  const int columns = space.columns(), grid_rows = space.rows();
   for (std::size_t c = 0; c < cells; ++c) {
     const auto cell = static_cast<std::int64_t>(c);
-    bool covered = space_->enclosed(cell);
-    if (!covered && !space_->solid(cell)) {
+    bool covered = space.enclosed(cell);
+    if (!covered && !space.solid(cell)) {
       const int x = static_cast<int>(cell % columns), y = static_cast<int>(cell / columns);
       for (int dy = -1; dy <= 1 && !covered; ++dy) {
         for (int dx = -1; dx <= 1 && !covered; ++dx) {
           const int nx = x + dx, ny = y + dy;
           covered = nx >= 0 && ny >= 0 && nx < columns && ny < grid_rows &&
-                    space_->enclosed(static_cast<std::int64_t>(ny) * columns + nx);
+                    space.enclosed(static_cast<std::int64_t>(ny) * columns + nx);
         }
       }
     }
@@ -82,7 +78,7 @@ SonarConeTable::SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr
     std::vector<BareRay> rays(static_cast<std::size_t>(headings_));
     for (std::size_t c = first; c < last; ++c) {
       if (row_of_cell_[c] < 0) continue;
-      const Eigen::Vector2d origin = space_->cell_center(static_cast<std::int64_t>(c));
+      const Eigen::Vector2d origin = space.cell_center(static_cast<std::int64_t>(c));
       for (int h = 0; h < headings_; ++h) {
         BareRay& ray = rays[static_cast<std::size_t>(h)];
         const Eigen::Vector2d& u = directions[static_cast<std::size_t>(h)];

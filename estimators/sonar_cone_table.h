@@ -25,7 +25,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <memory>
 #include <vector>
 
 #include "estimators/free_space.h"
@@ -46,8 +45,8 @@ struct SonarConeTableSettings {
 class SonarConeTable {
  public:
   // Casts every cone of the table: about 1 s for the office map at 5 cm.
-  SonarConeTable(std::shared_ptr<const Map2D> map, std::shared_ptr<const FreeSpace> space,
-                 const SonarConeTableSettings& settings);
+  // Keeps neither the map nor the free space: it copies the grid's geometry.
+  SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings);
 
   // The cone from a sonar at (x, y) pointing along `heading_rad` (map frame);
   // the second form takes the heading's cosine and sine already computed.
@@ -115,8 +114,6 @@ class SonarConeTable {
   static constexpr double kPlaneLimit_rad = 1.0471975511965976;  // 60°
   static constexpr std::uint16_t kNoSurface = 65535;
 
-  std::shared_ptr<const Map2D> map_;
-  std::shared_ptr<const FreeSpace> space_;
   SonarConeTableSettings settings_;
   MapRayCaster caster_;
   std::vector<double> offsets_;        // the cone's rays, off its axis

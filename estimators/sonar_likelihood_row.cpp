@@ -10,8 +10,7 @@ SonarLikelihoodRow::SonarLikelihoodRow(const SonarModel& model, double d_step_m,
     : model_(model),
       d_step_m_(d_step_m),
       inverse_step_(1.0 / d_step_m),
-      share_levels_(share_levels),
-      inverse_limit_(1.0 / model.parameters().reflection_limit_rad) {
+      share_levels_(share_levels) {
   if (!(d_step_m > 0.0) || share_levels < 2) {
     throw std::invalid_argument("sonar likelihood row: d step must be > 0 and share levels >= 2");
   }

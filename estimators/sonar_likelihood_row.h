@@ -59,17 +59,15 @@ class SonarLikelihoodRow {
  private:
   void tabulate_moments();
 
-  // SonarModel::off_axis_share, inlined: min(1, |φ| / limit), to the nearest level.
+  // The nearest tabulated level of the model's off-axis share.
   int level_of(double incidence_rad) const {
-    const double share = std::min(1.0, std::abs(incidence_rad) * inverse_limit_);
-    return static_cast<int>(share * (share_levels_ - 1) + 0.5);
+    return static_cast<int>(model_.off_axis_share(incidence_rad) * (share_levels_ - 1) + 0.5);
   }
 
   SonarModel model_;
   double d_step_m_;
   double inverse_step_;
   int share_levels_;
-  double inverse_limit_;
   std::size_t stride_;  // d values per share level
   double last_;         // the last d index that has a right neighbour
   std::vector<double> rows_;

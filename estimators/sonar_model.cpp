@@ -74,10 +74,6 @@ double SonarModel::off_axis_density(double s, double d) const {
   return p_.multi_reflection_rate_per_m * std::exp(-p_.multi_reflection_rate_per_m * (s - d)) * no_false_positive(s, d);
 }
 
-double SonarModel::off_axis_share(double incidence_rad) const {
-  return std::min(1.0, std::abs(incidence_rad) / p_.reflection_limit_rad);
-}
-
 double SonarModel::density(double s_m, double d_m, double incidence_rad) const {
   if (!(s_m >= p_.min_range_m && s_m < p_.max_range_m)) return 0.0;
   const double w = off_axis_share(incidence_rad);

@@ -21,6 +21,8 @@
 //    lost; with s_min = 0 every formula above is unchanged.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "estimators/random_stream.h"
@@ -67,7 +69,10 @@ class SonarModel {
   double sample(double d_m, double incidence_rad, RandomStream& random, SonarReturnKind* kind = nullptr) const;
   const SonarModelParameters& parameters() const { return p_; }
   // How far the model is blended from on-axis (0) to off-axis (1) at incidence φ (§5.4.3).
-  double off_axis_share(double incidence_rad) const;
+  // Inline: a filter asks for it for every sample at every reading.
+  double off_axis_share(double incidence_rad) const {
+    return std::min(1.0, std::abs(incidence_rad) / p_.reflection_limit_rad);
+  }
 
  private:
   double on_axis_density(double s, double d) const;

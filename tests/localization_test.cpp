@@ -77,14 +77,14 @@ TEST(SonarConeTable, LooksUpWhatTheConeCastsWithinACentimetreMostly) {
   // Random poses in the office's free space: the table's (d, φ) against the
   // cone cast exactly from the same pose.
   const auto map = office_map();
-  const auto space = std::make_shared<const FreeSpace>(*map, 0.1, 0.2);  // MclSettings' cells
-  const SonarConeTable table(map, space, SonarConeTableSettings{});
+  const FreeSpace space(*map, 0.1, 0.2);  // MclSettings' cells
+  const SonarConeTable table(*map, space, SonarConeTableSettings{});
   RandomStream random(9, "cone table");
   int both = 0, close = 0, agree_on_surface = 0;
   const int n = 20000;
   std::vector<double> errors;
   for (int i = 0; i < n; ++i) {
-    const Pose2 p = space->sample_pose(random);
+    const Pose2 p = space.sample_pose(random);
     const BeamEcho looked_up = table.echo(p.x_m, p.y_m, p.theta_rad);
     const BeamEcho cast = table.cast(p.x_m, p.y_m, p.theta_rad);
     agree_on_surface += looked_up.surface == cast.surface;
@@ -159,8 +159,8 @@ std::vector<Pose2> sonar_ring() {
 class StandingRobot {
  public:
   StandingRobot(std::shared_ptr<const Map2D> map, std::uint64_t seed)
-      : space_(std::make_shared<const FreeSpace>(*map, 0.1, 0.2)),
-        cones_(map, space_, SonarConeTableSettings{}),
+      : space_(*map, 0.1, 0.2),
+        cones_(*map, space_, SonarConeTableSettings{}),
         model_([] {
           SonarModelParameters p;
           p.uniform_weight = 0.0;
@@ -176,7 +176,7 @@ class StandingRobot {
   }
 
  private:
-  std::shared_ptr<const FreeSpace> space_;
+  FreeSpace space_;
   SonarConeTable cones_;
   SonarModel model_;
   RandomStream random_;
@@ -215,7 +215,7 @@ TEST(MonteCarloLocalization, GlobalLocalizationFindsAStandingRobot) {
     const Pose2 estimate = filter.pose_map_base();
     EXPECT_TRUE(within(estimate, truth, 0.1, 0.1))
         << "seed " << seed << ": (" << estimate.x_m << ", " << estimate.y_m << ", " << estimate.theta_rad << ")";
-    EXPECT_EQ(filter.underflows(), 0);
+    EXPECT_EQ(filter.counts().underflows, 0);
   }
 }
 
@@ -256,7 +256,7 @@ TEST(MonteCarloLocalization, EveryWeightUnderflowingResetsTheWeightsAndSaysSo) {
   settings.sonar_model.uniform_weight = 0.0;
   MonteCarloLocalization filter = make_filter(room_with_cabinet(), {-1.0, 0.0, 0.0}, 200, settings, 1);
   filter.on_sonar({0.0, 0, 0.01, false});
-  EXPECT_EQ(filter.underflows(), 1);
+  EXPECT_EQ(filter.counts().underflows, 1);
   ASSERT_EQ(filter.events().size(), 1u);
   EXPECT_NE(filter.events()[0].what.find("underflowed"), std::string::npos);
   for (double w : filter.sample_set()->weights()) ASSERT_DOUBLE_EQ(w, 1.0 / 200.0);
@@ -267,7 +267,7 @@ TEST(MonteCarloLocalization, ARobotOutsideTheMapHasNoPossiblePoseAndStaysFinite)
   // Every sample's sonars lie outside the room: each reading underflows.
   MonteCarloLocalization filter = make_filter(room_with_cabinet(), {10.0, 10.0, 0.0}, 200, MclSettings{}, 1);
   for (int k = 0; k < 16; ++k) filter.on_sonar({0.04 * k, k, 1.0, false});
-  EXPECT_EQ(filter.underflows(), 16);
+  EXPECT_EQ(filter.counts().underflows, 16);
   EXPECT_NEAR(filter.pose_map_base().x_m, 10.0, 1e-9);
   EXPECT_TRUE(filter.covariance_map()->allFinite());
 }
