@@ -20,6 +20,8 @@ add_library(driftlab_estimators STATIC
   dead_reckoning.cpp
   odometry_error_model.cpp
   statistics.cpp
+  sample_summary.cpp
+  mean_difference.cpp
   calibration.cpp
   gaussian_pose.cpp
   sample_set.cpp

@@ -71,6 +71,34 @@ double gamma_p(double a, double x) {
   }
   return 1.0 - std::exp(log_prefix) * h;
 }
+
+// Regularized incomplete beta I_x(a, b) by Lentz's continued fraction, on the
+// side of x where it converges fast (x < (a + 1)/(a + b + 2)).
+double incomplete_beta(double x, double a, double b) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  if (x > (a + 1.0) / (a + b + 2.0)) return 1.0 - incomplete_beta(1.0 - x, b, a);
+  const double log_prefix = std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+  const double tiny = 1e-300;
+  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
+  if (std::abs(d) < tiny) d = tiny;
+  d = 1.0 / d;
+  double h = d;
+  for (int m = 1; m < 10000; ++m) {
+    // The even and the odd step of the fraction.
+    for (const double numerator : {m * (b - m) * x / ((a + 2.0 * m - 1.0) * (a + 2.0 * m)),
+                                   -(a + m) * (a + b + m) * x / ((a + 2.0 * m) * (a + 2.0 * m + 1.0))}) {
+      d = 1.0 + numerator * d;
+      if (std::abs(d) < tiny) d = tiny;
+      c = 1.0 + numerator / c;
+      if (std::abs(c) < tiny) c = tiny;
+      d = 1.0 / d;
+      h *= d * c;
+    }
+    if (std::abs(d * c - 1.0) < 1e-16) break;
+  }
+  return std::exp(log_prefix) * h / a;
+}
 }  // namespace
 
 double chi_square_cdf(double x, double degrees_of_freedom) {
@@ -85,6 +113,26 @@ double chi_square_quantile(double p, double degrees_of_freedom) {
   for (int i = 0; i < 200 && high - low > 1e-12 * std::max(1.0, high); ++i) {
     const double mid = 0.5 * (low + high);
     (chi_square_cdf(mid, degrees_of_freedom) < p ? low : high) = mid;
+  }
+  return 0.5 * (low + high);
+}
+
+double student_t_cdf(double t, double degrees_of_freedom) {
+  if (!(degrees_of_freedom > 0.0)) throw std::invalid_argument("Student's t needs degrees of freedom > 0");
+  if (std::isnan(t)) return t;
+  const double nu = degrees_of_freedom;
+  const double tail = 0.5 * incomplete_beta(nu / (nu + t * t), 0.5 * nu, 0.5);  // P(T > |t|)
+  return t > 0.0 ? 1.0 - tail : tail;
+}
+
+double student_t_quantile(double p, double degrees_of_freedom) {
+  if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("student_t_quantile needs 0 < p < 1");
+  if (p < 0.5) return -student_t_quantile(1.0 - p, degrees_of_freedom);
+  double low = 0.0, high = 1.0;
+  while (student_t_cdf(high, degrees_of_freedom) < p) high *= 2.0;
+  for (int i = 0; i < 200 && high - low > 1e-12 * std::max(1.0, high); ++i) {
+    const double mid = 0.5 * (low + high);
+    (student_t_cdf(mid, degrees_of_freedom) < p ? low : high) = mid;
   }
   return 0.5 * (low + high);
 }

@@ -1,5 +1,6 @@
-// The distributions the estimators and their tests need: the standard normal
-// (Eq 2-3, Eq 3-10) and chi-square laws, exact to near double precision.
+// The distributions the estimators, their tests and the sweeps need: the
+// standard normal (Eq 2-3, Eq 3-10), chi-square and Student's t laws, exact to
+// near double precision.
 #pragma once
 
 namespace driftlab {
@@ -13,5 +14,10 @@ double normal_quantile(double p);
 double chi_square_cdf(double x, double degrees_of_freedom);
 // The x with P(χ²_k ≤ x) = p, 0 < p < 1 (bracketing and bisection to 1e-12).
 double chi_square_quantile(double p, double degrees_of_freedom);
+// P(T ≤ t) for Student's t with ν > 0 degrees of freedom, through the
+// regularized incomplete beta function: P(|T| > t) = I_{ν/(ν+t²)}(ν/2, 1/2).
+double student_t_cdf(double t, double degrees_of_freedom);
+// The t with P(T ≤ t) = p, 0 < p < 1 (bisection to 1e-12 relative).
+double student_t_quantile(double p, double degrees_of_freedom);
 
 }  // namespace driftlab

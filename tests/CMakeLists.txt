@@ -19,6 +19,7 @@ driftlab_test(estimators_test
   trajectory_metrics_test.cpp
   random_stream_test.cpp
   statistics_test.cpp
+  sample_summary_test.cpp
   calibration_test.cpp
   gaussian_pose_test.cpp
   sample_set_test.cpp

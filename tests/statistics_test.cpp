@@ -31,5 +31,23 @@ TEST(ChiSquareDistribution, TheNeesBandForFiftyRunsOfThreeDegrees) {
   EXPECT_NEAR(chi_square_cdf(chi_square_quantile(0.3, 7.5), 7.5), 0.3, 1e-10);
 }
 
+TEST(StudentTDistribution, OneAndTwoDegreesOfFreedomMatchTheirClosedForms) {
+  for (const double t : {-30.0, -2.0, -0.3, 0.0, 0.7, 4.0, 100.0}) {
+    EXPECT_NEAR(student_t_cdf(t, 1.0), 0.5 + std::atan(t) / M_PI, 1e-13);  // Cauchy
+    EXPECT_NEAR(student_t_cdf(t, 2.0), 0.5 + t / (2.0 * std::sqrt(2.0 + t * t)), 1e-13);
+    EXPECT_NEAR(student_t_cdf(t, 4.0), 0.5 + t / (2.0 * std::sqrt(t * t + 4.0)) * (1.0 + 2.0 / (t * t + 4.0)), 1e-13);
+  }
+  EXPECT_NEAR(student_t_quantile(0.975, 1.0), std::tan(M_PI * 0.475), 1e-9);
+}
+
+TEST(StudentTDistribution, QuantilesOfTheTablesAndTheNormalLimit) {
+  EXPECT_NEAR(student_t_quantile(0.975, 10.0), 2.228138851986, 1e-9);
+  EXPECT_NEAR(student_t_quantile(0.975, 30.0), 2.042272456301, 1e-9);
+  EXPECT_NEAR(student_t_quantile(0.995, 5.0), 4.032142983557, 1e-9);
+  EXPECT_NEAR(student_t_quantile(0.025, 7.0), -2.364624251593, 1e-9);
+  EXPECT_NEAR(student_t_quantile(0.975, 1e7), normal_quantile(0.975), 1e-6);
+  EXPECT_NEAR(student_t_cdf(student_t_quantile(0.3, 3.5), 3.5), 0.3, 1e-11);
+}
+
 }  // namespace
 }  // namespace driftlab
