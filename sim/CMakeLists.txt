@@ -22,10 +22,19 @@ add_library(driftlab_sim STATIC
   wheel_encoders.cpp
   drive_controller.cpp
   command_script.cpp
+  scenario_overrides.cpp
   scenario.cpp
   expectations.cpp
   scenario_runner.cpp
+  json_text.cpp
   run_folder.cpp
+  sweep_plan.cpp
+  sweep_record.cpp
+  sweep_aggregate.cpp
+  sweep_expectations.cpp
+  sweep_executor.cpp
+  sweep_folder.cpp
+  sweep_compare.cpp
   odometry_calibration.cpp
   sonar_ring.cpp
   png_writer.cpp

@@ -248,10 +248,93 @@ std::int64_t Scenario::steps_per_record() const { return whole_steps(record_peri
 std::int64_t Scenario::steps_per_sonar_slot() const { return whole_steps(sonar.slot_s, physics.step_s); }
 std::int64_t Scenario::total_steps() const { return whole_steps(duration_s, physics.step_s); }
 
-Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override) {
+std::string SweepExpectation::name() const {
+  switch (kind) {
+    case Kind::kSuccessRate: return estimator + ".success_rate";
+    case Kind::kConvergedRate: return estimator + ".converged_rate";
+    case Kind::kNeesConsistent: return estimator + ".nees_consistent";
+    case Kind::kMetric: return estimator + "." + metric + "." + statistic;
+  }
+  return estimator;
+}
+
+namespace {
+
+// `{min: a, max: b}`, either or both, within [low, high].
+void read_bounds(YamlMap bounds, SweepExpectation* e, const NumberRule& rule) {
+  if (bounds.has("min")) e->min = bounds.required_number("min", rule);
+  if (bounds.has("max")) e->max = bounds.required_number("max", rule);
+  if (!e->min && !e->max) bounds.fail("max", "a bound needs 'min', 'max' or both");
+  if (e->min && e->max && *e->min > *e->max) bounds.fail("min", "must not exceed max");
+  bounds.finish();
+}
+
+void read_sweep_expectations(YamlMap block, Scenario* s) {
+  for (const std::string& key : block.keys()) {
+    if (key == "seeds") {
+      s->sweep_seed_count = static_cast<std::uint64_t>(block.integer("seeds", 0, 2));
+      continue;
+    }
+    const EstimatorConfig* config = nullptr;
+    for (const auto& c : s->estimators) {
+      if (c.name == key) config = &c;
+    }
+    if (!config) block.fail(key, "is not one of this scenario's estimators (nor 'seeds')");
+    YamlMap claims = block.map(key);
+    for (const std::string& quantity : claims.keys()) {
+      SweepExpectation e;
+      e.estimator = key;
+      e.where = position_of(claims.value(quantity), s->source_file);
+      const NumberRule rate{0.0, 1.0, false};
+      if (quantity == "success_rate") {
+        bool has_bounds = false;
+        for (const auto& x : s->expectations) has_bounds = has_bounds || x.estimator == key;
+        if (!has_bounds) claims.fail(quantity, "needs `expect:` bounds on " + key + " for a run to succeed by");
+        e.kind = SweepExpectation::Kind::kSuccessRate;
+        read_bounds(claims.map(quantity), &e, rate);
+      } else if (quantity == "converged_rate") {
+        if (config->type != EstimatorConfig::Type::kMcl) claims.fail(quantity, "applies to mcl estimators only");
+        e.kind = SweepExpectation::Kind::kConvergedRate;
+        read_bounds(claims.map(quantity), &e, rate);
+      } else if (quantity == "nees_consistent") {
+        if (config->type == EstimatorConfig::Type::kDeadReckoning) {
+          claims.fail(quantity, "needs an estimator with a covariance (dead reckoning has none)");
+        }
+        e.kind = SweepExpectation::Kind::kNeesConsistent;
+        if (!claims.boolean(quantity, true)) claims.fail(quantity, "can only be claimed true (leave it out otherwise)");
+      } else {
+        bool known = false;
+        for (const auto& name : TrajectoryMetrics::names()) known = known || name == quantity;
+        if (!known) {
+          claims.fail(quantity, "is not success_rate, converged_rate, nees_consistent or a metric (see the README's list)");
+        }
+        YamlMap statistics = claims.map(quantity);
+        for (const std::string& statistic : statistics.keys()) {
+          if (statistic != "mean" && statistic != "median" && statistic != "p5" && statistic != "p95") {
+            statistics.fail(statistic, "must be mean, median, p5 or p95");
+          }
+          SweepExpectation m = e;
+          m.kind = SweepExpectation::Kind::kMetric;
+          m.metric = quantity;
+          m.statistic = statistic;
+          m.where = position_of(statistics.value(statistic), s->source_file);
+          read_bounds(statistics.map(statistic), &m, kAnyNumber);
+          s->sweep_expectations.push_back(m);
+        }
+        statistics.finish();
+        continue;
+      }
+      s->sweep_expectations.push_back(e);
+    }
+    claims.finish();
+  }
+  block.finish();
+}
+
+Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<std::uint64_t> seed_override) {
   Scenario s;
   s.source_file = path;
-  YamlMap root(load_yaml_file(path), path, "");
+  YamlMap root(yaml, path, "");
   s.name = root.string("name", std::filesystem::path(path).stem().string());
   // The name becomes part of the default run folder's path.
   bool safe_name = s.name[0] != '.';
@@ -396,6 +479,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
       }
     }
   }
+  if (root.has("expect_sweep")) read_sweep_expectations(root.map("expect_sweep"), &s);
   const auto kidnappings = root.sequence("kidnap");
   std::optional<FreeSpace> free_space;  // built only when a kidnapping needs checking
   for (std::size_t i = 0; i < kidnappings.size(); ++i) {
@@ -459,6 +543,30 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   root.finish();
   check_periods(root, s);
   return s;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override,
+                       const std::vector<ScenarioOverride>& overrides) {
+  YAML::Node yaml = load_yaml_file(path);
+  apply_overrides(yaml, overrides, path);
+  try {
+    return read_scenario(yaml, path, seed_override);
+  } catch (const ConfigError& e) {
+    // Overriding nodes have no position: such an error is about an override.
+    if (overrides.empty() || e.where().file != path || e.where().line != 0) throw;
+    const std::string message = std::string(e.what()).substr(format_position(e.where()).size() + 2);
+    std::string named;
+    for (const ScenarioOverride& o : overrides) {
+      const std::string last = o.key.substr(o.key.rfind('.') + 1);
+      if (message.find(last) != std::string::npos) named += (named.empty() ? "" : ", ") + ("--set " + o.describe());
+    }
+    if (named.empty()) {
+      for (const ScenarioOverride& o : overrides) named += (named.empty() ? "" : ", ") + ("--set " + o.describe());
+    }
+    throw ConfigError({path + ", " + named, 0, 0}, message);
+  }
 }
 
 }  // namespace driftlab

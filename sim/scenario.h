@@ -19,6 +19,7 @@
 #include "sim/physics_world.h"
 #include "sim/robot_body.h"
 #include "sim/robot_description.h"
+#include "sim/scenario_overrides.h"
 #include "sim/snapshot_renderer.h"
 #include "sim/sonar_ring.h"
 #include "sim/wheel_encoders.h"
@@ -48,6 +49,29 @@ struct Expectation {
   std::optional<double> min;
   std::optional<double> max;
   SourcePosition where;
+};
+
+// A bound on a statistic over a sweep's runs (`expect_sweep:`), judged by
+// `driftlab sweep --check` for every grid combination. A rate or a mean is
+// judged by its 95% interval: the bound is missed only when the whole interval
+// lies beyond it, i.e. the sweep shows at 95% confidence that it is missed.
+// Medians and percentiles are judged as measured.
+struct SweepExpectation {
+  enum class Kind {
+    kSuccessRate,    // fraction of runs where the estimator's `expect:` bounds all held (Wilson)
+    kConvergedRate,  // fraction of runs where a localization estimate converged (Wilson)
+    kNeesConsistent, // the mean NEES lies inside its χ² band
+    kMetric,         // `statistic` of a metric: mean (Student t), median, p5 or p95
+  };
+  std::string estimator;
+  Kind kind = Kind::kSuccessRate;
+  std::string metric;     // kMetric
+  std::string statistic;  // kMetric
+  std::optional<double> min;
+  std::optional<double> max;
+  SourcePosition where;
+
+  std::string name() const;  // "mcl.success_rate", "dead_reckoning.ate_rmse_m.mean"
 };
 
 // When to take a snapshot: at a time, at the end, or every so often.
@@ -83,6 +107,8 @@ struct Scenario {
   std::vector<ScriptCommand> commands;
   std::vector<EstimatorConfig> estimators;
   std::vector<Expectation> expectations;
+  std::vector<SweepExpectation> sweep_expectations;
+  std::uint64_t sweep_seed_count = 0;  // expect_sweep.seeds: sweeps default to seeds 1..this (0: unset)
   SonarSettings sonar;
   std::vector<SnapshotRequest> snapshots;
   std::vector<Kidnapping> kidnappings;  // in time order
@@ -98,7 +124,10 @@ struct Scenario {
 
 // Loads and validates a scenario and the world and robot it names; throws
 // ConfigError with file, line, column and field. `seed_override` replaces the
-// file's seed (the command line's --seed).
-Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override = {});
+// file's seed (the command line's --seed); `overrides` replace keys of the file
+// before validation (--set, --grid), and an error in an overriding value names
+// the override instead of a line.
+Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override = {},
+                       const std::vector<ScenarioOverride>& overrides = {});
 
 }  // namespace driftlab

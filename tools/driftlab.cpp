@@ -1,5 +1,9 @@
 // The driftlab command line.
-//   driftlab run SCENARIO [--seed N] [--out DIR]   run, score, write a run folder
+//   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
+//   driftlab sweep SCENARIO [--seeds 1..N] [--set K=V]... [--grid K=V1,V2]... [-j N] [--shard K/N] [--check]
+//                                                  many seeded runs on worker processes, statistics, a CI gate
+//   driftlab merge DIR... [--out DIR]              shards of a sweep into what the whole sweep writes
+//   driftlab compare A B                           each metric's change between two runs or two sweeps
 //   driftlab calibrate ...                         §1.4.6 from measurements or in the simulator
 //   driftlab render SCENARIO --at T [...]          one off-screen snapshot at time T
 //   driftlab plot RUN_DIR                          error, NEES and trajectory plots (matplotlib)
@@ -25,6 +29,7 @@
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 #include "tools/bench.h"
+#include "tools/sweep_commands.h"
 
 namespace {
 
@@ -67,8 +72,11 @@ void print_table(const driftlab::RunResult& result) {
   }
 }
 
-int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed, std::string out_dir) {
-  const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed);
+int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
+                const std::vector<std::string>& sets, std::string out_dir) {
+  std::vector<driftlab::ScenarioOverride> overrides;
+  for (const std::string& set : sets) overrides.push_back(driftlab::parse_override(set, "--set"));
+  const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed, overrides);
   const driftlab::RunResult result = driftlab::run_scenario(scenario);
   const auto outcomes = driftlab::check_expectations(scenario.expectations, result);
   if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
@@ -227,6 +235,35 @@ int main(int argc, char** argv) {
   run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
   run->add_option("--seed", seed, "Replace the scenario's seed");
   run->add_option("--out", out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
+  std::vector<std::string> run_sets;
+  run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.samples=5000 (repeatable)");
+
+  driftlab::SweepCommandOptions sweep_options;
+  CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario over many seeds (and a grid of settings) on worker processes");
+  sweep->add_option("scenario", sweep_options.scenario_file, "Scenario YAML file")->required();
+  sweep->add_option("--seeds", sweep_options.seeds, "Seeds: 1..200, 1,5,9 or 1..10,20..30 (default: expect_sweep.seeds, else 1..10)");
+  sweep->add_option("--set", sweep_options.sets, "Replace a key of the scenario in every run: key=value (repeatable)");
+  sweep->add_option("--grid", sweep_options.grid, "Run every value of a key: key=v1,v2,... (repeatable: every combination)");
+  sweep->add_option("-j,--jobs", sweep_options.workers, "Worker processes (default: every core)")->check(CLI::Range(1, 1024));
+  sweep->add_option("--shard", sweep_options.shard, "Run only the K-th of N deterministic slices: K/N");
+  sweep->add_option("--out", sweep_options.out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
+  sweep->add_option("--junit", sweep_options.junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
+  sweep->add_flag("--check", sweep_options.check, "Exit 1 when an expect_sweep bound of the scenario is missed");
+  sweep->add_flag("--resume", sweep_options.resume, "Continue an interrupted sweep (its <out>.partial), skipping finished runs");
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out, merge_junit;
+  bool merge_check = false;
+  CLI::App* merge = app.add_subcommand("merge", "Combine the shard folders of a sweep into what the unsharded sweep writes");
+  merge->add_option("shards", merge_dirs, "Sweep folders written with --shard K/N, one per K")->required();
+  merge->add_option("--out", merge_out, "Sweep folder to write (default runs/<scenario>-sweep)");
+  merge->add_option("--junit", merge_junit, "Also write JUnit XML to this file");
+  merge->add_flag("--check", merge_check, "Exit 1 when an expect_sweep bound of the scenario is missed");
+
+  std::string compare_a, compare_b;
+  CLI::App* compare = app.add_subcommand("compare", "Each metric's change from A to B, with its significance for sweeps");
+  compare->add_option("a", compare_a, "Run folder or sweep folder (before)")->required();
+  compare->add_option("b", compare_b, "Run folder or sweep folder (after)")->required();
 
   std::string calibrate_scenario, surface, range_pairs, turn_pairs;
   int trials = 50;
@@ -271,7 +308,10 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return run_command(scenario_path, seed, out_dir);
+    if (*run) return run_command(scenario_path, seed, run_sets, out_dir);
+    if (*sweep) return driftlab::sweep_command(sweep_options);
+    if (*merge) return driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
+    if (*compare) return driftlab::compare_command(compare_a, compare_b);
     if (*calibrate) {
       return calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
     }

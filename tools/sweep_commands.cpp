@@ -1,0 +1,249 @@
+#include "tools/sweep_commands.h"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "sim/config_error.h"
+#include "sim/scenario.h"
+#include "sim/sweep_aggregate.h"
+#include "sim/sweep_compare.h"
+#include "sim/sweep_executor.h"
+#include "sim/sweep_expectations.h"
+#include "sim/sweep_folder.h"
+#include "tools/progress_bar.h"
+
+namespace driftlab {
+
+namespace {
+
+constexpr int kExitPassed = 0;
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr std::uint64_t kDefaultSeedCount = 10;
+
+// The metrics the summary table shows; sweep.json has them all.
+const char* const kTableMetrics[] = {"ate_rmse_m", "final_position_error_m", "max_position_error_m", "nees_mean",
+                                     "convergence_time_s", "ate_after_convergence_m"};
+
+std::vector<Scenario> load_combinations(const SweepPlan& plan) {
+  std::vector<Scenario> combinations;
+  for (std::size_t c = 0; c < plan.combination_count(); ++c) {
+    combinations.push_back(load_scenario(plan.scenario_file, {}, plan.overrides(c)));
+    const auto& first = combinations.front().estimators;
+    const auto& these = combinations.back().estimators;
+    bool same = first.size() == these.size();
+    for (std::size_t e = 0; same && e < first.size(); ++e) same = first[e].name == these[e].name;
+    if (!same) {
+      throw ConfigError({plan.scenario_file, 0, 0}, "every grid combination must have the same estimators; combination " +
+                                                        std::to_string(c) + " has others");
+    }
+  }
+  return combinations;
+}
+
+std::string reproduce_command(const SweepPlan& plan, const RunRecord& r) {
+  std::string command = "driftlab run " + plan.scenario_file + " --seed " + std::to_string(r.run.seed);
+  for (const ScenarioOverride& o : plan.overrides(r.run.combination)) command += " --set '" + o.describe() + "'";
+  return command;
+}
+
+void print_summary(const SweepPlan& plan, const std::vector<RunRecord>& records,
+                   const std::vector<CombinationAggregate>& combinations,
+                   const std::vector<SweepExpectationOutcome>& outcomes) {
+  for (const CombinationAggregate& c : combinations) {
+    std::string values;
+    for (const ScenarioOverride& o : c.values) values += (values.empty() ? "" : ", ") + o.describe();
+    if (combinations.size() > 1 || !values.empty()) {
+      std::printf("combination %zu of %zu: %s\n", c.index + 1, plan.combination_count(), values.c_str());
+    }
+    std::printf("%zu runs: %zu passed every threshold, %.3f [%.3f, %.3f] (Wilson 95%%); %zu errors, %zu tipped\n", c.runs,
+                c.passed.successes, c.passed.rate, c.passed.low, c.passed.high, c.errors, c.tipped);
+    std::printf("  %-18s %-24s %-32s %11s %11s\n", "estimator", "metric", "mean [95% interval, t]", "median", "p95");
+    for (const EstimatorAggregate& a : c.estimators) {
+      for (const MetricAggregate& m : a.metrics) {
+        bool shown = false;
+        for (const char* name : kTableMetrics) shown = shown || m.metric == name;
+        if (!shown) continue;
+        const SampleSummary& s = m.summary;
+        char interval[64];
+        std::snprintf(interval, sizeof interval, "%.4g [%.4g, %.4g]", s.mean, s.mean_low, s.mean_high);
+        std::printf("  %-18s %-24s %-32s %11.4g %11.4g\n", a.name.c_str(), m.metric.c_str(), interval, s.median, s.p95);
+      }
+    }
+    for (const EstimatorAggregate& a : c.estimators) {
+      if (a.has_thresholds) {
+        std::printf("  %s: its thresholds held in %zu of %zu runs, %.3f [%.3f, %.3f] (Wilson 95%%)\n", a.name.c_str(),
+                    a.success.successes, a.success.trials, a.success.rate, a.success.low, a.success.high);
+      }
+      if (a.localizes) {
+        std::printf("  %s: converged in %zu of %zu runs, %.3f [%.3f, %.3f] (Wilson 95%%)\n", a.name.c_str(),
+                    a.converged.successes, a.converged.trials, a.converged.rate, a.converged.low, a.converged.high);
+      }
+      if (a.has_nees) {
+        const NeesConsistency& n = a.nees;
+        std::printf("  %s: mean NEES %.3f, chi-square 95%% band [%.3f, %.3f] for %zu runs x 3 dof: %s; final NEES %.3f: %s\n",
+                    a.name.c_str(), n.mean, n.band_low, n.band_high, n.runs, n.verdict.c_str(), n.final_mean,
+                    n.final_verdict.c_str());
+      }
+    }
+  }
+  std::size_t listed = 0, not_passed = 0;
+  for (const RunRecord& r : records) not_passed += !r.passed;
+  for (const RunRecord& r : records) {
+    if (r.passed || listed == 10) continue;
+    ++listed;
+    const std::string why = r.ok() ? std::to_string(r.thresholds_missed) + " threshold(s) missed" : r.status;
+    std::printf("not passed: seed %" PRIu64 ": %s; to see it: %s\n", r.run.seed, why.c_str(),
+                reproduce_command(plan, r).c_str());
+  }
+  if (not_passed > listed) std::printf("... and %zu more runs that did not pass (sweep.csv)\n", not_passed - listed);
+  for (const auto& o : outcomes) std::printf("%s\n", o.describe().c_str());
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string temporary = path + ".partial";
+  std::ofstream out(temporary, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out || std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": cannot write file");
+  }
+}
+
+// Aggregates, writes the folder (and JUnit), prints; the exit code.
+int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
+                 const std::string& out_dir, const std::string& junit_file, bool check, bool quiet) {
+  const std::vector<CombinationAggregate> combinations = aggregate_sweep(plan, scenario, records);
+  const std::vector<SweepExpectationOutcome> outcomes = check_sweep_expectations(scenario.sweep_expectations, combinations);
+  finish_sweep_folder(out_dir, {{"sweep.json", sweep_json(plan, scenario, records, combinations, outcomes)},
+                                {"sweep.csv", sweep_csv(plan, scenario, records)}});
+  if (!junit_file.empty()) write_text_file(junit_file, sweep_junit(plan, scenario, records, outcomes));
+  if (!quiet) print_summary(plan, records, combinations, outcomes);
+  std::size_t errors = 0, missed = 0;
+  for (const RunRecord& r : records) errors += r.status.rfind("error", 0) == 0;
+  for (const auto& o : outcomes) missed += !o.passed;
+  std::printf("sweep folder: %s\n", out_dir.c_str());
+  if (errors > 0) {
+    std::printf("FAILED %zu run(s) ended in an error\n", errors);
+    return kExitFailed;
+  }
+  if (check && missed > 0) {
+    std::printf("FAILED %zu of %zu expect_sweep bound(s) missed\n", missed, outcomes.size());
+    return kExitFailed;
+  }
+  if (check) std::printf("expect_sweep: %zu of %zu held\n", outcomes.size(), outcomes.size());
+  return kExitPassed;
+}
+
+}  // namespace
+
+int sweep_command(const SweepCommandOptions& options) {
+  SweepPlan plan;
+  plan.scenario_file = options.scenario_file;
+  plan.scenario_digest = file_digest(options.scenario_file);
+  for (const std::string& set : options.sets) plan.sets.push_back(parse_override(set, "--set"));
+  for (const std::string& axis : options.grid) plan.grid.push_back(parse_grid_axis(axis, "--grid"));
+  if (!options.shard.empty()) std::tie(plan.shard_index, plan.shard_count) = parse_shard(options.shard, "--shard");
+  if (options.check && plan.shard_count > 1) {
+    std::fprintf(stderr, "driftlab sweep: --check judges a whole sweep, not one shard: give it to driftlab merge\n");
+    return kExitBadInput;
+  }
+  // Seeds default to the scenario's own claim (expect_sweep.seeds).
+  const Scenario base = load_scenario(plan.scenario_file, {}, plan.sets);
+  const std::uint64_t default_count = base.sweep_seed_count ? base.sweep_seed_count : kDefaultSeedCount;
+  plan.seeds = parse_seeds(options.seeds.empty() ? "1.." + std::to_string(default_count) : options.seeds, "--seeds");
+  if (options.check && base.sweep_expectations.empty()) {
+    std::fprintf(stderr, "driftlab sweep: --check: %s states no expect_sweep bounds to check\n", plan.scenario_file.c_str());
+    return kExitBadInput;
+  }
+  const std::vector<Scenario> combinations = load_combinations(plan);
+  std::string out_dir = options.out_dir;
+  if (out_dir.empty()) {
+    out_dir = "runs/" + base.name + "-sweep";
+    if (plan.shard_count > 1) out_dir += "-shard" + std::to_string(plan.shard_index) + "of" + std::to_string(plan.shard_count);
+  }
+  SweepExecutionOptions execution_options;
+  execution_options.workers = options.workers > 0 ? options.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  execution_options.records_dir = prepare_sweep_staging(out_dir, plan, options.resume);
+  ProgressBar bar(stderr);
+  if (!options.quiet) execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
+  std::printf("driftlab sweep: %s, %zu combination(s) x %zu seeds (%s)%s, %d worker process(es)\n",
+              plan.scenario_file.c_str(), plan.combination_count(), plan.seeds.size(), plan.seeds_text().c_str(),
+              plan.shard_count > 1 ? (", shard " + options.shard).c_str() : "", execution_options.workers);
+  std::fflush(stdout);
+  const SweepExecution execution = execute_sweep(plan, combinations, execution_options);
+  bar.finish();
+  const int code = finish_sweep(plan, combinations.front(), execution.records, out_dir, options.junit_file, options.check,
+                                options.quiet);
+  const std::size_t made = execution.records.size() - execution.resumed;
+  std::printf("%zu runs (%zu resumed) in %.2f s on %d workers: %.2f runs/s; the runs' own time %.2f s\n",
+              execution.records.size(), execution.resumed, execution.wall_time_s, execution_options.workers,
+              execution.wall_time_s > 0 ? made / execution.wall_time_s : 0.0, execution.runs_wall_time_s);
+  return code;
+}
+
+int merge_command(const std::vector<std::string>& shard_dirs, std::string out_dir, const std::string& junit_file,
+                  bool check) {
+  std::vector<SweepFolderContents> shards;
+  for (const std::string& dir : shard_dirs) shards.push_back(read_sweep_folder(dir));
+  const SweepPlan& first = shards.front().plan;
+  std::set<int> seen;
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    const SweepPlan& p = shards[i].plan;
+    if (!p.same_sweep(first)) {
+      throw ConfigError({shard_dirs[i] + "/sweep.json", 0, 0}, "is not a shard of the same sweep as " + shard_dirs[0] +
+                                                                   " (scenario, its digest, seeds, --set, --grid and N must agree)");
+    }
+    if (!seen.insert(p.shard_index).second) {
+      throw ConfigError({shard_dirs[i] + "/sweep.json", 0, 0}, "shard " + std::to_string(p.shard_index) + " is given twice");
+    }
+  }
+  std::string missing;
+  for (int k = 1; k <= first.shard_count; ++k) {
+    if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
+  }
+  if (!missing.empty()) {
+    std::fprintf(stderr, "driftlab merge: shard(s) %s of %d missing\n", missing.c_str(), first.shard_count);
+    return kExitBadInput;
+  }
+  SweepPlan plan = first;
+  plan.shard_index = plan.shard_count = 1;
+  if (file_digest(plan.scenario_file) != plan.scenario_digest) {
+    throw ConfigError({plan.scenario_file, 0, 0}, "has changed since the shards ran (its digest differs)");
+  }
+  const std::vector<Scenario> combinations = load_combinations(plan);
+  if (check && combinations.front().sweep_expectations.empty()) {
+    std::fprintf(stderr, "driftlab merge: --check: %s states no expect_sweep bounds to check\n", plan.scenario_file.c_str());
+    return kExitBadInput;
+  }
+  // Each shard holds exactly its runs (read_sweep_folder checked membership
+  // and order), so complete shards fill every run once.
+  std::vector<RunRecord> records(plan.run_count());
+  for (std::size_t i = 0; i < shards.size(); ++i) {
+    std::size_t expected = 0;
+    for (std::size_t run = 0; run < plan.run_count(); ++run) expected += shards[i].plan.in_shard(run);
+    if (shards[i].records.size() != expected) {
+      throw ConfigError({shard_dirs[i] + "/sweep.csv", 0, 0}, "holds " + std::to_string(shards[i].records.size()) +
+                                                                  " runs; its shard has " + std::to_string(expected));
+    }
+    for (const RunRecord& r : shards[i].records) {
+      records[r.run.index] = r;
+    }
+  }
+  if (out_dir.empty()) out_dir = "runs/" + combinations.front().name + "-sweep";
+  std::printf("driftlab merge: %zu shards, %zu runs\n", shards.size(), records.size());
+  return finish_sweep(plan, combinations.front(), records, out_dir, junit_file, check, false);
+}
+
+int compare_command(const std::string& a, const std::string& b) {
+  std::printf("%s", compare_folders(a, b).report().c_str());
+  return kExitPassed;
+}
+
+}  // namespace driftlab
