@@ -38,6 +38,7 @@ driftlab_test(scenario_test scenario_test.cpp)
 add_dependencies(scenario_test driftlab)
 driftlab_test(consistency_test consistency_test.cpp)
 driftlab_test(world_artifacts_test world_artifacts_test.cpp)
+driftlab_test(sweep_test sweep_test.cpp)
 
 # The dependency rule of DESIGN.md §2, checked on every run.
 add_test(NAME EstimatorsDependOnlyOnEigen
@@ -47,3 +48,5 @@ driftlab_test(map_ray_caster_test map_ray_caster_test.cpp)
 driftlab_test(sonar_ring_test sonar_ring_test.cpp)
 driftlab_test(localization_test localization_test.cpp)
 driftlab_test(localization_scenarios_test localization_scenarios_test.cpp)
+driftlab_test(sweep_command_test sweep_command_test.cpp)
+add_dependencies(sweep_command_test driftlab)

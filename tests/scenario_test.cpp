@@ -18,24 +18,10 @@ namespace driftlab {
 namespace {
 
 using driftlab::testing::read_file;
+using driftlab::testing::CommandResult;
+using driftlab::testing::run_driftlab;
 using driftlab::testing::source_path;
 using driftlab::testing::TempDir;
-
-struct CommandResult {
-  int exit_code = -1;
-  std::string out;  // stdout and stderr together
-};
-
-CommandResult run_driftlab(const std::string& arguments) {
-  CommandResult result;
-  const std::string command = std::string(DRIFTLAB_EXE) + " " + arguments + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof buffer, pipe)) result.out += buffer;
-  const int status = ::pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
 
 std::size_t count_lines(const std::string& text) {
   std::size_t lines = 0;

@@ -3,11 +3,13 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -67,6 +69,23 @@ inline ChiSquare pearson_chi_square(const std::vector<double>& counts, const std
     ++cells;
   }
   result.degrees_of_freedom = cells - 1;
+  return result;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+// Runs the driftlab command line (the build's) with these arguments.
+inline CommandResult run_driftlab(const std::string& arguments) {
+  CommandResult result;
+  const std::string command = std::string(DRIFTLAB_EXE) + " " + arguments + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof buffer, pipe)) result.out += buffer;
+  const int status = ::pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return result;
 }
 

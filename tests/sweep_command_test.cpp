@@ -1,0 +1,157 @@
+// driftlab sweep, merge and compare end to end, through the command line.
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "test_support.h"
+
+namespace driftlab {
+namespace {
+
+using driftlab::testing::CommandResult;
+using driftlab::testing::read_file;
+using driftlab::testing::run_driftlab;
+using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
+
+// The quickstart square, cut to 20 s: a run takes a few hundredths of a second.
+const std::string kShort = source_path("scenarios/quickstart.yaml") + " --set duration_s=20";
+
+std::string line_of(const std::string& text, std::size_t index) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < index; ++i) start = text.find('\n', start) + 1;
+  return text.substr(start, text.find('\n', start) - start);
+}
+
+std::string cell(const std::string& row, std::size_t index) {
+  std::size_t start = 0;
+  for (std::size_t i = 0; i < index; ++i) start = row.find(',', start) + 1;
+  return row.substr(start, row.find(',', start) - start);
+}
+
+TEST(SweepCommand, OutputsDoNotDependOnWorkersAndEachRowIsTheRunOfItsSeed) {
+  TempDir dir;
+  const CommandResult one = run_driftlab("sweep " + kShort + " --seeds 1..4 -j 1 --out " + dir.path("one"));
+  ASSERT_EQ(one.exit_code, 0) << one.out;
+  const CommandResult two = run_driftlab("sweep " + kShort + " --seeds 1..4 -j 2 --out " + dir.path("two"));
+  ASSERT_EQ(two.exit_code, 0) << two.out;
+  EXPECT_NE(two.out.find("sweep: 4/4 runs done"), std::string::npos) << "plain progress lines off a terminal";
+  EXPECT_EQ(read_file(dir.path("one/sweep.csv")), read_file(dir.path("two/sweep.csv")));
+  EXPECT_EQ(read_file(dir.path("one/sweep.json")), read_file(dir.path("two/sweep.json")));
+  EXPECT_FALSE(std::filesystem::exists(dir.path("two.partial")));
+  // Row 3 (seed 3) carries the hash `driftlab run --seed 3` prints.
+  const std::string row = line_of(read_file(dir.path("two/sweep.csv")), 3);
+  ASSERT_EQ(cell(row, 2), "3");
+  const CommandResult run = run_driftlab("run " + kShort + " --seed 3 --out " + dir.path("run"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  EXPECT_NE(run.out.find("hash " + cell(row, 6)), std::string::npos) << run.out << "\n" << row;
+}
+
+TEST(SweepCommand, ShardsMergeIntoExactlyWhatTheUnshardedSweepWrites) {
+  TempDir dir;
+  const std::string sweep = "sweep " + kShort + " --seeds 1..3 --grid encoders.wheel_noise_m2_per_m=1e-6,8e-6 -j 2";
+  ASSERT_EQ(run_driftlab(sweep + " --out " + dir.path("whole") + " --junit " + dir.path("whole.xml")).exit_code, 0);
+  for (const char* k : {"1", "2", "3"}) {
+    const CommandResult shard = run_driftlab(sweep + " --shard " + std::string(k) + "/3 --out " + dir.path(std::string("shard") + k));
+    ASSERT_EQ(shard.exit_code, 0) << shard.out;
+  }
+  const CommandResult partial = run_driftlab("merge " + dir.path("shard1") + " " + dir.path("shard3"));
+  EXPECT_EQ(partial.exit_code, 2);
+  EXPECT_NE(partial.out.find("shard(s) 2 of 3 missing"), std::string::npos) << partial.out;
+  const CommandResult merged = run_driftlab("merge " + dir.path("shard3") + " " + dir.path("shard1") + " " +
+                                            dir.path("shard2") + " --out " + dir.path("merged") + " --junit " +
+                                            dir.path("merged.xml"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.out;
+  for (const char* file : {"sweep.json", "sweep.csv"}) {
+    EXPECT_EQ(read_file(dir.path(std::string("whole/") + file)), read_file(dir.path(std::string("merged/") + file))) << file;
+  }
+  EXPECT_EQ(read_file(dir.path("whole.xml")), read_file(dir.path("merged.xml")));
+  EXPECT_NE(read_file(dir.path("shard2/sweep.json")).find("\"shard\": \"2/3\""), std::string::npos);
+}
+
+TEST(SweepCommand, ResumeKeepsFinishedRunsAndRunsTheRestAndTheErrorsAgain) {
+  TempDir dir;
+  const std::string sweep = "sweep " + kShort + " --seeds 1..3 -j 2 --out " + dir.path("s");
+  ASSERT_EQ(run_driftlab(sweep).exit_code, 0);
+  const std::string csv = read_file(dir.path("s/sweep.csv"));
+  const std::string json = read_file(dir.path("s/sweep.json"));
+  // An interrupted sweep: run 0 finished (its ATE marked 12345 to tell it
+  // apart), run 1 ended in an error, run 2 never started.
+  const std::string plan = line_of(json, 2).substr(std::string("  \"plan\": ").size());
+  const std::string kept = line_of(csv, 1);
+  const std::string marked = kept.substr(0, kept.find(",", kept.find("ok,") + 40)) + ",12345" +
+                             kept.substr(kept.find(",", kept.find(",", kept.find("ok,") + 40) + 1));
+  std::filesystem::create_directories(dir.path("s.partial/records"));
+  dir.write("s.partial/plan.json", plan.substr(0, plan.size() - 1) + "\n");  // without the trailing comma
+  dir.write("s.partial/records/0.csv", "# wall_time_s 0.1\n" + marked + "\n");
+  dir.write("s.partial/records/1.csv", "# wall_time_s 0.1\n1,0,2,error: the machine went away,0,0,,\n");
+  const CommandResult resumed = run_driftlab(sweep + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.out;
+  EXPECT_NE(resumed.out.find("3 runs (1 resumed)"), std::string::npos) << resumed.out;
+  const std::string after = read_file(dir.path("s/sweep.csv"));
+  EXPECT_EQ(line_of(after, 1), marked);
+  EXPECT_EQ(line_of(after, 2), line_of(csv, 2));
+  EXPECT_EQ(line_of(after, 3), line_of(csv, 3));
+  const CommandResult nothing = run_driftlab(sweep + " --resume");
+  EXPECT_EQ(nothing.exit_code, 2);
+  EXPECT_NE(nothing.out.find("no interrupted sweep to resume here"), std::string::npos) << nothing.out;
+}
+
+TEST(SweepCommand, CheckExitsOneNamingTheBoundAndTheIntervalThatMissedIt) {
+  TempDir dir;
+  std::string text = read_file(source_path("scenarios/quickstart.yaml"));
+  for (const std::string folder : {"worlds", "robots"}) {
+    text.replace(text.find("../" + folder + "/"), 3 + folder.size() + 1, source_path(folder) + "/");
+  }
+  const std::string scenario = dir.write("gate.yaml", text +
+                                                          "expect_sweep:\n"
+                                                          "  seeds: 3\n"
+                                                          "  dead_reckoning:\n"
+                                                          "    success_rate: {min: 0.5}\n"
+                                                          "    ate_rmse_m: {mean: {max: 1.0}, p95: {max: 2.0}}\n");
+  const std::string sweep = "sweep " + scenario + " --set duration_s=20 -j 2 --check --junit " + dir.path("gate.xml");
+  const CommandResult held = run_driftlab(sweep + " --out " + dir.path("held"));
+  ASSERT_EQ(held.exit_code, 0) << held.out;
+  EXPECT_NE(held.out.find("1 combination(s) x 3 seeds (1..3)"), std::string::npos) << "seeds from expect_sweep.seeds";
+  EXPECT_NE(held.out.find("expect_sweep: 3 of 3 held"), std::string::npos) << held.out;
+  const CommandResult missed =
+      run_driftlab(sweep + " --set 'expect_sweep.dead_reckoning.ate_rmse_m={mean: {min: 0.5}}' --out " + dir.path("missed"));
+  EXPECT_EQ(missed.exit_code, 1) << missed.out;
+  EXPECT_NE(missed.out.find("FAILED dead_reckoning.ate_rmse_m.mean = "), std::string::npos) << missed.out;
+  EXPECT_NE(missed.out.find("(t 95%): the whole interval lies below 0.5"), std::string::npos) << missed.out;
+  EXPECT_NE(read_file(dir.path("gate.xml")).find("<failure message=\"FAILED dead_reckoning.ate_rmse_m.mean"),
+            std::string::npos);
+  const CommandResult none = run_driftlab("sweep " + kShort + " --seeds 1..2 --check --out " + dir.path("none"));
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.out.find("states no expect_sweep bounds to check"), std::string::npos) << none.out;
+}
+
+TEST(CompareCommand, FindsAWiderAxleAndNothingBetweenASweepAndItself) {
+  TempDir dir;
+  const std::string seeds = " --seeds 1..6 -j 2 --set duration_s=30";
+  const std::string quickstart = source_path("scenarios/quickstart.yaml");
+  ASSERT_EQ(run_driftlab("sweep " + quickstart + seeds + " --out " + dir.path("a")).exit_code, 0);
+  ASSERT_EQ(run_driftlab("sweep " + quickstart + seeds + " --set robot_errors.wheel_separation_scale=1.02 --out " +
+                         dir.path("b"))
+                .exit_code,
+            0);
+  const CommandResult change = run_driftlab("compare " + dir.path("a") + " " + dir.path("b"));
+  ASSERT_EQ(change.exit_code, 0) << change.out;
+  std::string dr_ate;
+  for (std::size_t i = 0; !line_of(change.out, i).empty(); ++i) {
+    if (line_of(change.out, i).rfind("dead_reckoning   ate_rmse_m ", 0) == 0) dr_ate = line_of(change.out, i);
+  }
+  EXPECT_NE(dr_ate.find("higher"), std::string::npos) << change.out;
+  const CommandResult same = run_driftlab("compare " + dir.path("a") + " " + dir.path("a"));
+  EXPECT_NE(same.out.find("\n0 of "), std::string::npos) << same.out;
+  ASSERT_EQ(run_driftlab("run " + quickstart + " --set duration_s=5 --out " + dir.path("run")).exit_code, 0);
+  const CommandResult mixed = run_driftlab("compare " + dir.path("run") + " " + dir.path("a"));
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_NE(mixed.out.find("two run folders or two sweep folders"), std::string::npos) << mixed.out;
+  const CommandResult runs = run_driftlab("compare " + dir.path("run") + " " + dir.path("run"));
+  EXPECT_NE(runs.out.find("say nothing of significance"), std::string::npos) << runs.out;
+}
+
+}  // namespace
+}  // namespace driftlab

@@ -1,0 +1,256 @@
+// The pieces of a sweep: its plan, overrides, rows, statistics and gate.
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/config_error.h"
+#include "sim/scenario.h"
+#include "sim/sweep_aggregate.h"
+#include "sim/sweep_expectations.h"
+#include "sim/sweep_plan.h"
+#include "sim/sweep_record.h"
+#include "test_support.h"
+
+namespace driftlab {
+namespace {
+
+using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(SweepPlan, SeedsReadAsRangesAndListsAndWriteBackTheSame) {
+  const auto seeds = parse_seeds("1..3,7,10..11", "--seeds");
+  EXPECT_EQ(seeds, (std::vector<std::uint64_t>{1, 2, 3, 7, 10, 11}));
+  SweepPlan plan;
+  plan.seeds = seeds;
+  EXPECT_EQ(plan.seeds_text(), "1..3,7,10..11");
+  EXPECT_EQ(parse_seeds("0", "--seeds"), std::vector<std::uint64_t>{0});
+  EXPECT_EQ(error_of([] { parse_seeds("1..5,3", "--seeds"); }), "--seeds 1..5,3: seed 3 is given twice");
+  EXPECT_EQ(error_of([] { parse_seeds("1..x", "--seeds"); }),
+            "--seeds 1..x: expected seeds like 1..200 or 1,5,9 (whole numbers >= 0), got '1..x'");
+  EXPECT_EQ(error_of([] { parse_seeds("-1", "--seeds"); }).find("got '-1'") != std::string::npos, true);
+  EXPECT_EQ(error_of([] { parse_seeds("1..2000000", "--seeds"); }), "--seeds 1..2000000: more than 1000000 seeds");
+}
+
+TEST(SweepPlan, GridValuesSplitOutsideBracketsAndTheLastAxisVariesFastest) {
+  SweepPlan plan;
+  plan.seeds = {5, 6};
+  plan.grid.push_back(parse_grid_axis("start={x: 1, y: 2},{x: 0}", "--grid"));
+  plan.grid.push_back(parse_grid_axis("sonar.range_sigma_m=0.01,0.02,0.05", "--grid"));
+  ASSERT_EQ(plan.grid[0].values, (std::vector<std::string>{"{x: 1, y: 2}", "{x: 0}"}));
+  EXPECT_EQ(plan.combination_count(), 6u);
+  EXPECT_EQ(plan.run_count(), 12u);
+  const SweepRun run = plan.run(7);  // combination 3, second seed
+  EXPECT_EQ(run.combination, 3u);
+  EXPECT_EQ(run.seed, 6u);
+  const auto values = plan.grid_values(3);
+  EXPECT_EQ(values[0].value, "{x: 0}");
+  EXPECT_EQ(values[1].value, "0.01");
+  EXPECT_EQ(plan.grid_values(2)[1].value, "0.05");
+  EXPECT_EQ(error_of([] { parse_grid_axis("duration_s=1,1", "--grid"); }), "--grid duration_s=1,1: the value '1' is given twice");
+}
+
+TEST(SweepPlan, ShardsCoverEveryRunExactlyOnceInBalancedSlices) {
+  SweepPlan plan;
+  for (std::uint64_t s = 1; s <= 50; ++s) plan.seeds.push_back(s);
+  plan.grid.push_back({"duration_s", {"1", "2", "3"}});
+  plan.shard_count = 7;
+  std::vector<int> owners(plan.run_count(), 0);
+  for (int k = 1; k <= 7; ++k) {
+    plan.shard_index = k;
+    std::size_t mine = 0;
+    for (std::size_t run = 0; run < plan.run_count(); ++run) {
+      if (plan.in_shard(run)) {
+        ++owners[run];
+        ++mine;
+      }
+    }
+    EXPECT_GE(mine, 150u / 7);  // 21 or 22 of 150
+    EXPECT_LE(mine, 150u / 7 + 1);
+  }
+  for (const int owner : owners) EXPECT_EQ(owner, 1);
+  EXPECT_EQ(parse_shard("3/8", "--shard"), std::make_pair(3, 8));
+  EXPECT_NE(error_of([] { parse_shard("0/8", "--shard"); }), "(no error)");
+  EXPECT_NE(error_of([] { parse_shard("9/8", "--shard"); }), "(no error)");
+}
+
+TEST(ScenarioOverrides, ReplaceAddAndIndexBeforeValidation) {
+  const std::string file = source_path("scenarios/quickstart.yaml");
+  const Scenario plain = load_scenario(file);
+  const Scenario changed = load_scenario(
+      file, {}, {parse_override("duration_s=12.5", "--set"), parse_override("commands.0.move=1.5", "--set"),
+                 parse_override("sonar.range_sigma_m=0.05", "--set")});
+  EXPECT_EQ(changed.duration_s, 12.5);
+  EXPECT_NE(plain.duration_s, 12.5);
+  EXPECT_EQ(changed.commands.at(0).translation->value, 1.5);
+  EXPECT_EQ(changed.sonar.model.range_sigma_m, 0.05);  // a block the file lacks, added
+}
+
+TEST(ScenarioOverrides, ABadValueNamesTheOverrideNotALineOfTheFile) {
+  const std::string file = source_path("scenarios/quickstart.yaml");
+  EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("duration_s=-3", "--set")}); }),
+            file + ", --set duration_s=-3: duration_s must be > 0, got -3");
+  EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("estimators.gaussian.colour=red", "--set")}); }),
+            file + ", --set estimators.gaussian.colour=red: estimators.gaussian.colour is not a known key");
+  EXPECT_EQ(error_of([] { parse_override("duration_s", "--set"); }), "--set duration_s: expected key=value");
+  EXPECT_EQ(error_of([] { parse_override("seed=3", "--set"); }),
+            "--set seed=3: the seed is not a scenario setting to override here: use --seed or --seeds");
+  EXPECT_EQ(error_of([] { parse_override("a..b=3", "--set"); }),
+            "--set a..b=3: the key must be dotted names (estimators.mcl.samples), got 'a..b'");
+}
+
+RunRecord sample_record(const SweepPlan& plan, std::size_t index) {
+  RunRecord r;
+  r.run = plan.run(index);
+  r.trajectory_hash = 0x0123456789abcdefULL;
+  r.sim_time_s = 140.0;
+  for (const char* name : {"dr", "kf"}) {
+    EstimatorRecord e;
+    e.name = name;
+    for (std::size_t m = 0; m < TrajectoryMetrics::names().size(); ++m) e.metrics.push_back(0.1 * (m + 1) / 3.0);
+    r.estimators.push_back(e);
+  }
+  r.estimators[1].metrics[7] = std::numeric_limits<double>::quiet_NaN();
+  r.estimators[1].thresholds_missed = 2;
+  r.thresholds_missed = 2;
+  return r;
+}
+
+TEST(SweepRecord, ARowReadsBackToTheSameDoublesAndTheSameText) {
+  SweepPlan plan;
+  plan.seeds = {1, 2, 3};
+  plan.grid.push_back({"start", {"{x: 1, y: 2}", "{x: 0}"}});
+  const RunRecord r = sample_record(plan, 4);
+  const std::string row = sweep_csv_row(plan, r);
+  EXPECT_EQ(row.rfind("4,1,{x: 0},2,ok,0,2,0123456789abcdef,140,0,0.033333333333333333,", 0), 0u) << row;
+  const RunRecord back = parse_sweep_csv_row(plan, {"dr", "kf"}, row, "sweep.csv", 5);
+  EXPECT_EQ(back.run.seed, 2u);
+  EXPECT_EQ(back.trajectory_hash, r.trajectory_hash);
+  EXPECT_EQ(back.estimators[1].thresholds_missed, 2);
+  EXPECT_TRUE(std::isnan(back.estimators[1].metrics[7]));
+  for (std::size_t m = 0; m < r.estimators[0].metrics.size(); ++m) {
+    EXPECT_EQ(back.estimators[0].metrics[m], r.estimators[0].metrics[m]);  // bit for bit
+  }
+  EXPECT_EQ(sweep_csv_row(plan, back), row);
+  // An error's message keeps its commas and quotes, on one line.
+  const RunRecord error = error_record(plan.run(0), "bad \"thing\", then\nmore");
+  const std::string error_row = sweep_csv_row(plan, error);
+  EXPECT_EQ(error_row, "0,0,\"{x: 1, y: 2}\",1,\"error: bad \"\"thing\"\", then more\",0,0,,");
+  EXPECT_EQ(parse_sweep_csv_row(plan, {"dr", "kf"}, error_row, "sweep.csv", 2).status, "error: bad \"thing\", then more");
+}
+
+TEST(SweepRecord, ARowOfAnotherPlanIsRejectedWithItsCell) {
+  SweepPlan plan;
+  plan.seeds = {1, 2, 3};
+  const std::string row = sweep_csv_row(plan, sample_record(plan, 1));
+  SweepPlan other = plan;
+  other.seeds = {1, 5, 6};
+  EXPECT_EQ(error_of([&] { parse_sweep_csv_row(other, {"dr", "kf"}, row, "sweep.csv", 3); }),
+            "sweep.csv:3:3: does not match the plan's seed of this run");
+  EXPECT_EQ(error_of([&] { parse_sweep_csv_row(plan, {"dr"}, row, "sweep.csv", 3); }).substr(0, 30),
+            "sweep.csv:3:1: expected 22 cel");
+}
+
+TEST(NeesConsistency, TheBandOfFiftyRunsAndItsThreeVerdicts) {
+  const std::vector<double> three(50, 3.0), four(50, 4.0), two(50, 2.0);
+  const NeesConsistency c = nees_consistency(three, four);
+  EXPECT_EQ(c.runs, 50u);
+  EXPECT_NEAR(c.band_low, 2.36, 0.005);  // χ²(150) quantiles / 50
+  EXPECT_NEAR(c.band_high, 3.72, 0.005);
+  EXPECT_EQ(c.verdict, "consistent");
+  EXPECT_EQ(c.final_verdict, "optimistic");
+  EXPECT_EQ(nees_consistency(two, two).verdict, "pessimistic");
+}
+
+// A sweep of 50 seeds where `successes` runs held their thresholds.
+CombinationAggregate rate_sweep(std::size_t successes) {
+  CombinationAggregate c;
+  EstimatorAggregate a;
+  a.name = "mcl";
+  a.success = wilson_interval(successes, 50);
+  a.metrics.push_back({"ate_rmse_m", summarize({0.01, 0.02, 0.03, 0.04})});
+  c.estimators.push_back(a);
+  return c;
+}
+
+TEST(SweepExpectations, ABoundFailsOnlyWhenTheWholeIntervalLiesBeyondIt) {
+  SweepExpectation rate;
+  rate.estimator = "mcl";
+  rate.kind = SweepExpectation::Kind::kSuccessRate;
+  rate.min = 0.9;
+  rate.where = {"x.yaml", 4, 7};
+  // 43/50 = 0.86 with Wilson [0.738, 0.930]: not shown to miss 0.9.
+  const auto held = check_sweep_expectations({rate}, {rate_sweep(43)});
+  ASSERT_EQ(held.size(), 1u);
+  EXPECT_TRUE(held[0].passed) << held[0].describe();
+  // 40/50 = 0.8 with Wilson [0.670, 0.888]: wholly below 0.9.
+  const auto missed = check_sweep_expectations({rate}, {rate_sweep(40)});
+  EXPECT_FALSE(missed[0].passed);
+  EXPECT_EQ(missed[0].describe(),
+            "FAILED mcl.success_rate = 0.8 [0.6696, 0.8876] (Wilson 95%): the whole interval lies below 0.9 (x.yaml:4:7)");
+  // The mean 0.025 with t interval [0.0045, 0.0455]; a median as measured.
+  SweepExpectation mean = rate;
+  mean.kind = SweepExpectation::Kind::kMetric;
+  mean.metric = "ate_rmse_m";
+  mean.statistic = "mean";
+  mean.min.reset();
+  mean.max = 0.004;
+  EXPECT_FALSE(check_sweep_expectations({mean}, {rate_sweep(50)})[0].passed);
+  mean.max = 0.005;
+  EXPECT_TRUE(check_sweep_expectations({mean}, {rate_sweep(50)})[0].passed);
+  SweepExpectation median = mean;
+  median.statistic = "median";
+  median.max = 0.024;
+  const auto measured = check_sweep_expectations({median}, {rate_sweep(50)});
+  EXPECT_FALSE(measured[0].passed);
+  EXPECT_EQ(measured[0].describe(), "FAILED mcl.ate_rmse_m.median = 0.025 (as measured), expected <= 0.024 (x.yaml:4:7)");
+}
+
+TEST(SweepAggregate, StatisticsPerCombinationWithFailuresCountedAndErrorsLeftOutOfMetrics) {
+  const std::string file = source_path("scenarios/quickstart.yaml");
+  const Scenario scenario = load_scenario(file);
+  SweepPlan plan;
+  plan.scenario_file = file;
+  plan.seeds = {1, 2, 3, 4};
+  std::vector<RunRecord> records;
+  for (std::size_t i = 0; i < 3; ++i) {
+    RunRecord r;
+    r.run = plan.run(i);
+    for (const auto& config : scenario.estimators) {
+      EstimatorRecord e{config.name, 0, std::vector<double>(TrajectoryMetrics::names().size(), 0.0)};
+      e.metrics[0] = 0.1 * static_cast<double>(i + 1);  // ate_rmse_m 0.1, 0.2, 0.3
+      r.estimators.push_back(e);
+    }
+    r.estimators[0].thresholds_missed = i == 2;
+    r.passed = i != 2;
+    records.push_back(r);
+  }
+  records.push_back(error_record(plan.run(3), "boom"));
+  const auto combinations = aggregate_sweep(plan, scenario, records);
+  ASSERT_EQ(combinations.size(), 1u);
+  const CombinationAggregate& c = combinations[0];
+  EXPECT_EQ(c.runs, 4u);
+  EXPECT_EQ(c.errors, 1u);
+  EXPECT_EQ(c.passed.successes, 2u);
+  const EstimatorAggregate& dr = c.estimators[0];
+  EXPECT_EQ(dr.success.successes, 2u);  // seed 3 missed a threshold, seed 4 has no result
+  EXPECT_EQ(dr.success.trials, 4u);
+  ASSERT_EQ(dr.metrics[0].metric, "ate_rmse_m");
+  EXPECT_EQ(dr.metrics[0].summary.count, 3u);
+  EXPECT_NEAR(dr.metrics[0].summary.mean, 0.2, 1e-15);
+  EXPECT_NEAR(dr.metrics[0].summary.standard_deviation, 0.1, 1e-15);
+}
+
+}  // namespace
+}  // namespace driftlab
