@@ -37,6 +37,8 @@ struct SweepExecutionOptions {
   int workers = 1;
   std::string records_dir;  // must exist; records already there are kept (--resume)
   std::function<void(const SweepProgress&)> on_progress;  // after every finished run
+  // What a worker does with a run; empty: run_sweep_run (tests put crashes here).
+  std::function<RunRecord(const SweepRun&, const Scenario&)> run_one;
 };
 
 // `combinations[c]` is the plan's combination c, loaded and validated. Runs

@@ -1,4 +1,5 @@
 // The pieces of a sweep: its plan, overrides, rows, statistics and gate.
+#include <csignal>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -9,6 +10,7 @@
 #include "sim/config_error.h"
 #include "sim/scenario.h"
 #include "sim/sweep_aggregate.h"
+#include "sim/sweep_executor.h"
 #include "sim/sweep_expectations.h"
 #include "sim/sweep_plan.h"
 #include "sim/sweep_record.h"
@@ -250,6 +252,47 @@ TEST(SweepAggregate, StatisticsPerCombinationWithFailuresCountedAndErrorsLeftOut
   EXPECT_EQ(dr.metrics[0].summary.count, 3u);
   EXPECT_NEAR(dr.metrics[0].summary.mean, 0.2, 1e-15);
   EXPECT_NEAR(dr.metrics[0].summary.standard_deviation, 0.1, 1e-15);
+}
+
+TEST(SweepExecutor, AWorkerThatDiesCostsOnlyItsRunAndIsReplaced) {
+  const std::string file = source_path("scenarios/quickstart.yaml");
+  const Scenario scenario = load_scenario(file);
+  SweepPlan plan;
+  plan.scenario_file = file;
+  plan.seeds = {1, 2, 3, 4, 5, 6, 7};
+  TempDir dir;
+  SweepExecutionOptions options;
+  options.workers = 2;
+  options.records_dir = dir.path();
+  std::size_t progress_calls = 0;
+  options.on_progress = [&](const SweepProgress& p) { progress_calls += p.total == 7; };
+  // Stand-in runs: seed 2 kills its worker, seed 4 throws out of it, the
+  // others succeed at once.
+  options.run_one = [](const SweepRun& run, const Scenario& s) {
+    if (run.seed == 2) ::raise(SIGKILL);  // no core file, unlike abort()
+    if (run.seed == 4) throw std::runtime_error("lost");
+    RunRecord r;
+    r.run = run;
+    r.passed = true;
+    r.sim_time_s = 1.0;
+    for (const auto& config : s.estimators) {
+      r.estimators.push_back({config.name, 0, std::vector<double>(TrajectoryMetrics::names().size(), 0.5)});
+    }
+    return r;
+  };
+  const SweepExecution execution = execute_sweep(plan, {scenario}, options);
+  ASSERT_EQ(execution.records.size(), 7u);
+  EXPECT_EQ(progress_calls, 7u);
+  for (const RunRecord& r : execution.records) {
+    if (r.run.seed == 2) {
+      EXPECT_EQ(r.status, "error: the worker died of signal 9 (Killed)");
+    } else if (r.run.seed == 4) {
+      EXPECT_EQ(r.status, "error: the worker exited with status 3 and no record");
+    } else {
+      EXPECT_EQ(r.status, "ok") << r.run.seed;
+      EXPECT_EQ(r.estimators.at(0).metrics.at(0), 0.5);
+    }
+  }
 }
 
 }  // namespace

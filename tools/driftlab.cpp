@@ -8,6 +8,7 @@
 //   driftlab render SCENARIO --at T [...]          one off-screen snapshot at time T
 //   driftlab plot RUN_DIR                          error, NEES and trajectory plots (matplotlib)
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
+//   driftlab bench [SCENARIO] --sweep N            a sweep's throughput on 1 and 2 workers, its overhead
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed, 2 bad input or usage.
 #include <algorithm>
 #include <cmath>
@@ -29,6 +30,7 @@
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 #include "tools/bench.h"
+#include "tools/sweep_bench.h"
 #include "tools/sweep_commands.h"
 
 namespace {
@@ -297,6 +299,9 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
   bench->add_option("scenario", bench_scenario, "Scenario YAML file")->capture_default_str();
   bench->add_option("--repeat", repeats, "Runs of each; the median is reported")->capture_default_str()->check(CLI::PositiveNumber);
+  int sweep_runs = 0;
+  bench->add_option("--sweep", sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
+      ->check(CLI::Range(2, 100000));
 
   try {
     app.parse(argc, argv);
@@ -317,6 +322,7 @@ int main(int argc, char** argv) {
     }
     if (*plot) return plot_command(plot_dir);
     if (*render) return render_command(render_scenario, render_at, render_size, render_view, render_out);
+    if (*bench && sweep_runs > 0) return driftlab::run_sweep_bench(bench_scenario, sweep_runs, repeats);
     if (*bench) return driftlab::run_bench(bench_scenario, repeats);
   } catch (const driftlab::ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
