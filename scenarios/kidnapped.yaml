@@ -51,3 +51,11 @@ expect:
     convergence_time_s: {max: 40.0}
   dead_reckoning:
     final_position_error_m: {min: 2.0}
+
+# Over seeds 1..20 (`driftlab sweep scenarios/kidnapped.yaml --check`): see
+# office_global.yaml for how the rates are judged.
+expect_sweep:
+  seeds: 20
+  mcl:
+    converged_rate: {min: 0.9}
+    convergence_time_s: {p95: {max: 40.0}}

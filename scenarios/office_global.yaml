@@ -49,3 +49,15 @@ expect:
     converged: {min: 1}
     convergence_time_s: {max: 30.0}
     ate_after_convergence_m: {max: 0.1}
+
+# Over seeds 1..20 (`driftlab sweep scenarios/office_global.yaml --check`):
+# runs that held every bound above, converged runs and the worst-case accuracy
+# after convergence. Rates are judged by their Wilson 95% interval, so this
+# gate fails when the sweep shows the rate is below 0.9 (16 of 20 still
+# passes); the localization test holds the sweep to 18 of 20 as well.
+expect_sweep:
+  seeds: 20
+  mcl:
+    success_rate: {min: 0.9}
+    converged_rate: {min: 0.9}
+    ate_after_convergence_m: {p95: {max: 0.1}, mean: {max: 0.06}}

@@ -1,40 +1,60 @@
 // Localization's claims over seeds (issue thresholds): office_global finds
-// the robot in at least 18 of 20 seeds, kidnapped recovers in as many, and
-// the kidnapping itself is a world event the run reports.
+// the robot in at least 18 of 20 seeds, kidnapped recovers in as many (both
+// through `driftlab sweep --check`, the scenarios' own expect_sweep gates),
+// and the kidnapping itself is a world event the run reports.
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
+#include "sim/sweep_record.h"
 #include "test_support.h"
 
 namespace driftlab {
 namespace {
 
+using driftlab::testing::CommandResult;
+using driftlab::testing::read_file;
+using driftlab::testing::run_driftlab;
 using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
 
-const EstimateResult& estimate_named(const RunResult& result, const std::string& name) {
-  for (const EstimateResult& estimate : result.estimates) {
-    if (estimate.name == name) return estimate;
-  }
-  throw std::runtime_error("no estimator " + name);
-}
-
-// Runs seeds 1..20 of a scenario and counts those whose `mcl` converged.
+// Sweeps seeds 1..20 of a scenario on two worker processes with its own
+// expect_sweep gate (--check), and counts the seeds whose `mcl` converged.
 int converged_of_20(const std::string& scenario_name, double* worst_time_s) {
+  TempDir dir;
+  const CommandResult sweep = run_driftlab("sweep " + source_path("scenarios/" + scenario_name + ".yaml") +
+                                           " --seeds 1..20 -j 2 --check --out " + dir.path("sweep"));
+  EXPECT_EQ(sweep.exit_code, 0) << sweep.out;
+  const std::string csv = read_file(dir.path("sweep/sweep.csv"));
+  std::vector<std::vector<std::string>> rows;
+  for (std::size_t start = 0; start < csv.size();) {
+    const std::size_t end = csv.find('\n', start);
+    rows.push_back(split_csv_row(csv.substr(start, end - start)));
+    start = end + 1;
+  }
+  const auto column = [&](const std::string& name) {
+    const auto& header = rows.at(0);
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const std::size_t seed = column("seed"), converged_at = column("mcl.converged"),
+                    time = column("mcl.convergence_time_s"), ate = column("mcl.ate_after_convergence_m");
+  EXPECT_EQ(rows.size(), 21u);
   int converged = 0;
   *worst_time_s = 0.0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
-    const RunResult result = run_scenario(load_scenario(source_path("scenarios/" + scenario_name + ".yaml"), seed));
-    const TrajectoryMetrics& m = estimate_named(result, "mcl").metrics;
-    std::printf("[ figure ] %s seed %2d: converged %d at %5.1f s, ATE after %.4f m, %zu events, %.0fx real time\n",
-                scenario_name.c_str(), static_cast<int>(seed), static_cast<int>(m.converged), m.convergence_time_s,
-                m.ate_after_convergence_m, result.events.size(), result.real_time_factor());
-    if (m.converged == 1.0) {
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    const auto& row = rows[r];
+    std::printf("[ figure ] %s seed %2s: converged %s at %5.1f s, ATE after %.4f m\n", scenario_name.c_str(),
+                row.at(seed).c_str(), row.at(converged_at).c_str(), std::atof(row.at(time).c_str()),
+                std::atof(row.at(ate).c_str()));
+    if (row.at(converged_at) == "1") {
       ++converged;
-      *worst_time_s = std::max(*worst_time_s, m.convergence_time_s);
+      *worst_time_s = std::max(*worst_time_s, std::atof(row.at(time).c_str()));
     }
   }
   return converged;
