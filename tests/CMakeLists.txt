@@ -51,3 +51,9 @@ driftlab_test(localization_scenarios_test localization_scenarios_test.cpp)
 add_dependencies(localization_scenarios_test driftlab)
 driftlab_test(sweep_command_test sweep_command_test.cpp)
 add_dependencies(sweep_command_test driftlab)
+
+# The Slurm path on a one-node cluster started for the test (needs root and
+# slurm-wlm; skipped, with the reason, otherwise).
+add_test(NAME SlurmSweepOnALocalCluster
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:driftlab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(SlurmSweepOnALocalCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

@@ -9,6 +9,7 @@
 # when one is missing. Builds into ./build (Release).
 set -euo pipefail
 
+extra_packages=()
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$here"
 
@@ -18,10 +19,13 @@ packages=(
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
   libyaml-cpp-dev libgtest-dev libcli11-dev python3-matplotlib
 )
+# The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh).
+test_packages=(slurm-wlm munge)
 
+# install_packages [EXTRA...]: the packages above and these.
 install_packages() {
   local missing=()
-  for p in "${packages[@]}"; do
+  for p in "${packages[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return 0
@@ -34,7 +38,7 @@ install_packages() {
 
 # build [TARGET]: configure and build everything, or one target.
 build() {
-  install_packages
+  install_packages ${extra_packages[@]+"${extra_packages[@]}"}
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build build -j "$(nproc)" ${1:+--target "$1"}
 }
@@ -45,6 +49,7 @@ case "${1:-}" in
     exec ./build/tools/driftlab run scenarios/quickstart.yaml
     ;;
   test)
+    extra_packages=("${test_packages[@]}")
     build
     exec ctest --test-dir build --output-on-failure -j "$(nproc)"
     ;;
