@@ -124,6 +124,7 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
     c.notes.push_back("a shard holds only part of its sweep: merge the shards (driftlab merge) first to compare whole sweeps");
   }
   const SweepValues va = sweep_values(sa), vb = sweep_values(sb);
+  const bool same_seeds = sa.plan.seeds == sb.plan.seeds;
   for (const auto& [combination, estimators] : va) {
     if (!vb.count(combination)) {
       c.notes.push_back("combination [" + combination + "] is only in " + a);
@@ -144,15 +145,17 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
         m.metric = metric;
         m.mean_a = sum_a.mean;
         m.mean_b = sum_b.mean;
-        // Paired when both sides hold the same seeds.
-        bool same_seeds = by_seed_a.size() == by_seed_b.size();
-        for (auto i = by_seed_a.begin(), j = by_seed_b.begin(); same_seeds && i != by_seed_a.end(); ++i, ++j) {
-          same_seeds = i->first == j->first;
+        // Paired over the seeds both finished, when both swept the same seeds.
+        std::vector<double> pa, pb;
+        for (const auto& [seed, value] : by_seed_a) {
+          const auto other = by_seed_b.find(seed);
+          if (other != by_seed_b.end() && std::isfinite(value) && std::isfinite(other->second)) {
+            pa.push_back(value);
+            pb.push_back(other->second);
+          }
         }
-        std::size_t pairs = 0;
-        for (std::size_t i = 0; same_seeds && i < xa.size(); ++i) pairs += std::isfinite(xa[i]) && std::isfinite(xb[i]);
-        if (same_seeds && pairs >= 2) {
-          m.change = paired_mean_difference(xa, xb);
+        if (same_seeds && pa.size() >= 2) {
+          m.change = paired_mean_difference(pa, pb);
           m.tested = true;
         } else if (!same_seeds && sum_a.count >= 2 && sum_b.count >= 2) {
           m.change = welch_mean_difference(xa, xb);

@@ -1,7 +1,8 @@
 // `driftlab compare A B`: each metric's change from A to B, for judging a
 // change to an estimator. Two sweeps: per grid combination, estimator and
 // metric, the change of the mean with its 95% interval and p-value (paired
-// t-test when both swept the same seeds, Welch's otherwise), significant when
+// t-test over the seeds both finished when both swept the same seeds,
+// Welch's otherwise), significant when
 // it survives Holm's correction for the number of comparisons at 5%. Two run
 // folders: the changes alone, since one run each says nothing of significance.
 #pragma once

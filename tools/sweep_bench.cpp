@@ -1,6 +1,5 @@
 #include "tools/sweep_bench.h"
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -9,6 +8,7 @@
 
 #include <unistd.h>
 
+#include "estimators/sample_summary.h"
 #include "sim/scenario.h"
 #include "sim/sweep_aggregate.h"
 #include "sim/sweep_executor.h"
@@ -40,12 +40,6 @@ SweepTiming time_sweep(const SweepPlan& plan, const Scenario& scenario, int work
   return t;
 }
 
-double median(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
 }  // namespace
 
 int run_sweep_bench(const std::string& scenario_path, int runs, int repeats) {
@@ -70,11 +64,11 @@ int run_sweep_bench(const std::string& scenario_path, int runs, int repeats) {
                 one.runs_s, two.wall_s, two.runs_s);
   }
   std::filesystem::remove_all(dir);
-  const double t1 = median(wall1), t2 = median(wall2);
+  const double t1 = summarize(wall1).median, t2 = summarize(wall2).median;
   std::printf("1 worker:  %.2f s, %.2f runs/s\n", t1, runs / t1);
   std::printf("2 workers: %.2f s, %.2f runs/s: %.2fx the throughput of 1\n", t2, runs / t2, t1 / t2);
   std::printf("sweep overhead on 1 worker (forking, waiting, aggregation, writing): %.2f%% of the runs' own time\n",
-              100.0 * median(overhead));
+              100.0 * summarize(overhead).median);
   return 0;
 }
 
