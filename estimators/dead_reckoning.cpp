@@ -34,13 +34,18 @@ DeadReckoning::DeadReckoning(std::string name, DiffDriveGeometry geometry, Pose2
       X_map_base_(X_map_base_start) {}
 
 void DeadReckoning::on_encoder(const EncoderReading& reading) {
-  if (previous_) {
-    const OdometryIncrement step = wheel_increment(geometry_, *previous_, reading, correction_);  // Eq 1.1
-    X_map_base_ = integrate_increment(X_map_base_, step.delta_s_m, step.delta_theta_rad, integration_);
-    travelled_m_ += std::abs(step.delta_s_m);
-    turned_rad_ += std::abs(step.delta_theta_rad);
-  }
+  if (previous_) advance(wheel_increment(geometry_, *previous_, reading, correction_));  // Eq 1.1
   previous_ = reading;
+}
+
+void DeadReckoning::on_odometry(double /*t_s*/, const OdometryIncrement& raw) {
+  advance(corrected_increment(raw, correction_));
+}
+
+void DeadReckoning::advance(const OdometryIncrement& step) {
+  X_map_base_ = integrate_increment(X_map_base_, step.delta_s_m, step.delta_theta_rad, integration_);
+  travelled_m_ += std::abs(step.delta_s_m);
+  turned_rad_ += std::abs(step.delta_theta_rad);
 }
 
 }  // namespace driftlab

@@ -38,6 +38,7 @@ class DeadReckoning final : public PoseEstimator {
   const std::string& name() const override { return name_; }
   // The first reading only sets the tick reference; later ones move the pose.
   void on_encoder(const EncoderReading& reading) override;
+  void on_odometry(double t_s, const OdometryIncrement& raw) override;
   Pose2 pose_map_base() const override { return X_map_base_; }
 
   // Distance travelled (Σ|Δs|) and amount turned (Σ|Δθ|) so far, by the encoders.
@@ -45,6 +46,8 @@ class DeadReckoning final : public PoseEstimator {
   double turned_rad() const { return turned_rad_; }
 
  private:
+  void advance(const OdometryIncrement& step);
+
   std::string name_;
   DiffDriveGeometry geometry_;
   OdometryIntegration integration_;

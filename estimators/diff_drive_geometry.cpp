@@ -17,7 +17,9 @@ std::string positive_or_message(const char* field, double value) {
 std::string DiffDriveGeometry::validate() const {
   for (const auto& message : {positive_or_message("wheel_radius_m", wheel_radius_m),
                               positive_or_message("wheel_separation_m", wheel_separation_m),
-                              positive_or_message("ticks_per_wheel_rev", ticks_per_wheel_rev)}) {
+                              positive_or_message("ticks_per_wheel_rev", ticks_per_wheel_rev),
+                              positive_or_message("left_wheel_scale", left_wheel_scale),
+                              positive_or_message("right_wheel_scale", right_wheel_scale)}) {
     if (!message.empty()) return message;
   }
   return {};

@@ -85,4 +85,8 @@ void GaussianPoseEstimator::on_encoder(const EncoderReading& reading) {
   previous_ = reading;
 }
 
+void GaussianPoseEstimator::on_odometry(double /*t_s*/, const OdometryIncrement& raw) {
+  pose_ = propagate(pose_, corrected_increment(raw, correction_), model_);
+}
+
 }  // namespace driftlab

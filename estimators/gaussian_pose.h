@@ -51,6 +51,7 @@ class GaussianPoseEstimator final : public PoseEstimator {
                         OdometryCorrection correction, GaussianPose start);
   const std::string& name() const override { return name_; }
   void on_encoder(const EncoderReading& reading) override;
+  void on_odometry(double t_s, const OdometryIncrement& raw) override;
   Pose2 pose_map_base() const override { return pose_.mean; }
   std::optional<Eigen::Matrix3d> covariance_map() const override { return pose_.covariance; }
   const GaussianPose& gaussian() const { return pose_; }

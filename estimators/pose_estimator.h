@@ -12,6 +12,7 @@
 #include "estimators/encoder_reading.h"
 #include "estimators/pose2.h"
 #include "estimators/sonar_reading.h"
+#include "estimators/wheel_odometry.h"
 
 namespace driftlab {
 class SampleSet;
@@ -32,6 +33,10 @@ class PoseEstimator {
   virtual const std::string& name() const = 0;
   // Called for every encoder sample, in time order.
   virtual void on_encoder(const EncoderReading& reading) = 0;
+  // In place of encoder samples (a log of increments or velocities): one
+  // motion as the robot's odometry reported it, before the estimator's own
+  // systematic correction, ending at t_s; in time order.
+  virtual void on_odometry(double t_s, const OdometryIncrement& raw) = 0;
   // Called for every sonar reading, in time order, when the robot's sonars run.
   virtual void on_sonar(const SonarReading& /*reading*/) {}
   // Current estimate of X_map_base.

@@ -39,16 +39,21 @@ SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry g
       mean_(start) {}
 
 void SampledPoseEstimator::on_encoder(const EncoderReading& reading) {
-  if (previous_) {
-    const OdometryIncrement step = wheel_increment(geometry_, *previous_, reading, correction_);
-    odometry_now_ = integrate_increment(odometry_now_, step.delta_s_m, step.delta_theta_rad, OdometryIntegration::kArc);
-    travelled_since_move_m_ += std::abs(step.delta_s_m);
-    turned_since_move_rad_ += std::abs(step.delta_theta_rad);
-    if (travelled_since_move_m_ >= settings_.update_distance_m || turned_since_move_rad_ >= settings_.update_angle_rad) {
-      move_samples();
-    }
-  }
+  if (previous_) advance(wheel_increment(geometry_, *previous_, reading, correction_));
   previous_ = reading;
+}
+
+void SampledPoseEstimator::on_odometry(double /*t_s*/, const OdometryIncrement& raw) {
+  advance(corrected_increment(raw, correction_));
+}
+
+void SampledPoseEstimator::advance(const OdometryIncrement& step) {
+  odometry_now_ = integrate_increment(odometry_now_, step.delta_s_m, step.delta_theta_rad, OdometryIntegration::kArc);
+  travelled_since_move_m_ += std::abs(step.delta_s_m);
+  turned_since_move_rad_ += std::abs(step.delta_theta_rad);
+  if (travelled_since_move_m_ >= settings_.update_distance_m || turned_since_move_rad_ >= settings_.update_angle_rad) {
+    move_samples();
+  }
 }
 
 void SampledPoseEstimator::move_samples() {

@@ -46,6 +46,7 @@ class SampledPoseEstimator : public PoseEstimator {
                        RandomStream random);
   const std::string& name() const override { return name_; }
   void on_encoder(const EncoderReading& reading) override;
+  void on_odometry(double t_s, const OdometryIncrement& raw) override;
   Pose2 pose_map_base() const override;
   std::optional<Eigen::Matrix3d> covariance_map() const override;
   const SampleSet* sample_set() const override { return &samples_; }
@@ -63,6 +64,7 @@ class SampledPoseEstimator : public PoseEstimator {
   Pose2 pending_motion() const { return odometry_at_move_.between(odometry_now_); }
 
  private:
+  void advance(const OdometryIncrement& step);
   std::string name_;
   DiffDriveGeometry geometry_;
   OdometryErrorModel model_;

@@ -6,12 +6,19 @@ namespace driftlab {
 
 OdometryIncrement wheel_increment(const DiffDriveGeometry& geometry, const EncoderReading& previous,
                                   const EncoderReading& current, const OdometryCorrection& correction) {
-  const double delta_left_m = geometry.ticks_to_metres(current.left_ticks - previous.left_ticks);
-  const double delta_right_m = geometry.ticks_to_metres(current.right_ticks - previous.right_ticks);
+  const double delta_left_m = geometry.left_ticks_to_metres(current.left_ticks - previous.left_ticks);
+  const double delta_right_m = geometry.right_ticks_to_metres(current.right_ticks - previous.right_ticks);
   OdometryIncrement increment;
   increment.delta_s_m = correction.distance_scale * 0.5 * (delta_right_m + delta_left_m);
   increment.delta_theta_rad = correction.turn_scale * (delta_right_m - delta_left_m) / geometry.wheel_separation_m +
                               correction.drift_rad_per_m * increment.delta_s_m;
+  return increment;
+}
+
+OdometryIncrement corrected_increment(const OdometryIncrement& raw, const OdometryCorrection& correction) {
+  OdometryIncrement increment = raw;
+  increment.delta_s_m = correction.distance_scale * raw.delta_s_m;
+  increment.delta_theta_rad = correction.turn_scale * raw.delta_theta_rad + correction.drift_rad_per_m * increment.delta_s_m;
   return increment;
 }
 

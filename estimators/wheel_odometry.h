@@ -22,6 +22,10 @@ struct OdometryIncrement {
 OdometryIncrement wheel_increment(const DiffDriveGeometry& geometry, const EncoderReading& previous,
                                   const EncoderReading& current, const OdometryCorrection& correction = {});
 
+// The same correction applied to an increment a robot's odometry reported
+// (a log's Δs, Δθ): Δs·distance_scale, Δθ·turn_scale + drift·Δs.
+OdometryIncrement corrected_increment(const OdometryIncrement& raw, const OdometryCorrection& correction);
+
 // The increment that takes X_map_a to X_map_b as one extended motion (§3.4):
 // α is the direction of travel minus θ_a; a motion that points backwards
 // (|α| > π/2) gets a negative Δs and α measured from the rear.
