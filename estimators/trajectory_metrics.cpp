@@ -28,6 +28,15 @@ std::vector<std::pair<std::string, double>> TrajectoryMetrics::named_values() co
   return out;
 }
 
+TrajectoryMetrics unscored_metrics() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  TrajectoryMetrics m;
+  m.ate_rmse_m = m.rpe_trans_m_per_m = m.rpe_rot_rad_per_m = m.final_position_error_m = m.final_heading_error_rad = nan;
+  m.max_position_error_m = m.max_heading_error_rad = m.nees_mean = m.nees_final = m.in_95_ellipse_fraction = nan;
+  m.converged = m.convergence_time_s = m.ate_after_convergence_m = m.truth_path_length_m = nan;
+  return m;
+}
+
 // Variances below (1 µm)² or (1 µrad)² are numerical dust (a set of identical
 // samples, a covariance that has not grown yet), not an estimate of error.
 constexpr double kSmallestVariance = 1e-12;

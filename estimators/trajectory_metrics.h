@@ -57,6 +57,9 @@ double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const
 constexpr double kConvergedPositionError_m = 0.3;
 constexpr double kConvergedHeadingError_rad = 10.0 * 3.14159265358979323846 / 180.0;
 
+// Every metric NaN: an estimate with no truth to score it against.
+TrajectoryMetrics unscored_metrics();
+
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
                                              const std::vector<Eigen::Matrix3d>& covariances = {},
                                              double rpe_segment_m = 1.0,

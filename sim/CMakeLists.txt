@@ -26,6 +26,11 @@ add_library(driftlab_sim STATIC
   scenario.cpp
   expectations.cpp
   scenario_runner.cpp
+  run_snapshot.cpp
+  log_text.cpp
+  odometry_log.cpp
+  truth_log.cpp
+  log_replay.cpp
   json_text.cpp
   run_folder.cpp
   sweep_plan.cpp

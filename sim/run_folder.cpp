@@ -199,7 +199,8 @@ std::string metrics_json(const Scenario& scenario, const RunResult& result,
 }
 
 void write_run_folder(const std::string& directory, const Scenario& scenario, const RunResult& result,
-                      const std::vector<ExpectationOutcome>& outcomes) {
+                      const std::vector<ExpectationOutcome>& outcomes,
+                      const std::vector<std::pair<std::string, std::string>>& extra_files) {
   fs::path target = fs::path(directory).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // "runs/x/" names runs/x
   if (target.empty()) throw std::runtime_error("the run folder path is empty");
@@ -225,6 +226,10 @@ void write_run_folder(const std::string& directory, const Scenario& scenario, co
     if (!result.sonar.empty()) write_file(staging / "sonar.csv", sonar_text(result));
     for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
     fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
+    for (const auto& [name, text] : extra_files) {
+      fs::create_directories((staging / name).parent_path());
+      write_file(staging / name, text);
+    }
     write_file(staging / "metrics.json", metrics_json(scenario, result, outcomes));
     if (fs::exists(target)) fs::remove_all(target);
     fs::rename(staging, target);

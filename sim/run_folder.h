@@ -7,6 +7,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/expectations.h"
@@ -16,8 +17,10 @@
 namespace driftlab {
 
 // Throws std::runtime_error (naming the path) when the folder cannot be written.
+// `extra_files` (paths inside the folder, e.g. a recorded log) go in with the rest.
 void write_run_folder(const std::string& directory, const Scenario& scenario, const RunResult& result,
-                      const std::vector<ExpectationOutcome>& outcomes);
+                      const std::vector<ExpectationOutcome>& outcomes,
+                      const std::vector<std::pair<std::string, std::string>>& extra_files = {});
 
 // The metrics.json text (also used by tests and the bench).
 std::string metrics_json(const Scenario& scenario, const RunResult& result,

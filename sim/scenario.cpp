@@ -242,6 +242,14 @@ const std::vector<std::string>& goal_metric_names() {
   return kNames;
 }
 
+DiffDriveGeometry Scenario::odometry_geometry() const {
+  DiffDriveGeometry geometry = robot.nominal_geometry();
+  geometry.left_wheel_scale = odometry_left_wheel_scale;
+  geometry.right_wheel_scale = odometry_right_wheel_scale;
+  geometry.wheel_separation_m *= odometry_wheel_separation_scale;
+  return geometry;
+}
+
 std::int64_t Scenario::steps_per_encoder_sample() const { return whole_steps(encoder_period_s, physics.step_s); }
 std::int64_t Scenario::steps_per_control_update() const { return whole_steps(1.0 / controller.rate_hz, physics.step_s); }
 std::int64_t Scenario::steps_per_record() const { return whole_steps(record_period_s, physics.step_s); }
@@ -331,10 +339,18 @@ void read_sweep_expectations(YamlMap block, Scenario* s) {
   block.finish();
 }
 
-Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<std::uint64_t> seed_override) {
+// `replay`: a log replay's config (see sim/log_replay.h): no world needed,
+// and nothing that only a simulation does.
+Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<std::uint64_t> seed_override,
+                       bool replay) {
   Scenario s;
   s.source_file = path;
   YamlMap root(yaml, path, "");
+  if (replay) {
+    for (const char* key : {"commands", "kidnap", "robot_errors", "physics", "controller", "encoders", "surfaces"}) {
+      if (root.has(key)) root.fail(key, "belongs to a simulation: a replay's robot did what its log says");
+    }
+  }
   s.name = root.string("name", std::filesystem::path(path).stem().string());
   // The name becomes part of the default run folder's path.
   bool safe_name = s.name[0] != '.';
@@ -343,9 +359,8 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
   s.description = root.string("description", "");
 
   // World and robot first: later keys refer to them.
-  const std::string world_file = resolve(path, root.required_string("world"));
   const std::string robot_file = resolve(path, root.required_string("robot"));
-  s.world = load_world(world_file);
+  if (!replay || root.has("world")) s.world = load_world(resolve(path, root.required_string("world")));
   s.robot = load_robot(robot_file);
 
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 1, 0));
@@ -388,6 +403,14 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
     s.robot_errors.right_wheel_radius_scale = errors.number("right_wheel_radius_scale", 1.0, scale);
     s.robot_errors.wheel_separation_scale = errors.number("wheel_separation_scale", 1.0, scale);
     errors.finish();
+  }
+  if (root.has("odometry_calibration")) {
+    YamlMap calibration = root.map("odometry_calibration");
+    const NumberRule scale{0.5, 1.5, false};
+    s.odometry_left_wheel_scale = calibration.number("left_wheel_scale", 1.0, scale);
+    s.odometry_right_wheel_scale = calibration.number("right_wheel_scale", 1.0, scale);
+    s.odometry_wheel_separation_scale = calibration.number("wheel_separation_scale", 1.0, scale);
+    calibration.finish();
   }
   if (root.has("record")) {
     YamlMap record = root.map("record");
@@ -437,6 +460,9 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
   for (const auto& config : s.estimators) {
     if (config.type == EstimatorConfig::Type::kMcl && !s.sonar.enabled) {
       root.fail("estimators", config.name + ": an mcl estimator needs the robot's sonars (a `sonar:` block)");
+    }
+    if (config.type == EstimatorConfig::Type::kMcl && replay && !root.has("world")) {
+      root.fail("estimators", config.name + ": an mcl estimator needs a `world:`, the map it localizes in");
     }
   }
   for (const ScriptCommand& command : s.commands) {
@@ -541,18 +567,20 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
     options.finish();
   }
   root.finish();
-  check_periods(root, s);
+  if (!replay) check_periods(root, s);  // a replay's periods are its log's
   return s;
 }
 
 }  // namespace
+
+Scenario read_replay_scenario(YAML::Node yaml, const std::string& path) { return read_scenario(yaml, path, {}, true); }
 
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override,
                        const std::vector<ScenarioOverride>& overrides) {
   YAML::Node yaml = load_yaml_file(path);
   apply_overrides(yaml, overrides, path);
   try {
-    return read_scenario(yaml, path, seed_override);
+    return read_scenario(yaml, path, seed_override, false);
   } catch (const ConfigError& e) {
     // Overriding nodes have no position: such an error is about an override.
     if (overrides.empty() || e.where().file != path || e.where().line != 0) throw;

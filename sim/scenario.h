@@ -20,6 +20,7 @@
 #include "sim/robot_body.h"
 #include "sim/robot_description.h"
 #include "sim/scenario_overrides.h"
+#include <yaml-cpp/yaml.h>
 #include "sim/snapshot_renderer.h"
 #include "sim/sonar_ring.h"
 #include "sim/wheel_encoders.h"
@@ -103,6 +104,12 @@ struct Scenario {
   double encoder_period_s = 0.01;  // Pioneer II: every 10 ms
   EncoderNoise encoder_noise;
   RobotBuildErrors robot_errors;
+  // `odometry_calibration:` the robot's odometry as calibrated (UMBmark's
+  // per-wheel scales and its wheelbase): what the controller and every
+  // estimator take the wheels to be, over the URDF's nominal geometry.
+  double odometry_left_wheel_scale = 1.0;
+  double odometry_right_wheel_scale = 1.0;
+  double odometry_wheel_separation_scale = 1.0;
   double record_period_s = 0.1;
   std::vector<ScriptCommand> commands;
   std::vector<EstimatorConfig> estimators;
@@ -113,6 +120,9 @@ struct Scenario {
   std::vector<SnapshotRequest> snapshots;
   std::vector<Kidnapping> kidnappings;  // in time order
   SnapshotOptions snapshot_options;
+
+  // The URDF's nominal geometry with odometry_calibration applied.
+  DiffDriveGeometry odometry_geometry() const;
 
   // Periods as whole numbers of physics steps (validated on load).
   std::int64_t steps_per_encoder_sample() const;
@@ -129,5 +139,14 @@ struct Scenario {
 // the override instead of a line.
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override = {},
                        const std::vector<ScenarioOverride>& overrides = {});
+
+// For log replay (sim/log_replay.h): the scenario keys of a replay config
+// (name, robot, world (optional there), start, sonar, record, estimators,
+// expect, expect_sweep, snapshots), from a document whose replay-only keys the
+// caller has read and taken out and whose duration_s it has set from the log.
+// Keys only a simulation has (commands, kidnap, robot_errors, physics,
+// controller, encoders, surfaces) are errors; `seed` seeds the sampled
+// estimators, as in a run.
+Scenario read_replay_scenario(YAML::Node yaml, const std::string& path);
 
 }  // namespace driftlab

@@ -17,13 +17,14 @@
 #include "sim/physics_world.h"
 #include "sim/png_writer.h"
 #include "sim/robot_body.h"
+#include "sim/run_snapshot.h"
 #include "sim/wheel_encoders.h"
 
 namespace driftlab {
 
 std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scenario) {
   std::vector<std::unique_ptr<PoseEstimator>> estimators;
-  const DiffDriveGeometry nominal = scenario.robot.nominal_geometry();
+  const DiffDriveGeometry nominal = scenario.odometry_geometry();
   std::shared_ptr<const Map2D> map;  // built once, for the estimators that read the map
   std::vector<Pose2> sonars_base;
   for (const SonarMount& mount : scenario.robot.sonars) {
@@ -81,52 +82,37 @@ std::vector<std::int64_t> snapshot_steps(const Scenario& scenario) {
   return steps;
 }
 
-Snapshot take_snapshot(SnapshotRenderer& renderer, const Scenario& scenario, const RunResult& result,
-                       const std::vector<std::unique_ptr<PoseEstimator>>& estimators, double t_s) {
-  const auto start = std::chrono::steady_clock::now();
-  SnapshotScene scene;
-  scene.world = &scenario.world;
-  scene.robot_footprint_base = robot_footprint(scenario.robot);
-  scene.title = scenario.name + " (seed " + std::to_string(scenario.seed) + ")";
-  scene.t_s = t_s;
-  scene.truth = result.truth.back().pose;
-  for (const TimedPose& sample : result.truth) scene.truth_trail.push_back(sample.pose);
-  // The most recent reading of each transducer, as cones.
-  const std::size_t ring = scenario.robot.sonars.size();
-  for (std::size_t k = result.sonar.size() > ring ? result.sonar.size() - ring : 0; k < result.sonar.size(); ++k) {
-    const SonarRecord& r = result.sonar[k];
-    scene.sonar.push_back({r.X_map_sonar, r.reading.range_m, r.kind, scenario.sonar.cone_half_angle_rad});
-  }
-  for (std::size_t i = 0; i < estimators.size(); ++i) {
-    SnapshotEstimate estimate;
-    estimate.name = estimators[i]->name();
-    estimate.pose = estimators[i]->pose_map_base();
-    estimate.covariance = estimators[i]->covariance_map();
-    if (const SampleSet* samples = estimators[i]->sample_set()) {
-      estimate.samples = samples->poses();
-      estimate.weights = samples->weights();
-    }
-    for (const TimedPose& sample : result.estimates[i].trajectory) estimate.trail.push_back(sample.pose);
-    scene.estimates.push_back(std::move(estimate));
-  }
-  const RgbaImage image = renderer.render(scene, scenario.snapshot_options);
-  Snapshot snapshot;
-  snapshot.t_s = t_s;
-  snapshot.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  snapshot.png = encode_png(image);
-  char name[64];
-  std::snprintf(name, sizeof name, "snapshot_t%06.1f.png", t_s);
-  snapshot.file_name = name;
-  return snapshot;
-}
 
 }  // namespace
+
+void score_run(RunResult* result) {
+  std::stable_sort(result->events.begin(), result->events.end(),
+                   [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
+  result->trajectory_hash = hash_trajectory(result->truth);
+  for (EstimateResult& estimate : result->estimates) {
+    if (result->truth.empty()) {
+      estimate.metrics = unscored_metrics();  // a log without ground truth
+      estimate.nees.assign(estimate.trajectory.size(), std::nan(""));
+    } else {
+      estimate.metrics =
+          compute_trajectory_metrics(result->truth, estimate.trajectory, estimate.covariances, 1.0, &estimate.nees);
+    }
+    result->trajectory_hash = hash_trajectory(estimate.trajectory, result->trajectory_hash);
+    result->trajectory_hash = hash_covariances(estimate.covariances, result->trajectory_hash);
+  }
+  Trajectory sonar_ranges;  // the readings enter the hash as (t, range, transducer, kind)
+  for (const SonarRecord& r : result->sonar) {
+    sonar_ranges.push_back({r.reading.t_s, {r.reading.range_m, static_cast<double>(r.reading.transducer),
+                                            static_cast<double>(static_cast<int>(r.kind))}});
+  }
+  result->trajectory_hash = hash_trajectory(sonar_ranges, result->trajectory_hash);
+}
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   PhysicsWorld physics(scenario.world, scenario.physics);
   RobotBody robot(physics, scenario.robot, scenario.X_map_base_start, scenario.robot_errors);
-  const DiffDriveGeometry nominal = scenario.robot.nominal_geometry();
+  const DiffDriveGeometry nominal = scenario.odometry_geometry();
   WheelEncoders encoders(nominal.ticks_per_wheel_rev, nominal.wheel_radius_m, scenario.encoder_noise,
                          RandomStream(scenario.seed, "wheel_encoders"));
   DriveController controller(scenario.controller, nominal, scenario.robot.drive.max_wheel_speed_rad_s,
@@ -184,6 +170,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     const double t_s = static_cast<double>(step) * scenario.physics.step_s;
     if (step % encoder_every == 0) {
       latest_reading = encoders.sample(t_s, robot.left_wheel_angle_rad(), robot.right_wheel_angle_rad());
+      if (options.keep_encoder_readings) result.encoder_readings.push_back(latest_reading);
       for (auto& estimator : estimators) estimator->on_encoder(latest_reading);
     }
     if (sonar && step % sonar_every == 0) {
@@ -248,22 +235,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   for (const auto& estimator : estimators) {
     for (const EstimatorEvent& event : estimator->events()) result.events.push_back({event.t_s, estimator->name(), event.what});
   }
-  std::stable_sort(result.events.begin(), result.events.end(),
-                   [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
-
-  result.trajectory_hash = hash_trajectory(result.truth);
-  for (EstimateResult& estimate : result.estimates) {
-    estimate.metrics =
-        compute_trajectory_metrics(result.truth, estimate.trajectory, estimate.covariances, 1.0, &estimate.nees);
-    result.trajectory_hash = hash_trajectory(estimate.trajectory, result.trajectory_hash);
-    result.trajectory_hash = hash_covariances(estimate.covariances, result.trajectory_hash);
-  }
-  Trajectory sonar_ranges;  // the readings enter the hash as (t, range, transducer, kind)
-  for (const SonarRecord& r : result.sonar) {
-    sonar_ranges.push_back({r.reading.t_s, {r.reading.range_m, static_cast<double>(r.reading.transducer),
-                                            static_cast<double>(static_cast<int>(r.kind))}});
-  }
-  result.trajectory_hash = hash_trajectory(sonar_ranges, result.trajectory_hash);
+  score_run(&result);
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -75,6 +75,8 @@ struct RunResult {
   // The motor setpoints of every control update, kept only when asked (the
   // bench replays them through a bare physics loop).
   std::vector<WheelSpeedSetpoints> wheel_setpoints;
+  // Every encoder sample, kept only when asked (a recorded log).
+  std::vector<EncoderReading> encoder_readings;
 
   double real_time_factor() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
 };
@@ -85,8 +87,14 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const Scenario& scen
 
 struct RunOptions {
   bool keep_wheel_setpoints = false;
+  bool keep_encoder_readings = false;  // for `driftlab run --record`
 };
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
+
+// What a run and a log replay do at the end: sorts the events, scores every
+// estimate against the truth (all metrics NaN without one) and computes the
+// trajectory hash over truth, estimates, covariances and sonar readings.
+void score_run(RunResult* result);
 
 }  // namespace driftlab

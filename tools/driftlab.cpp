@@ -1,5 +1,7 @@
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
+//   driftlab run ... --record                       also write the run's log, for replay
+//   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
 //   driftlab sweep SCENARIO [--seeds 1..N] [--set K=V]... [--grid K=V1,V2]... [-j N] [--shard K/N] [--check]
 //                                                  many seeded runs on worker processes, statistics, a CI gate
 //   driftlab merge DIR... [--out DIR]              shards of a sweep into what the whole sweep writes
@@ -26,6 +28,7 @@
 #include "sim/config_error.h"
 #include "sim/odometry_calibration.h"
 #include "sim/expectations.h"
+#include "sim/log_replay.h"
 #include "sim/run_folder.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
@@ -74,20 +77,9 @@ void print_table(const driftlab::RunResult& result) {
   }
 }
 
-int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
-                const std::vector<std::string>& sets, std::string out_dir) {
-  std::vector<driftlab::ScenarioOverride> overrides;
-  for (const std::string& set : sets) overrides.push_back(driftlab::parse_override(set, "--set"));
-  const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed, overrides);
-  const driftlab::RunResult result = driftlab::run_scenario(scenario);
-  const auto outcomes = driftlab::check_expectations(scenario.expectations, result);
-  if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
-  driftlab::write_run_folder(out_dir, scenario, result, outcomes);
-
-  std::printf("driftlab run: %s, seed %llu: %.1f s simulated in %.2f s (%.0fx real time), hash %016llx\n",
-              scenario.name.c_str(), static_cast<unsigned long long>(result.seed), result.sim_time_s,
-              result.wall_time_s, result.real_time_factor(),
-              static_cast<unsigned long long>(result.trajectory_hash));
+// The table, goals, verdicts and files of a run or a replay; its exit code.
+int report_run(const driftlab::RunResult& result, const std::vector<driftlab::ExpectationOutcome>& outcomes,
+               const std::string& out_dir) {
   print_table(result);
   for (const auto& goal : result.goals) {
     if (goal.reached) {
@@ -116,6 +108,40 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
   }
   std::printf("run folder: %s\n", out_dir.c_str());
   return failed ? kExitThresholdMissed : kExitPassed;
+}
+
+int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
+                const std::vector<std::string>& sets, std::string out_dir, bool record) {
+  std::vector<driftlab::ScenarioOverride> overrides;
+  for (const std::string& set : sets) overrides.push_back(driftlab::parse_override(set, "--set"));
+  const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed, overrides);
+  driftlab::RunOptions options;
+  options.keep_encoder_readings = record;
+  const driftlab::RunResult result = driftlab::run_scenario(scenario, options);
+  const auto outcomes = driftlab::check_expectations(scenario.expectations, result);
+  if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
+  const auto log = record ? driftlab::record_run_log(scenario, result, overrides, out_dir)
+                          : std::vector<std::pair<std::string, std::string>>{};
+  driftlab::write_run_folder(out_dir, scenario, result, outcomes, log);
+  std::printf("driftlab run: %s, seed %llu: %.1f s simulated in %.2f s (%.0fx real time), hash %016llx\n",
+              scenario.name.c_str(), static_cast<unsigned long long>(result.seed), result.sim_time_s,
+              result.wall_time_s, result.real_time_factor(),
+              static_cast<unsigned long long>(result.trajectory_hash));
+  if (record) std::printf("log: %s/log/ (replay it with driftlab replay %s/replay.yaml)\n", out_dir.c_str(), out_dir.c_str());
+  return report_run(result, outcomes, out_dir);
+}
+
+int replay_command(const std::string& config_path, std::string out_dir) {
+  const driftlab::ReplayConfig config = driftlab::load_replay_config(config_path);
+  const driftlab::RunResult result = driftlab::replay_log(config);
+  const auto outcomes = driftlab::check_expectations(config.scenario.expectations, result);
+  if (out_dir.empty()) out_dir = "runs/" + config.scenario.name + "-replay";
+  driftlab::write_run_folder(out_dir, config.scenario, result, outcomes);
+  std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",
+              config.scenario.name.c_str(), result.sim_time_s, result.estimates.empty() ? 0 : result.estimates[0].trajectory.size(),
+              result.truth.empty() ? ", no ground truth: nothing scored" : ", scored against the truth", result.wall_time_s,
+              static_cast<unsigned long long>(result.trajectory_hash));
+  return report_run(result, outcomes, out_dir);
 }
 
 // Reads "encoder measured" pairs, one per line, '#' starting a comment.
@@ -239,6 +265,13 @@ int main(int argc, char** argv) {
   run->add_option("--out", out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
   std::vector<std::string> run_sets;
   run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.samples=5000 (repeatable)");
+  bool run_record = false;
+  run->add_flag("--record", run_record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
+
+  std::string replay_config, replay_out;
+  CLI::App* replay = app.add_subcommand("replay", "Run a config's estimators over a recorded log, scored against its truth");
+  replay->add_option("config", replay_config, "Replay config YAML (see the README)")->required();
+  replay->add_option("--out", replay_out, "Run folder to write (default runs/<name>-replay)");
 
   driftlab::SweepCommandOptions sweep_options;
   CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario over many seeds (and a grid of settings) on worker processes");
@@ -313,7 +346,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return run_command(scenario_path, seed, run_sets, out_dir);
+    if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record);
+    if (*replay) return replay_command(replay_config, replay_out);
     if (*sweep) return driftlab::sweep_command(sweep_options);
     if (*merge) return driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
     if (*compare) return driftlab::compare_command(compare_a, compare_b);

@@ -1,0 +1,23 @@
+// The text of a recorded log: one record a line, fields separated by commas
+// or white space, '#' starting a comment, blank lines skipped, and a first
+// line whose first field is not a number taken as a header. Every field must
+// be a finite number; a bad one is a ConfigError at its file, line and column.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace driftlab {
+
+struct LogRecord {
+  int line = 0;                // 1-based
+  std::vector<double> values;  // as many as the log's columns
+};
+
+// Reads every record of `path`, each with exactly `columns.size()` fields
+// (`min_columns` or more when given: trailing ones optional, NaN when absent).
+// `columns` name the fields in messages ("t_s", "left_ticks").
+std::vector<LogRecord> read_log_records(const std::string& path, const std::vector<std::string>& columns,
+                                        std::size_t min_columns = 0);
+
+}  // namespace driftlab
