@@ -71,7 +71,7 @@ ReplayConfig load_replay_config(const std::string& path) {
   YAML::Node yaml = load_yaml_file(path);
   ReplayConfig c;
   YamlMap root(yaml, path, "");
-  if (root.has("duration_s")) root.fail("duration_s", "a replay lasts as long as its log (end_s stops it earlier)");
+  if (root.has("duration_s")) root.fail("duration_s", "is not read: a replay lasts as long as its log (end_s stops it earlier)");
   YamlMap odometry = root.map("odometry");
   c.odometry_file = resolve(path, odometry.required_string("file"));
   const std::string format = odometry.required_string("format");

@@ -57,3 +57,5 @@ add_dependencies(sweep_command_test driftlab)
 add_test(NAME SlurmSweepOnALocalCluster
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:driftlab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(SlurmSweepOnALocalCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+driftlab_test(log_replay_test log_replay_test.cpp)
+add_dependencies(log_replay_test driftlab)

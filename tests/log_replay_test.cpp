@@ -1,0 +1,210 @@
+// Logs of real robots: their readers' rules for messy stamps, ground truth
+// interpolation, and replay, which must give a simulated run's estimates bit
+// for bit from its recorded log.
+#include <cmath>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/config_error.h"
+#include "sim/log_replay.h"
+#include "sim/odometry_log.h"
+#include "sim/truth_log.h"
+#include "test_support.h"
+
+namespace driftlab {
+namespace {
+
+using driftlab::testing::CommandResult;
+using driftlab::testing::read_file;
+using driftlab::testing::run_driftlab;
+using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(OdometryLog, TicksDropRepeatsAndLateStampsAndReportGaps) {
+  TempDir dir;
+  const std::string file = dir.write("ticks.csv",
+                                     "t_s,left,right\n"  // a header
+                                     "0.0, 0, 0\n"
+                                     "0.1, 10, 12   # comment\n"
+                                     "0.1, 10, 12\n"  // repeated line
+                                     "0.05, 4, 5\n"   // late stamp
+                                     "0.2 20 24\n"
+                                     "\n"
+                                     "3.5 30 36\n");  // a gap of 3.3 s
+  const OdometryLog log = read_odometry_log(file, {OdometryLogFormat::kTicks, 1.0});
+  EXPECT_EQ(log.lines, 6u);
+  EXPECT_EQ(log.repeats_dropped, 1u);
+  EXPECT_EQ(log.out_of_order, 1u);
+  EXPECT_EQ(log.gaps, 1u);
+  ASSERT_EQ(log.ticks.size(), 4u);
+  EXPECT_EQ(log.ticks[3].left_ticks, 30);
+  EXPECT_EQ(log.first_t_s, 0.0);
+  EXPECT_EQ(log.last_t_s, 3.5);
+  ASSERT_EQ(log.events.size(), 2u);
+  EXPECT_EQ(log.events[0].what, "gap of 3.300 s after 0.200 s: the counts across it taken as one step");
+  EXPECT_EQ(log.events[1].what, "1 repeated lines dropped, 1 out-of-order stamps dropped");
+}
+
+TEST(OdometryLog, IncrementsAreSortedBackAndTheFirstLineOnlyStarts) {
+  TempDir dir;
+  const std::string file = dir.write("inc.txt", "0 9 9\n0.2 0.1 0.0\n0.1 0.2 0.01\n0.3 0.3 -0.02\n");
+  const OdometryLog log = read_odometry_log(file, {OdometryLogFormat::kIncrements, 1.0});
+  EXPECT_EQ(log.out_of_order, 1u);
+  ASSERT_EQ(log.increments.size(), 4u);
+  EXPECT_EQ(log.increments[0].increment.delta_s_m, 0.0);  // motion before the start
+  EXPECT_EQ(log.increments[1].t_s, 0.1);
+  EXPECT_EQ(log.increments[1].increment.delta_s_m, 0.2);
+  EXPECT_EQ(log.increments[2].increment.delta_s_m, 0.1);
+  EXPECT_EQ(log.increments[3].increment.delta_theta_rad, -0.02);
+}
+
+TEST(OdometryLog, VelocitiesIntegrateByTheTrapezoidAndNotAcrossAGap) {
+  TempDir dir;
+  const std::string file = dir.write("vel.txt", "0 0 0\n1 1 0.5\n2 1 0.5\n2 2 0.5\n4.5 2 0.5\n5 2 0\n");
+  const OdometryLog log = read_odometry_log(file, {OdometryLogFormat::kVelocities, 1.0});
+  ASSERT_EQ(log.increments.size(), 6u);
+  EXPECT_EQ(log.increments[0].increment.delta_s_m, 0.0);
+  EXPECT_DOUBLE_EQ(log.increments[1].increment.delta_s_m, 0.5);       // (0 + 1)/2 · 1 s
+  EXPECT_DOUBLE_EQ(log.increments[1].increment.delta_theta_rad, 0.25);
+  EXPECT_DOUBLE_EQ(log.increments[2].increment.delta_s_m, 1.0);
+  EXPECT_EQ(log.increments[3].increment.delta_s_m, 0.0);  // a repeated stamp with a new speed
+  EXPECT_EQ(log.increments[4].increment.delta_s_m, 0.0);  // 2.5 s gap: not integrated
+  EXPECT_DOUBLE_EQ(log.increments[5].increment.delta_s_m, 1.0);
+  EXPECT_DOUBLE_EQ(log.increments[5].increment.delta_theta_rad, 0.125);
+  ASSERT_EQ(log.gaps, 1u);
+  EXPECT_EQ(log.events[0].what, "gap of 2.500 s after 2.000 s: not integrated (5.000 m and 1.2500 rad at the speeds either side)");
+}
+
+TEST(OdometryLog, AMalformedLineNamesItsFileLineAndColumn) {
+  TempDir dir;
+  const std::string bad = dir.write("bad.txt", "0 0 0\n0.1 0.2 nan\n");
+  EXPECT_EQ(error_of([&] { read_odometry_log(bad, {OdometryLogFormat::kIncrements, 1.0}); }),
+            bad + ":2:9: delta_theta_rad must be a finite number, got 'nan'");
+  const std::string short_line = dir.write("short.txt", "0 0 0\n0.1 0.2\n");
+  EXPECT_EQ(error_of([&] { read_odometry_log(short_line, {OdometryLogFormat::kVelocities, 1.0}); }),
+            short_line + ":2:1: expected 3 fields (t_s v_m_s omega_rad_s), got 2");
+  const std::string fractional = dir.write("frac.txt", "0 0 0\n0.1 2.5 3\n");
+  EXPECT_EQ(error_of([&] { read_odometry_log(fractional, {OdometryLogFormat::kTicks, 1.0}); }),
+            fractional + ":2: left_ticks must be a whole number of ticks");
+  const std::string one = dir.write("one.txt", "0 0 0\n");
+  EXPECT_EQ(error_of([&] { read_odometry_log(one, {OdometryLogFormat::kTicks, 1.0}); }),
+            one + ": needs at least two usable lines of odometry");
+  EXPECT_EQ(error_of([&] { read_odometry_log(dir.path("none.txt"), {OdometryLogFormat::kTicks, 1.0}); }),
+            dir.path("none.txt") + ": cannot open file: No such file or directory");
+}
+
+TEST(TruthLog, TumHeadingIsTheQuaternionsYawAndInterpolationStaysOnTheCircle) {
+  TempDir dir;
+  // Yaw 170° then −170°: the way between crosses ±180°, not 0°.
+  const double a = 170.0 * M_PI / 180.0, b = -170.0 * M_PI / 180.0;
+  char text[256];
+  std::snprintf(text, sizeof text, "# tum\n1.0 0 0 0 0 0 %.17g %.17g\n2.0 1 2 0 0 0 %.17g %.17g\n4.0 1 2 0 0 0 0 1\n",
+                std::sin(a / 2), std::cos(a / 2), std::sin(b / 2), std::cos(b / 2));
+  const TruthLog log = read_truth_log(dir.write("truth.tum", text), TruthLogFormat::kTum);
+  ASSERT_EQ(log.poses.size(), 3u);
+  EXPECT_NEAR(log.poses[0].pose.theta_rad, a, 1e-12);
+  Pose2 p;
+  ASSERT_TRUE(interpolate_truth(log.poses, 1.5, 1.0, &p));
+  EXPECT_DOUBLE_EQ(p.x_m, 0.5);
+  EXPECT_DOUBLE_EQ(p.y_m, 1.0);
+  EXPECT_NEAR(std::abs(p.theta_rad), M_PI, 1e-12);
+  ASSERT_TRUE(interpolate_truth(log.poses, 2.0, 1.0, &p));
+  EXPECT_EQ(p.x_m, 1.0);                        // a logged stamp: its pose exactly
+  EXPECT_FALSE(interpolate_truth(log.poses, 0.99, 1.0, &p));  // never extrapolated
+  EXPECT_FALSE(interpolate_truth(log.poses, 4.01, 1.0, &p));
+  EXPECT_FALSE(interpolate_truth(log.poses, 3.0, 1.0, &p));   // inside a 2 s gap
+  EXPECT_TRUE(interpolate_truth(log.poses, 3.0, 2.5, &p));
+}
+
+TEST(TruthLog, RepeatedAndLateStampsAreDroppedAndCounted) {
+  TempDir dir;
+  const TruthLog log = read_truth_log(dir.write("t.txt", "0 0 0 0\n1 1 0 0\n1 5 5 0\n0.5 9 9 0\n2 2 0 0\n"),
+                                      TruthLogFormat::kPlain);
+  EXPECT_EQ(log.poses.size(), 3u);
+  EXPECT_EQ(log.dropped, 2u);
+  EXPECT_EQ(log.poses[1].pose.x_m, 1.0);
+}
+
+TEST(Replay, ARecordedRunReplaysToTheSameEstimatesAndHash) {
+  TempDir dir;
+  // Localization with sonars, and the odometry estimators, cut to 12 s.
+  for (const std::string scenario : {"corridor_tracking", "quickstart"}) {
+    const std::string run_dir = dir.path(scenario + "-run"), replay_dir = dir.path(scenario + "-replay");
+    const CommandResult run = run_driftlab("run " + source_path("scenarios/" + scenario + ".yaml") +
+                                           " --set duration_s=12 --record --out " + run_dir);
+    ASSERT_NE(run.out.find("log: "), std::string::npos) << run.out;
+    const CommandResult replay = run_driftlab("replay " + run_dir + "/replay.yaml --out " + replay_dir);
+    ASSERT_NE(replay.out.find("driftlab replay: "), std::string::npos) << replay.out;
+    const std::string hash = run.out.substr(run.out.find("hash "), 21);
+    EXPECT_NE(replay.out.find(hash), std::string::npos) << run.out << replay.out;
+    EXPECT_EQ(read_file(run_dir + "/trajectory.csv"), read_file(replay_dir + "/trajectory.csv"));
+    EXPECT_EQ(replay.exit_code, run.exit_code);
+  }
+}
+
+// The same motion logged two ways: as ticks, and as the increments they make.
+TEST(Replay, TicksAndTheIncrementsTheyMakeGiveOneDeadReckoningBitForBit) {
+  TempDir dir;
+  const std::string run_dir = dir.path("run");
+  ASSERT_EQ(run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=30 --record --out " + run_dir)
+                .exit_code,
+            0);
+  const ReplayConfig ticks_config = load_replay_config(run_dir + "/replay.yaml");
+  const DiffDriveGeometry g = ticks_config.scenario.odometry_geometry();
+  const OdometryLog ticks = read_odometry_log(run_dir + "/log/encoders.csv", {OdometryLogFormat::kTicks, 1.0});
+  std::string increments = "# t ds dtheta\n";
+  char line[128];
+  for (std::size_t i = 0; i < ticks.ticks.size(); ++i) {
+    const EncoderReading& r = ticks.ticks[i];
+    const EncoderReading& p = ticks.ticks[i == 0 ? 0 : i - 1];
+    const double l = g.left_ticks_to_metres(r.left_ticks - p.left_ticks), rr = g.right_ticks_to_metres(r.right_ticks - p.right_ticks);
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", r.t_s, 0.5 * (rr + l), (rr - l) / g.wheel_separation_m);
+    increments += line;
+  }
+  dir.write("run/log/increments.csv", increments);
+  std::string config = read_file(run_dir + "/replay.yaml");
+  // Dead reckoning alone: the sampled estimators draw in their own order.
+  config = config.substr(0, config.find("estimators:")) + "estimators:\n  dead_reckoning: {}\n" +
+           config.substr(config.find("odometry:"));
+  const std::string ticks_file = dir.write("run/ticks.yaml", config);
+  std::string inc = config;
+  inc.replace(inc.find("log/encoders.csv"), 16, "log/increments.csv");
+  inc.replace(inc.find("format: ticks"), 13, "format: increments");
+  const std::string inc_file = dir.write("run/increments.yaml", inc);
+  const RunResult from_ticks = replay_log(load_replay_config(ticks_file));
+  const RunResult from_increments = replay_log(load_replay_config(inc_file));
+  ASSERT_EQ(from_ticks.estimates[0].trajectory.size(), from_increments.estimates[0].trajectory.size());
+  for (std::size_t i = 0; i < from_ticks.estimates[0].trajectory.size(); ++i) {
+    const Pose2& a = from_ticks.estimates[0].trajectory[i].pose;
+    const Pose2& b = from_increments.estimates[0].trajectory[i].pose;
+    ASSERT_EQ(a.x_m, b.x_m) << i;  // the same arithmetic: bit for bit
+    ASSERT_EQ(a.theta_rad, b.theta_rad) << i;
+  }
+  EXPECT_EQ(from_ticks.trajectory_hash, from_increments.trajectory_hash);
+}
+
+TEST(ReplayConfig, BadConfigsGetOneLineNamingTheField) {
+  TempDir dir;
+  const std::string robot = source_path("robots/pioneer3dx.urdf");
+  const std::string head = "robot: " + robot + "\nestimators: {dead_reckoning: {}}\n";
+  EXPECT_EQ(error_of([&] { load_replay_config(dir.write("a.yaml", head)); }), dir.path("a.yaml") + ":1:1: odometry is required");
+  EXPECT_EQ(error_of([&] { load_replay_config(dir.write("b.yaml", head + "odometry: {file: x.csv, format: wheels}\n")); }),
+            dir.path("b.yaml") + ":3:33: odometry.format must be ticks, increments or velocities, got 'wheels'");
+  EXPECT_EQ(error_of([&] { load_replay_config(dir.write("c.yaml", head + "odometry: {file: x.csv, format: ticks}\ncommands: []\n")); }),
+            dir.path("c.yaml") + ":4:11: commands belongs to a simulation: a replay's robot did what its log says");
+  EXPECT_EQ(error_of([&] { load_replay_config(dir.write("d.yaml", head + "odometry: {file: x.csv, format: ticks}\nduration_s: 3\n")); }),
+            dir.path("d.yaml") + ":4:13: duration_s is not read: a replay lasts as long as its log (end_s stops it earlier)");
+}
+
+}  // namespace
+}  // namespace driftlab
