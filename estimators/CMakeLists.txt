@@ -23,6 +23,7 @@ add_library(driftlab_estimators STATIC
   sample_summary.cpp
   mean_difference.cpp
   calibration.cpp
+  error_model_fit.cpp
   gaussian_pose.cpp
   sample_set.cpp
   inverse_cdf_table.cpp

@@ -20,6 +20,7 @@ add_library(driftlab_sim STATIC
   physics_world.cpp
   robot_body.cpp
   wheel_encoders.cpp
+  model_odometry_encoders.cpp
   drive_controller.cpp
   command_script.cpp
   scenario_overrides.cpp
@@ -31,6 +32,7 @@ add_library(driftlab_sim STATIC
   odometry_log.cpp
   truth_log.cpp
   log_replay.cpp
+  odometry_fit.cpp
   json_text.cpp
   run_folder.cpp
   sweep_plan.cpp

@@ -247,8 +247,8 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
     }
     files.emplace_back("log/sonar.csv", text);
   }
-  text = "# t_s x_m y_m theta_rad: ground truth at the run's record times (map frame)\n";
-  for (const TimedPose& p : result.truth) {
+  text = "# t_s x_m y_m theta_rad: ground truth at every encoder sample (map frame)\n";
+  for (const TimedPose& p : result.encoder_truth) {
     std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g\n", p.t_s, p.pose.x_m, p.pose.y_m, p.pose.theta_rad);
     text += line;
   }

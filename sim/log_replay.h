@@ -46,7 +46,8 @@ ReplayConfig load_replay_config(const std::string& path);
 RunResult replay_log(const ReplayConfig& config);
 
 // The log of a simulated run for `driftlab run --record`: files (paths inside
-// the run folder) log/encoders.csv, log/sonar.csv, log/truth.csv and
+// the run folder) log/encoders.csv, log/sonar.csv, log/truth.csv (at every
+// encoder sample, so the record times' poses are in it exactly) and
 // replay.yaml, whose replay gives the run's estimates and hash bit for bit.
 // `run_folder` is where the folder will be (for the paths in replay.yaml);
 // `overrides` are the run's --set, whose values replay.yaml carries too.

@@ -134,6 +134,24 @@ ScriptCommand read_command(YamlMap entry, const WorldDescription& world) {
   return command;
 }
 
+OdometryCorrection read_correction(YamlMap map) {
+  OdometryCorrection c;
+  c.distance_scale = map.number("distance_scale", 1.0, kPositive);
+  c.turn_scale = map.number("turn_scale", 1.0, kPositive);
+  c.drift_rad_per_m = map.number("drift_rad_per_m", 0.0);
+  map.finish();
+  return c;
+}
+
+OdometryErrorModel read_error_model(YamlMap map) {
+  OdometryErrorModel m;
+  m.k_range_m2_per_m = map.required_number("k_range_m2_per_m", kNonNegative);
+  m.k_turn_rad2_per_rad = map.required_number("k_turn_rad2_per_rad", kNonNegative);
+  m.k_drift_rad2_per_m = map.required_number("k_drift_rad2_per_m", kNonNegative);
+  map.finish();
+  return m;
+}
+
 EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const SonarSettings& sonar) {
   // The name becomes a file name (<name>.tum) and a CSV column prefix.
   bool safe = !name.empty() && name != "truth" && name != kGoalsExpectationKey;
@@ -154,13 +172,7 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
   } else {
     map.fail("type", "must be 'dead_reckoning', 'gaussian', 'samples' or 'mcl', got '" + type + "'");
   }
-  if (map.has("correction")) {
-    YamlMap correction = map.map("correction");
-    config.correction.distance_scale = correction.number("distance_scale", 1.0, kPositive);
-    config.correction.turn_scale = correction.number("turn_scale", 1.0, kPositive);
-    config.correction.drift_rad_per_m = correction.number("drift_rad_per_m", 0.0);
-    correction.finish();
-  }
+  if (map.has("correction")) config.correction = read_correction(map.map("correction"));
   if (config.type == EstimatorConfig::Type::kDeadReckoning) {
     const std::string integration = map.string("integration", "straight_then_turn");
     if (integration == "straight_then_turn") {
@@ -171,11 +183,7 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
       map.fail("integration", "must be 'straight_then_turn' or 'arc', got '" + integration + "'");
     }
   } else {
-    YamlMap model = map.map("error_model");
-    config.error_model.k_range_m2_per_m = model.required_number("k_range_m2_per_m", kNonNegative);
-    config.error_model.k_turn_rad2_per_rad = model.required_number("k_turn_rad2_per_rad", kNonNegative);
-    config.error_model.k_drift_rad2_per_m = model.required_number("k_drift_rad2_per_m", kNonNegative);
-    model.finish();
+    config.error_model = read_error_model(map.map("error_model"));
   }
   if (config.type == EstimatorConfig::Type::kSamples || config.type == EstimatorConfig::Type::kMcl) {
     config.samples.count = static_cast<std::size_t>(map.integer("count", 1000, 2));
@@ -394,6 +402,21 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
     s.encoder_period_s = encoders.number("period_s", s.encoder_period_s, kPositive);
     s.encoder_noise.wheel_noise_m2_per_m =
         encoders.number("wheel_noise_m2_per_m", s.encoder_noise.wheel_noise_m2_per_m, kNonNegative);
+    if (encoders.has("model")) {
+      if (encoders.has("wheel_noise_m2_per_m")) {
+        encoders.fail("model", "replaces the wheels' noise: give model or wheel_noise_m2_per_m, not both");
+      }
+      YamlMap model = encoders.map("model");
+      ModelOdometrySettings m;
+      m.systematic.distance_scale = model.number("distance_scale", 1.0, kPositive);
+      m.systematic.turn_scale = model.number("turn_scale", 1.0, kPositive);
+      m.systematic.drift_rad_per_m = model.number("drift_rad_per_m", 0.0);
+      m.error_model.k_range_m2_per_m = model.required_number("k_range_m2_per_m", kNonNegative);
+      m.error_model.k_turn_rad2_per_rad = model.required_number("k_turn_rad2_per_rad", kNonNegative);
+      m.error_model.k_drift_rad2_per_m = model.required_number("k_drift_rad2_per_m", kNonNegative);
+      model.finish();
+      s.model_odometry = m;
+    }
     encoders.finish();
   }
   if (root.has("robot_errors")) {

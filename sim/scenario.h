@@ -23,6 +23,7 @@
 #include <yaml-cpp/yaml.h>
 #include "sim/snapshot_renderer.h"
 #include "sim/sonar_ring.h"
+#include "sim/model_odometry_encoders.h"
 #include "sim/wheel_encoders.h"
 #include "sim/world_description.h"
 
@@ -103,6 +104,9 @@ struct Scenario {
   ControllerSettings controller;
   double encoder_period_s = 0.01;  // Pioneer II: every 10 ms
   EncoderNoise encoder_noise;
+  // `encoders.model`: odometry that errs exactly as the seed's model says, in
+  // place of the wheels' noise (sim/model_odometry_encoders.h).
+  std::optional<ModelOdometrySettings> model_odometry;
   RobotBuildErrors robot_errors;
   // `odometry_calibration:` the robot's odometry as calibrated (UMBmark's
   // per-wheel scales and its wheelbase): what the controller and every

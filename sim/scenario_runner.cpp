@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cmath>
+#include <optional>
 
 #include "estimators/dead_reckoning.h"
 #include "estimators/gaussian_pose.h"
@@ -115,6 +116,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const DiffDriveGeometry nominal = scenario.odometry_geometry();
   WheelEncoders encoders(nominal.ticks_per_wheel_rev, nominal.wheel_radius_m, scenario.encoder_noise,
                          RandomStream(scenario.seed, "wheel_encoders"));
+  std::optional<ModelOdometryEncoders> model_encoders;
+  if (scenario.model_odometry) {
+    model_encoders.emplace(scenario.robot.nominal_geometry(), *scenario.model_odometry, scenario.X_map_base_start,
+                           RandomStream(scenario.seed, "wheel_encoders"));
+  }
   DriveController controller(scenario.controller, nominal, scenario.robot.drive.max_wheel_speed_rad_s,
                              scenario.X_map_base_start);
   CommandScript script(scenario.commands);
@@ -169,8 +175,12 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   for (;; ++step) {
     const double t_s = static_cast<double>(step) * scenario.physics.step_s;
     if (step % encoder_every == 0) {
-      latest_reading = encoders.sample(t_s, robot.left_wheel_angle_rad(), robot.right_wheel_angle_rad());
-      if (options.keep_encoder_readings) result.encoder_readings.push_back(latest_reading);
+      latest_reading = model_encoders ? model_encoders->sample(t_s, robot.X_map_base())
+                                      : encoders.sample(t_s, robot.left_wheel_angle_rad(), robot.right_wheel_angle_rad());
+      if (options.keep_encoder_readings) {
+        result.encoder_readings.push_back(latest_reading);
+        result.encoder_truth.push_back({t_s, robot.X_map_base()});
+      }
       for (auto& estimator : estimators) estimator->on_encoder(latest_reading);
     }
     if (sonar && step % sonar_every == 0) {

@@ -75,8 +75,10 @@ struct RunResult {
   // The motor setpoints of every control update, kept only when asked (the
   // bench replays them through a bare physics loop).
   std::vector<WheelSpeedSetpoints> wheel_setpoints;
-  // Every encoder sample, kept only when asked (a recorded log).
+  // Every encoder sample and the true pose then, kept only when asked (a
+  // recorded log: truth at the odometry's own rate needs no interpolation).
   std::vector<EncoderReading> encoder_readings;
+  Trajectory encoder_truth;
 
   double real_time_factor() const { return wall_time_s > 0.0 ? sim_time_s / wall_time_s : 0.0; }
 };

@@ -2,6 +2,7 @@
 //   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
 //   driftlab run ... --record                       also write the run's log, for replay
 //   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
+//   driftlab fit CONFIG [--window-s S] [--systematic]   kR, kθ, kD (and the correction) from a log with truth
 //   driftlab sweep SCENARIO [--seeds 1..N] [--set K=V]... [--grid K=V1,V2]... [-j N] [--shard K/N] [--check]
 //                                                  many seeded runs on worker processes, statistics, a CI gate
 //   driftlab merge DIR... [--out DIR]              shards of a sweep into what the whole sweep writes
@@ -29,6 +30,7 @@
 #include "sim/odometry_calibration.h"
 #include "sim/expectations.h"
 #include "sim/log_replay.h"
+#include "sim/odometry_fit.h"
 #include "sim/run_folder.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
@@ -129,6 +131,22 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
               static_cast<unsigned long long>(result.trajectory_hash));
   if (record) std::printf("log: %s/log/ (replay it with driftlab replay %s/replay.yaml)\n", out_dir.c_str(), out_dir.c_str());
   return report_run(result, outcomes, out_dir);
+}
+
+int fit_command(const std::string& config_path, double window_s, bool systematic, const std::string& out_file) {
+  const driftlab::ReplayConfig config = driftlab::load_replay_config(config_path);
+  driftlab::OdometryFitSettings settings;
+  settings.window_s = window_s;
+  settings.systematic = systematic;
+  const driftlab::OdometryFitReport report = driftlab::fit_odometry_log(config, settings);
+  std::printf("%s\n%s", report.report(config_path).c_str(), report.yaml_block(config_path).c_str());
+  if (!out_file.empty()) {
+    std::ofstream out(out_file);
+    out << report.yaml_block(config_path);
+    out.close();
+    if (!out) throw std::runtime_error(out_file + ": cannot write file");
+  }
+  return kExitPassed;
 }
 
 int replay_command(const std::string& config_path, std::string out_dir) {
@@ -268,6 +286,16 @@ int main(int argc, char** argv) {
   bool run_record = false;
   run->add_flag("--record", run_record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
 
+  std::string fit_config, fit_out;
+  double fit_window_s = 1.0;
+  bool fit_systematic = false;
+  CLI::App* fit = app.add_subcommand("fit", "Fit the odometry error model (kR, kθ, kD) to a log with ground truth");
+  fit->add_option("config", fit_config, "Replay config with odometry and truth")->required();
+  fit->add_option("--window-s", fit_window_s, "Length of the windows the log is cut into, s")
+      ->capture_default_str()->check(CLI::Range(1e-3, 1e6));
+  fit->add_flag("--systematic", fit_systematic, "Also fit the systematic correction (distance and turn scales, drift)");
+  fit->add_option("--out", fit_out, "Also write the YAML block to this file");
+
   std::string replay_config, replay_out;
   CLI::App* replay = app.add_subcommand("replay", "Run a config's estimators over a recorded log, scored against its truth");
   replay->add_option("config", replay_config, "Replay config YAML (see the README)")->required();
@@ -348,6 +376,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record);
     if (*replay) return replay_command(replay_config, replay_out);
+    if (*fit) return fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
     if (*sweep) return driftlab::sweep_command(sweep_options);
     if (*merge) return driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
     if (*compare) return driftlab::compare_command(compare_a, compare_b);
