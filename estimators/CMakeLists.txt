@@ -24,6 +24,7 @@ add_library(driftlab_estimators STATIC
   mean_difference.cpp
   calibration.cpp
   error_model_fit.cpp
+  umbmark.cpp
   gaussian_pose.cpp
   sample_set.cpp
   inverse_cdf_table.cpp

@@ -33,6 +33,7 @@ add_library(driftlab_sim STATIC
   truth_log.cpp
   log_replay.cpp
   odometry_fit.cpp
+  umbmark_runner.cpp
   json_text.cpp
   run_folder.cpp
   sweep_plan.cpp

@@ -13,7 +13,12 @@ DriveController::DriveController(const ControllerSettings& settings, const DiffD
       period_s_(1.0 / settings.rate_hz),
       odometry_("controller_odometry", nominal, X_map_base_start, OdometryIntegration::kArc),
       heading_unwrapped_rad_(X_map_base_start.theta_rad),
-      last_odometry_(X_map_base_start) {}
+      last_odometry_(X_map_base_start) {
+  // Like a Pioneer after power-on, the rotation channel holds the start
+  // heading: a move with no turn before it keeps its heading by odometry.
+  rotation_.regime = Regime::kPosition;
+  rotation_.setpoint = heading_unwrapped_rad_;
+}
 
 void DriveController::speed(double v_m_s) {
   translation_.regime = Regime::kVelocity;

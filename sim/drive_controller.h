@@ -2,7 +2,9 @@
 // independent channels, translation and rotation, each driven either by a
 // velocity setpoint (speed v, rotate ω) or a position setpoint (move d,
 // turn Δφ, turnto φ). A new command on a channel interrupts the old one and may
-// switch the channel's regime. Position setpoints are measured with the
+// switch the channel's regime. The rotation channel starts by holding the
+// start heading (a position setpoint), as a Pioneer does after power-on, so a
+// move before any turn keeps its heading. Position setpoints are measured with the
 // robot's own odometry, as on a Pioneer: the controller sees only encoder
 // ticks, so a slipping wheel fools it exactly as it fools dead reckoning.
 //

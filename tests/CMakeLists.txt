@@ -59,3 +59,5 @@ add_test(NAME SlurmSweepOnALocalCluster
 set_tests_properties(SlurmSweepOnALocalCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 driftlab_test(log_replay_test log_replay_test.cpp)
 add_dependencies(log_replay_test driftlab)
+driftlab_test(odometry_calibration_log_test odometry_calibration_log_test.cpp)
+add_dependencies(odometry_calibration_log_test driftlab)

@@ -3,6 +3,7 @@
 //   driftlab run ... --record                       also write the run's log, for replay
 //   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
 //   driftlab fit CONFIG [--window-s S] [--systematic]   kR, kθ, kD (and the correction) from a log with truth
+//   driftlab umbmark SCENARIO [--side L] [--runs N] | --from FILE --wheelbase B   UMBmark's square test
 //   driftlab sweep SCENARIO [--seeds 1..N] [--set K=V]... [--grid K=V1,V2]... [-j N] [--shard K/N] [--check]
 //                                                  many seeded runs on worker processes, statistics, a CI gate
 //   driftlab merge DIR... [--out DIR]              shards of a sweep into what the whole sweep writes
@@ -26,11 +27,13 @@
 #include <unistd.h>
 
 #include "estimators/calibration.h"
+#include "estimators/umbmark.h"
 #include "sim/config_error.h"
 #include "sim/odometry_calibration.h"
 #include "sim/expectations.h"
 #include "sim/log_replay.h"
 #include "sim/odometry_fit.h"
+#include "sim/umbmark_runner.h"
 #include "sim/run_folder.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
@@ -146,6 +149,69 @@ int fit_command(const std::string& config_path, double window_s, bool systematic
     out.close();
     if (!out) throw std::runtime_error(out_file + ": cannot write file");
   }
+  return kExitPassed;
+}
+
+// Reads "cw x y" / "ccw x y" lines: where each run stopped in its start frame.
+std::vector<driftlab::SquareRunEnd> read_square_stops(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw driftlab::ConfigError({path, 0, 0}, "cannot open file");
+  std::vector<driftlab::SquareRunEnd> stops;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string content = line.substr(0, line.find('#'));
+    if (content.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream fields(content);
+    std::string direction, rest;
+    driftlab::SquareRunEnd stop;
+    if (!(fields >> direction >> stop.x_m >> stop.y_m) || (fields >> rest) || (direction != "cw" && direction != "ccw") ||
+        !std::isfinite(stop.x_m) || !std::isfinite(stop.y_m)) {
+      throw driftlab::ConfigError({path, number, 1}, "expected 'cw X Y' or 'ccw X Y' (metres, the stop in the start frame), got '" +
+                                                         content + "'");
+    }
+    stop.clockwise = direction == "cw";
+    stops.push_back(stop);
+  }
+  return stops;
+}
+
+int umbmark_command(const std::string& scenario_path, const std::string& stops_file, double side_m, int runs,
+                    double wheelbase_m) {
+  if (!stops_file.empty()) {
+    if (!(wheelbase_m > 0.0)) {
+      std::fprintf(stderr, "driftlab umbmark: --from needs --wheelbase (the odometry's, m)\n");
+      return kExitBadInput;
+    }
+    const auto stops = read_square_stops(stops_file);
+    try {
+      std::printf("driftlab umbmark: %zu logged stops, %.3f m squares, wheelbase %.4f m\n%s", stops.size(), side_m,
+                  wheelbase_m, driftlab::umbmark(stops, side_m, wheelbase_m).report().c_str());
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "%s: %s\n", stops_file.c_str(), e.what());
+      return kExitBadInput;
+    }
+    return kExitPassed;
+  }
+  if (scenario_path.empty()) {
+    std::fprintf(stderr, "driftlab umbmark: give a scenario, or --from a file of stops\n");
+    return kExitBadInput;
+  }
+  const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path);
+  driftlab::UmbmarkSettings settings;
+  settings.side_m = side_m;
+  settings.runs = runs;
+  const driftlab::UmbmarkOutcome outcome = driftlab::run_umbmark(scenario, settings);
+  std::printf("driftlab umbmark: %s, %.1f m squares, %d runs each way (seeds %llu to %llu)\n", scenario.name.c_str(), side_m,
+              runs, static_cast<unsigned long long>(scenario.seed), static_cast<unsigned long long>(scenario.seed + runs - 1));
+  for (const auto* session : {&outcome.before, &outcome.after}) {
+    std::printf("%s\n", session == &outcome.before ? "\nthe robot as built:" : "\nwith that odometry_calibration:");
+    for (const auto& stop : session->stops) {
+      std::printf("  %-3s stop (%+.4f, %+.4f) m\n", stop.clockwise ? "cw" : "ccw", stop.x_m, stop.y_m);
+    }
+    std::printf("%s", session->result.report().c_str());
+  }
+  std::printf("\nE_max,syst %.4f m before, %.4f m after: %.1f times smaller\n", outcome.before.result.e_max_systematic_m,
+              outcome.after.result.e_max_systematic_m, outcome.improvement);
   return kExitPassed;
 }
 
@@ -296,6 +362,16 @@ int main(int argc, char** argv) {
   fit->add_flag("--systematic", fit_systematic, "Also fit the systematic correction (distance and turn scales, drift)");
   fit->add_option("--out", fit_out, "Also write the YAML block to this file");
 
+  std::string umbmark_scenario, umbmark_from;
+  double umbmark_side = 4.0, umbmark_wheelbase = 0.0;
+  int umbmark_runs = 5;
+  CLI::App* umbmark = app.add_subcommand("umbmark", "UMBmark's square test: Ed and Eb, the correction, the test again");
+  umbmark->add_option("scenario", umbmark_scenario, "Scenario whose robot to test in the simulator");
+  umbmark->add_option("--from", umbmark_from, "Instead: a file of logged stops, 'cw X Y' or 'ccw X Y' a line");
+  umbmark->add_option("--side", umbmark_side, "Side of the square, m")->capture_default_str()->check(CLI::PositiveNumber);
+  umbmark->add_option("--runs", umbmark_runs, "Runs each way")->capture_default_str()->check(CLI::Range(1, 1000));
+  umbmark->add_option("--wheelbase", umbmark_wheelbase, "With --from: the odometry's wheelbase, m")->check(CLI::PositiveNumber);
+
   std::string replay_config, replay_out;
   CLI::App* replay = app.add_subcommand("replay", "Run a config's estimators over a recorded log, scored against its truth");
   replay->add_option("config", replay_config, "Replay config YAML (see the README)")->required();
@@ -376,6 +452,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record);
     if (*replay) return replay_command(replay_config, replay_out);
+    if (*umbmark) return umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
     if (*fit) return fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
     if (*sweep) return driftlab::sweep_command(sweep_options);
     if (*merge) return driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
