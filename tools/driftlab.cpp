@@ -27,93 +27,23 @@
 #include <unistd.h>
 
 #include "estimators/calibration.h"
-#include "estimators/umbmark.h"
 #include "sim/config_error.h"
 #include "sim/odometry_calibration.h"
 #include "sim/expectations.h"
 #include "sim/log_replay.h"
-#include "sim/odometry_fit.h"
-#include "sim/umbmark_runner.h"
 #include "sim/run_folder.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
 #include "tools/bench.h"
 #include "tools/sweep_bench.h"
+#include "tools/log_commands.h"
+#include "tools/run_report.h"
 #include "tools/sweep_commands.h"
 
 namespace {
 
 constexpr int kExitPassed = 0;
-constexpr int kExitThresholdMissed = 1;
 constexpr int kExitBadInput = 2;
-
-void print_table(const driftlab::RunResult& result) {
-  std::printf("%-18s %9s %9s %9s %16s %9s %8s %6s\n", "estimator", "ATE m", "RPE m/m", "final m", "final heading",
-              "max m", "NEES", "in95");
-  for (const auto& estimate : result.estimates) {
-    const auto& m = estimate.metrics;
-    std::printf("%-18s %9.4f %9.4f %9.4f %7.4f rad %4.1f° %9.4f", estimate.name.c_str(), m.ate_rmse_m,
-                m.rpe_trans_m_per_m, m.final_position_error_m, m.final_heading_error_rad,
-                m.final_heading_error_rad * 180.0 / M_PI, m.max_position_error_m);
-    if (std::isfinite(m.nees_mean)) {
-      std::printf(" %8.2f %5.0f%%\n", m.nees_mean, 100.0 * m.in_95_ellipse_fraction);
-    } else {
-      std::printf(" %8s %6s\n", "-", "-");
-    }
-  }
-  // Localization: when an estimate first settled within 0.3 m and 10° for good.
-  for (const auto& estimate : result.estimates) {
-    const auto& m = estimate.metrics;
-    if (!estimate.localizes) continue;
-    if (m.converged == 0.0) {
-      std::printf("%s never settled within 0.3 m and 10 deg for the rest of the run\n", estimate.name.c_str());
-    } else if (m.convergence_time_s > 0.0) {
-      std::printf("%s converged at %.1f s (within 0.3 m and 10 deg from then on); ATE after that %.4f m\n",
-                  estimate.name.c_str(), m.convergence_time_s, m.ate_after_convergence_m);
-    }
-  }
-  constexpr std::size_t kEventsShown = 8;
-  for (std::size_t i = 0; i < result.events.size() && i < kEventsShown; ++i) {
-    const auto& e = result.events[i];
-    std::printf("event %7.2f s %s: %s\n", e.t_s, e.source.c_str(), e.what.c_str());
-  }
-  if (result.events.size() > kEventsShown) {
-    std::printf("... and %zu more events (metrics.json)\n", result.events.size() - kEventsShown);
-  }
-}
-
-// The table, goals, verdicts and files of a run or a replay; its exit code.
-int report_run(const driftlab::RunResult& result, const std::vector<driftlab::ExpectationOutcome>& outcomes,
-               const std::string& out_dir) {
-  print_table(result);
-  for (const auto& goal : result.goals) {
-    if (goal.reached) {
-      std::printf("goal %-14s reached at %6.1f s: %.3f m and %.3f rad (%.1f°) from it by ground truth\n",
-                  goal.artifact.c_str(), goal.reached_at_s, goal.position_error_m, goal.heading_error_rad,
-                  goal.heading_error_rad * 180.0 / M_PI);
-    } else {
-      std::printf("goal %-14s not reached\n", goal.artifact.c_str());
-    }
-  }
-  int failed = 0;
-  for (const auto& outcome : outcomes) {
-    if (!outcome.passed) {
-      std::printf("FAILED %s\n", outcome.describe().c_str());
-      ++failed;
-    }
-  }
-  if (result.robot_tipped) {
-    std::printf("FAILED the robot tipped over at t = %.2f s; the run stopped there\n", result.sim_time_s);
-    ++failed;
-  }
-  std::printf("thresholds: %zu of %zu held\n", outcomes.size() - (failed - (result.robot_tipped ? 1 : 0)),
-              outcomes.size());
-  for (const auto& snapshot : result.snapshots) {
-    std::printf("snapshot: %s/%s (rendered in %.0f ms)\n", out_dir.c_str(), snapshot.file_name.c_str(), snapshot.render_ms);
-  }
-  std::printf("run folder: %s\n", out_dir.c_str());
-  return failed ? kExitThresholdMissed : kExitPassed;
-}
 
 int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
                 const std::vector<std::string>& sets, std::string out_dir, bool record) {
@@ -133,99 +63,7 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
               result.wall_time_s, result.real_time_factor(),
               static_cast<unsigned long long>(result.trajectory_hash));
   if (record) std::printf("log: %s/log/ (replay it with driftlab replay %s/replay.yaml)\n", out_dir.c_str(), out_dir.c_str());
-  return report_run(result, outcomes, out_dir);
-}
-
-int fit_command(const std::string& config_path, double window_s, bool systematic, const std::string& out_file) {
-  const driftlab::ReplayConfig config = driftlab::load_replay_config(config_path);
-  driftlab::OdometryFitSettings settings;
-  settings.window_s = window_s;
-  settings.systematic = systematic;
-  const driftlab::OdometryFitReport report = driftlab::fit_odometry_log(config, settings);
-  std::printf("%s\n%s", report.report(config_path).c_str(), report.yaml_block(config_path).c_str());
-  if (!out_file.empty()) {
-    std::ofstream out(out_file);
-    out << report.yaml_block(config_path);
-    out.close();
-    if (!out) throw std::runtime_error(out_file + ": cannot write file");
-  }
-  return kExitPassed;
-}
-
-// Reads "cw x y" / "ccw x y" lines: where each run stopped in its start frame.
-std::vector<driftlab::SquareRunEnd> read_square_stops(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw driftlab::ConfigError({path, 0, 0}, "cannot open file");
-  std::vector<driftlab::SquareRunEnd> stops;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const std::string content = line.substr(0, line.find('#'));
-    if (content.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream fields(content);
-    std::string direction, rest;
-    driftlab::SquareRunEnd stop;
-    if (!(fields >> direction >> stop.x_m >> stop.y_m) || (fields >> rest) || (direction != "cw" && direction != "ccw") ||
-        !std::isfinite(stop.x_m) || !std::isfinite(stop.y_m)) {
-      throw driftlab::ConfigError({path, number, 1}, "expected 'cw X Y' or 'ccw X Y' (metres, the stop in the start frame), got '" +
-                                                         content + "'");
-    }
-    stop.clockwise = direction == "cw";
-    stops.push_back(stop);
-  }
-  return stops;
-}
-
-int umbmark_command(const std::string& scenario_path, const std::string& stops_file, double side_m, int runs,
-                    double wheelbase_m) {
-  if (!stops_file.empty()) {
-    if (!(wheelbase_m > 0.0)) {
-      std::fprintf(stderr, "driftlab umbmark: --from needs --wheelbase (the odometry's, m)\n");
-      return kExitBadInput;
-    }
-    const auto stops = read_square_stops(stops_file);
-    try {
-      std::printf("driftlab umbmark: %zu logged stops, %.3f m squares, wheelbase %.4f m\n%s", stops.size(), side_m,
-                  wheelbase_m, driftlab::umbmark(stops, side_m, wheelbase_m).report().c_str());
-    } catch (const std::invalid_argument& e) {
-      std::fprintf(stderr, "%s: %s\n", stops_file.c_str(), e.what());
-      return kExitBadInput;
-    }
-    return kExitPassed;
-  }
-  if (scenario_path.empty()) {
-    std::fprintf(stderr, "driftlab umbmark: give a scenario, or --from a file of stops\n");
-    return kExitBadInput;
-  }
-  const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path);
-  driftlab::UmbmarkSettings settings;
-  settings.side_m = side_m;
-  settings.runs = runs;
-  const driftlab::UmbmarkOutcome outcome = driftlab::run_umbmark(scenario, settings);
-  std::printf("driftlab umbmark: %s, %.1f m squares, %d runs each way (seeds %llu to %llu)\n", scenario.name.c_str(), side_m,
-              runs, static_cast<unsigned long long>(scenario.seed), static_cast<unsigned long long>(scenario.seed + runs - 1));
-  for (const auto* session : {&outcome.before, &outcome.after}) {
-    std::printf("%s\n", session == &outcome.before ? "\nthe robot as built:" : "\nwith that odometry_calibration:");
-    for (const auto& stop : session->stops) {
-      std::printf("  %-3s stop (%+.4f, %+.4f) m\n", stop.clockwise ? "cw" : "ccw", stop.x_m, stop.y_m);
-    }
-    std::printf("%s", session->result.report().c_str());
-  }
-  std::printf("\nE_max,syst %.4f m before, %.4f m after: %.1f times smaller\n", outcome.before.result.e_max_systematic_m,
-              outcome.after.result.e_max_systematic_m, outcome.improvement);
-  return kExitPassed;
-}
-
-int replay_command(const std::string& config_path, std::string out_dir) {
-  const driftlab::ReplayConfig config = driftlab::load_replay_config(config_path);
-  const driftlab::RunResult result = driftlab::replay_log(config);
-  const auto outcomes = driftlab::check_expectations(config.scenario.expectations, result);
-  if (out_dir.empty()) out_dir = "runs/" + config.scenario.name + "-replay";
-  driftlab::write_run_folder(out_dir, config.scenario, result, outcomes);
-  std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",
-              config.scenario.name.c_str(), result.sim_time_s, result.estimates.empty() ? 0 : result.estimates[0].trajectory.size(),
-              result.truth.empty() ? ", no ground truth: nothing scored" : ", scored against the truth", result.wall_time_s,
-              static_cast<unsigned long long>(result.trajectory_hash));
-  return report_run(result, outcomes, out_dir);
+  return driftlab::report_run(result, outcomes, out_dir);
 }
 
 // Reads "encoder measured" pairs, one per line, '#' starting a comment.
@@ -451,9 +289,9 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record);
-    if (*replay) return replay_command(replay_config, replay_out);
-    if (*umbmark) return umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
-    if (*fit) return fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
+    if (*replay) return driftlab::replay_command(replay_config, replay_out);
+    if (*umbmark) return driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
+    if (*fit) return driftlab::fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
     if (*sweep) return driftlab::sweep_command(sweep_options);
     if (*merge) return driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
     if (*compare) return driftlab::compare_command(compare_a, compare_b);

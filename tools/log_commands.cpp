@@ -1,0 +1,118 @@
+#include "tools/log_commands.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "estimators/umbmark.h"
+#include "sim/config_error.h"
+#include "sim/log_replay.h"
+#include "sim/odometry_fit.h"
+#include "sim/run_folder.h"
+#include "sim/umbmark_runner.h"
+#include "tools/run_report.h"
+
+namespace driftlab {
+
+namespace {
+
+constexpr int kExitPassed = 0;
+constexpr int kExitBadInput = 2;
+
+// Reads "cw x y" / "ccw x y" lines: where each run stopped in its start frame.
+std::vector<SquareRunEnd> read_square_stops(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError({path, 0, 0}, "cannot open file");
+  std::vector<SquareRunEnd> stops;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string content = line.substr(0, line.find('#'));
+    if (content.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream fields(content);
+    std::string direction, rest;
+    SquareRunEnd stop;
+    if (!(fields >> direction >> stop.x_m >> stop.y_m) || (fields >> rest) || (direction != "cw" && direction != "ccw") ||
+        !std::isfinite(stop.x_m) || !std::isfinite(stop.y_m)) {
+      throw ConfigError({path, number, 1}, "expected 'cw X Y' or 'ccw X Y' (metres, the stop in the start frame), got '" +
+                                                         content + "'");
+    }
+    stop.clockwise = direction == "cw";
+    stops.push_back(stop);
+  }
+  return stops;
+}
+
+}  // namespace
+
+int fit_command(const std::string& config_path, double window_s, bool systematic, const std::string& out_file) {
+  const ReplayConfig config = load_replay_config(config_path);
+  OdometryFitSettings settings;
+  settings.window_s = window_s;
+  settings.systematic = systematic;
+  const OdometryFitReport report = fit_odometry_log(config, settings);
+  std::printf("%s\n%s", report.report(config_path).c_str(), report.yaml_block(config_path).c_str());
+  if (!out_file.empty()) {
+    std::ofstream out(out_file);
+    out << report.yaml_block(config_path);
+    out.close();
+    if (!out) throw std::runtime_error(out_file + ": cannot write file");
+  }
+  return kExitPassed;
+}
+
+int umbmark_command(const std::string& scenario_path, const std::string& stops_file, double side_m, int runs,
+                    double wheelbase_m) {
+  if (!stops_file.empty()) {
+    if (!(wheelbase_m > 0.0)) {
+      std::fprintf(stderr, "driftlab umbmark: --from needs --wheelbase (the odometry's, m)\n");
+      return kExitBadInput;
+    }
+    const auto stops = read_square_stops(stops_file);
+    try {
+      std::printf("driftlab umbmark: %zu logged stops, %.3f m squares, wheelbase %.4f m\n%s", stops.size(), side_m,
+                  wheelbase_m, umbmark(stops, side_m, wheelbase_m).report().c_str());
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "%s: %s\n", stops_file.c_str(), e.what());
+      return kExitBadInput;
+    }
+    return kExitPassed;
+  }
+  if (scenario_path.empty()) {
+    std::fprintf(stderr, "driftlab umbmark: give a scenario, or --from a file of stops\n");
+    return kExitBadInput;
+  }
+  const Scenario scenario = load_scenario(scenario_path);
+  UmbmarkSettings settings;
+  settings.side_m = side_m;
+  settings.runs = runs;
+  const UmbmarkOutcome outcome = run_umbmark(scenario, settings);
+  std::printf("driftlab umbmark: %s, %.1f m squares, %d runs each way (seeds %llu to %llu)\n", scenario.name.c_str(), side_m,
+              runs, static_cast<unsigned long long>(scenario.seed), static_cast<unsigned long long>(scenario.seed + runs - 1));
+  for (const auto* session : {&outcome.before, &outcome.after}) {
+    std::printf("%s\n", session == &outcome.before ? "\nthe robot as built:" : "\nwith that odometry_calibration:");
+    for (const auto& stop : session->stops) {
+      std::printf("  %-3s stop (%+.4f, %+.4f) m\n", stop.clockwise ? "cw" : "ccw", stop.x_m, stop.y_m);
+    }
+    std::printf("%s", session->result.report().c_str());
+  }
+  std::printf("\nE_max,syst %.4f m before, %.4f m after: %.1f times smaller\n", outcome.before.result.e_max_systematic_m,
+              outcome.after.result.e_max_systematic_m, outcome.improvement);
+  return kExitPassed;
+}
+
+int replay_command(const std::string& config_path, std::string out_dir) {
+  const ReplayConfig config = load_replay_config(config_path);
+  const RunResult result = replay_log(config);
+  const auto outcomes = check_expectations(config.scenario.expectations, result);
+  if (out_dir.empty()) out_dir = "runs/" + config.scenario.name + "-replay";
+  write_run_folder(out_dir, config.scenario, result, outcomes);
+  std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",
+              config.scenario.name.c_str(), result.sim_time_s, result.estimates.empty() ? 0 : result.estimates[0].trajectory.size(),
+              result.truth.empty() ? ", no ground truth: nothing scored" : ", scored against the truth", result.wall_time_s,
+              static_cast<unsigned long long>(result.trajectory_hash));
+  return report_run(result, outcomes, out_dir);
+}
+
+}  // namespace driftlab
