@@ -2,17 +2,17 @@
 # the seed's model says (encoders.model: kR, kθ, kD and a systematic distance
 # and turn scale), not as the wheels roll, so a fit over this run's log must
 # find these numbers again. The robot drives 2.5 m squares counter-clockwise
-# and clockwise, each followed by a full spin the same way, for 20 minutes:
+# and clockwise, each followed by two full spins the same way, for 21 minutes:
 # straight stretches for kR and kD, turns in place for kθ, and turn errors that
 # cancel from one square to the next, so it stays in the room.
 #   driftlab run scenarios/fit_drive.yaml --record --out runs/fit
 #   driftlab fit runs/fit/replay.yaml --window-s 0.5 --systematic
 name: fit_drive
-description: Twenty minutes of squares and spins on odometry with known errors, for driftlab fit.
+description: Twenty-one minutes of squares and spins on odometry with known errors, for driftlab fit.
 world: ../worlds/room.yaml
 robot: ../robots/pioneer3dx.urdf
 seed: 1
-duration_s: 1200.0
+duration_s: 1260.0
 start: {x: 0.0, y: 0.0, theta: 0.0}
 physics: {step_s: 0.005, solver: dantzig}
 controller: {rate_hz: 100, max_speed_m_s: 0.4, max_rot_speed_rad_s: 1.0, accel_m_s2: 0.5, rot_accel_rad_s2: 2.0}
@@ -43,7 +43,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -52,7 +52,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -61,7 +61,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -70,7 +70,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -79,7 +79,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -88,7 +88,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -97,7 +97,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -106,7 +106,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -115,7 +115,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -124,7 +124,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -133,7 +133,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -142,7 +142,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -151,7 +151,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -160,7 +160,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -169,7 +169,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -178,7 +178,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -187,7 +187,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -196,7 +196,7 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -205,7 +205,7 @@ commands:
   - {after: previous, delay: 0.5, turn: 1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
+  - {after: previous, delay: 0.5, turn: 12.5663706}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
@@ -214,22 +214,4 @@ commands:
   - {after: previous, delay: 0.5, turn: -1.5707963}
   - {after: previous, delay: 0.5, move: 2.5}
   - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: 1.5707963}
-  - {after: previous, delay: 0.5, turn: 6.2831853}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, move: 2.5}
-  - {after: previous, delay: 0.5, turn: -1.5707963}
-  - {after: previous, delay: 0.5, turn: -6.2831853}
+  - {after: previous, delay: 0.5, turn: -12.5663706}

@@ -50,7 +50,7 @@ TEST_P(ShippedScenario, PassesItsThresholds) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
                          ::testing::Values("quickstart", "corridor_slip", "square_tile", "square_carpet",
                                            "corridor_long", "office_goto", "corridor_tracking", "office_global",
-                                           "kidnapped"));
+                                           "kidnapped", "umbmark", "fit_drive"));
 
 TEST(OfficeGoto, ReportsHowFarTheRobotEndedFromEachGoal) {
   const Scenario scenario = load_scenario(source_path("scenarios/office_goto.yaml"));
