@@ -2,6 +2,7 @@
 // interpolation, and replay, which must give a simulated run's estimates bit
 // for bit from its recorded log.
 #include <cmath>
+#include <filesystem>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -150,6 +151,20 @@ TEST(Replay, ARecordedRunReplaysToTheSameEstimatesAndHash) {
     EXPECT_EQ(read_file(run_dir + "/trajectory.csv"), read_file(replay_dir + "/trajectory.csv"));
     EXPECT_EQ(replay.exit_code, run.exit_code);
   }
+}
+
+TEST(Replay, AReplayWithAWorldDrawsItsSnapshots) {
+  TempDir dir;
+  const std::string run_dir = dir.path("run");
+  ASSERT_EQ(run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=8 --record --out " + run_dir)
+                .exit_code,
+            0);
+  const std::string config = dir.write("run/snap.yaml", read_file(run_dir + "/replay.yaml") + "snapshots: [{at: 4}, {at: end}]\n");
+  const CommandResult replay = run_driftlab("replay " + config + " --out " + dir.path("replay"));
+  ASSERT_EQ(replay.exit_code, 0) << replay.out;
+  EXPECT_TRUE(std::filesystem::exists(dir.path("replay/snapshot_t0004.0.png"))) << replay.out;
+  EXPECT_TRUE(std::filesystem::exists(dir.path("replay/snapshot_t0008.0.png"))) << replay.out;
+  EXPECT_EQ(read_file(dir.path("replay/snapshot_t0008.0.png")).substr(1, 3), "PNG");
 }
 
 // The same motion logged two ways: as ticks, and as the increments they make.
