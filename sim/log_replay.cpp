@@ -137,14 +137,7 @@ RunResult replay_log(const ReplayConfig& config) {
     }
   }
   std::vector<std::unique_ptr<PoseEstimator>> estimators = make_estimators(scenario);
-  RunResult result;
-  result.scenario_name = scenario.name;
-  result.seed = scenario.seed;
-  result.estimates.resize(estimators.size());
-  for (std::size_t i = 0; i < estimators.size(); ++i) {
-    result.estimates[i].name = estimators[i]->name();
-    result.estimates[i].localizes = scenario.estimators[i].type == EstimatorConfig::Type::kMcl;
-  }
+  RunResult result = start_run_result(scenario, estimators);
   result.events = odometry.events;
   if (truth_dropped > 0) {
     result.events.push_back({t0, "log", std::to_string(truth_dropped) + " repeated or out-of-order truth stamps dropped"});
@@ -175,10 +168,7 @@ RunResult replay_log(const ReplayConfig& config) {
     Pose2 truth_pose;
     if (!truth.empty() && !interpolate_truth(truth, t, config.truth_max_gap_s, &truth_pose)) return;
     if (!truth.empty()) result.truth.push_back({t, truth_pose});
-    for (std::size_t i = 0; i < estimators.size(); ++i) {
-      result.estimates[i].trajectory.push_back({t, estimators[i]->pose_map_base()});
-      if (const auto covariance = estimators[i]->covariance_map()) result.estimates[i].covariances.push_back(*covariance);
-    }
+    record_estimates(estimators, t, &result);
     last_recorded = t;
     while (next_snapshot < snapshot_times.size() && t - t0 + tolerance >= snapshot_times[next_snapshot]) {
       if (!renderer) {
@@ -219,9 +209,7 @@ RunResult replay_log(const ReplayConfig& config) {
   feed_sonar(t_end, true);
   if (last_recorded != t_end) record(t_end);
   result.sim_time_s = t_end - t0;
-  for (const auto& estimator : estimators) {
-    for (const EstimatorEvent& event : estimator->events()) result.events.push_back({event.t_s, estimator->name(), event.what});
-  }
+  add_estimator_events(estimators, &result);
   score_run(&result);
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

@@ -86,6 +86,31 @@ std::vector<std::int64_t> snapshot_steps(const Scenario& scenario) {
 
 }  // namespace
 
+RunResult start_run_result(const Scenario& scenario, const std::vector<std::unique_ptr<PoseEstimator>>& estimators) {
+  RunResult result;
+  result.scenario_name = scenario.name;
+  result.seed = scenario.seed;
+  result.estimates.resize(estimators.size());
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    result.estimates[i].name = estimators[i]->name();
+    result.estimates[i].localizes = scenario.estimators[i].type == EstimatorConfig::Type::kMcl;
+  }
+  return result;
+}
+
+void record_estimates(const std::vector<std::unique_ptr<PoseEstimator>>& estimators, double t_s, RunResult* result) {
+  for (std::size_t i = 0; i < estimators.size(); ++i) {
+    result->estimates[i].trajectory.push_back({t_s, estimators[i]->pose_map_base()});
+    if (const auto covariance = estimators[i]->covariance_map()) result->estimates[i].covariances.push_back(*covariance);
+  }
+}
+
+void add_estimator_events(const std::vector<std::unique_ptr<PoseEstimator>>& estimators, RunResult* result) {
+  for (const auto& estimator : estimators) {
+    for (const EstimatorEvent& event : estimator->events()) result->events.push_back({event.t_s, estimator->name(), event.what});
+  }
+}
+
 void score_run(RunResult* result) {
   std::stable_sort(result->events.begin(), result->events.end(),
                    [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
@@ -126,14 +151,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   CommandScript script(scenario.commands);
   std::vector<std::unique_ptr<PoseEstimator>> estimators = make_estimators(scenario);
 
-  RunResult result;
-  result.scenario_name = scenario.name;
-  result.seed = scenario.seed;
-  result.estimates.resize(estimators.size());
-  for (std::size_t i = 0; i < estimators.size(); ++i) {
-    result.estimates[i].name = estimators[i]->name();
-    result.estimates[i].localizes = scenario.estimators[i].type == EstimatorConfig::Type::kMcl;
-  }
+  RunResult result = start_run_result(scenario, estimators);
 
   // Goals, and the estimates that steer towards them.
   std::vector<std::size_t> goal_of_command(scenario.commands.size(), 0);
@@ -212,10 +230,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     const bool last = step == total_steps || tipped;
     if (step % record_every == 0 || last) {
       result.truth.push_back({t_s, robot.X_map_base()});
-      for (std::size_t i = 0; i < estimators.size(); ++i) {
-        result.estimates[i].trajectory.push_back({t_s, estimators[i]->pose_map_base()});
-        if (const auto covariance = estimators[i]->covariance_map()) result.estimates[i].covariances.push_back(*covariance);
-      }
+      record_estimates(estimators, t_s, &result);
     }
     if (next_snapshot < snapshots_at.size() && (step == snapshots_at[next_snapshot] || last)) {
       if (!renderer) {
@@ -242,9 +257,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     robot.after_step();
   }
   result.physics_steps = step;
-  for (const auto& estimator : estimators) {
-    for (const EstimatorEvent& event : estimator->events()) result.events.push_back({event.t_s, estimator->name(), event.what});
-  }
+  add_estimator_events(estimators, &result);
   score_run(&result);
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

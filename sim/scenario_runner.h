@@ -94,6 +94,13 @@ struct RunOptions {
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options = {});
 
+// A result with one empty estimate per estimator, named as they are.
+RunResult start_run_result(const Scenario& scenario, const std::vector<std::unique_ptr<PoseEstimator>>& estimators);
+// Appends every estimator's current estimate (and covariance, if it keeps one) at t_s.
+void record_estimates(const std::vector<std::unique_ptr<PoseEstimator>>& estimators, double t_s, RunResult* result);
+// Appends what each estimator reports it did (EstimatorEvent) to the run's events.
+void add_estimator_events(const std::vector<std::unique_ptr<PoseEstimator>>& estimators, RunResult* result);
+
 // What a run and a log replay do at the end: sorts the events, scores every
 // estimate against the truth (all metrics NaN without one) and computes the
 // trajectory hash over truth, estimates, covariances and sonar readings.

@@ -20,16 +20,8 @@ using driftlab::testing::CommandResult;
 using driftlab::testing::read_file;
 using driftlab::testing::run_driftlab;
 using driftlab::testing::source_path;
+using driftlab::testing::error_of;
 using driftlab::testing::TempDir;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(OdometryLog, TicksDropRepeatsAndLateStampsAndReportGaps) {
   TempDir dir;

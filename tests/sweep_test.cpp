@@ -20,16 +20,8 @@ namespace driftlab {
 namespace {
 
 using driftlab::testing::source_path;
+using driftlab::testing::error_of;
 using driftlab::testing::TempDir;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(SweepPlan, SeedsReadAsRangesAndListsAndWriteBackTheSame) {
   const auto seeds = parse_seeds("1..3,7,10..11", "--seeds");
