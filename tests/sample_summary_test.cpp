@@ -1,6 +1,7 @@
 #include "estimators/sample_summary.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -59,6 +60,7 @@ TEST(SampleSummary, TheMeansIntervalCoversTheTrueMeanNinetyFivePercentOfTheTime)
     const SampleSummary s = summarize(values);
     covered += s.mean_low <= 3.0 && 3.0 <= s.mean_high;
   }
+  std::printf("[ figure ] %d of 2000 t intervals covered the mean\n", covered);
   EXPECT_GE(covered, 1868);
   EXPECT_LE(covered, 1932);
 }
