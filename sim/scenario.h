@@ -16,14 +16,13 @@
 #include "sim/command_script.h"
 #include "sim/config_error.h"
 #include "sim/drive_controller.h"
+#include "sim/model_odometry_encoders.h"
 #include "sim/physics_world.h"
 #include "sim/robot_body.h"
 #include "sim/robot_description.h"
 #include "sim/scenario_overrides.h"
-#include <yaml-cpp/yaml.h>
 #include "sim/snapshot_renderer.h"
 #include "sim/sonar_ring.h"
-#include "sim/model_odometry_encoders.h"
 #include "sim/wheel_encoders.h"
 #include "sim/world_description.h"
 
