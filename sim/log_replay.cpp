@@ -99,11 +99,6 @@ ReplayConfig load_replay_config(const std::string& path) {
   for (const char* key : {"odometry", "truth", "end_s"}) yaml.remove(key);
   yaml["duration_s"] = kConfigDuration_s;
   c.scenario = read_replay_scenario(yaml, path);
-  if (!c.scenario.robot.sonars.empty() && c.sonar_file.empty()) {
-    for (const auto& e : c.scenario.estimators) {
-      if (e.type == EstimatorConfig::Type::kMcl) root.fail("sonar", "an mcl estimator needs the sonar log (sonar: {file: ...})");
-    }
-  }
   if (c.odometry.format == OdometryLogFormat::kTicks && !(c.scenario.robot.nominal_geometry().validate().empty())) {
     root.fail("robot", "ticks need the robot's wheel geometry: " + c.scenario.robot.nominal_geometry().validate());
   }
