@@ -1,8 +1,12 @@
 #include "estimators/gaussian_pose.h"
 
 #include <cmath>
+#include <cstdio>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+
+#include "estimators/random_stream.h"
 
 namespace driftlab {
 namespace {
@@ -108,6 +112,48 @@ TEST(GaussianPoseEstimator, FollowsTheTicksAndGrowsItsCovariance) {
   EXPECT_NEAR(C(2, 2), kModel.k_drift_rad2_per_m * 1.0, 1e-15);
   // var(y) = Σ (remaining distance)²·kD·Δs ≈ kD·s³/3 for drift spread along the way.
   EXPECT_NEAR(C(1, 1), kModel.k_drift_rad2_per_m / 3.0, 0.02 * kModel.k_drift_rad2_per_m / 3.0);
+}
+
+}  // namespace
+}  // namespace driftlab
+
+namespace driftlab {
+namespace {
+
+// Ten million steps from a zero covariance: drives, reversals, turns in place
+// and zero-length steps, in runs of a random length. The covariance must stay
+// exactly symmetric (propagate writes both halves from one value) and positive
+// semi-definite up to rounding: its smallest eigenvalue no lower than −1e-12
+// of its largest, checked every 1000 steps.
+TEST(GaussianPose, TenMillionUpdatesKeepTheCovarianceSymmetricAndPositiveSemiDefinite) {
+  OdometryErrorModel model;
+  model.k_range_m2_per_m = 1e-6;
+  model.k_turn_rad2_per_rad = 6e-6;
+  model.k_drift_rad2_per_m = 3.5e-5;
+  RandomStream random(9, "covariance_soak");
+  GaussianPose pose{{0.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()};
+  const OdometryIncrement kinds[] = {{0.004, 0.0, 0.0}, {-0.004, 0.0, 0.0}, {0.0, 0.01, 0.0},
+                                     {0.0, -0.01, 0.0}, {0.0, 0.0, 0.0},    {0.003, 0.002, 0.0}};
+  double worst_ratio = 1.0;
+  long checks = 0;
+  for (long step = 0; step < 10'000'000;) {
+    const OdometryIncrement& kind = kinds[static_cast<int>(random.uniform01() * 6.0)];
+    const long run = 1 + static_cast<long>(random.uniform01() * 200.0);
+    for (long k = 0; k < run && step < 10'000'000; ++k, ++step) {
+      pose = propagate(pose, kind, model);
+      if (step % 1000 != 999) continue;
+      const Eigen::Matrix3d& C = pose.covariance;
+      ASSERT_TRUE(C.allFinite()) << step;
+      ASSERT_EQ(C, C.transpose()) << step;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(C);
+      const double smallest = eigen.eigenvalues()(0), largest = eigen.eigenvalues()(2);
+      worst_ratio = std::min(worst_ratio, smallest / largest);
+      ASSERT_GE(smallest, -1e-12 * largest) << "step " << step << "\n" << C;
+      ++checks;
+    }
+  }
+  EXPECT_EQ(checks, 10000);
+  std::printf("[ figure ] 10M updates: smallest eigenvalue over largest, worst %.3g\n", worst_ratio);
 }
 
 }  // namespace

@@ -2,7 +2,9 @@
 # driftlab's set-up, build and run in one place; the README's Quick start and
 # CI (.ci/run) call it.
 #   bash tools/dev.sh quickstart   install, build, run scenarios/quickstart.yaml
-#   bash tools/dev.sh test         install, build, run the whole test suite
+#   bash tools/dev.sh test         install, build, run the whole test suite, then the
+#                                  suite again under ASan and UBSan (build-asan/)
+#   bash tools/dev.sh test-release the Release suite only (the quicker half of `test`)
 #   bash tools/dev.sh build        install and build only
 #   bash tools/dev.sh readme-images  regenerate the README's pictures in tools/readme/
 # Installs Debian 12 packages with apt-get (through sudo when not root) only
@@ -43,12 +45,27 @@ build() {
   cmake --build build -j "$(nproc)" ${1:+--target "$1"}
 }
 
+# The suite under AddressSanitizer and UndefinedBehaviorSanitizer (a Debug
+# build; any report fails its test), less the two 20-seed localization tests,
+# which take a quarter of an hour there and run in the Release suite.
+sanitized_tests() {
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
+  cmake --build build-asan -j "$(nproc)"
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn'
+}
+
 case "${1:-}" in
   quickstart)
     build driftlab
     exec ./build/tools/driftlab run scenarios/quickstart.yaml
     ;;
   test)
+    extra_packages=("${test_packages[@]}")
+    build
+    ctest --test-dir build --output-on-failure -j "$(nproc)"
+    sanitized_tests
+    ;;
+  test-release)
     extra_packages=("${test_packages[@]}")
     build
     exec ctest --test-dir build --output-on-failure -j "$(nproc)"
@@ -68,7 +85,7 @@ case "${1:-}" in
     ls -l tools/readme
     ;;
   *)
-    echo "usage: bash tools/dev.sh quickstart|test|build|readme-images" >&2
+    echo "usage: bash tools/dev.sh quickstart|test|test-release|build|readme-images" >&2
     exit 2
     ;;
 esac
