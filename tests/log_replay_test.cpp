@@ -200,6 +200,52 @@ TEST(Replay, TicksAndTheIncrementsTheyMakeGiveOneDeadReckoningBitForBit) {
   EXPECT_EQ(from_ticks.trajectory_hash, from_increments.trajectory_hash);
 }
 
+// Velocities, as a robot that logs (v, ω) at 100 Hz would: the trapezoid
+// rule's dead reckoning stays within a centimetre of the ticks' over 30 s.
+TEST(Replay, AVelocityLogOfTheSameMotionGivesAlmostTheSameDeadReckoning) {
+  TempDir dir;
+  const std::string run_dir = dir.path("run");
+  ASSERT_EQ(run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=30 --record --out " + run_dir)
+                .exit_code,
+            0);
+  const DiffDriveGeometry g = load_replay_config(run_dir + "/replay.yaml").scenario.odometry_geometry();
+  const OdometryLog ticks = read_odometry_log(run_dir + "/log/encoders.csv", {OdometryLogFormat::kTicks, 1.0});
+  // Each sample's speeds are those of the interval ending there (a backward difference).
+  std::string velocities = "t_s v_m_s omega_rad_s\n";
+  char line[128];
+  for (std::size_t i = 0; i < ticks.ticks.size(); ++i) {
+    double v = 0.0, w = 0.0;
+    if (i > 0) {
+      const EncoderReading& r = ticks.ticks[i];
+      const EncoderReading& p = ticks.ticks[i - 1];
+      const double dt = r.t_s - p.t_s;
+      const double l = g.left_ticks_to_metres(r.left_ticks - p.left_ticks), rr = g.right_ticks_to_metres(r.right_ticks - p.right_ticks);
+      v = 0.5 * (rr + l) / dt;
+      w = (rr - l) / g.wheel_separation_m / dt;
+    }
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", ticks.ticks[i].t_s, v, w);
+    velocities += line;
+  }
+  dir.write("run/log/velocities.csv", velocities);
+  std::string config = read_file(run_dir + "/replay.yaml");
+  config = config.substr(0, config.find("estimators:")) + "estimators:\n  dead_reckoning: {integration: arc}\n" +
+           config.substr(config.find("odometry:"));
+  const std::string ticks_file = dir.write("run/ticks.yaml", config);
+  config.replace(config.find("log/encoders.csv"), 16, "log/velocities.csv");
+  config.replace(config.find("format: ticks"), 13, "format: velocities");
+  const std::string velocity_file = dir.write("run/velocities.yaml", config);
+  const RunResult from_ticks = replay_log(load_replay_config(ticks_file));
+  const RunResult from_velocities = replay_log(load_replay_config(velocity_file));
+  ASSERT_EQ(from_ticks.estimates[0].trajectory.size(), from_velocities.estimates[0].trajectory.size());
+  double worst_m = 0.0;
+  for (std::size_t i = 0; i < from_ticks.estimates[0].trajectory.size(); ++i) {
+    worst_m = std::max(worst_m, from_ticks.estimates[0].trajectory[i].pose.distance_to(from_velocities.estimates[0].trajectory[i].pose));
+  }
+  std::printf("[ figure ] velocities against ticks over 30 s: %.4f m at worst\n", worst_m);
+  EXPECT_LT(worst_m, 0.01);
+  EXPECT_GT(worst_m, 0.0);  // the trapezoid averages neighbouring intervals: not the same arithmetic
+}
+
 TEST(ReplayConfig, BadConfigsGetOneLineNamingTheField) {
   TempDir dir;
   const std::string robot = source_path("robots/pioneer3dx.urdf");
