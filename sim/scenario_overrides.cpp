@@ -53,7 +53,7 @@ ScenarioOverride parse_override(const std::string& text, const std::string& flag
   if (equals == std::string::npos) throw ConfigError(where, "expected key=value");
   ScenarioOverride o{text.substr(0, equals), text.substr(equals + 1)};
   for (const std::string& part : split_key(o.key)) {
-    if (part.empty()) throw ConfigError(where, "the key must be dotted names (estimators.mcl.samples), got '" + o.key + "'");
+    if (part.empty()) throw ConfigError(where, "the key must be dotted names (estimators.mcl.count), got '" + o.key + "'");
   }
   if (o.key == "seed") throw ConfigError(where, "the seed is not a scenario setting to override here: use --seed or --seeds");
   return o;

@@ -12,7 +12,7 @@ namespace driftlab {
 
 struct ScenarioOverride {
   // Dotted path into the scenario's YAML: maps by key, lists by index
-  // (`estimators.mcl.samples`, `commands.0.move`, `sonar.range_sigma_m`).
+  // (`estimators.mcl.count`, `commands.0.move`, `sonar.range_sigma_m`).
   std::string key;
   // YAML text of the new value: `0.1`, `true`, `[1, 2]`, `{x: 1, y: 2}`.
   std::string value;

@@ -101,7 +101,7 @@ TEST(ScenarioOverrides, ABadValueNamesTheOverrideNotALineOfTheFile) {
   EXPECT_EQ(error_of([] { parse_override("seed=3", "--set"); }),
             "--set seed=3: the seed is not a scenario setting to override here: use --seed or --seeds");
   EXPECT_EQ(error_of([] { parse_override("a..b=3", "--set"); }),
-            "--set a..b=3: the key must be dotted names (estimators.mcl.samples), got 'a..b'");
+            "--set a..b=3: the key must be dotted names (estimators.mcl.count), got 'a..b'");
 }
 
 RunRecord sample_record(const SweepPlan& plan, std::size_t index) {

@@ -186,7 +186,7 @@ int main(int argc, char** argv) {
   run->add_option("--seed", seed, "Replace the scenario's seed");
   run->add_option("--out", out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
   std::vector<std::string> run_sets;
-  run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.samples=5000 (repeatable)");
+  run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
   bool run_record = false;
   run->add_flag("--record", run_record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
 
