@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -13,6 +14,7 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include "sim/config_error.h"
+#include "sim/yaml_reader.h"
 
 namespace driftlab {
 
@@ -22,6 +24,26 @@ DiffDriveGeometry RobotDescription::nominal_geometry() const {
   geometry.wheel_separation_m = std::abs(left_wheel.p_base_wheel_m.y() - right_wheel.p_base_wheel_m.y());
   geometry.ticks_per_wheel_rev = drive.ticks_per_wheel_rev();
   return geometry;
+}
+
+std::vector<Eigen::Vector2d> RobotDescription::footprint_base() const {
+  double min_x = 0, max_x = 0, min_y = 0, max_y = 0;
+  bool any = false;
+  for (const CollisionShape& shape : chassis_shapes) {
+    if (shape.kind != CollisionShape::Kind::kBox) continue;
+    const Eigen::Vector3d c = shape.X_base_shape.translation(), h = 0.5 * shape.box_size_m;
+    min_x = any ? std::min(min_x, c.x() - h.x()) : c.x() - h.x();
+    max_x = any ? std::max(max_x, c.x() + h.x()) : c.x() + h.x();
+    min_y = any ? std::min(min_y, c.y() - h.y()) : c.y() - h.y();
+    max_y = any ? std::max(max_y, c.y() + h.y()) : c.y() + h.y();
+    any = true;
+  }
+  // The wheels stand out either side of the box.
+  const double half_track = 0.5 * (left_wheel.p_base_wheel_m.y() - right_wheel.p_base_wheel_m.y()) +
+                            0.5 * left_wheel.width_m;
+  min_y = std::min(min_y, -half_track);
+  max_y = std::max(max_y, half_track);
+  return {{max_x, max_y}, {min_x, max_y}, {min_x, min_y}, {max_x, min_y}};
 }
 
 namespace {
@@ -336,6 +358,17 @@ class RobotLoader {
         throw ConfigError(where_.element(e), "driftlab.sonar.link '" + link +
                                                  "' must name a link fixed to the chassis");
       }
+      // A transducer belongs on the chassis: within 5 cm of its outline.
+      const std::vector<Eigen::Vector2d> outline = robot->footprint_base();
+      const Eigen::Vector3d p = pose->second.translation();
+      constexpr double kMargin_m = 0.05;
+      if (p.x() > outline[0].x() + kMargin_m || p.x() < outline[1].x() - kMargin_m || p.y() > outline[0].y() + kMargin_m ||
+          p.y() < outline[2].y() - kMargin_m) {
+        char text[256];
+        std::snprintf(text, sizeof text, "' sits at (%.3f, %.3f) m in base_link, outside the chassis (x %.3f to %.3f m, y %.3f to %.3f m, and 5 cm to spare)",
+                      p.x(), p.y(), outline[1].x(), outline[0].x(), outline[2].y(), outline[0].y());
+        throw ConfigError(where_.element(e), "driftlab.sonar.link '" + link + text);
+      }
       robot->sonars.push_back({link, pose->second});
     }
   }
@@ -354,6 +387,7 @@ class RobotLoader {
 RobotDescription load_robot(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
+  check_config_file_size(path);
   std::ostringstream text_stream;
   text_stream << in.rdbuf();
   const std::string text = text_stream.str();

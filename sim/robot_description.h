@@ -75,6 +75,9 @@ struct RobotDescription {
 
   // The geometry an estimator assumes: the URDF's, without any simulated error.
   DiffDriveGeometry nominal_geometry() const;
+  // The chassis outline in base_link, counter-clockwise from front left: the
+  // x-y extent of its collision boxes, widened to the wheels' outer faces.
+  std::vector<Eigen::Vector2d> footprint_base() const;
 };
 
 // Loads and validates a URDF; throws ConfigError naming file, line, column and field.

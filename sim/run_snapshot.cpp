@@ -14,7 +14,7 @@ Snapshot take_snapshot(SnapshotRenderer& renderer, const Scenario& scenario, con
   const auto start = std::chrono::steady_clock::now();
   SnapshotScene scene;
   scene.world = &scenario.world;
-  scene.robot_footprint_base = robot_footprint(scenario.robot);
+  scene.robot_footprint_base = scenario.robot.footprint_base();
   scene.title = scenario.name + " (seed " + std::to_string(scenario.seed) + ")";
   scene.t_s = t_s;
   if (!result.truth.empty()) {

@@ -27,26 +27,6 @@ Rgba estimate_colour(std::size_t index) {
   return kPalette[index % (sizeof kPalette / sizeof kPalette[0])];
 }
 
-std::vector<Eigen::Vector2d> robot_footprint(const RobotDescription& robot) {
-  double min_x = 0, max_x = 0, min_y = 0, max_y = 0;
-  bool any = false;
-  for (const CollisionShape& shape : robot.chassis_shapes) {
-    if (shape.kind != CollisionShape::Kind::kBox) continue;
-    const Eigen::Vector3d c = shape.X_base_shape.translation(), h = 0.5 * shape.box_size_m;
-    min_x = any ? std::min(min_x, c.x() - h.x()) : c.x() - h.x();
-    max_x = any ? std::max(max_x, c.x() + h.x()) : c.x() + h.x();
-    min_y = any ? std::min(min_y, c.y() - h.y()) : c.y() - h.y();
-    max_y = any ? std::max(max_y, c.y() + h.y()) : c.y() + h.y();
-    any = true;
-  }
-  // The wheels stand out either side of the box.
-  const double half_track = 0.5 * (robot.left_wheel.p_base_wheel_m.y() - robot.right_wheel.p_base_wheel_m.y()) +
-                            0.5 * robot.left_wheel.width_m;
-  min_y = std::min(min_y, -half_track);
-  max_y = std::max(max_y, half_track);
-  return {{max_x, max_y}, {min_x, max_y}, {min_x, min_y}, {max_x, min_y}};
-}
-
 namespace {
 
 Rgba surface_colour(const std::string& name, std::size_t index) {

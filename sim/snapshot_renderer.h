@@ -61,9 +61,6 @@ struct SnapshotOptions {
   double robot_view_span_m = 8.0;  // width of the robot view
 };
 
-// The chassis outline in base_link: the x-y extent of its collision boxes.
-std::vector<Eigen::Vector2d> robot_footprint(const RobotDescription& robot);
-
 class SnapshotRenderer {
  public:
   // Creates an OSMesa context of the given size; throws std::runtime_error.

@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -31,9 +32,20 @@ SourcePosition position_of(const YAML::Node& node, const std::string& file) {
   return {file, mark.line + 1, mark.column + 1};
 }
 
+void check_config_file_size(const std::string& path) {
+  // A config is a page or two; a huge file is a mistake, not worth the parse.
+  constexpr std::uintmax_t kMaxConfigBytes = 10u << 20;
+  std::error_code error;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, error);
+  if (!error && bytes > kMaxConfigBytes) {
+    throw ConfigError({path, 0, 0}, "is " + std::to_string(bytes >> 20) + " MB: a config file may be at most 10 MB");
+  }
+}
+
 YAML::Node load_yaml_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
+  check_config_file_size(path);
   std::ostringstream text;
   text << in.rdbuf();
   try {

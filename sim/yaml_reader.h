@@ -16,7 +16,10 @@
 
 namespace driftlab {
 
-// Parses a YAML file; missing files and syntax errors become ConfigError.
+// Refuses (ConfigError) a config file over 10 MB before it is read.
+void check_config_file_size(const std::string& path);
+
+// Parses a YAML file; missing files, files over 10 MB and syntax errors become ConfigError.
 YAML::Node load_yaml_file(const std::string& path);
 
 SourcePosition position_of(const YAML::Node& node, const std::string& file);

@@ -53,6 +53,13 @@ std::string urdf_with(const std::string& wheel_joint_type, const std::string& ex
   return text;
 }
 
+// The shipped Pioneer with one piece of its text replaced.
+std::string pioneer_urdf_replacing(const std::string& from, const std::string& to) {
+  std::string text = driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf"));
+  text.replace(text.find(from), from.size(), to);
+  return text;
+}
+
 std::vector<BadInput> bad_inputs() {
   return {
       {"yaml_syntax", "scenario.yaml", "name: probe\nduration_s: [1, 2\n", ":3:1:", "YAML syntax error"},
@@ -148,6 +155,14 @@ std::vector<BadInput> bad_inputs() {
            driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")).find("<mass value=\"8.0\"/>"), 20,
            "<mass value=\"nan\"/>"),
        ":", "link 'base_link': "},
+      {"urdf_zero_length_axle", "robot.urdf",
+       pioneer_urdf_replacing("<origin xyz=\"0 -0.167 0.0975\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0.167 0.0975\" rpy=\"0 0 0\"/>"),
+       ":", "the left wheel must lie left (+y) of the right wheel, with an axle longer than 1 mm"},
+      {"urdf_sonar_outside_the_chassis", "robot.urdf",
+       pioneer_urdf_replacing("<origin xyz=\"0.069 0.136 0.190\"", "<origin xyz=\"1.500 0.136 0.190\""), ":",
+       "driftlab.sonar.link 'sonar_0' sits at (1.500, 0.136) m in base_link, outside the chassis"},
+      {"a_50_mb_file", "scenario.yaml", scenario_text() + "# " + std::string(50u << 20, 'x') + "\n", ":",
+       "is 50 MB: a config file may be at most 10 MB"},
       {"urdf_syntax", "robot.urdf", "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", ":", "XML syntax error"},
       {"urdf_no_extension", "robot.urdf", urdf_with("continuous", " "), ":", "<driftlab> extension element"},
       {"urdf_fixed_wheel", "robot.urdf", urdf_with("fixed", ""), ":", "joint 'left_wheel_joint': a drive wheel's joint must be of type continuous"},
