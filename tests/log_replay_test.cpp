@@ -159,37 +159,55 @@ TEST(Replay, AReplayWithAWorldDrawsItsSnapshots) {
   EXPECT_EQ(read_file(dir.path("replay/snapshot_t0008.0.png")).substr(1, 3), "PNG");
 }
 
+// A 30 s quickstart run with its log, and each encoder sample's wheel motion
+// since the one before, as the estimators compute it.
+struct RecordedMotion {
+  std::string run_dir;
+  std::vector<TimedIncrement> steps;  // the first is zero
+};
+
+RecordedMotion record_quickstart(const TempDir& dir) {
+  RecordedMotion m;
+  m.run_dir = dir.path("run");
+  const CommandResult run =
+      run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=30 --record --out " + m.run_dir);
+  EXPECT_EQ(run.exit_code, 0) << run.out;
+  const DiffDriveGeometry g = load_replay_config(m.run_dir + "/replay.yaml").scenario.odometry_geometry();
+  const OdometryLog ticks = read_odometry_log(m.run_dir + "/log/encoders.csv", {OdometryLogFormat::kTicks, 1.0});
+  for (std::size_t i = 0; i < ticks.ticks.size(); ++i) {
+    m.steps.push_back({ticks.ticks[i].t_s, i == 0 ? OdometryIncrement{} : wheel_increment(g, ticks.ticks[i - 1], ticks.ticks[i])});
+  }
+  return m;
+}
+
+// Dead reckoning (`estimator`, its YAML) replayed from the run's ticks and
+// from `log_text` written as log/<log_name> in `format`.
+std::pair<RunResult, RunResult> replay_ticks_and(const TempDir& dir, const RecordedMotion& m, const std::string& estimator,
+                                                 const std::string& log_name, const std::string& format,
+                                                 const std::string& log_text) {
+  dir.write("run/log/" + log_name, log_text);
+  std::string config = read_file(m.run_dir + "/replay.yaml");
+  // Dead reckoning alone: the sampled estimators draw in their own order.
+  config = config.substr(0, config.find("estimators:")) + "estimators:\n  dead_reckoning: " + estimator + "\n" +
+           config.substr(config.find("odometry:"));
+  const std::string ticks_file = dir.write("run/ticks.yaml", config);
+  config.replace(config.find("log/encoders.csv"), 16, "log/" + log_name);
+  config.replace(config.find("format: ticks"), 13, "format: " + format);
+  const std::string other_file = dir.write("run/" + format + ".yaml", config);
+  return {replay_log(load_replay_config(ticks_file)), replay_log(load_replay_config(other_file))};
+}
+
 // The same motion logged two ways: as ticks, and as the increments they make.
 TEST(Replay, TicksAndTheIncrementsTheyMakeGiveOneDeadReckoningBitForBit) {
   TempDir dir;
-  const std::string run_dir = dir.path("run");
-  ASSERT_EQ(run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=30 --record --out " + run_dir)
-                .exit_code,
-            0);
-  const ReplayConfig ticks_config = load_replay_config(run_dir + "/replay.yaml");
-  const DiffDriveGeometry g = ticks_config.scenario.odometry_geometry();
-  const OdometryLog ticks = read_odometry_log(run_dir + "/log/encoders.csv", {OdometryLogFormat::kTicks, 1.0});
+  const RecordedMotion motion = record_quickstart(dir);
   std::string increments = "# t ds dtheta\n";
   char line[128];
-  for (std::size_t i = 0; i < ticks.ticks.size(); ++i) {
-    const EncoderReading& r = ticks.ticks[i];
-    const EncoderReading& p = ticks.ticks[i == 0 ? 0 : i - 1];
-    const double l = g.left_ticks_to_metres(r.left_ticks - p.left_ticks), rr = g.right_ticks_to_metres(r.right_ticks - p.right_ticks);
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", r.t_s, 0.5 * (rr + l), (rr - l) / g.wheel_separation_m);
+  for (const TimedIncrement& step : motion.steps) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", step.t_s, step.increment.delta_s_m, step.increment.delta_theta_rad);
     increments += line;
   }
-  dir.write("run/log/increments.csv", increments);
-  std::string config = read_file(run_dir + "/replay.yaml");
-  // Dead reckoning alone: the sampled estimators draw in their own order.
-  config = config.substr(0, config.find("estimators:")) + "estimators:\n  dead_reckoning: {}\n" +
-           config.substr(config.find("odometry:"));
-  const std::string ticks_file = dir.write("run/ticks.yaml", config);
-  std::string inc = config;
-  inc.replace(inc.find("log/encoders.csv"), 16, "log/increments.csv");
-  inc.replace(inc.find("format: ticks"), 13, "format: increments");
-  const std::string inc_file = dir.write("run/increments.yaml", inc);
-  const RunResult from_ticks = replay_log(load_replay_config(ticks_file));
-  const RunResult from_increments = replay_log(load_replay_config(inc_file));
+  const auto [from_ticks, from_increments] = replay_ticks_and(dir, motion, "{}", "increments.csv", "increments", increments);
   ASSERT_EQ(from_ticks.estimates[0].trajectory.size(), from_increments.estimates[0].trajectory.size());
   for (std::size_t i = 0; i < from_ticks.estimates[0].trajectory.size(); ++i) {
     const Pose2& a = from_ticks.estimates[0].trajectory[i].pose;
@@ -204,38 +222,18 @@ TEST(Replay, TicksAndTheIncrementsTheyMakeGiveOneDeadReckoningBitForBit) {
 // rule's dead reckoning stays within a centimetre of the ticks' over 30 s.
 TEST(Replay, AVelocityLogOfTheSameMotionGivesAlmostTheSameDeadReckoning) {
   TempDir dir;
-  const std::string run_dir = dir.path("run");
-  ASSERT_EQ(run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=30 --record --out " + run_dir)
-                .exit_code,
-            0);
-  const DiffDriveGeometry g = load_replay_config(run_dir + "/replay.yaml").scenario.odometry_geometry();
-  const OdometryLog ticks = read_odometry_log(run_dir + "/log/encoders.csv", {OdometryLogFormat::kTicks, 1.0});
+  const RecordedMotion motion = record_quickstart(dir);
   // Each sample's speeds are those of the interval ending there (a backward difference).
   std::string velocities = "t_s v_m_s omega_rad_s\n";
   char line[128];
-  for (std::size_t i = 0; i < ticks.ticks.size(); ++i) {
-    double v = 0.0, w = 0.0;
-    if (i > 0) {
-      const EncoderReading& r = ticks.ticks[i];
-      const EncoderReading& p = ticks.ticks[i - 1];
-      const double dt = r.t_s - p.t_s;
-      const double l = g.left_ticks_to_metres(r.left_ticks - p.left_ticks), rr = g.right_ticks_to_metres(r.right_ticks - p.right_ticks);
-      v = 0.5 * (rr + l) / dt;
-      w = (rr - l) / g.wheel_separation_m / dt;
-    }
-    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", ticks.ticks[i].t_s, v, w);
+  for (std::size_t i = 0; i < motion.steps.size(); ++i) {
+    const double dt = i == 0 ? 1.0 : motion.steps[i].t_s - motion.steps[i - 1].t_s;
+    std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g\n", motion.steps[i].t_s, motion.steps[i].increment.delta_s_m / dt,
+                  motion.steps[i].increment.delta_theta_rad / dt);
     velocities += line;
   }
-  dir.write("run/log/velocities.csv", velocities);
-  std::string config = read_file(run_dir + "/replay.yaml");
-  config = config.substr(0, config.find("estimators:")) + "estimators:\n  dead_reckoning: {integration: arc}\n" +
-           config.substr(config.find("odometry:"));
-  const std::string ticks_file = dir.write("run/ticks.yaml", config);
-  config.replace(config.find("log/encoders.csv"), 16, "log/velocities.csv");
-  config.replace(config.find("format: ticks"), 13, "format: velocities");
-  const std::string velocity_file = dir.write("run/velocities.yaml", config);
-  const RunResult from_ticks = replay_log(load_replay_config(ticks_file));
-  const RunResult from_velocities = replay_log(load_replay_config(velocity_file));
+  const auto [from_ticks, from_velocities] =
+      replay_ticks_and(dir, motion, "{integration: arc}", "velocities.csv", "velocities", velocities);
   ASSERT_EQ(from_ticks.estimates[0].trajectory.size(), from_velocities.estimates[0].trajectory.size());
   double worst_m = 0.0;
   for (std::size_t i = 0; i < from_ticks.estimates[0].trajectory.size(); ++i) {
