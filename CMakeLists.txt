@@ -21,6 +21,17 @@ if(DRIFTLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# libFuzzer targets of the loaders (tests/fuzz/): clang instruments everything
+# for coverage and checks it with ASan and UBSan; `bash tools/dev.sh fuzz` runs them.
+option(DRIFTLAB_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(DRIFTLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "DRIFTLAB_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # Modules in dependency order: estimators (Eigen only) <- sim <- tools.
 add_subdirectory(estimators)
 add_subdirectory(sim)

@@ -7,6 +7,9 @@
 #   bash tools/dev.sh test-release the Release suite only (the quicker half of `test`)
 #   bash tools/dev.sh build        install and build only
 #   bash tools/dev.sh readme-images  regenerate the README's pictures in tools/readme/
+#   bash tools/dev.sh fuzz [SECONDS] [TARGET...]
+#                                  build the libFuzzer targets with clang (build-fuzz/)
+#                                  and run each for SECONDS (default 600), nproc at a time
 # Installs Debian 12 packages with apt-get (through sudo when not root) only
 # when one is missing. Builds into ./build (Release).
 set -euo pipefail
@@ -54,6 +57,38 @@ sanitized_tests() {
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn'
 }
 
+# fuzz SECONDS TARGET...: each target from its kept corpus (tests/fuzz/corpus/)
+# into a working corpus in build-fuzz/; a crash, leak, hang (10 s) or sanitizer
+# report leaves its input in build-fuzz/crashes/TARGET/ and fails the command.
+fuzz() {
+  local seconds="$1"
+  shift
+  install_packages clang
+  CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDRIFTLAB_FUZZ=ON >/dev/null
+  cmake --build build-fuzz -j "$(nproc)" --target "$@"
+  local failed=0 running=0 target
+  for target in "$@"; do
+    mkdir -p "build-fuzz/corpus/$target" "build-fuzz/crashes/$target"
+    cp -n "tests/fuzz/corpus/$target"/* "build-fuzz/corpus/$target/"
+    local dict=()
+    [ -f "tests/fuzz/$target.dict" ] && dict=(-dict="tests/fuzz/$target.dict")
+    LSAN_OPTIONS="suppressions=$here/tests/lsan.supp" \
+      "build-fuzz/tests/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="build-fuzz/crashes/$target/" ${dict[@]+"${dict[@]}"} "build-fuzz/corpus/$target" \
+      >"build-fuzz/$target.log" 2>&1 &
+    running=$((running + 1))
+    if [ "$running" -ge "$(nproc)" ]; then wait -n || failed=1; running=$((running - 1)); fi
+  done
+  while [ "$running" -gt 0 ]; do wait -n || failed=1; running=$((running - 1)); done
+  for target in "$@"; do
+    local runs
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-fuzz/$target.log" | tail -n 1 | grep -o '[0-9]*$' || echo '?')
+    echo "$target: $runs executions in ${seconds} s, $(ls "build-fuzz/corpus/$target" | wc -l) corpus inputs," \
+      "$(ls "build-fuzz/crashes/$target" | wc -l) crashes (log: build-fuzz/$target.log)"
+  done
+  return "$failed"
+}
+
 case "${1:-}" in
   quickstart)
     build driftlab
@@ -84,8 +119,15 @@ case "${1:-}" in
     rm -rf "$out"
     ls -l tools/readme
     ;;
+  fuzz)
+    seconds="${2:-600}"
+    shift $(($# < 2 ? $# : 2))
+    targets=("$@")
+    [ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario fuzz_world fuzz_robot fuzz_odometry_log fuzz_truth_log fuzz_sonar_log)
+    fuzz "$seconds" "${targets[@]}"
+    ;;
   *)
-    echo "usage: bash tools/dev.sh quickstart|test|test-release|build|readme-images" >&2
+    echo "usage: bash tools/dev.sh quickstart|test|test-release|build|readme-images|fuzz" >&2
     exit 2
     ;;
 esac

@@ -1,0 +1,45 @@
+#!/usr/bin/env bash
+# Remakes the seed corpora in tests/fuzz/corpus/ from the repository's own
+# files: every scenario, world and robot, a replay config, and the first lines
+# of each log that `driftlab run --record` writes (ticks, truth, sonar), turned
+# into the other formats replay reads (increments, velocities, TUM).
+#   bash tests/fuzz/make_seed_corpus.sh BUILD_DIR   (BUILD_DIR/tools/driftlab must exist)
+set -euo pipefail
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
+driftlab="${1:?usage: make_seed_corpus.sh BUILD_DIR}/tools/driftlab"
+corpus="$here/tests/fuzz/corpus"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+rm -rf "$corpus"
+mkdir -p "$corpus"/{fuzz_scenario,fuzz_world,fuzz_robot,fuzz_odometry_log,fuzz_truth_log,fuzz_sonar_log}
+cp "$here"/scenarios/*.yaml "$corpus/fuzz_scenario/"
+cp "$here"/worlds/*.yaml "$corpus/fuzz_world/"
+cp "$here"/robots/*.urdf "$corpus/fuzz_robot/"
+
+"$driftlab" run "$here/scenarios/office_global.yaml" --set duration_s=2 --record --out "$work/run" >/dev/null || true  # a 2 s run misses the thresholds; only its log is wanted
+# The fuzz input sits in scenarios/, beside robots/ and worlds/.
+sed -e 's|^robot: .*|robot: ../robots/pioneer3dx.urdf|' -e 's|^world: .*|world: ../worlds/office.yaml|' \
+  "$work/run/replay.yaml" > "$corpus/fuzz_scenario/replay.yaml"
+
+head -n 41 "$work/run/log/encoders.csv" > "$corpus/fuzz_odometry_log/ticks.csv"
+# Increments (t dx dy dθ in the base frame) and velocities (t v ω), from the ticks.
+python3 - "$work/run/log/encoders.csv" "$corpus/fuzz_odometry_log" <<'PY'
+import sys
+rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l[0] != '#'][:41]
+metres_per_tick, axle = 3.14159265358979 * 0.195 / 76600, 0.334
+with open(sys.argv[2] + '/increments.csv', 'w') as inc, open(sys.argv[2] + '/velocities.csv', 'w') as vel:
+    inc.write('t_s dx_m dy_m dtheta_rad\n'); vel.write('t_s v_m_s omega_rad_s\n')
+    for (t0, l0, r0), (t1, l1, r1) in zip(rows, rows[1:]):
+        dl, dr = (l1 - l0) * metres_per_tick, (r1 - r0) * metres_per_tick
+        inc.write(f'{t1:.3f} {(dl + dr) / 2:.9g} 0 {(dr - dl) / axle:.9g}\n')
+        vel.write(f'{t1:.3f} {(dl + dr) / 2 / (t1 - t0):.9g} {(dr - dl) / axle / (t1 - t0):.9g}\n')
+PY
+head -n 41 "$work/run/log/truth.csv" > "$corpus/fuzz_truth_log/plain.csv"
+head -n 41 "$work/run/truth.tum" > "$corpus/fuzz_truth_log/truth.tum"
+head -n 41 "$work/run/log/sonar.csv" > "$corpus/fuzz_sonar_log/sonar.csv"
+# Hand-made edge cases: comments, commas, a header, a gap, a repeat, a late stamp.
+printf '# ticks with a header, commas, a repeat, a late stamp and a gap\nt_s,left,right\n0,0,0\n0.01,5,6\n0.01,5,6\n0.005,3,3\n5.0,900,950\n' \
+  > "$corpus/fuzz_odometry_log/messy.csv"
+printf 't_s transducer range_m\n0 0 0.5\n0.04 15 5.0\n0.08 3 1.25 0\n0.12 4 2.5 0 3\n' > "$corpus/fuzz_sonar_log/short.csv"
+echo "seed corpora written to $corpus"
