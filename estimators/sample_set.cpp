@@ -57,7 +57,10 @@ Eigen::Matrix3d SampleSet::covariance_about(const Pose2& m) const {
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     const double w = weights_[i];
     const Eigen::Vector3d d(poses_[i].x_m - m.x_m, poses_[i].y_m - m.y_m, wrap_angle(poses_[i].theta_rad - m.theta_rad));
-    sum += w * d * d.transpose();
+    // d dᵀ first: its (i, j) and (j, i) are the same product, so the sum stays
+    // exactly symmetric ((w d) dᵀ would round the two differently).
+    const Eigen::Matrix3d outer = d * d.transpose();
+    sum += w * outer;
     w_sum += w;
     w_sq += w * w;
   }

@@ -3,13 +3,16 @@
 #include "estimators/sampled_pose.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <iostream>
 #include <vector>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "estimators/gaussian_pose.h"
+#include "estimators/random_stream.h"
 
 namespace driftlab {
 namespace {
@@ -138,6 +141,45 @@ TEST(SampledPose, ExtendedMotionMovesAlongTheDirectionOffTheHeading) {
   const OdometryIncrement backwards = increment_between({0, 0, 0}, {-1.0, 0.0, 0.0});
   EXPECT_NEAR(backwards.delta_s_m, -1.0, 1e-15);
   EXPECT_NEAR(backwards.alpha_rad, 0.0, 1e-15);
+}
+
+// The sampled estimate's covariance (SampleSet::covariance_about, which mcl
+// reports too) over a million odometry updates of every kind: straight steps
+// both ways, turns in place both ways, zero-length steps and arcs.
+TEST(SampledPoseEstimator, AMillionUpdatesKeepTheCovarianceSymmetricAndPositiveSemiDefinite) {
+  OdometryErrorModel model;
+  model.k_range_m2_per_m = 1e-6;
+  model.k_turn_rad2_per_rad = 6e-6;
+  model.k_drift_rad2_per_m = 3.5e-5;
+  SampledPoseSettings settings;
+  settings.count = 200;
+  SampledPoseEstimator estimator("samples", DiffDriveGeometry{}, model, OdometryCorrection{}, {0.0, 0.0, 0.0}, settings,
+                                 RandomStream(9, "sampled_covariance_soak"));
+  RandomStream random(9, "sampled_covariance_kinds");
+  const OdometryIncrement kinds[] = {{0.004, 0.0, 0.0}, {-0.004, 0.0, 0.0}, {0.0, 0.01, 0.0},
+                                     {0.0, -0.01, 0.0}, {0.0, 0.0, 0.0},    {0.003, 0.002, 0.0}};
+  constexpr long kUpdates = 1'000'000;
+  double worst_ratio = 1.0;
+  long checks = 0;
+  for (long step = 0; step < kUpdates;) {
+    const OdometryIncrement& kind = kinds[static_cast<int>(random.uniform01() * 6.0)];
+    const long run = 1 + static_cast<long>(random.uniform01() * 200.0);
+    for (long k = 0; k < run && step < kUpdates; ++k, ++step) {
+      estimator.on_odometry(0.01 * static_cast<double>(step), kind);
+      if (step % 1000 != 999) continue;
+      const Eigen::Matrix3d C = *estimator.covariance_map();
+      ASSERT_TRUE(C.allFinite()) << step;
+      ASSERT_EQ(C, C.transpose()) << step;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(C);
+      const double smallest = eigen.eigenvalues()(0), largest = eigen.eigenvalues()(2);
+      ASSERT_GT(largest, 0.0) << step;
+      worst_ratio = std::min(worst_ratio, smallest / largest);
+      ASSERT_GE(smallest, -1e-12 * largest) << "step " << step << "\n" << C;
+      ++checks;
+    }
+  }
+  EXPECT_EQ(checks, 1000);
+  std::printf("[ figure ] 1M sampled updates: smallest eigenvalue over largest, worst %.3g\n", worst_ratio);
 }
 
 }  // namespace
