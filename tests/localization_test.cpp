@@ -288,6 +288,28 @@ TEST(MonteCarloLocalization, BadReadingsAreRejectedAndCounted) {
   for (double w : filter.sample_set()->weights()) ASSERT_DOUBLE_EQ(w, 1.0 / 200.0);
 }
 
+TEST(MonteCarloLocalization, AMaxRangeReadingIsEvidenceNotAFault) {
+  // No echo (the maximum range) is what the model's max-range mass explains:
+  // it reweights the set, is not rejected, and leaves everything finite.
+  MclSettings settings;
+  settings.resample_ess_fraction = 0.0;  // keep the weights to look at
+  settings.global = true;                // samples all over the room, which the reading tells apart
+  MonteCarloLocalization filter = make_filter(room_with_cabinet(), {-1.0, 0.0, 0.0}, 200, settings, 1);
+  const double max_range_m = settings.sonar_model.max_range_m;
+  for (int k = 0; k < 16; ++k) filter.on_sonar({0.04 * k, k, max_range_m, true});
+  EXPECT_EQ(filter.counts().rejected_readings, 0);
+  EXPECT_EQ(filter.counts().underflows, 0);
+  const std::vector<double>& weights = filter.sample_set()->weights();
+  EXPECT_NE(*std::min_element(weights.begin(), weights.end()), *std::max_element(weights.begin(), weights.end()));
+  double sum = 0.0;
+  for (double w : weights) {
+    ASSERT_TRUE(std::isfinite(w));
+    sum += w;
+  }
+  EXPECT_NEAR(sum, 1.0, 1e-12);
+  EXPECT_TRUE(filter.covariance_map()->allFinite());
+}
+
 TEST(SonarLikelihoodRow, ItsMomentsAreThoseOfTheModelsOwnReadings) {
   // Readings drawn from the model at (d, φ): their mean log-likelihood and its
   // variance match the tabulated moments within 4 standard errors.
