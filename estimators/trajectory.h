@@ -21,11 +21,14 @@ using Trajectory = std::vector<TimedPose>;
 
 namespace driftlab {
 
-// FNV-1a over the IEEE-754 bits of every (t, x, y, θ), chained from `hash`:
-// equal hashes mean bit-identical trajectories.
-std::uint64_t hash_trajectory(const Trajectory& trajectory,
-                              std::uint64_t hash = 0xCBF29CE484222325ULL);
-// The same over the nine entries of each covariance.
-std::uint64_t hash_covariances(const std::vector<Eigen::Matrix3d>& covariances, std::uint64_t hash);
+// FNV-1a over IEEE-754 bits, chained from `hash`, one sample at a time so a
+// run of any length is hashed as it goes: equal hashes mean bit-identical data.
+constexpr std::uint64_t kFnvOffsetBasis = 0xCBF29CE484222325ULL;
+// (t, x, y, θ).
+std::uint64_t hash_timed_pose(const TimedPose& sample, std::uint64_t hash);
+// The nine entries of a covariance.
+std::uint64_t hash_covariance(const Eigen::Matrix3d& covariance, std::uint64_t hash);
+// Several streams' hashes into one, in order.
+std::uint64_t combine_hashes(const std::vector<std::uint64_t>& hashes);
 
 }  // namespace driftlab

@@ -64,6 +64,103 @@ double position_error_squared(const Pose2& truth, const Pose2& estimate, const E
 }
 }  // namespace
 
+TrajectoryMetricsAccumulator::TrajectoryMetricsAccumulator(double rpe_segment_m) : rpe_segment_m_(rpe_segment_m) {
+  if (!(rpe_segment_m > 0.0)) throw std::invalid_argument("rpe_segment_m must be > 0");
+}
+
+double TrajectoryMetricsAccumulator::add(const TimedPose& truth, const TimedPose& estimate,
+                                         const Eigen::Matrix3d* covariance) {
+  if (truth.t_s != estimate.t_s) throw std::invalid_argument("trajectory metrics need samples at the same instants");
+  if (samples_ == 0) {
+    first_t_s_ = truth.t_s;
+    has_covariance_ = covariance != nullptr;
+  } else {
+    path_length_m_ += last_truth_.distance_to(truth.pose);
+  }
+  if (has_covariance_ != (covariance != nullptr)) {
+    throw std::invalid_argument("trajectory metrics need a covariance for every sample or for none");
+  }
+  last_truth_ = truth.pose;
+  ++samples_;
+
+  const double position_error = truth.pose.distance_to(estimate.pose);
+  const double heading_error = std::abs(wrap_angle(estimate.pose.theta_rad - truth.pose.theta_rad));
+  const double squared_error_m2 = position_error * position_error;
+  sum_sq_m2_ += squared_error_m2;
+  if (!(position_error < kConvergedPositionError_m && heading_error < kConvergedHeadingError_rad)) {
+    settled_samples_ = 0;
+    settled_sq_m2_ = 0.0;
+  } else {
+    if (settled_samples_ == 0) settled_from_t_s_ = truth.t_s;
+    ++settled_samples_;
+    settled_sq_m2_ += squared_error_m2;
+  }
+  max_position_error_m_ = std::max(max_position_error_m_, position_error);
+  max_heading_error_rad_ = std::max(max_heading_error_rad_, heading_error);
+  final_position_error_m_ = position_error;
+  final_heading_error_rad_ = heading_error;
+
+  // RPE: this sample ends the stretch of every open start it is one stretch
+  // of true travel from (the first such sample for each), then opens its own.
+  while (rpe_open_first_ < rpe_open_.size() && path_length_m_ - rpe_open_[rpe_open_first_].path_length_m >= rpe_segment_m_) {
+    const RpeStart& start = rpe_open_[rpe_open_first_++];
+    const double stretch_m = path_length_m_ - start.path_length_m;
+    const Pose2 error = start.truth.between(truth.pose).between(start.estimate.between(estimate.pose));
+    const double trans = std::hypot(error.x_m, error.y_m) / stretch_m;
+    const double rot = std::abs(error.theta_rad) / stretch_m;
+    rpe_trans_sq_ += trans * trans;
+    rpe_rot_sq_ += rot * rot;
+    ++rpe_pairs_;
+  }
+  if (rpe_open_first_ > 1024 && 2 * rpe_open_first_ > rpe_open_.size()) {
+    rpe_open_.erase(rpe_open_.begin(), rpe_open_.begin() + static_cast<std::ptrdiff_t>(rpe_open_first_));
+    rpe_open_first_ = 0;
+  }
+  rpe_open_.push_back({path_length_m_, truth.pose, estimate.pose});
+
+  if (!covariance) return std::numeric_limits<double>::quiet_NaN();
+  const double nees = normalized_error_squared(truth.pose, estimate.pose, *covariance);
+  nees_final_ = nees;
+  if (std::isfinite(nees)) {
+    nees_sum_ += nees;
+    ++nees_count_;
+  }
+  const double chi2_2_95 = -2.0 * std::log(0.05);  // χ²₂ 95% quantile
+  const double d2 = position_error_squared(truth.pose, estimate.pose, *covariance);
+  if (std::isfinite(d2)) {
+    ++ellipse_count_;
+    inside_ += d2 <= chi2_2_95;
+  }
+  return nees;
+}
+
+TrajectoryMetrics TrajectoryMetricsAccumulator::metrics() const {
+  if (samples_ == 0) throw std::invalid_argument("trajectory metrics need two non-empty trajectories of equal length");
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  TrajectoryMetrics m;
+  m.ate_rmse_m = std::sqrt(sum_sq_m2_ / static_cast<double>(samples_));
+  m.truth_path_length_m = path_length_m_;
+  m.max_position_error_m = max_position_error_m_;
+  m.max_heading_error_rad = max_heading_error_rad_;
+  m.final_position_error_m = final_position_error_m_;
+  m.final_heading_error_rad = final_heading_error_rad_;
+  m.rpe_trans_m_per_m = rpe_pairs_ ? std::sqrt(rpe_trans_sq_ / static_cast<double>(rpe_pairs_)) : nan;
+  m.rpe_rot_rad_per_m = rpe_pairs_ ? std::sqrt(rpe_rot_sq_ / static_cast<double>(rpe_pairs_)) : nan;
+  m.converged = settled_samples_ > 0 ? 1.0 : 0.0;
+  m.convergence_time_s = m.ate_after_convergence_m = nan;
+  if (settled_samples_ > 0) {
+    m.convergence_time_s = settled_from_t_s_ - first_t_s_;
+    m.ate_after_convergence_m = std::sqrt(settled_sq_m2_ / static_cast<double>(settled_samples_));
+  }
+  m.nees_mean = m.nees_final = m.in_95_ellipse_fraction = nan;
+  if (has_covariance_) {
+    m.nees_final = nees_final_;
+    if (nees_count_) m.nees_mean = nees_sum_ / static_cast<double>(nees_count_);
+    if (ellipse_count_) m.in_95_ellipse_fraction = static_cast<double>(inside_) / static_cast<double>(ellipse_count_);
+  }
+  return m;
+}
+
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
                                              const std::vector<Eigen::Matrix3d>& covariances, double rpe_segment_m,
                                              std::vector<double>* nees_per_sample) {
@@ -73,86 +170,13 @@ TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Traj
   if (!covariances.empty() && covariances.size() != truth.size()) {
     throw std::invalid_argument("trajectory metrics need one covariance per sample");
   }
-  if (!(rpe_segment_m > 0.0)) throw std::invalid_argument("rpe_segment_m must be > 0");
-  const std::size_t n = truth.size();
-  TrajectoryMetrics m;
-  std::vector<double> path_length_m(n, 0.0);
-  double sum_sq = 0.0;
-  std::size_t settled_from = 0;  // the first sample after the last one outside the convergence bounds
-  std::vector<double> squared_error_m2(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    if (truth[i].t_s != estimate[i].t_s) {
-      throw std::invalid_argument("trajectory metrics need samples at the same instants");
-    }
-    if (i > 0) path_length_m[i] = path_length_m[i - 1] + truth[i - 1].pose.distance_to(truth[i].pose);
-    const double position_error = truth[i].pose.distance_to(estimate[i].pose);
-    const double heading_error =
-        std::abs(wrap_angle(estimate[i].pose.theta_rad - truth[i].pose.theta_rad));
-    sum_sq += position_error * position_error;
-    squared_error_m2[i] = position_error * position_error;
-    if (!(position_error < kConvergedPositionError_m && heading_error < kConvergedHeadingError_rad)) settled_from = i + 1;
-    m.max_position_error_m = std::max(m.max_position_error_m, position_error);
-    m.max_heading_error_rad = std::max(m.max_heading_error_rad, heading_error);
-    m.final_position_error_m = position_error;
-    m.final_heading_error_rad = heading_error;
+  TrajectoryMetricsAccumulator accumulator(rpe_segment_m);
+  if (nees_per_sample) nees_per_sample->clear();
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const double nees = accumulator.add(truth[i], estimate[i], covariances.empty() ? nullptr : &covariances[i]);
+    if (nees_per_sample && !covariances.empty()) nees_per_sample->push_back(nees);
   }
-  m.ate_rmse_m = std::sqrt(sum_sq / static_cast<double>(n));
-  m.truth_path_length_m = path_length_m.back();
-
-  // RPE: for every start i, the first j whose true path is one stretch further.
-  double trans_sq = 0.0, rot_sq = 0.0;
-  std::size_t pairs = 0;
-  std::size_t j = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    j = std::max(j, i);
-    while (j < n && path_length_m[j] - path_length_m[i] < rpe_segment_m) ++j;
-    if (j == n) break;
-    const double stretch_m = path_length_m[j] - path_length_m[i];
-    const Pose2 true_step = truth[i].pose.between(truth[j].pose);
-    const Pose2 estimated_step = estimate[i].pose.between(estimate[j].pose);
-    const Pose2 error = true_step.between(estimated_step);
-    const double trans = std::hypot(error.x_m, error.y_m) / stretch_m;
-    const double rot = std::abs(error.theta_rad) / stretch_m;
-    trans_sq += trans * trans;
-    rot_sq += rot * rot;
-    ++pairs;
-  }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  m.converged = settled_from < n ? 1.0 : 0.0;
-  m.convergence_time_s = m.ate_after_convergence_m = nan;
-  if (settled_from < n) {
-    m.convergence_time_s = truth[settled_from].t_s - truth[0].t_s;
-    double settled_sq = 0.0;
-    for (std::size_t i = settled_from; i < n; ++i) settled_sq += squared_error_m2[i];
-    m.ate_after_convergence_m = std::sqrt(settled_sq / static_cast<double>(n - settled_from));
-  }
-  m.rpe_trans_m_per_m = pairs ? std::sqrt(trans_sq / static_cast<double>(pairs)) : nan;
-  m.rpe_rot_rad_per_m = pairs ? std::sqrt(rot_sq / static_cast<double>(pairs)) : nan;
-
-  m.nees_mean = m.nees_final = m.in_95_ellipse_fraction = nan;
-  if (!covariances.empty()) {
-    const double chi2_2_95 = -2.0 * std::log(0.05);  // χ²₂ 95% quantile
-    double nees_sum = 0.0;
-    std::size_t nees_count = 0, ellipse_count = 0, inside = 0;
-    if (nees_per_sample) nees_per_sample->assign(n, nan);
-    for (std::size_t i = 0; i < n; ++i) {
-      const double nees = normalized_error_squared(truth[i].pose, estimate[i].pose, covariances[i]);
-      if (nees_per_sample) (*nees_per_sample)[i] = nees;
-      if (i + 1 == n) m.nees_final = nees;
-      if (std::isfinite(nees)) {
-        nees_sum += nees;
-        ++nees_count;
-      }
-      const double d2 = position_error_squared(truth[i].pose, estimate[i].pose, covariances[i]);
-      if (std::isfinite(d2)) {
-        ++ellipse_count;
-        inside += d2 <= chi2_2_95;
-      }
-    }
-    if (nees_count) m.nees_mean = nees_sum / static_cast<double>(nees_count);
-    if (ellipse_count) m.in_95_ellipse_fraction = static_cast<double>(inside) / static_cast<double>(ellipse_count);
-  }
-  return m;
+  return accumulator.metrics();
 }
 
 }  // namespace driftlab

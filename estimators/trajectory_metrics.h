@@ -53,12 +53,55 @@ double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const
 
 // Requires truth.size() == estimate.size() > 0 and equal time stamps, and
 // `covariances` empty or of the same size; throws std::invalid_argument otherwise.
-// With covariances, `nees_per_sample` (if given) receives each sample's NEES.
+// With covariances, `nees_per_sample` (if given) receives each sample's NEES
+// (without, it is left empty).
 constexpr double kConvergedPositionError_m = 0.3;
 constexpr double kConvergedHeadingError_rad = 10.0 * 3.14159265358979323846 / 180.0;
 
 // Every metric NaN: an estimate with no truth to score it against.
 TrajectoryMetrics unscored_metrics();
+
+// The metrics above computed sample by sample, so that a run of any length is
+// scored without keeping its trajectories: it holds running sums and, for the
+// RPE, the samples of the last stretch of travel. compute_trajectory_metrics
+// is this over two whole trajectories, so both give the same bits.
+class TrajectoryMetricsAccumulator {
+ public:
+  explicit TrajectoryMetricsAccumulator(double rpe_segment_m = 1.0);  // throws std::invalid_argument unless > 0
+
+  // Adds the next sample (stamps must increase, and be equal for truth and
+  // estimate); returns its NEES (NaN without a covariance or where it is singular).
+  double add(const TimedPose& truth, const TimedPose& estimate, const Eigen::Matrix3d* covariance = nullptr);
+
+  std::size_t samples() const { return samples_; }
+  // The metrics of the samples so far; throws std::invalid_argument when there are none.
+  TrajectoryMetrics metrics() const;
+
+ private:
+  struct RpeStart {
+    double path_length_m;
+    Pose2 truth, estimate;
+  };
+  double rpe_segment_m_;
+  std::size_t samples_ = 0;
+  double first_t_s_ = 0.0;
+  Pose2 last_truth_;
+  double path_length_m_ = 0.0;
+  double sum_sq_m2_ = 0.0;
+  double max_position_error_m_ = 0.0, max_heading_error_rad_ = 0.0;
+  double final_position_error_m_ = 0.0, final_heading_error_rad_ = 0.0;
+  // Convergence: the samples since the last one outside the bounds.
+  std::size_t settled_samples_ = 0;
+  double settled_from_t_s_ = 0.0;
+  double settled_sq_m2_ = 0.0;
+  std::vector<RpeStart> rpe_open_;  // starts whose stretch has not yet been travelled, oldest first
+  std::size_t rpe_open_first_ = 0;  // rpe_open_[0, first) are closed, compacted now and then
+  double rpe_trans_sq_ = 0.0, rpe_rot_sq_ = 0.0;
+  std::size_t rpe_pairs_ = 0;
+  bool has_covariance_ = false;
+  double nees_sum_ = 0.0, nees_final_ = 0.0;
+  std::size_t nees_count_ = 0, ellipse_count_ = 0, inside_ = 0;
+};
 
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,
                                              const std::vector<Eigen::Matrix3d>& covariances = {},

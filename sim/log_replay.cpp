@@ -104,6 +104,7 @@ RunResult replay_log(const ReplayConfig& config) {
   }
   std::vector<std::unique_ptr<PoseEstimator>> estimators = make_estimators(scenario);
   RunResult result = start_run_result(scenario, estimators);
+  RunRecorder recorder(&result, estimators, !truth.empty());
   result.events = odometry.events;
   if (truth_dropped > 0) {
     result.events.push_back({t0, "log", std::to_string(truth_dropped) + " repeated or out-of-order truth stamps dropped"});
@@ -133,8 +134,7 @@ RunResult replay_log(const ReplayConfig& config) {
   const auto record = [&](double t) {
     Pose2 truth_pose;
     if (!truth.empty() && !interpolate_truth(truth, t, config.truth_max_gap_s, &truth_pose)) return;
-    if (!truth.empty()) result.truth.push_back({t, truth_pose});
-    record_estimates(estimators, t, &result);
+    recorder.record(t, truth.empty() ? nullptr : &truth_pose);
     last_recorded = t;
     while (next_snapshot < snapshot_times.size() && t - t0 + tolerance >= snapshot_times[next_snapshot]) {
       if (!renderer) {
@@ -150,7 +150,7 @@ RunResult replay_log(const ReplayConfig& config) {
     while (next_sonar < sonar.size() &&
            (sonar[next_sonar].reading.t_s < t || (inclusive && sonar[next_sonar].reading.t_s == t))) {
       for (auto& estimator : estimators) estimator->on_sonar(sonar[next_sonar].reading);
-      result.sonar.push_back(sonar[next_sonar]);
+      recorder.add_sonar(sonar[next_sonar]);
       ++next_sonar;
     }
   };
@@ -176,7 +176,7 @@ RunResult replay_log(const ReplayConfig& config) {
   if (last_recorded != t_end) record(t_end);
   result.sim_time_s = t_end - t0;
   add_estimator_events(estimators, &result);
-  score_run(&result);
+  recorder.finish();
   result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;
 }

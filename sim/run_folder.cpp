@@ -26,16 +26,14 @@ void write_file(const fs::path& path, const std::string& text) {
   if (!out) throw std::runtime_error(path.string() + ": cannot write file");
 }
 
-std::string tum_text(const Trajectory& trajectory) {
-  std::string text = "# timestamp tx ty tz qx qy qz qw (map frame; planar: z = 0, rotation about z)\n";
+constexpr char kTumHeader[] = "# timestamp tx ty tz qx qy qz qw (map frame; planar: z = 0, rotation about z)\n";
+
+std::string tum_row(double t_s, const Pose2& pose) {
   char line[256];
-  for (const TimedPose& sample : trajectory) {
-    const double half = 0.5 * sample.pose.theta_rad;
-    std::snprintf(line, sizeof line, "%.6f %.9f %.9f 0 0 0 %.12f %.12f\n", sample.t_s, sample.pose.x_m,
-                  sample.pose.y_m, std::sin(half), std::cos(half));
-    text += line;
-  }
-  return text;
+  const double half = 0.5 * pose.theta_rad;
+  std::snprintf(line, sizeof line, "%.6f %.9f %.9f 0 0 0 %.12f %.12f\n", t_s, pose.x_m, pose.y_m, std::sin(half),
+                std::cos(half));
+  return line;
 }
 
 // The six distinct entries of a symmetric (x, y, θ) covariance.
@@ -43,58 +41,59 @@ const char* const kCovarianceNames[] = {"cov_xx_m2", "cov_xy_m2", "cov_xtheta_m_
                                         "cov_yy_m2", "cov_ytheta_m_rad", "cov_thetatheta_rad2"};
 const int kCovarianceIndex[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
 
-std::string covariance_text(const EstimateResult& estimate) {
+std::string covariance_header(const std::string& estimator) {
   std::string text = "# t";
   for (const char* name : kCovarianceNames) text += std::string(" ") + name;
-  text += " (map frame, the covariance of " + estimate.name + ".tum at the same instants)\n";
+  return text + " (map frame, the covariance of " + estimator + ".tum at the same instants)\n";
+}
+
+// The six entries, each after `separator`.
+std::string covariance_cells(const Eigen::Matrix3d& covariance, char separator) {
+  std::string text;
   char cell[48];
-  for (std::size_t i = 0; i < estimate.covariances.size(); ++i) {
-    std::snprintf(cell, sizeof cell, "%.6f", estimate.trajectory[i].t_s);
+  for (const auto& rc : kCovarianceIndex) {
+    std::snprintf(cell, sizeof cell, "%c%.9e", separator, covariance(rc[0], rc[1]));
     text += cell;
-    for (const auto& rc : kCovarianceIndex) {
-      std::snprintf(cell, sizeof cell, " %.9e", estimate.covariances[i](rc[0], rc[1]));
-      text += cell;
-    }
-    text += "\n";
   }
   return text;
 }
 
-std::string csv_text(const RunResult& result) {
+std::string csv_header(const std::vector<std::string>& names, const std::vector<bool>& has_covariance) {
   std::string text = "t_s,truth_x_m,truth_y_m,truth_theta_rad";
-  for (const EstimateResult& estimate : result.estimates) {
-    text += "," + estimate.name + "_x_m," + estimate.name + "_y_m," + estimate.name + "_theta_rad";
-    if (estimate.covariances.empty()) continue;
-    for (const char* name : kCovarianceNames) text += "," + estimate.name + "_" + name;
-    text += "," + estimate.name + "_nees";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text += "," + names[i] + "_x_m," + names[i] + "_y_m," + names[i] + "_theta_rad";
+    if (!has_covariance[i]) continue;
+    for (const char* name : kCovarianceNames) text += "," + names[i] + "_" + name;
+    text += "," + names[i] + "_nees";
   }
-  text += "\n";
+  return text + "\n";
+}
+
+std::string csv_row(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates) {
   char cell[64];
-  for (std::size_t i = 0; i < result.truth.size(); ++i) {
-    std::snprintf(cell, sizeof cell, "%.6f", result.truth[i].t_s);
+  std::snprintf(cell, sizeof cell, "%.6f", t_s);
+  std::string text = cell;
+  auto add_pose = [&](const Pose2& pose) {
+    std::snprintf(cell, sizeof cell, ",%.9f,%.9f,%.9f", pose.x_m, pose.y_m, pose.theta_rad);
     text += cell;
-    auto add_pose = [&](const Pose2& pose) {
-      std::snprintf(cell, sizeof cell, ",%.9f,%.9f,%.9f", pose.x_m, pose.y_m, pose.theta_rad);
-      text += cell;
-    };
-    add_pose(result.truth[i].pose);
-    for (const EstimateResult& estimate : result.estimates) {
-      add_pose(estimate.trajectory[i].pose);
-      if (estimate.covariances.empty()) continue;
-      for (const auto& rc : kCovarianceIndex) {
-        std::snprintf(cell, sizeof cell, ",%.9e", estimate.covariances[i](rc[0], rc[1]));
-        text += cell;
-      }
-      if (std::isfinite(estimate.nees[i])) {
-        std::snprintf(cell, sizeof cell, ",%.6g", estimate.nees[i]);
-        text += cell;
-      } else {
-        text += ",";
-      }
-    }
-    text += "\n";
+  };
+  if (truth) {
+    add_pose(*truth);
+  } else {
+    text += ",,,";  // a replay without ground truth
   }
-  return text;
+  for (const RecordedEstimate& estimate : estimates) {
+    add_pose(estimate.pose);
+    if (!estimate.covariance) continue;
+    text += covariance_cells(*estimate.covariance, ',');
+    if (std::isfinite(estimate.nees)) {
+      std::snprintf(cell, sizeof cell, ",%.6g", estimate.nees);
+      text += cell;
+    } else {
+      text += ",";
+    }
+  }
+  return text + "\n";
 }
 
 const char* kind_name(SonarReturnKind kind) {
@@ -108,16 +107,14 @@ const char* kind_name(SonarReturnKind kind) {
   return "";
 }
 
-std::string sonar_text(const RunResult& result) {
-  std::string text = "t_s,transducer,range_m,max_range,kind,sonar_x_m,sonar_y_m,sonar_theta_rad\n";
+constexpr char kSonarHeader[] = "t_s,transducer,range_m,max_range,kind,sonar_x_m,sonar_y_m,sonar_theta_rad\n";
+
+std::string sonar_row(const SonarRecord& r) {
   char row[192];
-  for (const SonarRecord& r : result.sonar) {
-    std::snprintf(row, sizeof row, "%.6f,%d,%.6f,%d,%s,%.6f,%.6f,%.6f\n", r.reading.t_s, r.reading.transducer,
-                  r.reading.range_m, r.reading.max_range ? 1 : 0, kind_name(r.kind), r.X_map_sonar.x_m,
-                  r.X_map_sonar.y_m, r.X_map_sonar.theta_rad);
-    text += row;
-  }
-  return text;
+  std::snprintf(row, sizeof row, "%.6f,%d,%.6f,%d,%s,%.6f,%.6f,%.6f\n", r.reading.t_s, r.reading.transducer,
+                r.reading.range_m, r.reading.max_range ? 1 : 0, kind_name(r.kind), r.X_map_sonar.x_m, r.X_map_sonar.y_m,
+                r.X_map_sonar.theta_rad);
+  return row;
 }
 
 // The 2-D map's outline, one segment a row, for plots.
@@ -138,8 +135,7 @@ std::string metrics_json(const Scenario& scenario, const RunResult& result,
   std::ostringstream out;
   char hash[24];
   std::snprintf(hash, sizeof hash, "%016" PRIx64, result.trajectory_hash);
-  bool passed = !result.robot_tipped;
-  for (const auto& outcome : outcomes) passed = passed && outcome.passed;
+  const bool passed = run_passed(result, outcomes);
   out << "{\n";
   out << "  \"scenario\": " << json_string(scenario.name) << ",\n";
   out << "  \"scenario_file\": " << json_string(scenario.source_file) << ",\n";
@@ -150,6 +146,18 @@ std::string metrics_json(const Scenario& scenario, const RunResult& result,
   out << "  \"physics_steps\": " << result.physics_steps << ",\n";
   out << "  \"trajectory_hash\": \"" << hash << "\",\n";
   out << "  \"robot_tipped\": " << (result.robot_tipped ? "true" : "false") << ",\n";
+  out << "  \"records\": " << result.records << ",\n";
+  out << "  \"non_finite_records\": " << result.non_finite_records << ",\n";
+  if (result.memory_check) {
+    const MemoryOutcome& m = *result.memory_check;
+    out << "  \"memory\": {\"samples\": [";
+    for (std::size_t i = 0; i < result.memory.size(); ++i) {
+      out << (i ? ", " : "") << "[" << json_number(result.memory[i].t_s) << ", " << json_number(result.memory[i].resident_mb) << "]";
+    }
+    out << "], \"after_s\": " << json_number(m.after_s) << ", \"base_mb\": " << json_number(m.base_mb)
+        << ", \"peak_mb\": " << json_number(m.peak_mb) << ", \"growth\": " << json_number(m.growth)
+        << ", \"max_growth\": " << json_number(m.max_growth) << ", \"passed\": " << (m.passed ? "true" : "false") << "},\n";
+  }
   out << "  \"truth_path_length_m\": "
       << json_number(result.estimates.empty() ? 0.0 : result.estimates[0].metrics.truth_path_length_m) << ",\n";
   out << "  \"estimators\": {";
@@ -198,9 +206,7 @@ std::string metrics_json(const Scenario& scenario, const RunResult& result,
   return out.str();
 }
 
-void write_run_folder(const std::string& directory, const Scenario& scenario, const RunResult& result,
-                      const std::vector<ExpectationOutcome>& outcomes,
-                      const std::vector<std::pair<std::string, std::string>>& extra_files) {
+RunFolderWriter::RunFolderWriter(const std::string& directory) {
   fs::path target = fs::path(directory).lexically_normal();
   if (target.filename().empty()) target = target.parent_path();  // "runs/x/" names runs/x
   if (target.empty()) throw std::runtime_error("the run folder path is empty");
@@ -210,33 +216,120 @@ void write_run_folder(const std::string& directory, const Scenario& scenario, co
                              ": exists and is not a driftlab run folder (no metrics.json); refusing to replace it");
   }
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), error);
-  const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(staging, error);
-  if (!fs::create_directory(staging, error)) {
-    throw std::runtime_error(staging.string() + ": cannot create directory: " + error.message());
+  target_ = target.string();
+  staging_ = target_ + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(staging_, error);
+  if (!fs::create_directory(staging_, error)) {
+    throw std::runtime_error(staging_ + ": cannot create directory: " + error.message());
   }
-  try {
-    write_file(staging / "truth.tum", tum_text(result.truth));
-    for (const EstimateResult& estimate : result.estimates) {
-      write_file(staging / (estimate.name + ".tum"), tum_text(estimate.trajectory));
-      if (!estimate.covariances.empty()) write_file(staging / (estimate.name + ".cov"), covariance_text(estimate));
+}
+
+RunFolderWriter::~RunFolderWriter() {
+  if (finished_) return;
+  std::error_code ignored;
+  fs::remove_all(staging_, ignored);
+}
+
+std::ofstream RunFolderWriter::open(const std::string& name) {
+  std::ofstream out(fs::path(staging_) / name, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error((fs::path(staging_) / name).string() + ": cannot write file");
+  return out;
+}
+
+void RunFolderWriter::begin_trajectories(const std::vector<std::string>& estimator_names,
+                                         const std::vector<bool>& has_covariance) {
+  if (truth_tum_.is_open()) throw std::logic_error("RunFolderWriter::begin_trajectories called twice");
+  names_ = estimator_names;
+  has_covariance_ = has_covariance;
+  truth_tum_ = open("truth.tum");
+  truth_tum_ << kTumHeader;
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    estimate_tum_.push_back(open(names_[i] + ".tum"));
+    estimate_tum_.back() << kTumHeader;
+    estimate_cov_.emplace_back();
+    if (has_covariance_[i]) {
+      estimate_cov_.back() = open(names_[i] + ".cov");
+      estimate_cov_.back() << covariance_header(names_[i]);
     }
-    write_file(staging / "trajectory.csv", csv_text(result));
-    write_file(staging / "map.csv", map_text(scenario.world));
-    if (!result.sonar.empty()) write_file(staging / "sonar.csv", sonar_text(result));
-    for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
-    fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
-    for (const auto& [name, text] : extra_files) {
-      fs::create_directories((staging / name).parent_path());
-      write_file(staging / name, text);
-    }
-    write_file(staging / "metrics.json", metrics_json(scenario, result, outcomes));
-    if (fs::exists(target)) fs::remove_all(target);
-    fs::rename(staging, target);
-  } catch (const std::exception& e) {
-    fs::remove_all(staging, error);
-    throw std::runtime_error(std::string(e.what()));
   }
+  csv_ = open("trajectory.csv");
+  csv_ << csv_header(names_, has_covariance_);
+}
+
+void RunFolderWriter::write_sample(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates) {
+  if (!truth_tum_.is_open()) throw std::logic_error("RunFolderWriter::write_sample before begin_trajectories");
+  if (truth) truth_tum_ << tum_row(t_s, *truth);
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "%.6f", t_s);
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    estimate_tum_[i] << tum_row(t_s, estimates[i].pose);
+    if (estimates[i].covariance) estimate_cov_[i] << stamp << covariance_cells(*estimates[i].covariance, ' ') << "\n";
+  }
+  csv_ << csv_row(t_s, truth, estimates);
+}
+
+void RunFolderWriter::write_sonar(const SonarRecord& record) {
+  if (!sonar_csv_.is_open()) {
+    sonar_csv_ = open("sonar.csv");
+    sonar_csv_ << kSonarHeader;
+  }
+  sonar_csv_ << sonar_row(record);
+}
+
+void RunFolderWriter::finish(const Scenario& scenario, const RunResult& result,
+                             const std::vector<ExpectationOutcome>& outcomes,
+                             const std::vector<std::pair<std::string, std::string>>& extra_files) {
+  if (finished_) throw std::logic_error("RunFolderWriter::finish called twice");
+  const fs::path staging = staging_;
+  if (!truth_tum_.is_open()) begin_trajectories({}, {});  // a run with no record
+  std::vector<std::ofstream*> streams = {&truth_tum_, &csv_, &sonar_csv_};
+  for (auto& s : estimate_tum_) streams.push_back(&s);
+  for (auto& s : estimate_cov_) streams.push_back(&s);
+  for (std::ofstream* stream : streams) {
+    if (!stream->is_open()) continue;
+    stream->close();
+    if (!*stream) throw std::runtime_error(staging_ + ": cannot write the trajectory files");
+  }
+  write_file(staging / "map.csv", map_text(scenario.world));
+  for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
+  fs::copy_file(scenario.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
+  for (const auto& [name, text] : extra_files) {
+    fs::create_directories((staging / name).parent_path());
+    write_file(staging / name, text);
+  }
+  write_file(staging / "metrics.json", metrics_json(scenario, result, outcomes));
+  if (fs::exists(target_)) fs::remove_all(target_);
+  fs::rename(staging, target_);
+  finished_ = true;
+}
+
+void write_run_folder(const std::string& directory, const Scenario& scenario, const RunResult& result,
+                      const std::vector<ExpectationOutcome>& outcomes,
+                      const std::vector<std::pair<std::string, std::string>>& extra_files) {
+  RunFolderWriter writer(directory);
+  std::vector<std::string> names;
+  std::vector<bool> has_covariance;
+  for (const EstimateResult& estimate : result.estimates) {
+    names.push_back(estimate.name);
+    has_covariance.push_back(!estimate.covariances.empty());
+  }
+  writer.begin_trajectories(names, has_covariance);
+  const std::size_t records = result.estimates.empty() ? result.truth.size() : result.estimates[0].trajectory.size();
+  std::vector<RecordedEstimate> recorded(result.estimates.size());
+  for (std::size_t k = 0; k < records; ++k) {
+    const TimedPose* truth = result.truth.empty() ? nullptr : &result.truth[k];
+    for (std::size_t i = 0; i < result.estimates.size(); ++i) {
+      const EstimateResult& estimate = result.estimates[i];
+      recorded[i].pose = estimate.trajectory[k].pose;
+      recorded[i].covariance.reset();
+      if (has_covariance[i]) recorded[i].covariance = estimate.covariances[k];
+      recorded[i].nees = has_covariance[i] && k < estimate.nees.size() ? estimate.nees[k] : std::nan("");
+    }
+    writer.write_sample(truth ? truth->t_s : result.estimates[0].trajectory[k].t_s, truth ? &truth->pose : nullptr,
+                        recorded);
+  }
+  for (const SonarRecord& record : result.sonar) writer.write_sonar(record);
+  writer.finish(scenario, result, outcomes, extra_files);
 }
 
 }  // namespace driftlab

@@ -76,7 +76,9 @@ RunRecord run_sweep_run(const SweepRun& run, Scenario scenario) {
   scenario.snapshots.clear();  // a sweep scores; `driftlab run --seed` shows
   RunRecord record;
   try {
-    const RunResult result = run_scenario(scenario);
+    RunOptions options;
+    options.recording.keep_last = 1;  // a row needs the scores, not the trajectories
+    const RunResult result = run_scenario(scenario, options);
     record = make_run_record(run, result, check_expectations(scenario.expectations, result));
   } catch (const std::exception& e) {
     record = error_record(run, e.what());

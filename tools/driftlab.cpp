@@ -50,14 +50,26 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
   std::vector<driftlab::ScenarioOverride> overrides;
   for (const std::string& set : sets) overrides.push_back(driftlab::parse_override(set, "--set"));
   const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed, overrides);
+  if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
   driftlab::RunOptions options;
   options.keep_encoder_readings = record;
+  // The trajectories stream into the run folder as the run goes, so a run of
+  // any length keeps only the last records (for the snapshots' trails). A
+  // recorded run keeps everything: its log is written from the result.
+  std::optional<driftlab::RunFolderWriter> folder;
+  if (!record) {
+    folder.emplace(out_dir);
+    options.recording.folder = &*folder;
+    options.recording.keep_last = driftlab::kTrailRecords;
+  }
   const driftlab::RunResult result = driftlab::run_scenario(scenario, options);
   const auto outcomes = driftlab::check_expectations(scenario.expectations, result);
-  if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
-  const auto log = record ? driftlab::record_run_log(scenario, result, overrides, out_dir)
-                          : std::vector<std::pair<std::string, std::string>>{};
-  driftlab::write_run_folder(out_dir, scenario, result, outcomes, log);
+  if (folder) {
+    folder->finish(scenario, result, outcomes);
+  } else {
+    driftlab::write_run_folder(out_dir, scenario, result, outcomes,
+                               driftlab::record_run_log(scenario, result, overrides, out_dir));
+  }
   std::printf("driftlab run: %s, seed %llu: %.1f s simulated in %.2f s (%.0fx real time), hash %016llx\n",
               scenario.name.c_str(), static_cast<unsigned long long>(result.seed), result.sim_time_s,
               result.wall_time_s, result.real_time_factor(),
@@ -152,7 +164,9 @@ int render_command(const std::string& scenario_path, double at_s, const std::str
   }
   scenario.duration_s = std::max(at_s, scenario.physics.step_s);
   scenario.snapshots = {{driftlab::SnapshotRequest::Kind::kEnd, 0.0}};
-  const driftlab::RunResult result = driftlab::run_scenario(scenario);
+  driftlab::RunOptions options;
+  options.recording.keep_last = driftlab::kTrailRecords;  // what `driftlab run` draws
+  const driftlab::RunResult result = driftlab::run_scenario(scenario, options);
   if (out_file.empty()) out_file = scenario.name + "-t" + std::to_string(static_cast<int>(std::lround(at_s))) + ".png";
   std::ofstream out(out_file, std::ios::binary);
   out << result.snapshots.at(0).png;
