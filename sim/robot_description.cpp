@@ -382,6 +382,38 @@ class RobotLoader {
   std::map<std::string, Eigen::Isometry3d> wheel_joint_poses_;
 };
 
+// A URDF's joints must make a tree of links. urdfdom links each child to its
+// parent with shared pointers, so a joint loop (a link its own child, or a
+// ring of joints) is never freed, whether it then accepts the model or not;
+// such a file is refused here, before urdfdom sees it.
+void check_joints_form_a_tree(const UrdfPositions& where, const TiXmlElement* robot) {
+  std::map<std::string, std::string> parent_of;  // child link -> parent link
+  for (const TiXmlElement* joint = robot->FirstChildElement("joint"); joint; joint = joint->NextSiblingElement("joint")) {
+    const char* name_attribute = joint->Attribute("name");
+    const std::string name = name_attribute ? name_attribute : "";
+    const TiXmlElement* parent = joint->FirstChildElement("parent");
+    const TiXmlElement* child = joint->FirstChildElement("child");
+    const char* parent_link = parent ? parent->Attribute("link") : nullptr;
+    const char* child_link = child ? child->Attribute("link") : nullptr;
+    if (!parent_link || !child_link) continue;  // urdfdom names what is missing
+    if (std::string(parent_link) == child_link) {
+      throw ConfigError(where.element(joint), "joint '" + name + "': link '" + child_link + "' cannot be its own parent");
+    }
+    if (!parent_of.emplace(child_link, parent_link).second) {
+      throw ConfigError(where.element(joint), "joint '" + name + "': link '" + child_link +
+                                                  "' is already the child of another joint; a link has one parent");
+    }
+  }
+  for (const auto& [link, parent] : parent_of) {
+    std::string at = parent;
+    for (std::size_t steps = 0; parent_of.count(at); ++steps) {
+      at = parent_of.at(at);
+      if (at == link || steps > parent_of.size()) {
+        throw ConfigError(where.of("link", link), "link '" + link + "': the joints form a loop through it; they must make a tree");
+      }
+    }
+  }
+}
 }  // namespace
 
 RobotDescription load_robot(const std::string& path) {
@@ -408,6 +440,7 @@ RobotDescription load_robot(const std::string& path) {
     throw ConfigError(where.robot(), "robot: the <driftlab> extension element (drive parameters) is required");
   }
 
+  check_joints_form_a_tree(where, robot_element);
   std::string urdf_error;
   const urdf::ModelInterfaceSharedPtr model = parse_with_urdfdom(text, &urdf_error);
   if (!model) {

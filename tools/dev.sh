@@ -81,10 +81,12 @@ fuzz() {
   done
   while [ "$running" -gt 0 ]; do wait -n || failed=1; running=$((running - 1)); done
   for target in "$@"; do
-    local runs
+    local runs done_line
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "build-fuzz/$target.log" | tail -n 1 | grep -o '[0-9]*$' || echo '?')
-    echo "$target: $runs executions in ${seconds} s, $(ls "build-fuzz/corpus/$target" | wc -l) corpus inputs," \
-      "$(ls "build-fuzz/crashes/$target" | wc -l) crashes (log: build-fuzz/$target.log)"
+    # libFuzzer ends a clean run with "Done N runs in S second(s)"; a failure stops it early.
+    done_line=$(grep -o '^Done [0-9]* runs in [0-9]* second' "build-fuzz/$target.log" | tail -n 1 || true)
+    echo "$target: $runs executions, ${done_line:+${done_line#Done * runs in }s, }$(ls "build-fuzz/corpus/$target" | wc -l) corpus inputs," \
+      "$(ls "build-fuzz/crashes/$target" | wc -l) failing inputs${done_line:- (stopped early)} (log: build-fuzz/$target.log)"
   done
   return "$failed"
 }

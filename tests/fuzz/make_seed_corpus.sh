@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Remakes the seed corpora in tests/fuzz/corpus/ from the repository's own
-# files: every scenario, world and robot, a replay config, and the first lines
+# Writes the seed corpora in tests/fuzz/corpus/ from the repository's own
+# files (over the old seeds; inputs merged in from fuzz runs stay): every scenario, world and robot, a replay config, and the first lines
 # of each log that `driftlab run --record` writes (ticks, truth, sonar), turned
 # into the other formats replay reads (increments, velocities, TUM).
 #   bash tests/fuzz/make_seed_corpus.sh BUILD_DIR   (BUILD_DIR/tools/driftlab must exist)
@@ -11,7 +11,6 @@ corpus="$here/tests/fuzz/corpus"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-rm -rf "$corpus"
 mkdir -p "$corpus"/{fuzz_scenario,fuzz_world,fuzz_robot,fuzz_odometry_log,fuzz_truth_log,fuzz_sonar_log}
 cp "$here"/scenarios/*.yaml "$corpus/fuzz_scenario/"
 cp "$here"/worlds/*.yaml "$corpus/fuzz_world/"
