@@ -26,11 +26,14 @@ add_library(driftlab_sim STATIC
   scenario_overrides.cpp
   scenario.cpp
   expectations.cpp
+  run_recorder.cpp
+  resident_memory.cpp
   scenario_runner.cpp
   run_snapshot.cpp
   log_text.cpp
   odometry_log.cpp
   truth_log.cpp
+  sonar_log.cpp
   log_replay.cpp
   odometry_fit.cpp
   umbmark_runner.cpp

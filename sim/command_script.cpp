@@ -1,11 +1,22 @@
 #include "sim/command_script.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <utility>
 
 namespace driftlab {
 
-CommandScript::CommandScript(std::vector<ScriptCommand> commands) : commands_(std::move(commands)) {}
+CommandScript::CommandScript(std::vector<ScriptCommand> commands, std::optional<std::size_t> repeat_from)
+    : commands_(std::move(commands)), repeat_from_(repeat_from) {
+  if (repeat_from_) {
+    if (*repeat_from_ >= commands_.size()) throw std::invalid_argument("CommandScript: repeat_from is past the last entry");
+    for (std::size_t i = *repeat_from_; i < commands_.size(); ++i) {
+      if (commands_[i].trigger != ScriptCommand::Trigger::kAfterPrevious) {
+        throw std::invalid_argument("CommandScript: a repeated entry must be `after: previous`");
+      }
+    }
+  }
+}
 
 namespace {
 void issue(const ScriptCommand& command, DriveController& controller) {
@@ -60,7 +71,14 @@ std::optional<std::size_t> CommandScript::advance(double t_s, DriveController& c
     active_goto_.reset();
     previous_done_at_s_ = t_s;  // the goto's motion finished now
   }
-  while (next_ < commands_.size()) {
+  bool repeated = false;  // at most once a call: a loop of commands that finish at once must not spin
+  for (;;) {
+    if (next_ == commands_.size()) {
+      if (!repeat_from_ || repeated) break;
+      next_ = *repeat_from_;
+      ++repeats_;
+      repeated = true;
+    }
     const ScriptCommand& command = commands_[next_];
     double due_s = 0.0;
     if (command.trigger == ScriptCommand::Trigger::kAtTime) {

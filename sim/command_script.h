@@ -8,6 +8,11 @@
 // estimated pose: turn towards the goal, move the distance to it, turn to the
 // goal's heading, each leg computed from the estimate when it starts. Later
 // entries wait until the goal is reached.
+//
+// A script may repeat (`repeat_commands: {from: K}`): once its last entry has
+// been issued, entry K follows it again, and so on to the end of the run.
+// Every entry from K on is `after: previous`, so the loop is paced by the
+// robot's motion, not the clock.
 #pragma once
 
 #include <cstddef>
@@ -58,15 +63,17 @@ using PoseSource = std::function<Pose2(const std::string& estimator)>;
 
 class CommandScript {
  public:
-  explicit CommandScript(std::vector<ScriptCommand> commands);
+  // `repeat_from`: the entry the script goes back to after its last (none: it ends).
+  explicit CommandScript(std::vector<ScriptCommand> commands, std::optional<std::size_t> repeat_from = {});
 
   // Issues to `controller` every command that is due at time t, and drives an
   // active goto through its legs. Call once per control period, before
   // DriveController::update. Returns the index of the goto entry whose goal
   // was reached during this call, if any.
   std::optional<std::size_t> advance(double t_s, DriveController& controller, const PoseSource& estimate = {});
-  bool finished() const { return next_ == commands_.size() && !active_goto_; }
+  bool finished() const { return !repeat_from_ && next_ == commands_.size() && !active_goto_; }
   std::size_t issued() const { return next_; }
+  std::size_t repeats() const { return repeats_; }  // times the script went back to repeat_from
   const std::vector<ScriptCommand>& commands() const { return commands_; }
 
  private:
@@ -75,6 +82,8 @@ class CommandScript {
   void begin_goto_leg(GotoLeg leg, DriveController& controller, const PoseSource& estimate);
 
   std::vector<ScriptCommand> commands_;
+  std::optional<std::size_t> repeat_from_;
+  std::size_t repeats_ = 0;
   std::size_t next_ = 0;
   std::optional<double> previous_done_at_s_;  // when the last issued motion finished
   std::optional<std::size_t> active_goto_;   // the goto entry under way

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace driftlab {
@@ -43,6 +44,40 @@ std::vector<ExpectationOutcome> check_expectations(const std::vector<Expectation
     outcomes.push_back(outcome);
   }
   return outcomes;
+}
+
+bool run_passed(const RunResult& result, const std::vector<ExpectationOutcome>& outcomes) {
+  bool passed = !result.robot_tipped && result.non_finite_records == 0 && (!result.memory_check || result.memory_check->passed);
+  for (const auto& outcome : outcomes) passed = passed && outcome.passed;
+  return passed;
+}
+
+std::string MemoryOutcome::describe() const {
+  char text[320];
+  if (!std::isfinite(base_mb)) {
+    std::snprintf(text, sizeof text, "memory: no resident-memory sample at or after %g s, expected growth <= %+g%% (%s)",
+                  after_s, 100.0 * max_growth, where.c_str());
+  } else {
+    std::snprintf(text, sizeof text, "memory: %.1f MB at %g s, at most %.1f MB after (%+.1f%%), expected <= %+g%% (%s)",
+                  base_mb, after_s, peak_mb, 100.0 * growth, 100.0 * max_growth, where.c_str());
+  }
+  return text;
+}
+
+MemoryOutcome check_memory(const MemoryExpectation& expectation, const std::vector<MemorySample>& memory) {
+  MemoryOutcome outcome;
+  outcome.max_growth = expectation.max_growth;
+  outcome.after_s = expectation.after_s;
+  outcome.where = format_position(expectation.where);
+  outcome.base_mb = outcome.peak_mb = outcome.growth = std::nan("");
+  for (const MemorySample& sample : memory) {
+    if (sample.t_s < expectation.after_s) continue;
+    if (std::isnan(outcome.base_mb)) outcome.base_mb = outcome.peak_mb = sample.resident_mb;
+    outcome.peak_mb = std::max(outcome.peak_mb, sample.resident_mb);
+  }
+  outcome.growth = outcome.peak_mb / outcome.base_mb - 1.0;
+  outcome.passed = std::isfinite(outcome.growth) && outcome.growth <= expectation.max_growth;
+  return outcome;
 }
 
 }  // namespace driftlab

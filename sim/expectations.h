@@ -20,4 +20,13 @@ struct ExpectationOutcome {
 std::vector<ExpectationOutcome> check_expectations(const std::vector<Expectation>& expectations,
                                                    const RunResult& result);
 
+// Whether a run passed: every outcome held, the robot did not tip over, no
+// estimate went non-finite, and its memory (when bounded) held.
+bool run_passed(const RunResult& result, const std::vector<ExpectationOutcome>& outcomes);
+
+// Judges sampled resident memory against expect_memory: the growth from the
+// first sample at or after after_s to the largest sample from then on. A run
+// with no sample that late (it stopped early) fails.
+MemoryOutcome check_memory(const MemoryExpectation& expectation, const std::vector<MemorySample>& memory);
+
 }  // namespace driftlab

@@ -67,7 +67,8 @@ struct MemorySample {
   double resident_mb = 0.0;
 };
 
-// A run's memory judged against its scenario's expect_memory.
+// A run's memory judged against its scenario's expect_memory (check_memory
+// and describe() are in sim/expectations).
 struct MemoryOutcome {
   double base_mb = 0.0;   // the first sample at or after after_s
   double peak_mb = 0.0;   // the largest from then on

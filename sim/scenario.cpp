@@ -355,7 +355,8 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
   s.source_file = path;
   YamlMap root(yaml, path, "");
   if (replay) {
-    for (const char* key : {"commands", "kidnap", "robot_errors", "physics", "controller", "encoders", "surfaces"}) {
+    for (const char* key : {"commands", "repeat_commands", "kidnap", "robot_errors", "physics", "controller",
+                            "encoders", "surfaces", "expect_memory"}) {
       if (root.has(key)) root.fail(key, "belongs to a simulation: a replay's robot did what its log says");
     }
   }
@@ -455,6 +456,23 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
     }
     s.commands.push_back(command);
   }
+  if (root.has("repeat_commands")) {
+    YamlMap repeat = root.map("repeat_commands");
+    const std::int64_t from = repeat.integer("from", 0, 0);
+    if (from >= static_cast<std::int64_t>(s.commands.size())) {
+      repeat.fail("from", "must name one of the " + std::to_string(s.commands.size()) + " commands (0-based), got " +
+                              std::to_string(from));
+    }
+    for (std::size_t i = static_cast<std::size_t>(from); i < s.commands.size(); ++i) {
+      if (s.commands[i].trigger != ScriptCommand::Trigger::kAfterPrevious) {
+        throw ConfigError(s.commands[i].where, "commands[" + std::to_string(i) +
+                                                   "] repeats (repeat_commands.from is " + std::to_string(from) +
+                                                   "), so it must be `after: previous`, paced by the motion before it");
+      }
+    }
+    repeat.finish();
+    s.repeat_commands_from = static_cast<std::size_t>(from);
+  }
 
   if (root.has("sonar")) {
     YamlMap sonar = root.map("sonar");
@@ -529,6 +547,20 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
     }
   }
   if (root.has("expect_sweep")) read_sweep_expectations(root.map("expect_sweep"), &s);
+  if (root.has("expect_memory")) {
+    MemoryExpectation e;
+    e.where = position_of(root.value("expect_memory"), path);
+    YamlMap memory = root.map("expect_memory");
+    e.every_s = memory.number("every_s", e.every_s, kPositive);
+    e.after_s = memory.number("after_s", e.after_s, kNonNegative);
+    e.max_growth = memory.required_number("max_growth", kNonNegative);
+    if (e.after_s + e.every_s > s.duration_s) {
+      memory.fail("after_s", "needs a run longer than after_s + every_s (" + std::to_string(e.after_s + e.every_s) +
+                                 " s) to see any growth; duration_s is " + std::to_string(s.duration_s));
+    }
+    memory.finish();
+    s.memory_expectation = e;
+  }
   const auto kidnappings = root.sequence("kidnap");
   std::optional<FreeSpace> free_space;  // built only when a kidnapping needs checking
   for (std::size_t i = 0; i < kidnappings.size(); ++i) {

@@ -57,6 +57,16 @@ struct Expectation {
 // judged by its 95% interval: the bound is missed only when the whole interval
 // lies beyond it, i.e. the sweep shows at 95% confidence that it is missed.
 // Medians and percentiles are judged as measured.
+// A bound on a long run's memory (`expect_memory:`): resident memory is
+// sampled every `every_s` of simulated time, and from the first sample at or
+// after `after_s` on it may grow by at most `max_growth` (0.05: 5%).
+struct MemoryExpectation {
+  double every_s = 600.0;
+  double after_s = 3600.0;
+  double max_growth = 0.05;
+  SourcePosition where;
+};
+
 struct SweepExpectation {
   enum class Kind {
     kSuccessRate,    // fraction of runs where the estimator's `expect:` bounds all held (Wilson)
@@ -119,6 +129,8 @@ struct Scenario {
   std::vector<Expectation> expectations;
   std::vector<SweepExpectation> sweep_expectations;
   std::uint64_t sweep_seed_count = 0;  // expect_sweep.seeds: sweeps default to seeds 1..this (0: unset)
+  std::optional<MemoryExpectation> memory_expectation;  // expect_memory (soak runs)
+  std::optional<std::size_t> repeat_commands_from;      // repeat_commands.from (CommandScript)
   SonarSettings sonar;
   std::vector<SnapshotRequest> snapshots;
   std::vector<Kidnapping> kidnappings;  // in time order

@@ -14,9 +14,11 @@
 #include "estimators/random_stream.h"
 #include "sim/command_script.h"
 #include "sim/drive_controller.h"
+#include "sim/expectations.h"
 #include "estimators/sample_set.h"
 #include "sim/physics_world.h"
 #include "sim/png_writer.h"
+#include "sim/resident_memory.h"
 #include "sim/robot_body.h"
 #include "sim/run_snapshot.h"
 #include "sim/wheel_encoders.h"
@@ -98,40 +100,12 @@ RunResult start_run_result(const Scenario& scenario, const std::vector<std::uniq
   return result;
 }
 
-void record_estimates(const std::vector<std::unique_ptr<PoseEstimator>>& estimators, double t_s, RunResult* result) {
-  for (std::size_t i = 0; i < estimators.size(); ++i) {
-    result->estimates[i].trajectory.push_back({t_s, estimators[i]->pose_map_base()});
-    if (const auto covariance = estimators[i]->covariance_map()) result->estimates[i].covariances.push_back(*covariance);
-  }
-}
-
 void add_estimator_events(const std::vector<std::unique_ptr<PoseEstimator>>& estimators, RunResult* result) {
   for (const auto& estimator : estimators) {
     for (const EstimatorEvent& event : estimator->events()) result->events.push_back({event.t_s, estimator->name(), event.what});
   }
-}
-
-void score_run(RunResult* result) {
   std::stable_sort(result->events.begin(), result->events.end(),
                    [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });
-  result->trajectory_hash = hash_trajectory(result->truth);
-  for (EstimateResult& estimate : result->estimates) {
-    if (result->truth.empty()) {
-      estimate.metrics = unscored_metrics();  // a log without ground truth
-      estimate.nees.assign(estimate.trajectory.size(), std::nan(""));
-    } else {
-      estimate.metrics =
-          compute_trajectory_metrics(result->truth, estimate.trajectory, estimate.covariances, 1.0, &estimate.nees);
-    }
-    result->trajectory_hash = hash_trajectory(estimate.trajectory, result->trajectory_hash);
-    result->trajectory_hash = hash_covariances(estimate.covariances, result->trajectory_hash);
-  }
-  Trajectory sonar_ranges;  // the readings enter the hash as (t, range, transducer, kind)
-  for (const SonarRecord& r : result->sonar) {
-    sonar_ranges.push_back({r.reading.t_s, {r.reading.range_m, static_cast<double>(r.reading.transducer),
-                                            static_cast<double>(static_cast<int>(r.kind))}});
-  }
-  result->trajectory_hash = hash_trajectory(sonar_ranges, result->trajectory_hash);
 }
 
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
@@ -148,10 +122,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   }
   DriveController controller(scenario.controller, nominal, scenario.robot.drive.max_wheel_speed_rad_s,
                              scenario.X_map_base_start);
-  CommandScript script(scenario.commands);
+  CommandScript script(scenario.commands, scenario.repeat_commands_from);
   std::vector<std::unique_ptr<PoseEstimator>> estimators = make_estimators(scenario);
 
   RunResult result = start_run_result(scenario, estimators);
+  RunRecorder recorder(&result, estimators, true, options.recording);
 
   // Goals, and the estimates that steer towards them.
   std::vector<std::size_t> goal_of_command(scenario.commands.size(), 0);
@@ -185,6 +160,10 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const std::int64_t control_every = scenario.steps_per_control_update();
   const std::int64_t record_every = scenario.steps_per_record();
   const std::int64_t total_steps = scenario.total_steps();
+  const std::int64_t memory_every =
+      scenario.memory_expectation
+          ? std::max<std::int64_t>(1, std::llround(scenario.memory_expectation->every_s / scenario.physics.step_s))
+          : 0;
   EncoderReading latest_reading;
   std::vector<std::int64_t> kidnap_steps;
   for (const Kidnapping& k : scenario.kidnappings) kidnap_steps.push_back(std::llround(k.at_s / scenario.physics.step_s));
@@ -210,7 +189,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       record.X_map_sonar = {X_map_sonar.translation().x(), X_map_sonar.translation().y(),
                             std::atan2(X_map_sonar.linear()(1, 0), X_map_sonar.linear()(0, 0))};
       for (auto& estimator : estimators) estimator->on_sonar(record.reading);
-      result.sonar.push_back(record);
+      recorder.add_sonar(record);
     }
     if (step % control_every == 0) {
       if (const auto reached = script.advance(t_s, controller, estimate)) {
@@ -229,9 +208,10 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     const bool tipped = step % control_every == 0 && !robot.upright();
     const bool last = step == total_steps || tipped;
     if (step % record_every == 0 || last) {
-      result.truth.push_back({t_s, robot.X_map_base()});
-      record_estimates(estimators, t_s, &result);
+      const Pose2 truth = robot.X_map_base();
+      recorder.record(t_s, &truth);
     }
+    if (memory_every > 0 && (step % memory_every == 0 || last)) result.memory.push_back({t_s, resident_memory_mb()});
     if (next_snapshot < snapshots_at.size() && (step == snapshots_at[next_snapshot] || last)) {
       if (!renderer) {
         renderer = std::make_unique<SnapshotRenderer>(scenario.snapshot_options.width_px, scenario.snapshot_options.height_px);
@@ -258,7 +238,8 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   }
   result.physics_steps = step;
   add_estimator_events(estimators, &result);
-  score_run(&result);
+  recorder.finish();
+  if (scenario.memory_expectation) result.memory_check = check_memory(*scenario.memory_expectation, result.memory);
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return result;

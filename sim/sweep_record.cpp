@@ -61,6 +61,10 @@ RunRecord make_run_record(const SweepRun& run, const RunResult& result, const st
   RunRecord r;
   r.run = run;
   r.status = result.robot_tipped ? "tipped" : "ok";
+  if (result.non_finite_records > 0) {  // scores of NaN estimates are no scores: an error, not a result
+    r.status = "error: " + std::to_string(result.non_finite_records) + " of " + std::to_string(result.records) +
+               " records had a NaN or infinite estimate";
+  }
   r.trajectory_hash = result.trajectory_hash;
   r.sim_time_s = result.sim_time_s;
   r.wall_time_s = result.wall_time_s;

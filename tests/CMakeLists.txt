@@ -57,7 +57,14 @@ add_dependencies(sweep_command_test driftlab)
 add_test(NAME SlurmSweepOnALocalCluster
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:driftlab> ${PROJECT_SOURCE_DIR})
 set_tests_properties(SlurmSweepOnALocalCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+driftlab_test(run_folder_test run_folder_test.cpp)
+add_dependencies(run_folder_test driftlab)
+driftlab_test(survival_test survival_test.cpp)
+add_dependencies(survival_test driftlab)
 driftlab_test(log_replay_test log_replay_test.cpp)
 add_dependencies(log_replay_test driftlab)
 driftlab_test(odometry_calibration_log_test odometry_calibration_log_test.cpp)
 add_dependencies(odometry_calibration_log_test driftlab)
+
+# The loaders' fuzz targets, and their kept corpora run as regression tests.
+add_subdirectory(fuzz)

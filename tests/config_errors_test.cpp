@@ -60,6 +60,15 @@ std::string pioneer_urdf_replacing(const std::string& from, const std::string& t
   return text;
 }
 
+// The shipped Pioneer with the text from `from` up to the end of `through` cut out.
+std::string pioneer_urdf_cutting(const std::string& from, const std::string& through) {
+  std::string text = driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf"));
+  const auto begin = text.find(from);
+  const auto end = text.find(through, begin) + through.size();
+  text.erase(begin, end - begin);
+  return text;
+}
+
 std::vector<BadInput> bad_inputs() {
   return {
       {"yaml_syntax", "scenario.yaml", "name: probe\nduration_s: [1, 2\n", ":3:1:", "YAML syntax error"},
@@ -158,6 +167,27 @@ std::vector<BadInput> bad_inputs() {
       {"urdf_zero_length_axle", "robot.urdf",
        pioneer_urdf_replacing("<origin xyz=\"0 -0.167 0.0975\" rpy=\"0 0 0\"/>", "<origin xyz=\"0 0.167 0.0975\" rpy=\"0 0 0\"/>"),
        ":", "the left wheel must lie left (+y) of the right wheel, with an axle longer than 1 mm"},
+      {"repeat_from_past_the_end", "scenario.yaml", scenario_text("repeat_commands: {from: 3}\n"), ":9:25:",
+       "repeat_commands.from must name one of the 1 commands (0-based), got 3"},
+      {"repeat_an_at_entry", "scenario.yaml", scenario_text("repeat_commands: {from: 0}\n"), ":6:5:",
+       "commands[0] repeats (repeat_commands.from is 0), so it must be `after: previous`"},
+      {"memory_bound_longer_than_the_run", "scenario.yaml",
+       scenario_text("expect_memory: {every_s: 1, after_s: 10, max_growth: 0.05}\n"), ":9:",
+       "expect_memory.after_s needs a run longer than after_s + every_s"},
+      {"memory_bound_negative", "scenario.yaml", scenario_text("expect_memory: {after_s: 1, every_s: 1, max_growth: -0.1}\n"),
+       ":9:", "expect_memory.max_growth must be >= 0, got -0.1"},
+      {"urdf_without_wheels", "robot.urdf",
+       pioneer_urdf_cutting("<link name=\"left_wheel\">", "<child link=\"right_wheel\"/>\n    <origin xyz=\"0 -0.167 0.0975\" rpy=\"0 0 0\"/>\n    <axis xyz=\"0 1 0\"/>\n  </joint>"),
+       ":", "driftlab.drive names joint 'left_wheel_joint', which the robot does not have"},
+      {"urdf_link_its_own_parent", "robot.urdf",
+       pioneer_urdf_replacing("<child link=\"sonar_7\"/>", "<child link=\"base_link\"/>"), ":",
+       "joint 'sonar_7_joint': link 'base_link' cannot be its own parent"},
+      {"urdf_joint_loop", "robot.urdf",
+       pioneer_urdf_replacing("  <link name=\"sonar_0\"/>",
+                              "  <link name=\"sonar_0\"/>\n  <link name=\"ring_a\"/>\n  <link name=\"ring_b\"/>\n"
+                              "  <joint name=\"ring_ab\" type=\"fixed\"><parent link=\"ring_a\"/><child link=\"ring_b\"/></joint>\n"
+                              "  <joint name=\"ring_ba\" type=\"fixed\"><parent link=\"ring_b\"/><child link=\"ring_a\"/></joint>"),
+       ":", "the joints form a loop through it; they must make a tree"},
       {"urdf_sonar_outside_the_chassis", "robot.urdf",
        pioneer_urdf_replacing("<origin xyz=\"0.069 0.136 0.190\"", "<origin xyz=\"1.500 0.136 0.190\""), ":",
        "driftlab.sonar.link 'sonar_0' sits at (1.500, 0.136) m in base_link, outside the chassis"},
@@ -207,6 +237,17 @@ TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInputTest, ::testing::ValuesIn(bad_inputs()),
                          [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
+
+TEST(ConfigError, IsOneLineWhateverTheInputItQuotes) {
+  const ConfigError quoted({"a.yaml", 3, 7}, "got 'two\nlines\tand\x01junk'");
+  EXPECT_STREQ(quoted.what(), "a.yaml:3:7: got 'two\\nlines\\tand\\x01junk'");
+  const ConfigError long_quote({"a.yaml", 1, 1}, "got '" + std::string(5000, 'x') + "'");
+  const std::string message = long_quote.what();
+  EXPECT_EQ(message.find('\n'), std::string::npos);
+  EXPECT_LT(message.size(), 700u);
+  EXPECT_NE(message.find("[... 4406 characters ...]"), std::string::npos) << message;
+  EXPECT_EQ(message.rfind("a.yaml:1:1: got 'xxx", 0), 0u);
+}
 
 TEST(GoodInput, TheShippedScenariosWorldsAndRobotLoad) {
   EXPECT_NO_THROW(load_scenario(source_path("scenarios/quickstart.yaml")));

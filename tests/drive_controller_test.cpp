@@ -189,5 +189,44 @@ TEST(CommandScript, GotoTurnsDrivesAndFacesTheGoalOnTheEstimate) {
   EXPECT_NEAR(std::abs(end.theta_rad), M_PI, 0.005);
 }
 
+TEST(CommandScript, ARepeatingScriptGoesBackToItsRepeatEntryForEver) {
+  // move 0.5 m, then (turn 1 rad, move 0.5 m) over and over.
+  ScriptCommand first;
+  first.trigger = ScriptCommand::Trigger::kAtTime;
+  first.at_s = 0.5;
+  first.translation = TranslationCommand{TranslationCommand::Kind::kMove, 0.5};
+  ScriptCommand turn;
+  turn.trigger = ScriptCommand::Trigger::kAfterPrevious;
+  turn.rotation = RotationCommand{RotationCommand::Kind::kTurn, 1.0};
+  ScriptCommand move = first;
+  move.trigger = ScriptCommand::Trigger::kAfterPrevious;
+  CommandScript script({first, turn, move}, 1);
+  KinematicRobot robot;
+  robot.run(60.0, &script);
+  EXPECT_FALSE(script.finished());
+  ASSERT_GE(script.repeats(), 3u);
+  // The R-th repeat starts once pass R's move is issued: by then the first
+  // move and R − 1 passes have finished (0.5 m each), and R turns of 1 rad;
+  // at most one more move and one more turn are under way.
+  const double repeats = static_cast<double>(script.repeats());
+  EXPECT_GE(robot.distance_m(), 0.5 * repeats - 0.01);
+  EXPECT_LE(robot.distance_m(), 0.5 * (repeats + 1) + 0.01);
+  EXPECT_GE(robot.turn_rad(), repeats - 0.01);
+  EXPECT_LE(robot.turn_rad(), repeats + 1 + 0.01);
+
+  EXPECT_THROW(CommandScript({first, turn}, 0), std::invalid_argument);  // an `at` entry cannot repeat
+  EXPECT_THROW(CommandScript({first, turn}, 2), std::invalid_argument);
+}
+
+TEST(CommandScript, ALoopOfCommandsThatTakeNoTimeDoesNotSpin) {
+  ScriptCommand stop;
+  stop.trigger = ScriptCommand::Trigger::kAfterPrevious;
+  stop.translation = TranslationCommand{TranslationCommand::Kind::kSpeed, 0.0};
+  CommandScript script({stop}, 0);
+  KinematicRobot robot;
+  robot.run(1.0, &script);  // returns: at most one pass a control period
+  EXPECT_LE(script.repeats(), 101u);
+}
+
 }  // namespace
 }  // namespace driftlab

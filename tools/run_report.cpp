@@ -70,7 +70,17 @@ int report_run(const RunResult& result, const std::vector<ExpectationOutcome>& o
     std::printf("FAILED the robot tipped over at t = %.2f s; the run stopped there\n", result.sim_time_s);
     ++failed;
   }
-  std::printf("thresholds: %zu of %zu held\n", outcomes.size() - (failed - (result.robot_tipped ? 1 : 0)),
+  const int thresholds_failed = failed - (result.robot_tipped ? 1 : 0);
+  if (result.non_finite_records > 0) {
+    std::printf("FAILED %zu of %zu records had an estimate that was NaN or infinite\n", result.non_finite_records,
+                result.records);
+    ++failed;
+  }
+  if (result.memory_check) {
+    std::printf("%s %s\n", result.memory_check->passed ? "held" : "FAILED", result.memory_check->describe().c_str());
+    if (!result.memory_check->passed) ++failed;
+  }
+  std::printf("thresholds: %zu of %zu held\n", outcomes.size() - static_cast<std::size_t>(thresholds_failed),
               outcomes.size());
   for (const auto& snapshot : result.snapshots) {
     std::printf("snapshot: %s/%s (rendered in %.0f ms)\n", out_dir.c_str(), snapshot.file_name.c_str(), snapshot.render_ms);
