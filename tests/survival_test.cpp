@@ -3,6 +3,7 @@
 // possible pose, and the run still ends with finite estimates; and the soak
 // scenario's short version holds its memory bound with nothing going NaN.
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 
@@ -77,6 +78,11 @@ TEST(Survival, ARobotOutsideItsMapRunsToTheEndWithFiniteEstimates) {
 }
 
 TEST(Survival, TheSoakScenariosShortVersionHoldsItsMemoryBound) {
+  // Under AddressSanitizer (the sanitized suite) freed blocks are held in a
+  // quarantine of up to 256 MB to catch use after free, which resident memory
+  // would measure instead of the program; without it the bound still means
+  // something there. A build without ASan ignores the variable.
+  ::setenv("ASAN_OPTIONS", "quarantine_size_mb=0", 1);
   TempDir dir;
   const CommandResult run = run_driftlab("run " + source_path("scenarios/soak.yaml") +
                                          " --set duration_s=1200 --set expect_memory.every_s=60"
