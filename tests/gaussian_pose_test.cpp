@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/random_stream.h"
+#include "tests/covariance_soak.h"
 
 namespace driftlab {
 namespace {
@@ -130,30 +131,13 @@ TEST(GaussianPose, TenMillionUpdatesKeepTheCovarianceSymmetricAndPositiveSemiDef
   model.k_range_m2_per_m = 1e-6;
   model.k_turn_rad2_per_rad = 6e-6;
   model.k_drift_rad2_per_m = 3.5e-5;
-  RandomStream random(9, "covariance_soak");
   GaussianPose pose{{0.0, 0.0, 0.0}, Eigen::Matrix3d::Zero()};
-  const OdometryIncrement kinds[] = {{0.004, 0.0, 0.0}, {-0.004, 0.0, 0.0}, {0.0, 0.01, 0.0},
-                                     {0.0, -0.01, 0.0}, {0.0, 0.0, 0.0},    {0.003, 0.002, 0.0}};
-  double worst_ratio = 1.0;
-  long checks = 0;
-  for (long step = 0; step < 10'000'000;) {
-    const OdometryIncrement& kind = kinds[static_cast<int>(random.uniform01() * 6.0)];
-    const long run = 1 + static_cast<long>(random.uniform01() * 200.0);
-    for (long k = 0; k < run && step < 10'000'000; ++k, ++step) {
-      pose = propagate(pose, kind, model);
-      if (step % 1000 != 999) continue;
-      const Eigen::Matrix3d& C = pose.covariance;
-      ASSERT_TRUE(C.allFinite()) << step;
-      ASSERT_EQ(C, C.transpose()) << step;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(C);
-      const double smallest = eigen.eigenvalues()(0), largest = eigen.eigenvalues()(2);
-      worst_ratio = std::min(worst_ratio, smallest / largest);
-      ASSERT_GE(smallest, -1e-12 * largest) << "step " << step << "\n" << C;
-      ++checks;
-    }
-  }
-  EXPECT_EQ(checks, 10000);
-  std::printf("[ figure ] 10M updates: smallest eigenvalue over largest, worst %.3g\n", worst_ratio);
+  const testing::CovarianceSoakResult soak = testing::soak_covariance(
+      10'000'000, RandomStream(9, "covariance_soak"),
+      [&](const OdometryIncrement& step, long) { pose = propagate(pose, step, model); },
+      [&] { return pose.covariance; });
+  EXPECT_EQ(soak.checks, 10000);
+  std::printf("[ figure ] 10M updates: smallest eigenvalue over largest, worst %.3g\n", soak.worst_ratio);
 }
 
 }  // namespace

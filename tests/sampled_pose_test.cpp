@@ -8,11 +8,11 @@
 #include <iostream>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
 
 #include "estimators/gaussian_pose.h"
 #include "estimators/random_stream.h"
+#include "tests/covariance_soak.h"
 
 namespace driftlab {
 namespace {
@@ -155,31 +155,12 @@ TEST(SampledPoseEstimator, AMillionUpdatesKeepTheCovarianceSymmetricAndPositiveS
   settings.count = 200;
   SampledPoseEstimator estimator("samples", DiffDriveGeometry{}, model, OdometryCorrection{}, {0.0, 0.0, 0.0}, settings,
                                  RandomStream(9, "sampled_covariance_soak"));
-  RandomStream random(9, "sampled_covariance_kinds");
-  const OdometryIncrement kinds[] = {{0.004, 0.0, 0.0}, {-0.004, 0.0, 0.0}, {0.0, 0.01, 0.0},
-                                     {0.0, -0.01, 0.0}, {0.0, 0.0, 0.0},    {0.003, 0.002, 0.0}};
-  constexpr long kUpdates = 1'000'000;
-  double worst_ratio = 1.0;
-  long checks = 0;
-  for (long step = 0; step < kUpdates;) {
-    const OdometryIncrement& kind = kinds[static_cast<int>(random.uniform01() * 6.0)];
-    const long run = 1 + static_cast<long>(random.uniform01() * 200.0);
-    for (long k = 0; k < run && step < kUpdates; ++k, ++step) {
-      estimator.on_odometry(0.01 * static_cast<double>(step), kind);
-      if (step % 1000 != 999) continue;
-      const Eigen::Matrix3d C = *estimator.covariance_map();
-      ASSERT_TRUE(C.allFinite()) << step;
-      ASSERT_EQ(C, C.transpose()) << step;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(C);
-      const double smallest = eigen.eigenvalues()(0), largest = eigen.eigenvalues()(2);
-      ASSERT_GT(largest, 0.0) << step;
-      worst_ratio = std::min(worst_ratio, smallest / largest);
-      ASSERT_GE(smallest, -1e-12 * largest) << "step " << step << "\n" << C;
-      ++checks;
-    }
-  }
-  EXPECT_EQ(checks, 1000);
-  std::printf("[ figure ] 1M sampled updates: smallest eigenvalue over largest, worst %.3g\n", worst_ratio);
+  const testing::CovarianceSoakResult soak = testing::soak_covariance(
+      1'000'000, RandomStream(9, "sampled_covariance_kinds"),
+      [&](const OdometryIncrement& step, long n) { estimator.on_odometry(0.01 * static_cast<double>(n), step); },
+      [&] { return *estimator.covariance_map(); });
+  EXPECT_EQ(soak.checks, 1000);
+  std::printf("[ figure ] 1M sampled updates: smallest eigenvalue over largest, worst %.3g\n", soak.worst_ratio);
 }
 
 }  // namespace
