@@ -70,11 +70,9 @@ fuzz() {
   for target in "$@"; do
     mkdir -p "build-fuzz/corpus/$target" "build-fuzz/crashes/$target"
     cp -n "tests/fuzz/corpus/$target"/* "build-fuzz/corpus/$target/"
-    local dict=()
-    [ -f "tests/fuzz/$target.dict" ] && dict=(-dict="tests/fuzz/$target.dict")
     LSAN_OPTIONS="suppressions=$here/tests/lsan.supp" \
       "build-fuzz/tests/fuzz/$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-      -artifact_prefix="build-fuzz/crashes/$target/" ${dict[@]+"${dict[@]}"} "build-fuzz/corpus/$target" \
+      -artifact_prefix="build-fuzz/crashes/$target/" "build-fuzz/corpus/$target" \
       >"build-fuzz/$target.log" 2>&1 &
     running=$((running + 1))
     if [ "$running" -ge "$(nproc)" ]; then wait -n || failed=1; running=$((running - 1)); fi

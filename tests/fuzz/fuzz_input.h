@@ -7,7 +7,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <string>
+
+#include "sim/config_error.h"
 
 namespace driftlab::fuzz {
 
@@ -18,20 +21,13 @@ const std::string& scratch_folder();
 // Writes the input to scratch_folder()/relative_path and returns that path.
 std::string write_input(const std::string& relative_path, const std::uint8_t* data, std::size_t size);
 
-// Runs `load`; returns normally when it succeeds or throws a well-formed
-// ConfigError naming `path`, aborts with a message otherwise.
-template <typename Load>
-void expect_accept_or_config_error(const std::string& path, Load&& load);
-
 void check_config_error(const std::string& path, const std::exception& error);  // aborts unless well-formed
 [[noreturn]] void abort_on_unexpected(const std::string& path, const char* what);
 
-}  // namespace driftlab::fuzz
-
-#include "sim/config_error.h"
-
+// Runs `load`; returns normally when it succeeds or throws a well-formed
+// ConfigError naming `path`, aborts with a message otherwise.
 template <typename Load>
-void driftlab::fuzz::expect_accept_or_config_error(const std::string& path, Load&& load) {
+void expect_accept_or_config_error(const std::string& path, Load&& load) {
   try {
     load();
   } catch (const ConfigError& e) {
@@ -42,3 +38,5 @@ void driftlab::fuzz::expect_accept_or_config_error(const std::string& path, Load
     abort_on_unexpected(path, "an exception not derived from std::exception");
   }
 }
+
+}  // namespace driftlab::fuzz
