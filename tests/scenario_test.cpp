@@ -1,14 +1,17 @@
 // End-to-end: scenarios run headless, score themselves, write run folders,
 // stay deterministic, and the command line's exit codes tell CI what happened.
+#include <cinttypes>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <string>
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
 
 #include "sim/expectations.h"
+#include "sim/log_replay.h"
 #include "sim/run_folder.h"
 #include "sim/scenario.h"
 #include "sim/scenario_runner.h"
@@ -29,11 +32,34 @@ std::size_t count_lines(const std::string& text) {
   return lines;
 }
 
+// Every shipped scenario's trajectory hash at seed 1, and the hash of the
+// replay of its recorded log (the same, bit for bit), as they were before the
+// sim/ layers were cut: any change to what a run computes shows here first.
+const std::map<std::string, std::string>& shipped_hashes() {
+  static const std::map<std::string, std::string> kHashes = {
+      {"quickstart", "b446af125f6ea97a"},    {"corridor_slip", "0643f9b8ec01989a"},
+      {"square_tile", "d35f5f8c32e5fbe8"},   {"square_carpet", "d685f4f29da3b0f4"},
+      {"corridor_long", "7b0b08d3bb423740"}, {"office_goto", "2fe8a898b7fc2413"},
+      {"corridor_tracking", "b6cbbf8afdaff2f9"}, {"office_global", "c9264756b0568ed9"},
+      {"kidnapped", "21a257c1062be24d"},     {"umbmark", "10466a6e10fdc94e"},
+      {"fit_drive", "67de1eb4a7dff2de"},
+  };
+  return kHashes;
+}
+
+std::string hex(std::uint64_t hash) {
+  char text[17];
+  std::snprintf(text, sizeof text, "%016" PRIx64, hash);
+  return text;
+}
+
 class ShippedScenario : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(ShippedScenario, PassesItsThresholds) {
-  const Scenario scenario = load_scenario(source_path("scenarios/" + GetParam() + ".yaml"));
-  const RunResult result = run_scenario(scenario);
+TEST_P(ShippedScenario, PassesItsThresholdsAndReplaysToItsRecordedHash) {
+  const Scenario scenario = load_scenario(source_path("scenarios/" + GetParam() + ".yaml"), 1);
+  RunOptions options;
+  options.keep_encoder_readings = true;
+  const RunResult result = run_scenario(scenario, options);
   ASSERT_FALSE(result.robot_tipped);
   ASSERT_FALSE(scenario.expectations.empty());
   for (const auto& outcome : check_expectations(scenario.expectations, result)) {
@@ -45,6 +71,13 @@ TEST_P(ShippedScenario, PassesItsThresholds) {
               << estimate.metrics.truth_path_length_m << " m, NEES " << estimate.metrics.nees_mean << "\n";
   }
   EXPECT_NEAR(result.sim_time_s, scenario.duration_s, 1e-9);
+  EXPECT_EQ(hex(result.trajectory_hash), shipped_hashes().at(GetParam()));
+
+  // Its recorded log, replayed: the same estimates, so the same hash.
+  TempDir dir;
+  for (const auto& [name, text] : record_run_log(scenario, result, {}, dir.path())) dir.write(name, text);
+  const RunResult replayed = replay_log(load_replay_config(dir.path("replay.yaml")));
+  EXPECT_EQ(hex(replayed.trajectory_hash), shipped_hashes().at(GetParam()));
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
