@@ -17,6 +17,7 @@ add_library(driftlab_estimators STATIC
   trajectory.cpp
   diff_drive_geometry.cpp
   wheel_odometry.cpp
+  odometry_driven_estimator.cpp
   dead_reckoning.cpp
   odometry_error_model.cpp
   statistics.cpp

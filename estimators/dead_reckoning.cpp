@@ -27,22 +27,11 @@ Pose2 integrate_increment(const Pose2& X_map_base, double delta_s_m, double delt
 
 DeadReckoning::DeadReckoning(std::string name, DiffDriveGeometry geometry, Pose2 X_map_base_start,
                              OdometryIntegration integration, OdometryCorrection correction)
-    : name_(std::move(name)),
-      geometry_(geometry),
+    : OdometryDrivenEstimator(std::move(name), geometry, correction),
       integration_(integration),
-      correction_(correction),
       X_map_base_(X_map_base_start) {}
 
-void DeadReckoning::on_encoder(const EncoderReading& reading) {
-  if (previous_) advance(wheel_increment(geometry_, *previous_, reading, correction_));  // Eq 1.1
-  previous_ = reading;
-}
-
-void DeadReckoning::on_odometry(double /*t_s*/, const OdometryIncrement& raw) {
-  advance(corrected_increment(raw, correction_));
-}
-
-void DeadReckoning::advance(const OdometryIncrement& step) {
+void DeadReckoning::on_increment(const OdometryIncrement& step) {
   X_map_base_ = integrate_increment(X_map_base_, step.delta_s_m, step.delta_theta_rad, integration_);
   travelled_m_ += std::abs(step.delta_s_m);
   turned_rad_ += std::abs(step.delta_theta_rad);

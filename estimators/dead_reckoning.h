@@ -9,7 +9,7 @@
 #include "estimators/diff_drive_geometry.h"
 #include "estimators/encoder_reading.h"
 #include "estimators/pose2.h"
-#include "estimators/pose_estimator.h"
+#include "estimators/odometry_driven_estimator.h"
 #include "estimators/wheel_odometry.h"
 
 namespace driftlab {
@@ -29,16 +29,12 @@ enum class OdometryIntegration {
 Pose2 integrate_increment(const Pose2& X_map_base, double delta_s_m, double delta_theta_rad,
                           OdometryIntegration integration);
 
-class DeadReckoning final : public PoseEstimator {
+class DeadReckoning final : public OdometryDrivenEstimator {
  public:
   DeadReckoning(std::string name, DiffDriveGeometry geometry, Pose2 X_map_base_start,
                 OdometryIntegration integration = OdometryIntegration::kStraightThenTurn,
                 OdometryCorrection correction = {});
 
-  const std::string& name() const override { return name_; }
-  // The first reading only sets the tick reference; later ones move the pose.
-  void on_encoder(const EncoderReading& reading) override;
-  void on_odometry(double t_s, const OdometryIncrement& raw) override;
   Pose2 pose_map_base() const override { return X_map_base_; }
 
   // Distance travelled (Σ|Δs|) and amount turned (Σ|Δθ|) so far, by the encoders.
@@ -46,14 +42,10 @@ class DeadReckoning final : public PoseEstimator {
   double turned_rad() const { return turned_rad_; }
 
  private:
-  void advance(const OdometryIncrement& step);
+  void on_increment(const OdometryIncrement& step) override;
 
-  std::string name_;
-  DiffDriveGeometry geometry_;
   OdometryIntegration integration_;
-  OdometryCorrection correction_;
   Pose2 X_map_base_;
-  std::optional<EncoderReading> previous_;
   double travelled_m_ = 0.0;
   double turned_rad_ = 0.0;
 };

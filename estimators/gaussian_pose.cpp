@@ -78,15 +78,8 @@ ErrorEllipse error_ellipse(const Eigen::Matrix2d& covariance_xy, double confiden
 
 GaussianPoseEstimator::GaussianPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                                              OdometryCorrection correction, GaussianPose start)
-    : name_(std::move(name)), geometry_(geometry), model_(model), correction_(correction), pose_(start) {}
+    : OdometryDrivenEstimator(std::move(name), geometry, correction), model_(model), pose_(start) {}
 
-void GaussianPoseEstimator::on_encoder(const EncoderReading& reading) {
-  if (previous_) pose_ = propagate(pose_, wheel_increment(geometry_, *previous_, reading, correction_), model_);
-  previous_ = reading;
-}
-
-void GaussianPoseEstimator::on_odometry(double /*t_s*/, const OdometryIncrement& raw) {
-  pose_ = propagate(pose_, corrected_increment(raw, correction_), model_);
-}
+void GaussianPoseEstimator::on_increment(const OdometryIncrement& step) { pose_ = propagate(pose_, step, model_); }
 
 }  // namespace driftlab

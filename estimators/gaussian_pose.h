@@ -9,7 +9,7 @@
 #include "estimators/diff_drive_geometry.h"
 #include "estimators/odometry_error_model.h"
 #include "estimators/pose2.h"
-#include "estimators/pose_estimator.h"
+#include "estimators/odometry_driven_estimator.h"
 #include "estimators/wheel_odometry.h"
 
 namespace driftlab {
@@ -45,24 +45,19 @@ struct ErrorEllipse {
 ErrorEllipse error_ellipse(const Eigen::Matrix2d& covariance_xy, double confidence);
 
 // The Gaussian pose as an estimator: Eq 4.19 for every encoder increment.
-class GaussianPoseEstimator final : public PoseEstimator {
+class GaussianPoseEstimator final : public OdometryDrivenEstimator {
  public:
   GaussianPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                         OdometryCorrection correction, GaussianPose start);
-  const std::string& name() const override { return name_; }
-  void on_encoder(const EncoderReading& reading) override;
-  void on_odometry(double t_s, const OdometryIncrement& raw) override;
   Pose2 pose_map_base() const override { return pose_.mean; }
   std::optional<Eigen::Matrix3d> covariance_map() const override { return pose_.covariance; }
   const GaussianPose& gaussian() const { return pose_; }
 
  private:
-  std::string name_;
-  DiffDriveGeometry geometry_;
+  void on_increment(const OdometryIncrement& step) override;
+
   OdometryErrorModel model_;
-  OdometryCorrection correction_;
   GaussianPose pose_;
-  std::optional<EncoderReading> previous_;
 };
 
 }  // namespace driftlab

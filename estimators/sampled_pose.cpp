@@ -29,25 +29,14 @@ void sample_motion(SampleSet& samples, const SampledMotion& motion, const Odomet
 SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                                            OdometryCorrection correction, const Pose2& start,
                                            const SampledPoseSettings& settings, RandomStream random)
-    : name_(std::move(name)),
-      geometry_(geometry),
+    : OdometryDrivenEstimator(std::move(name), geometry, correction),
       model_(model),
-      correction_(correction),
       settings_(settings),
       random_(std::move(random)),
       samples_(std::vector<Pose2>(settings.count, start)),
       mean_(start) {}
 
-void SampledPoseEstimator::on_encoder(const EncoderReading& reading) {
-  if (previous_) advance(wheel_increment(geometry_, *previous_, reading, correction_));
-  previous_ = reading;
-}
-
-void SampledPoseEstimator::on_odometry(double /*t_s*/, const OdometryIncrement& raw) {
-  advance(corrected_increment(raw, correction_));
-}
-
-void SampledPoseEstimator::advance(const OdometryIncrement& step) {
+void SampledPoseEstimator::on_increment(const OdometryIncrement& step) {
   odometry_now_ = integrate_increment(odometry_now_, step.delta_s_m, step.delta_theta_rad, OdometryIntegration::kArc);
   travelled_since_move_m_ += std::abs(step.delta_s_m);
   turned_since_move_rad_ += std::abs(step.delta_theta_rad);

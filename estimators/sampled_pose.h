@@ -13,7 +13,7 @@
 
 #include "estimators/diff_drive_geometry.h"
 #include "estimators/odometry_error_model.h"
-#include "estimators/pose_estimator.h"
+#include "estimators/odometry_driven_estimator.h"
 #include "estimators/random_stream.h"
 #include "estimators/sample_set.h"
 #include "estimators/wheel_odometry.h"
@@ -39,14 +39,11 @@ struct SampledPoseSettings {
   double update_angle_rad = 0.05;
 };
 
-class SampledPoseEstimator : public PoseEstimator {
+class SampledPoseEstimator : public OdometryDrivenEstimator {
  public:
   SampledPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                        OdometryCorrection correction, const Pose2& start, const SampledPoseSettings& settings,
                        RandomStream random);
-  const std::string& name() const override { return name_; }
-  void on_encoder(const EncoderReading& reading) override;
-  void on_odometry(double t_s, const OdometryIncrement& raw) override;
   Pose2 pose_map_base() const override;
   std::optional<Eigen::Matrix3d> covariance_map() const override;
   const SampleSet* sample_set() const override { return &samples_; }
@@ -64,11 +61,8 @@ class SampledPoseEstimator : public PoseEstimator {
   Pose2 pending_motion() const { return odometry_at_move_.between(odometry_now_); }
 
  private:
-  void advance(const OdometryIncrement& step);
-  std::string name_;
-  DiffDriveGeometry geometry_;
+  void on_increment(const OdometryIncrement& step) override;
   OdometryErrorModel model_;
-  OdometryCorrection correction_;
   SampledPoseSettings settings_;
   RandomStream random_;
   SampleSet samples_;
@@ -78,7 +72,6 @@ class SampledPoseEstimator : public PoseEstimator {
   mutable bool estimate_stale_ = false;
   mutable Pose2 mean_;
   mutable Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
-  std::optional<EncoderReading> previous_;
   // Odometry since the last move of the set, in the odometry's own frame.
   Pose2 odometry_at_move_;
   Pose2 odometry_now_;
