@@ -1,58 +1,56 @@
+# sim/ is cut along the data flow, one folder and one library per layer, each
+# linking only the layers below it (tests/layer_dependencies.py checks the
+# includes and the links):
+#   config   YAML reading with positions, --set overrides, typed errors, JSON text
+#   model    world and robot descriptions, their sensors, the 2-D map (no Bullet)
+#   session  the estimation session: setup, estimators, records, scores, hashes, run folder
+#   logs     log readers, replay and fit: recorded logs feeding the session
+#   physics  the Bullet world, robot body, motors, encoders, sonar ring, controller, script
+#   render   off-screen snapshots (OSMesa, PNG, FreeType)
+#   run      a simulated run: the scenario, physics feeding the session
+#   sweep    many runs on worker processes, their folders, aggregates and gates
+# session and logs link neither Bullet nor OSMesa: a replay runs without them.
 find_package(PkgConfig REQUIRED)
-# CMake's FindBullet only finds the single-precision build and Bullet's own
-# config file is broken on Debian 12; bullet-float64 gives the double build
-# together with -DBT_USE_DOUBLE_PRECISION.
-pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
-pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
-find_package(yaml-cpp REQUIRED)
-find_package(urdfdom REQUIRED)
 
-add_library(driftlab_sim STATIC
-  config_error.cpp
-  yaml_reader.cpp
-  world_description.cpp
-  world_artifacts.cpp
-  world_map.cpp
-  robot_description.cpp
-  physics_world.cpp
-  robot_body.cpp
-  wheel_encoders.cpp
-  model_odometry_encoders.cpp
-  drive_controller.cpp
-  command_script.cpp
-  scenario_overrides.cpp
-  scenario.cpp
-  expectations.cpp
-  run_recorder.cpp
-  resident_memory.cpp
-  scenario_runner.cpp
-  run_snapshot.cpp
-  log_text.cpp
-  odometry_log.cpp
-  truth_log.cpp
-  sonar_log.cpp
-  log_replay.cpp
-  odometry_fit.cpp
-  umbmark_runner.cpp
-  json_text.cpp
-  run_folder.cpp
-  sweep_plan.cpp
-  sweep_record.cpp
-  sweep_aggregate.cpp
-  sweep_expectations.cpp
-  sweep_executor.cpp
-  sweep_folder.cpp
-  sweep_compare.cpp
-  odometry_calibration.cpp
-  sonar_ring.cpp
-  png_writer.cpp
-  text_rasterizer.cpp
-  snapshot_renderer.cpp
-)
-target_include_directories(driftlab_sim PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(driftlab_sim
-  PUBLIC driftlab_estimators PkgConfig::BULLET
-  PRIVATE yaml-cpp urdfdom::urdfdom_model PkgConfig::TINYXML PkgConfig::OSMESA PkgConfig::FREETYPE PkgConfig::PNG)
+add_subdirectory(config)
+add_subdirectory(model)
+add_subdirectory(session)
+add_subdirectory(logs)
+add_subdirectory(physics)
+add_subdirectory(render)
+add_subdirectory(run)
+add_subdirectory(sweep)
+
+# Every layer, for the test binaries and the command line.
+add_library(driftlab_sim INTERFACE)
+target_link_libraries(driftlab_sim INTERFACE driftlab_sweep driftlab_run driftlab_render driftlab_logs)
+
+# What each layer links, all the way down, for the dependency test.
+function(driftlab_link_closure target out)
+  set(seen "")
+  set(queue ${target})
+  while(queue)
+    list(POP_FRONT queue item)
+    if(item IN_LIST seen)
+      continue()
+    endif()
+    list(APPEND seen ${item})
+    if(TARGET ${item})
+      get_target_property(links ${item} LINK_LIBRARIES)
+      get_target_property(interface ${item} INTERFACE_LINK_LIBRARIES)
+      foreach(link ${links} ${interface})
+        if(link AND NOT link MATCHES "NOTFOUND$" AND NOT link MATCHES "^\\$<")
+          list(APPEND queue ${link})
+        endif()
+      endforeach()
+    endif()
+  endwhile()
+  list(REMOVE_ITEM seen ${target})
+  set(${out} "${seen}" PARENT_SCOPE)
+endfunction()
+set(closures "")
+foreach(layer config model session logs physics render run sweep)
+  driftlab_link_closure(driftlab_${layer} closure)
+  string(APPEND closures "driftlab_${layer}: ${closure}\n")
+endforeach()
+file(WRITE ${PROJECT_BINARY_DIR}/layer_links.txt "${closures}")

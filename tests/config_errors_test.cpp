@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/config_error.h"
-#include "sim/robot_description.h"
-#include "sim/scenario.h"
-#include "sim/world_description.h"
+#include "sim/config/config_error.h"
+#include "sim/model/robot_description.h"
+#include "sim/run/scenario.h"
+#include "sim/model/world_description.h"
 #include "test_support.h"
 
 namespace driftlab {

@@ -6,9 +6,9 @@
 #include <gtest/gtest.h>
 
 #include "estimators/statistics.h"
-#include "sim/odometry_calibration.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
+#include "sim/run/odometry_calibration.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
 #include "test_support.h"
 
 namespace driftlab {

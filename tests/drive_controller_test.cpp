@@ -1,13 +1,13 @@
 // The controller of §1.2.3 against a perfect kinematic robot: the wheels turn
 // exactly as commanded and the encoders count them, so every difference from
 // the setpoints is the controller's own.
-#include "sim/drive_controller.h"
+#include "sim/physics/drive_controller.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "sim/command_script.h"
+#include "sim/physics/command_script.h"
 
 namespace driftlab {
 namespace {

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
-#include "sim/sweep_record.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
+#include "sim/sweep/sweep_record.h"
 #include "test_support.h"
 
 namespace driftlab {

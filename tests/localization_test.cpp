@@ -15,7 +15,7 @@
 #include "estimators/random_stream.h"
 #include "estimators/sonar_cone_table.h"
 #include "estimators/sonar_likelihood_row.h"
-#include "sim/world_map.h"
+#include "sim/model/world_map.h"
 #include "test_support.h"
 
 namespace driftlab {

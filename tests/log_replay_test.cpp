@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/config_error.h"
-#include "sim/log_replay.h"
-#include "sim/odometry_log.h"
-#include "sim/truth_log.h"
+#include "sim/config/config_error.h"
+#include "sim/logs/log_replay.h"
+#include "sim/logs/odometry_log.h"
+#include "sim/logs/truth_log.h"
 #include "test_support.h"
 
 namespace driftlab {
@@ -172,7 +172,7 @@ RecordedMotion record_quickstart(const TempDir& dir) {
   const CommandResult run =
       run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=30 --record --out " + m.run_dir);
   EXPECT_EQ(run.exit_code, 0) << run.out;
-  const DiffDriveGeometry g = load_replay_config(m.run_dir + "/replay.yaml").scenario.odometry_geometry();
+  const DiffDriveGeometry g = load_replay_config(m.run_dir + "/replay.yaml").setup.odometry_geometry();
   const OdometryLog ticks = read_odometry_log(m.run_dir + "/log/encoders.csv", {OdometryLogFormat::kTicks, 1.0});
   for (std::size_t i = 0; i < ticks.ticks.size(); ++i) {
     m.steps.push_back({ticks.ticks[i].t_s, i == 0 ? OdometryIncrement{} : wheel_increment(g, ticks.ticks[i - 1], ticks.ticks[i])});

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/random_stream.h"
-#include "sim/world_map.h"
+#include "sim/model/world_map.h"
 #include "test_support.h"
 
 namespace driftlab {

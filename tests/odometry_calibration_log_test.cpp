@@ -9,11 +9,11 @@
 #include <gtest/gtest.h>
 
 #include "estimators/umbmark.h"
-#include "sim/log_replay.h"
-#include "sim/odometry_fit.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
-#include "sim/umbmark_runner.h"
+#include "sim/logs/log_replay.h"
+#include "sim/logs/odometry_fit.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
+#include "sim/run/umbmark_runner.h"
 #include "test_support.h"
 
 namespace driftlab {

@@ -5,10 +5,10 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/physics_world.h"
-#include "sim/robot_body.h"
-#include "sim/robot_description.h"
-#include "sim/world_description.h"
+#include "sim/physics/physics_world.h"
+#include "sim/physics/robot_body.h"
+#include "sim/model/robot_description.h"
+#include "sim/model/world_description.h"
 #include "test_support.h"
 
 namespace driftlab {

@@ -1,4 +1,4 @@
-#include "sim/robot_description.h"
+#include "sim/model/robot_description.h"
 
 #include <cmath>
 

@@ -8,11 +8,12 @@
 #include <filesystem>
 #include <limits>
 
-#include "sim/expectations.h"
-#include "sim/run_folder.h"
-#include "sim/run_recorder.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
+#include "sim/session/expectations.h"
+#include "sim/session/run_folder.h"
+#include "sim/session/estimation_session.h"
+#include "sim/run/resident_memory.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
 #include "tests/test_support.h"
 
 namespace driftlab {
@@ -145,16 +146,15 @@ class FailingEstimator : public PoseEstimator {
   mutable int calls_ = 0;
 };
 
-TEST(RunRecorder, CountsRecordsWithANonFiniteEstimateAndFailsTheRun) {
+TEST(EstimationSession, CountsRecordsWithANonFiniteEstimateAndFailsTheRun) {
   std::vector<std::unique_ptr<PoseEstimator>> estimators;
   estimators.push_back(std::make_unique<FailingEstimator>());
-  RunResult result;
-  result.estimates.resize(1);
-  result.estimates[0].name = "failing";
-  RunRecorder recorder(&result, estimators, true);
+  const EstimationSetup setup;
+  EstimationSession session(setup, std::move(estimators), true);
   const Pose2 truth{};
-  for (int i = 0; i < 5; ++i) recorder.record(0.1 * i, &truth);
-  recorder.finish();
+  for (int i = 0; i < 5; ++i) session.record(0.1 * i, &truth);
+  RunResult result = session.finish();
+  EXPECT_EQ(result.estimates[0].name, "failing");
   EXPECT_EQ(result.records, 5u);
   EXPECT_EQ(result.non_finite_records, 3u);
   EXPECT_FALSE(run_passed(result, {}));

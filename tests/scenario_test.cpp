@@ -10,11 +10,12 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/expectations.h"
-#include "sim/log_replay.h"
-#include "sim/run_folder.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
+#include "sim/session/expectations.h"
+#include "sim/logs/log_replay.h"
+#include "sim/run/run_log.h"
+#include "sim/session/run_folder.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
 #include "test_support.h"
 
 namespace driftlab {

@@ -1,13 +1,13 @@
 // Pixels of a tiny known scene: walls where the map says, the robot where
 // its pose projects, a covariance ellipse of the right extent.
-#include "sim/snapshot_renderer.h"
+#include "sim/render/snapshot_renderer.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
 #include "estimators/gaussian_pose.h"
-#include "sim/png_writer.h"
+#include "sim/render/png_writer.h"
 
 namespace driftlab {
 namespace {

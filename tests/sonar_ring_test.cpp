@@ -1,5 +1,5 @@
 // The simulated sonar against the map and against the sonar model.
-#include "sim/sonar_ring.h"
+#include "sim/physics/sonar_ring.h"
 
 #include <cmath>
 #include <iostream>
@@ -9,8 +9,8 @@
 #include <gtest/gtest.h>
 
 #include "estimators/statistics.h"
-#include "sim/robot_body.h"
-#include "sim/world_map.h"
+#include "sim/physics/robot_body.h"
+#include "sim/model/world_map.h"
 #include "test_support.h"
 
 namespace driftlab {

@@ -9,8 +9,8 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
 #include "test_support.h"
 
 namespace driftlab {

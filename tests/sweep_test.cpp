@@ -7,13 +7,13 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/config_error.h"
-#include "sim/scenario.h"
-#include "sim/sweep_aggregate.h"
-#include "sim/sweep_executor.h"
-#include "sim/sweep_expectations.h"
-#include "sim/sweep_plan.h"
-#include "sim/sweep_record.h"
+#include "sim/config/config_error.h"
+#include "sim/run/scenario.h"
+#include "sim/sweep/sweep_aggregate.h"
+#include "sim/sweep/sweep_executor.h"
+#include "sim/sweep/sweep_expectations.h"
+#include "sim/sweep/sweep_plan.h"
+#include "sim/sweep/sweep_record.h"
 #include "test_support.h"
 
 namespace driftlab {

@@ -16,7 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/map2d.h"
-#include "sim/config_error.h"
+#include "sim/config/config_error.h"
 
 namespace driftlab::testing {
 

@@ -1,4 +1,4 @@
-#include "sim/wheel_encoders.h"
+#include "sim/physics/wheel_encoders.h"
 
 #include <cmath>
 #include <iostream>

@@ -1,13 +1,13 @@
 // Artifacts make walls with the right openings, and the Bullet world and the
 // estimators' map are the same walls.
-#include "sim/world_artifacts.h"
+#include "sim/model/world_artifacts.h"
 
 #include <cmath>
 
 #include <gtest/gtest.h>
 
-#include "sim/physics_world.h"
-#include "sim/world_map.h"
+#include "sim/physics/physics_world.h"
+#include "sim/model/world_map.h"
 #include "test_support.h"
 
 namespace driftlab {

@@ -13,13 +13,13 @@
 #include "estimators/map_ray_caster.h"
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/random_stream.h"
-#include "sim/world_map.h"
+#include "sim/model/world_map.h"
 #include "estimators/sampled_pose.h"
-#include "sim/physics_world.h"
-#include "sim/robot_description.h"
-#include "sim/robot_body.h"
-#include "sim/scenario.h"
-#include "sim/scenario_runner.h"
+#include "sim/physics/physics_world.h"
+#include "sim/model/robot_description.h"
+#include "sim/physics/robot_body.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
 
 namespace driftlab {
 
@@ -166,9 +166,10 @@ int run_bench(const std::string& scenario_path, int repeats) {
   Scenario plain = scenario;
   plain.snapshots.clear();
 
+  std::vector<WheelSpeedSetpoints> setpoints;
   RunOptions keep;
-  keep.keep_wheel_setpoints = true;
-  const std::vector<WheelSpeedSetpoints> setpoints = run_scenario(plain, keep).wheel_setpoints;
+  keep.wheel_setpoints = &setpoints;
+  run_scenario(plain, keep);
   std::vector<double> runner_s, bare_s;
   for (int i = 0; i < repeats; ++i) {
     runner_s.push_back(run_scenario(plain).wall_time_s);

@@ -7,11 +7,12 @@
 #include <stdexcept>
 
 #include "estimators/umbmark.h"
-#include "sim/config_error.h"
-#include "sim/log_replay.h"
-#include "sim/odometry_fit.h"
-#include "sim/run_folder.h"
-#include "sim/umbmark_runner.h"
+#include "sim/config/config_error.h"
+#include "sim/logs/log_replay.h"
+#include "sim/logs/odometry_fit.h"
+#include "sim/render/run_snapshot.h"
+#include "sim/session/run_folder.h"
+#include "sim/run/umbmark_runner.h"
 #include "tools/run_report.h"
 
 namespace driftlab {
@@ -104,12 +105,15 @@ int umbmark_command(const std::string& scenario_path, const std::string& stops_f
 
 int replay_command(const std::string& config_path, std::string out_dir) {
   const ReplayConfig config = load_replay_config(config_path);
-  const RunResult result = replay_log(config);
-  const auto outcomes = check_expectations(config.scenario.expectations, result);
-  if (out_dir.empty()) out_dir = "runs/" + config.scenario.name + "-replay";
-  write_run_folder(out_dir, config.scenario, result, outcomes);
+  OffscreenSnapshots snapshots;
+  RecordOptions recording;
+  recording.snapshots = &snapshots;
+  const RunResult result = replay_log(config, recording);
+  const auto outcomes = check_expectations(config.setup.expectations, result);
+  if (out_dir.empty()) out_dir = "runs/" + config.setup.name + "-replay";
+  write_run_folder(out_dir, config.setup, result, outcomes);
   std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",
-              config.scenario.name.c_str(), result.sim_time_s, result.estimates.empty() ? 0 : result.estimates[0].trajectory.size(),
+              config.setup.name.c_str(), result.sim_time_s, result.estimates.empty() ? 0 : result.estimates[0].trajectory.size(),
               result.truth.empty() ? ", no ground truth: nothing scored" : ", scored against the truth", result.wall_time_s,
               static_cast<unsigned long long>(result.trajectory_hash));
   return report_run(result, outcomes, out_dir);

@@ -5,7 +5,7 @@
 
 #include <cstdio>
 
-#include "sim/sweep_executor.h"
+#include "sim/sweep/sweep_executor.h"
 
 namespace driftlab {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/expectations.h"
-#include "sim/scenario_runner.h"
+#include "sim/session/expectations.h"
+#include "sim/run/scenario_runner.h"
 
 namespace driftlab {
 

@@ -9,11 +9,11 @@
 #include <unistd.h>
 
 #include "estimators/sample_summary.h"
-#include "sim/scenario.h"
-#include "sim/sweep_aggregate.h"
-#include "sim/sweep_executor.h"
-#include "sim/sweep_expectations.h"
-#include "sim/sweep_folder.h"
+#include "sim/run/scenario.h"
+#include "sim/sweep/sweep_aggregate.h"
+#include "sim/sweep/sweep_executor.h"
+#include "sim/sweep/sweep_expectations.h"
+#include "sim/sweep/sweep_folder.h"
 
 namespace driftlab {
 

@@ -8,13 +8,13 @@
 #include <stdexcept>
 #include <thread>
 
-#include "sim/config_error.h"
-#include "sim/scenario.h"
-#include "sim/sweep_aggregate.h"
-#include "sim/sweep_compare.h"
-#include "sim/sweep_executor.h"
-#include "sim/sweep_expectations.h"
-#include "sim/sweep_folder.h"
+#include "sim/config/config_error.h"
+#include "sim/run/scenario.h"
+#include "sim/sweep/sweep_aggregate.h"
+#include "sim/sweep/sweep_compare.h"
+#include "sim/sweep/sweep_executor.h"
+#include "sim/sweep/sweep_expectations.h"
+#include "sim/sweep/sweep_folder.h"
 #include "tools/progress_bar.h"
 
 namespace driftlab {

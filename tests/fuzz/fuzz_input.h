@@ -10,7 +10,7 @@
 #include <exception>
 #include <string>
 
-#include "sim/config_error.h"
+#include "sim/config/config_error.h"
 
 namespace driftlab::fuzz {
 

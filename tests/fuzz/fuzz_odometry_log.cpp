@@ -1,6 +1,6 @@
 // Fuzzes the odometry log reader in each of its formats (ticks, increments,
 // velocities) on the same text, with the default gap rule and a tight one.
-#include "sim/odometry_log.h"
+#include "sim/logs/odometry_log.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,6 +1,6 @@
 // Fuzzes the robot loader: URDF through urdfdom, then driftlab's reading of
 // the drive, wheels, casters and sonar ring from it.
-#include "sim/robot_description.h"
+#include "sim/model/robot_description.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

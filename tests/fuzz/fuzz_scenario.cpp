@@ -1,8 +1,8 @@
 // Fuzzes the scenario loader, and the replay-config loader on the same text
 // (a replay config is a scenario without the simulation): the input is a
 // scenario file in scenarios/, next to the repository's robots/ and worlds/.
-#include "sim/log_replay.h"
-#include "sim/scenario.h"
+#include "sim/logs/log_replay.h"
+#include "sim/run/scenario.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,6 +1,6 @@
 // Fuzzes the sonar log reader against the Pioneer's ring of 16 sonars.
-#include "sim/scenario.h"
-#include "sim/sonar_log.h"
+#include "sim/run/scenario.h"
+#include "sim/logs/sonar_log.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -2,7 +2,7 @@
 // accepted truth where replay does: at, between and beyond its stamps.
 #include <cmath>
 
-#include "sim/truth_log.h"
+#include "sim/logs/truth_log.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

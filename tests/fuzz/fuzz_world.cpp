@@ -1,7 +1,7 @@
 // Fuzzes the world loader (worlds/*.yaml: surfaces, walls, boxes, artifacts)
 // and the 2-D map built from an accepted world, which every mcl run builds.
-#include "sim/world_description.h"
-#include "sim/world_map.h"
+#include "sim/model/world_description.h"
+#include "sim/model/world_map.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

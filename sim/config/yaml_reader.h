@@ -1,0 +1,80 @@
+// Typed, validated reading of YAML maps with file positions in every error.
+// Loaders read each key through a YamlMap, then call finish(), which rejects
+// unknown keys; no string-keyed map travels past a loader.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "sim/config/config_error.h"
+
+namespace driftlab {
+
+// Refuses (ConfigError) a config file over 10 MB before it is read.
+void check_config_file_size(const std::string& path);
+
+// Parses a YAML file; missing files, files over 10 MB and syntax errors become ConfigError.
+YAML::Node load_yaml_file(const std::string& path);
+
+SourcePosition position_of(const YAML::Node& node, const std::string& file);
+
+// Accepted range of a number; numbers must also be finite.
+struct NumberRule {
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  bool min_exclusive = false;
+};
+inline const NumberRule kAnyNumber{};
+inline const NumberRule kPositive{0.0, std::numeric_limits<double>::infinity(), true};
+inline const NumberRule kNonNegative{0.0, std::numeric_limits<double>::infinity(), false};
+
+class YamlMap {
+ public:
+  // `field_path` names this map in messages (e.g. "walls[2]"); empty at top level.
+  YamlMap(YAML::Node node, std::string file, std::string field_path);
+
+  bool has(const std::string& key) const;
+  // The raw value of a key (marks it read); throws when the key is missing.
+  YAML::Node value(const std::string& key);
+
+  double number(const std::string& key, double default_value, const NumberRule& rule = kAnyNumber);
+  double required_number(const std::string& key, const NumberRule& rule = kAnyNumber);
+  std::int64_t integer(const std::string& key, std::int64_t default_value, std::int64_t min_value);
+  bool boolean(const std::string& key, bool default_value);
+  std::string string(const std::string& key, const std::string& default_value);
+  std::string required_string(const std::string& key);
+  std::array<double, 2> required_vec2(const std::string& key, const NumberRule& rule = kAnyNumber);
+  std::array<double, 3> required_vec3(const std::string& key, const NumberRule& rule = kAnyNumber);
+  YamlMap map(const std::string& key);
+  // Elements of a sequence-valued key; empty when the key is absent.
+  std::vector<YAML::Node> sequence(const std::string& key);
+  // Keys of this map in file order, each marked read.
+  std::vector<std::string> keys();
+
+  // Rejects keys that were never read.
+  void finish() const;
+
+  // Builds an error positioned at a key's value (or at this map if absent).
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const;
+  std::string field(const std::string& key) const;
+  const std::string& path() const { return field_path_; }
+  const std::string& file() const { return file_; }
+  const YAML::Node& node() const { return node_; }
+
+ private:
+  double to_number(const YAML::Node& value, const std::string& key, const NumberRule& rule) const;
+  std::vector<double> required_numbers(const std::string& key, std::size_t count, const NumberRule& rule);
+
+  YAML::Node node_;
+  std::string file_;
+  std::string field_path_;
+  std::set<std::string> read_keys_;
+};
+
+}  // namespace driftlab

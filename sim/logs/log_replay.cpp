@@ -1,0 +1,169 @@
+#include "sim/logs/log_replay.h"
+
+#include <chrono>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "sim/logs/log_text.h"
+#include "sim/logs/sonar_log.h"
+#include "sim/config/yaml_reader.h"
+
+namespace driftlab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A replay's setup is read with a duration long enough for any log;
+// the replay sets the real one from the log's span.
+constexpr double kConfigDuration_s = 1e12;
+
+std::string full(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+}  // namespace
+
+ReplayConfig load_replay_config(const std::string& path) {
+  YAML::Node yaml = load_yaml_file(path);
+  ReplayConfig c;
+  YamlMap root(yaml, path, "");
+  if (root.has("duration_s")) root.fail("duration_s", "is not read: a replay lasts as long as its log (end_s stops it earlier)");
+  YamlMap odometry = root.map("odometry");
+  c.odometry_file = resolve_config_path(path, odometry.required_string("file"));
+  const std::string format = odometry.required_string("format");
+  if (!parse_odometry_log_format(format, &c.odometry.format)) {
+    odometry.fail("format", "must be ticks, increments or velocities, got '" + format + "'");
+  }
+  c.odometry.max_gap_s = odometry.number("max_gap_s", c.odometry.max_gap_s, kPositive);
+  odometry.finish();
+  if (root.has("truth")) {
+    YamlMap truth = root.map("truth");
+    c.truth_file = resolve_config_path(path, truth.required_string("file"));
+    const std::string truth_format = truth.string("format", "plain");
+    if (!parse_truth_log_format(truth_format, &c.truth_format)) truth.fail("format", "must be tum or plain, got '" + truth_format + "'");
+    c.truth_max_gap_s = truth.number("max_gap_s", c.truth_max_gap_s, kPositive);
+    truth.finish();
+  }
+  if (root.has("end_s")) c.end_s = root.required_number("end_s");
+  c.start_given = root.has("start");
+  if (root.has("sonar")) {
+    YamlMap sonar = root.map("sonar");
+    if (!sonar.has("file")) sonar.fail("file", "is required: the log of sonar readings (t_s transducer range_m [max_range [kind]])");
+    c.sonar_file = resolve_config_path(path, sonar.required_string("file"));
+    yaml["sonar"].remove("file");
+  }
+  for (const char* key : {"commands", "repeat_commands", "kidnap", "robot_errors", "physics", "controller",
+                          "encoders", "surfaces", "expect_memory"}) {
+    if (root.has(key)) root.fail(key, "belongs to a simulation: a replay's robot did what its log says");
+  }
+  c.setup = read_estimation_setup(root, {true, {}});
+  read_snapshot_requests(root, kConfigDuration_s, &c.setup);
+  root.finish();
+  if (c.odometry.format == OdometryLogFormat::kTicks && !(c.setup.robot.nominal_geometry().validate().empty())) {
+    root.fail("robot", "ticks need the robot's wheel geometry: " + c.setup.robot.nominal_geometry().validate());
+  }
+  return c;
+}
+
+RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const OdometryLog odometry = read_odometry_log(config.odometry_file, config.odometry);
+  const std::vector<SonarRecord> sonar =
+      config.sonar_file.empty() ? std::vector<SonarRecord>{} : read_sonar_log(config.sonar_file, config.setup);
+  Trajectory truth;
+  std::size_t truth_dropped = 0;
+  if (!config.truth_file.empty()) {
+    TruthLog log = read_truth_log(config.truth_file, config.truth_format);
+    truth = std::move(log.poses);
+    truth_dropped = log.dropped;
+  }
+  EstimationSetup setup = config.setup;
+  const double t0 = odometry.first_t_s;
+  const double t_end = config.end_s.value_or(odometry.last_t_s);
+  if (!(t_end >= t0)) {
+    throw ConfigError({setup.source_file, 0, 0}, "end_s (" + full(t_end) + ") is before the log's first stamp " + full(t0));
+  }
+  setup.duration_s = t_end - t0;
+  if (!config.start_given && !truth.empty()) {
+    if (!interpolate_truth(truth, t0, config.truth_max_gap_s, &setup.X_map_base_start)) {
+      throw ConfigError({setup.source_file, 0, 0}, "start is not given and the truth (" + full(truth.front().t_s) + " to " +
+                                                          full(truth.back().t_s) + " s) does not cover the odometry's first stamp " +
+                                                          full(t0) + " s: give start");
+    }
+  }
+  EstimationSession session(setup, !truth.empty(), recording);
+  for (const RunEvent& event : odometry.events) session.add_event(event.t_s, event.source, event.what);
+  if (truth_dropped > 0) {
+    session.add_event(t0, "log", std::to_string(truth_dropped) + " repeated or out-of-order truth stamps dropped");
+  }
+
+  // Snapshot times from the start of the log; taken at the first record at or after each.
+  std::vector<double> snapshot_times;
+  for (const SnapshotRequest& request : setup.snapshots) {
+    if (request.kind == SnapshotRequest::Kind::kAt) snapshot_times.push_back(std::min(request.time_s, setup.duration_s));
+    if (request.kind == SnapshotRequest::Kind::kEnd) snapshot_times.push_back(setup.duration_s);
+    if (request.kind == SnapshotRequest::Kind::kEvery) {
+      for (double t = request.time_s; t <= setup.duration_s + 1e-9; t += request.time_s) snapshot_times.push_back(t);
+    }
+  }
+  std::sort(snapshot_times.begin(), snapshot_times.end());
+  const bool can_draw = !setup.world.walls.empty() || !setup.world.boxes.empty();
+  if (!snapshot_times.empty() && !can_draw) {
+    session.add_event(t0, "log", "no snapshots: the replay has no world to draw");
+    snapshot_times.clear();
+  }
+  std::size_t next_snapshot = 0;
+
+  const double period = setup.record_period_s;
+  const double tolerance = 1e-6 * period;  // stamps that are grid points up to rounding
+  double last_recorded = -std::numeric_limits<double>::infinity();
+  const auto record = [&](double t) {
+    Pose2 truth_pose;
+    if (!truth.empty() && !interpolate_truth(truth, t, config.truth_max_gap_s, &truth_pose)) return;
+    session.record(t, truth.empty() ? nullptr : &truth_pose);
+    last_recorded = t;
+    while (next_snapshot < snapshot_times.size() && t - t0 + tolerance >= snapshot_times[next_snapshot]) {
+      session.take_snapshot(t);
+      ++next_snapshot;
+    }
+  };
+  std::size_t next_sonar = 0;
+  // Sonar readings before t (inclusive: at t too) go in before the record at t.
+  const auto feed_sonar = [&](double t, bool inclusive) {
+    while (next_sonar < sonar.size() &&
+           (sonar[next_sonar].reading.t_s < t || (inclusive && sonar[next_sonar].reading.t_s == t))) {
+      session.on_sonar(sonar[next_sonar]);
+      ++next_sonar;
+    }
+  };
+  std::int64_t grid = 0;
+  for (std::size_t i = 0; i < odometry.size(); ++i) {
+    const double t = odometry.stamp(i);
+    if (t > t_end) break;
+    feed_sonar(t, false);
+    if (odometry.format == OdometryLogFormat::kTicks) {
+      session.on_encoder(odometry.ticks[i]);
+    } else {
+      session.on_odometry(t, odometry.increments[i].increment);
+    }
+    feed_sonar(t, true);
+    if (t + tolerance >= t0 + static_cast<double>(grid) * period) {
+      record(t);
+      while (t0 + static_cast<double>(grid) * period <= t + tolerance) ++grid;
+    }
+  }
+  feed_sonar(t_end, true);
+  if (last_recorded != t_end) record(t_end);
+  session.result().sim_time_s = t_end - t0;
+  RunResult result = session.finish();
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace driftlab

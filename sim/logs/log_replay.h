@@ -1,0 +1,51 @@
+// Log replay: the estimators of a config run over a recorded log instead of
+// the simulator, scored against a recorded ground truth when one is given,
+// into the same RunResult (and run folder) as a simulated run.
+//
+// A replay config is a scenario without the simulation (an EstimationSetup): name, robot (its
+// geometry turns ticks into motion; its sonar mounts place the readings),
+// world (optional: the map for mcl and snapshots), seed, start (default: the
+// truth at the first odometry stamp, else the origin), odometry_calibration,
+// sonar (the model, plus `file`), record, estimators, expect, snapshots; and
+//   odometry: {file, format: ticks | increments | velocities, max_gap_s: 1.0}
+//   truth: {file, format: tum | plain, max_gap_s: 1.0}      (optional)
+//   end_s: T                                               (optional: the last record, default the last stamp)
+// Paths are relative to the config. Estimates are recorded every
+// record.period_s of log time, at the first odometry stamp on or after each
+// point of that grid (with the stamp's own time), after the sonar readings of
+// that stamp; with a truth, only where the truth covers the stamp.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sim/logs/odometry_log.h"
+#include "sim/logs/truth_log.h"
+#include "sim/session/estimation_session.h"
+#include "sim/session/estimation_setup.h"
+#include "sim/session/run_result.h"
+
+namespace driftlab {
+
+struct ReplayConfig {
+  EstimationSetup setup;  // source_file is the replay config
+  std::string odometry_file;
+  OdometryLogSettings odometry;
+  std::string sonar_file;  // empty: no sonar readings
+  std::string truth_file;  // empty: no ground truth, nothing scored
+  TruthLogFormat truth_format = TruthLogFormat::kPlain;
+  double truth_max_gap_s = 1.0;
+  std::optional<double> end_s;
+  bool start_given = false;
+};
+
+// Loads and validates a replay config and reads nothing else; throws ConfigError.
+ReplayConfig load_replay_config(const std::string& path);
+
+// Reads the logs and replays them through one estimation session; throws
+// ConfigError for a malformed log. `recording` as in a run: what to keep, the
+// run folder to stream to, and what draws the snapshots (none: no snapshots).
+RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording = {});
+
+}  // namespace driftlab

@@ -1,0 +1,65 @@
+// A robot's odometry as a log recorded it, in one of three forms:
+//   ticks       t_s left_ticks right_ticks   cumulative wheel encoder counts (the robot's geometry turns them into motion)
+//   increments  t_s delta_s_m delta_theta_rad   the motion since the previous line, in the robot's frame
+//   velocities  t_s v_m_s omega_rad_s        integrated between consecutive stamps
+// Real logs have irregular steps, repeated or out-of-order stamps and gaps;
+// each is handled by a stated rule and counted in the log's events:
+//   - a line repeating the previous one exactly (stamp and values) is dropped;
+//   - ticks: a stamp earlier than the last kept one is dropped (the next line's
+//     cumulative counts carry its motion); increments and velocities are put
+//     back in stamp order (a stable sort), since dropping would lose motion;
+//   - a gap longer than max_gap_s: ticks and increments keep it (its motion is
+//     in the counts or the increment, taken as one step); velocities are not
+//     integrated across it (the robot's speed there is unknown), and the
+//     motion a hold would have given is reported;
+//   - velocities use the trapezoid rule between stamps; a repeated stamp with
+//     new values adds no motion and starts the next interval.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "estimators/encoder_reading.h"
+#include "estimators/wheel_odometry.h"
+#include "sim/session/run_result.h"
+
+namespace driftlab {
+
+enum class OdometryLogFormat { kTicks, kIncrements, kVelocities };
+
+struct OdometryLogSettings {
+  OdometryLogFormat format = OdometryLogFormat::kTicks;
+  double max_gap_s = 1.0;
+};
+
+// A motion ending at t_s, as the robot's odometry reported it (uncorrected).
+struct TimedIncrement {
+  double t_s = 0.0;
+  OdometryIncrement increment;
+};
+
+struct OdometryLog {
+  OdometryLogFormat format = OdometryLogFormat::kTicks;
+  std::vector<EncoderReading> ticks;       // kTicks, in stamp order
+  std::vector<TimedIncrement> increments;  // kIncrements and kVelocities, in stamp order
+  double first_t_s = 0.0;  // the first stamp (velocities: the first motion starts here)
+  double last_t_s = 0.0;
+  std::size_t lines = 0;
+  std::size_t repeats_dropped = 0;
+  std::size_t out_of_order = 0;  // dropped (ticks) or put back in order
+  std::size_t gaps = 0;
+  std::vector<RunEvent> events;  // source "log": each gap, and a summary of the rest
+
+  std::size_t size() const { return format == OdometryLogFormat::kTicks ? ticks.size() : increments.size(); }
+  double stamp(std::size_t i) const { return format == OdometryLogFormat::kTicks ? ticks[i].t_s : increments[i].t_s; }
+};
+
+// Throws ConfigError (file, line, column, field) for a malformed line, and
+// for a log with fewer than two usable lines.
+OdometryLog read_odometry_log(const std::string& path, const OdometryLogSettings& settings);
+
+// Parses "ticks", "increments" or "velocities"; false otherwise.
+bool parse_odometry_log_format(const std::string& text, OdometryLogFormat* format);
+
+}  // namespace driftlab

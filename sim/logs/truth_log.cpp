@@ -1,0 +1,59 @@
+#include "sim/logs/truth_log.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/config/config_error.h"
+#include "sim/logs/log_text.h"
+
+namespace driftlab {
+
+bool parse_truth_log_format(const std::string& text, TruthLogFormat* format) {
+  if (text == "tum") *format = TruthLogFormat::kTum;
+  else if (text == "plain") *format = TruthLogFormat::kPlain;
+  else return false;
+  return true;
+}
+
+TruthLog read_truth_log(const std::string& path, TruthLogFormat format) {
+  const std::vector<std::string> columns = format == TruthLogFormat::kTum
+                                               ? std::vector<std::string>{"t_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"}
+                                               : std::vector<std::string>{"t_s", "x_m", "y_m", "theta_rad"};
+  TruthLog log;
+  for (const LogRecord& r : read_log_records(path, columns)) {
+    const std::vector<double>& v = r.values;
+    double theta = v[3];
+    if (format == TruthLogFormat::kTum) {
+      const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+      if (!(norm > 0.5 && norm < 1.5)) throw ConfigError({path, r.line, 0}, "qx qy qz qw must be a unit quaternion");
+      const double qx = v[4] / norm, qy = v[5] / norm, qz = v[6] / norm, qw = v[7] / norm;
+      theta = std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));  // yaw
+    }
+    if (!log.poses.empty() && v[0] <= log.poses.back().t_s) {
+      ++log.dropped;
+      continue;
+    }
+    log.poses.push_back({v[0], {v[1], v[2], wrap_angle(theta)}});
+  }
+  if (log.poses.size() < 2) throw ConfigError({path, 0, 0}, "needs at least two poses of ground truth");
+  return log;
+}
+
+bool interpolate_truth(const Trajectory& truth, double t_s, double max_gap_s, Pose2* pose) {
+  if (truth.empty() || t_s < truth.front().t_s || t_s > truth.back().t_s) return false;
+  const auto after = std::lower_bound(truth.begin(), truth.end(), t_s,
+                                      [](const TimedPose& sample, double t) { return sample.t_s < t; });
+  if (after->t_s == t_s) {
+    *pose = after->pose;  // a logged pose, bit for bit
+    return true;
+  }
+  const TimedPose& a = *(after - 1);
+  const TimedPose& b = *after;
+  if (b.t_s - a.t_s > max_gap_s) return false;
+  const double u = (t_s - a.t_s) / (b.t_s - a.t_s);
+  *pose = {a.pose.x_m + u * (b.pose.x_m - a.pose.x_m), a.pose.y_m + u * (b.pose.y_m - a.pose.y_m),
+           wrap_angle(a.pose.theta_rad + u * wrap_angle(b.pose.theta_rad - a.pose.theta_rad))};
+  return true;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,127 @@
+#include "sim/model/world_description.h"
+
+#include "sim/model/world_artifacts.h"
+#include "sim/config/yaml_reader.h"
+
+namespace driftlab {
+
+const Surface& WorldDescription::surface_at(double x_m, double y_m) const {
+  for (auto it = floor_regions.rbegin(); it != floor_regions.rend(); ++it) {
+    if (x_m >= it->min_m[0] && x_m <= it->max_m[0] && y_m >= it->min_m[1] && y_m <= it->max_m[1]) {
+      return surfaces[it->surface_index];
+    }
+  }
+  return surfaces[floor_surface_index];
+}
+
+std::size_t WorldDescription::find_surface(const std::string& name) const {
+  for (std::size_t i = 0; i < surfaces.size(); ++i) {
+    if (surfaces[i].name == name) return i;
+  }
+  return surfaces.size();
+}
+
+const Artifact* WorldDescription::find_artifact(const std::string& name) const {
+  for (const Artifact& artifact : artifacts) {
+    if (artifact.name == name) return &artifact;
+  }
+  return nullptr;
+}
+
+namespace {
+std::size_t surface_index(const WorldDescription& world, YamlMap& map, const std::string& key) {
+  const std::string name = map.required_string(key);
+  const std::size_t index = world.find_surface(name);
+  if (index == world.surfaces.size()) {
+    map.fail(key, "names surface '" + name + "', which the world's surfaces do not define");
+  }
+  return index;
+}
+}  // namespace
+
+WorldDescription load_world(const std::string& path) {
+  WorldDescription world;
+  world.source_file = path;
+  YamlMap root(load_yaml_file(path), path, "");
+  world.name = root.string("name", "world");
+
+  YamlMap surfaces = root.map("surfaces");
+  for (const std::string& name : surfaces.keys()) {
+    YamlMap entry = surfaces.map(name);
+    world.surfaces.push_back({name, entry.required_number("friction", kNonNegative)});
+    entry.finish();
+  }
+  if (world.surfaces.empty()) root.fail("surfaces", "must define at least one surface");
+
+  YamlMap floor = root.map("floor");
+  world.floor_surface_index = surface_index(world, floor, "surface");
+  const auto regions = floor.sequence("regions");
+  for (std::size_t i = 0; i < regions.size(); ++i) {
+    YamlMap entry(regions[i], path, "floor.regions[" + std::to_string(i) + "]");
+    FloorRegion region;
+    region.surface_index = surface_index(world, entry, "surface");
+    region.min_m = entry.required_vec2("min");
+    region.max_m = entry.required_vec2("max");
+    if (!(region.max_m[0] > region.min_m[0] && region.max_m[1] > region.min_m[1])) {
+      entry.fail("max", "must exceed min in both x and y");
+    }
+    entry.finish();
+    world.floor_regions.push_back(region);
+  }
+  floor.finish();
+
+  const auto walls = root.sequence("walls");
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    YamlMap entry(walls[i], path, "walls[" + std::to_string(i) + "]");
+    Wall wall;
+    wall.from_m = entry.required_vec2("from");
+    wall.to_m = entry.required_vec2("to");
+    wall.thickness_m = entry.number("thickness", wall.thickness_m, kPositive);
+    wall.height_m = entry.number("height", wall.height_m, kPositive);
+    if (wall.from_m == wall.to_m) entry.fail("to", "must differ from 'from' (a wall needs a length > 0)");
+    entry.finish();
+    world.walls.push_back(wall);
+  }
+
+  const auto boxes = root.sequence("boxes");
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    YamlMap entry(boxes[i], path, "boxes[" + std::to_string(i) + "]");
+    Box box;
+    box.center_m = entry.required_vec2("center");
+    box.size_m = entry.required_vec3("size", kPositive);
+    box.yaw_rad = entry.number("yaw", 0.0);
+    entry.finish();
+    world.boxes.push_back(box);
+  }
+  ArtifactWallStyle style;
+  if (root.has("artifact_walls")) {
+    YamlMap walls_style = root.map("artifact_walls");
+    style.thickness_m = walls_style.number("thickness", style.thickness_m, kPositive);
+    style.height_m = walls_style.number("height", style.height_m, kPositive);
+    walls_style.finish();
+  }
+  const auto artifacts = root.sequence("artifacts");
+  for (std::size_t i = 0; i < artifacts.size(); ++i) {
+    YamlMap entry(artifacts[i], path, "artifacts[" + std::to_string(i) + "]");
+    Artifact artifact;
+    artifact.name = entry.required_string("name");
+    if (world.find_artifact(artifact.name)) entry.fail("name", "'" + artifact.name + "' names an earlier artifact too");
+    const std::string kind = entry.required_string("kind");
+    if (!parse_artifact_kind(kind, &artifact.kind)) {
+      entry.fail("kind", "must be point, wall, corridor, lane, door or junction, got '" + kind + "'");
+    }
+    const auto pose = entry.required_vec3("pose");
+    artifact.pose = {pose[0], pose[1], wrap_angle(pose[2])};
+    artifact.width_m = entry.number("width", 0.0, kPositive);
+    artifact.length_m = entry.number("length", 0.0, kPositive);
+    const std::string problem = artifact.validate();
+    if (!problem.empty()) entry.fail("kind", "(" + kind + "): " + problem);
+    entry.finish();
+    world.artifacts.push_back(artifact);
+  }
+  world.walls = walls_with_artifacts(world.walls, world.artifacts, style);
+  root.finish();
+  return world;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,13 @@
+// PNG encoding with libpng.
+#pragma once
+
+#include <string>
+
+#include "sim/render/rgba_image.h"
+
+namespace driftlab {
+
+// The PNG file's bytes; throws std::runtime_error if libpng fails.
+std::string encode_png(const RgbaImage& image);
+
+}  // namespace driftlab

@@ -1,0 +1,351 @@
+#include "sim/render/snapshot_renderer.h"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "estimators/gaussian_pose.h"
+#include "sim/render/text_rasterizer.h"
+#include "sim/model/world_map.h"
+
+namespace driftlab {
+
+struct SnapshotRenderer::Context {
+  OSMesaContext gl = nullptr;
+  std::vector<unsigned char> buffer;
+  TextRasterizer text{kDefaultFontPath, 14};
+  TextRasterizer small_text{kDefaultFontPath, 11};
+};
+
+Rgba estimate_colour(std::size_t index) {
+  static const Rgba kPalette[] = {{214, 39, 40, 255},  {31, 119, 180, 255}, {44, 160, 44, 255},
+                                  {255, 127, 14, 255}, {148, 103, 189, 255}, {23, 190, 207, 255}};
+  return kPalette[index % (sizeof kPalette / sizeof kPalette[0])];
+}
+
+namespace {
+
+Rgba surface_colour(const std::string& name, std::size_t index) {
+  if (name.find("carpet") != std::string::npos || name.find("rug") != std::string::npos) return {222, 208, 232, 255};
+  if (name.find("wax") != std::string::npos || name.find("ice") != std::string::npos) return {204, 228, 246, 255};
+  if (index == 0 || name.find("tile") != std::string::npos) return {244, 241, 232, 255};
+  static const Rgba kOthers[] = {{230, 236, 214, 255}, {240, 222, 210, 255}, {216, 232, 232, 255}};
+  return kOthers[index % 3];
+}
+
+void colour(Rgba c, double alpha = 1.0) { glColor4ub(c.r, c.g, c.b, static_cast<GLubyte>(c.a * alpha)); }
+
+std::string format(const char* pattern, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, pattern, value);
+  return text;
+}
+
+}  // namespace
+
+SnapshotRenderer::SnapshotRenderer(int width_px, int height_px)
+    : context_(std::make_unique<Context>()), width_(width_px), height_(height_px) {
+  if (width_px < 16 || height_px < 16 || width_px > 8192 || height_px > 8192) {
+    throw std::runtime_error("snapshot size must be between 16 and 8192 pixels a side");
+  }
+  context_->gl = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
+  if (!context_->gl) throw std::runtime_error("OSMesa: cannot create an off-screen GL context");
+  context_->buffer.resize(static_cast<std::size_t>(width_px) * height_px * 4);
+}
+
+SnapshotRenderer::~SnapshotRenderer() {
+  if (context_ && context_->gl) {
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // releases the framebuffer bound to our buffer
+    OSMesaDestroyContext(context_->gl);
+  }
+}
+
+Eigen::Vector2d SnapshotRenderer::to_pixel(const Eigen::Vector2d& p_map) const {
+  return offset_ + scale_ * (rotation_ * p_map);
+}
+
+RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOptions& options) {
+  if (!OSMesaMakeCurrent(context_->gl, context_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+    throw std::runtime_error("OSMesa: cannot make the context current");
+  }
+  const WorldDescription& world = *scene.world;
+  const Map2D map = build_map(world);
+
+  // The projection.
+  if (options.view == SnapshotView::kRobot) {
+    // LPS display: robot at the centre, its x axis up, y to the left.
+    const double c = std::cos(scene.truth.theta_rad), s = std::sin(scene.truth.theta_rad);
+    Eigen::Matrix2d to_robot;
+    to_robot << c, s, -s, c;  // map → robot axes
+    Eigen::Matrix2d robot_to_screen;
+    robot_to_screen << 0, -1, -1, 0;  // screen x = −y_robot, screen y (down) = −x_robot
+    rotation_ = robot_to_screen * to_robot;
+    scale_ = width_ / options.robot_view_span_m;
+    offset_ = Eigen::Vector2d(0.5 * width_, 0.5 * height_) - scale_ * (rotation_ * Eigen::Vector2d(scene.truth.x_m, scene.truth.y_m));
+  } else {
+    Eigen::Vector2d lo(scene.truth.x_m, scene.truth.y_m), hi = lo;
+    auto extend = [&](const Eigen::Vector2d& p) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    };
+    for (const Segment2& segment : map.segments()) {
+      extend(segment.from_m);
+      extend(segment.to_m);
+    }
+    for (const FloorRegion& region : world.floor_regions) {
+      extend({region.min_m[0], region.min_m[1]});
+      extend({region.max_m[0], region.max_m[1]});
+    }
+    for (const Pose2& p : scene.truth_trail) extend({p.x_m, p.y_m});
+    lo -= Eigen::Vector2d(0.6, 0.6);
+    hi += Eigen::Vector2d(0.6, 0.6);
+    scale_ = std::min(width_ / (hi.x() - lo.x()), (height_ - 40.0) / (hi.y() - lo.y()));
+    rotation_ << 1, 0, 0, -1;  // y up on the screen
+    const Eigen::Vector2d centre = 0.5 * (lo + hi);
+    offset_ = Eigen::Vector2d(0.5 * width_, 0.5 * (height_ + 40.0)) - scale_ * (rotation_ * centre);
+  }
+  auto vertex = [&](const Eigen::Vector2d& p_map) {
+    const Eigen::Vector2d px = to_pixel(p_map);
+    glVertex2d(px.x(), px.y());
+  };
+  auto pose_point = [](const Pose2& p) { return Eigen::Vector2d(p.x_m, p.y_m); };
+
+  glViewport(0, 0, width_, height_);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(0, width_, height_, 0, -1, 1);  // pixel coordinates, y down
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glEnable(GL_LINE_SMOOTH);
+  glEnable(GL_POINT_SMOOTH);
+
+  // Floor: the default surface everywhere, regions on top.
+  const Rgba floor = surface_colour(world.surfaces[world.floor_surface_index].name, 0);
+  glClearColor(floor.r / 255.0f, floor.g / 255.0f, floor.b / 255.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  for (const FloorRegion& region : world.floor_regions) {
+    colour(surface_colour(world.surfaces[region.surface_index].name, region.surface_index));
+    glBegin(GL_QUADS);
+    vertex({region.min_m[0], region.min_m[1]});
+    vertex({region.max_m[0], region.min_m[1]});
+    vertex({region.max_m[0], region.max_m[1]});
+    vertex({region.min_m[0], region.max_m[1]});
+    glEnd();
+  }
+
+  // A metre grid over what is on screen.
+  {
+    const Eigen::Matrix2d back = rotation_.inverse() / scale_;
+    Eigen::Vector2d lo = back * (Eigen::Vector2d(0, 0) - offset_), hi = lo;
+    for (const Eigen::Vector2d& corner : {Eigen::Vector2d(width_, 0), Eigen::Vector2d(0, height_), Eigen::Vector2d(width_, height_)}) {
+      const Eigen::Vector2d p = back * (corner - offset_);
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    glLineWidth(1.0f);
+    glColor4ub(0, 0, 0, 28);
+    glBegin(GL_LINES);
+    for (double x = std::floor(lo.x()); x <= hi.x(); x += 1.0) {
+      vertex({x, lo.y()});
+      vertex({x, hi.y()});
+    }
+    for (double y = std::floor(lo.y()); y <= hi.y(); y += 1.0) {
+      vertex({lo.x(), y});
+      vertex({hi.x(), y});
+    }
+    glEnd();
+  }
+
+  // Walls and boxes.
+  colour(kWallColour);
+  for (const MapRectangle& rectangle : map.rectangles()) {
+    glBegin(GL_QUADS);
+    for (const Eigen::Vector2d& corner : rectangle.corners()) vertex(corner);
+    glEnd();
+  }
+
+  // Artifacts: doors as a coloured bar across their opening, corridors and
+  // lanes outlined, points as small diamonds.
+  glLineWidth(2.0f);
+  for (const Artifact& a : world.artifacts) {
+    const Eigen::Vector2d c = pose_point(a.pose);
+    const Eigen::Vector2d u(std::cos(a.pose.theta_rad), std::sin(a.pose.theta_rad)), v(-u.y(), u.x());
+    switch (a.kind) {
+      case ArtifactKind::kDoor:
+        glColor4ub(196, 120, 40, 255);
+        glBegin(GL_LINES);
+        vertex(c - 0.5 * a.width_m * u);
+        vertex(c + 0.5 * a.width_m * u);
+        glEnd();
+        break;
+      case ArtifactKind::kCorridor:
+      case ArtifactKind::kLane:
+        glColor4ub(90, 120, 160, 60);
+        glBegin(GL_LINE_LOOP);
+        vertex(c + 0.5 * a.length_m * u + 0.5 * a.width_m * v);
+        vertex(c - 0.5 * a.length_m * u + 0.5 * a.width_m * v);
+        vertex(c - 0.5 * a.length_m * u - 0.5 * a.width_m * v);
+        vertex(c + 0.5 * a.length_m * u - 0.5 * a.width_m * v);
+        glEnd();
+        break;
+      case ArtifactKind::kPoint:
+      case ArtifactKind::kJunction:
+      case ArtifactKind::kWall: {
+        const double r = 5.0 / scale_;
+        glColor4ub(90, 120, 160, 200);
+        glBegin(GL_LINE_LOOP);
+        vertex(c + r * u);
+        vertex(c + r * v);
+        vertex(c - r * u);
+        vertex(c - r * v);
+        glEnd();
+        break;
+      }
+    }
+  }
+
+  // Trails.
+  glLineWidth(1.5f);
+  colour(kTruthColour, 0.6);
+  glBegin(GL_LINE_STRIP);
+  for (const Pose2& p : scene.truth_trail) vertex(pose_point(p));
+  glEnd();
+  for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
+    colour(estimate_colour(i), 0.7);
+    glBegin(GL_LINE_STRIP);
+    for (const Pose2& p : scene.estimates[i].trail) vertex(pose_point(p));
+    glEnd();
+  }
+
+  // Sonar readings: each cone's edges and the arc at the range it read;
+  // direct echoes green, multi-reflections orange, false positives red,
+  // max-range readings (no echo) grey.
+  for (const SnapshotSonar& r : scene.sonar) {
+    switch (r.kind) {
+      case SonarReturnKind::kDirect: glColor4ub(40, 160, 70, 150); break;
+      case SonarReturnKind::kMultiReflection: glColor4ub(230, 140, 20, 150); break;
+      case SonarReturnKind::kFalsePositive:
+      case SonarReturnKind::kUniform: glColor4ub(220, 40, 40, 150); break;
+      case SonarReturnKind::kMaxRange: glColor4ub(120, 120, 120, 70); break;
+    }
+    const Eigen::Vector2d at = pose_point(r.X_map_sonar);
+    auto on_arc = [&](double offset) {
+      const double a = r.X_map_sonar.theta_rad + offset;
+      return Eigen::Vector2d(at + r.range_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    };
+    glLineWidth(1.0f);
+    glBegin(GL_LINE_STRIP);
+    vertex(at);
+    for (int k = 0; k <= 12; ++k) vertex(on_arc(-r.half_angle_rad + 2.0 * r.half_angle_rad * k / 12.0));
+    vertex(at);
+    glEnd();
+  }
+
+  // Sample clouds, shaded by weight.
+  glPointSize(2.0f);
+  for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
+    const SnapshotEstimate& e = scene.estimates[i];
+    if (e.samples.empty()) continue;
+    const double heaviest = e.weights.empty() ? 1.0 : *std::max_element(e.weights.begin(), e.weights.end());
+    glBegin(GL_POINTS);
+    for (std::size_t k = 0; k < e.samples.size(); ++k) {
+      const double w = e.weights.empty() || heaviest <= 0.0 ? 1.0 : e.weights[k] / heaviest;
+      colour(estimate_colour(i), 0.15 + 0.6 * w);
+      vertex(pose_point(e.samples[k]));
+    }
+    glEnd();
+  }
+
+  // The robot at ground truth: footprint and heading.
+  const Eigen::Vector2d robot_at = pose_point(scene.truth);
+  const double c = std::cos(scene.truth.theta_rad), s = std::sin(scene.truth.theta_rad);
+  Eigen::Matrix2d R;
+  R << c, -s, s, c;
+  glColor4ub(255, 255, 255, 160);
+  glBegin(GL_POLYGON);
+  for (const Eigen::Vector2d& corner : scene.robot_footprint_base) vertex(robot_at + R * corner);
+  glEnd();
+  glLineWidth(2.0f);
+  colour(kTruthColour);
+  glBegin(GL_LINE_LOOP);
+  for (const Eigen::Vector2d& corner : scene.robot_footprint_base) vertex(robot_at + R * corner);
+  glEnd();
+  glBegin(GL_LINES);
+  vertex(robot_at);
+  vertex(robot_at + R * Eigen::Vector2d(0.3, 0.0));
+  glEnd();
+
+  // Estimates: an arrow each, and the 95% ellipse of each covariance.
+  for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
+    const SnapshotEstimate& e = scene.estimates[i];
+    const Eigen::Vector2d at = pose_point(e.pose);
+    const Eigen::Vector2d u(std::cos(e.pose.theta_rad), std::sin(e.pose.theta_rad)), v(-u.y(), u.x());
+    colour(estimate_colour(i));
+    glLineWidth(2.0f);
+    glBegin(GL_LINES);
+    vertex(at);
+    vertex(at + 0.25 * u);
+    vertex(at + 0.25 * u);
+    vertex(at + 0.17 * u + 0.05 * v);
+    vertex(at + 0.25 * u);
+    vertex(at + 0.17 * u - 0.05 * v);
+    glEnd();
+    if (e.covariance) {
+      const ErrorEllipse ellipse = error_ellipse(e.covariance->topLeftCorner<2, 2>(), 0.95);
+      const Eigen::Vector2d major(std::cos(ellipse.orientation_rad), std::sin(ellipse.orientation_rad));
+      const Eigen::Vector2d minor(-major.y(), major.x());
+      glLineWidth(1.5f);
+      glBegin(GL_LINE_LOOP);
+      for (int k = 0; k < 96; ++k) {
+        const double phi = 2.0 * M_PI * k / 96.0;
+        vertex(at + ellipse.semi_major_m * std::cos(phi) * major + ellipse.semi_minor_m * std::sin(phi) * minor);
+      }
+      glEnd();
+    }
+  }
+
+  // Scale bar: 1 m (or 5 m when 1 m is too short to read), bottom left.
+  const double bar_m = scale_ < 20.0 ? 5.0 : 1.0;
+  glLineWidth(3.0f);
+  glColor4ub(20, 20, 20, 255);
+  glBegin(GL_LINES);
+  glVertex2d(16, height_ - 16);
+  glVertex2d(16 + bar_m * scale_, height_ - 16);
+  glEnd();
+  glFinish();
+
+  // Read back (OSMesa's rows run bottom-up) and draw the text.
+  RgbaImage image(width_, height_);
+  for (int y = 0; y < height_; ++y) {
+    std::copy_n(&context_->buffer[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4], width_ * 4,
+                &image.pixels[static_cast<std::size_t>(y) * width_ * 4]);
+  }
+  for (std::size_t i = 3; i < image.pixels.size(); i += 4) image.pixels[i] = 255;
+  TextRasterizer& text = context_->text;
+  TextRasterizer& small = context_->small_text;
+  text.draw(image, 12, 22, scene.title + "   t = " + format("%.1f s", scene.t_s) +
+                              (options.view == SnapshotView::kRobot ? "   (robot view: x up, y left)" : ""),
+            kTruthColour);
+  small.draw(image, 16, height_ - 22, format("%.0f m", bar_m), kTruthColour);
+  int legend_y = 44;
+  small.draw(image, 16, legend_y, "— truth", kTruthColour);
+  for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
+    legend_y += 15;
+    small.draw(image, 16, legend_y, "— " + scene.estimates[i].name, estimate_colour(i));
+  }
+  for (const Artifact& a : world.artifacts) {
+    if (a.kind == ArtifactKind::kLane || a.kind == ArtifactKind::kWall) continue;
+    const Eigen::Vector2d p = to_pixel(pose_point(a.pose));
+    small.draw(image, static_cast<int>(p.x()) + 6, static_cast<int>(p.y()) - 4, a.name, {60, 80, 110, 255});
+  }
+  return image;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,9 @@
+add_library(driftlab_run STATIC
+  scenario.cpp
+  resident_memory.cpp
+  scenario_runner.cpp
+  run_log.cpp
+  umbmark_runner.cpp
+  odometry_calibration.cpp
+)
+target_link_libraries(driftlab_run PUBLIC driftlab_physics driftlab_render driftlab_session)

@@ -1,0 +1,86 @@
+#include "sim/run/run_log.h"
+
+#include <cinttypes>
+#include <cstdio>
+#include <filesystem>
+
+#include "sim/config/yaml_reader.h"
+
+namespace driftlab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string full(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+std::string relative_to(const std::string& file, const std::string& folder) {
+  return fs::absolute(file).lexically_normal().lexically_relative(fs::absolute(folder).lexically_normal()).string();
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& scenario, const RunResult& result,
+                                                                const std::vector<ScenarioOverride>& overrides,
+                                                                const std::string& run_folder) {
+  std::vector<std::pair<std::string, std::string>> files;
+  std::string text = "# t_s left_ticks right_ticks: every encoder sample of the run (driftlab run --record)\n";
+  char line[160];
+  for (const EncoderReading& r : result.encoder_readings) {
+    std::snprintf(line, sizeof line, "%.17g %" PRId64 " %" PRId64 "\n", r.t_s, r.left_ticks, r.right_ticks);
+    text += line;
+  }
+  files.emplace_back("log/encoders.csv", text);
+  if (!result.sonar.empty()) {
+    text = "# t_s transducer range_m max_range kind (0 uniform, 1 false positive, 2 direct, 3 multi-reflection, 4 max range)\n";
+    for (const SonarRecord& r : result.sonar) {
+      std::snprintf(line, sizeof line, "%.17g %d %.17g %d %d\n", r.reading.t_s, r.reading.transducer, r.reading.range_m,
+                    r.reading.max_range ? 1 : 0, static_cast<int>(r.kind));
+      text += line;
+    }
+    files.emplace_back("log/sonar.csv", text);
+  }
+  text = "# t_s x_m y_m theta_rad: ground truth at every encoder sample (map frame)\n";
+  for (const TimedPose& p : result.encoder_truth) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g\n", p.t_s, p.pose.x_m, p.pose.y_m, p.pose.theta_rad);
+    text += line;
+  }
+  files.emplace_back("log/truth.csv", text);
+
+  // The config: the scenario's own keys (its --set values applied), less the simulation.
+  YAML::Node source = load_yaml_file(scenario.source_file);
+  apply_overrides(source, overrides, scenario.source_file);
+  YAML::Node config(YAML::NodeType::Map);
+  config["name"] = scenario.name;
+  config["seed"] = result.seed;
+  config["robot"] = relative_to(scenario.robot.source_file, run_folder);
+  config["world"] = relative_to(scenario.world.source_file, run_folder);
+  for (const char* key : {"start", "odometry_calibration", "record", "estimators", "expect"}) {
+    if (source[key]) config[key] = source[key];
+  }
+  if (source["sonar"]) {
+    config["sonar"] = source["sonar"];
+    config["sonar"]["file"] = "log/sonar.csv";
+  }
+  YAML::Node odometry(YAML::NodeType::Map);
+  odometry["file"] = "log/encoders.csv";
+  odometry["format"] = "ticks";
+  config["odometry"] = odometry;
+  YAML::Node truth(YAML::NodeType::Map);
+  truth["file"] = "log/truth.csv";
+  truth["format"] = "plain";
+  config["truth"] = truth;
+  config["end_s"] = full(result.sim_time_s);
+  YAML::Emitter out;
+  out << config;
+  files.emplace_back("replay.yaml", "# Written by driftlab run --record. `driftlab replay replay.yaml` runs this log\n"
+                                    "# through the run's estimators and gives its estimates bit for bit.\n" +
+                                        std::string(out.c_str()) + "\n");
+  return files;
+}
+
+}  // namespace driftlab

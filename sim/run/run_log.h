@@ -1,0 +1,26 @@
+// The log of a simulated run, for `driftlab run --record`: what a real
+// robot's log would hold (its encoder ticks, its sonar readings, and the truth
+// a motion-capture system would give), with a replay config that runs it.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sim/config/scenario_overrides.h"
+#include "sim/run/scenario.h"
+#include "sim/session/run_result.h"
+
+namespace driftlab {
+
+// The log of a simulated run for `driftlab run --record`: files (paths inside
+// the run folder) log/encoders.csv, log/sonar.csv, log/truth.csv (at every
+// encoder sample, so the record times' poses are in it exactly) and
+// replay.yaml, whose replay gives the run's estimates and hash bit for bit.
+// `run_folder` is where the folder will be (for the paths in replay.yaml);
+// `overrides` are the run's --set, whose values replay.yaml carries too.
+std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& scenario, const RunResult& result,
+                                                                const std::vector<ScenarioOverride>& overrides,
+                                                                const std::string& run_folder);
+
+}  // namespace driftlab

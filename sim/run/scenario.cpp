@@ -1,0 +1,302 @@
+#include "sim/run/scenario.h"
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "estimators/free_space.h"
+#include "estimators/trajectory_metrics.h"
+#include "sim/model/world_map.h"
+#include "sim/config/model_parameters.h"
+#include "sim/config/yaml_reader.h"
+
+namespace driftlab {
+
+namespace {
+
+// A kidnapped robot is set down with its centre this far from every surface
+// (the Pioneer's half-width is 0.19 m).
+constexpr double kKidnapClearance_m = 0.2;
+
+std::int64_t whole_steps(double period_s, double step_s) {
+  return static_cast<std::int64_t>(std::llround(period_s / step_s));
+}
+
+bool is_whole_multiple(double period_s, double step_s) {
+  const double ratio = period_s / step_s;
+  const double rounded = std::round(ratio);
+  return rounded >= 1.0 && std::abs(ratio - rounded) <= 1e-6 * rounded;
+}
+
+// Every period must be a whole number of physics steps, so that events fall on
+// steps; records must follow an encoder update, so that every estimate is current.
+void check_periods(YamlMap& root, const Scenario& s) {
+  const auto where = [&](const char* key) { return root.has(key) ? key : "physics"; };
+  if (!is_whole_multiple(1.0 / s.controller.rate_hz, s.physics.step_s)) {
+    root.fail(where("controller"), "rate_hz: the control period 1/rate_hz must be a whole multiple of physics.step_s (" +
+                                       std::to_string(s.physics.step_s) + " s)");
+  }
+  if (!is_whole_multiple(s.encoder_period_s, s.physics.step_s)) {
+    root.fail(where("encoders"), "period_s must be a whole multiple of physics.step_s (" +
+                                     std::to_string(s.physics.step_s) + " s), got " + std::to_string(s.encoder_period_s));
+  }
+  if (!is_whole_multiple(s.record_period_s, s.encoder_period_s)) {
+    root.fail(where("record"), "period_s must be a whole multiple of encoders.period_s (" +
+                                   std::to_string(s.encoder_period_s) + " s), got " + std::to_string(s.record_period_s));
+  }
+}
+
+void read_physics(YamlMap map, PhysicsSettings* physics) {
+  physics->step_s = map.number("step_s", physics->step_s, {1e-5, 0.1, false});
+  physics->solver_iterations =
+      static_cast<int>(map.integer("solver_iterations", physics->solver_iterations, 1));
+  const std::string solver = map.string("solver", "dantzig");
+  if (solver == "dantzig") {
+    physics->solver = ConstraintSolverKind::kDantzig;
+  } else if (solver == "sequential_impulse") {
+    physics->solver = ConstraintSolverKind::kSequentialImpulse;
+  } else {
+    map.fail("solver", "must be 'dantzig' or 'sequential_impulse', got '" + solver + "'");
+  }
+  map.finish();
+}
+
+void read_controller(YamlMap map, ControllerSettings* c) {
+  c->rate_hz = map.number("rate_hz", c->rate_hz, kPositive);
+  c->max_speed_m_s = map.number("max_speed_m_s", c->max_speed_m_s, kPositive);
+  c->max_rot_speed_rad_s = map.number("max_rot_speed_rad_s", c->max_rot_speed_rad_s, kPositive);
+  c->accel_m_s2 = map.number("accel_m_s2", c->accel_m_s2, kPositive);
+  c->rot_accel_rad_s2 = map.number("rot_accel_rad_s2", c->rot_accel_rad_s2, kPositive);
+  c->position_tolerance_m = map.number("position_tolerance_m", c->position_tolerance_m, kPositive);
+  c->heading_tolerance_rad = map.number("heading_tolerance_rad", c->heading_tolerance_rad, kPositive);
+  map.finish();
+}
+
+ScriptCommand read_command(YamlMap entry, const WorldDescription& world) {
+  ScriptCommand command;
+  command.where = position_of(entry.node(), entry.file());
+  const bool has_at = entry.has("at"), has_after = entry.has("after");
+  if (has_at == has_after) entry.fail("at", "exactly one of 'at' (a time in s) or 'after: previous' is required");
+  if (has_at) {
+    command.trigger = ScriptCommand::Trigger::kAtTime;
+    command.at_s = entry.required_number("at", kNonNegative);
+  } else {
+    command.trigger = ScriptCommand::Trigger::kAfterPrevious;
+    if (entry.required_string("after") != "previous") entry.fail("after", "must be 'previous'");
+  }
+  command.delay_s = entry.number("delay", 0.0, kNonNegative);
+
+  const char* translation_keys[] = {"speed", "move"};
+  const char* rotation_keys[] = {"rotate", "turn", "turnto"};
+  for (int i = 0; i < 2; ++i) {
+    if (!entry.has(translation_keys[i])) continue;
+    if (command.translation) entry.fail(translation_keys[i], "conflicts with another translation command in the same entry");
+    command.translation = TranslationCommand{i == 0 ? TranslationCommand::Kind::kSpeed : TranslationCommand::Kind::kMove,
+                                             entry.required_number(translation_keys[i])};
+  }
+  for (int i = 0; i < 3; ++i) {
+    if (!entry.has(rotation_keys[i])) continue;
+    if (command.rotation) entry.fail(rotation_keys[i], "conflicts with another rotation command in the same entry");
+    const RotationCommand::Kind kinds[] = {RotationCommand::Kind::kRotate, RotationCommand::Kind::kTurn,
+                                           RotationCommand::Kind::kTurnTo};
+    command.rotation = RotationCommand{kinds[i], entry.required_number(rotation_keys[i])};
+  }
+  if (entry.has("goto")) {
+    if (command.translation || command.rotation) entry.fail("goto", "cannot be combined with other commands");
+    YamlMap go_to = entry.map("goto");
+    GotoCommand goal;
+    goal.artifact = go_to.required_string("artifact");
+    const Artifact* artifact = world.find_artifact(goal.artifact);
+    if (!artifact) go_to.fail("artifact", "names '" + goal.artifact + "', which world '" + world.name + "' does not have");
+    if (go_to.has("offset")) {
+      const auto offset = go_to.required_vec3("offset");
+      goal.X_artifact_goal = {offset[0], offset[1], wrap_angle(offset[2])};
+    }
+    goal.X_map_goal = artifact->pose.compose(goal.X_artifact_goal);  // §6.1.4: from the artifact's frame
+    goal.estimator = go_to.string("estimator", "");
+    go_to.finish();
+    command.go_to = goal;
+  }
+  if (entry.has("stop")) {
+    if (!entry.boolean("stop", false)) entry.fail("stop", "must be true when given");
+    if (command.translation || command.rotation || command.go_to) entry.fail("stop", "cannot be combined with other commands");
+    command.translation = TranslationCommand{TranslationCommand::Kind::kSpeed, 0.0};
+    command.rotation = RotationCommand{RotationCommand::Kind::kRotate, 0.0};
+  }
+  if (!command.translation && !command.rotation && !command.go_to) {
+    throw ConfigError(command.where, entry.path() + " needs a command: speed, move, rotate, turn, turnto, goto or stop");
+  }
+  entry.finish();
+  return command;
+}
+
+}  // namespace
+
+std::int64_t Scenario::steps_per_encoder_sample() const { return whole_steps(encoder_period_s, physics.step_s); }
+std::int64_t Scenario::steps_per_control_update() const { return whole_steps(1.0 / controller.rate_hz, physics.step_s); }
+std::int64_t Scenario::steps_per_record() const { return whole_steps(record_period_s, physics.step_s); }
+std::int64_t Scenario::steps_per_sonar_slot() const { return whole_steps(sonar.slot_s, physics.step_s); }
+std::int64_t Scenario::total_steps() const { return whole_steps(duration_s, physics.step_s); }
+
+namespace {
+
+Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<std::uint64_t> seed_override) {
+  YamlMap root(yaml, path, "");
+  Scenario s;
+  static_cast<EstimationSetup&>(s) = read_estimation_setup(root, {false, seed_override});
+  s.duration_s = root.required_number("duration_s", kPositive);
+
+  if (root.has("surfaces")) {
+    YamlMap surfaces = root.map("surfaces");
+    for (const std::string& name : surfaces.keys()) {
+      const std::size_t index = s.world.find_surface(name);
+      if (index == s.world.surfaces.size()) {
+        surfaces.fail(name, "is not a surface of world '" + s.world.name + "'");
+      }
+      YamlMap entry = surfaces.map(name);
+      s.world.surfaces[index].friction = entry.number("friction", s.world.surfaces[index].friction, kNonNegative);
+      entry.finish();
+    }
+  }
+
+  if (root.has("physics")) read_physics(root.map("physics"), &s.physics);
+  if (root.has("controller")) read_controller(root.map("controller"), &s.controller);
+
+  if (root.has("encoders")) {
+    YamlMap encoders = root.map("encoders");
+    s.encoder_period_s = encoders.number("period_s", s.encoder_period_s, kPositive);
+    s.encoder_noise.wheel_noise_m2_per_m =
+        encoders.number("wheel_noise_m2_per_m", s.encoder_noise.wheel_noise_m2_per_m, kNonNegative);
+    if (encoders.has("model")) {
+      if (encoders.has("wheel_noise_m2_per_m")) {
+        encoders.fail("model", "replaces the wheels' noise: give model or wheel_noise_m2_per_m, not both");
+      }
+      YamlMap model = encoders.map("model");
+      ModelOdometrySettings m;
+      read_odometry_correction(model, &m.systematic);
+      m.error_model = read_odometry_error_model(model);
+      model.finish();
+      s.model_odometry = m;
+    }
+    encoders.finish();
+  }
+  if (root.has("robot_errors")) {
+    YamlMap errors = root.map("robot_errors");
+    const NumberRule scale{0.5, 1.5, false};
+    RobotBuildErrors& e = s.robot_errors;
+    e.left_wheel_radius_scale = errors.number("left_wheel_radius_scale", e.left_wheel_radius_scale, scale);
+    e.right_wheel_radius_scale = errors.number("right_wheel_radius_scale", e.right_wheel_radius_scale, scale);
+    e.wheel_separation_scale = errors.number("wheel_separation_scale", e.wheel_separation_scale, scale);
+    errors.finish();
+  }
+
+  const auto commands = root.sequence("commands");
+  double last_at_s = 0.0;
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    YamlMap entry(commands[i], path, "commands[" + std::to_string(i) + "]");
+    ScriptCommand command = read_command(entry, s.world);
+    if (command.trigger == ScriptCommand::Trigger::kAtTime) {
+      if (command.at_s < last_at_s) {
+        throw ConfigError(command.where, "commands[" + std::to_string(i) + "].at must not be earlier than an earlier entry's (" +
+                                             std::to_string(last_at_s) + " s)");
+      }
+      last_at_s = command.at_s;
+    }
+    s.commands.push_back(command);
+  }
+  if (root.has("repeat_commands")) {
+    YamlMap repeat = root.map("repeat_commands");
+    const std::int64_t from = repeat.integer("from", 0, 0);
+    if (from >= static_cast<std::int64_t>(s.commands.size())) {
+      repeat.fail("from", "must name one of the " + std::to_string(s.commands.size()) + " commands (0-based), got " +
+                              std::to_string(from));
+    }
+    for (std::size_t i = static_cast<std::size_t>(from); i < s.commands.size(); ++i) {
+      if (s.commands[i].trigger != ScriptCommand::Trigger::kAfterPrevious) {
+        throw ConfigError(s.commands[i].where, "commands[" + std::to_string(i) +
+                                                   "] repeats (repeat_commands.from is " + std::to_string(from) +
+                                                   "), so it must be `after: previous`, paced by the motion before it");
+      }
+    }
+    repeat.finish();
+    s.repeat_commands_from = static_cast<std::size_t>(from);
+  }
+  for (const ScriptCommand& command : s.commands) {
+    if (!command.go_to || command.go_to->estimator.empty()) continue;
+    bool known = false;
+    for (const auto& config : s.estimators) known = known || config.name == command.go_to->estimator;
+    if (!known) {
+      throw ConfigError(command.where, "goto.estimator '" + command.go_to->estimator + "' is not one of this scenario's estimators");
+    }
+  }
+
+  if (root.has("expect_memory")) {
+    MemoryExpectation e;
+    e.where = position_of(root.value("expect_memory"), path);
+    YamlMap memory = root.map("expect_memory");
+    e.every_s = memory.number("every_s", e.every_s, kPositive);
+    e.after_s = memory.number("after_s", e.after_s, kNonNegative);
+    e.max_growth = memory.required_number("max_growth", kNonNegative);
+    if (e.after_s + e.every_s > s.duration_s) {
+      memory.fail("after_s", "needs a run longer than after_s + every_s (" + std::to_string(e.after_s + e.every_s) +
+                                 " s) to see any growth; duration_s is " + std::to_string(s.duration_s));
+    }
+    memory.finish();
+    s.memory_expectation = e;
+  }
+  const auto kidnappings = root.sequence("kidnap");
+  std::optional<FreeSpace> free_space;  // built only when a kidnapping needs checking
+  for (std::size_t i = 0; i < kidnappings.size(); ++i) {
+    YamlMap entry(kidnappings[i], path, "kidnap[" + std::to_string(i) + "]");
+    Kidnapping kidnapping;
+    kidnapping.where = position_of(entry.node(), entry.file());
+    kidnapping.at_s = entry.required_number("at", {0.0, s.duration_s, false});
+    YamlMap to = entry.map("to");
+    kidnapping.X_map_base_to = {to.required_number("x"), to.required_number("y"), wrap_angle(to.number("theta", 0.0))};
+    // Set down inside a wall, Bullet would throw the robot out of it.
+    if (!free_space) free_space.emplace(build_map(s.world), 0.05, kKidnapClearance_m);
+    if (!free_space->is_free({kidnapping.X_map_base_to.x_m, kidnapping.X_map_base_to.y_m})) {
+      entry.fail("to", "must be a free place: at least 0.2 m from every wall and box, inside the world's walls");
+    }
+    to.finish();
+    entry.finish();
+    if (!s.kidnappings.empty() && kidnapping.at_s < s.kidnappings.back().at_s) {
+      entry.fail("at", "kidnappings must be listed in time order");
+    }
+    s.kidnappings.push_back(kidnapping);
+  }
+  read_snapshot_requests(root, s.duration_s, &s);
+  root.finish();
+  // The sonar fires on physics steps.
+  if (root.has("sonar") && !is_whole_multiple(s.sonar.slot_s, s.physics.step_s)) {
+    YamlMap(root.value("sonar"), path, "sonar").fail("slot_s", "must be a whole multiple of physics.step_s");
+  }
+  check_periods(root, s);
+  return s;
+}
+
+}  // namespace
+
+Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override,
+                       const std::vector<ScenarioOverride>& overrides) {
+  YAML::Node yaml = load_yaml_file(path);
+  apply_overrides(yaml, overrides, path);
+  try {
+    return read_scenario(yaml, path, seed_override);
+  } catch (const ConfigError& e) {
+    // Overriding nodes have no position: such an error is about an override.
+    if (overrides.empty() || e.where().file != path || e.where().line != 0) throw;
+    const std::string message = std::string(e.what()).substr(format_position(e.where()).size() + 2);
+    std::string named;
+    for (const ScenarioOverride& o : overrides) {
+      const std::string last = o.key.substr(o.key.rfind('.') + 1);
+      if (message.find(last) != std::string::npos) named += (named.empty() ? "" : ", ") + ("--set " + o.describe());
+    }
+    if (named.empty()) {
+      for (const ScenarioOverride& o : overrides) named += (named.empty() ? "" : ", ") + ("--set " + o.describe());
+    }
+    throw ConfigError({path + ", " + named, 0, 0}, message);
+  }
+}
+
+}  // namespace driftlab

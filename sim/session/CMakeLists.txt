@@ -1,0 +1,8 @@
+add_library(driftlab_session STATIC
+  estimation_setup.cpp
+  estimator_factory.cpp
+  estimation_session.cpp
+  expectations.cpp
+  run_folder.cpp
+)
+target_link_libraries(driftlab_session PUBLIC driftlab_model)

@@ -1,0 +1,351 @@
+#include "sim/session/estimation_setup.h"
+
+#include <cctype>
+#include <cmath>
+#include <filesystem>
+
+#include "estimators/trajectory_metrics.h"
+#include "sim/config/model_parameters.h"
+
+namespace driftlab {
+
+namespace {
+
+EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const SonarSettings& sonar) {
+  // The name becomes a file name (<name>.tum) and a CSV column prefix.
+  bool safe = !name.empty() && name != "truth" && name != kGoalsExpectationKey;
+  for (const char c : name) safe = safe && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+  if (!safe) parent.fail(name, "is not a usable estimator name (letters, digits and '_' only; not 'truth' or 'goals')");
+  YamlMap map = parent.map(name);
+  EstimatorConfig config;
+  config.name = name;
+  const std::string type = map.string("type", name);
+  if (type == "dead_reckoning") {
+    config.type = EstimatorConfig::Type::kDeadReckoning;
+  } else if (type == "gaussian") {
+    config.type = EstimatorConfig::Type::kGaussian;
+  } else if (type == "samples") {
+    config.type = EstimatorConfig::Type::kSamples;
+  } else if (type == "mcl") {
+    config.type = EstimatorConfig::Type::kMcl;
+  } else {
+    map.fail("type", "must be 'dead_reckoning', 'gaussian', 'samples' or 'mcl', got '" + type + "'");
+  }
+  if (map.has("correction")) {
+    YamlMap correction = map.map("correction");
+    read_odometry_correction(correction, &config.correction);
+    correction.finish();
+  }
+  if (config.type == EstimatorConfig::Type::kDeadReckoning) {
+    const std::string integration = map.string("integration", "straight_then_turn");
+    if (integration == "straight_then_turn") {
+      config.integration = OdometryIntegration::kStraightThenTurn;
+    } else if (integration == "arc") {
+      config.integration = OdometryIntegration::kArc;
+    } else {
+      map.fail("integration", "must be 'straight_then_turn' or 'arc', got '" + integration + "'");
+    }
+  } else {
+    YamlMap error_model = map.map("error_model");
+    config.error_model = read_odometry_error_model(error_model);
+    error_model.finish();
+  }
+  if (config.type == EstimatorConfig::Type::kSamples || config.type == EstimatorConfig::Type::kMcl) {
+    SampledPoseSettings& samples = config.samples;
+    samples.count = static_cast<std::size_t>(map.integer("count", static_cast<std::int64_t>(samples.count), 2));
+    samples.update_distance_m = map.number("update_distance_m", samples.update_distance_m, kNonNegative);
+    samples.update_angle_rad = map.number("update_angle_rad", samples.update_angle_rad, kNonNegative);
+  }
+  if (config.type == EstimatorConfig::Type::kMcl) {
+    // The filter's sonar model: the simulated sonar's, with a uniform share,
+    // unless the scenario says otherwise (set wrong on purpose, say).
+    MclSettings& m = config.mcl;
+    m.sonar_model = sonar.model;
+    m.sonar_model.uniform_weight = SonarModelParameters{}.uniform_weight;
+    m.cone_half_angle_rad = sonar.cone_half_angle_rad;
+    m.rays_per_cone = sonar.rays_per_cone;
+    if (map.has("sonar_model")) {
+      YamlMap sm = map.map("sonar_model");
+      SonarModelParameters& p = m.sonar_model;
+      read_sonar_echo(sm, &p);
+      p.uniform_weight = sm.number("uniform_weight", p.uniform_weight, {0.0, 1.0, false});
+      sm.finish();
+    }
+    m.resample_ess_fraction = map.number("resample_ess_fraction", m.resample_ess_fraction, {0.0, 1.0, false});
+    m.roughening = map.number("roughening", m.roughening, kNonNegative);
+    m.global = map.boolean("global", m.global);
+    m.clearance_m = map.number("clearance_m", m.clearance_m, kNonNegative);
+    if (map.has("recovery")) {
+      YamlMap recovery = map.map("recovery");
+      const std::string method = recovery.string("method", "consistency_test");
+      if (method == "consistency_test") {
+        m.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
+        m.recovery_window_readings = recovery.number("window_readings", m.recovery_window_readings, {2.0, 1e6, false});
+        m.recovery_z = recovery.number("z", m.recovery_z, kPositive);
+        m.recovery_slow_window_readings =
+            recovery.number("slow_window_readings", m.recovery_slow_window_readings, {2.0, 1e6, false});
+        m.recovery_slow_z = recovery.number("slow_z", m.recovery_slow_z, kPositive);
+        m.recovery_injected_share = recovery.number("injected_share", m.recovery_injected_share, {0.0, 1.0, true});
+        m.recovery_spread_m = recovery.number("spread_m", m.recovery_spread_m, kPositive);
+      } else if (method == "augmented_mcl") {
+        m.recovery = MclSettings::RecoveryMethod::kAugmentedMcl;
+        m.recovery_alpha_slow = recovery.number("alpha_slow", m.recovery_alpha_slow, {0.0, 1.0, true});
+        m.recovery_alpha_fast = recovery.number("alpha_fast", m.recovery_alpha_fast, {0.0, 1.0, true});
+        m.recovery_ratio_threshold = recovery.number("ratio_threshold", m.recovery_ratio_threshold, {0.0, 1.0, true});
+        if (!(m.recovery_alpha_fast > m.recovery_alpha_slow)) {
+          recovery.fail("alpha_fast", "must be larger than alpha_slow");
+        }
+      } else if (method != "none") {
+        recovery.fail("method", "must be 'consistency_test', 'augmented_mcl' or 'none', got '" + method + "'");
+      }
+      recovery.finish();
+    }
+  }
+  map.finish();
+  return config;
+}
+
+void read_sonar(YamlMap sonar, SonarSettings* so) {
+  so->enabled = sonar.boolean("enabled", true);
+  // slot_s must be a whole number of physics steps: a scenario checks it.
+  so->slot_s = sonar.number("slot_s", so->slot_s, kPositive);
+  so->cone_half_angle_rad = sonar.number("cone_half_angle_rad", so->cone_half_angle_rad, {0.0, M_PI / 2.0, false});
+  so->rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so->rays_per_cone, 1));
+  SonarModelParameters& m = so->model;
+  m.max_range_m = sonar.number("max_range_m", m.max_range_m, kPositive);
+  m.min_range_m = sonar.number("min_range_m", m.min_range_m, {0.0, m.max_range_m, false});
+  if (!(m.min_range_m < m.max_range_m)) sonar.fail("min_range_m", "must be below max_range_m");
+  read_sonar_echo(sonar, &m);
+  m.reflection_limit_rad = sonar.number("reflection_limit_rad", m.reflection_limit_rad, {0.0, M_PI / 2.0, true});
+  sonar.finish();
+}
+
+void read_expectations(YamlMap expect, EstimationSetup* s) {
+  for (const std::string& estimator : expect.keys()) {
+    // `goals` is the reserved key for the goto commands' goal errors.
+    const bool goals = estimator == kGoalsExpectationKey;
+    bool known = goals;
+    for (const auto& config : s->estimators) known = known || config.name == estimator;
+    if (!known) expect.fail(estimator, "is not one of this scenario's estimators (nor 'goals')");
+    YamlMap metrics = expect.map(estimator);
+    for (const std::string& metric : metrics.keys()) {
+      bool metric_known = false;
+      for (const auto& name : goals ? goal_metric_names() : TrajectoryMetrics::names()) {
+        metric_known = metric_known || name == metric;
+      }
+      if (!metric_known) metrics.fail(metric, "is not a metric (see the README's list)");
+      YamlMap bounds = metrics.map(metric);
+      Expectation expectation;
+      expectation.estimator = estimator;
+      expectation.metric = metric;
+      expectation.where = position_of(bounds.node(), s->source_file);
+      read_min_max(bounds, kAnyNumber, "an expectation", &expectation.min, &expectation.max);
+      bounds.finish();
+      s->expectations.push_back(expectation);
+    }
+  }
+}
+
+void read_sweep_bounds(YamlMap bounds, SweepExpectation* e, const NumberRule& rule) {
+  read_min_max(bounds, rule, "a bound", &e->min, &e->max);
+  bounds.finish();
+}
+
+void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
+  for (const std::string& key : block.keys()) {
+    if (key == "seeds") {
+      s->sweep_seed_count = static_cast<std::uint64_t>(block.integer("seeds", 0, 2));
+      continue;
+    }
+    const EstimatorConfig* config = nullptr;
+    for (const auto& c : s->estimators) {
+      if (c.name == key) config = &c;
+    }
+    if (!config) block.fail(key, "is not one of this scenario's estimators (nor 'seeds')");
+    YamlMap claims = block.map(key);
+    for (const std::string& quantity : claims.keys()) {
+      SweepExpectation e;
+      e.estimator = key;
+      e.where = position_of(claims.value(quantity), s->source_file);
+      const NumberRule rate{0.0, 1.0, false};
+      if (quantity == "success_rate") {
+        bool has_bounds = false;
+        for (const auto& x : s->expectations) has_bounds = has_bounds || x.estimator == key;
+        if (!has_bounds) claims.fail(quantity, "needs `expect:` bounds on " + key + " for a run to succeed by");
+        e.kind = SweepExpectation::Kind::kSuccessRate;
+        read_sweep_bounds(claims.map(quantity), &e, rate);
+      } else if (quantity == "converged_rate") {
+        if (config->type != EstimatorConfig::Type::kMcl) claims.fail(quantity, "applies to mcl estimators only");
+        e.kind = SweepExpectation::Kind::kConvergedRate;
+        read_sweep_bounds(claims.map(quantity), &e, rate);
+      } else if (quantity == "nees_consistent") {
+        if (config->type == EstimatorConfig::Type::kDeadReckoning) {
+          claims.fail(quantity, "needs an estimator with a covariance (dead reckoning has none)");
+        }
+        e.kind = SweepExpectation::Kind::kNeesConsistent;
+        if (!claims.boolean(quantity, true)) claims.fail(quantity, "can only be claimed true (leave it out otherwise)");
+      } else {
+        bool known = false;
+        for (const auto& name : TrajectoryMetrics::names()) known = known || name == quantity;
+        if (!known) {
+          claims.fail(quantity, "is not success_rate, converged_rate, nees_consistent or a metric (see the README's list)");
+        }
+        YamlMap statistics = claims.map(quantity);
+        for (const std::string& statistic : statistics.keys()) {
+          if (statistic != "mean" && statistic != "median" && statistic != "p5" && statistic != "p95") {
+            statistics.fail(statistic, "must be mean, median, p5 or p95");
+          }
+          SweepExpectation m = e;
+          m.kind = SweepExpectation::Kind::kMetric;
+          m.metric = quantity;
+          m.statistic = statistic;
+          m.where = position_of(statistics.value(statistic), s->source_file);
+          read_sweep_bounds(statistics.map(statistic), &m, kAnyNumber);
+          s->sweep_expectations.push_back(m);
+        }
+        statistics.finish();
+        continue;
+      }
+      s->sweep_expectations.push_back(e);
+    }
+    claims.finish();
+  }
+  block.finish();
+}
+
+void read_snapshots(YamlMap& root, double duration_s, EstimationSetup* s) {
+  const auto snapshots = root.sequence("snapshots");
+  for (std::size_t i = 0; i < snapshots.size(); ++i) {
+    YamlMap entry(snapshots[i], s->source_file, "snapshots[" + std::to_string(i) + "]");
+    SnapshotRequest request;
+    if (entry.has("at") == entry.has("every")) entry.fail("at", "exactly one of 'at' (a time in s, or 'end') or 'every' is required");
+    if (entry.has("every")) {
+      request.kind = SnapshotRequest::Kind::kEvery;
+      request.time_s = entry.required_number("every", kPositive);
+      // Each frame stays in memory until the run folder is written.
+      constexpr double kMostFrames = 1000.0;
+      if (duration_s / request.time_s > kMostFrames) {
+        entry.fail("every", "would take " + std::to_string(static_cast<long long>(duration_s / request.time_s)) +
+                                " snapshots; at most 1000 per run");
+      }
+    } else if (entry.value("at").IsScalar() && entry.value("at").Scalar() == "end") {
+      request.kind = SnapshotRequest::Kind::kEnd;
+    } else {
+      request.kind = SnapshotRequest::Kind::kAt;
+      request.time_s = entry.required_number("at", {0.0, duration_s, false});
+    }
+    entry.finish();
+    s->snapshots.push_back(request);
+  }
+  if (root.has("snapshot")) {
+    YamlMap options = root.map("snapshot");
+    SnapshotOptions& o = s->snapshot_options;
+    o.width_px = static_cast<int>(options.integer("width", o.width_px, 16));
+    o.height_px = static_cast<int>(options.integer("height", o.height_px, 16));
+    if (o.width_px > 8192 || o.height_px > 8192) options.fail("width", "must be at most 8192");
+    const std::string view = options.string("view", "map");
+    if (view == "map") {
+      o.view = SnapshotView::kMap;
+    } else if (view == "robot") {
+      o.view = SnapshotView::kRobot;
+    } else {
+      options.fail("view", "must be 'map' or 'robot', got '" + view + "'");
+    }
+    o.robot_view_span_m = options.number("robot_view_span_m", o.robot_view_span_m, kPositive);
+    options.finish();
+  }
+}
+
+}  // namespace
+
+const std::vector<std::string>& goal_metric_names() {
+  static const std::vector<std::string> kNames = {"max_position_error_m", "max_heading_error_rad"};
+  return kNames;
+}
+
+std::string SweepExpectation::name() const {
+  switch (kind) {
+    case Kind::kSuccessRate: return estimator + ".success_rate";
+    case Kind::kConvergedRate: return estimator + ".converged_rate";
+    case Kind::kNeesConsistent: return estimator + ".nees_consistent";
+    case Kind::kMetric: return estimator + "." + metric + "." + statistic;
+  }
+  return estimator;
+}
+
+DiffDriveGeometry EstimationSetup::odometry_geometry() const {
+  DiffDriveGeometry geometry = robot.nominal_geometry();
+  geometry.left_wheel_scale = odometry_left_wheel_scale;
+  geometry.right_wheel_scale = odometry_right_wheel_scale;
+  geometry.wheel_separation_m *= odometry_wheel_separation_scale;
+  return geometry;
+}
+
+std::string resolve_config_path(const std::string& config_path, const std::string& relative) {
+  const std::filesystem::path base = std::filesystem::path(config_path).parent_path();
+  return (base / relative).lexically_normal().string();
+}
+
+EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading) {
+  EstimationSetup s;
+  const std::string& path = root.file();
+  s.source_file = path;
+  s.name = root.string("name", std::filesystem::path(path).stem().string());
+  // The name becomes part of the default run folder's path.
+  bool safe_name = s.name[0] != '.';
+  for (const char c : s.name) safe_name = safe_name && (std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.');
+  if (!safe_name) root.fail("name", "must use letters, digits, '_', '-' and '.' only, and not start with '.'");
+  s.description = root.string("description", "");
+
+  // World and robot first: later keys refer to them.
+  const std::string robot_file = resolve_config_path(path, root.required_string("robot"));
+  if (!reading.replay || root.has("world")) s.world = load_world(resolve_config_path(path, root.required_string("world")));
+  s.robot = load_robot(robot_file);
+
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", static_cast<std::int64_t>(s.seed), 0));
+  if (reading.seed_override) s.seed = *reading.seed_override;
+
+  if (root.has("start")) {
+    YamlMap start = root.map("start");
+    s.X_map_base_start = {start.number("x", 0.0), start.number("y", 0.0), wrap_angle(start.number("theta", 0.0))};
+    start.finish();
+  }
+  if (root.has("odometry_calibration")) {
+    YamlMap calibration = root.map("odometry_calibration");
+    const NumberRule scale{0.5, 1.5, false};
+    s.odometry_left_wheel_scale = calibration.number("left_wheel_scale", s.odometry_left_wheel_scale, scale);
+    s.odometry_right_wheel_scale = calibration.number("right_wheel_scale", s.odometry_right_wheel_scale, scale);
+    s.odometry_wheel_separation_scale =
+        calibration.number("wheel_separation_scale", s.odometry_wheel_separation_scale, scale);
+    calibration.finish();
+  }
+  if (root.has("record")) {
+    YamlMap record = root.map("record");
+    s.record_period_s = record.number("period_s", s.record_period_s, kPositive);
+    record.finish();
+  }
+  if (root.has("sonar")) {
+    read_sonar(root.map("sonar"), &s.sonar);
+    if (s.robot.sonars.empty()) root.fail("sonar", "needs a robot whose URDF names sonar transducers");
+  }
+  YamlMap estimators = root.map("estimators");
+  for (const std::string& name : estimators.keys()) s.estimators.push_back(read_estimator(name, estimators, s.sonar));
+  if (s.estimators.empty()) root.fail("estimators", "must name at least one estimator");
+  for (const auto& config : s.estimators) {
+    if (config.type == EstimatorConfig::Type::kMcl && !s.sonar.enabled) {
+      root.fail("estimators", config.name + ": an mcl estimator needs the robot's sonars (a `sonar:` block)");
+    }
+    if (config.type == EstimatorConfig::Type::kMcl && reading.replay && !root.has("world")) {
+      root.fail("estimators", config.name + ": an mcl estimator needs a `world:`, the map it localizes in");
+    }
+  }
+  if (root.has("expect")) read_expectations(root.map("expect"), &s);
+  if (root.has("expect_sweep")) read_sweep_expectations(root.map("expect_sweep"), &s);
+  return s;
+}
+
+void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* setup) {
+  read_snapshots(root, duration_s, setup);
+}
+
+}  // namespace driftlab

@@ -1,0 +1,123 @@
+// What an estimation session needs, whether a simulation or a recorded log
+// feeds it: the robot and its map, the estimators with their own model
+// parameters, when to record, what to expect of the scores, and which
+// snapshots to take. A scenario (sim/run/scenario.h) is this plus the
+// simulation; a replay config (sim/logs/log_replay.h) is this plus the logs.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimators/dead_reckoning.h"
+#include "estimators/monte_carlo_localization.h"
+#include "estimators/odometry_error_model.h"
+#include "estimators/pose2.h"
+#include "estimators/sampled_pose.h"
+#include "sim/config/config_error.h"
+#include "sim/config/yaml_reader.h"
+#include "sim/model/robot_description.h"
+#include "sim/model/sonar_settings.h"
+#include "sim/model/world_description.h"
+#include "sim/session/snapshot_settings.h"
+
+namespace driftlab {
+
+struct EstimatorConfig {
+  enum class Type { kDeadReckoning, kGaussian, kSamples, kMcl };
+  std::string name;  // the key under `estimators:`, used in outputs and `expect:`
+  Type type = Type::kDeadReckoning;
+  OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;  // dead_reckoning
+  OdometryCorrection correction;    // every type
+  OdometryErrorModel error_model;   // gaussian, samples: the estimator's own belief
+  SampledPoseSettings samples;      // samples, mcl
+  MclSettings mcl;                  // mcl
+};
+
+// `expect: {goals: {...}}` bounds the goto commands' goal errors over all goals.
+inline constexpr const char* kGoalsExpectationKey = "goals";
+const std::vector<std::string>& goal_metric_names();
+
+// A bound on one metric of one estimator (or of the goals): min <= value <= max.
+struct Expectation {
+  std::string estimator;
+  std::string metric;
+  std::optional<double> min;
+  std::optional<double> max;
+  SourcePosition where;
+};
+
+// A bound on a statistic over a sweep's runs (`expect_sweep:`), judged by
+// `driftlab sweep --check` for every grid combination. A rate or a mean is
+// judged by its 95% interval: the bound is missed only when the whole interval
+// lies beyond it, i.e. the sweep shows at 95% confidence that it is missed.
+// Medians and percentiles are judged as measured.
+struct SweepExpectation {
+  enum class Kind {
+    kSuccessRate,    // fraction of runs where the estimator's `expect:` bounds all held (Wilson)
+    kConvergedRate,  // fraction of runs where a localization estimate converged (Wilson)
+    kNeesConsistent, // the mean NEES lies inside its χ² band
+    kMetric,         // `statistic` of a metric: mean (Student t), median, p5 or p95
+  };
+  std::string estimator;
+  Kind kind = Kind::kSuccessRate;
+  std::string metric;     // kMetric
+  std::string statistic;  // kMetric
+  std::optional<double> min;
+  std::optional<double> max;
+  SourcePosition where;
+
+  std::string name() const;  // "mcl.success_rate", "dead_reckoning.ate_rmse_m.mean"
+};
+
+struct EstimationSetup {
+  std::string name;
+  std::string description;
+  std::string source_file;
+  WorldDescription world;  // a scenario's with its surface overrides applied; empty in a replay without one
+  RobotDescription robot;
+  std::uint64_t seed = 1;
+  // A scenario's duration_s; a replay's log span from its first stamp.
+  double duration_s = 60.0;
+  Pose2 X_map_base_start;
+  // `odometry_calibration:` the robot's odometry as calibrated (UMBmark's
+  // per-wheel scales and its wheelbase): what the controller and every
+  // estimator take the wheels to be, over the URDF's nominal geometry.
+  double odometry_left_wheel_scale = 1.0;
+  double odometry_right_wheel_scale = 1.0;
+  double odometry_wheel_separation_scale = 1.0;
+  double record_period_s = 0.1;
+  SonarSettings sonar;
+  std::vector<EstimatorConfig> estimators;
+  std::vector<Expectation> expectations;
+  std::vector<SweepExpectation> sweep_expectations;
+  std::uint64_t sweep_seed_count = 0;  // expect_sweep.seeds: sweeps default to seeds 1..this (0: unset)
+  std::vector<SnapshotRequest> snapshots;
+  SnapshotOptions snapshot_options;
+
+  // The URDF's nominal geometry with odometry_calibration applied.
+  DiffDriveGeometry odometry_geometry() const;
+};
+
+// How read_estimation_setup reads a config.
+struct SetupReading {
+  bool replay = false;  // a replay's config: the world is optional
+  std::optional<std::uint64_t> seed_override;
+};
+
+// Reads the keys a scenario and a replay config share, each block once, from
+// the config's top-level map: name, description, robot, world, seed, start,
+// odometry_calibration, record, sonar, estimators, expect, expect_sweep. The
+// caller reads its own keys from the same map, then the snapshots, and calls
+// root.finish(). Throws ConfigError with file, line, column and field.
+EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading);
+
+// `snapshots:` and `snapshot:`, whose times must fall inside `duration_s`
+// (a replay's is not known until its log is read: it passes a bound).
+void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* setup);
+
+// Paths inside a config are relative to the config file.
+std::string resolve_config_path(const std::string& config_path, const std::string& relative);
+
+}  // namespace driftlab

@@ -1,0 +1,335 @@
+#include "sim/session/run_folder.h"
+
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+#include "sim/config/json_text.h"
+#include "sim/model/world_map.h"
+
+namespace driftlab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void write_file(const fs::path& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path.string() + ": cannot write file");
+}
+
+constexpr char kTumHeader[] = "# timestamp tx ty tz qx qy qz qw (map frame; planar: z = 0, rotation about z)\n";
+
+std::string tum_row(double t_s, const Pose2& pose) {
+  char line[256];
+  const double half = 0.5 * pose.theta_rad;
+  std::snprintf(line, sizeof line, "%.6f %.9f %.9f 0 0 0 %.12f %.12f\n", t_s, pose.x_m, pose.y_m, std::sin(half),
+                std::cos(half));
+  return line;
+}
+
+// The six distinct entries of a symmetric (x, y, θ) covariance.
+const char* const kCovarianceNames[] = {"cov_xx_m2", "cov_xy_m2", "cov_xtheta_m_rad",
+                                        "cov_yy_m2", "cov_ytheta_m_rad", "cov_thetatheta_rad2"};
+const int kCovarianceIndex[6][2] = {{0, 0}, {0, 1}, {0, 2}, {1, 1}, {1, 2}, {2, 2}};
+
+std::string covariance_header(const std::string& estimator) {
+  std::string text = "# t";
+  for (const char* name : kCovarianceNames) text += std::string(" ") + name;
+  return text + " (map frame, the covariance of " + estimator + ".tum at the same instants)\n";
+}
+
+// The six entries, each after `separator`.
+std::string covariance_cells(const Eigen::Matrix3d& covariance, char separator) {
+  std::string text;
+  char cell[48];
+  for (const auto& rc : kCovarianceIndex) {
+    std::snprintf(cell, sizeof cell, "%c%.9e", separator, covariance(rc[0], rc[1]));
+    text += cell;
+  }
+  return text;
+}
+
+std::string csv_header(const std::vector<std::string>& names, const std::vector<bool>& has_covariance) {
+  std::string text = "t_s,truth_x_m,truth_y_m,truth_theta_rad";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    text += "," + names[i] + "_x_m," + names[i] + "_y_m," + names[i] + "_theta_rad";
+    if (!has_covariance[i]) continue;
+    for (const char* name : kCovarianceNames) text += "," + names[i] + "_" + name;
+    text += "," + names[i] + "_nees";
+  }
+  return text + "\n";
+}
+
+std::string csv_row(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates) {
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "%.6f", t_s);
+  std::string text = cell;
+  auto add_pose = [&](const Pose2& pose) {
+    std::snprintf(cell, sizeof cell, ",%.9f,%.9f,%.9f", pose.x_m, pose.y_m, pose.theta_rad);
+    text += cell;
+  };
+  if (truth) {
+    add_pose(*truth);
+  } else {
+    text += ",,,";  // a replay without ground truth
+  }
+  for (const RecordedEstimate& estimate : estimates) {
+    add_pose(estimate.pose);
+    if (!estimate.covariance) continue;
+    text += covariance_cells(*estimate.covariance, ',');
+    if (std::isfinite(estimate.nees)) {
+      std::snprintf(cell, sizeof cell, ",%.6g", estimate.nees);
+      text += cell;
+    } else {
+      text += ",";
+    }
+  }
+  return text + "\n";
+}
+
+const char* kind_name(SonarReturnKind kind) {
+  switch (kind) {
+    case SonarReturnKind::kUniform: return "uniform";
+    case SonarReturnKind::kFalsePositive: return "false_positive";
+    case SonarReturnKind::kDirect: return "direct";
+    case SonarReturnKind::kMultiReflection: return "multi_reflection";
+    case SonarReturnKind::kMaxRange: return "max_range";
+  }
+  return "";
+}
+
+constexpr char kSonarHeader[] = "t_s,transducer,range_m,max_range,kind,sonar_x_m,sonar_y_m,sonar_theta_rad\n";
+
+std::string sonar_row(const SonarRecord& r) {
+  char row[192];
+  std::snprintf(row, sizeof row, "%.6f,%d,%.6f,%d,%s,%.6f,%.6f,%.6f\n", r.reading.t_s, r.reading.transducer,
+                r.reading.range_m, r.reading.max_range ? 1 : 0, kind_name(r.kind), r.X_map_sonar.x_m, r.X_map_sonar.y_m,
+                r.X_map_sonar.theta_rad);
+  return row;
+}
+
+// The 2-D map's outline, one segment a row, for plots.
+std::string map_text(const WorldDescription& world) {
+  std::string text = "x1_m,y1_m,x2_m,y2_m\n";
+  char row[128];
+  for (const Segment2& s : build_map(world).segments()) {
+    std::snprintf(row, sizeof row, "%.6f,%.6f,%.6f,%.6f\n", s.from_m.x(), s.from_m.y(), s.to_m.x(), s.to_m.y());
+    text += row;
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string metrics_json(const EstimationSetup& setup, const RunResult& result,
+                         const std::vector<ExpectationOutcome>& outcomes) {
+  std::ostringstream out;
+  char hash[24];
+  std::snprintf(hash, sizeof hash, "%016" PRIx64, result.trajectory_hash);
+  const bool passed = run_passed(result, outcomes);
+  out << "{\n";
+  out << "  \"scenario\": " << json_string(setup.name) << ",\n";
+  out << "  \"scenario_file\": " << json_string(setup.source_file) << ",\n";
+  out << "  \"seed\": " << result.seed << ",\n";
+  out << "  \"sim_time_s\": " << json_number(result.sim_time_s) << ",\n";
+  out << "  \"wall_time_s\": " << json_number(result.wall_time_s) << ",\n";
+  out << "  \"real_time_factor\": " << json_number(result.real_time_factor()) << ",\n";
+  out << "  \"physics_steps\": " << result.physics_steps << ",\n";
+  out << "  \"trajectory_hash\": \"" << hash << "\",\n";
+  out << "  \"robot_tipped\": " << (result.robot_tipped ? "true" : "false") << ",\n";
+  out << "  \"records\": " << result.records << ",\n";
+  out << "  \"non_finite_records\": " << result.non_finite_records << ",\n";
+  if (result.memory_check) {
+    const MemoryOutcome& m = *result.memory_check;
+    out << "  \"memory\": {\"samples\": [";
+    for (std::size_t i = 0; i < result.memory.size(); ++i) {
+      out << (i ? ", " : "") << "[" << json_number(result.memory[i].t_s) << ", " << json_number(result.memory[i].resident_mb) << "]";
+    }
+    out << "], \"after_s\": " << json_number(m.after_s) << ", \"base_mb\": " << json_number(m.base_mb)
+        << ", \"peak_mb\": " << json_number(m.peak_mb) << ", \"growth\": " << json_number(m.growth)
+        << ", \"max_growth\": " << json_number(m.max_growth) << ", \"passed\": " << (m.passed ? "true" : "false") << "},\n";
+  }
+  out << "  \"truth_path_length_m\": "
+      << json_number(result.estimates.empty() ? 0.0 : result.estimates[0].metrics.truth_path_length_m) << ",\n";
+  out << "  \"estimators\": {";
+  for (std::size_t i = 0; i < result.estimates.size(); ++i) {
+    out << (i ? ",\n" : "\n") << "    " << json_string(result.estimates[i].name) << ": {";
+    const auto values = result.estimates[i].metrics.named_values();
+    for (std::size_t j = 0; j < values.size(); ++j) {
+      out << (j ? ", " : "") << json_string(values[j].first) << ": " << json_number(values[j].second);
+    }
+    out << "}";
+  }
+  out << "\n  },\n";
+  out << "  \"goals\": [";
+  for (std::size_t i = 0; i < result.goals.size(); ++i) {
+    const GoalResult& g = result.goals[i];
+    auto pose = [](const Pose2& p) {
+      return "[" + json_number(p.x_m) + ", " + json_number(p.y_m) + ", " + json_number(p.theta_rad) + "]";
+    };
+    out << (i ? ",\n" : "\n") << "    {\"artifact\": " << json_string(g.artifact) << ", \"goal\": " << pose(g.X_map_goal)
+        << ", \"reached\": " << (g.reached ? "true" : "false")
+        << ", \"reached_at_s\": " << (g.reached ? json_number(g.reached_at_s) : "null")
+        << ", \"truth\": " << (g.reached ? pose(g.X_map_truth) : "null")
+        << ", \"position_error_m\": " << json_number(g.position_error_m)
+        << ", \"heading_error_rad\": " << json_number(g.heading_error_rad) << "}";
+  }
+  out << (result.goals.empty() ? "],\n" : "\n  ],\n");
+  out << "  \"events\": [";
+  for (std::size_t i = 0; i < result.events.size(); ++i) {
+    const RunEvent& e = result.events[i];
+    out << (i ? ",\n" : "\n") << "    {\"t_s\": " << json_number(e.t_s) << ", \"source\": " << json_string(e.source)
+        << ", \"what\": " << json_string(e.what) << "}";
+  }
+  out << (result.events.empty() ? "],\n" : "\n  ],\n");
+  out << "  \"expectations\": [";
+  for (std::size_t i = 0; i < outcomes.size(); ++i) {
+    const auto& e = outcomes[i].expectation;
+    out << (i ? ",\n" : "\n") << "    {\"estimator\": " << json_string(e.estimator)
+        << ", \"metric\": " << json_string(e.metric) << ", \"value\": " << json_number(outcomes[i].value)
+        << ", \"min\": " << (e.min ? json_number(*e.min) : "null")
+        << ", \"max\": " << (e.max ? json_number(*e.max) : "null")
+        << ", \"passed\": " << (outcomes[i].passed ? "true" : "false") << "}";
+  }
+  out << (outcomes.empty() ? "],\n" : "\n  ],\n");
+  out << "  \"passed\": " << (passed ? "true" : "false") << "\n";
+  out << "}\n";
+  return out.str();
+}
+
+RunFolderWriter::RunFolderWriter(const std::string& directory) {
+  fs::path target = fs::path(directory).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();  // "runs/x/" names runs/x
+  if (target.empty()) throw std::runtime_error("the run folder path is empty");
+  std::error_code error;
+  if (fs::exists(target) && !(fs::is_directory(target) && fs::exists(target / "metrics.json"))) {
+    throw std::runtime_error(target.string() +
+                             ": exists and is not a driftlab run folder (no metrics.json); refusing to replace it");
+  }
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), error);
+  target_ = target.string();
+  staging_ = target_ + ".partial-" + std::to_string(::getpid());
+  fs::remove_all(staging_, error);
+  if (!fs::create_directory(staging_, error)) {
+    throw std::runtime_error(staging_ + ": cannot create directory: " + error.message());
+  }
+}
+
+RunFolderWriter::~RunFolderWriter() {
+  if (finished_) return;
+  std::error_code ignored;
+  fs::remove_all(staging_, ignored);
+}
+
+std::ofstream RunFolderWriter::open(const std::string& name) {
+  std::ofstream out(fs::path(staging_) / name, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error((fs::path(staging_) / name).string() + ": cannot write file");
+  return out;
+}
+
+void RunFolderWriter::begin_trajectories(const std::vector<std::string>& estimator_names,
+                                         const std::vector<bool>& has_covariance) {
+  if (truth_tum_.is_open()) throw std::logic_error("RunFolderWriter::begin_trajectories called twice");
+  names_ = estimator_names;
+  has_covariance_ = has_covariance;
+  truth_tum_ = open("truth.tum");
+  truth_tum_ << kTumHeader;
+  for (std::size_t i = 0; i < names_.size(); ++i) {
+    estimate_tum_.push_back(open(names_[i] + ".tum"));
+    estimate_tum_.back() << kTumHeader;
+    estimate_cov_.emplace_back();
+    if (has_covariance_[i]) {
+      estimate_cov_.back() = open(names_[i] + ".cov");
+      estimate_cov_.back() << covariance_header(names_[i]);
+    }
+  }
+  csv_ = open("trajectory.csv");
+  csv_ << csv_header(names_, has_covariance_);
+}
+
+void RunFolderWriter::write_sample(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates) {
+  if (!truth_tum_.is_open()) throw std::logic_error("RunFolderWriter::write_sample before begin_trajectories");
+  if (truth) truth_tum_ << tum_row(t_s, *truth);
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "%.6f", t_s);
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    estimate_tum_[i] << tum_row(t_s, estimates[i].pose);
+    if (estimates[i].covariance) estimate_cov_[i] << stamp << covariance_cells(*estimates[i].covariance, ' ') << "\n";
+  }
+  csv_ << csv_row(t_s, truth, estimates);
+}
+
+void RunFolderWriter::write_sonar(const SonarRecord& record) {
+  if (!sonar_csv_.is_open()) {
+    sonar_csv_ = open("sonar.csv");
+    sonar_csv_ << kSonarHeader;
+  }
+  sonar_csv_ << sonar_row(record);
+}
+
+void RunFolderWriter::finish(const EstimationSetup& setup, const RunResult& result,
+                             const std::vector<ExpectationOutcome>& outcomes,
+                             const std::vector<std::pair<std::string, std::string>>& extra_files) {
+  if (finished_) throw std::logic_error("RunFolderWriter::finish called twice");
+  const fs::path staging = staging_;
+  if (!truth_tum_.is_open()) begin_trajectories({}, {});  // a run with no record
+  std::vector<std::ofstream*> streams = {&truth_tum_, &csv_, &sonar_csv_};
+  for (auto& s : estimate_tum_) streams.push_back(&s);
+  for (auto& s : estimate_cov_) streams.push_back(&s);
+  for (std::ofstream* stream : streams) {
+    if (!stream->is_open()) continue;
+    stream->close();
+    if (!*stream) throw std::runtime_error(staging_ + ": cannot write the trajectory files");
+  }
+  write_file(staging / "map.csv", map_text(setup.world));
+  for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
+  fs::copy_file(setup.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
+  for (const auto& [name, text] : extra_files) {
+    fs::create_directories((staging / name).parent_path());
+    write_file(staging / name, text);
+  }
+  write_file(staging / "metrics.json", metrics_json(setup, result, outcomes));
+  if (fs::exists(target_)) fs::remove_all(target_);
+  fs::rename(staging, target_);
+  finished_ = true;
+}
+
+void write_run_folder(const std::string& directory, const EstimationSetup& setup, const RunResult& result,
+                      const std::vector<ExpectationOutcome>& outcomes,
+                      const std::vector<std::pair<std::string, std::string>>& extra_files) {
+  RunFolderWriter writer(directory);
+  std::vector<std::string> names;
+  std::vector<bool> has_covariance;
+  for (const EstimateResult& estimate : result.estimates) {
+    names.push_back(estimate.name);
+    has_covariance.push_back(!estimate.covariances.empty());
+  }
+  writer.begin_trajectories(names, has_covariance);
+  const std::size_t records = result.estimates.empty() ? result.truth.size() : result.estimates[0].trajectory.size();
+  std::vector<RecordedEstimate> recorded(result.estimates.size());
+  for (std::size_t k = 0; k < records; ++k) {
+    const TimedPose* truth = result.truth.empty() ? nullptr : &result.truth[k];
+    for (std::size_t i = 0; i < result.estimates.size(); ++i) {
+      const EstimateResult& estimate = result.estimates[i];
+      recorded[i].pose = estimate.trajectory[k].pose;
+      recorded[i].covariance.reset();
+      if (has_covariance[i]) recorded[i].covariance = estimate.covariances[k];
+      recorded[i].nees = has_covariance[i] && k < estimate.nees.size() ? estimate.nees[k] : std::nan("");
+    }
+    writer.write_sample(truth ? truth->t_s : result.estimates[0].trajectory[k].t_s, truth ? &truth->pose : nullptr,
+                        recorded);
+  }
+  for (const SonarRecord& record : result.sonar) writer.write_sonar(record);
+  writer.finish(setup, result, outcomes, extra_files);
+}
+
+}  // namespace driftlab

@@ -1,0 +1,24 @@
+// The snapshots a run or replay asks for (`snapshots:`, `snapshot:`): when
+// the session takes them, and how they are drawn. Plain data; the renderer
+// (sim/render/) draws them.
+#pragma once
+
+namespace driftlab {
+
+// When to take a snapshot: at a time, at the end, or every so often.
+struct SnapshotRequest {
+  enum class Kind { kAt, kEnd, kEvery };
+  Kind kind = Kind::kEnd;
+  double time_s = 0.0;  // kAt: the time; kEvery: the interval
+};
+
+enum class SnapshotView { kMap, kRobot };
+
+struct SnapshotOptions {
+  int width_px = 1024;
+  int height_px = 1024;
+  SnapshotView view = SnapshotView::kMap;
+  double robot_view_span_m = 8.0;  // width of the robot view
+};
+
+}  // namespace driftlab

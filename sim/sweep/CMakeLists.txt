@@ -1,0 +1,10 @@
+add_library(driftlab_sweep STATIC
+  sweep_plan.cpp
+  sweep_record.cpp
+  sweep_aggregate.cpp
+  sweep_expectations.cpp
+  sweep_executor.cpp
+  sweep_folder.cpp
+  sweep_compare.cpp
+)
+target_link_libraries(driftlab_sweep PUBLIC driftlab_run)

@@ -1,0 +1,222 @@
+#include "sim/sweep/sweep_compare.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <numeric>
+
+#include "estimators/sample_summary.h"
+#include "estimators/trajectory_metrics.h"
+#include "sim/config/config_error.h"
+#include "sim/sweep/sweep_folder.h"
+#include "sim/config/yaml_reader.h"
+
+namespace driftlab {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Each estimator's metrics of a run folder's metrics.json.
+std::map<std::string, std::map<std::string, double>> run_metrics(const std::string& dir) {
+  const std::string file = (fs::path(dir) / "metrics.json").string();
+  const YAML::Node root = load_yaml_file(file);
+  std::map<std::string, std::map<std::string, double>> out;
+  const YAML::Node estimators = root["estimators"];
+  if (!estimators || !estimators.IsMap()) throw ConfigError(position_of(root, file), "no \"estimators\" map");
+  for (const auto& estimator : estimators) {
+    for (const auto& metric : estimator.second) {
+      const YAML::Node& value = metric.second;
+      double number = std::nan("");
+      if (value.IsScalar() && value.Scalar() != "null") {
+        try {
+          number = value.as<double>();
+        } catch (const YAML::Exception&) {
+          throw ConfigError(position_of(value, file), estimator.first.as<std::string>() + "." +
+                                                          metric.first.as<std::string>() + " must be a number");
+        }
+      }
+      out[estimator.first.as<std::string>()][metric.first.as<std::string>()] = number;
+    }
+  }
+  return out;
+}
+
+std::string combination_text(const SweepPlan& plan, std::size_t combination) {
+  std::string text;
+  for (const ScenarioOverride& o : plan.grid_values(combination)) text += (text.empty() ? "" : ", ") + o.describe();
+  return text;
+}
+
+// Per combination text, estimator, metric: seed → value over runs that finished.
+using SweepValues = std::map<std::string, std::map<std::string, std::map<std::string, std::map<std::uint64_t, double>>>>;
+
+SweepValues sweep_values(const SweepFolderContents& sweep) {
+  SweepValues out;
+  const auto& names = TrajectoryMetrics::names();
+  for (const RunRecord& r : sweep.records) {
+    if (!r.ok()) continue;
+    const std::string combination = combination_text(sweep.plan, r.run.combination);
+    for (const EstimatorRecord& e : r.estimators) {
+      for (std::size_t m = 0; m < names.size(); ++m) out[combination][e.name][names[m]][r.run.seed] = e.metrics[m];
+    }
+  }
+  return out;
+}
+
+void holm(std::vector<MetricComparison>* metrics) {
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < metrics->size(); ++i) {
+    if ((*metrics)[i].tested) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t x, std::size_t y) { return (*metrics)[x].change.p_value < (*metrics)[y].change.p_value; });
+  double running = 0.0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    MetricComparison& m = (*metrics)[order[k]];
+    running = std::max(running, std::min(1.0, static_cast<double>(order.size() - k) * m.change.p_value));
+    m.holm_p = running;
+    m.significant = running < 0.05;
+  }
+}
+
+}  // namespace
+
+Comparison compare_folders(const std::string& a, const std::string& b) {
+  const auto kind = [](const std::string& dir) {
+    if (fs::exists(fs::path(dir) / "sweep.json")) return 's';
+    if (fs::exists(fs::path(dir) / "metrics.json")) return 'r';
+    throw ConfigError({dir, 0, 0}, "is neither a run folder (metrics.json) nor a sweep folder (sweep.json)");
+  };
+  const char kind_a = kind(a), kind_b = kind(b);
+  if (kind_a != kind_b) throw ConfigError({b, 0, 0}, "compare needs two run folders or two sweep folders, not one of each");
+  Comparison c;
+  c.sweeps = kind_a == 's';
+  if (!c.sweeps) {
+    const auto ma = run_metrics(a), mb = run_metrics(b);
+    for (const auto& [estimator, metrics] : ma) {
+      if (!mb.count(estimator)) {
+        c.notes.push_back("estimator " + estimator + " is only in " + a);
+        continue;
+      }
+      for (const auto& [metric, value] : metrics) {
+        const auto other = mb.at(estimator).find(metric);
+        if (other == mb.at(estimator).end() || (!std::isfinite(value) && !std::isfinite(other->second))) continue;
+        MetricComparison m;
+        m.estimator = estimator;
+        m.metric = metric;
+        m.mean_a = value;
+        m.mean_b = other->second;
+        c.metrics.push_back(m);
+      }
+    }
+    for (const auto& entry : mb) {
+      if (!ma.count(entry.first)) c.notes.push_back("estimator " + entry.first + " is only in " + b);
+    }
+    c.notes.push_back("one run on each side: the changes are exact for these runs, but say nothing of significance; "
+                      "sweep both (driftlab sweep) to judge them");
+    return c;
+  }
+  const SweepFolderContents sa = read_sweep_folder(a), sb = read_sweep_folder(b);
+  if (sa.plan.shard_count > 1 || sb.plan.shard_count > 1) {
+    c.notes.push_back("a shard holds only part of its sweep: merge the shards (driftlab merge) first to compare whole sweeps");
+  }
+  const SweepValues va = sweep_values(sa), vb = sweep_values(sb);
+  const bool same_seeds = sa.plan.seeds == sb.plan.seeds;
+  for (const auto& [combination, estimators] : va) {
+    if (!vb.count(combination)) {
+      c.notes.push_back("combination [" + combination + "] is only in " + a);
+      continue;
+    }
+    for (const auto& [estimator, metrics] : estimators) {
+      if (!vb.at(combination).count(estimator)) continue;
+      for (const auto& [metric, by_seed_a] : metrics) {
+        const auto& by_seed_b = vb.at(combination).at(estimator).at(metric);
+        std::vector<double> xa, xb;
+        for (const auto& entry : by_seed_a) xa.push_back(entry.second);
+        for (const auto& entry : by_seed_b) xb.push_back(entry.second);
+        const SampleSummary sum_a = summarize(xa), sum_b = summarize(xb);
+        if (sum_a.count == 0 && sum_b.count == 0) continue;
+        MetricComparison m;
+        m.combination = combination;
+        m.estimator = estimator;
+        m.metric = metric;
+        m.mean_a = sum_a.mean;
+        m.mean_b = sum_b.mean;
+        // Paired over the seeds both finished, when both swept the same seeds.
+        std::vector<double> pa, pb;
+        for (const auto& [seed, value] : by_seed_a) {
+          const auto other = by_seed_b.find(seed);
+          if (other != by_seed_b.end() && std::isfinite(value) && std::isfinite(other->second)) {
+            pa.push_back(value);
+            pb.push_back(other->second);
+          }
+        }
+        if (same_seeds && pa.size() >= 2) {
+          m.change = paired_mean_difference(pa, pb);
+          m.tested = true;
+        } else if (!same_seeds && sum_a.count >= 2 && sum_b.count >= 2) {
+          m.change = welch_mean_difference(xa, xb);
+          m.tested = true;
+        }
+        c.metrics.push_back(m);
+      }
+    }
+  }
+  for (const auto& entry : vb) {
+    if (!va.count(entry.first)) c.notes.push_back("combination [" + entry.first + "] is only in " + b);
+  }
+  holm(&c.metrics);
+  return c;
+}
+
+std::string Comparison::report() const {
+  std::string out;
+  char line[320];
+  if (sweeps) {
+    std::snprintf(line, sizeof line, "%-16s %-24s %12s %12s %12s %25s %9s %9s\n", "estimator", "metric", "mean A",
+                  "mean B", "B - A", "95% interval", "p", "Holm p");
+  } else {
+    std::snprintf(line, sizeof line, "%-16s %-24s %14s %14s %14s %9s\n", "estimator", "metric", "A", "B", "B - A", "change");
+  }
+  out += line;
+  std::string combination = "\x01";
+  std::size_t significant = 0;
+  for (const MetricComparison& m : metrics) {
+    if (m.combination != combination) {
+      combination = m.combination;
+      if (!combination.empty()) out += "[" + combination + "]\n";
+    }
+    if (sweeps) {
+      if (m.tested) {
+        std::snprintf(line, sizeof line, "%-16s %-24s %12.6g %12.6g %12.4g   [%10.4g, %10.4g] %9.3g %9.3g%s\n",
+                      m.estimator.c_str(), m.metric.c_str(), m.mean_a, m.mean_b, m.change.difference, m.change.low,
+                      m.change.high, m.change.p_value, m.holm_p,
+                      m.significant ? (m.change.difference > 0 ? "  higher" : "  lower") : "");
+      } else {
+        std::snprintf(line, sizeof line, "%-16s %-24s %12.6g %12.6g %12.4g   (too few values to test)\n",
+                      m.estimator.c_str(), m.metric.c_str(), m.mean_a, m.mean_b, m.mean_b - m.mean_a);
+      }
+      significant += m.significant;
+    } else {
+      const double relative = m.mean_a != 0.0 ? 100.0 * (m.mean_b - m.mean_a) / std::abs(m.mean_a) : std::nan("");
+      std::snprintf(line, sizeof line, "%-16s %-24s %14.8g %14.8g %14.6g %8.2f%%\n", m.estimator.c_str(),
+                    m.metric.c_str(), m.mean_a, m.mean_b, m.mean_b - m.mean_a, relative);
+    }
+    out += line;
+  }
+  if (sweeps) {
+    std::size_t tested = 0;
+    for (const MetricComparison& m : metrics) tested += m.tested;
+    std::snprintf(line, sizeof line,
+                  "%zu of %zu tested changes are significant at 5%% after Holm's correction for %zu comparisons\n",
+                  significant, tested, tested);
+    out += line;
+  }
+  for (const std::string& note : notes) out += "note: " + note + "\n";
+  return out;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,52 @@
+// Runs a sweep's runs on worker processes: each run is forked from the
+// coordinator, runs one scenario with one seed, writes its record (a
+// sweep.csv row) to the records folder under a temporary name and renames it
+// into place, and exits. A worker that crashes costs only its run, which is
+// recorded as an error. Processes, not threads: each run gets its own copy
+// of the process (Bullet's global callbacks, allocators), so runs cannot
+// disturb each other and the outputs do not depend on scheduling.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/run/scenario.h"
+#include "sim/sweep/sweep_plan.h"
+#include "sim/sweep/sweep_record.h"
+
+namespace driftlab {
+
+struct SweepProgress {
+  std::size_t done = 0;   // runs finished, resumed ones included
+  std::size_t total = 0;  // runs of this shard
+  std::size_t failed = 0; // runs that did not pass (thresholds missed, tipped, errors)
+  double elapsed_s = 0.0; // wall time since this execution started
+  std::size_t resumed = 0;
+};
+
+struct SweepExecution {
+  std::vector<RunRecord> records;  // this shard's runs, in run order
+  std::size_t resumed = 0;         // records found in the folder and not run again
+  double wall_time_s = 0.0;        // of the whole execution
+  double runs_wall_time_s = 0.0;   // the runs' own wall time, summed (measured in the workers)
+};
+
+struct SweepExecutionOptions {
+  int workers = 1;
+  std::string records_dir;  // must exist; records already there are kept (--resume)
+  std::function<void(const SweepProgress&)> on_progress;  // after every finished run
+  // What a worker does with a run; empty: run_sweep_run (tests put crashes here).
+  std::function<RunRecord(const SweepRun&, const Scenario&)> run_one;
+};
+
+// `combinations[c]` is the plan's combination c, loaded and validated. Runs
+// take their combination's scenario with the run's seed and no snapshots.
+SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>& combinations,
+                             const SweepExecutionOptions& options);
+
+// One run in this process: what a worker does (also used by tests).
+RunRecord run_sweep_run(const SweepRun& run, Scenario scenario);
+
+}  // namespace driftlab

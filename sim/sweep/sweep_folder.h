@@ -1,0 +1,55 @@
+// A sweep folder: sweep.json (the plan, every combination's statistics and
+// the expect_sweep outcomes) and sweep.csv (one row a run, see sweep_record.h).
+// Nothing in either depends on wall time or on how the runs were spread over
+// workers, shards or machines: the same plan gives the same bytes, and
+// `driftlab merge` of a sweep's shards writes exactly what the unsharded sweep
+// writes. While running, the folder is DIR.partial, which also holds the
+// workers' records (records/<run>.csv) and the plan (plan.json, so --resume can
+// check that it continues the same sweep); it is renamed to DIR when complete.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sim/run/scenario.h"
+#include "sim/sweep/sweep_aggregate.h"
+#include "sim/sweep/sweep_expectations.h"
+#include "sim/sweep/sweep_plan.h"
+#include "sim/sweep/sweep_record.h"
+
+namespace driftlab {
+
+std::string sweep_plan_json(const SweepPlan& plan);
+std::string sweep_json(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
+                       const std::vector<CombinationAggregate>& combinations,
+                       const std::vector<SweepExpectationOutcome>& outcomes);
+std::string sweep_csv(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records);
+// JUnit XML: a suite of runs (a testcase a run; errors and tipped robots are
+// errors, missed per-run thresholds are listed in the testcase's output, not
+// failures, since the sweep's gate is expect_sweep) and a suite of the
+// expect_sweep outcomes (a failed bound is a failure).
+std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
+                        const std::vector<SweepExpectationOutcome>& outcomes);
+
+// DIR.partial
+std::string sweep_staging_dir(const std::string& dir);
+// Creates DIR.partial/records (with plan.json) and returns the records folder.
+// Without `resume` an old DIR.partial is discarded; with it, one must exist
+// for this plan (else std::runtime_error naming the difference). An existing
+// DIR that is not a sweep folder (no sweep.json) is refused.
+std::string prepare_sweep_staging(const std::string& dir, const SweepPlan& plan, bool resume);
+// Writes the files into DIR.partial (created when absent), drops the records,
+// and renames it to DIR, replacing an earlier sweep folder there.
+void finish_sweep_folder(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
+
+struct SweepFolderContents {
+  SweepPlan plan;
+  std::vector<std::string> estimator_names;
+  std::vector<RunRecord> records;  // in run order
+};
+// Reads a sweep folder's plan (sweep.json) and rows (sweep.csv); throws
+// ConfigError naming the file, line and column of anything malformed.
+SweepFolderContents read_sweep_folder(const std::string& dir);
+
+}  // namespace driftlab

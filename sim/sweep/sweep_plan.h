@@ -1,0 +1,67 @@
+// What a sweep runs: one scenario, a list of seeds, fixed overrides (--set)
+// and a grid of overrides (--grid), every grid combination with every seed,
+// optionally cut into the K-th of N deterministic slices (--shard K/N).
+//
+// Runs are numbered combination-major: run = combination·seeds + seed index,
+// the grid's last axis varying fastest. A shard takes every N-th run
+// (run mod N = K − 1), so each shard gets a like mix of combinations.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sim/config/scenario_overrides.h"
+
+namespace driftlab {
+
+struct GridAxis {
+  std::string key;                  // as in --set
+  std::vector<std::string> values;  // YAML texts, in the order given
+};
+
+struct SweepRun {
+  std::size_t index = 0;        // in the whole sweep
+  std::size_t combination = 0;  // which grid point
+  std::uint64_t seed = 0;
+};
+
+struct SweepPlan {
+  std::string scenario_file;
+  std::string scenario_digest;  // FNV-1a of the scenario file's bytes: shards must share it
+  std::vector<std::uint64_t> seeds;  // distinct, in the order given
+  std::vector<ScenarioOverride> sets;
+  std::vector<GridAxis> grid;
+  int shard_index = 1;  // 1-based K of --shard K/N
+  int shard_count = 1;
+
+  std::size_t combination_count() const;
+  std::size_t run_count() const { return combination_count() * seeds.size(); }
+  SweepRun run(std::size_t index) const;
+  bool in_shard(std::size_t run_index) const {
+    return run_index % static_cast<std::size_t>(shard_count) == static_cast<std::size_t>(shard_index - 1);
+  }
+  // The grid values of a combination, one per axis.
+  std::vector<ScenarioOverride> grid_values(std::size_t combination) const;
+  // The --set overrides, then the combination's grid values.
+  std::vector<ScenarioOverride> overrides(std::size_t combination) const;
+  // "1..20,40": the seeds as parse_seeds reads them back.
+  std::string seeds_text() const;
+  // The same sweep, shards aside: what merge requires of its inputs.
+  bool same_sweep(const SweepPlan& other) const;
+};
+
+// FNV-1a (64 bits) of a file's bytes as 16 hex digits; throws ConfigError when unreadable.
+std::string file_digest(const std::string& path);
+
+// "1..200", "3,5,8", "1..10,100..110"; ascending ranges of seeds ≥ 0, no seed
+// twice, at most 1,000,000 in all. Throws ConfigError naming `flag`.
+std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::string& flag);
+// "key=v1,v2,..."; commas inside [] or {} belong to a value. Throws ConfigError.
+GridAxis parse_grid_axis(const std::string& text, const std::string& flag);
+// "K/N" with 1 ≤ K ≤ N. Throws ConfigError.
+std::pair<int, int> parse_shard(const std::string& text, const std::string& flag);
+
+}  // namespace driftlab
