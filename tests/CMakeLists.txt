@@ -40,9 +40,21 @@ driftlab_test(consistency_test consistency_test.cpp)
 driftlab_test(world_artifacts_test world_artifacts_test.cpp)
 driftlab_test(sweep_test sweep_test.cpp)
 
-# The dependency rule of DESIGN.md §2, checked on every run.
-add_test(NAME EstimatorsDependOnlyOnEigen
-         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/estimators_dependencies.cmake)
+# The layers' dependency rule (the README's layout): includes, include
+# cycles and what each layer's library links.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME LayerDependencies
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layer_dependencies.py ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/layer_links.txt)
+# The replay path without the simulator: linked against the log layer alone,
+# and (ldd) loading neither Bullet nor OSMesa.
+add_executable(replay_without_simulator_test replay_without_simulator_test.cpp)
+target_link_libraries(replay_without_simulator_test PRIVATE driftlab_logs GTest::gtest_main)
+target_compile_definitions(replay_without_simulator_test PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(replay_without_simulator_test DISCOVERY_TIMEOUT 60
+  PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1")
+add_test(NAME ReplayLoadsNeitherBulletNorOSMesa
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loads_no_simulator_libraries.sh $<TARGET_FILE:replay_without_simulator_test>)
 driftlab_test(snapshot_test snapshot_test.cpp)
 driftlab_test(map_ray_caster_test map_ray_caster_test.cpp)
 driftlab_test(sonar_ring_test sonar_ring_test.cpp)
