@@ -97,6 +97,13 @@ TEST(ScenarioOverrides, ABadValueNamesTheOverrideNotALineOfTheFile) {
             file + ", --set duration_s=-3: duration_s must be > 0, got -3");
   EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("estimators.gaussian.colour=red", "--set")}); }),
             file + ", --set estimators.gaussian.colour=red: estimators.gaussian.colour is not a known key");
+  // A check that sits at a line of the file still names the override that
+  // made it fail (record.period_s no longer divides), not the line.
+  EXPECT_EQ(error_of([&] {
+              load_scenario(file, {}, {parse_override("duration_s=3", "--set"), parse_override("record.period_s=0.013", "--set")});
+            }),
+            file + ", --set record.period_s=0.013: record period_s must be a whole multiple of encoders.period_s (0.010000 s), "
+                   "got 0.013000");
   EXPECT_EQ(error_of([] { parse_override("duration_s", "--set"); }), "--set duration_s: expected key=value");
   EXPECT_EQ(error_of([] { parse_override("seed=3", "--set"); }),
             "--set seed=3: the seed is not a scenario setting to override here: use --seed or --seeds");

@@ -279,23 +279,35 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
 
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override,
                        const std::vector<ScenarioOverride>& overrides) {
-  YAML::Node yaml = load_yaml_file(path);
-  apply_overrides(yaml, overrides, path);
-  try {
+  const YAML::Node file = load_yaml_file(path);
+  // Each read gets its own copy of the document: overrides change it.
+  const auto read_with = [&](std::size_t count) {
+    YAML::Node yaml = YAML::Clone(file);
+    apply_overrides(yaml, {overrides.begin(), overrides.begin() + static_cast<std::ptrdiff_t>(count)}, path);
     return read_scenario(yaml, path, seed_override);
+  };
+  // A path or value that cannot be applied is the override's error, as it is.
+  apply_overrides(YAML::Clone(file), overrides, path);
+  try {
+    return read_with(overrides.size());
   } catch (const ConfigError& e) {
-    // Overriding nodes have no position: such an error is about an override.
-    if (overrides.empty() || e.where().file != path || e.where().line != 0) throw;
+    if (overrides.empty()) throw;
+    // The error belongs to the first override with which it appears (the
+    // file alone may be fine, and the message may sit at a line of the file
+    // that the override made wrong, e.g. a period that no longer divides).
+    const auto same_error = [&](std::size_t count) {
+      try {
+        read_with(count);
+      } catch (const ConfigError& other) {
+        return std::string(other.what()) == e.what();
+      }
+      return false;
+    };
+    if (same_error(0)) throw;  // the file's own error
+    std::size_t culprit = 1;
+    while (culprit < overrides.size() && !same_error(culprit)) ++culprit;
     const std::string message = std::string(e.what()).substr(format_position(e.where()).size() + 2);
-    std::string named;
-    for (const ScenarioOverride& o : overrides) {
-      const std::string last = o.key.substr(o.key.rfind('.') + 1);
-      if (message.find(last) != std::string::npos) named += (named.empty() ? "" : ", ") + ("--set " + o.describe());
-    }
-    if (named.empty()) {
-      for (const ScenarioOverride& o : overrides) named += (named.empty() ? "" : ", ") + ("--set " + o.describe());
-    }
-    throw ConfigError({path + ", " + named, 0, 0}, message);
+    throw ConfigError({path + ", --set " + overrides[culprit - 1].describe(), 0, 0}, message);
   }
 }
 
