@@ -28,6 +28,7 @@
 
 #include "estimators/calibration.h"
 #include "sim/config/config_error.h"
+#include "sim/logs/calibration_pairs.h"
 #include "sim/run/odometry_calibration.h"
 #include "sim/run/run_log.h"
 #include "sim/session/expectations.h"
@@ -79,29 +80,6 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
   return driftlab::report_run(result, outcomes, out_dir);
 }
 
-// Reads "encoder measured" pairs, one per line, '#' starting a comment.
-std::vector<driftlab::CalibrationPair> read_pairs(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw driftlab::ConfigError({path, 0, 0}, "cannot open file");
-  std::vector<driftlab::CalibrationPair> pairs;
-  std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
-    const std::string content = line.substr(0, line.find('#'));
-    if (content.find_first_not_of(" \t\r") == std::string::npos) continue;
-    std::istringstream fields(content);
-    driftlab::CalibrationPair pair;
-    std::string rest;
-    if (!(fields >> pair.encoder >> pair.measured) || (fields >> rest) || !std::isfinite(pair.encoder) ||
-        !std::isfinite(pair.measured) || pair.encoder == 0.0) {
-      throw driftlab::ConfigError({path, number, 1},
-                                  "expected two finite numbers 'encoder measured' (encoder nonzero), got '" + content + "'");
-    }
-    pairs.push_back(pair);
-  }
-  if (pairs.size() < 2) throw driftlab::ConfigError({path, 0, 0}, "needs at least two measurement lines");
-  return pairs;
-}
-
 void print_calibration(const char* what, const driftlab::CalibrationResult& r, double nominal, double to_seed_unit,
                        const char* unit, const char* seed_unit) {
   std::printf("%s, normalized to %g:", what, nominal);
@@ -129,11 +107,11 @@ int calibrate_command(const std::string& scenario_path, int trials, const std::s
     return kExitBadInput;
   }
   if (!range_pairs.empty()) {
-    print_calibration("range", driftlab::calibrate(read_pairs(range_pairs), range_nominal), range_nominal, 1e6,
+    print_calibration("range", driftlab::calibrate(driftlab::read_calibration_pairs(range_pairs), range_nominal), range_nominal, 1e6,
                       "m²/m", "mm²/m");
   }
   if (!turn_pairs.empty()) {
-    print_calibration("turn", driftlab::calibrate(read_pairs(turn_pairs), turn_nominal), turn_nominal,
+    print_calibration("turn", driftlab::calibrate(driftlab::read_calibration_pairs(turn_pairs), turn_nominal), turn_nominal,
                       180.0 / M_PI, "rad²/rad", "deg²/deg");
   }
   return kExitPassed;

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <set>
 #include <stdexcept>
 #include <thread>
 
@@ -14,7 +13,9 @@
 #include "sim/sweep/sweep_compare.h"
 #include "sim/sweep/sweep_executor.h"
 #include "sim/sweep/sweep_expectations.h"
+#include "sim/sweep/shard_merge.h"
 #include "sim/sweep/sweep_folder.h"
+#include "sim/sweep/sweep_scenarios.h"
 #include "tools/progress_bar.h"
 
 namespace driftlab {
@@ -29,22 +30,6 @@ constexpr std::uint64_t kDefaultSeedCount = 10;
 // The metrics the summary table shows; sweep.json has them all.
 const char* const kTableMetrics[] = {"ate_rmse_m", "final_position_error_m", "max_position_error_m", "nees_mean",
                                      "convergence_time_s", "ate_after_convergence_m"};
-
-std::vector<Scenario> load_combinations(const SweepPlan& plan) {
-  std::vector<Scenario> combinations;
-  for (std::size_t c = 0; c < plan.combination_count(); ++c) {
-    combinations.push_back(load_scenario(plan.scenario_file, {}, plan.overrides(c)));
-    const auto& first = combinations.front().estimators;
-    const auto& these = combinations.back().estimators;
-    bool same = first.size() == these.size();
-    for (std::size_t e = 0; same && e < first.size(); ++e) same = first[e].name == these[e].name;
-    if (!same) {
-      throw ConfigError({plan.scenario_file, 0, 0}, "every grid combination must have the same estimators; combination " +
-                                                        std::to_string(c) + " has others");
-    }
-  }
-  return combinations;
-}
 
 std::string reproduce_command(const SweepPlan& plan, const RunRecord& r) {
   std::string command = "driftlab run " + plan.scenario_file + " --seed " + std::to_string(r.run.seed);
@@ -190,55 +175,15 @@ int sweep_command(const SweepCommandOptions& options) {
 
 int merge_command(const std::vector<std::string>& shard_dirs, std::string out_dir, const std::string& junit_file,
                   bool check) {
-  std::vector<SweepFolderContents> shards;
-  for (const std::string& dir : shard_dirs) shards.push_back(read_sweep_folder(dir));
-  const SweepPlan& first = shards.front().plan;
-  std::set<int> seen;
-  for (std::size_t i = 0; i < shards.size(); ++i) {
-    const SweepPlan& p = shards[i].plan;
-    if (!p.same_sweep(first)) {
-      throw ConfigError({shard_dirs[i] + "/sweep.json", 0, 0}, "is not a shard of the same sweep as " + shard_dirs[0] +
-                                                                   " (scenario, its digest, seeds, --set, --grid and N must agree)");
-    }
-    if (!seen.insert(p.shard_index).second) {
-      throw ConfigError({shard_dirs[i] + "/sweep.json", 0, 0}, "shard " + std::to_string(p.shard_index) + " is given twice");
-    }
-  }
-  std::string missing;
-  for (int k = 1; k <= first.shard_count; ++k) {
-    if (!seen.count(k)) missing += (missing.empty() ? "" : ", ") + std::to_string(k);
-  }
-  if (!missing.empty()) {
-    std::fprintf(stderr, "driftlab merge: shard(s) %s of %d missing\n", missing.c_str(), first.shard_count);
+  const MergedSweep merged = merge_shards(shard_dirs);
+  if (check && merged.combinations.front().sweep_expectations.empty()) {
+    std::fprintf(stderr, "driftlab merge: --check: %s states no expect_sweep bounds to check\n",
+                 merged.plan.scenario_file.c_str());
     return kExitBadInput;
   }
-  SweepPlan plan = first;
-  plan.shard_index = plan.shard_count = 1;
-  if (file_digest(plan.scenario_file) != plan.scenario_digest) {
-    throw ConfigError({plan.scenario_file, 0, 0}, "has changed since the shards ran (its digest differs)");
-  }
-  const std::vector<Scenario> combinations = load_combinations(plan);
-  if (check && combinations.front().sweep_expectations.empty()) {
-    std::fprintf(stderr, "driftlab merge: --check: %s states no expect_sweep bounds to check\n", plan.scenario_file.c_str());
-    return kExitBadInput;
-  }
-  // Each shard holds exactly its runs (read_sweep_folder checked membership
-  // and order), so complete shards fill every run once.
-  std::vector<RunRecord> records(plan.run_count());
-  for (std::size_t i = 0; i < shards.size(); ++i) {
-    std::size_t expected = 0;
-    for (std::size_t run = 0; run < plan.run_count(); ++run) expected += shards[i].plan.in_shard(run);
-    if (shards[i].records.size() != expected) {
-      throw ConfigError({shard_dirs[i] + "/sweep.csv", 0, 0}, "holds " + std::to_string(shards[i].records.size()) +
-                                                                  " runs; its shard has " + std::to_string(expected));
-    }
-    for (const RunRecord& r : shards[i].records) {
-      records[r.run.index] = r;
-    }
-  }
-  if (out_dir.empty()) out_dir = "runs/" + combinations.front().name + "-sweep";
-  std::printf("driftlab merge: %zu shards, %zu runs\n", shards.size(), records.size());
-  return finish_sweep(plan, combinations.front(), records, out_dir, junit_file, check, false);
+  if (out_dir.empty()) out_dir = "runs/" + merged.combinations.front().name + "-sweep";
+  std::printf("driftlab merge: %zu shards, %zu runs\n", shard_dirs.size(), merged.records.size());
+  return finish_sweep(merged.plan, merged.combinations.front(), merged.records, out_dir, junit_file, check, false);
 }
 
 int compare_command(const std::string& a, const std::string& b) {

@@ -5,5 +5,7 @@ add_library(driftlab_logs STATIC
   sonar_log.cpp
   log_replay.cpp
   odometry_fit.cpp
+  calibration_pairs.cpp
+  square_stops.cpp
 )
 target_link_libraries(driftlab_logs PUBLIC driftlab_session)

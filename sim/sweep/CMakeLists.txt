@@ -6,5 +6,7 @@ add_library(driftlab_sweep STATIC
   sweep_executor.cpp
   sweep_folder.cpp
   sweep_compare.cpp
+  sweep_scenarios.cpp
+  shard_merge.cpp
 )
 target_link_libraries(driftlab_sweep PUBLIC driftlab_run)
