@@ -123,7 +123,8 @@ case "${1:-}" in
     seconds="${2:-600}"
     shift $(($# < 2 ? $# : 2))
     targets=("$@")
-    [ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario fuzz_world fuzz_robot fuzz_odometry_log fuzz_truth_log fuzz_sonar_log)
+    [ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario fuzz_world fuzz_robot fuzz_odometry_log fuzz_truth_log fuzz_sonar_log
+                                         fuzz_calibration_pairs fuzz_square_stops fuzz_sweep_folder)
     fuzz "$seconds" "${targets[@]}"
     ;;
   *)

@@ -25,8 +25,7 @@ struct ScratchFolder {
     for (const char* linked : {"robots", "worlds"}) {
       fs::create_directory_symlink(fs::path(DRIFTLAB_SOURCE_DIR) / linked, fs::path(path) / linked);
     }
-    fs::create_directory(fs::path(path) / "scenarios");
-    fs::create_directory(fs::path(path) / "logs");
+    for (const char* folder : {"scenarios", "logs", "measurements", "sweep"}) fs::create_directory(fs::path(path) / folder);
   }
   ~ScratchFolder() {
     std::error_code ignored;

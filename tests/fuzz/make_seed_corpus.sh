@@ -41,4 +41,17 @@ head -n 41 "$work/run/log/sonar.csv" > "$corpus/fuzz_sonar_log/sonar.csv"
 printf '# ticks with a header, commas, a repeat, a late stamp and a gap\nt_s,left,right\n0,0,0\n0.01,5,6\n0.01,5,6\n0.005,3,3\n5.0,900,950\n' \
   > "$corpus/fuzz_odometry_log/messy.csv"
 printf 't_s transducer range_m\n0 0 0.5\n0.04 15 5.0\n0.08 3 1.25 0\n0.12 4 2.5 0 3\n' > "$corpus/fuzz_sonar_log/short.csv"
+mkdir -p "$corpus"/{fuzz_calibration_pairs,fuzz_square_stops,fuzz_sweep_folder}
+printf '# encoder measured (m): five 2 m runs\n2.000 1.987\n2.000 1.991\n2.001 1.985  # a comment\n\n1.999 1.990\n2.000 1.988\n' \
+  > "$corpus/fuzz_calibration_pairs/range.txt"
+printf '# encoder measured (rad)\n6.2832 6.301\n6.2832 6.297\n-6.2832 -6.30\n' > "$corpus/fuzz_calibration_pairs/turn.txt"
+printf '# direction x_m y_m: where each 4 m square run stopped\ncw 0.012 -0.031\ncw 0.015 -0.028\nccw -0.020 0.011  # a comment\n\nccw -0.018 0.014\n' \
+  > "$corpus/fuzz_square_stops/stops.txt"
+# A sweep folder is its sweep.json, a line "---", then its sweep.csv.
+(cd "$here" && "$driftlab" sweep scenarios/quickstart.yaml --seeds 1..2 --set duration_s=5 --grid estimators.samples.count=100,200 \
+  -j 2 --out "$work/sw" >/dev/null 2>&1 && "$driftlab" sweep scenarios/quickstart.yaml --seeds 1..3 --set duration_s=5 --shard 2/3 \
+  -j 1 --out "$work/sw2" >/dev/null 2>&1)
+for d in sw sw2; do
+  { cat "$work/$d/sweep.json"; printf '\n---\n'; cat "$work/$d/sweep.csv"; } > "$corpus/fuzz_sweep_folder/$d.txt"
+done
 echo "seed corpora written to $corpus"
