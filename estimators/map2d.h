@@ -1,6 +1,6 @@
 // The 2-D map the estimators see: obstacle outlines in the map frame, as
 // closed polygons (walls and boxes are rectangles). Built from the same world
-// description as the simulator's Bullet geometry (sim/world_map.h), so the
+// description as the simulator's Bullet geometry (sim/model/world_map.h), so the
 // two cannot disagree.
 #pragma once
 

@@ -1,6 +1,6 @@
 // driftlab replay, fit and umbmark: the command-line side of replaying and
-// calibrating from logs (sim/log_replay.h, sim/odometry_fit.h,
-// sim/umbmark_runner.h). Each returns the command's exit code; bad input
+// calibrating from logs (sim/logs/log_replay.h, sim/logs/odometry_fit.h,
+// sim/run/umbmark_runner.h). Each returns the command's exit code; bad input
 // throws ConfigError for main to print.
 #pragma once
 

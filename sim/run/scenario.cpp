@@ -279,15 +279,13 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
 
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override,
                        const std::vector<ScenarioOverride>& overrides) {
-  const YAML::Node file = load_yaml_file(path);
-  // Each read gets its own copy of the document: overrides change it.
+  // Each read parses the file afresh (a copy of a parsed document loses its
+  // positions) and applies the first `count` overrides.
   const auto read_with = [&](std::size_t count) {
-    YAML::Node yaml = YAML::Clone(file);
+    YAML::Node yaml = load_yaml_file(path);
     apply_overrides(yaml, {overrides.begin(), overrides.begin() + static_cast<std::ptrdiff_t>(count)}, path);
     return read_scenario(yaml, path, seed_override);
   };
-  // A path or value that cannot be applied is the override's error, as it is.
-  apply_overrides(YAML::Clone(file), overrides, path);
   try {
     return read_with(overrides.size());
   } catch (const ConfigError& e) {
