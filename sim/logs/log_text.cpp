@@ -68,4 +68,14 @@ std::vector<LogRecord> read_log_records(const std::string& path, const std::vect
   return records;
 }
 
+void for_each_content_line(const std::string& path, const std::function<void(int, const std::string&)>& take) {
+  std::ifstream in(path);
+  if (!in) throw ConfigError({path, 0, 0}, "cannot open file");
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const std::string content = line.substr(0, line.find('#'));
+    if (content.find_first_not_of(" \t\r") != std::string::npos) take(number, content);
+  }
+}
+
 }  // namespace driftlab

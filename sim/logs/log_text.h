@@ -4,6 +4,7 @@
 // be a finite number; a bad one is a ConfigError at its file, line and column.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,5 +20,10 @@ struct LogRecord {
 // `columns` name the fields in messages ("t_s", "left_ticks").
 std::vector<LogRecord> read_log_records(const std::string& path, const std::vector<std::string>& columns,
                                         std::size_t min_columns = 0);
+
+// Calls `take(line, content)` for every line of a hand-written measurements
+// file that holds more than white space once its '#' comment is cut (line
+// 1-based, content without the comment); ConfigError when it cannot be opened.
+void for_each_content_line(const std::string& path, const std::function<void(int, const std::string&)>& take);
 
 }  // namespace driftlab

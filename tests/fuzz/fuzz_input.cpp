@@ -25,7 +25,9 @@ struct ScratchFolder {
     for (const char* linked : {"robots", "worlds"}) {
       fs::create_directory_symlink(fs::path(DRIFTLAB_SOURCE_DIR) / linked, fs::path(path) / linked);
     }
-    for (const char* folder : {"scenarios", "logs", "measurements", "sweep"}) fs::create_directory(fs::path(path) / folder);
+    for (const char* folder : {"scenarios", "logs", "measurements", "sweep", "compare/a", "compare/b"}) {
+      fs::create_directories(fs::path(path) / folder);
+    }
   }
   ~ScratchFolder() {
     std::error_code ignored;

@@ -41,7 +41,8 @@ head -n 41 "$work/run/log/sonar.csv" > "$corpus/fuzz_sonar_log/sonar.csv"
 printf '# ticks with a header, commas, a repeat, a late stamp and a gap\nt_s,left,right\n0,0,0\n0.01,5,6\n0.01,5,6\n0.005,3,3\n5.0,900,950\n' \
   > "$corpus/fuzz_odometry_log/messy.csv"
 printf 't_s transducer range_m\n0 0 0.5\n0.04 15 5.0\n0.08 3 1.25 0\n0.12 4 2.5 0 3\n' > "$corpus/fuzz_sonar_log/short.csv"
-mkdir -p "$corpus"/{fuzz_calibration_pairs,fuzz_square_stops,fuzz_sweep_folder}
+mkdir -p "$corpus"/{fuzz_calibration_pairs,fuzz_square_stops,fuzz_sweep_folder,fuzz_run_metrics}
+cp "$work/run/metrics.json" "$corpus/fuzz_run_metrics/office_global.json"
 printf '# encoder measured (m): five 2 m runs\n2.000 1.987\n2.000 1.991\n2.001 1.985  # a comment\n\n1.999 1.990\n2.000 1.988\n' \
   > "$corpus/fuzz_calibration_pairs/range.txt"
 printf '# encoder measured (rad)\n6.2832 6.301\n6.2832 6.297\n-6.2832 -6.30\n' > "$corpus/fuzz_calibration_pairs/turn.txt"
