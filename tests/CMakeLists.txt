@@ -64,11 +64,20 @@ add_dependencies(localization_scenarios_test driftlab)
 driftlab_test(sweep_command_test sweep_command_test.cpp)
 add_dependencies(sweep_command_test driftlab)
 
-# The Slurm path on a one-node cluster started for the test (needs root and
-# slurm-wlm; skipped, with the reason, otherwise).
+# The Slurm path on a one-node cluster started for the test (skipped, with
+# the reason, where the machine cannot host one). Each test's cluster lives
+# under build/slurm-tests/; the cleanup fixture stops whatever a killed test
+# left there, and fails if any of it still runs.
+set(slurm_work ${PROJECT_BINARY_DIR}/slurm-tests)
 add_test(NAME SlurmSweepOnALocalCluster
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:driftlab> ${PROJECT_SOURCE_DIR})
-set_tests_properties(SlurmSweepOnALocalCluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh $<TARGET_FILE:driftlab> ${PROJECT_SOURCE_DIR}
+                 ${slurm_work}/sweep)
+add_test(NAME SlurmClusterOfAKilledTestIsCleanedUp
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_killed_test.sh ${PROJECT_SOURCE_DIR} ${slurm_work}/killed)
+add_test(NAME SlurmTestsCleanup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cleanup.sh ${PROJECT_SOURCE_DIR} ${slurm_work})
+set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp PROPERTIES
+                     SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster)
+set_tests_properties(SlurmTestsCleanup PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
 driftlab_test(run_folder_test run_folder_test.cpp)
 add_dependencies(run_folder_test driftlab)
 driftlab_test(survival_test survival_test.cpp)

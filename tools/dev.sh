@@ -48,6 +48,12 @@ build() {
   cmake --build build -j "$(nproc)" ${1:+--target "$1"}
 }
 
+# ctest shows no reason for a skipped test; the Slurm tests say theirs in their output.
+skip_reasons() {
+  grep -h 'cannot host a cluster:' "$1/Testing/Temporary/LastTest.log" 2>/dev/null | sort -u |
+    sed 's/^local_cluster.sh: /driftlab: the Slurm tests were skipped: this machine /' || true
+}
+
 # The suite under AddressSanitizer and UndefinedBehaviorSanitizer (a Debug
 # build; any report fails its test), less the two 20-seed localization tests,
 # which take a quarter of an hour there and run in the Release suite.
@@ -55,6 +61,7 @@ sanitized_tests() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn'
+  skip_reasons build-asan
 }
 
 # fuzz SECONDS TARGET...: each target from its kept corpus (tests/fuzz/corpus/)
@@ -98,12 +105,14 @@ case "${1:-}" in
     extra_packages=("${test_packages[@]}")
     build
     ctest --test-dir build --output-on-failure -j "$(nproc)"
+    skip_reasons build
     sanitized_tests
     ;;
   test-release)
     extra_packages=("${test_packages[@]}")
     build
-    exec ctest --test-dir build --output-on-failure -j "$(nproc)"
+    ctest --test-dir build --output-on-failure -j "$(nproc)"
+    skip_reasons build
     ;;
   build)
     build
