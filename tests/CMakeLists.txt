@@ -10,8 +10,13 @@ function(driftlab_test name)
     DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DRIFTLAB_EXE="$<TARGET_FILE:driftlab>")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1")
+    PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1"
+               FIXTURES_REQUIRED test_processes)
 endfunction()
+
+# After every test that may start processes: none of this build's programs still runs.
+add_test(NAME NoProcessOutlivesTheTests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_process_outlives.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(NoProcessOutlivesTheTests PROPERTIES FIXTURES_CLEANUP test_processes TIMEOUT 30)
 
 driftlab_test(estimators_test
   pose2_test.cpp
@@ -76,7 +81,8 @@ add_test(NAME SlurmClusterOfAKilledTestIsCleanedUp
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_killed_test.sh ${PROJECT_SOURCE_DIR} ${slurm_work}/killed)
 add_test(NAME SlurmTestsCleanup COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cleanup.sh ${PROJECT_SOURCE_DIR} ${slurm_work})
 set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp PROPERTIES
-                     SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED slurm_cluster RESOURCE_LOCK slurm_cluster)
+                     SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED "slurm_cluster;test_processes"
+                     RESOURCE_LOCK slurm_cluster)
 set_tests_properties(SlurmTestsCleanup PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
 driftlab_test(run_folder_test run_folder_test.cpp)
 add_dependencies(run_folder_test driftlab)
