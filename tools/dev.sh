@@ -56,11 +56,14 @@ skip_reasons() {
 
 # The suite under AddressSanitizer and UndefinedBehaviorSanitizer (a Debug
 # build; any report fails its test), less the two 20-seed localization tests,
-# which take a quarter of an hour there and run in the Release suite.
+# which take a quarter of an hour there, and the two 10,000-sample shipped
+# scenarios' run and replay (two minutes each there); all four run in the
+# Release suite, and the filter runs under the sanitizers in its own tests.
 sanitized_tests() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn'
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
+    -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|kidnapped)"'
   skip_reasons build-asan
 }
 
