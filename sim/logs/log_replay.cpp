@@ -1,19 +1,15 @@
 #include "sim/logs/log_replay.h"
 
+#include <algorithm>
 #include <chrono>
-#include <cinttypes>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <limits>
 
-#include "sim/logs/log_text.h"
-#include "sim/logs/sonar_log.h"
 #include "sim/config/yaml_reader.h"
+#include "sim/logs/sonar_log.h"
 
 namespace driftlab {
-
-namespace fs = std::filesystem;
 
 namespace {
 

@@ -1,14 +1,12 @@
 #include "sim/run/scenario.h"
 
-#include <cctype>
 #include <cmath>
-#include <filesystem>
+#include <optional>
 
 #include "estimators/free_space.h"
-#include "estimators/trajectory_metrics.h"
-#include "sim/model/world_map.h"
 #include "sim/config/model_parameters.h"
 #include "sim/config/yaml_reader.h"
+#include "sim/model/world_map.h"
 
 namespace driftlab {
 
