@@ -213,49 +213,6 @@ void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
   block.finish();
 }
 
-void read_snapshots(YamlMap& root, double duration_s, EstimationSetup* s) {
-  const auto snapshots = root.sequence("snapshots");
-  for (std::size_t i = 0; i < snapshots.size(); ++i) {
-    YamlMap entry(snapshots[i], s->source_file, "snapshots[" + std::to_string(i) + "]");
-    SnapshotRequest request;
-    if (entry.has("at") == entry.has("every")) entry.fail("at", "exactly one of 'at' (a time in s, or 'end') or 'every' is required");
-    if (entry.has("every")) {
-      request.kind = SnapshotRequest::Kind::kEvery;
-      request.time_s = entry.required_number("every", kPositive);
-      // Each frame stays in memory until the run folder is written.
-      constexpr double kMostFrames = 1000.0;
-      if (duration_s / request.time_s > kMostFrames) {
-        entry.fail("every", "would take " + std::to_string(static_cast<long long>(duration_s / request.time_s)) +
-                                " snapshots; at most 1000 per run");
-      }
-    } else if (entry.value("at").IsScalar() && entry.value("at").Scalar() == "end") {
-      request.kind = SnapshotRequest::Kind::kEnd;
-    } else {
-      request.kind = SnapshotRequest::Kind::kAt;
-      request.time_s = entry.required_number("at", {0.0, duration_s, false});
-    }
-    entry.finish();
-    s->snapshots.push_back(request);
-  }
-  if (root.has("snapshot")) {
-    YamlMap options = root.map("snapshot");
-    SnapshotOptions& o = s->snapshot_options;
-    o.width_px = static_cast<int>(options.integer("width", o.width_px, 16));
-    o.height_px = static_cast<int>(options.integer("height", o.height_px, 16));
-    if (o.width_px > 8192 || o.height_px > 8192) options.fail("width", "must be at most 8192");
-    const std::string view = options.string("view", "map");
-    if (view == "map") {
-      o.view = SnapshotView::kMap;
-    } else if (view == "robot") {
-      o.view = SnapshotView::kRobot;
-    } else {
-      options.fail("view", "must be 'map' or 'robot', got '" + view + "'");
-    }
-    o.robot_view_span_m = options.number("robot_view_span_m", o.robot_view_span_m, kPositive);
-    options.finish();
-  }
-}
-
 }  // namespace
 
 const std::vector<std::string>& goal_metric_names() {
@@ -344,8 +301,47 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   return s;
 }
 
-void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* setup) {
-  read_snapshots(root, duration_s, setup);
+void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* s) {
+  const auto snapshots = root.sequence("snapshots");
+  for (std::size_t i = 0; i < snapshots.size(); ++i) {
+    YamlMap entry(snapshots[i], s->source_file, "snapshots[" + std::to_string(i) + "]");
+    SnapshotRequest request;
+    if (entry.has("at") == entry.has("every")) entry.fail("at", "exactly one of 'at' (a time in s, or 'end') or 'every' is required");
+    if (entry.has("every")) {
+      request.kind = SnapshotRequest::Kind::kEvery;
+      request.time_s = entry.required_number("every", kPositive);
+      // Each frame stays in memory until the run folder is written.
+      constexpr double kMostFrames = 1000.0;
+      if (duration_s / request.time_s > kMostFrames) {
+        entry.fail("every", "would take " + std::to_string(static_cast<long long>(duration_s / request.time_s)) +
+                                " snapshots; at most 1000 per run");
+      }
+    } else if (entry.value("at").IsScalar() && entry.value("at").Scalar() == "end") {
+      request.kind = SnapshotRequest::Kind::kEnd;
+    } else {
+      request.kind = SnapshotRequest::Kind::kAt;
+      request.time_s = entry.required_number("at", {0.0, duration_s, false});
+    }
+    entry.finish();
+    s->snapshots.push_back(request);
+  }
+  if (root.has("snapshot")) {
+    YamlMap options = root.map("snapshot");
+    SnapshotOptions& o = s->snapshot_options;
+    o.width_px = static_cast<int>(options.integer("width", o.width_px, 16));
+    o.height_px = static_cast<int>(options.integer("height", o.height_px, 16));
+    if (o.width_px > 8192 || o.height_px > 8192) options.fail("width", "must be at most 8192");
+    const std::string view = options.string("view", "map");
+    if (view == "map") {
+      o.view = SnapshotView::kMap;
+    } else if (view == "robot") {
+      o.view = SnapshotView::kRobot;
+    } else {
+      options.fail("view", "must be 'map' or 'robot', got '" + view + "'");
+    }
+    o.robot_view_span_m = options.number("robot_view_span_m", o.robot_view_span_m, kPositive);
+    options.finish();
+  }
 }
 
 }  // namespace driftlab
