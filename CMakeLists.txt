@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.16)
-project(driftlab VERSION 0.1.0 LANGUAGES CXX)
+project(driftlab VERSION 0.2.0 LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,10 +32,33 @@ if(DRIFTLAB_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
+
 # Modules in dependency order: estimators (Eigen only) <- sim <- tools.
 add_subdirectory(estimators)
 add_subdirectory(sim)
 add_subdirectory(tools)
+
+# The SDK: `cmake --install build --prefix P` installs the command line, the
+# estimators' headers and library, the Python client module of the pipe
+# protocol, the Gaussian-pose plugin, and a CMake package (P/lib/cmake/driftlab)
+# whose driftlab::estimators and driftlab::plugin are all a plugin links.
+include(CMakePackageConfigHelpers)
+install(TARGETS driftlab EXPORT driftlabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS driftlab_estimators driftlab_plugin EXPORT driftlabTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY estimators/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/driftlab/estimators FILES_MATCHING PATTERN "*.h")
+install(FILES tools/driftlab_estimator.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab/python)
+install(TARGETS driftlab_gaussian_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/driftlab)
+install(TARGETS driftlab_pipe_null_client RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/driftlab)
+install(EXPORT driftlabTargets NAMESPACE driftlab:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab)
+configure_package_config_file(cmake/driftlabConfig.cmake.in ${PROJECT_BINARY_DIR}/driftlabConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab
+                              PATH_VARS CMAKE_INSTALL_DATADIR)
+# 0.x: a minor version may change the plugin interface, so only 0.2.* satisfies 0.2.
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/driftlabConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/driftlabConfig.cmake ${PROJECT_BINARY_DIR}/driftlabConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab)
 
 if(DRIFTLAB_BUILD_TESTS)
   enable_testing()

@@ -34,6 +34,16 @@ add_library(driftlab_estimators STATIC
   trajectory_metrics.cpp
   random_stream.cpp
 )
-target_include_directories(driftlab_estimators PUBLIC ${PROJECT_SOURCE_DIR})
+# Installed with its headers under include/driftlab/estimators/, and linked
+# into plugins (shared libraries): position-independent.
+target_include_directories(driftlab_estimators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/driftlab>)
+set_target_properties(driftlab_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME estimators)
 find_package(Threads REQUIRED)
 target_link_libraries(driftlab_estimators PUBLIC Eigen3::Eigen Threads::Threads)
+
+# What an estimator plugin links: the estimators, built position-independent,
+# with the plugin interface (estimators/estimator_plugin.h).
+add_library(driftlab_plugin INTERFACE)
+target_link_libraries(driftlab_plugin INTERFACE driftlab_estimators)
+set_target_properties(driftlab_plugin PROPERTIES EXPORT_NAME plugin INTERFACE_POSITION_INDEPENDENT_CODE ON)

@@ -47,6 +47,9 @@ class PoseEstimator {
   virtual const SampleSet* sample_set() const { return nullptr; }
   // What it did during the run, in time order (at most a few hundred entries).
   virtual std::vector<EstimatorEvent> events() const { return {}; }
+  // Text for the run folder's <name>.log when not empty: what a plugin wants
+  // kept, or an estimator process's stderr.
+  virtual std::string diagnostics() const { return {}; }
 };
 
 }  // namespace driftlab

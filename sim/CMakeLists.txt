@@ -3,6 +3,7 @@
 # includes and the links):
 #   config   YAML reading with positions, --set overrides, typed errors, JSON text
 #   model    world and robot descriptions, their sensors, the 2-D map (no Bullet)
+#   external estimators driftlab did not build: plugins, programs over a pipe
 #   session  the estimation session: setup, estimators, records, scores, hashes, run folder
 #   logs     log readers, replay and fit: recorded logs feeding the session
 #   physics  the Bullet world, robot body, motors, encoders, sonar ring, controller, script
@@ -14,6 +15,7 @@ find_package(PkgConfig REQUIRED)
 
 add_subdirectory(config)
 add_subdirectory(model)
+add_subdirectory(external)
 add_subdirectory(session)
 add_subdirectory(logs)
 add_subdirectory(physics)
@@ -49,7 +51,7 @@ function(driftlab_link_closure target out)
   set(${out} "${seen}" PARENT_SCOPE)
 endfunction()
 set(closures "")
-foreach(layer config model session logs physics render run sweep)
+foreach(layer config model external session logs physics render run sweep)
   driftlab_link_closure(driftlab_${layer} closure)
   string(APPEND closures "driftlab_${layer}: ${closure}\n")
 endforeach()

@@ -95,3 +95,33 @@ add_dependencies(odometry_calibration_log_test driftlab)
 
 # The loaders' fuzz targets, and their kept corpora run as regression tests.
 add_subdirectory(fuzz)
+
+# Estimators driftlab did not build: plugins of its own making for the tests
+# (one that misbehaves on purpose, one of another interface version, one that
+# is no plugin at all), and pipe-protocol clients that go wrong (pipe_clients/).
+add_library(driftlab_test_plugin MODULE plugins/test_estimators_plugin.cpp)
+add_library(driftlab_wrong_interface_plugin MODULE plugins/wrong_interface_plugin.cpp)
+add_library(driftlab_no_entry_plugin MODULE plugins/no_entry_plugin.cpp)
+foreach(plugin driftlab_test_plugin driftlab_wrong_interface_plugin driftlab_no_entry_plugin)
+  target_link_libraries(${plugin} PRIVATE driftlab_plugin)
+endforeach()
+driftlab_test(external_estimators_test external_estimators_test.cpp)
+add_dependencies(external_estimators_test driftlab driftlab_test_plugin driftlab_wrong_interface_plugin
+                 driftlab_no_entry_plugin driftlab_gaussian_plugin)
+target_compile_definitions(external_estimators_test PRIVATE
+  DRIFTLAB_TEST_PLUGIN="$<TARGET_FILE:driftlab_test_plugin>"
+  DRIFTLAB_WRONG_INTERFACE_PLUGIN="$<TARGET_FILE:driftlab_wrong_interface_plugin>"
+  DRIFTLAB_NO_ENTRY_PLUGIN="$<TARGET_FILE:driftlab_no_entry_plugin>"
+  DRIFTLAB_GAUSSIAN_PLUGIN="$<TARGET_FILE:driftlab_gaussian_plugin>")
+# The Python client module of the pipe protocol, on its own.
+add_test(NAME PythonClientModule
+         COMMAND Python3::Interpreter -m unittest -v driftlab_estimator_test
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(PythonClientModule PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/tools")
+# The SDK as a user meets it: installed into a fresh prefix, the C++ plugin
+# example built against the installed package alone, both examples' scenarios
+# and sweep gates.
+add_test(NAME SdkExamplesBuildAgainstTheInstalledPackage
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_examples_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/sdk-examples)
+set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_processes)

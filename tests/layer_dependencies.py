@@ -16,14 +16,17 @@ LAYERS = {
     "estimators": [],
     "sim/config": ["estimators"],
     "sim/model": ["estimators", "sim/config"],
-    "sim/session": ["estimators", "sim/config", "sim/model"],
-    "sim/logs": ["estimators", "sim/config", "sim/model", "sim/session"],
+    "sim/external": ["estimators", "sim/config"],
+    "sim/session": ["estimators", "sim/config", "sim/model", "sim/external"],
+    "sim/logs": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session"],
     "sim/physics": ["estimators", "sim/config", "sim/model"],
-    "sim/render": ["estimators", "sim/config", "sim/model", "sim/session"],
-    "sim/run": ["estimators", "sim/config", "sim/model", "sim/session", "sim/physics", "sim/render"],
-    "sim/sweep": ["estimators", "sim/config", "sim/model", "sim/session", "sim/physics", "sim/render", "sim/run"],
-    "tools": ["estimators", "sim/config", "sim/model", "sim/session", "sim/logs", "sim/physics", "sim/render",
-              "sim/run", "sim/sweep"],
+    "sim/render": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session"],
+    "sim/run": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session", "sim/physics", "sim/render"],
+    "sim/sweep": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session", "sim/physics", "sim/render",
+                  "sim/run"],
+    "tools/plugins": ["estimators"],
+    "tools": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session", "sim/logs", "sim/physics",
+              "sim/render", "sim/run", "sim/sweep"],
 }
 
 # Angle-bracket includes beyond the C++ standard library (<name>), by prefix,
@@ -42,13 +45,15 @@ EXTERNAL = {
     "GL/": "sim/render",
     "ft2build.h": "sim/render",
     "png.h": "sim/render",
+    "nlohmann/": "sim/external",
     "CLI/": "tools",
 }
 # POSIX headers: anywhere but estimators/, which must build on any platform Eigen does.
 POSIX = ("unistd.h", "poll.h", "signal.h", "fcntl.h", "sys/", "sched.h", "dlfcn.h")
 
 # Libraries that the session and log layers must not link.
-FORBIDDEN_LINKS = {"driftlab_session": ["PkgConfig::BULLET", "PkgConfig::OSMESA"],
+FORBIDDEN_LINKS = {"driftlab_external": ["PkgConfig::BULLET", "PkgConfig::OSMESA"],
+                   "driftlab_session": ["PkgConfig::BULLET", "PkgConfig::OSMESA"],
                    "driftlab_logs": ["PkgConfig::BULLET", "PkgConfig::OSMESA"]}
 
 INCLUDE = re.compile(r'^\s*#\s*include\s*([<"])([^>"]+)[>"]')

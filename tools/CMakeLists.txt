@@ -1,8 +1,21 @@
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-add_executable(driftlab driftlab.cpp run_report.cpp log_commands.cpp bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp)
+add_executable(driftlab driftlab.cpp run_report.cpp log_commands.cpp bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp)
 target_link_libraries(driftlab PRIVATE driftlab_sim Threads::Threads)
 target_link_libraries(driftlab PRIVATE CLI11::CLI11)
 # `driftlab plot` runs tools/plot_run.py from the source tree.
 target_compile_definitions(driftlab PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The built-in Gaussian pose as a plugin (installed to lib/driftlab/): the
+# bench's measure of the plugin boundary, and a plugin to start from.
+add_library(driftlab_gaussian_plugin MODULE plugins/gaussian_pose_plugin.cpp)
+target_link_libraries(driftlab_gaussian_plugin PRIVATE driftlab_plugin)
+set_target_properties(driftlab_gaussian_plugin PROPERTIES PREFIX "lib" CXX_VISIBILITY_PRESET hidden)
+add_dependencies(driftlab driftlab_gaussian_plugin)
+target_compile_definitions(driftlab PRIVATE DRIFTLAB_GAUSSIAN_PLUGIN="$<TARGET_FILE:driftlab_gaussian_plugin>")
+
+# The smallest C++ client of the pipe protocol: the bench's measure of its throughput.
+add_executable(driftlab_pipe_null_client pipe_null_client.cpp)
+add_dependencies(driftlab driftlab_pipe_null_client)
+target_compile_definitions(driftlab PRIVATE DRIFTLAB_PIPE_NULL_CLIENT="$<TARGET_FILE:driftlab_pipe_null_client>")

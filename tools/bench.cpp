@@ -20,6 +20,7 @@
 #include "sim/physics/robot_body.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
+#include "tools/external_bench.h"
 
 namespace driftlab {
 
@@ -219,6 +220,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
                 scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, median(render_ms),
                 render_ms.size());
   }
+  print_external_estimator_bench(repeats);
   return 0;
 }
 

@@ -22,7 +22,7 @@ packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
-  libyaml-cpp-dev libgtest-dev libcli11-dev python3-matplotlib
+  libyaml-cpp-dev libgtest-dev libcli11-dev nlohmann-json3-dev python3-matplotlib
 )
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh).
 test_packages=(slurm-wlm munge)
@@ -59,11 +59,14 @@ skip_reasons() {
 # which take a quarter of an hour there, and the two 10,000-sample shipped
 # scenarios' run and replay (two minutes each there); all four run in the
 # Release suite, and the filter runs under the sanitizers in its own tests.
+# The SDK examples' test is left out too: a plugin built against an
+# instrumented install would need the sanitizers' flags of its own; the
+# plugin and pipe tests (external_estimators_test) run here.
 sanitized_tests() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
-    -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|kidnapped)"'
+    -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|kidnapped)"|SdkExamples'
   skip_reasons build-asan
 }
 

@@ -13,7 +13,8 @@
 //   driftlab plot RUN_DIR                          error, NEES and trajectory plots (matplotlib)
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
 //   driftlab bench [SCENARIO] --sweep N            a sweep's throughput on 1 and 2 workers, its overhead
-// Exit codes: 0 all thresholds hold, 1 a threshold was missed, 2 bad input or usage.
+// Exit codes: 0 all thresholds hold, 1 a threshold was missed or an estimator
+// (a plugin's, a program's) failed, 2 bad input or usage.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -28,6 +29,7 @@
 
 #include "estimators/calibration.h"
 #include "sim/config/config_error.h"
+#include "sim/external/checked_estimator.h"
 #include "sim/logs/calibration_pairs.h"
 #include "sim/run/odometry_calibration.h"
 #include "sim/run/run_log.h"
@@ -45,6 +47,7 @@
 namespace {
 
 constexpr int kExitPassed = 0;
+constexpr int kExitMissed = 1;
 constexpr int kExitBadInput = 2;
 
 int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
@@ -298,6 +301,10 @@ int main(int argc, char** argv) {
   } catch (const driftlab::ConfigError& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return kExitBadInput;
+  } catch (const driftlab::EstimatorFailure& e) {
+    // An estimator driftlab did not build failed: the run has no result.
+    std::fprintf(stderr, "driftlab: %s\n", e.what());
+    return kExitMissed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "driftlab: %s\n", e.what());
     return kExitBadInput;

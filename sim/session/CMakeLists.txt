@@ -5,4 +5,4 @@ add_library(driftlab_session STATIC
   expectations.cpp
   run_folder.cpp
 )
-target_link_libraries(driftlab_session PUBLIC driftlab_model)
+target_link_libraries(driftlab_session PUBLIC driftlab_model driftlab_external)

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "sim/external/checked_estimator.h"
 #include "sim/session/estimator_factory.h"
 #include "sim/session/run_folder.h"
 
@@ -49,7 +50,7 @@ EstimationSession::EstimationSession(const EstimationSetup& setup, std::vector<s
   for (std::size_t i = 0; i < estimators_.size(); ++i) {
     result_.estimates[i].name = estimators_[i]->name();
     result_.estimates[i].localizes =
-        !setup.estimators.empty() && setup.estimators[i].type == EstimatorConfig::Type::kMcl;
+        !setup.estimators.empty() && setup.estimators[i].localizes;
   }
 }
 
@@ -95,7 +96,7 @@ void EstimationSession::record(double t_s, const Pose2* truth) {
     const TimedPose sample{t_s, estimators_[i]->pose_map_base()};
     const std::optional<Eigen::Matrix3d> covariance = estimators_[i]->covariance_map();
     if (covariance.has_value() != has_covariance_[i]) {
-      throw std::logic_error("estimator '" + estimators_[i]->name() + "' gave a covariance at some records only");
+      throw EstimatorFailure("estimator '" + estimators_[i]->name() + "' gave a covariance at some records only");
     }
     all_finite = all_finite && finite(sample.pose) && (!covariance || covariance->allFinite());
     pose_hashes_[i] = hash_timed_pose(sample, pose_hashes_[i]);
@@ -140,8 +141,10 @@ void EstimationSession::keep_last_records() {
 }
 
 RunResult EstimationSession::finish() {
-  for (const auto& estimator : estimators_) {
-    for (const EstimatorEvent& event : estimator->events()) result_.events.push_back({event.t_s, estimator->name(), event.what});
+  for (std::size_t i = 0; i < estimators_.size(); ++i) {
+    const PoseEstimator& estimator = *estimators_[i];
+    for (const EstimatorEvent& event : estimator.events()) result_.events.push_back({event.t_s, estimator.name(), event.what});
+    result_.estimates[i].diagnostics = estimator.diagnostics();
   }
   std::stable_sort(result_.events.begin(), result_.events.end(),
                    [](const RunEvent& a, const RunEvent& b) { return a.t_s < b.t_s; });

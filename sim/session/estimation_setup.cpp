@@ -6,10 +6,57 @@
 
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/model_parameters.h"
+#include "sim/external/child_process.h"
+#include "sim/external/plugin_library.h"
+#include "sim/session/estimator_factory.h"
 
 namespace driftlab {
 
 namespace {
+
+// `type: plugin` (library, estimator) or `type: process` (command, timeout_s),
+// each with `params:` for the estimator itself and `localizes:`. The plugin's
+// library is loaded here, and its params are checked once the setup is
+// complete (check_external_estimators).
+void read_external_estimator(YamlMap& map, const std::string& type, EstimatorConfig* config) {
+  const std::string& source = map.file();
+  if (type == "plugin") {
+    config->type = EstimatorConfig::Type::kPlugin;
+    config->plugin_library = std::filesystem::absolute(resolve_config_path(source, map.required_string("library"))).string();
+    const PluginLibrary* library = nullptr;
+    try {
+      library = &load_plugin_library(config->plugin_library);
+    } catch (const std::runtime_error& e) {
+      map.fail("library", "'" + config->plugin_library + "' " + e.what());
+    }
+    config->plugin_type = map.required_string("estimator");
+    if (!library->types.count(config->plugin_type)) {
+      std::string known;
+      for (const std::string& name : library->type_names()) known += (known.empty() ? "'" : ", '") + name + "'";
+      map.fail("estimator", "'" + config->plugin_type + "' is not a type the library registers (it registers " + known + ")");
+    }
+  } else {
+    config->type = EstimatorConfig::Type::kProcess;
+    ProcessEstimatorSettings& p = config->process;
+    const std::vector<YAML::Node> command = map.sequence("command");
+    if (command.empty()) map.fail("command", "is required: the program and its arguments, e.g. [python3, my_filter.py]");
+    if (command.size() > 256) map.fail("command", "may hold at most 256 words");
+    for (const YAML::Node& word : command) {
+      if (!word.IsScalar() || word.Scalar().empty()) map.fail("command", "must be a list of non-empty strings");
+      p.command.push_back(word.Scalar());
+    }
+    // The program runs in the config's folder, so its relative paths are the config's.
+    p.working_directory = std::filesystem::absolute(resolve_config_path(source, ".")).lexically_normal().string();
+    if (const std::string problem = program_problem(p.command[0], p.working_directory); !problem.empty()) {
+      map.fail("command", "'" + p.command[0] + "' " + problem);
+    }
+    p.timeout_s = map.number("timeout_s", p.timeout_s, {1e-3, 3600.0, false});
+  }
+  config->localizes = map.boolean("localizes", false);
+  config->params_file = source;
+  config->params_field = map.field("params");
+  if (map.has("params")) config->params = map.map("params").node();
+}
 
 EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const SonarSettings& sonar) {
   // The name becomes a file name (<name>.tum) and a CSV column prefix.
@@ -28,8 +75,13 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
     config.type = EstimatorConfig::Type::kSamples;
   } else if (type == "mcl") {
     config.type = EstimatorConfig::Type::kMcl;
+    config.localizes = true;
+  } else if (type == "plugin" || type == "process") {
+    read_external_estimator(map, type, &config);
+    map.finish();
+    return config;
   } else {
-    map.fail("type", "must be 'dead_reckoning', 'gaussian', 'samples' or 'mcl', got '" + type + "'");
+    map.fail("type", "must be 'dead_reckoning', 'gaussian', 'samples', 'mcl', 'plugin' or 'process', got '" + type + "'");
   }
   if (map.has("correction")) {
     YamlMap correction = map.map("correction");
@@ -175,7 +227,7 @@ void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
         e.kind = SweepExpectation::Kind::kSuccessRate;
         read_sweep_bounds(claims.map(quantity), &e, rate);
       } else if (quantity == "converged_rate") {
-        if (config->type != EstimatorConfig::Type::kMcl) claims.fail(quantity, "applies to mcl estimators only");
+        if (!config->localizes) claims.fail(quantity, "applies to localizing estimators only (mcl, or `localizes: true`)");
         e.kind = SweepExpectation::Kind::kConvergedRate;
         read_sweep_bounds(claims.map(quantity), &e, rate);
       } else if (quantity == "nees_consistent") {
@@ -298,6 +350,7 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   }
   if (root.has("expect")) read_expectations(root.map("expect"), &s);
   if (root.has("expect_sweep")) read_sweep_expectations(root.map("expect_sweep"), &s);
+  check_plugin_params(s);
   return s;
 }
 

@@ -17,6 +17,7 @@
 #include "estimators/sampled_pose.h"
 #include "sim/config/config_error.h"
 #include "sim/config/yaml_reader.h"
+#include "sim/external/process_estimator.h"
 #include "sim/model/robot_description.h"
 #include "sim/model/sonar_settings.h"
 #include "sim/model/world_description.h"
@@ -25,14 +26,26 @@
 namespace driftlab {
 
 struct EstimatorConfig {
-  enum class Type { kDeadReckoning, kGaussian, kSamples, kMcl };
+  // kPlugin: a type a shared library registers; kProcess: another program over the pipe protocol.
+  enum class Type { kDeadReckoning, kGaussian, kSamples, kMcl, kPlugin, kProcess };
   std::string name;  // the key under `estimators:`, used in outputs and `expect:`
   Type type = Type::kDeadReckoning;
+  bool localizes = false;  // mcl, or `localizes: true`: its convergence is scored and reported
   OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;  // dead_reckoning
   OdometryCorrection correction;    // every type
   OdometryErrorModel error_model;   // gaussian, samples: the estimator's own belief
   SampledPoseSettings samples;      // samples, mcl
   MclSettings mcl;                  // mcl
+  // plugin and process: the `params:` block, kept with its file for positions in errors.
+  YAML::Node params{YAML::NodeType::Map};
+  std::string params_file, params_field;
+  std::string plugin_library;  // plugin: the library, absolute
+  std::string plugin_type;     // plugin: `estimator:`, a type it registers
+  ProcessEstimatorSettings process;  // process
+
+  // The `params:` block as the reader a plugin or a program is given.
+  YamlMap params_map() const { return YamlMap(params, params_file, params_field); }
+  bool external() const { return type == Type::kPlugin || type == Type::kProcess; }
 };
 
 // `expect: {goals: {...}}` bounds the goto commands' goal errors over all goals.

@@ -292,6 +292,9 @@ void RunFolderWriter::finish(const EstimationSetup& setup, const RunResult& resu
   }
   write_file(staging / "map.csv", map_text(setup.world));
   for (const Snapshot& snapshot : result.snapshots) write_file(staging / snapshot.file_name, snapshot.png);
+  for (const EstimateResult& estimate : result.estimates) {
+    if (!estimate.diagnostics.empty()) write_file(staging / (estimate.name + ".log"), estimate.diagnostics);
+  }
   fs::copy_file(setup.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
   for (const auto& [name, text] : extra_files) {
     fs::create_directories((staging / name).parent_path());

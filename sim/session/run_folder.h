@@ -1,6 +1,7 @@
 // A run folder: truth.tum and <estimator>.tum (TUM: t x y z qx qy qz qw),
 // <estimator>.cov, trajectory.csv (truth and every estimate per sample),
-// sonar.csv, map.csv, snapshots, metrics.json and a copy of the scenario. The
+// sonar.csv, map.csv, snapshots, metrics.json, a copy of the scenario, and
+// <estimator>.log for an estimator with diagnostics (a program's stderr). The
 // folder is written under a temporary name and renamed into place only when
 // complete, so a half-written folder never passes for a result. An existing
 // run folder at the same path is replaced; any other existing path is refused.

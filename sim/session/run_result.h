@@ -19,12 +19,13 @@ namespace driftlab {
 
 struct EstimateResult {
   std::string name;
-  bool localizes = false;  // reads the map (mcl): its convergence is worth reporting
+  bool localizes = false;  // mcl, or `localizes: true`: its convergence is worth reporting
   Trajectory trajectory;
   // One per trajectory sample for estimators with a covariance, else empty.
   std::vector<Eigen::Matrix3d> covariances;
   std::vector<double> nees;  // per sample, NaN where the covariance is singular
   TrajectoryMetrics metrics;
+  std::string diagnostics;  // PoseEstimator::diagnostics() at the end: the run folder's <name>.log
 };
 
 // How close a goto command got the robot to its goal, by ground truth.

@@ -69,7 +69,7 @@ std::vector<CombinationAggregate> aggregate_sweep(const SweepPlan& plan, const S
     for (std::size_t e = 0; e < scenario.estimators.size(); ++e) {
       EstimatorAggregate a;
       a.name = scenario.estimators[e].name;
-      a.localizes = scenario.estimators[e].type == EstimatorConfig::Type::kMcl;
+      a.localizes = scenario.estimators[e].localizes;
       for (const auto& x : scenario.expectations) a.has_thresholds = a.has_thresholds || x.estimator == a.name;
       std::size_t successes = 0, converged = 0;
       std::vector<std::vector<double>> values(names.size());

@@ -1,0 +1,82 @@
+"""The pipe protocol's Python client module (tools/driftlab_estimator.py) on its own."""
+import io
+import json
+import math
+import unittest
+
+import driftlab_estimator as dl
+
+HELLO = {
+    "type": "hello", "seq": 1, "protocol": 1, "estimator": "py", "seed": 5,
+    "params": {"gate": 2.0, "inner": {"n": 3}},
+    "robot": {"wheel_radius_m": 0.1, "wheel_separation_m": 0.5, "ticks_per_wheel_rev": 1000.0,
+              "left_wheel_scale": 1.0, "right_wheel_scale": 1.0, "sonars": [{"x_m": 0.1, "y_m": 0.0, "theta_rad": 0.0}],
+              "sonar_fires": True, "sonar_max_range_m": 5.0, "sonar_min_range_m": 0.15,
+              "sonar_cone_half_angle_rad": 0.26},
+    "map": {"segments": [[0, 0, 1, 0]]},
+    "start": {"x_m": 1.0, "y_m": 2.0, "theta_rad": 0.5},
+}
+
+
+class Counting(dl.Estimator):
+    def __init__(self, hello):
+        super().__init__(hello)
+        self.gate = hello.params.number("gate", 3.0, 0.0, 10.0)
+        self.n = hello.params.map("inner").integer("n", 1, 1, 5)
+        self.ticks = 0
+
+    def on_encoder(self, t_s, left_ticks, right_ticks):
+        self.ticks += left_ticks + right_ticks
+
+    def estimate(self):
+        return (float(self.ticks), self.gate, self.n), [[1, 0, 0], [0, 1, 0], [0, 0, 1]]
+
+
+def transcript(factory, messages):
+    out = io.StringIO()
+    code = dl.serve(factory, io.BytesIO("".join(json.dumps(m) + "\n" for m in messages).encode()), out)
+    return code, [json.loads(line) for line in out.getvalue().splitlines()]
+
+
+class ServeTest(unittest.TestCase):
+    def test_answers_each_request_with_its_seq(self):
+        code, answers = transcript(Counting, [
+            HELLO,
+            {"type": "encoder", "seq": 2, "t_s": 0.0, "left_ticks": 1, "right_ticks": 2},
+            {"type": "estimate", "seq": 3, "t_s": 0.0},
+            {"type": "end", "seq": 4}])
+        self.assertEqual(code, 0)
+        self.assertEqual(answers, [
+            {"type": "ready", "protocol": 1},
+            {"type": "estimate", "seq": 3, "pose": [3.0, 2.0, 3.0], "covariance": [1, 0, 0, 0, 1, 0, 0, 0, 1]}])
+
+    def test_the_default_estimator_stays_at_the_start(self):
+        _, answers = transcript(dl.Estimator, [dict(HELLO, params={}), {"type": "estimate", "seq": 2, "t_s": 0.0}, {"type": "end", "seq": 3}])
+        self.assertEqual(answers[1], {"type": "estimate", "seq": 2, "pose": [1.0, 2.0, 0.5]})
+
+    def test_a_refused_parameter_names_its_key(self):
+        bad = dict(HELLO, params={"gate": 20.0})
+        _, answers = transcript(Counting, [bad])
+        self.assertEqual(answers, [{"type": "error", "param": "gate", "message": "must lie in [0, 10], got 20"}])
+
+    def test_an_unknown_parameter_is_refused(self):
+        bad = dict(HELLO, params={"gate": 1.0, "inner": {"n": 2, "m": 1}})
+        _, answers = transcript(Counting, [bad])
+        self.assertEqual(answers, [{"type": "error", "param": "inner.m", "message": "is not a known parameter"}])
+
+    def test_another_protocol_version_is_refused(self):
+        _, answers = transcript(Counting, [dict(HELLO, protocol=2)])
+        self.assertEqual(answers[0]["type"], "error")
+
+
+class RobotTest(unittest.TestCase):
+    def test_increment_is_eq_1_1(self):
+        robot = dl.Hello(HELLO).robot
+        per_tick = 2.0 * math.pi * 0.1 / 1000.0
+        delta_s, delta_theta = robot.increment(100, 300)
+        self.assertAlmostEqual(delta_s, 200 * per_tick, places=15)
+        self.assertAlmostEqual(delta_theta, 200 * per_tick / 0.5, places=15)
+
+
+if __name__ == "__main__":
+    unittest.main()

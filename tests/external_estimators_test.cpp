@@ -1,0 +1,360 @@
+// Estimators driftlab did not build: plugins (a shared library's types) and
+// programs over the pipe protocol. Their params are checked like any key,
+// their faults end a run with one line naming them, and their runs are as
+// deterministic as the built-in estimators'.
+#include <csignal>
+#include <filesystem>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "sim/external/checked_estimator.h"
+#include "sim/external/child_process.h"
+#include "sim/external/pipe_protocol.h"
+#include "sim/logs/log_replay.h"
+#include "sim/run/scenario.h"
+#include "sim/run/scenario_runner.h"
+#include "test_support.h"
+
+namespace {
+
+using driftlab::ConfigError;
+using driftlab::EstimatorFailure;
+using driftlab::RunResult;
+using driftlab::Scenario;
+using driftlab::testing::error_of;
+using driftlab::testing::read_file;
+using driftlab::testing::run_driftlab;
+using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
+
+// A short run in the corridor with the sonars on, and `estimators` (YAML,
+// indented by two) as its only estimators.
+std::string scenario_text(const std::string& estimators, double duration_s = 3.0) {
+  return "name: external\n"
+         "world: " + source_path("worlds/corridor.yaml") + "\n"
+         "robot: " + source_path("robots/pioneer3dx.urdf") + "\n"
+         "seed: 1\n"
+         "duration_s: " + std::to_string(duration_s) + "\n"
+         "sonar: {enabled: true}\n"
+         "commands:\n"
+         "  - {at: 0.5, move: 1.0}\n"
+         "estimators:\n" + estimators;
+}
+
+std::string plugin_estimator(const std::string& type, const std::string& params = "{}") {
+  return "  mine:\n"
+         "    type: plugin\n"
+         "    library: " DRIFTLAB_TEST_PLUGIN "\n"
+         "    estimator: " + type + "\n"
+         "    params: " + params + "\n";
+}
+
+std::string process_estimator(const std::string& mode, const std::string& extra = "") {
+  return "  mine:\n"
+         "    type: process\n"
+         "    command: [python3, " + source_path("tests/pipe_clients/misbehaving_client.py") + ", " + mode + "]\n" +
+         extra;
+}
+
+RunResult run_file(const std::string& path, std::uint64_t seed = 1) {
+  return driftlab::run_scenario(driftlab::load_scenario(path, seed));
+}
+
+std::string failure_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const EstimatorFailure& e) {
+    return e.what();
+  }
+  return "(no failure)";
+}
+
+TEST(PluginEstimator, WrappingTheBuiltInGaussianPoseGivesItsTrajectoryBitForBit) {
+  // The plugin links its own copy of the estimators: the same code, the same numbers.
+  const std::string model =
+      "{k_range_m2_per_m: 9.59228e-07, k_turn_rad2_per_rad: 5.55744e-06, k_drift_rad2_per_m: 3.50712e-05}";
+  const std::string correction = "{distance_scale: 0.99973999, turn_scale: 0.9965425, drift_rad_per_m: -0.00173271}";
+  TempDir dir;
+  const std::string built_in = dir.write("built_in.yaml", scenario_text("  g:\n    type: gaussian\n    error_model: " + model +
+                                                                        "\n    correction: " + correction + "\n", 6.0));
+  const std::string plugin = dir.write(
+      "plugin.yaml", scenario_text("  g:\n    type: plugin\n    library: " DRIFTLAB_GAUSSIAN_PLUGIN
+                                   "\n    estimator: gaussian\n    params: {error_model: " + model +
+                                   ", correction: " + correction + "}\n", 6.0));
+  const RunResult a = run_file(built_in), b = run_file(plugin);
+  ASSERT_EQ(a.estimates.size(), 1u);
+  ASSERT_GT(a.estimates[0].trajectory.size(), 50u);
+  EXPECT_EQ(a.trajectory_hash, b.trajectory_hash);
+  EXPECT_EQ(a.estimates[0].trajectory.back().pose.x_m, b.estimates[0].trajectory.back().pose.x_m);
+  EXPECT_EQ(a.estimates[0].covariances.back(), b.estimates[0].covariances.back());
+}
+
+TEST(PluginEstimator, ItsRandomStreamIsTheSeedsAlone) {
+  TempDir dir;
+  const std::string path = dir.write("walk.yaml", scenario_text(plugin_estimator("random_walk", "{step_m: 0.01}")));
+  const RunResult a = run_file(path, 7), b = run_file(path, 7), c = run_file(path, 8);
+  EXPECT_EQ(a.trajectory_hash, b.trajectory_hash);
+  EXPECT_NE(a.estimates[0].trajectory.back().pose.x_m, c.estimates[0].trajectory.back().pose.x_m);
+  EXPECT_NE(a.estimates[0].trajectory.back().pose.x_m, 0.0);
+}
+
+TEST(PluginEstimator, ParamsAreReadWithPositionsAndUnknownOnesRefused) {
+  TempDir dir;
+  const auto error_for = [&](const std::string& params) {
+    const std::string path = dir.write("p.yaml", scenario_text(plugin_estimator("still", params)));
+    return error_of([&] { driftlab::load_scenario(path); });
+  };
+  const std::string file = dir.path("p.yaml");
+  // `    params: {` is line 14 of scenario_text's file; its first key is at column 14.
+  EXPECT_EQ(error_for("{gain: 2.0}"), file + ":14:20: estimators.mine.params.gain must be >= 0 and <= 1, got 2.0");
+  EXPECT_EQ(error_for("{gian: 0.3}"), file + ":14:14: estimators.mine.params.gian is not a known key");
+  EXPECT_EQ(error_for("{mode: c}"), file + ":14:20: estimators.mine.params.mode must be 'a' or 'b', got 'c'");
+  EXPECT_EQ(error_for("{count: 11}"), file + ":14:21: estimators.mine.params.count must be <= 10, got 11");
+  EXPECT_EQ(error_for("{nested: {depth_m: -1}}"),
+            file + ":14:32: estimators.mine.params.nested.depth_m must be >= 0 and <= 10, got -1");
+  EXPECT_EQ(error_for("{nested: {deep: 1}}"), file + ":14:23: estimators.mine.params.nested.deep is not a known key");
+  EXPECT_EQ(error_for("{must_be_even: 3}"), file + ":14:28: estimators.mine.params.must_be_even must be even");
+  EXPECT_EQ(error_for("{gain: 0.25, mode: b, count: 4, nested: {depth_m: 2}}"), "(no error)");
+}
+
+TEST(PluginEstimator, ALibraryThatCannotServeIsRefusedAtItsKey) {
+  TempDir dir;
+  const auto error_for = [&](const std::string& library, const std::string& type) {
+    const std::string path = dir.write(
+        "l.yaml", scenario_text("  mine:\n    type: plugin\n    library: " + library + "\n    estimator: " + type + "\n"));
+    return error_of([&] { driftlab::load_scenario(path); });
+  };
+  const std::string file = dir.path("l.yaml");
+  EXPECT_EQ(error_for("missing.so", "still"),
+            file + ":12:14: estimators.mine.library '" + dir.path("missing.so") + "' no such file");
+  EXPECT_EQ(error_for(dir.path(), "still"), file + ":12:14: estimators.mine.library '" + dir.path() + "' is not a regular file");
+  EXPECT_NE(error_for(dir.write("junk.so", "not an ELF file"), "still").find("cannot be loaded: "), std::string::npos);
+  EXPECT_NE(error_for(DRIFTLAB_NO_ENTRY_PLUGIN, "still").find("is not a driftlab estimator plugin: it exports no "
+                                                              "driftlab_estimator_plugin()"),
+            std::string::npos);
+  EXPECT_NE(error_for(DRIFTLAB_WRONG_INTERFACE_PLUGIN, "still")
+                .find("was built for estimator plugin interface 999, this driftlab has interface 1"),
+            std::string::npos);
+  EXPECT_EQ(error_for(DRIFTLAB_TEST_PLUGIN, "ekf"),
+            file + ":13:16: estimators.mine.estimator 'ekf' is not a type the library registers (it registers "
+                   "'nan_pose', 'needs_map', 'non_psd', 'random_walk', 'still', 'throws_on_sonar')");
+}
+
+TEST(PluginEstimator, AFactoryThatRefusesIsAConfigErrorNamingTheEstimator) {
+  TempDir dir;
+  const std::string text = "name: no_world\nrobot: " + source_path("robots/pioneer3dx.urdf") +
+                           "\nodometry: {file: odo.txt, format: ticks}\nestimators:\n" + plugin_estimator("needs_map");
+  // A replay config without a world gives a plugin no map; this one refuses to be built without.
+  dir.write("odo.txt", "0 0 0\n0.01 1 1\n");
+  const std::string path = dir.write("replay.yaml", text);
+  const std::string error = error_of([&] { driftlab::load_replay_config(path); });
+  EXPECT_NE(error.find("estimators.mine.params"), std::string::npos) << error;
+  EXPECT_NE(error.find("refused by estimator 'mine' (plugin type needs_map): its factory threw: needs a map"),
+            std::string::npos)
+      << error;
+}
+
+TEST(PluginEstimator, ThrowingNanPosesAndBadCovariancesEndTheRunNamingTheEstimator) {
+  TempDir dir;
+  EXPECT_EQ(failure_of([&] { run_file(dir.write("t.yaml", scenario_text(plugin_estimator("throws_on_sonar")))); }),
+            "estimator 'mine' (plugin type throws_on_sonar): on_sonar at t = 0.000 s: threw: sonar refused on purpose");
+  EXPECT_EQ(failure_of([&] { run_file(dir.write("n.yaml", scenario_text(plugin_estimator("nan_pose")))); }),
+            "estimator 'mine' (plugin type nan_pose): pose_map_base at t = 2.100 s: the pose (nan, 0, 0) is not finite");
+  EXPECT_EQ(failure_of([&] { run_file(dir.write("c.yaml", scenario_text(plugin_estimator("non_psd")))); }),
+            "estimator 'mine' (plugin type non_psd): covariance_map at t = 0.000 s: the covariance is not positive "
+            "semi-definite (smallest eigenvalue -0.5)");
+}
+
+TEST(PluginEstimator, AFailedRunExitsOneAndLeavesNoRunFolder) {
+  TempDir dir;
+  const std::string path = dir.write("t.yaml", scenario_text(plugin_estimator("throws_on_sonar")));
+  const auto result = run_driftlab("run " + path + " --out " + dir.path("run"));
+  EXPECT_EQ(result.exit_code, 1) << result.out;
+  EXPECT_NE(result.out.find("driftlab: estimator 'mine' (plugin type throws_on_sonar): on_sonar"), std::string::npos)
+      << result.out;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("run")));
+}
+
+TEST(PluginEstimator, AFailedRunIsAnErrorRowOfASweep) {
+  TempDir dir;
+  const std::string path = dir.write("t.yaml", scenario_text(plugin_estimator("throws_on_sonar")));
+  const auto result = run_driftlab("sweep " + path + " --seeds 1..2 -j 2 --out " + dir.path("sweep"));
+  EXPECT_EQ(result.exit_code, 1) << result.out;
+  EXPECT_NE(result.out.find("2 errors"), std::string::npos) << result.out;
+  const std::string rows = read_file(dir.path("sweep/sweep.csv"));
+  EXPECT_NE(rows.find("0,0,1,error: estimator 'mine' (plugin type throws_on_sonar): on_sonar"), std::string::npos) << rows;
+  EXPECT_NE(rows.find("1,0,2,error: estimator 'mine' (plugin type throws_on_sonar): on_sonar"), std::string::npos) << rows;
+}
+
+TEST(PluginEstimator, ItsDiagnosticsAreKeptInTheRunFolder) {
+  TempDir dir;
+  const std::string path = dir.write("s.yaml", scenario_text(plugin_estimator("still", "{mode: b}")));
+  const auto result = run_driftlab("run " + path + " --out " + dir.path("run"));
+  EXPECT_EQ(result.exit_code, 0) << result.out;
+  EXPECT_EQ(read_file(dir.path("run/mine.log")), "still: mode b\n");
+}
+
+TEST(CheckedEstimator, ACovarianceIsUsableIffFiniteSymmetricAndPositiveSemiDefinite) {
+  using driftlab::covariance_problem;
+  EXPECT_EQ(covariance_problem(Eigen::Matrix3d::Zero()), "");
+  const Eigen::Vector3d v(0.3, -1.0, 2.0);
+  EXPECT_EQ(covariance_problem(v * v.transpose()), "");  // rank one: singular, still a covariance
+  EXPECT_EQ(covariance_problem(Eigen::Vector3d(1e-6, 4e-6, 1e-4).asDiagonal()), "");
+  // Every diagonal entry and 2×2 minor positive, the determinant negative.
+  Eigen::Matrix3d C;
+  C << 1.0, 0.9, 0.9, 0.9, 1.0, -0.9, 0.9, -0.9, 1.0;
+  EXPECT_EQ(covariance_problem(C), "is not positive semi-definite (smallest eigenvalue -0.8)");
+  C << 1.0, 2.0, 0.0, 2.0, 1.0, 0.0, 0.0, 0.0, 1.0;
+  EXPECT_EQ(covariance_problem(C), "is not positive semi-definite (smallest eigenvalue -1)");
+  C = Eigen::Matrix3d::Identity();
+  C(0, 1) = 0.1;
+  EXPECT_EQ(covariance_problem(C), "is not symmetric");
+  C(0, 1) = std::nan("");
+  EXPECT_EQ(covariance_problem(C), "is not finite");
+}
+
+// The pipe protocol's messages, byte for byte.
+TEST(PipeProtocol, ReadingsAreWrittenShortestRoundTrip) {
+  std::string out;
+  driftlab::append_encoder(7, {0.01, -3, 5}, &out);
+  driftlab::append_odometry(8, 0.1, {0.25, -0.125, 0.0}, &out);
+  driftlab::append_sonar(9, {0.3, 4, 5.0, true}, &out);
+  driftlab::append_estimate_request(10, 1.0 / 3.0, &out);
+  driftlab::append_end(11, &out);
+  EXPECT_EQ(out,
+            "{\"type\":\"encoder\",\"seq\":7,\"t_s\":0.01,\"left_ticks\":-3,\"right_ticks\":5}\n"
+            "{\"type\":\"odometry\",\"seq\":8,\"t_s\":0.1,\"delta_s_m\":0.25,\"delta_theta_rad\":-0.125,\"alpha_rad\":0}\n"
+            "{\"type\":\"sonar\",\"seq\":9,\"t_s\":0.3,\"transducer\":4,\"range_m\":5,\"max_range\":true}\n"
+            "{\"type\":\"estimate\",\"seq\":10,\"t_s\":0.3333333333333333}\n"
+            "{\"type\":\"end\",\"seq\":11}\n");
+}
+
+TEST(PipeProtocol, AnswersAreCheckedField_by_field) {
+  driftlab::EstimateAnswer answer;
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"estimate","seq":4,"pose":[1,2.5,-0.5]})", 4, &answer), "");
+  EXPECT_EQ(answer.pose.y_m, 2.5);
+  EXPECT_FALSE(answer.covariance);
+  EXPECT_EQ(driftlab::parse_estimate_answer(
+                R"({"type":"estimate","seq":4,"pose":[0,0,0],"covariance":[1,0,0,0,2,0,0,0,3]})", 4, &answer),
+            "");
+  EXPECT_EQ((*answer.covariance)(1, 1), 2.0);
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"estimate","seq":5,"pose":[0,0,0]})", 4, &answer),
+            "answered request 5 out of order (expected 4)");
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"estimate","seq":4,"pose":[NaN,0,0]})", 4, &answer),
+            "answered a number that is not finite (NaN or Infinity)");
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"estimate","seq":4,"pose":[null,0,0]})", 4, &answer),
+            "answered a pose that is not three finite numbers: [null,0,0]");
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"estimate","seq":4,"pose":[0,0]})", 4, &answer),
+            "answered without a \"pose\" [x, y, theta]");
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"estimate","seq":4,"pose":[0,0,0],"covariance":[1]})", 4, &answer),
+            "answered a \"covariance\" that is not 9 numbers");
+  EXPECT_EQ(driftlab::parse_estimate_answer("[1,2]", 4, &answer), "wrote a line that is not a JSON object: [1,2]");
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"ready"})", 4, &answer),
+            "answered with a \"ready\" (expected \"estimate\")");
+  EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"error","message":"lost"})", 4, &answer),
+            "reported an error: lost");
+}
+
+TEST(PipeProtocol, ParamsBecomeJsonWithYamlsTypes) {
+  const YAML::Node params = YAML::Load("{a: 1, b: 2.5, c: true, d: ~, e: text, f: '3', g: [1, x], h: {i: -1e-3}}");
+  EXPECT_EQ(driftlab::yaml_to_json(params),
+            R"({"a":1,"b":2.5,"c":true,"d":null,"e":"text","f":"3","g":[1,"x"],"h":{"i":-0.001}})");
+}
+
+TEST(ProcessEstimator, GetsEveryReadingInOrderWithTheHelloFirst) {
+  TempDir dir;
+  const std::string log = dir.path("messages.jsonl");
+  const std::string path =
+      dir.write("r.yaml", scenario_text(process_estimator("record, " + log, "    params: {gate: 3}\n")));
+  const RunResult result = run_file(path);
+  std::ifstream in(log);
+  std::string line;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  ASSERT_GT(lines.size(), 100u);
+  EXPECT_EQ(lines.front().rfind("{\"estimator\":\"mine\",\"map\":{\"segments\":[[", 0), 0u) << lines.front();
+  EXPECT_NE(lines.front().find("\"params\":{\"gate\":3}"), std::string::npos);
+  EXPECT_NE(lines.front().find("\"protocol\":1"), std::string::npos);
+  EXPECT_EQ(lines.back(), "{\"type\":\"end\",\"seq\":" + std::to_string(lines.size()) + "}");
+  std::size_t encoders = 0, sonars = 0, requests = 0;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    // Every message carries its number, 1, 2, 3, ...
+    EXPECT_NE(lines[i].find("\"seq\":" + std::to_string(i + 1) + (i == 0 ? "," : "")), std::string::npos) << lines[i];
+    encoders += lines[i].find("\"type\":\"encoder\"") != std::string::npos;
+    sonars += lines[i].find("\"type\":\"sonar\"") != std::string::npos;
+    requests += lines[i].find("\"type\":\"estimate\"") != std::string::npos;
+  }
+  EXPECT_EQ(requests, result.records);
+  EXPECT_EQ(sonars, result.sonar.size());
+  EXPECT_EQ(encoders, 301u);  // 3 s at the encoders' 100 Hz, and the reading at t = 0
+}
+
+TEST(ProcessEstimator, EachWayOfGoingWrongIsOneLineNamingTheMessage) {
+  TempDir dir;
+  const auto failure = [&](const std::string& mode, const std::string& extra = "") {
+    return failure_of([&] { run_file(dir.write(mode + ".yaml", scenario_text(process_estimator(mode, extra)))); });
+  };
+  const auto starts_with_label = [&](const std::string& message) {
+    return message.rfind("estimator 'mine' (process python3 ", 0) == 0;
+  };
+  std::string m = failure("exit_at_hello");
+  EXPECT_TRUE(starts_with_label(m)) << m;
+  EXPECT_NE(m.find("message 1 (hello): closed its output and exited with status 3; its stderr ends: giving up on purpose"),
+            std::string::npos) << m;
+  m = failure("hang", "    timeout_s: 0.3\n");
+  EXPECT_NE(m.find(" (estimate at t = 0.000 s): sent no answer within 0.3 s"), std::string::npos) << m;
+  m = failure("malformed");
+  EXPECT_NE(m.find("(estimate at t = 0.000 s): wrote a line that is not JSON: {this is not json"), std::string::npos) << m;
+  m = failure("out_of_order");
+  EXPECT_NE(m.find("answered request "), std::string::npos) << m;
+  EXPECT_NE(m.find(" out of order (expected "), std::string::npos) << m;
+  m = failure("nan");
+  EXPECT_NE(m.find("answered a number that is not finite (NaN or Infinity)"), std::string::npos) << m;
+}
+
+TEST(ProcessEstimator, AProgramThatHangsIsKilledAndReaped) {
+  TempDir dir;
+  const std::string pid_file = dir.path("pid");
+  const std::string path = dir.write("p.yaml", scenario_text(process_estimator("pid, " + pid_file, "    timeout_s: 0.3\n")));
+  const std::string m = failure_of([&] { run_file(path); });
+  EXPECT_NE(m.find("sent no answer within 0.3 s"), std::string::npos) << m;
+  const pid_t pid = std::stoi(read_file(pid_file));
+  EXPECT_NE(::kill(pid, 0), 0);  // gone, and not a zombie of ours either
+  EXPECT_EQ(errno, ESRCH);
+}
+
+TEST(ProcessEstimator, ARefusedParameterIsAConfigErrorAtItsLine) {
+  TempDir dir;
+  const std::string path = dir.write("p.yaml", scenario_text(process_estimator("refuse_param", "    params:\n      gate: 3.0\n")));
+  EXPECT_EQ(error_of([&] { run_file(path); }), path + ":14:13: estimators.mine.params.gate must lie in [0, 1], got 3");
+}
+
+TEST(ProcessEstimator, AProgramThatCannotStartIsRefusedWithTheConfig) {
+  TempDir dir;
+  const std::string path = dir.write("p.yaml", scenario_text("  mine:\n    type: process\n    command: [./no_such_program]\n"));
+  EXPECT_EQ(error_of([&] { driftlab::load_scenario(path); }),
+            path + ":12:14: estimators.mine.command './no_such_program' is not an executable file: " +
+                dir.path("no_such_program"));
+  const std::string on_path =
+      dir.write("q.yaml", scenario_text("  mine:\n    type: process\n    command: [no_such_program_anywhere]\n"));
+  EXPECT_EQ(error_of([&] { driftlab::load_scenario(on_path); }),
+            on_path + ":12:14: estimators.mine.command 'no_such_program_anywhere' is not a program on PATH");
+  // Removed between the config's reading and the start, it is still named.
+  try {
+    driftlab::ChildProcess child({{dir.path("gone")}, "", {}});
+    ADD_FAILURE() << "started a program that does not exist";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot start '" + dir.path("gone") + "': No such file or directory");
+  }
+}
+
+TEST(ProcessEstimator, ItsStderrIsKeptInTheRunFolder) {
+  TempDir dir;
+  const std::string path = dir.write("s.yaml", scenario_text(process_estimator("stderr")));
+  const auto result = run_driftlab("run " + path + " --out " + dir.path("run"));
+  EXPECT_EQ(result.exit_code, 0) << result.out;
+  EXPECT_EQ(read_file(dir.path("run/mine.log")), "hello from stderr\n");
+}
+
+}  // namespace

@@ -1,0 +1,228 @@
+"""driftlab's pipe protocol (version 1) for estimators written in Python.
+
+driftlab starts the program named by a scenario's `type: process` estimator
+and talks to it over stdin and stdout, one JSON object a line. This module
+does the talking: an estimator is a class with on_encoder, on_odometry,
+on_sonar and estimate, and the program ends with serve(MyEstimator).
+
+    import driftlab_estimator as dl
+
+    class StandStill(dl.Estimator):
+        def estimate(self):
+            return self.hello.start          # (x_m, y_m, theta_rad)
+
+    dl.serve(StandStill)
+
+Readings come in time order. estimate() is called at every record instant and
+returns (x, y, theta) in the map frame, or ((x, y, theta), covariance) with
+the covariance of (x, y, theta) as 3 rows of 3 or 9 numbers, row-major.
+Write diagnostics to stderr (driftlab keeps it in the run folder as
+<estimator>.log): stdout is the protocol's. Standard library only; driftlab
+puts this module's folder on PYTHONPATH. Run as a program, it serves an
+estimator that reports the start pose (the bench's do-nothing client).
+"""
+import json
+import math
+import sys
+
+PROTOCOL = 1
+
+__all__ = ["PROTOCOL", "Estimator", "Hello", "ParamError", "Params", "Robot", "serve"]
+
+
+class ParamError(Exception):
+    """A parameter the estimator refuses: driftlab reports it at that key of the config (exit 2)."""
+
+    def __init__(self, param, message):
+        super().__init__(f"{param}: {message}" if param else message)
+        self.param = param
+        self.message = message
+
+
+class Params:
+    """The estimator's `params:` with typed, bounded reads; finish() refuses keys never read."""
+
+    def __init__(self, values, path=""):
+        if not isinstance(values, dict):
+            raise ParamError(path, "must be a map")
+        self._values = values
+        self._path = path
+        self._read = set()
+        self._nested = []
+
+    def _key(self, key):
+        return f"{self._path}.{key}" if self._path else key
+
+    def has(self, key):
+        return key in self._values
+
+    def number(self, key, default=None, min_value=-math.inf, max_value=math.inf):
+        self._read.add(key)
+        if key not in self._values:
+            if default is None:
+                raise ParamError(self._key(key), "is required")
+            return float(default)
+        value = self._values[key]
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ParamError(self._key(key), f"must be a finite number, got {value!r}")
+        if not min_value <= value <= max_value:
+            raise ParamError(self._key(key), f"must lie in [{min_value:g}, {max_value:g}], got {value:g}")
+        return float(value)
+
+    def integer(self, key, default=None, min_value=-(2 ** 63), max_value=2 ** 63 - 1):
+        self._read.add(key)
+        if key not in self._values:
+            if default is None:
+                raise ParamError(self._key(key), "is required")
+            return int(default)
+        value = self._values[key]
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ParamError(self._key(key), f"must be an integer, got {value!r}")
+        if not min_value <= value <= max_value:
+            raise ParamError(self._key(key), f"must lie in [{min_value}, {max_value}], got {value}")
+        return value
+
+    def boolean(self, key, default):
+        self._read.add(key)
+        value = self._values.get(key, default)
+        if not isinstance(value, bool):
+            raise ParamError(self._key(key), f"must be true or false, got {value!r}")
+        return value
+
+    def string(self, key, default=None, allowed=()):
+        self._read.add(key)
+        value = self._values.get(key, default)
+        if value is None:
+            raise ParamError(self._key(key), "is required")
+        if not isinstance(value, str):
+            raise ParamError(self._key(key), f"must be a string, got {value!r}")
+        if allowed and value not in allowed:
+            raise ParamError(self._key(key), f"must be one of {', '.join(allowed)}, got {value!r}")
+        return value
+
+    def map(self, key):
+        self._read.add(key)
+        nested = Params(self._values.get(key, {}), self._key(key))
+        self._nested.append(nested)
+        return nested
+
+    def finish(self):
+        for key in self._values:
+            if key not in self._read:
+                raise ParamError(self._key(key), "is not a known parameter")
+        for nested in self._nested:
+            nested.finish()
+
+
+class Robot:
+    """The robot as the hello describes it: drive geometry (Eq 1.1) and sonar mounts."""
+
+    def __init__(self, robot):
+        self.wheel_radius_m = robot["wheel_radius_m"]
+        self.wheel_separation_m = robot["wheel_separation_m"]
+        self.ticks_per_wheel_rev = robot["ticks_per_wheel_rev"]
+        self.left_wheel_scale = robot["left_wheel_scale"]
+        self.right_wheel_scale = robot["right_wheel_scale"]
+        self.sonars = [(s["x_m"], s["y_m"], s["theta_rad"]) for s in robot["sonars"]]
+        self.sonar_fires = robot["sonar_fires"]
+        self.sonar_max_range_m = robot["sonar_max_range_m"]
+        self.sonar_min_range_m = robot["sonar_min_range_m"]
+        self.sonar_cone_half_angle_rad = robot["sonar_cone_half_angle_rad"]
+        self._metres_per_tick = 2.0 * math.pi * self.wheel_radius_m / self.ticks_per_wheel_rev
+
+    def increment(self, left_ticks, right_ticks):
+        """Eq 1.1 for tick increments: (delta_s_m, delta_theta_rad)."""
+        left = self.left_wheel_scale * self._metres_per_tick * left_ticks
+        right = self.right_wheel_scale * self._metres_per_tick * right_ticks
+        return 0.5 * (left + right), (right - left) / self.wheel_separation_m
+
+
+class Hello:
+    """What driftlab says first: the estimator's name, seed, params, robot, map and start pose."""
+
+    def __init__(self, message):
+        self.name = message["estimator"]
+        self.seed = message["seed"]
+        self.params = Params(message["params"])
+        self.robot = Robot(message["robot"])
+        start = message["start"]
+        self.start = (start["x_m"], start["y_m"], start["theta_rad"])
+        world_map = message.get("map")
+        # Each wall edge as (x0, y0, x1, y1) in the map frame; empty without a world.
+        self.segments = [tuple(s) for s in world_map["segments"]] if world_map else []
+
+
+class Estimator:
+    """Override what the estimator uses; the defaults ignore readings and report the start pose."""
+
+    def __init__(self, hello):
+        self.hello = hello
+
+    def on_encoder(self, t_s, left_ticks, right_ticks):
+        """Cumulative encoder counts at t_s (forward positive)."""
+
+    def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad):
+        """In place of encoder readings: one motion as a log's odometry reported it."""
+
+    def on_sonar(self, t_s, transducer, range_m, max_range):
+        """A sonar reading; transducer indexes hello.robot.sonars; max_range: no echo."""
+
+    def estimate(self):
+        """(x, y, theta), or ((x, y, theta), covariance): called at every record instant."""
+        return self.hello.start
+
+
+def _write(stream, message):
+    stream.write(json.dumps(message, separators=(",", ":")) + "\n")
+    stream.flush()
+
+
+def _answer(seq, result):
+    if len(result) == 2 and not isinstance(result[0], (int, float)):
+        pose, covariance = result
+    else:
+        pose, covariance = result, None
+    message = {"type": "estimate", "seq": seq, "pose": [float(v) for v in pose]}
+    if covariance is not None:
+        flat = [float(v) for row in covariance for v in (row if isinstance(row, (list, tuple)) else [row])]
+        message["covariance"] = flat
+    return message
+
+
+def serve(factory, stdin=None, stdout=None):
+    """Answers driftlab until it says end: factory(hello) makes the estimator."""
+    stdin = stdin or sys.stdin.buffer
+    stdout = stdout or sys.stdout
+    lines = iter(stdin)
+    first = json.loads(next(lines))
+    if first.get("type") != "hello" or first.get("protocol") != PROTOCOL:
+        _write(stdout, {"type": "error", "message": f"expected a protocol {PROTOCOL} hello"})
+        return 1
+    try:
+        hello = Hello(first)
+        estimator = factory(hello)
+        hello.params.finish()
+    except ParamError as e:
+        _write(stdout, {"type": "error", "param": e.param, "message": e.message})
+        return 0
+    _write(stdout, {"type": "ready", "protocol": PROTOCOL})
+    loads = json.loads
+    on_encoder, on_odometry, on_sonar = estimator.on_encoder, estimator.on_odometry, estimator.on_sonar
+    for line in lines:
+        m = loads(line)
+        kind = m["type"]
+        if kind == "encoder":
+            on_encoder(m["t_s"], m["left_ticks"], m["right_ticks"])
+        elif kind == "sonar":
+            on_sonar(m["t_s"], m["transducer"], m["range_m"], m["max_range"])
+        elif kind == "odometry":
+            on_odometry(m["t_s"], m["delta_s_m"], m["delta_theta_rad"], m["alpha_rad"])
+        elif kind == "estimate":
+            _write(stdout, _answer(m["seq"], estimator.estimate()))
+        elif kind == "end":
+            return 0
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(serve(Estimator))
