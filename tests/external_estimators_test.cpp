@@ -214,6 +214,27 @@ TEST(CheckedEstimator, ACovarianceIsUsableIffFiniteSymmetricAndPositiveSemiDefin
   EXPECT_EQ(covariance_problem(C), "is not finite");
 }
 
+TEST(ExternalEstimators, ARecordedRunReplaysToTheSameHashWithAPluginAndAProgram) {
+  TempDir dir;
+  // The program is named relative to the scenario's folder; the replay config lives in the run folder.
+  dir.write("filters/stand_still.py", "import driftlab_estimator as dl\ndl.serve(dl.Estimator)\n");
+  const std::string path = dir.write(
+      "scenario/s.yaml",
+      scenario_text(plugin_estimator("random_walk", "{step_m: 0.01}") +
+                    "  theirs:\n    type: process\n    command: [python3, stand_still.py]\n"
+                    "    working_directory: ../filters\n"));
+  const auto run = run_driftlab("run " + path + " --record --out " + dir.path("run"));
+  ASSERT_EQ(run.exit_code, 0) << run.out;
+  const auto replay = run_driftlab("replay " + dir.path("run/replay.yaml") + " --out " + dir.path("replay"));
+  ASSERT_EQ(replay.exit_code, 0) << replay.out;
+  const auto hash_of = [](const std::string& out) {
+    const std::size_t at = out.find("hash ");
+    return at == std::string::npos ? std::string("(none)") : out.substr(at + 5, 16);
+  };
+  EXPECT_NE(hash_of(run.out), "(none)") << run.out;
+  EXPECT_EQ(hash_of(run.out), hash_of(replay.out)) << replay.out;
+}
+
 // The pipe protocol's messages, byte for byte.
 TEST(PipeProtocol, ReadingsAreWrittenShortestRoundTrip) {
   std::string out;

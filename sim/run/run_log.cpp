@@ -52,7 +52,8 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
   files.emplace_back("log/truth.csv", text);
 
   // The config: the scenario's own keys (its --set values applied), less the simulation.
-  YAML::Node source = load_yaml_file(scenario.source_file);
+  YAML::Node source = scenario.source_text.empty() ? load_yaml_file(scenario.source_file)
+                                                    : parse_yaml_text(scenario.source_text, scenario.source_file);
   apply_overrides(source, overrides, scenario.source_file);
   YAML::Node config(YAML::NodeType::Map);
   config["name"] = scenario.name;
@@ -61,6 +62,16 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
   config["world"] = relative_to(scenario.world.source_file, run_folder);
   for (const char* key : {"start", "odometry_calibration", "record", "estimators", "expect"}) {
     if (source[key]) config[key] = source[key];
+  }
+  // An estimator's own files were relative to the scenario; the replay config lives in the run folder.
+  for (const EstimatorConfig& estimator : scenario.estimators) {
+    YAML::Node entry = config["estimators"][estimator.name];
+    if (estimator.type == EstimatorConfig::Type::kPlugin) {
+      entry["library"] = relative_to(estimator.plugin_library, run_folder);
+    } else if (estimator.type == EstimatorConfig::Type::kProcess) {
+      const std::string folder = relative_to(estimator.process.working_directory, run_folder);
+      entry["working_directory"] = folder.empty() ? "." : folder;
+    }
   }
   if (source["sonar"]) {
     config["sonar"] = source["sonar"];

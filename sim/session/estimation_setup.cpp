@@ -14,10 +14,11 @@ namespace driftlab {
 
 namespace {
 
-// `type: plugin` (library, estimator) or `type: process` (command, timeout_s),
-// each with `params:` for the estimator itself and `localizes:`. The plugin's
-// library is loaded here, and its params are checked once the setup is
-// complete (check_external_estimators).
+// `type: plugin` (library, estimator) or `type: process` (command,
+// working_directory, timeout_s), each with `params:` for the estimator itself
+// and `localizes:`. The plugin's library is loaded here, the program looked
+// for; a plugin's params are checked once the setup is complete
+// (check_plugin_params), a program's when it starts.
 void read_external_estimator(YamlMap& map, const std::string& type, EstimatorConfig* config) {
   const std::string& source = map.file();
   if (type == "plugin") {
@@ -45,8 +46,13 @@ void read_external_estimator(YamlMap& map, const std::string& type, EstimatorCon
       if (!word.IsScalar() || word.Scalar().empty()) map.fail("command", "must be a list of non-empty strings");
       p.command.push_back(word.Scalar());
     }
-    // The program runs in the config's folder, so its relative paths are the config's.
-    p.working_directory = std::filesystem::absolute(resolve_config_path(source, ".")).lexically_normal().string();
+    // The program runs in the config's folder (or one relative to it), so its relative paths are the config's.
+    const std::string folder = resolve_config_path(source, map.string("working_directory", "."));
+    p.working_directory = std::filesystem::absolute(folder).lexically_normal().string();
+    std::error_code error;
+    if (!std::filesystem::is_directory(p.working_directory, error)) {
+      map.fail("working_directory", "'" + p.working_directory + "' is not a folder");
+    }
     if (const std::string problem = program_problem(p.command[0], p.working_directory); !problem.empty()) {
       map.fail("command", "'" + p.command[0] + "' " + problem);
     }

@@ -32,7 +32,7 @@ struct EstimatorConfig {
   Type type = Type::kDeadReckoning;
   bool localizes = false;  // mcl, or `localizes: true`: its convergence is scored and reported
   OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;  // dead_reckoning
-  OdometryCorrection correction;    // every type
+  OdometryCorrection correction;    // every built-in type
   OdometryErrorModel error_model;   // gaussian, samples: the estimator's own belief
   SampledPoseSettings samples;      // samples, mcl
   MclSettings mcl;                  // mcl
@@ -45,7 +45,6 @@ struct EstimatorConfig {
 
   // The `params:` block as the reader a plugin or a program is given.
   YamlMap params_map() const { return YamlMap(params, params_file, params_field); }
-  bool external() const { return type == Type::kPlugin || type == Type::kProcess; }
 };
 
 // `expect: {goals: {...}}` bounds the goto commands' goal errors over all goals.
@@ -88,6 +87,7 @@ struct EstimationSetup {
   std::string name;
   std::string description;
   std::string source_file;
+  std::string source_text;  // the config as it was read at load: the copy a run folder keeps
   WorldDescription world;  // a scenario's with its surface overrides applied; empty in a replay without one
   RobotDescription robot;
   std::uint64_t seed = 1;
