@@ -86,6 +86,8 @@ set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleane
 set_tests_properties(SlurmTestsCleanup PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
 driftlab_test(run_folder_test run_folder_test.cpp)
 add_dependencies(run_folder_test driftlab)
+driftlab_test(output_folders_test output_folders_test.cpp)
+add_dependencies(output_folders_test driftlab)
 driftlab_test(survival_test survival_test.cpp)
 add_dependencies(survival_test driftlab)
 driftlab_test(log_replay_test log_replay_test.cpp)

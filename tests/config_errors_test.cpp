@@ -37,6 +37,12 @@ struct BadInput {
   std::string message;   // a substring naming the field and what was expected
 };
 
+std::string repeated(const std::string& text, std::size_t times) {
+  std::string out;
+  for (std::size_t i = 0; i < times; ++i) out += text;
+  return out;
+}
+
 std::string world_text(const std::string& walls) {
   return "surfaces:\n  tile: {friction: 0.9}\nfloor:\n  surface: tile\nwalls:\n" + walls;
 }
@@ -108,6 +114,9 @@ std::vector<BadInput> bad_inputs() {
        "estimators.mine.error_model is not a known key"},
       {"process_program_missing", "scenario.yaml", scenario_text("  mine: {type: process, command: [no_such_program]}\n"),
        ":9:34:", "estimators.mine.command 'no_such_program' is not a program on PATH"},
+      {"robot_nests_too_deep", "robot.urdf",
+       "<robot name=\"x\">" + repeated("<a>", 50000) + repeated("</a>", 50000) + "</robot>\n", ":1:314:",
+       "elements nest deeper than 100 levels; a URDF needs a handful"},
       {"plugin_without_library", "scenario.yaml", scenario_text("  mine: {type: plugin, estimator: e}\n"), ":9:9:",
        "estimators.mine.library is required"},
       {"expect_sweep_unknown_estimator", "scenario.yaml", scenario_text("expect_sweep:\n  mcl: {converged_rate: {min: 0.9}}\n"),
@@ -250,6 +259,25 @@ TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
 
 INSTANTIATE_TEST_SUITE_P(Table, BadInputTest, ::testing::ValuesIn(bad_inputs()),
                          [](const ::testing::TestParamInfo<BadInput>& info) { return std::string(info.param.name); });
+
+TEST(SetOverride, AnAliasThatRefersToItselfOrAnAliasBombIsRefused) {
+  const std::string scenario = source_path("scenarios/quickstart.yaml");
+  const auto error_with = [&](const std::string& set) {
+    return driftlab::testing::error_of([&] { load_scenario(scenario, {}, {driftlab::parse_override(set, "--set")}); });
+  };
+  EXPECT_EQ(error_with("description=&a [*a]"),
+            scenario + ", --set description=&a [*a]: the value nests deeper than 64 levels (an alias that refers to itself?)");
+  // Ten times as many values at each level: 10^9 at the ninth.
+  std::string bomb = "description=[&l0 [x,x,x,x,x,x,x,x,x,x]";
+  for (int level = 1; level < 9; ++level) {
+    const std::string below = "*l" + std::to_string(level - 1);
+    bomb += ", &l" + std::to_string(level) + " [" + repeated(below + ",", 9) + below + "]";
+  }
+  bomb += "]";
+  const std::string error = error_with(bomb);
+  EXPECT_NE(error.find("the value holds more than 100000 values (an alias bomb?)"), std::string::npos) << error;
+  EXPECT_NE(error_with("description=" + repeated("[", 100000)).find("the value is not YAML"), std::string::npos);
+}
 
 TEST(ConfigError, IsOneLineWhateverTheInputItQuotes) {
   const ConfigError quoted({"a.yaml", 3, 7}, "got 'two\nlines\tand\x01junk'");

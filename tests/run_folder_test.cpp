@@ -124,6 +124,8 @@ TEST(RunFolder, AKilledRunLeavesNoFolderThatLooksFinished) {
   EXPECT_FALSE(fs::exists(dir.path("run")));
   std::size_t partial = 0;
   for (const auto& entry : fs::directory_iterator(dir.path())) {
+    // The writer's lock file stays too, no longer locked: the next writer takes it.
+    if (entry.path().filename() == ".run.driftlab-lock") continue;
     EXPECT_NE(entry.path().filename().string().find("run.partial-"), std::string::npos) << entry.path();
     EXPECT_FALSE(fs::exists(entry.path() / "metrics.json"));
     ++partial;

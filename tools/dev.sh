@@ -61,12 +61,18 @@ skip_reasons() {
 # Release suite, and the filter runs under the sanitizers in its own tests.
 # The SDK examples' test is left out too: a plugin built against an
 # instrumented install would need the sanitizers' flags of its own; the
-# plugin and pipe tests (external_estimators_test) run here.
+# plugin and pipe tests (external_estimators_test) run here. So are the long
+# statistical tests (a minute or two each there: many seeds or long runs of
+# code that shorter tests run under the sanitizers too), which kept the whole
+# of `.ci/run` past its 25 minutes on 2 cores.
+long_statistical='SimulatedCalibration.RecoversTheErrorModel|Consistency.MeanFinalNees|Survival.TheSoakScenariosShortVersion'
+long_statistical+='|Kidnapped.TheRunReports|TheConsistencyTestNoticesAKidnapping|GlobalLocalizationFindsAStandingRobot'
+long_statistical+='|OdometryFit.RecoversTheInjected|GaussianPose.TenMillionUpdates'
 sanitized_tests() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
-    -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|kidnapped)"|SdkExamples'
+    -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|kidnapped)"|SdkExamples|'"$long_statistical"
   skip_reasons build-asan
 }
 

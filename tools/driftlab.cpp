@@ -39,6 +39,7 @@
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
 #include "tools/bench.h"
+#include "tools/invocation.h"
 #include "tools/sweep_bench.h"
 #include "tools/log_commands.h"
 #include "tools/run_report.h"
@@ -69,11 +70,13 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
   }
   const driftlab::RunResult result = driftlab::run_scenario(scenario, options);
   const auto outcomes = driftlab::check_expectations(scenario.expectations, result);
+  const std::pair<std::string, std::string> invocation{"invocation.json", driftlab::invocation_json(sets)};
   if (folder) {
-    folder->finish(scenario, result, outcomes);
+    folder->finish(scenario, result, outcomes, {invocation});
   } else {
-    driftlab::write_run_folder(out_dir, scenario, result, outcomes,
-                               driftlab::record_run_log(scenario, result, overrides, out_dir));
+    auto files = driftlab::record_run_log(scenario, result, overrides, out_dir);
+    files.push_back(invocation);
+    driftlab::write_run_folder(out_dir, scenario, result, outcomes, files);
   }
   std::printf("driftlab run: %s, seed %llu: %.1f s simulated in %.2f s (%.0fx real time), hash %016llx\n",
               scenario.name.c_str(), static_cast<unsigned long long>(result.seed), result.sim_time_s,
@@ -223,6 +226,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--junit", sweep_options.junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
   sweep->add_flag("--check", sweep_options.check, "Exit 1 when an expect_sweep bound of the scenario is missed");
   sweep->add_flag("--resume", sweep_options.resume, "Continue an interrupted sweep (its <out>.partial), skipping finished runs");
+  sweep->add_flag("--restart", sweep_options.restart, "Discard an interrupted sweep's finished runs (its <out>.partial) and start over");
 
   std::vector<std::string> merge_dirs;
   std::string merge_out, merge_junit;
@@ -274,6 +278,7 @@ int main(int argc, char** argv) {
   bench->add_option("--sweep", sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
       ->check(CLI::Range(2, 100000));
 
+  driftlab::remember_invocation(argc, argv);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -13,6 +13,7 @@
 #include "sim/render/run_snapshot.h"
 #include "sim/session/run_folder.h"
 #include "sim/run/umbmark_runner.h"
+#include "tools/invocation.h"
 #include "tools/run_report.h"
 
 namespace driftlab {
@@ -88,7 +89,7 @@ int replay_command(const std::string& config_path, std::string out_dir) {
   const RunResult result = replay_log(config, recording);
   const auto outcomes = check_expectations(config.setup.expectations, result);
   if (out_dir.empty()) out_dir = "runs/" + config.setup.name + "-replay";
-  write_run_folder(out_dir, config.setup, result, outcomes);
+  write_run_folder(out_dir, config.setup, result, outcomes, {{"invocation.json", invocation_json({})}});
   std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",
               config.setup.name.c_str(), result.sim_time_s, result.estimates.empty() ? 0 : result.estimates[0].trajectory.size(),
               result.truth.empty() ? ", no ground truth: nothing scored" : ", scored against the truth", result.wall_time_s,

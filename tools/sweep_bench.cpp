@@ -28,7 +28,7 @@ SweepTiming time_sweep(const SweepPlan& plan, const Scenario& scenario, int work
   const auto start = std::chrono::steady_clock::now();
   SweepExecutionOptions options;
   options.workers = workers;
-  options.records_dir = prepare_sweep_staging(dir, plan, false);
+  options.records_dir = prepare_sweep_staging(dir, plan, SweepStart::kRestart);
   const SweepExecution execution = execute_sweep(plan, {scenario}, options);
   const auto combinations = aggregate_sweep(plan, scenario, execution.records);
   const auto outcomes = check_sweep_expectations(scenario.sweep_expectations, combinations);

@@ -1,14 +1,21 @@
 #include "tools/sweep_commands.h"
 
+#include <algorithm>
+#include <cctype>
 #include <cinttypes>
+#include <csignal>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <thread>
 
+#include <unistd.h>
+
 #include "sim/config/config_error.h"
 #include "sim/run/scenario.h"
+#include "sim/session/owned_folder.h"
 #include "sim/sweep/sweep_aggregate.h"
 #include "sim/sweep/sweep_compare.h"
 #include "sim/sweep/sweep_executor.h"
@@ -126,6 +133,45 @@ int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vec
   return kExitPassed;
 }
 
+// A word as the shell reads it back: quoted unless it is plainly safe.
+std::string shell_word(const std::string& word) {
+  bool plain = !word.empty();
+  for (const char c : word) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || std::strchr("-_./=,:+@%", c));
+  if (plain) return word;
+  std::string quoted = "'";
+  for (const char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+// The command that continues this sweep, for the signal handler to print.
+std::string resume_command(const SweepCommandOptions& options, const std::string& out_dir) {
+  std::string command = "driftlab sweep " + shell_word(options.scenario_file);
+  if (!options.seeds.empty()) command += " --seeds " + shell_word(options.seeds);
+  for (const std::string& set : options.sets) command += " --set " + shell_word(set);
+  for (const std::string& axis : options.grid) command += " --grid " + shell_word(axis);
+  if (!options.shard.empty()) command += " --shard " + shell_word(options.shard);
+  return command + " --out " + shell_word(out_dir) + " --resume";
+}
+
+// Written by the handler with write(2) alone (async-signal-safe), then the
+// signal's default action ends the process as the signal would have.
+char interrupted_message[8192];
+std::size_t interrupted_length = 0;
+
+void on_interrupt(int signal_number) {
+  [[maybe_unused]] const ssize_t written = ::write(2, interrupted_message, interrupted_length);
+  ::signal(signal_number, SIG_DFL);
+  ::raise(signal_number);
+}
+
+void print_resume_command_on_interrupt(const std::string& command) {
+  const std::string text = "\ndriftlab sweep: interrupted; the finished runs are kept, continue with:\n  " + command + "\n";
+  interrupted_length = std::min(text.size(), sizeof interrupted_message);
+  std::memcpy(interrupted_message, text.data(), interrupted_length);
+  ::signal(SIGINT, on_interrupt);
+  ::signal(SIGTERM, on_interrupt);
+}
+
 }  // namespace
 
 int sweep_command(const SweepCommandOptions& options) {
@@ -155,7 +201,15 @@ int sweep_command(const SweepCommandOptions& options) {
   }
   SweepExecutionOptions execution_options;
   execution_options.workers = options.workers > 0 ? options.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  execution_options.records_dir = prepare_sweep_staging(out_dir, plan, options.resume);
+  if (options.resume && options.restart) {
+    std::fprintf(stderr, "driftlab sweep: --resume and --restart exclude each other\n");
+    return kExitBadInput;
+  }
+  // One sweep at a time writes OUT and OUT.partial.
+  const FolderLock lock(out_dir, "sweep folder");
+  print_resume_command_on_interrupt(resume_command(options, out_dir));
+  execution_options.records_dir = prepare_sweep_staging(
+      out_dir, plan, options.resume ? SweepStart::kResume : options.restart ? SweepStart::kRestart : SweepStart::kFresh);
   ProgressBar bar(stderr);
   if (!options.quiet) execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
   std::printf("driftlab sweep: %s, %zu combination(s) x %zu seeds (%s)%s, %d worker process(es)\n",
@@ -182,6 +236,14 @@ int merge_command(const std::vector<std::string>& shard_dirs, std::string out_di
     return kExitBadInput;
   }
   if (out_dir.empty()) out_dir = "runs/" + merged.combinations.front().name + "-sweep";
+  for (const std::string& shard : shard_dirs) {
+    if (same_or_inside(out_dir, shard) || same_or_inside(shard, out_dir)) {
+      std::fprintf(stderr, "driftlab merge: --out %s would replace the shard %s it merges; give another --out\n",
+                   out_dir.c_str(), shard.c_str());
+      return kExitBadInput;
+    }
+  }
+  const FolderLock lock(out_dir, "sweep folder");
   std::printf("driftlab merge: %zu shards, %zu runs\n", shard_dirs.size(), merged.records.size());
   return finish_sweep(merged.plan, merged.combinations.front(), merged.records, out_dir, junit_file, check, false);
 }

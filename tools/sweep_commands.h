@@ -17,6 +17,7 @@ struct SweepCommandOptions {
   std::string junit_file;
   bool check = false;
   bool resume = false;
+  bool restart = false;
   bool quiet = false;  // no table (the bench)
 };
 

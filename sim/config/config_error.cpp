@@ -44,6 +44,6 @@ std::string format_position(const SourcePosition& where) {
 }
 
 ConfigError::ConfigError(const SourcePosition& where, const std::string& message)
-    : std::runtime_error(one_line(format_position(where)) + ": " + one_line(message)), where_(where) {}
+    : std::runtime_error(one_line(format_position(where)) + ": " + one_line(message)), where_(where), message_(message) {}
 
 }  // namespace driftlab

@@ -17,9 +17,12 @@ class ConfigError : public std::runtime_error {
  public:
   ConfigError(const SourcePosition& where, const std::string& message);
   const SourcePosition& where() const { return where_; }
+  // The message without its position, as given.
+  const std::string& message() const { return message_; }
 
  private:
   SourcePosition where_;
+  std::string message_;
 };
 
 std::string format_position(const SourcePosition& where);

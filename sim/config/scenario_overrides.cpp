@@ -27,18 +27,34 @@ bool is_index(const std::string& part) {
   return true;
 }
 
+// A command-line value is a few words; one that nests this deep or holds
+// this many values is an alias that refers to itself, or an alias bomb.
+constexpr int kMostDepth = 64;
+constexpr std::size_t kMostValues = 100000;
+
 // A deep copy built node by node: such nodes have no Mark (file position).
-YAML::Node without_positions(const YAML::Node& node) {
+// Bounded in depth and size, so that a self-referring alias (&a [*a]) or an
+// alias bomb is refused instead of copied without end.
+YAML::Node without_positions(const YAML::Node& node, const SourcePosition& where, int depth, std::size_t* values) {
+  if (depth > kMostDepth) {
+    throw ConfigError(where, "the value nests deeper than " + std::to_string(kMostDepth) +
+                                 " levels (an alias that refers to itself?)");
+  }
+  if (++*values > kMostValues) {
+    throw ConfigError(where, "the value holds more than " + std::to_string(kMostValues) + " values (an alias bomb?)");
+  }
   switch (node.Type()) {
     case YAML::NodeType::Scalar: return YAML::Node(node.Scalar());
     case YAML::NodeType::Sequence: {
       YAML::Node out(YAML::NodeType::Sequence);
-      for (const auto& element : node) out.push_back(without_positions(element));
+      for (const auto& element : node) out.push_back(without_positions(element, where, depth + 1, values));
       return out;
     }
     case YAML::NodeType::Map: {
       YAML::Node out(YAML::NodeType::Map);
-      for (const auto& entry : node) out[without_positions(entry.first)] = without_positions(entry.second);
+      for (const auto& entry : node) {
+        out[without_positions(entry.first, where, depth + 1, values)] = without_positions(entry.second, where, depth + 1, values);
+      }
       return out;
     }
     default: return YAML::Node(YAML::NodeType::Null);
@@ -64,7 +80,8 @@ void apply_overrides(YAML::Node root, const std::vector<ScenarioOverride>& overr
     const SourcePosition where{file + ", --set " + o.describe(), 0, 0};
     YAML::Node value;
     try {
-      value = without_positions(YAML::Load(o.value));
+      std::size_t values = 0;
+      value = without_positions(YAML::Load(o.value), where, 0, &values);
     } catch (const YAML::Exception& e) {
       throw ConfigError(where, "the value is not YAML: " + e.msg);
     }

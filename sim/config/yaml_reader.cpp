@@ -42,14 +42,29 @@ void check_config_file_size(const std::string& path) {
   }
 }
 
-YAML::Node load_yaml_file(const std::string& path) {
+std::string read_config_text(const std::string& path) {
+  // A FIFO would block the open and a device would never end: both are
+  // refused by their type, before anything is read.
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (status.type() == std::filesystem::file_type::not_found) {
+    throw ConfigError({path, 0, 0}, "cannot open file: No such file or directory");
+  }
+  if (status.type() == std::filesystem::file_type::directory) throw ConfigError({path, 0, 0}, "is a folder, not a file");
+  if (!error && status.type() != std::filesystem::file_type::regular) {
+    throw ConfigError({path, 0, 0}, "is not a regular file (a FIFO, a socket or a device)");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
   check_config_file_size(path);
   std::ostringstream text;
   text << in.rdbuf();
+  return text.str();
+}
+
+YAML::Node parse_yaml_text(const std::string& text, const std::string& path) {
   try {
-    YAML::Node root = YAML::Load(text.str());
+    YAML::Node root = YAML::Load(text);
     if (!root.IsMap()) {
       throw ConfigError({path, 1, 1}, "expected a map of settings at the top level, got " +
                                           describe(root));
@@ -59,6 +74,8 @@ YAML::Node load_yaml_file(const std::string& path) {
     throw ConfigError({path, e.mark.line + 1, e.mark.column + 1}, "YAML syntax error: " + e.msg);
   }
 }
+
+YAML::Node load_yaml_file(const std::string& path) { return parse_yaml_text(read_config_text(path), path); }
 
 YamlMap::YamlMap(YAML::Node node, std::string file, std::string field_path)
     : node_(std::move(node)), file_(std::move(file)), field_path_(std::move(field_path)) {

@@ -19,7 +19,12 @@ namespace driftlab {
 // Refuses (ConfigError) a config file over 10 MB before it is read.
 void check_config_file_size(const std::string& path);
 
-// Parses a YAML file; missing files, files over 10 MB and syntax errors become ConfigError.
+// A config file's text, read once: a missing file, a folder, a FIFO or a
+// device (refused before it is read) and a file over 10 MB become ConfigError.
+std::string read_config_text(const std::string& path);
+// Parses a config's text (read from `path`); syntax errors become ConfigError.
+YAML::Node parse_yaml_text(const std::string& text, const std::string& path);
+// Both.
 YAML::Node load_yaml_file(const std::string& path);
 
 SourcePosition position_of(const YAML::Node& node, const std::string& file);

@@ -26,7 +26,8 @@ std::string full(double value) {
 }  // namespace
 
 ReplayConfig load_replay_config(const std::string& path) {
-  YAML::Node yaml = load_yaml_file(path);
+  const std::string text = read_config_text(path);  // read once: the run folder keeps what was replayed
+  YAML::Node yaml = parse_yaml_text(text, path);
   ReplayConfig c;
   YamlMap root(yaml, path, "");
   if (root.has("duration_s")) root.fail("duration_s", "is not read: a replay lasts as long as its log (end_s stops it earlier)");
@@ -59,6 +60,7 @@ ReplayConfig load_replay_config(const std::string& path) {
     if (root.has(key)) root.fail(key, "belongs to a simulation: a replay's robot did what its log says");
   }
   c.setup = read_estimation_setup(root, {true, {}});
+  c.setup.source_text = text;
   read_snapshot_requests(root, kConfigDuration_s, &c.setup);
   root.finish();
   if (c.odometry.format == OdometryLogFormat::kTicks && !(c.setup.robot.nominal_geometry().validate().empty())) {

@@ -63,6 +63,71 @@ class CapturingOutputHandler : public console_bridge::OutputHandler {
   std::string first_warning_;
 };
 
+// TinyXML and urdfdom recurse once per level of nesting: a robot file of a
+// few hundred kB of nested elements would overflow the stack inside them. A
+// URDF nests a handful of levels; the text is scanned for its depth first.
+constexpr int kMostXmlDepth = 100;
+
+// Whether an element of `text` nests deeper than kMostXmlDepth, with the
+// position (*line, *column) of the first that does.
+bool xml_nests_too_deep(const std::string& text, int* line, int* column) {
+  int depth = 0;
+  int ln = 1, col = 1;
+  std::size_t i = 0;
+  const auto advance_to = [&](std::size_t end) {  // moves i to `end`, counting lines
+    for (; i < end && i < text.size(); ++i) {
+      if (text[i] == '\n') {
+        ++ln;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+  };
+  const auto skip_past = [&](const char* terminator) {
+    const std::size_t end = text.find(terminator, i);
+    advance_to(end == std::string::npos ? text.size() : end + std::strlen(terminator));
+  };
+  while (i < text.size()) {
+    if (text[i] != '<') {
+      advance_to(i + 1);
+      continue;
+    }
+    if (text.compare(i, 4, "<!--") == 0) {
+      skip_past("-->");
+    } else if (text.compare(i, 9, "<![CDATA[") == 0) {
+      skip_past("]]>");
+    } else if (text.compare(i, 2, "<?") == 0) {
+      skip_past("?>");
+    } else if (text.compare(i, 2, "<!") == 0 || text.compare(i, 2, "</") == 0) {
+      if (text[i + 1] == '/') --depth;
+      skip_past(">");
+    } else {
+      const int tag_line = ln, tag_column = col;
+      // To the tag's end, outside quoted attribute values.
+      std::size_t end = i + 1;
+      char quote = 0;
+      for (; end < text.size(); ++end) {
+        if (quote) {
+          if (text[end] == quote) quote = 0;
+        } else if (text[end] == '"' || text[end] == '\'') {
+          quote = text[end];
+        } else if (text[end] == '>') {
+          break;
+        }
+      }
+      const bool self_closing = end < text.size() && end > i + 1 && text[end - 1] == '/';
+      if (!self_closing && ++depth > kMostXmlDepth) {
+        *line = tag_line;
+        *column = tag_column;
+        return true;
+      }
+      advance_to(end + 1);
+    }
+  }
+  return false;
+}
+
 urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, std::string* error) {
   static std::mutex console_bridge_mutex;  // console_bridge's handler is process-global
   std::lock_guard<std::mutex> lock(console_bridge_mutex);
@@ -417,12 +482,12 @@ void check_joints_form_a_tree(const UrdfPositions& where, const TiXmlElement* ro
 }  // namespace
 
 RobotDescription load_robot(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
-  check_config_file_size(path);
-  std::ostringstream text_stream;
-  text_stream << in.rdbuf();
-  const std::string text = text_stream.str();
+  const std::string text = read_config_text(path);
+  int deep_line = 0, deep_column = 0;
+  if (xml_nests_too_deep(text, &deep_line, &deep_column)) {
+    throw ConfigError({path, deep_line, deep_column},
+                      "elements nest deeper than " + std::to_string(kMostXmlDepth) + " levels; a URDF needs a handful");
+  }
 
   TiXmlDocument document;
   document.Parse(text.c_str());

@@ -277,12 +277,16 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
 
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override,
                        const std::vector<ScenarioOverride>& overrides) {
-  // Each read parses the file afresh (a copy of a parsed document loses its
-  // positions) and applies the first `count` overrides.
+  // The file is read once: what the run keeps is what it ran. Each read
+  // parses the text afresh (a copy of a parsed document loses its positions)
+  // and applies the first `count` overrides.
+  const std::string text = read_config_text(path);
   const auto read_with = [&](std::size_t count) {
-    YAML::Node yaml = load_yaml_file(path);
+    YAML::Node yaml = parse_yaml_text(text, path);
     apply_overrides(yaml, {overrides.begin(), overrides.begin() + static_cast<std::ptrdiff_t>(count)}, path);
-    return read_scenario(yaml, path, seed_override);
+    Scenario scenario = read_scenario(yaml, path, seed_override);
+    scenario.source_text = text;
+    return scenario;
   };
   try {
     return read_with(overrides.size());
@@ -302,8 +306,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     if (same_error(0)) throw;  // the file's own error
     std::size_t culprit = 1;
     while (culprit < overrides.size() && !same_error(culprit)) ++culprit;
-    const std::string message = std::string(e.what()).substr(format_position(e.where()).size() + 2);
-    throw ConfigError({path + ", --set " + overrides[culprit - 1].describe(), 0, 0}, message);
+    throw ConfigError({path + ", --set " + overrides[culprit - 1].describe(), 0, 0}, e.message());
   }
 }
 

@@ -4,5 +4,6 @@ add_library(driftlab_session STATIC
   estimation_session.cpp
   expectations.cpp
   run_folder.cpp
+  owned_folder.cpp
 )
 target_link_libraries(driftlab_session PUBLIC driftlab_model driftlab_external)

@@ -12,12 +12,15 @@
 
 #include "sim/config/json_text.h"
 #include "sim/model/world_map.h"
+#include "sim/session/owned_folder.h"
 
 namespace driftlab {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+constexpr char kRunFolderKind[] = "run folder";
 
 void write_file(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -211,10 +214,9 @@ RunFolderWriter::RunFolderWriter(const std::string& directory) {
   if (target.filename().empty()) target = target.parent_path();  // "runs/x/" names runs/x
   if (target.empty()) throw std::runtime_error("the run folder path is empty");
   std::error_code error;
-  if (fs::exists(target) && !(fs::is_directory(target) && fs::exists(target / "metrics.json"))) {
-    throw std::runtime_error(target.string() +
-                             ": exists and is not a driftlab run folder (no metrics.json); refusing to replace it");
-  }
+  lock_ = std::make_unique<FolderLock>(target, kRunFolderKind);
+  check_replaceable(target, kRunFolderKind);
+  remove_stale_staging(target);
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), error);
   target_ = target.string();
   staging_ = target_ + ".partial-" + std::to_string(::getpid());
@@ -295,14 +297,19 @@ void RunFolderWriter::finish(const EstimationSetup& setup, const RunResult& resu
   for (const EstimateResult& estimate : result.estimates) {
     if (!estimate.diagnostics.empty()) write_file(staging / (estimate.name + ".log"), estimate.diagnostics);
   }
-  fs::copy_file(setup.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
+  // The config as it was read at the start, whatever became of the file since.
+  if (!setup.source_text.empty()) {
+    write_file(staging / "scenario.yaml", setup.source_text);
+  } else {
+    fs::copy_file(setup.source_file, staging / "scenario.yaml", fs::copy_options::overwrite_existing);
+  }
   for (const auto& [name, text] : extra_files) {
     fs::create_directories((staging / name).parent_path());
     write_file(staging / name, text);
   }
   write_file(staging / "metrics.json", metrics_json(setup, result, outcomes));
-  if (fs::exists(target_)) fs::remove_all(target_);
-  fs::rename(staging, target_);
+  write_owned_marker(staging, kRunFolderKind);
+  replace_owned_folder(staging, target_, kRunFolderKind);
   finished_ = true;
 }
 

@@ -4,10 +4,12 @@
 // <estimator>.log for an estimator with diagnostics (a program's stderr). The
 // folder is written under a temporary name and renamed into place only when
 // complete, so a half-written folder never passes for a result. An existing
-// run folder at the same path is replaced; any other existing path is refused.
+// run folder at the same path is replaced only when driftlab wrote all of it
+// (owned_folder.h); any other existing path is refused.
 #pragma once
 
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -16,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "sim/session/expectations.h"
+#include "sim/session/owned_folder.h"
 #include "sim/session/estimation_setup.h"
 #include "sim/session/run_result.h"
 
@@ -35,7 +38,8 @@ struct RecordedEstimate {
 // removes what it wrote.
 class RunFolderWriter {
  public:
-  // Refuses (std::runtime_error) a path that exists and is not a run folder.
+  // Refuses (std::runtime_error) a path that exists and is not a run folder
+  // holding only what driftlab wrote.
   explicit RunFolderWriter(const std::string& directory);
   RunFolderWriter(const RunFolderWriter&) = delete;
   RunFolderWriter& operator=(const RunFolderWriter&) = delete;
@@ -58,6 +62,7 @@ class RunFolderWriter {
  private:
   std::ofstream open(const std::string& name);
 
+  std::unique_ptr<FolderLock> lock_;  // one writer of the folder at a time
   std::string target_;
   std::string staging_;
   bool finished_ = false;

@@ -12,6 +12,7 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -129,9 +130,14 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
     int down[2], up[2];
     if (::pipe(down) != 0 || ::pipe(up) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
     std::fflush(nullptr);  // the child must not write the parent's buffered output again
+    const pid_t parent = ::getpid();
     const pid_t pid = ::fork();
     if (pid < 0) throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(errno));
     if (pid == 0) {
+      // A worker dies with its coordinator, mid-run or not: nothing is left
+      // computing (or holding the sweep folder's lock) for a sweep that is gone.
+      ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+      if (::getppid() != parent) ::_exit(3);
       ::close(down[1]);
       ::close(up[0]);
       for (const Worker& w : workers) {  // the other workers' pipes are not this one's

@@ -7,6 +7,7 @@
 
 #include "sim/config/json_text.h"
 #include "sim/config/yaml_reader.h"
+#include "sim/session/owned_folder.h"
 
 namespace driftlab {
 
@@ -193,24 +194,37 @@ std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const s
   return out.str();
 }
 
+constexpr char kSweepFolderKind[] = "sweep folder";
+
 std::string sweep_staging_dir(const std::string& dir) { return normalized(dir).string() + ".partial"; }
 
-std::string prepare_sweep_staging(const std::string& dir, const SweepPlan& plan, bool resume) {
+std::string prepare_sweep_staging(const std::string& dir, const SweepPlan& plan, SweepStart start) {
   const fs::path target = normalized(dir);
-  if (fs::exists(target) && !(fs::is_directory(target) && fs::exists(target / "sweep.json"))) {
-    throw std::runtime_error(target.string() + ": exists and is not a driftlab sweep folder (no sweep.json); refusing to replace it");
-  }
+  check_replaceable(target, kSweepFolderKind);
   const fs::path staging = sweep_staging_dir(dir);
   const std::string plan_text = sweep_plan_json(plan) + "\n";
-  if (resume) {
-    if (!fs::exists(staging / "plan.json")) {
+  std::error_code error;
+  const bool interrupted = fs::exists(staging, error);
+  if (interrupted && !fs::exists(staging / "plan.json", error)) {
+    throw std::runtime_error(staging.string() + ": exists and is not an interrupted driftlab sweep (no plan.json); "
+                             "refusing to use it");
+  }
+  std::size_t finished = 0;
+  if (interrupted) {
+    for (fs::directory_iterator it(staging / "records", error), end; !error && it != end; it.increment(error)) ++finished;
+  }
+  if (start == SweepStart::kResume) {
+    if (!interrupted) {
       throw std::runtime_error(staging.string() + ": no interrupted sweep to resume here (run without --resume)");
     }
     if (read_file(staging / "plan.json") != plan_text) {
-      throw std::runtime_error(staging.string() + "/plan.json: the interrupted sweep had another plan: " +
-                               read_file(staging / "plan.json") + "(run without --resume to start over)");
+      throw std::runtime_error(staging.string() + "/plan.json: the interrupted sweep had another plan (scenario, "
+                               "seeds, --set, --grid or --shard differ); give its arguments, or --restart to start over");
     }
-  } else {
+  } else if (start == SweepStart::kFresh && finished > 0) {
+    throw std::runtime_error(staging.string() + ": an interrupted sweep left " + std::to_string(finished) +
+                             " finished runs here; continue it with --resume, or discard them with --restart");
+  } else if (interrupted) {
     fs::remove_all(staging);
   }
   fs::create_directories(staging / "records");
@@ -220,16 +234,14 @@ std::string prepare_sweep_staging(const std::string& dir, const SweepPlan& plan,
 
 void finish_sweep_folder(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files) {
   const fs::path target = normalized(dir);
-  if (fs::exists(target) && !(fs::is_directory(target) && fs::exists(target / "sweep.json"))) {
-    throw std::runtime_error(target.string() + ": exists and is not a driftlab sweep folder (no sweep.json); refusing to replace it");
-  }
+  check_replaceable(target, kSweepFolderKind);
   const fs::path staging = sweep_staging_dir(dir);
   fs::create_directories(staging);
   for (const auto& [name, text] : files) write_file(staging / name, text);
   fs::remove_all(staging / "records");
   fs::remove(staging / "plan.json");
-  if (fs::exists(target)) fs::remove_all(target);
-  fs::rename(staging, target);
+  write_owned_marker(staging, kSweepFolderKind);
+  replace_owned_folder(staging, target, kSweepFolderKind);
 }
 
 SweepFolderContents read_sweep_folder(const std::string& dir) {

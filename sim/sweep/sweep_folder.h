@@ -34,13 +34,17 @@ std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const s
 
 // DIR.partial
 std::string sweep_staging_dir(const std::string& dir);
+// How a sweep meets the DIR.partial of an interrupted one: a fresh start
+// refuses one that holds finished runs (they are not thrown away unasked),
+// --resume continues it (the same plan), --restart discards it.
+enum class SweepStart { kFresh, kResume, kRestart };
 // Creates DIR.partial/records (with plan.json) and returns the records folder.
-// Without `resume` an old DIR.partial is discarded; with it, one must exist
-// for this plan (else std::runtime_error naming the difference). An existing
-// DIR that is not a sweep folder (no sweep.json) is refused.
-std::string prepare_sweep_staging(const std::string& dir, const SweepPlan& plan, bool resume);
+// Throws std::runtime_error, one line, for a DIR.partial that `start` may not
+// use, or an existing DIR that is not a sweep folder driftlab wrote whole.
+std::string prepare_sweep_staging(const std::string& dir, const SweepPlan& plan, SweepStart start);
 // Writes the files into DIR.partial (created when absent), drops the records,
-// and renames it to DIR, replacing an earlier sweep folder there.
+// and renames it to DIR, replacing an earlier sweep folder there (one that
+// holds only what driftlab wrote: owned_folder.h).
 void finish_sweep_folder(const std::string& dir, const std::vector<std::pair<std::string, std::string>>& files);
 
 struct SweepFolderContents {
