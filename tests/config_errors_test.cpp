@@ -117,6 +117,23 @@ std::vector<BadInput> bad_inputs() {
       {"robot_nests_too_deep", "robot.urdf",
        "<robot name=\"x\">" + repeated("<a>", 50000) + repeated("</a>", 50000) + "</robot>\n", ":1:314:",
        "elements nest deeper than 100 levels; a URDF needs a handful"},
+      // Integers are read whole and bounded: none wraps into a narrower type.
+      {"snapshot_width_wraps", "scenario.yaml", scenario_text("snapshot: {width: 4294967312}\n"), ":9:19:",
+       "snapshot.width must be <= 8192, got 4294967312"},
+      {"rays_per_cone_wraps", "scenario.yaml", scenario_text("sonar: {rays_per_cone: 4294967297}\n"), ":9:24:",
+       "sonar.rays_per_cone must be <= 127, got 4294967297"},
+      {"solver_iterations_wrap", "scenario.yaml", scenario_text("physics: {solver_iterations: 4294967296}\n"), ":9:30:",
+       "physics.solver_iterations must be <= 10000, got 4294967296"},
+      {"sample_count_absurd", "scenario.yaml",
+       scenario_text("  many: {type: samples, count: 1000000000, error_model: {k_range_m2_per_m: 0, "
+                     "k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}}\n"),
+       ":9:32:", "estimators.many.count must be <= 10000000, got 1000000000"},
+      {"seed_past_int64", "scenario.yaml", scenario_text("seed: 9223372036854775808\n"), ":9:7:",
+       "seed must be an integer"},
+      {"sweep_seed_count_absurd", "scenario.yaml",
+       scenario_text("expect:\n  dead_reckoning: {ate_rmse_m: {max: 1}}\nexpect_sweep:\n  seeds: 10000000\n"
+                     "  dead_reckoning: {success_rate: {min: 0.5}}\n"),
+       ":12:10:", "expect_sweep.seeds must be <= 100000, got 10000000"},
       {"plugin_without_library", "scenario.yaml", scenario_text("  mine: {type: plugin, estimator: e}\n"), ":9:9:",
        "estimators.mine.library is required"},
       {"expect_sweep_unknown_estimator", "scenario.yaml", scenario_text("expect_sweep:\n  mcl: {converged_rate: {min: 0.9}}\n"),
@@ -277,6 +294,12 @@ TEST(SetOverride, AnAliasThatRefersToItselfOrAnAliasBombIsRefused) {
   const std::string error = error_with(bomb);
   EXPECT_NE(error.find("the value holds more than 100000 values (an alias bomb?)"), std::string::npos) << error;
   EXPECT_NE(error_with("description=" + repeated("[", 100000)).find("the value is not YAML"), std::string::npos);
+}
+
+TEST(CommandLine, ASeedBelowZeroIsRefusedNotWrapped) {
+  const auto result = driftlab::testing::run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --seed -1");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.out, "driftlab: --seed: Value -1 not in range 0 to 9223372036854775807 (see driftlab --help)\n");
 }
 
 TEST(ConfigError, IsOneLineWhateverTheInputItQuotes) {

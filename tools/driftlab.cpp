@@ -21,6 +21,7 @@
 #include <fstream>
 #include <sstream>
 #include <vector>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -178,11 +179,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scenario_path;
-  std::optional<std::uint64_t> seed;
+  // Read signed and checked, so that "-1" is refused rather than wrapped to 2^64 - 1.
+  std::optional<std::int64_t> seed_option;
   std::string out_dir;
   CLI::App* run = app.add_subcommand("run", "Run a scenario, score every estimate and write a run folder");
   run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
-  run->add_option("--seed", seed, "Replace the scenario's seed");
+  run->add_option("--seed", seed_option, "Replace the scenario's seed (0 to 2^63 - 1)")
+      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
   run->add_option("--out", out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
   std::vector<std::string> run_sets;
   run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
@@ -289,6 +292,8 @@ int main(int argc, char** argv) {
   }
 
   try {
+    std::optional<std::uint64_t> seed;
+    if (seed_option) seed = static_cast<std::uint64_t>(*seed_option);
     if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record);
     if (*replay) return driftlab::replay_command(replay_config, replay_out);
     if (*umbmark) return driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);

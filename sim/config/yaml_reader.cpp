@@ -143,8 +143,8 @@ double YamlMap::required_number(const std::string& key, const NumberRule& rule) 
   return to_number(value(key), key, rule);
 }
 
-std::int64_t YamlMap::integer(const std::string& key, std::int64_t default_value,
-                              std::int64_t min_value) {
+std::int64_t YamlMap::integer(const std::string& key, std::int64_t default_value, std::int64_t min_value,
+                              std::int64_t max_value) {
   read_keys_.insert(key);
   if (!has(key)) return default_value;
   const YAML::Node found = node_[key];
@@ -156,6 +156,7 @@ std::int64_t YamlMap::integer(const std::string& key, std::int64_t default_value
     fail(key, "must be an integer, got " + describe(found));
   }
   if (number < min_value) fail(key, "must be >= " + std::to_string(min_value) + ", got " + found.Scalar());
+  if (number > max_value) fail(key, "must be <= " + std::to_string(max_value) + ", got " + found.Scalar());
   return number;
 }
 

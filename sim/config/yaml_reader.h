@@ -50,7 +50,9 @@ class YamlMap {
 
   double number(const std::string& key, double default_value, const NumberRule& rule = kAnyNumber);
   double required_number(const std::string& key, const NumberRule& rule = kAnyNumber);
-  std::int64_t integer(const std::string& key, std::int64_t default_value, std::int64_t min_value);
+  // An integer in [min_value, max_value], read as such: never a wrap into a narrower type.
+  std::int64_t integer(const std::string& key, std::int64_t default_value, std::int64_t min_value,
+                       std::int64_t max_value);
   bool boolean(const std::string& key, bool default_value);
   std::string string(const std::string& key, const std::string& default_value);
   std::string required_string(const std::string& key);

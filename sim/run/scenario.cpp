@@ -1,6 +1,7 @@
 #include "sim/run/scenario.h"
 
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "estimators/free_space.h"
@@ -47,7 +48,7 @@ void check_periods(YamlMap& root, const Scenario& s) {
 void read_physics(YamlMap map, PhysicsSettings* physics) {
   physics->step_s = map.number("step_s", physics->step_s, {1e-5, 0.1, false});
   physics->solver_iterations =
-      static_cast<int>(map.integer("solver_iterations", physics->solver_iterations, 1));
+      static_cast<int>(map.integer("solver_iterations", physics->solver_iterations, 1, 10000));
   const std::string solver = map.string("solver", "dantzig");
   if (solver == "dantzig") {
     physics->solver = ConstraintSolverKind::kDantzig;
@@ -204,7 +205,7 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
   }
   if (root.has("repeat_commands")) {
     YamlMap repeat = root.map("repeat_commands");
-    const std::int64_t from = repeat.integer("from", 0, 0);
+    const std::int64_t from = repeat.integer("from", 0, 0, std::numeric_limits<std::int32_t>::max());
     if (from >= static_cast<std::int64_t>(s.commands.size())) {
       repeat.fail("from", "must name one of the " + std::to_string(s.commands.size()) + " commands (0-based), got " +
                               std::to_string(from));

@@ -3,6 +3,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/model_parameters.h"
@@ -13,6 +14,9 @@
 namespace driftlab {
 
 namespace {
+
+constexpr std::int64_t kMostSamples = 10'000'000;
+constexpr std::int64_t kMostSweepSeeds = 100'000;
 
 // `type: plugin` (library, estimator) or `type: process` (command,
 // working_directory, timeout_s), each with `params:` for the estimator itself
@@ -110,7 +114,9 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
   }
   if (config.type == EstimatorConfig::Type::kSamples || config.type == EstimatorConfig::Type::kMcl) {
     SampledPoseSettings& samples = config.samples;
-    samples.count = static_cast<std::size_t>(map.integer("count", static_cast<std::int64_t>(samples.count), 2));
+    // 40 bytes a sample, 64 while resampling: at most about 0.6 GB.
+    samples.count = static_cast<std::size_t>(
+        map.integer("count", static_cast<std::int64_t>(samples.count), 2, kMostSamples));
     samples.update_distance_m = map.number("update_distance_m", samples.update_distance_m, kNonNegative);
     samples.update_angle_rad = map.number("update_angle_rad", samples.update_angle_rad, kNonNegative);
   }
@@ -168,7 +174,8 @@ void read_sonar(YamlMap sonar, SonarSettings* so) {
   // slot_s must be a whole number of physics steps: a scenario checks it.
   so->slot_s = sonar.number("slot_s", so->slot_s, kPositive);
   so->cone_half_angle_rad = sonar.number("cone_half_angle_rad", so->cone_half_angle_rad, {0.0, M_PI / 2.0, false});
-  so->rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so->rays_per_cone, 1));
+  // The filter's cone table holds at most 127 rays a cone; the simulated sonar casts as many.
+  so->rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so->rays_per_cone, 1, 127));
   SonarModelParameters& m = so->model;
   m.max_range_m = sonar.number("max_range_m", m.max_range_m, kPositive);
   m.min_range_m = sonar.number("min_range_m", m.min_range_m, {0.0, m.max_range_m, false});
@@ -212,7 +219,7 @@ void read_sweep_bounds(YamlMap bounds, SweepExpectation* e, const NumberRule& ru
 void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
   for (const std::string& key : block.keys()) {
     if (key == "seeds") {
-      s->sweep_seed_count = static_cast<std::uint64_t>(block.integer("seeds", 0, 2));
+      s->sweep_seed_count = static_cast<std::uint64_t>(block.integer("seeds", 0, 2, kMostSweepSeeds));
       continue;
     }
     const EstimatorConfig* config = nullptr;
@@ -317,7 +324,8 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   if (!reading.replay || root.has("world")) s.world = load_world(resolve_config_path(path, root.required_string("world")));
   s.robot = load_robot(robot_file);
 
-  s.seed = static_cast<std::uint64_t>(root.integer("seed", static_cast<std::int64_t>(s.seed), 0));
+  s.seed = static_cast<std::uint64_t>(
+      root.integer("seed", static_cast<std::int64_t>(s.seed), 0, std::numeric_limits<std::int64_t>::max()));
   if (reading.seed_override) s.seed = *reading.seed_override;
 
   if (root.has("start")) {
@@ -387,9 +395,8 @@ void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* s
   if (root.has("snapshot")) {
     YamlMap options = root.map("snapshot");
     SnapshotOptions& o = s->snapshot_options;
-    o.width_px = static_cast<int>(options.integer("width", o.width_px, 16));
-    o.height_px = static_cast<int>(options.integer("height", o.height_px, 16));
-    if (o.width_px > 8192 || o.height_px > 8192) options.fail("width", "must be at most 8192");
+    o.width_px = static_cast<int>(options.integer("width", o.width_px, 16, 8192));
+    o.height_px = static_cast<int>(options.integer("height", o.height_px, 16, 8192));
     const std::string view = options.string("view", "map");
     if (view == "map") {
       o.view = SnapshotView::kMap;
