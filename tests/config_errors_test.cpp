@@ -37,6 +37,10 @@ struct BadInput {
   std::string message;   // a substring naming the field and what was expected
 };
 
+std::string replaced(std::string text, const std::string& from, const std::string& to) {
+  return text.replace(text.find(from), from.size(), to);
+}
+
 std::string repeated(const std::string& text, std::size_t times) {
   std::string out;
   for (std::size_t i = 0; i < times; ++i) out += text;
@@ -81,7 +85,7 @@ std::vector<BadInput> bad_inputs() {
       {"unknown_key", "scenario.yaml", scenario_text("durration: 3\n"), ":9:1:", "durration is not a known key"},
       {"wrong_type", "scenario.yaml", scenario_text("seed: lots\n"), ":9:7:", "seed must be an integer, got 'lots'"},
       {"negative_duration", "scenario.yaml", scenario_text().replace(scenario_text().find("5.0"), 3, "-2"), ":4:13:",
-       "duration_s must be > 0, got -2"},
+       "duration_s must be > 0 and <= 604800, got -2"},
       {"nan_parameter", "scenario.yaml", scenario_text("controller: {max_speed_m_s: .nan}\n"), ":9:29:",
        "controller.max_speed_m_s must be a finite number, got .nan"},
       {"infinite_parameter", "scenario.yaml", scenario_text("encoders: {wheel_noise_m2_per_m: .inf}\n"), ":9:34:",
@@ -168,7 +172,17 @@ std::vector<BadInput> bad_inputs() {
       {"artifact_missing_width", "world.yaml", world_text("  - {from: [0, 0], to: [1, 0]}\nartifacts:\n  - {name: c, kind: corridor, pose: [0, 0, 0], length: 3}\n"),
        ":8:21:", "corridor needs a width > 0"},
       {"too_many_snapshots", "scenario.yaml", scenario_text("snapshots: [{every: 0.001}]\n"), ":9:21:",
-       "snapshots[0].every would take 5000 snapshots; at most 1000 per run"},
+       "snapshots[0].every would take 5001 snapshots with the entries before it; at most 1000 a run"},
+      {"snapshots_added_up", "scenario.yaml",
+       scenario_text("snapshots: [" + repeated("{at: 1}, ", 600) + "{every: 0.01}]\n"), ":9:",
+       "snapshots[600].every would take 1101 snapshots with the entries before it; at most 1000 a run"},
+      {"snapshot_entries_absurd", "scenario.yaml", scenario_text("snapshots: [" + repeated("{at: 1}, ", 1400) + "{at: 2}]\n"),
+       ":9:12:", "snapshots holds 1401 entries; at most 1000 snapshots a run"},
+      {"snapshot_pixels_absurd", "scenario.yaml",
+       scenario_text("snapshots: [{every: 0.01}]\nsnapshot: {width: 8192, height: 8192}\n"), ":10:19:",
+       "snapshot.width with 501 snapshots of 8192x8192 would render 33621 Mpx; at most 1049 Mpx a run"},
+      {"duration_absurd", "scenario.yaml", replaced(scenario_text(), "duration_s: 5.0", "duration_s: 1e12"), ":4:13:",
+       "duration_s must be > 0 and <= 604800"},
       {"sonar_slot_not_multiple", "scenario.yaml", scenario_text("sonar: {slot_s: 0.0123}\n"), ":9:17:",
        "sonar.slot_s must be a whole multiple of physics.step_s"},
       {"sonar_unknown_key", "scenario.yaml", scenario_text("sonar: {beam_width: 0.3}\n"), ":9:9:",

@@ -170,6 +170,12 @@ TEST(InputFile, AFifoOrADeviceIsRefusedBeforeItIsRead) {
   EXPECT_EQ(result.out, "/dev/zero: is not a regular file (a FIFO, a socket or a device)\n");
   result = run_driftlab("run " + dir.path());
   EXPECT_EQ(result.out, dir.path() + ": is a folder, not a file\n");
+  // A log or a measurement file too.
+  result = run_driftlab("calibrate --range-pairs " + dir.path("fifo.yaml"));
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.out, dir.path("fifo.yaml") + ": is not a regular file (a FIFO, a socket or a device)\n");
+  result = run_driftlab("umbmark --from /dev/zero --wheelbase 0.3");
+  EXPECT_EQ(result.out, "/dev/zero: is not a regular file (a FIFO, a socket or a device)\n");
 }
 
 TEST(SweepFolder, AnInterruptedSweepsRunsAreKeptUntilTheUserSaysOtherwise) {

@@ -94,7 +94,7 @@ TEST(ScenarioOverrides, ReplaceAddAndIndexBeforeValidation) {
 TEST(ScenarioOverrides, ABadValueNamesTheOverrideNotALineOfTheFile) {
   const std::string file = source_path("scenarios/quickstart.yaml");
   EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("duration_s=-3", "--set")}); }),
-            file + ", --set duration_s=-3: duration_s must be > 0, got -3");
+            file + ", --set duration_s=-3: duration_s must be > 0 and <= 604800, got -3");
   EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("estimators.gaussian.colour=red", "--set")}); }),
             file + ", --set estimators.gaussian.colour=red: estimators.gaussian.colour is not a known key");
   // A check that sits at a line of the file still names the override that

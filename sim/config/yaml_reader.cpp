@@ -42,9 +42,7 @@ void check_config_file_size(const std::string& path) {
   }
 }
 
-std::string read_config_text(const std::string& path) {
-  // A FIFO would block the open and a device would never end: both are
-  // refused by their type, before anything is read.
+void check_input_file(const std::string& path) {
   std::error_code error;
   const std::filesystem::file_status status = std::filesystem::status(path, error);
   if (status.type() == std::filesystem::file_type::not_found) {
@@ -54,6 +52,10 @@ std::string read_config_text(const std::string& path) {
   if (!error && status.type() != std::filesystem::file_type::regular) {
     throw ConfigError({path, 0, 0}, "is not a regular file (a FIFO, a socket or a device)");
   }
+}
+
+std::string read_config_text(const std::string& path) {
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
   check_config_file_size(path);

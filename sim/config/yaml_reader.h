@@ -19,6 +19,12 @@ namespace driftlab {
 // Refuses (ConfigError) a config file over 10 MB before it is read.
 void check_config_file_size(const std::string& path);
 
+// Refuses (ConfigError) a path that does not exist, is a folder, or is a
+// FIFO, a socket or a device: an input file must be a regular file, checked
+// by its type before it is opened (a FIFO would block the open, a device
+// would never end).
+void check_input_file(const std::string& path);
+
 // A config file's text, read once: a missing file, a folder, a FIFO or a
 // device (refused before it is read) and a file over 10 MB become ConfigError.
 std::string read_config_text(const std::string& path);

@@ -8,12 +8,14 @@
 #include <limits>
 
 #include "sim/config/config_error.h"
+#include "sim/config/yaml_reader.h"
 
 namespace driftlab {
 
 std::vector<LogRecord> read_log_records(const std::string& path, const std::vector<std::string>& columns,
                                         std::size_t min_columns) {
   if (min_columns == 0) min_columns = columns.size();
+  check_input_file(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError({path, 0, 0}, std::string("cannot open file: ") + std::strerror(errno));
   std::vector<LogRecord> records;
@@ -69,6 +71,7 @@ std::vector<LogRecord> read_log_records(const std::string& path, const std::vect
 }
 
 void for_each_content_line(const std::string& path, const std::function<void(int, const std::string&)>& take) {
+  check_input_file(path);
   std::ifstream in(path);
   if (!in) throw ConfigError({path, 0, 0}, "cannot open file");
   std::string line;

@@ -143,7 +143,9 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
   YamlMap root(yaml, path, "");
   Scenario s;
   static_cast<EstimationSetup&>(s) = read_estimation_setup(root, {false, seed_override});
-  s.duration_s = root.required_number("duration_s", kPositive);
+  // A week of simulated time: over an hour of computing at the runner's
+  // real-time factors, streamed to the run folder as it goes.
+  s.duration_s = root.required_number("duration_s", {0.0, 604800.0, true});
 
   if (root.has("surfaces")) {
     YamlMap surfaces = root.map("surfaces");

@@ -369,7 +369,14 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
 }
 
 void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* s) {
+  // Every frame stays in memory (as PNG) until the run folder is written, and
+  // each is rendered at its full size: the frames of all requests together,
+  // and their pixels, are bounded.
+  constexpr double kMostFrames = 1000.0;
+  constexpr double kMostPixels = 1000.0 * 1024.0 * 1024.0;
   const auto snapshots = root.sequence("snapshots");
+  if (snapshots.size() > kMostFrames) root.fail("snapshots", "holds " + std::to_string(snapshots.size()) + " entries; at most 1000 snapshots a run");
+  double frames = 0.0;
   for (std::size_t i = 0; i < snapshots.size(); ++i) {
     YamlMap entry(snapshots[i], s->source_file, "snapshots[" + std::to_string(i) + "]");
     SnapshotRequest request;
@@ -377,18 +384,19 @@ void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* s
     if (entry.has("every")) {
       request.kind = SnapshotRequest::Kind::kEvery;
       request.time_s = entry.required_number("every", kPositive);
-      // Each frame stays in memory until the run folder is written.
-      constexpr double kMostFrames = 1000.0;
-      if (duration_s / request.time_s > kMostFrames) {
-        entry.fail("every", "would take " + std::to_string(static_cast<long long>(duration_s / request.time_s)) +
-                                " snapshots; at most 1000 per run");
+      const double these = std::floor(duration_s / request.time_s) + 1.0;
+      if (frames + these > kMostFrames) {
+        entry.fail("every", "would take " + std::to_string(static_cast<long long>(std::min(these + frames, 1e15))) +
+                                " snapshots with the entries before it; at most 1000 a run");
       }
+      frames += these;
     } else if (entry.value("at").IsScalar() && entry.value("at").Scalar() == "end") {
       request.kind = SnapshotRequest::Kind::kEnd;
     } else {
       request.kind = SnapshotRequest::Kind::kAt;
       request.time_s = entry.required_number("at", {0.0, duration_s, false});
     }
+    if (request.kind != SnapshotRequest::Kind::kEvery) frames += 1.0;
     entry.finish();
     s->snapshots.push_back(request);
   }
@@ -406,6 +414,13 @@ void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* s
       options.fail("view", "must be 'map' or 'robot', got '" + view + "'");
     }
     o.robot_view_span_m = options.number("robot_view_span_m", o.robot_view_span_m, kPositive);
+    const double pixels = frames * o.width_px * o.height_px;
+    if (pixels > kMostPixels) {
+      options.fail("width", "with " + std::to_string(static_cast<long long>(frames)) + " snapshots of " +
+                                std::to_string(o.width_px) + "x" + std::to_string(o.height_px) + " would render " +
+                                std::to_string(static_cast<long long>(pixels / 1e6)) +
+                                " Mpx; at most 1049 Mpx a run (1000 frames of 1024x1024)");
+    }
     options.finish();
   }
 }
