@@ -46,10 +46,6 @@ double bare_loop_seconds(const Scenario& scenario, const std::vector<WheelSpeedS
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 // Eq 4.19 on 10 million encoder increments of a gentle arc.
 double gaussian_updates_per_second() {
   const OdometryErrorModel model{1e-6, 6e-6, 3.6e-5};
@@ -147,13 +143,17 @@ double office_global_real_time_factor(std::size_t count) {
   return run_scenario(scenario).real_time_factor();
 }
 
+}  // namespace
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
-
-}  // namespace
 
 int run_bench(const std::string& scenario_path, int repeats) {
   const Scenario scenario = load_scenario(scenario_path);

@@ -3,13 +3,20 @@
 // own motor setpoints) with nothing else, and the runner's overhead over it;
 // then the Gaussian update and the sampling motion model, per core; the
 // sonar sensor update of localization, its cone table, a sample's memory and
-// office_global's real-time factor at 10,000 and 50,000 samples.
+// office_global's real-time factor at 10,000 and 50,000 samples; then the
+// figures of estimators from outside (external_bench.h).
 #pragma once
 
+#include <chrono>
 #include <string>
+#include <vector>
 
 namespace driftlab {
 
 int run_bench(const std::string& scenario_path, int repeats);
+
+// What every bench figure is taken with: wall seconds, and the median of repeats.
+double seconds_since(std::chrono::steady_clock::time_point start);
+double median(std::vector<double> values);
 
 }  // namespace driftlab

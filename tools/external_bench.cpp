@@ -15,20 +15,11 @@
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
 #include "sim/session/estimator_factory.h"
+#include "tools/bench.h"
 
 namespace driftlab {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-double median_of(std::vector<double> values) {
-  std::sort(values.begin(), values.end());
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 // A helper installed next to the command line (<prefix>/lib/driftlab/NAME or
 // <prefix>/libexec/driftlab/NAME), else the one in this build tree.
@@ -112,9 +103,9 @@ void print_plugin_overhead(int repeats) {
   std::printf("  Gaussian pose as a plugin, quickstart (%zu encoder readings), median of %d:\n"
               "    whole run, built-in %.3f s, plugin %.3f s: %+.1f%%; estimator alone, built-in %.0f ns, plugin %.0f ns"
               " a reading: %+.1f%%; same trajectory: %s\n",
-              a.encoder_readings.size(), pairs, median_of(run_a), median_of(run_b),
-              100.0 * (median_of(run_b) / median_of(run_a) - 1.0), median_of(alone_a), median_of(alone_b),
-              100.0 * (median_of(alone_b) / median_of(alone_a) - 1.0),
+              a.encoder_readings.size(), pairs, median(run_a), median(run_b),
+              100.0 * (median(run_b) / median(run_a) - 1.0), median(alone_a), median(alone_b),
+              100.0 * (median(alone_b) / median(alone_a) - 1.0),
               a.estimates[0].trajectory.back().pose.x_m == b.estimates[0].trajectory.back().pose.x_m &&
                       a.estimates[0].covariances.back() == b.estimates[0].covariances.back()
                   ? "yes, bit for bit"
@@ -161,7 +152,7 @@ void print_pipe_throughput(int repeats) {
               " answer ~%zu):\n"
               "    %.0f readings a second to a minimal C++ client, %.0f to the Python client module"
               " (a do-nothing estimator), median of %zu\n",
-              encoder.size(), request.size(), answer.size(), median_of(cpp), median_of(python), cpp.size());
+              encoder.size(), request.size(), answer.size(), median(cpp), median(python), cpp.size());
 }
 
 void print_python_office_global() {
