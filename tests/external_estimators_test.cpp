@@ -251,7 +251,7 @@ TEST(PipeProtocol, ReadingsAreWrittenShortestRoundTrip) {
             "{\"type\":\"end\",\"seq\":11}\n");
 }
 
-TEST(PipeProtocol, AnswersAreCheckedField_by_field) {
+TEST(PipeProtocol, AnswersAreCheckedFieldByField) {
   driftlab::EstimateAnswer answer;
   EXPECT_EQ(driftlab::parse_estimate_answer(R"({"type":"estimate","seq":4,"pose":[1,2.5,-0.5]})", 4, &answer), "");
   EXPECT_EQ(answer.pose.y_m, 2.5);
