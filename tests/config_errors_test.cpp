@@ -138,6 +138,13 @@ std::vector<BadInput> bad_inputs() {
        scenario_text("expect:\n  dead_reckoning: {ate_rmse_m: {max: 1}}\nexpect_sweep:\n  seeds: 10000000\n"
                      "  dead_reckoning: {success_rate: {min: 0.5}}\n"),
        ":12:10:", "expect_sweep.seeds must be <= 100000, got 10000000"},
+      // The start: not in or against a wall or a box, not out of the world.
+      {"start_in_a_box", "scenario.yaml", scenario_text("start: {x: 3.5, y: -2.5}\n"), ":9:8:",
+       "start (3.500000, -2.500000) is inside or within 0.19 m (the robot's half-width) of a wall or a box"},
+      {"start_against_a_wall", "scenario.yaml", scenario_text("start: {x: 4.8, y: 0.0}\n"), ":9:8:",
+       "start (4.800000, 0.000000) is inside or within 0.19 m"},
+      {"start_far_away", "scenario.yaml", scenario_text("start: {x: 1e300, y: 0.0}\n"), ":9:8:",
+       "lies more than 1000 m from every wall and box of the world"},
       {"plugin_without_library", "scenario.yaml", scenario_text("  mine: {type: plugin, estimator: e}\n"), ":9:9:",
        "estimators.mine.library is required"},
       {"expect_sweep_unknown_estimator", "scenario.yaml", scenario_text("expect_sweep:\n  mcl: {converged_rate: {min: 0.9}}\n"),

@@ -17,6 +17,35 @@ namespace {
 // (the Pioneer's half-width is 0.19 m).
 constexpr double kKidnapClearance_m = 0.2;
 
+// Why the robot cannot start at `start` in this map, or empty: inside or
+// within its half-width of a wall or a box (Bullet would throw it out), or
+// so far from every wall and box that the pictures' extent and the physics'
+// precision are lost (a start at 1e300).
+std::string start_problem(const Map2D& map, const Pose2& start) {
+  const Eigen::Vector2d p(start.x_m, start.y_m);
+  constexpr double kHalfWidth_m = 0.19;   // the Pioneer's
+  constexpr double kMostAway_m = 1000.0;  // from the map's outlines
+  Eigen::Vector2d lo, hi;
+  if (map.bounds(&lo, &hi)) {
+    if ((p.array() < lo.array() - kMostAway_m).any() || (p.array() > hi.array() + kMostAway_m).any()) {
+      return "lies more than 1000 m from every wall and box of the world";
+    }
+  } else if (p.cwiseAbs().maxCoeff() > kMostAway_m) {
+    return "lies more than 1000 m from the world's origin";
+  }
+  for (const MapRectangle& r : map.rectangles()) {
+    const Eigen::Vector2d d = p - r.center_m;
+    const double c = std::cos(r.yaw_rad), s = std::sin(r.yaw_rad);
+    const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    // The distance from the rectangle (0 inside it).
+    const Eigen::Vector2d outside = (local.cwiseAbs() - r.half_extents_m).cwiseMax(0.0);
+    if (outside.norm() < kHalfWidth_m) {
+      return "is inside or within 0.19 m (the robot's half-width) of a wall or a box";
+    }
+  }
+  return {};
+}
+
 std::int64_t whole_steps(double period_s, double step_s) {
   return static_cast<std::int64_t>(std::llround(period_s / step_s));
 }
@@ -143,6 +172,10 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
   YamlMap root(yaml, path, "");
   Scenario s;
   static_cast<EstimationSetup&>(s) = read_estimation_setup(root, {false, seed_override});
+  if (const std::string problem = start_problem(build_map(s.world), s.X_map_base_start); !problem.empty()) {
+    root.fail("start", "(" + std::to_string(s.X_map_base_start.x_m) + ", " + std::to_string(s.X_map_base_start.y_m) +
+                           ") " + problem);
+  }
   // A week of simulated time: over an hour of computing at the runner's
   // real-time factors, streamed to the run folder as it goes.
   s.duration_s = root.required_number("duration_s", {0.0, 604800.0, true});
