@@ -323,8 +323,8 @@ TEST(ProcessEstimator, EachWayOfGoingWrongIsOneLineNamingTheMessage) {
   EXPECT_TRUE(starts_with_label(m)) << m;
   EXPECT_NE(m.find("message 1 (hello): closed its output and exited with status 3; its stderr ends: giving up on purpose"),
             std::string::npos) << m;
-  m = failure("hang", "    timeout_s: 0.3\n");
-  EXPECT_NE(m.find(" (estimate at t = 0.000 s): sent no answer within 0.3 s"), std::string::npos) << m;
+  m = failure("hang", "    timeout_s: 2\n");
+  EXPECT_NE(m.find(" (estimate at t = 0.000 s): sent no answer within 2 s"), std::string::npos) << m;
   m = failure("malformed");
   EXPECT_NE(m.find("(estimate at t = 0.000 s): wrote a line that is not JSON: {this is not json"), std::string::npos) << m;
   m = failure("out_of_order");
@@ -337,9 +337,10 @@ TEST(ProcessEstimator, EachWayOfGoingWrongIsOneLineNamingTheMessage) {
 TEST(ProcessEstimator, AProgramThatHangsIsKilledAndReaped) {
   TempDir dir;
   const std::string pid_file = dir.path("pid");
-  const std::string path = dir.write("p.yaml", scenario_text(process_estimator("pid, " + pid_file, "    timeout_s: 0.3\n")));
+  const std::string path = dir.write("p.yaml", scenario_text(process_estimator("pid, " + pid_file, "    timeout_s: 2\n")));
   const std::string m = failure_of([&] { run_file(path); });
-  EXPECT_NE(m.find("sent no answer within 0.3 s"), std::string::npos) << m;
+  EXPECT_NE(m.find("sent no answer within 2 s"), std::string::npos) << m;
+  // The program wrote its pid before it answered the hello (2 s leaves time to start on a loaded machine).
   const pid_t pid = std::stoi(read_file(pid_file));
   EXPECT_NE(::kill(pid, 0), 0);  // gone, and not a zombie of ours either
   EXPECT_EQ(errno, ESRCH);
