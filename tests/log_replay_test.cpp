@@ -257,5 +257,33 @@ TEST(ReplayConfig, BadConfigsGetOneLineNamingTheField) {
             dir.path("d.yaml") + ":4:13: duration_s is not read: a replay lasts as long as its log (end_s stops it earlier)");
 }
 
+// A log's stamps and a replay's end are bounded, and a long gap is crossed
+// at once: neither a first stamp of -1e308 nor a gap of 1e9 s hangs a replay.
+TEST(Replay, StampsAndEndAreBoundedAndALongGapIsCrossedAtOnce) {
+  TempDir dir;
+  const std::string far = dir.write("far.txt", "-1e308 0 0\n0.1 0.2 0\n");
+  EXPECT_EQ(error_of([&] { read_odometry_log(far, {OdometryLogFormat::kIncrements, 1.0}); }),
+            far + ":1:1: t_s must be a time in seconds within +-1e10 s, got '-1e308' (nanoseconds? divide by 1e9)");
+  const std::string nanoseconds = dir.write("ns.txt", "1765900000000000000 0 0\n");
+  EXPECT_NE(error_of([&] { read_odometry_log(nanoseconds, {OdometryLogFormat::kIncrements, 1.0}); }).find("nanoseconds?"),
+            std::string::npos);
+  const std::string long_line = dir.write("long.txt", "0 0 0\n" + std::string(70000, '1') + "\n");
+  EXPECT_EQ(error_of([&] { read_odometry_log(long_line, {OdometryLogFormat::kIncrements, 1.0}); }),
+            long_line + ":2:1: a line longer than 65536 bytes; not a text log");
+
+  dir.write("gap.txt", "0 0 0\n0.1 0.1 0\n1000000000 0.1 0\n1000000000.1 0.1 0\n");
+  const std::string head = "robot: " + source_path("robots/pioneer3dx.urdf") +
+                           "\nestimators: {dead_reckoning: {}}\nodometry: {file: gap.txt, format: increments}\n";
+  const RunResult result = replay_log(load_replay_config(dir.write("gap.yaml", head)));
+  EXPECT_EQ(result.sim_time_s, 1000000000.1);
+  ASSERT_EQ(result.estimates.at(0).trajectory.size(), 4u);  // one record a stamp: the grid skips the gap
+  EXPECT_EQ(result.estimates.at(0).trajectory.back().t_s, 1000000000.1);
+
+  EXPECT_EQ(error_of([&] { load_replay_config(dir.write("end1.yaml", head + "end_s: 1e308\n")); }),
+            dir.path("end1.yaml") + ":4:8: end_s must be >= -1e+10 and <= 1e+10, got 1e308");
+  EXPECT_EQ(error_of([&] { replay_log(load_replay_config(dir.write("end2.yaml", head + "end_s: 2e9\n"))); }),
+            dir.path("end2.yaml") + ":4:8: end_s (2000000000 s) must lie within the odometry log's stamps, 0 to 1000000000.1 s");
+}
+
 }  // namespace
 }  // namespace driftlab

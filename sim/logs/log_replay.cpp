@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sim/config/yaml_reader.h"
+#include "sim/logs/log_text.h"
 #include "sim/logs/sonar_log.h"
 
 namespace driftlab {
@@ -47,7 +48,10 @@ ReplayConfig load_replay_config(const std::string& path) {
     c.truth_max_gap_s = truth.number("max_gap_s", c.truth_max_gap_s, kPositive);
     truth.finish();
   }
-  if (root.has("end_s")) c.end_s = root.required_number("end_s");
+  if (root.has("end_s")) {
+    c.end_s = root.required_number("end_s", {-kMostLogStamp_s, kMostLogStamp_s, false});
+    c.end_where = position_of(root.value("end_s"), path);
+  }
   c.start_given = root.has("start");
   if (root.has("sonar")) {
     YamlMap sonar = root.map("sonar");
@@ -84,8 +88,9 @@ RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording)
   EstimationSetup setup = config.setup;
   const double t0 = odometry.first_t_s;
   const double t_end = config.end_s.value_or(odometry.last_t_s);
-  if (!(t_end >= t0)) {
-    throw ConfigError({setup.source_file, 0, 0}, "end_s (" + full(t_end) + ") is before the log's first stamp " + full(t0));
+  if (!(t_end >= t0 && t_end <= odometry.last_t_s)) {
+    throw ConfigError(config.end_where, "end_s (" + full(t_end) + " s) must lie within the odometry log's stamps, " + full(t0) +
+                                            " to " + full(odometry.last_t_s) + " s");
   }
   setup.duration_s = t_end - t0;
   if (!config.start_given && !truth.empty()) {
@@ -153,7 +158,11 @@ RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording)
     feed_sonar(t, true);
     if (t + tolerance >= t0 + static_cast<double>(grid) * period) {
       record(t);
+      // The first grid point after t, found by division (a long gap would
+      // take a count past it for ever) and settled by the comparison itself.
+      grid = std::max(grid, static_cast<std::int64_t>(std::floor((t + tolerance - t0) / period)));
       while (t0 + static_cast<double>(grid) * period <= t + tolerance) ++grid;
+      while (grid > 0 && t0 + static_cast<double>(grid - 1) * period > t + tolerance) --grid;
     }
   }
   feed_sonar(t_end, true);

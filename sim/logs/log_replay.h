@@ -37,6 +37,7 @@ struct ReplayConfig {
   TruthLogFormat truth_format = TruthLogFormat::kPlain;
   double truth_max_gap_s = 1.0;
   std::optional<double> end_s;
+  SourcePosition end_where;  // of end_s, for the error when it lies outside the log
   bool start_given = false;
 };
 

@@ -12,6 +12,27 @@
 
 namespace driftlab {
 
+namespace {
+
+constexpr int kMostLogLines = 1'000'000'000;  // lines are counted in an int
+constexpr std::size_t kMostLineBytes = 64 * 1024;
+
+// std::getline, but a line longer than kMostLineBytes is an error, not a
+// gigabyte string (a binary file, or a log without newlines).
+bool read_line(std::istream& in, std::string* text, const std::string& path, int line) {
+  text->clear();
+  std::streambuf* buffer = in.rdbuf();
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) return !text->empty();
+    if (c == '\n') return true;
+    if (text->size() == kMostLineBytes) throw ConfigError({path, line, 1}, "a line longer than 65536 bytes; not a text log");
+    text->push_back(static_cast<char>(c));
+  }
+}
+
+}  // namespace
+
 std::vector<LogRecord> read_log_records(const std::string& path, const std::vector<std::string>& columns,
                                         std::size_t min_columns) {
   if (min_columns == 0) min_columns = columns.size();
@@ -21,8 +42,9 @@ std::vector<LogRecord> read_log_records(const std::string& path, const std::vect
   std::vector<LogRecord> records;
   std::string text;
   bool first = true;
-  for (int line = 1; std::getline(in, text); ++line) {
+  for (int line = 1; read_line(in, &text, path, line); ++line) {
     if (text.find('\0') != std::string::npos) throw ConfigError({path, line, 1}, "binary data, not a text log");
+    if (line == kMostLogLines) throw ConfigError({path, line, 1}, "more than 1000000000 lines; not a log driftlab reads");
     const std::string content = text.substr(0, text.find('#'));
     // Fields and the column each starts at.
     std::vector<std::pair<std::string, int>> fields;
@@ -63,7 +85,14 @@ std::vector<LogRecord> read_log_records(const std::string& path, const std::vect
       if (*end != '\0' || !std::isfinite(value) || errno == ERANGE) {
         throw ConfigError({path, line, fields[f].second}, columns[f] + " must be a finite number, got '" + field + "'");
       }
+      if (f == 0 && std::abs(value) > kMostLogStamp_s) {
+        throw ConfigError({path, line, fields[f].second}, columns[f] + " must be a time in seconds within +-1e10 s, got '" +
+                                                              field + "' (nanoseconds? divide by 1e9)");
+      }
       record.values.push_back(value);
+    }
+    if (records.size() == kMostLogRecords) {
+      throw ConfigError({path, line, 1}, "more than 50000000 records; at most 50000000 a log (split it, or thin it out)");
     }
     records.push_back(record);
   }
@@ -75,7 +104,8 @@ void for_each_content_line(const std::string& path, const std::function<void(int
   std::ifstream in(path);
   if (!in) throw ConfigError({path, 0, 0}, "cannot open file");
   std::string line;
-  for (int number = 1; std::getline(in, line); ++number) {
+  for (int number = 1; read_line(in, &line, path, number); ++number) {
+    if (number == kMostLogLines) throw ConfigError({path, number, 1}, "more than 1000000000 lines; not a file driftlab reads");
     const std::string content = line.substr(0, line.find('#'));
     if (content.find_first_not_of(" \t\r") != std::string::npos) take(number, content);
   }

@@ -4,11 +4,15 @@
 // be a finite number; a bad one is a ConfigError at its file, line and column.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace driftlab {
+
+constexpr double kMostLogStamp_s = 1e10;                // about 317 years either side of 0
+constexpr std::size_t kMostLogRecords = 50'000'000;     // a week at 80 Hz; about 5 GB in memory
 
 struct LogRecord {
   int line = 0;                // 1-based
@@ -17,7 +21,10 @@ struct LogRecord {
 
 // Reads every record of `path`, each with exactly `columns.size()` fields
 // (`min_columns` or more when given: trailing ones optional, NaN when absent).
-// `columns` name the fields in messages ("t_s", "left_ticks").
+// `columns` name the fields in messages ("t_s", "left_ticks"). The first is
+// the record's time stamp in seconds, within ±kMostLogStamp_s (nanosecond
+// stamps are refused, and no gap between stamps can outgrow a double's
+// precision); at most kMostLogRecords records a log.
 std::vector<LogRecord> read_log_records(const std::string& path, const std::vector<std::string>& columns,
                                         std::size_t min_columns = 0);
 
