@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 
@@ -34,8 +35,16 @@ FreeSpace::FreeSpace(const Map2D& map, double cell_m, double clearance_m) : cell
   if (!map.bounds(&lo, &hi)) return;
   // One spare cell all round, so the outside is connected along the border.
   origin_m_ = lo - Eigen::Vector2d(cell_m_, cell_m_);
-  columns_ = static_cast<int>(std::ceil((hi.x() - origin_m_.x()) / cell_m_)) + 1;
-  rows_ = static_cast<int>(std::ceil((hi.y() - origin_m_.y()) / cell_m_)) + 1;
+  const double columns = std::ceil((hi.x() - origin_m_.x()) / cell_m_) + 1.0;
+  const double rows = std::ceil((hi.y() - origin_m_.y()) / cell_m_) + 1.0;
+  if (!(columns * rows <= static_cast<double>(kMostCells))) {
+    char what[160];
+    std::snprintf(what, sizeof what, "free space: the map spans %.0f x %.0f m, %.3g cells of %g m; at most %.0e",
+                  hi.x() - lo.x(), hi.y() - lo.y(), columns * rows, cell_m_, static_cast<double>(kMostCells));
+    throw std::invalid_argument(what);
+  }
+  columns_ = static_cast<int>(columns);
+  rows_ = static_cast<int>(rows);
   const std::size_t cells = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
 
   // Distance from each cell centre to the nearest surface, visiting only the

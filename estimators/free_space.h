@@ -21,7 +21,11 @@ namespace driftlab {
 
 class FreeSpace {
  public:
-  // `cell_m` > 0, `clearance_m` ≥ 0 (std::invalid_argument otherwise).
+  // About 17 bytes a cell while building: 1.7 GB at most.
+  static constexpr std::size_t kMostCells = 100'000'000;
+
+  // `cell_m` > 0, `clearance_m` ≥ 0, at most kMostCells cells over the map's
+  // bounds (std::invalid_argument otherwise).
   FreeSpace(const Map2D& map, double cell_m = 0.05, double clearance_m = 0.2);
 
   double cell_m() const { return cell_m_; }

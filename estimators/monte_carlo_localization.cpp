@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -27,7 +28,10 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                                          settings.heading_step_rad}),
       likelihood_row_(sonar_model_) {
   SampleSet& set = mutable_samples();
-  if (settings_.global && free_space_.free_cell_count() > 0) {
+  if (settings_.global && free_space_.free_cell_count() == 0) {
+    throw std::invalid_argument("mcl: a global start needs free space in the map to spread the samples over");
+  }
+  if (settings_.global) {
     for (Pose2& pose : set.mutable_poses()) pose = free_space_.sample_pose(this->random());
     // In map order (cell, then heading), so the sensor update walks the cone
     // table roughly in memory order; resampling keeps the order.

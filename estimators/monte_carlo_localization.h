@@ -50,7 +50,8 @@ struct MclSettings {
   // that collapses onto the few samples near a pose loses the diversity to
   // find the true one. 0 turns it off.
   double roughening = 0.5;
-  // Start from samples uniform over free space instead of the known start.
+  // Start from samples uniform over free space instead of the known start
+  // (the constructor throws std::invalid_argument when the map has none).
   bool global = false;
   double clearance_m = 0.2;       // free space keeps the robot's centre this far from surfaces
   double map_cell_m = 0.1;        // the free-space grid and the cone table's cells

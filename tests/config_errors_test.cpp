@@ -35,7 +35,13 @@ struct BadInput {
   std::string text;
   std::string position;  // ":line:column:" (or ":" alone when the file cannot be read)
   std::string message;   // a substring naming the field and what was expected
+  std::string scenario_extra = "";  // for a world or robot: lines the probe scenario adds
+  bool names_scenario = false;      // the error is the scenario's, about its world or robot
 };
+
+const char kGlobalMcl[] =
+    "  m: {type: mcl, global: true, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}}\n"
+    "sonar: {enabled: true}\n";
 
 std::string replaced(std::string text, const std::string& from, const std::string& to) {
   return text.replace(text.find(from), from.size(), to);
@@ -166,7 +172,7 @@ std::vector<BadInput> bad_inputs() {
       {"empty_file", "scenario.yaml", "", ":1:1:", "expected a map of settings at the top level"},
       {"binary_junk", "scenario.yaml", std::string("\x01\xff\xfe{{[[::", 10), ":", "YAML syntax error"},
       {"negative_wall_thickness", "world.yaml", world_text("  - {from: [0, 0], to: [1, 0], thickness: -2}\n"), ":6:43:",
-       "walls[0].thickness must be > 0, got -2"},
+       "walls[0].thickness must be > 0 and <= 20000, got -2"},
       {"zero_length_wall", "world.yaml", world_text("  - {from: [1, 1], to: [1, 1]}\n"), ":6:24:",
        "walls[0].to must differ from 'from'"},
       {"unknown_surface", "world.yaml", "surfaces:\n  tile: {friction: 0.9}\nfloor:\n  surface: ice\n", ":4:12:",
@@ -253,6 +259,25 @@ std::vector<BadInput> bad_inputs() {
        "driftlab.sonar.link 'sonar_0' sits at (1.500, 0.136) m in base_link, outside the chassis"},
       {"a_50_mb_file", "scenario.yaml", scenario_text() + "# " + std::string(50u << 20, 'x') + "\n", ":",
        "is 50 MB: a config file may be at most 10 MB"},
+      // A world within 10 km of its origin; grids over it within bounds.
+      {"world_wall_far_away", "world.yaml", world_text("  - {from: [0, 0], to: [1e300, 0]}\n"), ":6:",
+       "walls[0].to must be >= -10000 and <= 10000, got 1e300"},
+      {"world_box_of_absurd_size", "world.yaml", world_text("  - {from: [0, 4], to: [1, 4]}\nboxes:\n  - {center: [0, 0], size: [1e9, 1, 1]}\n"),
+       ":8:", "boxes[0].size must be > 0 and <= 20000, got 1e9"},
+      {"mcl_grid_past_its_bound", "world.yaml",
+       world_text("  - {from: [-9000, -9000], to: [-8999, -9000]}\n  - {from: [9000, 9000], to: [8999, 9000]}\n"), ":9:",
+       "estimators.m.type mcl: free space: the map spans 18000 x 18000 m", kGlobalMcl, true},
+      {"mcl_global_with_no_free_space", "world.yaml",
+       // A corridor 0.3 m wide: every place in it, and round it, within 0.2 m of a wall.
+       world_text("  - {from: [10, 10], to: [20, 10]}\n  - {from: [10, 10.3], to: [20, 10.3]}\n"), ":9:",
+       "estimators.m.global needs free space to spread the samples over", kGlobalMcl, true},
+      // Periods that leave the robot without a control step or an encoder sample.
+      {"control_period_longer_than_the_run", "scenario.yaml", scenario_text("controller: {rate_hz: 0.1}\n"), ":9:",
+       "controller rate_hz: the control period 1/rate_hz (10.000000 s) is longer than the run (duration_s 5.000000 s)"},
+      {"encoder_period_longer_than_the_run", "scenario.yaml", scenario_text("encoders: {period_s: 10}\n"), ":9:",
+       "encoders period_s (10.000000 s) is longer than the run (duration_s 5.000000 s): the encoders would never be read"},
+      {"record_period_below_its_bound", "scenario.yaml", scenario_text("record: {period_s: 1e-9}\n"), ":9:",
+       "record.period_s must be >= 0.0001 and <= 86400, got 1e-9"},
       {"urdf_syntax", "robot.urdf", "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", ":", "XML syntax error"},
       {"urdf_no_extension", "robot.urdf", urdf_with("continuous", " "), ":", "<driftlab> extension element"},
       {"urdf_fixed_wheel", "robot.urdf", urdf_with("fixed", ""), ":", "joint 'left_wheel_joint': a drive wheel's joint must be of type continuous"},
@@ -278,14 +303,15 @@ TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
   TempDir dir;
   const std::string file = dir.write(bad.file, bad.text);
   std::string scenario_file = file;
-  if (std::string(bad.file) == "world.yaml") scenario_file = dir.write("scenario.yaml", scenario_text("", file));
-  if (std::string(bad.file) == "robot.urdf") scenario_file = dir.write("scenario.yaml", scenario_text("", "", file));
+  if (std::string(bad.file) == "world.yaml") scenario_file = dir.write("scenario.yaml", scenario_text(bad.scenario_extra, file));
+  if (std::string(bad.file) == "robot.urdf") scenario_file = dir.write("scenario.yaml", scenario_text(bad.scenario_extra, "", file));
   try {
     load_scenario(scenario_file);
     FAIL() << "accepted bad input " << bad.name;
   } catch (const ConfigError& e) {
     const std::string message = e.what();
-    const std::string named_file = std::string(bad.name) == "missing_world" ? "/nonexistent/world.yaml" : file;
+    const std::string named_file =
+        std::string(bad.name) == "missing_world" ? "/nonexistent/world.yaml" : bad.names_scenario ? scenario_file : file;
     EXPECT_EQ(message.rfind(named_file + bad.position, 0), 0u) << message;
     EXPECT_NE(message.find(bad.message), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;

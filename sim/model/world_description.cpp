@@ -29,6 +29,13 @@ const Artifact* WorldDescription::find_artifact(const std::string& name) const {
 }
 
 namespace {
+
+// A world lies within 10 km of its origin: its maps' grids (free space, the
+// filter's cone table) must stay countable, and a robot that far out is a
+// typo (map coordinates in millimetres, say), not a building.
+const NumberRule kWorldCoordinate{-1e4, 1e4, false};
+const NumberRule kWorldSize{0.0, 2e4, true};
+
 std::size_t surface_index(const WorldDescription& world, YamlMap& map, const std::string& key) {
   const std::string name = map.required_string(key);
   const std::size_t index = world.find_surface(name);
@@ -60,8 +67,8 @@ WorldDescription load_world(const std::string& path) {
     YamlMap entry(regions[i], path, "floor.regions[" + std::to_string(i) + "]");
     FloorRegion region;
     region.surface_index = surface_index(world, entry, "surface");
-    region.min_m = entry.required_vec2("min");
-    region.max_m = entry.required_vec2("max");
+    region.min_m = entry.required_vec2("min", kWorldCoordinate);
+    region.max_m = entry.required_vec2("max", kWorldCoordinate);
     if (!(region.max_m[0] > region.min_m[0] && region.max_m[1] > region.min_m[1])) {
       entry.fail("max", "must exceed min in both x and y");
     }
@@ -74,10 +81,10 @@ WorldDescription load_world(const std::string& path) {
   for (std::size_t i = 0; i < walls.size(); ++i) {
     YamlMap entry(walls[i], path, "walls[" + std::to_string(i) + "]");
     Wall wall;
-    wall.from_m = entry.required_vec2("from");
-    wall.to_m = entry.required_vec2("to");
-    wall.thickness_m = entry.number("thickness", wall.thickness_m, kPositive);
-    wall.height_m = entry.number("height", wall.height_m, kPositive);
+    wall.from_m = entry.required_vec2("from", kWorldCoordinate);
+    wall.to_m = entry.required_vec2("to", kWorldCoordinate);
+    wall.thickness_m = entry.number("thickness", wall.thickness_m, kWorldSize);
+    wall.height_m = entry.number("height", wall.height_m, kWorldSize);
     if (wall.from_m == wall.to_m) entry.fail("to", "must differ from 'from' (a wall needs a length > 0)");
     entry.finish();
     world.walls.push_back(wall);
@@ -87,8 +94,8 @@ WorldDescription load_world(const std::string& path) {
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     YamlMap entry(boxes[i], path, "boxes[" + std::to_string(i) + "]");
     Box box;
-    box.center_m = entry.required_vec2("center");
-    box.size_m = entry.required_vec3("size", kPositive);
+    box.center_m = entry.required_vec2("center", kWorldCoordinate);
+    box.size_m = entry.required_vec3("size", kWorldSize);
     box.yaw_rad = entry.number("yaw", 0.0);
     entry.finish();
     world.boxes.push_back(box);
@@ -96,8 +103,8 @@ WorldDescription load_world(const std::string& path) {
   ArtifactWallStyle style;
   if (root.has("artifact_walls")) {
     YamlMap walls_style = root.map("artifact_walls");
-    style.thickness_m = walls_style.number("thickness", style.thickness_m, kPositive);
-    style.height_m = walls_style.number("height", style.height_m, kPositive);
+    style.thickness_m = walls_style.number("thickness", style.thickness_m, kWorldSize);
+    style.height_m = walls_style.number("height", style.height_m, kWorldSize);
     walls_style.finish();
   }
   const auto artifacts = root.sequence("artifacts");
@@ -110,10 +117,10 @@ WorldDescription load_world(const std::string& path) {
     if (!parse_artifact_kind(kind, &artifact.kind)) {
       entry.fail("kind", "must be point, wall, corridor, lane, door or junction, got '" + kind + "'");
     }
-    const auto pose = entry.required_vec3("pose");
+    const auto pose = entry.required_vec3("pose", kWorldCoordinate);
     artifact.pose = {pose[0], pose[1], wrap_angle(pose[2])};
-    artifact.width_m = entry.number("width", 0.0, kPositive);
-    artifact.length_m = entry.number("length", 0.0, kPositive);
+    artifact.width_m = entry.number("width", 0.0, kWorldSize);
+    artifact.length_m = entry.number("length", 0.0, kWorldSize);
     const std::string problem = artifact.validate();
     if (!problem.empty()) entry.fail("kind", "(" + kind + "): " + problem);
     entry.finish();

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 #include "estimators/free_space.h"
 #include "sim/config/model_parameters.h"
@@ -67,6 +68,16 @@ void check_periods(YamlMap& root, const Scenario& s) {
   if (!is_whole_multiple(s.encoder_period_s, s.physics.step_s)) {
     root.fail(where("encoders"), "period_s must be a whole multiple of physics.step_s (" +
                                      std::to_string(s.physics.step_s) + " s), got " + std::to_string(s.encoder_period_s));
+  }
+  // The robot needs one control step to move and one encoder sample to be seen moving.
+  if (1.0 / s.controller.rate_hz > s.duration_s) {
+    root.fail(where("controller"), "rate_hz: the control period 1/rate_hz (" + std::to_string(1.0 / s.controller.rate_hz) +
+                                       " s) is longer than the run (duration_s " + std::to_string(s.duration_s) +
+                                       " s): the robot would never be driven");
+  }
+  if (s.encoder_period_s > s.duration_s) {
+    root.fail(where("encoders"), "period_s (" + std::to_string(s.encoder_period_s) + " s) is longer than the run (duration_s " +
+                                     std::to_string(s.duration_s) + " s): the encoders would never be read");
   }
   if (!is_whole_multiple(s.record_period_s, s.encoder_period_s)) {
     root.fail(where("record"), "period_s must be a whole multiple of encoders.period_s (" +
@@ -288,7 +299,11 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
     YamlMap to = entry.map("to");
     kidnapping.X_map_base_to = {to.required_number("x"), to.required_number("y"), wrap_angle(to.number("theta", 0.0))};
     // Set down inside a wall, Bullet would throw the robot out of it.
-    if (!free_space) free_space.emplace(build_map(s.world), 0.05, kKidnapClearance_m);
+    try {
+      if (!free_space) free_space.emplace(build_map(s.world), 0.05, kKidnapClearance_m);
+    } catch (const std::invalid_argument& e) {
+      entry.fail("to", std::string("cannot be checked: ") + e.what());
+    }
     if (!free_space->is_free({kidnapping.X_map_base_to.x_m, kidnapping.X_map_base_to.y_m})) {
       entry.fail("to", "must be a free place: at least 0.2 m from every wall and box, inside the world's walls");
     }

@@ -5,10 +5,12 @@
 #include <filesystem>
 #include <limits>
 
+#include "estimators/free_space.h"
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/model_parameters.h"
 #include "sim/external/child_process.h"
 #include "sim/external/plugin_library.h"
+#include "sim/model/world_map.h"
 #include "sim/session/estimator_factory.h"
 
 namespace driftlab {
@@ -167,6 +169,20 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
   }
   map.finish();
   return config;
+}
+
+// The filter's grids fit over the map, and a global start has somewhere to
+// spread its samples (else it would start at the known pose, unannounced).
+void check_mcl_map(const WorldDescription& world, const MclSettings& settings, YamlMap entry) {
+  try {
+    const FreeSpace space(build_map(world), settings.map_cell_m, settings.clearance_m);
+    if (settings.global && space.free_cell_count() == 0) {
+      entry.fail("global", "needs free space to spread the samples over: no place of the map is enclosed by walls and " +
+                               std::to_string(settings.clearance_m) + " m (clearance_m) from every wall and box");
+    }
+  } catch (const std::invalid_argument& e) {
+    entry.fail("type", std::string("mcl: ") + e.what());
+  }
 }
 
 void read_sonar(YamlMap sonar, SonarSettings* so) {
@@ -344,7 +360,8 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   }
   if (root.has("record")) {
     YamlMap record = root.map("record");
-    s.record_period_s = record.number("period_s", s.record_period_s, kPositive);
+    // From 10 kHz (a replay's grid of records is counted in whole periods) to a day.
+    s.record_period_s = record.number("period_s", s.record_period_s, {1e-4, 86400.0, false});
     record.finish();
   }
   if (root.has("sonar")) {
@@ -361,6 +378,7 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
     if (config.type == EstimatorConfig::Type::kMcl && reading.replay && !root.has("world")) {
       root.fail("estimators", config.name + ": an mcl estimator needs a `world:`, the map it localizes in");
     }
+    if (config.type == EstimatorConfig::Type::kMcl) check_mcl_map(s.world, config.mcl, estimators.map(config.name));
   }
   if (root.has("expect")) read_expectations(root.map("expect"), &s);
   if (root.has("expect_sweep")) read_sweep_expectations(root.map("expect_sweep"), &s);
