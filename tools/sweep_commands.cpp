@@ -189,6 +189,7 @@ int sweep_command(const SweepCommandOptions& options) {
   const Scenario base = load_scenario(plan.scenario_file, {}, plan.sets);
   const std::uint64_t default_count = base.sweep_seed_count ? base.sweep_seed_count : kDefaultSeedCount;
   plan.seeds = parse_seeds(options.seeds.empty() ? "1.." + std::to_string(default_count) : options.seeds, "--seeds");
+  plan.check_size();
   if (options.check && base.sweep_expectations.empty()) {
     std::fprintf(stderr, "driftlab sweep: --check: %s states no expect_sweep bounds to check\n", plan.scenario_file.c_str());
     return kExitBadInput;

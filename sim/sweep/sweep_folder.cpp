@@ -268,6 +268,11 @@ SweepFolderContents read_sweep_folder(const std::string& dir) {
     std::tie(p.shard_index, p.shard_count) = parse_shard(plan.required_string("shard"), json_file + ": plan.shard");
   }
   plan.finish();
+  try {
+    p.check_size();
+  } catch (const ConfigError& e) {
+    throw ConfigError({json_file + ": plan", 0, 0}, e.message());
+  }
 
   const std::string csv_file = (folder / "sweep.csv").string();
   std::istringstream csv(read_file(csv_file));

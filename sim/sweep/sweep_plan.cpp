@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cinttypes>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -12,8 +13,6 @@
 namespace driftlab {
 
 namespace {
-
-constexpr std::size_t kMaxRuns = 1000000;
 
 bool parse_unsigned(const std::string& text, std::uint64_t* value) {
   if (text.empty() || text.size() > 19) return false;
@@ -66,8 +65,8 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::strin
                         : parse_unsigned(part.substr(0, dots), &first) && parse_unsigned(part.substr(dots + 2), &last);
     if (!ok) throw ConfigError(where, "expected seeds like 1..200 or 1,5,9 (whole numbers >= 0), got '" + part + "'");
     if (last < first) throw ConfigError(where, "the range " + part + " runs backwards");
-    if (last - first >= kMaxRuns || seeds.size() + (last - first + 1) > kMaxRuns) {
-      throw ConfigError(where, "more than " + std::to_string(kMaxRuns) + " seeds");
+    if (last - first >= kMostSweepRuns || seeds.size() + (last - first + 1) > kMostSweepRuns) {
+      throw ConfigError(where, "more than " + std::to_string(kMostSweepRuns) + " seeds");
     }
     for (std::uint64_t seed = first;; ++seed) {
       if (!seen.insert(seed).second) throw ConfigError(where, "seed " + std::to_string(seed) + " is given twice");
@@ -81,6 +80,10 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::strin
 GridAxis parse_grid_axis(const std::string& text, const std::string& flag) {
   const ScenarioOverride o = parse_override(text, flag);
   GridAxis axis{o.key, split_top_level(o.value)};
+  if (axis.values.size() > kMostGridValues) {
+    throw ConfigError({flag + " " + o.key + "=...", 0, 0}, "holds " + std::to_string(axis.values.size()) + " values; at most " +
+                                                              std::to_string(kMostGridValues) + " an axis");
+  }
   std::set<std::string> seen;
   for (const std::string& value : axis.values) {
     if (value.find_first_not_of(" \t") == std::string::npos) {
@@ -103,8 +106,34 @@ std::pair<int, int> parse_shard(const std::string& text, const std::string& flag
 
 std::size_t SweepPlan::combination_count() const {
   std::size_t count = 1;
-  for (const GridAxis& axis : grid) count *= axis.values.size();
+  for (const GridAxis& axis : grid) {
+    if (axis.values.size() != 0 && count > SIZE_MAX / axis.values.size()) return SIZE_MAX;
+    count *= axis.values.size();
+  }
   return count;
+}
+
+void SweepPlan::check_size() const {
+  // Counted in long double: eight axes of 256 values overflow 64 bits.
+  long double combinations = 1.0L;
+  std::string axes;
+  for (const GridAxis& axis : grid) {
+    combinations *= static_cast<long double>(axis.values.size());
+    axes += (axes.empty() ? "" : " x ") + std::to_string(axis.values.size());
+  }
+  char count[32];
+  if (combinations > static_cast<long double>(kMostCombinations)) {
+    std::snprintf(count, sizeof count, "%.4Lg", combinations);
+    throw ConfigError({"--grid", 0, 0}, "the axes (" + axes + " values) make " + count + " combinations; at most " +
+                                            std::to_string(kMostCombinations) + " a sweep");
+  }
+  const long double runs = combinations * static_cast<long double>(seeds.size());
+  if (runs > static_cast<long double>(kMostSweepRuns)) {
+    std::snprintf(count, sizeof count, "%.4Lg", runs);
+    throw ConfigError({"--seeds " + seeds_text(), 0, 0},
+                      std::to_string(seeds.size()) + " seeds x " + std::to_string(combination_count()) + " combinations make " +
+                          count + " runs; at most " + std::to_string(kMostSweepRuns) + " a sweep");
+  }
 }
 
 SweepRun SweepPlan::run(std::size_t index) const {

@@ -17,6 +17,10 @@
 
 namespace driftlab {
 
+constexpr std::size_t kMostSweepRuns = 1000000;
+constexpr std::size_t kMostCombinations = 10000;
+constexpr std::size_t kMostGridValues = 1000;  // a --grid axis's
+
 struct GridAxis {
   std::string key;                  // as in --set
   std::vector<std::string> values;  // YAML texts, in the order given
@@ -37,6 +41,7 @@ struct SweepPlan {
   int shard_index = 1;  // 1-based K of --shard K/N
   int shard_count = 1;
 
+  // Saturates at SIZE_MAX rather than wrapping; check_size() bounds it.
   std::size_t combination_count() const;
   std::size_t run_count() const { return combination_count() * seeds.size(); }
   SweepRun run(std::size_t index) const;
@@ -49,6 +54,9 @@ struct SweepPlan {
   std::vector<ScenarioOverride> overrides(std::size_t combination) const;
   // "1..20,40": the seeds as parse_seeds reads them back.
   std::string seeds_text() const;
+  // At most kMostCombinations grid points (each is loaded and checked before
+  // the first run) and kMostRuns runs; throws ConfigError naming --grid or --seeds.
+  void check_size() const;
   // The same sweep, shards aside: what merge requires of its inputs.
   bool same_sweep(const SweepPlan& other) const;
 };
@@ -59,7 +67,8 @@ std::string file_digest(const std::string& path);
 // "1..200", "3,5,8", "1..10,100..110"; ascending ranges of seeds ≥ 0, no seed
 // twice, at most 1,000,000 in all. Throws ConfigError naming `flag`.
 std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::string& flag);
-// "key=v1,v2,..."; commas inside [] or {} belong to a value. Throws ConfigError.
+// "key=v1,v2,..."; commas inside [] or {} belong to a value; at most
+// kMostGridValues values. Throws ConfigError.
 GridAxis parse_grid_axis(const std::string& text, const std::string& flag);
 // "K/N" with 1 ≤ K ≤ N. Throws ConfigError.
 std::pair<int, int> parse_shard(const std::string& text, const std::string& flag);
