@@ -22,6 +22,8 @@
 #include <sstream>
 #include <vector>
 #include <limits>
+#include <new>
+#include <stdexcept>
 #include <optional>
 #include <string>
 
@@ -315,6 +317,15 @@ int main(int argc, char** argv) {
     // An estimator driftlab did not build failed: the run has no result.
     std::fprintf(stderr, "driftlab: %s\n", e.what());
     return kExitMissed;
+  } catch (const std::bad_alloc&) {
+    // What the bounds at load let through and this machine cannot hold.
+    std::fprintf(stderr, "driftlab: out of memory: the settings ask for more than this machine holds "
+                         "(smaller counts, sizes or durations; nothing was written as a result)\n");
+    return kExitBadInput;
+  } catch (const std::length_error&) {
+    std::fprintf(stderr, "driftlab: out of memory: a setting sizes a table past what this machine can address "
+                         "(smaller counts, sizes or durations; nothing was written as a result)\n");
+    return kExitBadInput;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "driftlab: %s\n", e.what());
     return kExitBadInput;

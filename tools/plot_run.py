@@ -23,6 +23,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 # χ²(3) quantiles at 0.025 and 0.975.
 NEES_BAND = (0.2158, 9.3484)
+PLOTS = ("errors.png", "nees.png", "trajectories.png")
 COLOURS = ["#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#17becf"]  # as the snapshots
 
 
@@ -47,12 +48,60 @@ def column(rows, name):
     return [float(r[name]) if r[name] != "" else float("nan") for r in rows]
 
 
+def save(fig, run_dir, name):
+    """Writes the figure beside its final name, then renames: never a half-written PNG."""
+    path = os.path.join(run_dir, name)
+    fig.savefig(path + ".partial.png", dpi=80)
+    plt.close(fig)
+    os.replace(path + ".partial.png", path)
+
+
 def main(argv):
-    if len(argv) != 2 or not os.path.isdir(argv[1]):
+    if len(argv) != 2:
         print("usage: plot_run.py RUN_DIR", file=sys.stderr)
         return 2
     run_dir = argv[1]
-    rows, metrics, segments = load(run_dir)
+    if not os.path.isdir(run_dir):
+        print("driftlab plot: %s: not a folder" % run_dir, file=sys.stderr)
+        return 2
+    try:
+        rows, metrics, segments = load(run_dir)
+        plot(run_dir, rows, metrics, segments)
+    except FileNotFoundError as e:
+        print("driftlab plot: %s: not a run folder (no %s)" % (run_dir, os.path.basename(e.filename or "")), file=sys.stderr)
+        return 2
+    except (OSError, ValueError, KeyError, IndexError, TypeError, csv.Error) as e:
+        # json.JSONDecodeError is a ValueError; a missing column is a KeyError.
+        what = "no column or key %s" % e if isinstance(e, KeyError) else str(e)
+        print("driftlab plot: %s: not a run folder driftlab wrote: %s" % (run_dir, what), file=sys.stderr)
+        return 2
+    claim(run_dir, PLOTS)
+    for name in PLOTS:
+        print(os.path.join(run_dir, name))
+    return 0
+
+
+def claim(run_dir, names):
+    """Lists the plots in the folder's .driftlab marker, so that driftlab may
+    still replace the run folder it wrote (a folder holding files its marker
+    does not list is the user's, and refused)."""
+    marker = os.path.join(run_dir, ".driftlab")
+    if not os.path.isfile(marker):
+        return
+    with open(marker) as f:
+        lines = f.read().splitlines()
+    missing = [n for n in names if n not in lines]
+    if missing:
+        with open(marker + ".partial", "w") as f:
+            f.write("\n".join(lines + missing) + "\n")
+        os.replace(marker + ".partial", marker)
+
+
+def plot(run_dir, rows, metrics, segments):
+    if not rows:
+        raise ValueError("trajectory.csv holds no records")
+    if "truth_x_m" not in rows[0]:
+        raise ValueError("trajectory.csv holds no truth to plot errors against (a replay without truth)")
     names = list(metrics["estimators"].keys())
     t = column(rows, "t_s")
     truth = {k: column(rows, "truth_" + k) for k in ("x_m", "y_m", "theta_rad")}
@@ -81,8 +130,7 @@ def main(argv):
     axes[0].legend(loc="upper left", fontsize=8)
     axes[-1].set_xlabel("time (s)")
     fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "errors.png"), dpi=80)
-    plt.close(fig)
+    save(fig, run_dir, "errors.png")
 
     fig, ax = plt.subplots(figsize=(9, 4))
     for i, name in enumerate(names):
@@ -97,8 +145,7 @@ def main(argv):
     ax.legend(loc="upper left", fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "nees.png"), dpi=80)
-    plt.close(fig)
+    save(fig, run_dir, "nees.png")
 
     fig, ax = plt.subplots(figsize=(8, 8))
     for x1, y1, x2, y2 in segments:
@@ -114,11 +161,7 @@ def main(argv):
     ax.legend(loc="upper left", fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
-    fig.savefig(os.path.join(run_dir, "trajectories.png"), dpi=80)
-    plt.close(fig)
-    for name in ("errors.png", "nees.png", "trajectories.png"):
-        print(os.path.join(run_dir, name))
-    return 0
+    save(fig, run_dir, "trajectories.png")
 
 
 if __name__ == "__main__":

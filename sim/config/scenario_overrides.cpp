@@ -19,8 +19,9 @@ std::vector<std::string> split_key(const std::string& key) {
   }
 }
 
+// Nine digits at most: no list of a scenario is longer, and std::stoul cannot overflow.
 bool is_index(const std::string& part) {
-  if (part.empty()) return false;
+  if (part.empty() || part.size() > 9) return false;
   for (const char c : part) {
     if (!std::isdigit(static_cast<unsigned char>(c))) return false;
   }
