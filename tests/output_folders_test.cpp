@@ -178,6 +178,36 @@ TEST(InputFile, AFifoOrADeviceIsRefusedBeforeItIsRead) {
   EXPECT_EQ(result.out, "/dev/zero: is not a regular file (a FIFO, a socket or a device)\n");
 }
 
+// A single output file (render's PNG, fit's block, a JUnit report) replaces
+// only a file of its own kind, and the refusal comes before the work.
+TEST(OutputFile, AFileOfTheUsersIsNeverOverwritten) {
+  TempDir dir;
+  const std::string scenario = dir.write("short.yaml", short_scenario());
+  const std::string notes = dir.write("notes.txt", "mine\n");
+  auto result = run_driftlab("render " + scenario + " --at 1 --size 64x64 --out " + notes);
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.out, "driftlab: " + notes + ": exists and is not a file driftlab wrote; refusing to replace it\n");
+  EXPECT_EQ(read_file(notes), "mine\n");
+  // Its own PNG it replaces, whole (no temporary left beside it).
+  const std::string png = dir.path("picture.png");
+  for (int i = 0; i < 2; ++i) {
+    result = run_driftlab("render " + scenario + " --at 1 --size 64x64 --out " + png);
+    ASSERT_EQ(result.exit_code, 0) << result.out;
+  }
+  EXPECT_EQ(read_file(png).substr(1, 3), "PNG");
+  std::size_t files = 0;
+  for ([[maybe_unused]] const auto& entry : fs::directory_iterator(dir.path())) ++files;
+  EXPECT_EQ(files, 3u);  // short.yaml, notes.txt, picture.png
+
+  result = run_driftlab("sweep " + scenario + " --seeds 1..2 -j 1 --out " + dir.path("sweep") + " --junit " + notes);
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_EQ(result.out, "driftlab: " + notes + ": exists and is not a file driftlab wrote; refusing to replace it\n");
+  EXPECT_FALSE(fs::exists(dir.path("sweep.partial")));  // refused before the sweep began
+  result = run_driftlab("sweep " + scenario + " --seeds 1..2 -j 1 --out " + dir.path("sweep") + " --junit " + dir.path());
+  EXPECT_EQ(result.out, "driftlab: " + dir.path() + ": exists and is not a plain file; refusing to replace it\n");
+  EXPECT_EQ(read_file(notes), "mine\n");
+}
+
 TEST(SweepFolder, AnInterruptedSweepsRunsAreKeptUntilTheUserSaysOtherwise) {
   TempDir dir;
   const std::string scenario = dir.write("s.yaml", short_scenario(60.0));

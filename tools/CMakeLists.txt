@@ -1,7 +1,7 @@
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-add_executable(driftlab driftlab.cpp invocation.cpp run_report.cpp log_commands.cpp bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp)
+add_executable(driftlab driftlab.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp)
 target_link_libraries(driftlab PRIVATE driftlab_sim Threads::Threads)
 target_link_libraries(driftlab PRIVATE CLI11::CLI11)
 # `driftlab plot` runs tools/plot_run.py from the source tree.

@@ -1,6 +1,7 @@
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
 //   driftlab run ... --record                       also write the run's log, for replay
+//   driftlab run|sweep ... --allow-large            run past the cost estimate's limits (README, Reliability)
 //   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
 //   driftlab fit CONFIG [--window-s S] [--systematic]   kR, kθ, kD (and the correction) from a log with truth
 //   driftlab umbmark SCENARIO [--side L] [--runs N] | --from FILE --wheelbase B   UMBmark's square test
@@ -35,14 +36,17 @@
 #include "sim/external/checked_estimator.h"
 #include "sim/logs/calibration_pairs.h"
 #include "sim/run/odometry_calibration.h"
+#include "sim/run/run_cost.h"
 #include "sim/run/run_log.h"
 #include "sim/session/expectations.h"
 #include "sim/logs/log_replay.h"
 #include "sim/session/run_folder.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
+#include "sim/sweep/sweep_plan.h"
 #include "tools/bench.h"
 #include "tools/invocation.h"
+#include "tools/output_file.h"
 #include "tools/sweep_bench.h"
 #include "tools/log_commands.h"
 #include "tools/run_report.h"
@@ -55,10 +59,15 @@ constexpr int kExitMissed = 1;
 constexpr int kExitBadInput = 2;
 
 int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
-                const std::vector<std::string>& sets, std::string out_dir, bool record) {
+                const std::vector<std::string>& sets, std::string out_dir, bool record, bool allow_large) {
   std::vector<driftlab::ScenarioOverride> overrides;
   for (const std::string& set : sets) overrides.push_back(driftlab::parse_override(set, "--set"));
   const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed, overrides);
+  if (const std::string excess = driftlab::run_cost_excess(driftlab::estimate_run_cost(scenario, record));
+      !allow_large && !excess.empty()) {
+    std::fprintf(stderr, "driftlab run: %s: %s; give --allow-large to run it anyway\n", scenario_path.c_str(), excess.c_str());
+    return kExitBadInput;
+  }
   if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
   driftlab::RunOptions options;
   options.keep_encoder_readings = record;
@@ -127,7 +136,7 @@ int calibrate_command(const std::string& scenario_path, int trials, const std::s
 }
 
 int render_command(const std::string& scenario_path, double at_s, const std::string& size, const std::string& view,
-                   std::string out_file) {
+                   std::string out_file, bool allow_large) {
   driftlab::Scenario scenario = driftlab::load_scenario(scenario_path);
   if (!(at_s >= 0.0 && at_s <= scenario.duration_s)) {
     std::fprintf(stderr, "driftlab render: --at must lie in [0, %g] s (the scenario's duration)\n", scenario.duration_s);
@@ -152,14 +161,17 @@ int render_command(const std::string& scenario_path, double at_s, const std::str
   }
   scenario.duration_s = std::max(at_s, scenario.physics.step_s);
   scenario.snapshots = {{driftlab::SnapshotRequest::Kind::kEnd, 0.0}};
+  if (const std::string excess = driftlab::run_cost_excess(driftlab::estimate_run_cost(scenario, false));
+      !allow_large && !excess.empty()) {
+    std::fprintf(stderr, "driftlab render: %s: %s; give --allow-large to render it anyway\n", scenario_path.c_str(), excess.c_str());
+    return kExitBadInput;
+  }
   driftlab::RunOptions options;
   options.recording.keep_last = driftlab::kTrailRecords;  // what `driftlab run` draws
-  const driftlab::RunResult result = driftlab::run_scenario(scenario, options);
   if (out_file.empty()) out_file = scenario.name + "-t" + std::to_string(static_cast<int>(std::lround(at_s))) + ".png";
-  std::ofstream out(out_file, std::ios::binary);
-  out << result.snapshots.at(0).png;
-  out.close();
-  if (!out) throw std::runtime_error(out_file + ": cannot write file");
+  driftlab::check_output_file(out_file, driftlab::kPngSignature);
+  const driftlab::RunResult result = driftlab::run_scenario(scenario, options);
+  driftlab::write_output_file(out_file, result.snapshots.at(0).png, driftlab::kPngSignature);
   std::printf("%s: %s at t = %.2f s, %dx%d, %s view\n", out_file.c_str(), scenario.name.c_str(), result.sim_time_s,
               scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, view.c_str());
   return kExitPassed;
@@ -181,18 +193,21 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   std::string scenario_path;
-  // Read signed and checked, so that "-1" is refused rather than wrapped to 2^64 - 1.
-  std::optional<std::int64_t> seed_option;
+  // Read as text and checked digit by digit: "-1" is refused rather than
+  // wrapped to 2^64 - 1, and 2^63 rather than clamped to 2^63 - 1.
+  std::string seed_text;
   std::string out_dir;
   CLI::App* run = app.add_subcommand("run", "Run a scenario, score every estimate and write a run folder");
   run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
-  run->add_option("--seed", seed_option, "Replace the scenario's seed (0 to 2^63 - 1)")
-      ->check(CLI::Range(std::int64_t{0}, std::numeric_limits<std::int64_t>::max()));
+  run->add_option("--seed", seed_text, "Replace the scenario's seed (0 to 2^63 - 1)");
   run->add_option("--out", out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
   std::vector<std::string> run_sets;
   run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
   bool run_record = false;
   run->add_flag("--record", run_record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
+  bool run_allow_large = false;
+  run->add_flag("--allow-large", run_allow_large,
+                "Run even when the estimate is over a day simulated, 4 GB written or 8 GB of memory");
 
   std::string fit_config, fit_out;
   double fit_window_s = 1.0;
@@ -218,6 +233,8 @@ int main(int argc, char** argv) {
   CLI::App* replay = app.add_subcommand("replay", "Run a config's estimators over a recorded log, scored against its truth");
   replay->add_option("config", replay_config, "Replay config YAML (see the README)")->required();
   replay->add_option("--out", replay_out, "Run folder to write (default runs/<name>-replay)");
+  bool replay_allow_large = false;
+  replay->add_flag("--allow-large", replay_allow_large, "Replay even when its logs would take over 8 GB of memory");
 
   driftlab::SweepCommandOptions sweep_options;
   CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario over many seeds (and a grid of settings) on worker processes");
@@ -232,6 +249,8 @@ int main(int argc, char** argv) {
   sweep->add_flag("--check", sweep_options.check, "Exit 1 when an expect_sweep bound of the scenario is missed");
   sweep->add_flag("--resume", sweep_options.resume, "Continue an interrupted sweep (its <out>.partial), skipping finished runs");
   sweep->add_flag("--restart", sweep_options.restart, "Discard an interrupted sweep's finished runs (its <out>.partial) and start over");
+  sweep->add_flag("--allow-large", sweep_options.allow_large,
+                  "Run even when the estimate is over a day a run, 30 days in all, 4 GB written or 8 GB of memory");
 
   std::vector<std::string> merge_dirs;
   std::string merge_out, merge_junit;
@@ -269,6 +288,8 @@ int main(int argc, char** argv) {
   render->add_option("--size", render_size, "Image size WxH (default the scenario's, 1024x1024)");
   render->add_option("--view", render_view, "map, or robot (the seed's LPS view: robot-centred, x up)")->capture_default_str();
   render->add_option("--out", render_out, "PNG file to write (default <scenario>-t<T>.png)");
+  bool render_allow_large = false;
+  render->add_flag("--allow-large", render_allow_large, "Render even when the run up to --at is over a day simulated");
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand("plot", "Plots of a run folder: errors with ±2σ, NEES, trajectories");
@@ -278,7 +299,7 @@ int main(int argc, char** argv) {
   int repeats = 5;
   CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
   bench->add_option("scenario", bench_scenario, "Scenario YAML file")->capture_default_str();
-  bench->add_option("--repeat", repeats, "Runs of each; the median is reported")->capture_default_str()->check(CLI::PositiveNumber);
+  bench->add_option("--repeat", repeats, "Runs of each; the median is reported")->capture_default_str()->check(CLI::Range(1, 1000));
   int sweep_runs = 0;
   bench->add_option("--sweep", sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
       ->check(CLI::Range(2, 100000));
@@ -295,9 +316,9 @@ int main(int argc, char** argv) {
 
   try {
     std::optional<std::uint64_t> seed;
-    if (seed_option) seed = static_cast<std::uint64_t>(*seed_option);
-    if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record);
-    if (*replay) return driftlab::replay_command(replay_config, replay_out);
+    if (!seed_text.empty()) seed = driftlab::parse_seed(seed_text, "--seed");
+    if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record, run_allow_large);
+    if (*replay) return driftlab::replay_command(replay_config, replay_out, replay_allow_large);
     if (*umbmark) return driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
     if (*fit) return driftlab::fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
     if (*sweep) return driftlab::sweep_command(sweep_options);
@@ -307,7 +328,7 @@ int main(int argc, char** argv) {
       return calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
     }
     if (*plot) return plot_command(plot_dir);
-    if (*render) return render_command(render_scenario, render_at, render_size, render_view, render_out);
+    if (*render) return render_command(render_scenario, render_at, render_size, render_view, render_out, render_allow_large);
     if (*bench && sweep_runs > 0) return driftlab::run_sweep_bench(bench_scenario, sweep_runs, repeats);
     if (*bench) return driftlab::run_bench(bench_scenario, repeats);
   } catch (const driftlab::ConfigError& e) {

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <stdexcept>
 
 #include "estimators/umbmark.h"
@@ -11,9 +10,12 @@
 #include "sim/logs/odometry_fit.h"
 #include "sim/logs/square_stops.h"
 #include "sim/render/run_snapshot.h"
+#include "sim/session/estimation_session.h"
 #include "sim/session/run_folder.h"
+#include "sim/run/run_cost.h"
 #include "sim/run/umbmark_runner.h"
 #include "tools/invocation.h"
+#include "tools/output_file.h"
 #include "tools/run_report.h"
 
 namespace driftlab {
@@ -27,17 +29,13 @@ constexpr int kExitBadInput = 2;
 
 int fit_command(const std::string& config_path, double window_s, bool systematic, const std::string& out_file) {
   const ReplayConfig config = load_replay_config(config_path);
+  if (!out_file.empty()) check_output_file(out_file, kFitBlockSignature);
   OdometryFitSettings settings;
   settings.window_s = window_s;
   settings.systematic = systematic;
   const OdometryFitReport report = fit_odometry_log(config, settings);
   std::printf("%s\n%s", report.report(config_path).c_str(), report.yaml_block(config_path).c_str());
-  if (!out_file.empty()) {
-    std::ofstream out(out_file);
-    out << report.yaml_block(config_path);
-    out.close();
-    if (!out) throw std::runtime_error(out_file + ": cannot write file");
-  }
+  if (!out_file.empty()) write_output_file(out_file, report.yaml_block(config_path), kFitBlockSignature);
   return kExitPassed;
 }
 
@@ -81,19 +79,31 @@ int umbmark_command(const std::string& scenario_path, const std::string& stops_f
   return kExitPassed;
 }
 
-int replay_command(const std::string& config_path, std::string out_dir) {
+int replay_command(const std::string& config_path, std::string out_dir, bool allow_large) {
   const ReplayConfig config = load_replay_config(config_path);
+  const double memory_bytes = replay_log_memory_bytes(config);
+  if (!allow_large && memory_bytes > CostLimits{}.memory_bytes) {
+    std::fprintf(stderr, "driftlab replay: %s: would hold about %.1f GB of memory for its logs (%.0f MB of text); the limit "
+                         "is %.1f GB; give --allow-large to replay it anyway\n",
+                 config_path.c_str(), memory_bytes / 1e9, memory_bytes / 8e6, CostLimits{}.memory_bytes / 1e9);
+    return kExitBadInput;
+  }
+  if (out_dir.empty()) out_dir = "runs/" + config.setup.name + "-replay";
+  // Refuses a folder that is not driftlab's before the replay starts; the
+  // records stream into it, so a long log's estimates are not all kept.
+  RunFolderWriter folder(out_dir);
   OffscreenSnapshots snapshots;
   RecordOptions recording;
   recording.snapshots = &snapshots;
+  recording.folder = &folder;
+  recording.keep_last = kTrailRecords;
   const RunResult result = replay_log(config, recording);
   const auto outcomes = check_expectations(config.setup.expectations, result);
-  if (out_dir.empty()) out_dir = "runs/" + config.setup.name + "-replay";
-  write_run_folder(out_dir, config.setup, result, outcomes, {{"invocation.json", invocation_json({})}});
+  folder.finish(config.setup, result, outcomes, {{"invocation.json", invocation_json({})}});
   std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",
-              config.setup.name.c_str(), result.sim_time_s, result.estimates.empty() ? 0 : result.estimates[0].trajectory.size(),
-              result.truth.empty() ? ", no ground truth: nothing scored" : ", scored against the truth", result.wall_time_s,
-              static_cast<unsigned long long>(result.trajectory_hash));
+              config.setup.name.c_str(), result.sim_time_s, result.records,
+              config.truth_file.empty() ? ", no ground truth: nothing scored" : ", scored against the truth",
+              result.wall_time_s, static_cast<unsigned long long>(result.trajectory_hash));
   return report_run(result, outcomes, out_dir);
 }
 

@@ -8,7 +8,7 @@
 
 namespace driftlab {
 
-int replay_command(const std::string& config_path, std::string out_dir);
+int replay_command(const std::string& config_path, std::string out_dir, bool allow_large);
 int fit_command(const std::string& config_path, double window_s, bool systematic, const std::string& out_file);
 int umbmark_command(const std::string& scenario_path, const std::string& stops_file, double side_m, int runs,
                     double wheelbase_m);

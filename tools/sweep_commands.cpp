@@ -7,13 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <stdexcept>
 #include <thread>
 
 #include <unistd.h>
 
 #include "sim/config/config_error.h"
+#include "sim/run/run_cost.h"
 #include "sim/run/scenario.h"
 #include "sim/session/owned_folder.h"
 #include "sim/sweep/sweep_aggregate.h"
@@ -23,6 +23,7 @@
 #include "sim/sweep/shard_merge.h"
 #include "sim/sweep/sweep_folder.h"
 #include "sim/sweep/sweep_scenarios.h"
+#include "tools/output_file.h"
 #include "tools/progress_bar.h"
 
 namespace driftlab {
@@ -97,17 +98,6 @@ void print_summary(const SweepPlan& plan, const std::vector<RunRecord>& records,
   for (const auto& o : outcomes) std::printf("%s\n", o.describe().c_str());
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  const std::string temporary = path + ".partial";
-  std::ofstream out(temporary, std::ios::binary);
-  out << text;
-  out.close();
-  if (!out || std::rename(temporary.c_str(), path.c_str()) != 0) {
-    std::remove(temporary.c_str());
-    throw std::runtime_error(path + ": cannot write file");
-  }
-}
-
 // Aggregates, writes the folder (and JUnit), prints; the exit code.
 int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
                  const std::string& out_dir, const std::string& junit_file, bool check, bool quiet) {
@@ -115,7 +105,9 @@ int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vec
   const std::vector<SweepExpectationOutcome> outcomes = check_sweep_expectations(scenario.sweep_expectations, combinations);
   finish_sweep_folder(out_dir, {{"sweep.json", sweep_json(plan, scenario, records, combinations, outcomes)},
                                 {"sweep.csv", sweep_csv(plan, scenario, records)}});
-  if (!junit_file.empty()) write_text_file(junit_file, sweep_junit(plan, scenario, records, outcomes));
+  if (!junit_file.empty()) {
+    write_output_file(junit_file, sweep_junit(plan, scenario, records, outcomes), kJunitSignature);
+  }
   if (!quiet) print_summary(plan, records, combinations, outcomes);
   std::size_t errors = 0, missed = 0;
   for (const RunRecord& r : records) errors += r.status.rfind("error", 0) == 0;
@@ -195,17 +187,35 @@ int sweep_command(const SweepCommandOptions& options) {
     return kExitBadInput;
   }
   const std::vector<Scenario> combinations = load_combinations(plan);
+  SweepExecutionOptions execution_options;
+  execution_options.workers = options.workers > 0 ? options.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!options.allow_large) {
+    // The costliest combination's, for every run of this shard: an upper bound.
+    RunCost worst;
+    for (const Scenario& combination : combinations) {
+      const RunCost cost = estimate_run_cost(combination, false);
+      if (cost.memory_bytes > worst.memory_bytes) worst.memory_bytes = cost.memory_bytes, worst.memory_driver = cost.memory_driver;
+      worst.simulated_s = std::max(worst.simulated_s, cost.simulated_s);
+      worst.physics_steps = std::max(worst.physics_steps, cost.physics_steps);
+      worst.sweep_record_bytes = std::max(worst.sweep_record_bytes, cost.sweep_record_bytes);
+    }
+    const double runs = std::ceil(static_cast<double>(plan.run_count()) / plan.shard_count);
+    if (const std::string excess = sweep_cost_excess(worst, runs, execution_options.workers); !excess.empty()) {
+      std::fprintf(stderr, "driftlab sweep: %s: %s; give --allow-large to run it anyway\n", plan.scenario_file.c_str(),
+                   excess.c_str());
+      return kExitBadInput;
+    }
+  }
   std::string out_dir = options.out_dir;
   if (out_dir.empty()) {
     out_dir = "runs/" + base.name + "-sweep";
     if (plan.shard_count > 1) out_dir += "-shard" + std::to_string(plan.shard_index) + "of" + std::to_string(plan.shard_count);
   }
-  SweepExecutionOptions execution_options;
-  execution_options.workers = options.workers > 0 ? options.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (options.resume && options.restart) {
     std::fprintf(stderr, "driftlab sweep: --resume and --restart exclude each other\n");
     return kExitBadInput;
   }
+  if (!options.junit_file.empty()) check_output_file(options.junit_file, kJunitSignature);
   // One sweep at a time writes OUT and OUT.partial.
   const FolderLock lock(out_dir, "sweep folder");
   print_resume_command_on_interrupt(resume_command(options, out_dir));
@@ -244,6 +254,7 @@ int merge_command(const std::vector<std::string>& shard_dirs, std::string out_di
       return kExitBadInput;
     }
   }
+  if (!junit_file.empty()) check_output_file(junit_file, kJunitSignature);
   const FolderLock lock(out_dir, "sweep folder");
   std::printf("driftlab merge: %zu shards, %zu runs\n", shard_dirs.size(), merged.records.size());
   return finish_sweep(merged.plan, merged.combinations.front(), merged.records, out_dir, junit_file, check, false);

@@ -18,6 +18,7 @@ struct SweepCommandOptions {
   bool check = false;
   bool resume = false;
   bool restart = false;
+  bool allow_large = false;  // run even when the cost estimate is over its limits
   bool quiet = false;  // no table (the bench)
 };
 

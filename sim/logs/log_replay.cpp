@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <limits>
 
 #include "sim/config/yaml_reader.h"
@@ -71,6 +72,16 @@ ReplayConfig load_replay_config(const std::string& path) {
     root.fail("robot", "ticks need the robot's wheel geometry: " + c.setup.robot.nominal_geometry().validate());
   }
   return c;
+}
+
+double replay_log_memory_bytes(const ReplayConfig& config) {
+  constexpr double kMemoryPerTextByte = 8.0;
+  double bytes = 0.0;
+  for (const std::string* file : {&config.odometry_file, &config.truth_file, &config.sonar_file}) {
+    std::error_code error;
+    if (!file->empty()) bytes += static_cast<double>(std::filesystem::file_size(*file, error) * !error);
+  }
+  return bytes * kMemoryPerTextByte;
 }
 
 RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording) {

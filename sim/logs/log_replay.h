@@ -44,6 +44,11 @@ struct ReplayConfig {
 // Loads and validates a replay config and reads nothing else; throws ConfigError.
 ReplayConfig load_replay_config(const std::string& path);
 
+// About the most memory replay_log holds for its logs, from their sizes:
+// each line of text becomes a parsed record and its reading (at most about
+// eight times the text of a line of a dozen bytes).
+double replay_log_memory_bytes(const ReplayConfig& config);
+
 // Reads the logs and replays them through one estimation session; throws
 // ConfigError for a malformed log. `recording` as in a run: what to keep, the
 // run folder to stream to, and what draws the snapshots (none: no snapshots).

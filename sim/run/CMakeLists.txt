@@ -5,5 +5,6 @@ add_library(driftlab_run STATIC
   run_log.cpp
   umbmark_runner.cpp
   odometry_calibration.cpp
+  run_cost.cpp
 )
 target_link_libraries(driftlab_run PUBLIC driftlab_physics driftlab_render driftlab_session)

@@ -1,0 +1,41 @@
+#include "tools/output_file.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <unistd.h>
+
+namespace driftlab {
+
+void check_output_file(const std::string& path, const std::string& signature) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(path, error);
+  if (fs::exists(status)) {
+    if (!fs::is_regular_file(status)) {
+      throw std::runtime_error(path + ": exists and is not a plain file; refusing to replace it");
+    }
+    std::ifstream in(path, std::ios::binary);
+    std::string head(signature.size(), '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    if (!in || head != signature) {
+      throw std::runtime_error(path + ": exists and is not a file driftlab wrote; refusing to replace it");
+    }
+  }
+}
+
+void write_output_file(const std::string& path, const std::string& text, const std::string& signature) {
+  check_output_file(path, signature);
+  const std::string temporary = path + ".partial-" + std::to_string(::getpid());
+  std::ofstream out(temporary, std::ios::binary);
+  out << text;
+  out.close();
+  if (!out || std::rename(temporary.c_str(), path.c_str()) != 0) {
+    std::remove(temporary.c_str());
+    throw std::runtime_error(path + ": cannot write file");
+  }
+}
+
+}  // namespace driftlab
