@@ -25,6 +25,13 @@ bool inside(const Eigen::Vector2d& p, const MapRectangle& r) {
 
 }  // namespace
 
+double FreeSpace::cells_over(const Map2D& map, double cell_m) {
+  Eigen::Vector2d lo, hi;
+  if (!map.bounds(&lo, &hi)) return 0.0;
+  // One spare cell all round, as the constructor lays them.
+  return (std::ceil((hi.x() - lo.x() + cell_m) / cell_m) + 1.0) * (std::ceil((hi.y() - lo.y() + cell_m) / cell_m) + 1.0);
+}
+
 FreeSpace::FreeSpace(const Map2D& map, double cell_m, double clearance_m) : cell_m_(cell_m) {
   if (!(cell_m > 0.0) || !std::isfinite(cell_m)) throw std::invalid_argument("free space: cell size must be > 0");
   if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) {

@@ -24,6 +24,9 @@ class FreeSpace {
   // About 17 bytes a cell while building: 1.7 GB at most.
   static constexpr std::size_t kMostCells = 100'000'000;
 
+  // The cells of the grid the constructor lays over `map` (0 for an empty map).
+  static double cells_over(const Map2D& map, double cell_m);
+
   // `cell_m` > 0, `clearance_m` ≥ 0, at most kMostCells cells over the map's
   // bounds (std::invalid_argument otherwise).
   FreeSpace(const Map2D& map, double cell_m = 0.05, double clearance_m = 0.2);

@@ -12,6 +12,19 @@
 
 namespace driftlab {
 
+namespace {
+
+// Checked before the cone table is built over it: a global start needs free space.
+FreeSpace free_space_for(const Map2D& map, const MclSettings& settings) {
+  FreeSpace space(map, settings.map_cell_m, settings.clearance_m);
+  if (settings.global && space.free_cell_count() == 0) {
+    throw std::invalid_argument("mcl: a global start needs free space in the map to spread the samples over");
+  }
+  return space;
+}
+
+}  // namespace
+
 MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                                                OdometryCorrection correction, const Pose2& start,
                                                const SampledPoseSettings& samples, RandomStream random,
@@ -21,16 +34,13 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
       sonars_base_(std::move(sonars_base)),
       settings_(settings),
       sonar_model_(settings.sonar_model),
-      free_space_(*map, settings.map_cell_m, settings.clearance_m),
+      free_space_(free_space_for(*map, settings)),
       cone_table_(*map, free_space_,
                   SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad,
                                          settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
                                          settings.heading_step_rad}),
       likelihood_row_(sonar_model_) {
   SampleSet& set = mutable_samples();
-  if (settings_.global && free_space_.free_cell_count() == 0) {
-    throw std::invalid_argument("mcl: a global start needs free space in the map to spread the samples over");
-  }
   if (settings_.global) {
     for (Pose2& pose : set.mutable_poses()) pose = free_space_.sample_pose(this->random());
     // In map order (cell, then heading), so the sensor update walks the cone

@@ -266,7 +266,7 @@ std::vector<BadInput> bad_inputs() {
        ":8:", "boxes[0].size must be > 0 and <= 20000, got 1e9"},
       {"mcl_grid_past_its_bound", "world.yaml",
        world_text("  - {from: [-9000, -9000], to: [-8999, -9000]}\n  - {from: [9000, 9000], to: [8999, 9000]}\n"), ":9:",
-       "estimators.m.type mcl: free space: the map spans 18000 x 18000 m", kGlobalMcl, true},
+       "estimators.m.type mcl: its grids over the world would hold 3.24e+10 cells of 0.1 m; at most 1e+08", kGlobalMcl, true},
       {"mcl_global_with_no_free_space", "world.yaml",
        // A corridor 0.3 m wide: every place in it, and round it, within 0.2 m of a wall.
        world_text("  - {from: [10, 10], to: [20, 10]}\n  - {from: [10, 10.3], to: [20, 10.3]}\n"), ":9:",
@@ -346,7 +346,11 @@ TEST(SetOverride, AnAliasThatRefersToItselfOrAnAliasBombIsRefused) {
 TEST(CommandLine, ASeedBelowZeroIsRefusedNotWrapped) {
   const auto result = driftlab::testing::run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --seed -1");
   EXPECT_EQ(result.exit_code, 2);
-  EXPECT_EQ(result.out, "driftlab: --seed: Value -1 not in range 0 to 9223372036854775807 (see driftlab --help)\n");
+  EXPECT_EQ(result.out, "--seed -1: must be a whole number from 0 to 9223372036854775807 (2^63 - 1)\n");
+  // 2^63: refused, not clamped to 2^63 - 1 as a signed read of it would be.
+  const auto past = driftlab::testing::run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --seed 9223372036854775808");
+  EXPECT_EQ(past.exit_code, 2);
+  EXPECT_EQ(past.out, "--seed 9223372036854775808: must be a whole number from 0 to 9223372036854775807 (2^63 - 1)\n");
 }
 
 TEST(ConfigError, IsOneLineWhateverTheInputItQuotes) {

@@ -2,6 +2,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 
@@ -78,6 +79,7 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
   YamlMap map = parent.map(name);
   EstimatorConfig config;
   config.name = name;
+  config.where = position_of(map.node(), map.file());
   const std::string type = map.string("type", name);
   if (type == "dead_reckoning") {
     config.type = EstimatorConfig::Type::kDeadReckoning;
@@ -173,15 +175,23 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
 
 // The filter's grids fit over the map, and a global start has somewhere to
 // spread its samples (else it would start at the known pose, unannounced).
+// The free space is laid out here for maps of up to 10^6 cells (a few
+// milliseconds); a larger map's is checked when the filter is built, before
+// the run starts (estimator_factory.cpp).
 void check_mcl_map(const WorldDescription& world, const MclSettings& settings, YamlMap entry) {
-  try {
-    const FreeSpace space(build_map(world), settings.map_cell_m, settings.clearance_m);
-    if (settings.global && space.free_cell_count() == 0) {
-      entry.fail("global", "needs free space to spread the samples over: no place of the map is enclosed by walls and " +
-                               std::to_string(settings.clearance_m) + " m (clearance_m) from every wall and box");
-    }
-  } catch (const std::invalid_argument& e) {
-    entry.fail("type", std::string("mcl: ") + e.what());
+  constexpr double kCheckedAtLoad = 1e6;
+  const Map2D map = build_map(world);
+  const double cells = FreeSpace::cells_over(map, settings.map_cell_m);
+  if (cells > static_cast<double>(FreeSpace::kMostCells)) {
+    char what[160];
+    std::snprintf(what, sizeof what, "mcl: its grids over the world would hold %.3g cells of %g m; at most %.0e",
+                  cells, settings.map_cell_m, static_cast<double>(FreeSpace::kMostCells));
+    entry.fail("type", what);
+  }
+  if (settings.global && cells <= kCheckedAtLoad &&
+      FreeSpace(map, settings.map_cell_m, settings.clearance_m).free_cell_count() == 0) {
+    entry.fail("global", "needs free space to spread the samples over: no place of the map is enclosed by walls and " +
+                             std::to_string(settings.clearance_m) + " m (clearance_m) from every wall and box");
   }
 }
 

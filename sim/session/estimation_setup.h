@@ -29,6 +29,7 @@ struct EstimatorConfig {
   // kPlugin: a type a shared library registers; kProcess: another program over the pipe protocol.
   enum class Type { kDeadReckoning, kGaussian, kSamples, kMcl, kPlugin, kProcess };
   std::string name;  // the key under `estimators:`, used in outputs and `expect:`
+  SourcePosition where;  // its entry, for what is found wrong only when it is built
   Type type = Type::kDeadReckoning;
   bool localizes = false;  // mcl, or `localizes: true`: its convergence is scored and reported
   OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;  // dead_reckoning

@@ -2,12 +2,14 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "estimators/dead_reckoning.h"
 #include "estimators/gaussian_pose.h"
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/random_stream.h"
 #include "estimators/sampled_pose.h"
+#include "sim/config/config_error.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/external/plugin_library.h"
 #include "sim/external/yaml_param_reader.h"
@@ -109,10 +111,15 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const EstimationSetu
             RandomStream(setup.seed, "estimator/" + config.name)));
         break;
       case EstimatorConfig::Type::kMcl:
-        estimators.push_back(std::make_unique<MonteCarloLocalization>(
-            config.name, nominal, config.error_model, config.correction, setup.X_map_base_start, config.samples,
-            RandomStream(setup.seed, "estimator/" + config.name), shared_map(),
-            estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, config.mcl));
+        try {
+          estimators.push_back(std::make_unique<MonteCarloLocalization>(
+              config.name, nominal, config.error_model, config.correction, setup.X_map_base_start, config.samples,
+              RandomStream(setup.seed, "estimator/" + config.name), shared_map(),
+              estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, config.mcl));
+        } catch (const std::invalid_argument& e) {
+          // A map too large to check at load (estimation_setup.cpp) is checked here.
+          throw ConfigError(config.where, "estimators." + config.name + ": " + e.what());
+        }
         break;
       case EstimatorConfig::Type::kPlugin: {
         const std::string label = plugin_label(config);

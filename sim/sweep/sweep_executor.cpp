@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
@@ -81,6 +82,8 @@ RunRecord run_sweep_run(const SweepRun& run, Scenario scenario) {
     options.recording.keep_last = 1;  // a row needs the scores, not the trajectories
     const RunResult result = run_scenario(scenario, options);
     record = make_run_record(run, result, check_expectations(scenario.expectations, result));
+  } catch (const std::bad_alloc&) {
+    record = error_record(run, "out of memory");
   } catch (const std::exception& e) {
     record = error_record(run, e.what());
   }

@@ -65,6 +65,9 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::strin
                         : parse_unsigned(part.substr(0, dots), &first) && parse_unsigned(part.substr(dots + 2), &last);
     if (!ok) throw ConfigError(where, "expected seeds like 1..200 or 1,5,9 (whole numbers >= 0), got '" + part + "'");
     if (last < first) throw ConfigError(where, "the range " + part + " runs backwards");
+    if (last > static_cast<std::uint64_t>(INT64_MAX)) {
+      throw ConfigError(where, "seeds are whole numbers from 0 to 9223372036854775807 (2^63 - 1), got '" + part + "'");
+    }
     if (last - first >= kMostSweepRuns || seeds.size() + (last - first + 1) > kMostSweepRuns) {
       throw ConfigError(where, "more than " + std::to_string(kMostSweepRuns) + " seeds");
     }
@@ -75,6 +78,14 @@ std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::strin
     }
   }
   return seeds;
+}
+
+std::uint64_t parse_seed(const std::string& text, const std::string& flag) {
+  std::uint64_t seed = 0;
+  if (!parse_unsigned(text, &seed) || seed > static_cast<std::uint64_t>(INT64_MAX)) {
+    throw ConfigError({flag + " " + text, 0, 0}, "must be a whole number from 0 to 9223372036854775807 (2^63 - 1)");
+  }
+  return seed;
 }
 
 GridAxis parse_grid_axis(const std::string& text, const std::string& flag) {

@@ -64,9 +64,12 @@ struct SweepPlan {
 // FNV-1a (64 bits) of a file's bytes as 16 hex digits; throws ConfigError when unreadable.
 std::string file_digest(const std::string& path);
 
-// "1..200", "3,5,8", "1..10,100..110"; ascending ranges of seeds ≥ 0, no seed
+// "1..200", "3,5,8", "1..10,100..110"; ascending ranges of seeds 0 to 2^63 - 1, no seed
 // twice, at most 1,000,000 in all. Throws ConfigError naming `flag`.
 std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::string& flag);
+// One seed, 0 to 2^63 - 1 (a scenario's seed is signed in YAML): digits
+// only, checked before conversion, so 2^63 is refused, not clamped or wrapped.
+std::uint64_t parse_seed(const std::string& text, const std::string& flag);
 // "key=v1,v2,..."; commas inside [] or {} belong to a value; at most
 // kMostGridValues values. Throws ConfigError.
 GridAxis parse_grid_axis(const std::string& text, const std::string& flag);
