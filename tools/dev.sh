@@ -148,7 +148,7 @@ case "${1:-}" in
     targets=("$@")
     [ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario fuzz_world fuzz_robot fuzz_odometry_log fuzz_truth_log fuzz_sonar_log
                                          fuzz_calibration_pairs fuzz_square_stops fuzz_sweep_folder fuzz_run_metrics
-                                         fuzz_scenario_overrides)
+                                         fuzz_scenario_overrides fuzz_command_line)
     fuzz "$seconds" "${targets[@]}"
     ;;
   *)
