@@ -57,6 +57,12 @@ std::vector<BadCommand> bad_commands() {
       {"list_index_of_twenty_digits", "run %S/quickstart.yaml --out %D/run --set commands.99999999999999999999.at=1",
        "commands is a list of 24 entries: '99999999999999999999' is not an index into it"},
       {"bench_repeats_past_the_bound", "bench %S/quickstart.yaml --repeat 100000", "--repeat: Value 100000 not in range 1 to 1000"},
+      {"a_thousand_and_one_overrides", "run %S/quickstart.yaml --out %D/run" + [] {
+         std::string sets;
+         for (int i = 0; i <= 1000; ++i) sets += " --set description=" + std::to_string(i);
+         return sets;
+       }(),
+       "quickstart.yaml, --set: 1001 overrides (--set and --grid); at most 1000"},
       // Cost before work.
       {"run_of_a_week", "run %S/quickstart.yaml --out %D/run --set duration_s=604800",
        "would simulate 7 days in 1.21e+08 physics steps (duration_s, physics.step_s); the limit is a day"},

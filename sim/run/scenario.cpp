@@ -331,6 +331,12 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
   // The file is read once: what the run keeps is what it ran. Each read
   // parses the text afresh (a copy of a parsed document loses its positions)
   // and applies the first `count` overrides.
+  // Each is applied to a fresh parse, and an error is traced to its override
+  // by reading again with fewer: their number is bounded.
+  constexpr std::size_t kMostOverrides = 1000;
+  if (overrides.size() > kMostOverrides) {
+    throw ConfigError({path + ", --set", 0, 0}, std::to_string(overrides.size()) + " overrides (--set and --grid); at most 1000");
+  }
   const std::string text = read_config_text(path);
   const auto read_with = [&](std::size_t count) {
     YAML::Node yaml = parse_yaml_text(text, path);

@@ -55,7 +55,7 @@ struct SweepPlan {
   // "1..20,40": the seeds as parse_seeds reads them back.
   std::string seeds_text() const;
   // At most kMostCombinations grid points (each is loaded and checked before
-  // the first run) and kMostRuns runs; throws ConfigError naming --grid or --seeds.
+  // the first run) and kMostSweepRuns runs; throws ConfigError naming --grid or --seeds.
   void check_size() const;
   // The same sweep, shards aside: what merge requires of its inputs.
   bool same_sweep(const SweepPlan& other) const;
