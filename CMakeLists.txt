@@ -16,8 +16,11 @@ option(DRIFTLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 # ctest then runs with tests/lsan.supp, which silences the allocations Mesa's
 # OSMesa driver keeps for the life of the process.
 option(DRIFTLAB_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# The libraries are optimized a little (-O1, as the sanitizers' authors
+# advise: Eigen at -O0 runs tens of times slower); tests/ compiles at -O0,
+# where -O1 would triple the build of gtest's macros and gain little.
 if(DRIFTLAB_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -O1)
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The sanitized build optimizes the libraries at -O1 (see the top level); the
+# tests' own code builds three times faster at -O0 and runs little of the time.
+if(DRIFTLAB_SANITIZE)
+  add_compile_options(-O0)
+endif()
+
 # One test binary per module; DRIFTLAB_SOURCE_DIR lets tests find robots/,
 # worlds/ and scenarios/, DRIFTLAB_EXE the command line.
 function(driftlab_test name)

@@ -55,7 +55,7 @@ skip_reasons() {
 }
 
 # The suite under AddressSanitizer and UndefinedBehaviorSanitizer (a Debug
-# build at -O1; any report fails its test), less the two 20-seed localization tests,
+# build, its libraries at -O1; any report fails its test), less the two 20-seed localization tests,
 # which take a quarter of an hour there, and the two 10,000-sample shipped
 # scenarios' run and replay (two minutes each there); all four run in the
 # Release suite, and the filter runs under the sanitizers in its own tests.
@@ -69,9 +69,8 @@ long_statistical='SimulatedCalibration.RecoversTheErrorModel|Consistency.MeanFin
 long_statistical+='|Kidnapped.TheRunReports|TheConsistencyTestNoticesAKidnapping|GlobalLocalizationFindsAStandingRobot'
 long_statistical+='|OdometryFit.RecoversTheInjected|GaussianPose.TenMillionUpdates'
 sanitized_tests() {
-  # -O1, as the sanitizers' authors advise: Eigen at -O0 runs tens of times
-  # slower, and the checks are the same (assertions stay on).
-  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-g -O1" -DDRIFTLAB_SANITIZE=ON >/dev/null
+  # DRIFTLAB_SANITIZE builds the libraries at -O1 and the tests at -O0 (CMakeLists.txt).
+  cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
     -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|kidnapped)"|SdkExamples|'"$long_statistical"
