@@ -104,7 +104,7 @@ fuzz() {
     # libFuzzer ends a clean run with "Done N runs in S second(s)"; a failure stops it early.
     done_line=$(grep -o '^Done [0-9]* runs in [0-9]* second' "build-fuzz/$target.log" | tail -n 1 || true)
     echo "$target: $runs executions, ${done_line:+${done_line#Done * runs in }s, }$(ls "build-fuzz/corpus/$target" | wc -l) corpus inputs," \
-      "$(ls "build-fuzz/crashes/$target" | wc -l) failing inputs${done_line:- (stopped early)} (log: build-fuzz/$target.log)"
+      "$(ls "build-fuzz/crashes/$target" | wc -l) failing inputs$([ -n "$done_line" ] || echo " (stopped early)")" "(log: build-fuzz/$target.log)"
   done
   return "$failed"
 }
