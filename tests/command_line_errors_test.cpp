@@ -118,16 +118,18 @@ TEST_P(BadCommandTest, ExitsTwoWithOneLineAndWritesNothing) {
                                         "duration_s: 5\ncommands: [{at: 1, move: 0.5}]\n");
   dir.write("week.yaml", "name: week\nworld: " + source_path("worlds/room.yaml") + "\n" + head +
                              "duration_s: 604800\ncommands: [{at: 1, move: 0.5}]\n");
-  std::size_t entries_before = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path())) ++entries_before;
+  const auto entries = [&] {
+    std::size_t count = 0;
+    for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path())) ++count;
+    return count;
+  };
+  const std::size_t entries_before = entries();
 
   const auto result = run_driftlab(substituted(bad.arguments, dir.path()));
   EXPECT_EQ(result.exit_code, 2) << result.out;
   EXPECT_NE(result.out.find(substituted(bad.message, dir.path())), std::string::npos) << result.out;
   EXPECT_EQ(result.out.find('\n'), result.out.size() - 1) << "one line: " << result.out;
-  std::size_t entries_after = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path())) ++entries_after;
-  EXPECT_EQ(entries_after, entries_before) << "something was written";
+  EXPECT_EQ(entries(), entries_before) << "something was written";
   EXPECT_EQ(read_file(dir.path("notes.txt")), "mine\n");
 }
 
