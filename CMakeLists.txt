@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 cmake_minimum_required(VERSION 3.16)
 project(driftlab VERSION 0.2.0 LANGUAGES CXX)
 
@@ -52,6 +53,7 @@ install(TARGETS driftlab_estimators driftlab_plugin EXPORT driftlabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY estimators/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/driftlab/estimators FILES_MATCHING PATTERN "*.h")
 install(FILES tools/driftlab_estimator.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab/python)
+install(FILES LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(TARGETS driftlab_gaussian_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/driftlab)
 install(TARGETS driftlab_pipe_null_client RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/driftlab)
 install(EXPORT driftlabTargets NAMESPACE driftlab:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab)

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # The estimators must build without Bullet, urdfdom or yaml-cpp, so that they
 # can run on a real robot's logs: Eigen is their only dependency.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

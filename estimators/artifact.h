@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Artifacts of the local perceptual space (§6.1.2, Table 6-4): named objects
 // with a pose at their centre, oriented along their length, and the extent
 // their kind carries. All in SI.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The seed's calibration procedure (§1.4.6): from pairs of (encoder value,
 // measured value) of repeated nominal moves (or turns), normalize each
 // measurement to the nominal encoder value, take the mean as the systematic

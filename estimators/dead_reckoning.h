@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Dead reckoning (§1.3.3): integrates wheel-encoder increments into a pose with
 // the nominal geometry, by Eq 1.1:
 //   Δθ = (Δr − Δl) / d,   Δs = (Δr + Δl) / 2.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "estimators/diff_drive_geometry.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The nominal geometry of a differential-drive base: what an estimator believes
 // about the robot's wheels. The simulated robot may differ (worn wheels, a
 // wrong axle length); that difference is the systematic odometry error of §1.4.1.

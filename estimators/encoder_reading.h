@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One sample of a differential-drive robot's wheel encoders: what the robot's
 // sensors report, and all that odometry-based estimators get to see (§1.3.2).
 #pragma once

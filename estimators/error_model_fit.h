@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Maximum-likelihood fit of the odometry error model (§1.4, Eq 1-8) to a log
 // with ground truth. The log is cut into windows; in each, odometry's motion
 // is compared with the truth's, and the errors are taken as independent

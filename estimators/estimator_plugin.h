@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What an estimator plugin sees of driftlab: a shared library that registers
 // one or more estimator types, each built from an EstimatorContext (the robot,
 // the map, the start pose, a seeded random stream) and its own `params:`

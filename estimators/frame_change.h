@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Changes of viewpoint between the robot's frame and other poses' frames
 // (§6.1.4). With X_a_b the pose of b in frame a:
 //   Eq 6.21  ᴿp = R(θr)·(ᴳp − r):  X_robot_p = X_map_robot⁻¹ ∘ X_map_p

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Where the robot can be, on a grid over the map: the cells enclosed by the
 // map's walls (not reachable from outside its bounding box) and, among them,
 // the free ones, whose centres lie outside every obstacle and at least a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Gaussian pose of §4: a mean pose and a 3×3 covariance over (x, y, θ),
 // in SI (m², m·rad, rad²), propagated through odometry by Eq 4.19.
 #pragma once

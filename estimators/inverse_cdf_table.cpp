@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "estimators/inverse_cdf_table.h"
 
 #include <algorithm>

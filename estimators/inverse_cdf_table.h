@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Picking from a distribution by its cumulative table (§3.5): a table of the
 // standard normal CDF at evenly spaced z over [−z_limit, z_limit], searched by
 // bisection for the two entries that bracket a probability a, and linear

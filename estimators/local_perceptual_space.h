@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The local perceptual space (§6.1): the robot's pose and a list of named
 // artifacts, each available in the map frame and in the robot's frame at
 // once. Only the map-frame pose is stored, so the two can never disagree:

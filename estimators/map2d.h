@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The 2-D map the estimators see: obstacle outlines in the map frame, as
 // closed polygons (walls and boxes are rectangles). Built from the same world
 // description as the simulator's Bullet geometry (sim/model/world_map.h), so the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Ray casting in the 2-D map: the distance along a ray to the first surface
 // and the incidence angle there, as a range sensor model needs them (§5.4's
 // d and φ). Two methods answer the same question: a reference that tests

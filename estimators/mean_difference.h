@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Whether two sets of runs differ in a metric's mean: the change with its 95%
 // interval and a two-sided p-value, by the paired t-test when the runs pair up
 // (the same seeds before and after a change) and Welch's t-test otherwise.

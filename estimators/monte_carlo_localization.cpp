@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "estimators/monte_carlo_localization.h"
 
 #include <algorithm>

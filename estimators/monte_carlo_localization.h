@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Markov localization with samples (§5.1-5.2): the sampled pose (prediction,
 // Eq 5-2, by the sampling motion model) plus an update by every sonar
 // reading (Eq 5-3/5-4): each sample's weight is multiplied by p(s | d, φ) of

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one path from wheel odometry to a motion that every odometry-driven
 // estimator shares: encoder ticks become an increment by Eq 1.1, a log's
 // increments are taken as reported, and either is corrected for the

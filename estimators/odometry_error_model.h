@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The seed's odometry error model (§1.4.3-1.4.5, Eq 1-8): range, turn and
 // drift errors as variances that add over a motion,
 //   var(s) = kR·s,   var(θ) = kθ·|Δθ| + kD·s,

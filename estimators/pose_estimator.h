@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The interface every pose estimator implements. Estimators see only sensor
 // readings (and, later, a map and their own model parameters): never ground
 // truth or simulator state. The runner and log replay drive them the same way.

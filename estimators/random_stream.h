@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Seeded random numbers for one named component. Every stream derives from
 // the scenario seed and the component's name, so adding a component never
 // shifts another's draws, and the same seed gives bit-identical runs. The

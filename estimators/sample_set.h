@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Weighted sample sets of poses (§3, §5.2): ⟨(x, y, θ), p⟩ tuples with their
 // mean and covariance, picking by likelihood through a cumulative table
 // (Eq 5-6), importance resampling (Eq 5-5) and an O(N) systematic resampler.

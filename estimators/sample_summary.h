@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Descriptive statistics of a set of independent values (one per seeded run,
 // say) with their 95% intervals: the mean's by Student's t, a proportion's by
 // Wilson's score interval.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "estimators/sampled_pose.h"
 
 #include <cmath>

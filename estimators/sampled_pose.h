@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sampled pose of §3.3-3.4: a sample set moved by the sampling motion
 // model (Eq 3-4 to 3-7). For each sample i, draw
 //   Δs_j ~ N(Δs, kR·s),   Δθ_j ~ N(Δθ, kθ·|Δθ|_turned + kD·s)     (Eq 3-4)

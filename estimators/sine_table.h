@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // cos and sin by table, for per-sample trigonometry in localization's inner
 // loops: 4096 steps round the circle put a point 0.2 m off a sample within
 // 0.2 mm of where exact trigonometry puts it.

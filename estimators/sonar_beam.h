@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What one sonar cone sees (§5.4's d and φ), from several rays across it:
 // the echo comes from the nearest surface that returns it. A ray whose
 // incidence is within the reflection limit returns directly; the nearest

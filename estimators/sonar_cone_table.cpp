@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "estimators/sonar_cone_table.h"
 
 #include <algorithm>

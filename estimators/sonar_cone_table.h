@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sonar cone's (d, φ) of §5.4 precomputed, for localization's sensor
 // update: a filter with thousands of samples asks for the same cones over
 // and over, and a lookup is 20 to 40 times faster than casting the cone's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One sonar reading's log-likelihood log p(s | d, φ) (§5.4) tabulated over
 // the d and φ that samples can see, so that a filter weighs thousands of
 // samples by a lookup and a linear interpolation instead of evaluating the

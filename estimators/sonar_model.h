@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sonar sensor model of §5.4: p(s | d, φ), the probability of a reading s
 // from a transducer whose nearest surface along the beam is at distance d and
 // incidence φ, with a probability mass at the maximum range m (no echo).

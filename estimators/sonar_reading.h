@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One sonar reading: which transducer fired, when, and the range it read.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The distributions the estimators, their tests and the sweeps need: the
 // standard normal (Eq 2-3, Eq 3-10), chi-square and Student's t laws, exact to
 // near double precision.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A time-stamped sequence of planar poses X_map_base.
 #pragma once
 

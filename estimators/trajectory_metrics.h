@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Accuracy of an estimated trajectory against ground truth, both in the map
 // frame and sampled at the same instants. No alignment is applied: an
 // estimator that starts from the known initial pose must stay in the map frame.

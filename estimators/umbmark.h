@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // UMBmark, Borenstein and Feng's bidirectional square test (1996): a robot
 // drives an L × L square by its odometry n times clockwise and n times
 // counter-clockwise from a known start; the centroids of where it really

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Wheel odometry increments (Eq 1.1) and how an increment moves a pose
 // (§1.3.3; §3.4's extended motion, whose direction differs from the heading).
 #pragma once

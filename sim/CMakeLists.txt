@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # sim/ is cut along the data flow, one folder and one library per layer, each
 # linking only the layers below it (tests/layer_dependencies.py checks the
 # includes and the links):

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The command line's bad input, one row a class: each exits 2 with one line
 // that names the flag or the file and the field, starts no work and writes
 // nothing (no run or sweep folder, no partial one, nothing of the user's

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Bad input gets one line naming file, line, column and field, never a crash.
 #include <string>
 #include <vector>

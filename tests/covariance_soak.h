@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A covariance soak, shared by the Gaussian and the sampled pose's tests:
 // many odometry steps of every kind, the covariance checked as it goes.
 #pragma once

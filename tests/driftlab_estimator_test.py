@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The pipe protocol's Python client module (tools/driftlab_estimator.py) on its own."""
 import io
 import json

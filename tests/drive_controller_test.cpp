@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The controller of §1.2.3 against a perfect kinematic robot: the wheels turn
 // exactly as commanded and the encoders count them, so every difference from
 // the setpoints is the controller's own.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Estimators driftlab did not build: plugins (a shared library's types) and
 // programs over the pipe protocol. Their params are checked like any key,
 // their faults end a run with one line naming them, and their runs are as

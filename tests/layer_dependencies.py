@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """The dependency rule of the layers, checked on every test run.
 
 Each folder may include only the folders below it (LAYERS), only the

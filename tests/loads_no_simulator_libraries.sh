@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Fails when the program loads Bullet, OSMesa or GL: the replay path must run without them.
 set -euo pipefail
 program="$1"

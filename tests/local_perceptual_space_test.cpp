@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "estimators/local_perceptual_space.h"
 
 #include <cmath>

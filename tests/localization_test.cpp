@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Global localization's pieces: the free space samples start from, the
 // precomputed sonar cone table, the tabulated reading likelihood, and the
 // filter finding, tracking and recovering the robot.

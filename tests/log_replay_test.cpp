@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Logs of real robots: their readers' rules for messy stamps, ground truth
 // interpolation, and replay, which must give a simulated run's estimates bit
 // for bit from its recorded log.

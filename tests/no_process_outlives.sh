@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The suite's last word on the processes its tests started (a ctest cleanup
 # fixture every test binary requires): no program of this build may run on
 # with no ctest above it (a sweep's worker, a run a test started and lost,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Calibrating a robot from what it did: UMBmark's square test (its geometry,
 // its solution, the simulated robot built with known Ed and Eb) and the
 // maximum-likelihood fit of the error model to logs with known errors.

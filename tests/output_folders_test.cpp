@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // driftlab never deletes what it did not write: run and sweep folders are
 // replaced only when their marker lists everything in them; one writer at a
 // time holds a folder; an interrupted sweep's finished runs are kept until

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The README's scenario key table states each default; a scenario that sets
 // none of those keys must load with exactly those values (to the digits the
 // table gives). A default changed in the code without the table fails here.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The replay path alone: this test links the log layer (and what it stands
 // on) but neither the physics nor the renderer, so it builds and runs where
 // Bullet and OSMesa are not installed. It replays a robot's ticks against its

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The cost estimate that stands between a setting and hours of work: an upper
 // bound of the right order for what a run writes, and the refusal (exit 2, one
 // line, nothing written) of a run or sweep over its limits without --allow-large.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Run folders: streamed as the run goes or written from memory, the same
 // bytes; what a streaming run keeps; nothing left that looks finished when a
 // run is stopped; non-finite estimates fail the run.

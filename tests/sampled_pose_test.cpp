@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The sampled pose against the Gaussian pose and against itself: seeded, so
 // the statistical bounds below (stated with their confidence) never flake.
 #include "estimators/sampled_pose.h"

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // End-to-end: scenarios run headless, score themselves, write run folders,
 // stay deterministic, and the command line's exit codes tell CI what happened.
 #include <cinttypes>

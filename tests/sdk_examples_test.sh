@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The SDK as a user meets it: driftlab installed into a fresh prefix, the C++
 # plugin example configured and built against that installed package alone
 # (not this build tree), its scenario run and its sweep gate checked; then the

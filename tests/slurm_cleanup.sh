@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The suite's cleanup fixture for the Slurm tests: stops every cluster left
 # under WORK_ROOT (by a test killed before its own cleanup ran), removes
 # WORK_ROOT, and fails when any daemon of those clusters still runs.

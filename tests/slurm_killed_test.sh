@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # A test's shell killed with SIGKILL while its cluster runs, as ctest's
 # timeout kills a test: it starts the one-node cluster in WORK_DIR/cluster from
 # a shell that then kills itself. The daemons outlive it; the suite's cleanup

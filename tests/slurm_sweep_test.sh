@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # The Slurm path for real: a one-node cluster on this machine
 # (tools/slurm/local_cluster.sh), a sweep submitted as a job array of 3
 # shards and a dependent merge job (tools/slurm/submit.sh --wait), and the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Pixels of a tiny known scene: walls where the map says, the robot where
 // its pose projects, a covariance ellipse of the right extent.
 #include "sim/render/snapshot_renderer.h"

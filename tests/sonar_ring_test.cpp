@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated sonar against the map and against the sonar model.
 #include "sim/physics/sonar_ring.h"
 

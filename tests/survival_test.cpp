@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs that go wrong end cleanly: a robot tipped over by a collision stops
 // the run, which says so; a robot outside its map leaves localization with no
 // possible pose, and the run still ends with finite estimates; and the soak

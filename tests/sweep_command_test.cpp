@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // driftlab sweep, merge and compare end to end, through the command line.
 #include <filesystem>
 #include <string>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pieces of a sweep: its plan, overrides, rows, statistics and gate.
 #include <csignal>
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Shared helpers for the sim tests: paths into the source tree and temporary
 // files for inline scenarios, worlds and robots.
 #pragma once

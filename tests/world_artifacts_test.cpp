@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Artifacts make walls with the right openings, and the Bullet world and the
 // estimators' map are the same walls.
 #include "sim/model/world_artifacts.h"

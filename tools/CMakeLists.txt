@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `driftlab bench`: the real-time factor of a scenario beside that of a bare
 // loop stepping the same Bullet world (world, robot, time step, and the run's
 // own motor setpoints) with nothing else, and the runner's overhead over it;

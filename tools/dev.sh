@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # driftlab's set-up, build and run in one place; the README's Quick start and
 # CI (.ci/run) call it.
 #   bash tools/dev.sh quickstart   install, build, run scenarios/quickstart.yaml

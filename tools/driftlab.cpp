@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
 //   driftlab run ... --record                       also write the run's log, for replay

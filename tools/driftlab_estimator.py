@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """driftlab's pipe protocol (version 1) for estimators written in Python.
 
 driftlab starts the program named by a scenario's `type: process` estimator

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a run folder keeps of the command that made it (invocation.json): the
 // command line word by word, the folder it ran in, and the --set overrides.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // driftlab replay, fit and umbmark: the command-line side of replaying and
 // calibrating from logs (sim/logs/log_replay.h, sim/logs/odometry_fit.h,
 // sim/run/umbmark_runner.h). Each returns the command's exit code; bad input

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A single output file (a rendered PNG, fit's YAML block, a JUnit report):
 // written whole, into a temporary beside it and then renamed, so that nothing
 // half-written passes for a result, and never over a file of the user's.

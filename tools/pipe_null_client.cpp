@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The smallest C++ client of driftlab's pipe protocol: it answers the hello
 // and every estimate request with the start pose and ignores the readings.
 // `driftlab bench` measures the protocol's throughput with it; it is also a

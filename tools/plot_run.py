@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: Apache-2.0
 """Plots of a driftlab run folder (matplotlib, headless).
 
     python3 tools/plot_run.py RUN_DIR      (or: driftlab plot RUN_DIR)

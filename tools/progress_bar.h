@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A sweep's progress on stderr: a bar redrawn in place on a terminal, plain
 // lines (every tenth of the runs, or every 30 s) when stderr is a file or a
 // CI log, which a bar's carriage returns would garble.

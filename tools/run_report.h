@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What `driftlab run` and `driftlab replay` print: each estimate's errors,
 // localization's convergence, the events, the goals, every missed threshold
 // and the files written.

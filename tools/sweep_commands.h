@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // driftlab sweep, merge and compare: the command-line side of sim/sweep_*.
 #pragma once
 

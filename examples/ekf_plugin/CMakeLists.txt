@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # An estimator driftlab does not ship, as a plugin built against an installed
 # driftlab alone:
 #   cmake -S examples/ekf_plugin -B examples/ekf_plugin/build -DCMAKE_PREFIX_PATH=<driftlab prefix>

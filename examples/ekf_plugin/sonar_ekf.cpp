@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // An extended Kalman filter on the Gaussian pose: Eq 4.19 carries the mean
 // and covariance through every odometry increment, and each sonar range
 // corrects them against the map. A reading is predicted by casting the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """The sonar EKF of examples/ekf_plugin in Python, over driftlab's pipe protocol.
 
 Eq 4.19 carries the Gaussian pose through each encoder increment (Eq 1.1);

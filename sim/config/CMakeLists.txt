@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(yaml-cpp REQUIRED)
 add_library(driftlab_config STATIC
   config_error.cpp

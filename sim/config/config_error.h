@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one error type that reaches users for bad input: a file position plus a
 // message naming the field, rendered as `file:line:column: message`.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The pieces of JSON text the run and sweep folders are written with.
 #pragma once
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Typed readers of the notes' model parameters, shared by every block that
 // carries them (an estimator's belief, the simulated encoders' model, the
 // simulated sonar, a filter's sonar model). Each reads its keys from a map the

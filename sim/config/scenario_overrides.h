@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `--set key=value` (and each value of a `--grid`): one key of a scenario file
 // replaced or added before the scenario is validated, so an override meets
 // exactly the checks the file's own value would.

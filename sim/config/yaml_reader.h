@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Typed, validated reading of YAML maps with file positions in every error.
 // Loaders read each key through a YamlMap, then call finish(), which rejects
 // unknown keys; no string-keyed map travels past a loader.

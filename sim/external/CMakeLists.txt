@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Estimators driftlab did not build: plugins (shared libraries, dlopen) and
 # programs over the pipe protocol, each behind a CheckedEstimator.
 find_package(nlohmann_json 3 REQUIRED)

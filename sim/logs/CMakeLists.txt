@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(driftlab_logs STATIC
   log_text.cpp
   odometry_log.cpp

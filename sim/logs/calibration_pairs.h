@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The measurements of the notes' calibration (§1.4.6): one "encoder measured"
 // pair a line (what odometry said, what was measured: metres for a run, radians
 // for a turn), '#' starting a comment, blank lines skipped.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Log replay: the estimators of a config run over a recorded log instead of
 // the simulator, scored against a recorded ground truth when one is given,
 // into the same RunResult (and run folder) as a simulated run.

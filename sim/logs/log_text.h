@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The text of a recorded log: one record a line, fields separated by commas
 // or white space, '#' starting a comment, blank lines skipped, and a first
 // line whose first field is not a number taken as a header. Every field must

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `driftlab fit`: the odometry error model of a robot from its log with
 // ground truth (a replay config with `truth:`). The log is cut into windows
 // of window_s (from one odometry stamp to the first at or after window_s

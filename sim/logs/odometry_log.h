@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A robot's odometry as a log recorded it, in one of three forms:
 //   ticks       t_s left_ticks right_ticks   cumulative wheel encoder counts (the robot's geometry turns them into motion)
 //   increments  t_s delta_s_m delta_theta_rad   the motion since the previous line, in the robot's frame

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A log of sonar readings, one a line: t_s transducer range_m [max_range [kind]]
 // (the columns `driftlab run --record` writes to log/sonar.csv). The
 // transducer indexes the robot's sonars; max_range (0 or 1) defaults to

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Where each run of UMBmark's square test stopped, as measured on
 // the floor: one "cw X Y" or "ccw X Y" line a run (metres, the stop in the
 // run's start frame), '#' starting a comment, blank lines skipped.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sim/logs/truth_log.h"
 
 #include <algorithm>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Ground truth of a log: TUM files (t x y z qx qy qz qw; the heading is the
 // rotation's yaw) or plain text (t x y theta), in the map frame; '#' comments.
 // Stamps must increase: a repeated stamp keeps its first pose and an

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 find_package(urdfdom REQUIRED)
 pkg_check_modules(TINYXML REQUIRED IMPORTED_TARGET tinyxml)
 add_library(driftlab_model STATIC

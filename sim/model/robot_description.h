@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A differential-drive robot as described by its URDF (robots/*.urdf): the
 // rigid chassis (base_link and every link fixed to it), the two driven wheels,
 // the sonar frames, and the drive-train parameters of the <driftlab> extension

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robot's sonar ring as a scenario or replay config describes it: when the
 // transducers fire, how wide each cone is and how many rays sample it, and the
 // physics of the echo (the sonar model's parameters, §5.4). The simulator's

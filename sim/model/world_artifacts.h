@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Walls from a world's artifacts (§6.1.2): a corridor is two side walls along
 // its length, a junction a square whose sides are walls, a wall artifact one
 // wall; doors cut openings in any wall whose centre line passes within 5 cm

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sim/model/world_description.h"
 
 #include "sim/model/world_artifacts.h"

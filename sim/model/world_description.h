@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The static world a scenario runs in, as loaded from worlds/*.yaml: floor
 // surfaces with their friction, walls and boxes. Constant during a run.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The estimators' 2-D map of a world: every wall (plain or made by an
 // artifact) and every box as a rectangle, from the same description the
 // Bullet world is built from.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # CMake's FindBullet only finds the single-precision build and Bullet's own
 # config file is broken on Debian 12; bullet-float64 gives the double build
 # together with -DBT_USE_DOUBLE_PRECISION.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A scenario's command script: a list of timed commands to the controller's
 // two channels (§1.2.3). Each entry fires either at an absolute time (`at`) or
 // once the motion it follows has finished (`after: previous`), optionally

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sim/physics/model_odometry_encoders.h"
 
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The settings of the simulated physics, as plain data (no Bullet): the
 // fixed step and contact solver, and how the robot as built differs from its
 // description. The Bullet world and the robot body take them.

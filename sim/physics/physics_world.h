@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The Bullet world of a run: an infinite floor whose friction follows the
 // world's floor regions, static walls and boxes, and a fixed time step.
 // Owns every Bullet object it creates; not copyable or movable, because

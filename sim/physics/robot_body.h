@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The simulated robot in a PhysicsWorld: the chassis as one rigid body (its
 // fixed links merged, the caster a frictionless sphere), and two wheel bodies
 // on hinge constraints whose motors drive them. Slip is whatever the contact

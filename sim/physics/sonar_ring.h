@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robot's sonar ring in the simulator: the transducers of its URDF fire
 // one per slot in index order (default a 40 ms slot, so a 16-sonar ring
 // takes 0.64 s and the readings come from different poses as the robot

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The robot's wheel encoders (§1.3.2): integer tick counts sampled from the
 // true wheel angles every encoder period. Each sample's increment of rolled
 // distance gets random noise of variance k·|increment| before quantization, the

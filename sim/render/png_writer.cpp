@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sim/render/png_writer.h"
 
 #include <png.h>

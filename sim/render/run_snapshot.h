@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Off-screen snapshots of an estimation session, a run's or a replay's, at
 // its latest record: the world, the robot where the truth has it (where the
 // first estimate has it when there is no truth), each estimate with its trail,

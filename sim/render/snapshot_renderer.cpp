@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sim/render/snapshot_renderer.h"
 
 #include <GL/osmesa.h>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Off-screen snapshots of a run, rendered with OSMesa (no display, no GPU):
 // a top-down view of the world (floor surfaces by kind, walls, boxes,
 // artifacts with labels, a metre grid and scale bar, the simulated time), the

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 #include "sim/render/text_rasterizer.h"
 
 #include <ft2build.h>

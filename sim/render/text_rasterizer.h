@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Text drawn with FreeType into an RgbaImage (anti-aliased, blended).
 // Owns its FreeType library and face; not copyable.
 #pragma once

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(driftlab_run STATIC
   scenario.cpp
   resident_memory.cpp

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // §1.4.6's measurement, run in the simulator: repeated 1 m moves and full
 // turns of the scenario's robot on one surface, each trial with a fresh seed,
 // comparing what the encoders said with what the robot did. Gives the

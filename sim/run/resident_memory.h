@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The process's resident set size, sampled by soak runs, and judged against
 // their memory bound (expect_memory).
 #pragma once

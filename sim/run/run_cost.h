@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a simulated run will cost, estimated from its scenario before it
 // starts: the simulated time and physics steps, the bytes of its run folder
 // and the memory it holds at once. A setting that would run for days, fill a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The log of a simulated run, for `driftlab run --record`: what a real
 // robot's log would hold (its encoder ticks, its sonar readings, and the truth
 // a motion-capture system would give), with a replay config that runs it.

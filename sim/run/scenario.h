@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A scenario: everything one headless simulated run needs, loaded from
 // scenarios/*.yaml and validated (see the README for every key, its unit and
 // default). It is the estimation setup a replay shares (sim/session/) plus the

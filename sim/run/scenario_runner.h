@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs a scenario headless in simulated time: a fixed-step lock-step loop of
 // physics, encoders, sonar ring, controller and command script, whose
 // readings and truth feed the run's estimation session (which records,

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // UMBmark in the simulator (estimators/umbmark.h): a scenario's robot drives
 // an L × L square by its own odometry, `runs` times each way, each run a fresh
 // robot with its own seed; the truth says where each run stopped. Then the

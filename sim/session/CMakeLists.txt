@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(driftlab_session STATIC
   estimation_setup.cpp
   estimator_factory.cpp

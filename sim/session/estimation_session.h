@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The one estimation session of a run or a replay: it owns the estimators a
 // setup asks for, takes readings (encoder ticks, odometry increments, sonar
 // readings) in time order from whatever produces them, the simulator or a

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What an estimation session needs, whether a simulation or a recorded log
 // feeds it: the robot and its map, the estimators with their own model
 // parameters, when to record, what to expect of the scores, and which

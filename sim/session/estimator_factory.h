@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Builds the estimators a setup asks for, each from the setup's start pose
 // with the robot's calibrated odometry geometry; the sampled ones draw from
 // their own stream, named after the estimator and seeded by the setup's seed.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Checks a run against its scenario's accuracy thresholds (`expect:`).
 #pragma once
 

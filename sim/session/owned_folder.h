@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Folders driftlab writes whole (run folders, sweep folders) and may later
 // replace: each carries a marker, `.driftlab`, naming its kind and listing
 // every file driftlab wrote there. A folder is replaced only when its marker

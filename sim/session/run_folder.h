@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A run folder: truth.tum and <estimator>.tum (TUM: t x y z qx qy qz qw),
 // <estimator>.cov, trajectory.csv (truth and every estimate per sample),
 // sonar.csv, map.csv, snapshots, metrics.json, a copy of the scenario, and

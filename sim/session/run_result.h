@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a simulated run or a log replay produces: the truth and every estimate
 // at each record, with their scores, and what happened on the way.
 #pragma once

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The snapshots a run or replay asks for (`snapshots:`, `snapshot:`): when
 // the session takes them, and how they are drawn. Plain data; the renderer
 // (sim/render/) draws them.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 add_library(driftlab_sweep STATIC
   sweep_plan.cpp
   sweep_record.cpp

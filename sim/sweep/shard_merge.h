@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The shards of a sweep (`driftlab sweep --shard K/N`, each its own folder)
 // joined back into the sweep they are slices of: checked to be shards of the
 // same sweep, each once, all of them, each holding exactly its runs, and the

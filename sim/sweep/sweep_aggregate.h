@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A sweep's statistics, per grid combination and estimator: every metric's
 // summary over the runs that finished (mean with its Student-t 95% interval,
 // spread, median, 5th and 95th percentiles), success and convergence rates

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // `driftlab compare A B`: each metric's change from A to B, for judging a
 // change to an estimator. Two sweeps: per grid combination, estimator and
 // metric, the change of the mean with its 95% interval and p-value (paired

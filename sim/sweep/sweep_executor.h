@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Runs a sweep's runs on worker processes: each run is forked from the
 // coordinator, runs one scenario with one seed, writes its record (a
 // sweep.csv row) to the records folder under a temporary name and renames it

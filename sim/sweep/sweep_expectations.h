@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Judges a scenario's `expect_sweep:` bounds against a sweep's statistics,
 // once for every grid combination (see SweepExpectation for the rule).
 #pragma once

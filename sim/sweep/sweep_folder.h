@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A sweep folder: sweep.json (the plan, every combination's statistics and
 // the expect_sweep outcomes) and sweep.csv (one row a run, see sweep_record.h).
 // Nothing in either depends on wall time or on how the runs were spread over

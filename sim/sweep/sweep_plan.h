@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What a sweep runs: one scenario, a list of seeds, fixed overrides (--set)
 // and a grid of overrides (--grid), every grid combination with every seed,
 // optionally cut into the K-th of N deterministic slices (--shard K/N).

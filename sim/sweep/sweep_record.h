@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // One run of a sweep as a row of sweep.csv: the run's identity, outcome, hash
 // and every estimator's metrics, written at full precision (%.17g, so that
 // a row read back gives the same doubles) and read back by `driftlab merge`.

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The scenario of each grid combination of a sweep: its file with the
 // sweep's --set values and the combination's --grid values applied.
 #pragma once

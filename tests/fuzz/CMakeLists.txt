@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 # Fuzz targets of the loaders (tests/fuzz/README.md). Every target is built
 # twice over: with libFuzzer when DRIFTLAB_FUZZ is on (clang only), and always
 # as <target>_corpus, a plain executable the suite runs over the kept corpus

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the reader of the notes' calibration measurements (§1.4.6), then
 // calibrates from what it accepts, as `driftlab calibrate` does.
 #include <cmath>

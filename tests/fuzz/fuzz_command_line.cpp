@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the command line's values: each line of the input (at most sixteen)
 // is "FLAG VALUE" for --seeds, --grid, --shard or --set, parsed as driftlab
 // sweep parses them, and the plan they make is sized (check_size) as before

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // What every fuzz target shares: the input written to a file (the loaders
 // read paths, as driftlab does), and the contract under test: a loader either
 // accepts its input or throws one ConfigError, a single line naming the file.

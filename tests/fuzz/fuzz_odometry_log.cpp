@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the odometry log reader in each of its formats (ticks, increments,
 // velocities) on the same text, with the default gap rule and a tight one.
 #include "sim/logs/odometry_log.h"

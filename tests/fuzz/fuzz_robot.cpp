@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the robot loader: URDF through urdfdom, then driftlab's reading of
 // the drive, wheels, casters and sonar ring from it.
 #include "sim/model/robot_description.h"

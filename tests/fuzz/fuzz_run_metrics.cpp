@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the reader of a run folder's metrics.json (`driftlab compare A B`
 // reads the two folders it is handed): the input is both folders' file.
 #include <string>

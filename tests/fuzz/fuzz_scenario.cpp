@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the scenario loader, and the replay-config loader on the same text
 // (a replay config is a scenario without the simulation): the input is a
 // scenario file in scenarios/, next to the repository's robots/ and worlds/.

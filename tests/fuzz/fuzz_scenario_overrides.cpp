@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the --set path: each line of the input (at most eight) is one
 // KEY=VALUE override of the quickstart scenario, VALUE any YAML (aliases,
 // nesting, huge numbers, wrong types). A bad override must be one ConfigError

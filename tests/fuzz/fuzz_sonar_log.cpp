@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the sonar log reader against the Pioneer's ring of 16 sonars.
 #include "sim/run/scenario.h"
 #include "sim/logs/sonar_log.h"

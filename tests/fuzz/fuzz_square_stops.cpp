@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the reader of UMBmark's measured stop positions: every stop it
 // accepts is finite, as the test's arithmetic needs.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the sweep folder reader (`driftlab merge`, `compare` and `sweep
 // --resume` read folders a user hands them): the input is sweep.json, a line
 // "---", then sweep.csv.

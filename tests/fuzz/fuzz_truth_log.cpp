@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the ground-truth log reader (TUM and plain), then interpolates an
 // accepted truth where replay does: at, between and beyond its stamps.
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Fuzzes the world loader (worlds/*.yaml: surfaces, walls, boxes, artifacts)
 // and the 2-D map built from an accepted world, which every mcl run builds.
 #include "sim/model/world_description.h"

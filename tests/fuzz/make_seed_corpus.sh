@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Writes the seed corpora in tests/fuzz/corpus/ from the repository's own
 # files (over the old seeds; inputs merged in from fuzz runs stay): every scenario, world and robot, a replay config, and the first lines
 # of each log that `driftlab run --record` writes (ticks, truth, sonar), turned

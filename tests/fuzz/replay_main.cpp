@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A main for a fuzz target in a build without libFuzzer: runs the target once
 // on every file named, and on every file in every folder named (a corpus, the
 // crash reproducers). The suite runs the kept corpora through it, so an input

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: Apache-2.0
 """Pipe-protocol clients that go wrong in one way each, for external_estimators_test.
 
 Usage: misbehaving_client.py MODE [FILE]. Modes:

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // Estimators that misbehave on purpose, and one that reads every kind of
 // parameter, for the plugin tests (external_estimators_test.cpp).
 #include <cmath>

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // A plugin that says it was built for another interface version.
 #include "estimators/estimator_plugin.h"
 

@@ -1,3 +1,4 @@
+// SPDX-License-Identifier: Apache-2.0
 // The built-in Gaussian pose (§4, Eq 4.19) as a plugin: what `driftlab bench`
 // runs side by side with the built-in type to measure what the plugin
 // boundary costs, and the smallest complete plugin to start from.

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # A one-node Slurm cluster on this machine, for trying driftlab's Slurm path
 # (and for its test): munged, slurmctld and slurmd on localhost, everything
 # (key, configuration, state, logs, sockets, the daemons' pids) under one

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: Apache-2.0
 # Submits a driftlab sweep to Slurm: a job array of N shards
 # (tools/slurm/sweep.sbatch), then a merge job that runs once every shard has
 # succeeded (tools/slurm/merge.sbatch). Run it from the driftlab checkout,
