@@ -82,11 +82,12 @@ int umbmark_command(const std::string& scenario_path, const std::string& stops_f
 
 int replay_command(const std::string& config_path, std::string out_dir, bool allow_large) {
   const ReplayConfig config = load_replay_config(config_path);
-  const double memory_bytes = replay_log_memory_bytes(config);
+  const double log_bytes = replay_log_bytes(config);
+  const double memory_bytes = log_bytes * kReplayMemoryPerLogByte;
   if (!allow_large && memory_bytes > CostLimits{}.memory_bytes) {
     std::fprintf(stderr, "driftlab replay: %s: would hold about %.1f GB of memory for its logs (%.0f MB of text); the limit "
                          "is %.1f GB; give --allow-large to replay it anyway\n",
-                 config_path.c_str(), memory_bytes / 1e9, memory_bytes / 8e6, CostLimits{}.memory_bytes / 1e9);
+                 config_path.c_str(), memory_bytes / 1e9, log_bytes / 1e6, CostLimits{}.memory_bytes / 1e9);
     return kExitBadInput;
   }
   if (out_dir.empty()) out_dir = "runs/" + config.setup.name + "-replay";

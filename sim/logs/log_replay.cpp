@@ -75,14 +75,13 @@ ReplayConfig load_replay_config(const std::string& path) {
   return c;
 }
 
-double replay_log_memory_bytes(const ReplayConfig& config) {
-  constexpr double kMemoryPerTextByte = 8.0;
+double replay_log_bytes(const ReplayConfig& config) {
   double bytes = 0.0;
   for (const std::string* file : {&config.odometry_file, &config.truth_file, &config.sonar_file}) {
     std::error_code error;
     if (!file->empty()) bytes += static_cast<double>(std::filesystem::file_size(*file, error) * !error);
   }
-  return bytes * kMemoryPerTextByte;
+  return bytes;
 }
 
 RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording) {

@@ -45,10 +45,12 @@ struct ReplayConfig {
 // Loads and validates a replay config and reads nothing else; throws ConfigError.
 ReplayConfig load_replay_config(const std::string& path);
 
-// About the most memory replay_log holds for its logs, from their sizes:
-// each line of text becomes a parsed record and its reading (at most about
-// eight times the text of a line of a dozen bytes).
-double replay_log_memory_bytes(const ReplayConfig& config);
+// About the most memory replay_log holds for its logs: each line of text
+// becomes a parsed record and its reading, at most about eight times the text
+// of a line of a dozen bytes.
+constexpr double kReplayMemoryPerLogByte = 8.0;
+// The bytes of text of the config's logs (odometry, truth, sonar).
+double replay_log_bytes(const ReplayConfig& config);
 
 // Reads the logs and replays them through one estimation session; throws
 // ConfigError for a malformed log. `recording` as in a run: what to keep, the

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "estimators/free_space.h"
 #include "sim/model/world_map.h"
 
 namespace driftlab {
@@ -48,7 +49,7 @@ std::string number_text(double value, int digits = 6) {
 double snapshot_frames(const Scenario& s) {
   double frames = 0.0;
   for (const SnapshotRequest& r : s.snapshots) {
-    frames += r.kind == SnapshotRequest::Kind::kEvery ? std::floor(s.duration_s / r.time_s) + 1.0 : 1.0;
+    frames += frames_taken(r, s.duration_s);
   }
   return frames;
 }
@@ -56,9 +57,7 @@ double snapshot_frames(const Scenario& s) {
 // The cells of the grids an mcl estimator builds over the map (free space,
 // then its cone table: a row for each cell, at worst, of every heading).
 double mcl_table_bytes(const Scenario& s, const MclSettings& mcl) {
-  Eigen::Vector2d lo, hi;
-  if (!build_map(s.world).bounds(&lo, &hi)) return 0.0;
-  const double cells = (std::ceil((hi.x() - lo.x()) / mcl.map_cell_m) + 3.0) * (std::ceil((hi.y() - lo.y()) / mcl.map_cell_m) + 3.0);
+  const double cells = FreeSpace::cells_over(build_map(s.world), mcl.map_cell_m);
   const double headings = std::max(4.0, std::round(2.0 * M_PI / mcl.heading_step_rad));
   return cells * (kFreeSpaceBytesPerCell + headings * kConeEntryBytes);
 }

@@ -413,7 +413,7 @@ void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* s
     if (entry.has("every")) {
       request.kind = SnapshotRequest::Kind::kEvery;
       request.time_s = entry.required_number("every", kPositive);
-      const double these = std::floor(duration_s / request.time_s) + 1.0;
+      const double these = frames_taken(request, duration_s);
       if (frames + these > kMostFrames) {
         entry.fail("every", "would take " + std::to_string(static_cast<long long>(std::min(these + frames, 1e15))) +
                                 " snapshots with the entries before it; at most 1000 a run");

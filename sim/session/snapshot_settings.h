@@ -4,6 +4,8 @@
 // (sim/render/) draws them.
 #pragma once
 
+#include <cmath>
+
 namespace driftlab {
 
 // When to take a snapshot: at a time, at the end, or every so often.
@@ -12,6 +14,12 @@ struct SnapshotRequest {
   Kind kind = Kind::kEnd;
   double time_s = 0.0;  // kAt: the time; kEvery: the interval
 };
+
+// The frames a request takes in a run of `duration_s` (kEvery: at 0, then
+// every interval up to the end).
+inline double frames_taken(const SnapshotRequest& request, double duration_s) {
+  return request.kind == SnapshotRequest::Kind::kEvery ? std::floor(duration_s / request.time_s) + 1.0 : 1.0;
+}
 
 enum class SnapshotView { kMap, kRobot };
 
