@@ -92,7 +92,7 @@ set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleane
                      SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED "slurm_cluster;test_processes"
                      RESOURCE_LOCK slurm_cluster)
 set_tests_properties(SlurmTestsCleanup PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
-driftlab_test(run_folder_test run_folder_test.cpp)
+driftlab_test(run_folder_test run_folder_test.cpp json_text_test.cpp)
 add_dependencies(run_folder_test driftlab)
 driftlab_test(output_folders_test output_folders_test.cpp)
 add_dependencies(output_folders_test driftlab)
@@ -139,3 +139,8 @@ add_test(NAME SdkExamplesBuildAgainstTheInstalledPackage
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_examples_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/sdk-examples)
 set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_processes)
+# The JSON outputs against their published schemas (docs/schema/), and the JUnit file.
+add_test(NAME JsonOutputsMatchTheirSchemas
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/json_schema_test.py $<TARGET_FILE:driftlab>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/json-schema-test)
+set_tests_properties(JsonOutputsMatchTheirSchemas PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes)

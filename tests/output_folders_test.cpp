@@ -13,6 +13,7 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "sim/config/json_text.h"
 #include "test_support.h"
 
 namespace {
@@ -22,6 +23,8 @@ using driftlab::testing::read_file;
 using driftlab::testing::run_driftlab;
 using driftlab::testing::source_path;
 using driftlab::testing::TempDir;
+using driftlab::JsonValue;
+using driftlab::read_json_file;
 
 // A short scenario in the room, `duration_s` long.
 std::string short_scenario(double duration_s = 2.0) {
@@ -134,9 +137,11 @@ TEST(RunFolder, KeepsTheScenarioAsReadAndTheCommandLine) {
   fs::remove(scenario);
   EXPECT_EQ(wait_exit_code(pid), 0) << read_file(dir.path("log"));
   EXPECT_EQ(read_file(dir.path("run/scenario.yaml")), text);
-  const std::string invocation = read_file(dir.path("run/invocation.json"));
-  EXPECT_NE(invocation.find("\"overrides\": [\"description=changed\"]"), std::string::npos) << invocation;
-  EXPECT_NE(invocation.find("\"run\", \"" + scenario + "\", \"--set\", \"description=changed\""), std::string::npos) << invocation;
+  const JsonValue invocation = read_json_file(dir.path("run/invocation.json"));
+  EXPECT_EQ(invocation.at("overrides"), JsonValue::array({"description=changed"})) << invocation;
+  const std::vector<std::string> argv = invocation.at("argv");
+  EXPECT_EQ(std::vector<std::string>(argv.begin() + 1, argv.end()),
+            (std::vector<std::string>{"run", scenario, "--set", "description=changed", "--out", dir.path("run")}));
 }
 
 TEST(RunFolder, OneWriterAtATimeAndStaleStagingIsCleared) {

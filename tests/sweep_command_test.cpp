@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // driftlab sweep, merge and compare end to end, through the command line.
 #include <filesystem>
+#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "sim/config/json_text.h"
 #include "test_support.h"
 
 namespace driftlab {
@@ -67,7 +69,10 @@ TEST(SweepCommand, ShardsMergeIntoExactlyWhatTheUnshardedSweepWrites) {
   for (const char* file : {"sweep.json", "sweep.csv"}) {
     EXPECT_EQ(read_file(dir.path(std::string("whole/") + file)), read_file(dir.path(std::string("merged/") + file))) << file;
   }
-  EXPECT_EQ(read_file(dir.path("whole.xml")), read_file(dir.path("merged.xml")));
+  // The JUnit files agree but for the wall times, which a merge does not have.
+  const auto without_times = [](const std::string& xml) { return std::regex_replace(xml, std::regex(" time=\"[0-9.]+\""), ""); };
+  EXPECT_EQ(without_times(read_file(dir.path("whole.xml"))), without_times(read_file(dir.path("merged.xml"))));
+  EXPECT_NE(read_file(dir.path("whole.xml")).find("<testcase classname=\"quickstart.runs\" name=\"seed 1"), std::string::npos);
   EXPECT_NE(read_file(dir.path("shard2/sweep.json")).find("\"shard\": \"2/3\""), std::string::npos);
 }
 
@@ -79,12 +84,12 @@ TEST(SweepCommand, ResumeKeepsFinishedRunsAndRunsTheRestAndTheErrorsAgain) {
   const std::string json = read_file(dir.path("s/sweep.json"));
   // An interrupted sweep: run 0 finished (its ATE marked 12345 to tell it
   // apart), run 1 ended in an error, run 2 never started.
-  const std::string plan = line_of(json, 2).substr(std::string("  \"plan\": ").size());
+  const std::string plan = json_line(JsonValue::parse(json).at("plan"));
   const std::string kept = line_of(csv, 1);
   const std::string marked = kept.substr(0, kept.find(",", kept.find("ok,") + 40)) + ",12345" +
                              kept.substr(kept.find(",", kept.find(",", kept.find("ok,") + 40) + 1));
   std::filesystem::create_directories(dir.path("s.partial/records"));
-  dir.write("s.partial/plan.json", plan.substr(0, plan.size() - 1) + "\n");  // without the trailing comma
+  dir.write("s.partial/plan.json", plan + "\n");
   dir.write("s.partial/records/0.csv", "# wall_time_s 0.1\n" + marked + "\n");
   dir.write("s.partial/records/1.csv", "# wall_time_s 0.1\n1,0,2,error: the machine went away,0,0,,\n");
   const CommandResult resumed = run_driftlab(sweep + " --resume");

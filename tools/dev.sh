@@ -26,7 +26,7 @@ packages=(
   libyaml-cpp-dev libgtest-dev libcli11-dev nlohmann-json3-dev python3-matplotlib
 )
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh).
-test_packages=(slurm-wlm munge)
+test_packages=(slurm-wlm munge python3-jsonschema)
 
 # install_packages [EXTRA...]: the packages above and these.
 install_packages() {

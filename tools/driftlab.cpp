@@ -33,6 +33,7 @@
 #include <unistd.h>
 
 #include "estimators/calibration.h"
+#include "sim/config/build_info.h"
 #include "sim/config/config_error.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/logs/calibration_pairs.h"
@@ -192,6 +193,7 @@ int plot_command(const std::string& run_dir) {
 int main(int argc, char** argv) {
   CLI::App app{"driftlab: a headless, deterministic test bed for differential-drive pose estimators"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", driftlab::driftlab_version_line(), "Print driftlab's version and git revision, then exit");
 
   std::string scenario_path;
   // Read as text and checked digit by digit: "-1" is refused rather than
@@ -309,6 +311,8 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "driftlab: %s (see driftlab --help)\n", e.what());

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "sim/config/build_info.h"
 #include "sim/config/json_text.h"
 
 namespace driftlab {
@@ -14,21 +15,18 @@ std::vector<std::string>& remembered() {
   return argv;
 }
 
-std::string json_list(const std::vector<std::string>& words) {
-  std::string text = "[";
-  for (std::size_t i = 0; i < words.size(); ++i) text += (i ? ", " : "") + json_string(words[i]);
-  return text + "]";
-}
-
 }  // namespace
 
 void remember_invocation(int argc, char** argv) { remembered().assign(argv, argv + argc); }
 
 std::string invocation_json(const std::vector<std::string>& overrides) {
   std::error_code error;
-  const std::string here = std::filesystem::current_path(error).string();
-  return "{\n  \"argv\": " + json_list(remembered()) + ",\n  \"working_directory\": " + json_string(here) +
-         ",\n  \"overrides\": " + json_list(overrides) + "\n}\n";
+  const JsonValue invocation = {{"argv", remembered()},
+                                {"working_directory", std::filesystem::current_path(error).string()},
+                                {"overrides", overrides},
+                                {"driftlab_version", driftlab_version()},
+                                {"driftlab_revision", driftlab_revision()}};
+  return json_document(invocation);
 }
 
 }  // namespace driftlab

@@ -1,11 +1,23 @@
 # SPDX-License-Identifier: Apache-2.0
 find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 add_library(driftlab_config STATIC
   config_error.cpp
   yaml_reader.cpp
   scenario_overrides.cpp
   model_parameters.cpp
   json_text.cpp
+  build_info.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
 )
+# The revision is looked up at every build, not only when CMake configures:
+# a result must not name a commit it was not built from.
+add_custom_target(driftlab_build_revision
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
+          -P ${PROJECT_SOURCE_DIR}/cmake/build_revision.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
+  VERBATIM)
+add_dependencies(driftlab_config driftlab_build_revision)
+target_compile_definitions(driftlab_config PRIVATE DRIFTLAB_VERSION="${PROJECT_VERSION}")
 target_include_directories(driftlab_config PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(driftlab_config PUBLIC driftlab_estimators yaml-cpp)
+target_link_libraries(driftlab_config PUBLIC driftlab_estimators yaml-cpp nlohmann_json::nlohmann_json)

@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include "sim/config/build_info.h"
 #include "sim/config/json_text.h"
 #include "sim/model/world_map.h"
 #include "sim/session/owned_folder.h"
@@ -136,78 +137,70 @@ std::string map_text(const WorldDescription& world) {
 
 std::string metrics_json(const EstimationSetup& setup, const RunResult& result,
                          const std::vector<ExpectationOutcome>& outcomes) {
-  std::ostringstream out;
   char hash[24];
   std::snprintf(hash, sizeof hash, "%016" PRIx64, result.trajectory_hash);
-  const bool passed = run_passed(result, outcomes);
-  out << "{\n";
-  out << "  \"scenario\": " << json_string(setup.name) << ",\n";
-  out << "  \"scenario_file\": " << json_string(setup.source_file) << ",\n";
-  out << "  \"seed\": " << result.seed << ",\n";
-  out << "  \"sim_time_s\": " << json_number(result.sim_time_s) << ",\n";
-  out << "  \"wall_time_s\": " << json_number(result.wall_time_s) << ",\n";
-  out << "  \"real_time_factor\": " << json_number(result.real_time_factor()) << ",\n";
-  out << "  \"physics_steps\": " << result.physics_steps << ",\n";
-  out << "  \"trajectory_hash\": \"" << hash << "\",\n";
-  out << "  \"robot_tipped\": " << (result.robot_tipped ? "true" : "false") << ",\n";
-  out << "  \"records\": " << result.records << ",\n";
-  out << "  \"non_finite_records\": " << result.non_finite_records << ",\n";
+  auto pose = [](const Pose2& p) { return JsonValue::array({json_number(p.x_m), json_number(p.y_m), json_number(p.theta_rad)}); };
+  JsonValue out = JsonValue::object();
+  out["schema_version"] = kJsonSchemaVersion;
+  out["driftlab_version"] = driftlab_version();
+  out["driftlab_revision"] = driftlab_revision();
+  out["scenario"] = setup.name;
+  out["scenario_file"] = setup.source_file;
+  out["seed"] = result.seed;
+  out["sim_time_s"] = json_number(result.sim_time_s);
+  out["wall_time_s"] = json_number(result.wall_time_s);
+  out["real_time_factor"] = json_number(result.real_time_factor());
+  out["physics_steps"] = result.physics_steps;
+  out["trajectory_hash"] = hash;
+  out["robot_tipped"] = result.robot_tipped;
+  out["records"] = result.records;
+  out["non_finite_records"] = result.non_finite_records;
   if (result.memory_check) {
     const MemoryOutcome& m = *result.memory_check;
-    out << "  \"memory\": {\"samples\": [";
-    for (std::size_t i = 0; i < result.memory.size(); ++i) {
-      out << (i ? ", " : "") << "[" << json_number(result.memory[i].t_s) << ", " << json_number(result.memory[i].resident_mb) << "]";
+    JsonValue samples = JsonValue::array();
+    for (const auto& sample : result.memory) samples.push_back({json_number(sample.t_s), json_number(sample.resident_mb)});
+    out["memory"] = {{"samples", samples},          {"after_s", json_number(m.after_s)},
+                     {"base_mb", json_number(m.base_mb)}, {"peak_mb", json_number(m.peak_mb)},
+                     {"growth", json_number(m.growth)},   {"max_growth", json_number(m.max_growth)},
+                     {"passed", m.passed}};
+  }
+  out["truth_path_length_m"] = json_number(result.estimates.empty() ? 0.0 : result.estimates[0].metrics.truth_path_length_m);
+  JsonValue estimators = JsonValue::object();
+  for (const auto& estimate : result.estimates) {
+    JsonValue metrics = JsonValue::object();
+    for (const auto& [name, value] : estimate.metrics.named_values()) {
+      metrics[name] = name == "converged" ? json_flag(value) : json_number(value);
     }
-    out << "], \"after_s\": " << json_number(m.after_s) << ", \"base_mb\": " << json_number(m.base_mb)
-        << ", \"peak_mb\": " << json_number(m.peak_mb) << ", \"growth\": " << json_number(m.growth)
-        << ", \"max_growth\": " << json_number(m.max_growth) << ", \"passed\": " << (m.passed ? "true" : "false") << "},\n";
+    estimators[estimate.name] = metrics;
   }
-  out << "  \"truth_path_length_m\": "
-      << json_number(result.estimates.empty() ? 0.0 : result.estimates[0].metrics.truth_path_length_m) << ",\n";
-  out << "  \"estimators\": {";
-  for (std::size_t i = 0; i < result.estimates.size(); ++i) {
-    out << (i ? ",\n" : "\n") << "    " << json_string(result.estimates[i].name) << ": {";
-    const auto values = result.estimates[i].metrics.named_values();
-    for (std::size_t j = 0; j < values.size(); ++j) {
-      out << (j ? ", " : "") << json_string(values[j].first) << ": " << json_number(values[j].second);
-    }
-    out << "}";
+  out["estimators"] = estimators;
+  JsonValue goals = JsonValue::array();
+  for (const GoalResult& g : result.goals) {
+    goals.push_back({{"artifact", g.artifact},
+                     {"goal", pose(g.X_map_goal)},
+                     {"reached", g.reached},
+                     {"reached_at_s", g.reached ? json_number(g.reached_at_s) : JsonValue()},
+                     {"truth", g.reached ? pose(g.X_map_truth) : JsonValue()},
+                     {"position_error_m", json_number(g.position_error_m)},
+                     {"heading_error_rad", json_number(g.heading_error_rad)}});
   }
-  out << "\n  },\n";
-  out << "  \"goals\": [";
-  for (std::size_t i = 0; i < result.goals.size(); ++i) {
-    const GoalResult& g = result.goals[i];
-    auto pose = [](const Pose2& p) {
-      return "[" + json_number(p.x_m) + ", " + json_number(p.y_m) + ", " + json_number(p.theta_rad) + "]";
-    };
-    out << (i ? ",\n" : "\n") << "    {\"artifact\": " << json_string(g.artifact) << ", \"goal\": " << pose(g.X_map_goal)
-        << ", \"reached\": " << (g.reached ? "true" : "false")
-        << ", \"reached_at_s\": " << (g.reached ? json_number(g.reached_at_s) : "null")
-        << ", \"truth\": " << (g.reached ? pose(g.X_map_truth) : "null")
-        << ", \"position_error_m\": " << json_number(g.position_error_m)
-        << ", \"heading_error_rad\": " << json_number(g.heading_error_rad) << "}";
+  out["goals"] = goals;
+  JsonValue events = JsonValue::array();
+  for (const RunEvent& e : result.events) events.push_back({{"t_s", json_number(e.t_s)}, {"source", e.source}, {"what", e.what}});
+  out["events"] = events;
+  JsonValue expectations = JsonValue::array();
+  for (const ExpectationOutcome& o : outcomes) {
+    const auto& e = o.expectation;
+    expectations.push_back({{"estimator", e.estimator},
+                            {"metric", e.metric},
+                            {"value", json_number(o.value)},
+                            {"min", e.min ? json_number(*e.min) : JsonValue()},
+                            {"max", e.max ? json_number(*e.max) : JsonValue()},
+                            {"passed", o.passed}});
   }
-  out << (result.goals.empty() ? "],\n" : "\n  ],\n");
-  out << "  \"events\": [";
-  for (std::size_t i = 0; i < result.events.size(); ++i) {
-    const RunEvent& e = result.events[i];
-    out << (i ? ",\n" : "\n") << "    {\"t_s\": " << json_number(e.t_s) << ", \"source\": " << json_string(e.source)
-        << ", \"what\": " << json_string(e.what) << "}";
-  }
-  out << (result.events.empty() ? "],\n" : "\n  ],\n");
-  out << "  \"expectations\": [";
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    const auto& e = outcomes[i].expectation;
-    out << (i ? ",\n" : "\n") << "    {\"estimator\": " << json_string(e.estimator)
-        << ", \"metric\": " << json_string(e.metric) << ", \"value\": " << json_number(outcomes[i].value)
-        << ", \"min\": " << (e.min ? json_number(*e.min) : "null")
-        << ", \"max\": " << (e.max ? json_number(*e.max) : "null")
-        << ", \"passed\": " << (outcomes[i].passed ? "true" : "false") << "}";
-  }
-  out << (outcomes.empty() ? "],\n" : "\n  ],\n");
-  out << "  \"passed\": " << (passed ? "true" : "false") << "\n";
-  out << "}\n";
-  return out.str();
+  out["expectations"] = expectations;
+  out["passed"] = run_passed(result, outcomes);
+  return json_document(out);
 }
 
 RunFolderWriter::RunFolderWriter(const std::string& directory) {

@@ -12,7 +12,7 @@
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/config_error.h"
 #include "sim/sweep/sweep_folder.h"
-#include "sim/config/yaml_reader.h"
+#include "sim/config/json_text.h"
 
 namespace driftlab {
 
@@ -23,23 +23,12 @@ namespace {
 // Each estimator's metrics of a run folder's metrics.json.
 std::map<std::string, std::map<std::string, double>> run_metrics(const std::string& dir) {
   const std::string file = (fs::path(dir) / "metrics.json").string();
-  const YAML::Node root = load_yaml_file(file);
+  const JsonValue root = read_json_file(file);
   std::map<std::string, std::map<std::string, double>> out;
-  const YAML::Node estimators = root["estimators"];
-  if (!estimators || !estimators.IsMap()) throw ConfigError(position_of(root, file), "no \"estimators\" map");
-  for (const auto& estimator : estimators) {
-    for (const auto& metric : estimator.second) {
-      const YAML::Node& value = metric.second;
-      double number = std::nan("");
-      if (value.IsScalar() && value.Scalar() != "null") {
-        try {
-          number = value.as<double>();
-        } catch (const YAML::Exception&) {
-          throw ConfigError(position_of(value, file), estimator.first.as<std::string>() + "." +
-                                                          metric.first.as<std::string>() + " must be a number");
-        }
-      }
-      out[estimator.first.as<std::string>()][metric.first.as<std::string>()] = number;
+  for (const auto& [estimator, metrics] : json_member(root, "estimators", "object", file, "").items()) {
+    if (!metrics.is_object()) throw ConfigError({file, 0, 0}, "estimators." + estimator + " must be an object");
+    for (const auto& [metric, value] : metrics.items()) {
+      out[estimator][metric] = json_to_double(value, file, "estimators." + estimator + "." + metric);
     }
   }
   return out;

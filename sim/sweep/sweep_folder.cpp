@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "sim/config/build_info.h"
 #include "sim/config/json_text.h"
-#include "sim/config/yaml_reader.h"
 #include "sim/session/owned_folder.h"
 
 namespace driftlab {
@@ -16,18 +16,22 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string proportion_json(const Proportion& p) {
-  return "{\"successes\": " + std::to_string(p.successes) + ", \"trials\": " + std::to_string(p.trials) +
-         ", \"rate\": " + json_number(p.rate) + ", \"wilson95\": [" + json_number(p.low) + ", " + json_number(p.high) +
-         "]}";
+JsonValue proportion_json(const Proportion& p) {
+  return {{"successes", p.successes}, {"trials", p.trials}, {"rate", json_number(p.rate)},
+          {"wilson95", {json_number(p.low), json_number(p.high)}}};
 }
 
-std::string summary_json(const SampleSummary& s) {
-  return "{\"count\": " + std::to_string(s.count) + ", \"non_finite\": " + std::to_string(s.non_finite) +
-         ", \"mean\": " + json_number(s.mean) + ", \"mean_t95\": [" + json_number(s.mean_low) + ", " +
-         json_number(s.mean_high) + "], \"sd\": " + json_number(s.standard_deviation) +
-         ", \"median\": " + json_number(s.median) + ", \"p5\": " + json_number(s.p5) + ", \"p95\": " +
-         json_number(s.p95) + ", \"min\": " + json_number(s.min) + ", \"max\": " + json_number(s.max) + "}";
+JsonValue summary_json(const SampleSummary& s) {
+  return {{"count", s.count},
+          {"non_finite", s.non_finite},
+          {"mean", json_number(s.mean)},
+          {"mean_t95", {json_number(s.mean_low), json_number(s.mean_high)}},
+          {"sd", json_number(s.standard_deviation)},
+          {"median", json_number(s.median)},
+          {"p5", json_number(s.p5)},
+          {"p95", json_number(s.p95)},
+          {"min", json_number(s.min)},
+          {"max", json_number(s.max)}};
 }
 
 std::string xml_escape(const std::string& text) {
@@ -74,81 +78,77 @@ fs::path normalized(const std::string& dir) {
 
 }  // namespace
 
-std::string sweep_plan_json(const SweepPlan& plan) {
-  std::string out = "{\"scenario_file\": " + json_string(plan.scenario_file) +
-                    ", \"scenario_digest\": " + json_string(plan.scenario_digest) +
-                    ", \"seeds\": " + json_string(plan.seeds_text()) + ", \"set\": [";
-  for (std::size_t i = 0; i < plan.sets.size(); ++i) out += (i ? ", " : "") + json_string(plan.sets[i].describe());
-  out += "], \"grid\": [";
-  for (std::size_t i = 0; i < plan.grid.size(); ++i) {
-    out += std::string(i ? ", " : "") + "{\"key\": " + json_string(plan.grid[i].key) + ", \"values\": [";
-    for (std::size_t j = 0; j < plan.grid[i].values.size(); ++j) out += (j ? ", " : "") + json_string(plan.grid[i].values[j]);
-    out += "]}";
-  }
-  out += "]";
-  if (plan.shard_count > 1) out += ", \"shard\": \"" + std::to_string(plan.shard_index) + "/" + std::to_string(plan.shard_count) + "\"";
-  return out + "}";
+JsonValue sweep_plan_value(const SweepPlan& plan) {
+  JsonValue out = {{"scenario_file", plan.scenario_file}, {"scenario_digest", plan.scenario_digest}, {"seeds", plan.seeds_text()}};
+  JsonValue sets = JsonValue::array();
+  for (const ScenarioOverride& set : plan.sets) sets.push_back(set.describe());
+  out["set"] = sets;
+  JsonValue grid = JsonValue::array();
+  for (const GridAxis& axis : plan.grid) grid.push_back({{"key", axis.key}, {"values", axis.values}});
+  out["grid"] = grid;
+  if (plan.shard_count > 1) out["shard"] = std::to_string(plan.shard_index) + "/" + std::to_string(plan.shard_count);
+  return out;
 }
+
+std::string sweep_plan_json(const SweepPlan& plan) { return json_line(sweep_plan_value(plan)); }
 
 std::string sweep_json(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
                        const std::vector<CombinationAggregate>& combinations,
                        const std::vector<SweepExpectationOutcome>& outcomes) {
-  std::ostringstream out;
-  out << "{\n  \"scenario\": " << json_string(scenario.name) << ",\n";
-  out << "  \"plan\": " << sweep_plan_json(plan) << ",\n";
-  out << "  \"runs\": " << records.size() << ",\n";
-  out << "  \"combinations\": [";
-  for (std::size_t i = 0; i < combinations.size(); ++i) {
-    const CombinationAggregate& c = combinations[i];
-    out << (i ? "," : "") << "\n    {\"index\": " << c.index << ", \"values\": {";
-    for (std::size_t v = 0; v < c.values.size(); ++v) {
-      out << (v ? ", " : "") << json_string(c.values[v].key) << ": " << json_string(c.values[v].value);
-    }
-    out << "}, \"runs\": " << c.runs << ", \"errors\": " << c.errors << ", \"tipped\": " << c.tipped
-        << ",\n     \"passed\": " << proportion_json(c.passed) << ",\n     \"estimators\": {";
-    for (std::size_t e = 0; e < c.estimators.size(); ++e) {
-      const EstimatorAggregate& a = c.estimators[e];
-      out << (e ? "," : "") << "\n       " << json_string(a.name) << ": {";
-      std::string sep;
-      if (a.has_thresholds) {
-        out << "\"success\": " << proportion_json(a.success);
-        sep = ", ";
-      }
-      if (a.localizes) {
-        out << sep << "\"converged\": " << proportion_json(a.converged);
-        sep = ", ";
-      }
+  JsonValue out = {{"schema_version", kJsonSchemaVersion},
+                   {"driftlab_version", driftlab_version()},
+                   {"driftlab_revision", driftlab_revision()},
+                   {"scenario", scenario.name},
+                   {"plan", sweep_plan_value(plan)},
+                   {"runs", records.size()}};
+  JsonValue combination_list = JsonValue::array();
+  for (const CombinationAggregate& c : combinations) {
+    JsonValue values = JsonValue::object();
+    for (const ScenarioOverride& v : c.values) values[v.key] = v.value;
+    JsonValue estimators = JsonValue::object();
+    for (const EstimatorAggregate& a : c.estimators) {
+      JsonValue e = JsonValue::object();
+      if (a.has_thresholds) e["success"] = proportion_json(a.success);
+      if (a.localizes) e["converged"] = proportion_json(a.converged);
       if (a.has_nees) {
         const NeesConsistency& n = a.nees;
-        out << sep << "\"nees\": {\"runs\": " << n.runs << ", \"mean\": " << json_number(n.mean)
-            << ", \"band95\": [" << json_number(n.band_low) << ", " << json_number(n.band_high)
-            << "], \"verdict\": " << json_string(n.verdict) << ", \"final_mean\": " << json_number(n.final_mean)
-            << ", \"final_verdict\": " << json_string(n.final_verdict) << "}";
-        sep = ", ";
+        e["nees"] = {{"runs", n.runs},
+                     {"mean", json_number(n.mean)},
+                     {"band95", {json_number(n.band_low), json_number(n.band_high)}},
+                     {"verdict", n.verdict},
+                     {"final_mean", json_number(n.final_mean)},
+                     {"final_verdict", n.final_verdict}};
       }
-      out << sep << "\"metrics\": {";
-      for (std::size_t m = 0; m < a.metrics.size(); ++m) {
-        out << (m ? "," : "") << "\n         " << json_string(a.metrics[m].metric) << ": " << summary_json(a.metrics[m].summary);
-      }
-      out << "}}";
+      JsonValue metrics = JsonValue::object();
+      for (const auto& m : a.metrics) metrics[m.metric] = summary_json(m.summary);
+      e["metrics"] = metrics;
+      estimators[a.name] = e;
     }
-    out << "}}";
+    combination_list.push_back({{"index", c.index},
+                                {"values", values},
+                                {"runs", c.runs},
+                                {"errors", c.errors},
+                                {"tipped", c.tipped},
+                                {"passed", proportion_json(c.passed)},
+                                {"estimators", estimators}});
   }
-  out << "\n  ],\n  \"expect_sweep\": [";
+  out["combinations"] = combination_list;
+  JsonValue bounds = JsonValue::array();
   bool all_passed = true;
-  for (std::size_t i = 0; i < outcomes.size(); ++i) {
-    const SweepExpectationOutcome& o = outcomes[i];
+  for (const SweepExpectationOutcome& o : outcomes) {
     all_passed = all_passed && o.passed;
-    out << (i ? "," : "") << "\n    {\"name\": " << json_string(o.expectation.name()) << ", \"combination\": " << o.combination
-        << ", \"value\": " << json_number(o.value) << ", \"interval\": [" << json_number(o.low) << ", "
-        << json_number(o.high) << "], \"judged_by\": " << json_string(o.interval) << ", \"min\": "
-        << (o.expectation.min ? json_number(*o.expectation.min) : "null")
-        << ", \"max\": " << (o.expectation.max ? json_number(*o.expectation.max) : "null")
-        << ", \"passed\": " << (o.passed ? "true" : "false") << "}";
+    bounds.push_back({{"name", o.expectation.name()},
+                      {"combination", o.combination},
+                      {"value", json_number(o.value)},
+                      {"interval", {json_number(o.low), json_number(o.high)}},
+                      {"judged_by", o.interval},
+                      {"min", o.expectation.min ? json_number(*o.expectation.min) : JsonValue()},
+                      {"max", o.expectation.max ? json_number(*o.expectation.max) : JsonValue()},
+                      {"passed", o.passed}});
   }
-  out << (outcomes.empty() ? "],\n" : "\n  ],\n");
-  out << "  \"expect_sweep_passed\": " << (outcomes.empty() ? "null" : all_passed ? "true" : "false") << "\n}\n";
-  return out.str();
+  out["expect_sweep"] = bounds;
+  out["expect_sweep_passed"] = outcomes.empty() ? JsonValue() : JsonValue(all_passed);
+  return json_document(out);
 }
 
 std::string sweep_csv(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records) {
@@ -157,37 +157,80 @@ std::string sweep_csv(const SweepPlan& plan, const Scenario& scenario, const std
   return text;
 }
 
+namespace {
+
+// A word as a POSIX shell reads it back: bare when it is safe, else in single quotes.
+std::string shell_word(const std::string& word) {
+  const bool safe = !word.empty() && word.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                                            "0123456789_-+=.,/:@%") == std::string::npos;
+  if (safe) return word;
+  std::string out = "'";
+  for (const char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string reproduce_command(const SweepPlan& plan, const RunRecord& r) {
+  std::string command = "driftlab run " + shell_word(plan.scenario_file) + " --seed " + std::to_string(r.run.seed);
+  for (const ScenarioOverride& o : plan.sets) command += " --set " + shell_word(o.describe());
+  for (const ScenarioOverride& o : plan.grid_values(r.run.combination)) command += " --set " + shell_word(o.describe());
+  return command;
+}
+
+std::string junit_seconds(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", seconds);
+  return text;
+}
+
+}  // namespace
+
 std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
                         const std::vector<SweepExpectationOutcome>& outcomes) {
   std::size_t errors = 0, failures = 0;
-  for (const RunRecord& r : records) errors += !r.ok();
+  double total_s = 0.0;
+  for (const RunRecord& r : records) {
+    errors += !r.ok();
+    total_s += r.wall_time_s;
+  }
   for (const auto& o : outcomes) failures += !o.passed;
   const std::string name = xml_escape(scenario.name);
+  // Wall times are measured by the workers of this process; a merged sweep
+  // has none (sweep.csv does not keep them), and its time attributes say 0.
+  const std::string time = " time=\"" + junit_seconds(total_s) + "\"";
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   out << "<testsuites name=\"driftlab sweep " << name << "\" tests=\"" << records.size() + outcomes.size()
-      << "\" failures=\"" << failures << "\" errors=\"" << errors << "\">\n";
-  out << "  <testsuite name=\"" << name << ".runs\" tests=\"" << records.size() << "\" failures=\"0\" errors=\"" << errors << "\">\n";
+      << "\" failures=\"" << failures << "\" errors=\"" << errors << "\"" << time << ">\n";
+  out << "  <testsuite name=\"" << name << ".runs\" tests=\"" << records.size() << "\" failures=\"0\" errors=\"" << errors
+      << "\"" << time << ">\n";
+  out << "    <properties>\n"
+      << "      <property name=\"driftlab_version\" value=\"" << xml_escape(driftlab_version()) << "\"/>\n"
+      << "      <property name=\"driftlab_revision\" value=\"" << xml_escape(driftlab_revision()) << "\"/>\n"
+      << "      <property name=\"scenario_file\" value=\"" << xml_escape(plan.scenario_file) << "\"/>\n"
+      << "      <property name=\"seeds\" value=\"" << xml_escape(plan.seeds_text()) << "\"/>\n"
+      << "    </properties>\n";
   for (const RunRecord& r : records) {
     std::string label = "seed " + std::to_string(r.run.seed);
     for (const ScenarioOverride& o : plan.grid_values(r.run.combination)) label += " " + o.describe();
-    out << "    <testcase classname=\"" << name << ".runs\" name=\"" << xml_escape(label) << "\">";
+    out << "    <testcase classname=\"" << name << ".runs\" name=\"" << xml_escape(label) << "\" time=\""
+        << junit_seconds(r.wall_time_s) << "\">";
     if (!r.ok()) {
       out << "<error message=\"" << xml_escape(r.status == "tipped" ? "the robot tipped over; the run stopped" : r.status) << "\"/>";
     }
-    if (r.thresholds_missed > 0) {
-      out << "<system-out>" << r.thresholds_missed << " expect: threshold(s) missed; driftlab run "
-          << xml_escape(plan.scenario_file) << " --seed " << r.run.seed << " shows which</system-out>";
+    if (!r.ok() || r.thresholds_missed > 0) {
+      out << "<system-out>";
+      if (r.thresholds_missed > 0) out << r.thresholds_missed << " expect: threshold(s) missed. ";
+      out << "Reproduce: " << xml_escape(reproduce_command(plan, r)) << "</system-out>";
     }
     out << "</testcase>\n";
   }
   out << "  </testsuite>\n";
   out << "  <testsuite name=\"" << name << ".expect_sweep\" tests=\"" << outcomes.size() << "\" failures=\"" << failures
-      << "\" errors=\"0\">\n";
+      << "\" errors=\"0\" time=\"0.000\">\n";
   for (const auto& o : outcomes) {
     std::string label = o.expectation.name();
     if (!o.combination_text.empty()) label += " [" + o.combination_text + "]";
-    out << "    <testcase classname=\"" << name << ".expect_sweep\" name=\"" << xml_escape(label) << "\">";
+    out << "    <testcase classname=\"" << name << ".expect_sweep\" name=\"" << xml_escape(label) << "\" time=\"0.000\">";
     if (!o.passed) out << "<failure message=\"" << xml_escape(o.describe()) << "\"/>";
     out << "</testcase>\n";
   }
@@ -248,27 +291,35 @@ void finish_sweep_folder(const std::string& dir, const std::vector<std::pair<std
 SweepFolderContents read_sweep_folder(const std::string& dir) {
   const fs::path folder = normalized(dir);
   const std::string json_file = (folder / "sweep.json").string();
-  const YAML::Node root = load_yaml_file(json_file);  // JSON is YAML
+  const JsonValue root = read_json_file(json_file);
   SweepFolderContents contents;
-  YamlMap top(root, json_file, "");
-  YamlMap plan(top.value("plan"), json_file, "plan");
+  const JsonValue& version = json_member(root, "schema_version", "number", json_file, "");
+  if (!version.is_number_integer() || version.get<int>() < 1 || version.get<int>() > kJsonSchemaVersion) {
+    throw ConfigError({json_file, 0, 0}, "schema_version " + version.dump() + " is not one this driftlab reads (1 to " +
+                                             std::to_string(kJsonSchemaVersion) + "): written by a newer driftlab?");
+  }
+  const JsonValue& plan = json_member(root, "plan", "object", json_file, "");
   SweepPlan& p = contents.plan;
-  p.scenario_file = plan.required_string("scenario_file");
-  p.scenario_digest = plan.required_string("scenario_digest");
-  p.seeds = parse_seeds(plan.required_string("seeds"), json_file + ": plan.seeds");
-  for (const YAML::Node& set : plan.sequence("set")) p.sets.push_back(parse_override(set.as<std::string>(), json_file + ": plan.set"));
-  for (const YAML::Node& axis : plan.sequence("grid")) {
-    YamlMap a(axis, json_file, "plan.grid");
+  p.scenario_file = json_member(plan, "scenario_file", "string", json_file, "plan").get<std::string>();
+  p.scenario_digest = json_member(plan, "scenario_digest", "string", json_file, "plan").get<std::string>();
+  p.seeds = parse_seeds(json_member(plan, "seeds", "string", json_file, "plan").get<std::string>(), json_file + ": plan.seeds");
+  for (const JsonValue& set : json_member(plan, "set", "array", json_file, "plan")) {
+    if (!set.is_string()) throw ConfigError({json_file, 0, 0}, "plan.set must hold strings");
+    p.sets.push_back(parse_override(set.get<std::string>(), json_file + ": plan.set"));
+  }
+  for (const JsonValue& axis : json_member(plan, "grid", "array", json_file, "plan")) {
     GridAxis g;
-    g.key = a.required_string("key");
-    for (const YAML::Node& value : a.sequence("values")) g.values.push_back(value.as<std::string>());
-    a.finish();
+    g.key = json_member(axis, "key", "string", json_file, "plan.grid").get<std::string>();
+    for (const JsonValue& value : json_member(axis, "values", "array", json_file, "plan.grid")) {
+      if (!value.is_string()) throw ConfigError({json_file, 0, 0}, "plan.grid.values must hold strings");
+      g.values.push_back(value.get<std::string>());
+    }
     p.grid.push_back(g);
   }
-  if (plan.has("shard")) {
-    std::tie(p.shard_index, p.shard_count) = parse_shard(plan.required_string("shard"), json_file + ": plan.shard");
+  if (plan.contains("shard")) {
+    std::tie(p.shard_index, p.shard_count) =
+        parse_shard(json_member(plan, "shard", "string", json_file, "plan").get<std::string>(), json_file + ": plan.shard");
   }
-  plan.finish();
   try {
     p.check_size();
   } catch (const ConfigError& e) {
