@@ -144,3 +144,8 @@ add_test(NAME JsonOutputsMatchTheirSchemas
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/json_schema_test.py $<TARGET_FILE:driftlab>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/json-schema-test)
 set_tests_properties(JsonOutputsMatchTheirSchemas PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes)
+# --quiet, --json, -j and the CPU affinity, the bash completion, plot beside the executable.
+add_test(NAME CommandLineConventions
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.py $<TARGET_FILE:driftlab>
+                 ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/cli-conventions-test)
+set_tests_properties(CommandLineConventions PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes)

@@ -85,6 +85,10 @@ std::vector<BadCommand> bad_commands() {
       {"fit_onto_a_users_file", "fit %D/gap_end.yaml --out %D/notes.txt", "notes.txt: exists and is not a file driftlab wrote"},
       {"plot_of_a_folder_without_a_run", "plot %D", "not a run folder (no trajectory.csv)"},
       {"plot_of_nothing", "plot %D/none", "driftlab plot: %D/none: not a folder"},
+      // Typos: the nearest command, and the flag a value came from.
+      {"mistyped_command", "runn %S/quickstart.yaml --out %D/run", "driftlab: 'runn' is not a driftlab command; did you mean run?"},
+      {"grid_value_of_the_wrong_type", "sweep %S/quickstart.yaml --out %D/sw --seeds 1..2 --grid duration_s=abc,2",
+       "quickstart.yaml, --grid duration_s=abc: duration_s must be a number, got 'abc'"},
   };
 }
 

@@ -89,7 +89,15 @@ std::string pioneer_urdf_cutting(const std::string& from, const std::string& thr
 std::vector<BadInput> bad_inputs() {
   return {
       {"yaml_syntax", "scenario.yaml", "name: probe\nduration_s: [1, 2\n", ":3:1:", "YAML syntax error"},
-      {"unknown_key", "scenario.yaml", scenario_text("durration: 3\n"), ":9:1:", "durration is not a known key"},
+      {"unknown_key", "scenario.yaml", scenario_text("durration: 3\n"), ":9:1:",
+       "durration is not a known key (did you mean duration_s?)"},
+      // A mistyped required key is reported as itself, not as the key it misses.
+      {"mistyped_required_key", "scenario.yaml", scenario_text().replace(scenario_text().find("duration_s"), 10, "duraton_s"),
+       ":4:1:", "duraton_s is not a known key (did you mean duration_s?); duration_s is required"},
+      {"mistyped_metric", "scenario.yaml", scenario_text("expect:\n  dead_reckoning:\n    ate_rmse: {max: 1}\n"), ":11:15:",
+       "expect.dead_reckoning.ate_rmse is not a metric (did you mean ate_rmse_m?"},
+      {"mistyped_estimator_in_expect", "scenario.yaml", scenario_text("expect:\n  dead_reckonin:\n    ate_rmse_m: {max: 1}\n"),
+       ":11:5:", "expect.dead_reckonin is not one of this scenario's estimators (nor 'goals'); did you mean dead_reckoning?"},
       {"wrong_type", "scenario.yaml", scenario_text("seed: lots\n"), ":9:7:", "seed must be an integer, got 'lots'"},
       {"negative_duration", "scenario.yaml", scenario_text().replace(scenario_text().find("5.0"), 3, "-2"), ":4:13:",
        "duration_s must be > 0 and <= 604800, got -2"},

@@ -109,7 +109,7 @@ TEST(PluginEstimator, ParamsAreReadWithPositionsAndUnknownOnesRefused) {
   const std::string file = dir.path("p.yaml");
   // `    params: {` is line 14 of scenario_text's file; its first key is at column 14.
   EXPECT_EQ(error_for("{gain: 2.0}"), file + ":14:20: estimators.mine.params.gain must be >= 0 and <= 1, got 2.0");
-  EXPECT_EQ(error_for("{gian: 0.3}"), file + ":14:14: estimators.mine.params.gian is not a known key");
+  EXPECT_EQ(error_for("{gian: 0.3}"), file + ":14:14: estimators.mine.params.gian is not a known key (did you mean gain?)");
   EXPECT_EQ(error_for("{mode: c}"), file + ":14:20: estimators.mine.params.mode must be 'a' or 'b', got 'c'");
   EXPECT_EQ(error_for("{count: 11}"), file + ":14:21: estimators.mine.params.count must be <= 10, got 11");
   EXPECT_EQ(error_for("{nested: {depth_m: -1}}"),

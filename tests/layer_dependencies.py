@@ -32,7 +32,8 @@ LAYERS = {
 
 # Angle-bracket includes beyond the C++ standard library (<name>), by prefix,
 # and the layers that may use them: each library belongs to one layer (and
-# to the interfaces it exposes upwards: yaml-cpp through config's reader).
+# to the interfaces it exposes upwards: yaml-cpp through config's reader,
+# nlohmann/json through config's JSON text).
 EXTERNAL = {
     "Eigen/": "estimators",
     "yaml-cpp/": "sim/config",
@@ -46,7 +47,7 @@ EXTERNAL = {
     "GL/": "sim/render",
     "ft2build.h": "sim/render",
     "png.h": "sim/render",
-    "nlohmann/": "sim/external",
+    "nlohmann/": "sim/config",
     "CLI/": "tools",
 }
 # POSIX headers: anywhere but estimators/, which must build on any platform Eigen does.

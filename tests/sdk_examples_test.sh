@@ -40,4 +40,9 @@ second=$("$driftlab" run "$source/examples/python_ekf/corridor_python_ekf.yaml" 
 [ "$first" = "$second" ] || { echo "the Python example gave $first, then $second"; exit 1; }
 grep -q 'sonar_ekf.py: done' "$work/py1/ekf.log"
 "$driftlab" sweep "$source/examples/python_ekf/corridor_python_ekf.yaml" -j 2 --check --out "$work/pysweep" | grep -v '^sweep: '
+
+echo "== the installed command line: plot from ../share/driftlab, bash completion"
+[ -f "$prefix/share/bash-completion/completions/driftlab" ] || { echo "no bash completion installed"; exit 1; }
+"$driftlab" plot "$work/run" >/dev/null
+[ -f "$work/run/trajectories.png" ] || { echo "the installed driftlab did not plot"; exit 1; }
 echo "the SDK examples build against the installed package and meet their thresholds"

@@ -57,7 +57,8 @@ fi
 for file in sweep.json sweep.csv; do
   cmp "$work/local/$file" "$work/slurm/sweep/$file"
 done
-cmp "$work/local.xml" "$work/slurm/junit.xml"
+# The JUnit files agree but for the wall times, which a merge does not have.
+cmp <(sed -E 's/ time="[0-9.]+"//g' "$work/local.xml") <(sed -E 's/ time="[0-9.]+"//g' "$work/slurm/junit.xml")
 for k in 1 2 3; do
   grep -q "\"shard\": \"$k/3\"" "$work/slurm/shards/$k/sweep.json"
 done

@@ -2,11 +2,21 @@
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-add_executable(driftlab driftlab.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp)
+add_executable(driftlab driftlab.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp command_output.cpp)
 target_link_libraries(driftlab PRIVATE driftlab_sim Threads::Threads)
 target_link_libraries(driftlab PRIVATE CLI11::CLI11)
-# `driftlab plot` runs tools/plot_run.py from the source tree.
+# The bench finds its scenarios in the source tree.
 target_compile_definitions(driftlab PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# `driftlab plot` runs plot_run.py from beside its executable: copied there in
+# the build tree, installed to share/driftlab (found as ../share/driftlab).
+configure_file(plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot_run.py COPYONLY)
+install(FILES plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab)
+# Bash completion, generated from the command table at every build.
+add_custom_command(TARGET driftlab POST_BUILD
+  COMMAND sh -c "\"$1\" completion bash > \"$2\"" sh $<TARGET_FILE:driftlab> ${CMAKE_CURRENT_BINARY_DIR}/driftlab.bash
+  VERBATIM)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/driftlab.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+        RENAME driftlab)
 
 # The built-in Gaussian pose as a plugin (installed to lib/driftlab/): the
 # bench's measure of the plugin boundary, and a plugin to start from.

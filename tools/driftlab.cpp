@@ -12,7 +12,8 @@
 //   driftlab compare A B                           each metric's change between two runs or two sweeps
 //   driftlab calibrate ...                         §1.4.6 from measurements or in the simulator
 //   driftlab render SCENARIO --at T [...]          one off-screen snapshot at time T
-//   driftlab plot RUN_DIR                          error, NEES and trajectory plots (matplotlib)
+//   driftlab plot FOLDER [--format png|svg|pdf]    a run's errors, NEES, trajectories; a sweep's metrics (matplotlib)
+//   driftlab ... --quiet | --json                   nothing on stdout, or one JSON summary (tools/command_output.h)
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
 //   driftlab bench [SCENARIO] --sweep N            a sweep's throughput on 1 and 2 workers, its overhead
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed or an estimator
@@ -20,7 +21,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <vector>
 #include <limits>
@@ -35,6 +38,7 @@
 #include "estimators/calibration.h"
 #include "sim/config/build_info.h"
 #include "sim/config/config_error.h"
+#include "sim/config/nearest_name.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/logs/calibration_pairs.h"
 #include "sim/run/odometry_calibration.h"
@@ -47,6 +51,7 @@
 #include "sim/run/scenario_runner.h"
 #include "sim/sweep/sweep_plan.h"
 #include "tools/bench.h"
+#include "tools/command_output.h"
 #include "tools/invocation.h"
 #include "tools/output_file.h"
 #include "tools/sweep_bench.h"
@@ -179,13 +184,83 @@ int render_command(const std::string& scenario_path, double at_s, const std::str
   return kExitPassed;
 }
 
-// Runs tools/plot_run.py with Debian's python3 (which has python3-matplotlib).
-int plot_command(const std::string& run_dir) {
-  const std::string script = std::string(DRIFTLAB_SOURCE_DIR) + "/tools/plot_run.py";
+// The plot script lies beside the executable (the build tree) or in
+// ../share/driftlab (an installed one); found from the executable's own path,
+// so an installed or copied driftlab plots without its source tree.
+std::string plot_script() {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return "";
+  for (const std::filesystem::path& candidate :
+       {exe.parent_path() / "plot_run.py", exe.parent_path().parent_path() / "share" / "driftlab" / "plot_run.py"}) {
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate.string();
+  }
+  return "";
+}
+
+// Runs the plot script with Debian's python3 (which has python3-matplotlib).
+int plot_command(const std::string& folder, const std::string& format) {
+  const std::string script = plot_script();
+  if (script.empty()) {
+    std::fprintf(stderr, "driftlab plot: plot_run.py is neither beside this executable nor in ../share/driftlab; "
+                         "reinstall driftlab (cmake --install)\n");
+    return kExitBadInput;
+  }
   const char* python = std::ifstream("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  execl(python, python, script.c_str(), run_dir.c_str(), static_cast<char*>(nullptr));
+  std::fflush(stdout);
+  execlp(python, python, script.c_str(), folder.c_str(), "--format", format.c_str(), static_cast<char*>(nullptr));
   std::fprintf(stderr, "driftlab plot: cannot run %s %s\n", python, script.c_str());
   return kExitBadInput;
+}
+
+// "driftlab runn" is a mistyped subcommand, not a missing one.
+std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return std::nullopt;
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  if (std::find(names.begin(), names.end(), argv[1]) != names.end()) return std::nullopt;
+  const std::string near = driftlab::nearest_name(argv[1], names);
+  std::string message = std::string("driftlab: '") + argv[1] + "' is not a driftlab command";
+  if (!near.empty()) message += "; did you mean " + near + "?";
+  return message + " (see driftlab --help)";
+}
+
+// A bash completion script made from the command table: the subcommands,
+// each one's options, file names for its arguments.
+std::string bash_completion(const CLI::App& app) {
+  std::string top;  // --quiet, --json: after any subcommand too
+  for (const CLI::Option* option : app.get_options()) {
+    for (const std::string& name : option->get_lnames()) top += " --" + name;
+  }
+  std::string names, cases;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_group().empty()) continue;  // hidden
+    names += (names.empty() ? "" : " ") + sub->get_name();
+    std::string options;
+    for (const CLI::Option* option : sub->get_options()) {
+      for (const std::string& name : option->get_lnames()) options += " --" + name;
+      for (const std::string& name : option->get_snames()) options += " -" + name;
+    }
+    cases += "    " + sub->get_name() + ") options=\"" + (options + top).substr(1) + "\" ;;\n";
+  }
+  return "# bash completion for driftlab, generated by `driftlab completion bash` from its command table.\n"
+         "_driftlab() {\n"
+         "  local cur=${COMP_WORDS[COMP_CWORD]} command=\"\" options i\n"
+         "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
+         "    case ${COMP_WORDS[i]} in\n"
+         "      " + std::regex_replace(names, std::regex(" "), "|") + ") command=${COMP_WORDS[i]}; break ;;\n"
+         "    esac\n"
+         "  done\n"
+         "  case $command in\n" + cases +
+         "    *) options=\"" + names + top + "\" ;;\n"
+         "  esac\n"
+         "  if [[ $cur == -* || -z $command ]]; then\n"
+         "    mapfile -t COMPREPLY < <(compgen -W \"$options\" -- \"$cur\")\n"
+         "  else\n"
+         "    mapfile -t COMPREPLY < <(compgen -f -- \"$cur\")\n"
+         "  fi\n"
+         "}\n"
+         "complete -o filenames -o bashdefault -F _driftlab driftlab\n";
 }
 
 }  // namespace
@@ -245,7 +320,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--seeds", sweep_options.seeds, "Seeds: 1..200, 1,5,9 or 1..10,20..30 (default: expect_sweep.seeds, else 1..10)");
   sweep->add_option("--set", sweep_options.sets, "Replace a key of the scenario in every run: key=value (repeatable)");
   sweep->add_option("--grid", sweep_options.grid, "Run every value of a key: key=v1,v2,... (repeatable: every combination)");
-  sweep->add_option("-j,--jobs", sweep_options.workers, "Worker processes (default: every core)")->check(CLI::Range(1, 1024));
+  sweep->add_option("-j,--jobs", sweep_options.workers, "Worker processes (default: the cores this process may use, its CPU affinity)")->check(CLI::Range(1, 1024));
   sweep->add_option("--shard", sweep_options.shard, "Run only the K-th of N deterministic slices: K/N");
   sweep->add_option("--out", sweep_options.out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
   sweep->add_option("--junit", sweep_options.junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
@@ -294,9 +369,11 @@ int main(int argc, char** argv) {
   bool render_allow_large = false;
   render->add_flag("--allow-large", render_allow_large, "Render even when the run up to --at is over a day simulated");
 
-  std::string plot_dir;
-  CLI::App* plot = app.add_subcommand("plot", "Plots of a run folder: errors with ±2σ, NEES, trajectories");
-  plot->add_option("run_dir", plot_dir, "Run folder written by driftlab run")->required();
+  std::string plot_dir, plot_format = "png";
+  CLI::App* plot = app.add_subcommand(
+      "plot", "Plots of a run folder (errors with ±2σ, NEES, trajectories) or of a sweep folder (each metric per combination)");
+  plot->add_option("folder", plot_dir, "Run folder (driftlab run, replay) or sweep folder (driftlab sweep, merge)")->required();
+  plot->add_option("--format", plot_format, "png, svg or pdf")->capture_default_str()->check(CLI::IsMember({"png", "svg", "pdf"}));
 
   std::string bench_scenario = "scenarios/quickstart.yaml";
   int repeats = 5;
@@ -307,7 +384,22 @@ int main(int argc, char** argv) {
   bench->add_option("--sweep", sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
       ->check(CLI::Range(2, 100000));
 
+  std::string completion_shell;
+  CLI::App* completion = app.add_subcommand("completion", "Print a shell completion script (bash)");
+  completion->add_option("shell", completion_shell, "bash")->required()->check(CLI::IsMember({"bash"}));
+  completion->group("");  // hidden from --help; installed as share/bash-completion/completions/driftlab
+
+  // Every command: how it speaks on stdout (tools/command_output.h).
+  bool quiet = false, json = false;
+  app.add_flag("-q,--quiet", quiet, "Print nothing on stdout (errors still go to stderr)");
+  app.add_flag("--json", json, "Print one JSON summary on stdout (exit code, folder, its metrics.json or sweep.json)");
+  for (CLI::App* sub : app.get_subcommands({})) sub->fallthrough();  // after the subcommand's own arguments too
+
   driftlab::remember_invocation(argc, argv);
+  if (const auto unknown = unknown_subcommand(app, argc, argv)) {
+    std::fprintf(stderr, "%s\n", unknown->c_str());
+    return kExitBadInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -319,42 +411,54 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
+  if (*completion) {
+    std::fputs(bash_completion(app).c_str(), stdout);
+    return kExitPassed;
+  }
+  const std::vector<CLI::App*> chosen = app.get_subcommands();  // the one parsed
+  driftlab::begin_command_output(json ? driftlab::OutputMode::kJson : quiet ? driftlab::OutputMode::kQuiet
+                                                                           : driftlab::OutputMode::kHuman,
+                                 chosen.empty() ? "" : chosen.front()->get_name());
+  int code = kExitBadInput;
+  std::string error;
   try {
     std::optional<std::uint64_t> seed;
     if (!seed_text.empty()) seed = driftlab::parse_seed(seed_text, "--seed");
-    if (*run) return run_command(scenario_path, seed, run_sets, out_dir, run_record, run_allow_large);
-    if (*replay) return driftlab::replay_command(replay_config, replay_out, replay_allow_large);
-    if (*umbmark) return driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
-    if (*fit) return driftlab::fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
-    if (*sweep) return driftlab::sweep_command(sweep_options);
-    if (*merge) return driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
-    if (*compare) return driftlab::compare_command(compare_a, compare_b);
+    if (*run) code = run_command(scenario_path, seed, run_sets, out_dir, run_record, run_allow_large);
+    if (*replay) code = driftlab::replay_command(replay_config, replay_out, replay_allow_large);
+    if (*umbmark) code = driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
+    if (*fit) code = driftlab::fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
+    if (*sweep) code = driftlab::sweep_command(sweep_options);
+    if (*merge) code = driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
+    if (*compare) code = driftlab::compare_command(compare_a, compare_b);
     if (*calibrate) {
-      return calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
+      code = calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
     }
-    if (*plot) return plot_command(plot_dir);
-    if (*render) return render_command(render_scenario, render_at, render_size, render_view, render_out, render_allow_large);
-    if (*bench && sweep_runs > 0) return driftlab::run_sweep_bench(bench_scenario, sweep_runs, repeats);
-    if (*bench) return driftlab::run_bench(bench_scenario, repeats);
+    if (*plot) code = plot_command(plot_dir, plot_format);
+    if (*render) code = render_command(render_scenario, render_at, render_size, render_view, render_out, render_allow_large);
+    if (*bench && sweep_runs > 0) code = driftlab::run_sweep_bench(bench_scenario, sweep_runs, repeats);
+    else if (*bench) code = driftlab::run_bench(bench_scenario, repeats);
   } catch (const driftlab::ConfigError& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return kExitBadInput;
+    error = e.what();
+    code = kExitBadInput;
   } catch (const driftlab::EstimatorFailure& e) {
     // An estimator driftlab did not build failed: the run has no result.
-    std::fprintf(stderr, "driftlab: %s\n", e.what());
-    return kExitMissed;
+    error = std::string("driftlab: ") + e.what();
+    code = kExitMissed;
   } catch (const std::bad_alloc&) {
     // What the bounds at load let through and this machine cannot hold.
-    std::fprintf(stderr, "driftlab: out of memory: the settings ask for more than this machine holds "
-                         "(smaller counts, sizes or durations; nothing was written as a result)\n");
-    return kExitBadInput;
+    error = "driftlab: out of memory: the settings ask for more than this machine holds "
+            "(smaller counts, sizes or durations; nothing was written as a result)";
+    code = kExitBadInput;
   } catch (const std::length_error&) {
-    std::fprintf(stderr, "driftlab: out of memory: a setting sizes a table past what this machine can address "
-                         "(smaller counts, sizes or durations; nothing was written as a result)\n");
-    return kExitBadInput;
+    error = "driftlab: out of memory: a setting sizes a table past what this machine can address "
+            "(smaller counts, sizes or durations; nothing was written as a result)";
+    code = kExitBadInput;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "driftlab: %s\n", e.what());
-    return kExitBadInput;
+    error = std::string("driftlab: ") + e.what();
+    code = kExitBadInput;
   }
-  return kExitBadInput;
+  if (!error.empty()) std::fprintf(stderr, "%s\n", error.c_str());
+  driftlab::end_command_output(code, error);
+  return code;
 }

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/run_report.h"
+#include "tools/command_output.h"
 
 #include <cmath>
 #include <cstdio>
@@ -50,6 +51,7 @@ void print_table(const RunResult& result) {
 
 int report_run(const RunResult& result, const std::vector<ExpectationOutcome>& outcomes,
                const std::string& out_dir) {
+  note_output_folder(out_dir);
   print_table(result);
   for (const auto& goal : result.goals) {
     if (goal.reached) {

@@ -14,7 +14,7 @@ namespace driftlab {
 
 // Prints the report of a finished run (or replay) written to `out_dir`; returns
 // its exit code: 0 when every threshold held, 1 when one was missed or the
-// robot tipped over.
+// robot tipped over. Notes the folder for --json (command_output.h).
 int report_run(const RunResult& result, const std::vector<ExpectationOutcome>& outcomes, const std::string& out_dir);
 
 }  // namespace driftlab

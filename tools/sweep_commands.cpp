@@ -25,6 +25,7 @@
 #include "sim/sweep/sweep_folder.h"
 #include "sim/sweep/sweep_scenarios.h"
 #include "tools/output_file.h"
+#include "tools/command_output.h"
 #include "tools/progress_bar.h"
 
 namespace driftlab {
@@ -106,6 +107,7 @@ int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vec
   const std::vector<SweepExpectationOutcome> outcomes = check_sweep_expectations(scenario.sweep_expectations, combinations);
   finish_sweep_folder(out_dir, {{"sweep.json", sweep_json(plan, scenario, records, combinations, outcomes)},
                                 {"sweep.csv", sweep_csv(plan, scenario, records)}});
+  note_output_folder(out_dir);
   if (!junit_file.empty()) {
     write_output_file(junit_file, sweep_junit(plan, scenario, records, outcomes), kJunitSignature);
   }
@@ -189,7 +191,7 @@ int sweep_command(const SweepCommandOptions& options) {
   }
   const std::vector<Scenario> combinations = load_combinations(plan);
   SweepExecutionOptions execution_options;
-  execution_options.workers = options.workers > 0 ? options.workers : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  execution_options.workers = options.workers > 0 ? options.workers : available_cores();
   if (!options.allow_large) {
     // The costliest combination's, for every run of this shard: an upper bound.
     RunCost worst;
@@ -223,7 +225,7 @@ int sweep_command(const SweepCommandOptions& options) {
   execution_options.records_dir = prepare_sweep_staging(
       out_dir, plan, options.resume ? SweepStart::kResume : options.restart ? SweepStart::kRestart : SweepStart::kFresh);
   ProgressBar bar(stderr);
-  if (!options.quiet) execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
+  if (!options.quiet && command_output_mode() == OutputMode::kHuman) execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
   std::printf("driftlab sweep: %s, %zu combination(s) x %zu seeds (%s)%s, %d worker process(es)\n",
               plan.scenario_file.c_str(), plan.combination_count(), plan.seeds.size(), plan.seeds_text().c_str(),
               plan.shard_count > 1 ? (", shard " + options.shard).c_str() : "", execution_options.workers);

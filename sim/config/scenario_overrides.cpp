@@ -79,7 +79,7 @@ ScenarioOverride parse_override(const std::string& text, const std::string& flag
 
 void apply_overrides(YAML::Node root, const std::vector<ScenarioOverride>& overrides, const std::string& file) {
   for (const ScenarioOverride& o : overrides) {
-    const SourcePosition where{file + ", --set " + o.describe(), 0, 0};
+    const SourcePosition where{file + ", " + o.origin(), 0, 0};
     YAML::Node value;
     try {
       std::size_t values = 0;

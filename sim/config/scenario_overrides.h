@@ -18,7 +18,11 @@ struct ScenarioOverride {
   // YAML text of the new value: `0.1`, `true`, `[1, 2]`, `{x: 1, y: 2}`.
   std::string value;
 
+  // Where it came from on the command line, for messages: "--set" or "--grid".
+  const char* flag = "--set";
+
   std::string describe() const { return key + "=" + value; }  // as typed after --set
+  std::string origin() const { return std::string(flag) + " " + describe(); }  // "--grid duration_s=abc"
 };
 
 // Parses "key=value"; throws ConfigError naming `flag` (and the text) when there

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "sim/config/nearest_name.h"
+
 namespace driftlab {
 
 namespace {
@@ -101,7 +103,19 @@ std::string YamlMap::field(const std::string& key) const {
   return field_path_.empty() ? key : field_path_ + "." + key;
 }
 
-bool YamlMap::has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+bool YamlMap::has(const std::string& key) const {
+  asked_keys_.insert(key);
+  return static_cast<bool>(node_[key]);
+}
+
+std::string YamlMap::unread_near(const std::string& key) const {
+  if (!node_.IsMap()) return "";
+  std::vector<std::string> unread;
+  for (const auto& entry : node_) {
+    if (entry.first.IsScalar() && !read_keys_.count(entry.first.Scalar())) unread.push_back(entry.first.Scalar());
+  }
+  return nearest_name(key, unread);
+}
 
 void YamlMap::fail(const std::string& key, const std::string& message) const {
   const YAML::Node value = node_[key];
@@ -112,7 +126,18 @@ void YamlMap::fail(const std::string& key, const std::string& message) const {
 YAML::Node YamlMap::value(const std::string& key) {
   read_keys_.insert(key);
   YAML::Node found = node_[key];
-  if (!found) fail(key, "is required");
+  if (!found) {
+    // `duraton_s: 60` should not read as "duration_s is required".
+    if (const std::string typo = unread_near(key); !typo.empty()) {
+      SourcePosition where = position_of(node_, file_);
+      for (const auto& entry : node_) {
+        if (entry.first.IsScalar() && entry.first.Scalar() == typo) where = position_of(entry.first, file_);
+      }
+      throw ConfigError(where,
+                        field(typo) + " is not a known key (did you mean " + key + "?); " + field(key) + " is required");
+    }
+    fail(key, "is required");
+  }
   return found;
 }
 
@@ -234,7 +259,11 @@ void YamlMap::finish() const {
   for (const auto& entry : node_) {
     const std::string key = entry.first.Scalar();
     if (!read_keys_.count(key)) {
-      throw ConfigError(position_of(entry.first, file_), field(key) + " is not a known key");
+      std::vector<std::string> known(asked_keys_.begin(), asked_keys_.end());
+      known.insert(known.end(), read_keys_.begin(), read_keys_.end());
+      const std::string near = nearest_name(key, known);
+      throw ConfigError(position_of(entry.first, file_),
+                        field(key) + " is not a known key" + (near.empty() ? "" : " (did you mean " + near + "?)"));
     }
   }
 }

@@ -71,7 +71,8 @@ class YamlMap {
   // Keys of this map in file order, each marked read.
   std::vector<std::string> keys();
 
-  // Rejects keys that were never read.
+  // Rejects keys that were never read, naming the nearest key this map was
+  // asked for ("did you mean duration_s?").
   void finish() const;
 
   // Builds an error positioned at a key's value (or at this map if absent).
@@ -88,7 +89,14 @@ class YamlMap {
   YAML::Node node_;
   std::string file_;
   std::string field_path_;
+  // The keys not yet read that lie near `key`: a required key that is
+  // missing is most often one of these, mistyped.
+  std::string unread_near(const std::string& key) const;
+
   std::set<std::string> read_keys_;
+  // Every key this map was asked about (read or tested with has()): the keys
+  // it knows, for suggestions.
+  mutable std::set<std::string> asked_keys_;
 };
 
 }  // namespace driftlab

@@ -364,7 +364,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     if (same_error(0)) throw;  // the file's own error
     std::size_t culprit = 1;
     while (culprit < overrides.size() && !same_error(culprit)) ++culprit;
-    throw ConfigError({path + ", --set " + overrides[culprit - 1].describe(), 0, 0}, e.message());
+    throw ConfigError({path + ", " + overrides[culprit - 1].origin(), 0, 0}, e.message());
   }
 }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/session/estimation_setup.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include "estimators/free_space.h"
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/model_parameters.h"
+#include "sim/config/nearest_name.h"
 #include "sim/external/child_process.h"
 #include "sim/external/plugin_library.h"
 #include "sim/model/world_map.h"
@@ -218,14 +220,21 @@ void read_expectations(YamlMap expect, EstimationSetup* s) {
     const bool goals = estimator == kGoalsExpectationKey;
     bool known = goals;
     for (const auto& config : s->estimators) known = known || config.name == estimator;
-    if (!known) expect.fail(estimator, "is not one of this scenario's estimators (nor 'goals')");
+    if (!known) {
+      std::vector<std::string> names{kGoalsExpectationKey};
+      for (const auto& config : s->estimators) names.push_back(config.name);
+      const std::string near = nearest_name(estimator, names);
+      expect.fail(estimator, "is not one of this scenario's estimators (nor 'goals')" +
+                                 (near.empty() ? std::string() : "; did you mean " + near + "?"));
+    }
     YamlMap metrics = expect.map(estimator);
     for (const std::string& metric : metrics.keys()) {
-      bool metric_known = false;
-      for (const auto& name : goals ? goal_metric_names() : TrajectoryMetrics::names()) {
-        metric_known = metric_known || name == metric;
+      const std::vector<std::string> names = goals ? goal_metric_names() : TrajectoryMetrics::names();
+      if (std::find(names.begin(), names.end(), metric) == names.end()) {
+        const std::string near = nearest_name(metric, names);
+        metrics.fail(metric, "is not a metric (" + (near.empty() ? std::string() : "did you mean " + near + "? ") +
+                                 "docs/reference.md lists them)");
       }
-      if (!metric_known) metrics.fail(metric, "is not a metric (see the README's list)");
       YamlMap bounds = metrics.map(metric);
       Expectation expectation;
       expectation.estimator = estimator;
@@ -280,7 +289,7 @@ void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
         bool known = false;
         for (const auto& name : TrajectoryMetrics::names()) known = known || name == quantity;
         if (!known) {
-          claims.fail(quantity, "is not success_rate, converged_rate, nees_consistent or a metric (see the README's list)");
+          claims.fail(quantity, "is not success_rate, converged_rate, nees_consistent or a metric (docs/reference.md lists them)");
         }
         YamlMap statistics = claims.map(quantity);
         for (const std::string& statistic : statistics.keys()) {

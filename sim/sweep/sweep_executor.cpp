@@ -11,8 +11,10 @@
 #include <new>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include <poll.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -22,6 +24,13 @@
 #include "sim/run/scenario_runner.h"
 
 namespace driftlab {
+
+int available_cores() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (::sched_getaffinity(0, sizeof allowed, &allowed) == 0) return std::max(1, CPU_COUNT(&allowed));
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 namespace fs = std::filesystem;
 

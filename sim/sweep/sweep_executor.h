@@ -19,6 +19,10 @@
 
 namespace driftlab {
 
+// The cores this process may run on: its CPU affinity (taskset, cgroups'
+// cpusets, a batch scheduler's allocation), not the machine's count. At least 1.
+int available_cores();
+
 struct SweepProgress {
   std::size_t done = 0;   // runs finished, resumed ones included
   std::size_t total = 0;  // runs of this shard

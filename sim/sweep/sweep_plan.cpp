@@ -156,7 +156,7 @@ std::vector<ScenarioOverride> SweepPlan::grid_values(std::size_t combination) co
   std::vector<ScenarioOverride> values(grid.size());
   for (std::size_t axis = grid.size(); axis-- > 0;) {
     const std::size_t count = grid[axis].values.size();
-    values[axis] = {grid[axis].key, grid[axis].values[combination % count]};
+    values[axis] = {grid[axis].key, grid[axis].values[combination % count], "--grid"};
     combination /= count;
   }
   return values;

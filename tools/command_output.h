@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+// How a command speaks on stdout: its report for people (the default),
+// nothing (--quiet: errors still go to stderr, one line each), or one JSON
+// document for scripts (--json), written when the command ends whatever its
+// outcome:
+//   {"schema_version": 1, "command": "run", "exit_code": 0, "error": null,
+//    "folder": "runs/quickstart-seed1", "metrics": {...metrics.json...}}
+// ("sweep" for a sweep or merge, with sweep.json's contents). The report for
+// people is silenced by pointing stdout at /dev/null, so no print of any
+// command can slip into the JSON.
+#pragma once
+
+#include <string>
+
+namespace driftlab {
+
+enum class OutputMode { kHuman, kQuiet, kJson };
+
+// Before the command runs.
+void begin_command_output(OutputMode mode, const std::string& command);
+OutputMode command_output_mode();
+// The folder the command wrote (a run folder or a sweep folder), for --json.
+void note_output_folder(const std::string& folder);
+// After the command: for --json, the summary on the real stdout. `error` is
+// the message printed on stderr, or empty.
+void end_command_output(int exit_code, const std::string& error);
+
+}  // namespace driftlab
