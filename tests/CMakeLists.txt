@@ -16,9 +16,10 @@ function(driftlab_test name)
   target_compile_definitions(${name} PRIVATE
     DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DRIFTLAB_EXE="$<TARGET_FILE:driftlab>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_LIST ${name}_TESTS
     PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1"
                FIXTURES_REQUIRED test_processes)
+  set_property(GLOBAL APPEND PROPERTY DRIFTLAB_GTEST_LISTS ${name}_TESTS)
 endfunction()
 
 # After every test that may start processes: none of this build's programs still runs.
@@ -45,7 +46,7 @@ driftlab_test(physics_test physics_test.cpp)
 driftlab_test(robot_description_test robot_description_test.cpp)
 driftlab_test(wheel_encoders_test wheel_encoders_test.cpp)
 driftlab_test(drive_controller_test drive_controller_test.cpp)
-driftlab_test(config_errors_test config_errors_test.cpp)
+driftlab_test(config_errors_test config_errors_test.cpp nearest_name_test.cpp)
 add_dependencies(config_errors_test driftlab)
 driftlab_test(scenario_test scenario_test.cpp readme_defaults_test.cpp)
 add_dependencies(scenario_test driftlab)
@@ -64,8 +65,9 @@ add_test(NAME LayerDependencies
 add_executable(replay_without_simulator_test replay_without_simulator_test.cpp)
 target_link_libraries(replay_without_simulator_test PRIVATE driftlab_logs GTest::gtest_main)
 target_compile_definitions(replay_without_simulator_test PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(replay_without_simulator_test DISCOVERY_TIMEOUT 60
+gtest_discover_tests(replay_without_simulator_test DISCOVERY_TIMEOUT 60 TEST_LIST replay_without_simulator_test_TESTS
   PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1")
+set_property(GLOBAL APPEND PROPERTY DRIFTLAB_GTEST_LISTS replay_without_simulator_test_TESTS)
 add_test(NAME ReplayLoadsNeitherBulletNorOSMesa
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loads_no_simulator_libraries.sh $<TARGET_FILE:replay_without_simulator_test>)
 driftlab_test(snapshot_test snapshot_test.cpp)
@@ -149,3 +151,27 @@ add_test(NAME CommandLineConventions
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.py $<TARGET_FILE:driftlab>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/cli-conventions-test)
 set_tests_properties(CommandLineConventions PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes)
+
+# Labels (`ctest -L quick`, -L statistical, -L scenario, -L sanitizer): the
+# GoogleTest cases by name, once CTest has discovered them (test_labels.cmake.in),
+# the others here.
+get_property(DRIFTLAB_GTEST_LISTS GLOBAL PROPERTY DRIFTLAB_GTEST_LISTS)
+string(REPLACE ";" " " DRIFTLAB_GTEST_LISTS "${DRIFTLAB_GTEST_LISTS}")
+if(DRIFTLAB_SANITIZE)
+  set(DRIFTLAB_SANITIZE TRUE)
+else()
+  set(DRIFTLAB_SANITIZE FALSE)
+endif()
+configure_file(test_labels.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/test_labels.cmake @ONLY)
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/test_labels.cmake)
+set(sanitizer_label "")
+if(DRIFTLAB_SANITIZE)
+  set(sanitizer_label sanitizer)
+endif()
+set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeitherBulletNorOSMesa PythonClientModule
+                     JsonOutputsMatchTheirSchemas PROPERTIES LABELS "quick;${sanitizer_label}")
+set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
+                     SlurmTestsCleanup PROPERTIES LABELS "scenario;${sanitizer_label}")
+if(DRIFTLAB_SANITIZE)
+  set_tests_properties(CommandLineConventions PROPERTIES LABELS sanitizer)
+endif()

@@ -6,6 +6,7 @@
 #   bash tools/dev.sh test         install, build, run the whole test suite, then the
 #                                  suite again under ASan and UBSan (build-asan/)
 #   bash tools/dev.sh test-release the Release suite only (the quicker half of `test`)
+#   bash tools/dev.sh test-quick   the tests labelled quick (ctest -L quick), under a minute
 #   bash tools/dev.sh build        install and build only
 #   bash tools/dev.sh readme-images  regenerate the README's pictures in tools/readme/
 #   bash tools/dev.sh fuzz [SECONDS] [TARGET...]
@@ -121,6 +122,12 @@ case "${1:-}" in
     ctest --test-dir build --output-on-failure -j "$(nproc)"
     skip_reasons build
     sanitized_tests
+    ;;
+  test-quick)
+    # The labelled quick subset (under a minute on 2 cores): ctest -L quick.
+    extra_packages=("${test_packages[@]}")
+    build
+    ctest --test-dir build --output-on-failure -j "$(nproc)" -L quick
     ;;
   test-release)
     extra_packages=("${test_packages[@]}")

@@ -20,7 +20,8 @@ foreach(target IN LISTS DRIFTLAB_FUZZ_TARGETS)
   endif()
   add_test(NAME FuzzCorpus.${target} COMMAND ${target}_corpus ${inputs})
   set_tests_properties(FuzzCorpus.${target} PROPERTIES
-    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1")
+    ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1"
+    LABELS "quick$<$<BOOL:${DRIFTLAB_SANITIZE}>:;sanitizer>")
   if(DRIFTLAB_FUZZ)
     add_executable(${target} ${target}.cpp)
     target_link_libraries(${target} PRIVATE driftlab_fuzz_input)
