@@ -1,7 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
 # The estimators must build without Bullet, urdfdom or yaml-cpp, so that they
-# can run on a real robot's logs: Eigen is their only dependency.
+# can run on a real robot's logs: Eigen is their only dependency, and
+# Boost.Math's headers at build time (statistics.cpp; not in the installed
+# headers, so a plugin does not need them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)
 
 add_library(driftlab_estimators STATIC
   pose2.cpp
@@ -37,6 +40,7 @@ add_library(driftlab_estimators STATIC
 )
 # Installed with its headers under include/driftlab/estimators/, and linked
 # into plugins (shared libraries): position-independent.
+target_include_directories(driftlab_estimators SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
 target_include_directories(driftlab_estimators PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/driftlab>)
 set_target_properties(driftlab_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME estimators)

@@ -30,7 +30,9 @@ CalibrationResult calibrate(const std::vector<CalibrationPair>& pairs, double no
   // (n − 1)s²/σ² ~ χ²(n − 1).
   result.variance_per_unit_low = (n - 1.0) * result.variance_per_unit / chi_square_quantile(0.975, n - 1.0);
   result.variance_per_unit_high = (n - 1.0) * result.variance_per_unit / chi_square_quantile(0.025, n - 1.0);
-  const double half_width = 1.959963984540054 * std::sqrt(result.sample_variance / n) / std::abs(nominal);
+  // The mean of n normal values over its estimated standard error is
+  // Student's t(n − 1): with §1.4.6's three measurements t = 4.30, not 1.96.
+  const double half_width = student_t_quantile(0.975, n - 1.0) * std::sqrt(result.sample_variance / n) / std::abs(nominal);
   result.systematic_scale_low = result.systematic_scale - half_width;
   result.systematic_scale_high = result.systematic_scale + half_width;
   return result;

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The seed's calibration procedure (§1.4.6): from pairs of (encoder value,
+// The notes' calibration procedure (§1.4.6): from pairs of (encoder value,
 // measured value) of repeated nominal moves (or turns), normalize each
 // measurement to the nominal encoder value, take the mean as the systematic
 // error and the sample variance (divisor n − 1, Eq 1-6) as the random error.
@@ -25,7 +25,7 @@ struct CalibrationResult {
   // 95% interval of variance_per_unit (chi-square with n − 1 degrees of freedom).
   double variance_per_unit_low = 0.0;
   double variance_per_unit_high = 0.0;
-  // 95% interval of systematic_scale (normal approximation of the mean).
+  // 95% interval of systematic_scale (Student's t with n − 1 degrees of freedom).
   double systematic_scale_low = 1.0;
   double systematic_scale_high = 1.0;
 };

@@ -11,12 +11,12 @@
 namespace driftlab {
 namespace {
 
-TEST(Calibration, TheSeedsTableGivesItsNormalizedMeasuresAndMean) {
+TEST(Calibration, TheNotesTableGivesItsNormalizedMeasuresAndMean) {
   // §1.4.6: encoder 890, 1012, 1003 mm against measured 930, 1044, 1020 mm.
   const CalibrationResult r = calibrate({{0.890, 0.930}, {1.012, 1.044}, {1.003, 1.020}}, 1.0);
   ASSERT_EQ(r.normalized.size(), 3u);
   EXPECT_NEAR(r.normalized[0], 0.930 / 0.890, 1e-15);
-  // The figures, 1044.9, 1031.6, 1016.9 and a mean of 1031.1 mm, are these truncated to 0.1 mm.
+  // The notes' figures, 1044.9, 1031.6, 1016.9 and a mean of 1031.1 mm, are these truncated to 0.1 mm.
   EXPECT_NEAR(r.normalized[0] * 1000.0, 1044.94, 0.005);
   EXPECT_NEAR(r.normalized[1] * 1000.0, 1031.62, 0.005);
   EXPECT_NEAR(r.normalized[2] * 1000.0, 1016.95, 0.005);
@@ -31,6 +31,15 @@ TEST(Calibration, TheSeedsTableGivesItsNormalizedMeasuresAndMean) {
   EXPECT_NEAR(r.variance_per_unit, r.sample_variance, 1e-18);
   EXPECT_LT(r.variance_per_unit_low, r.variance_per_unit);
   EXPECT_GT(r.variance_per_unit_high, 10.0 * r.variance_per_unit);  // three measurements say little
+  // The scale's 95% interval from Student's t(2), not the normal 1.96: with
+  // three measurements it reaches past 1.0. t(2)'s quantile has a closed form,
+  // (2p − 1)/√(2p(1 − p)) = 4.3027 at p = 0.975, as the published tables give.
+  const double t2 = 0.95 / std::sqrt(2.0 * 0.975 * 0.025);
+  EXPECT_NEAR(t2, 4.3027, 5e-5);
+  const double half_width = t2 * std::sqrt(r.sample_variance / 3.0);
+  EXPECT_NEAR(r.systematic_scale_high - r.systematic_scale, half_width, 1e-12);
+  EXPECT_NEAR(r.systematic_scale - r.systematic_scale_low, half_width, 1e-12);
+  EXPECT_LT(r.systematic_scale_low, 1.0);
 }
 
 TEST(Calibration, NeedsTwoUsableMeasurements) {

@@ -36,6 +36,7 @@ LAYERS = {
 # nlohmann/json through config's JSON text).
 EXTERNAL = {
     "Eigen/": "estimators",
+    "boost/math/": "estimators",
     "yaml-cpp/": "sim/config",
     "urdf_parser/": "sim/model",
     "tinyxml.h": "sim/model",

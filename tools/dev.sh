@@ -24,7 +24,7 @@ packages=(
   build-essential cmake pkg-config
   libbullet-dev libeigen3-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
-  libyaml-cpp-dev libgtest-dev libcli11-dev nlohmann-json3-dev python3-matplotlib
+  libyaml-cpp-dev libgtest-dev libcli11-dev nlohmann-json3-dev libboost-math-dev python3-matplotlib
 )
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh).
 test_packages=(slurm-wlm munge python3-jsonschema)
