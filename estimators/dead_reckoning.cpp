@@ -18,7 +18,7 @@ Pose2 integrate_increment(const Pose2& X_map_base, double delta_s_m, double delt
     next.x_m += delta_s_m * sinc * std::cos(theta + half_turn);
     next.y_m += delta_s_m * sinc * std::sin(theta + half_turn);
   } else {
-    // The seed's step: straight at the old heading θ, then turn.
+    // The notes' step: straight at the old heading θ, then turn.
     next.x_m += delta_s_m * std::cos(theta);
     next.y_m += delta_s_m * std::sin(theta);
   }

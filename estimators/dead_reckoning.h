@@ -17,7 +17,7 @@ namespace driftlab {
 
 // How one increment (Δs, Δθ) moves the pose.
 enum class OdometryIntegration {
-  // The seed's model (§1.3.3): travel Δs straight at the old heading θ, then
+  // The notes' model (§1.3.3): travel Δs straight at the old heading θ, then
   // turn Δθ. Exact for straight runs and pure turns; on arcs its error per
   // step is O(Δs·Δθ).
   kStraightThenTurn,

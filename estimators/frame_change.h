@@ -3,7 +3,7 @@
 // (§6.1.4). With X_a_b the pose of b in frame a:
 //   Eq 6.21  ᴿp = R(θr)·(ᴳp − r):  X_robot_p = X_map_robot⁻¹ ∘ X_map_p
 //   Eq 6.22  ᴳp = R(−θr)·ᴿp + r:   X_map_p   = X_map_robot ∘ X_robot_p
-// and the seed's sfChangeVP / sfUnchangeVP, which take a point between the
+// and the notes' sfChangeVP / sfUnchangeVP, which take a point between the
 // robot's frame and the frame of another pose a that is itself given in the
 // robot's frame.
 #pragma once

@@ -15,7 +15,7 @@ namespace driftlab {
 
 class NormalInverseCdfTable {
  public:
-  // At least two entries; the seed suggests 100 over z in [−5, 5].
+  // At least two entries; the notes suggest 100 over z in [−5, 5].
   explicit NormalInverseCdfTable(std::size_t entries = 100, double z_limit = 5.0);
 
   // z with Φ(z) ≈ a, for a in [0, 1]; clamped to ±z_limit beyond the table.

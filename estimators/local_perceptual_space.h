@@ -3,7 +3,7 @@
 // artifacts, each available in the map frame and in the robot's frame at
 // once. Only the map-frame pose is stored, so the two can never disagree:
 // setting either one sets the other, and as the robot's estimate changes the
-// robot-frame coordinates follow. Names are unique, so the seed's
+// robot-frame coordinates follow. Names are unique, so the notes'
 // sfAddPoint/sfAddPointCheck pitfall (a point on the list twice, updated
 // twice) cannot happen. Poses used only in a calculation (frame_change.h)
 // never go on the list.

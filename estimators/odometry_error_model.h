@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// The seed's odometry error model (§1.4.3-1.4.5, Eq 1-8): range, turn and
+// The notes' odometry error model (§1.4.3-1.4.5, Eq 1-8): range, turn and
 // drift errors as variances that add over a motion,
 //   var(s) = kR·s,   var(θ) = kθ·|Δθ| + kD·s,
 // with s the distance moved and |Δθ| the amount turned (both ≥ 0). Stored in
-// SI; the seed's units (mm²/m, deg²/deg, deg²/m) are for reports.
+// SI; the notes' units (mm²/m, deg²/deg, deg²/m) are for reports.
 #pragma once
 
 #include <string>
@@ -20,7 +20,7 @@ struct OdometryErrorModel {
   double range_variance_m2(double distance_m) const;
   double heading_variance_rad2(double distance_m, double turned_rad) const;
 
-  // The seed's units.
+  // The notes' units.
   double k_range_mm2_per_m() const { return k_range_m2_per_m * 1e6; }
   double k_turn_deg2_per_deg() const;
   double k_drift_deg2_per_m() const;

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // Planar poses (x, y, θ) in SI units, REP-103 axes (x forward, y left,
-// θ counter-clockwise). Composition follows the seed's §6.1.4: a pose is the
+// θ counter-clockwise). Composition follows the notes' §6.1.4: a pose is the
 // transform from its own frame into the frame it is expressed in.
 #pragma once
 

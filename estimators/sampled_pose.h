@@ -6,7 +6,7 @@
 // where α is the extended motion's direction off the heading (§3.4). s and the
 // amount turned enter only the variances: for a motion gathered over several
 // encoder readings they are the distance travelled and the total turn, which
-// the seed notes are approximations.
+// the notes are approximations.
 #pragma once
 
 #include <optional>

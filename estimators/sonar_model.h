@@ -3,7 +3,7 @@
 // from a transducer whose nearest surface along the beam is at distance d and
 // incidence φ, with a probability mass at the maximum range m (no echo).
 //
-// Built, as the seed describes, from competing Poisson processes, but written
+// Built, as the notes describe, from competing Poisson processes, but written
 // through the survival function S(s) = P(no return before s) so that every
 // piece is non-negative and the density plus the max-range mass S(m) is one:
 //  - on-axis (φ = 0, Eq 5-10): false positives at rate λF before d; the true
@@ -13,10 +13,10 @@
 //    β(d)·N(s)·P(NHI > d) exactly. G(s) = β(d)·∫₀ˢ N.
 //  - off-axis (|φ| ≥ the reflection limit, Eq 5-11): false positives before d,
 //    then a multi-reflection at rate λR counted from d: λR·e^{−λR(s−d)}·P(NHI > d)
-//    (the seed writes e^{−λR·s}, which would not integrate to the mass it leaves).
+//    (the notes write e^{−λR·s}, which would not integrate to the mass it leaves).
 //  - in between, a linear blend by |φ|/limit (§5.4.3), and a uniform
 //    no-information share mixed in against over-confidence (§5.4.3).
-//  - a minimum range s_min (not in the seed; real transducers have one):
+//  - a minimum range s_min (not in the notes; real transducers have one):
 //    nothing is heard before it. False positives run from s_min, G(s) =
 //    β(d)·∫ N from s_min to s, and a multi-reflection due before s_min is
 //    lost; with s_min = 0 every formula above is unchanged.

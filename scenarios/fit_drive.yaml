@@ -1,5 +1,5 @@
 # Odometry with known errors, for driftlab fit: the encoders err exactly as
-# the seed's model says (encoders.model: kR, kθ, kD and a systematic distance
+# the notes' model says (encoders.model: kR, kθ, kD and a systematic distance
 # and turn scale), not as the wheels roll, so a fit over this run's log must
 # find these numbers again. The robot drives 2.5 m squares counter-clockwise
 # and clockwise, each followed by two full spins the same way, for 21 minutes:

@@ -59,7 +59,7 @@ commands:
 # scenarios/quickstart.yaml --trials 500` measured for this robot on tile,
 # the systematic correction included.
 estimators:
-  dead_reckoning: {}                      # Eq 1.1, the seed's straight-then-turn steps
+  dead_reckoning: {}                      # Eq 1.1, the notes' straight-then-turn steps
   dead_reckoning_arc: {type: dead_reckoning, integration: arc}
   gaussian:
     type: gaussian

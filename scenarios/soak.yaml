@@ -1,4 +1,4 @@
-# A day in the office (issue 9's soak): the robot runs errands on a loop for
+# A day in the office (the soak run): the robot runs errands on a loop for
 # 24 hours of simulated time, from the west end of the main corridor past
 # door 2 to the T-junction, up the north corridor to door 7, and back, about
 # 43 m a lap (some 650 laps), steering on its Markov localization (mcl,

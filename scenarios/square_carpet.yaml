@@ -1,6 +1,6 @@
 # The 1 m square of square_tile.yaml, on the room's rug made slippery
 # (friction 0.35) and driven with hard starts and stops (3 m/s², 12 rad/s²):
-# the tyres slip, as on the seed's pile rugs (§1.4.2), so odometry errs more.
+# the tyres slip, as on the notes' pile rugs (§1.4.2), so odometry errs more.
 # The Gaussian and sampled poses use the error model that
 # `driftlab calibrate --scenario scenarios/square_carpet.yaml --surface carpet
 # --trials 500` measured for these conditions: calibrated on the surface the

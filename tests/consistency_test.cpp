@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The seed's error model against the simulator: calibrated in simulation
+// The notes' error model against the simulator: calibrated in simulation
 // (§1.4.6), the Gaussian pose's uncertainty must cover its error.
 #include <cmath>
 #include <iostream>

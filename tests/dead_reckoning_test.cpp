@@ -84,7 +84,7 @@ TEST(DeadReckoning, ArcIntegrationFollowsAConstantCurvatureCircleExactly) {
 }
 
 TEST(DeadReckoning, StraightThenTurnStepsSumToAPolygonLaggingTheArcByHalfAStep) {
-  // The seed's steps move Δs along headings 0, Δθ, 2Δθ, ...: the end point is
+  // The notes' steps move Δs along headings 0, Δθ, 2Δθ, ...: the end point is
   // the geometric sum Δs·(e^{iNΔθ} − 1)/(e^{iΔθ} − 1). Against the exact arc
   // (Δs/Δθ)·(e^{iNΔθ} − 1)/i that is the chord rotated back by Δθ/2 (and
   // stretched by (Δθ/2)/sin(Δθ/2)), so the two ends lie chord·Δθ/2 apart.

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Localization's claims over seeds (issue thresholds): office_global finds
+// Localization's claims over seeds (the thresholds the scenarios claim): office_global finds
 // the robot in at least 18 of 20 seeds, kidnapped recovers in as many (both
 // through `driftlab sweep --check`, the scenarios' own expect_sweep gates),
 // and the kidnapping itself is a world event the run reports.

@@ -174,7 +174,7 @@ RecordedMotion record_quickstart(const TempDir& dir) {
       run_driftlab("run " + source_path("scenarios/quickstart.yaml") + " --set duration_s=30 --record --out " + m.run_dir);
   EXPECT_EQ(run.exit_code, 0) << run.out;
   const DiffDriveGeometry g = load_replay_config(m.run_dir + "/replay.yaml").setup.odometry_geometry();
-  const OdometryLog ticks = read_odometry_log(m.run_dir + "/log/encoders.csv", {OdometryLogFormat::kTicks, 1.0});
+  const OdometryLog ticks = read_odometry_log(m.run_dir + "/log/encoders.txt", {OdometryLogFormat::kTicks, 1.0});
   for (std::size_t i = 0; i < ticks.ticks.size(); ++i) {
     m.steps.push_back({ticks.ticks[i].t_s, i == 0 ? OdometryIncrement{} : wheel_increment(g, ticks.ticks[i - 1], ticks.ticks[i])});
   }
@@ -192,7 +192,7 @@ std::pair<RunResult, RunResult> replay_ticks_and(const TempDir& dir, const Recor
   config = config.substr(0, config.find("estimators:")) + "estimators:\n  dead_reckoning: " + estimator + "\n" +
            config.substr(config.find("odometry:"));
   const std::string ticks_file = dir.write("run/ticks.yaml", config);
-  config.replace(config.find("log/encoders.csv"), 16, "log/" + log_name);
+  config.replace(config.find("log/encoders.txt"), 16, "log/" + log_name);
   config.replace(config.find("format: ticks"), 13, "format: " + format);
   const std::string other_file = dir.write("run/" + format + ".yaml", config);
   return {replay_log(load_replay_config(ticks_file)), replay_log(load_replay_config(other_file))};

@@ -81,7 +81,7 @@ TEST(Umbmark, FromLoggedStopsOnTheCommandLine) {
   EXPECT_NE(bad.out.find("bad.txt:1:1: expected 'cw X Y' or 'ccw X Y'"), std::string::npos) << bad.out;
 }
 
-// The figures: a Pioneer built with Ed = 1.005 and Eb = 1.02 (encoder
+// A robot built slightly wrong: a Pioneer built with Ed = 1.005 and Eb = 1.02 (encoder
 // noise 1.4 mm per metre per wheel), five 4 m squares each way.
 TEST(Umbmark, TheSimulatedRobotsEdAndEbAreFoundWithin10PercentAndTheCorrectionCutsTheErrorFivefold) {
   const Scenario scenario = load_scenario(source_path("scenarios/umbmark.yaml"));

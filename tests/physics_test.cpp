@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The physics the issue pins: a parked robot stays put, a cruising robot's
+// The physics a differential-drive test bed rests on: a parked robot stays put, a cruising robot's
 // chassis travels what its wheels roll, and slip comes from friction.
 #include <cmath>
 #include <iostream>

@@ -348,7 +348,7 @@ int main(int argc, char** argv) {
   int trials = 50;
   double range_nominal = 1.0, turn_nominal = 2.0 * M_PI;
   CLI::App* calibrate = app.add_subcommand(
-      "calibrate", "Odometry error model by the seed's §1.4.6, from measurements or in the simulator");
+      "calibrate", "Odometry error model by the notes' §1.4.6, from measurements or in the simulator");
   calibrate->add_option("--scenario", calibrate_scenario, "Measure this scenario's robot in the simulator");
   calibrate->add_option("--trials", trials, "Simulated 1 m moves and full turns, each with a fresh seed")
       ->capture_default_str()->check(CLI::Range(2, 100000));
@@ -364,7 +364,7 @@ int main(int argc, char** argv) {
   render->add_option("scenario", render_scenario, "Scenario YAML file")->required();
   render->add_option("--at", render_at, "Simulated time of the snapshot, s")->required();
   render->add_option("--size", render_size, "Image size WxH (default the scenario's, 1024x1024)");
-  render->add_option("--view", render_view, "map, or robot (the seed's LPS view: robot-centred, x up)")->capture_default_str();
+  render->add_option("--view", render_view, "map, or robot (the notes' LPS view: robot-centred, x up)")->capture_default_str();
   render->add_option("--out", render_out, "PNG file to write (default <scenario>-t<T>.png)");
   bool render_allow_large = false;
   render->add_flag("--allow-large", render_allow_large, "Render even when the run up to --at is over a day simulated");

@@ -1,7 +1,7 @@
-# A laboratory floor in the style of the seed's SRI building: a ring corridor
+# A laboratory floor in the style of the notes' SRI building: a ring corridor
 # round a central block of four offices, its corners L-shaped junctions, and
 # labs off the outer side of the north and south corridors. Written in the
-# seed's artifacts (§6.1.2). Map frame: origin at the block's centre. SI units.
+# notes' artifacts (§6.1.2). Map frame: origin at the block's centre. SI units.
 name: lab_floor
 surfaces:
   tile: {friction: 0.9}

@@ -1,6 +1,6 @@
 # An office floor: a 20 m corridor along x with rooms on both sides, and a
 # second corridor going north from a T-junction, with rooms off its east side.
-# Written in the seed's artifacts (§6.1.2): the corridors, the junction and
+# Written in the notes' artifacts (§6.1.2): the corridors, the junction and
 # the doors make the walls and their openings; plain walls close the rooms.
 # Map frame: origin mid-corridor, x east, y north. SI units.
 name: office

@@ -32,7 +32,7 @@ struct OdometryFitReport {
   double gaussian_nees_mean = 0.0;      // the Gaussian pose with the fit, over the log
   double gaussian_in_95_fraction = 0.0;
   double gaussian_ate_m = 0.0;
-  // The readable report (SI and the seed's units, intervals, consistency).
+  // The readable report (SI and the notes' units, intervals, consistency).
   std::string report(const std::string& config_file) const;
   // A block to paste under a gaussian or samples estimator of a scenario or
   // replay config: error_model (and correction when fitted).

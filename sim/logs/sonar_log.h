@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // A log of sonar readings, one a line: t_s transducer range_m [max_range [kind]]
-// (the columns `driftlab run --record` writes to log/sonar.csv). The
+// (the columns `driftlab run --record` writes to log/sonar.txt). The
 // transducer indexes the robot's sonars; max_range (0 or 1) defaults to
 // range_m >= the model's maximum range; kind (a SonarReturnKind, for the
 // trajectory hash) defaults to direct, or max_range for a max-range reading.

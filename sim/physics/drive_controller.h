@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The robot's motion controller, after §1.2.3 of the seed (Table 1.1): two
+// The robot's motion controller, after §1.2.3 of the notes (Table 1.1): two
 // independent channels, translation and rotation, each driven either by a
 // velocity setpoint (speed v, rotate ω) or a position setpoint (move d,
 // turn Δφ, turnto φ). A new command on a channel interrupts the old one and may

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Encoders whose odometry errs exactly as the seed's model says (§1.4, Eq
+// Encoders whose odometry errs exactly as the notes' model says (§1.4, Eq
 // 1-8), for checking a fit against errors known in advance: each sample's
 // ticks come from the base's true motion since the previous sample (Δs along
 // the mean heading, Δθ), with errors drawn from the model, range N(0, kR·|Δs|)

@@ -2,7 +2,7 @@
 // The robot's wheel encoders (§1.3.2): integer tick counts sampled from the
 // true wheel angles every encoder period. Each sample's increment of rolled
 // distance gets random noise of variance k·|increment| before quantization, the
-// per-wheel form of the seed's range error (Eq 1-8), so odometry error grows
+// per-wheel form of the notes' range error (Eq 1-8), so odometry error grows
 // with distance, not time. Counts never wrap (64-bit).
 #pragma once
 

@@ -5,7 +5,7 @@
 // robot's footprint and heading at ground truth, each estimate in its own
 // colour with a legend, the 95% ellipse of each covariance, the sample cloud
 // of each sampled estimator (shade by weight) and the trails of truth and
-// estimates. The robot view follows the seed's LPS display (§6.1.1): centred
+// estimates. The robot view follows the notes' LPS display (§6.1.1): centred
 // on the robot, its x axis up and y to the left. Owns its GL context; not
 // copyable. Only a run that asks for snapshots creates one.
 #pragma once

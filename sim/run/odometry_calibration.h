@@ -34,7 +34,7 @@ struct SimulatedCalibration {
   OdometryErrorModel model;
   OdometryCorrection correction;
 
-  // The report, in SI with the seed's units beside them, ending with the YAML block.
+  // The report, in SI with the notes' units beside them, ending with the YAML block.
   std::string report() const;
   std::string yaml_block() const;
 };

@@ -35,7 +35,7 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
     std::snprintf(line, sizeof line, "%.17g %" PRId64 " %" PRId64 "\n", r.t_s, r.left_ticks, r.right_ticks);
     text += line;
   }
-  files.emplace_back("log/encoders.csv", text);
+  files.emplace_back("log/encoders.txt", text);
   if (!result.sonar.empty()) {
     text = "# t_s transducer range_m max_range kind (0 uniform, 1 false positive, 2 direct, 3 multi-reflection, 4 max range)\n";
     for (const SonarRecord& r : result.sonar) {
@@ -43,14 +43,14 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
                     r.reading.max_range ? 1 : 0, static_cast<int>(r.kind));
       text += line;
     }
-    files.emplace_back("log/sonar.csv", text);
+    files.emplace_back("log/sonar.txt", text);
   }
   text = "# t_s x_m y_m theta_rad: ground truth at every encoder sample (map frame)\n";
   for (const TimedPose& p : result.encoder_truth) {
     std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g\n", p.t_s, p.pose.x_m, p.pose.y_m, p.pose.theta_rad);
     text += line;
   }
-  files.emplace_back("log/truth.csv", text);
+  files.emplace_back("log/truth.txt", text);
 
   // The config: the scenario's own keys (its --set values applied), less the simulation.
   YAML::Node source = scenario.source_text.empty() ? load_yaml_file(scenario.source_file)
@@ -76,14 +76,14 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
   }
   if (source["sonar"]) {
     config["sonar"] = source["sonar"];
-    config["sonar"]["file"] = "log/sonar.csv";
+    config["sonar"]["file"] = "log/sonar.txt";
   }
   YAML::Node odometry(YAML::NodeType::Map);
-  odometry["file"] = "log/encoders.csv";
+  odometry["file"] = "log/encoders.txt";
   odometry["format"] = "ticks";
   config["odometry"] = odometry;
   YAML::Node truth(YAML::NodeType::Map);
-  truth["file"] = "log/truth.csv";
+  truth["file"] = "log/truth.txt";
   truth["format"] = "plain";
   config["truth"] = truth;
   config["end_s"] = full(result.sim_time_s);

@@ -15,7 +15,7 @@
 namespace driftlab {
 
 // The log of a simulated run for `driftlab run --record`: files (paths inside
-// the run folder) log/encoders.csv, log/sonar.csv, log/truth.csv (at every
+// the run folder) log/encoders.txt, log/sonar.txt, log/truth.txt (at every
 // encoder sample, so the record times' poses are in it exactly) and
 // replay.yaml, whose replay gives the run's estimates and hash bit for bit.
 // `run_folder` is where the folder will be (for the paths in replay.yaml);

@@ -22,11 +22,11 @@ expect:
     converged: {min: 1}
     convergence_time_s: {max: 30.0}
     ate_after_convergence_m: {max: 0.1}
-sonar: {enabled: true, file: log/sonar.csv}
+sonar: {enabled: true, file: log/sonar.txt}
 odometry:
-  file: log/encoders.csv
+  file: log/encoders.txt
   format: ticks
 truth:
-  file: log/truth.csv
+  file: log/truth.txt
   format: plain
 end_s: 2

@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: Apache-2.0
-# Writes the seed corpora in tests/fuzz/corpus/ from the repository's own
+# Writes the starting corpora in tests/fuzz/corpus/ from the repository's own
 # files (over the old seeds; inputs merged in from fuzz runs stay): every scenario, world and robot, a replay config, and the first lines
 # of each log that `driftlab run --record` writes (ticks, truth, sonar), turned
 # into the other formats replay reads (increments, velocities, TUM).
-#   bash tests/fuzz/make_seed_corpus.sh BUILD_DIR   (BUILD_DIR/tools/driftlab must exist)
+#   bash tests/fuzz/make_corpus.sh BUILD_DIR   (BUILD_DIR/tools/driftlab must exist)
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-driftlab="${1:?usage: make_seed_corpus.sh BUILD_DIR}/tools/driftlab"
+driftlab="${1:?usage: make_corpus.sh BUILD_DIR}/tools/driftlab"
 corpus="$here/tests/fuzz/corpus"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -22,9 +22,9 @@ cp "$here"/robots/*.urdf "$corpus/fuzz_robot/"
 sed -e 's|^robot: .*|robot: ../robots/pioneer3dx.urdf|' -e 's|^world: .*|world: ../worlds/office.yaml|' \
   "$work/run/replay.yaml" > "$corpus/fuzz_scenario/replay.yaml"
 
-head -n 41 "$work/run/log/encoders.csv" > "$corpus/fuzz_odometry_log/ticks.csv"
+head -n 41 "$work/run/log/encoders.txt" > "$corpus/fuzz_odometry_log/ticks.csv"
 # Increments (t dx dy dθ in the base frame) and velocities (t v ω), from the ticks.
-python3 - "$work/run/log/encoders.csv" "$corpus/fuzz_odometry_log" <<'PY'
+python3 - "$work/run/log/encoders.txt" "$corpus/fuzz_odometry_log" <<'PY'
 import sys
 rows = [list(map(float, l.split())) for l in open(sys.argv[1]) if l[0] != '#'][:41]
 metres_per_tick, axle = 3.14159265358979 * 0.195 / 76600, 0.334
@@ -35,9 +35,9 @@ with open(sys.argv[2] + '/increments.csv', 'w') as inc, open(sys.argv[2] + '/vel
         inc.write(f'{t1:.3f} {(dl + dr) / 2:.9g} 0 {(dr - dl) / axle:.9g}\n')
         vel.write(f'{t1:.3f} {(dl + dr) / 2 / (t1 - t0):.9g} {(dr - dl) / axle / (t1 - t0):.9g}\n')
 PY
-head -n 41 "$work/run/log/truth.csv" > "$corpus/fuzz_truth_log/plain.csv"
+head -n 41 "$work/run/log/truth.txt" > "$corpus/fuzz_truth_log/plain.csv"
 head -n 41 "$work/run/truth.tum" > "$corpus/fuzz_truth_log/truth.tum"
-head -n 41 "$work/run/log/sonar.csv" > "$corpus/fuzz_sonar_log/sonar.csv"
+head -n 41 "$work/run/log/sonar.txt" > "$corpus/fuzz_sonar_log/sonar.txt"
 # Hand-made edge cases: comments, commas, a header, a gap, a repeat, a late stamp.
 printf '# ticks with a header, commas, a repeat, a late stamp and a gap\nt_s,left,right\n0,0,0\n0.01,5,6\n0.01,5,6\n0.005,3,3\n5.0,900,950\n' \
   > "$corpus/fuzz_odometry_log/messy.csv"
@@ -56,4 +56,4 @@ printf '# direction x_m y_m: where each 4 m square run stopped\ncw 0.012 -0.031\
 for d in sw sw2; do
   { cat "$work/$d/sweep.json"; printf '\n---\n'; cat "$work/$d/sweep.csv"; } > "$corpus/fuzz_sweep_folder/$d.txt"
 done
-echo "seed corpora written to $corpus"
+echo "starting corpora written to $corpus"
