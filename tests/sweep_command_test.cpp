@@ -39,7 +39,8 @@ TEST(SweepCommand, OutputsDoNotDependOnWorkersAndEachRowIsTheRunOfItsSeed) {
   ASSERT_EQ(one.exit_code, 0) << one.out;
   const CommandResult two = run_driftlab("sweep " + kShort + " --seeds 1..4 -j 2 --out " + dir.path("two"));
   ASSERT_EQ(two.exit_code, 0) << two.out;
-  EXPECT_NE(two.out.find("sweep: 4/4 runs done"), std::string::npos) << "plain progress lines off a terminal";
+  EXPECT_NE(two.out.find("sweep: 0/4 runs (0 running, 0%)"), std::string::npos) << "a plain line from the start off a terminal";
+  EXPECT_NE(two.out.find("sweep: 4/4 runs (0 running, 100%), 0 missed, 0 errors"), std::string::npos) << two.out;
   EXPECT_EQ(read_file(dir.path("one/sweep.csv")), read_file(dir.path("two/sweep.csv")));
   EXPECT_EQ(read_file(dir.path("one/sweep.json")), read_file(dir.path("two/sweep.json")));
   EXPECT_FALSE(std::filesystem::exists(dir.path("two.partial")));

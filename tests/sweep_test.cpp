@@ -264,8 +264,12 @@ TEST(SweepExecutor, AWorkerThatDiesCostsOnlyItsRunAndIsReplaced) {
   SweepExecutionOptions options;
   options.workers = 2;
   options.records_dir = dir.path();
-  std::size_t progress_calls = 0;
-  options.on_progress = [&](const SweepProgress& p) { progress_calls += p.total == 7; };
+  std::set<std::size_t> done_counts;
+  SweepProgress last;
+  options.on_progress = [&](const SweepProgress& p) {
+    if (p.total == 7) done_counts.insert(p.done);
+    last = p;
+  };
   // Stand-in runs: seed 2 kills its worker, seed 4 throws out of it, the
   // others succeed at once.
   options.run_one = [](const SweepRun& run, const Scenario& s) {
@@ -282,7 +286,11 @@ TEST(SweepExecutor, AWorkerThatDiesCostsOnlyItsRunAndIsReplaced) {
   };
   const SweepExecution execution = execute_sweep(plan, {scenario}, options);
   ASSERT_EQ(execution.records.size(), 7u);
-  EXPECT_EQ(progress_calls, 7u);
+  // A report from the start (0 done) and after each of the 7 runs; the two
+  // that died are errors, not missed thresholds.
+  EXPECT_EQ(done_counts, (std::set<std::size_t>{0, 1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ(last.errors, 2u);
+  EXPECT_EQ(last.missed, 0u);
   for (const RunRecord& r : execution.records) {
     if (r.run.seed == 2) {
       EXPECT_EQ(r.status, "error: the worker died of signal 9 (Killed)");
@@ -293,6 +301,38 @@ TEST(SweepExecutor, AWorkerThatDiesCostsOnlyItsRunAndIsReplaced) {
       EXPECT_EQ(r.estimators.at(0).metrics.at(0), 0.5);
     }
   }
+}
+
+// Between finished runs the coordinator reports the runs in flight and how
+// far their simulated time has come, read from the workers' shared slots.
+TEST(SweepExecutor, ReportsTheRunsInFlightAndTheirSimulatedTimeBeforeAnyFinishes) {
+  const std::string file = source_path("scenarios/quickstart.yaml");
+  const Scenario scenario = load_scenario(file);  // 140 s simulated: a few tenths of a second a run
+  SweepPlan plan;
+  plan.scenario_file = file;
+  plan.seeds = {1, 2};
+  TempDir dir;
+  SweepExecutionOptions options;
+  options.workers = 2;
+  options.records_dir = dir.path();
+  options.progress_interval_s = 0.01;
+  std::vector<SweepProgress> before_first;
+  options.on_progress = [&](const SweepProgress& p) {
+    if (p.done == 0) before_first.push_back(p);
+  };
+  execute_sweep(plan, {scenario}, options);
+  ASSERT_GE(before_first.size(), 3u);
+  EXPECT_EQ(before_first.front().in_flight, 0u);  // the first report comes before the workers start
+  double most = 0.0;
+  for (const SweepProgress& p : before_first) {
+    EXPECT_LE(p.in_flight, 2u);
+    EXPECT_GE(p.in_flight_share, 0.0);
+    EXPECT_LE(p.in_flight_share, static_cast<double>(p.in_flight));
+    EXPECT_GE(p.in_flight_share, most - 1e-12) << "progress went backwards";
+    most = std::max(most, p.in_flight_share);
+  }
+  EXPECT_GT(most, 0.1);  // the runs' simulated time was seen advancing
+  EXPECT_LT(most, 2.0);
 }
 
 }  // namespace

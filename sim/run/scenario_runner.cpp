@@ -147,6 +147,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     if (step % record_every == 0 || last) {
       const Pose2 truth = robot.X_map_base();
       session.record(t_s, &truth);
+      if (options.progress_sim_time_s) options.progress_sim_time_s->store(t_s, std::memory_order_relaxed);
     }
     if (memory_every > 0 && (step % memory_every == 0 || last)) result.memory.push_back({t_s, resident_memory_mb()});
     if (next_snapshot < snapshots_at.size() && (step == snapshots_at[next_snapshot] || last)) {

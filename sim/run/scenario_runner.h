@@ -5,6 +5,7 @@
 // scores, hashes and streams every estimate at the record period).
 #pragma once
 
+#include <atomic>
 #include <vector>
 
 #include "estimators/encoder_reading.h"
@@ -24,6 +25,10 @@ struct RunOptions {
   // folder they stream to; by default all is kept, nothing streamed. Without
   // a SnapshotTaker, the scenario's snapshots are drawn off screen.
   RecordOptions recording;
+  // When given, the simulated time reached, stored at every record: another
+  // process (a sweep's coordinator) reads it from shared memory for its
+  // progress bar. Lock-free, so safe across processes.
+  std::atomic<double>* progress_sim_time_s = nullptr;
 };
 
 // With the scenario's expect_memory, resident memory is sampled as it asks

@@ -2,12 +2,16 @@
 #include "sim/sweep/sweep_executor.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <memory>
 #include <new>
 #include <sstream>
 #include <stdexcept>
@@ -16,6 +20,7 @@
 #include <poll.h>
 #include <sched.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -82,7 +87,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace
 
-RunRecord run_sweep_run(const SweepRun& run, Scenario scenario) {
+RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<double>* sim_time_s) {
   const auto start = std::chrono::steady_clock::now();
   scenario.seed = run.seed;
   scenario.snapshots.clear();  // a sweep scores; `driftlab run --seed` shows
@@ -90,6 +95,7 @@ RunRecord run_sweep_run(const SweepRun& run, Scenario scenario) {
   try {
     RunOptions options;
     options.recording.keep_last = 1;  // a row needs the scores, not the trajectories
+    options.progress_sim_time_s = sim_time_s;
     const RunResult result = run_scenario(scenario, options);
     record = make_run_record(run, result, check_expectations(scenario.expectations, result));
   } catch (const std::bad_alloc&) {
@@ -119,14 +125,26 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
     RunRecord record;
     // A run that ended in an error is run again: the cause may have been the machine.
     if (read_record(options.records_dir, plan, names, run, &record) && record.status.rfind("error", 0) != 0) {
-      progress.failed += !record.passed;
+      progress.missed += !record.passed;
       finished.emplace(run, record);
     } else {
       pending.push_back(run);
     }
   }
   execution.resumed = progress.resumed = progress.done = finished.size();
-  if (options.on_progress && progress.done > 0) options.on_progress(progress);
+  if (options.on_progress) options.on_progress(progress);
+
+  // One slot a worker in memory shared with the workers: the simulated time
+  // its run has reached, for the progress of the runs in flight.
+  static_assert(std::atomic<double>::is_always_lock_free, "a slot must work across processes");
+  const std::size_t slots = static_cast<std::size_t>(options.workers);
+  void* shared = ::mmap(nullptr, slots * sizeof(std::atomic<double>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw std::runtime_error(std::string("cannot share memory with the workers: ") + std::strerror(errno));
+  const std::size_t shared_bytes = slots * sizeof(std::atomic<double>);
+  const std::unique_ptr<void, std::function<void(void*)>> unmap(shared, [shared_bytes](void* p) { ::munmap(p, shared_bytes); });
+  auto* sim_time_s = static_cast<std::atomic<double>*>(shared);
+  for (std::size_t i = 0; i < slots; ++i) new (&sim_time_s[i]) std::atomic<double>(0.0);
+  std::vector<bool> slot_taken(slots, false);
 
   // A pool of long-lived workers: each reads run numbers from its pipe, makes
   // the run, writes its record and answers with the number. One fork serves
@@ -136,10 +154,13 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
     int to_worker = -1;
     int from_worker = -1;
     std::size_t run = 0;
+    std::size_t slot = 0;
   };
   std::vector<Worker> workers;
   std::size_t next = 0;
   const auto start_worker = [&]() {
+    const std::size_t slot = static_cast<std::size_t>(std::find(slot_taken.begin(), slot_taken.end(), false) - slot_taken.begin());
+    slot_taken.at(slot) = true;
     int down[2], up[2];
     if (::pipe(down) != 0 || ::pipe(up) != 0) throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(errno));
     std::fflush(nullptr);  // the child must not write the parent's buffered output again
@@ -164,7 +185,8 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
         try {
           const Scenario& scenario = combinations[sweep_run.combination];
           write_record(options.records_dir, plan,
-                       options.run_one ? options.run_one(sweep_run, scenario) : run_sweep_run(sweep_run, scenario));
+                       options.run_one ? options.run_one(sweep_run, scenario)
+                                       : run_sweep_run(sweep_run, scenario, &sim_time_s[slot]));
         } catch (...) {
           status = 3;  // no record: the coordinator records the error
           break;
@@ -180,21 +202,32 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
     w.pid = pid;
     w.to_worker = down[1];
     w.from_worker = up[0];
+    w.slot = slot;
     workers.push_back(w);
   };
   const auto assign = [&](Worker& w) {
     w.run = pending[next++];
+    sim_time_s[w.slot].store(0.0, std::memory_order_relaxed);
     // A worker that died meanwhile fails this write (EPIPE, SIGPIPE being
     // ignored); its closed pipe then shows in poll and the run is recorded.
     (void)!::write(w.to_worker, &w.run, sizeof w.run);
   };
+  const auto report = [&]() {
+    progress.elapsed_s = seconds_since(start);
+    progress.in_flight = workers.size();
+    progress.in_flight_share = 0.0;
+    for (const Worker& w : workers) {
+      const double duration_s = combinations[plan.run(w.run).combination].duration_s;
+      const double reached_s = sim_time_s[w.slot].load(std::memory_order_relaxed);
+      progress.in_flight_share += std::clamp(reached_s / duration_s, 0.0, 1.0);
+    }
+    if (options.on_progress) options.on_progress(progress);
+  };
   const auto finish_run = [&](std::size_t run, RunRecord record) {
-    progress.failed += !record.passed;
+    (record.status.rfind("error", 0) == 0 ? progress.errors : progress.missed) += !record.passed;
     ++progress.done;
     execution.runs_wall_time_s += record.wall_time_s;
-    progress.elapsed_s = seconds_since(start);
     finished.emplace(run, std::move(record));
-    if (options.on_progress) options.on_progress(progress);
   };
   const auto retire = [&](std::size_t index) {  // closes a worker's pipes and reaps it
     Worker& w = workers[index];
@@ -203,6 +236,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
     int status = 0;
     while (::waitpid(w.pid, &status, 0) < 0 && errno == EINTR) {
     }
+    slot_taken[w.slot] = false;
     workers.erase(workers.begin() + static_cast<std::ptrdiff_t>(index));
     return status;
   };
@@ -212,12 +246,20 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
   const std::size_t pool = std::min<std::size_t>(static_cast<std::size_t>(options.workers), pending.size());
   for (std::size_t i = 0; i < pool; ++i) start_worker();
   for (Worker& w : workers) assign(w);
+  const int interval_ms = std::max(1, static_cast<int>(std::lround(1000.0 * options.progress_interval_s)));
+  auto last_report = std::chrono::steady_clock::now();
   while (!workers.empty()) {
     std::vector<pollfd> fds;
     for (const Worker& w : workers) fds.push_back({w.from_worker, POLLIN, 0});
-    if (::poll(fds.data(), fds.size(), -1) < 0) {
+    const int ready = ::poll(fds.data(), fds.size(), interval_ms);
+    if (ready < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error(std::string("waiting for the worker processes: ") + std::strerror(errno));
+    }
+    if (ready == 0 || seconds_since(last_report) >= options.progress_interval_s) {
+      report();  // runs in flight: the bar moves between finished runs too
+      last_report = std::chrono::steady_clock::now();
+      if (ready == 0) continue;
     }
     for (std::size_t i = fds.size(); i-- > 0;) {
       if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
@@ -233,6 +275,8 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
         } else {
           retire(i);  // EOF on its pipe: the worker exits
         }
+        report();
+        last_report = std::chrono::steady_clock::now();
         continue;
       }
       // The worker died (or broke its protocol) during its run.
@@ -249,6 +293,8 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
         start_worker();
         assign(workers.back());
       }
+      report();
+      last_report = std::chrono::steady_clock::now();
     }
   }
   ::sigaction(SIGPIPE, &previous, nullptr);

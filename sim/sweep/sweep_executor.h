@@ -8,6 +8,7 @@
 // disturb each other and the outputs do not depend on scheduling.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -24,11 +25,14 @@ namespace driftlab {
 int available_cores();
 
 struct SweepProgress {
-  std::size_t done = 0;   // runs finished, resumed ones included
-  std::size_t total = 0;  // runs of this shard
-  std::size_t failed = 0; // runs that did not pass (thresholds missed, tipped, errors)
-  double elapsed_s = 0.0; // wall time since this execution started
+  std::size_t done = 0;    // runs finished, resumed ones included
+  std::size_t total = 0;   // runs of this shard
+  std::size_t missed = 0;  // finished runs that missed an expect: threshold (or whose robot tipped)
+  std::size_t errors = 0;  // runs that ended in an error: no result
+  double elapsed_s = 0.0;  // wall time since this execution started
   std::size_t resumed = 0;
+  std::size_t in_flight = 0;      // runs being made now
+  double in_flight_share = 0.0;   // of those, the share of their simulated time done, summed (0 to in_flight)
 };
 
 struct SweepExecution {
@@ -41,7 +45,10 @@ struct SweepExecution {
 struct SweepExecutionOptions {
   int workers = 1;
   std::string records_dir;  // must exist; records already there are kept (--resume)
-  std::function<void(const SweepProgress&)> on_progress;  // after every finished run
+  // After every finished run, and every progress_interval_s while runs are
+  // in flight (with their simulated-time progress), from the start.
+  std::function<void(const SweepProgress&)> on_progress;
+  double progress_interval_s = 0.25;
   // What a worker does with a run; empty: run_sweep_run (tests put crashes here).
   std::function<RunRecord(const SweepRun&, const Scenario&)> run_one;
 };
@@ -51,7 +58,9 @@ struct SweepExecutionOptions {
 SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>& combinations,
                              const SweepExecutionOptions& options);
 
-// One run in this process: what a worker does (also used by tests).
-RunRecord run_sweep_run(const SweepRun& run, Scenario scenario);
+// One run in this process: what a worker does (also used by tests). When
+// given, `sim_time_s` is kept at the simulated time the run has reached (a
+// worker's slot in memory its coordinator reads).
+RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<double>* sim_time_s = nullptr);
 
 }  // namespace driftlab
