@@ -175,5 +175,16 @@ set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage SlurmSweepOnALoc
 if(DRIFTLAB_SANITIZE)
   set_tests_properties(CommandLineConventions PROPERTIES LABELS sanitizer)
 endif()
+# The figures the docs quote against what driftlab computes now (docs/figures.yaml).
+add_test(NAME DocsFiguresAreCurrent
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/docs_figures.py $<TARGET_FILE:driftlab> --check)
+set_tests_properties(DocsFiguresAreCurrent PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_processes
+                     LABELS "scenario;${sanitizer_label}")
 # The progress bar is the command line's own (tools/), built into its test.
 driftlab_test(progress_bar_test progress_bar_test.cpp ${PROJECT_SOURCE_DIR}/tools/progress_bar.cpp)
+# Every § and Eq the code and docs cite is explained in docs/model.md.
+add_test(NAME NotesCitationsResolve COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/notes_citations_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(NotesCitationsResolve PROPERTIES LABELS "quick;${sanitizer_label}")
+# No file points outside the repository; "seed" is a random seed, never the notes.
+add_test(NAME RepositoryStandsAlone COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/stands_alone_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(RepositoryStandsAlone PROPERTIES LABELS "quick;${sanitizer_label}")

@@ -9,6 +9,7 @@
 #   bash tools/dev.sh test-quick   the tests labelled quick (ctest -L quick), under a minute
 #   bash tools/dev.sh build        install and build only
 #   bash tools/dev.sh readme-images  regenerate the README's pictures in tools/readme/
+#   bash tools/dev.sh docs         recompute the figures the docs quote (docs/figures.yaml)
 #   bash tools/dev.sh fuzz [SECONDS] [TARGET...]
 #                                  build the libFuzzer targets with clang (build-fuzz/)
 #                                  and run each for SECONDS (default 600), nproc at a time
@@ -27,7 +28,7 @@ packages=(
   libyaml-cpp-dev libgtest-dev libcli11-dev nlohmann-json3-dev libboost-math-dev python3-matplotlib
 )
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh).
-test_packages=(slurm-wlm munge python3-jsonschema)
+test_packages=(slurm-wlm munge python3-jsonschema python3-yaml)
 
 # install_packages [EXTRA...]: the packages above and these.
 install_packages() {
@@ -66,10 +67,11 @@ skip_reasons() {
 # plugin and pipe tests (external_estimators_test) run here. So are the long
 # statistical tests (a minute or two each there: many seeds or long runs of
 # code that shorter tests run under the sanitizers too), which kept the whole
-# of `.ci/run` past its 25 minutes on 2 cores.
+# of `.ci/run` past its 25 minutes on 2 cores, and the check of the docs'
+# figures (sweeps of shipped scenarios, whose numbers the Release suite checks).
 long_statistical='SimulatedCalibration.RecoversTheErrorModel|Consistency.MeanFinalNees|Survival.TheSoakScenariosShortVersion'
 long_statistical+='|Kidnapped.TheRunReports|TheConsistencyTestNoticesAKidnapping|GlobalLocalizationFindsAStandingRobot'
-long_statistical+='|OdometryFit.RecoversTheInjected|GaussianPose.TenMillionUpdates'
+long_statistical+='|OdometryFit.RecoversTheInjected|GaussianPose.TenMillionUpdates|DocsFiguresAreCurrent'
 sanitized_tests() {
   # DRIFTLAB_SANITIZE builds the libraries at -O1 and the tests at -O0 (CMakeLists.txt).
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
@@ -137,6 +139,11 @@ case "${1:-}" in
     ;;
   build)
     build
+    ;;
+  docs)
+    # Rewrites the figures the docs quote (docs/figures.yaml) from what driftlab computes now.
+    build driftlab
+    python3 tools/docs_figures.py build/tools/driftlab --write
     ;;
   readme-images)
     # The README's two pictures: office_global mid-convergence, and its errors.

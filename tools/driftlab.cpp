@@ -2,7 +2,7 @@
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
 //   driftlab run ... --record                       also write the run's log, for replay
-//   driftlab run|sweep ... --allow-large            run past the cost estimate's limits (README, Reliability)
+//   driftlab run|sweep ... --allow-large            run past the cost estimate's limits (docs/reference.md, Reliability)
 //   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
 //   driftlab fit CONFIG [--window-s S] [--systematic]   kR, kθ, kD (and the correction) from a log with truth
 //   driftlab umbmark SCENARIO [--side L] [--runs N] | --from FILE --wheelbase B   UMBmark's square test
@@ -309,7 +309,7 @@ int main(int argc, char** argv) {
 
   std::string replay_config, replay_out;
   CLI::App* replay = app.add_subcommand("replay", "Run a config's estimators over a recorded log, scored against its truth");
-  replay->add_option("config", replay_config, "Replay config YAML (see the README)")->required();
+  replay->add_option("config", replay_config, "Replay config YAML (docs/guide.md, Score your robot's logs)")->required();
   replay->add_option("--out", replay_out, "Run folder to write (default runs/<name>-replay)");
   bool replay_allow_large = false;
   replay->add_flag("--allow-large", replay_allow_large, "Replay even when its logs would take over 8 GB of memory");

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // A scenario: everything one headless simulated run needs, loaded from
-// scenarios/*.yaml and validated (see the README for every key, its unit and
+// scenarios/*.yaml and validated (see docs/reference.md for every key, its unit and
 // default). It is the estimation setup a replay shares (sim/session/) plus the
 // simulation: the physics, the controller and its command script, the
 // encoders, the robot as built, and the world's events. Paths inside a

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The README's scenario key table states each default; a scenario that sets
+// The reference's scenario key table (docs/reference.md) states each default; a scenario that sets
 // none of those keys must load with exactly those values (to the digits the
 // table gives). A default changed in the code without the table fails here.
 #include <cmath>
@@ -19,13 +19,13 @@ using driftlab::testing::read_file;
 using driftlab::testing::source_path;
 using driftlab::testing::TempDir;
 
-// The README's row for a key: the line of the key table that starts with it.
-std::string readme_row(const std::string& key) {
-  static const std::string readme = read_file(source_path("README.md"));
+// The reference's row for a key: the line of the key table that starts with it.
+std::string reference_row(const std::string& key) {
+  static const std::string reference = read_file(source_path("docs/reference.md"));
   const std::string start = "\n| `" + key + "`";
-  const std::size_t at = readme.find(start);
+  const std::size_t at = reference.find(start);
   if (at == std::string::npos) return "";
-  return readme.substr(at + 1, readme.find('\n', at + 1) - at - 1);
+  return reference.substr(at + 1, reference.find('\n', at + 1) - at - 1);
 }
 
 // The numbers of a text, as written ("−0.05" with a minus sign too).
@@ -49,7 +49,7 @@ bool matches(const std::string& written, double value) {
 
 // A key's default from its row's default column (the `index`-th number there).
 std::string column_default(const std::string& key, std::size_t index = 0) {
-  const std::string row = readme_row(key);
+  const std::string row = reference_row(key);
   // | key | unit | default | meaning |
   std::vector<std::string> cells;
   for (std::size_t from = 1, bar; (bar = row.find('|', from)) != std::string::npos; from = bar + 1) {
@@ -62,14 +62,14 @@ std::string column_default(const std::string& key, std::size_t index = 0) {
 
 // A sub-key's default where a row lists them in its text: "`name` (value".
 std::string listed_default(const std::string& row_key, const std::string& name) {
-  const std::string row = readme_row(row_key);
+  const std::string row = reference_row(row_key);
   const std::size_t at = row.find("`" + name + "` (");
   if (at == std::string::npos) return "";
   const std::vector<std::string> numbers = numbers_in(row.substr(at + name.size() + 4, 24));
   return numbers.empty() ? "" : numbers.front();
 }
 
-TEST(ReadmeKeyTable, StatesTheDefaultsAScenarioLoadsWith) {
+TEST(ReferenceKeyTable, StatesTheDefaultsAScenarioLoadsWith) {
   TempDir dir;
   const std::string model = "error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}";
   const std::string file = dir.write("defaults.yaml", "robot: " + source_path("robots/pioneer3dx.urdf") +
@@ -143,8 +143,8 @@ TEST(ReadmeKeyTable, StatesTheDefaultsAScenarioLoadsWith) {
       {"recovery.ratio_threshold", listed_default("estimators.NAME.recovery", "ratio_threshold"), augmented.recovery_ratio_threshold},
   };
   for (const Row& row : rows) {
-    ASSERT_FALSE(row.written.empty()) << row.key << ": the README's key table states no default";
-    EXPECT_TRUE(matches(row.written, row.loaded)) << row.key << ": the README says " << row.written << ", a scenario loads "
+    ASSERT_FALSE(row.written.empty()) << row.key << ": the reference's key table states no default";
+    EXPECT_TRUE(matches(row.written, row.loaded)) << row.key << ": docs/reference.md says " << row.written << ", a scenario loads "
                                                  << row.loaded;
   }
   EXPECT_EQ(s.physics.solver, ConstraintSolverKind::kDantzig);  // `dantzig`
@@ -152,7 +152,7 @@ TEST(ReadmeKeyTable, StatesTheDefaultsAScenarioLoadsWith) {
   EXPECT_FALSE(mcl.global);
 }
 
-TEST(ReadmeKeyTable, TheCheckFailsOnADefaultThatDiffers) {
+TEST(ReferenceKeyTable, TheCheckFailsOnADefaultThatDiffers) {
   EXPECT_TRUE(matches("0.2618", 0.2617993877991494));
   EXPECT_FALSE(matches("0.2618", 0.2619));
   EXPECT_TRUE(matches("1e-4", 1e-4));
