@@ -86,5 +86,46 @@ TEST_F(SnapshotTest, AnEllipseSpansItsCovarianceWithinAPixel) {
   EXPECT_NEAR(centre.x() - (left + 0.5), semi_major_px, 1.0);
 }
 
+std::vector<std::string> legend_words(const SnapshotScene& scene) {
+  std::vector<std::string> words;
+  for (const SnapshotLegendRow& row : snapshot_legend(scene)) words.push_back(row.words);
+  return words;
+}
+
+TEST(SnapshotLegend, ExplainsEveryKindOfMarkThePictureHolds) {
+  WorldDescription world = tiny_world();
+  SnapshotScene scene;
+  scene.world = &world;
+  SnapshotEstimate dead_reckoning;
+  dead_reckoning.name = "dr";
+  scene.estimates.push_back(dead_reckoning);
+  EXPECT_EQ(legend_words(scene),
+            (std::vector<std::string>{"truth: trail; robot outline and heading", "dr: arrow, trail", "floor: tile, friction 0.90"}));
+
+  // A filter with a covariance and samples, sonar readings, a carpet, a door.
+  world.surfaces.push_back({"carpet", 0.75});
+  world.floor_regions.push_back({1, {1.0, 1.0}, {2.0, 2.0}});
+  Artifact door;
+  door.name = "door_1";
+  door.kind = ArtifactKind::kDoor;
+  door.width_m = 0.9;
+  world.artifacts.push_back(door);
+  SnapshotEstimate mcl;
+  mcl.name = "mcl";
+  mcl.covariance = Eigen::Matrix3d::Identity();
+  mcl.samples = {{0.0, 0.0, 0.0}};
+  scene.estimates.push_back(mcl);
+  scene.sonar.push_back({});
+  const std::vector<SnapshotLegendRow> rows = snapshot_legend(scene);
+  EXPECT_EQ(legend_words(scene),
+            (std::vector<std::string>{"truth: trail; robot outline and heading", "dr: arrow, trail",
+                                      "mcl: arrow, trail, 95% ellipse", "mcl samples, darker = heavier",
+                                      "sonar: direct echo", "sonar: multi-reflection", "sonar: false positive or random",
+                                      "sonar: no echo (max range)", "floor: tile, friction 0.90",
+                                      "floor: carpet, friction 0.75", "door"}));
+  // The two estimates are told apart by their line pattern, not colour alone.
+  EXPECT_NE(rows[1].stipple, rows[2].stipple);
+}
+
 }  // namespace
 }  // namespace driftlab

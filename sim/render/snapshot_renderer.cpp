@@ -30,6 +30,14 @@ Rgba estimate_colour(std::size_t index) {
 
 namespace {
 
+constexpr Rgba kTruthTrailColour{130, 130, 130, 255};
+constexpr Rgba kSonarDirectColour{40, 160, 70, 255};
+constexpr Rgba kSonarMultiColour{230, 140, 20, 255};
+constexpr Rgba kSonarFalseColour{220, 40, 40, 255};
+constexpr Rgba kSonarMaxColour{120, 120, 120, 255};
+constexpr Rgba kDoorColour{196, 120, 40, 255};
+constexpr Rgba kArtifactColour{90, 120, 160, 255};
+
 Rgba surface_colour(const std::string& name, std::size_t index) {
   if (name.find("carpet") != std::string::npos || name.find("rug") != std::string::npos) return {222, 208, 232, 255};
   if (name.find("wax") != std::string::npos || name.find("ice") != std::string::npos) return {204, 228, 246, 255};
@@ -40,6 +48,14 @@ Rgba surface_colour(const std::string& name, std::size_t index) {
 
 void colour(Rgba c, double alpha = 1.0) { glColor4ub(c.r, c.g, c.b, static_cast<GLubyte>(c.a * alpha)); }
 
+// Estimate i's trail pattern (GL line stipple): estimates that overlap stay
+// apart where their colours do not (print, colour-blind readers).
+GLushort estimate_stipple(std::size_t index) {
+  static const GLushort kPatterns[] = {0xFFFF, 0x0F0F, 0xFF18, 0x3333, 0xFFF0, 0xE4E4};
+  return kPatterns[index % (sizeof kPatterns / sizeof kPatterns[0])];
+}
+
+
 std::string format(const char* pattern, double value) {
   char text[64];
   std::snprintf(text, sizeof text, pattern, value);
@@ -47,6 +63,49 @@ std::string format(const char* pattern, double value) {
 }
 
 }  // namespace
+
+std::vector<SnapshotLegendRow> snapshot_legend(const SnapshotScene& scene) {
+  const WorldDescription& world = *scene.world;
+  // The legend explains every kind of mark on this picture: the truth, each
+  // estimate (arrow, trail, ellipse, samples), the sonar cones by what
+  // returned each echo, the floor's surfaces, doors and other artifacts.
+  std::vector<SnapshotLegendRow> legend;
+  legend.push_back({SnapshotLegendRow::Mark::kWideLine, kTruthTrailColour, 0xFFFF, "truth: trail; robot outline and heading"});
+  for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
+    const SnapshotEstimate& e = scene.estimates[i];
+    std::string words = e.name + ": arrow, trail";
+    if (e.covariance) words += ", 95% ellipse";
+    legend.push_back({SnapshotLegendRow::Mark::kLine, estimate_colour(i), estimate_stipple(i), words});
+    if (!e.samples.empty()) {
+      legend.push_back({SnapshotLegendRow::Mark::kDots, estimate_colour(i), 0xFFFF, e.name + " samples, darker = heavier"});
+    }
+  }
+  if (!scene.sonar.empty()) {
+    legend.push_back({SnapshotLegendRow::Mark::kCone, kSonarDirectColour, 0xFFFF, "sonar: direct echo"});
+    legend.push_back({SnapshotLegendRow::Mark::kCone, kSonarMultiColour, 0xFFFF, "sonar: multi-reflection"});
+    legend.push_back({SnapshotLegendRow::Mark::kCone, kSonarFalseColour, 0xFFFF, "sonar: false positive or random"});
+    legend.push_back({SnapshotLegendRow::Mark::kCone, kSonarMaxColour, 0xFFFF, "sonar: no echo (max range)"});
+  }
+  {
+    std::vector<std::size_t> shown{world.floor_surface_index};
+    for (const FloorRegion& region : world.floor_regions) {
+      if (std::find(shown.begin(), shown.end(), region.surface_index) == shown.end()) shown.push_back(region.surface_index);
+    }
+    for (const std::size_t index : shown) {
+      const Surface& surface = world.surfaces[index];
+      legend.push_back({SnapshotLegendRow::Mark::kSwatch, surface_colour(surface.name, index == world.floor_surface_index ? 0 : index),
+                        0xFFFF, "floor: " + surface.name + format(", friction %.2f", surface.friction)});
+    }
+  }
+  const bool doors = std::any_of(world.artifacts.begin(), world.artifacts.end(),
+                                 [](const Artifact& a) { return a.kind == ArtifactKind::kDoor; });
+  if (doors) legend.push_back({SnapshotLegendRow::Mark::kLine, kDoorColour, 0xFFFF, "door"});
+  const bool points = std::any_of(world.artifacts.begin(), world.artifacts.end(), [](const Artifact& a) {
+    return a.kind == ArtifactKind::kPoint || a.kind == ArtifactKind::kJunction;
+  });
+  if (points) legend.push_back({SnapshotLegendRow::Mark::kDiamond, kArtifactColour, 0xFFFF, "point or junction artifact"});
+  return legend;
+}
 
 SnapshotRenderer::SnapshotRenderer(int width_px, int height_px)
     : context_(std::make_unique<Context>()), width_(width_px), height_(height_px) {
@@ -180,7 +239,7 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     const Eigen::Vector2d u(std::cos(a.pose.theta_rad), std::sin(a.pose.theta_rad)), v(-u.y(), u.x());
     switch (a.kind) {
       case ArtifactKind::kDoor:
-        glColor4ub(196, 120, 40, 255);
+        colour(kDoorColour);
         glBegin(GL_LINES);
         vertex(c - 0.5 * a.width_m * u);
         vertex(c + 0.5 * a.width_m * u);
@@ -200,7 +259,7 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
       case ArtifactKind::kJunction:
       case ArtifactKind::kWall: {
         const double r = 5.0 / scale_;
-        glColor4ub(90, 120, 160, 200);
+        colour(kArtifactColour, 0.8);
         glBegin(GL_LINE_LOOP);
         vertex(c + r * u);
         vertex(c + r * v);
@@ -212,29 +271,34 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     }
   }
 
-  // Trails.
-  glLineWidth(1.5f);
-  colour(kTruthColour, 0.6);
+  // Trails: truth wide and pale beneath, so it shows where an estimate lies
+  // on it; each estimate in its colour and its own line pattern.
+  glLineWidth(5.0f);
+  colour(kTruthTrailColour, 0.55);
   glBegin(GL_LINE_STRIP);
   for (const Pose2& p : scene.truth_trail) vertex(pose_point(p));
   glEnd();
+  glLineWidth(1.5f);
+  glEnable(GL_LINE_STIPPLE);
   for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
-    colour(estimate_colour(i), 0.7);
+    glLineStipple(2, estimate_stipple(i));
+    colour(estimate_colour(i), 0.8);
     glBegin(GL_LINE_STRIP);
     for (const Pose2& p : scene.estimates[i].trail) vertex(pose_point(p));
     glEnd();
   }
+  glDisable(GL_LINE_STIPPLE);
 
   // Sonar readings: each cone's edges and the arc at the range it read;
   // direct echoes green, multi-reflections orange, false positives red,
   // max-range readings (no echo) grey.
   for (const SnapshotSonar& r : scene.sonar) {
     switch (r.kind) {
-      case SonarReturnKind::kDirect: glColor4ub(40, 160, 70, 150); break;
-      case SonarReturnKind::kMultiReflection: glColor4ub(230, 140, 20, 150); break;
+      case SonarReturnKind::kDirect: colour(kSonarDirectColour, 0.6); break;
+      case SonarReturnKind::kMultiReflection: colour(kSonarMultiColour, 0.6); break;
       case SonarReturnKind::kFalsePositive:
-      case SonarReturnKind::kUniform: glColor4ub(220, 40, 40, 150); break;
-      case SonarReturnKind::kMaxRange: glColor4ub(120, 120, 120, 70); break;
+      case SonarReturnKind::kUniform: colour(kSonarFalseColour, 0.6); break;
+      case SonarReturnKind::kMaxRange: colour(kSonarMaxColour, 0.3); break;
     }
     const Eigen::Vector2d at = pose_point(r.X_map_sonar);
     auto on_arc = [&](double offset) {
@@ -312,6 +376,78 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     }
   }
 
+  const std::vector<SnapshotLegendRow> legend = snapshot_legend(scene);
+  constexpr int kLegendTop = 44, kLegendRow = 15;
+  {
+    // A pale panel behind the legend keeps it readable over the map.
+    const int bottom = kLegendTop + kLegendRow * static_cast<int>(legend.size() - 1) + 6;
+    glColor4ub(255, 255, 255, 170);
+    glBegin(GL_QUADS);
+    glVertex2d(10, kLegendTop - 12);
+    glVertex2d(290, kLegendTop - 12);
+    glVertex2d(290, bottom);
+    glVertex2d(10, bottom);
+    glEnd();
+  }
+  for (std::size_t row = 0; row < legend.size(); ++row) {
+    const SnapshotLegendRow& l = legend[row];
+    const double y = kLegendTop + kLegendRow * static_cast<double>(row) - 4.0;
+    colour(l.colour, l.mark == SnapshotLegendRow::Mark::kWideLine ? 0.55 : 1.0);
+    switch (l.mark) {
+      case SnapshotLegendRow::Mark::kLine:
+      case SnapshotLegendRow::Mark::kWideLine:
+        glLineWidth(l.mark == SnapshotLegendRow::Mark::kWideLine ? 5.0f : 2.0f);
+        glEnable(GL_LINE_STIPPLE);
+        glLineStipple(2, l.stipple);
+        glBegin(GL_LINES);
+        glVertex2d(16, y);
+        glVertex2d(40, y);
+        glEnd();
+        glDisable(GL_LINE_STIPPLE);
+        break;
+      case SnapshotLegendRow::Mark::kSwatch:
+        glBegin(GL_QUADS);
+        glVertex2d(18, y - 5);
+        glVertex2d(38, y - 5);
+        glVertex2d(38, y + 5);
+        glVertex2d(18, y + 5);
+        glEnd();
+        colour(kWallColour, 0.5);
+        glLineWidth(1.0f);
+        glBegin(GL_LINE_LOOP);
+        glVertex2d(18, y - 5);
+        glVertex2d(38, y - 5);
+        glVertex2d(38, y + 5);
+        glVertex2d(18, y + 5);
+        glEnd();
+        break;
+      case SnapshotLegendRow::Mark::kDots:
+        glPointSize(2.0f);
+        glBegin(GL_POINTS);
+        for (int k = 0; k < 8; ++k) glVertex2d(18 + 3 * k, y + ((k % 3) - 1) * 3);
+        glEnd();
+        break;
+      case SnapshotLegendRow::Mark::kCone:
+        glLineWidth(1.5f);
+        glBegin(GL_LINE_STRIP);
+        glVertex2d(18, y);
+        glVertex2d(38, y - 5);
+        glVertex2d(38, y + 5);
+        glVertex2d(18, y);
+        glEnd();
+        break;
+      case SnapshotLegendRow::Mark::kDiamond:
+        glLineWidth(2.0f);
+        glBegin(GL_LINE_LOOP);
+        glVertex2d(28, y - 5);
+        glVertex2d(33, y);
+        glVertex2d(28, y + 5);
+        glVertex2d(23, y);
+        glEnd();
+        break;
+    }
+  }
+
   // Scale bar: 1 m (or 5 m when 1 m is too short to read), bottom left.
   const double bar_m = scale_ < 20.0 ? 5.0 : 1.0;
   glLineWidth(3.0f);
@@ -335,11 +471,11 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
                               (options.view == SnapshotView::kRobot ? "   (robot view: x up, y left)" : ""),
             kTruthColour);
   small.draw(image, 16, height_ - 22, format("%.0f m", bar_m), kTruthColour);
-  int legend_y = 44;
-  small.draw(image, 16, legend_y, "— truth", kTruthColour);
-  for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
-    legend_y += 15;
-    small.draw(image, 16, legend_y, "— " + scene.estimates[i].name, estimate_colour(i));
+  for (std::size_t row = 0; row < legend.size(); ++row) {
+    const Rgba words = legend[row].mark == SnapshotLegendRow::Mark::kLine || legend[row].mark == SnapshotLegendRow::Mark::kDots
+                           ? legend[row].colour
+                           : kTruthColour;
+    small.draw(image, 46, kLegendTop + kLegendRow * static_cast<int>(row), legend[row].words, words);
   }
   for (const Artifact& a : world.artifacts) {
     if (a.kind == ArtifactKind::kLane || a.kind == ArtifactKind::kWall) continue;

@@ -54,6 +54,19 @@ struct SnapshotScene {
   std::vector<SnapshotSonar> sonar;  // the latest readings, drawn as cones
 };
 
+// A row of a snapshot's legend: a mark (drawn at the row's left, as the
+// picture draws it) and its words.
+struct SnapshotLegendRow {
+  enum class Mark { kLine, kWideLine, kSwatch, kDots, kCone, kDiamond } mark;
+  Rgba colour;
+  unsigned short stipple = 0xFFFF;  // GL line stipple of a line mark
+  std::string words;
+};
+// The legend of a scene: a row for every kind of mark the picture holds (the
+// truth, each estimate's arrow, trail, ellipse and samples, the sonar cones
+// by what returned each echo, the floor's surfaces, doors and artifacts).
+std::vector<SnapshotLegendRow> snapshot_legend(const SnapshotScene& scene);
+
 class SnapshotRenderer {
  public:
   // Creates an OSMesa context of the given size; throws std::runtime_error.
