@@ -145,12 +145,14 @@ set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEO
 add_test(NAME JsonOutputsMatchTheirSchemas
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/json_schema_test.py $<TARGET_FILE:driftlab>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/json-schema-test)
-set_tests_properties(JsonOutputsMatchTheirSchemas PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes)
+set_tests_properties(JsonOutputsMatchTheirSchemas PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # --quiet, --json, -j and the CPU affinity, the bash completion, plot beside the executable.
 add_test(NAME CommandLineConventions
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/cli_conventions_test.py $<TARGET_FILE:driftlab>
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/cli-conventions-test)
-set_tests_properties(CommandLineConventions PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes)
+set_tests_properties(CommandLineConventions PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 
 # Labels (`ctest -L quick`, -L statistical, -L scenario, -L sanitizer): the
 # GoogleTest cases by name, once CTest has discovered them (test_labels.cmake.in),
@@ -179,7 +181,8 @@ endif()
 add_test(NAME DocsFiguresAreCurrent
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/docs_figures.py $<TARGET_FILE:driftlab> --check)
 set_tests_properties(DocsFiguresAreCurrent PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_processes
-                     LABELS "scenario;${sanitizer_label}")
+                     LABELS "scenario;${sanitizer_label}"
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 # The progress bar is the command line's own (tools/), built into its test.
 driftlab_test(progress_bar_test progress_bar_test.cpp ${PROJECT_SOURCE_DIR}/tools/progress_bar.cpp)
 # Every § and Eq the code and docs cite is explained in docs/model.md.

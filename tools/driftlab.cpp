@@ -19,6 +19,7 @@
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed or an estimator
 // (a plugin's, a program's) failed, 2 bad input or usage.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,6 +34,8 @@
 #include <string>
 
 #include <CLI/CLI.hpp>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "estimators/calibration.h"
@@ -198,7 +201,9 @@ std::string plot_script() {
   return "";
 }
 
-// Runs the plot script with Debian's python3 (which has python3-matplotlib).
+// Runs the plot script with Debian's python3 (which has python3-matplotlib)
+// as a child, so that --quiet and --json still have the last word; its exit
+// code is plot's.
 int plot_command(const std::string& folder, const std::string& format) {
   const std::string script = plot_script();
   if (script.empty()) {
@@ -206,11 +211,21 @@ int plot_command(const std::string& folder, const std::string& format) {
                          "reinstall driftlab (cmake --install)\n");
     return kExitBadInput;
   }
-  const char* python = std::ifstream("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string python = std::ifstream("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::vector<std::string> words{python, script, folder, "--format", format};
+  std::vector<char*> argv;
+  for (std::string& word : words) argv.push_back(word.data());
+  argv.push_back(nullptr);
   std::fflush(stdout);
-  execlp(python, python, script.c_str(), folder.c_str(), "--format", format.c_str(), static_cast<char*>(nullptr));
-  std::fprintf(stderr, "driftlab plot: cannot run %s %s\n", python, script.c_str());
-  return kExitBadInput;
+  pid_t child = 0;
+  if (::posix_spawnp(&child, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
+    std::fprintf(stderr, "driftlab plot: cannot run %s %s\n", python.c_str(), script.c_str());
+    return kExitBadInput;
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : kExitBadInput;
 }
 
 // "driftlab runn" is a mistyped subcommand, not a missing one.

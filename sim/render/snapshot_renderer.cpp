@@ -406,20 +406,16 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
         glDisable(GL_LINE_STIPPLE);
         break;
       case SnapshotLegendRow::Mark::kSwatch:
-        glBegin(GL_QUADS);
-        glVertex2d(18, y - 5);
-        glVertex2d(38, y - 5);
-        glVertex2d(38, y + 5);
-        glVertex2d(18, y + 5);
-        glEnd();
-        colour(kWallColour, 0.5);
-        glLineWidth(1.0f);
-        glBegin(GL_LINE_LOOP);
-        glVertex2d(18, y - 5);
-        glVertex2d(38, y - 5);
-        glVertex2d(38, y + 5);
-        glVertex2d(18, y + 5);
-        glEnd();
+        for (const GLenum mode : {GL_QUADS, GL_LINE_LOOP}) {  // the surface's colour, outlined
+          if (mode == GL_LINE_LOOP) colour(kWallColour, 0.5);
+          glLineWidth(1.0f);
+          glBegin(mode);
+          glVertex2d(18, y - 5);
+          glVertex2d(38, y - 5);
+          glVertex2d(38, y + 5);
+          glVertex2d(18, y + 5);
+          glEnd();
+        }
         break;
       case SnapshotLegendRow::Mark::kDots:
         glPointSize(2.0f);
