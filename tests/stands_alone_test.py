@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 # SPDX-License-Identifier: Apache-2.0
-"""The repository stands on its own: no file points outside it, and "seed"
-means a random seed, never the notes.
+"""The repository stands on its own: no file points outside it, every link of
+the README and docs/ reaches a file (and heading) in it, and "seed" means a
+random seed, never the notes.
 
 usage: stands_alone_test.py SOURCE_DIR
 """
@@ -28,6 +29,30 @@ for root, dirs, files in os.walk(source):
             for pattern, what in ((OUTSIDE, "points outside the repository"), (NOTES_AS_SEED, "calls the notes 'the seed'")):
                 if pattern.search(line):
                     found.append("%s:%d: %s: %s" % (os.path.relpath(path, source), number, what, line.strip()[:120]))
+
+
+def headings(path):
+    """GitHub's anchors of a Markdown file's headings."""
+    anchors = set()
+    for line in open(path, encoding="utf-8"):
+        match = re.match(r"^#+\s+(.*)", line)
+        if match:
+            anchors.add(re.sub(r"[^\w\- ]", "", match.group(1).strip().lower()).replace(" ", "-"))
+    return anchors
+
+
+docs = os.path.join(source, "docs")
+for page in ["README.md"] + [os.path.join("docs", f) for f in sorted(os.listdir(docs)) if f.endswith(".md")]:
+    text = open(os.path.join(source, page), encoding="utf-8").read()
+    for link in re.findall(r"\]\(([^)\s]+)\)", text):
+        if re.match(r"[a-z]+:", link):
+            continue
+        path, _, anchor = link.partition("#")
+        target = os.path.normpath(os.path.join(source, os.path.dirname(page), path)) if path else os.path.join(source, page)
+        if not os.path.exists(target):
+            found.append("%s: the link %s reaches no file" % (page, link))
+        elif anchor and target.endswith(".md") and anchor not in headings(target):
+            found.append("%s: the link %s reaches no heading" % (page, link))
 if found:
     sys.exit("\n".join(found))
-print("no file points outside the repository or calls the notes 'the seed'")
+print("no file points outside the repository or calls the notes 'the seed'; every docs link resolves")
