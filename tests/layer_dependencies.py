@@ -52,7 +52,7 @@ EXTERNAL = {
     "CLI/": "tools",
 }
 # POSIX headers: anywhere but estimators/, which must build on any platform Eigen does.
-POSIX = ("unistd.h", "poll.h", "signal.h", "fcntl.h", "sys/", "sched.h", "dlfcn.h")
+POSIX = ("unistd.h", "poll.h", "signal.h", "fcntl.h", "sys/", "sched.h", "dlfcn.h", "spawn.h")
 
 # Libraries that the session and log layers must not link.
 FORBIDDEN_LINKS = {"driftlab_external": ["PkgConfig::BULLET", "PkgConfig::OSMESA"],
