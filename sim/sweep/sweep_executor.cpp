@@ -138,9 +138,9 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
   // its run has reached, for the progress of the runs in flight.
   static_assert(std::atomic<double>::is_always_lock_free, "a slot must work across processes");
   const std::size_t slots = static_cast<std::size_t>(options.workers);
-  void* shared = ::mmap(nullptr, slots * sizeof(std::atomic<double>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
-  if (shared == MAP_FAILED) throw std::runtime_error(std::string("cannot share memory with the workers: ") + std::strerror(errno));
   const std::size_t shared_bytes = slots * sizeof(std::atomic<double>);
+  void* shared = ::mmap(nullptr, shared_bytes, PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw std::runtime_error(std::string("cannot share memory with the workers: ") + std::strerror(errno));
   const std::unique_ptr<void, std::function<void(void*)>> unmap(shared, [shared_bytes](void* p) { ::munmap(p, shared_bytes); });
   auto* sim_time_s = static_cast<std::atomic<double>*>(shared);
   for (std::size_t i = 0; i < slots; ++i) new (&sim_time_s[i]) std::atomic<double>(0.0);
