@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// The distributions come from Boost.Math (header-only, built into this
-// library; nothing of Boost is in the installed headers). Boost reports what
-// it cannot compute by throwing, and the checks here keep driftlab's own
-// messages for the arguments a caller gets wrong.
+// The quantiles and the χ² and Student t laws come from Boost.Math
+// (header-only, built into this library; nothing of Boost is in the
+// installed headers). Boost reports what it cannot compute by throwing, and
+// the checks here keep driftlab's own messages for the arguments a caller
+// gets wrong. The normal CDF is the C library's erfc (Eq 3-10), as exact and
+// seven times quicker than Boost's (28 against 204 ns on the machine of
+// docs/benchmarks.md); the sonar likelihood tables evaluate it for every
+// reading.
 #include "estimators/statistics.h"
 
 #include <cmath>
@@ -18,7 +22,7 @@ namespace driftlab {
 double normal_cdf(double z) {
   if (std::isnan(z)) return z;
   if (std::isinf(z)) return z > 0.0 ? 1.0 : 0.0;
-  return boost::math::cdf(boost::math::normal_distribution<double>(), z);
+  return 0.5 * std::erfc(-z / std::sqrt(2.0));
 }
 
 double normal_quantile(double p) {

@@ -42,8 +42,8 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"quickstart", "b446af125f6ea97a"},    {"corridor_slip", "0643f9b8ec01989a"},
       {"square_tile", "d35f5f8c32e5fbe8"},   {"square_carpet", "d685f4f29da3b0f4"},
       {"corridor_long", "7b0b08d3bb423740"}, {"office_goto", "2fe8a898b7fc2413"},
-      {"corridor_tracking", "164ddd74f8e70d73"}, {"office_global", "f0d32a97887cf7bd"},
-      {"kidnapped", "3ba082cd41fb65fc"},     {"umbmark", "10466a6e10fdc94e"},
+      {"corridor_tracking", "b6cbbf8afdaff2f9"}, {"office_global", "c9264756b0568ed9"},
+      {"kidnapped", "21a257c1062be24d"},     {"umbmark", "10466a6e10fdc94e"},
       {"fit_drive", "67de1eb4a7dff2de"},
   };
   return kHashes;
