@@ -26,8 +26,6 @@ std::string json_document(const JsonValue& value) { return value.dump(2) + "\n";
 
 std::string json_line(const JsonValue& value) { return value.dump(); }
 
-std::string json_string(const std::string& text) { return JsonValue(text).dump(); }
-
 JsonValue read_json_file(const std::string& path) {
   const std::string text = read_config_text(path);
   JsonValue value;

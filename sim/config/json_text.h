@@ -26,8 +26,6 @@ JsonValue json_flag(double value);
 std::string json_document(const JsonValue& value);
 // One line, no final newline.
 std::string json_line(const JsonValue& value);
-// A quoted string with ", \ and control characters escaped.
-std::string json_string(const std::string& text);
 
 // Parses a JSON file; throws ConfigError naming the file, line and column of
 // a syntax error, or the file when it cannot be read.
