@@ -39,12 +39,12 @@ std::size_t count_lines(const std::string& text) {
 // sim/ layers were cut: any change to what a run computes shows here first.
 const std::map<std::string, std::string>& shipped_hashes() {
   static const std::map<std::string, std::string> kHashes = {
-      {"quickstart", "b446af125f6ea97a"},    {"corridor_slip", "0643f9b8ec01989a"},
-      {"square_tile", "d35f5f8c32e5fbe8"},   {"square_carpet", "d685f4f29da3b0f4"},
-      {"corridor_long", "7b0b08d3bb423740"}, {"office_goto", "2fe8a898b7fc2413"},
-      {"corridor_tracking", "b6cbbf8afdaff2f9"}, {"office_global", "c9264756b0568ed9"},
-      {"kidnapped", "21a257c1062be24d"},     {"umbmark", "10466a6e10fdc94e"},
-      {"fit_drive", "67de1eb4a7dff2de"},
+      {"quickstart", "4a10ef7f8b6235fd"},    {"corridor_slip", "6989531a50622f45"},
+      {"square_tile", "d7824063c6ac967a"},   {"square_carpet", "b1ba1d303daee119"},
+      {"corridor_long", "5ab6566fa5bb9121"}, {"office_goto", "b8b0c6511aea183a"},
+      {"corridor_tracking", "2fa23b93ea76adc3"}, {"office_global", "566852bcc8ee877e"},
+      {"kidnapped", "ef53b602c8e10fb3"},     {"umbmark", "dc59631a75d5eba2"},
+      {"fit_drive", "febb69ce375d0def"},
   };
   return kHashes;
 }

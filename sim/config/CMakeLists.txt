@@ -9,6 +9,7 @@ add_library(driftlab_config STATIC
   json_text.cpp
   build_info.cpp
   nearest_name.cpp
+  clock_ns.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
 )
 # The revision is looked up at every build, not only when CMake configures:

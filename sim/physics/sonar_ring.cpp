@@ -57,8 +57,14 @@ SonarReading SonarRing::fire_transducer(int transducer, double t_s, const Eigen:
   const BeamEcho echo = cone(transducer, X_map_base);
   // No surface within range: an echo can only be a false positive.
   const double d = echo.surface ? echo.distance_m : std::numeric_limits<double>::infinity();
-  const double range = model_.sample(d, echo.surface ? echo.incidence_rad : 0.0, random_, kind);
-  return {t_s, transducer, range, range >= settings_.model.max_range_m};
+  const double sampled = model_.sample(d, echo.surface ? echo.incidence_rad : 0.0, random_, kind);
+  const double max_range_m = settings_.model.max_range_m;
+  if (sampled >= max_range_m) return {t_s, transducer, max_range_m, true};
+  // A range is reported as a float32, as sonar drivers and sensor_msgs/Range do
+  // (so it survives a bag bit for bit), and stays below the maximum range.
+  float range = static_cast<float>(sampled);
+  while (static_cast<double>(range) >= max_range_m) range = std::nextafter(range, 0.0f);
+  return {t_s, transducer, static_cast<double>(range), false};
 }
 
 SonarReading SonarRing::fire(double t_s, const Eigen::Isometry3d& X_map_base, SonarReturnKind* kind) {

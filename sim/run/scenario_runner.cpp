@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "estimators/random_stream.h"
+#include "sim/config/clock_ns.h"
 #include "sim/physics/command_script.h"
 #include "sim/physics/drive_controller.h"
 #include "sim/physics/model_odometry_encoders.h"
@@ -106,9 +107,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   std::vector<std::int64_t> kidnap_steps;
   for (const Kidnapping& k : scenario.kidnappings) kidnap_steps.push_back(std::llround(k.at_s / scenario.physics.step_s));
   std::size_t next_kidnapping = 0;
+  const double step_ns = scenario.physics.step_s * 1e9;
   std::int64_t step = 0;
   for (;; ++step) {
-    const double t_s = static_cast<double>(step) * scenario.physics.step_s;
+    // The clock counts whole nanoseconds, as ROS stamps do: a stamp survives a bag bit for bit.
+    const double t_s = seconds_from_ns(std::llround(static_cast<double>(step) * step_ns));
     if (step % encoder_every == 0) {
       latest_reading = model_encoders ? model_encoders->sample(t_s, robot.X_map_base())
                                       : encoders.sample(t_s, robot.left_wheel_angle_rad(), robot.right_wheel_angle_rad());
