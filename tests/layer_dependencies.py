@@ -50,6 +50,18 @@ EXTERNAL = {
     "png.h": "sim/render",
     "nlohmann/": "sim/config",
     "CLI/": "tools",
+    # ROS bags: rosbag_storage and the ROS 1 message headers, SQLite and Fast CDR for ROS 2.
+    "rosbag/": "sim/logs",
+    "ros/": "sim/logs",
+    "nav_msgs/": "sim/logs",
+    "sensor_msgs/": "sim/logs",
+    "geometry_msgs/": "sim/logs",
+    "std_msgs/": "sim/logs",
+    "tf2_msgs/": "sim/logs",
+    "rosgraph_msgs/": "sim/logs",
+    "visualization_msgs/": "sim/logs",
+    "fastcdr/": "sim/logs",
+    "sqlite3.h": "sim/logs",
 }
 # POSIX headers: anywhere but estimators/, which must build on any platform Eigen does.
 POSIX = ("unistd.h", "poll.h", "signal.h", "fcntl.h", "sys/", "sched.h", "dlfcn.h", "spawn.h")

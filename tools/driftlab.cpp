@@ -2,6 +2,7 @@
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
 //   driftlab run ... --record                       also write the run's log, for replay
+//   driftlab run ... --bag FILE                     also write the run as a ROS 1 bag (and replay_bag.yaml)
 //   driftlab run|sweep ... --allow-large            run past the cost estimate's limits (docs/reference.md, Reliability)
 //   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
 //   driftlab fit CONFIG [--window-s S] [--systematic]   kR, kθ, kD (and the correction) from a log with truth
@@ -44,6 +45,7 @@
 #include "sim/config/nearest_name.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/logs/calibration_pairs.h"
+#include "sim/logs/ros1_bag_writer.h"
 #include "sim/run/odometry_calibration.h"
 #include "sim/run/run_cost.h"
 #include "sim/run/run_log.h"
@@ -69,23 +71,33 @@ constexpr int kExitMissed = 1;
 constexpr int kExitBadInput = 2;
 
 int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
-                const std::vector<std::string>& sets, std::string out_dir, bool record, bool allow_large) {
+                const std::vector<std::string>& sets, std::string out_dir, bool record, const std::string& bag_path,
+                bool allow_large) {
   std::vector<driftlab::ScenarioOverride> overrides;
   for (const std::string& set : sets) overrides.push_back(driftlab::parse_override(set, "--set"));
   const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed, overrides);
-  if (const std::string excess = driftlab::run_cost_excess(driftlab::estimate_run_cost(scenario, record));
+  // A bag is written from the whole result, as a recorded log is.
+  const bool keep_everything = record || !bag_path.empty();
+  std::error_code bag_error;
+  if (!bag_path.empty() && std::filesystem::exists(std::filesystem::symlink_status(bag_path, bag_error)) &&
+      !driftlab::is_driftlab_bag(bag_path)) {
+    std::fprintf(stderr, "driftlab run: --bag %s: exists and is not a bag driftlab wrote; give another file or remove it\n",
+                 bag_path.c_str());
+    return kExitBadInput;
+  }
+  if (const std::string excess = driftlab::run_cost_excess(driftlab::estimate_run_cost(scenario, keep_everything));
       !allow_large && !excess.empty()) {
     std::fprintf(stderr, "driftlab run: %s: %s; give --allow-large to run it anyway\n", scenario_path.c_str(), excess.c_str());
     return kExitBadInput;
   }
   if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
   driftlab::RunOptions options;
-  options.keep_encoder_readings = record;
+  options.keep_encoder_readings = keep_everything;
   // The trajectories stream into the run folder as the run goes, so a run of
   // any length keeps only the last records (for the snapshots' trails). A
   // recorded run keeps everything: its log is written from the result.
   std::optional<driftlab::RunFolderWriter> folder;
-  if (!record) {
+  if (!keep_everything) {
     folder.emplace(out_dir);
     options.recording.folder = &*folder;
     options.recording.keep_last = driftlab::kTrailRecords;
@@ -96,7 +108,12 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
   if (folder) {
     folder->finish(scenario, result, outcomes, {invocation});
   } else {
-    auto files = driftlab::record_run_log(scenario, result, overrides, out_dir);
+    std::vector<std::pair<std::string, std::string>> files;
+    if (record) files = driftlab::record_run_log(scenario, result, overrides, out_dir);
+    if (!bag_path.empty()) {
+      driftlab::write_run_bag(bag_path, scenario, result);
+      files.emplace_back("replay_bag.yaml", driftlab::bag_replay_config(scenario, result, overrides, out_dir, bag_path));
+    }
     files.push_back(invocation);
     driftlab::write_run_folder(out_dir, scenario, result, outcomes, files);
   }
@@ -105,6 +122,9 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
               result.wall_time_s, result.real_time_factor(),
               static_cast<unsigned long long>(result.trajectory_hash));
   if (record) std::printf("log: %s/log/ (replay it with driftlab replay %s/replay.yaml)\n", out_dir.c_str(), out_dir.c_str());
+  if (!bag_path.empty()) {
+    std::printf("bag: %s (replay it with driftlab replay %s/replay_bag.yaml)\n", bag_path.c_str(), out_dir.c_str());
+  }
   return driftlab::report_run(result, outcomes, out_dir);
 }
 
@@ -298,6 +318,8 @@ int main(int argc, char** argv) {
   run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
   bool run_record = false;
   run->add_flag("--record", run_record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
+  std::string run_bag;
+  run->add_option("--bag", run_bag, "Also write the run as a ROS 1 bag (tf, estimates, sonar, map) and replay_bag.yaml");
   bool run_allow_large = false;
   run->add_flag("--allow-large", run_allow_large,
                 "Run even when the estimate is over a day simulated, 4 GB written or 8 GB of memory");
@@ -439,7 +461,7 @@ int main(int argc, char** argv) {
   try {
     std::optional<std::uint64_t> seed;
     if (!seed_text.empty()) seed = driftlab::parse_seed(seed_text, "--seed");
-    if (*run) code = run_command(scenario_path, seed, run_sets, out_dir, run_record, run_allow_large);
+    if (*run) code = run_command(scenario_path, seed, run_sets, out_dir, run_record, run_bag, run_allow_large);
     if (*replay) code = driftlab::replay_command(replay_config, replay_out, replay_allow_large);
     if (*umbmark) code = driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
     if (*fit) code = driftlab::fit_command(fit_config, fit_window_s, fit_systematic, fit_out);

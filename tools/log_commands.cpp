@@ -82,12 +82,11 @@ int umbmark_command(const std::string& scenario_path, const std::string& stops_f
 
 int replay_command(const std::string& config_path, std::string out_dir, bool allow_large) {
   const ReplayConfig config = load_replay_config(config_path);
-  const double log_bytes = replay_log_bytes(config);
-  const double memory_bytes = log_bytes * kReplayMemoryPerLogByte;
+  const double memory_bytes = replay_log_memory_bytes(config);
   if (!allow_large && memory_bytes > CostLimits{}.memory_bytes) {
-    std::fprintf(stderr, "driftlab replay: %s: would hold about %.1f GB of memory for its logs (%.0f MB of text); the limit "
-                         "is %.1f GB; give --allow-large to replay it anyway\n",
-                 config_path.c_str(), memory_bytes / 1e9, log_bytes / 1e6, CostLimits{}.memory_bytes / 1e9);
+    std::fprintf(stderr, "driftlab replay: %s: would hold about %.1f GB of memory for its logs (%.0f MB of text and the "
+                         "messages of the topics it reads); the limit is %.1f GB; give --allow-large to replay it anyway\n",
+                 config_path.c_str(), memory_bytes / 1e9, replay_log_bytes(config) / 1e6, CostLimits{}.memory_bytes / 1e9);
     return kExitBadInput;
   }
   if (out_dir.empty()) out_dir = "runs/" + config.setup.name + "-replay";
@@ -104,7 +103,7 @@ int replay_command(const std::string& config_path, std::string out_dir, bool all
   folder.finish(config.setup, result, outcomes, {{"invocation.json", invocation_json({})}});
   std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",
               config.setup.name.c_str(), result.sim_time_s, result.records,
-              config.truth_file.empty() ? ", no ground truth: nothing scored" : ", scored against the truth",
+              !config.has_truth() ? ", no ground truth: nothing scored" : ", scored against the truth",
               result.wall_time_s, static_cast<unsigned long long>(result.trajectory_hash));
   return report_run(result, outcomes, out_dir);
 }

@@ -4,9 +4,37 @@ add_library(driftlab_logs STATIC
   odometry_log.cpp
   truth_log.cpp
   sonar_log.cpp
+  bag_reader.cpp
+  ros1_bag_reader.cpp
+  ros2_bag_reader.cpp
+  ros1_bag_writer.cpp
+  bag_log.cpp
   log_replay.cpp
   odometry_fit.cpp
   calibration_pairs.cpp
   square_stops.cpp
 )
 target_link_libraries(driftlab_logs PUBLIC driftlab_session)
+
+# ROS 1 bags: Debian's rosbag_storage and the message headers, without a ROS
+# installation. Its headers reach ROS 2's pluginlib (for bag encryption
+# plugins), whose own headers sit one folder down in each package.
+pkg_check_modules(ROSBAG REQUIRED IMPORTED_TARGET roscpp_serialization rostime cpp_common)
+find_library(ROSBAG_STORAGE_LIBRARY rosbag_storage REQUIRED)
+find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+find_path(PLUGINLIB_INCLUDE_DIR pluginlib/class_loader.hpp PATHS /usr/include/pluginlib REQUIRED)
+find_path(ROSBAG_INCLUDE_DIR rosbag/bag.h REQUIRED)
+find_path(NAV_MSGS_INCLUDE_DIR nav_msgs/Odometry.h REQUIRED)
+find_path(TF2_MSGS_INCLUDE_DIR tf2_msgs/TFMessage.h REQUIRED)
+set(ros_header_dirs ${PLUGINLIB_INCLUDE_DIR})
+foreach(package class_loader rcpputils rcutils ament_index_cpp)
+  if(EXISTS /usr/include/${package})
+    list(APPEND ros_header_dirs /usr/include/${package})
+  endif()
+endforeach()
+target_include_directories(driftlab_logs SYSTEM PRIVATE ${ros_header_dirs})
+# ROS 2 bags: SQLite and eProsima's Fast CDR.
+find_package(SQLite3 REQUIRED)
+find_package(fastcdr REQUIRED)
+target_link_libraries(driftlab_logs PRIVATE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} PkgConfig::ROSBAG
+                      SQLite::SQLite3 fastcdr)

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <memory>
 
 #include "sim/config/yaml_reader.h"
 #include "sim/logs/log_text.h"
@@ -34,19 +36,71 @@ ReplayConfig load_replay_config(const std::string& path) {
   ReplayConfig c;
   YamlMap root(yaml, path, "");
   if (root.has("duration_s")) root.fail("duration_s", "is not read: a replay lasts as long as its log (end_s stops it earlier)");
+  const std::string root_bag = root.has("bag") ? resolve_config_path(path, root.required_string("bag")) : "";
+  // A section's source: its file, its bag, or the config's bag.
+  const auto bag_of = [&](YamlMap& section) {
+    if (section.has("file") && section.has("bag")) section.fail("bag", "and file both given: a log comes from one");
+    if (section.has("bag")) return resolve_config_path(path, section.required_string("bag"));
+    return section.has("file") ? std::string() : root_bag;
+  };
+  const auto stamps_of = [](YamlMap& section) {
+    const std::string stamps = section.string("stamps", "header");
+    if (stamps != "header" && stamps != "receive") section.fail("stamps", "must be header or receive, got '" + stamps + "'");
+    return stamps == "receive";
+  };
+  const auto strings_of = [](YamlMap& section, const std::string& key) {
+    std::vector<std::string> values;
+    for (const YAML::Node& node : section.sequence(key)) {
+      if (!node.IsScalar() || node.Scalar().empty()) section.fail(key, "must be a list of names");
+      values.push_back(node.Scalar());
+    }
+    return values;
+  };
   YamlMap odometry = root.map("odometry");
-  c.odometry_file = resolve_config_path(path, odometry.required_string("file"));
+  c.odometry_bag = bag_of(odometry);
   const std::string format = odometry.required_string("format");
   if (!parse_odometry_log_format(format, &c.odometry.format)) {
-    odometry.fail("format", "must be ticks, increments or velocities, got '" + format + "'");
+    odometry.fail("format", "must be ticks, increments, velocities or poses, got '" + format + "'");
+  }
+  if (c.odometry_bag.empty()) {
+    c.odometry_file = resolve_config_path(path, odometry.required_string("file"));
+  } else {
+    if (c.odometry.format == OdometryLogFormat::kPoses) {
+      odometry.fail("format", "poses is a text log's: a bag's nav_msgs/Odometry gives its poses as increments");
+    }
+    c.odometry_from_bag.topic = odometry.required_string("topic");
+    c.odometry_from_bag.topic_where = position_of(odometry.value("topic"), path);
+    c.odometry_from_bag.receive_stamps = stamps_of(odometry);
+    c.odometry_from_bag.joints = strings_of(odometry, "joints");
+    if (odometry.has("joints") && c.odometry_from_bag.joints.size() != 2) odometry.fail("joints", "must name two joints, the left wheel's and the right's");
+    const std::string units = odometry.string("units", "rad");
+    if (units != "rad" && units != "ticks") odometry.fail("units", "must be rad or ticks, got '" + units + "'");
+    c.odometry_from_bag.positions_in_ticks = units == "ticks";
   }
   c.odometry.max_gap_s = odometry.number("max_gap_s", c.odometry.max_gap_s, kPositive);
   odometry.finish();
   if (root.has("truth")) {
     YamlMap truth = root.map("truth");
-    c.truth_file = resolve_config_path(path, truth.required_string("file"));
-    const std::string truth_format = truth.string("format", "plain");
-    if (!parse_truth_log_format(truth_format, &c.truth_format)) truth.fail("format", "must be tum or plain, got '" + truth_format + "'");
+    c.truth_bag = bag_of(truth);
+    if (c.truth_bag.empty()) {
+      c.truth_file = resolve_config_path(path, truth.required_string("file"));
+      const std::string truth_format = truth.string("format", "plain");
+      if (!parse_truth_log_format(truth_format, &c.truth_format)) truth.fail("format", "must be tum or plain, got '" + truth_format + "'");
+    } else {
+      BagTruthSource& from = c.truth_from_bag;
+      from.where = position_of(root.value("truth"), path);
+      from.receive_stamps = stamps_of(truth);
+      if (truth.has("topic") == truth.has("tf")) truth.fail("topic", "or tf: a bag's truth comes from one topic or from a tf transform");
+      if (truth.has("topic")) {
+        from.topic = truth.required_string("topic");
+      } else {
+        YamlMap tf = truth.map("tf");
+        from.tf_parent = tf.required_string("parent");
+        from.tf_child = tf.required_string("child");
+        if (tf.has("topics")) from.tf_topics = strings_of(tf, "topics");
+        tf.finish();
+      }
+    }
     c.truth_max_gap_s = truth.number("max_gap_s", c.truth_max_gap_s, kPositive);
     truth.finish();
   }
@@ -57,9 +111,25 @@ ReplayConfig load_replay_config(const std::string& path) {
   c.start_given = root.has("start");
   if (root.has("sonar")) {
     YamlMap sonar = root.map("sonar");
-    if (!sonar.has("file")) sonar.fail("file", "is required: the log of sonar readings (t_s transducer range_m [max_range [kind]])");
-    c.sonar_file = resolve_config_path(path, sonar.required_string("file"));
-    yaml["sonar"].remove("file");
+    c.sonar_bag = bag_of(sonar);
+    if (c.sonar_bag.empty()) {
+      if (!sonar.has("file")) sonar.fail("file", "is required: the log of sonar readings (t_s transducer range_m [max_range [kind]]), or a bag");
+      c.sonar_file = resolve_config_path(path, sonar.required_string("file"));
+    } else {
+      BagSonarSource& from = c.sonar_from_bag;
+      from.where = position_of(root.value("sonar"), path);
+      from.topics = strings_of(sonar, "topics");
+      from.kind_topic = sonar.string("kind_topic", "");
+      from.receive_stamps = stamps_of(sonar);
+      if (sonar.has("transducers")) {
+        YamlMap table = sonar.map("transducers");
+        for (const std::string& frame : table.keys()) {
+          from.transducers[frame] = static_cast<int>(table.integer(frame, 0, 0, 1000));
+        }
+      }
+    }
+    // The rest of the section is the sonar model, read with the setup.
+    for (const char* key : {"file", "bag", "topics", "kind_topic", "stamps", "transducers"}) yaml["sonar"].remove(key);
   }
   for (const char* key : {"commands", "repeat_commands", "kidnap", "robot_errors", "physics", "controller",
                           "encoders", "surfaces", "expect_memory"}) {
@@ -84,18 +154,72 @@ double replay_log_bytes(const ReplayConfig& config) {
   return bytes;
 }
 
+double replay_log_memory_bytes(const ReplayConfig& config) {
+  double bytes = replay_log_bytes(config) * kReplayMemoryPerLogByte;
+  std::map<std::string, std::unique_ptr<BagReader>> bags;
+  const auto messages = [&](const std::string& file, const std::vector<std::string>& topics) {
+    std::unique_ptr<BagReader>& reader = bags[file];
+    if (!reader) reader = open_bag(file);
+    std::size_t count = 0;
+    for (const BagTopic& topic : reader->topics()) {
+      const bool used = topics.empty() ? topic.type == "sensor_msgs/Range"
+                                       : std::find(topics.begin(), topics.end(), topic.name) != topics.end();
+      if (used) count += topic.messages;
+    }
+    return static_cast<double>(count);
+  };
+  if (!config.odometry_bag.empty()) bytes += kReplayMemoryPerBagMessage * messages(config.odometry_bag, {config.odometry_from_bag.topic});
+  if (!config.sonar_bag.empty()) {
+    std::vector<std::string> topics = config.sonar_from_bag.topics;
+    bytes += kReplayMemoryPerBagMessage * messages(config.sonar_bag, topics);
+  }
+  if (!config.truth_bag.empty()) {
+    const BagTruthSource& from = config.truth_from_bag;
+    bytes += kReplayMemoryPerBagMessage * messages(config.truth_bag, from.topic.empty() ? from.tf_topics : std::vector<std::string>{from.topic});
+  }
+  return bytes;
+}
+
+ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar) {
+  ReplayLogs logs;
+  std::map<std::string, std::unique_ptr<BagReader>> bags;  // each bag opened once
+  const auto bag = [&](const std::string& file) -> BagReader& {
+    std::unique_ptr<BagReader>& reader = bags[file];
+    if (!reader) reader = open_bag(file);
+    return *reader;
+  };
+  if (config.odometry_bag.empty()) {
+    logs.odometry = read_odometry_log(config.odometry_file, config.odometry);
+  } else {
+    OdometryLogSettings settings = config.odometry;
+    std::vector<LogRecord> records = bag_odometry_records(bag(config.odometry_bag), config.odometry_from_bag, config.setup, &settings.format);
+    logs.odometry = odometry_log_from_records(std::move(records), settings, {config.odometry_bag, config.odometry_from_bag.topic});
+  }
+  if (with_sonar && !config.sonar_file.empty()) logs.sonar = read_sonar_log(config.sonar_file, config.setup);
+  if (with_sonar && !config.sonar_bag.empty()) {
+    const BagSonarSource& from = config.sonar_from_bag;
+    logs.sonar = sonar_log_from_records(bag_sonar_records(bag(config.sonar_bag), from, config.setup), config.setup,
+                                        {config.sonar_bag, from.topics.size() == 1 ? from.topics[0] : "sonar"});
+  }
+  TruthLog truth;
+  if (!config.truth_file.empty()) truth = read_truth_log(config.truth_file, config.truth_format);
+  if (!config.truth_bag.empty()) {
+    const BagTruthSource& from = config.truth_from_bag;
+    truth = truth_log_from_records(bag_truth_records(bag(config.truth_bag), from),
+                                   {config.truth_bag, from.topic.empty() ? "tf " + from.tf_parent + " -> " + from.tf_child : from.topic});
+  }
+  logs.truth = std::move(truth.poses);
+  logs.truth_dropped = truth.dropped;
+  return logs;
+}
+
 RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording) {
   const auto wall_start = std::chrono::steady_clock::now();
-  const OdometryLog odometry = read_odometry_log(config.odometry_file, config.odometry);
-  const std::vector<SonarRecord> sonar =
-      config.sonar_file.empty() ? std::vector<SonarRecord>{} : read_sonar_log(config.sonar_file, config.setup);
-  Trajectory truth;
-  std::size_t truth_dropped = 0;
-  if (!config.truth_file.empty()) {
-    TruthLog log = read_truth_log(config.truth_file, config.truth_format);
-    truth = std::move(log.poses);
-    truth_dropped = log.dropped;
-  }
+  ReplayLogs logs = read_replay_logs(config);
+  const OdometryLog& odometry = logs.odometry;
+  const std::vector<SonarRecord>& sonar = logs.sonar;
+  const Trajectory& truth = logs.truth;
+  const std::size_t truth_dropped = logs.truth_dropped;
   EstimationSetup setup = config.setup;
   const double t0 = odometry.first_t_s;
   const double t_end = config.end_s.value_or(odometry.last_t_s);

@@ -8,9 +8,15 @@
 // world (optional: the map for mcl and snapshots), seed, start (default: the
 // truth at the first odometry stamp, else the origin), odometry_calibration,
 // sonar (the model, plus `file`), record, estimators, expect, snapshots; and
-//   odometry: {file, format: ticks | increments | velocities, max_gap_s: 1.0}
+//   odometry: {file, format: ticks | increments | velocities | poses, max_gap_s: 1.0}
 //   truth: {file, format: tum | plain, max_gap_s: 1.0}      (optional)
 //   end_s: T                                               (optional: the last record, default the last stamp)
+// or, from a ROS bag (sim/logs/bag_log: which messages give what), `bag:`
+// in place of `file:` (or once at the top, for every section without a file):
+//   odometry: {bag, topic, format: velocities | increments | ticks, stamps: header | receive,
+//              joints: [left, right], units: rad | ticks, max_gap_s}
+//   sonar: {bag, topics: [...], transducers: {frame_id: index}, kind_topic, stamps, ...the model}
+//   truth: {bag, topic | tf: {parent, child, topics: [/tf, /tf_static]}, stamps, max_gap_s}
 // Paths are relative to the config. Estimates are recorded every
 // record.period_s of log time, at the first odometry stamp on or after each
 // point of that grid (with the stamp's own time), after the sonar readings of
@@ -21,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/logs/bag_log.h"
 #include "sim/logs/odometry_log.h"
 #include "sim/logs/truth_log.h"
 #include "sim/session/estimation_session.h"
@@ -35,6 +42,13 @@ struct ReplayConfig {
   OdometryLogSettings odometry;
   std::string sonar_file;  // empty: no sonar readings
   std::string truth_file;  // empty: no ground truth, nothing scored
+  // Each section's bag, instead of its file (empty: the file), and what to read there.
+  std::string odometry_bag, sonar_bag, truth_bag;
+  BagOdometrySource odometry_from_bag;
+  BagSonarSource sonar_from_bag;
+  BagTruthSource truth_from_bag;
+  bool has_truth() const { return !truth_file.empty() || !truth_bag.empty(); }
+  bool has_sonar() const { return !sonar_file.empty() || !sonar_bag.empty(); }
   TruthLogFormat truth_format = TruthLogFormat::kPlain;
   double truth_max_gap_s = 1.0;
   std::optional<double> end_s;
@@ -49,8 +63,23 @@ ReplayConfig load_replay_config(const std::string& path);
 // becomes a parsed record and its reading, at most about eight times the text
 // of a line of a dozen bytes.
 constexpr double kReplayMemoryPerLogByte = 8.0;
-// The bytes of text of the config's logs (odometry, truth, sonar).
+// The bytes of text of the config's text logs (odometry, truth, sonar).
 double replay_log_bytes(const ReplayConfig& config);
+// About the most memory a decoded bag message and the record made from it hold.
+constexpr double kReplayMemoryPerBagMessage = 512.0;
+// The memory replay_log holds for the logs: their text's and their bag
+// messages' (counted from each bag's index, which this opens).
+double replay_log_memory_bytes(const ReplayConfig& config);
+
+// The logs of a replay config, read with every rule (from files or a bag).
+struct ReplayLogs {
+  OdometryLog odometry;
+  std::vector<SonarRecord> sonar;
+  Trajectory truth;  // empty without a truth
+  std::size_t truth_dropped = 0;
+};
+// Throws ConfigError for a malformed log or bag.
+ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar = true);
 
 // Reads the logs and replays them through one estimation session; throws
 // ConfigError for a malformed log. `recording` as in a run: what to keep, the

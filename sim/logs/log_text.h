@@ -10,14 +10,30 @@
 #include <string>
 #include <vector>
 
+#include "sim/config/config_error.h"
+
 namespace driftlab {
 
 constexpr double kMostLogStamp_s = 1e10;                // about 317 years either side of 0
 constexpr std::size_t kMostLogRecords = 50'000'000;     // a week at 80 Hz; about 5 GB in memory
 
 struct LogRecord {
-  int line = 0;                // 1-based
+  int line = 0;                // 1-based: a text log's line, or a bag topic's message
   std::vector<double> values;  // as many as the log's columns
+};
+
+// Where a log's records came from, for the messages about them: the lines of
+// a text file, or the messages of one topic of a bag.
+struct LogSource {
+  std::string file;
+  std::string topic;  // empty for a text file
+
+  // A text log's record is at its line; a bag's at the file, its topic and
+  // message then named by prefix().
+  SourcePosition at(int record) const { return topic.empty() ? SourcePosition{file, record, 0} : SourcePosition{file, 0, 0}; }
+  std::string prefix(int record) const {
+    return topic.empty() ? "" : "topic " + topic + ", message " + std::to_string(record) + ": ";
+  }
 };
 
 // Reads every record of `path`, each with exactly `columns.size()` fields

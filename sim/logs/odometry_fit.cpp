@@ -10,9 +10,10 @@
 namespace driftlab {
 
 std::vector<MotionWindow> motion_windows(const ReplayConfig& config, double window_s) {
-  if (config.truth_file.empty()) throw ConfigError({config.setup.source_file, 0, 0}, "truth: is needed to fit odometry against");
-  const OdometryLog log = read_odometry_log(config.odometry_file, config.odometry);
-  const Trajectory truth = read_truth_log(config.truth_file, config.truth_format).poses;
+  if (!config.has_truth()) throw ConfigError({config.setup.source_file, 0, 0}, "truth: is needed to fit odometry against");
+  const ReplayLogs logs = read_replay_logs(config, false);
+  const OdometryLog& log = logs.odometry;
+  const Trajectory& truth = logs.truth;
   const DiffDriveGeometry geometry = config.setup.odometry_geometry();
   // The raw increments (no correction), each ending at its stamp.
   std::vector<TimedIncrement> steps;
@@ -78,6 +79,7 @@ OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFit
   check.setup.expectations.clear();
   check.setup.snapshots.clear();
   check.sonar_file.clear();
+  check.sonar_bag.clear();
   check.setup.sonar.enabled = false;
   const RunResult result = replay_log(check);
   const TrajectoryMetrics& m = result.estimates.at(0).metrics;

@@ -33,24 +33,36 @@ bool parse_odometry_log_format(const std::string& text, OdometryLogFormat* forma
   if (text == "ticks") *format = OdometryLogFormat::kTicks;
   else if (text == "increments") *format = OdometryLogFormat::kIncrements;
   else if (text == "velocities") *format = OdometryLogFormat::kVelocities;
+  else if (text == "poses") *format = OdometryLogFormat::kPoses;
   else return false;
   return true;
 }
 
+std::vector<std::string> odometry_log_columns(OdometryLogFormat format) {
+  switch (format) {
+    case OdometryLogFormat::kTicks: return {"t_s", "left_ticks", "right_ticks"};
+    case OdometryLogFormat::kIncrements: return {"t_s", "delta_s_m", "delta_theta_rad"};
+    case OdometryLogFormat::kVelocities: return {"t_s", "v_m_s", "omega_rad_s"};
+    case OdometryLogFormat::kPoses: break;
+  }
+  return {"t_s", "x_m", "y_m", "theta_rad"};
+}
+
 OdometryLog read_odometry_log(const std::string& path, const OdometryLogSettings& settings) {
+  return odometry_log_from_records(read_log_records(path, odometry_log_columns(settings.format)), settings, {path, ""});
+}
+
+OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const OdometryLogSettings& settings,
+                                      const LogSource& source) {
   OdometryLog log;
   log.format = settings.format;
-  const std::vector<std::string> columns =
-      settings.format == OdometryLogFormat::kTicks        ? std::vector<std::string>{"t_s", "left_ticks", "right_ticks"}
-      : settings.format == OdometryLogFormat::kIncrements ? std::vector<std::string>{"t_s", "delta_s_m", "delta_theta_rad"}
-                                                          : std::vector<std::string>{"t_s", "v_m_s", "omega_rad_s"};
-  std::vector<LogRecord> records = read_log_records(path, columns);
+  const std::vector<std::string> columns = odometry_log_columns(settings.format);
   log.lines = records.size();
   if (settings.format == OdometryLogFormat::kTicks) {
     for (const LogRecord& r : records) {
       for (int c : {1, 2}) {
         if (r.values[c] != std::floor(r.values[c]) || std::abs(r.values[c]) > 9.0e15) {
-          throw ConfigError({path, r.line, 0}, columns[c] + " must be a whole number of ticks");
+          throw ConfigError(source.at(r.line), source.prefix(r.line) + columns[c] + " must be a whole number of ticks");
         }
       }
     }
@@ -78,7 +90,10 @@ OdometryLog read_odometry_log(const std::string& path, const OdometryLogSettings
     for (std::size_t i = 1; i < kept.size(); ++i) log.out_of_order += kept[i].values[0] < kept[i - 1].values[0];
     std::stable_sort(kept.begin(), kept.end(), [](const LogRecord& a, const LogRecord& b) { return a.values[0] < b.values[0]; });
   }
-  if (kept.size() < 2) throw ConfigError({path, 0, 0}, "needs at least two usable lines of odometry");
+  if (kept.size() < 2) {
+    throw ConfigError(source.at(0), source.topic.empty() ? "needs at least two usable lines of odometry"
+                                                         : "topic " + source.topic + " needs at least two usable messages of odometry");
+  }
   log.first_t_s = kept.front().values[0];
   log.last_t_s = kept.back().values[0];
 
@@ -95,6 +110,12 @@ OdometryLog read_odometry_log(const std::string& path, const OdometryLogSettings
         if (gap > settings.max_gap_s) note_gap(&log, t - gap, t, "its increment taken as one step");
         // The first line's motion happened before the log's start: not applied.
         log.increments.push_back({t, i == 0 ? OdometryIncrement{} : OdometryIncrement{v[1], v[2], 0.0}});
+        break;
+      case OdometryLogFormat::kPoses:
+        if (gap > settings.max_gap_s) note_gap(&log, t - gap, t, "the motion between its two poses taken as one step");
+        log.increments.push_back({t, i == 0 ? OdometryIncrement{}
+                                            : increment_between({kept[i - 1].values[1], kept[i - 1].values[2], kept[i - 1].values[3]},
+                                                                {v[1], v[2], v[3]})});
         break;
       case OdometryLogFormat::kVelocities: {
         if (i == 0) {  // velocities give motion between stamps: none up to the first

@@ -1,16 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
-// A robot's odometry as a log recorded it, in one of three forms:
+// A robot's odometry as a log recorded it, in one of four forms:
 //   ticks       t_s left_ticks right_ticks   cumulative wheel encoder counts (the robot's geometry turns them into motion)
 //   increments  t_s delta_s_m delta_theta_rad   the motion since the previous line, in the robot's frame
 //   velocities  t_s v_m_s omega_rad_s        integrated between consecutive stamps
+//   poses       t_s x_m y_m theta_rad        the odometry's own pose (its odom frame); each
+//                                            step is the motion between two poses (§3.4)
 // Real logs have irregular steps, repeated or out-of-order stamps and gaps;
 // each is handled by a stated rule and counted in the log's events:
 //   - a line repeating the previous one exactly (stamp and values) is dropped;
 //   - ticks: a stamp earlier than the last kept one is dropped (the next line's
-//     cumulative counts carry its motion); increments and velocities are put
-//     back in stamp order (a stable sort), since dropping would lose motion;
-//   - a gap longer than max_gap_s: ticks and increments keep it (its motion is
-//     in the counts or the increment, taken as one step); velocities are not
+//     cumulative counts carry its motion); increments, velocities and poses
+//     are put back in stamp order (a stable sort), since dropping would lose motion;
+//   - a gap longer than max_gap_s: ticks, increments and poses keep it (its
+//     motion is in the counts, the increment or the two poses, taken as one step); velocities are not
 //     integrated across it (the robot's speed there is unknown), and the
 //     motion a hold would have given is reported;
 //   - velocities use the trapezoid rule between stamps; a repeated stamp with
@@ -23,11 +25,12 @@
 
 #include "estimators/encoder_reading.h"
 #include "estimators/wheel_odometry.h"
+#include "sim/logs/log_text.h"
 #include "sim/session/run_result.h"
 
 namespace driftlab {
 
-enum class OdometryLogFormat { kTicks, kIncrements, kVelocities };
+enum class OdometryLogFormat { kTicks, kIncrements, kVelocities, kPoses };
 
 struct OdometryLogSettings {
   OdometryLogFormat format = OdometryLogFormat::kTicks;
@@ -43,7 +46,7 @@ struct TimedIncrement {
 struct OdometryLog {
   OdometryLogFormat format = OdometryLogFormat::kTicks;
   std::vector<EncoderReading> ticks;       // kTicks, in stamp order
-  std::vector<TimedIncrement> increments;  // kIncrements and kVelocities, in stamp order
+  std::vector<TimedIncrement> increments;  // kIncrements, kVelocities and kPoses, in stamp order
   double first_t_s = 0.0;  // the first stamp (velocities: the first motion starts here)
   double last_t_s = 0.0;
   std::size_t lines = 0;
@@ -59,8 +62,14 @@ struct OdometryLog {
 // Throws ConfigError (file, line, column, field) for a malformed line, and
 // for a log with fewer than two usable lines.
 OdometryLog read_odometry_log(const std::string& path, const OdometryLogSettings& settings);
+// The same rules over records from elsewhere (a bag's messages), in the
+// columns of the format; `source` names them in errors.
+OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const OdometryLogSettings& settings,
+                                      const LogSource& source);
+// The columns of a format: {"t_s", "left_ticks", "right_ticks"} for ticks.
+std::vector<std::string> odometry_log_columns(OdometryLogFormat format);
 
-// Parses "ticks", "increments" or "velocities"; false otherwise.
+// Parses "ticks", "increments", "velocities" or "poses"; false otherwise.
 bool parse_odometry_log_format(const std::string& text, OdometryLogFormat* format);
 
 }  // namespace driftlab

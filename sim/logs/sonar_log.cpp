@@ -11,16 +11,21 @@
 namespace driftlab {
 
 std::vector<SonarRecord> read_sonar_log(const std::string& path, const EstimationSetup& setup) {
-  const std::vector<std::string> columns = {"t_s", "transducer", "range_m", "max_range", "kind"};
+  return sonar_log_from_records(read_log_records(path, {"t_s", "transducer", "range_m", "max_range", "kind"}, 3), setup,
+                                {path, ""});
+}
+
+std::vector<SonarRecord> sonar_log_from_records(const std::vector<LogRecord>& log, const EstimationSetup& setup,
+                                                const LogSource& source) {
   std::vector<SonarRecord> records;
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const LogRecord& r : read_log_records(path, columns, 3)) {
+  for (const LogRecord& r : log) {
     const std::vector<double>& v = r.values;
     SonarRecord record;
     record.reading.t_s = v[0];
-    if (setup.robot.sonars.empty()) throw ConfigError({path, r.line, 0}, "a sonar reading, but the robot has no sonars");
+    if (setup.robot.sonars.empty()) throw ConfigError(source.at(r.line), source.prefix(r.line) + "a sonar reading, but the robot has no sonars");
     if (v[1] != std::floor(v[1]) || v[1] < 0 || v[1] >= static_cast<double>(setup.robot.sonars.size())) {
-      throw ConfigError({path, r.line, 0}, "transducer must be a whole number from 0 to " +
+      throw ConfigError(source.at(r.line), source.prefix(r.line) + "transducer must be a whole number from 0 to " +
                                                std::to_string(setup.robot.sonars.size() - 1) + " (the robot's sonars)");
     }
     record.reading.transducer = static_cast<int>(v[1]);
@@ -29,7 +34,7 @@ std::vector<SonarRecord> read_sonar_log(const std::string& path, const Estimatio
     record.kind = record.reading.max_range ? SonarReturnKind::kMaxRange : SonarReturnKind::kDirect;
     if (!std::isnan(v[4])) {
       if (v[4] != std::floor(v[4]) || v[4] < 0 || v[4] > static_cast<double>(SonarReturnKind::kMaxRange)) {
-        throw ConfigError({path, r.line, 0}, "kind must be a whole number from 0 to 4");
+        throw ConfigError(source.at(r.line), source.prefix(r.line) + "kind must be a whole number from 0 to 4");
       }
       record.kind = static_cast<SonarReturnKind>(static_cast<int>(v[4]));
     }

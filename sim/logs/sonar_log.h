@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/logs/log_text.h"
 #include "sim/session/estimation_setup.h"
 #include "sim/session/run_result.h"
 
@@ -17,5 +18,9 @@ namespace driftlab {
 // The readings in stamp order (a stable sort); where each fired is unknown
 // (X_map_sonar NaN). Throws ConfigError naming the file and line.
 std::vector<SonarRecord> read_sonar_log(const std::string& path, const EstimationSetup& setup);
+// The same rules over records from elsewhere (a bag's messages), in the same
+// columns (NaN where a trailing one is absent); `source` names them in errors.
+std::vector<SonarRecord> sonar_log_from_records(const std::vector<LogRecord>& records, const EstimationSetup& setup,
+                                                const LogSource& source);
 
 }  // namespace driftlab

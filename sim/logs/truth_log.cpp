@@ -17,26 +17,32 @@ bool parse_truth_log_format(const std::string& text, TruthLogFormat* format) {
 }
 
 TruthLog read_truth_log(const std::string& path, TruthLogFormat format) {
-  const std::vector<std::string> columns = format == TruthLogFormat::kTum
-                                               ? std::vector<std::string>{"t_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"}
-                                               : std::vector<std::string>{"t_s", "x_m", "y_m", "theta_rad"};
-  TruthLog log;
-  for (const LogRecord& r : read_log_records(path, columns)) {
+  if (format == TruthLogFormat::kPlain) return truth_log_from_records(read_log_records(path, {"t_s", "x_m", "y_m", "theta_rad"}), {path, ""});
+  std::vector<LogRecord> records = read_log_records(path, {"t_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"});
+  for (LogRecord& r : records) {
     const std::vector<double>& v = r.values;
-    double theta = v[3];
-    if (format == TruthLogFormat::kTum) {
-      const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
-      if (!(norm > 0.5 && norm < 1.5)) throw ConfigError({path, r.line, 0}, "qx qy qz qw must be a unit quaternion");
-      const double qx = v[4] / norm, qy = v[5] / norm, qz = v[6] / norm, qw = v[7] / norm;
-      theta = std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));  // yaw
-    }
+    const double norm = std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6] + v[7] * v[7]);
+    if (!(norm > 0.5 && norm < 1.5)) throw ConfigError({path, r.line, 0}, "qx qy qz qw must be a unit quaternion");
+    const double qx = v[4] / norm, qy = v[5] / norm, qz = v[6] / norm, qw = v[7] / norm;
+    r.values = {v[0], v[1], v[2], std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz))};  // yaw
+  }
+  return truth_log_from_records(records, {path, ""});
+}
+
+TruthLog truth_log_from_records(const std::vector<LogRecord>& records, const LogSource& source) {
+  TruthLog log;
+  for (const LogRecord& r : records) {
+    const std::vector<double>& v = r.values;
     if (!log.poses.empty() && v[0] <= log.poses.back().t_s) {
       ++log.dropped;
       continue;
     }
-    log.poses.push_back({v[0], {v[1], v[2], wrap_angle(theta)}});
+    log.poses.push_back({v[0], {v[1], v[2], wrap_angle(v[3])}});
   }
-  if (log.poses.size() < 2) throw ConfigError({path, 0, 0}, "needs at least two poses of ground truth");
+  if (log.poses.size() < 2) {
+    throw ConfigError(source.at(0), source.topic.empty() ? "needs at least two poses of ground truth"
+                                                         : "topic " + source.topic + " needs at least two poses of ground truth");
+  }
   return log;
 }
 

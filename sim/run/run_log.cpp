@@ -23,6 +23,36 @@ std::string relative_to(const std::string& file, const std::string& folder) {
   return fs::absolute(file).lexically_normal().lexically_relative(fs::absolute(folder).lexically_normal()).string();
 }
 
+// The replay config's keys that come from the scenario (its --set values
+// applied), less the simulation and the logs.
+YAML::Node replay_config(const Scenario& scenario, const RunResult& result, const std::vector<ScenarioOverride>& overrides,
+                         const std::string& run_folder) {
+  YAML::Node source = scenario.source_text.empty() ? load_yaml_file(scenario.source_file)
+                                                    : parse_yaml_text(scenario.source_text, scenario.source_file);
+  apply_overrides(source, overrides, scenario.source_file);
+  YAML::Node config(YAML::NodeType::Map);
+  config["name"] = scenario.name;
+  config["seed"] = result.seed;
+  config["robot"] = relative_to(scenario.robot.source_file, run_folder);
+  config["world"] = relative_to(scenario.world.source_file, run_folder);
+  for (const char* key : {"start", "odometry_calibration", "record", "estimators", "expect"}) {
+    if (source[key]) config[key] = source[key];
+  }
+  // An estimator's own files were relative to the scenario; the replay config lives in the run folder.
+  for (const EstimatorConfig& estimator : scenario.estimators) {
+    YAML::Node entry = config["estimators"][estimator.name];
+    if (estimator.type == EstimatorConfig::Type::kPlugin) {
+      entry["library"] = relative_to(estimator.plugin_library, run_folder);
+    } else if (estimator.type == EstimatorConfig::Type::kProcess) {
+      const std::string folder = relative_to(estimator.process.working_directory, run_folder);
+      entry["working_directory"] = folder.empty() ? "." : folder;
+    }
+  }
+  if (source["sonar"]) config["sonar"] = source["sonar"];
+  config["end_s"] = full(result.sim_time_s);
+  return config;
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& scenario, const RunResult& result,
@@ -52,32 +82,8 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
   }
   files.emplace_back("log/truth.txt", text);
 
-  // The config: the scenario's own keys (its --set values applied), less the simulation.
-  YAML::Node source = scenario.source_text.empty() ? load_yaml_file(scenario.source_file)
-                                                    : parse_yaml_text(scenario.source_text, scenario.source_file);
-  apply_overrides(source, overrides, scenario.source_file);
-  YAML::Node config(YAML::NodeType::Map);
-  config["name"] = scenario.name;
-  config["seed"] = result.seed;
-  config["robot"] = relative_to(scenario.robot.source_file, run_folder);
-  config["world"] = relative_to(scenario.world.source_file, run_folder);
-  for (const char* key : {"start", "odometry_calibration", "record", "estimators", "expect"}) {
-    if (source[key]) config[key] = source[key];
-  }
-  // An estimator's own files were relative to the scenario; the replay config lives in the run folder.
-  for (const EstimatorConfig& estimator : scenario.estimators) {
-    YAML::Node entry = config["estimators"][estimator.name];
-    if (estimator.type == EstimatorConfig::Type::kPlugin) {
-      entry["library"] = relative_to(estimator.plugin_library, run_folder);
-    } else if (estimator.type == EstimatorConfig::Type::kProcess) {
-      const std::string folder = relative_to(estimator.process.working_directory, run_folder);
-      entry["working_directory"] = folder.empty() ? "." : folder;
-    }
-  }
-  if (source["sonar"]) {
-    config["sonar"] = source["sonar"];
-    config["sonar"]["file"] = "log/sonar.txt";
-  }
+  YAML::Node config = replay_config(scenario, result, overrides, run_folder);
+  if (config["sonar"]) config["sonar"]["file"] = "log/sonar.txt";
   YAML::Node odometry(YAML::NodeType::Map);
   odometry["file"] = "log/encoders.txt";
   odometry["format"] = "ticks";
@@ -86,13 +92,36 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
   truth["file"] = "log/truth.txt";
   truth["format"] = "plain";
   config["truth"] = truth;
-  config["end_s"] = full(result.sim_time_s);
   YAML::Emitter out;
   out << config;
   files.emplace_back("replay.yaml", "# Written by driftlab run --record. `driftlab replay replay.yaml` runs this log\n"
                                     "# through the run's estimators and gives its estimates bit for bit.\n" +
                                         std::string(out.c_str()) + "\n");
   return files;
+}
+
+std::string bag_replay_config(const Scenario& scenario, const RunResult& result,
+                              const std::vector<ScenarioOverride>& overrides, const std::string& run_folder,
+                              const std::string& bag_path) {
+  YAML::Node config = replay_config(scenario, result, overrides, run_folder);
+  config["bag"] = relative_to(bag_path, run_folder);
+  YAML::Node odometry(YAML::NodeType::Map);
+  odometry["topic"] = "/joint_states";
+  odometry["format"] = "ticks";
+  config["odometry"] = odometry;
+  if (config["sonar"]) {
+    config["sonar"]["topics"].push_back("/sonar");
+    config["sonar"]["kind_topic"] = "/driftlab/sonar_kind";
+  }
+  YAML::Node truth(YAML::NodeType::Map);
+  truth["tf"]["parent"] = "map";
+  truth["tf"]["child"] = "base_link";
+  config["truth"] = truth;
+  YAML::Emitter out;
+  out << config;
+  return "# Written by driftlab run --bag. `driftlab replay replay_bag.yaml` runs the bag\n"
+         "# through the run's estimators and gives its estimates bit for bit.\n" +
+         std::string(out.c_str()) + "\n";
 }
 
 }  // namespace driftlab

@@ -1,0 +1,270 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim/logs/bag_log.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "sim/config/clock_ns.h"
+
+namespace driftlab {
+
+namespace {
+
+double stamp_s(const BagStamp& stamp, bool receive) { return seconds_from_ns(receive ? stamp.receive_ns : stamp.header_ns); }
+
+// "/odom (nav_msgs/Odometry), /sonar (sensor_msgs/Range)": what the bag has, for an error.
+std::string topic_list(const BagReader& bag) {
+  std::string text;
+  std::size_t listed = 0;
+  for (const BagTopic& topic : bag.topics()) {
+    if (listed++ == 20) return text + ", ...";
+    text += (text.empty() ? "" : ", ") + topic.name + " (" + topic.type + ")";
+  }
+  return text.empty() ? "none" : text;
+}
+
+const BagTopic& topic_of(const BagReader& bag, const std::string& name, const SourcePosition& where, const std::string& field) {
+  const BagTopic* topic = bag.find(name);
+  if (!topic) throw ConfigError(where, field + ": " + bag.path() + " has no topic " + name + "; its topics: " + topic_list(bag));
+  return *topic;
+}
+
+// Header stamps that were never set (all zero) would make one instant of the whole log.
+template <typename Message>
+void check_stamps(const std::vector<BagMessage>& messages, bool receive, const BagReader& bag, const std::string& topic) {
+  if (receive || messages.size() < 2) return;
+  for (const BagMessage& m : messages) {
+    if (std::get<Message>(m).stamp.header_ns != 0) return;
+  }
+  throw ConfigError({bag.path(), 0, 0}, "topic " + topic + ": every header stamp is zero; give `stamps: receive` to use the bag's receive times");
+}
+
+}  // namespace
+
+double yaw_of(const Eigen::Quaterniond& q) {
+  if (q.x() == 0.0 && q.y() == 0.0) return wrap_angle(2.0 * std::atan2(q.z(), q.w()));
+  const Eigen::Quaterniond n = q.normalized();
+  return std::atan2(2.0 * (n.w() * n.z() + n.x() * n.y()), 1.0 - 2.0 * (n.y() * n.y() + n.z() * n.z()));
+}
+
+std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySource& source, const EstimationSetup& setup,
+                                            OdometryLogFormat* format) {
+  const BagTopic& topic = topic_of(bag, source.topic, source.topic_where, "odometry.topic");
+  std::vector<LogRecord> records;
+  if (topic.type == "nav_msgs/Odometry") {
+    if (*format == OdometryLogFormat::kTicks) {
+      throw ConfigError(source.topic_where, "odometry.topic: " + source.topic +
+                                                " is nav_msgs/Odometry, which gives velocities (its twist) or increments "
+                                                "(its pose); ticks come from a sensor_msgs/JointState topic");
+    }
+    const std::vector<BagMessage> messages = bag.read(source.topic);
+    check_stamps<OdometryMessage>(messages, source.receive_stamps, bag, source.topic);
+    const bool from_pose = *format != OdometryLogFormat::kVelocities;
+    int index = 0;
+    for (const BagMessage& m : messages) {
+      const OdometryMessage& o = std::get<OdometryMessage>(m);
+      const double t = stamp_s(o.stamp, source.receive_stamps);
+      if (from_pose) {
+        records.push_back({++index, {t, o.pose.position.x(), o.pose.position.y(), yaw_of(o.pose.orientation)}});
+      } else {
+        records.push_back({++index, {t, o.linear_m_s.x(), o.angular_rad_s.z()}});
+      }
+    }
+    if (from_pose) *format = OdometryLogFormat::kPoses;
+  } else if (topic.type == "sensor_msgs/JointState") {
+    if (*format != OdometryLogFormat::kTicks) {
+      throw ConfigError(source.topic_where, "odometry.topic: " + source.topic +
+                                                " is sensor_msgs/JointState, whose wheel positions give ticks (format: ticks)");
+    }
+    const std::vector<std::string> joints =
+        source.joints.empty() ? std::vector<std::string>{setup.robot.left_wheel.joint_name, setup.robot.right_wheel.joint_name}
+                              : source.joints;
+    const double ticks_per_rad =
+        source.positions_in_ticks ? 1.0 : setup.robot.nominal_geometry().ticks_per_wheel_rev / (2.0 * M_PI);
+    const std::vector<BagMessage> messages = bag.read(source.topic);
+    check_stamps<JointStateMessage>(messages, source.receive_stamps, bag, source.topic);
+    int index = 0;
+    for (const BagMessage& m : messages) {
+      const JointStateMessage& j = std::get<JointStateMessage>(m);
+      ++index;
+      LogRecord record{index, {stamp_s(j.stamp, source.receive_stamps), 0.0, 0.0}};
+      for (int wheel = 0; wheel < 2; ++wheel) {
+        std::size_t at = 0;
+        while (at < j.names.size() && j.names[at] != joints[wheel]) ++at;
+        const std::string where = "topic " + source.topic + ", message " + std::to_string(index) + ": ";
+        if (at == j.names.size()) throw ConfigError({bag.path(), 0, 0}, where + "has no joint " + joints[wheel]);
+        if (at >= j.positions.size()) throw ConfigError({bag.path(), 0, 0}, where + "has no position for joint " + joints[wheel]);
+        const double ticks = j.positions[at] * ticks_per_rad;
+        if (!(std::abs(ticks) <= 9.0e15)) throw ConfigError({bag.path(), 0, 0}, where + joints[wheel] + "'s position is not a tick count driftlab can hold");
+        // Positions in radians are whole ticks times 2π/N: rounding recovers the count.
+        record.values[1 + wheel] = source.positions_in_ticks ? ticks : static_cast<double>(std::llround(ticks));
+      }
+      records.push_back(record);
+    }
+  } else {
+    throw ConfigError(source.topic_where, "odometry.topic: " + source.topic + " is " + topic.type +
+                                              "; odometry comes from nav_msgs/Odometry or sensor_msgs/JointState");
+  }
+  return records;
+}
+
+std::vector<LogRecord> bag_sonar_records(BagReader& bag, const BagSonarSource& source, const EstimationSetup& setup) {
+  std::vector<std::string> topics = source.topics;
+  if (topics.empty()) {
+    for (const BagTopic& topic : bag.topics()) {
+      if (topic.type == "sensor_msgs/Range") topics.push_back(topic.name);
+    }
+    if (topics.empty()) throw ConfigError(source.where, "sonar: " + bag.path() + " has no sensor_msgs/Range topic; its topics: " + topic_list(bag));
+  }
+  std::map<std::string, int> transducers = source.transducers;
+  if (transducers.empty()) {
+    for (std::size_t i = 0; i < setup.robot.sonars.size(); ++i) transducers[setup.robot.sonars[i].link_name] = static_cast<int>(i);
+  }
+  const double model_max_m = setup.sonar.model.max_range_m;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<LogRecord> records;
+  for (const std::string& name : topics) {
+    const BagTopic& topic = topic_of(bag, name, source.where, "sonar.topics");
+    if (topic.type != "sensor_msgs/Range") throw ConfigError(source.where, "sonar.topics: " + name + " is " + topic.type + ", not sensor_msgs/Range");
+    const std::vector<BagMessage> messages = bag.read(name);
+    check_stamps<RangeMessage>(messages, source.receive_stamps, bag, name);
+    int index = 0;
+    for (const BagMessage& m : messages) {
+      const RangeMessage& r = std::get<RangeMessage>(m);
+      ++index;
+      const std::string where = "topic " + name + ", message " + std::to_string(index) + ": ";
+      const auto transducer = transducers.find(r.frame_id);
+      if (transducer == transducers.end()) {
+        std::string known;
+        for (const auto& [frame, i] : transducers) known += (known.empty() ? "" : ", ") + frame;
+        throw ConfigError({bag.path(), 0, 0}, where + "frame_id '" + r.frame_id + "' is none of the robot's sonars (" + known +
+                                                  "); map it with sonar.transducers");
+      }
+      if (std::isnan(r.range_m)) throw ConfigError({bag.path(), 0, 0}, where + "range is NaN");
+      double range_m = r.range_m;
+      bool max_range = false;
+      if (range_m == -std::numeric_limits<double>::infinity()) {
+        range_m = r.min_range_m;  // REP 117: an object too close to measure
+      } else if (!(range_m < std::min(r.max_range_m, model_max_m))) {
+        max_range = true;  // REP 117's +Inf, or at or past the maximum
+        if (std::isinf(range_m)) range_m = model_max_m;
+      }
+      records.push_back({index, {stamp_s(r.stamp, source.receive_stamps), static_cast<double>(transducer->second), range_m,
+                                 max_range ? 1.0 : 0.0, nan}});
+    }
+  }
+  if (!source.kind_topic.empty()) {
+    const BagTopic& topic = topic_of(bag, source.kind_topic, source.where, "sonar.kind_topic");
+    if (topic.type != "std_msgs/UInt8") throw ConfigError(source.where, "sonar.kind_topic: " + source.kind_topic + " is " + topic.type + ", not std_msgs/UInt8");
+    if (topics.size() != 1) throw ConfigError(source.where, "sonar.kind_topic: pairs its kinds with the readings of one Range topic, not " + std::to_string(topics.size()));
+    const std::vector<BagMessage> kinds = bag.read(source.kind_topic);
+    if (kinds.size() != records.size()) {
+      throw ConfigError(source.where, "sonar.kind_topic: " + source.kind_topic + " holds " + std::to_string(kinds.size()) +
+                                          " kinds for " + std::to_string(records.size()) + " readings");
+    }
+    for (std::size_t i = 0; i < kinds.size(); ++i) records[i].values[4] = std::get<UInt8Message>(kinds[i]).value;
+  }
+  return records;
+}
+
+std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& source) {
+  std::vector<LogRecord> records;
+  if (!source.topic.empty()) {
+    const BagTopic& topic = topic_of(bag, source.topic, source.where, "truth.topic");
+    const std::vector<BagMessage> messages = bag.read(source.topic);
+    int index = 0;
+    const auto add = [&](const BagStamp& stamp, const BagPose& pose) {
+      records.push_back({++index, {stamp_s(stamp, source.receive_stamps), pose.position.x(), pose.position.y(), yaw_of(pose.orientation)}});
+    };
+    if (topic.type == "geometry_msgs/PoseStamped") {
+      check_stamps<PoseStampedMessage>(messages, source.receive_stamps, bag, source.topic);
+      for (const BagMessage& m : messages) add(std::get<PoseStampedMessage>(m).stamp, std::get<PoseStampedMessage>(m).pose);
+    } else if (topic.type == "nav_msgs/Odometry") {
+      check_stamps<OdometryMessage>(messages, source.receive_stamps, bag, source.topic);
+      for (const BagMessage& m : messages) add(std::get<OdometryMessage>(m).stamp, std::get<OdometryMessage>(m).pose);
+    } else {
+      throw ConfigError(source.where, "truth.topic: " + source.topic + " is " + topic.type +
+                                          "; truth comes from geometry_msgs/PoseStamped, nav_msgs/Odometry or tf");
+    }
+    return records;
+  }
+
+  // tf: each frame's parent and its transforms, static (/tf_static) or moving.
+  struct Edge {
+    std::string parent;
+    bool is_static = true;
+    std::vector<TransformMessage> transforms;
+  };
+  std::map<std::string, Edge> edges;
+  bool any_topic = false;
+  for (const std::string& name : source.tf_topics) {
+    const BagTopic* topic = bag.find(name);
+    if (!topic) continue;
+    if (topic->type != "tf2_msgs/TFMessage") throw ConfigError(source.where, "truth.tf: " + name + " is " + topic->type + ", not tf2_msgs/TFMessage");
+    any_topic = true;
+    const bool is_static = name.find("static") != std::string::npos;
+    for (BagMessage& m : bag.read(name)) {
+      TransformMessage& t = std::get<TransformMessage>(m);
+      Edge& edge = edges[t.child_frame];
+      if (!edge.parent.empty() && edge.parent != t.parent_frame) {
+        throw ConfigError({bag.path(), 0, 0}, "topic " + name + ": frame " + t.child_frame + " has two parents, " + edge.parent +
+                                                  " and " + t.parent_frame + ": not a tf tree");
+      }
+      edge.parent = t.parent_frame;
+      edge.is_static = edge.is_static && is_static;
+      edge.transforms.push_back(std::move(t));
+    }
+  }
+  if (!any_topic) throw ConfigError(source.where, "truth.tf: " + bag.path() + " has none of the tf topics; its topics: " + topic_list(bag));
+  // The chain from the child up to the parent.
+  std::vector<const Edge*> chain;  // child first
+  std::string frame = source.tf_child, path = source.tf_child;
+  std::set<std::string> seen;
+  while (frame != source.tf_parent) {
+    const auto edge = edges.find(frame);
+    if (edge == edges.end() || !seen.insert(frame).second) {
+      throw ConfigError(source.where, "truth.tf: frame " + source.tf_child + " does not resolve to " + source.tf_parent + ": " + path +
+                                          (edge == edges.end() ? " has no parent in the bag's tf" : " is a cycle"));
+    }
+    chain.push_back(&edge->second);
+    frame = edge->second.parent;
+    path += " -> " + frame;
+  }
+  if (chain.empty()) throw ConfigError(source.where, "truth.tf: parent and child are the same frame");
+  std::size_t moving = chain.size();
+  for (std::size_t i = 0; i < chain.size(); ++i) {
+    if (!chain[i]->is_static) {
+      if (moving != chain.size()) {
+        throw ConfigError(source.where, "truth.tf: " + path + " has more than one moving transform; driftlab composes one "
+                                        "moving transform with static ones");
+      }
+      moving = i;
+    }
+  }
+  if (moving == chain.size()) throw ConfigError(source.where, "truth.tf: every transform of " + path + " is static: no motion to score against");
+  const auto isometry = [](const BagPose& p) {
+    Eigen::Isometry3d x = Eigen::Isometry3d::Identity();
+    x.linear() = p.orientation.normalized().toRotationMatrix();
+    x.translation() = p.position;
+    return x;
+  };
+  // X_parent_child = (static transforms above) · moving · (static ones below).
+  Eigen::Isometry3d above = Eigen::Isometry3d::Identity(), below = Eigen::Isometry3d::Identity();
+  for (std::size_t i = chain.size(); i-- > moving + 1;) above = above * isometry(chain[i]->transforms.back().transform);
+  for (std::size_t i = moving; i-- > 0;) below = below * isometry(chain[i]->transforms.back().transform);
+  const bool alone = chain.size() == 1;
+  int index = 0;
+  for (const TransformMessage& t : chain[moving]->transforms) {
+    const double stamp = stamp_s(t.stamp, source.receive_stamps);
+    if (alone) {  // the transform itself, bit for bit
+      records.push_back({++index, {stamp, t.transform.position.x(), t.transform.position.y(), yaw_of(t.transform.orientation)}});
+      continue;
+    }
+    const Eigen::Isometry3d x = above * isometry(t.transform) * below;
+    records.push_back({++index, {stamp, x.translation().x(), x.translation().y(), yaw_of(Eigen::Quaterniond(x.linear()))}});
+  }
+  return records;
+}
+
+}  // namespace driftlab

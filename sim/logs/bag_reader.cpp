@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "sim/logs/bag_reader.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "sim/config/config_error.h"
+#include "sim/config/yaml_reader.h"
+
+namespace driftlab {
+
+namespace {
+
+const char* const kTypes[] = {"nav_msgs/Odometry", "sensor_msgs/Range", "geometry_msgs/PoseStamped",
+                              "sensor_msgs/JointState", "tf2_msgs/TFMessage", "std_msgs/UInt8"};
+
+}  // namespace
+
+const BagTopic* BagReader::find(const std::string& topic) const {
+  for (const BagTopic& t : topics_) {
+    if (t.name == topic) return &t;
+  }
+  return nullptr;
+}
+
+const char* bag_message_types() {
+  return "nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped, sensor_msgs/JointState, tf2_msgs/TFMessage "
+         "and std_msgs/UInt8";
+}
+
+bool is_readable_bag_type(const std::string& type) {
+  for (const char* known : kTypes) {
+    if (type == known) return true;
+  }
+  return false;
+}
+
+std::unique_ptr<BagReader> open_bag(const std::string& path) {
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error)) {
+    if (!std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml", error)) {
+      throw ConfigError({path, 0, 0}, "is a folder without metadata.yaml: not a ROS 2 bag");
+    }
+    return open_ros2_bag(path);
+  }
+  check_input_file(path);
+  char head[16] = {};
+  std::ifstream in(path, std::ios::binary);
+  in.read(head, sizeof head);
+  if (!in && in.gcount() == 0) throw ConfigError({path, 0, 0}, "cannot be read");
+  if (std::memcmp(head, "#ROSBAG V2.0\n", 13) == 0) return open_ros1_bag(path);
+  if (std::memcmp(head, "SQLite format 3", 16) == 0) return open_ros2_bag(path);
+  if (std::memcmp(head, "#ROSBAG V", 9) == 0) throw ConfigError({path, 0, 0}, "is a ROS bag of a version other than 2.0");
+  if (std::memcmp(head, "\x89MCAP", 5) == 0) {
+    throw ConfigError({path, 0, 0}, "is an MCAP file, which driftlab does not read: convert it with `ros2 bag convert` to sqlite3");
+  }
+  throw ConfigError({path, 0, 0}, "is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a ROS 2 SQLite file");
+}
+
+}  // namespace driftlab

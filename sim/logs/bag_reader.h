@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: Apache-2.0
+// Recorded robot data in ROS bags, decoded into driftlab's own message
+// structs: ROS 1 bags (.bag, through Debian's rosbag_storage and the ROS
+// message headers; no ROS installation or master) and ROS 2 bags stored as
+// SQLite (.db3 files, or the folder holding them and metadata.yaml; CDR
+// messages through eProsima's Fast CDR). Either gives the same messages:
+//   nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped,
+//   sensor_msgs/JointState, tf2_msgs/TFMessage (/tf and /tf_static), and
+//   std_msgs/UInt8 (driftlab's own bags give each sonar reading's kind so),
+// each with its header stamp and the bag's receive time, in bag order.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace driftlab {
+
+// Both times in whole nanoseconds: the message's header stamp and the time the
+// bag received it.
+struct BagStamp {
+  std::int64_t header_ns = 0;
+  std::int64_t receive_ns = 0;
+};
+
+struct BagPose {
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // as stored: not normalized
+};
+
+struct OdometryMessage {  // nav_msgs/Odometry
+  BagStamp stamp;
+  std::string frame_id, child_frame_id;
+  BagPose pose;                                                 // in frame_id
+  Eigen::Vector3d linear_m_s = Eigen::Vector3d::Zero();         // twist, in child_frame_id
+  Eigen::Vector3d angular_rad_s = Eigen::Vector3d::Zero();
+};
+
+struct RangeMessage {  // sensor_msgs/Range
+  BagStamp stamp;
+  std::string frame_id;
+  double min_range_m = 0.0, max_range_m = 0.0, range_m = 0.0;  // float32 in the message
+};
+
+struct PoseStampedMessage {  // geometry_msgs/PoseStamped
+  BagStamp stamp;
+  std::string frame_id;
+  BagPose pose;
+};
+
+struct JointStateMessage {  // sensor_msgs/JointState
+  BagStamp stamp;
+  std::vector<std::string> names;
+  std::vector<double> positions;
+};
+
+struct TransformMessage {  // one geometry_msgs/TransformStamped of a tf2_msgs/TFMessage
+  BagStamp stamp;
+  std::string parent_frame, child_frame;
+  BagPose transform;  // X_parent_child
+};
+
+struct UInt8Message {  // std_msgs/UInt8: no header, so its stamp is the receive time
+  BagStamp stamp;
+  std::uint8_t value = 0;
+};
+
+using BagMessage =
+    std::variant<OdometryMessage, RangeMessage, PoseStampedMessage, JointStateMessage, TransformMessage, UInt8Message>;
+
+struct BagTopic {
+  std::string name;
+  std::string type;  // "nav_msgs/Odometry" (ROS 2's "nav_msgs/msg/Odometry" is read as this)
+  std::size_t messages = 0;
+};
+
+// The most messages driftlab reads from one topic (as many as a text log's records).
+constexpr std::size_t kMostBagMessages = 50'000'000;
+
+class BagReader {
+ public:
+  virtual ~BagReader() = default;
+  const std::string& path() const { return path_; }
+  const std::vector<BagTopic>& topics() const { return topics_; }
+  // Nullptr when the bag has no such topic.
+  const BagTopic* find(const std::string& topic) const;
+  // Every message of `topic` in bag order (a TFMessage gives one entry a
+  // transform). Throws ConfigError naming the bag, topic and message for a
+  // missing topic, a type driftlab does not read, or a message that does not
+  // decode.
+  virtual std::vector<BagMessage> read(const std::string& topic) = 0;
+
+ protected:
+  explicit BagReader(std::string path) : path_(std::move(path)) {}
+  std::string path_;
+  std::vector<BagTopic> topics_;
+};
+
+// The message types driftlab reads, for messages: "nav_msgs/Odometry, ...".
+const char* bag_message_types();
+bool is_readable_bag_type(const std::string& type);
+
+// Opens a ROS 1 bag, a ROS 2 .db3 file, or a ROS 2 bag folder, told apart by
+// their first bytes (and a folder's metadata.yaml); throws ConfigError
+// naming the file for anything else, an unreadable file or a bag that does
+// not open.
+std::unique_ptr<BagReader> open_bag(const std::string& path);
+
+// The reader of each format (open_bag chooses).
+std::unique_ptr<BagReader> open_ros1_bag(const std::string& path);
+std::unique_ptr<BagReader> open_ros2_bag(const std::string& path);
+
+}  // namespace driftlab
