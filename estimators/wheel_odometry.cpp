@@ -40,6 +40,26 @@ OdometryIncrement increment_between(const Pose2& X_map_a, const Pose2& X_map_b) 
   return increment;
 }
 
+OdometryIncrement arc_increment_between(const Pose2& X_map_a, const Pose2& X_map_b) {
+  OdometryIncrement increment;
+  const double dx = X_map_b.x_m - X_map_a.x_m, dy = X_map_b.y_m - X_map_a.y_m;
+  increment.delta_theta_rad = wrap_angle(X_map_b.theta_rad - X_map_a.theta_rad);
+  const double chord = std::hypot(dx, dy);
+  if (chord == 0.0) return increment;
+  const double half_turn = 0.5 * increment.delta_theta_rad;
+  double alpha = wrap_angle(std::atan2(dy, dx) - (X_map_a.theta_rad + half_turn));
+  double sign = 1.0;
+  if (std::abs(alpha) > M_PI / 2.0) {  // backwards
+    sign = -1.0;
+    alpha = wrap_angle(alpha + M_PI);
+  }
+  // The arc's length from its chord: chord = Δs·sin(Δθ/2)/(Δθ/2).
+  const double sinc = std::abs(half_turn) < 1e-4 ? 1.0 - half_turn * half_turn / 6.0 : std::sin(half_turn) / half_turn;
+  increment.delta_s_m = sign * chord / sinc;
+  increment.alpha_rad = alpha;
+  return increment;
+}
+
 Pose2 apply_increment(const Pose2& X_map_base, const OdometryIncrement& increment) {
   const double direction = X_map_base.theta_rad + increment.alpha_rad;
   return {X_map_base.x_m + increment.delta_s_m * std::cos(direction),

@@ -32,6 +32,12 @@ OdometryIncrement corrected_increment(const OdometryIncrement& raw, const Odomet
 // (|α| > π/2) gets a negative Δs and α measured from the rear.
 OdometryIncrement increment_between(const Pose2& X_map_a, const Pose2& X_map_b);
 
+// The wheel motion whose arc takes X_map_a to X_map_b, as Eq 1.1 would have
+// measured it: Δs the arc's length (its chord over sinc(Δθ/2)), Δθ, and α
+// the chord's direction off the arc's mid heading θ_a + Δθ/2 (0 for a
+// motion that was an arc; a sideways slip shows here). A robot's odometry
+// poses become increments so (a log's `poses`, a bag's nav_msgs/Odometry).
+OdometryIncrement arc_increment_between(const Pose2& X_map_a, const Pose2& X_map_b);
 // Eq 3-7 without noise: x + Δs·cos(θ + α), y + Δs·sin(θ + α), θ + Δθ.
 Pose2 apply_increment(const Pose2& X_map_base, const OdometryIncrement& increment);
 

@@ -53,6 +53,9 @@ add_dependencies(scenario_test driftlab)
 driftlab_test(consistency_test consistency_test.cpp)
 driftlab_test(world_artifacts_test world_artifacts_test.cpp)
 driftlab_test(sweep_test sweep_test.cpp)
+driftlab_test(bag_log_test bag_log_test.cpp)
+target_link_libraries(bag_log_test PRIVATE driftlab_bag_libraries)
+add_dependencies(bag_log_test driftlab)
 
 # The layers' dependency rule (the README's layout): includes, include
 # cycles and what each layer's library links.
@@ -153,6 +156,11 @@ add_test(NAME CommandLineConventions
                  ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/cli-conventions-test)
 set_tests_properties(CommandLineConventions PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+# driftlab's bags in ROS's own Python bag library, and that library's bags replayed.
+add_test(NAME BagsAndRosPython
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/bag_tools_test.py $<TARGET_FILE:driftlab> ${PROJECT_SOURCE_DIR})
+set_tests_properties(BagsAndRosPython PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 
 # Labels (`ctest -L quick`, -L statistical, -L scenario, -L sanitizer): the
 # GoogleTest cases by name, once CTest has discovered them (test_labels.cmake.in),
@@ -173,7 +181,7 @@ endif()
 set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeitherBulletNorOSMesa PythonClientModule
                      JsonOutputsMatchTheirSchemas PROPERTIES LABELS "quick;${sanitizer_label}")
 set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
-                     SlurmTestsCleanup PROPERTIES LABELS "scenario;${sanitizer_label}")
+                     SlurmTestsCleanup BagsAndRosPython PROPERTIES LABELS "scenario;${sanitizer_label}")
 if(DRIFTLAB_SANITIZE)
   set_tests_properties(CommandLineConventions PROPERTIES LABELS sanitizer)
 endif()

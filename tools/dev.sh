@@ -26,9 +26,14 @@ packages=(
   libbullet-dev libeigen3-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
   libyaml-cpp-dev libgtest-dev libcli11-dev nlohmann-json3-dev libboost-math-dev python3-matplotlib
+  # ROS bags: ROS 1 through rosbag_storage and the message headers, ROS 2 through SQLite and Fast CDR.
+  librosbag-storage-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
+  libros-rosgraph-msgs-dev libvisualization-msgs-dev libsqlite3-dev libfastcdr-dev
 )
-# The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh).
-test_packages=(slurm-wlm munge python3-jsonschema python3-yaml)
+# The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh), validates
+# JSON outputs, and reads driftlab's bags with ROS's own Python reader.
+test_packages=(slurm-wlm munge python3-jsonschema python3-yaml
+               python3-rosbag python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-tf2-msgs)
 
 # install_packages [EXTRA...]: the packages above and these.
 install_packages() {

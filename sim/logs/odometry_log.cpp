@@ -114,8 +114,8 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
       case OdometryLogFormat::kPoses:
         if (gap > settings.max_gap_s) note_gap(&log, t - gap, t, "the motion between its two poses taken as one step");
         log.increments.push_back({t, i == 0 ? OdometryIncrement{}
-                                            : increment_between({kept[i - 1].values[1], kept[i - 1].values[2], kept[i - 1].values[3]},
-                                                                {v[1], v[2], v[3]})});
+                                            : arc_increment_between({kept[i - 1].values[1], kept[i - 1].values[2], kept[i - 1].values[3]},
+                                                                    {v[1], v[2], v[3]})});
         break;
       case OdometryLogFormat::kVelocities: {
         if (i == 0) {  // velocities give motion between stamps: none up to the first

@@ -4,7 +4,8 @@
 //   increments  t_s delta_s_m delta_theta_rad   the motion since the previous line, in the robot's frame
 //   velocities  t_s v_m_s omega_rad_s        integrated between consecutive stamps
 //   poses       t_s x_m y_m theta_rad        the odometry's own pose (its odom frame); each
-//                                            step is the motion between two poses (§3.4)
+//                                            step is the wheel motion along the arc between two
+//                                            poses (arc_increment_between)
 // Real logs have irregular steps, repeated or out-of-order stamps and gaps;
 // each is handled by a stated rule and counted in the log's events:
 //   - a line repeating the previous one exactly (stamp and values) is dropped;
