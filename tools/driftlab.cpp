@@ -5,7 +5,8 @@
 //   driftlab run ... --bag FILE                     also write the run as a ROS 1 bag (and replay_bag.yaml)
 //   driftlab run|sweep ... --allow-large            run past the cost estimate's limits (docs/reference.md, Reliability)
 //   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
-//   driftlab fit CONFIG [--window-s S] [--systematic]   kR, kθ, kD (and the correction) from a log with truth
+//   driftlab fit CONFIG [--window-s S] [--systematic] [--robust] [--time-offset auto|S] [--plot FILE.png]
+//                                                  kR, kθ, kD (and the correction) from a log with truth
 //   driftlab umbmark SCENARIO [--side L] [--runs N] | --from FILE --wheelbase B   UMBmark's square test
 //   driftlab sweep SCENARIO [--seeds 1..N] [--set K=V]... [--grid K=V1,V2]... [-j N] [--shard K/N] [--check]
 //                                                  many seeded runs on worker processes, statistics, a CI gate
@@ -223,29 +224,34 @@ std::string plot_script() {
 
 // Runs the plot script with Debian's python3 (which has python3-matplotlib)
 // as a child, so that --quiet and --json still have the last word; its exit
-// code is plot's.
-int plot_command(const std::string& folder, const std::string& format) {
+// code is the command's.
+int run_plot_script(const char* command, const std::vector<std::string>& arguments) {
   const std::string script = plot_script();
   if (script.empty()) {
-    std::fprintf(stderr, "driftlab plot: plot_run.py is neither beside this executable nor in ../share/driftlab; "
-                         "reinstall driftlab (cmake --install)\n");
+    std::fprintf(stderr, "driftlab %s: plot_run.py is neither beside this executable nor in ../share/driftlab; "
+                         "reinstall driftlab (cmake --install)\n", command);
     return kExitBadInput;
   }
   const std::string python = std::ifstream("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  std::vector<std::string> words{python, script, folder, "--format", format};
+  std::vector<std::string> words{python, script};
+  words.insert(words.end(), arguments.begin(), arguments.end());
   std::vector<char*> argv;
   for (std::string& word : words) argv.push_back(word.data());
   argv.push_back(nullptr);
   std::fflush(stdout);
   pid_t child = 0;
   if (::posix_spawnp(&child, python.c_str(), nullptr, nullptr, argv.data(), environ) != 0) {
-    std::fprintf(stderr, "driftlab plot: cannot run %s %s\n", python.c_str(), script.c_str());
+    std::fprintf(stderr, "driftlab %s: cannot run %s %s\n", command, python.c_str(), script.c_str());
     return kExitBadInput;
   }
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
   return WIFEXITED(status) ? WEXITSTATUS(status) : kExitBadInput;
+}
+
+int plot_command(const std::string& folder, const std::string& format) {
+  return run_plot_script("plot", {folder, "--format", format});
 }
 
 // "driftlab runn" is a mistyped subcommand, not a missing one.
@@ -324,15 +330,18 @@ int main(int argc, char** argv) {
   run->add_flag("--allow-large", run_allow_large,
                 "Run even when the estimate is over a day simulated, 4 GB written or 8 GB of memory");
 
-  std::string fit_config, fit_out;
-  double fit_window_s = 1.0;
-  bool fit_systematic = false;
+  std::string fit_config;
+  driftlab::FitCommand fit_settings;
   CLI::App* fit = app.add_subcommand("fit", "Fit the odometry error model (kR, kθ, kD) to a log with ground truth");
   fit->add_option("config", fit_config, "Replay config with odometry and truth")->required();
-  fit->add_option("--window-s", fit_window_s, "Length of the windows the log is cut into, s")
+  fit->add_option("--window-s", fit_settings.window_s, "Length of the windows the log is cut into, s")
       ->capture_default_str()->check(CLI::Range(1e-3, 1e6));
-  fit->add_flag("--systematic", fit_systematic, "Also fit the systematic correction (distance and turn scales, drift)");
-  fit->add_option("--out", fit_out, "Also write the YAML block to this file");
+  fit->add_flag("--systematic", fit_settings.systematic, "Also fit the systematic correction (distance and turn scales, drift)");
+  fit->add_flag("--robust", fit_settings.robust, "Leave out windows beyond 3 sigma of the fit (heavy-tailed residuals)");
+  fit->add_option("--time-offset", fit_settings.time_offset,
+                  "The truth's clock minus the odometry's: auto (estimated from the turn rates) or seconds");
+  fit->add_option("--out", fit_settings.out_file, "Also write the YAML block to this file");
+  fit->add_option("--plot", fit_settings.plot_file, "Also draw the residuals against the model (QQ plot, by window length) as PNG");
 
   std::string umbmark_scenario, umbmark_from;
   double umbmark_side = 4.0, umbmark_wheelbase = 0.0;
@@ -464,7 +473,10 @@ int main(int argc, char** argv) {
     if (*run) code = run_command(scenario_path, seed, run_sets, out_dir, run_record, run_bag, run_allow_large);
     if (*replay) code = driftlab::replay_command(replay_config, replay_out, replay_allow_large);
     if (*umbmark) code = driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
-    if (*fit) code = driftlab::fit_command(fit_config, fit_window_s, fit_systematic, fit_out);
+    if (*fit) {
+      code = driftlab::fit_command(fit_config, fit_settings,
+                                   [](const std::vector<std::string>& arguments) { return run_plot_script("fit", arguments); });
+    }
     if (*sweep) code = driftlab::sweep_command(sweep_options);
     if (*merge) code = driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
     if (*compare) code = driftlab::compare_command(compare_a, compare_b);

@@ -1,13 +1,19 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/log_commands.h"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 #include "estimators/umbmark.h"
 #include "sim/config/config_error.h"
 #include "sim/logs/log_replay.h"
+#include "sim/logs/log_text.h"
 #include "sim/logs/odometry_fit.h"
 #include "sim/logs/square_stops.h"
 #include "sim/render/run_snapshot.h"
@@ -28,15 +34,55 @@ constexpr int kExitBadInput = 2;
 
 }  // namespace
 
-int fit_command(const std::string& config_path, double window_s, bool systematic, const std::string& out_file) {
+int fit_command(const std::string& config_path, const FitCommand& command,
+                const std::function<int(const std::vector<std::string>&)>& plot) {
   const ReplayConfig config = load_replay_config(config_path);
-  if (!out_file.empty()) check_output_file(out_file, kFitBlockSignature);
+  if (!command.out_file.empty()) check_output_file(command.out_file, kFitBlockSignature);
+  if (!command.plot_file.empty()) {
+    if (std::filesystem::path(command.plot_file).extension() != ".png") {
+      std::fprintf(stderr, "driftlab fit: --plot %s: must be a .png file\n", command.plot_file.c_str());
+      return kExitBadInput;
+    }
+    check_output_file(command.plot_file, kPngSignature);
+  }
   OdometryFitSettings settings;
-  settings.window_s = window_s;
-  settings.systematic = systematic;
-  const OdometryFitReport report = fit_odometry_log(config, settings);
+  settings.window_s = command.window_s;
+  settings.systematic = command.systematic;
+  settings.robust = command.robust;
+  if (command.time_offset == "auto") {
+    settings.time_offset_auto = true;
+  } else if (!command.time_offset.empty()) {
+    char* end = nullptr;
+    const double offset = std::strtod(command.time_offset.c_str(), &end);
+    if (end == command.time_offset.c_str() || *end != '\0' || !(std::abs(offset) <= kMostLogStamp_s)) {
+      std::fprintf(stderr, "driftlab fit: --time-offset must be auto or seconds within ±1e10, got '%s'\n",
+                   command.time_offset.c_str());
+      return kExitBadInput;
+    }
+    settings.time_offset_s = offset;
+  }
+  OdometryFitReport report;
+  try {
+    report = fit_odometry_log(config, settings);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "driftlab fit: %s: %s\n", config_path.c_str(), e.what());
+    return kExitBadInput;
+  }
   std::printf("%s\n%s", report.report(config_path).c_str(), report.yaml_block(config_path).c_str());
-  if (!out_file.empty()) write_output_file(out_file, report.yaml_block(config_path), kFitBlockSignature);
+  if (!command.out_file.empty()) write_output_file(command.out_file, report.yaml_block(config_path), kFitBlockSignature);
+  if (!command.plot_file.empty()) {
+    // The residuals go to the script through a file beside the plot, removed after.
+    const std::string csv = command.plot_file + ".residuals-" + std::to_string(::getpid()) + ".csv";
+    {
+      std::ofstream out(csv, std::ios::binary);
+      out << fit_residuals_csv(config, settings, report);
+      if (!out) throw std::runtime_error("cannot write " + csv);
+    }
+    const int code = plot({"--fit-residuals", csv, "--out", command.plot_file});
+    std::error_code error;
+    std::filesystem::remove(csv, error);
+    if (code != kExitPassed) return code;
+  }
   return kExitPassed;
 }
 

@@ -5,12 +5,26 @@
 // throws ConfigError for main to print.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <vector>
 
 namespace driftlab {
 
 int replay_command(const std::string& config_path, std::string out_dir, bool allow_large);
-int fit_command(const std::string& config_path, double window_s, bool systematic, const std::string& out_file);
+// `time_offset`: "" (the config's), "auto" or seconds. `plot_file` (a PNG):
+// the windows' normalized residuals against the model, drawn by `plot`
+// (the plot script with these arguments).
+struct FitCommand {
+  double window_s = 1.0;
+  bool systematic = false;
+  bool robust = false;
+  std::string time_offset;
+  std::string out_file;
+  std::string plot_file;
+};
+int fit_command(const std::string& config_path, const FitCommand& command,
+                const std::function<int(const std::vector<std::string>&)>& plot);
 int umbmark_command(const std::string& scenario_path, const std::string& stops_file, double side_m, int runs,
                     double wheelbase_m);
 

@@ -20,6 +20,15 @@ Into a sweep folder:
                       intervals, and each estimator's mean NEES against the
                       χ² band of a consistent estimator over the runs.
 Estimators are told apart by line style and marker as well as colour.
+
+    driftlab fit CONFIG --plot FILE.png
+    (or: python3 plot_run.py --fit-residuals CSV --out FILE.png)
+
+draws a fit's normalized window residuals (CSV kind,z,travelled_m,turned_rad)
+against the model: a normal QQ plot of the distance and heading residuals
+(on the diagonal when the model holds; tails bending away from it are heavy
+tails), and each residual against its window's travel (distance) or turn
+(heading), where a model that holds shows a band of constant width.
 """
 import argparse
 import csv
@@ -79,7 +88,52 @@ def save(fig, folder, name, fmt):
     os.replace(path + ".partial." + fmt, path)
 
 
+def plot_fit_residuals(csv_path, out):
+    from statistics import NormalDist
+
+    rows = list(csv.DictReader(open(csv_path)))
+    kinds = [("range", "distance", "travelled_m", "window travel, m"), ("heading", "heading", "turned_rad", "window turn, rad")]
+    fig, axes = plt.subplots(2, 2, figsize=(11, 8.5))
+    for row_axes, (kind, label, x_key, x_label) in zip(axes, kinds):
+        z = sorted(float(r["z"]) for r in rows if r["kind"] == kind)
+        qq, scatter = row_axes
+        if not z:
+            qq.set_title("%s: not fitted" % label)
+            scatter.set_visible(False)
+            continue
+        n = len(z)
+        normal = [NormalDist().inv_cdf((i + 0.5) / n) for i in range(n)]
+        qq.plot(normal, z, ".", markersize=2, color=COLOURS[1])
+        edge = max(abs(normal[0]), abs(normal[-1]))
+        qq.plot([-edge, edge], [-edge, edge], "-", color="0.4", linewidth=1, label="the model (unit normal)")
+        qq.set_xlabel("standard normal quantile")
+        qq.set_ylabel("normalized residual z")
+        qq.set_title("%s residuals: QQ plot (%d windows)" % (label, n))
+        qq.legend(loc="upper left")
+        xs = [float(r[x_key]) for r in rows if r["kind"] == kind]
+        zs = [float(r["z"]) for r in rows if r["kind"] == kind]
+        scatter.plot(xs, zs, ".", markersize=2, color=COLOURS[0])
+        for level in (-3, -2, 2, 3):
+            scatter.axhline(level, color="0.6", linewidth=0.8, linestyle=":" if abs(level) == 2 else "--")
+        scatter.set_xlabel(x_label)
+        scatter.set_ylabel("z")
+        scatter.set_title("%s residuals against the window's motion (±2σ, ±3σ)" % label)
+    fig.tight_layout()
+    partial = out + ".partial.png"
+    fig.savefig(partial, dpi=110)
+    plt.close(fig)
+    os.replace(partial, out)
+    print(out)
+    return 0
+
+
 def main(argv):
+    if len(argv) > 1 and argv[1] == "--fit-residuals":
+        parser = argparse.ArgumentParser(prog="driftlab fit --plot")
+        parser.add_argument("--fit-residuals", required=True)
+        parser.add_argument("--out", required=True)
+        args = parser.parse_args(argv[1:])
+        return plot_fit_residuals(args.fit_residuals, args.out)
     parser = argparse.ArgumentParser(prog="driftlab plot", description="Plots of a run folder or a sweep folder")
     parser.add_argument("folder")
     parser.add_argument("--format", default="png", choices=("png", "svg", "pdf"))

@@ -32,9 +32,12 @@ foreach(package class_loader rcpputils rcutils ament_index_cpp)
     list(APPEND ros_header_dirs /usr/include/${package})
   endif()
 endforeach()
-target_include_directories(driftlab_logs SYSTEM PRIVATE ${ros_header_dirs})
 # ROS 2 bags: SQLite and eProsima's Fast CDR.
 find_package(SQLite3 REQUIRED)
 find_package(fastcdr REQUIRED)
-target_link_libraries(driftlab_logs PRIVATE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} PkgConfig::ROSBAG
-                      SQLite::SQLite3 fastcdr)
+# The bag libraries as one target, for this layer and for the tests that write bags.
+add_library(driftlab_bag_libraries INTERFACE)
+target_include_directories(driftlab_bag_libraries SYSTEM INTERFACE ${ros_header_dirs})
+target_link_libraries(driftlab_bag_libraries INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY}
+                      PkgConfig::ROSBAG SQLite::SQLite3 fastcdr)
+target_link_libraries(driftlab_logs PRIVATE driftlab_bag_libraries)

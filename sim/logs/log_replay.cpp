@@ -22,11 +22,7 @@ namespace {
 // the replay sets the real one from the log's span.
 constexpr double kConfigDuration_s = 1e12;
 
-std::string full(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
-}
+std::string full(double value) { return shortest_text(value); }
 
 }  // namespace
 
@@ -102,6 +98,7 @@ ReplayConfig load_replay_config(const std::string& path) {
       }
     }
     c.truth_max_gap_s = truth.number("max_gap_s", c.truth_max_gap_s, kPositive);
+    c.truth_time_offset_s = truth.number("time_offset_s", 0.0, {-kMostLogStamp_s, kMostLogStamp_s, false});
     truth.finish();
   }
   if (root.has("end_s")) {
@@ -210,6 +207,10 @@ ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar) {
   }
   logs.truth = std::move(truth.poses);
   logs.truth_dropped = truth.dropped;
+  // The truth's clock runs time_offset_s ahead of the odometry's: its stamp t is odometry time t − offset.
+  if (config.truth_time_offset_s != 0.0) {
+    for (TimedPose& pose : logs.truth) pose.t_s -= config.truth_time_offset_s;
+  }
   return logs;
 }
 
@@ -239,6 +240,11 @@ RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording)
   for (const RunEvent& event : odometry.events) session.add_event(event.t_s, event.source, event.what);
   if (truth_dropped > 0) {
     session.add_event(t0, "log", std::to_string(truth_dropped) + " repeated or out-of-order truth stamps dropped");
+  }
+  if (!truth.empty() && truth.back().t_s < t_end) {
+    session.add_event(truth.back().t_s, "log", "the truth ends at " + full(truth.back().t_s) + " s, " +
+                                                   shortest_text(std::round((t_end - truth.back().t_s) * 1e3) / 1e3) +
+                                                   " s before the odometry: nothing after it is scored");
   }
 
   // Snapshot times from the start of the log; taken at the first record at or after each.

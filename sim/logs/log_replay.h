@@ -9,7 +9,8 @@
 // truth at the first odometry stamp, else the origin), odometry_calibration,
 // sonar (the model, plus `file`), record, estimators, expect, snapshots; and
 //   odometry: {file, format: ticks | increments | velocities | poses, max_gap_s: 1.0}
-//   truth: {file, format: tum | plain, max_gap_s: 1.0}      (optional)
+//   truth: {file, format: tum | plain, max_gap_s: 1.0, time_offset_s: 0}   (optional; the offset is
+//          the truth's clock minus the odometry's, as driftlab fit estimates it)
 //   end_s: T                                               (optional: the last record, default the last stamp)
 // or, from a ROS bag (sim/logs/bag_log: which messages give what), `bag:`
 // in place of `file:` (or once at the top, for every section without a file):
@@ -51,6 +52,8 @@ struct ReplayConfig {
   bool has_sonar() const { return !sonar_file.empty() || !sonar_bag.empty(); }
   TruthLogFormat truth_format = TruthLogFormat::kPlain;
   double truth_max_gap_s = 1.0;
+  // The truth's clock minus the odometry's (truth.time_offset_s): a truth stamp t is odometry time t − offset.
+  double truth_time_offset_s = 0.0;
   std::optional<double> end_s;
   SourcePosition end_where;  // of end_s, for the error when it lies outside the log
   bool start_given = false;

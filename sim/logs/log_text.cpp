@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -33,6 +34,15 @@ bool read_line(std::istream& in, std::string* text, const std::string& path, int
 }
 
 }  // namespace
+
+std::string shortest_text(double value) {
+  char text[40];
+  for (int precision = 1; precision <= 17; ++precision) {
+    std::snprintf(text, sizeof text, "%.*g", precision, value);
+    if (std::strtod(text, nullptr) == value) break;
+  }
+  return text;
+}
 
 std::vector<LogRecord> read_log_records(const std::string& path, const std::vector<std::string>& columns,
                                         std::size_t min_columns) {

@@ -45,6 +45,10 @@ struct LogSource {
 std::vector<LogRecord> read_log_records(const std::string& path, const std::vector<std::string>& columns,
                                         std::size_t min_columns = 0);
 
+// A stamp or other number as a log would have written it: the shortest text
+// that reads back to the same double ("1248444187.156", not "1248444187.1559999").
+std::string shortest_text(double value);
+
 // Calls `take(line, content)` for every line of a hand-written measurements
 // file that holds more than white space once its '#' comment is cut (line
 // 1-based, content without the comment); ConfigError when it cannot be opened.

@@ -1,42 +1,67 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/logs/odometry_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
+#include <stdexcept>
 
 #include "estimators/dead_reckoning.h"
+#include "estimators/statistics.h"
 #include "sim/config/config_error.h"
 
 namespace driftlab {
 
-std::vector<MotionWindow> motion_windows(const ReplayConfig& config, double window_s) {
+namespace {
+
+// A log as the fit reads it: raw increments (no correction), each ending at
+// its stamp, which ones crossed a gap unintegrated, and the truth.
+struct FitInput {
+  std::vector<TimedIncrement> steps;
+  std::vector<bool> unintegrated;
+  Trajectory truth;
+  double truth_max_gap_s = 1.0;
+};
+
+FitInput fit_input(const ReplayConfig& config) {
   if (!config.has_truth()) throw ConfigError({config.setup.source_file, 0, 0}, "truth: is needed to fit odometry against");
   const ReplayLogs logs = read_replay_logs(config, false);
   const OdometryLog& log = logs.odometry;
-  const Trajectory& truth = logs.truth;
   const DiffDriveGeometry geometry = config.setup.odometry_geometry();
-  // The raw increments (no correction), each ending at its stamp.
-  std::vector<TimedIncrement> steps;
+  FitInput in;
   for (std::size_t i = 0; i < log.size(); ++i) {
     if (log.format == OdometryLogFormat::kTicks) {
-      steps.push_back({log.ticks[i].t_s, i == 0 ? OdometryIncrement{} : wheel_increment(geometry, log.ticks[i - 1], log.ticks[i])});
+      in.steps.push_back({log.ticks[i].t_s, i == 0 ? OdometryIncrement{} : wheel_increment(geometry, log.ticks[i - 1], log.ticks[i])});
     } else {
-      steps.push_back(log.increments[i]);
+      in.steps.push_back(log.increments[i]);
     }
   }
+  in.unintegrated.assign(in.steps.size(), false);
+  for (std::size_t i : log.unintegrated) in.unintegrated[i] = true;
+  in.truth = logs.truth;
+  in.truth_max_gap_s = config.truth_max_gap_s;
+  return in;
+}
+
+std::vector<MotionWindow> cut_windows(const FitInput& in, double window_s, std::size_t* across_gaps) {
+  const std::vector<TimedIncrement>& steps = in.steps;
   std::vector<MotionWindow> windows;
+  std::size_t gapped = 0;
   std::size_t start = 0;
   while (start < steps.size()) {
     Pose2 truth_start;
-    if (!interpolate_truth(truth, steps[start].t_s, config.truth_max_gap_s, &truth_start)) {
+    if (!interpolate_truth(in.truth, steps[start].t_s, in.truth_max_gap_s, &truth_start)) {
       ++start;
       continue;
     }
     MotionWindow w;
     Pose2 odometry;  // in the window's start frame
+    bool gap = false;
     std::size_t end = start + 1;
     for (; end < steps.size(); ++end) {
       const OdometryIncrement& d = steps[end].increment;
+      gap = gap || in.unintegrated[end];
       odometry = integrate_increment(odometry, d.delta_s_m, d.delta_theta_rad, OdometryIntegration::kArc);
       w.travelled_m += std::abs(d.delta_s_m);
       w.turned_rad += std::abs(d.delta_theta_rad);
@@ -46,7 +71,9 @@ std::vector<MotionWindow> motion_windows(const ReplayConfig& config, double wind
     }
     if (end == steps.size()) break;
     Pose2 truth_end;
-    if (interpolate_truth(truth, steps[end].t_s, config.truth_max_gap_s, &truth_end)) {
+    if (gap) {
+      ++gapped;  // the robot moved there, and nobody measured how
+    } else if (interpolate_truth(in.truth, steps[end].t_s, in.truth_max_gap_s, &truth_end)) {
       const Pose2 relative = truth_start.between(truth_end);
       // Chords, signed by the odometry's direction of travel.
       const double sign = w.signed_travel_m < 0.0 ? -1.0 : 1.0;
@@ -57,19 +84,252 @@ std::vector<MotionWindow> motion_windows(const ReplayConfig& config, double wind
     }
     start = end;
   }
+  if (across_gaps) *across_gaps = gapped;
   return windows;
+}
+
+// The least turning (Σω²·Δt, rad²/s) a log or a stretch of it needs for a clock offset: a turn of
+// about a quarter of a radian a second, for a few seconds.
+constexpr double kLeastTurning = 0.2;
+
+double median_step(const std::vector<double>& t) {
+  std::vector<double> d;
+  for (std::size_t i = 1; i < t.size(); ++i) d.push_back(t[i] - t[i - 1]);
+  if (d.empty()) return 0.0;
+  std::nth_element(d.begin(), d.begin() + static_cast<long>(d.size() / 2), d.end());
+  return d[d.size() / 2];
+}
+
+// Linear interpolation of y over increasing x at u, moving `at` forward (u increasing).
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double u, std::size_t* at) {
+  while (*at + 2 < x.size() && x[*at + 1] <= u) ++*at;
+  const std::size_t i = *at;
+  if (u <= x[i]) return y[i];
+  if (u >= x[i + 1]) return y[i + 1];
+  return y[i] + (y[i + 1] - y[i]) * (u - x[i]) / (x[i + 1] - x[i]);
+}
+
+// The lag (grid steps, refined between them) of the largest correlation
+// between the truth's and the odometry's turn rates over grid points [from,
+// to) (a correlation, not a difference: a turn scale that is not 1 must not
+// pull the lag); NaN when it lies on the edge of the search, or the stretch
+// turns too little to say.
+double best_lag(const std::vector<double>& odometry_rate, const std::vector<char>& odometry_valid,
+                const std::vector<double>& truth_rate, const std::vector<char>& truth_valid, long lags, std::size_t from,
+                std::size_t to, double h) {
+  double turning = 0.0;
+  for (std::size_t k = from; k < to; ++k) turning += odometry_valid[k] ? odometry_rate[k] * odometry_rate[k] * h : 0.0;
+  if (turning < kLeastTurning) return std::nan("");
+  std::vector<double> correlation(static_cast<std::size_t>(2 * lags + 1), -2.0);
+  for (long j = -lags; j <= lags; ++j) {
+    double ot = 0.0, oo = 0.0, tt = 0.0;
+    for (std::size_t k = from; k < to; ++k) {
+      const std::size_t m = static_cast<std::size_t>(static_cast<long>(k) + lags + j);  // truth grid is offset by `lags`
+      if (!odometry_valid[k] || !truth_valid[m]) continue;
+      ot += truth_rate[m] * odometry_rate[k];
+      oo += odometry_rate[k] * odometry_rate[k];
+      tt += truth_rate[m] * truth_rate[m];
+    }
+    if (oo > 0.0 && tt > 0.0) correlation[static_cast<std::size_t>(j + lags)] = ot / std::sqrt(oo * tt);
+  }
+  const auto best = std::max_element(correlation.begin(), correlation.end());
+  const long i = best - correlation.begin();
+  if (*best <= 0.0 || i == 0 || i == 2 * lags) return std::nan("");
+  const double a = correlation[static_cast<std::size_t>(i - 1)], b = *best, c = correlation[static_cast<std::size_t>(i + 1)];
+  const double curvature = a - 2.0 * b + c;
+  const double refine = curvature < 0.0 ? 0.5 * (a - c) / curvature : 0.0;
+  return static_cast<double>(i - lags) + refine;
+}
+
+TimeOffsetEstimate offset_of(const FitInput& in) {
+  TimeOffsetEstimate out;
+  if (in.steps.size() < 3 || in.truth.size() < 3) {
+    out.why_not = "too few samples";
+    return out;
+  }
+  // Cumulative headings: the odometry's, and the truth's unwrapped.
+  std::vector<double> to, ho, tt, ht;
+  double heading = 0.0;
+  for (const TimedIncrement& s : in.steps) {
+    heading += s.increment.delta_theta_rad;
+    to.push_back(s.t_s);
+    ho.push_back(heading);
+  }
+  heading = in.truth.front().pose.theta_rad;
+  for (std::size_t i = 0; i < in.truth.size(); ++i) {
+    if (i > 0) heading += wrap_angle(in.truth[i].pose.theta_rad - in.truth[i - 1].pose.theta_rad);
+    tt.push_back(in.truth[i].t_s);
+    ht.push_back(heading);
+  }
+  const double h = std::max({median_step(to), median_step(tt), 1e-3});
+  const long lags = static_cast<long>(std::ceil(kTimeOffsetSearch_s / h));
+  const double start = std::max(to.front(), tt.front() + kTimeOffsetSearch_s + h);
+  const double stop = std::min(to.back(), tt.back() - kTimeOffsetSearch_s - h) - h;
+  if (!(stop > start + 40.0 * h)) {
+    out.why_not = "the odometry and the truth overlap too little for a search of ±2 s";
+    return out;
+  }
+  const std::size_t grid = static_cast<std::size_t>((stop - start) / h);
+  if (grid > 50'000'000) {
+    out.why_not = "the log is too long for the search";
+    return out;
+  }
+  // Turn rates over each grid step, and whether they were measured there.
+  std::vector<double> odometry_rate(grid), truth_rate(grid + static_cast<std::size_t>(2 * lags + 1));
+  std::vector<char> odometry_valid(grid, 1), truth_valid(truth_rate.size(), 1);
+  std::size_t at = 0, gap_at = 0;
+  std::vector<std::size_t> gaps;
+  for (std::size_t i = 0; i < in.unintegrated.size(); ++i) {
+    if (in.unintegrated[i]) gaps.push_back(i);
+  }
+  double previous = interpolate(to, ho, start, &at);
+  double turning = 0.0;  // Σω²·Δt
+  for (std::size_t k = 0; k < grid; ++k) {
+    const double t = start + static_cast<double>(k + 1) * h;
+    const double next = interpolate(to, ho, t, &at);
+    odometry_rate[k] = (next - previous) / h;
+    previous = next;
+    while (gap_at < gaps.size() && to[gaps[gap_at]] < t - h) ++gap_at;
+    if (gap_at < gaps.size() && to[gaps[gap_at] - 1] < t) odometry_valid[k] = 0;  // an unintegrated step reaches here
+    if (odometry_valid[k]) turning += odometry_rate[k] * odometry_rate[k] * h;
+  }
+  at = 0;
+  const double truth_start = start - static_cast<double>(lags) * h;
+  previous = interpolate(tt, ht, truth_start, &at);
+  for (std::size_t m = 0; m < truth_rate.size(); ++m) {
+    const double t = truth_start + static_cast<double>(m + 1) * h;
+    const double next = interpolate(tt, ht, t, &at);
+    truth_rate[m] = (next - previous) / h;
+    previous = next;
+    truth_valid[m] = tt[at + 1] - tt[at] <= in.truth_max_gap_s;
+  }
+  if (turning < kLeastTurning) {
+    out.why_not = "the log turns too little to tell the clocks apart";
+    return out;
+  }
+  const double whole = best_lag(odometry_rate, odometry_valid, truth_rate, truth_valid, lags, 0, grid, h);
+  if (std::isnan(whole)) {
+    out.why_not = "the best match lies at the edge of the ±2 s search";
+    return out;
+  }
+  // The interval from ten stretches' estimates.
+  std::vector<double> parts;
+  for (int p = 0; p < 10; ++p) {
+    const double lag = best_lag(odometry_rate, odometry_valid, truth_rate, truth_valid, lags, grid * p / 10, grid * (p + 1) / 10, h);
+    if (!std::isnan(lag)) parts.push_back(lag * h);
+  }
+  if (parts.size() < 3) {
+    out.why_not = "fewer than three stretches of the log turn enough for an interval";
+    return out;
+  }
+  double mean = 0.0, square = 0.0;
+  for (double x : parts) mean += x / static_cast<double>(parts.size());
+  for (double x : parts) square += (x - mean) * (x - mean);
+  const double k = static_cast<double>(parts.size());
+  const double half = student_t_quantile(0.975, k - 1.0) * std::sqrt(square / (k - 1.0) / k);
+  out.estimated = true;
+  out.value_s = whole * h;
+  out.low_s = out.value_s - half;
+  out.high_s = out.value_s + half;
+  out.stretches = parts.size();
+  return out;
+}
+
+ErrorModelFitOptions options_of(const OdometryFitSettings& settings) {
+  ErrorModelFitOptions options;
+  options.systematic = settings.systematic;
+  options.robust = settings.robust;
+  return options;
+}
+
+// The first constant whose intervals at the window lengths share no value, or "".
+std::string lengths_differ(const std::vector<WindowLengthFit>& fits) {
+  const auto check = [&](const char* name, FittedParameter ErrorModelFit::*member) -> std::string {
+    double low = -std::numeric_limits<double>::infinity(), high = std::numeric_limits<double>::infinity();
+    for (const WindowLengthFit& f : fits) {
+      const FittedParameter& p = f.fit.*member;
+      if (std::isnan(p.value)) return "";
+      low = std::max(low, p.low);
+      high = std::min(high, p.high);
+    }
+    if (low <= high) return "";
+    std::string text = std::string(name) + ":";
+    for (const WindowLengthFit& f : fits) {
+      char part[64];
+      std::snprintf(part, sizeof part, " %.3g at %.3g s", (f.fit.*member).value, f.window_s);
+      text += part;
+    }
+    return text;
+  };
+  for (const auto& [name, member] : {std::pair{"kR", &ErrorModelFit::k_range_m2_per_m},
+                                     std::pair{"kθ", &ErrorModelFit::k_turn_rad2_per_rad},
+                                     std::pair{"kD", &ErrorModelFit::k_drift_rad2_per_m}}) {
+    const std::string differs = check(name, member);
+    if (!differs.empty()) return differs;
+  }
+  return "";
+}
+
+}  // namespace
+
+std::vector<MotionWindow> motion_windows(const ReplayConfig& config, double window_s, std::size_t* across_gaps) {
+  return cut_windows(fit_input(config), window_s, across_gaps);
+}
+
+TimeOffsetEstimate estimate_time_offset(const ReplayConfig& config) {
+  TimeOffsetEstimate estimate = offset_of(fit_input(config));
+  if (estimate.estimated) {  // counted from the odometry's own clock
+    estimate.value_s += config.truth_time_offset_s;
+    estimate.low_s += config.truth_time_offset_s;
+    estimate.high_s += config.truth_time_offset_s;
+  }
+  return estimate;
 }
 
 OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFitSettings& settings) {
   OdometryFitReport report;
-  const std::vector<MotionWindow> windows = motion_windows(config, settings.window_s);
+  FitInput in = fit_input(config);
+  report.time_offset = offset_of(in);
+  if (report.time_offset.estimated) {
+    for (double* x : {&report.time_offset.value_s, &report.time_offset.low_s, &report.time_offset.high_s}) {
+      *x += config.truth_time_offset_s;
+    }
+  }
+  report.applied_time_offset_s = config.truth_time_offset_s;
+  if (settings.time_offset_auto) {
+    if (!report.time_offset.estimated) {
+      throw std::invalid_argument("--time-offset auto: the offset could not be estimated: " + report.time_offset.why_not);
+    }
+    report.applied_time_offset_s = report.time_offset.value_s;
+  } else if (settings.time_offset_s) {
+    report.applied_time_offset_s = *settings.time_offset_s;
+  }
+  for (TimedPose& pose : in.truth) pose.t_s -= report.applied_time_offset_s - config.truth_time_offset_s;
+
+  const ErrorModelFitOptions options = options_of(settings);
+  const std::vector<MotionWindow> windows = cut_windows(in, settings.window_s, &report.windows_across_gaps);
   report.windows = windows.size();
   report.window_s = settings.window_s;
-  ErrorModelFitOptions options;
-  options.systematic = settings.systematic;
   report.fit = fit_error_model(windows, options);
+  report.window_lengths.push_back({settings.window_s, windows.size(), report.fit});
+  for (double factor : {0.5, 2.0, 4.0}) {
+    const std::vector<MotionWindow> other = cut_windows(in, factor * settings.window_s, nullptr);
+    try {
+      report.window_lengths.push_back({factor * settings.window_s, other.size(), fit_error_model(other, options)});
+    } catch (const std::invalid_argument&) {
+      // Too few windows at this length: it says nothing.
+    }
+  }
+  report.window_lengths_differ = lengths_differ(report.window_lengths);
+  report.window_lengths_agree = report.window_lengths_differ.empty();
+  if (!report.fit.heading_fitted) {
+    report.not_checked_because = "it needs kθ and kD";
+    return report;
+  }
+
   // The Gaussian pose with the fitted model, over the same log.
   ReplayConfig check = config;
+  check.truth_time_offset_s = report.applied_time_offset_s;
   EstimatorConfig gaussian;
   gaussian.name = "gaussian_fitted";
   gaussian.type = EstimatorConfig::Type::kGaussian;
@@ -81,51 +341,154 @@ OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFit
   check.sonar_file.clear();
   check.sonar_bag.clear();
   check.setup.sonar.enabled = false;
-  const RunResult result = replay_log(check);
-  const TrajectoryMetrics& m = result.estimates.at(0).metrics;
+  RunResult result;
+  try {
+    result = replay_log(check);
+  } catch (const ConfigError& e) {
+    report.not_checked_because = e.message();  // the truth does not cover the log's start, and no start is given
+    return report;
+  }
+  const EstimateResult& estimate = result.estimates.at(0);
+  const TrajectoryMetrics& m = estimate.metrics;
+  report.checked = true;
   report.gaussian_nees_mean = m.nees_mean;
   report.gaussian_in_95_fraction = m.in_95_ellipse_fraction;
   report.gaussian_ate_m = m.ate_rmse_m;
+  std::vector<double> nees;
+  for (double x : estimate.nees) {
+    if (std::isfinite(x)) nees.push_back(x);
+  }
+  if (!nees.empty()) {
+    const double low = chi_square_quantile(0.025, 3.0), high = chi_square_quantile(0.975, 3.0);
+    for (double x : nees) {
+      report.gaussian_below_band += x < low;
+      report.gaussian_above_band += x > high;
+    }
+    const double n = static_cast<double>(nees.size());
+    report.gaussian_below_band /= n;
+    report.gaussian_above_band /= n;
+    report.gaussian_in_band = 1.0 - report.gaussian_below_band - report.gaussian_above_band;
+    std::nth_element(nees.begin(), nees.begin() + static_cast<long>(nees.size() / 2), nees.end());
+    report.gaussian_nees_median = nees[nees.size() / 2];
+  }
   return report;
+}
+
+std::string fit_residuals_csv(const ReplayConfig& config, const OdometryFitSettings& settings, const OdometryFitReport& report) {
+  FitInput in = fit_input(config);
+  for (TimedPose& pose : in.truth) pose.t_s -= report.applied_time_offset_s - config.truth_time_offset_s;
+  const std::vector<MotionWindow> windows = cut_windows(in, settings.window_s, nullptr);
+  std::string csv = "kind,z,travelled_m,turned_rad\n";
+  char line[120];
+  for (const NormalizedResidual& r : range_residuals(windows, report.fit, options_of(settings))) {
+    std::snprintf(line, sizeof line, "range,%.9g,%.9g,%.9g\n", r.z, r.travelled_m, r.turned_rad);
+    csv += line;
+  }
+  for (const NormalizedResidual& r : heading_residuals(windows, report.fit)) {
+    std::snprintf(line, sizeof line, "heading,%.9g,%.9g,%.9g\n", r.z, r.travelled_m, r.turned_rad);
+    csv += line;
+  }
+  return csv;
 }
 
 std::string OdometryFitReport::report(const std::string& config_file) const {
   std::string out;
-  char line[400];
-  std::snprintf(line, sizeof line, "driftlab fit: %s: %zu windows of %.2f s (%zu straight ones for kR, %zu moving for kθ and kD)\n",
+  char line[600];
+  std::snprintf(line, sizeof line, "driftlab fit: %s: %zu windows of %.3g s (%zu straight ones for kR, %zu moving for kθ and kD)\n",
                 config_file.c_str(), windows, window_s, fit.range_windows, fit.heading_windows);
   out += line;
-  const auto row = [&](const char* name, const FittedParameter& p, const char* unit, double to_seed, const char* seed_unit) {
+  if (windows_across_gaps > 0) {
+    std::snprintf(line, sizeof line, "  %zu windows left out: each spans a gap the velocities were not integrated across\n",
+                  windows_across_gaps);
+    out += line;
+  }
+  if (time_offset.estimated) {
+    std::snprintf(line, sizeof line,
+                  "clocks: the truth's runs %.4f s [%.4f, %.4f] ahead of the odometry's (from the turn rates over %zu stretches); "
+                  "%s%.4f s\n",
+                  time_offset.value_s, time_offset.low_s, time_offset.high_s, time_offset.stretches, "applied: ",
+                  applied_time_offset_s);
+  } else {
+    std::snprintf(line, sizeof line, "clocks: their offset was not estimated (%s); applied: %.4f s\n", time_offset.why_not.c_str(),
+                  applied_time_offset_s);
+  }
+  out += line;
+  const auto row = [&](const char* name, const FittedParameter& p, const char* unit, double to_notes, const char* notes_unit) {
     std::snprintf(line, sizeof line, "  %-22s %12.6g %-9s [%.6g, %.6g]   = %.6g %s [%.6g, %.6g]\n", name, p.value, unit, p.low,
-                  p.high, p.value * to_seed, seed_unit, p.low * to_seed, p.high * to_seed);
+                  p.high, p.value * to_notes, notes_unit, p.low * to_notes, p.high * to_notes);
     out += line;
   };
   const double deg = 180.0 / M_PI;
   row("kR (range)", fit.k_range_m2_per_m, "m²/m", 1e6, "mm²/m");
-  row("kθ (turn)", fit.k_turn_rad2_per_rad, "rad²/rad", deg, "deg²/deg");
-  row("kD (drift)", fit.k_drift_rad2_per_m, "rad²/m", deg * deg, "deg²/m");
+  if (fit.heading_fitted) {
+    row("kθ (turn)", fit.k_turn_rad2_per_rad, "rad²/rad", deg, "deg²/deg");
+    row("kD (drift)", fit.k_drift_rad2_per_m, "rad²/m", deg * deg, "deg²/m");
+  } else {
+    out += "  kθ, kD                 not fitted: " + fit.heading_not_fitted_because + "\n";
+  }
   if (fit.systematic) {
     const auto scale = [&](const char* name, const FittedParameter& p, const char* unit) {
       std::snprintf(line, sizeof line, "  %-22s %12.8g %-9s [%.8g, %.8g]\n", name, p.value, unit, p.low, p.high);
       out += line;
     };
     scale("distance_scale", fit.distance_scale, "");
-    scale("turn_scale", fit.turn_scale, "");
-    scale("drift_rad_per_m", fit.drift_rad_per_m, "rad/m");
+    if (fit.heading_fitted) {
+      scale("turn_scale", fit.turn_scale, "");
+      scale("drift_rad_per_m", fit.drift_rad_per_m, "rad/m");
+    }
   }
   std::snprintf(line, sizeof line,
-                "  (95%% intervals: kR chi-square, the rest from the Fisher information; %d rounds of the alternating fit)\n"
-                "the Gaussian pose with this model over the log: mean NEES %.3f (3 when consistent), inside its 95%% "
-                "ellipse %.1f%% of the time, ATE %.4f m\n",
-                fit.iterations, gaussian_nees_mean, 100.0 * gaussian_in_95_fraction, gaussian_ate_m);
+                "  (95%% intervals: kR chi-square, the rest from the Fisher information, variances clipped at 0; %s%d rounds "
+                "of the alternating fit)\n",
+                fit.robust ? "robust: 3σ trimming; " : "", fit.iterations);
   out += line;
+  const auto spread = [&](const char* what, const ResidualSpread& r) {
+    if (r.windows == 0) return;
+    std::snprintf(line, sizeof line,
+                  "residuals, %s: %zu windows, normalized spread %.3f (1 if the model holds), excess kurtosis %.2f (0), "
+                  "beyond ±2σ %.2f%% (4.55%%), beyond ±3σ %.2f%% (0.27%%)%s\n",
+                  what, r.windows, r.std_dev, r.excess_kurtosis, 100.0 * r.beyond_2, 100.0 * r.beyond_3,
+                  r.trimmed > 0 ? (", " + std::to_string(r.trimmed) + " trimmed").c_str() : "");
+    out += line;
+  };
+  spread("distance", fit.range_spread);
+  spread("heading", fit.heading_spread);
+  if (std::max(fit.range_spread.excess_kurtosis, fit.heading_spread.excess_kurtosis) > 3.0 && !fit.robust) {
+    out += "  the residuals are heavy-tailed: a few windows set the variances; --robust leaves out those beyond 3σ\n";
+  }
+  out += "window lengths:";
+  for (const WindowLengthFit& w : window_lengths) {
+    std::snprintf(line, sizeof line, "  %.3g s (%zu): kR %.3g, kθ %.3g, kD %.3g;", w.window_s, w.windows,
+                  w.fit.k_range_m2_per_m.value, w.fit.k_turn_rad2_per_rad.value, w.fit.k_drift_rad2_per_m.value);
+    out += line;
+  }
+  out += window_lengths_agree ? "  they agree (their intervals share a value)\n"
+                              : "  they differ (" + window_lengths_differ + "): the errors do not grow with the motion as the "
+                                "model says (correlated over time?)\n";
+  if (checked) {
+    std::snprintf(line, sizeof line,
+                  "the Gaussian pose with this model over the log: NEES mean %.3f, median %.3f (3 and 2.37 when consistent); "
+                  "inside the 3-dof χ² band %.1f%% (95%%), below %.1f%% (2.5%%), above %.1f%% (2.5%%); inside its 95%% ellipse "
+                  "%.1f%% of the time; ATE %.4f m\n",
+                  gaussian_nees_mean, gaussian_nees_median, 100.0 * gaussian_in_band, 100.0 * gaussian_below_band,
+                  100.0 * gaussian_above_band, 100.0 * gaussian_in_95_fraction, gaussian_ate_m);
+    out += line;
+  } else {
+    out += "the Gaussian pose was not checked: " + not_checked_because + "\n";
+  }
   return out;
 }
 
 std::string OdometryFitReport::yaml_block(const std::string& config_file) const {
-  char text[600];
+  char text[800];
+  if (!fit.heading_fitted) {
+    std::snprintf(text, sizeof text,
+                  "# driftlab fit %s: %zu windows of %.3g s; kR = %.6g m²/m, but kθ and kD were not fitted:\n# %s\n",
+                  config_file.c_str(), windows, window_s, fit.k_range_m2_per_m.value, fit.heading_not_fitted_because.c_str());
+    return text;
+  }
   std::snprintf(text, sizeof text,
-                "# driftlab fit %s: %zu windows of %.2f s; put under a gaussian or samples estimator\n"
+                "# driftlab fit %s: %zu windows of %.3g s; put under a gaussian or samples estimator\n"
                 "error_model: {k_range_m2_per_m: %.6g, k_turn_rad2_per_rad: %.6g, k_drift_rad2_per_m: %.6g}\n",
                 config_file.c_str(), windows, window_s, fit.k_range_m2_per_m.value, fit.k_turn_rad2_per_rad.value,
                 fit.k_drift_rad2_per_m.value);
@@ -133,6 +496,10 @@ std::string OdometryFitReport::yaml_block(const std::string& config_file) const 
   if (fit.systematic) {
     std::snprintf(text, sizeof text, "correction: {distance_scale: %.9g, turn_scale: %.9g, drift_rad_per_m: %.6g}\n",
                   fit.distance_scale.value, fit.turn_scale.value, fit.drift_rad_per_m.value);
+    block += text;
+  }
+  if (applied_time_offset_s != 0.0) {
+    std::snprintf(text, sizeof text, "# and under the replay config's truth: time_offset_s: %.6g\n", applied_time_offset_s);
     block += text;
   }
   return block;

@@ -130,6 +130,7 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
                         step.increment.delta_s_m, step.increment.delta_theta_rad);
           note_gap(&log, t - gap, t, what);
           step.increment = {};
+          log.unintegrated.push_back(log.increments.size());
         }
         log.increments.push_back(step);
         break;

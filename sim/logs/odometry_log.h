@@ -54,6 +54,8 @@ struct OdometryLog {
   std::size_t repeats_dropped = 0;
   std::size_t out_of_order = 0;  // dropped (ticks) or put back in order
   std::size_t gaps = 0;
+  // Velocities: the steps (indices of increments) that cross a gap and carry no motion.
+  std::vector<std::size_t> unintegrated;
   std::vector<RunEvent> events;  // source "log": each gap, and a summary of the rest
 
   std::size_t size() const { return format == OdometryLogFormat::kTicks ? ticks.size() : increments.size(); }

@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: Apache-2.0
+// driftlab fit on logs made the way real ones come: a truth on another clock,
+// gaps the velocities were not integrated across, heavy-tailed truth errors,
+// and a truth whose heading is the odometry's own. Each log is made here from
+// a known error model, so the fit's report can be checked against what is
+// known to be in it.
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "estimators/dead_reckoning.h"
+#include "sim/logs/odometry_fit.h"
+#include "test_support.h"
+
+namespace driftlab {
+namespace {
+
+using driftlab::testing::TempDir;
+using driftlab::testing::source_path;
+
+constexpr double kRange = 2.0e-6, kTurn = 1.0e-5, kDrift = 4.0e-5;
+
+struct LogOptions {
+  double truth_ahead_s = 0.0;     // the truth's clock minus the odometry's
+  bool velocities = false;        // else increments
+  int gaps = 0;                   // stretches of velocities missing, each 2 s
+  double outlier_share = 0.0;     // truth samples thrown 5 cm off
+  bool heading_from_odometry = false;
+  double duration_s = 600.0;
+};
+
+// A robot at 50 Hz driving 3 s straight at up to 0.3 m/s, then turning 2 s
+// in place at up to ±0.8 rad/s, over and over (each speed eased in and out
+// over half a second); the odometry errs as the notes' model says (kR, kθ,
+// kD above), in its increments or in the speeds the increments are the
+// trapezoid of; the truth at 100 Hz on its own clock.
+std::string write_log(TempDir& dir, const std::string& name, const LogOptions& o) {
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> normal;
+  std::uniform_real_distribution<double> uniform;
+  const double dt = 0.02;
+  const auto ease = [](double x, double length) {  // 0 -> 1 -> 0 over [0, length], half a second each way
+    const double up = std::min(1.0, std::min(x, length - x) / 0.5);
+    return up <= 0.0 ? 0.0 : std::sin(0.5 * M_PI * up) * std::sin(0.5 * M_PI * up);
+  };
+  const auto speeds = [&](double t, double* v, double* w) {
+    const double phase = std::fmod(t, 5.0);
+    const int turn = static_cast<int>(t / 5.0) % 2 ? 1 : -1;
+    *v = phase < 3.0 ? 0.3 * ease(phase, 3.0) : 0.0;
+    *w = phase < 3.0 ? 0.0 : 0.8 * turn * ease(phase - 3.0, 2.0);
+  };
+  std::string odometry, truth;
+  Pose2 true_pose, odometry_pose;
+  std::vector<std::pair<double, Pose2>> true_path{{0.0, true_pose}};
+  std::vector<double> odometry_heading{0.0};
+  char line[200];
+  std::snprintf(line, sizeof line, "%.9f 0 0\n", 0.0);
+  odometry += line;
+  double v_before = 0.0, w_before = 0.0, v_odo_before = 0.0, w_odo_before = 0.0;
+  for (int i = 1; i * dt <= o.duration_s + 1e-9; ++i) {
+    const double t = i * dt;
+    double v, w;
+    speeds(t, &v, &w);
+    // The true motion is the trapezoid of the true speeds; the odometry's speeds err so that its steps err as the model says.
+    const double ds = 0.5 * (v_before + v) * dt, dtheta = 0.5 * (w_before + w) * dt;
+    const double v_odo = v + normal(random) * std::sqrt(kRange * std::abs(v) * dt) / dt;
+    const double w_odo = w + normal(random) * std::sqrt(kTurn * std::abs(w) * dt + kDrift * std::abs(v) * dt) / dt;
+    const double ds_odo = 0.5 * (v_odo_before + v_odo) * dt, dtheta_odo = 0.5 * (w_odo_before + w_odo) * dt;
+    v_before = v, w_before = w, v_odo_before = v_odo, w_odo_before = w_odo;
+    true_pose = integrate_increment(true_pose, ds, dtheta, OdometryIntegration::kArc);
+    odometry_pose = integrate_increment(odometry_pose, ds_odo, dtheta_odo, OdometryIntegration::kArc);
+    true_path.push_back({t, true_pose});
+    odometry_heading.push_back(odometry_pose.theta_rad);
+    bool missing = false;
+    for (int g = 1; g <= o.gaps; ++g) missing = missing || (t > 60.0 * g && t < 60.0 * g + 2.0);
+    if (missing) continue;
+    if (o.velocities) {
+      std::snprintf(line, sizeof line, "%.9f %.12g %.12g\n", t, v_odo, w_odo);
+    } else {
+      std::snprintf(line, sizeof line, "%.9f %.12g %.12g\n", t, ds_odo, dtheta_odo);
+    }
+    odometry += line;
+  }
+  // The truth at 100 Hz, interpolated on the true path, stamped on its own clock.
+  for (std::size_t i = 0; i + 1 < true_path.size(); ++i) {
+    for (double u : {0.0, 0.5}) {
+      const double t = true_path[i].first + u * dt;
+      const Pose2& a = true_path[i].second;
+      const Pose2& b = true_path[i + 1].second;
+      Pose2 p{a.x_m + u * (b.x_m - a.x_m), a.y_m + u * (b.y_m - a.y_m), wrap_angle(a.theta_rad + u * wrap_angle(b.theta_rad - a.theta_rad))};
+      if (o.heading_from_odometry) p.theta_rad = odometry_heading[i];
+      if (u == 0.0 && o.outlier_share > 0.0 && uniform(random) < o.outlier_share) p.x_m += 0.05;
+      if (o.heading_from_odometry && u != 0.0) continue;  // the odometry's heading only at its own stamps
+      std::snprintf(line, sizeof line, "%.9f %.12g %.12g %.12g\n", t + o.truth_ahead_s, p.x_m, p.y_m, p.theta_rad);
+      truth += line;
+    }
+  }
+  dir.write(name + "_odometry.txt", odometry);
+  dir.write(name + "_truth.txt", truth);
+  return dir.write(name + ".yaml", "name: " + name + "\nrobot: " + source_path("robots/pioneer3dx.urdf") +
+                                       "\nstart: {x: 0, y: 0, theta: 0}\nodometry: {file: " + name + "_odometry.txt, format: " +
+                                       (o.velocities ? "velocities" : "increments") + "}\ntruth: {file: " + name +
+                                       "_truth.txt}\nestimators: {dead_reckoning: {}}\n");
+}
+
+double ratio(const FittedParameter& p, double truth) { return p.value / truth; }
+
+// A truth 0.12 s ahead: the offset is found within its interval, and fitting
+// with it applied finds the model; the window lengths agree.
+TEST(FitOnRealLogs, FindsTheClockOffsetAndFitsOnceItIsApplied) {
+  TempDir dir;
+  LogOptions o;
+  o.truth_ahead_s = 0.12;
+  const ReplayConfig config = load_replay_config(write_log(dir, "offset", o));
+  const TimeOffsetEstimate offset = estimate_time_offset(config);
+  ASSERT_TRUE(offset.estimated) << offset.why_not;
+  std::printf("[ figure ] offset 0.12 s estimated as %.4f s [%.4f, %.4f]\n", offset.value_s, offset.low_s, offset.high_s);
+  EXPECT_LE(offset.low_s, 0.12);
+  EXPECT_GE(offset.high_s, 0.12);
+  EXPECT_LT(offset.high_s - offset.low_s, 0.02);
+  OdometryFitSettings settings;
+  settings.window_s = 1.0;
+  const OdometryFitReport unaligned = fit_odometry_log(config, settings);
+  settings.time_offset_auto = true;
+  const OdometryFitReport aligned = fit_odometry_log(config, settings);
+  EXPECT_NEAR(aligned.applied_time_offset_s, offset.value_s, 1e-12);
+  std::printf("[ figure ] kR ratio unaligned %.2f, aligned %.2f\n", ratio(unaligned.fit.k_range_m2_per_m, kRange),
+              ratio(aligned.fit.k_range_m2_per_m, kRange));
+  EXPECT_GT(ratio(unaligned.fit.k_turn_rad2_per_rad, kTurn), 3.0);  // 0.12 s of a 0.8 rad/s turn is 0.1 rad of error
+  EXPECT_NEAR(ratio(aligned.fit.k_range_m2_per_m, kRange), 1.0, 0.15);
+  EXPECT_NEAR(ratio(aligned.fit.k_turn_rad2_per_rad, kTurn), 1.0, 0.2);
+  EXPECT_NEAR(ratio(aligned.fit.k_drift_rad2_per_m, kDrift), 1.0, 0.2);
+  EXPECT_TRUE(aligned.window_lengths_agree) << aligned.window_lengths_differ;
+  EXPECT_FALSE(unaligned.window_lengths_agree);
+  EXPECT_GT(aligned.gaussian_in_band, 0.85);
+  EXPECT_NEAR(aligned.gaussian_in_band + aligned.gaussian_below_band + aligned.gaussian_above_band, 1.0, 1e-12);
+  EXPECT_NE(aligned.report("offset.yaml").find("clocks: the truth's runs 0.1"), std::string::npos) << aligned.report("offset.yaml");
+}
+
+// Velocities with 2 s holes: a window across one holds motion nobody
+// measured; left out, they do not inflate kR.
+TEST(FitOnRealLogs, WindowsAcrossAnUnintegratedGapAreLeftOutAndCounted) {
+  TempDir dir;
+  LogOptions o;
+  o.velocities = true;
+  o.gaps = 9;
+  const ReplayConfig config = load_replay_config(write_log(dir, "gaps", o));
+  std::size_t across = 0;
+  const std::vector<MotionWindow> windows = motion_windows(config, 1.0, &across);
+  EXPECT_EQ(across, 9u);
+  OdometryFitSettings settings;
+  const OdometryFitReport report = fit_odometry_log(config, settings);
+  EXPECT_EQ(report.windows_across_gaps, 9u);
+  EXPECT_NE(report.report("gaps.yaml").find("9 windows left out: each spans a gap"), std::string::npos);
+  EXPECT_NEAR(ratio(report.fit.k_range_m2_per_m, kRange), 1.0, 0.2);
+}
+
+// One truth sample in fifty thrown 5 cm: heavy tails, which the report
+// names, and the robust fit sees through.
+TEST(FitOnRealLogs, HeavyTailsAreReportedAndTheRobustFitSeesThroughThem) {
+  TempDir dir;
+  LogOptions o;
+  o.outlier_share = 0.02;
+  const ReplayConfig config = load_replay_config(write_log(dir, "tails", o));
+  OdometryFitSettings settings;
+  const OdometryFitReport plain = fit_odometry_log(config, settings);
+  settings.robust = true;
+  const OdometryFitReport robust = fit_odometry_log(config, settings);
+  std::printf("[ figure ] kR ratio plain %.2f (kurtosis %.1f), robust %.2f (%zu trimmed)\n",
+              ratio(plain.fit.k_range_m2_per_m, kRange), plain.fit.range_spread.excess_kurtosis,
+              ratio(robust.fit.k_range_m2_per_m, kRange), robust.fit.range_spread.trimmed);
+  EXPECT_GT(plain.fit.range_spread.excess_kurtosis, 3.0);
+  EXPECT_GT(ratio(plain.fit.k_range_m2_per_m, kRange), 3.0);
+  EXPECT_NEAR(ratio(robust.fit.k_range_m2_per_m, kRange), 1.0, 0.3);
+  EXPECT_GT(robust.fit.range_spread.trimmed, 0u);
+  EXPECT_NE(plain.report("tails.yaml").find("heavy-tailed"), std::string::npos);
+  // The residuals of a log that follows the model are not heavy-tailed.
+  const OdometryFitReport clean = fit_odometry_log(load_replay_config(write_log(dir, "clean", {})), {});
+  EXPECT_LT(std::abs(clean.fit.range_spread.excess_kurtosis), 0.5);
+  EXPECT_NEAR(clean.fit.range_spread.std_dev, 1.0, 0.1);
+  EXPECT_NEAR(clean.fit.heading_spread.beyond_2, 0.0455, 0.015);
+}
+
+// A data set whose truth heading is the odometry's: kθ and kD cannot be
+// fitted, and the fit says so rather than report 1e-24 and a block to paste.
+TEST(FitOnRealLogs, ATruthHeadingTakenFromTheOdometryIsRefusedWithItsReason) {
+  TempDir dir;
+  LogOptions o;
+  o.heading_from_odometry = true;
+  const ReplayConfig config = load_replay_config(write_log(dir, "derived", o));
+  const OdometryFitReport report = fit_odometry_log(config, {});
+  EXPECT_FALSE(report.fit.heading_fitted);
+  EXPECT_TRUE(std::isnan(report.fit.k_turn_rad2_per_rad.value));
+  EXPECT_NE(report.fit.heading_not_fitted_because.find("follows the odometry's"), std::string::npos);
+  EXPECT_FALSE(report.checked);
+  const std::string block = report.yaml_block("derived.yaml");
+  EXPECT_EQ(block.find("error_model:"), std::string::npos) << block;
+  EXPECT_NE(block.find("kθ and kD were not fitted"), std::string::npos) << block;
+}
+
+}  // namespace
+}  // namespace driftlab
