@@ -2,7 +2,10 @@
 #include "estimators/sampled_pose.h"
 
 #include <cmath>
+#include <stdexcept>
 #include <utility>
+
+#include <Eigen/Cholesky>
 
 #include "estimators/dead_reckoning.h"
 #include "estimators/sine_table.h"
@@ -36,6 +39,18 @@ SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry g
       random_(std::move(random)),
       samples_(std::vector<Pose2>(settings.count, start)),
       mean_(start) {}
+
+void SampledPoseEstimator::spread_start(const Eigen::Matrix3d& covariance) {
+  const Eigen::LLT<Eigen::Matrix3d> factor(covariance);
+  if (factor.info() != Eigen::Success) throw std::invalid_argument("the start's covariance is not positive definite");
+  const Eigen::Matrix3d L = factor.matrixL();
+  for (Pose2& pose : samples_.mutable_poses()) {
+    const Eigen::Vector3d z(random_.normal(0.0, 1.0), random_.normal(0.0, 1.0), random_.normal(0.0, 1.0));
+    const Eigen::Vector3d d = L * z;
+    pose = {mean_.x_m + d[0], mean_.y_m + d[1], wrap_angle(mean_.theta_rad + d[2])};
+  }
+  estimate_stale_ = true;
+}
 
 void SampledPoseEstimator::on_increment(const OdometryIncrement& step) {
   odometry_now_ = integrate_increment(odometry_now_, step.delta_s_m, step.delta_theta_rad, OdometryIntegration::kArc);

@@ -48,6 +48,9 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   Pose2 pose_map_base() const override;
   std::optional<Eigen::Matrix3d> covariance_map() const override;
   const SampleSet* sample_set() const override { return &samples_; }
+  // Spreads the set about its start: each sample drawn from N(start, covariance)
+  // (a start known to within a covariance; before any motion).
+  void spread_start(const Eigen::Matrix3d& covariance);
 
  protected:
   // Moves the set by the odometry gathered since its last move (if any).

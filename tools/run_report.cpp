@@ -20,10 +20,17 @@ void print_table(const RunResult& result) {
     std::printf("%-18s %9.4f %9.4f %9.4f %7.4f rad %4.1f° %9.4f", estimate.name.c_str(), m.ate_rmse_m,
                 m.rpe_trans_m_per_m, m.final_position_error_m, m.final_heading_error_rad,
                 m.final_heading_error_rad * 180.0 / M_PI, m.max_position_error_m);
+    // NEES and the time inside the 95% ellipse apart: a NEES mean that is undefined (a singular
+    // covariance somewhere) leaves the ellipse's share standing.
     if (std::isfinite(m.nees_mean)) {
-      std::printf(" %8.2f %5.0f%%\n", m.nees_mean, 100.0 * m.in_95_ellipse_fraction);
+      std::printf(" %8.2f", m.nees_mean);
     } else {
-      std::printf(" %8s %6s\n", "-", "-");
+      std::printf(" %8s", "-");
+    }
+    if (!estimate.covariances.empty() && std::isfinite(m.in_95_ellipse_fraction)) {
+      std::printf(" %5.0f%%\n", 100.0 * m.in_95_ellipse_fraction);
+    } else {
+      std::printf(" %6s\n", "-");
     }
   }
   // Localization: when an estimate first settled within 0.3 m and 10° for good.

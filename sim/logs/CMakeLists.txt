@@ -8,6 +8,7 @@ add_library(driftlab_logs STATIC
   ros1_bag_reader.cpp
   ros2_bag_reader.cpp
   ros1_bag_writer.cpp
+  ros_console.cpp
   bag_log.cpp
   log_replay.cpp
   odometry_fit.cpp

@@ -16,6 +16,7 @@
 
 #include "sim/config/config_error.h"
 #include "sim/logs/bag_reader.h"
+#include "sim/logs/ros_console.h"
 
 namespace driftlab {
 
@@ -35,6 +36,7 @@ BagPose pose_of(const geometry_msgs::Pose& p) {
 class Ros1BagReader : public BagReader {
  public:
   explicit Ros1BagReader(const std::string& path) : BagReader(path) {
+    CapturedRosConsole console;
     try {
       bag_.open(path, rosbag::bagmode::Read);
       rosbag::View all(bag_);
@@ -55,7 +57,7 @@ class Ros1BagReader : public BagReader {
     } catch (const ConfigError&) {
       throw;
     } catch (const std::exception& e) {
-      throw ConfigError({path, 0, 0}, std::string("is not a readable ROS 1 bag: ") + e.what());
+      throw ConfigError({path, 0, 0}, std::string("is not a readable ROS 1 bag: ") + e.what() + console.said());
     }
   }
 
@@ -72,6 +74,7 @@ class Ros1BagReader : public BagReader {
     }
     std::vector<BagMessage> messages;
     std::size_t index = 0;
+    CapturedRosConsole console;
     try {
       for (const rosbag::MessageInstance& m : rosbag::View(bag_, rosbag::TopicQuery(topic_name))) {
         ++index;
@@ -81,7 +84,7 @@ class Ros1BagReader : public BagReader {
       throw;
     } catch (const std::exception& e) {
       throw ConfigError({path_, 0, 0}, "topic " + topic_name + ", message " + std::to_string(index) +
-                                           ": does not decode: " + e.what());
+                                           ": does not decode: " + e.what() + console.said());
     }
     return messages;
   }

@@ -23,6 +23,7 @@
 #include "estimators/wheel_odometry.h"
 #include "sim/config/clock_ns.h"
 #include "sim/logs/bag_log.h"
+#include "sim/logs/ros_console.h"
 #include "sim/model/world_map.h"
 
 namespace driftlab {
@@ -103,6 +104,7 @@ Eigen::Quaterniond quaternion_of_yaw(double yaw_rad) {
 }
 
 bool is_driftlab_bag(const std::string& path) {
+  CapturedRosConsole console;  // a file that is not a bag is an answer, not an error to print
   try {
     rosbag::Bag bag(path, rosbag::bagmode::Read);
     return rosbag::View(bag, rosbag::TopicQuery("/driftlab/scenario")).size() > 0;
@@ -117,6 +119,7 @@ void write_run_bag(const std::string& path, const EstimationSetup& setup, const 
     throw std::runtime_error(path + " exists and is not a bag driftlab wrote: give another --bag file or remove it");
   }
   const std::string partial = path + ".partial-" + std::to_string(::getpid());
+  CapturedRosConsole console;
   try {
     rosbag::Bag bag(partial, rosbag::bagmode::Write);
     bag.setCompression(rosbag::compression::LZ4);
@@ -248,7 +251,7 @@ void write_run_bag(const std::string& path, const EstimationSetup& setup, const 
     bag.close();
   } catch (const std::exception& e) {
     fs::remove(partial, error);
-    throw std::runtime_error("cannot write the bag " + path + ": " + e.what());
+    throw std::runtime_error("cannot write the bag " + path + ": " + e.what() + console.said());
   }
   fs::rename(partial, path, error);
   if (error) {

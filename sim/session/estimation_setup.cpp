@@ -367,6 +367,15 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   if (root.has("start")) {
     YamlMap start = root.map("start");
     s.X_map_base_start = {start.number("x", 0.0), start.number("y", 0.0), wrap_angle(start.number("theta", 0.0))};
+    if (start.has("sigma")) {
+      YamlMap sigma = start.map("sigma");
+      const NumberRule rule{0.0, 1e4, false};
+      const double x = sigma.number("x_m", 0.0, rule), y = sigma.number("y_m", 0.0, rule);
+      const double theta = sigma.number("theta_rad", 0.0, {0.0, M_PI, false});
+      sigma.finish();
+      if (x == 0.0 || y == 0.0 || theta == 0.0) start.fail("sigma", "needs x_m, y_m and theta_rad all above 0 (leave sigma out for a start known exactly)");
+      s.start_covariance = Eigen::Vector3d(x * x, y * y, theta * theta).asDiagonal();
+    }
     start.finish();
   }
   if (root.has("odometry_calibration")) {

@@ -96,6 +96,9 @@ struct EstimationSetup {
   // A scenario's duration_s; a replay's log span from its first stamp.
   double duration_s = 60.0;
   Pose2 X_map_base_start;
+  // start.sigma: how well the start is known (diagonal, x y θ); the Gaussian
+  // starts with it and a sample set is drawn from it. Zero: known exactly.
+  Eigen::Matrix3d start_covariance = Eigen::Matrix3d::Zero();
   // `odometry_calibration:` the robot's odometry as calibrated (UMBmark's
   // per-wheel scales and its wheelbase): what the controller and every
   // estimator take the wheels to be, over the URDF's nominal geometry.

@@ -104,19 +104,25 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const EstimationSetu
         break;
       case EstimatorConfig::Type::kGaussian:
         estimators.push_back(std::make_unique<GaussianPoseEstimator>(
-            config.name, nominal, config.error_model, config.correction, GaussianPose{setup.X_map_base_start, Eigen::Matrix3d::Zero()}));
+            config.name, nominal, config.error_model, config.correction, GaussianPose{setup.X_map_base_start, setup.start_covariance}));
         break;
-      case EstimatorConfig::Type::kSamples:
-        estimators.push_back(std::make_unique<SampledPoseEstimator>(
-            config.name, nominal, config.error_model, config.correction, setup.X_map_base_start, config.samples,
-            RandomStream(setup.seed, "estimator/" + config.name)));
+      case EstimatorConfig::Type::kSamples: {
+        auto samples = std::make_unique<SampledPoseEstimator>(config.name, nominal, config.error_model, config.correction,
+                                                              setup.X_map_base_start, config.samples,
+                                                              RandomStream(setup.seed, "estimator/" + config.name));
+        if (!setup.start_covariance.isZero()) samples->spread_start(setup.start_covariance);
+        estimators.push_back(std::move(samples));
         break;
+      }
       case EstimatorConfig::Type::kMcl:
         try {
-          estimators.push_back(std::make_unique<MonteCarloLocalization>(
+          auto mcl = std::make_unique<MonteCarloLocalization>(
               config.name, nominal, config.error_model, config.correction, setup.X_map_base_start, config.samples,
               RandomStream(setup.seed, "estimator/" + config.name), shared_map(),
-              estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, config.mcl));
+              estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, config.mcl);
+          // A global start spreads over the free space; a known one by the start's covariance, if any.
+          if (!config.mcl.global && !setup.start_covariance.isZero()) mcl->spread_start(setup.start_covariance);
+          estimators.push_back(std::move(mcl));
         } catch (const std::invalid_argument& e) {
           // A map too large to check at load (estimation_setup.cpp) is checked here.
           throw ConfigError(config.where, "estimators." + config.name + ": " + e.what());
