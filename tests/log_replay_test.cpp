@@ -256,6 +256,21 @@ TEST(ReplayConfig, BadConfigsGetOneLineNamingTheField) {
             dir.path("c.yaml") + ":4:11: commands belongs to a simulation: a replay's robot did what its log says");
   EXPECT_EQ(error_of([&] { load_replay_config(dir.write("d.yaml", head + "odometry: {file: x.csv, format: ticks}\nduration_s: 3\n")); }),
             dir.path("d.yaml") + ":4:13: duration_s is not read: a replay lasts as long as its log (end_s stops it earlier)");
+  EXPECT_EQ(error_of([&] {
+              load_replay_config(dir.write("e.yaml", head + "odometry: {file: x.csv, format: ticks}\n"
+                                                            "start: {x: 1, sigma: {x_m: 0.1, y_m: 0.1}}\n"));
+            }),
+            dir.path("e.yaml") + ":4:22: start.sigma needs x_m, y_m and theta_rad all above 0 (leave sigma out for a start known "
+                                 "exactly)");
+  EXPECT_EQ(error_of([&] {
+              load_replay_config(dir.write("f.yaml", head + "odometry: {file: x.csv, format: ticks}\ntruth: {bag: b.bag}\n"));
+            }),
+            dir.path("f.yaml") + ":4:8: truth.topic or tf: a bag's truth comes from one topic or from a tf transform");
+  // A start's covariance goes to the Gaussian as it starts.
+  const ReplayConfig sigma = load_replay_config(dir.write("g.yaml", head + "odometry: {file: x.csv, format: ticks}\n"
+                                                                           "start: {sigma: {x_m: 0.1, y_m: 0.2, theta_rad: 0.05}}\n"));
+  EXPECT_DOUBLE_EQ(sigma.setup.start_covariance(1, 1), 0.04);
+  EXPECT_DOUBLE_EQ(sigma.setup.start_covariance(2, 2), 0.0025);
 }
 
 // A log's stamps and a replay's end are bounded, and a long gap is crossed

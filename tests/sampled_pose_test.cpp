@@ -164,5 +164,25 @@ TEST(SampledPoseEstimator, AMillionUpdatesKeepTheCovarianceSymmetricAndPositiveS
   std::printf("[ figure ] 1M sampled updates: smallest eigenvalue over largest, worst %.3g\n", soak.worst_ratio);
 }
 
+// A start known to within a covariance: 20,000 samples drawn from it have
+// its variances within 4% (the standard error of each is 1%: a 4σ bound,
+// which a correct draw misses once in 16,000).
+TEST(SampledPoseEstimator, ASpreadStartDrawsItsSamplesFromTheStartsCovariance) {
+  SampledPoseSettings settings;
+  settings.count = 20000;
+  SampledPoseEstimator estimator("samples", DiffDriveGeometry{}, OdometryErrorModel{}, OdometryCorrection{},
+                                 {1.0, -2.0, 3.0}, settings, RandomStream(4, "spread_start"));
+  const Eigen::Matrix3d start = Eigen::Vector3d(0.01, 0.04, 0.0025).asDiagonal();
+  estimator.spread_start(start);
+  const Eigen::Matrix3d c = *estimator.covariance_map();
+  std::printf("[ figure ] spread start: variances over the start's %.4f %.4f %.4f\n", c(0, 0) / start(0, 0), c(1, 1) / start(1, 1), c(2, 2) / start(2, 2));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(c(i, i) / start(i, i), 1.0, 0.04) << i;
+  EXPECT_NEAR(c(0, 1) / std::sqrt(c(0, 0) * c(1, 1)), 0.0, 0.03);  // its standard error is 0.7%
+  const Pose2 mean = estimator.pose_map_base();
+  EXPECT_NEAR(mean.x_m, 1.0, 3.0 * 0.1 / std::sqrt(20000.0));
+  EXPECT_NEAR(wrap_angle(mean.theta_rad - 3.0), 0.0, 3.0 * 0.05 / std::sqrt(20000.0));  // across ±π: the circular mean
+  EXPECT_THROW(estimator.spread_start(Eigen::Matrix3d::Zero()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace driftlab
