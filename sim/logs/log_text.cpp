@@ -37,6 +37,13 @@ bool read_line(std::istream& in, std::string* text, const std::string& path, int
 
 std::string shortest_text(double value) {
   char text[40];
+  // Stamps and distances as people write them, in plain decimals, when few enough digits say it exactly.
+  if (std::abs(value) >= 1e-4 && std::abs(value) < 1e15) {
+    for (int decimals = 0; decimals <= 9; ++decimals) {
+      std::snprintf(text, sizeof text, "%.*f", decimals, value);
+      if (std::strtod(text, nullptr) == value) return text;
+    }
+  }
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(text, sizeof text, "%.*g", precision, value);
     if (std::strtod(text, nullptr) == value) break;
