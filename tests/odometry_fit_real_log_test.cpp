@@ -18,8 +18,11 @@
 namespace driftlab {
 namespace {
 
-using driftlab::testing::TempDir;
+using driftlab::testing::CommandResult;
+using driftlab::testing::read_file;
+using driftlab::testing::run_driftlab;
 using driftlab::testing::source_path;
+using driftlab::testing::TempDir;
 
 constexpr double kRange = 2.0e-6, kTurn = 1.0e-5, kDrift = 4.0e-5;
 
@@ -199,6 +202,26 @@ TEST(FitOnRealLogs, ATruthHeadingTakenFromTheOdometryIsRefusedWithItsReason) {
   const std::string block = report.yaml_block("derived.yaml");
   EXPECT_EQ(block.find("error_model:"), std::string::npos) << block;
   EXPECT_NE(block.find("kθ and kD were not fitted"), std::string::npos) << block;
+}
+
+// The command line: --time-offset auto applies the estimate, --plot draws a
+// PNG, --robust says its method; a --time-offset that is not one is one line.
+TEST(FitOnRealLogs, TheCommandLineAppliesTheOffsetAndDrawsTheResiduals) {
+  TempDir dir;
+  LogOptions o;
+  o.truth_ahead_s = 0.12;
+  o.duration_s = 200.0;
+  const std::string config = write_log(dir, "cli", o);
+  const CommandResult fit = run_driftlab("fit " + config + " --robust --time-offset auto --plot " + dir.path("r.png") +
+                                         " --out " + dir.path("model.yaml"));
+  ASSERT_EQ(fit.exit_code, 0) << fit.out;
+  EXPECT_NE(fit.out.find("applied: 0.1"), std::string::npos) << fit.out;
+  EXPECT_NE(fit.out.find("robust: 3σ trimming"), std::string::npos) << fit.out;
+  EXPECT_EQ(read_file(dir.path("r.png")).rfind("\x89PNG", 0), 0u);
+  EXPECT_NE(read_file(dir.path("model.yaml")).find("time_offset_s: 0.1"), std::string::npos);
+  const CommandResult bad = run_driftlab("fit " + config + " --time-offset soon");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.out.find("--time-offset must be auto or seconds within ±1e10, got 'soon'"), std::string::npos) << bad.out;
 }
 
 }  // namespace

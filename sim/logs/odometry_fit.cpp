@@ -120,25 +120,44 @@ double best_lag(const std::vector<double>& odometry_rate, const std::vector<char
   double turning = 0.0;
   for (std::size_t k = from; k < to; ++k) turning += odometry_valid[k] ? odometry_rate[k] * odometry_rate[k] * h : 0.0;
   if (turning < kLeastTurning) return std::nan("");
-  std::vector<double> correlation(static_cast<std::size_t>(2 * lags + 1), -2.0);
-  for (long j = -lags; j <= lags; ++j) {
+  // The correlation at a lag of `lag` grid steps, the truth's rates interpolated between grid points.
+  const auto correlation_at = [&](double lag) {
+    const double whole = std::floor(lag), f = lag - whole;
     double ot = 0.0, oo = 0.0, tt = 0.0;
     for (std::size_t k = from; k < to; ++k) {
-      const std::size_t m = static_cast<std::size_t>(static_cast<long>(k) + lags + j);  // truth grid is offset by `lags`
-      if (!odometry_valid[k] || !truth_valid[m]) continue;
-      ot += truth_rate[m] * odometry_rate[k];
+      const long m = static_cast<long>(k) + lags + static_cast<long>(whole);  // truth grid is offset by `lags`
+      if (m < 0 || m + 1 >= static_cast<long>(truth_rate.size())) continue;
+      const auto i = static_cast<std::size_t>(m);
+      if (!odometry_valid[k] || !truth_valid[i] || !truth_valid[i + 1]) continue;
+      const double truth = (1.0 - f) * truth_rate[i] + f * truth_rate[i + 1];
+      ot += truth * odometry_rate[k];
       oo += odometry_rate[k] * odometry_rate[k];
-      tt += truth_rate[m] * truth_rate[m];
+      tt += truth * truth;
     }
-    if (oo > 0.0 && tt > 0.0) correlation[static_cast<std::size_t>(j + lags)] = ot / std::sqrt(oo * tt);
+    return oo > 0.0 && tt > 0.0 ? ot / std::sqrt(oo * tt) : -2.0;
+  };
+  long best = -lags;
+  double best_value = -2.0;
+  for (long j = -lags; j <= lags; ++j) {
+    const double c = correlation_at(static_cast<double>(j));
+    if (c > best_value) best_value = c, best = j;
   }
-  const auto best = std::max_element(correlation.begin(), correlation.end());
-  const long i = best - correlation.begin();
-  if (*best <= 0.0 || i == 0 || i == 2 * lags) return std::nan("");
-  const double a = correlation[static_cast<std::size_t>(i - 1)], b = *best, c = correlation[static_cast<std::size_t>(i + 1)];
-  const double curvature = a - 2.0 * b + c;
-  const double refine = curvature < 0.0 ? 0.5 * (a - c) / curvature : 0.0;
-  return static_cast<double>(i - lags) + refine;
+  if (best_value <= 0.0 || best == -lags || best == lags) return std::nan("");
+  // Between the grid points either side, by golden section on the interpolated correlation.
+  double a = static_cast<double>(best - 1), b = static_cast<double>(best + 1);
+  const double ratio = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = b - ratio * (b - a), x2 = a + ratio * (b - a);
+  double f1 = correlation_at(x1), f2 = correlation_at(x2);
+  for (int i = 0; i < 40 && b - a > 1e-4; ++i) {
+    if (f1 < f2) {
+      a = x1, x1 = x2, f1 = f2;
+      x2 = a + ratio * (b - a), f2 = correlation_at(x2);
+    } else {
+      b = x2, x2 = x1, f2 = f1;
+      x1 = b - ratio * (b - a), f1 = correlation_at(x1);
+    }
+  }
+  return 0.5 * (a + b);
 }
 
 TimeOffsetEstimate offset_of(const FitInput& in) {
@@ -498,8 +517,8 @@ std::string OdometryFitReport::yaml_block(const std::string& config_file) const 
                   fit.distance_scale.value, fit.turn_scale.value, fit.drift_rad_per_m.value);
     block += text;
   }
-  if (applied_time_offset_s != 0.0) {
-    std::snprintf(text, sizeof text, "# and under the replay config's truth: time_offset_s: %.6g\n", applied_time_offset_s);
+  if (std::abs(applied_time_offset_s) >= 5e-7) {  // what a microsecond's resolution shows
+    std::snprintf(text, sizeof text, "# and under the replay config's truth: time_offset_s: %.6f\n", applied_time_offset_s);
     block += text;
   }
   return block;
