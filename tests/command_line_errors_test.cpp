@@ -79,6 +79,13 @@ std::vector<BadCommand> bad_commands() {
       {"replay_end_past_the_log", "replay %D/gap_end.yaml --out %D/run",
        "end_s (50 s) must lie within the odometry log's stamps, 0 to 20 s"},
       {"replay_stamp_in_nanoseconds", "replay %D/ns.yaml --out %D/run", "t_s must be a time in seconds within +-1e10 s"},
+      // Bags: a file that is not one, and a fit offset that is not a number.
+      {"replay_a_bag_that_is_not_one", "replay %D/bag.yaml --out %D/run",
+       "notes.txt: is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a ROS 2 SQLite file"},
+      {"run_bag_onto_a_users_file", "run %S/quickstart.yaml --bag %D/notes.txt --out %D/run",
+       "notes.txt: exists and is not a bag driftlab wrote"},
+      {"fit_time_offset_not_a_number", "fit %D/gap_end.yaml --time-offset 1e400",
+       "--time-offset must be auto or seconds within ±1e10, got '1e400'"},
       // Files of the user's, and folders that are not run folders.
       {"render_onto_a_users_file", "render %S/quickstart.yaml --at 1 --out %D/notes.txt",
        "notes.txt: exists and is not a file driftlab wrote; refusing to replace it"},
@@ -115,6 +122,7 @@ TEST_P(BadCommandTest, ExitsTwoWithOneLineAndWritesNothing) {
   dir.write("gap_end.yaml", head + "odometry: {file: ticks.txt, format: ticks}\ntruth: {file: truth.txt}\nend_s: 50\n");
   dir.write("ns.txt", "1765900000000000000 0 0\n1765900000100000000 10 10\n");
   dir.write("ns.yaml", head + "odometry: {file: ns.txt, format: ticks}\n");
+  dir.write("bag.yaml", head + "odometry: {bag: notes.txt, topic: /odom, format: velocities}\n");
   dir.write("long_corridor.yaml", "surfaces: {tile: {friction: 0.9}}\nfloor: {surface: tile}\nwalls:\n"
                                  "  - {from: [-9999, 10], to: [9999, 10]}\n  - {from: [-9999, 10.3], to: [9999, 10.3]}\n");
   dir.write("global_corridor.yaml", "name: corridor\nworld: long_corridor.yaml\nrobot: " + source_path("robots/pioneer3dx.urdf") +
