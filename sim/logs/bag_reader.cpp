@@ -24,6 +24,20 @@ const BagTopic* BagReader::find(const std::string& topic) const {
   return nullptr;
 }
 
+const BagTopic* BagReader::readable_topic(const std::string& topic_name) const {
+  const BagTopic* topic = find(topic_name);
+  if (!topic) throw ConfigError({path_, 0, 0}, "has no topic " + topic_name);
+  if (!is_readable_bag_type(topic->type)) {
+    throw ConfigError({path_, 0, 0}, "topic " + topic_name + " holds " + topic->type + " messages; driftlab reads " +
+                                         bag_message_types());
+  }
+  if (topic->messages > kMostBagMessages) {
+    throw ConfigError({path_, 0, 0}, "topic " + topic_name + " holds " + std::to_string(topic->messages) + " messages, over the " +
+                                         std::to_string(kMostBagMessages) + " driftlab reads");
+  }
+  return topic;
+}
+
 const char* bag_message_types() {
   return "nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped, sensor_msgs/JointState, tf2_msgs/TFMessage "
          "and std_msgs/UInt8";

@@ -97,6 +97,9 @@ class BagReader {
 
  protected:
   explicit BagReader(std::string path) : path_(std::move(path)) {}
+  // The topic `read` is asked for, once it is known to be one driftlab reads
+  // and of a size it reads; throws ConfigError otherwise.
+  const BagTopic* readable_topic(const std::string& topic) const;
   std::string path_;
   std::vector<BagTopic> topics_;
 };

@@ -62,16 +62,7 @@ class Ros1BagReader : public BagReader {
   }
 
   std::vector<BagMessage> read(const std::string& topic_name) override {
-    const BagTopic* topic = find(topic_name);
-    if (!topic) throw ConfigError({path_, 0, 0}, "has no topic " + topic_name);
-    if (!is_readable_bag_type(topic->type)) {
-      throw ConfigError({path_, 0, 0}, "topic " + topic_name + " holds " + topic->type + " messages; driftlab reads " +
-                                           bag_message_types());
-    }
-    if (topic->messages > kMostBagMessages) {
-      throw ConfigError({path_, 0, 0}, "topic " + topic_name + " holds " + std::to_string(topic->messages) +
-                                           " messages, over the " + std::to_string(kMostBagMessages) + " driftlab reads");
-    }
+    readable_topic(topic_name);
     std::vector<BagMessage> messages;
     std::size_t index = 0;
     CapturedRosConsole console;
