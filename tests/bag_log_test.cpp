@@ -137,7 +137,9 @@ TEST(RosBag, OdometryPosesGiveIncrementsThatRebuildThePoses) {
   for (std::size_t i = 0; i < logs.odometry.increments.size(); ++i) {
     const OdometryIncrement& step = logs.odometry.increments[i].increment;
     EXPECT_NEAR(step.alpha_rad, 0.0, 1e-12);
-    if (i > 0) EXPECT_NEAR(step.delta_s_m, radius * 0.05, 1e-12) << i;  // the arc's length, not its chord
+    if (i > 0) {
+      EXPECT_NEAR(step.delta_s_m, radius * 0.05, 1e-12) << i;  // the arc's length, not its chord
+    }
     x = integrate_increment(x, step.delta_s_m, step.delta_theta_rad, OdometryIntegration::kArc);
     EXPECT_NEAR(x.distance_to(poses[i]), 0.0, 1e-12) << i;
     EXPECT_NEAR(wrap_angle(x.theta_rad - poses[i].theta_rad), 0.0, 1e-12) << i;
