@@ -314,6 +314,13 @@ TEST(RosBag, MalformedBagsAndTopicsAreOneClearError) {
     std_msgs::String note;
     note.data = "hello";
     bag.write("/note", at(1.0), note);
+    for (int i = 0; i < 3; ++i) {
+      nav_msgs::Odometry m = odometry(0.1 * i, i == 1 ? std::nan("") : 0.3, 0.0);
+      bag.write("/nan", at(1.0 + i), m);
+      m = odometry(0.1 * i, 0.3, 0.0);
+      m.pose.pose.orientation = geometry_msgs::Quaternion();  // all zero: a twist-only odometry's
+      bag.write("/twist_only", at(1.0 + i), m);
+    }
   }
   const std::string bytes = read_file(dir.path("ok.bag"));
   {
@@ -329,9 +336,15 @@ TEST(RosBag, MalformedBagsAndTopicsAreOneClearError) {
   EXPECT_EQ(with("cut.bag").rfind(dir.path("cut.bag") + ": is not a readable ROS 1 bag: ", 0), 0u) << with("cut.bag");
   EXPECT_EQ(with("none.bag"), dir.path("none.bag") + ": cannot open file: No such file or directory");
   EXPECT_EQ(with("ok.bag", "/odometry"), dir.path("c.yaml") + ":3:32: odometry.topic: " + dir.path("ok.bag") +
-                                             " has no topic /odometry; its topics: /note (std_msgs/String), /odom (nav_msgs/Odometry)");
+                                             " has no topic /odometry; its topics: /nan (nav_msgs/Odometry), /note (std_msgs/String), /odom "
+                                             "(nav_msgs/Odometry), /twist_only (nav_msgs/Odometry)");
   EXPECT_EQ(with("ok.bag", "/note"), dir.path("c.yaml") + ":3:32: odometry.topic: /note is std_msgs/String; odometry comes "
                                                           "from nav_msgs/Odometry or sensor_msgs/JointState");
+  EXPECT_EQ(with("ok.bag", "/nan"), dir.path("ok.bag") + ": topic /nan, message 2: a value is not a finite number (NaN or infinite)");
+  // An orientation that is not a rotation is refused where it is used, and only there.
+  EXPECT_EQ(logs_of(dir, "t.yaml", "odometry: {bag: ok.bag, topic: /twist_only, format: velocities}\n").odometry.increments.size(), 3u);
+  EXPECT_EQ(error_of([&] { logs_of(dir, "p.yaml", "odometry: {bag: ok.bag, topic: /twist_only, format: increments}\n"); }),
+            dir.path("ok.bag") + ": topic /twist_only, message 1: its orientation is not a unit quaternion (norm 0)");
   EXPECT_EQ(error_of([&] { logs_of(dir, "b.yaml", "odometry: {bag: ok.bag, file: x.txt, topic: /odom, format: velocities}\n"); }),
             dir.path("b.yaml") + ":3:17: odometry.bag and file both given: a log comes from one");
 }

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "sim/config/clock_ns.h"
+#include "sim/logs/log_text.h"
 
 namespace driftlab {
 
@@ -40,6 +41,32 @@ void check_stamps(const std::vector<BagMessage>& messages, bool receive, const B
   throw ConfigError({bag.path(), 0, 0}, "topic " + topic + ": every header stamp is zero; give `stamps: receive` to use the bag's receive times");
 }
 
+// A message's values must be finite numbers, as a text log's fields must, and
+// an orientation that is used a rotation (a unit quaternion, within the
+// slack a text log's TUM reader allows).
+// `source`: "topic /odom", or "tf map -> base_link" (whose records are its transforms).
+void check_records(const std::vector<LogRecord>& records, const BagReader& bag, const std::string& source) {
+  for (const LogRecord& record : records) {
+    for (double value : record.values) {
+      if (!std::isfinite(value)) {
+        throw ConfigError({bag.path(), 0, 0}, source + ", message " + std::to_string(record.line) +
+                                                  ": a value is not a finite number (NaN or infinite)");
+      }
+    }
+  }
+}
+
+// `where`: "topic /odom, message 17", or the transform's frames.
+double checked_yaw(const Eigen::Quaterniond& q, const BagReader& bag, const std::string& where) {
+  const double norm = q.norm();
+  if (!(norm > 0.5 && norm < 1.5)) {
+    throw ConfigError({bag.path(), 0, 0}, where + ": its orientation is not a unit quaternion (norm " + shortest_text(norm) + ")");
+  }
+  return yaw_of(q);
+}
+
+std::string message_name(const std::string& topic, int index) { return "topic " + topic + ", message " + std::to_string(index); }
+
 }  // namespace
 
 double yaw_of(const Eigen::Quaterniond& q) {
@@ -66,7 +93,9 @@ std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySou
       const OdometryMessage& o = std::get<OdometryMessage>(m);
       const double t = stamp_s(o.stamp, source.receive_stamps);
       if (from_pose) {
-        records.push_back({++index, {t, o.pose.position.x(), o.pose.position.y(), yaw_of(o.pose.orientation)}});
+        ++index;
+        records.push_back({index, {t, o.pose.position.x(), o.pose.position.y(),
+                                   checked_yaw(o.pose.orientation, bag, message_name(source.topic, index))}});
       } else {
         records.push_back({++index, {t, o.linear_m_s.x(), o.angular_rad_s.z()}});
       }
@@ -106,6 +135,7 @@ std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySou
     throw ConfigError(source.topic_where, "odometry.topic: " + source.topic + " is " + topic.type +
                                               "; odometry comes from nav_msgs/Odometry or sensor_msgs/JointState");
   }
+  check_records(records, bag, "topic " + source.topic);
   return records;
 }
 
@@ -175,7 +205,9 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
     const std::vector<BagMessage> messages = bag.read(source.topic);
     int index = 0;
     const auto add = [&](const BagStamp& stamp, const BagPose& pose) {
-      records.push_back({++index, {stamp_s(stamp, source.receive_stamps), pose.position.x(), pose.position.y(), yaw_of(pose.orientation)}});
+      ++index;
+      records.push_back({index, {stamp_s(stamp, source.receive_stamps), pose.position.x(), pose.position.y(),
+                                 checked_yaw(pose.orientation, bag, message_name(source.topic, index))}});
     };
     if (topic.type == "geometry_msgs/PoseStamped") {
       check_stamps<PoseStampedMessage>(messages, source.receive_stamps, bag, source.topic);
@@ -187,6 +219,7 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
       throw ConfigError(source.where, "truth.topic: " + source.topic + " is " + topic.type +
                                           "; truth comes from geometry_msgs/PoseStamped, nav_msgs/Odometry or tf");
     }
+    check_records(records, bag, "topic " + source.topic);
     return records;
   }
 
@@ -254,6 +287,11 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
   for (std::size_t i = chain.size(); i-- > moving + 1;) above = above * isometry(chain[i]->transforms.back().transform);
   for (std::size_t i = moving; i-- > 0;) below = below * isometry(chain[i]->transforms.back().transform);
   const bool alone = chain.size() == 1;
+  for (const Edge* edge : chain) {
+    for (const TransformMessage& t : edge->transforms) {
+      checked_yaw(t.transform.orientation, bag, "tf " + t.parent_frame + " -> " + t.child_frame);
+    }
+  }
   int index = 0;
   for (const TransformMessage& t : chain[moving]->transforms) {
     const double stamp = stamp_s(t.stamp, source.receive_stamps);
@@ -264,6 +302,7 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
     const Eigen::Isometry3d x = above * isometry(t.transform) * below;
     records.push_back({++index, {stamp, x.translation().x(), x.translation().y(), yaw_of(Eigen::Quaterniond(x.linear()))}});
   }
+  check_records(records, bag, "tf " + source.tf_parent + " -> " + source.tf_child);
   return records;
 }
 
