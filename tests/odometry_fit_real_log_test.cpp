@@ -204,6 +204,38 @@ TEST(FitOnRealLogs, ATruthHeadingTakenFromTheOdometryIsRefusedWithItsReason) {
   EXPECT_NE(block.find("kθ and kD were not fitted"), std::string::npos) << block;
 }
 
+// All three at once, as a real log has them. Misaligned, the offset sets
+// every window's error and hides the tails: the report says the clocks are
+// apart and what to do. Aligned, it names the tails; trimmed too, the fit
+// finds the model.
+TEST(FitOnRealLogs, ALogWithGapsAClockOffsetAndHeavyTailsIsReportedPlainly) {
+  TempDir dir;
+  LogOptions o;
+  o.velocities = true;
+  o.gaps = 5;
+  o.truth_ahead_s = 0.08;
+  o.outlier_share = 0.02;
+  const ReplayConfig config = load_replay_config(write_log(dir, "real", o));
+  const std::string misaligned = fit_odometry_log(config, {}).report("real.yaml");
+  EXPECT_NE(misaligned.find("5 windows left out: each spans a gap"), std::string::npos) << misaligned;
+  EXPECT_NE(misaligned.find("clocks: the truth's runs 0.0"), std::string::npos) << misaligned;
+  EXPECT_NE(misaligned.find("the offset is not applied"), std::string::npos) << misaligned;
+  OdometryFitSettings settings;
+  settings.time_offset_auto = true;
+  const OdometryFitReport aligned = fit_odometry_log(config, settings);
+  const std::string text = aligned.report("real.yaml");
+  EXPECT_EQ(text.find("the offset is not applied"), std::string::npos) << text;
+  EXPECT_NE(text.find("heavy-tailed"), std::string::npos) << text;
+  EXPECT_NEAR(aligned.applied_time_offset_s, 0.08, 0.001);
+  settings.robust = true;
+  const OdometryFitReport fitted = fit_odometry_log(config, settings);
+  std::printf("[ figure ] gaps, offset and tails: kR %.2f, kθ %.2f, kD %.2f of the truth\n", ratio(fitted.fit.k_range_m2_per_m, kRange),
+              ratio(fitted.fit.k_turn_rad2_per_rad, kTurn), ratio(fitted.fit.k_drift_rad2_per_m, kDrift));
+  EXPECT_NEAR(ratio(fitted.fit.k_range_m2_per_m, kRange), 1.0, 0.3);
+  EXPECT_NEAR(ratio(fitted.fit.k_turn_rad2_per_rad, kTurn), 1.0, 0.3);
+  EXPECT_NEAR(ratio(fitted.fit.k_drift_rad2_per_m, kDrift), 1.0, 0.3);
+}
+
 // The command line: --time-offset auto applies the estimate, --plot draws a
 // PNG, --robust says its method; a --time-offset that is not one is one line.
 TEST(FitOnRealLogs, TheCommandLineAppliesTheOffsetAndDrawsTheResiduals) {

@@ -432,6 +432,12 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
                   applied_time_offset_s);
   }
   out += line;
+  // An offset outside its interval and over a millisecond from the one applied sets every window's error.
+  if (time_offset.estimated && (applied_time_offset_s < time_offset.low_s || applied_time_offset_s > time_offset.high_s) &&
+      std::abs(applied_time_offset_s - time_offset.value_s) > 1e-3) {
+    out += "  the clocks are apart by more than the interval allows and the offset is not applied: the windows below compare "
+           "odometry with truth from another moment (give --time-offset auto)\n";
+  }
   const auto row = [&](const char* name, const FittedParameter& p, const char* unit, double to_notes, const char* notes_unit) {
     std::snprintf(line, sizeof line, "  %-22s %12.6g %-9s [%.6g, %.6g]   = %.6g %s [%.6g, %.6g]\n", name, p.value, unit, p.low,
                   p.high, p.value * to_notes, notes_unit, p.low * to_notes, p.high * to_notes);
