@@ -333,7 +333,7 @@ TEST(RosBag, MalformedBagsAndTopicsAreOneClearError) {
     return error_of([&] { logs_of(dir, "c.yaml", "odometry: {bag: " + bag + ", topic: " + topic + ", format: velocities}\n"); });
   };
   EXPECT_EQ(with("text.bag"), dir.path("text.bag") + ": is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a ROS 2 SQLite file");
-  EXPECT_EQ(with("cut.bag").rfind(dir.path("cut.bag") + ": is not a readable ROS 1 bag: ", 0), 0u) << with("cut.bag");
+  EXPECT_EQ(with("cut.bag").rfind(dir.path("cut.bag") + ": is not a well-formed ROS 1 bag: at byte ", 0), 0u) << with("cut.bag");
   EXPECT_EQ(with("none.bag"), dir.path("none.bag") + ": cannot open file: No such file or directory");
   EXPECT_EQ(with("ok.bag", "/odometry"), dir.path("c.yaml") + ":3:32: odometry.topic: " + dir.path("ok.bag") +
                                              " has no topic /odometry; its topics: /nan (nav_msgs/Odometry), /note (std_msgs/String), /odom "

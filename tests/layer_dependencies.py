@@ -62,6 +62,8 @@ EXTERNAL = {
     "visualization_msgs/": "sim/logs",
     "fastcdr/": "sim/logs",
     "sqlite3.h": "sim/logs",
+    "roslz4/": "sim/logs",
+    "bzlib.h": "sim/logs",
 }
 # POSIX headers: anywhere but estimators/, which must build on any platform Eigen does.
 POSIX = ("unistd.h", "poll.h", "signal.h", "fcntl.h", "sys/", "sched.h", "dlfcn.h", "spawn.h")

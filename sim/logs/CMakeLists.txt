@@ -5,6 +5,7 @@ add_library(driftlab_logs STATIC
   truth_log.cpp
   sonar_log.cpp
   bag_reader.cpp
+  ros1_bag_check.cpp
   ros1_bag_reader.cpp
   ros2_bag_reader.cpp
   ros1_bag_writer.cpp
@@ -23,6 +24,9 @@ target_link_libraries(driftlab_logs PUBLIC driftlab_session)
 pkg_check_modules(ROSBAG REQUIRED IMPORTED_TARGET roscpp_serialization rostime cpp_common)
 find_library(ROSBAG_STORAGE_LIBRARY rosbag_storage REQUIRED)
 find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
+# The structure check decompresses chunks as rosbag_storage does: bz2, and roslz4's LZ4 framing.
+find_library(ROSLZ4_LIBRARY roslz4 REQUIRED)
+find_package(BZip2 REQUIRED)
 find_path(PLUGINLIB_INCLUDE_DIR pluginlib/class_loader.hpp PATHS /usr/include/pluginlib REQUIRED)
 find_path(ROSBAG_INCLUDE_DIR rosbag/bag.h REQUIRED)
 find_path(NAV_MSGS_INCLUDE_DIR nav_msgs/Odometry.h REQUIRED)
@@ -39,6 +43,6 @@ find_package(fastcdr REQUIRED)
 # The bag libraries as one target, for this layer and for the tests that write bags.
 add_library(driftlab_bag_libraries INTERFACE)
 target_include_directories(driftlab_bag_libraries SYSTEM INTERFACE ${ros_header_dirs})
-target_link_libraries(driftlab_bag_libraries INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY}
-                      PkgConfig::ROSBAG SQLite::SQLite3 fastcdr)
+target_link_libraries(driftlab_bag_libraries INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} ${ROSLZ4_LIBRARY}
+                      BZip2::BZip2 PkgConfig::ROSBAG SQLite::SQLite3 fastcdr)
 target_link_libraries(driftlab_logs PRIVATE driftlab_bag_libraries)

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
-// ROS 1 bags through rosbag_storage: the bag's own index gives its topics
-// and types, and each message is deserialized into its generated ROS class
-// (checked by MD5 sum), then copied into driftlab's structs.
+// ROS 1 bags through rosbag_storage, once their record structure is checked
+// (ros1_bag_check.h): the bag's own index gives its topics and types, and each
+// message is deserialized into its generated ROS class (checked by MD5 sum),
+// then copied into driftlab's structs.
 #include <exception>
 #include <map>
 
@@ -16,6 +17,7 @@
 
 #include "sim/config/config_error.h"
 #include "sim/logs/bag_reader.h"
+#include "sim/logs/ros1_bag_check.h"
 #include "sim/logs/ros_console.h"
 
 namespace driftlab {
@@ -36,6 +38,7 @@ BagPose pose_of(const geometry_msgs::Pose& p) {
 class Ros1BagReader : public BagReader {
  public:
   explicit Ros1BagReader(const std::string& path) : BagReader(path) {
+    check_ros1_bag_structure(path);  // before rosbag_storage parses a byte of it
     CapturedRosConsole console;
     try {
       bag_.open(path, rosbag::bagmode::Read);

@@ -22,7 +22,9 @@
 
 #include "estimators/wheel_odometry.h"
 #include "sim/config/clock_ns.h"
+#include "sim/config/config_error.h"
 #include "sim/logs/bag_log.h"
+#include "sim/logs/ros1_bag_check.h"
 #include "sim/logs/ros_console.h"
 #include "sim/model/world_map.h"
 
@@ -104,6 +106,11 @@ Eigen::Quaterniond quaternion_of_yaw(double yaw_rad) {
 }
 
 bool is_driftlab_bag(const std::string& path) {
+  try {
+    check_ros1_bag_structure(path);  // a file of the user's could be anything
+  } catch (const ConfigError&) {
+    return false;
+  }
   CapturedRosConsole console;  // a file that is not a bag is an answer, not an error to print
   try {
     rosbag::Bag bag(path, rosbag::bagmode::Read);
