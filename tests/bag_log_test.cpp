@@ -4,6 +4,7 @@
 // through a replay config, must give what the text logs' rules give; and a
 // run's own bag must replay to the run's hash.
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -328,12 +329,21 @@ TEST(RosBag, MalformedBagsAndTopicsAreOneClearError) {
     cut << bytes.substr(0, bytes.size() / 2);
   }
   dir.write("text.bag", "0 0 0\n");
+  // The first record's first field made longer than its header: Debian's ros::Header::parse would read past it.
+  std::string long_field = bytes;
+  const std::uint32_t huge = 500000;
+  std::memcpy(&long_field[13 + 4], &huge, 4);
+  {
+    std::ofstream out(dir.path("field.bag"), std::ios::binary);
+    out << long_field;
+  }
   const std::string odometry = "odometry: {bag: %s, topic: /odom, format: velocities}\n";
   const auto with = [&](const std::string& bag, const std::string& topic = "/odom") {
     return error_of([&] { logs_of(dir, "c.yaml", "odometry: {bag: " + bag + ", topic: " + topic + ", format: velocities}\n"); });
   };
   EXPECT_EQ(with("text.bag"), dir.path("text.bag") + ": is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a ROS 2 SQLite file");
   EXPECT_EQ(with("cut.bag").rfind(dir.path("cut.bag") + ": is not a well-formed ROS 1 bag: at byte ", 0), 0u) << with("cut.bag");
+  EXPECT_EQ(with("field.bag"), dir.path("field.bag") + ": is not a well-formed ROS 1 bag: at byte 21, a header field runs past its header");
   EXPECT_EQ(with("none.bag"), dir.path("none.bag") + ": cannot open file: No such file or directory");
   EXPECT_EQ(with("ok.bag", "/odometry"), dir.path("c.yaml") + ":3:32: odometry.topic: " + dir.path("ok.bag") +
                                              " has no topic /odometry; its topics: /nan (nav_msgs/Odometry), /note (std_msgs/String), /odom "
