@@ -350,6 +350,9 @@ TEST(RosBag, MalformedBagsAndTopicsAreOneClearError) {
                                              "(nav_msgs/Odometry), /twist_only (nav_msgs/Odometry)");
   EXPECT_EQ(with("ok.bag", "/note"), dir.path("c.yaml") + ":3:32: odometry.topic: /note is std_msgs/String; odometry comes "
                                                           "from nav_msgs/Odometry or sensor_msgs/JointState");
+  EXPECT_EQ(error_of([&] { logs_of(dir, "n.yaml", "odometry: {bag: ok.bag, topic: /odom, format: velocities}\ntruth: {bag: ok.bag, topic: /note}\n"); }),
+            dir.path("n.yaml") + ":4:8: truth.topic: /note is std_msgs/String; truth comes from geometry_msgs/PoseStamped, "
+                                 "nav_msgs/Odometry or tf");
   EXPECT_EQ(with("ok.bag", "/nan"), dir.path("ok.bag") + ": topic /nan, message 2: a value is not a finite number (NaN or infinite)");
   // An orientation that is not a rotation is refused where it is used, and only there.
   EXPECT_EQ(logs_of(dir, "t.yaml", "odometry: {bag: ok.bag, topic: /twist_only, format: velocities}\n").odometry.increments.size(), 3u);

@@ -202,6 +202,10 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
   std::vector<LogRecord> records;
   if (!source.topic.empty()) {
     const BagTopic& topic = topic_of(bag, source.topic, source.where, "truth.topic");
+    if (topic.type != "geometry_msgs/PoseStamped" && topic.type != "nav_msgs/Odometry") {
+      throw ConfigError(source.where, "truth.topic: " + source.topic + " is " + topic.type +
+                                          "; truth comes from geometry_msgs/PoseStamped, nav_msgs/Odometry or tf");
+    }
     const std::vector<BagMessage> messages = bag.read(source.topic);
     int index = 0;
     const auto add = [&](const BagStamp& stamp, const BagPose& pose) {
@@ -212,12 +216,9 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
     if (topic.type == "geometry_msgs/PoseStamped") {
       check_stamps<PoseStampedMessage>(messages, source.receive_stamps, bag, source.topic);
       for (const BagMessage& m : messages) add(std::get<PoseStampedMessage>(m).stamp, std::get<PoseStampedMessage>(m).pose);
-    } else if (topic.type == "nav_msgs/Odometry") {
+    } else {
       check_stamps<OdometryMessage>(messages, source.receive_stamps, bag, source.topic);
       for (const BagMessage& m : messages) add(std::get<OdometryMessage>(m).stamp, std::get<OdometryMessage>(m).pose);
-    } else {
-      throw ConfigError(source.where, "truth.topic: " + source.topic + " is " + topic.type +
-                                          "; truth comes from geometry_msgs/PoseStamped, nav_msgs/Odometry or tf");
     }
     check_records(records, bag, "topic " + source.topic);
     return records;
