@@ -49,7 +49,6 @@ struct ReplayConfig {
   BagSonarSource sonar_from_bag;
   BagTruthSource truth_from_bag;
   bool has_truth() const { return !truth_file.empty() || !truth_bag.empty(); }
-  bool has_sonar() const { return !sonar_file.empty() || !sonar_bag.empty(); }
   TruthLogFormat truth_format = TruthLogFormat::kPlain;
   double truth_max_gap_s = 1.0;
   // The truth's clock minus the odometry's (truth.time_offset_s): a truth stamp t is odometry time t − offset.
