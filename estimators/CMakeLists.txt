@@ -36,6 +36,7 @@ add_library(driftlab_estimators STATIC
   sampled_pose.cpp
   monte_carlo_localization.cpp
   trajectory_metrics.cpp
+  parallel_blocks.cpp
   random_stream.cpp
 )
 # Installed with its headers under include/driftlab/estimators/, and linked

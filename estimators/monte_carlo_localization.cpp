@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 #include "estimators/sine_table.h"
@@ -22,6 +23,10 @@ FreeSpace free_space_for(const Map2D& map, const MclSettings& settings) {
     throw std::invalid_argument("mcl: a global start needs free space in the map to spread the samples over");
   }
   return space;
+}
+
+int thread_count(int setting) {
+  return setting > 0 ? setting : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
 }
 
 }  // namespace
@@ -40,21 +45,82 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                   SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad,
                                          settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
                                          settings.heading_step_rad}),
-      likelihood_row_(sonar_model_) {
+      likelihood_row_(sonar_model_),
+      threads_(std::make_unique<ParallelBlocks>(thread_count(settings.threads))) {
   SampleSet& set = mutable_samples();
   if (settings_.global) {
     for (Pose2& pose : set.mutable_poses()) pose = free_space_.sample_pose(this->random());
-    // In map order (cell, then heading), so the sensor update walks the cone
-    // table roughly in memory order; resampling keeps the order.
-    auto key = [&](const Pose2& p) {
-      return free_space_.cell_of({p.x_m, p.y_m}) * 64 + static_cast<std::int64_t>((p.theta_rad + M_PI) * (32.0 / M_PI));
-    };
-    std::stable_sort(set.mutable_poses().begin(), set.mutable_poses().end(),
-                     [&](const Pose2& a, const Pose2& b) { return key(a) < key(b); });
+    // In the cone table's order, so the sensor update walks it in memory order.
+    sort_by_table_cell(set.poses(), &scratch_poses_);
+    set.mutable_poses().swap(scratch_poses_);
     samples_changed();
   }
-  log_weights_.assign(set.size(), 0.0);
-  log_weight_sum_ = static_cast<double>(set.size());
+}
+
+// What every sample's update shares for one reading.
+struct MonteCarloLocalization::ReadingGeometry {
+  Pose2 X_sample_sonar;  // each sample's sonar: sample ∘ (pending odometry ∘ mount)
+  double mount_cos = 1.0, mount_sin = 0.0;
+  std::size_t test_stride = 1;  // every test_stride-th sample feeds the consistency test
+};
+
+void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, const ReadingGeometry& reading,
+                                         BlockSums* sums) {
+  const SineTable& trig = SineTable::instance();
+  SampleSet& set = mutable_samples();
+  const std::vector<Pose2>& poses = set.poses();
+  std::vector<double>& weights = set.mutable_weights();
+  const Pose2& X = reading.X_sample_sonar;
+  // A chunk at a time: locate every sample's entry (and prefetch it), then
+  // weigh them, so that the chunk's table loads are in flight together.
+  constexpr std::size_t kChunk = 64;
+  struct Located {
+    SonarConeTable::Place place;
+    double heading_rad, heading_cos, heading_sin;
+    bool inside;
+  };
+  Located located[kChunk];
+  BlockSums block;
+  for (std::size_t chunk = first; chunk < last; chunk += kChunk) {
+    const std::size_t end = std::min(last, chunk + kChunk);
+    for (std::size_t i = chunk; i < end; ++i) {
+      const Pose2& p = poses[i];
+      Located& l = located[i - chunk];
+      double c, s;
+      trig.sincos(p.theta_rad, &c, &s);
+      const double x = p.x_m + c * X.x_m - s * X.y_m;
+      const double y = p.y_m + s * X.x_m + c * X.y_m;
+      l.heading_rad = p.theta_rad + X.theta_rad;
+      l.heading_cos = c * reading.mount_cos - s * reading.mount_sin;
+      l.heading_sin = s * reading.mount_cos + c * reading.mount_sin;
+      l.inside = cone_table_.locate(x, y, l.heading_rad, &l.place);
+      if (l.inside && settings_.prefetch) cone_table_.prefetch(l.place);
+    }
+    for (std::size_t i = chunk; i < end; ++i) {
+      const Located& l = located[i - chunk];
+      if (!l.inside) {
+        // Inside a wall or outside the building: a pose the robot cannot have.
+        weights[i] = 0.0;
+        continue;
+      }
+      BeamEcho echo;
+      cone_table_.resolve(l.place, l.heading_rad, l.heading_cos, l.heading_sin, &echo);
+      const double p = likelihood_row_.likelihood(echo.surface, echo.distance_m, echo.incidence_rad);
+      const double prior = weights[i];
+      if (i % reading.test_stride == 0) {
+        const LogLikelihoodMoments expected = likelihood_row_.moments(echo.surface, echo.distance_m, echo.incidence_rad);
+        const Pose2& q = poses[i];
+        block.tested_weight += prior, block.tested_deviation += prior * (std::log(p) - expected.mean);
+        block.tested_variance += prior * expected.variance;
+        block.tested_x += prior * q.x_m, block.tested_y += prior * q.y_m;
+        block.tested_xx += prior * q.x_m * q.x_m, block.tested_yy += prior * q.y_m * q.y_m;
+      }
+      const double w = prior * p;  // Eq 5-4
+      weights[i] = w;
+      block.weight += w, block.weight_sq += w * w;
+    }
+  }
+  *sums = block;
 }
 
 void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
@@ -72,78 +138,57 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
   }
   SampleSet& set = mutable_samples();
   const std::size_t n = set.size();
-  // Each sample's sonar: sample ∘ (pending odometry ∘ mount).
-  const Pose2 X_sample_sonar = pending_motion().compose(sonars_base_[static_cast<std::size_t>(reading.transducer)]);
-  const double mount_cos = std::cos(X_sample_sonar.theta_rad), mount_sin = std::sin(X_sample_sonar.theta_rad);
+  ReadingGeometry geometry;
+  geometry.X_sample_sonar = pending_motion().compose(sonars_base_[static_cast<std::size_t>(reading.transducer)]);
+  geometry.mount_cos = std::cos(geometry.X_sample_sonar.theta_rad);
+  geometry.mount_sin = std::sin(geometry.X_sample_sonar.theta_rad);
+  geometry.test_stride = std::max<std::size_t>(1, n / kTestedSamples);
   likelihood_row_.set_reading(reading.range_m);
-  const SineTable& trig = SineTable::instance();
-  const std::vector<Pose2>& poses = set.poses();
-  double top = -std::numeric_limits<double>::infinity();
-  // The consistency test's sums over every stride-th sample (prior weight w):
-  // Σw, Σw·(log p − its expectation), Σw·(the variance of log p).
-  const std::size_t stride = std::max<std::size_t>(1, n / kTestedSamples);
-  double tested_weight = 0.0, tested_deviation = 0.0, tested_variance = 0.0;
-  double tested_x = 0.0, tested_y = 0.0, tested_xx = 0.0, tested_yy = 0.0;  // for the set's spread
-  std::size_t until_tested = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Pose2& p = poses[i];
-    double c, s;
-    trig.sincos(p.theta_rad, &c, &s);
-    const double x = p.x_m + c * X_sample_sonar.x_m - s * X_sample_sonar.y_m;
-    const double y = p.y_m + s * X_sample_sonar.x_m + c * X_sample_sonar.y_m;
-    const double heading_cos = c * mount_cos - s * mount_sin, heading_sin = s * mount_cos + c * mount_sin;
-    BeamEcho echo;
-    if (!cone_table_.lookup(x, y, p.theta_rad + X_sample_sonar.theta_rad, heading_cos, heading_sin, &echo)) {
-      // Inside a wall or outside the building: a pose the robot cannot have.
-      log_weights_[i] = -std::numeric_limits<double>::infinity();
-      continue;
-    }
-    const double log_p = likelihood_row_.log_likelihood(echo.surface, echo.distance_m, echo.incidence_rad);
-    if (until_tested-- == 0) {
-      until_tested = stride - 1;
-      const double w = std::exp(log_weights_[i]);
-      const LogLikelihoodMoments expected = likelihood_row_.moments(echo.surface, echo.distance_m, echo.incidence_rad);
-      tested_weight += w, tested_deviation += w * (log_p - expected.mean), tested_variance += w * expected.variance;
-      tested_x += w * p.x_m, tested_y += w * p.y_m, tested_xx += w * p.x_m * p.x_m, tested_yy += w * p.y_m * p.y_m;
-    }
-    log_weights_[i] += log_p;  // Eq 5-4
-    top = std::max(top, log_weights_[i]);
+  // The weights are kept normalized (Σw = 1), so Σw·p is the reading's
+  // likelihood averaged over the set before it.
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  block_sums_.resize(blocks);
+  threads_->run(blocks, [&](std::size_t b) {
+    weigh_block(b * kBlock, std::min(n, (b + 1) * kBlock), geometry, &block_sums_[b]);
+  });
+  BlockSums total;
+  for (const BlockSums& b : block_sums_) {
+    total.weight += b.weight, total.weight_sq += b.weight_sq;
+    total.tested_weight += b.tested_weight, total.tested_deviation += b.tested_deviation;
+    total.tested_variance += b.tested_variance;
+    total.tested_x += b.tested_x, total.tested_y += b.tested_y, total.tested_xx += b.tested_xx, total.tested_yy += b.tested_yy;
   }
   auto& weights = set.mutable_weights();
-  if (!std::isfinite(top)) {
+  if (!(total.weight > 0.0)) {
     // Every weight underflowed: keep the poses, forget the weights.
     ++events_.underflows;
     log_event(reading.t_s, "every weight underflowed; weights reset to 1/N");
-    std::fill(log_weights_.begin(), log_weights_.end(), 0.0);
     std::fill(weights.begin(), weights.end(), 1.0 / static_cast<double>(n));
-    log_weight_sum_ = static_cast<double>(n);
     samples_changed();
     return;
   }
-  double sum = 0.0, sum_of_squares = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    log_weights_[i] -= top;
-    const double w = std::exp(log_weights_[i]);
-    weights[i] = w;
-    sum += w;
-    sum_of_squares += w * w;
-  }
-  const double scale = 1.0 / sum;
-  for (double& w : weights) w *= scale;
-  const double effective_size = sum * sum / sum_of_squares;  // (Σw)²/Σw², as SampleSet computes it
+  // Normalize; a weight under 1e-250 of the set's can never matter and is
+  // set to 0 before it could reach the subnormals (slow arithmetic).
+  const double scale = 1.0 / total.weight;
+  threads_->run(blocks, [&](std::size_t b) {
+    for (std::size_t i = b * kBlock, end = std::min(n, (b + 1) * kBlock); i < end; ++i) {
+      const double w = weights[i] * scale;
+      weights[i] = w < 1e-250 ? 0.0 : w;
+    }
+  });
+  const double effective_size = total.weight * total.weight / total.weight_sq;  // (Σw)²/Σw², as SampleSet computes it
   samples_changed();
-  // The reading's likelihood averaged over the set before it: Σ w·p / Σ w.
-  const double log_mean_likelihood = top + std::log(sum) - std::log(log_weight_sum_);
-  log_weight_sum_ = sum;
+  const double log_mean_likelihood = std::log(total.weight);
   bool lost = false;
   if (settings_.recovery == MclSettings::RecoveryMethod::kAugmentedMcl) {
     lost = augmented_mcl_says_lost(log_mean_likelihood);
-  } else if (settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest && tested_weight > 0.0) {
+  } else if (settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest && total.tested_weight > 0.0) {
     // A set still spread out (finding the robot) makes no claim the test could refute.
-    const double mx = tested_x / tested_weight, my = tested_y / tested_weight;
-    const double spread_m2 = tested_xx / tested_weight - mx * mx + tested_yy / tested_weight - my * my;
+    const double tw = total.tested_weight;
+    const double mx = total.tested_x / tw, my = total.tested_y / tw;
+    const double spread_m2 = total.tested_xx / tw - mx * mx + total.tested_yy / tw - my * my;
     if (spread_m2 < settings_.recovery_spread_m * settings_.recovery_spread_m) {
-      lost = consistency_test_says_lost(tested_deviation / tested_weight, tested_variance / tested_weight);
+      lost = consistency_test_says_lost(total.tested_deviation / tw, total.tested_variance / tw);
     } else {
       test_deviation_ = test_variance_ = {0.0, 0.0};
       readings_tested_ = 0;
@@ -153,11 +198,16 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     inject_free_space_samples(reading.t_s);
     return;
   }
-  if (effective_size < settings_.resample_ess_fraction * static_cast<double>(n)) {
-    resample_and_roughen();
-    std::fill(log_weights_.begin(), log_weights_.end(), 0.0);
-    log_weight_sum_ = static_cast<double>(n);
-  }
+  if (effective_size < settings_.resample_ess_fraction * static_cast<double>(n)) resample_and_roughen();
+}
+
+void MonteCarloLocalization::sort_by_table_cell(const std::vector<Pose2>& from, std::vector<Pose2>* to) {
+  const std::uint32_t rows = cone_table_.row_count();
+  cell_counts_.assign(static_cast<std::size_t>(rows) + 2, 0);  // one more for samples outside the table
+  for (const Pose2& p : from) ++cell_counts_[cone_table_.row_key(p.x_m, p.y_m) + 1];
+  for (std::size_t r = 1; r < cell_counts_.size(); ++r) cell_counts_[r] += cell_counts_[r - 1];
+  to->resize(from.size());
+  for (const Pose2& p : from) (*to)[cell_counts_[cone_table_.row_key(p.x_m, p.y_m)]++] = p;
 }
 
 void MonteCarloLocalization::resample_and_roughen() {
@@ -165,7 +215,7 @@ void MonteCarloLocalization::resample_and_roughen() {
   const std::size_t n = set.size();
   // The set's spread per axis, in one pass: weighted standard deviations of
   // x and y, and the circular one of θ, √(−2 ln R) for the mean resultant
-  // length R (the table's trigonometry is plenty for a kernel's width).
+  // length R.
   double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sc = 0.0, ss = 0.0;
   if (settings_.roughening > 0.0) {
     const SineTable& trig = SineTable::instance();
@@ -179,21 +229,26 @@ void MonteCarloLocalization::resample_and_roughen() {
     }
   }
   set.resample_systematic_in_place(random(), &scratch_poses_);
-  if (!(settings_.roughening > 0.0) || !(sw > 0.0)) return;
-  const double mx = sx / sw, my = sy / sw;
-  const double sd_x = std::sqrt(std::max(0.0, sxx / sw - mx * mx)), sd_y = std::sqrt(std::max(0.0, syy / sw - my * my));
-  const double resultant = std::min(1.0, std::hypot(sc, ss) / sw);
-  const double sd_theta = resultant > 0.0 ? std::sqrt(-2.0 * std::log(resultant)) : M_PI;
-  // The regularized particle filter's Gaussian kernel, bandwidth h·σ per
-  // axis with h = (4 / (N (d + 2)))^(1/(d + 4)), d = 3 (Musso, Oudjane and
-  // Le Gland 2001), scaled by `roughening` (1 is optimal for one Gaussian
-  // mode; a multimodal set wants less).
-  const double h = settings_.roughening * std::pow(4.0 / (5.0 * static_cast<double>(n)), 1.0 / 7.0);
-  for (Pose2& q : set.mutable_poses()) {
-    q.x_m += random().normal(0.0, h * sd_x);
-    q.y_m += random().normal(0.0, h * sd_y);
-    q.theta_rad = wrap_angle(q.theta_rad + random().normal(0.0, h * sd_theta));
+  if (settings_.roughening > 0.0 && sw > 0.0) {
+    const double mx = sx / sw, my = sy / sw;
+    const double sd_x = std::sqrt(std::max(0.0, sxx / sw - mx * mx)), sd_y = std::sqrt(std::max(0.0, syy / sw - my * my));
+    const double resultant = std::min(1.0, std::hypot(sc, ss) / sw);
+    const double sd_theta = resultant > 0.0 ? std::sqrt(-2.0 * std::log(resultant)) : M_PI;
+    // The regularized particle filter's Gaussian kernel, bandwidth h·σ per
+    // axis with h = (4 / (N (d + 2)))^(1/(d + 4)), d = 3 (Musso, Oudjane and
+    // Le Gland 2001), scaled by `roughening` (1 is optimal for one Gaussian
+    // mode; a multimodal set wants less).
+    const double h = settings_.roughening * std::pow(4.0 / (5.0 * static_cast<double>(n)), 1.0 / 7.0);
+    for (Pose2& q : set.mutable_poses()) {
+      q.x_m += normal()(random(), 0.0, h * sd_x);
+      q.y_m += normal()(random(), 0.0, h * sd_y);
+      q.theta_rad = wrap_angle(q.theta_rad + normal()(random(), 0.0, h * sd_theta));
+    }
   }
+  // Resampling keeps the old order, the jitter moves samples across cells.
+  sort_by_table_cell(set.poses(), &scratch_poses_);
+  set.mutable_poses().swap(scratch_poses_);
+  samples_changed();
 }
 
 bool MonteCarloLocalization::consistency_test_says_lost(double deviation, double variance) {
@@ -249,8 +304,8 @@ void MonteCarloLocalization::inject_free_space_samples(double t_s) {
   const auto injected = std::min(n, static_cast<std::size_t>(std::lround(share * static_cast<double>(n))));
   set.resample_systematic_in_place(random(), &scratch_poses_);
   for (std::size_t k = 0; k < injected; ++k) set.mutable_poses()[k * n / injected] = free_space_.sample_pose(random());
-  std::fill(log_weights_.begin(), log_weights_.end(), 0.0);
-  log_weight_sum_ = static_cast<double>(n);
+  sort_by_table_cell(set.poses(), &scratch_poses_);
+  set.mutable_poses().swap(scratch_poses_);
   samples_changed();
   ++events_.injections;
   char what[200];

@@ -30,10 +30,12 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
 #include "estimators/free_space.h"
+#include "estimators/parallel_blocks.h"
 #include "estimators/sampled_pose.h"
 #include "estimators/sonar_cone_table.h"
 #include "estimators/sonar_likelihood_row.h"
@@ -57,6 +59,13 @@ struct MclSettings {
   double clearance_m = 0.2;       // free space keeps the robot's centre this far from surfaces
   double map_cell_m = 0.1;        // the free-space grid and the cone table's cells
   double heading_step_rad = 0.08726646259971647;  // the cone table's headings (5°)
+  // Threads that share the sensor update (0: one per core, at most 8; a
+  // scenario's 0 counts the cores this process may use). The weights are
+  // bit-identical for any count.
+  int threads = 0;
+  // Locate a chunk of samples' cone-table entries and prefetch them before
+  // reading any (false: one at a time, as the bench's baseline does).
+  bool prefetch = true;
   // Kidnapped-robot recovery: replace samples by free-space ones when the
   // readings say the set is lost.
   enum class RecoveryMethod { kNone, kConsistencyTest, kAugmentedMcl };
@@ -110,6 +119,21 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   bool augmented_mcl_says_lost(double log_mean_likelihood);
   void inject_free_space_samples(double t_s);
   void log_event(double t_s, std::string what);
+  // Per block of kBlock samples: the sums a reading's update needs, combined
+  // in block order so that they do not depend on the thread count.
+  struct BlockSums {
+    double weight = 0.0, weight_sq = 0.0;  // Σw·p and Σ(w·p)² over the block
+    // The consistency test's sums over the tested samples (prior weight w):
+    // Σw, Σw·(log p − its expectation), Σw·(the variance of log p), and the
+    // weighted position moments for the set's spread.
+    double tested_weight = 0.0, tested_deviation = 0.0, tested_variance = 0.0;
+    double tested_x = 0.0, tested_y = 0.0, tested_xx = 0.0, tested_yy = 0.0;
+  };
+  struct ReadingGeometry;
+  void weigh_block(std::size_t first, std::size_t last, const ReadingGeometry& reading, BlockSums* sums);
+  // Puts `from` into the cone table's cell order in `to` (a counting sort):
+  // the next readings then walk the table in memory order.
+  void sort_by_table_cell(const std::vector<Pose2>& from, std::vector<Pose2>* to);
 
   std::vector<Pose2> sonars_base_;
   MclSettings settings_;
@@ -117,9 +141,11 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   FreeSpace free_space_;
   SonarConeTable cone_table_;
   SonarLikelihoodRow likelihood_row_;
-  std::vector<double> log_weights_;  // relative to the largest, kept with the set's weights
-  double log_weight_sum_ = 0.0;      // Σ exp(log_weights_)
+  std::unique_ptr<ParallelBlocks> threads_;
+  static constexpr std::size_t kBlock = 2048;  // samples per block of the update
+  std::vector<BlockSums> block_sums_;
   std::vector<Pose2> scratch_poses_;  // resampling's second pose array, kept between resamplings
+  std::vector<std::uint32_t> cell_counts_;  // the counting sort's histogram, one per table row
   static constexpr std::size_t kTestedSamples = 256;  // the consistency test looks at about this many
   double w_slow_ = 0.0, w_fast_ = 0.0;
   std::array<double, 2> test_deviation_{}, test_variance_{};  // the consistency test's two memories

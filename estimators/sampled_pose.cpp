@@ -13,17 +13,17 @@
 namespace driftlab {
 
 void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
-                   RandomStream& random) {
+                   RandomStream& random, const NormalSampler& normal) {
   const double ds_sd = std::sqrt(model.range_variance_m2(motion.travelled_m));
   const double dtheta_sd = std::sqrt(model.heading_variance_rad2(motion.travelled_m, motion.turned_rad));
   const OdometryIncrement& mean = motion.increment;
   const SineTable& trig = SineTable::instance();
   for (Pose2& pose : samples.mutable_poses()) {
-    const double ds = random.normal(mean.delta_s_m, ds_sd);              // Eq 3-4
-    const double dtheta = random.normal(mean.delta_theta_rad, dtheta_sd);
+    const double ds = normal(random, mean.delta_s_m, ds_sd);  // Eq 3-4
+    const double dtheta = normal(random, mean.delta_theta_rad, dtheta_sd);
     const double direction = pose.theta_rad + mean.alpha_rad;            // Eq 3-7
     double c, s;
-    trig.sincos(direction, &c, &s);  // a 0.1 m step lands within 0.08 mm of exact trigonometry's
+    trig.sincos(direction, &c, &s);
     pose.x_m += ds * c;
     pose.y_m += ds * s;
     pose.theta_rad = wrap_angle(pose.theta_rad + dtheta);
@@ -37,6 +37,7 @@ SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry g
       model_(model),
       settings_(settings),
       random_(std::move(random)),
+      normal_(settings.normal_sampler),
       samples_(std::vector<Pose2>(settings.count, start)),
       mean_(start) {}
 
@@ -68,7 +69,7 @@ void SampledPoseEstimator::move_samples() {
   motion.increment = increment_between(odometry_at_move_, odometry_now_);
   motion.travelled_m = travelled_since_move_m_;
   motion.turned_rad = turned_since_move_rad_;
-  sample_motion(samples_, motion, model_, random_);
+  sample_motion(samples_, motion, model_, random_, normal_);
   estimate_stale_ = true;
   odometry_at_move_ = odometry_now_;
   travelled_since_move_m_ = 0.0;

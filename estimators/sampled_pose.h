@@ -15,6 +15,7 @@
 #include "estimators/diff_drive_geometry.h"
 #include "estimators/odometry_error_model.h"
 #include "estimators/odometry_driven_estimator.h"
+#include "estimators/normal_sampler.h"
 #include "estimators/random_stream.h"
 #include "estimators/sample_set.h"
 #include "estimators/wheel_odometry.h"
@@ -29,7 +30,7 @@ struct SampledMotion {
 
 // Moves every sample of `samples` by an independent draw of the motion.
 void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
-                   RandomStream& random);
+                   RandomStream& random, const NormalSampler& normal = NormalSampler());
 
 struct SampledPoseSettings {
   std::size_t count = 1000;
@@ -38,6 +39,7 @@ struct SampledPoseSettings {
   // the set's mean carried along by the pending odometry.
   double update_distance_m = 0.05;
   double update_angle_rad = 0.05;
+  NormalSamplerKind normal_sampler = NormalSamplerKind::kPolar;  // the motion model's draws (and the filter's jitter)
 };
 
 class SampledPoseEstimator : public OdometryDrivenEstimator {
@@ -59,6 +61,7 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   // that it changed (the mean and covariance are recomputed when next asked).
   SampleSet& mutable_samples() { return samples_; }
   RandomStream& random() { return random_; }
+  const NormalSampler& normal() const { return normal_; }
   void samples_changed() { estimate_stale_ = true; }
   // The odometry's motion since the set last moved, as a relative pose: a
   // sample's pose now, before the motion's noise is drawn, is sample ∘ this.
@@ -69,6 +72,7 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   OdometryErrorModel model_;
   SampledPoseSettings settings_;
   RandomStream random_;
+  NormalSampler normal_;
   SampleSet samples_;
   void refresh_estimate() const;
   // The set's mean and covariance, computed when asked after a change: a

@@ -1,7 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 // cos and sin by table, for per-sample trigonometry in localization's inner
-// loops: 4096 steps round the circle put a point 0.2 m off a sample within
-// 0.2 mm of where exact trigonometry puts it.
+// loops. The nearest of 4096 entries round the circle is rotated the rest of
+// the way by the angle left over, δ (|δ| ≤ π/4096), through the Taylor
+// terms cos δ ≈ 1 − δ²/2 and sin δ ≈ δ − δ³/6: the terms left out are below
+// δ⁴/24 ≈ 2e-14, so the result is within about 3e-14 of std::cos and
+// std::sin at any angle, with no direction bias (a nearest entry alone would
+// point up to π/4096 = 0.77 mrad off, the same way for every sample of one
+// heading), for a third of the libm call's cost.
 #pragma once
 
 #include <array>
@@ -25,9 +30,14 @@ class SineTable {
   void sincos(double angle_rad, double* c, double* s) const {
     double turns = angle_rad * (1.0 / (2.0 * M_PI));
     turns -= std::floor(turns);
-    const auto i = static_cast<std::size_t>(turns * kSteps + 0.5);
-    *c = cos_[i];
-    *s = sin_[i];
+    const double position = turns * kSteps + 0.5;
+    const auto i = static_cast<std::size_t>(position);
+    // The angle past entry i, in radians (|δ| ≤ half a step).
+    const double delta = (position - 0.5 - static_cast<double>(i)) * (2.0 * M_PI / kSteps);
+    const double delta2 = delta * delta;
+    const double cos_delta = 1.0 - 0.5 * delta2, sin_delta = delta * (1.0 - delta2 * (1.0 / 6.0));
+    *c = cos_[i] * cos_delta - sin_[i] * sin_delta;
+    *s = sin_[i] * cos_delta + cos_[i] * sin_delta;
   }
   double cos(double angle_rad) const {
     double c, s;

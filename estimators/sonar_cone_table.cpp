@@ -61,6 +61,7 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
     }
     if (covered) row_of_cell_[c] = rows++;
   }
+  row_count_ = static_cast<std::uint32_t>(rows);
   entries_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(headings_));
   // cone_echo()'s choice, made on first_hit()'s bare answers: a ray returns
   // directly when |cos φ| = |direction × edge| reaches cos(limit), and only

@@ -60,8 +60,22 @@ class SonarConeTable {
   }
   // The table alone: false (and `echo` untouched) where it has no cell, that
   // is outside the map's enclosed space, where no robot can be.
-  // Inline: it is the sensor update's inner loop.
   bool lookup(double x_m, double y_m, double heading_rad, double cos_heading, double sin_heading, BeamEcho* echo) const {
+    Place place;
+    if (!locate(x_m, y_m, heading_rad, &place)) return false;
+    resolve(place, heading_rad, cos_heading, sin_heading, echo);
+    return true;
+  }
+
+  // lookup() in two halves, so that a filter can locate the entries of many
+  // samples and prefetch them before it reads the first: each entry is a
+  // random load from a table of megabytes, and waiting for them one at a
+  // time is most of a spread set's update. Inline: the update's inner loop.
+  struct Place {
+    std::size_t entry = 0;
+    double offset_x_m = 0.0, offset_y_m = 0.0;  // from the cell's centre
+  };
+  bool locate(double x_m, double y_m, double heading_rad, Place* place) const {
     // The cell, and the pose's offset from its centre, without a division.
     const double fx = (x_m - grid_origin_x_m_) * inverse_cell_m_, fy = (y_m - grid_origin_y_m_) * inverse_cell_m_;
     if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return false;
@@ -71,11 +85,16 @@ class SonarConeTable {
     // The nearest heading: heading_rad is a sample's (-π, π] plus a mount's, within ±3π.
     auto h = static_cast<std::size_t>(heading_rad * inverse_heading_step_ + 0.5 + 2.0 * headings_);
     while (h >= static_cast<std::size_t>(headings_)) h -= static_cast<std::size_t>(headings_);
-    const Entry entry = entries_[static_cast<std::size_t>(row) * static_cast<std::size_t>(headings_) + h];
+    place->entry = static_cast<std::size_t>(row) * static_cast<std::size_t>(headings_) + h;
+    place->offset_x_m = (fx - static_cast<double>(ix) - 0.5) * cell_m_;
+    place->offset_y_m = (fy - static_cast<double>(iy) - 0.5) * cell_m_;
+    return true;
+  }
+  void prefetch(const Place& place) const { __builtin_prefetch(&entries_[place.entry]); }
+  void resolve(const Place& place, double heading_rad, double cos_heading, double sin_heading, BeamEcho* echo) const {
+    const Entry entry = entries_[place.entry];
     *echo = BeamEcho{};
-    if (entry.distance == kNoSurface) return true;
-    const double offset_x = (fx - static_cast<double>(ix) - 0.5) * cell_m_;
-    const double offset_y = (fy - static_cast<double>(iy) - 0.5) * cell_m_;
+    if (entry.distance == kNoSurface) return;
     const double stored_m = entry.distance * distance_unit_m_;
     echo->surface = true;
     if (!(entry.ray & kNotPlane)) {
@@ -86,18 +105,27 @@ class SonarConeTable {
       const double ray_cos = ray_cos_sin_[2u * entry.ray], ray_sin = ray_cos_sin_[2u * entry.ray + 1];
       const double ux = cos_heading * ray_cos - sin_heading * ray_sin, uy = sin_heading * ray_cos + cos_heading * ray_sin;
       const double cos_incidence = -(ux * nx + uy * ny);
-      echo->distance_m = std::max(0.0, (stored_m + offset_x * nx + offset_y * ny) / cos_incidence);
+      echo->distance_m = std::max(0.0, (stored_m + place.offset_x_m * nx + place.offset_y_m * ny) / cos_incidence);
       double incidence = heading_rad + offsets_[entry.ray] - entry.angle * (2.0 * M_PI / 256.0) - M_PI;
       while (incidence > M_PI) incidence -= 2.0 * M_PI;
       while (incidence < -M_PI) incidence += 2.0 * M_PI;
       echo->incidence_rad = std::abs(incidence);
       echo->normal_rad = entry.angle * (2.0 * M_PI / 256.0);
-      return true;
+      return;
     }
-    echo->distance_m = std::max(0.0, stored_m - (offset_x * cos_heading + offset_y * sin_heading));
+    echo->distance_m = std::max(0.0, stored_m - (place.offset_x_m * cos_heading + place.offset_y_m * sin_heading));
     echo->incidence_rad = entry.angle * (0.5 * M_PI / 255.0);
-    return true;
   }
+  // The table's row for the cell holding (x, y), and one past the last row
+  // where the table has no cell: a key that puts samples in the table's order.
+  std::uint32_t row_key(double x_m, double y_m) const {
+    const double fx = (x_m - grid_origin_x_m_) * inverse_cell_m_, fy = (y_m - grid_origin_y_m_) * inverse_cell_m_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return row_count_;
+    const std::int32_t row =
+        row_of_cell_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(fx)];
+    return row < 0 ? row_count_ : static_cast<std::uint32_t>(row);
+  }
+  std::uint32_t row_count() const { return row_count_; }
   // The same, always by casting the cone's rays: the reference the table is tested against.
   BeamEcho cast(double x_m, double y_m, double heading_rad) const;
 
@@ -123,6 +151,7 @@ class SonarConeTable {
   double distance_unit_m_ = 0.0;
   // The free-space grid's geometry, copied for the lookup's arithmetic.
   int columns_ = 0, rows_ = 0;
+  std::uint32_t row_count_ = 0;  // cells in the table
   double cell_m_ = 0.0, inverse_cell_m_ = 0.0, grid_origin_x_m_ = 0.0, grid_origin_y_m_ = 0.0;
   std::array<double, 512> normal_cos_sin_{};  // n's (cos, sin) by its code
   std::vector<double> ray_cos_sin_;           // each cone ray's offset as (cos, sin)

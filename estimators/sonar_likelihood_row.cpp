@@ -7,40 +7,48 @@
 
 namespace driftlab {
 
-SonarLikelihoodRow::SonarLikelihoodRow(const SonarModel& model, double d_step_m, int share_levels)
+SonarLikelihoodRow::SonarLikelihoodRow(const SonarModel& model, double d_step_m, int moment_levels)
     : model_(model),
       d_step_m_(d_step_m),
       inverse_step_(1.0 / d_step_m),
-      share_levels_(share_levels) {
-  if (!(d_step_m > 0.0) || share_levels < 2) {
-    throw std::invalid_argument("sonar likelihood row: d step must be > 0 and share levels >= 2");
+      inverse_limit_(1.0 / model.parameters().reflection_limit_rad),
+      moment_levels_(moment_levels) {
+  if (!(d_step_m > 0.0) || moment_levels < 2) {
+    throw std::invalid_argument("sonar likelihood row: d step must be > 0 and moment levels >= 2");
   }
   const auto steps = static_cast<std::size_t>(std::ceil(model_.parameters().max_range_m / d_step_m_));
   stride_ = steps + 2;  // d = 0 .. steps·step, and one more so the last index has a right neighbour
   last_ = static_cast<double>(steps);
-  rows_.assign(static_cast<std::size_t>(share_levels_) * stride_, 0.0);
-  no_surface_.assign(static_cast<std::size_t>(share_levels_), 0.0);
+  on_axis_log_.assign(stride_, 0.0);
+  off_axis_log_.assign(stride_, 0.0);
   tabulate_moments();
 }
 
 void SonarLikelihoodRow::tabulate_moments() {
   // Σ p·log p and Σ p·(log p)² over s at the cell midpoints of [0, m), each
   // with mass p(s)·step, and the max-range mass at s = m; normalized by the
-  // mass summed, so the grid's rounding does not bias them.
-  const std::size_t levels = static_cast<std::size_t>(share_levels_);
+  // mass summed, so the grid's rounding does not bias them. Each level's p
+  // is the exact mix of the row's two ends at the grid's d.
+  const std::size_t levels = static_cast<std::size_t>(moment_levels_);
   std::vector<double> mass(levels * stride_, 0.0), sum(levels * stride_, 0.0), sum_sq(levels * stride_, 0.0);
   std::vector<double> none_mass(levels, 0.0), none_sum(levels, 0.0), none_sum_sq(levels, 0.0);
   const double m = model_.parameters().max_range_m;
   const auto cells = static_cast<std::size_t>(std::ceil(m / d_step_m_));
+  auto add = [](double p_on, double p_off, double w, double width, double* total, double* s1, double* s2) {
+    const double p = (1.0 - w) * p_on + w * p_off;
+    if (!(p > 0.0)) return;  // not below s_min
+    const double log_p = std::log(p);
+    *total += p * width, *s1 += p * width * log_p, *s2 += p * width * log_p * log_p;
+  };
   auto accumulate = [&](double s, double width) {
     set_reading(s);
-    for (std::size_t k = 0; k < rows_.size(); ++k) {
-      const double p = std::exp(rows_[k]) * width;
-      if (p > 0.0) mass[k] += p, sum[k] += p * rows_[k], sum_sq[k] += p * rows_[k] * rows_[k];  // not below s_min
-    }
     for (std::size_t l = 0; l < levels; ++l) {
-      const double p = std::exp(no_surface_[l]) * width;
-      if (p > 0.0) none_mass[l] += p, none_sum[l] += p * no_surface_[l], none_sum_sq[l] += p * no_surface_[l] * no_surface_[l];
+      const double w = static_cast<double>(l) / static_cast<double>(levels - 1);
+      for (std::size_t j = 0; j < stride_; ++j) {
+        const std::size_t k = l * stride_ + j;
+        add(std::exp(on_axis_log_[j]), std::exp(off_axis_log_[j]), w, width, &mass[k], &sum[k], &sum_sq[k]);
+      }
+      add(no_surface_[0], no_surface_[1], w, width, &none_mass[l], &none_sum[l], &none_sum_sq[l]);
     }
   };
   for (std::size_t k = 0; k < cells; ++k) {
@@ -59,17 +67,42 @@ void SonarLikelihoodRow::tabulate_moments() {
 }
 
 void SonarLikelihoodRow::set_reading(double s_m) {
-  const double limit = model_.parameters().reflection_limit_rad;
-  // Each share level's log-likelihood at one d, written `stride` apart.
-  auto fill = [&](double d, double* out, std::size_t stride) {
-    const double on = model_.likelihood(s_m, d, 0.0), off = model_.likelihood(s_m, d, limit);
-    for (int level = 0; level < share_levels_; ++level) {
-      const double w = static_cast<double>(level) / (share_levels_ - 1);
-      out[static_cast<std::size_t>(level) * stride] = std::log((1.0 - w) * on + w * off);
+  double on = 0.0, off = 0.0;
+  for (std::size_t j = 0; j < stride_; ++j) {
+    model_.likelihood_ends(s_m, static_cast<double>(j) * d_step_m_, &on, &off);
+    on_axis_log_[j] = std::log(on);
+    off_axis_log_[j] = std::log(off);
+  }
+  model_.likelihood_ends(s_m, std::numeric_limits<double>::infinity(), &no_surface_[0], &no_surface_[1]);
+  step_index_ = static_cast<std::size_t>(-1);
+  if (!(s_m < model_.parameters().max_range_m) || !(s_m >= 0.0)) return;
+  step_position_ = s_m * inverse_step_;
+  step_index_ = static_cast<std::size_t>(step_position_);
+  // The model's d ≤ s side holds at s itself (the echo has come), its d > s
+  // side from just above it.
+  model_.likelihood_ends(s_m, s_m, &on, &off);
+  below_step_log_[0] = std::log(on), below_step_log_[1] = std::log(off);
+  model_.likelihood_ends(s_m, std::nextafter(s_m, std::numeric_limits<double>::infinity()), &on, &off);
+  above_step_log_[0] = std::log(on), above_step_log_[1] = std::log(off);
+}
+
+double SonarLikelihoodRow::step_cell(double position, double w) const {
+  // Interpolate between the grid point and the model's value at s on the
+  // sample's side of s.
+  auto end = [&](const std::vector<double>& row, int e) {
+    const double lo = static_cast<double>(step_index_);
+    if (position <= step_position_) {
+      const double span = step_position_ - lo;
+      const double entry[2] = {row[step_index_], below_step_log_[e]};
+      return std::exp(interpolated(entry, span > 0.0 ? (position - lo) / span : 0.0));
     }
+    const double span = lo + 1.0 - step_position_;
+    const double entry[2] = {above_step_log_[e], row[step_index_ + 1]};
+    return std::exp(interpolated(entry, span > 0.0 ? (position - step_position_) / span : 0.0));
   };
-  for (std::size_t j = 0; j < stride_; ++j) fill(static_cast<double>(j) * d_step_m_, &rows_[j], stride_);
-  fill(std::numeric_limits<double>::infinity(), no_surface_.data(), 1);
+  if (w == 0.0) return end(on_axis_log_, 0);
+  if (w == 1.0) return end(off_axis_log_, 1);
+  return (1.0 - w) * end(on_axis_log_, 0) + w * end(off_axis_log_, 1);
 }
 
 }  // namespace driftlab

@@ -125,4 +125,18 @@ double SonarModel::likelihood(double s_m, double d_m, double incidence_rad) cons
   return s_m >= p_.max_range_m ? max_range_mass(d_m, incidence_rad) : density(s_m, d_m, incidence_rad);
 }
 
+void SonarModel::likelihood_ends(double s_m, double d_m, double* on_axis, double* off_axis) const {
+  const double keep = 1.0 - p_.uniform_weight;
+  if (s_m >= p_.max_range_m) {
+    *on_axis = keep * on_axis_survival(p_.max_range_m, d_m);
+    *off_axis = keep * off_axis_survival(p_.max_range_m, d_m);
+  } else if (!(s_m >= p_.min_range_m)) {
+    *on_axis = *off_axis = 0.0;
+  } else {
+    const double uniform = p_.uniform_weight / (p_.max_range_m - p_.min_range_m);
+    *on_axis = keep * on_axis_density(s_m, d_m) + uniform;
+    *off_axis = keep * off_axis_density(s_m, d_m) + uniform;
+  }
+}
+
 }  // namespace driftlab

@@ -63,6 +63,9 @@ class SonarModel {
   double max_range_mass(double d_m, double incidence_rad) const;
   // What a filter multiplies in: the density for s < m, the mass for s ≥ m.
   double likelihood(double s_m, double d_m, double incidence_rad) const;
+  // likelihood() on axis (φ = 0) and off axis (|φ| ≥ the limit) at once:
+  // the ends that every φ's likelihood is the blend of (§5.4.3).
+  void likelihood_ends(double s_m, double d_m, double* on_axis, double* off_axis) const;
   // A reading drawn from the model by its generative story: the uniform
   // share, else the first of a false positive (Exp(λF), before d) and the
   // echo (direct: N(d, σ²) with probability β(d); multi-reflection: d +

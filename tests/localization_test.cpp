@@ -103,7 +103,7 @@ TEST(SonarConeTable, LooksUpWhatTheConeCastsWithinACentimetreMostly) {
   EXPECT_GT(close, 0.85 * both);
 }
 
-TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPoints) {
+TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPointsAndAtEveryShare) {
   SonarModelParameters parameters;
   parameters.uniform_weight = 0.05;
   const SonarModel model(parameters);
@@ -113,11 +113,12 @@ TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPoints) {
   int count = 0;
   for (const double s : {0.4, 1.234, 2.5, 4.99, 5.0}) {
     row.set_reading(s);
+    // d passes within a millimetre of each s: the model's step at d = s is kept.
     for (double d = 0.0; d < 5.0; d += 0.0137) {
-      for (const double share : {0.0, 0.25, 1.0}) {
+      // Shares on the old nine levels and between them: the model is linear
+      // in the share, and the row mixes its two ends exactly.
+      for (const double share : {0.0, 0.07, 0.25, 0.37, 0.5, 0.61, 0.93, 1.0}) {
         const double phi = share * limit;
-        // Off axis the model steps at d = s; within a grid step of it the row blends the two sides.
-        if (share > 0.0 && std::abs(d - s) < 0.01) continue;
         const double error = row.log_likelihood(true, d, phi) - std::log(model.likelihood(s, d, phi));
         // (step/σ)²/8 = 0.014 nats for the normal part at 1 cm and σ = 3 cm,
         // up to four times that at the knee of its tail.
@@ -126,9 +127,47 @@ TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPoints) {
         ++count;
       }
     }
-    EXPECT_NEAR(row.log_likelihood(false, 0.0, 0.0), std::log(model.likelihood(s, INFINITY, 0.0)), 1e-12);
+    for (const double share : {0.0, 0.37, 1.0}) {
+      EXPECT_NEAR(row.log_likelihood(false, 0.0, share * limit), std::log(model.likelihood(s, INFINITY, share * limit)), 1e-12);
+    }
   }
   EXPECT_LT(std::sqrt(sum_sq / count), 0.005);
+}
+
+TEST(SonarLikelihoodRow, ItsErrorOverRealisticReadingsIsThousandthsOfANat) {
+  // What a filter meets in the office: (d, φ) of cones cast from random free
+  // poses, readings drawn from the filter's own broadened model there. The
+  // row against the model, in nats: mean 0.0002, 99th percentile 0.0012,
+  // largest 0.0019 on this seed (the docs quote them; nearest-level shares
+  // and a step at d = s blended over its cell gave about 0.04, 0.27 and
+  // 2.35); bounded here at a few times that.
+  SonarModelParameters parameters;
+  parameters.range_sigma_m = 0.1;
+  parameters.uniform_weight = 0.2;
+  const SonarModel model(parameters);
+  SonarLikelihoodRow row(model);
+  const FreeSpace space(*office_map(), 0.1, 0.2);
+  const SonarConeTable table(*office_map(), space, SonarConeTableSettings{});
+  RandomStream random(17, "realistic");
+  std::vector<double> errors;
+  for (int k = 0; k < 4000; ++k) {
+    const Pose2 pose = space.sample_pose(random);
+    const BeamEcho echo = table.cast(pose.x_m, pose.y_m, pose.theta_rad);
+    const double d = echo.surface ? echo.distance_m : INFINITY;
+    const double s = model.sample(echo.surface ? d : 1e9, echo.incidence_rad, random);
+    row.set_reading(s);
+    errors.push_back(std::abs(row.log_likelihood(echo.surface, echo.distance_m, echo.incidence_rad) -
+                              std::log(model.likelihood(s, d, echo.incidence_rad))));
+  }
+  std::sort(errors.begin(), errors.end());
+  double mean = 0.0;
+  for (double e : errors) mean += e / static_cast<double>(errors.size());
+  const double p99 = errors[errors.size() * 99 / 100];
+  std::printf("likelihood row over %zu realistic readings: mean %.4f, 99th percentile %.4f, max %.4f nats\n",
+              errors.size(), mean, p99, errors.back());
+  EXPECT_LT(mean, 0.001);
+  EXPECT_LT(p99, 0.005);
+  EXPECT_LT(errors.back(), 0.01);
 }
 
 
@@ -287,6 +326,36 @@ TEST(MonteCarloLocalization, BadReadingsAreRejectedAndCounted) {
   ASSERT_EQ(filter.events().size(), 2u);  // the first, then the count
   EXPECT_NE(filter.events()[1].what.find("6 sonar readings rejected"), std::string::npos);
   for (double w : filter.sample_set()->weights()) ASSERT_DOUBLE_EQ(w, 1.0 / 200.0);
+}
+
+TEST(MonteCarloLocalization, ItsSetIsBitIdenticalForAnyThreadCountAndPrefetchOrNot) {
+  // 10,000 samples over the office (five blocks of the update), 160
+  // readings of a standing robot with resamplings between: every thread
+  // count, and the update without its prefetching, give the same poses and
+  // weights bit for bit (each block writes its own samples and sums, which
+  // are added in block order).
+  MclSettings settings = broadened_settings();
+  settings.global = true;
+  std::vector<Pose2> poses;
+  std::vector<double> weights;
+  for (const auto& [threads, prefetch] : std::vector<std::pair<int, bool>>{{1, true}, {2, true}, {3, true}, {8, true}, {1, false}}) {
+    settings.threads = threads;
+    settings.prefetch = prefetch;
+    MonteCarloLocalization filter = make_filter(office_map(), {}, 10000, settings, 4);
+    StandingRobot robot(office_map(), 4);
+    for (int k = 0; k < 160; ++k) filter.on_sonar(robot.fire({-4.0, 0.2, 0.3}, k % 16, 0.04 * k));
+    if (poses.empty()) {
+      poses = filter.sample_set()->poses();
+      weights = filter.sample_set()->weights();
+      continue;
+    }
+    ASSERT_EQ(filter.sample_set()->size(), poses.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      const Pose2& p = filter.sample_set()->poses()[i];
+      ASSERT_TRUE(p.x_m == poses[i].x_m && p.y_m == poses[i].y_m && p.theta_rad == poses[i].theta_rad) << threads << " " << i;
+      ASSERT_EQ(filter.sample_set()->weights()[i], weights[i]) << threads << " " << i;
+    }
+  }
 }
 
 TEST(MonteCarloLocalization, AMaxRangeReadingIsEvidenceNotAFault) {

@@ -11,6 +11,9 @@
 
 #include <gtest/gtest.h>
 
+#include "estimators/normal_sampler.h"
+#include "estimators/sine_table.h"
+
 #include "estimators/gaussian_pose.h"
 #include "estimators/random_stream.h"
 #include "tests/covariance_soak.h"
@@ -142,6 +145,53 @@ TEST(SampledPose, ExtendedMotionMovesAlongTheDirectionOffTheHeading) {
   const OdometryIncrement backwards = increment_between({0, 0, 0}, {-1.0, 0.0, 0.0});
   EXPECT_NEAR(backwards.delta_s_m, -1.0, 1e-15);
   EXPECT_NEAR(backwards.alpha_rad, 0.0, 1e-15);
+}
+
+TEST(SampledPose, TheMotionsDirectionHasNoBiasAtAnyHeading) {
+  // With no heading noise every sample moves straight along its heading:
+  // the direction of its step is the heading, to trigonometry's precision.
+  // Headings half a table step past an entry are where a nearest-entry
+  // table pointed π/4096 = 0.77 mrad off, the same way for every sample.
+  const OdometryErrorModel range_noise_only{1e-4, 0.0, 0.0};
+  const double step = 2.0 * M_PI / SineTable::kSteps;
+  double worst = 0.0;
+  RandomStream random(3, "direction");
+  for (int k = -2048; k < 2048; k += 7) {
+    for (const double past : {0.0, 0.25, 0.4999, 0.5001}) {
+      const double heading = (k + past) * step;
+      SampleSet set(std::vector<Pose2>(8, Pose2{0.0, 0.0, heading}));
+      sample_motion(set, {{0.1, 0.0, 0.0}, 0.1, 0.0}, range_noise_only, random);
+      for (const Pose2& p : set.poses()) worst = std::max(worst, std::abs(wrap_angle(std::atan2(p.y_m, p.x_m) - heading)));
+    }
+  }
+  EXPECT_LT(worst, 1e-12);
+  // And the table's cos and sin are std::cos's and std::sin's to 5e-14 at any angle.
+  double worst_value = 0.0;
+  for (int i = 0; i < 200000; ++i) {
+    const double angle = -20.0 + 40.0 * random.uniform01();
+    double c, s;
+    SineTable::instance().sincos(angle, &c, &s);
+    worst_value = std::max({worst_value, std::abs(c - std::cos(angle)), std::abs(s - std::sin(angle))});
+  }
+  EXPECT_LT(worst_value, 5e-14);
+}
+
+TEST(SampledPose, BothNormalSamplersDrawTheMotionModelsSpread) {
+  // 200,000 draws of one 1 m step with kR = 1e-2 (σ = 0.1 m): each sampler's
+  // mean within 4 standard errors and its variance within 2% (about 4.5
+  // standard errors of a sample variance); the table never goes past ±5σ.
+  const OdometryErrorModel model{1e-2, 0.0, 0.0};
+  for (const NormalSamplerKind kind : {NormalSamplerKind::kPolar, NormalSamplerKind::kTable}) {
+    SampleSet set(std::vector<Pose2>(200000, Pose2{}));
+    RandomStream random(5, "sampler");
+    sample_motion(set, {{1.0, 0.0, 0.0}, 1.0, 0.0}, model, random, NormalSampler(kind));
+    double sum = 0.0, sum_sq = 0.0, farthest = 0.0;
+    for (const Pose2& p : set.poses()) sum += p.x_m, sum_sq += p.x_m * p.x_m, farthest = std::max(farthest, std::abs(p.x_m - 1.0));
+    const double n = static_cast<double>(set.size()), mean = sum / n, variance = sum_sq / n - mean * mean;
+    EXPECT_NEAR(mean, 1.0, 4.0 * 0.1 / std::sqrt(n));
+    EXPECT_NEAR(variance, 0.01, 0.02 * 0.01);
+    if (kind == NormalSamplerKind::kTable) EXPECT_LE(farthest, 0.5 + 1e-12);
+  }
 }
 
 // The sampled estimate's covariance (SampleSet::covariance_about, which mcl

@@ -9,6 +9,7 @@ add_library(driftlab_config STATIC
   json_text.cpp
   build_info.cpp
   nearest_name.cpp
+  available_cores.cpp
   clock_ns.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
 )

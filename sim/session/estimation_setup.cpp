@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "estimators/free_space.h"
+#include "estimators/parallel_blocks.h"
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/model_parameters.h"
 #include "sim/config/nearest_name.h"
@@ -126,6 +127,12 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
         map.integer("count", static_cast<std::int64_t>(samples.count), 2, kMostSamples));
     samples.update_distance_m = map.number("update_distance_m", samples.update_distance_m, kNonNegative);
     samples.update_angle_rad = map.number("update_angle_rad", samples.update_angle_rad, kNonNegative);
+    const std::string sampler = map.string("normal_sampler", "polar");
+    if (sampler == "table") {
+      samples.normal_sampler = NormalSamplerKind::kTable;
+    } else if (sampler != "polar") {
+      map.fail("normal_sampler", "must be 'polar' or 'table', got '" + sampler + "'");
+    }
   }
   if (config.type == EstimatorConfig::Type::kMcl) {
     // The filter's sonar model: the simulated sonar's, with a uniform share,
@@ -146,6 +153,7 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
     m.roughening = map.number("roughening", m.roughening, kNonNegative);
     m.global = map.boolean("global", m.global);
     m.clearance_m = map.number("clearance_m", m.clearance_m, kNonNegative);
+    m.threads = static_cast<int>(map.integer("threads", m.threads, 0, ParallelBlocks::kMostThreads));
     if (map.has("recovery")) {
       YamlMap recovery = map.map("recovery");
       const std::string method = recovery.string("method", "consistency_test");

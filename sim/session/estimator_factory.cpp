@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/session/estimator_factory.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/random_stream.h"
 #include "estimators/sampled_pose.h"
+#include "sim/config/available_cores.h"
 #include "sim/config/config_error.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/external/plugin_library.h"
@@ -116,10 +118,12 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const EstimationSetu
       }
       case EstimatorConfig::Type::kMcl:
         try {
+          MclSettings mcl_settings = config.mcl;
+          if (mcl_settings.threads == 0) mcl_settings.threads = std::min(8, available_cores());
           auto mcl = std::make_unique<MonteCarloLocalization>(
               config.name, nominal, config.error_model, config.correction, setup.X_map_base_start, config.samples,
               RandomStream(setup.seed, "estimator/" + config.name), shared_map(),
-              estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, config.mcl);
+              estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, mcl_settings);
           // A global start spreads over the free space; a known one by the start's covariance, if any.
           if (!config.mcl.global && !setup.start_covariance.isZero()) mcl->spread_start(setup.start_covariance);
           estimators.push_back(std::move(mcl));

@@ -15,10 +15,8 @@
 #include <new>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include <poll.h>
-#include <sched.h>
 #include <signal.h>
 #include <sys/mman.h>
 #include <sys/prctl.h>
@@ -29,13 +27,6 @@
 #include "sim/run/scenario_runner.h"
 
 namespace driftlab {
-
-int available_cores() {
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (::sched_getaffinity(0, sizeof allowed, &allowed) == 0) return std::max(1, CPU_COUNT(&allowed));
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
 
 namespace fs = std::filesystem;
 
@@ -91,6 +82,11 @@ RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<doub
   const auto start = std::chrono::steady_clock::now();
   scenario.seed = run.seed;
   scenario.snapshots.clear();  // a sweep scores; `driftlab run --seed` shows
+  // The sweep spreads its runs over the cores; a filter's own threads would
+  // only contend with them (and change nothing in the results).
+  for (EstimatorConfig& estimator : scenario.estimators) {
+    if (estimator.mcl.threads == 0) estimator.mcl.threads = 1;
+  }
   RunRecord record;
   try {
     RunOptions options;

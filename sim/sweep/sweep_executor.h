@@ -14,15 +14,12 @@
 #include <string>
 #include <vector>
 
+#include "sim/config/available_cores.h"
 #include "sim/run/scenario.h"
 #include "sim/sweep/sweep_plan.h"
 #include "sim/sweep/sweep_record.h"
 
 namespace driftlab {
-
-// The cores this process may run on: its CPU affinity (taskset, cgroups'
-// cpusets, a batch scheduler's allocation), not the machine's count. At least 1.
-int available_cores();
 
 struct SweepProgress {
   std::size_t done = 0;    // runs finished, resumed ones included
