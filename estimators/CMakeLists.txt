@@ -22,6 +22,7 @@ add_library(driftlab_estimators STATIC
   diff_drive_geometry.cpp
   wheel_odometry.cpp
   odometry_driven_estimator.cpp
+  consistency_monitor.cpp
   dead_reckoning.cpp
   odometry_error_model.cpp
   statistics.cpp
@@ -31,6 +32,7 @@ add_library(driftlab_estimators STATIC
   error_model_fit.cpp
   umbmark.cpp
   gaussian_pose.cpp
+  sample_clusters.cpp
   sample_set.cpp
   inverse_cdf_table.cpp
   sampled_pose.cpp

@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "estimators/sine_table.h"
+#include "estimators/statistics.h"
 
 namespace driftlab {
 
@@ -46,6 +47,7 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                                          settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
                                          settings.heading_step_rad}),
       likelihood_row_(sonar_model_),
+      consistency_monitor_(settings.recovery_test),
       threads_(std::make_unique<ParallelBlocks>(thread_count(settings.threads))) {
   SampleSet& set = mutable_samples();
   if (settings_.global) {
@@ -55,6 +57,15 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
     set.mutable_poses().swap(scratch_poses_);
     samples_changed();
   }
+}
+
+double kld_sample_count(std::size_t occupied_bins, double epsilon, double delta) {
+  if (occupied_bins < 2) return 0.0;
+  const double k1 = static_cast<double>(occupied_bins - 1);
+  const double z = normal_quantile(1.0 - delta);
+  const double a = 2.0 / (9.0 * k1);
+  const double cube = 1.0 - a + std::sqrt(a) * z;
+  return k1 / (2.0 * epsilon) * cube * cube * cube;
 }
 
 // What every sample's update shares for one reading.
@@ -81,6 +92,9 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
   };
   Located located[kChunk];
   BlockSums block;
+  // Every test_stride-th sample of the set (counted from 0) feeds the test:
+  // a countdown, not a division a sample.
+  std::size_t until_tested = (reading.test_stride - first % reading.test_stride) % reading.test_stride;
   for (std::size_t chunk = first; chunk < last; chunk += kChunk) {
     const std::size_t end = std::min(last, chunk + kChunk);
     for (std::size_t i = chunk; i < end; ++i) {
@@ -98,6 +112,8 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
     }
     for (std::size_t i = chunk; i < end; ++i) {
       const Located& l = located[i - chunk];
+      const bool tested = until_tested == 0;
+      until_tested = tested ? reading.test_stride - 1 : until_tested - 1;
       if (!l.inside) {
         // Inside a wall or outside the building: a pose the robot cannot have.
         weights[i] = 0.0;
@@ -107,7 +123,7 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
       cone_table_.resolve(l.place, l.heading_rad, l.heading_cos, l.heading_sin, &echo);
       const double p = likelihood_row_.likelihood(echo.surface, echo.distance_m, echo.incidence_rad);
       const double prior = weights[i];
-      if (i % reading.test_stride == 0) {
+      if (tested) {
         const LogLikelihoodMoments expected = likelihood_row_.moments(echo.surface, echo.distance_m, echo.incidence_rad);
         const Pose2& q = poses[i];
         block.tested_weight += prior, block.tested_deviation += prior * (std::log(p) - expected.mean);
@@ -188,14 +204,16 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     const double mx = total.tested_x / tw, my = total.tested_y / tw;
     const double spread_m2 = total.tested_xx / tw - mx * mx + total.tested_yy / tw - my * my;
     if (spread_m2 < settings_.recovery_spread_m * settings_.recovery_spread_m) {
-      lost = consistency_test_says_lost(total.tested_deviation / tw, total.tested_variance / tw);
+      lost = consistency_monitor_says_lost(reading.t_s, total.tested_deviation / tw, total.tested_variance / tw);
     } else {
-      test_deviation_ = test_variance_ = {0.0, 0.0};
-      readings_tested_ = 0;
+      consistency_monitor_.reset();
     }
   }
   if (lost && free_space_.free_cell_count() > 0) {
-    inject_free_space_samples(reading.t_s);
+    const double share = settings_.recovery == MclSettings::RecoveryMethod::kAugmentedMcl
+                             ? 1.0 - w_fast_ / w_slow_  // Table 8.3's max(0, 1 − w_fast/w_slow)
+                             : settings_.recovery_injected_share * consistency_monitor_.evidence();
+    inject_free_space_samples(reading.t_s, share);
     return;
   }
   if (effective_size < settings_.resample_ess_fraction * static_cast<double>(n)) resample_and_roughen();
@@ -210,16 +228,37 @@ void MonteCarloLocalization::sort_by_table_cell(const std::vector<Pose2>& from, 
   for (const Pose2& p : from) (*to)[cell_counts_[cone_table_.row_key(p.x_m, p.y_m)]++] = p;
 }
 
+void MonteCarloLocalization::pick_kld_adaptive() {
+  const SampleSet& set = mutable_samples();
+  const MclSettings::Kld& kld = settings_.kld;
+  std::vector<double> cumulative(set.size());
+  double total = 0.0;
+  for (std::size_t i = 0; i < set.size(); ++i) cumulative[i] = total += set.weights()[i];
+  BinCounter bins(kld.bins, kld.max_count);
+  scratch_poses_.clear();
+  double needed = static_cast<double>(kld.min_count);
+  while (scratch_poses_.size() < kld.max_count &&
+         (scratch_poses_.size() < kld.min_count || static_cast<double>(scratch_poses_.size()) < needed)) {
+    // Eq 5-6: the first sample whose cumulative weight exceeds u·total.
+    const double target = random().uniform01() * total;
+    const auto picked = std::min<std::size_t>(
+        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin()),
+        set.size() - 1);
+    scratch_poses_.push_back(set.poses()[picked]);
+    if (bins.add(scratch_poses_.back())) needed = kld_sample_count(bins.occupied(), kld.epsilon, kld.delta);
+  }
+}
+
 void MonteCarloLocalization::resample_and_roughen() {
   SampleSet& set = mutable_samples();
-  const std::size_t n = set.size();
+  const std::size_t before = set.size();
   // The set's spread per axis, in one pass: weighted standard deviations of
   // x and y, and the circular one of θ, √(−2 ln R) for the mean resultant
   // length R.
   double sw = 0.0, sx = 0.0, sy = 0.0, sxx = 0.0, syy = 0.0, sc = 0.0, ss = 0.0;
   if (settings_.roughening > 0.0) {
     const SineTable& trig = SineTable::instance();
-    for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t i = 0; i < before; ++i) {
       const Pose2& p = set.poses()[i];
       const double w = set.weights()[i];
       double c, s;
@@ -228,7 +267,14 @@ void MonteCarloLocalization::resample_and_roughen() {
       sc += w * c, ss += w * s;
     }
   }
-  set.resample_systematic_in_place(random(), &scratch_poses_);
+  if (settings_.kld.enabled) {
+    pick_kld_adaptive();
+    set.mutable_poses().swap(scratch_poses_);
+    set.mutable_weights().assign(set.size(), 1.0 / static_cast<double>(set.size()));
+  } else {
+    set.resample_systematic_in_place(random(), &scratch_poses_);
+  }
+  const std::size_t n = set.size();
   if (settings_.roughening > 0.0 && sw > 0.0) {
     const double mx = sx / sw, my = sy / sw;
     const double sd_x = std::sqrt(std::max(0.0, sxx / sw - mx * mx)), sd_y = std::sqrt(std::max(0.0, syy / sw - my * my));
@@ -251,34 +297,27 @@ void MonteCarloLocalization::resample_and_roughen() {
   samples_changed();
 }
 
-bool MonteCarloLocalization::consistency_test_says_lost(double deviation, double variance) {
-  // Under a right belief each reading's deviation has mean 0 and the given
-  // variance. Standardized, and clipped at ±kClip (a sonar's log-likelihood
-  // has a long lower tail: one false positive must not read as a kidnapping,
-  // many poor readings still do), their exponentially weighted sum over about
-  // a window of readings is near N(0, Σλ²ᵏ) or above. Far below it, the
-  // readings are worse than the belief allows: the robot is not where the
-  // samples are.
-  constexpr double kClip = 2.5;
-  const double standardized = variance > 0.0 ? std::clamp(deviation / std::sqrt(variance), -kClip, kClip) : 0.0;
-  // Two memories: about a window of readings (a sudden loss), and a longer
-  // one with a laxer bound (a few sonars out of place, turn after turn, as in
-  // a look-alike room: its z sits near −2.7 there, and near +3.5 while the
-  // samples are right).
-  const double windows[2] = {settings_.recovery_window_readings, settings_.recovery_slow_window_readings};
-  const double bounds[2] = {settings_.recovery_z, settings_.recovery_slow_z};
-  bool lost = false;
-  for (std::size_t k = 0; k < 2; ++k) {
-    const double keep = 1.0 - 1.0 / windows[k];
-    test_deviation_[k] = keep * test_deviation_[k] + standardized;
-    test_variance_[k] = keep * keep * test_variance_[k] + 1.0;
-    const double z = test_deviation_[k] / std::sqrt(test_variance_[k]);
-    if (z < -bounds[k]) {
-      lost = true;
-      last_test_z_ = z;
-    }
+bool MonteCarloLocalization::consistency_monitor_says_lost(double t_s, double deviation, double variance) {
+  char what[200];
+  switch (consistency_monitor_.add(deviation, variance)) {
+    case ConsistencyMonitor::Verdict::kQuiet:
+      return false;
+    case ConsistencyMonitor::Verdict::kAlarm:
+      std::snprintf(what, sizeof what, "recovery test: readings inconsistent with the samples (z = %.2f); re-testing on fresh readings",
+                    consistency_monitor_.alarm_z());
+      log_event(t_s, what);
+      return false;
+    case ConsistencyMonitor::Verdict::kCleared:
+      ++events_.cleared_alarms;
+      std::snprintf(what, sizeof what, "recovery test: not confirmed by fresh readings (z = %.2f, p = %.3g, needed below %.3g)",
+                    consistency_monitor_.confirmation_z(), consistency_monitor_.confirmation_p(),
+                    consistency_monitor_.confirmation_level());
+      log_event(t_s, what);
+      return false;
+    case ConsistencyMonitor::Verdict::kConfirmed:
+      return true;
   }
-  return ++readings_tested_ >= settings_.recovery_window_readings && lost;
+  return false;
 }
 
 bool MonteCarloLocalization::augmented_mcl_says_lost(double log_mean_likelihood) {
@@ -292,17 +331,15 @@ bool MonteCarloLocalization::augmented_mcl_says_lost(double log_mean_likelihood)
   return w_fast_ / w_slow_ < settings_.recovery_ratio_threshold;
 }
 
-void MonteCarloLocalization::inject_free_space_samples(double t_s) {
-  // Replace a share of the set: resample it, then put free-space samples at
-  // evenly spaced places (the resampled set is in the old set's order, so
-  // this thins every part of it alike).
+void MonteCarloLocalization::inject_free_space_samples(double t_s, double share) {
+  // Replace a share of the set: resample it (KLD-adaptive: back up to its
+  // most samples), then put free-space samples at evenly spaced places (the
+  // resampled set is in the old set's order, so this thins every part of it
+  // alike).
   SampleSet& set = mutable_samples();
+  set.resample_systematic_in_place(random(), &scratch_poses_, settings_.kld.enabled ? settings_.kld.max_count : 0);
   const std::size_t n = set.size();
-  const double share = settings_.recovery == MclSettings::RecoveryMethod::kAugmentedMcl
-                           ? 1.0 - w_fast_ / w_slow_  // Table 8.3's max(0, 1 − w_fast/w_slow)
-                           : settings_.recovery_injected_share;
-  const auto injected = std::min(n, static_cast<std::size_t>(std::lround(share * static_cast<double>(n))));
-  set.resample_systematic_in_place(random(), &scratch_poses_);
+  const auto injected = std::min(n, static_cast<std::size_t>(std::lround(std::clamp(share, 0.0, 1.0) * static_cast<double>(n))));
   for (std::size_t k = 0; k < injected; ++k) set.mutable_poses()[k * n / injected] = free_space_.sample_pose(random());
   sort_by_table_cell(set.poses(), &scratch_poses_);
   set.mutable_poses().swap(scratch_poses_);
@@ -313,14 +350,15 @@ void MonteCarloLocalization::inject_free_space_samples(double t_s) {
     std::snprintf(what, sizeof what, "recovery: w_fast/w_slow = %.3f; %zu of %zu samples replaced from free space",
                   w_fast_ / w_slow_, injected, n);
   } else {
-    std::snprintf(what, sizeof what, "recovery: readings inconsistent with the samples (z = %.2f); %zu of %zu replaced from free space",
-                  last_test_z_, injected, n);
+    std::snprintf(what, sizeof what,
+                  "recovery: confirmed by fresh readings (z = %.2f, p = %.3g below %.3g); %zu of %zu replaced from free space",
+                  consistency_monitor_.confirmation_z(), consistency_monitor_.confirmation_p(),
+                  consistency_monitor_.confirmation_level(), injected, n);
   }
   log_event(t_s, what);
   // Start the tests again, so one loss injects once.
   w_slow_ = w_fast_ = 0.0;
-  test_deviation_ = test_variance_ = {0.0, 0.0};
-  readings_tested_ = 0;
+  consistency_monitor_.reset();
 }
 
 void MonteCarloLocalization::log_event(double t_s, std::string what) {

@@ -3,14 +3,21 @@
 // Eq 5-2, by the sampling motion model) plus an update by every sonar
 // reading (Eq 5-3/5-4): each sample's weight is multiplied by p(s | d, φ) of
 // the sonar model, with d and φ those of the same cone as the simulator's
-// sonar, looked up in a table precomputed from the map (SonarConeTable), in
-// log space. A reading between moves of the set is weighed at each sample's
-// pose carried along by the odometry since its last move; a sample whose
-// sonar would lie inside a wall or outside the building (where the cone table
-// has no cell) gets weight zero, the map's prior. The set is
-// resampled (systematic, O(N)) when its effective size falls below a
-// fraction of N; when every weight underflows, the weights are reset and the
-// count kept.
+// sonar, looked up in a table precomputed from the map (SonarConeTable). The
+// weights are kept normalized (a weight below 1e-250 of the set's counts as
+// zero). A reading between moves of the set is weighed at each sample's pose
+// carried along by the odometry since its last move; a sample whose sonar
+// would lie inside a wall or outside the building (where the cone table has
+// no cell) gets weight zero, the map's prior. The set is resampled
+// (systematic, O(N); or KLD-adaptively) when its effective size falls below
+// a fraction of N; when every weight underflows, the weights are reset and
+// the count kept.
+//
+// The update runs in fixed blocks of samples on a few threads; each block
+// locates its samples' cone-table entries a chunk at a time and prefetches
+// them before reading any, and the set is kept in the table's cell order, so
+// the update walks the table in memory order. Per-block sums are added in
+// block order: the result is bit-identical for any thread count.
 //
 // Global localization starts from samples uniform over the map's free space.
 // Kidnapped-robot recovery replaces a share of the samples by free-space
@@ -18,15 +25,17 @@
 // MCL (Thrun, Burgard and Fox, Probabilistic Robotics, Table 8.3: short- and
 // long-term averages of the readings' likelihood, w_fast and w_slow, as
 // AMCL), and, the default, a consistency test in the manner of a Kalman
-// filter's innovation test: each reading's log-likelihood at the samples
-// against the mean and variance the sonar model predicts for it there. The
-// averages of sonar likelihoods mix densities (echoes) with probabilities
-// (max-range readings) and wander: in `kidnapped` they also fired while the
-// samples were right. The test is measured against its own expectation and,
-// one-sided, stays quiet under a model broader than the sensor; under the
-// sensor's own model the set's spread makes readings score below it and it
-// fires falsely. Neither notices a carry between look-alike corridors, where
-// the readings fit both.
+// filter's innovation test (ConsistencyMonitor): each reading's
+// log-likelihood at the samples against the mean and variance the sonar
+// model predicts for it there, its alarms re-tested on fresh readings at a
+// false-alarm rate stated per hour, a confirmed one replacing a share by the
+// evidence. The averages of sonar likelihoods mix densities (echoes) with
+// probabilities (max-range readings) and wander: in `kidnapped` they also
+// fired while the samples were right. The test is measured against its own
+// expectation and, one-sided, stays quiet under a model broader than the
+// sensor; under the sensor's own model the set's spread makes readings score
+// below it and it fires falsely. Neither notices a carry between look-alike
+// corridors, where the readings fit both.
 #pragma once
 
 #include <array>
@@ -34,6 +43,7 @@
 #include <memory>
 #include <vector>
 
+#include "estimators/consistency_monitor.h"
 #include "estimators/free_space.h"
 #include "estimators/parallel_blocks.h"
 #include "estimators/sampled_pose.h"
@@ -66,19 +76,29 @@ struct MclSettings {
   // Locate a chunk of samples' cone-table entries and prefetch them before
   // reading any (false: one at a time, as the bench's baseline does).
   bool prefetch = true;
+  // KLD-adaptive sample counts (Fox 2003), as AMCL: at each resampling,
+  // samples are drawn (by likelihood, one at a time) until their number
+  // reaches kld_sample_count() of the bins they occupy, between min_count
+  // and max_count. The set starts at max_count; a recovery refills it to
+  // max_count before it replaces samples.
+  struct Kld {
+    bool enabled = false;
+    std::size_t min_count = 500;
+    std::size_t max_count = 10000;
+    double epsilon = 0.01;  // the bound on the KL divergence (AMCL's kld_err)
+    double delta = 0.01;    // ... which holds with probability 1 − δ
+    PoseBins bins;          // 0.5 m and 10°, as AMCL
+  };
+  Kld kld;
   // Kidnapped-robot recovery: replace samples by free-space ones when the
   // readings say the set is lost.
   enum class RecoveryMethod { kNone, kConsistencyTest, kAugmentedMcl };
   RecoveryMethod recovery = RecoveryMethod::kNone;
-  // kConsistencyTest: each reading's log-likelihood against what the sonar
-  // model expects it to be where the samples are; lost when the sum over
-  // about `window` readings lies `z` standard deviations below its mean, or
-  // the sum over about `slow_window` readings `slow_z` below.
-  double recovery_window_readings = 32.0;    // two turns of a 16-sonar ring
-  double recovery_z = 3.09;                  // one-sided 0.1%
-  double recovery_slow_window_readings = 512.0;  // and a longer memory, 32 turns
-  double recovery_slow_z = 2.33;                 // one-sided 1%
-  double recovery_injected_share = 0.5;
+  // kConsistencyTest (consistency_monitor.h): alarms re-tested on fresh
+  // readings; a confirmed one replaces up to `recovery_injected_share` of
+  // the set, that share times the evidence past the bound.
+  ConsistencyMonitorSettings recovery_test;
+  double recovery_injected_share = 1.0;
   double recovery_spread_m = 1.0;  // tested only while the samples' position spread (RMS) is under this
   // kAugmentedMcl (Table 8.3): averages of the readings' likelihood; lost
   // when w_fast/w_slow falls below the threshold (Table 8.3 uses 1).
@@ -87,10 +107,19 @@ struct MclSettings {
   double recovery_ratio_threshold = 0.5;
 };
 
+// Fox 2003: the samples that keep the KL divergence between the sampled and
+// the true posterior (a multinomial over `occupied_bins` bins) under
+// `epsilon` with probability 1 − δ, by the Wilson–Hilferty approximation of
+// the χ² quantile: (k−1)/(2ε)·(1 − 2/(9(k−1)) + √(2/(9(k−1)))·z)³ with z the
+// upper 1 − δ quantile of the standard normal (2.326 for δ = 0.01; nav2's
+// AMCL passes 0.99 itself where z belongs). 0 for one bin or none.
+double kld_sample_count(std::size_t occupied_bins, double epsilon, double delta);
+
 // What the filter did during a run, for the run's events.
 struct MclEvents {
   int underflows = 0;       // readings after which every weight had underflowed
   int injections = 0;       // recoveries that replaced samples by free-space ones
+  int cleared_alarms = 0;   // alarms of the consistency test that its re-test did not confirm
   int rejected_readings = 0;  // NaN, infinite, 0, below the minimum range, or of an unknown transducer
   double last_rejected_t_s = 0.0;
   std::vector<EstimatorEvent> log;  // the first kMostLogged of them, each with its time
@@ -112,12 +141,15 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   const SonarConeTable& cone_table() const { return cone_table_; }
 
  private:
-  // Systematic resampling, then the roughening jitter.
+  // Systematic resampling (or KLD-adaptive picking), then the roughening jitter.
   void resample_and_roughen();
+  // KLD-adaptive picks from the weighted set into scratch_poses_.
+  void pick_kld_adaptive();
   // The recovery tests, fed once per reading; true means lost.
-  bool consistency_test_says_lost(double deviation, double variance);
+  bool consistency_monitor_says_lost(double t_s, double deviation, double variance);
   bool augmented_mcl_says_lost(double log_mean_likelihood);
-  void inject_free_space_samples(double t_s);
+  // Replaces `share` of the set by free-space samples.
+  void inject_free_space_samples(double t_s, double share);
   void log_event(double t_s, std::string what);
   // Per block of kBlock samples: the sums a reading's update needs, combined
   // in block order so that they do not depend on the thread count.
@@ -148,9 +180,7 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   std::vector<std::uint32_t> cell_counts_;  // the counting sort's histogram, one per table row
   static constexpr std::size_t kTestedSamples = 256;  // the consistency test looks at about this many
   double w_slow_ = 0.0, w_fast_ = 0.0;
-  std::array<double, 2> test_deviation_{}, test_variance_{};  // the consistency test's two memories
-  double last_test_z_ = 0.0;
-  int readings_tested_ = 0;
+  ConsistencyMonitor consistency_monitor_;
   MclEvents events_;
 };
 

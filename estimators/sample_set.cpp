@@ -5,6 +5,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "estimators/sine_table.h"
+
 namespace driftlab {
 
 CumulativeTable::CumulativeTable(const std::vector<double>& weights) {
@@ -40,14 +42,17 @@ void SampleSet::normalize() {
 }
 
 Pose2 SampleSet::mean() const {
+  const SineTable& trig = SineTable::instance();
   double w_sum = 0.0, x = 0.0, y = 0.0, s = 0.0, c = 0.0;
   for (std::size_t i = 0; i < poses_.size(); ++i) {
     const double w = weights_[i];
     w_sum += w;
     x += w * poses_[i].x_m;
     y += w * poses_[i].y_m;
-    s += w * std::sin(poses_[i].theta_rad);
-    c += w * std::cos(poses_[i].theta_rad);
+    double cos_theta, sin_theta;
+    trig.sincos(poses_[i].theta_rad, &cos_theta, &sin_theta);  // within 3e-14 of std::sin and std::cos
+    s += w * sin_theta;
+    c += w * cos_theta;
   }
   return {x / w_sum, y / w_sum, std::atan2(s, c)};
 }
@@ -93,24 +98,24 @@ SampleSet SampleSet::resample_systematic(RandomStream& random) const {
   return copy;
 }
 
-void SampleSet::resample_systematic_in_place(RandomStream& random, std::vector<Pose2>* scratch) {
+void SampleSet::resample_systematic_in_place(RandomStream& random, std::vector<Pose2>* scratch, std::size_t count) {
   double total = 0.0;
   for (const double w : weights_) {
     if (!(w >= 0.0) || !std::isfinite(w)) throw std::invalid_argument("resampling needs finite weights >= 0");
     total += w;
   }
   if (!(total > 0.0)) throw std::invalid_argument("resampling needs a positive total weight");
-  const std::size_t n = poses_.size();
-  const double step = total / static_cast<double>(n);
+  const std::size_t n = poses_.size(), picks = count > 0 ? count : n;
+  const double step = total / static_cast<double>(picks);
   double pointer = random.uniform01() * step, cumulative = weights_[0];
-  scratch->resize(n);
+  scratch->resize(picks);
   std::size_t j = 0;
-  for (std::size_t i = 0; i < n; ++i, pointer += step) {
+  for (std::size_t i = 0; i < picks; ++i, pointer += step) {
     while (pointer >= cumulative && j + 1 < n) cumulative += weights_[++j];
     (*scratch)[i] = poses_[j];
   }
   poses_.swap(*scratch);
-  std::fill(weights_.begin(), weights_.end(), 1.0 / static_cast<double>(n));
+  weights_.assign(picks, 1.0 / static_cast<double>(picks));
 }
 
 std::vector<std::pair<double, double>> pick_joint(const ScalarSampleSet& x, const ScalarSampleSet& y,

@@ -59,8 +59,9 @@ class SampleSet {
   SampleSet resample_systematic(RandomStream& random) const;
   // The same, in place: the picks go to `scratch`, which then swaps with the
   // poses, so a filter resampling every few readings allocates nothing and
-  // holds two pose arrays, not two sets and a cumulative table.
-  void resample_systematic_in_place(RandomStream& random, std::vector<Pose2>* scratch);
+  // holds two pose arrays, not two sets and a cumulative table. `count`
+  // picks (0: as many as there are samples).
+  void resample_systematic_in_place(RandomStream& random, std::vector<Pose2>* scratch, std::size_t count = 0);
 
  private:
   std::vector<Pose2> poses_;

@@ -78,9 +78,24 @@ void SampledPoseEstimator::move_samples() {
 
 void SampledPoseEstimator::refresh_estimate() const {
   if (!estimate_stale_) return;
+  estimate_stale_ = false;
+  if (settings_.estimate == SampledPoseSettings::Estimate::kHeaviestCluster) {
+    const std::vector<SampleCluster> clusters = cluster_samples(samples_, settings_.cluster_bins);
+    if (!clusters.empty() && clusters.front().weight > 0.0) {
+      mean_ = clusters.front().mean;
+      covariance_ = clusters.front().covariance;
+      clusters_ = {clusters.size(), clusters.front().weight};
+      return;
+    }
+  }
   mean_ = samples_.mean();
   covariance_ = samples_.covariance_about(mean_);
-  estimate_stale_ = false;
+}
+
+std::optional<ClusterSummary> SampledPoseEstimator::cluster_summary() const {
+  if (settings_.estimate != SampledPoseSettings::Estimate::kHeaviestCluster) return std::nullopt;
+  refresh_estimate();
+  return clusters_;
 }
 
 std::optional<Eigen::Matrix3d> SampledPoseEstimator::covariance_map() const {

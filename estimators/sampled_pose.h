@@ -17,6 +17,7 @@
 #include "estimators/odometry_driven_estimator.h"
 #include "estimators/normal_sampler.h"
 #include "estimators/random_stream.h"
+#include "estimators/sample_clusters.h"
 #include "estimators/sample_set.h"
 #include "estimators/wheel_odometry.h"
 
@@ -40,6 +41,17 @@ struct SampledPoseSettings {
   double update_distance_m = 0.05;
   double update_angle_rad = 0.05;
   NormalSamplerKind normal_sampler = NormalSamplerKind::kPolar;  // the motion model's draws (and the filter's jitter)
+  // The estimate: the set's weighted mean and covariance, or those of its
+  // heaviest cluster of touching bins (as AMCL reports).
+  enum class Estimate { kMean, kHeaviestCluster };
+  Estimate estimate = Estimate::kMean;
+  PoseBins cluster_bins;
+};
+
+// The clusters behind a heaviest-cluster estimate, when it was last made.
+struct ClusterSummary {
+  std::size_t clusters = 0;
+  double chosen_weight = 0.0;  // the heaviest cluster's share of the set's weight
 };
 
 class SampledPoseEstimator : public OdometryDrivenEstimator {
@@ -53,6 +65,9 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   // Spreads the set about its start: each sample drawn from N(start, covariance)
   // (a start known to within a covariance; before any motion).
   void spread_start(const Eigen::Matrix3d& covariance);
+  const SampledPoseSettings& settings() const { return settings_; }
+  // For a heaviest-cluster estimate, its clusters; nullopt for the mean.
+  std::optional<ClusterSummary> cluster_summary() const;
 
  protected:
   // Moves the set by the odometry gathered since its last move (if any).
@@ -80,6 +95,7 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   mutable bool estimate_stale_ = false;
   mutable Pose2 mean_;
   mutable Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
+  mutable ClusterSummary clusters_;
   // Odometry since the last move of the set, in the odometry's own frame.
   Pose2 odometry_at_move_;
   Pose2 odometry_now_;

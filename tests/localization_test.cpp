@@ -4,6 +4,7 @@
 // filter finding, tracking and recovering the robot.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <utility>
@@ -14,8 +15,11 @@
 #include "estimators/free_space.h"
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/random_stream.h"
+#include "estimators/consistency_monitor.h"
+#include "estimators/sample_clusters.h"
 #include "estimators/sonar_cone_table.h"
 #include "estimators/sonar_likelihood_row.h"
+#include "estimators/statistics.h"
 #include "sim/model/world_map.h"
 #include "test_support.h"
 
@@ -356,6 +360,175 @@ TEST(MonteCarloLocalization, ItsSetIsBitIdenticalForAnyThreadCountAndPrefetchOrN
       ASSERT_EQ(filter.sample_set()->weights()[i], weights[i]) << threads << " " << i;
     }
   }
+}
+
+TEST(ConsistencyMonitor, ConfirmedFalseAlarmsComeAtTheRateStatedPerHour) {
+  // 100 hours of readings at 25 a second from a right belief (standardized
+  // deviations N(0, 1), another seed than the calibration's): the first
+  // stage alarms at the rate the monitor measured for itself, and the
+  // re-test lets through the 1 an hour allowed. Bounds: 10% on the alarms
+  // (about 2100, so 4.5 standard deviations), the 99.9% Poisson interval of
+  // the stated 100 on the confirmed.
+  ConsistencyMonitorSettings settings;
+  settings.false_alarms_per_hour = 1.0;
+  ConsistencyMonitor monitor(settings);
+  const double hours = 100.0;
+  const auto readings = static_cast<long>(hours * 3600.0 * settings.readings_per_second);
+  RandomStream random(21, "false alarms");
+  int alarms = 0, confirmed = 0;
+  for (long k = 0; k < readings; ++k) {
+    const ConsistencyMonitor::Verdict verdict = monitor.add(random.normal(0.0, 1.0), 1.0);
+    alarms += verdict == ConsistencyMonitor::Verdict::kAlarm;
+    confirmed += verdict == ConsistencyMonitor::Verdict::kConfirmed;
+  }
+  std::printf("consistency test over %.0f h: %d alarms (measured rate %.0f), %d confirmed (stated %.0f)\n", hours, alarms,
+              monitor.alarms_per_hour() * hours, confirmed, settings.false_alarms_per_hour * hours);
+  EXPECT_NEAR(alarms, monitor.alarms_per_hour() * hours, 0.1 * monitor.alarms_per_hour() * hours);
+  EXPECT_LE(confirmed, 135);  // Poisson(100): P(X > 135) < 0.0005
+  EXPECT_GE(confirmed, 69);   // and P(X < 69) < 0.0005
+}
+
+TEST(ConsistencyMonitor, AKidnappingIsConfirmedWithinTwoWindowsAndAsksForAShareByItsEvidence) {
+  ConsistencyMonitor monitor{ConsistencyMonitorSettings{}};
+  RandomStream random(22, "kidnapped");
+  for (int k = 0; k < 200; ++k) ASSERT_EQ(monitor.add(random.normal(0.0, 1.0), 1.0), ConsistencyMonitor::Verdict::kQuiet);
+  // Readings 1.5 σ worse than expected, σ = 1 nat: an alarm, then confirmed
+  // on the next 32; the share asked is 1 − e^(−1.5) = 0.78 (clipping aside).
+  int confirmed_after = -1;
+  for (int k = 0; k < 64 && confirmed_after < 0; ++k) {
+    if (monitor.add(random.normal(-1.5, 1.0), 1.0) == ConsistencyMonitor::Verdict::kConfirmed) confirmed_after = k;
+  }
+  EXPECT_GE(confirmed_after, 32);
+  EXPECT_LT(confirmed_after, 64);
+  EXPECT_NEAR(monitor.evidence(), 1.0 - std::exp(-1.5), 0.08);
+  // A fifth of a standard deviation worse (a few sonars out of place): the
+  // fast memory stays about quiet, the slow one alarms and its 512 fresh
+  // readings confirm it (z about −4.5), asking for a share of 1 − e^(−0.2) =
+  // 0.18 (the mean of 512 readings: ±0.044 a standard deviation; 3.4 of them allowed).
+  ConsistencyMonitor slow{ConsistencyMonitorSettings{}};
+  for (int k = 0; k < 200; ++k) slow.add(random.normal(0.0, 1.0), 1.0);
+  int confirmed_at = -1;
+  for (int k = 0; k < 3000 && confirmed_at < 0; ++k) {
+    if (slow.add(random.normal(-0.2, 1.0), 1.0) == ConsistencyMonitor::Verdict::kConfirmed) confirmed_at = k;
+  }
+  EXPECT_GT(confirmed_at, 512);
+  EXPECT_LT(confirmed_at, 2000);
+  EXPECT_NEAR(slow.evidence(), 1.0 - std::exp(-0.2), 0.15);
+}
+
+TEST(Kld, TheSampleCountIsWilsonHilfertysChiSquareQuantile) {
+  // (k−1)/(2ε)·χ²(k−1, 1−δ), through the approximation: for k = 100,
+  // ε = 0.05, δ = 0.01, χ²(99, 0.99) = 134.642 gives 1346.4.
+  EXPECT_NEAR(kld_sample_count(100, 0.05, 0.01), 1346.4, 0.5);
+  EXPECT_EQ(kld_sample_count(1, 0.05, 0.01), 0.0);
+  // nav2's slip (0.99 as z itself, about δ = 0.16) asks for 15% fewer here.
+  EXPECT_LT(kld_sample_count(100, 0.05, 1.0 - normal_cdf(0.99)), 0.87 * kld_sample_count(100, 0.05, 0.01));
+}
+
+TEST(Kld, TheCountFallsAsTheSetConvergesAndGrowsWhenARecoverySpreadsIt) {
+  const auto map = room_with_cabinet();
+  MclSettings settings = broadened_settings();
+  settings.global = true;
+  settings.kld.enabled = true;
+  settings.kld.min_count = 200;
+  settings.kld.max_count = 5000;
+  settings.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
+  settings.recovery_injected_share = 1.0;
+  MonteCarloLocalization filter = make_filter(map, {}, 5000, settings, 3);
+  StandingRobot robot(map, 3);
+  const Pose2 a{-1.2, 0.6, 2.0}, b{1.0, -0.8, -0.5};
+  std::size_t smallest = filter.sample_set()->size();
+  int k = 0;
+  for (; k < 480; ++k) {
+    filter.on_sonar(robot.fire(a, k % 16, 0.04 * k));
+    smallest = std::min(smallest, filter.sample_set()->size());
+  }
+  EXPECT_TRUE(within(filter.pose_map_base(), a, 0.1, 0.1));
+  EXPECT_LT(smallest, 1000u);  // converged: a few bins, a few hundred samples
+  const std::size_t converged = filter.sample_set()->size();
+  // Carried to b: the recovery refills the set, and spread over many bins it stays large a while.
+  std::size_t largest = 0;
+  for (; k < 1440; ++k) {
+    filter.on_sonar(robot.fire(b, k % 16, 0.04 * k));
+    largest = std::max(largest, filter.sample_set()->size());
+  }
+  std::printf("kld: %zu samples converged at a, at most %zu after the carry, %zu at the end\n", converged, largest,
+              filter.sample_set()->size());
+  EXPECT_GE(filter.counts().injections, 1);
+  EXPECT_GT(largest, 4 * converged);
+  EXPECT_TRUE(within(filter.pose_map_base(), b, 0.1, 0.1));
+  EXPECT_LT(filter.sample_set()->size(), largest / 2);
+}
+
+TEST(SampleClusters, ABimodalSetsHeaviestClusterIsOnAModeWhereItsMeanIsNot) {
+  // 600 samples about A, 400 about B (θ on both sides of ±π): two clusters,
+  // the heavier A's, with A's mean; the set's mean lies between them.
+  SampleSet set;
+  RandomStream random(8, "bimodal");
+  std::vector<Pose2> poses;
+  for (int i = 0; i < 1000; ++i) {
+    const bool at_a = i % 5 < 3;
+    const Pose2 centre = at_a ? Pose2{1.0, 1.0, 0.2} : Pose2{-1.0, -1.0, M_PI};
+    poses.push_back({centre.x_m + random.normal(0.0, 0.05), centre.y_m + random.normal(0.0, 0.05),
+                     wrap_angle(centre.theta_rad + random.normal(0.0, 0.05))});
+  }
+  set = SampleSet(poses);
+  const std::vector<SampleCluster> clusters = cluster_samples(set, PoseBins{});
+  ASSERT_EQ(clusters.size(), 2u);
+  EXPECT_NEAR(clusters[0].weight, 0.6, 1e-12);
+  EXPECT_EQ(clusters[0].samples, 600u);
+  EXPECT_NEAR(clusters[0].mean.x_m, 1.0, 0.01);
+  EXPECT_NEAR(clusters[0].mean.theta_rad, 0.2, 0.01);
+  EXPECT_NEAR(std::abs(clusters[1].mean.theta_rad), M_PI, 0.01);
+  EXPECT_NEAR(std::sqrt(clusters[0].covariance(0, 0)), 0.05, 0.005);
+  EXPECT_NEAR(set.mean().x_m, 0.2, 0.01);
+}
+
+TEST(MonteCarloLocalization, InASymmetricRoomTheHeaviestClusterIsOnTheRobotAndTheMeanIsNot) {
+  // A bare 6 m × 4 m room looks the same turned half round; a 6 cm deep
+  // panel on the east half of the north wall is the only difference. A
+  // robot standing below it, ten turns of the ring: the set keeps the
+  // robot's pose and its mirror image, the robot's mostly heavier (its north
+  // sonars read 6 cm short, about 0.18 nats a reading under the filter's σ
+  // of 0.1 m). Where the mirror keeps over 5% of the weight, the weighted
+  // mean lies between the two, off the robot; the heaviest cluster is on
+  // the robot in 9 seeds of 10 (on its mirror image in the other), so at
+  // least 8 here.
+  auto room = std::make_shared<Map2D>();
+  room->add_rectangle({{0.0, 2.05}, {3.1, 0.05}, 0.0});
+  room->add_rectangle({{0.0, -2.05}, {3.1, 0.05}, 0.0});
+  room->add_rectangle({{3.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
+  room->add_rectangle({{-3.05, 0.0}, {2.1, 0.05}, M_PI / 2.0});
+  room->add_rectangle({{1.5, 1.97}, {1.0, 0.03}, 0.0});
+  const std::shared_ptr<const Map2D> map = room;
+  const Pose2 truth{1.5, 0.9, 0.3}, mirror{-1.5, -0.9, wrap_angle(0.3 + M_PI)};
+  int on_robot = 0, bimodal = 0, mean_off = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    MclSettings settings = broadened_settings();
+    settings.global = true;
+    settings.roughening = 0.1;  // a kernel a fraction of the modes' distance wide blurs the panel away
+    SampledPoseSettings samples;
+    samples.count = 4000;
+    samples.estimate = SampledPoseSettings::Estimate::kHeaviestCluster;
+    MonteCarloLocalization filter("mcl", DiffDriveGeometry{}, OdometryErrorModel{1e-4, 1e-3, 1e-3}, OdometryCorrection{},
+                                  {}, samples, RandomStream(seed, "mcl"), map, sonar_ring(), settings);
+    StandingRobot robot(map, seed);
+    for (int k = 0; k < 160; ++k) filter.on_sonar(robot.fire(truth, k % 16, 0.04 * k));
+    const Pose2 pose = filter.pose_map_base(), mean = filter.sample_set()->mean();
+    const ClusterSummary summary = *filter.cluster_summary();
+    std::printf("seed %llu: heaviest of %zu clusters holds %.2f at (%.2f, %.2f, %.2f); the mean (%.2f, %.2f)\n",
+                static_cast<unsigned long long>(seed), summary.clusters, summary.chosen_weight, pose.x_m, pose.y_m,
+                pose.theta_rad, mean.x_m, mean.y_m);
+    EXPECT_TRUE(within(pose, truth, 0.15, 0.15) || within(pose, mirror, 0.15, 0.15)) << seed;
+    on_robot += within(pose, truth, 0.15, 0.15);
+    if (summary.chosen_weight < 0.95) {
+      ++bimodal;
+      mean_off += mean.distance_to(truth) > 0.3;
+    }
+  }
+  EXPECT_GE(on_robot, 8);
+  EXPECT_GE(bimodal, 5);
+  EXPECT_EQ(mean_off, bimodal);
 }
 
 TEST(MonteCarloLocalization, AMaxRangeReadingIsEvidenceNotAFault) {

@@ -119,7 +119,7 @@ TEST(SnapshotLegend, ExplainsEveryKindOfMarkThePictureHolds) {
   const std::vector<SnapshotLegendRow> rows = snapshot_legend(scene);
   EXPECT_EQ(legend_words(scene),
             (std::vector<std::string>{"truth: trail; robot outline and heading", "dr: arrow, trail",
-                                      "mcl: arrow, trail, 95% ellipse", "mcl samples, darker = heavier",
+                                      "mcl: arrow, trail, 95% ellipse", "mcl: 1 sample, darker = heavier",
                                       "sonar: direct echo", "sonar: multi-reflection", "sonar: false positive or random",
                                       "sonar: no echo (max range)", "floor: tile, friction 0.90",
                                       "floor: carpet, friction 0.75", "door"}));

@@ -77,7 +77,7 @@ std::vector<SnapshotLegendRow> snapshot_legend(const SnapshotScene& scene) {
     if (e.covariance) words += ", 95% ellipse";
     legend.push_back({SnapshotLegendRow::Mark::kLine, estimate_colour(i), estimate_stipple(i), words});
     if (!e.samples.empty()) {
-      legend.push_back({SnapshotLegendRow::Mark::kDots, estimate_colour(i), 0xFFFF, e.name + " samples, darker = heavier"});
+      legend.push_back({SnapshotLegendRow::Mark::kDots, estimate_colour(i), 0xFFFF, e.name + ": " + std::to_string(e.samples.size()) + (e.samples.size() == 1 ? " sample" : " samples") + ", darker = heavier"});
     }
   }
   if (!scene.sonar.empty()) {

@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "estimators/sampled_pose.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/session/estimator_factory.h"
 #include "sim/session/run_folder.h"
@@ -79,11 +80,16 @@ void EstimationSession::record(double t_s, const Pose2* truth) {
   if (has_truth_ != (truth != nullptr)) throw std::invalid_argument("EstimationSession: a record's truth must match has_truth");
   if (records_ == 0) {
     std::vector<std::string> names;
+    std::vector<SampleColumns> sample_columns(estimators_.size());
     for (std::size_t i = 0; i < estimators_.size(); ++i) {
       has_covariance_[i] = estimators_[i]->covariance_map().has_value();
       names.push_back(estimators_[i]->name());
+      sample_columns[i].count = estimators_[i]->sample_set() != nullptr;
+      // driftlab's own sampled estimators say which cluster their estimate is.
+      const auto* sampled = dynamic_cast<const SampledPoseEstimator*>(estimators_[i].get());
+      sample_columns[i].clusters = sampled && sampled->cluster_summary().has_value();
     }
-    if (options_.folder) options_.folder->begin_trajectories(names, has_covariance_);
+    if (options_.folder) options_.folder->begin_trajectories(names, has_covariance_, sample_columns);
   }
   ++records_;
   if (truth) {
@@ -110,6 +116,14 @@ void EstimationSession::record(double t_s, const Pose2* truth) {
       estimate.nees.push_back(nees);
     }
     recorded[i] = {sample.pose, covariance, nees};
+    if (const SampleSet* samples = estimators_[i]->sample_set()) {
+      recorded[i].samples = samples->size();
+      estimate.sample_counts.push_back(samples->size());
+      if (const auto* sampled = dynamic_cast<const SampledPoseEstimator*>(estimators_[i].get())) {
+        recorded[i].clusters = sampled->cluster_summary();
+        if (recorded[i].clusters) estimate.clusters.push_back(*recorded[i].clusters);
+      }
+    }
   }
   if (!all_finite) ++result_.non_finite_records;
   if (options_.folder) options_.folder->write_sample(t_s, truth, recorded);
@@ -138,6 +152,8 @@ void EstimationSession::keep_last_records() {
     keep_last(&estimate.trajectory, keep);
     keep_last(&estimate.covariances, keep);
     keep_last(&estimate.nees, keep);
+    keep_last(&estimate.sample_counts, keep);
+    keep_last(&estimate.clusters, keep);
   }
 }
 

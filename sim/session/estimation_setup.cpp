@@ -122,9 +122,21 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
   }
   if (config.type == EstimatorConfig::Type::kSamples || config.type == EstimatorConfig::Type::kMcl) {
     SampledPoseSettings& samples = config.samples;
-    // 40 bytes a sample, 64 while resampling: at most about 0.6 GB.
+    // 32 bytes a sample at rest, 56 from a filter's first resampling on, 80 at most: about 0.8 GB.
     samples.count = static_cast<std::size_t>(
         map.integer("count", static_cast<std::int64_t>(samples.count), 2, kMostSamples));
+    const std::string estimate = map.string("estimate", "mean");
+    if (estimate == "heaviest_cluster") {
+      samples.estimate = SampledPoseSettings::Estimate::kHeaviestCluster;
+    } else if (estimate != "mean") {
+      map.fail("estimate", "must be 'mean' or 'heaviest_cluster', got '" + estimate + "'");
+    }
+    if (map.has("cluster_bins")) {
+      YamlMap bins = map.map("cluster_bins");
+      samples.cluster_bins.cell_m = bins.number("cell_m", samples.cluster_bins.cell_m, {1e-3, 1e3, false});
+      samples.cluster_bins.heading_rad = bins.number("heading_rad", samples.cluster_bins.heading_rad, {1e-3, 2.0 * M_PI, false});
+      bins.finish();
+    }
     samples.update_distance_m = map.number("update_distance_m", samples.update_distance_m, kNonNegative);
     samples.update_angle_rad = map.number("update_angle_rad", samples.update_angle_rad, kNonNegative);
     const std::string sampler = map.string("normal_sampler", "polar");
@@ -154,16 +166,37 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
     m.global = map.boolean("global", m.global);
     m.clearance_m = map.number("clearance_m", m.clearance_m, kNonNegative);
     m.threads = static_cast<int>(map.integer("threads", m.threads, 0, ParallelBlocks::kMostThreads));
+    // KLD-adaptive counts: min_count and max_count in place of count.
+    if (map.has("min_count") || map.has("max_count") || map.has("kld")) {
+      if (map.has("count")) map.fail("count", "cannot be given with min_count and max_count (KLD-adaptive counts)");
+      MclSettings::Kld& kld = m.kld;
+      kld.enabled = true;
+      kld.min_count = static_cast<std::size_t>(map.integer("min_count", static_cast<std::int64_t>(kld.min_count), 2, kMostSamples));
+      kld.max_count = static_cast<std::size_t>(map.integer("max_count", static_cast<std::int64_t>(kld.max_count), 2, kMostSamples));
+      if (kld.max_count < kld.min_count) map.fail("max_count", "must be at least min_count (" + std::to_string(kld.min_count) + ")");
+      if (map.has("kld")) {
+        YamlMap k = map.map("kld");
+        kld.epsilon = k.number("epsilon", kld.epsilon, {1e-6, 1.0, false});
+        kld.delta = k.number("delta", kld.delta, {1e-9, 0.5, false});
+        kld.bins.cell_m = k.number("cell_m", kld.bins.cell_m, {1e-3, 1e3, false});
+        kld.bins.heading_rad = k.number("heading_rad", kld.bins.heading_rad, {1e-3, 2.0 * M_PI, false});
+        k.finish();
+      }
+      config.samples.count = kld.max_count;  // the set starts at its most
+    }
     if (map.has("recovery")) {
       YamlMap recovery = map.map("recovery");
       const std::string method = recovery.string("method", "consistency_test");
       if (method == "consistency_test") {
         m.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
-        m.recovery_window_readings = recovery.number("window_readings", m.recovery_window_readings, {2.0, 1e6, false});
-        m.recovery_z = recovery.number("z", m.recovery_z, kPositive);
-        m.recovery_slow_window_readings =
-            recovery.number("slow_window_readings", m.recovery_slow_window_readings, {2.0, 1e6, false});
-        m.recovery_slow_z = recovery.number("slow_z", m.recovery_slow_z, kPositive);
+        ConsistencyMonitorSettings& t = m.recovery_test;
+        t.window_readings = recovery.number("window_readings", t.window_readings, {2.0, 1e6, false});
+        t.z = recovery.number("z", t.z, {0.0, 40.0, true});
+        t.slow_window_readings = recovery.number("slow_window_readings", t.slow_window_readings, {2.0, 1e6, false});
+        t.slow_z = recovery.number("slow_z", t.slow_z, {0.0, 40.0, true});
+        t.false_alarms_per_hour = recovery.number("false_alarms_per_hour", t.false_alarms_per_hour, {0.0, 1e6, true});
+        // The ring's rate: one reading a slot, unless the scenario says otherwise (a replayed log's own rate).
+        t.readings_per_second = recovery.number("readings_per_second", 1.0 / sonar.slot_s, {0.0, 1e6, true});
         m.recovery_injected_share = recovery.number("injected_share", m.recovery_injected_share, {0.0, 1.0, true});
         m.recovery_spread_m = recovery.number("spread_m", m.recovery_spread_m, kPositive);
       } else if (method == "augmented_mcl") {

@@ -63,18 +63,23 @@ std::string covariance_cells(const Eigen::Matrix3d& covariance, char separator) 
   return text;
 }
 
-std::string csv_header(const std::vector<std::string>& names, const std::vector<bool>& has_covariance) {
+std::string csv_header(const std::vector<std::string>& names, const std::vector<bool>& has_covariance,
+                       const std::vector<SampleColumns>& sample_columns) {
   std::string text = "t_s,truth_x_m,truth_y_m,truth_theta_rad";
   for (std::size_t i = 0; i < names.size(); ++i) {
     text += "," + names[i] + "_x_m," + names[i] + "_y_m," + names[i] + "_theta_rad";
-    if (!has_covariance[i]) continue;
-    for (const char* name : kCovarianceNames) text += "," + names[i] + "_" + name;
-    text += "," + names[i] + "_nees";
+    if (has_covariance[i]) {
+      for (const char* name : kCovarianceNames) text += "," + names[i] + "_" + name;
+      text += "," + names[i] + "_nees";
+    }
+    if (sample_columns[i].count) text += "," + names[i] + "_samples";
+    if (sample_columns[i].clusters) text += "," + names[i] + "_clusters," + names[i] + "_cluster_weight";
   }
   return text + "\n";
 }
 
-std::string csv_row(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates) {
+std::string csv_row(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates,
+                    const std::vector<SampleColumns>& sample_columns) {
   char cell[64];
   std::snprintf(cell, sizeof cell, "%.6f", t_s);
   std::string text = cell;
@@ -87,15 +92,23 @@ std::string csv_row(double t_s, const Pose2* truth, const std::vector<RecordedEs
   } else {
     text += ",,,";  // a replay without ground truth
   }
-  for (const RecordedEstimate& estimate : estimates) {
+  for (std::size_t i = 0; i < estimates.size(); ++i) {
+    const RecordedEstimate& estimate = estimates[i];
     add_pose(estimate.pose);
-    if (!estimate.covariance) continue;
-    text += covariance_cells(*estimate.covariance, ',');
-    if (std::isfinite(estimate.nees)) {
-      std::snprintf(cell, sizeof cell, ",%.6g", estimate.nees);
+    if (estimate.covariance) {
+      text += covariance_cells(*estimate.covariance, ',');
+      if (std::isfinite(estimate.nees)) {
+        std::snprintf(cell, sizeof cell, ",%.6g", estimate.nees);
+        text += cell;
+      } else {
+        text += ",";
+      }
+    }
+    if (sample_columns[i].count) text += "," + std::to_string(estimate.samples);
+    if (sample_columns[i].clusters) {
+      const ClusterSummary summary = estimate.clusters.value_or(ClusterSummary{});
+      std::snprintf(cell, sizeof cell, ",%zu,%.6f", summary.clusters, summary.chosen_weight);
       text += cell;
-    } else {
-      text += ",";
     }
   }
   return text + "\n";
@@ -233,10 +246,13 @@ std::ofstream RunFolderWriter::open(const std::string& name) {
 }
 
 void RunFolderWriter::begin_trajectories(const std::vector<std::string>& estimator_names,
-                                         const std::vector<bool>& has_covariance) {
+                                         const std::vector<bool>& has_covariance,
+                                         const std::vector<SampleColumns>& sample_columns) {
   if (truth_tum_.is_open()) throw std::logic_error("RunFolderWriter::begin_trajectories called twice");
   names_ = estimator_names;
   has_covariance_ = has_covariance;
+  sample_columns_ = sample_columns;
+  sample_columns_.resize(names_.size());
   truth_tum_ = open("truth.tum");
   truth_tum_ << kTumHeader;
   for (std::size_t i = 0; i < names_.size(); ++i) {
@@ -249,7 +265,7 @@ void RunFolderWriter::begin_trajectories(const std::vector<std::string>& estimat
     }
   }
   csv_ = open("trajectory.csv");
-  csv_ << csv_header(names_, has_covariance_);
+  csv_ << csv_header(names_, has_covariance_, sample_columns_);
 }
 
 void RunFolderWriter::write_sample(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates) {
@@ -261,7 +277,7 @@ void RunFolderWriter::write_sample(double t_s, const Pose2* truth, const std::ve
     estimate_tum_[i] << tum_row(t_s, estimates[i].pose);
     if (estimates[i].covariance) estimate_cov_[i] << stamp << covariance_cells(*estimates[i].covariance, ' ') << "\n";
   }
-  csv_ << csv_row(t_s, truth, estimates);
+  csv_ << csv_row(t_s, truth, estimates, sample_columns_);
 }
 
 void RunFolderWriter::write_sonar(const SonarRecord& record) {
@@ -313,11 +329,13 @@ void write_run_folder(const std::string& directory, const EstimationSetup& setup
   RunFolderWriter writer(directory);
   std::vector<std::string> names;
   std::vector<bool> has_covariance;
+  std::vector<SampleColumns> sample_columns;
   for (const EstimateResult& estimate : result.estimates) {
     names.push_back(estimate.name);
     has_covariance.push_back(!estimate.covariances.empty());
+    sample_columns.push_back({!estimate.sample_counts.empty(), !estimate.clusters.empty()});
   }
-  writer.begin_trajectories(names, has_covariance);
+  writer.begin_trajectories(names, has_covariance, sample_columns);
   const std::size_t records = result.estimates.empty() ? result.truth.size() : result.estimates[0].trajectory.size();
   std::vector<RecordedEstimate> recorded(result.estimates.size());
   for (std::size_t k = 0; k < records; ++k) {
@@ -328,6 +346,9 @@ void write_run_folder(const std::string& directory, const EstimationSetup& setup
       recorded[i].covariance.reset();
       if (has_covariance[i]) recorded[i].covariance = estimate.covariances[k];
       recorded[i].nees = has_covariance[i] && k < estimate.nees.size() ? estimate.nees[k] : std::nan("");
+      recorded[i].samples = k < estimate.sample_counts.size() ? estimate.sample_counts[k] : 0;
+      recorded[i].clusters.reset();
+      if (k < estimate.clusters.size()) recorded[i].clusters = estimate.clusters[k];
     }
     writer.write_sample(truth ? truth->t_s : result.estimates[0].trajectory[k].t_s, truth ? &truth->pose : nullptr,
                         recorded);

@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include "estimators/sampled_pose.h"
 #include "sim/session/expectations.h"
 #include "sim/session/owned_folder.h"
 #include "sim/session/estimation_setup.h"
@@ -30,6 +31,14 @@ struct RecordedEstimate {
   Pose2 pose;
   std::optional<Eigen::Matrix3d> covariance;
   double nees = 0.0;  // NaN when unknown
+  std::size_t samples = 0;                // the sample set's size, for estimators that keep one
+  std::optional<ClusterSummary> clusters;  // for a heaviest-cluster estimate
+};
+
+// trajectory.csv's columns beside an estimator's pose and covariance.
+struct SampleColumns {
+  bool count = false;     // NAME_samples
+  bool clusters = false;  // NAME_clusters, NAME_cluster_weight
 };
 
 // Writes one run folder: the trajectory files row by row as the run goes
@@ -50,7 +59,8 @@ class RunFolderWriter {
 
   // Once, before the first sample: the estimators' names and which of them
   // have a covariance (their .cov files and covariance columns).
-  void begin_trajectories(const std::vector<std::string>& estimator_names, const std::vector<bool>& has_covariance);
+  void begin_trajectories(const std::vector<std::string>& estimator_names, const std::vector<bool>& has_covariance,
+                          const std::vector<SampleColumns>& sample_columns = {});
   // One record; `truth` is null for a replay without ground truth.
   void write_sample(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates);
   void write_sonar(const SonarRecord& record);
@@ -69,6 +79,7 @@ class RunFolderWriter {
   bool finished_ = false;
   std::vector<std::string> names_;
   std::vector<bool> has_covariance_;
+  std::vector<SampleColumns> sample_columns_;
   std::ofstream truth_tum_, csv_, sonar_csv_;
   std::vector<std::ofstream> estimate_tum_, estimate_cov_;
 };

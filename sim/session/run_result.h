@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "estimators/encoder_reading.h"
+#include "estimators/sampled_pose.h"
 #include "estimators/sonar_reading.h"
 #include "estimators/trajectory.h"
 #include "estimators/trajectory_metrics.h"
@@ -25,6 +26,10 @@ struct EstimateResult {
   // One per trajectory sample for estimators with a covariance, else empty.
   std::vector<Eigen::Matrix3d> covariances;
   std::vector<double> nees;  // per sample, NaN where the covariance is singular
+  // One per trajectory sample for estimators with a sample set: its size then.
+  std::vector<std::size_t> sample_counts;
+  // One per trajectory sample for a heaviest-cluster estimate: its clusters then.
+  std::vector<ClusterSummary> clusters;
   TrajectoryMetrics metrics;
   std::string diagnostics;  // PoseEstimator::diagnostics() at the end: the run folder's <name>.log
 };
