@@ -47,8 +47,8 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                                          settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
                                          settings.heading_step_rad}),
       likelihood_row_(sonar_model_),
-      consistency_monitor_(settings.recovery_test),
       threads_(std::make_unique<ParallelBlocks>(thread_count(settings.threads))) {
+  if (settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest) consistency_monitor_.emplace(settings_.recovery_test);
   SampleSet& set = mutable_samples();
   if (settings_.global) {
     for (Pose2& pose : set.mutable_poses()) pose = free_space_.sample_pose(this->random());
@@ -206,13 +206,13 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     if (spread_m2 < settings_.recovery_spread_m * settings_.recovery_spread_m) {
       lost = consistency_monitor_says_lost(reading.t_s, total.tested_deviation / tw, total.tested_variance / tw);
     } else {
-      consistency_monitor_.reset();
+      consistency_monitor_->reset();
     }
   }
   if (lost && free_space_.free_cell_count() > 0) {
     const double share = settings_.recovery == MclSettings::RecoveryMethod::kAugmentedMcl
                              ? 1.0 - w_fast_ / w_slow_  // Table 8.3's max(0, 1 − w_fast/w_slow)
-                             : settings_.recovery_injected_share * consistency_monitor_.evidence();
+                             : settings_.recovery_injected_share * consistency_monitor_->evidence();
     inject_free_space_samples(reading.t_s, share);
     return;
   }
@@ -299,19 +299,19 @@ void MonteCarloLocalization::resample_and_roughen() {
 
 bool MonteCarloLocalization::consistency_monitor_says_lost(double t_s, double deviation, double variance) {
   char what[200];
-  switch (consistency_monitor_.add(deviation, variance)) {
+  switch (consistency_monitor_->add(deviation, variance)) {
     case ConsistencyMonitor::Verdict::kQuiet:
       return false;
     case ConsistencyMonitor::Verdict::kAlarm:
       std::snprintf(what, sizeof what, "recovery test: readings inconsistent with the samples (z = %.2f); re-testing on fresh readings",
-                    consistency_monitor_.alarm_z());
+                    consistency_monitor_->alarm_z());
       log_event(t_s, what);
       return false;
     case ConsistencyMonitor::Verdict::kCleared:
       ++events_.cleared_alarms;
       std::snprintf(what, sizeof what, "recovery test: not confirmed by fresh readings (z = %.2f, p = %.3g, needed below %.3g)",
-                    consistency_monitor_.confirmation_z(), consistency_monitor_.confirmation_p(),
-                    consistency_monitor_.confirmation_level());
+                    consistency_monitor_->confirmation_z(), consistency_monitor_->confirmation_p(),
+                    consistency_monitor_->confirmation_level());
       log_event(t_s, what);
       return false;
     case ConsistencyMonitor::Verdict::kConfirmed:
@@ -352,13 +352,13 @@ void MonteCarloLocalization::inject_free_space_samples(double t_s, double share)
   } else {
     std::snprintf(what, sizeof what,
                   "recovery: confirmed by fresh readings (z = %.2f, p = %.3g below %.3g); %zu of %zu replaced from free space",
-                  consistency_monitor_.confirmation_z(), consistency_monitor_.confirmation_p(),
-                  consistency_monitor_.confirmation_level(), injected, n);
+                  consistency_monitor_->confirmation_z(), consistency_monitor_->confirmation_p(),
+                  consistency_monitor_->confirmation_level(), injected, n);
   }
   log_event(t_s, what);
   // Start the tests again, so one loss injects once.
   w_slow_ = w_fast_ = 0.0;
-  consistency_monitor_.reset();
+  if (consistency_monitor_) consistency_monitor_->reset();
 }
 
 void MonteCarloLocalization::log_event(double t_s, std::string what) {

@@ -41,6 +41,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "estimators/consistency_monitor.h"
@@ -180,7 +181,7 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   std::vector<std::uint32_t> cell_counts_;  // the counting sort's histogram, one per table row
   static constexpr std::size_t kTestedSamples = 256;  // the consistency test looks at about this many
   double w_slow_ = 0.0, w_fast_ = 0.0;
-  ConsistencyMonitor consistency_monitor_;
+  std::optional<ConsistencyMonitor> consistency_monitor_;  // with the consistency test only (it calibrates itself, ~20 ms)
   MclEvents events_;
 };
 

@@ -77,12 +77,14 @@ skip_reasons() {
 long_statistical='SimulatedCalibration.RecoversTheErrorModel|Consistency.MeanFinalNees|Survival.TheSoakScenariosShortVersion'
 long_statistical+='|Kidnapped.TheRunReports|TheConsistencyTestNoticesAKidnapping|GlobalLocalizationFindsAStandingRobot'
 long_statistical+='|OdometryFit.RecoversTheInjected|GaussianPose.TenMillionUpdates|DocsFiguresAreCurrent'
+long_statistical+='|OfficeGlobalKld|CorridorTracking.HoldsItsSweepGate|InASymmetricRoom|ItsSetIsBitIdentical'
+long_statistical+='|ConfirmedFalseAlarmsComeAtTheRate|Kld.TheCountFalls'
 sanitized_tests() {
   # DRIFTLAB_SANITIZE builds the libraries at -O1 and the tests at -O0 (CMakeLists.txt).
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
-    -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|kidnapped)"|SdkExamples|'"$long_statistical"
+    -E 'OfficeGlobal.FindsTheRobot|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|office_global_kld|kidnapped)"|SdkExamples|'"$long_statistical"
   skip_reasons build-asan
 }
 
