@@ -185,13 +185,12 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
   }
   // Normalize; a weight under 1e-250 of the set's can never matter and is
   // set to 0 before it could reach the subnormals (slow arithmetic).
+  // (On the caller's thread: a few microseconds, less than handing it out.)
   const double scale = 1.0 / total.weight;
-  threads_->run(blocks, [&](std::size_t b) {
-    for (std::size_t i = b * kBlock, end = std::min(n, (b + 1) * kBlock); i < end; ++i) {
-      const double w = weights[i] * scale;
-      weights[i] = w < 1e-250 ? 0.0 : w;
-    }
-  });
+  for (double& weight : weights) {
+    const double w = weight * scale;
+    weight = w < 1e-250 ? 0.0 : w;
+  }
   const double effective_size = total.weight * total.weight / total.weight_sq;  // (Σw)²/Σw², as SampleSet computes it
   samples_changed();
   const double log_mean_likelihood = std::log(total.weight);

@@ -5,6 +5,11 @@
 // block writes only its own results; the caller combines per-block partial
 // sums in block order. So a result is bit-identical whether one thread runs
 // every block or eight share them, in whatever order they finish.
+//
+// A run is a few hundred microseconds of work, so waking a sleeping thread
+// (tens of microseconds or more on a virtual machine) would eat much of it:
+// the workers, and the caller waiting for them, spin for a while (200 µs,
+// yielding) before they sleep.
 #pragma once
 
 #include <atomic>
@@ -41,15 +46,16 @@ class ParallelBlocks {
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, finished_;
+  // The run's job and size, written before its number is published.
   const std::function<void(std::size_t)>* job_ = nullptr;
   std::size_t blocks_ = 0;
+  std::atomic<std::uint32_t> generation_{0};  // one per run(), written under mutex_
   // The run's number (high 32 bits) and its next unclaimed block (low 32):
   // a worker that wakes late for a run already over finds another number
   // and claims nothing, so it never calls a job that has returned.
   std::atomic<std::uint64_t> claim_{0};
-  std::size_t blocks_done_ = 0;     // under mutex_
-  std::uint32_t generation_ = 0;    // under mutex_: one per run()
-  bool stopping_ = false;
+  std::atomic<std::size_t> blocks_done_{0};
+  std::atomic<bool> stopping_{false};
 };
 
 }  // namespace driftlab
