@@ -46,11 +46,10 @@ estimators:
     sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
     recovery: {method: consistency_test}
 
-# Seeds 1-10: mcl's ATE 8.3-11.9 mm and largest error 21-38 mm, NEES over
-# time 2.9-7.9; mcl_robust's ATE 10-21 mm (the price of its broader model),
-# largest error 27-64 mm, NEES 1.8-4.1, and its consistency test never
-# fired; dead
-# reckoning's ATE 0.03-0.35 m (seed 1: 0.13 m). Bound: ATE under the sonar's
+# Seeds 1-10: mcl's ATE 8.1-12.9 mm and largest error 25-40 mm, NEES over
+# time 2.0-6.9; mcl_robust's ATE 14-25 mm (the price of its broader model),
+# largest error 39-73 mm, NEES 2.5-6.5, and its consistency test never
+# alarmed; dead reckoning's ATE 0.07-0.37 m (seed 1: 0.14 m). Bound: ATE under the sonar's
 # own range noise, σ = 0.03 m, which many readings averaged should beat; a
 # largest error under 0.1 m.
 expect:
@@ -63,3 +62,17 @@ expect:
     max_position_error_m: {max: 0.15}
   dead_reckoning:
     ate_rmse_m: {min: 0.05}
+
+# Over seeds 1..20 (`driftlab sweep scenarios/corridor_tracking.yaml
+# --check`): mcl's ATE 6.9-13.6 mm, mcl_robust's 9.6-24.5 mm, and both held
+# their bounds in every seed. The gate: both hold them in at least 0.9 of
+# the seeds (judged by the Wilson interval, as in office_global.yaml), with
+# the ATE's 95th percentile at most about 1.5 times what the filters do now.
+expect_sweep:
+  seeds: 20
+  mcl:
+    success_rate: {min: 0.9}
+    ate_rmse_m: {p95: {max: 0.02}}
+  mcl_robust:
+    success_rate: {min: 0.9}
+    ate_rmse_m: {p95: {max: 0.035}}

@@ -39,12 +39,12 @@ estimators:
     sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
     recovery: {method: consistency_test}
 
-# Seeds 1-20: the test fires 0.9-2.0 s after the kidnapping in all 20, and
-# all 20 re-converge, 19 at 21.2-30.4 s (mostly once the robot drives out of
-# its turn); ATE after that 0.020-0.059 m. On seed 20 the set first settles
-# in the look-alike room next door (the same 7 m × 4 m, its door in the same
-# place): the slow test fires again at 30.6 s and the set re-converges at
-# 35.6 s.
+# Seeds 1-20: the test alarms 0.7-2.1 s after the kidnapping, the re-test on
+# the next 32 readings (1.3 s) confirms it, and 41-56% of the set is
+# replaced (1 − e^D̄ of it, D̄ the re-test's mean log-likelihood deficit); on
+# seed 16 the first alarm is not confirmed and the next, 2.6 s later, is.
+# All 20 re-converge, at 27.8-30.5 s (once the robot drives out of its
+# turn); ATE after that 0.010-0.044 m.
 expect:
   mcl:
     converged: {min: 1}
@@ -53,9 +53,10 @@ expect:
     final_position_error_m: {min: 2.0}
 
 # Over seeds 1..20 (`driftlab sweep scenarios/kidnapped.yaml --check`): see
-# office_global.yaml for how the rates are judged.
+# office_global.yaml for how the rates are judged; the re-convergence time's
+# 95th percentile was 30.4 s, bounded at 35 s.
 expect_sweep:
   seeds: 20
   mcl:
     converged_rate: {min: 0.9}
-    convergence_time_s: {p95: {max: 40.0}}
+    convergence_time_s: {p95: {max: 35.0}}

@@ -67,6 +67,40 @@ TEST(OfficeGlobal, FindsTheRobotInAtLeast18Of20Seeds) {
   std::printf("[ figure ] office_global: slowest convergence %.1f s\n", worst_s);
 }
 
+TEST(OfficeGlobalKld, ConvergesAsOftenAsTheFixedCountOnAFractionOfItsSamples) {
+  // The KLD-adaptive filter holds office_global's claim (18 of 20 seeds,
+  // through its own expect_sweep gate), and over seeds 1-5 of both it
+  // carries under a fifth of the fixed count's 10,000 samples on average,
+  // with an accuracy after convergence within 2 cm of the fixed count's.
+  double worst_s = 0.0;
+  EXPECT_GE(converged_of_20("office_global_kld", &worst_s), 18);
+  double fixed_ate = 0.0, kld_ate = 0.0, kld_samples = 0.0, records = 0.0;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    for (const char* name : {"office_global", "office_global_kld"}) {
+      Scenario scenario = load_scenario(source_path(std::string("scenarios/") + name + ".yaml"));
+      scenario.seed = seed;
+      const RunResult result = run_scenario(scenario);
+      const EstimateResult& mcl = result.estimates.at(1);
+      ASSERT_EQ(mcl.name, "mcl");
+      const bool kld = std::string(name) == "office_global_kld";
+      (kld ? kld_ate : fixed_ate) += mcl.metrics.ate_after_convergence_m / 5.0;
+      if (!kld) continue;
+      for (const std::size_t count : mcl.sample_counts) kld_samples += static_cast<double>(count), records += 1.0;
+    }
+  }
+  std::printf("[ figure ] office_global_kld: %.0f samples on average over seeds 1-5 (fixed: 10000); ATE after convergence %.4f m (fixed %.4f m)\n",
+              kld_samples / records, kld_ate, fixed_ate);
+  EXPECT_LT(kld_samples / records, 2000.0);
+  EXPECT_LT(kld_ate, fixed_ate + 0.02);
+}
+
+TEST(CorridorTracking, HoldsItsSweepGate) {
+  TempDir dir;
+  const CommandResult sweep = run_driftlab("sweep " + source_path("scenarios/corridor_tracking.yaml") +
+                                           " --seeds 1..20 -j 2 --check --out " + dir.path("sweep"));
+  EXPECT_EQ(sweep.exit_code, 0) << sweep.out;
+}
+
 TEST(Kidnapped, RecoversInAtLeast18Of20Seeds) {
   double worst_s = 0.0;
   EXPECT_GE(converged_of_20("kidnapped", &worst_s), 18);

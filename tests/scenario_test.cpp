@@ -39,12 +39,12 @@ std::size_t count_lines(const std::string& text) {
 // sim/ layers were cut: any change to what a run computes shows here first.
 const std::map<std::string, std::string>& shipped_hashes() {
   static const std::map<std::string, std::string> kHashes = {
-      {"quickstart", "4a10ef7f8b6235fd"},    {"corridor_slip", "6989531a50622f45"},
-      {"square_tile", "d7824063c6ac967a"},   {"square_carpet", "b1ba1d303daee119"},
-      {"corridor_long", "5ab6566fa5bb9121"}, {"office_goto", "b8b0c6511aea183a"},
-      {"corridor_tracking", "2fa23b93ea76adc3"}, {"office_global", "566852bcc8ee877e"},
-      {"kidnapped", "ef53b602c8e10fb3"},     {"umbmark", "dc59631a75d5eba2"},
-      {"fit_drive", "febb69ce375d0def"},
+      {"quickstart", "2a357fb5721980af"},    {"corridor_slip", "6989531a50622f45"},
+      {"square_tile", "5f3d36d23d7ab016"},   {"square_carpet", "bd00f0335a6483e9"},
+      {"corridor_long", "1979e135dbc767c2"}, {"office_goto", "b8b0c6511aea183a"},
+      {"corridor_tracking", "b2db5785cb92d268"}, {"office_global", "e544f00ceb709ec6"},
+      {"office_global_kld", "1e10116c2144d4a1"}, {"kidnapped", "8b02ecaefb21531e"},
+      {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
   };
   return kHashes;
 }
@@ -85,7 +85,7 @@ TEST_P(ShippedScenario, PassesItsThresholdsAndReplaysToItsRecordedHash) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
                          ::testing::Values("quickstart", "corridor_slip", "square_tile", "square_carpet",
                                            "corridor_long", "office_goto", "corridor_tracking", "office_global",
-                                           "kidnapped", "umbmark", "fit_drive"));
+                                           "office_global_kld", "kidnapped", "umbmark", "fit_drive"));
 
 TEST(OfficeGoto, ReportsHowFarTheRobotEndedFromEachGoal) {
   const Scenario scenario = load_scenario(source_path("scenarios/office_goto.yaml"));

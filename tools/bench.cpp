@@ -15,7 +15,10 @@
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/random_stream.h"
 #include "sim/model/world_map.h"
+#include "estimators/normal_sampler.h"
 #include "estimators/sampled_pose.h"
+#include "estimators/sonar_likelihood_row.h"
+#include "estimators/statistics.h"
 #include "sim/physics/physics_world.h"
 #include "sim/model/robot_description.h"
 #include "sim/physics/robot_body.h"
@@ -100,10 +103,17 @@ double rays_per_second(const WorldDescription& world, bool grid) {
 // The sonar sensor update of Markov localization on the office map with
 // 10,000 samples, no resampling, so every reading weighs the same set:
 // spread over the free space (the hardest case for the cone table's cache)
-// or all at one pose in the main corridor (the easiest). Returns
+// or all at one pose in the main corridor (the easiest), on `threads`
+// threads, with or without prefetching the cone table. Returns
 // particle-beam evaluations per second; `table_s` and `table_bytes` receive
-// the cone table's build time and size.
-double beam_evaluations_per_second(bool spread, double* table_s, std::size_t* table_bytes) {
+// the cone table's build time and size, `fixed_us` the reading's fixed part
+// (tabulating its likelihood row).
+struct BeamBench {
+  bool spread = true;
+  int threads = 1;
+  bool prefetch = true;
+};
+double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std::size_t* table_bytes, double* fixed_us) {
   const WorldDescription world = load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml");
   const auto map = std::make_shared<const Map2D>(build_map(world));
   const RobotDescription robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
@@ -113,10 +123,12 @@ double beam_evaluations_per_second(bool spread, double* table_s, std::size_t* ta
     sonars.push_back({X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
   }
   MclSettings settings;
-  settings.global = spread;
+  settings.global = bench.spread;
   settings.resample_ess_fraction = 0.0;
   settings.sonar_model.range_sigma_m = 0.1;
   settings.sonar_model.uniform_weight = 0.2;
+  settings.threads = bench.threads;
+  settings.prefetch = bench.prefetch;
   SampledPoseSettings samples;
   samples.count = 10'000;
   const auto built = std::chrono::steady_clock::now();
@@ -131,15 +143,42 @@ double beam_evaluations_per_second(bool spread, double* table_s, std::size_t* ta
     filter.on_sonar({0.04 * k, k % static_cast<int>(sonars.size()), 0.3 + 4.0 * random.uniform01(), false});
   }
   const double seconds = seconds_since(start);
+  // The fixed part alone: the same readings' rows, tabulated again.
+  SonarLikelihoodRow row{SonarModel(settings.sonar_model)};
+  RandomStream again(2, "bench_readings");
+  const auto rows = std::chrono::steady_clock::now();
+  for (int k = 0; k < readings; ++k) row.set_reading(0.3 + 4.0 * again.uniform01());
+  *fixed_us = seconds_since(rows) / readings * 1e6;
   return static_cast<double>(readings) * static_cast<double>(samples.count) / seconds;
 }
 
+// Normal draws a second by each sampler, and the Kolmogorov–Smirnov distance
+// of 10^6 of them from Φ (the exact sampler's own is sampling noise, about
+// 0.9/√n = 0.0009 at 95%).
+void normal_sampler_figures(NormalSamplerKind kind, double* draws_per_second, double* ks_distance) {
+  const NormalSampler sampler(kind);
+  RandomStream random(3, "bench_normal");
+  const int n = 1'000'000;
+  std::vector<double> draws(n);
+  const auto start = std::chrono::steady_clock::now();
+  for (double& z : draws) z = sampler(random, 0.0, 1.0);
+  *draws_per_second = n / seconds_since(start);
+  std::sort(draws.begin(), draws.end());
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    const double phi = normal_cdf(draws[static_cast<std::size_t>(i)]);
+    worst = std::max({worst, std::abs(phi - static_cast<double>(i) / n), std::abs(phi - static_cast<double>(i + 1) / n)});
+  }
+  *ks_distance = worst;
+}
+
 // A full run of office_global (global localization with every sonar reading
-// used) at a given sample count: its real-time factor, the cone table's build included.
-double office_global_real_time_factor(std::size_t count) {
+// used) at a given sample count on `threads` threads: its real-time factor,
+// the cone table's build included.
+double office_global_real_time_factor(std::size_t count, int threads) {
   Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
   for (EstimatorConfig& estimator : scenario.estimators) {
-    if (estimator.type == EstimatorConfig::Type::kMcl) estimator.samples.count = count;
+    if (estimator.type == EstimatorConfig::Type::kMcl) estimator.samples.count = count, estimator.mcl.threads = threads;
   }
   return run_scenario(scenario).real_time_factor();
 }
@@ -198,24 +237,41 @@ int run_bench(const std::string& scenario_path, int repeats) {
   std::printf("  ray casting in '%s' (%zu segments): grid walk %.1f, every segment %.2f million rays per second\n",
               scenario.world.name.c_str(), build_map(scenario.world).segments().size(),
               rays_per_second(scenario.world, true) / 1e6, rays_per_second(scenario.world, false) / 1e6);
-  std::vector<double> beams_spread, beams_gathered, table_s, global_10k;
+  // The sonar update three ways, in the same run: one core without
+  // prefetching (the previous update's memory access), one core, two.
+  const BeamBench kinds[] = {{true, 1, false}, {true, 1, true}, {true, 2, true},
+                             {false, 1, false}, {false, 1, true}, {false, 2, true}};
+  std::vector<std::vector<double>> beams(6);
+  std::vector<double> table_s, fixed_us, global_1, global_2;
   std::size_t table_bytes = 0;
   for (int i = 0; i < repeats; ++i) {
-    double seconds = 0.0;
-    beams_spread.push_back(beam_evaluations_per_second(true, &seconds, &table_bytes));
-    beams_gathered.push_back(beam_evaluations_per_second(false, &seconds, &table_bytes));
+    double seconds = 0.0, fixed = 0.0;
+    for (std::size_t k = 0; k < 6; ++k) beams[k].push_back(beam_evaluations_per_second(kinds[k], &seconds, &table_bytes, &fixed));
     table_s.push_back(seconds);
-    global_10k.push_back(office_global_real_time_factor(10'000));
+    fixed_us.push_back(fixed);
+    global_1.push_back(office_global_real_time_factor(10'000, 1));
+    global_2.push_back(office_global_real_time_factor(10'000, 2));
   }
-  std::printf("  sonar sensor update, office.yaml: %6.1f million particle-beam evaluations per second (one core)\n"
-              "                                    with 10,000 samples spread over free space, %.1f with them at one pose\n",
-              median(beams_spread) / 1e6, median(beams_gathered) / 1e6);
+  std::printf("  sonar sensor update, office.yaml, million particle-beam evaluations per second, 10,000 samples:\n"
+              "                                    spread over free space: %5.1f one core without prefetching, %5.1f one core, %5.1f two\n"
+              "                                    all at one pose:        %5.1f one core without prefetching, %5.1f one core, %5.1f two\n",
+              median(beams[0]) / 1e6, median(beams[1]) / 1e6, median(beams[2]) / 1e6, median(beams[3]) / 1e6,
+              median(beams[4]) / 1e6, median(beams[5]) / 1e6);
+  std::printf("  a reading's fixed part:           %6.1f us (tabulating its likelihood row, 502 distances)\n", median(fixed_us));
   std::printf("  sonar cone table, office.yaml:    %6.2f s to build (%u threads), %.1f MB\n", median(table_s),
               std::max(1u, std::min(4u, std::thread::hardware_concurrency())), static_cast<double>(table_bytes) / 1e6);
-  std::printf("  localization sample:              %6zu bytes held (pose %zu, weight and log weight %zu), %zu at a resampling\n",
-              sizeof(Pose2) + 2 * sizeof(double), sizeof(Pose2), 2 * sizeof(double), 2 * sizeof(Pose2) + 2 * sizeof(double));
-  std::printf("  office_global, full run:          %6.1fx real time with 10,000 samples, %.1fx with 50,000 (once)\n",
-              median(global_10k), office_global_real_time_factor(50'000));
+  std::printf("  localization sample:              %6zu bytes at rest (pose %zu, weight %zu), %zu from the first resampling on"
+              " (a second pose array), %zu at most while resampling KLD-adaptively (a cumulative weight and a bin slot pair)\n",
+              sizeof(Pose2) + sizeof(double), sizeof(Pose2), sizeof(double), 2 * sizeof(Pose2) + sizeof(double),
+              2 * sizeof(Pose2) + 2 * sizeof(double) + 2 * sizeof(std::uint64_t));
+  std::printf("  office_global, full run:          %6.1fx real time with 10,000 samples on one core, %.1fx on two; %.1fx with 50,000 on two (once)\n",
+              median(global_1), median(global_2), office_global_real_time_factor(50'000, 2));
+  for (const NormalSamplerKind kind : {NormalSamplerKind::kPolar, NormalSamplerKind::kTable}) {
+    double rate = 0.0, ks = 0.0;
+    normal_sampler_figures(kind, &rate, &ks);
+    std::printf("  normal_sampler %-6s            %6.1f million draws per second; Kolmogorov-Smirnov distance of 10^6 draws from the normal %.4f\n",
+                kind == NormalSamplerKind::kPolar ? "polar:" : "table:", rate / 1e6, ks);
+  }
   if (!render_ms.empty()) {
     std::printf("  snapshot %dx%d:                 %6.1f ms a frame, PNG encoding aside (median of %zu)\n",
                 scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, median(render_ms),
