@@ -133,7 +133,7 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
       }
       const double w = prior * p;  // Eq 5-4
       weights[i] = w;
-      block.weight += w, block.weight_sq += w * w;
+      block.weight += w;
     }
   }
   *sums = block;
@@ -169,7 +169,7 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
   });
   BlockSums total;
   for (const BlockSums& b : block_sums_) {
-    total.weight += b.weight, total.weight_sq += b.weight_sq;
+    total.weight += b.weight;
     total.tested_weight += b.tested_weight, total.tested_deviation += b.tested_deviation;
     total.tested_variance += b.tested_variance;
     total.tested_x += b.tested_x, total.tested_y += b.tested_y, total.tested_xx += b.tested_xx, total.tested_yy += b.tested_yy;
@@ -187,11 +187,13 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
   // set to 0 before it could reach the subnormals (slow arithmetic).
   // (On the caller's thread: a few microseconds, less than handing it out.)
   const double scale = 1.0 / total.weight;
+  double sum_of_squares = 0.0;  // of the normalized weights: (Σw)²/Σw² would underflow for weights of 1e-200
   for (double& weight : weights) {
     const double w = weight * scale;
     weight = w < 1e-250 ? 0.0 : w;
+    sum_of_squares += weight * weight;
   }
-  const double effective_size = total.weight * total.weight / total.weight_sq;  // (Σw)²/Σw², as SampleSet computes it
+  const double effective_size = 1.0 / sum_of_squares;  // (Σw)²/Σw², as SampleSet computes it, with Σw = 1
   samples_changed();
   const double log_mean_likelihood = std::log(total.weight);
   bool lost = false;

@@ -155,7 +155,7 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   // Per block of kBlock samples: the sums a reading's update needs, combined
   // in block order so that they do not depend on the thread count.
   struct BlockSums {
-    double weight = 0.0, weight_sq = 0.0;  // Σw·p and Σ(w·p)² over the block
+    double weight = 0.0;  // Σw·p over the block
     // The consistency test's sums over the tested samples (prior weight w):
     // Σw, Σw·(log p − its expectation), Σw·(the variance of log p), and the
     // weighted position moments for the set's spread.
