@@ -232,20 +232,13 @@ void MonteCarloLocalization::sort_by_table_cell(const std::vector<Pose2>& from, 
 void MonteCarloLocalization::pick_kld_adaptive() {
   const SampleSet& set = mutable_samples();
   const MclSettings::Kld& kld = settings_.kld;
-  std::vector<double> cumulative(set.size());
-  double total = 0.0;
-  for (std::size_t i = 0; i < set.size(); ++i) cumulative[i] = total += set.weights()[i];
+  const CumulativeTable table(set.weights());  // Eq 5-6
   BinCounter bins(kld.bins, kld.max_count);
   scratch_poses_.clear();
   double needed = static_cast<double>(kld.min_count);
   while (scratch_poses_.size() < kld.max_count &&
          (scratch_poses_.size() < kld.min_count || static_cast<double>(scratch_poses_.size()) < needed)) {
-    // Eq 5-6: the first sample whose cumulative weight exceeds u·total.
-    const double target = random().uniform01() * total;
-    const auto picked = std::min<std::size_t>(
-        static_cast<std::size_t>(std::upper_bound(cumulative.begin(), cumulative.end(), target) - cumulative.begin()),
-        set.size() - 1);
-    scratch_poses_.push_back(set.poses()[picked]);
+    scratch_poses_.push_back(set.poses()[table.pick(random().uniform01())]);
     if (bins.add(scratch_poses_.back())) needed = kld_sample_count(bins.occupied(), kld.epsilon, kld.delta);
   }
 }
@@ -309,7 +302,6 @@ bool MonteCarloLocalization::consistency_monitor_says_lost(double t_s, double de
       log_event(t_s, what);
       return false;
     case ConsistencyMonitor::Verdict::kCleared:
-      ++events_.cleared_alarms;
       std::snprintf(what, sizeof what, "recovery test: not confirmed by fresh readings (z = %.2f, p = %.3g, needed below %.3g)",
                     consistency_monitor_->confirmation_z(), consistency_monitor_->confirmation_p(),
                     consistency_monitor_->confirmation_level());

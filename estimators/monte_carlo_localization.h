@@ -120,7 +120,6 @@ double kld_sample_count(std::size_t occupied_bins, double epsilon, double delta)
 struct MclEvents {
   int underflows = 0;       // readings after which every weight had underflowed
   int injections = 0;       // recoveries that replaced samples by free-space ones
-  int cleared_alarms = 0;   // alarms of the consistency test that its re-test did not confirm
   int rejected_readings = 0;  // NaN, infinite, 0, below the minimum range, or of an unknown transducer
   double last_rejected_t_s = 0.0;
   std::vector<EstimatorEvent> log;  // the first kMostLogged of them, each with its time

@@ -109,7 +109,7 @@ TEST(RunFolder, AWriterGoneBeforeItFinishedLeavesNothing) {
     RunFolderWriter writer(dir.path("run"));
     writer.begin_trajectories({"a"}, {false});
     const Pose2 truth{1, 2, 3};
-    writer.write_sample(0.0, &truth, {RecordedEstimate{truth, std::nullopt, std::nan("")}});
+    writer.write_sample(0.0, &truth, {RecordedEstimate{truth, std::nullopt, std::nan(""), 0, std::nullopt}});
   }
   EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), {}), 0);
 }

@@ -115,7 +115,7 @@ void EstimationSession::record(double t_s, const Pose2* truth) {
       estimate.covariances.push_back(*covariance);
       estimate.nees.push_back(nees);
     }
-    recorded[i] = {sample.pose, covariance, nees};
+    recorded[i] = {sample.pose, covariance, nees, 0, std::nullopt};
     if (const SampleSet* samples = estimators_[i]->sample_set()) {
       recorded[i].samples = samples->size();
       estimate.sample_counts.push_back(samples->size());
