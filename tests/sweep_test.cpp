@@ -1,10 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // The pieces of a sweep: its plan, overrides, rows, statistics and gate.
 #include <csignal>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <set>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -272,7 +276,7 @@ TEST(SweepExecutor, AWorkerThatDiesCostsOnlyItsRunAndIsReplaced) {
   };
   // Stand-in runs: seed 2 kills its worker, seed 4 throws out of it, the
   // others succeed at once.
-  options.run_one = [](const SweepRun& run, const Scenario& s) {
+  options.run_one = [](const SweepRun& run, const Scenario& s, std::atomic<double>*) {
     if (run.seed == 2) ::raise(SIGKILL);  // no core file, unlike abort()
     if (run.seed == 4) throw std::runtime_error("lost");
     RunRecord r;
@@ -305,24 +309,47 @@ TEST(SweepExecutor, AWorkerThatDiesCostsOnlyItsRunAndIsReplaced) {
 
 // Between finished runs the coordinator reports the runs in flight and how
 // far their simulated time has come, read from the workers' shared slots.
+// Each worker holds its run at half its simulated time until the coordinator
+// has reported both halves, so no timing decides what the test sees.
 TEST(SweepExecutor, ReportsTheRunsInFlightAndTheirSimulatedTimeBeforeAnyFinishes) {
   const std::string file = source_path("scenarios/quickstart.yaml");
-  const Scenario scenario = load_scenario(file);  // 140 s simulated: a few tenths of a second a run
+  const Scenario scenario = load_scenario(file);
   SweepPlan plan;
   plan.scenario_file = file;
   plan.seeds = {1, 2};
   TempDir dir;
+  std::filesystem::create_directories(dir.path("records"));
+  const std::string released = dir.path("released");
   SweepExecutionOptions options;
   options.workers = 2;
-  options.records_dir = dir.path();
+  options.records_dir = dir.path("records");
   options.progress_interval_s = 0.01;
+  options.run_one = [&](const SweepRun& run, const Scenario& s, std::atomic<double>* sim_time_s) {
+    sim_time_s->store(0.5 * s.duration_s);
+    // Bounded: a coordinator that never reports lets the run go after 60 s
+    // and the expectations below fail instead of the test hanging.
+    for (int i = 0; i < 60000 && !std::filesystem::exists(released); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    sim_time_s->store(s.duration_s);
+    RunRecord r;
+    r.run = run;
+    r.status = "ok";
+    r.passed = true;
+    r.sim_time_s = s.duration_s;
+    return r;
+  };
   std::vector<SweepProgress> before_first;
   options.on_progress = [&](const SweepProgress& p) {
-    if (p.done == 0) before_first.push_back(p);
+    if (p.done != 0) return;
+    before_first.push_back(p);
+    if (p.in_flight == 2 && p.in_flight_share == 1.0) std::ofstream(released) << "go\n";
   };
-  execute_sweep(plan, {scenario}, options);
-  ASSERT_GE(before_first.size(), 3u);
+  const SweepExecution execution = execute_sweep(plan, {scenario}, options);
+  ASSERT_EQ(execution.records.size(), 2u);
+  ASSERT_GE(before_first.size(), 2u);
   EXPECT_EQ(before_first.front().in_flight, 0u);  // the first report comes before the workers start
+  EXPECT_TRUE(std::filesystem::exists(released)) << "no report saw both runs at half their time";
   double most = 0.0;
   for (const SweepProgress& p : before_first) {
     EXPECT_LE(p.in_flight, 2u);
@@ -331,8 +358,18 @@ TEST(SweepExecutor, ReportsTheRunsInFlightAndTheirSimulatedTimeBeforeAnyFinishes
     EXPECT_GE(p.in_flight_share, most - 1e-12) << "progress went backwards";
     most = std::max(most, p.in_flight_share);
   }
-  EXPECT_GT(most, 0.1);  // the runs' simulated time was seen advancing
-  EXPECT_LT(most, 2.0);
+}
+
+// A real run keeps its slot at the simulated time it has reached: the whole
+// scenario's once it is done.
+TEST(SweepExecutor, ARunKeepsItsSlotAtTheSimulatedTimeReached) {
+  const Scenario scenario = load_scenario(source_path("scenarios/quickstart.yaml"));
+  SweepRun run;
+  run.seed = 1;
+  std::atomic<double> sim_time_s{0.0};
+  const RunRecord record = run_sweep_run(run, scenario, &sim_time_s);
+  EXPECT_EQ(record.status, "ok");
+  EXPECT_NEAR(sim_time_s.load(), scenario.duration_s, 1e-9);
 }
 
 }  // namespace

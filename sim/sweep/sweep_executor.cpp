@@ -181,7 +181,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
         try {
           const Scenario& scenario = combinations[sweep_run.combination];
           write_record(options.records_dir, plan,
-                       options.run_one ? options.run_one(sweep_run, scenario)
+                       options.run_one ? options.run_one(sweep_run, scenario, &sim_time_s[slot])
                                        : run_sweep_run(sweep_run, scenario, &sim_time_s[slot]));
         } catch (...) {
           status = 3;  // no record: the coordinator records the error

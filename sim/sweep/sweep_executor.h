@@ -46,8 +46,9 @@ struct SweepExecutionOptions {
   // in flight (with their simulated-time progress), from the start.
   std::function<void(const SweepProgress&)> on_progress;
   double progress_interval_s = 0.25;
-  // What a worker does with a run; empty: run_sweep_run (tests put crashes here).
-  std::function<RunRecord(const SweepRun&, const Scenario&)> run_one;
+  // What a worker does with a run, given its slot of simulated time; empty:
+  // run_sweep_run (tests put crashes and held runs here).
+  std::function<RunRecord(const SweepRun&, const Scenario&, std::atomic<double>* sim_time_s)> run_one;
 };
 
 // `combinations[c]` is the plan's combination c, loaded and validated. Runs
