@@ -12,6 +12,7 @@ add_library(driftlab_estimators STATIC
   artifact.cpp
   local_perceptual_space.cpp
   map2d.cpp
+  occupancy_grid.cpp
   map_ray_caster.cpp
   sonar_model.cpp
   sonar_beam.cpp

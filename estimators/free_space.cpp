@@ -18,12 +18,6 @@ double distance_to_segment(const Eigen::Vector2d& p, const Segment2& s) {
   return (s.from_m + t * e - p).norm();
 }
 
-bool inside(const Eigen::Vector2d& p, const MapRectangle& r) {
-  const Eigen::Vector2d q = p - r.center_m;
-  const double c = std::cos(r.yaw_rad), s = std::sin(r.yaw_rad);
-  return std::abs(c * q.x() + s * q.y()) <= r.half_extents_m.x() && std::abs(-s * q.x() + c * q.y()) <= r.half_extents_m.y();
-}
-
 }  // namespace
 
 double FreeSpace::cells_over(const Map2D& map, double cell_m) {
@@ -81,7 +75,14 @@ FreeSpace::FreeSpace(const Map2D& map, double cell_m, double clearance_m) : cell
   for (const MapRectangle& r : map.rectangles()) {
     const double radius = r.half_extents_m.norm();
     visit(r.center_m - Eigen::Vector2d(radius, radius), r.center_m + Eigen::Vector2d(radius, radius),
-          [&](std::size_t c, const Eigen::Vector2d& p) { if (inside(p, r)) solid[c] = true; });
+          [&](std::size_t c, const Eigen::Vector2d& p) { if (r.contains(p)) solid[c] = true; });
+  }
+  // What the map does not know (an occupancy grid's unknown cells) holds no pose.
+  std::vector<bool> unknown(cells, false);
+  for (const MapRectangle& r : map.unknown()) {
+    const double radius = r.half_extents_m.norm();
+    visit(r.center_m - Eigen::Vector2d(radius, radius), r.center_m + Eigen::Vector2d(radius, radius),
+          [&](std::size_t c, const Eigen::Vector2d& p) { if (r.contains(p)) unknown[c] = true; });
   }
 
   // The outside: flood from the border through cells no wall passes near
@@ -121,7 +122,7 @@ FreeSpace::FreeSpace(const Map2D& map, double cell_m, double clearance_m) : cell
   }
   free_.assign(cells, false);
   for (std::size_t c = 0; c < cells; ++c) {
-    free_[c] = enclosed_[c] && distance[c] >= clearance_m;
+    free_[c] = enclosed_[c] && !unknown[c] && distance[c] >= clearance_m;
     if (free_[c]) free_cells_.push_back(static_cast<std::int64_t>(c));
   }
 }

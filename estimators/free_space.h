@@ -6,6 +6,7 @@
 // spreads its samples uniformly over the free cells (§5.1's uniform prior
 // "over the space of poses"); the sonar cone table covers the enclosed ones.
 // A map that encloses nothing (an open floor) counts its whole bounding box.
+// A cell whose centre lies in a region the map does not know is never free.
 #pragma once
 
 #include <cstddef>

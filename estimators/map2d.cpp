@@ -13,6 +13,12 @@ std::vector<Eigen::Vector2d> MapRectangle::corners() const {
           center_m + hx * u - hy * v};
 }
 
+bool MapRectangle::contains(const Eigen::Vector2d& p_m) const {
+  const Eigen::Vector2d q = p_m - center_m;
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  return std::abs(c * q.x() + s * q.y()) <= half_extents_m.x() && std::abs(-s * q.x() + c * q.y()) <= half_extents_m.y();
+}
+
 std::vector<Segment2> Map2D::segments() const {
   std::vector<Segment2> out;
   for (const MapRectangle& rectangle : rectangles_) {

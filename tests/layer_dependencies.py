@@ -47,7 +47,7 @@ EXTERNAL = {
     "LinearMath/": "sim/physics",
     "GL/": "sim/render",
     "ft2build.h": "sim/render",
-    "png.h": "sim/render",
+    "png.h": "sim/model",
     "nlohmann/": "sim/config",
     "CLI/": "tools",
     # ROS bags: rosbag_storage and the ROS 1 message headers, SQLite and Fast CDR for ROS 2.

@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/gaussian_pose.h"
-#include "sim/render/png_writer.h"
+#include "sim/model/png_codec.h"
 
 namespace driftlab {
 namespace {
@@ -51,7 +51,7 @@ TEST_F(SnapshotTest, HasTheRequestedSizeAndDrawsWallsAndRobotWhereTheyProject) {
   // Far from everything: the floor.
   EXPECT_FALSE(same_colour(image.at(20, 200), kWallColour));
   // And it encodes as a PNG.
-  const std::string png = encode_png(image);
+  const std::string png = encode_png(image.width, image.height, 4, image.pixels.data());
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 

@@ -1,8 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/model/world_description.h"
 
-#include "sim/model/world_artifacts.h"
+#include <filesystem>
+#include <stdexcept>
+
 #include "sim/config/yaml_reader.h"
+#include "sim/model/map_server_map.h"
+#include "sim/model/world_artifacts.h"
 
 namespace driftlab {
 
@@ -45,12 +49,47 @@ std::size_t surface_index(const WorldDescription& world, YamlMap& map, const std
   }
   return index;
 }
-}  // namespace
+const NumberRule kWallHeight{0.0, 100.0, true};
 
-WorldDescription load_world(const std::string& path) {
+// A map_server map alone: one floor, the grid's walls.
+WorldDescription world_of_map_server_map(const std::string& path) {
   WorldDescription world;
   world.source_file = path;
-  YamlMap root(load_yaml_file(path), path, "");
+  world.name = std::filesystem::path(path).stem().string();
+  world.surfaces.push_back({"floor", 0.9});
+  const OccupancyGridWorld walls = grid_world(load_map_server_map(path), 0.5, {path, 0, 0});
+  world.boxes = walls.boxes;
+  world.unknown_regions = walls.unknown_regions;
+  return world;
+}
+
+}  // namespace
+
+OccupancyGridWorld grid_world(const OccupancyGrid& grid, double height_m, const SourcePosition& where) {
+  OccupancyGridWorld out;
+  try {
+    for (const GridBlock& block : grid.blocks(CellState::kOccupied)) {
+      const MapRectangle r = grid.rectangle(block);
+      Box box;
+      box.center_m = {r.center_m.x(), r.center_m.y()};
+      box.size_m = {2.0 * r.half_extents_m.x(), 2.0 * r.half_extents_m.y(), height_m};
+      box.yaw_rad = r.yaw_rad;
+      out.boxes.push_back(box);
+    }
+    for (const GridBlock& block : grid.blocks(CellState::kUnknown)) out.unknown_regions.push_back(grid.rectangle(block));
+  } catch (const std::length_error& e) {
+    throw ConfigError(where, e.what());
+  }
+  if (out.boxes.empty()) throw ConfigError(where, "the occupancy grid has no occupied cell: no wall to drive between");
+  return out;
+}
+
+WorldDescription load_world(const std::string& path) {
+  const YAML::Node document = load_yaml_file(path);
+  if (is_map_server_yaml(document)) return world_of_map_server_map(path);
+  WorldDescription world;
+  world.source_file = path;
+  YamlMap root(document, path, "");
   world.name = root.string("name", "world");
 
   YamlMap surfaces = root.map("surfaces");
@@ -128,6 +167,18 @@ WorldDescription load_world(const std::string& path) {
     world.artifacts.push_back(artifact);
   }
   world.walls = walls_with_artifacts(world.walls, world.artifacts, style);
+  // A building that exists as a SLAM map, with this file's surfaces, walls and artifacts added.
+  if (root.has("grid")) {
+    YamlMap grid = root.map("grid");
+    const std::string file = grid.required_string("map");
+    const std::string grid_path = (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
+    const double height_m = grid.number("wall_height", 0.5, kWallHeight);
+    const SourcePosition where = position_of(grid.value("map"), path);
+    grid.finish();
+    const OccupancyGridWorld walls = grid_world(load_map_server_map(grid_path), height_m, where);
+    world.boxes.insert(world.boxes.end(), walls.boxes.begin(), walls.boxes.end());
+    world.unknown_regions = walls.unknown_regions;
+  }
   root.finish();
   return world;
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The static world a scenario runs in, as loaded from worlds/*.yaml: floor
-// surfaces with their friction, walls and boxes. Constant during a run.
+// surfaces with their friction, walls and boxes. Constant during a run. A
+// world may also be, or hold, an occupancy grid (a map_server map): its
+// occupied cells become boxes, its unknown cells unknown regions.
 #pragma once
 
 #include <array>
@@ -9,6 +11,9 @@
 #include <vector>
 
 #include "estimators/artifact.h"
+#include "estimators/map2d.h"
+#include "estimators/occupancy_grid.h"
+#include "sim/config/config_error.h"
 
 namespace driftlab {
 
@@ -47,6 +52,8 @@ struct WorldDescription {
   std::vector<Wall> walls;  // plain walls and the walls the artifacts make, openings cut
   std::vector<Box> boxes;
   std::vector<Artifact> artifacts;  // poses in the map frame
+  // Where an occupancy grid does not know what is there: no obstacle, no pose.
+  std::vector<MapRectangle> unknown_regions;
 
   // The named artifact, or nullptr.
   const Artifact* find_artifact(const std::string& name) const;
@@ -57,7 +64,18 @@ struct WorldDescription {
   std::size_t find_surface(const std::string& name) const;
 };
 
-// Loads and validates a world file; throws ConfigError naming file, position and field.
+// Loads and validates a world file; throws ConfigError naming file, position
+// and field. A map_server YAML (with `image`) is a world too: its grid's
+// walls 0.5 m high on a floor of friction 0.9.
 WorldDescription load_world(const std::string& path);
+
+// Walls and unknown regions from an occupancy grid: each merged block of
+// occupied cells a box `height_m` high; ConfigError (at `where`) when the
+// grid's cells make more blocks than OccupancyGrid::kMostBlocks.
+struct OccupancyGridWorld {
+  std::vector<Box> boxes;
+  std::vector<MapRectangle> unknown_regions;
+};
+OccupancyGridWorld grid_world(const OccupancyGrid& grid, double height_m, const SourcePosition& where);
 
 }  // namespace driftlab

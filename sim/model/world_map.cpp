@@ -26,6 +26,7 @@ Map2D build_map(const WorldDescription& world) {
   Map2D map;
   for (const Wall& wall : world.walls) map.add_rectangle(wall_rectangle(wall));
   for (const Box& box : world.boxes) map.add_rectangle(box_rectangle(box));
+  for (const MapRectangle& region : world.unknown_regions) map.add_unknown(region);
   return map;
 }
 

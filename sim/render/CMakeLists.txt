@@ -1,11 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(FREETYPE REQUIRED IMPORTED_TARGET freetype2)
-pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 add_library(driftlab_render STATIC
-  png_writer.cpp
   text_rasterizer.cpp
   snapshot_renderer.cpp
   run_snapshot.cpp
 )
-target_link_libraries(driftlab_render PUBLIC driftlab_session PRIVATE PkgConfig::OSMESA PkgConfig::FREETYPE PkgConfig::PNG)
+target_link_libraries(driftlab_render PUBLIC driftlab_session PRIVATE PkgConfig::OSMESA PkgConfig::FREETYPE)

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "estimators/sample_set.h"
-#include "sim/render/png_writer.h"
+#include "sim/model/png_codec.h"
 
 namespace driftlab {
 
@@ -52,7 +52,7 @@ Snapshot OffscreenSnapshots::take(const EstimationSession& session, double t_s) 
   Snapshot snapshot;
   snapshot.t_s = t_s;
   snapshot.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  snapshot.png = encode_png(image);
+  snapshot.png = encode_png(image.width, image.height, 4, image.pixels.data());
   char name[64];
   std::snprintf(name, sizeof name, "snapshot_t%06.1f.png", t_s);
   snapshot.file_name = name;

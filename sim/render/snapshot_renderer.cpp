@@ -200,6 +200,14 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     glEnd();
   }
 
+  // What an occupancy grid does not know, in map_server's unknown grey.
+  glColor4ub(205, 205, 205, 255);
+  for (const MapRectangle& region : map.unknown()) {
+    glBegin(GL_QUADS);
+    for (const Eigen::Vector2d& corner : region.corners()) vertex(corner);
+    glEnd();
+  }
+
   // A metre grid over what is on screen.
   {
     const Eigen::Matrix2d back = rotation_.inverse() / scale_;
