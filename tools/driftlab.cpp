@@ -62,6 +62,7 @@
 #include "tools/output_file.h"
 #include "tools/sweep_bench.h"
 #include "tools/log_commands.h"
+#include "tools/map_command.h"
 #include "tools/run_report.h"
 #include "tools/sweep_commands.h"
 
@@ -415,6 +416,14 @@ int main(int argc, char** argv) {
   bool render_allow_large = false;
   render->add_flag("--allow-large", render_allow_large, "Render even when the run up to --at is over a day simulated");
 
+  std::string map_world, map_out, map_format = "png";
+  double map_resolution = 0.05;
+  CLI::App* map = app.add_subcommand("map", "Write a world's map as a map_server map (YAML and PGM or PNG image)");
+  map->add_option("world", map_world, "World file (driftlab's YAML, or a map_server map)")->required();
+  map->add_option("--out", map_out, "The map's YAML file to write; its image goes beside it")->required();
+  map->add_option("--resolution", map_resolution, "Cell size, m")->capture_default_str();
+  map->add_option("--format", map_format, "png or pgm")->capture_default_str()->check(CLI::IsMember({"png", "pgm"}));
+
   std::string plot_dir, plot_format = "png";
   CLI::App* plot = app.add_subcommand(
       "plot", "Plots of a run folder (errors with ±2σ, NEES, trajectories) or of a sweep folder (each metric per combination)");
@@ -484,6 +493,7 @@ int main(int argc, char** argv) {
       code = calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
     }
     if (*plot) code = plot_command(plot_dir, plot_format);
+    if (*map) code = driftlab::map_command(map_world, map_out, map_resolution, map_format);
     if (*render) code = render_command(render_scenario, render_at, render_size, render_view, render_out, render_allow_large);
     if (*bench && sweep_runs > 0) code = driftlab::run_sweep_bench(bench_scenario, sweep_runs, repeats);
     else if (*bench) code = driftlab::run_bench(bench_scenario, repeats);
