@@ -38,6 +38,9 @@ struct BadInput {
   std::string message;   // a substring naming the field and what was expected
   std::string scenario_extra = "";  // for a world or robot: lines the probe scenario adds
   bool names_scenario = false;      // the error is the scenario's, about its world or robot
+  // Files written beside it (a map's image), and the one of them the error names, if any.
+  std::vector<std::pair<std::string, std::string>> beside = {};
+  std::string names_beside = "";
 };
 
 const char kGlobalMcl[] =
@@ -86,8 +89,41 @@ std::string pioneer_urdf_cutting(const std::string& from, const std::string& thr
   return text;
 }
 
+// A map_server map's YAML with one line replaced (or added), beside a valid image.
+const char kSmallPgm[] = "P2\n3 2\n255\n0 254 205\n254 254 0\n";
+std::string map_yaml(const std::string& from = "", const std::string& to = "") {
+  std::string text = "image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  return from.empty() ? text + to : replaced(text, from, to);
+}
+std::vector<std::pair<std::string, std::string>> map_image(const std::string& bytes = kSmallPgm) { return {{"m.pgm", bytes}}; }
+
 std::vector<BadInput> bad_inputs() {
   return {
+      // map_server maps as worlds.
+      {"map_resolution_zero", "world.yaml", map_yaml("resolution: 0.05", "resolution: 0"), ":2:13:",
+       "resolution must be > 0 and <= 10, got 0", "", false, map_image()},
+      {"map_threshold_outside_unit", "world.yaml", map_yaml("occupied_thresh: 0.65", "occupied_thresh: 1.5"), ":5:18:",
+       "occupied_thresh must be >= 0 and <= 1, got 1.5", "", false, map_image()},
+      {"map_thresholds_in_the_wrong_order", "world.yaml", map_yaml("free_thresh: 0.196", "free_thresh: 0.7"), ":6:14:",
+       "free_thresh must be below occupied_thresh (0.650000), got 0.700000", "", false, map_image()},
+      {"map_unknown_mode", "world.yaml", map_yaml("", "mode: fancy\n"), ":7:7:", "mode must be trinary, scale or raw, got 'fancy'",
+       "", false, map_image()},
+      {"map_negate_not_a_flag", "world.yaml", map_yaml("negate: 0", "negate: 2"), ":4:9:", "negate must be 0 or 1, got '2'",
+       "", false, map_image()},
+      {"map_image_missing", "world.yaml", map_yaml(), ":1:8:", "image 'm.pgm' (", "", false, {}},
+      {"map_image_not_an_image", "world.yaml", map_yaml(), ":", "is not a map image: driftlab reads PGM and PPM",
+       "", false, map_image("<html>not a map</html>\n"), "m.pgm"},
+      {"map_image_size_does_not_match", "world.yaml", map_yaml(), ":",
+       "PNM image: the header gives 4 x 4 pixels (16 bytes of samples), the file holds 10", "", false,
+       map_image("P5\n4 4\n255\n" + std::string(10, '\xfe')), "m.pgm"},
+      {"map_image_absurdly_large", "world.yaml", map_yaml(), ":", "PNM image: an image of 20000 x 20000 pixels; at most 1e8",
+       "", false, map_image("P5\n20000 20000\n255\n"), "m.pgm"},
+      {"map_image_broken_png", "world.yaml", map_yaml(), ":", "PNG image: a broken PNG file", "", false,
+       map_image(std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR", 16)), "m.pgm"},
+      {"map_without_walls", "world.yaml", map_yaml(), ":", "the occupancy grid has no occupied cell", "", false,
+       map_image("P2\n2 1\n255\n254 254\n")},
+      {"world_grid_without_its_map", "world.yaml", world_text("  - {from: [0, 0], to: [1, 0]}\ngrid: {wall_height: 1}\n"),
+       ":7:7:", "grid.map is required"},
       {"yaml_syntax", "scenario.yaml", "name: probe\nduration_s: [1, 2\n", ":3:1:", "YAML syntax error"},
       {"unknown_key", "scenario.yaml", scenario_text("durration: 3\n"), ":9:1:",
        "durration is not a known key (did you mean duration_s?)"},
@@ -332,6 +368,7 @@ TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
   const BadInput& bad = GetParam();
   TempDir dir;
   const std::string file = dir.write(bad.file, bad.text);
+  for (const auto& [name, bytes] : bad.beside) dir.write(name, bytes);
   std::string scenario_file = file;
   if (std::string(bad.file) == "world.yaml") scenario_file = dir.write("scenario.yaml", scenario_text(bad.scenario_extra, file));
   if (std::string(bad.file) == "robot.urdf") scenario_file = dir.write("scenario.yaml", scenario_text(bad.scenario_extra, "", file));
@@ -341,7 +378,10 @@ TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
   } catch (const ConfigError& e) {
     const std::string message = e.what();
     const std::string named_file =
-        std::string(bad.name) == "missing_world" ? "/nonexistent/world.yaml" : bad.names_scenario ? scenario_file : file;
+        std::string(bad.name) == "missing_world" ? "/nonexistent/world.yaml"
+        : bad.names_scenario                    ? scenario_file
+        : !bad.names_beside.empty()             ? dir.path(bad.names_beside)
+                                                : file;
     EXPECT_EQ(message.rfind(named_file + bad.position, 0), 0u) << message;
     EXPECT_NE(message.find(bad.message), std::string::npos) << message;
     EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;

@@ -67,6 +67,14 @@ TEST(OfficeGlobal, FindsTheRobotInAtLeast18Of20Seeds) {
   std::printf("[ figure ] office_global: slowest convergence %.1f s\n", worst_s);
 }
 
+// The same claim on the office known only as an occupancy grid (a
+// map_server map): walls extruded from its cells, free space from its free ones.
+TEST(OfficeMapGlobal, FindsTheRobotOnTheGridInAtLeast18Of20Seeds) {
+  double worst_s = 0.0;
+  EXPECT_GE(converged_of_20("office_map_global", &worst_s), 18);
+  std::printf("[ figure ] office_map_global: slowest convergence %.1f s\n", worst_s);
+}
+
 TEST(OfficeGlobalKld, ConvergesAsOftenAsTheFixedCountOnAFractionOfItsSamples) {
   // The KLD-adaptive filter holds office_global's claim (18 of 20 seeds,
   // through its own expect_sweep gate), and over seeds 1-5 of both it

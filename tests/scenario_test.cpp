@@ -45,6 +45,7 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"corridor_tracking", "b2db5785cb92d268"}, {"office_global", "e544f00ceb709ec6"},
       {"office_global_kld", "1e10116c2144d4a1"}, {"kidnapped", "8b02ecaefb21531e"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
+      {"office_map_global", "6f395378504429ec"},
   };
   return kHashes;
 }
@@ -85,7 +86,7 @@ TEST_P(ShippedScenario, PassesItsThresholdsAndReplaysToItsRecordedHash) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
                          ::testing::Values("quickstart", "corridor_slip", "square_tile", "square_carpet",
                                            "corridor_long", "office_goto", "corridor_tracking", "office_global",
-                                           "office_global_kld", "kidnapped", "umbmark", "fit_drive"));
+                                           "office_global_kld", "kidnapped", "umbmark", "fit_drive", "office_map_global"));
 
 TEST(OfficeGoto, ReportsHowFarTheRobotEndedFromEachGoal) {
   const Scenario scenario = load_scenario(source_path("scenarios/office_goto.yaml"));

@@ -15,6 +15,13 @@ trap 'rm -rf "$work"' EXIT
 mkdir -p "$corpus"/{fuzz_scenario,fuzz_world,fuzz_robot,fuzz_odometry_log,fuzz_truth_log,fuzz_sonar_log}
 cp "$here"/scenarios/*.yaml "$corpus/fuzz_scenario/"
 cp "$here"/worlds/*.yaml "$corpus/fuzz_world/"
+# A map_server map's YAML names its image beside it: the fuzz input's image is worlds/'s.
+sed 's|^image: .*|image: "worlds/office_map.png"|' "$here/worlds/office_map.yaml" > "$corpus/fuzz_world/office_map.yaml"
+mkdir -p "$corpus/fuzz_map_image"
+cp "$here/worlds/office_map.png" "$corpus/fuzz_map_image/"
+printf 'P2\n# a comment\n3 2\n255\n0 254 205\n254 254 0\n' > "$corpus/fuzz_map_image/plain.pgm"
+printf 'P5 2 2 65535\n\0\0\xfe\xfe\xcd\xcd\0\0' > "$corpus/fuzz_map_image/wide.pgm"
+printf 'P3\n2 1\n255\n0 0 0 254 254 254\n' > "$corpus/fuzz_map_image/colour.ppm"
 cp "$here"/robots/*.urdf "$corpus/fuzz_robot/"
 
 "$driftlab" run "$here/scenarios/office_global.yaml" --set duration_s=2 --record --out "$work/run" >/dev/null || true  # a 2 s run misses the thresholds; only its log is wanted
