@@ -15,6 +15,7 @@ add_library(driftlab_estimators STATIC
   occupancy_grid.cpp
   map_ray_caster.cpp
   sonar_model.cpp
+  laser_beam_model.cpp
   sonar_beam.cpp
   free_space.cpp
   sonar_cone_table.cpp

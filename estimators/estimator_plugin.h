@@ -32,7 +32,7 @@
 namespace driftlab {
 
 // Raised whenever a type or a call crossing the plugin boundary changes.
-inline constexpr std::uint32_t kEstimatorPluginInterfaceVersion = 1;
+inline constexpr std::uint32_t kEstimatorPluginInterfaceVersion = 2;  // 2: the laser
 
 // The robot's sonar ring as an estimator may know it.
 struct SonarRing2D {
@@ -48,6 +48,7 @@ struct EstimatorContext {
   std::string name;              // the key under `estimators:`
   DiffDriveGeometry geometry;    // the nominal geometry, with odometry_calibration applied
   SonarRing2D sonars;
+  LaserGeometry laser;           // present: laser scans will come
   std::shared_ptr<const Map2D> map;  // null when the config names no world
   Pose2 X_map_base_start;        // the true start pose (a localization filter may ignore it)
   std::uint64_t seed = 0;        // the run's seed
@@ -100,7 +101,7 @@ constexpr std::uint64_t estimator_plugin_layout() {
   std::uint64_t h = 1469598103934665603ull;
   const std::uint64_t parts[] = {
       sizeof(EstimatorContext), sizeof(SonarRing2D), sizeof(Pose2), sizeof(EncoderReading), sizeof(SonarReading),
-      sizeof(OdometryIncrement), sizeof(DiffDriveGeometry), sizeof(std::string), sizeof(EstimatorFactory),
+      sizeof(OdometryIncrement), sizeof(DiffDriveGeometry), sizeof(LaserGeometry), sizeof(LaserScan), sizeof(std::string), sizeof(EstimatorFactory),
       sizeof(std::shared_ptr<const Map2D>), sizeof(RandomStream), sizeof(Eigen::Matrix3d),
 #if defined(_GLIBCXX_USE_CXX11_ABI)
       static_cast<std::uint64_t>(_GLIBCXX_USE_CXX11_ABI) + 100,

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "estimators/encoder_reading.h"
+#include "estimators/laser_scan.h"
 #include "estimators/pose2.h"
 #include "estimators/sonar_reading.h"
 #include "estimators/wheel_odometry.h"
@@ -51,6 +52,9 @@ class PoseEstimator {
   // Text for the run folder's <name>.log when not empty: what a plugin wants
   // kept, or an estimator process's stderr.
   virtual std::string diagnostics() const { return {}; }
+  // Called for every laser scan, in time order with the other readings,
+  // when the robot's laser runs (EstimatorContext::laser says how it lies).
+  virtual void on_laser_scan(const LaserScan& /*scan*/) {}
 };
 
 }  // namespace driftlab

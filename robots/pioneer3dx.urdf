@@ -194,6 +194,13 @@
     <child link="sonar_15"/>
     <origin xyz="-0.157 0.136 0.190" rpy="0 0 1.570796"/>  <!-- -157 mm, 136 mm, 90 deg -->
   </joint>
+  <!-- The laser on the top plate, facing forward, its scan plane 0.3 m up. -->
+  <link name="laser"/>
+  <joint name="laser_joint" type="fixed">
+    <parent link="base_link"/>
+    <child link="laser"/>
+    <origin xyz="0.160 0.0 0.300" rpy="0 0 0"/>
+  </joint>
 
   <!--
     driftlab's extension element; other URDF tools ignore it.
@@ -202,6 +209,9 @@
       counts per wheel revolution), the most torque a motor can put on its wheel
       (N m) and the fastest a wheel may turn (rad/s; 12.3 rad/s is 1.2 m/s).
     sonar: the transducer frames in firing order; index i is sonar i.
+    laser: a SICK LMS-200 on the top plate: 181 beams over 180 degrees (1 degree
+      apart), 10 scans a second, 8 m range (its millimetre mode). A scenario
+      turns it on with `laser: {enabled: true}`.
   -->
   <driftlab>
     <drive left_wheel_joint="left_wheel_joint" right_wheel_joint="right_wheel_joint"
@@ -223,5 +233,6 @@
     <sonar link="sonar_13"/>
     <sonar link="sonar_14"/>
     <sonar link="sonar_15"/>
+    <laser link="laser" beams="181" fov_rad="3.141592653589793" rate_hz="10" range_min_m="0.02" range_max_m="8"/>
   </driftlab>
 </robot>

@@ -135,7 +135,8 @@ TEST(PluginEstimator, ALibraryThatCannotServeIsRefusedAtItsKey) {
                                                               "driftlab_estimator_plugin()"),
             std::string::npos);
   EXPECT_NE(error_for(DRIFTLAB_WRONG_INTERFACE_PLUGIN, "still")
-                .find("was built for estimator plugin interface 999, this driftlab has interface 1"),
+                .find("was built for estimator plugin interface " + std::to_string(driftlab::kEstimatorPluginInterfaceVersion + 998) +
+                      ", this driftlab has interface " + std::to_string(driftlab::kEstimatorPluginInterfaceVersion)),
             std::string::npos);
   EXPECT_EQ(error_for(DRIFTLAB_TEST_PLUGIN, "ekf"),
             file + ":13:16: estimators.mine.estimator 'ekf' is not a type the library registers (it registers "

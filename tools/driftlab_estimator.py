@@ -4,7 +4,7 @@
 driftlab starts the program named by a scenario's `type: process` estimator
 and talks to it over stdin and stdout, one JSON object a line. This module
 does the talking: an estimator is a class with on_encoder, on_odometry,
-on_sonar and estimate, and the program ends with serve(MyEstimator).
+on_sonar, on_laser_scan and estimate, and the program ends with serve(MyEstimator).
 
     import driftlab_estimator as dl
 
@@ -116,7 +116,7 @@ class Params:
 
 
 class Robot:
-    """The robot as the hello describes it: drive geometry (Eq 1.1) and sonar mounts."""
+    """The robot as the hello describes it: drive geometry (Eq 1.1), sonar mounts and the laser."""
 
     def __init__(self, robot):
         self.wheel_radius_m = robot["wheel_radius_m"]
@@ -129,6 +129,10 @@ class Robot:
         self.sonar_max_range_m = robot["sonar_max_range_m"]
         self.sonar_min_range_m = robot["sonar_min_range_m"]
         self.sonar_cone_half_angle_rad = robot["sonar_cone_half_angle_rad"]
+        # The laser, or None: pose (x, y, theta) in base_link, beams counter-clockwise
+        # from angle_min_rad by angle_increment_rad, range_max_m where nothing returned.
+        laser = robot.get("laser")
+        self.laser = None if laser is None else dict(laser, pose=(laser["pose"]["x_m"], laser["pose"]["y_m"], laser["pose"]["theta_rad"]))
         self._metres_per_tick = 2.0 * math.pi * self.wheel_radius_m / self.ticks_per_wheel_rev
 
     def increment(self, left_ticks, right_ticks):
@@ -167,6 +171,9 @@ class Estimator:
 
     def on_sonar(self, t_s, transducer, range_m, max_range):
         """A sonar reading; transducer indexes hello.robot.sonars; max_range: no echo."""
+
+    def on_laser_scan(self, t_s, ranges_m):
+        """A laser scan: one range a beam, as hello.robot.laser lays them out."""
 
     def estimate(self):
         """(x, y, theta), or ((x, y, theta), covariance): called at every record instant."""
@@ -216,6 +223,8 @@ def serve(factory, stdin=None, stdout=None):
             on_encoder(m["t_s"], m["left_ticks"], m["right_ticks"])
         elif kind == "sonar":
             on_sonar(m["t_s"], m["transducer"], m["range_m"], m["max_range"])
+        elif kind == "laser":
+            estimator.on_laser_scan(m["t_s"], m["ranges_m"])
         elif kind == "odometry":
             on_odometry(m["t_s"], m["delta_s_m"], m["delta_theta_rad"], m["alpha_rad"])
         elif kind == "estimate":

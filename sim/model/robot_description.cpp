@@ -241,6 +241,7 @@ class RobotLoader {
                         "with an axle longer than 1 mm; got a separation of " + std::to_string(separation) + " m");
     }
     read_sonars(extension, &robot);
+    read_laser(extension, &robot);
     return robot;
   }
 
@@ -437,6 +438,54 @@ class RobotLoader {
       }
       robot->sonars.push_back({link, pose->second});
     }
+  }
+
+  void read_laser(const TiXmlElement* extension, RobotDescription* robot) const {
+    const TiXmlElement* e = extension->FirstChildElement("laser");
+    if (!e) return;
+    if (e->NextSiblingElement("laser")) {
+      throw ConfigError(where_.element(e->NextSiblingElement("laser")), "driftlab.laser: a robot has at most one laser");
+    }
+    LaserMount laser;
+    laser.link_name = required_attribute(where_, e, "link");
+    const auto pose = link_poses_.find(laser.link_name);
+    if (pose == link_poses_.end()) {
+      throw ConfigError(where_.element(e), "driftlab.laser.link '" + laser.link_name + "' must name a link fixed to the chassis");
+    }
+    laser.X_base_laser = pose->second;
+    // A planar scanner's plane is level: its z axis is base_link's.
+    if (!(laser.X_base_laser.linear().col(2).z() > 1.0 - 1e-9)) {
+      throw ConfigError(where_.element(e), "driftlab.laser.link '" + laser.link_name +
+                                               "' must be level (turned about z only): the scan is planar");
+    }
+    const double beams = positive_attribute(where_, e, "beams");
+    if (beams != std::floor(beams) || beams > LaserMount::kMostBeams) {
+      throw ConfigError(where_.element(e), "laser.beams must be a whole number from 1 to " +
+                                               std::to_string(LaserMount::kMostBeams) + ", got '" + e->Attribute("beams") + "'");
+    }
+    laser.beams = static_cast<int>(beams);
+    const auto bounded = [&](const char* attribute, double most, const char* unit) {
+      const double value = positive_attribute(where_, e, attribute);
+      if (value > most) {
+        char text[96];
+        std::snprintf(text, sizeof text, " must be at most %g %s, got '", most, unit);
+        throw ConfigError(where_.element(e), std::string("laser.") + attribute + text + e->Attribute(attribute) + "'");
+      }
+      return value;
+    };
+    laser.fov_rad = bounded("fov_rad", 2.0 * M_PI, "rad");
+    laser.rate_hz = bounded("rate_hz", 100.0, "Hz");
+    laser.range_max_m = bounded("range_max_m", 100.0, "m");
+    if (e->Attribute("range_min_m")) {
+      char* end = nullptr;
+      const char* text = e->Attribute("range_min_m");
+      laser.range_min_m = std::strtod(text, &end);
+      if (end == text || *end != '\0' || !(laser.range_min_m >= 0.0 && laser.range_min_m < laser.range_max_m)) {
+        throw ConfigError(where_.element(e), "laser.range_min_m must be >= 0 and below range_max_m, got '" +
+                                                 std::string(text) + "'");
+      }
+    }
+    robot->laser = laser;
   }
 
   std::string path_;

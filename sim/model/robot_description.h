@@ -11,9 +11,12 @@
 //            encoder_ticks_per_motor_rev="2000" gear_ratio="38.3"
 //            max_wheel_torque_nm="3.0" max_wheel_speed_rad_s="12.3"/>
 //     <sonar link="sonar_0"/> ...   (firing order = index order)
+//     <laser link="laser" beams="181" fov_rad="3.14159265" rate_hz="10"
+//            range_min_m="0.02" range_max_m="8"/>   (at most one; optional)
 //   </driftlab>
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +59,20 @@ struct SonarMount {
   Eigen::Isometry3d X_base_sonar = Eigen::Isometry3d::Identity();  // beam along the frame's x
 };
 
+// A planar laser scanner: its beams lie in the x-y plane of its frame
+// (which must be level), counter-clockwise about its z from −fov/2 to
+// +fov/2, `beams` of them evenly spaced (the first and last at the ends).
+struct LaserMount {
+  static constexpr int kMostBeams = 4096;
+  std::string link_name;
+  Eigen::Isometry3d X_base_laser = Eigen::Isometry3d::Identity();
+  int beams = 181;
+  double fov_rad = 3.141592653589793;
+  double rate_hz = 10.0;
+  double range_min_m = 0.0;
+  double range_max_m = 8.0;
+};
+
 struct DriveParameters {
   double encoder_ticks_per_motor_rev = 0.0;
   double gear_ratio = 0.0;
@@ -72,6 +89,7 @@ struct RobotDescription {
   WheelDescription left_wheel;
   WheelDescription right_wheel;
   std::vector<SonarMount> sonars;
+  std::optional<LaserMount> laser;
   DriveParameters drive;
 
   // The geometry an estimator assumes: the URDF's, without any simulated error.

@@ -11,5 +11,6 @@ add_library(driftlab_physics STATIC
   drive_controller.cpp
   command_script.cpp
   sonar_ring.cpp
+  laser_scanner.cpp
 )
 target_link_libraries(driftlab_physics PUBLIC driftlab_model PkgConfig::BULLET)

@@ -176,6 +176,7 @@ std::int64_t Scenario::steps_per_encoder_sample() const { return whole_steps(enc
 std::int64_t Scenario::steps_per_control_update() const { return whole_steps(1.0 / controller.rate_hz, physics.step_s); }
 std::int64_t Scenario::steps_per_record() const { return whole_steps(record_period_s, physics.step_s); }
 std::int64_t Scenario::steps_per_sonar_slot() const { return whole_steps(sonar.slot_s, physics.step_s); }
+std::int64_t Scenario::steps_per_laser_scan() const { return whole_steps(1.0 / robot.laser->rate_hz, physics.step_s); }
 std::int64_t Scenario::total_steps() const { return whole_steps(duration_s, physics.step_s); }
 
 namespace {
@@ -320,6 +321,11 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
   // The sonar fires on physics steps.
   if (root.has("sonar") && !is_whole_multiple(s.sonar.slot_s, s.physics.step_s)) {
     YamlMap(root.value("sonar"), path, "sonar").fail("slot_s", "must be a whole multiple of physics.step_s");
+  }
+  // So does the laser.
+  if (s.laser.enabled && !is_whole_multiple(1.0 / s.robot.laser->rate_hz, s.physics.step_s)) {
+    root.fail("laser", "the URDF's laser.rate_hz (" + std::to_string(s.robot.laser->rate_hz) +
+                           " Hz) must make its period a whole multiple of physics.step_s");
   }
   check_periods(root, s);
   return s;

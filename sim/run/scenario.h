@@ -60,6 +60,7 @@ struct Scenario : EstimationSetup {
   std::int64_t steps_per_control_update() const;
   std::int64_t steps_per_record() const;
   std::int64_t steps_per_sonar_slot() const;
+  std::int64_t steps_per_laser_scan() const;  // the URDF's laser period; the laser must be there
   std::int64_t total_steps() const;
 };
 

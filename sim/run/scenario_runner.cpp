@@ -14,6 +14,7 @@
 #include "sim/physics/model_odometry_encoders.h"
 #include "sim/physics/physics_world.h"
 #include "sim/physics/robot_body.h"
+#include "sim/physics/laser_scanner.h"
 #include "sim/physics/sonar_ring.h"
 #include "sim/physics/wheel_encoders.h"
 #include "sim/render/run_snapshot.h"
@@ -94,6 +95,11 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
     sonar = std::make_unique<SonarRing>(physics, scenario.robot, scenario.sonar, RandomStream(scenario.seed, "sonar"));
   }
   const std::int64_t sonar_every = scenario.steps_per_sonar_slot();
+  std::unique_ptr<LaserScanner> laser;
+  if (scenario.laser.enabled) {
+    laser = std::make_unique<LaserScanner>(physics, scenario.robot, scenario.laser, RandomStream(scenario.seed, "laser"));
+  }
+  const std::int64_t laser_every = laser ? scenario.steps_per_laser_scan() : 1;
 
   const std::int64_t encoder_every = scenario.steps_per_encoder_sample();
   const std::int64_t control_every = scenario.steps_per_control_update();
@@ -130,6 +136,15 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       record.X_map_sonar = {X_map_sonar.translation().x(), X_map_sonar.translation().y(),
                             std::atan2(X_map_sonar.linear()(1, 0), X_map_sonar.linear()(0, 0))};
       session.on_sonar(record);
+    }
+    if (laser && step % laser_every == 0) {
+      const Eigen::Isometry3d X_map_base = robot.X_map_base_3d();
+      LaserScanRecord record;
+      record.scan = laser->scan(t_s, X_map_base, &record.kinds);
+      const Eigen::Isometry3d X_map_laser = X_map_base * scenario.robot.laser->X_base_laser;
+      record.X_map_laser = {X_map_laser.translation().x(), X_map_laser.translation().y(),
+                            std::atan2(X_map_laser.linear()(1, 0), X_map_laser.linear()(0, 0))};
+      session.on_laser_scan(record);
     }
     if (step % control_every == 0) {
       if (const auto reached = script.advance(t_s, controller, estimate)) {

@@ -41,6 +41,7 @@ EstimationSession::EstimationSession(const EstimationSetup& setup, std::vector<s
       pose_hashes_(estimators_.size(), kFnvOffsetBasis),
       covariance_hashes_(estimators_.size(), kFnvOffsetBasis),
       sonar_hash_(kFnvOffsetBasis),
+      laser_hash_(kFnvOffsetBasis),
       has_covariance_(estimators_.size(), false) {
   if (options.keep_last == 0) throw std::invalid_argument("EstimationSession: keep_last must be > 0");
   if (!setup.estimators.empty() && setup.estimators.size() != estimators_.size()) {
@@ -74,6 +75,19 @@ void EstimationSession::on_sonar(const SonarRecord& record) {
   result_.sonar.push_back(record);
   if (options_.folder) options_.folder->write_sonar(record);
   keep_last(&result_.sonar, options_.keep_last);
+}
+
+void EstimationSession::on_laser_scan(const LaserScanRecord& record) {
+  for (auto& estimator : estimators_) estimator->on_laser_scan(record.scan);
+  // A scan enters the hash as (t, beam, range, kind) a beam.
+  for (std::size_t b = 0; b < record.scan.ranges_m.size(); ++b) {
+    const double kind = b < record.kinds.size() ? static_cast<double>(static_cast<int>(record.kinds[b])) : -1.0;
+    laser_hash_ = hash_timed_pose({record.scan.t_s, {static_cast<double>(b), record.scan.ranges_m[b], kind}}, laser_hash_);
+  }
+  ++laser_scans_;
+  result_.laser.push_back(record);
+  if (options_.folder) options_.folder->write_laser_scan(record);
+  keep_last(&result_.laser, options_.keep_last);
 }
 
 void EstimationSession::record(double t_s, const Pose2* truth) {
@@ -173,6 +187,7 @@ RunResult EstimationSession::finish() {
     hashes.push_back(covariance_hashes_[i]);
   }
   hashes.push_back(sonar_hash_);
+  if (laser_scans_ > 0) hashes.push_back(laser_hash_);
   result_.trajectory_hash = combine_hashes(hashes);
   result_.records = records_;
   return std::move(result_);

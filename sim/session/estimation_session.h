@@ -66,6 +66,8 @@ class EstimationSession {
   // The reading goes to the estimators; the record of it (with its true
   // kind and transducer pose, where known) is kept, hashed and streamed.
   void on_sonar(const SonarRecord& record);
+  // The same for a laser scan.
+  void on_laser_scan(const LaserScanRecord& record);
 
   // The record at t_s: `truth` (required when has_truth) and each
   // estimator's current estimate and covariance.
@@ -97,10 +99,12 @@ class EstimationSession {
   bool has_truth_;
   RecordOptions options_;
   std::vector<TrajectoryMetricsAccumulator> metrics_;
-  // One hash a stream: truth, then each estimate's poses and covariances, then the sonar.
+  // One hash a stream: truth, then each estimate's poses and covariances, then the sonar, then the laser.
   std::uint64_t truth_hash_;
   std::vector<std::uint64_t> pose_hashes_, covariance_hashes_;
   std::uint64_t sonar_hash_;
+  std::uint64_t laser_hash_;  // joins the trajectory hash only when a scan came (older runs keep theirs)
+  std::size_t laser_scans_ = 0;
   std::vector<bool> has_covariance_;
   std::size_t records_ = 0;
 };

@@ -255,6 +255,21 @@ void read_sonar(YamlMap sonar, SonarSettings* so) {
   sonar.finish();
 }
 
+void read_laser(YamlMap laser, const RobotDescription& robot, LaserSettings* settings) {
+  settings->enabled = laser.boolean("enabled", true);
+  LaserBeamModelParameters& m = settings->model;
+  m.range_max_m = robot.laser->range_max_m;
+  const NumberRule share{0.0, 1.0, false};
+  m.z_hit = laser.number("z_hit", m.z_hit, share);
+  m.z_short = laser.number("z_short", m.z_short, share);
+  m.z_max = laser.number("z_max", m.z_max, share);
+  m.z_rand = laser.number("z_rand", m.z_rand, share);
+  m.sigma_hit_m = laser.number("sigma_hit_m", m.sigma_hit_m, {0.0, m.range_max_m, true});
+  m.lambda_short_per_m = laser.number("lambda_short_per_m", m.lambda_short_per_m, {0.0, 1000.0, true});
+  if (const std::string problem = m.validate(); !problem.empty()) laser.fail("z_hit", problem);
+  laser.finish();
+}
+
 void read_expectations(YamlMap expect, EstimationSetup* s) {
   for (const std::string& estimator : expect.keys()) {
     // `goals` is the reserved key for the goto commands' goal errors.
@@ -437,6 +452,10 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   if (root.has("sonar")) {
     read_sonar(root.map("sonar"), &s.sonar);
     if (s.robot.sonars.empty()) root.fail("sonar", "needs a robot whose URDF names sonar transducers");
+  }
+  if (root.has("laser")) {
+    if (!s.robot.laser) root.fail("laser", "needs a robot whose URDF has a <laser> in its <driftlab> element");
+    read_laser(root.map("laser"), s.robot, &s.laser);
   }
   YamlMap estimators = root.map("estimators");
   for (const std::string& name : estimators.keys()) s.estimators.push_back(read_estimator(name, estimators, s.sonar));

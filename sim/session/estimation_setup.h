@@ -20,6 +20,7 @@
 #include "sim/config/yaml_reader.h"
 #include "sim/external/process_estimator.h"
 #include "sim/model/robot_description.h"
+#include "sim/model/laser_settings.h"
 #include "sim/model/sonar_settings.h"
 #include "sim/model/world_description.h"
 #include "sim/session/snapshot_settings.h"
@@ -107,6 +108,7 @@ struct EstimationSetup {
   double odometry_wheel_separation_scale = 1.0;
   double record_period_s = 0.1;
   SonarSettings sonar;
+  LaserSettings laser;
   std::vector<EstimatorConfig> estimators;
   std::vector<Expectation> expectations;
   std::vector<SweepExpectation> sweep_expectations;
@@ -126,7 +128,7 @@ struct SetupReading {
 
 // Reads the keys a scenario and a replay config share, each block once, from
 // the config's top-level map: name, description, robot, world, seed, start,
-// odometry_calibration, record, sonar, estimators, expect, expect_sweep. The
+// odometry_calibration, record, sonar, laser, estimators, expect, expect_sweep. The
 // caller reads its own keys from the same map, then the snapshots, and calls
 // root.finish(). Throws ConfigError with file, line, column and field.
 EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading);

@@ -73,6 +73,7 @@ EstimatorContext estimator_context(const EstimationSetup& setup, const std::stri
   context.sonars.min_range_m = setup.sonar.model.min_range_m;
   context.sonars.cone_half_angle_rad = setup.sonar.cone_half_angle_rad;
   context.sonars.fires = setup.sonar.enabled && !setup.robot.sonars.empty();
+  context.laser = laser_geometry(setup.robot, setup.laser);
   context.map = std::move(map);
   context.X_map_base_start = setup.X_map_base_start;
   context.seed = setup.seed;

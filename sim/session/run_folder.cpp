@@ -135,6 +135,30 @@ std::string sonar_row(const SonarRecord& r) {
   return row;
 }
 
+// One scan a row: the scanner's true pose, each beam's reading as the float
+// it is (%.9g survives the float bit for bit), and one letter a beam for what
+// made it: h(it), s(hort), m(ax range), r(andom).
+std::string laser_header(std::size_t beams) {
+  std::string header = "t_s,laser_x_m,laser_y_m,laser_theta_rad,kinds";
+  for (std::size_t b = 0; b < beams; ++b) header += ",range_" + std::to_string(b) + "_m";
+  return header + "\n";
+}
+
+std::string laser_row(const LaserScanRecord& r) {
+  char number[48];
+  std::snprintf(number, sizeof number, "%.6f,%.6f,%.6f,%.6f,", r.scan.t_s, r.X_map_laser.x_m, r.X_map_laser.y_m,
+                r.X_map_laser.theta_rad);
+  std::string row = number;
+  for (const LaserReturnKind kind : r.kinds) {
+    row += kind == LaserReturnKind::kHit ? 'h' : kind == LaserReturnKind::kShort ? 's' : kind == LaserReturnKind::kMaxRange ? 'm' : 'r';
+  }
+  for (const float range : r.scan.ranges_m) {
+    std::snprintf(number, sizeof number, ",%.9g", static_cast<double>(range));
+    row += number;
+  }
+  return row + "\n";
+}
+
 // The 2-D map's outline, one segment a row, for plots.
 std::string map_text(const WorldDescription& world) {
   std::string text = "x1_m,y1_m,x2_m,y2_m\n";
@@ -288,13 +312,21 @@ void RunFolderWriter::write_sonar(const SonarRecord& record) {
   sonar_csv_ << sonar_row(record);
 }
 
+void RunFolderWriter::write_laser_scan(const LaserScanRecord& record) {
+  if (!laser_csv_.is_open()) {
+    laser_csv_ = open("laser.csv");
+    laser_csv_ << laser_header(record.scan.ranges_m.size());
+  }
+  laser_csv_ << laser_row(record);
+}
+
 void RunFolderWriter::finish(const EstimationSetup& setup, const RunResult& result,
                              const std::vector<ExpectationOutcome>& outcomes,
                              const std::vector<std::pair<std::string, std::string>>& extra_files) {
   if (finished_) throw std::logic_error("RunFolderWriter::finish called twice");
   const fs::path staging = staging_;
   if (!truth_tum_.is_open()) begin_trajectories({}, {});  // a run with no record
-  std::vector<std::ofstream*> streams = {&truth_tum_, &csv_, &sonar_csv_};
+  std::vector<std::ofstream*> streams = {&truth_tum_, &csv_, &sonar_csv_, &laser_csv_};
   for (auto& s : estimate_tum_) streams.push_back(&s);
   for (auto& s : estimate_cov_) streams.push_back(&s);
   for (std::ofstream* stream : streams) {
@@ -354,6 +386,7 @@ void write_run_folder(const std::string& directory, const EstimationSetup& setup
                         recorded);
   }
   for (const SonarRecord& record : result.sonar) writer.write_sonar(record);
+  for (const LaserScanRecord& record : result.laser) writer.write_laser_scan(record);
   writer.finish(setup, result, outcomes, extra_files);
 }
 

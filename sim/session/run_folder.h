@@ -64,6 +64,7 @@ class RunFolderWriter {
   // One record; `truth` is null for a replay without ground truth.
   void write_sample(double t_s, const Pose2* truth, const std::vector<RecordedEstimate>& estimates);
   void write_sonar(const SonarRecord& record);
+  void write_laser_scan(const LaserScanRecord& record);
 
   // map.csv, the snapshots, scenario.yaml, `extra_files` (paths inside the
   // folder, e.g. a recorded log), metrics.json; then the rename.
@@ -80,7 +81,7 @@ class RunFolderWriter {
   std::vector<std::string> names_;
   std::vector<bool> has_covariance_;
   std::vector<SampleColumns> sample_columns_;
-  std::ofstream truth_tum_, csv_, sonar_csv_;
+  std::ofstream truth_tum_, csv_, sonar_csv_, laser_csv_;
   std::vector<std::ofstream> estimate_tum_, estimate_cov_;
 };
 

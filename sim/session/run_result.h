@@ -11,6 +11,8 @@
 #include <Eigen/Core>
 
 #include "estimators/encoder_reading.h"
+#include "estimators/laser_beam_model.h"
+#include "estimators/laser_scan.h"
 #include "estimators/sampled_pose.h"
 #include "estimators/sonar_reading.h"
 #include "estimators/trajectory.h"
@@ -50,6 +52,13 @@ struct SonarRecord {
   SonarReading reading;
   SonarReturnKind kind = SonarReturnKind::kMaxRange;
   Pose2 X_map_sonar;  // true pose of the transducer when it fired
+};
+
+// A laser scan with what produced each reading and where the scanner was.
+struct LaserScanRecord {
+  LaserScan scan;
+  std::vector<LaserReturnKind> kinds;  // one a beam; empty in a replay
+  Pose2 X_map_laser;  // true pose of the scanner at the scan (a replay's: its truth's, when known)
 };
 
 struct Snapshot {
@@ -95,6 +104,7 @@ struct RunResult {
   std::vector<GoalResult> goals;  // one per goto command, in script order
   std::vector<Snapshot> snapshots;
   std::vector<SonarRecord> sonar;  // every reading, in time order
+  std::vector<LaserScanRecord> laser;  // every scan, in time order
   std::vector<RunEvent> events;    // in time order
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;  // measured, for the real-time factor only
