@@ -16,6 +16,8 @@ add_library(driftlab_estimators STATIC
   map_ray_caster.cpp
   sonar_model.cpp
   laser_beam_model.cpp
+  likelihood_field.cpp
+  laser_likelihood.cpp
   sonar_beam.cpp
   free_space.cpp
   sonar_cone_table.cpp

@@ -36,18 +36,26 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                                                OdometryCorrection correction, const Pose2& start,
                                                const SampledPoseSettings& samples, RandomStream random,
                                                std::shared_ptr<const Map2D> map, std::vector<Pose2> sonars_base,
-                                               const MclSettings& settings)
+                                               const MclSettings& settings, const LaserGeometry& laser)
     : SampledPoseEstimator(std::move(name), geometry, model, correction, start, samples, std::move(random)),
       sonars_base_(std::move(sonars_base)),
       settings_(settings),
       sonar_model_(settings.sonar_model),
       free_space_(free_space_for(*map, settings)),
-      cone_table_(*map, free_space_,
-                  SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad,
-                                         settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
-                                         settings.heading_step_rad}),
       likelihood_row_(sonar_model_),
       threads_(std::make_unique<ParallelBlocks>(thread_count(settings.threads))) {
+  if (settings_.sensor == MclSettings::Sensor::kSonar) {
+    cone_table_.emplace(*map, free_space_,
+                        SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad,
+                                               settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
+                                               settings.heading_step_rad});
+  } else {
+    laser_.emplace(*map, laser, settings_.laser);
+    laser_base_ = laser.X_base_laser;
+    if (settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest) {
+      throw std::invalid_argument("mcl: the consistency test weighs sonar readings; on the laser, use augmented_mcl");
+    }
+  }
   if (settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest) consistency_monitor_.emplace(settings_.recovery_test);
   SampleSet& set = mutable_samples();
   if (settings_.global) {
@@ -107,8 +115,8 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
       l.heading_rad = p.theta_rad + X.theta_rad;
       l.heading_cos = c * reading.mount_cos - s * reading.mount_sin;
       l.heading_sin = s * reading.mount_cos + c * reading.mount_sin;
-      l.inside = cone_table_.locate(x, y, l.heading_rad, &l.place);
-      if (l.inside && settings_.prefetch) cone_table_.prefetch(l.place);
+      l.inside = cone_table_->locate(x, y, l.heading_rad, &l.place);
+      if (l.inside && settings_.prefetch) cone_table_->prefetch(l.place);
     }
     for (std::size_t i = chunk; i < end; ++i) {
       const Located& l = located[i - chunk];
@@ -120,7 +128,7 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
         continue;
       }
       BeamEcho echo;
-      cone_table_.resolve(l.place, l.heading_rad, l.heading_cos, l.heading_sin, &echo);
+      cone_table_->resolve(l.place, l.heading_rad, l.heading_cos, l.heading_sin, &echo);
       const double p = likelihood_row_.likelihood(echo.surface, echo.distance_m, echo.incidence_rad);
       const double prior = weights[i];
       if (tested) {
@@ -140,6 +148,7 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
 }
 
 void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
+  if (!cone_table_) return;  // a filter on the laser
   // A sonar reads no 0 and nothing below its minimum range; such readings
   // (and NaN, infinite, or an unknown transducer) are faults, not evidence.
   if (reading.transducer < 0 || static_cast<std::size_t>(reading.transducer) >= sonars_base_.size() ||
@@ -174,11 +183,99 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     total.tested_variance += b.tested_variance;
     total.tested_x += b.tested_x, total.tested_y += b.tested_y, total.tested_xx += b.tested_xx, total.tested_yy += b.tested_yy;
   }
+  after_weighing(reading.t_s, total, std::log(total.weight));
+}
+
+void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
+  if (!laser_) return;  // a filter on the sonar
+  if (!laser_->set_scan(scan)) {
+    events_.last_rejected_t_s = scan.t_s;
+    if (events_.rejected_readings++ == 0) {
+      log_event(scan.t_s, "rejected a laser scan whose beam count is not the laser's; later ones are counted");
+    }
+    return;
+  }
+  if (laser_->beams_used() == 0) return;  // every beam at max range (the field scores none): no evidence
+  if (laser_weighed_at_) {
+    const Pose2 moved = laser_weighed_at_->between(odometry_now());
+    if (std::hypot(moved.x_m, moved.y_m) < settings().update_distance_m &&
+        std::abs(moved.theta_rad) < settings().update_angle_rad) {
+      return;
+    }
+  }
+  laser_weighed_at_ = odometry_now();
+  SampleSet& set = mutable_samples();
+  const std::size_t n = set.size();
+  const Pose2 X_sample_laser = pending_motion().compose(laser_base_);
+  const std::vector<Pose2>& poses = set.poses();
+  auto& weights = set.mutable_weights();
+  log_likelihoods_.resize(n);
+  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  block_sums_.resize(blocks);
+  // Each sample's Σ log p, and per block the largest.
+  block_most_.resize(blocks);
+  threads_->run(blocks, [&](std::size_t b) {
+    const SineTable& trig = SineTable::instance();
+    double most = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = b * kBlock, end = std::min(n, (b + 1) * kBlock); i < end; ++i) {
+      const Pose2& p = poses[i];
+      double c, s;
+      trig.sincos(p.theta_rad, &c, &s);
+      const double x = p.x_m + c * X_sample_laser.x_m - s * X_sample_laser.y_m;
+      const double y = p.y_m + s * X_sample_laser.x_m + c * X_sample_laser.y_m;
+      double lc, ls;
+      trig.sincos(p.theta_rad + X_sample_laser.theta_rad, &lc, &ls);
+      // A sample inside a wall or outside the building is a pose the robot cannot have.
+      const bool possible = free_space_.enclosed(free_space_.cell_of({p.x_m, p.y_m}));
+      const double prior = weights[i];
+      const double l = possible && prior > 0.0 ? std::log(prior) + laser_->log_likelihood(x, y, lc, ls)
+                                               : -std::numeric_limits<double>::infinity();
+      log_likelihoods_[i] = l;
+      most = std::max(most, l);
+    }
+    block_most_[b] = most;
+  });
+  double most = -std::numeric_limits<double>::infinity();
+  for (const double m : block_most_) most = std::max(most, m);
+  BlockSums total;
+  if (std::isfinite(most)) {
+    // Scaled by the largest, so that the best sample's weight is 1: sums of
+    // hundreds of nats never underflow the lot.
+    threads_->run(blocks, [&](std::size_t b) {
+      double sum = 0.0;
+      for (std::size_t i = b * kBlock, end = std::min(n, (b + 1) * kBlock); i < end; ++i) {
+        const double w = std::exp(log_likelihoods_[i] - most);
+        weights[i] = w;
+        sum += w;
+      }
+      block_most_[b] = sum;
+    });
+    for (const double sum : block_most_) total.weight += sum;  // in block order: the same for any thread count
+  }
+  // No sample can be where the scan says (each one inside a wall or outside
+  // the building once moved): with a recovery armed, that is being lost.
+  if (!(total.weight > 0.0) && settings_.recovery != MclSettings::RecoveryMethod::kNone &&
+      free_space_.free_cell_count() > 0) {
+    log_event(scan.t_s, "recovery: no sample is possible under the scan; the whole set is replaced from free space");
+    std::fill(weights.begin(), weights.end(), 1.0 / static_cast<double>(n));
+    inject_free_space_samples(scan.t_s, 1.0);
+    return;
+  }
+  // The scan's likelihood averaged over the set (Σ w·p, the weights being
+  // normalized), per beam used: the augmented test's averages would
+  // otherwise swing with the beam count.
+  const double log_mean = total.weight > 0.0 ? (std::log(total.weight) + most) / static_cast<double>(laser_->beams_used()) : 0.0;
+  after_weighing(scan.t_s, total, log_mean);
+}
+
+void MonteCarloLocalization::after_weighing(double t_s, const BlockSums& total, double log_mean_likelihood) {
+  SampleSet& set = mutable_samples();
+  const std::size_t n = set.size();
   auto& weights = set.mutable_weights();
   if (!(total.weight > 0.0)) {
     // Every weight underflowed: keep the poses, forget the weights.
     ++events_.underflows;
-    log_event(reading.t_s, "every weight underflowed; weights reset to 1/N");
+    log_event(t_s, "every weight underflowed; weights reset to 1/N");
     std::fill(weights.begin(), weights.end(), 1.0 / static_cast<double>(n));
     samples_changed();
     return;
@@ -195,7 +292,6 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
   }
   const double effective_size = 1.0 / sum_of_squares;  // (Σw)²/Σw², as SampleSet computes it, with Σw = 1
   samples_changed();
-  const double log_mean_likelihood = std::log(total.weight);
   bool lost = false;
   if (settings_.recovery == MclSettings::RecoveryMethod::kAugmentedMcl) {
     lost = augmented_mcl_says_lost(log_mean_likelihood);
@@ -205,7 +301,7 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     const double mx = total.tested_x / tw, my = total.tested_y / tw;
     const double spread_m2 = total.tested_xx / tw - mx * mx + total.tested_yy / tw - my * my;
     if (spread_m2 < settings_.recovery_spread_m * settings_.recovery_spread_m) {
-      lost = consistency_monitor_says_lost(reading.t_s, total.tested_deviation / tw, total.tested_variance / tw);
+      lost = consistency_monitor_says_lost(t_s, total.tested_deviation / tw, total.tested_variance / tw);
     } else {
       consistency_monitor_->reset();
     }
@@ -214,19 +310,23 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
     const double share = settings_.recovery == MclSettings::RecoveryMethod::kAugmentedMcl
                              ? 1.0 - w_fast_ / w_slow_  // Table 8.3's max(0, 1 − w_fast/w_slow)
                              : settings_.recovery_injected_share * consistency_monitor_->evidence();
-    inject_free_space_samples(reading.t_s, share);
+    inject_free_space_samples(t_s, share);
     return;
   }
   if (effective_size < settings_.resample_ess_fraction * static_cast<double>(n)) resample_and_roughen();
 }
 
 void MonteCarloLocalization::sort_by_table_cell(const std::vector<Pose2>& from, std::vector<Pose2>* to) {
-  const std::uint32_t rows = cone_table_.row_count();
+  if (!cone_table_) {
+    *to = from;  // the laser's field is small enough to stay in cache in any order
+    return;
+  }
+  const std::uint32_t rows = cone_table_->row_count();
   cell_counts_.assign(static_cast<std::size_t>(rows) + 2, 0);  // one more for samples outside the table
-  for (const Pose2& p : from) ++cell_counts_[cone_table_.row_key(p.x_m, p.y_m) + 1];
+  for (const Pose2& p : from) ++cell_counts_[cone_table_->row_key(p.x_m, p.y_m) + 1];
   for (std::size_t r = 1; r < cell_counts_.size(); ++r) cell_counts_[r] += cell_counts_[r - 1];
   to->resize(from.size());
-  for (const Pose2& p : from) (*to)[cell_counts_[cone_table_.row_key(p.x_m, p.y_m)]++] = p;
+  for (const Pose2& p : from) (*to)[cell_counts_[cone_table_->row_key(p.x_m, p.y_m)]++] = p;
 }
 
 void MonteCarloLocalization::pick_kld_adaptive() {

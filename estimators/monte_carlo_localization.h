@@ -46,6 +46,7 @@
 
 #include "estimators/consistency_monitor.h"
 #include "estimators/free_space.h"
+#include "estimators/laser_likelihood.h"
 #include "estimators/parallel_blocks.h"
 #include "estimators/sampled_pose.h"
 #include "estimators/sonar_cone_table.h"
@@ -55,6 +56,11 @@
 namespace driftlab {
 
 struct MclSettings {
+  // What weighs the samples: the sonar ring (the notes' §5.4 model and the
+  // cone table) or the laser (laser_likelihood.h); the other sensor's readings are ignored.
+  enum class Sensor { kSonar, kLaser };
+  Sensor sensor = Sensor::kSonar;
+  LaserModelSettings laser;
   SonarModelParameters sonar_model;  // the filter's own belief about its sonars
   double cone_half_angle_rad = 0.2617993877991494;
   int rays_per_cone = 7;
@@ -128,17 +134,25 @@ struct MclEvents {
 
 class MonteCarloLocalization final : public SampledPoseEstimator {
  public:
-  // `sonars_base` are the transducers' poses in base_link, in the readings' index order.
+  // `sonars_base` are the transducers' poses in base_link, in the readings'
+  // index order; `laser`, the scanner (present for a filter on the laser).
   MonteCarloLocalization(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                          OdometryCorrection correction, const Pose2& start, const SampledPoseSettings& samples,
                          RandomStream random, std::shared_ptr<const Map2D> map, std::vector<Pose2> sonars_base,
-                         const MclSettings& settings);
+                         const MclSettings& settings, const LaserGeometry& laser = {});
 
   void on_sonar(const SonarReading& reading) override;
+  // A laser scan (Eq 5-3/5-4 with the laser's likelihood): each sample's
+  // weight w times p, as exp(log w + Σ log p − the set's largest of those),
+  // then normalized. As AMCL, a scan is weighed only once the odometry has
+  // moved update_distance_m or turned update_angle_rad since the last one
+  // weighed: a standing robot's scans are not independent evidence.
+  void on_laser_scan(const LaserScan& scan) override;
   const MclEvents& counts() const { return events_; }
   std::vector<EstimatorEvent> events() const override;
   const FreeSpace& free_space() const { return free_space_; }
-  const SonarConeTable& cone_table() const { return cone_table_; }
+  // The sonar's cone table (a filter on the sonar only).
+  const SonarConeTable& cone_table() const { return *cone_table_; }
 
  private:
   // Systematic resampling (or KLD-adaptive picking), then the roughening jitter.
@@ -163,6 +177,8 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   };
   struct ReadingGeometry;
   void weigh_block(std::size_t first, std::size_t last, const ReadingGeometry& reading, BlockSums* sums);
+  // After a reading's weights: normalize, test for a lost set, resample. False when every weight underflowed.
+  void after_weighing(double t_s, const BlockSums& total, double log_mean_likelihood);
   // Puts `from` into the cone table's cell order in `to` (a counting sort):
   // the next readings then walk the table in memory order.
   void sort_by_table_cell(const std::vector<Pose2>& from, std::vector<Pose2>* to);
@@ -171,7 +187,12 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   MclSettings settings_;
   SonarModel sonar_model_;
   FreeSpace free_space_;
-  SonarConeTable cone_table_;
+  std::optional<SonarConeTable> cone_table_;  // the sonar's
+  std::optional<LaserLikelihood> laser_;      // the laser's
+  Pose2 laser_base_;
+  std::vector<double> log_likelihoods_;       // a scan's, one a sample
+  std::vector<double> block_most_;            // a scan's largest log w + Σ log p, then its weight sum, a block
+  std::optional<Pose2> laser_weighed_at_;     // the odometry's pose at the last scan weighed
   SonarLikelihoodRow likelihood_row_;
   std::unique_ptr<ParallelBlocks> threads_;
   static constexpr std::size_t kBlock = 2048;  // samples per block of the update

@@ -81,6 +81,8 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   // The odometry's motion since the set last moved, as a relative pose: a
   // sample's pose now, before the motion's noise is drawn, is sample ∘ this.
   Pose2 pending_motion() const { return odometry_at_move_.between(odometry_now_); }
+  // The odometry's pose now, in its own frame (for a filter's own update rules).
+  const Pose2& odometry_now() const { return odometry_now_; }
 
  private:
   void on_increment(const OdometryIncrement& step) override;

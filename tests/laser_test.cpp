@@ -6,11 +6,16 @@
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <memory>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "estimators/laser_beam_model.h"
+#include "estimators/laser_likelihood.h"
+#include "estimators/likelihood_field.h"
+#include "estimators/monte_carlo_localization.h"
 #include "estimators/map_ray_caster.h"
 #include "estimators/statistics.h"
 #include "sim/model/world_map.h"
@@ -147,6 +152,117 @@ TEST(LaserScanner, ItsReadingsFollowTheBeamModel) {
   }
   for (std::size_t k = 0; k < beams.size(); ++k) {
     expect_readings_follow_the_model(scanner.model(), z_true[static_cast<std::size_t>(beams[k])], readings[k], 0.01 / 3);
+  }
+}
+
+TEST(LikelihoodField, ItsDistancesAreTheExactTransformOfTheObstacleCells) {
+  // Two boxes in a small room: every cell's distance against the brute-force
+  // nearest obstacle cell, and the log-likelihood from it.
+  Map2D map;
+  map.add_rectangle({{0.0, 0.0}, {0.05, 2.0}, 0.0});
+  map.add_rectangle({{3.0, 1.0}, {0.3, 0.2}, 0.4});
+  LaserBeamModelParameters model;
+  model.sigma_hit_m = 0.2;
+  LikelihoodFieldSettings settings;
+  settings.cell_m = 0.1, settings.max_distance_m = 1.5, settings.margin_m = 1.0;
+  const LikelihoodField field(map, model, settings);
+  std::vector<Eigen::Vector2d> obstacle;
+  const double x0 = -0.05 - 1.0, y0 = -2.0 - 1.0;  // the field's corner: the bounds less the margin
+  for (int y = 0; y < field.rows(); ++y) {
+    for (int x = 0; x < field.columns(); ++x) {
+      const Eigen::Vector2d c(x0 + (x + 0.5) * 0.1, y0 + (y + 0.5) * 0.1);
+      if (field.distance_m(c.x(), c.y()) == 0.0) obstacle.push_back(c);
+    }
+  }
+  ASSERT_GT(obstacle.size(), 40u);
+  for (int y = 0; y < field.rows(); y += 2) {
+    for (int x = 0; x < field.columns(); x += 2) {
+      const Eigen::Vector2d c(x0 + (x + 0.5) * 0.1, y0 + (y + 0.5) * 0.1);
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector2d& o : obstacle) nearest = std::min(nearest, (o - c).norm());
+      const double expected = std::min(1.5, nearest);
+      ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, 1e-6) << x << ", " << y;
+      const double p = model.z_hit * std::exp(-0.5 * expected * expected / 0.04) + model.z_rand / model.range_max_m;
+      // At a cell centre the interpolation is the cell's own value (not at the edge rows and columns, which blend with what lies past the field).
+      if (x > 0 && y > 0 && x + 1 < field.columns() && y + 1 < field.rows()) ASSERT_NEAR(field.log_likelihood(c.x(), c.y()), std::log(p), 5e-5);  // a float table
+    }
+  }
+  // Between centres, the blend of the four around.
+  const Eigen::Vector2d a(x0 + 20.5 * 0.1, y0 + 15.5 * 0.1);
+  const double l00 = field.log_likelihood(a.x(), a.y()), l10 = field.log_likelihood(a.x() + 0.1, a.y());
+  const double l01 = field.log_likelihood(a.x(), a.y() + 0.1), l11 = field.log_likelihood(a.x() + 0.1, a.y() + 0.1);
+  const double bottom = l00 + 0.25 * (l10 - l00), top = l01 + 0.25 * (l11 - l01);
+  EXPECT_NEAR(field.log_likelihood(a.x() + 0.025, a.y() + 0.07), bottom + 0.7 * (top - bottom), 1e-6);
+  // Past the field's edge: the capped distance's.
+  const double far = model.z_hit * std::exp(-0.5 * 1.5 * 1.5 / 0.04) + model.z_rand / model.range_max_m;
+  EXPECT_NEAR(field.log_likelihood(100.0, 100.0), std::log(far), 1e-6);
+}
+
+TEST(LaserLikelihood, TheTruePoseScoresHighestAndBeamsAreSubsampledEvenly) {
+  const WorldDescription world = load_world(source_path("worlds/office.yaml"));
+  const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
+  PhysicsWorld physics(world, PhysicsSettings{});
+  LaserSettings settings;
+  settings.enabled = true;
+  LaserScanner scanner(physics, robot, settings, RandomStream(4, "laser"));
+  const Map2D map = build_map(world);
+  const Eigen::Isometry3d X_map_base = planar(-2.5, 2.5, 1.2);  // in a room
+  const LaserScan scan = scanner.scan(0.0, X_map_base);
+  const Eigen::Isometry3d X_map_laser = X_map_base * robot.laser->X_base_laser;
+  const double x = X_map_laser.translation().x(), y = X_map_laser.translation().y(), theta = 1.2;
+  for (const auto model : {LaserModelSettings::Model::kLikelihoodField, LaserModelSettings::Model::kBeam}) {
+    LaserModelSettings ls;
+    ls.model = model;
+    ls.max_beams = 19;
+    LaserLikelihood likelihood(map, scanner.geometry(), ls);
+    ASSERT_TRUE(likelihood.set_scan(scan));
+    EXPECT_LE(likelihood.beams_used(), 19u);
+    EXPECT_GE(likelihood.beams_used(), 15u);  // some may read max range (the field leaves those out)
+    const double at_truth = likelihood.log_likelihood(x, y, std::cos(theta), std::sin(theta));
+    for (const auto& [dx, dy, dtheta] : {std::tuple{0.3, 0.0, 0.0}, {0.0, -0.3, 0.0}, {0.0, 0.0, 0.15}, {1.0, 1.0, 0.5}}) {
+      EXPECT_GT(at_truth, likelihood.log_likelihood(x + dx, y + dy, std::cos(theta + dtheta), std::sin(theta + dtheta)))
+          << static_cast<int>(model) << ": " << dx << ", " << dy << ", " << dtheta;
+    }
+    // A scan of another laser's beam count is refused.
+    LaserScan short_scan = scan;
+    short_scan.ranges_m.pop_back();
+    EXPECT_FALSE(likelihood.set_scan(short_scan));
+  }
+}
+
+TEST(MonteCarloLocalization, OnTheLaserItsSetIsBitIdenticalForAnyThreadCount) {
+  const WorldDescription world = load_world(source_path("worlds/office.yaml"));
+  const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
+  PhysicsWorld physics(world, PhysicsSettings{});
+  LaserSettings laser_settings;
+  laser_settings.enabled = true;
+  LaserScanner scanner(physics, robot, laser_settings, RandomStream(5, "laser"));
+  const auto map = std::make_shared<const Map2D>(build_map(world));
+  std::vector<std::vector<Pose2>> poses;
+  std::vector<LaserScan> scans;  // the same scans for every filter
+  for (int k = 0; k < 20; ++k) scans.push_back(scanner.scan(0.1 * (k + 1), planar(-6.0 + 0.1 * k, 0.2, 0.0)));
+  for (const int threads : {1, 2, 3}) {
+    MclSettings settings;
+    settings.sensor = MclSettings::Sensor::kLaser;
+    settings.global = true;
+    settings.threads = threads;
+    SampledPoseSettings samples;
+    samples.count = 5000;
+    samples.update_distance_m = 0.0;
+    MonteCarloLocalization filter("mcl", robot.nominal_geometry(), OdometryErrorModel{}, OdometryCorrection{}, {},
+                                  samples, RandomStream(6, "mcl"), map, {}, settings, scanner.geometry());
+    for (int k = 0; k < 20; ++k) {
+      filter.on_odometry(0.1 * (k + 1), {0.1, 0.0, 0.0});
+      filter.on_laser_scan(scans[static_cast<std::size_t>(k)]);
+    }
+    poses.push_back(filter.sample_set()->poses());
+  }
+  for (std::size_t t = 1; t < poses.size(); ++t) {
+    ASSERT_EQ(poses[t].size(), poses[0].size());
+    for (std::size_t i = 0; i < poses[0].size(); ++i) {
+      ASSERT_EQ(poses[t][i].x_m, poses[0][i].x_m) << "threads " << t + 1 << " sample " << i;
+      ASSERT_EQ(poses[t][i].theta_rad, poses[0][i].theta_rad);
+    }
   }
 }
 

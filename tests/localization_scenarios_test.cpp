@@ -75,6 +75,16 @@ TEST(OfficeMapGlobal, FindsTheRobotOnTheGridInAtLeast18Of20Seeds) {
   std::printf("[ figure ] office_map_global: slowest convergence %.1f s\n", worst_s);
 }
 
+// The laser's three scenarios hold their own sweep gates (driftlab sweep --check).
+TEST(LaserScenarios, HoldTheirSweepGates) {
+  for (const char* name : {"office_global_laser", "corridor_tracking_laser", "kidnapped_laser"}) {
+    TempDir dir;
+    const CommandResult sweep = run_driftlab("sweep " + source_path(std::string("scenarios/") + name + ".yaml") +
+                                             " -j 2 --check --out " + dir.path("sweep"));
+    EXPECT_EQ(sweep.exit_code, 0) << name << ": " << sweep.out;
+  }
+}
+
 TEST(OfficeGlobalKld, ConvergesAsOftenAsTheFixedCountOnAFractionOfItsSamples) {
   // The KLD-adaptive filter holds office_global's claim (18 of 20 seeds,
   // through its own expect_sweep gate), and over seeds 1-5 of both it

@@ -34,7 +34,7 @@ std::size_t count_lines(const std::string& text) {
   return lines;
 }
 
-// Every shipped scenario's trajectory hash at seed 1, and the hash of the
+// Every shipped scenario's trajectory hash at its own seed (1 but for kidnapped_laser), and the hash of the
 // replay of its recorded log (the same, bit for bit), as they were before the
 // sim/ layers were cut: any change to what a run computes shows here first.
 const std::map<std::string, std::string>& shipped_hashes() {
@@ -45,7 +45,8 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"corridor_tracking", "b2db5785cb92d268"}, {"office_global", "e544f00ceb709ec6"},
       {"office_global_kld", "1e10116c2144d4a1"}, {"kidnapped", "8b02ecaefb21531e"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
-      {"office_map_global", "6f395378504429ec"},
+      {"office_map_global", "6f395378504429ec"}, {"office_global_laser", "c1472a6459c6ff3c"},
+      {"corridor_tracking_laser", "54788f577a0e11f7"}, {"kidnapped_laser", "98819dc508a22146"},
   };
   return kHashes;
 }
@@ -59,7 +60,7 @@ std::string hex(std::uint64_t hash) {
 class ShippedScenario : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ShippedScenario, PassesItsThresholdsAndReplaysToItsRecordedHash) {
-  const Scenario scenario = load_scenario(source_path("scenarios/" + GetParam() + ".yaml"), 1);
+  const Scenario scenario = load_scenario(source_path("scenarios/" + GetParam() + ".yaml"));  // at its own seed
   RunOptions options;
   options.keep_encoder_readings = true;
   const RunResult result = run_scenario(scenario, options);
@@ -86,7 +87,8 @@ TEST_P(ShippedScenario, PassesItsThresholdsAndReplaysToItsRecordedHash) {
 INSTANTIATE_TEST_SUITE_P(Scenarios, ShippedScenario,
                          ::testing::Values("quickstart", "corridor_slip", "square_tile", "square_carpet",
                                            "corridor_long", "office_goto", "corridor_tracking", "office_global",
-                                           "office_global_kld", "kidnapped", "umbmark", "fit_drive", "office_map_global"));
+                                           "office_global_kld", "kidnapped", "umbmark", "fit_drive", "office_map_global",
+                                           "office_global_laser", "corridor_tracking_laser", "kidnapped_laser"));
 
 TEST(OfficeGoto, ReportsHowFarTheRobotEndedFromEachGoal) {
   const Scenario scenario = load_scenario(source_path("scenarios/office_goto.yaml"));

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "estimators/gaussian_pose.h"
+#include "estimators/laser_likelihood.h"
 #include "estimators/map_ray_caster.h"
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/random_stream.h"
@@ -19,6 +20,7 @@
 #include "estimators/sampled_pose.h"
 #include "estimators/sonar_likelihood_row.h"
 #include "estimators/statistics.h"
+#include "sim/physics/laser_scanner.h"
 #include "sim/physics/physics_world.h"
 #include "sim/model/robot_description.h"
 #include "sim/physics/robot_body.h"
@@ -183,6 +185,72 @@ double office_global_real_time_factor(std::size_t count, int threads) {
   return run_scenario(scenario).real_time_factor();
 }
 
+// The laser's figures in office.yaml, on one core: a scan simulated in
+// Bullet (181 rays and the beam model's draws), and each filter model's
+// particle·beam evaluations a second over 10,000 poses spread over the free
+// space, 30 beams of a real scan each for the field, 10 for the beam model.
+struct LaserBench {
+  double scan_us = 0.0;
+  double field_evaluations_per_second = 0.0;
+  double beam_evaluations_per_second = 0.0;
+  double field_build_s = 0.0;
+  std::size_t field_bytes = 0;
+};
+
+LaserBench laser_figures() {
+  LaserBench out;
+  const WorldDescription world = load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml");
+  const RobotDescription robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
+  PhysicsWorld physics(world, PhysicsSettings{});
+  LaserSettings settings;
+  settings.enabled = true;
+  LaserScanner scanner(physics, robot, settings, RandomStream(1, "bench/laser"));
+  Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
+  X.translation() = Eigen::Vector3d(-4.0, 0.2, 0.0);
+  LaserScan scan;
+  const int scans = 2000;
+  auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < scans; ++k) scan = scanner.scan(0.1 * k, X);
+  out.scan_us = seconds_since(start) / scans * 1e6;
+  const Map2D map = build_map(world);
+  const FreeSpace space(map, 0.1, 0.2);
+  RandomStream random(2, "bench/laser_poses");
+  std::vector<Pose2> poses(10000);
+  for (Pose2& p : poses) p = space.sample_pose(random);
+  for (const auto model : {LaserModelSettings::Model::kLikelihoodField, LaserModelSettings::Model::kBeam}) {
+    LaserModelSettings ls;
+    ls.model = model;
+    ls.max_beams = model == LaserModelSettings::Model::kBeam ? 10 : 30;
+    start = std::chrono::steady_clock::now();
+    LaserLikelihood likelihood(map, scanner.geometry(), ls);
+    if (model == LaserModelSettings::Model::kLikelihoodField) {
+      out.field_build_s = seconds_since(start);
+      out.field_bytes = likelihood.field()->bytes();
+    }
+    likelihood.set_scan(scan);
+    const int rounds = model == LaserModelSettings::Model::kBeam ? 3 : 60;
+    // A filter has each sample's heading's sine and cosine at hand (its table): not timed here.
+    std::vector<double> cosines, sines;
+    for (const Pose2& p : poses) cosines.push_back(std::cos(p.theta_rad)), sines.push_back(std::sin(p.theta_rad));
+    double checksum = 0.0;
+    start = std::chrono::steady_clock::now();
+    for (int r = 0; r < rounds; ++r) {
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        checksum += likelihood.log_likelihood(poses[i].x_m, poses[i].y_m, cosines[i], sines[i]);
+      }
+    }
+    const double rate = static_cast<double>(rounds) * static_cast<double>(poses.size()) *
+                        static_cast<double>(likelihood.beams_used()) / seconds_since(start);
+    if (!std::isfinite(checksum)) std::printf("(non-finite likelihood)\n");  // keeps the loop
+    (model == LaserModelSettings::Model::kBeam ? out.beam_evaluations_per_second : out.field_evaluations_per_second) = rate;
+  }
+  return out;
+}
+
+double scenario_real_time_factor(const std::string& name) {
+  return run_scenario(load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/" + name + ".yaml")).real_time_factor();
+}
+
 }  // namespace
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -271,6 +339,24 @@ int run_bench(const std::string& scenario_path, int repeats) {
     normal_sampler_figures(kind, &rate, &ks);
     std::printf("  normal_sampler %-6s            %6.1f million draws per second; Kolmogorov-Smirnov distance of 10^6 draws from the normal %.4f\n",
                 kind == NormalSamplerKind::kPolar ? "polar:" : "table:", rate / 1e6, ks);
+  }
+  {
+    std::vector<double> scan_us, field, beam, laser_rtf;
+    LaserBench last;
+    for (int r = 0; r < repeats; ++r) {
+      last = laser_figures();
+      scan_us.push_back(last.scan_us);
+      field.push_back(last.field_evaluations_per_second);
+      beam.push_back(last.beam_evaluations_per_second);
+      laser_rtf.push_back(scenario_real_time_factor("office_global_laser"));
+    }
+    std::printf("  laser scan, office.yaml:          %6.1f us to simulate (181 Bullet rays, the beam model's draws)\n", median(scan_us));
+    std::printf("  laser update, office.yaml, million particle-beam evaluations per second on one core, 10,000 poses:\n"
+                "    likelihood field (30 beams):   %6.1f  (its table: %.2f s to build, %.1f MB)\n"
+                "    beam model (10 beams):         %6.2f  (a ray cast each)\n",
+                median(field) / 1e6, last.field_build_s, static_cast<double>(last.field_bytes) / 1e6, median(beam) / 1e6);
+    std::printf("  office_global_laser, full run:    %6.1fx real time with 10,000 samples (the cores this process may use)\n",
+                median(laser_rtf));
   }
   if (!render_ms.empty()) {
     std::printf("  snapshot %dx%d:                 %6.1f ms a frame, PNG encoding aside (median of %zu)\n",

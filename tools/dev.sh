@@ -84,7 +84,7 @@ sanitized_tests() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
   ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
-    -E 'OfficeGlobal.FindsTheRobot|OfficeMapGlobal|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|office_global_kld|office_map_global|kidnapped)"|SdkExamples|'"$long_statistical"
+    -E 'OfficeGlobal.FindsTheRobot|OfficeMapGlobal|LaserScenarios|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|office_global_kld|office_map_global|office_global_laser|kidnapped|kidnapped_laser)"|SdkExamples|'"$long_statistical"
   skip_reasons build-asan
 }
 

@@ -4,6 +4,7 @@ add_library(driftlab_logs STATIC
   odometry_log.cpp
   truth_log.cpp
   sonar_log.cpp
+  laser_log.cpp
   bag_reader.cpp
   ros1_bag_check.cpp
   ros1_bag_reader.cpp

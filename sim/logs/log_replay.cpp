@@ -12,6 +12,7 @@
 
 #include "sim/config/yaml_reader.h"
 #include "sim/logs/log_text.h"
+#include "sim/logs/laser_log.h"
 #include "sim/logs/sonar_log.h"
 
 namespace driftlab {
@@ -128,6 +129,12 @@ ReplayConfig load_replay_config(const std::string& path) {
     // The rest of the section is the sonar model, read with the setup.
     for (const char* key : {"file", "bag", "topics", "kind_topic", "stamps", "transducers"}) yaml["sonar"].remove(key);
   }
+  if (root.has("laser")) {
+    YamlMap laser = root.map("laser");
+    if (!laser.has("file")) laser.fail("file", "is required: the log of laser scans (t_s, each beam's range_m [, each beam's kind])");
+    c.laser_file = resolve_config_path(path, laser.required_string("file"));
+    yaml["laser"].remove("file");  // the rest is the laser's model, read with the setup
+  }
   for (const char* key : {"commands", "repeat_commands", "kidnap", "robot_errors", "physics", "controller",
                           "encoders", "surfaces", "expect_memory"}) {
     if (root.has(key)) root.fail(key, "belongs to a simulation: a replay's robot did what its log says");
@@ -144,7 +151,7 @@ ReplayConfig load_replay_config(const std::string& path) {
 
 double replay_log_bytes(const ReplayConfig& config) {
   double bytes = 0.0;
-  for (const std::string* file : {&config.odometry_file, &config.truth_file, &config.sonar_file}) {
+  for (const std::string* file : {&config.odometry_file, &config.truth_file, &config.sonar_file, &config.laser_file}) {
     std::error_code error;
     if (!file->empty()) bytes += static_cast<double>(std::filesystem::file_size(*file, error) * !error);
   }
@@ -193,6 +200,7 @@ ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar) {
     logs.odometry = odometry_log_from_records(std::move(records), settings, {config.odometry_bag, config.odometry_from_bag.topic});
   }
   if (with_sonar && !config.sonar_file.empty()) logs.sonar = read_sonar_log(config.sonar_file, config.setup);
+  if (with_sonar && !config.laser_file.empty()) logs.laser = read_laser_log(config.laser_file, config.setup);
   if (with_sonar && !config.sonar_bag.empty()) {
     const BagSonarSource& from = config.sonar_from_bag;
     logs.sonar = sonar_log_from_records(bag_sonar_records(bag(config.sonar_bag), from, config.setup), config.setup,
@@ -279,11 +287,21 @@ RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording)
   };
   std::size_t next_sonar = 0;
   // Sonar readings before t (inclusive: at t too) go in before the record at t.
+  // Laser scans too, merged with the sonar's by time (a sonar reading first
+  // at the same stamp, as the simulator fires them).
+  const std::vector<LaserScanRecord>& laser = logs.laser;
+  std::size_t next_laser = 0;
+  const auto due = [&](double stamp, double t, bool inclusive) { return stamp < t || (inclusive && stamp == t); };
   const auto feed_sonar = [&](double t, bool inclusive) {
-    while (next_sonar < sonar.size() &&
-           (sonar[next_sonar].reading.t_s < t || (inclusive && sonar[next_sonar].reading.t_s == t))) {
-      session.on_sonar(sonar[next_sonar]);
-      ++next_sonar;
+    for (;;) {
+      const bool sonar_due = next_sonar < sonar.size() && due(sonar[next_sonar].reading.t_s, t, inclusive);
+      const bool laser_due = next_laser < laser.size() && due(laser[next_laser].scan.t_s, t, inclusive);
+      if (!sonar_due && !laser_due) break;
+      if (sonar_due && (!laser_due || sonar[next_sonar].reading.t_s <= laser[next_laser].scan.t_s)) {
+        session.on_sonar(sonar[next_sonar++]);
+      } else {
+        session.on_laser_scan(laser[next_laser++]);
+      }
     }
   };
   std::int64_t grid = 0;

@@ -42,6 +42,7 @@ struct ReplayConfig {
   std::string odometry_file;
   OdometryLogSettings odometry;
   std::string sonar_file;  // empty: no sonar readings
+  std::string laser_file;  // empty: no laser scans
   std::string truth_file;  // empty: no ground truth, nothing scored
   // Each section's bag, instead of its file (empty: the file), and what to read there.
   std::string odometry_bag, sonar_bag, truth_bag;
@@ -77,6 +78,7 @@ double replay_log_memory_bytes(const ReplayConfig& config);
 struct ReplayLogs {
   OdometryLog odometry;
   std::vector<SonarRecord> sonar;
+  std::vector<LaserScanRecord> laser;
   Trajectory truth;  // empty without a truth
   std::size_t truth_dropped = 0;
 };

@@ -49,6 +49,7 @@ YAML::Node replay_config(const Scenario& scenario, const RunResult& result, cons
     }
   }
   if (source["sonar"]) config["sonar"] = source["sonar"];
+  if (source["laser"]) config["laser"] = source["laser"];
   config["end_s"] = full(result.sim_time_s);
   return config;
 }
@@ -75,6 +76,23 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
     }
     files.emplace_back("log/sonar.txt", text);
   }
+  if (!result.laser.empty()) {
+    // What sim/logs/laser_log reads: t_s, each beam's range (%.9g keeps a
+    // float bit for bit), each beam's kind.
+    text = "# t_s, each beam's range_m, each beam's kind (0 hit, 1 short, 2 max range, 3 random)\n";
+    char number[40];
+    for (const LaserScanRecord& r : result.laser) {
+      std::snprintf(number, sizeof number, "%.17g", r.scan.t_s);
+      text += number;
+      for (const float z : r.scan.ranges_m) {
+        std::snprintf(number, sizeof number, " %.9g", static_cast<double>(z));
+        text += number;
+      }
+      for (const LaserReturnKind kind : r.kinds) text += " " + std::to_string(static_cast<int>(kind));
+      text += "\n";
+    }
+    files.emplace_back("log/laser.txt", text);
+  }
   text = "# t_s x_m y_m theta_rad: ground truth at every encoder sample (map frame)\n";
   for (const TimedPose& p : result.encoder_truth) {
     std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.17g\n", p.t_s, p.pose.x_m, p.pose.y_m, p.pose.theta_rad);
@@ -84,6 +102,7 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
 
   YAML::Node config = replay_config(scenario, result, overrides, run_folder);
   if (config["sonar"]) config["sonar"]["file"] = "log/sonar.txt";
+  if (config["laser"]) config["laser"]["file"] = "log/laser.txt";
   YAML::Node odometry(YAML::NodeType::Map);
   odometry["file"] = "log/encoders.txt";
   odometry["format"] = "ticks";

@@ -161,6 +161,37 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
       p.uniform_weight = sm.number("uniform_weight", p.uniform_weight, {0.0, 1.0, false});
       sm.finish();
     }
+    const std::string sensor = map.string("sensor", "sonar");
+    if (sensor == "laser") {
+      m.sensor = MclSettings::Sensor::kLaser;
+    } else if (sensor != "sonar") {
+      map.fail("sensor", "must be sonar or laser, got '" + sensor + "'");
+    }
+    if (map.has("laser_model")) {
+      if (m.sensor != MclSettings::Sensor::kLaser) map.fail("laser_model", "needs sensor: laser");
+      YamlMap lm = map.map("laser_model");
+      LaserModelSettings& l = m.laser;
+      const std::string type = lm.string("type", "likelihood_field");
+      if (type == "beam") {
+        l.model = LaserModelSettings::Model::kBeam;
+      } else if (type != "likelihood_field") {
+        lm.fail("type", "must be likelihood_field or beam, got '" + type + "'");
+      }
+      l.max_beams = static_cast<int>(lm.integer("max_beams", l.max_beams, 1, LaserMount::kMostBeams));
+      const NumberRule share{0.0, 1.0, false};
+      l.beam.z_hit = lm.number("z_hit", l.beam.z_hit, share);
+      l.beam.z_short = lm.number("z_short", l.beam.z_short, share);
+      l.beam.z_max = lm.number("z_max", l.beam.z_max, share);
+      l.beam.z_rand = lm.number("z_rand", l.beam.z_rand, share);
+      l.beam.sigma_hit_m = lm.number("sigma_hit_m", l.beam.sigma_hit_m, {0.0, 100.0, true});
+      l.beam.lambda_short_per_m = lm.number("lambda_short_per_m", l.beam.lambda_short_per_m, {0.0, 1000.0, true});
+      l.field.max_distance_m = lm.number("max_distance_m", l.field.max_distance_m, {0.0, 100.0, true});
+      l.field.cell_m = lm.number("cell_m", l.field.cell_m, {0.005, 10.0, false});
+      LaserBeamModelParameters checked = l.beam;
+      checked.range_max_m = 100.0;  // the laser's own is checked against σ when the filter is built
+      if (const std::string problem = checked.validate(); !problem.empty()) lm.fail("z_hit", problem);
+      lm.finish();
+    }
     m.resample_ess_fraction = map.number("resample_ess_fraction", m.resample_ess_fraction, {0.0, 1.0, false});
     m.roughening = map.number("roughening", m.roughening, kNonNegative);
     m.global = map.boolean("global", m.global);
@@ -188,6 +219,9 @@ EstimatorConfig read_estimator(const std::string& name, YamlMap& parent, const S
       YamlMap recovery = map.map("recovery");
       const std::string method = recovery.string("method", "consistency_test");
       if (method == "consistency_test") {
+        if (m.sensor == MclSettings::Sensor::kLaser) {
+          recovery.fail("method", "consistency_test weighs sonar readings against the sonar model's moments; on the laser, use augmented_mcl");
+        }
         m.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
         ConsistencyMonitorSettings& t = m.recovery_test;
         t.window_readings = recovery.number("window_readings", t.window_readings, {2.0, 1e6, false});
@@ -461,8 +495,11 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   for (const std::string& name : estimators.keys()) s.estimators.push_back(read_estimator(name, estimators, s.sonar));
   if (s.estimators.empty()) root.fail("estimators", "must name at least one estimator");
   for (const auto& config : s.estimators) {
-    if (config.type == EstimatorConfig::Type::kMcl && !s.sonar.enabled) {
+    if (config.type == EstimatorConfig::Type::kMcl && config.mcl.sensor == MclSettings::Sensor::kSonar && !s.sonar.enabled) {
       root.fail("estimators", config.name + ": an mcl estimator needs the robot's sonars (a `sonar:` block)");
+    }
+    if (config.type == EstimatorConfig::Type::kMcl && config.mcl.sensor == MclSettings::Sensor::kLaser && !s.laser.enabled) {
+      root.fail("estimators", config.name + ": an mcl estimator on the laser needs the robot's laser (a `laser:` block)");
     }
     if (config.type == EstimatorConfig::Type::kMcl && reading.replay && !root.has("world")) {
       root.fail("estimators", config.name + ": an mcl estimator needs a `world:`, the map it localizes in");

@@ -124,7 +124,8 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const EstimationSetu
           auto mcl = std::make_unique<MonteCarloLocalization>(
               config.name, nominal, config.error_model, config.correction, setup.X_map_base_start, config.samples,
               RandomStream(setup.seed, "estimator/" + config.name), shared_map(),
-              estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, mcl_settings);
+              estimator_context(setup, config.name, nullptr).sonars.X_base_sonar, mcl_settings,
+              laser_geometry(setup.robot, setup.laser));
           // A global start spreads over the free space; a known one by the start's covariance, if any.
           if (!config.mcl.global && !setup.start_covariance.isZero()) mcl->spread_start(setup.start_covariance);
           estimators.push_back(std::move(mcl));

@@ -1,0 +1,72 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "estimators/laser_likelihood.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace driftlab {
+
+namespace {
+LaserModelSettings with_range(LaserModelSettings settings, const LaserGeometry& geometry) {
+  if (!geometry.present) throw std::invalid_argument("laser likelihood: the robot has no laser");
+  if (settings.max_beams < 1) throw std::invalid_argument("laser likelihood: max_beams must be >= 1");
+  settings.beam.range_max_m = geometry.range_max_m;
+  return settings;
+}
+}  // namespace
+
+LaserLikelihood::LaserLikelihood(const Map2D& map, const LaserGeometry& geometry, const LaserModelSettings& settings)
+    : geometry_(geometry), settings_(with_range(settings, geometry)), model_(settings_.beam) {
+  if (settings_.model == LaserModelSettings::Model::kLikelihoodField) {
+    // Past max_distance from the map's bounds every distance is capped: the
+    // field needs no more margin than that to be exact everywhere.
+    LikelihoodFieldSettings field = settings_.field;
+    field.margin_m = field.max_distance_m + field.cell_m;
+    field_ = std::make_unique<LikelihoodField>(map, settings_.beam, field);
+  } else {
+    caster_ = std::make_unique<MapRayCaster>(map);
+  }
+}
+
+bool LaserLikelihood::set_scan(const LaserScan& scan) {
+  beams_.clear();
+  if (static_cast<int>(scan.ranges_m.size()) != geometry_.beams) return false;
+  const int n = geometry_.beams, wanted = std::min(n, settings_.max_beams);
+  const bool field = settings_.model == LaserModelSettings::Model::kLikelihoodField;
+  // Evenly spread: beam k·(n−1)/(wanted−1), the first and the last among them.
+  for (int k = 0; k < wanted; ++k) {
+    const int b = wanted > 1 ? static_cast<int>(std::lround(static_cast<double>(k) * (n - 1) / (wanted - 1))) : n / 2;
+    const double z = scan.ranges_m[static_cast<std::size_t>(b)];
+    if (!std::isfinite(z) || z < geometry_.range_min_m) continue;
+    if (field && z >= geometry_.range_max_m) continue;
+    const double a = geometry_.beam_angle_rad(b);
+    const double range = std::min(z, geometry_.range_max_m);
+    beams_.push_back({range * std::cos(a), range * std::sin(a), std::cos(a), std::sin(a), range});
+  }
+  return true;
+}
+
+double LaserLikelihood::log_likelihood(double x_m, double y_m, double c, double s) const {
+  double sum = 0.0;
+  if (field_) {
+    for (const Beam& beam : beams_) {
+      // The endpoint: the scanner's pose applied to (z cos a, z sin a).
+      sum += field_->log_likelihood(x_m + c * beam.u_m - s * beam.v_m, y_m + s * beam.u_m + c * beam.v_m);
+    }
+    return sum;
+  }
+  for (const Beam& beam : beams_) {
+    const Eigen::Vector2d direction(c * beam.cos_a - s * beam.sin_a, s * beam.cos_a + c * beam.sin_a);
+    double t = 0.0;
+    std::uint32_t segment = 0;
+    const double z_true = caster_->first_hit({x_m, y_m}, direction, geometry_.range_max_m, &t, &segment)
+                              ? t
+                              : std::numeric_limits<double>::infinity();
+    sum += std::log(model_.likelihood(beam.range_m, z_true));
+  }
+  return sum;
+}
+
+}  // namespace driftlab

@@ -1,0 +1,68 @@
+// SPDX-License-Identifier: Apache-2.0
+// The likelihood field of a laser (Thrun, Burgard and Fox, Probabilistic
+// Robotics, §6.4; AMCL's likelihood_field model): a beam's endpoint is
+// scored by its distance d to the nearest obstacle, log(z_hit·N(d; 0, σ²) +
+// z_rand/z_max), with d capped at max_distance. The distances are a
+// distance transform of the map's obstacles, rasterized on a grid (exact
+// Euclidean, Felzenszwalb and Huttenlocher's two passes), and the field
+// keeps the log-likelihood itself a cell, so scoring a beam is one table
+// read: no ray is cast.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "estimators/laser_beam_model.h"
+#include "estimators/map2d.h"
+
+namespace driftlab {
+
+struct LikelihoodFieldSettings {
+  double cell_m = 0.05;
+  double max_distance_m = 2.0;  // AMCL's laser_likelihood_max_dist
+  double margin_m = 2.05;       // the field reaches this far past the map's bounds: max_distance and a cell is exact
+};
+
+class LikelihoodField {
+ public:
+  static constexpr std::size_t kMostCells = 100'000'000;  // 400 MB of floats
+
+  // `model`'s z_hit, z_rand, σ and z_max (its short and max parts do not
+  // apply: the field scores endpoints). std::invalid_argument for an empty
+  // map, a cell ≤ 0 or more than kMostCells cells.
+  LikelihoodField(const Map2D& map, const LaserBeamModelParameters& model, const LikelihoodFieldSettings& settings);
+
+  // The log-likelihood of a beam ending at (x, y) in the map frame,
+  // interpolated bilinearly between the four cell centres around it (a
+  // nearest-cell read would bias the filter by up to half a cell); past the
+  // field's edge, that of the capped distance.
+  double log_likelihood(double x_m, double y_m) const {
+    const double fx = x_m * inverse_cell_m_ - centre_x_, fy = y_m * inverse_cell_m_ - centre_y_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < last_x_ && fy < last_y_)) return far_log_likelihood_;
+    const auto x = static_cast<int>(fx), y = static_cast<int>(fy);
+    const double tx = fx - x, ty = fy - y;
+    const float* row = table_.data() + (y * columns_ + x);
+    const float* next = row + columns_;
+    const double below = row[0] + tx * (row[1] - row[0]), above = next[0] + tx * (next[1] - next[0]);
+    return below + ty * (above - below);
+  }
+  // The distance (m) from a point's cell to the nearest obstacle cell, capped
+  // at max_distance; infinite past the field's edge.
+  double distance_m(double x_m, double y_m) const;
+  int columns() const { return columns_; }
+  int rows() const { return rows_; }
+  std::size_t bytes() const { return table_.size() * sizeof(float) + distance_.size() * sizeof(float); }
+
+ private:
+  double origin_x_m_ = 0.0, origin_y_m_ = 0.0, cell_m_ = 0.05, inverse_cell_m_ = 20.0;
+  int columns_ = 0, rows_ = 0;
+  double far_log_likelihood_ = 0.0;
+  // For the lookup: the first cell centre in cells (origin/cell + ½) and the last that has a neighbour beyond.
+  double centre_x_ = 0.0, centre_y_ = 0.0, last_x_ = 0.0, last_y_ = 0.0;
+  std::vector<float> table_;     // log-likelihood a cell
+  std::vector<float> distance_;  // capped distance a cell, m
+};
+
+}  // namespace driftlab
