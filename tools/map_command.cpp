@@ -48,6 +48,9 @@ int map_command(const std::string& world_path, const std::string& out_yaml, doub
                                               " m no cell is enclosed by the walls (are they thinner than a cell?)");
   }
   const MapServerFiles files = encode_map_server_map(grid, image_path.filename().string(), png);
+  // The folder it goes into, as `run` makes runs/ (a file in the way is the write's error below).
+  std::error_code ignored;
+  if (yaml_path.has_parent_path()) std::filesystem::create_directories(yaml_path.parent_path(), ignored);
   // The image first: a YAML on disk always has its image.
   write_output_file(image_path.string(), files.image, image_signature);
   write_output_file(out_yaml, files.yaml, kMapServerYamlSignature);

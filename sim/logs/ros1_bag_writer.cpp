@@ -14,6 +14,7 @@
 #include <rosbag/view.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/JointState.h>
+#include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/String.h>
 #include <std_msgs/UInt8.h>
@@ -149,6 +150,19 @@ void write_run_bag(const std::string& path, const EstimationSetup& setup, const 
       m.transform.rotation = quaternion(Eigen::Quaterniond(mount.X_base_sonar.linear()));
       mounts.transforms.push_back(m);
     }
+    if (setup.robot.laser) {
+      const LaserMount& laser = *setup.robot.laser;
+      geometry_msgs::TransformStamped m;
+      m.header.stamp = stamp_of(t0);
+      m.header.frame_id = "base_link";
+      m.child_frame_id = laser.link_name;
+      const Eigen::Vector3d p = laser.X_base_laser.translation();
+      m.transform.translation.x = p.x();
+      m.transform.translation.y = p.y();
+      m.transform.translation.z = p.z();
+      m.transform.rotation = quaternion(Eigen::Quaterniond(laser.X_base_laser.linear()));
+      mounts.transforms.push_back(m);
+    }
     if (!mounts.transforms.empty()) bag.write("/tf_static", bag_time(t0), mounts);
 
     visualization_msgs::MarkerArray map;
@@ -254,6 +268,26 @@ void write_run_bag(const std::string& path, const EstimationSetup& setup, const 
       std_msgs::UInt8 kind;
       kind.data = static_cast<std::uint8_t>(record.kind);
       bag.write("/driftlab/sonar_kind", bag_time(record.reading.t_s), kind);
+    }
+    // Laser scans as sensor_msgs/LaserScan (REP 117: +Inf where nothing
+    // returned), each beam's kind beside them.
+    if (!result.laser.empty() && setup.robot.laser) {
+      const LaserGeometry g = laser_geometry(setup.robot, setup.laser);
+      for (const LaserScanRecord& record : result.laser) {
+        sensor_msgs::LaserScan scan;
+        scan.header.stamp = stamp_of(record.scan.t_s);
+        scan.header.frame_id = setup.robot.laser->link_name;
+        scan.angle_min = static_cast<float>(g.angle_min_rad);
+        scan.angle_max = static_cast<float>(g.beam_angle_rad(g.beams - 1));
+        scan.angle_increment = static_cast<float>(g.angle_increment_rad);
+        scan.scan_time = static_cast<float>(g.period_s);
+        scan.range_min = static_cast<float>(g.range_min_m);
+        scan.range_max = static_cast<float>(g.range_max_m);
+        for (const float z : record.scan.ranges_m) {
+          scan.ranges.push_back(z >= static_cast<float>(g.range_max_m) ? std::numeric_limits<float>::infinity() : z);
+        }
+        bag.write("/scan", bag_time(record.scan.t_s), scan);
+      }
     }
     bag.close();
   } catch (const std::exception& e) {

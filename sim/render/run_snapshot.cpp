@@ -36,6 +36,17 @@ Snapshot OffscreenSnapshots::take(const EstimationSession& session, double t_s) 
     if (!std::isfinite(r.X_map_sonar.x_m)) continue;  // a replayed reading: where it was fired is not known
     scene.sonar.push_back({r.X_map_sonar, r.reading.range_m, r.kind, setup.sonar.cone_half_angle_rad});
   }
+  if (!result.laser.empty() && setup.robot.laser && std::isfinite(result.laser.back().X_map_laser.x_m)) {
+    const LaserScanRecord& r = result.laser.back();
+    const LaserGeometry g = laser_geometry(setup.robot, setup.laser);
+    for (std::size_t b = 0; b < r.scan.ranges_m.size(); ++b) {
+      const double z = r.scan.ranges_m[b];
+      if (!(z < g.range_max_m)) continue;
+      const double a = r.X_map_laser.theta_rad + g.beam_angle_rad(static_cast<int>(b));
+      const LaserReturnKind kind = b < r.kinds.size() ? r.kinds[b] : LaserReturnKind::kHit;
+      scene.laser_points.push_back({Eigen::Vector2d(r.X_map_laser.x_m + z * std::cos(a), r.X_map_laser.y_m + z * std::sin(a)), kind});
+    }
+  }
   for (std::size_t i = 0; i < estimators.size(); ++i) {
     SnapshotEstimate estimate;
     estimate.name = estimators[i]->name();

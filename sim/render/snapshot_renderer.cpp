@@ -86,6 +86,10 @@ std::vector<SnapshotLegendRow> snapshot_legend(const SnapshotScene& scene) {
     legend.push_back({SnapshotLegendRow::Mark::kCone, kSonarFalseColour, 0xFFFF, "sonar: false positive or random"});
     legend.push_back({SnapshotLegendRow::Mark::kCone, kSonarMaxColour, 0xFFFF, "sonar: no echo (max range)"});
   }
+  if (!scene.laser_points.empty()) {
+    legend.push_back({SnapshotLegendRow::Mark::kDots, kSonarDirectColour, 0xFFFF, "laser: the latest scan's hits"});
+    legend.push_back({SnapshotLegendRow::Mark::kDots, kSonarFalseColour, 0xFFFF, "laser: short or random readings"});
+  }
   {
     std::vector<std::size_t> shown{world.floor_surface_index};
     for (const FloorRegion& region : world.floor_regions) {
@@ -320,6 +324,15 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     vertex(at);
     glEnd();
   }
+
+  // The latest laser scan: its endpoints, hits green, short and random readings red.
+  glPointSize(3.0f);
+  glBegin(GL_POINTS);
+  for (const auto& [point, kind] : scene.laser_points) {
+    colour(kind == LaserReturnKind::kHit ? kSonarDirectColour : kSonarFalseColour, 0.9);
+    vertex(point);
+  }
+  glEnd();
 
   // Sample clouds, shaded by weight.
   glPointSize(2.0f);

@@ -19,6 +19,7 @@
 #include <Eigen/Core>
 
 #include "estimators/pose2.h"
+#include "estimators/laser_beam_model.h"
 #include "estimators/sonar_model.h"
 #include "sim/render/rgba_image.h"
 #include "sim/session/snapshot_settings.h"
@@ -52,6 +53,9 @@ struct SnapshotScene {
   std::vector<Pose2> truth_trail;
   std::vector<SnapshotEstimate> estimates;
   std::vector<SnapshotSonar> sonar;  // the latest readings, drawn as cones
+  // The latest laser scan, each beam's endpoint in the map frame with what
+  // made it (beams that returned nothing are left out).
+  std::vector<std::pair<Eigen::Vector2d, LaserReturnKind>> laser_points;
 };
 
 // A row of a snapshot's legend: a mark (drawn at the row's left, as the

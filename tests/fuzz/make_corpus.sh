@@ -45,6 +45,11 @@ PY
 head -n 41 "$work/run/log/truth.txt" > "$corpus/fuzz_truth_log/plain.csv"
 head -n 41 "$work/run/truth.tum" > "$corpus/fuzz_truth_log/truth.tum"
 head -n 41 "$work/run/log/sonar.txt" > "$corpus/fuzz_sonar_log/sonar.txt"
+mkdir -p "$corpus/fuzz_laser_log"
+"$driftlab" run "$here/scenarios/office_global_laser.yaml" --set duration_s=1 --record --out "$work/laser_run" >/dev/null || true
+head -n 6 "$work/laser_run/log/laser.txt" > "$corpus/fuzz_laser_log/laser.txt"
+# Ranges only (no kinds), one scan.
+{ printf '0.5'; for b in $(seq 181); do printf ' 2.5'; done; printf '\n'; } > "$corpus/fuzz_laser_log/short.txt"
 # Hand-made edge cases: comments, commas, a header, a gap, a repeat, a late stamp.
 printf '# ticks with a header, commas, a repeat, a late stamp and a gap\nt_s,left,right\n0,0,0\n0.01,5,6\n0.01,5,6\n0.005,3,3\n5.0,900,950\n' \
   > "$corpus/fuzz_odometry_log/messy.csv"
