@@ -150,7 +150,7 @@ void write_run_bag(const std::string& path, const EstimationSetup& setup, const 
       m.transform.rotation = quaternion(Eigen::Quaterniond(mount.X_base_sonar.linear()));
       mounts.transforms.push_back(m);
     }
-    if (setup.robot.laser) {
+    if (setup.robot.laser && setup.laser.enabled) {
       const LaserMount& laser = *setup.robot.laser;
       geometry_msgs::TransformStamped m;
       m.header.stamp = stamp_of(t0);
