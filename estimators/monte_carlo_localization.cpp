@@ -211,8 +211,7 @@ void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
   auto& weights = set.mutable_weights();
   log_likelihoods_.resize(n);
   const std::size_t blocks = (n + kBlock - 1) / kBlock;
-  block_sums_.resize(blocks);
-  // Each sample's Σ log p, and per block the largest.
+  // Each sample's log w + Σ log p, and per block the largest.
   block_most_.resize(blocks);
   threads_->run(blocks, [&](std::size_t b) {
     const SineTable& trig = SineTable::instance();

@@ -33,7 +33,6 @@ class ParallelBlocks {
   ParallelBlocks(const ParallelBlocks&) = delete;
   ParallelBlocks& operator=(const ParallelBlocks&) = delete;
 
-  int threads() const { return static_cast<int>(workers_.size()) + 1; }
   // Calls work(b) once for each b in [0, blocks) (at most 2^32), on the
   // caller's thread and the workers', and returns when every call has returned.
   void run(std::size_t blocks, const std::function<void(std::size_t)>& work);

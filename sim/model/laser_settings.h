@@ -6,6 +6,8 @@
 // both, and a filter starts its own laser model from them.
 #pragma once
 
+#include <cmath>
+
 #include "estimators/laser_beam_model.h"
 #include "estimators/laser_scan.h"
 #include "sim/model/robot_description.h"

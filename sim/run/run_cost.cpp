@@ -7,6 +7,7 @@
 
 #include "estimators/free_space.h"
 #include "sim/model/world_map.h"
+#include "sim/session/estimation_session.h"
 
 namespace driftlab {
 
@@ -18,6 +19,8 @@ constexpr double kTruthRecordBytes = 120.0;
 constexpr double kEstimateRecordBytes = 300.0;   // with its covariance and NEES
 constexpr double kSonarReadingBytes = 90.0;
 constexpr double kEncoderReadingBytes = 130.0;   // the --record log's lines: ticks, and truth at full precision
+constexpr double kLaserBeamBytes = 17.0;         // laser.csv's range (%.9g) and log/laser.txt's range and kind
+constexpr double kLaserBeamRecordBytes = 5.0;    // in memory: a float range and a kind
 constexpr double kSweepRunBytes = 2000.0;        // a sweep's record of a run and its sweep.csv row, twice over
 constexpr double kSweepEstimatorBytes = 1000.0;  // the same for each estimator's metrics
 constexpr double kSnapshotPngBytesPerPixel = 0.25;  // the pictures are mostly flat colour: PNG keeps a twentieth of that
@@ -73,17 +76,24 @@ RunCost estimate_run_cost(const Scenario& s, bool record) {
   const bool sonar = s.sonar.enabled && !s.robot.sonars.empty();
   const double readings = sonar ? std::floor(s.duration_s / s.sonar.slot_s) : 0.0;
   const double encoder_samples = std::floor(s.duration_s / s.encoder_period_s);
+  const bool laser = s.laser.enabled && s.robot.laser;
+  const double scans = laser ? std::floor(s.duration_s * s.robot.laser->rate_hz) + 1.0 : 0.0;
+  const double beams = laser ? static_cast<double>(s.robot.laser->beams) : 0.0;
   const double frames = snapshot_frames(s);
   const double pixels = static_cast<double>(s.snapshot_options.width_px) * s.snapshot_options.height_px;
 
   cost.sweep_record_bytes = kSweepRunBytes + estimators * kSweepEstimatorBytes;
   const double trajectories = records * (kTruthRecordBytes + estimators * kEstimateRecordBytes);
-  cost.folder_bytes = trajectories + readings * kSonarReadingBytes + frames * pixels * kSnapshotPngBytesPerPixel +
-                      (record ? encoder_samples * kEncoderReadingBytes : 0.0);
+  cost.folder_bytes = trajectories + readings * kSonarReadingBytes + scans * beams * kLaserBeamBytes +
+                      frames * pixels * kSnapshotPngBytesPerPixel + (record ? encoder_samples * kEncoderReadingBytes : 0.0);
   cost.folder_driver = number_text(estimators) + " estimators' records every " + number_text(s.record_period_s) +
                        " s (record.period_s) over " + number_text(s.duration_s) + " s (duration_s)";
   if (readings * kSonarReadingBytes > trajectories) {
     cost.folder_driver = "a sonar reading every " + number_text(s.sonar.slot_s) + " s (sonar.slot_s) over " +
+                         number_text(s.duration_s) + " s (duration_s)";
+  }
+  if (scans * beams * kLaserBeamBytes > std::max(trajectories, readings * kSonarReadingBytes)) {
+    cost.folder_driver = number_text(scans) + " laser scans of " + number_text(beams) + " beams (the URDF's laser) over " +
                          number_text(s.duration_s) + " s (duration_s)";
   }
   if (frames * pixels * kSnapshotPngBytesPerPixel > cost.folder_bytes / 2.0) {
@@ -98,8 +108,11 @@ RunCost estimate_run_cost(const Scenario& s, bool record) {
     if (bytes > largest) largest = bytes, cost.memory_driver = std::move(why);
   };
   held(frames * pixels * kSnapshotPngBytesPerPixel + 8.0 * pixels, "the snapshots (snapshots, snapshot size)");
+  // A streaming run keeps its last kTrailRecords scans (a snapshot draws the latest).
+  held(std::min(scans, static_cast<double>(kTrailRecords)) * beams * kLaserBeamRecordBytes, "the laser's latest scans");
   if (record) {
-    held(records * estimators * kRecordBytes + readings * kSonarRecordBytes + encoder_samples * kEncoderRecordBytes,
+    held(records * estimators * kRecordBytes + readings * kSonarRecordBytes + encoder_samples * kEncoderRecordBytes +
+             scans * beams * kLaserBeamRecordBytes,
          "every record and reading of a recorded run over " + number_text(s.duration_s) + " s (duration_s; --record)");
   }
   for (const EstimatorConfig& e : s.estimators) {
