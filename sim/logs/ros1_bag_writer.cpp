@@ -137,32 +137,22 @@ void write_run_bag(const std::string& path, const EstimationSetup& setup, const 
     scenario.data = setup.source_text;
     bag.write("/driftlab/scenario", bag_time(t0), scenario);
 
+    // The sensors' mounts: each sonar, and the laser when it runs.
     tf2_msgs::TFMessage mounts;
-    for (const SonarMount& mount : setup.robot.sonars) {
+    const auto mount = [&](const std::string& link, const Eigen::Isometry3d& X_base_link) {
       geometry_msgs::TransformStamped m;
       m.header.stamp = stamp_of(t0);
       m.header.frame_id = "base_link";
-      m.child_frame_id = mount.link_name;
-      const Eigen::Vector3d p = mount.X_base_sonar.translation();
+      m.child_frame_id = link;
+      const Eigen::Vector3d p = X_base_link.translation();
       m.transform.translation.x = p.x();
       m.transform.translation.y = p.y();
       m.transform.translation.z = p.z();
-      m.transform.rotation = quaternion(Eigen::Quaterniond(mount.X_base_sonar.linear()));
+      m.transform.rotation = quaternion(Eigen::Quaterniond(X_base_link.linear()));
       mounts.transforms.push_back(m);
-    }
-    if (setup.robot.laser && setup.laser.enabled) {
-      const LaserMount& laser = *setup.robot.laser;
-      geometry_msgs::TransformStamped m;
-      m.header.stamp = stamp_of(t0);
-      m.header.frame_id = "base_link";
-      m.child_frame_id = laser.link_name;
-      const Eigen::Vector3d p = laser.X_base_laser.translation();
-      m.transform.translation.x = p.x();
-      m.transform.translation.y = p.y();
-      m.transform.translation.z = p.z();
-      m.transform.rotation = quaternion(Eigen::Quaterniond(laser.X_base_laser.linear()));
-      mounts.transforms.push_back(m);
-    }
+    };
+    for (const SonarMount& sonar : setup.robot.sonars) mount(sonar.link_name, sonar.X_base_sonar);
+    if (setup.robot.laser && setup.laser.enabled) mount(setup.robot.laser->link_name, setup.robot.laser->X_base_laser);
     if (!mounts.transforms.empty()) bag.write("/tf_static", bag_time(t0), mounts);
 
     visualization_msgs::MarkerArray map;
