@@ -5,8 +5,8 @@
 // z_rand/z_max), with d capped at max_distance. The distances are a
 // distance transform of the map's obstacles, rasterized on a grid (exact
 // Euclidean, Felzenszwalb and Huttenlocher's two passes), and the field
-// keeps the log-likelihood itself a cell, so scoring a beam is one table
-// read: no ray is cast.
+// keeps the log-likelihood itself a cell, so scoring a beam is a bilinear
+// read of four neighbouring cells: no ray is cast.
 #pragma once
 
 #include <cstddef>

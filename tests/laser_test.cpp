@@ -8,6 +8,7 @@
 #include <limits>
 #include <memory>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -33,6 +34,21 @@ Eigen::Isometry3d planar(double x, double y, double theta) {
   X.translation() = Eigen::Vector3d(x, y, 0.0);
   return X;
 }
+
+// The office and the shipped Pioneer in Bullet, and the robot's laser on
+// with its beam model's hit σ: what the tests below scan in.
+struct OfficeWithLaser {
+  WorldDescription world = load_world(source_path("worlds/office.yaml"));
+  RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
+  PhysicsWorld physics{world, PhysicsSettings{}};
+
+  LaserScanner scanner(RandomStream random, double sigma_hit_m = LaserBeamModelParameters{}.sigma_hit_m) {
+    LaserSettings settings;
+    settings.enabled = true;
+    settings.model.sigma_hit_m = sigma_hit_m;
+    return LaserScanner(physics, robot, settings, std::move(random));
+  }
+};
 
 TEST(LaserBeamModel, DensityAndMaxRangeMassMakeOneAndMassesAreTheDensitysIntegral) {
   const LaserBeamModel model(LaserBeamModelParameters{});
@@ -100,13 +116,11 @@ TEST(LaserBeamModel, ItsSamplerDrawsItsDensity) {
 }
 
 TEST(LaserScanner, BulletAndTheMapSeeTheSameRangesOnEveryBeam) {
-  const WorldDescription world = load_world(source_path("worlds/office.yaml"));
-  const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
+  OfficeWithLaser office;
+  const WorldDescription& world = office.world;
+  const RobotDescription& robot = office.robot;
   ASSERT_TRUE(robot.laser.has_value());
-  PhysicsWorld physics(world, PhysicsSettings{});
-  LaserSettings settings;
-  settings.enabled = true;
-  LaserScanner scanner(physics, robot, settings, RandomStream(1, "laser"));
+  LaserScanner scanner = office.scanner(RandomStream(1, "laser"));
   const LaserGeometry& g = scanner.geometry();
   EXPECT_EQ(g.beams, 181);
   EXPECT_NEAR(g.angle_increment_rad, M_PI / 180.0, 1e-15);
@@ -132,13 +146,8 @@ TEST(LaserScanner, ItsReadingsFollowTheBeamModel) {
   // From one pose in the office, 4000 scans; three beams (a wall near, one
   // far, and none within range) against the model at their true ranges: 1%
   // for the three together.
-  const WorldDescription world = load_world(source_path("worlds/office.yaml"));
-  const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
-  PhysicsWorld physics(world, PhysicsSettings{});
-  LaserSettings settings;
-  settings.enabled = true;
-  settings.model.sigma_hit_m = 0.15;
-  LaserScanner scanner(physics, robot, settings, RandomStream(2, "laser_histogram"));
+  OfficeWithLaser office;
+  LaserScanner scanner = office.scanner(RandomStream(2, "laser_histogram"), 0.15);
   const Eigen::Isometry3d X_map_base = planar(-4.0, 0.0, 0.0);  // mid-corridor, facing east along it
   const std::vector<double> z_true = scanner.true_ranges(X_map_base);
   // The corridor's south wall beside the robot, along the corridor (nothing
@@ -199,13 +208,10 @@ TEST(LikelihoodField, ItsDistancesAreTheExactTransformOfTheObstacleCells) {
 }
 
 TEST(LaserLikelihood, TheTruePoseScoresHighestAndBeamsAreSubsampledEvenly) {
-  const WorldDescription world = load_world(source_path("worlds/office.yaml"));
-  const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
-  PhysicsWorld physics(world, PhysicsSettings{});
-  LaserSettings settings;
-  settings.enabled = true;
-  LaserScanner scanner(physics, robot, settings, RandomStream(4, "laser"));
-  const Map2D map = build_map(world);
+  OfficeWithLaser office;
+  const RobotDescription& robot = office.robot;
+  LaserScanner scanner = office.scanner(RandomStream(4, "laser"));
+  const Map2D map = build_map(office.world);
   const Eigen::Isometry3d X_map_base = planar(-2.5, 2.5, 1.2);  // in a room
   const LaserScan scan = scanner.scan(0.0, X_map_base);
   const Eigen::Isometry3d X_map_laser = X_map_base * robot.laser->X_base_laser;
@@ -231,13 +237,10 @@ TEST(LaserLikelihood, TheTruePoseScoresHighestAndBeamsAreSubsampledEvenly) {
 }
 
 TEST(MonteCarloLocalization, OnTheLaserItsSetIsBitIdenticalForAnyThreadCount) {
-  const WorldDescription world = load_world(source_path("worlds/office.yaml"));
-  const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
-  PhysicsWorld physics(world, PhysicsSettings{});
-  LaserSettings laser_settings;
-  laser_settings.enabled = true;
-  LaserScanner scanner(physics, robot, laser_settings, RandomStream(5, "laser"));
-  const auto map = std::make_shared<const Map2D>(build_map(world));
+  OfficeWithLaser office;
+  const RobotDescription& robot = office.robot;
+  LaserScanner scanner = office.scanner(RandomStream(5, "laser"));
+  const auto map = std::make_shared<const Map2D>(build_map(office.world));
   std::vector<std::vector<Pose2>> poses;
   std::vector<LaserScan> scans;  // the same scans for every filter
   for (int k = 0; k < 20; ++k) scans.push_back(scanner.scan(0.1 * (k + 1), planar(-6.0 + 0.1 * k, 0.2, 0.0)));
