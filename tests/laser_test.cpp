@@ -193,7 +193,9 @@ TEST(LikelihoodField, ItsDistancesAreTheExactTransformOfTheObstacleCells) {
       ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, 1e-6) << x << ", " << y;
       const double p = model.z_hit * std::exp(-0.5 * expected * expected / 0.04) + model.z_rand / model.range_max_m;
       // At a cell centre the interpolation is the cell's own value (not at the edge rows and columns, which blend with what lies past the field).
-      if (x > 0 && y > 0 && x + 1 < field.columns() && y + 1 < field.rows()) ASSERT_NEAR(field.log_likelihood(c.x(), c.y()), std::log(p), 5e-5);  // a float table
+      if (x > 0 && y > 0 && x + 1 < field.columns() && y + 1 < field.rows()) {
+        ASSERT_NEAR(field.log_likelihood(c.x(), c.y()), std::log(p), 5e-5);  // a float table
+      }
     }
   }
   // Between centres, the blend of the four around.

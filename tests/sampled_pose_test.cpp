@@ -190,7 +190,9 @@ TEST(SampledPose, BothNormalSamplersDrawTheMotionModelsSpread) {
     const double n = static_cast<double>(set.size()), mean = sum / n, variance = sum_sq / n - mean * mean;
     EXPECT_NEAR(mean, 1.0, 4.0 * 0.1 / std::sqrt(n));
     EXPECT_NEAR(variance, 0.01, 0.02 * 0.01);
-    if (kind == NormalSamplerKind::kTable) EXPECT_LE(farthest, 0.5 + 1e-12);
+    if (kind == NormalSamplerKind::kTable) {
+      EXPECT_LE(farthest, 0.5 + 1e-12);
+    }
   }
 }
 
