@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <future>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -26,8 +27,11 @@ FreeSpace free_space_for(const Map2D& map, const MclSettings& settings) {
   return space;
 }
 
-int thread_count(int setting) {
-  return setting > 0 ? setting : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+// The sampled pose's settings with the filter's threads: the sensor update,
+// the motion model and the roughening share them.
+SampledPoseSettings with_threads(SampledPoseSettings samples, int threads) {
+  samples.threads = threads > 0 ? threads : static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+  return samples;
 }
 
 }  // namespace
@@ -37,18 +41,29 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                                                const SampledPoseSettings& samples, RandomStream random,
                                                std::shared_ptr<const Map2D> map, std::vector<Pose2> sonars_base,
                                                const MclSettings& settings, const LaserGeometry& laser)
-    : SampledPoseEstimator(std::move(name), geometry, model, correction, start, samples, std::move(random)),
+    : SampledPoseEstimator(std::move(name), geometry, model, correction, start, with_threads(samples, settings.threads),
+                           std::move(random)),
       sonars_base_(std::move(sonars_base)),
       settings_(settings),
       sonar_model_(settings.sonar_model),
       free_space_(free_space_for(*map, settings)),
-      likelihood_row_(sonar_model_),
-      threads_(std::make_unique<ParallelBlocks>(thread_count(settings.threads))) {
+      likelihood_row_(sonar_model_, 0.01, 0) {
+  const bool consistency_test = settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest;
   if (settings_.sensor == MclSettings::Sensor::kSonar) {
+    // The consistency test's calibration and the row's moments (tens of
+    // milliseconds each) on a thread of their own while the cone table builds.
+    auto test_parts = std::async(std::launch::async, [&] {
+      std::pair<std::optional<ConsistencyMonitor>, std::optional<SonarLikelihoodRow>> parts;
+      if (consistency_test) parts.first.emplace(settings_.recovery_test), parts.second.emplace(sonar_model_);
+      return parts;
+    });
     cone_table_.emplace(*map, free_space_,
                         SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad,
                                                settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
                                                settings.heading_step_rad});
+    auto parts = test_parts.get();
+    if (parts.first) consistency_monitor_ = std::move(parts.first);
+    if (parts.second) likelihood_row_ = std::move(*parts.second);
   } else {
     laser_.emplace(*map, laser, settings_.laser);
     laser_base_ = laser.X_base_laser;
@@ -56,7 +71,6 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
       throw std::invalid_argument("mcl: the consistency test weighs sonar readings; on the laser, use augmented_mcl");
     }
   }
-  if (settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest) consistency_monitor_.emplace(settings_.recovery_test);
   SampleSet& set = mutable_samples();
   if (settings_.global) {
     for (Pose2& pose : set.mutable_poses()) pose = free_space_.sample_pose(this->random());
@@ -80,7 +94,8 @@ double kld_sample_count(std::size_t occupied_bins, double epsilon, double delta)
 struct MonteCarloLocalization::ReadingGeometry {
   Pose2 X_sample_sonar;  // each sample's sonar: sample ∘ (pending odometry ∘ mount)
   double mount_cos = 1.0, mount_sin = 0.0;
-  std::size_t test_stride = 1;  // every test_stride-th sample feeds the consistency test
+  bool consistency_test = false;  // the filter runs the consistency test: some samples feed it
+  std::size_t test_stride = 1;    // every test_stride-th sample does
 };
 
 void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, const ReadingGeometry& reading,
@@ -99,6 +114,8 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
     bool inside;
   };
   Located located[kChunk];
+  bool surface[kChunk];
+  double distance_m[kChunk], incidence_rad[kChunk], likelihood[kChunk];
   BlockSums block;
   // Every test_stride-th sample of the set (counted from 0) feeds the test:
   // a countdown, not a division a sample.
@@ -118,21 +135,24 @@ void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, co
       l.inside = cone_table_->locate(x, y, l.heading_rad, &l.place);
       if (l.inside && settings_.prefetch) cone_table_->prefetch(l.place);
     }
+    // Each sample's echo, then the likelihoods of the chunk's echoes at once.
+    const std::size_t count = end - chunk;
+    for (std::size_t k = 0; k < count; ++k) {
+      const Located& l = located[k];
+      BeamEcho echo;
+      if (l.inside) cone_table_->resolve(l.place, l.heading_rad, l.heading_cos, l.heading_sin, &echo);
+      surface[k] = echo.surface, distance_m[k] = echo.distance_m, incidence_rad[k] = echo.incidence_rad;
+    }
+    likelihood_row_.likelihoods(count, surface, distance_m, incidence_rad, likelihood);
     for (std::size_t i = chunk; i < end; ++i) {
-      const Located& l = located[i - chunk];
+      const std::size_t k = i - chunk;
       const bool tested = until_tested == 0;
       until_tested = tested ? reading.test_stride - 1 : until_tested - 1;
-      if (!l.inside) {
-        // Inside a wall or outside the building: a pose the robot cannot have.
-        weights[i] = 0.0;
-        continue;
-      }
-      BeamEcho echo;
-      cone_table_->resolve(l.place, l.heading_rad, l.heading_cos, l.heading_sin, &echo);
-      const double p = likelihood_row_.likelihood(echo.surface, echo.distance_m, echo.incidence_rad);
+      // Inside a wall or outside the building: a pose the robot cannot have.
+      const double p = located[k].inside ? likelihood[k] : 0.0;
       const double prior = weights[i];
-      if (tested) {
-        const LogLikelihoodMoments expected = likelihood_row_.moments(echo.surface, echo.distance_m, echo.incidence_rad);
+      if (tested && reading.consistency_test && located[k].inside) {
+        const LogLikelihoodMoments expected = likelihood_row_.moments(surface[k], distance_m[k], incidence_rad[k]);
         const Pose2& q = poses[i];
         block.tested_weight += prior, block.tested_deviation += prior * (std::log(p) - expected.mean);
         block.tested_variance += prior * expected.variance;
@@ -167,14 +187,17 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
   geometry.X_sample_sonar = pending_motion().compose(sonars_base_[static_cast<std::size_t>(reading.transducer)]);
   geometry.mount_cos = std::cos(geometry.X_sample_sonar.theta_rad);
   geometry.mount_sin = std::sin(geometry.X_sample_sonar.theta_rad);
+  geometry.consistency_test = consistency_monitor_.has_value();
   geometry.test_stride = std::max<std::size_t>(1, n / kTestedSamples);
-  likelihood_row_.set_reading(reading.range_m);
+  // The reading's row (tens of microseconds) in a few parts on the threads.
+  constexpr std::size_t kRowParts = 4;
+  parallel().run(kRowParts, [&](std::size_t part) { likelihood_row_.set_reading(reading.range_m, part, kRowParts); });
   // The weights are kept normalized (Σw = 1), so Σw·p is the reading's
   // likelihood averaged over the set before it.
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const std::size_t blocks = block_count();
   block_sums_.resize(blocks);
-  threads_->run(blocks, [&](std::size_t b) {
-    weigh_block(b * kBlock, std::min(n, (b + 1) * kBlock), geometry, &block_sums_[b]);
+  parallel().run(blocks, [&](std::size_t b) {
+    weigh_block(b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock), geometry, &block_sums_[b]);
   });
   BlockSums total;
   for (const BlockSums& b : block_sums_) {
@@ -210,13 +233,13 @@ void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
   const std::vector<Pose2>& poses = set.poses();
   auto& weights = set.mutable_weights();
   log_likelihoods_.resize(n);
-  const std::size_t blocks = (n + kBlock - 1) / kBlock;
+  const std::size_t blocks = block_count();
   // Each sample's log w + Σ log p, and per block the largest.
-  block_most_.resize(blocks);
-  threads_->run(blocks, [&](std::size_t b) {
+  block_partials_.resize(blocks);
+  parallel().run(blocks, [&](std::size_t b) {
     const SineTable& trig = SineTable::instance();
     double most = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = b * kBlock, end = std::min(n, (b + 1) * kBlock); i < end; ++i) {
+    for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
       const Pose2& p = poses[i];
       double c, s;
       trig.sincos(p.theta_rad, &c, &s);
@@ -232,24 +255,24 @@ void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
       log_likelihoods_[i] = l;
       most = std::max(most, l);
     }
-    block_most_[b] = most;
+    block_partials_[b] = most;
   });
   double most = -std::numeric_limits<double>::infinity();
-  for (const double m : block_most_) most = std::max(most, m);
+  for (const double m : block_partials_) most = std::max(most, m);
   BlockSums total;
   if (std::isfinite(most)) {
     // Scaled by the largest, so that the best sample's weight is 1: sums of
     // hundreds of nats never underflow the lot.
-    threads_->run(blocks, [&](std::size_t b) {
+    parallel().run(blocks, [&](std::size_t b) {
       double sum = 0.0;
-      for (std::size_t i = b * kBlock, end = std::min(n, (b + 1) * kBlock); i < end; ++i) {
+      for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
         const double w = std::exp(log_likelihoods_[i] - most);
         weights[i] = w;
         sum += w;
       }
-      block_most_[b] = sum;
+      block_partials_[b] = sum;
     });
-    for (const double sum : block_most_) total.weight += sum;  // in block order: the same for any thread count
+    for (const double sum : block_partials_) total.weight += sum;  // in block order: the same for any thread count
   }
   // No sample can be where the scan says (each one inside a wall or outside
   // the building once moved): with a recovery armed, that is being lost.
@@ -281,14 +304,20 @@ void MonteCarloLocalization::after_weighing(double t_s, const BlockSums& total, 
   }
   // Normalize; a weight under 1e-250 of the set's can never matter and is
   // set to 0 before it could reach the subnormals (slow arithmetic).
-  // (On the caller's thread: a few microseconds, less than handing it out.)
+  // On the threads, a block each, the blocks' sums added in block order.
   const double scale = 1.0 / total.weight;
-  double sum_of_squares = 0.0;  // of the normalized weights: (Σw)²/Σw² would underflow for weights of 1e-200
-  for (double& weight : weights) {
-    const double w = weight * scale;
-    weight = w < 1e-250 ? 0.0 : w;
-    sum_of_squares += weight * weight;
-  }
+  block_partials_.resize(block_count());
+  parallel().run(block_count(), [&](std::size_t b) {
+    double squares = 0.0;  // of the normalized weights: (Σw)²/Σw² would underflow for weights of 1e-200
+    for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
+      const double w = weights[i] * scale;
+      weights[i] = w < 1e-250 ? 0.0 : w;
+      squares += weights[i] * weights[i];
+    }
+    block_partials_[b] = squares;
+  });
+  double sum_of_squares = 0.0;
+  for (const double squares : block_partials_) sum_of_squares += squares;
   const double effective_size = 1.0 / sum_of_squares;  // (Σw)²/Σw², as SampleSet computes it, with Σw = 1
   samples_changed();
   bool lost = false;
@@ -316,8 +345,8 @@ void MonteCarloLocalization::after_weighing(double t_s, const BlockSums& total, 
 }
 
 void MonteCarloLocalization::sort_by_table_cell(const std::vector<Pose2>& from, std::vector<Pose2>* to) {
-  if (!cone_table_) {
-    *to = from;  // the laser's field is small enough to stay in cache in any order
+  if (!cone_table_ || !settings_.cell_order) {
+    *to = from;  // the laser's field stays in cache in any order; the bench's baseline keeps resampling's order
     return;
   }
   const std::uint32_t rows = cone_table_->row_count();
@@ -378,11 +407,19 @@ void MonteCarloLocalization::resample_and_roughen() {
     // Le Gland 2001), scaled by `roughening` (1 is optimal for one Gaussian
     // mode; a multimodal set wants less).
     const double h = settings_.roughening * std::pow(4.0 / (5.0 * static_cast<double>(n)), 1.0 / 7.0);
-    for (Pose2& q : set.mutable_poses()) {
-      q.x_m += normal()(random(), 0.0, h * sd_x);
-      q.y_m += normal()(random(), 0.0, h * sd_y);
-      q.theta_rad = wrap_angle(q.theta_rad + normal()(random(), 0.0, h * sd_theta));
-    }
+    // A block at a time, each with its own stream, as the motion model.
+    const std::size_t blocks = block_count();
+    std::vector<RandomStream>& streams = block_streams(blocks);
+    std::vector<Pose2>& poses = set.mutable_poses();
+    parallel().run(blocks, [&](std::size_t b) {
+      RandomStream& random = streams[b];
+      for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
+        Pose2& q = poses[i];
+        q.x_m += normal()(random, 0.0, h * sd_x);
+        q.y_m += normal()(random, 0.0, h * sd_y);
+        q.theta_rad = wrap_angle(q.theta_rad + normal()(random, 0.0, h * sd_theta));
+      }
+    });
   }
   // Resampling keeps the old order, the jitter moves samples across cells.
   sort_by_table_cell(set.poses(), &scratch_poses_);

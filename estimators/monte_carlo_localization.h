@@ -81,8 +81,10 @@ struct MclSettings {
   // bit-identical for any count.
   int threads = 0;
   // Locate a chunk of samples' cone-table entries and prefetch them before
-  // reading any (false: one at a time, as the bench's baseline does).
+  // reading any, and keep the set in the table's cell order (false: one at
+  // a time, in the order resampling leaves them, as the bench's baseline).
   bool prefetch = true;
+  bool cell_order = true;
   // KLD-adaptive sample counts (Fox 2003), as AMCL: at each resampling,
   // samples are drawn (by likelihood, one at a time) until their number
   // reaches kld_sample_count() of the bins they occupy, between min_count
@@ -165,7 +167,7 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   // Replaces `share` of the set by free-space samples.
   void inject_free_space_samples(double t_s, double share);
   void log_event(double t_s, std::string what);
-  // Per block of kBlock samples: the sums a reading's update needs, combined
+  // Per block of kSampleBlock samples: the sums a reading's update needs, combined
   // in block order so that they do not depend on the thread count.
   struct BlockSums {
     double weight = 0.0;  // Σw·p over the block
@@ -191,11 +193,9 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   std::optional<LaserLikelihood> laser_;      // the laser's
   Pose2 laser_base_;
   std::vector<double> log_likelihoods_;       // a scan's, one a sample
-  std::vector<double> block_most_;            // a scan's largest log w + Σ log p, then its weight sum, a block
+  std::vector<double> block_partials_;  // one a block: a scan's largest log w + Σ log p, its weight sum; the squares of normalized weights
   std::optional<Pose2> laser_weighed_at_;     // the odometry's pose at the last scan weighed
   SonarLikelihoodRow likelihood_row_;
-  std::unique_ptr<ParallelBlocks> threads_;
-  static constexpr std::size_t kBlock = 2048;  // samples per block of the update
   std::vector<BlockSums> block_sums_;
   std::vector<Pose2> scratch_poses_;  // resampling's second pose array, kept between resamplings
   std::vector<std::uint32_t> cell_counts_;  // the counting sort's histogram, one per table row

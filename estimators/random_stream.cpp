@@ -24,7 +24,11 @@ std::uint64_t derive_seed(std::uint64_t scenario_seed, std::string_view componen
 }
 
 RandomStream::RandomStream(std::uint64_t scenario_seed, std::string_view component_name)
-    : engine_(derive_seed(scenario_seed, component_name)) {}
+    : RandomStream(derive_seed(scenario_seed, component_name)) {}
+
+RandomStream RandomStream::derived(std::uint64_t index) const {
+  return RandomStream(splitmix64(seed_ ^ splitmix64(index)));
+}
 
 double RandomStream::uniform01() {
   return static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);  // 2^-53

@@ -24,7 +24,15 @@ class RandomStream {
   // Normal with the given mean and standard deviation (≥ 0).
   double normal(double mean, double stddev);
 
+  // A stream of its own for part `index` of this component's work (a block
+  // of samples that a thread moves): it depends only on this stream's seed
+  // and the index, not on what has been drawn from either, so parts can
+  // draw in any order on any thread and give the same numbers.
+  RandomStream derived(std::uint64_t index) const;
+
  private:
+  explicit RandomStream(std::uint64_t seed) : seed_(seed), engine_(seed) {}
+  std::uint64_t seed_;
   std::mt19937_64 engine_;
   double spare_normal_ = 0.0;
   bool has_spare_ = false;

@@ -41,37 +41,56 @@ void SampleSet::normalize() {
   for (double& w : weights_) w /= sum;
 }
 
-Pose2 SampleSet::mean() const {
+Pose2 SampleSet::mean() const { return mean_sums(0, poses_.size()).mean(); }
+
+SampleSet::MeanSums SampleSet::mean_sums(std::size_t first, std::size_t last) const {
   const SineTable& trig = SineTable::instance();
-  double w_sum = 0.0, x = 0.0, y = 0.0, s = 0.0, c = 0.0;
-  for (std::size_t i = 0; i < poses_.size(); ++i) {
+  MeanSums sums;
+  for (std::size_t i = first; i < last; ++i) {
     const double w = weights_[i];
-    w_sum += w;
-    x += w * poses_[i].x_m;
-    y += w * poses_[i].y_m;
+    sums.weight += w;
+    sums.x += w * poses_[i].x_m;
+    sums.y += w * poses_[i].y_m;
     double cos_theta, sin_theta;
     trig.sincos(poses_[i].theta_rad, &cos_theta, &sin_theta);  // within 3e-14 of std::sin and std::cos
-    s += w * sin_theta;
-    c += w * cos_theta;
+    sums.sin += w * sin_theta;
+    sums.cos += w * cos_theta;
   }
-  return {x / w_sum, y / w_sum, std::atan2(s, c)};
+  return sums;
 }
 
+void SampleSet::MeanSums::add(const MeanSums& other) {
+  weight += other.weight, x += other.x, y += other.y, sin += other.sin, cos += other.cos;
+}
+
+Pose2 SampleSet::MeanSums::mean() const { return {x / weight, y / weight, std::atan2(sin, cos)}; }
+
 Eigen::Matrix3d SampleSet::covariance_about(const Pose2& m) const {
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  double w_sum = 0.0, w_sq = 0.0;
-  for (std::size_t i = 0; i < poses_.size(); ++i) {
+  return covariance_sums_about(m, 0, poses_.size()).covariance();
+}
+
+SampleSet::CovarianceSums SampleSet::covariance_sums_about(const Pose2& m, std::size_t first, std::size_t last) const {
+  CovarianceSums sums;
+  for (std::size_t i = first; i < last; ++i) {
     const double w = weights_[i];
     const Eigen::Vector3d d(poses_[i].x_m - m.x_m, poses_[i].y_m - m.y_m, wrap_angle(poses_[i].theta_rad - m.theta_rad));
     // d dᵀ first: its (i, j) and (j, i) are the same product, so the sum stays
     // exactly symmetric ((w d) dᵀ would round the two differently).
     const Eigen::Matrix3d outer = d * d.transpose();
-    sum += w * outer;
-    w_sum += w;
-    w_sq += w * w;
+    sums.outer += w * outer;
+    sums.weight += w;
+    sums.weight_sq += w * w;
   }
-  const double unbiased_divisor = (w_sum * w_sum - w_sq) / w_sum;
-  return unbiased_divisor > 0.0 ? Eigen::Matrix3d(sum / unbiased_divisor) : Eigen::Matrix3d(sum / w_sum);
+  return sums;
+}
+
+void SampleSet::CovarianceSums::add(const CovarianceSums& other) {
+  outer += other.outer, weight += other.weight, weight_sq += other.weight_sq;
+}
+
+Eigen::Matrix3d SampleSet::CovarianceSums::covariance() const {
+  const double unbiased_divisor = (weight * weight - weight_sq) / weight;
+  return unbiased_divisor > 0.0 ? Eigen::Matrix3d(outer / unbiased_divisor) : Eigen::Matrix3d(outer / weight);
 }
 
 double SampleSet::effective_sample_size() const {

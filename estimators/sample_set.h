@@ -50,6 +50,23 @@ class SampleSet {
   Eigen::Matrix3d covariance() const { return covariance_about(mean()); }
   // The same about a mean already computed.
   Eigen::Matrix3d covariance_about(const Pose2& mean) const;
+  // The weighted sums behind mean() and covariance_about() over samples
+  // [first, last): a caller sums blocks of the set on several threads and
+  // adds the blocks' sums in block order (the whole set's are the same
+  // functions over one block).
+  struct MeanSums {
+    double weight = 0.0, x = 0.0, y = 0.0, sin = 0.0, cos = 0.0;
+    void add(const MeanSums& other);
+    Pose2 mean() const;
+  };
+  MeanSums mean_sums(std::size_t first, std::size_t last) const;
+  struct CovarianceSums {
+    Eigen::Matrix3d outer = Eigen::Matrix3d::Zero();  // Σw·d dᵀ
+    double weight = 0.0, weight_sq = 0.0;
+    void add(const CovarianceSums& other);
+    Eigen::Matrix3d covariance() const;
+  };
+  CovarianceSums covariance_sums_about(const Pose2& mean, std::size_t first, std::size_t last) const;
   // (Σw)²/Σw²: N for equal weights, 1 when one sample holds all the weight.
   double effective_sample_size() const;
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "estimators/sampled_pose.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <utility>
@@ -13,12 +14,15 @@
 namespace driftlab {
 
 void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
-                   RandomStream& random, const NormalSampler& normal) {
+                   RandomStream& random, const NormalSampler& normal, std::size_t first, std::size_t last) {
   const double ds_sd = std::sqrt(model.range_variance_m2(motion.travelled_m));
   const double dtheta_sd = std::sqrt(model.heading_variance_rad2(motion.travelled_m, motion.turned_rad));
   const OdometryIncrement& mean = motion.increment;
   const SineTable& trig = SineTable::instance();
-  for (Pose2& pose : samples.mutable_poses()) {
+  std::vector<Pose2>& poses = samples.mutable_poses();
+  last = std::min(last, poses.size());
+  for (std::size_t i = first; i < last; ++i) {
+    Pose2& pose = poses[i];
     const double ds = normal(random, mean.delta_s_m, ds_sd);  // Eq 3-4
     const double dtheta = normal(random, mean.delta_theta_rad, dtheta_sd);
     const double direction = pose.theta_rad + mean.alpha_rad;            // Eq 3-7
@@ -39,7 +43,13 @@ SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry g
       random_(std::move(random)),
       normal_(settings.normal_sampler),
       samples_(std::vector<Pose2>(settings.count, start)),
-      mean_(start) {}
+      mean_(start),
+      threads_(std::make_unique<ParallelBlocks>(std::max(1, settings.threads))) {}
+
+std::vector<RandomStream>& SampledPoseEstimator::block_streams(std::size_t blocks) {
+  while (block_streams_.size() < blocks) block_streams_.push_back(random_.derived(block_streams_.size()));
+  return block_streams_;
+}
 
 void SampledPoseEstimator::spread_start(const Eigen::Matrix3d& covariance) {
   const Eigen::LLT<Eigen::Matrix3d> factor(covariance);
@@ -69,7 +79,12 @@ void SampledPoseEstimator::move_samples() {
   motion.increment = increment_between(odometry_at_move_, odometry_now_);
   motion.travelled_m = travelled_since_move_m_;
   motion.turned_rad = turned_since_move_rad_;
-  sample_motion(samples_, motion, model_, random_, normal_);
+  // A block at a time, each with its own stream: the same draws on any number of threads.
+  const std::size_t n = samples_.size(), blocks = block_count();
+  std::vector<RandomStream>& streams = block_streams(blocks);
+  threads_->run(blocks, [&](std::size_t b) {
+    sample_motion(samples_, motion, model_, streams[b], normal_, b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock));
+  });
   estimate_stale_ = true;
   odometry_at_move_ = odometry_now_;
   travelled_since_move_m_ = 0.0;
@@ -88,8 +103,22 @@ void SampledPoseEstimator::refresh_estimate() const {
       return;
     }
   }
-  mean_ = samples_.mean();
-  covariance_ = samples_.covariance_about(mean_);
+  // Blocks' sums on the threads, added in block order.
+  const std::size_t n = samples_.size(), blocks = block_count();
+  mean_sums_.resize(blocks);
+  covariance_sums_.resize(blocks);
+  threads_->run(blocks, [&](std::size_t b) {
+    mean_sums_[b] = samples_.mean_sums(b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock));
+  });
+  SampleSet::MeanSums mean;
+  for (const SampleSet::MeanSums& block : mean_sums_) mean.add(block);
+  mean_ = mean.mean();
+  threads_->run(blocks, [&](std::size_t b) {
+    covariance_sums_[b] = samples_.covariance_sums_about(mean_, b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock));
+  });
+  SampleSet::CovarianceSums covariance;
+  for (const SampleSet::CovarianceSums& block : covariance_sums_) covariance.add(block);
+  covariance_ = covariance.covariance();
 }
 
 std::optional<ClusterSummary> SampledPoseEstimator::cluster_summary() const {

@@ -9,13 +9,16 @@
 // the notes are approximations.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "estimators/diff_drive_geometry.h"
 #include "estimators/odometry_error_model.h"
 #include "estimators/odometry_driven_estimator.h"
 #include "estimators/normal_sampler.h"
+#include "estimators/parallel_blocks.h"
 #include "estimators/random_stream.h"
 #include "estimators/sample_clusters.h"
 #include "estimators/sample_set.h"
@@ -29,9 +32,11 @@ struct SampledMotion {
   double turned_rad = 0.0;      // |Δθ| of Eq 3-4
 };
 
-// Moves every sample of `samples` by an independent draw of the motion.
+// Moves samples [first, last) of `samples` (every one by default) by
+// independent draws of the motion.
 void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
-                   RandomStream& random, const NormalSampler& normal = NormalSampler());
+                   RandomStream& random, const NormalSampler& normal = NormalSampler(), std::size_t first = 0,
+                   std::size_t last = static_cast<std::size_t>(-1));
 
 struct SampledPoseSettings {
   std::size_t count = 1000;
@@ -46,7 +51,15 @@ struct SampledPoseSettings {
   enum class Estimate { kMean, kHeaviestCluster };
   Estimate estimate = Estimate::kMean;
   PoseBins cluster_bins;
+  // Threads that move the set and sum its mean and covariance (≥ 1). The
+  // set is cut into blocks of kSampleBlock samples, each with a random
+  // stream of its own (RandomStream::derived) and its own partial sums,
+  // added in block order: the result is bit-identical for any count.
+  int threads = 1;
 };
+
+// Samples per block of the work the sampled pose (and the filter) share out over threads.
+inline constexpr std::size_t kSampleBlock = 1024;
 
 // The clusters behind a heaviest-cluster estimate, when it was last made.
 struct ClusterSummary {
@@ -78,6 +91,13 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   RandomStream& random() { return random_; }
   const NormalSampler& normal() const { return normal_; }
   void samples_changed() { estimate_stale_ = true; }
+  // The threads that share the work on the set, and the blocks they share
+  // (of kSampleBlock samples, the last one shorter).
+  ParallelBlocks& parallel() const { return *threads_; }
+  std::size_t block_count() const { return (samples_.size() + kSampleBlock - 1) / kSampleBlock; }
+  // Each block's own random stream, for blocks [0, blocks) (made as needed;
+  // call it before handing the blocks out).
+  std::vector<RandomStream>& block_streams(std::size_t blocks);
   // The odometry's motion since the set last moved, as a relative pose: a
   // sample's pose now, before the motion's noise is drawn, is sample ∘ this.
   Pose2 pending_motion() const { return odometry_at_move_.between(odometry_now_); }
@@ -98,6 +118,10 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   mutable Pose2 mean_;
   mutable Eigen::Matrix3d covariance_ = Eigen::Matrix3d::Zero();
   mutable ClusterSummary clusters_;
+  std::unique_ptr<ParallelBlocks> threads_;
+  std::vector<RandomStream> block_streams_;
+  mutable std::vector<SampleSet::MeanSums> mean_sums_;  // a block each, for refresh_estimate
+  mutable std::vector<SampleSet::CovarianceSums> covariance_sums_;
   // Odometry since the last move of the set, in the odometry's own frame.
   Pose2 odometry_at_move_;
   Pose2 odometry_now_;

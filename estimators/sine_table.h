@@ -12,6 +12,8 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 namespace driftlab {
 
@@ -26,14 +28,19 @@ class SineTable {
       sin_[static_cast<std::size_t>(i)] = std::sin(a);
     }
   }
-  // Any finite angle.
+  // Any finite angle (|angle| < 2^40 rad).
   void sincos(double angle_rad, double* c, double* s) const {
-    double turns = angle_rad * (1.0 / (2.0 * M_PI));
-    turns -= std::floor(turns);
-    const double position = turns * kSteps + 0.5;
-    const auto i = static_cast<std::size_t>(position);
+    // The nearest entry by the 1.5·2^52 shift, which rounds to a whole step
+    // without a branch or a floor; its low bits are the entry round the circle.
+    constexpr double kShift = 6755399441055744.0;
+    const double steps = angle_rad * (kSteps / (2.0 * M_PI));
+    const double shifted = steps + kShift;
+    const double nearest = shifted - kShift;
+    std::uint64_t bits;
+    std::memcpy(&bits, &shifted, sizeof bits);
+    const auto i = static_cast<std::size_t>(bits & (kSteps - 1));
     // The angle past entry i, in radians (|δ| ≤ half a step).
-    const double delta = (position - 0.5 - static_cast<double>(i)) * (2.0 * M_PI / kSteps);
+    const double delta = (steps - nearest) * (2.0 * M_PI / kSteps);
     const double delta2 = delta * delta;
     const double cos_delta = 1.0 - 0.5 * delta2, sin_delta = delta * (1.0 - delta2 * (1.0 / 6.0));
     *c = cos_[i] * cos_delta - sin_[i] * sin_delta;

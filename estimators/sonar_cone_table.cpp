@@ -2,7 +2,7 @@
 #include "estimators/sonar_cone_table.h"
 
 #include <algorithm>
-
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 #include <thread>
@@ -132,12 +132,19 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
       }
     }
   };
-  // Cells are independent: fill slices of them on a few threads, each
-  // writing only its own entries, so the table is the same on any machine.
+  // Cells are independent: a few threads claim runs of 256 cells at a time
+  // until none is left (the covered cells are not spread evenly, nor are
+  // their rays equally long), each writing only its own entries, so the
+  // table is the same on any machine.
+  constexpr std::size_t kRun = 256;
+  std::atomic<std::size_t> next_run{0};
+  auto fill_runs = [&] {
+    for (std::size_t first; (first = next_run.fetch_add(kRun)) < cells;) fill_cells(first, std::min(cells, first + kRun));
+  };
   const std::size_t workers = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 4);
   std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(fill_cells, cells * w / workers, cells * (w + 1) / workers);
-  fill_cells(0, cells / workers);
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(fill_runs);
+  fill_runs();
   for (std::thread& thread : threads) thread.join();
 }
 

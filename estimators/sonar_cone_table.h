@@ -82,39 +82,47 @@ class SonarConeTable {
     const auto ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy);
     const std::int32_t row = row_of_cell_[iy * static_cast<std::size_t>(columns_) + ix];
     if (row < 0) return false;
-    // The nearest heading: heading_rad is a sample's (-π, π] plus a mount's, within ±3π.
-    auto h = static_cast<std::size_t>(heading_rad * inverse_heading_step_ + 0.5 + 2.0 * headings_);
-    while (h >= static_cast<std::size_t>(headings_)) h -= static_cast<std::size_t>(headings_);
-    place->entry = static_cast<std::size_t>(row) * static_cast<std::size_t>(headings_) + h;
+    // The nearest heading: heading_rad is a sample's (-π, π] plus a mount's,
+    // within ±3π, so h starts in [0, 8·headings) and three conditional
+    // subtractions (no loop, no division) bring it round the circle.
+    const auto headings = static_cast<std::size_t>(headings_);
+    auto h = static_cast<std::size_t>(heading_rad * inverse_heading_step_ + 0.5 + 4.0 * headings_);
+    h = h >= 4 * headings ? h - 4 * headings : h;
+    h = h >= 2 * headings ? h - 2 * headings : h;
+    h = h >= headings ? h - headings : h;
+    place->entry = static_cast<std::size_t>(row) * headings + h;
     place->offset_x_m = (fx - static_cast<double>(ix) - 0.5) * cell_m_;
     place->offset_y_m = (fy - static_cast<double>(iy) - 0.5) * cell_m_;
     return true;
   }
   void prefetch(const Place& place) const { __builtin_prefetch(&entries_[place.entry]); }
+  // Both of an entry's kinds are worked out and one is kept: no branch on
+  // the entry, whose kind and surface vary from sample to sample.
   void resolve(const Place& place, double heading_rad, double cos_heading, double sin_heading, BeamEcho* echo) const {
     const Entry entry = entries_[place.entry];
-    *echo = BeamEcho{};
-    if (entry.distance == kNoSurface) return;
+    const bool surface = entry.distance != kNoSurface;
+    const bool plane = !(entry.ray & kNotPlane);
     const double stored_m = entry.distance * distance_unit_m_;
-    echo->surface = true;
-    if (!(entry.ray & kNotPlane)) {
-      // The returning ray at the pose's own heading, u, against the plane's
-      // normal n (facing the sonar): cos φ = −u·n, d = (D + δ·n) / cos φ.
-      // Within half the table's heading step of its entry, φ stays under 62.5°.
-      const double nx = normal_cos_sin_[2u * entry.angle], ny = normal_cos_sin_[2u * entry.angle + 1];
-      const double ray_cos = ray_cos_sin_[2u * entry.ray], ray_sin = ray_cos_sin_[2u * entry.ray + 1];
-      const double ux = cos_heading * ray_cos - sin_heading * ray_sin, uy = sin_heading * ray_cos + cos_heading * ray_sin;
-      const double cos_incidence = -(ux * nx + uy * ny);
-      echo->distance_m = std::max(0.0, (stored_m + place.offset_x_m * nx + place.offset_y_m * ny) / cos_incidence);
-      double incidence = heading_rad + offsets_[entry.ray] - entry.angle * (2.0 * M_PI / 256.0) - M_PI;
-      while (incidence > M_PI) incidence -= 2.0 * M_PI;
-      while (incidence < -M_PI) incidence += 2.0 * M_PI;
-      echo->incidence_rad = std::abs(incidence);
-      echo->normal_rad = entry.angle * (2.0 * M_PI / 256.0);
-      return;
-    }
-    echo->distance_m = std::max(0.0, stored_m - (place.offset_x_m * cos_heading + place.offset_y_m * sin_heading));
-    echo->incidence_rad = entry.angle * (0.5 * M_PI / 255.0);
+    // A plane: the returning ray at the pose's own heading, u, against the
+    // plane's normal n (facing the sonar): cos φ = −u·n, d = (D + δ·n) / cos φ.
+    // Within half the table's heading step of its entry, φ stays under 62.5°.
+    const unsigned ray = entry.ray & (kNotPlane - 1u);
+    const double nx = normal_cos_sin_[2u * entry.angle], ny = normal_cos_sin_[2u * entry.angle + 1];
+    const double ray_cos = ray_cos_sin_[2u * ray], ray_sin = ray_cos_sin_[2u * ray + 1];
+    const double ux = cos_heading * ray_cos - sin_heading * ray_sin, uy = sin_heading * ray_cos + cos_heading * ray_sin;
+    const double cos_incidence = plane && surface ? -(ux * nx + uy * ny) : 1.0;
+    const double plane_m = (stored_m + place.offset_x_m * nx + place.offset_y_m * ny) / cos_incidence;
+    // φ wrapped into [−π, π] by the nearest whole turn (the 1.5·2^52 shift rounds).
+    const double angle_rad = heading_rad + offsets_[ray] - entry.angle * (2.0 * M_PI / 256.0) - M_PI;
+    const double turns = (angle_rad * (0.5 / M_PI) + 6755399441055744.0) - 6755399441055744.0;
+    const double plane_incidence = std::abs(angle_rad - turns * (2.0 * M_PI));
+    // Otherwise d and φ themselves, d moved by δ along the beam.
+    const double other_m = stored_m - (place.offset_x_m * cos_heading + place.offset_y_m * sin_heading);
+    const double other_incidence = entry.angle * (0.5 * M_PI / 255.0);
+    echo->surface = surface;
+    echo->distance_m = surface ? std::max(0.0, plane ? plane_m : other_m) : 0.0;
+    echo->incidence_rad = surface ? (plane ? plane_incidence : other_incidence) : 0.0;
+    echo->normal_rad = surface && plane ? entry.angle * (2.0 * M_PI / 256.0) : 0.0;
   }
   // The table's row for the cell holding (x, y), and one past the last row
   // where the table has no cell: a key that puts samples in the table's order.

@@ -13,15 +13,15 @@ SonarLikelihoodRow::SonarLikelihoodRow(const SonarModel& model, double d_step_m,
       inverse_step_(1.0 / d_step_m),
       inverse_limit_(1.0 / model.parameters().reflection_limit_rad),
       moment_levels_(moment_levels) {
-  if (!(d_step_m > 0.0) || moment_levels < 2) {
-    throw std::invalid_argument("sonar likelihood row: d step must be > 0 and moment levels >= 2");
+  if (!(d_step_m > 0.0) || moment_levels == 1 || moment_levels < 0) {
+    throw std::invalid_argument("sonar likelihood row: d step must be > 0 and moment levels 0 or >= 2");
   }
   const auto steps = static_cast<std::size_t>(std::ceil(model_.parameters().max_range_m / d_step_m_));
   stride_ = steps + 2;  // d = 0 .. steps·step, and one more so the last index has a right neighbour
   last_ = static_cast<double>(steps);
   on_axis_log_.assign(stride_, 0.0);
   off_axis_log_.assign(stride_, 0.0);
-  tabulate_moments();
+  if (moment_levels_ > 0) tabulate_moments();
 }
 
 void SonarLikelihoodRow::tabulate_moments() {
@@ -40,15 +40,18 @@ void SonarLikelihoodRow::tabulate_moments() {
     const double log_p = std::log(p);
     *total += p * width, *s1 += p * width * log_p, *s2 += p * width * log_p * log_p;
   };
+  std::vector<double> on(stride_), off(stride_);
   auto accumulate = [&](double s, double width) {
-    set_reading(s);
+    for (std::size_t j = 0; j < stride_; ++j) model_.likelihood_ends(s, static_cast<double>(j) * d_step_m_, &on[j], &off[j]);
+    double none_on = 0.0, none_off = 0.0;
+    model_.likelihood_ends(s, std::numeric_limits<double>::infinity(), &none_on, &none_off);
     for (std::size_t l = 0; l < levels; ++l) {
       const double w = static_cast<double>(l) / static_cast<double>(levels - 1);
       for (std::size_t j = 0; j < stride_; ++j) {
         const std::size_t k = l * stride_ + j;
-        add(std::exp(on_axis_log_[j]), std::exp(off_axis_log_[j]), w, width, &mass[k], &sum[k], &sum_sq[k]);
+        add(on[j], off[j], w, width, &mass[k], &sum[k], &sum_sq[k]);
       }
-      add(no_surface_[0], no_surface_[1], w, width, &none_mass[l], &none_sum[l], &none_sum_sq[l]);
+      add(none_on, none_off, w, width, &none_mass[l], &none_sum[l], &none_sum_sq[l]);
     }
   };
   for (std::size_t k = 0; k < cells; ++k) {
@@ -66,13 +69,14 @@ void SonarLikelihoodRow::tabulate_moments() {
   for (std::size_t l = 0; l < levels; ++l) no_surface_moments_[l] = finish(none_mass[l], none_sum[l], none_sum_sq[l]);
 }
 
-void SonarLikelihoodRow::set_reading(double s_m) {
+void SonarLikelihoodRow::set_reading(double s_m, std::size_t part, std::size_t parts) {
   double on = 0.0, off = 0.0;
-  for (std::size_t j = 0; j < stride_; ++j) {
+  for (std::size_t j = stride_ * part / parts, last = stride_ * (part + 1) / parts; j < last; ++j) {
     model_.likelihood_ends(s_m, static_cast<double>(j) * d_step_m_, &on, &off);
-    on_axis_log_[j] = std::log(on);
-    off_axis_log_[j] = std::log(off);
+    on_axis_log_[j] = log_or_floor(on);
+    off_axis_log_[j] = log_or_floor(off);
   }
+  if (part != 0) return;
   model_.likelihood_ends(s_m, std::numeric_limits<double>::infinity(), &no_surface_[0], &no_surface_[1]);
   step_index_ = static_cast<std::size_t>(-1);
   if (!(s_m < model_.parameters().max_range_m) || !(s_m >= 0.0)) return;
@@ -81,9 +85,9 @@ void SonarLikelihoodRow::set_reading(double s_m) {
   // The model's d ≤ s side holds at s itself (the echo has come), its d > s
   // side from just above it.
   model_.likelihood_ends(s_m, s_m, &on, &off);
-  below_step_log_[0] = std::log(on), below_step_log_[1] = std::log(off);
+  below_step_log_[0] = log_or_floor(on), below_step_log_[1] = log_or_floor(off);
   model_.likelihood_ends(s_m, std::nextafter(s_m, std::numeric_limits<double>::infinity()), &on, &off);
-  above_step_log_[0] = std::log(on), above_step_log_[1] = std::log(off);
+  above_step_log_[0] = log_or_floor(on), above_step_log_[1] = log_or_floor(off);
 }
 
 double SonarLikelihoodRow::step_cell(double position, double w) const {
@@ -94,11 +98,11 @@ double SonarLikelihoodRow::step_cell(double position, double w) const {
     if (position <= step_position_) {
       const double span = step_position_ - lo;
       const double entry[2] = {row[step_index_], below_step_log_[e]};
-      return std::exp(interpolated(entry, span > 0.0 ? (position - lo) / span : 0.0));
+      return fast_exp(interpolated(entry, span > 0.0 ? (position - lo) / span : 0.0));
     }
     const double span = lo + 1.0 - step_position_;
     const double entry[2] = {above_step_log_[e], row[step_index_ + 1]};
-    return std::exp(interpolated(entry, span > 0.0 ? (position - step_position_) / span : 0.0));
+    return fast_exp(interpolated(entry, span > 0.0 ? (position - step_position_) / span : 0.0));
   };
   if (w == 0.0) return end(on_axis_log_, 0);
   if (w == 1.0) return end(off_axis_log_, 1);

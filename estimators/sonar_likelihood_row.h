@@ -21,8 +21,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
+#include "estimators/fast_exp.h"
 #include "estimators/sonar_model.h"
 
 namespace driftlab {
@@ -37,27 +39,57 @@ struct LogLikelihoodMoments {
 class SonarLikelihoodRow {
  public:
   // `moment_levels` shares of the off-axis model (0, 1/(levels−1), ..., 1)
-  // get tabulated moments; the likelihood itself needs no levels.
+  // get tabulated moments (about 40 ms for nine); the likelihood itself
+  // needs no levels, and with 0 there are no moments to ask for.
   SonarLikelihoodRow(const SonarModel& model, double d_step_m = 0.01, int moment_levels = 9);
 
   // Tabulates the row for a reading s (the max range counts as no echo).
-  void set_reading(double s_m);
+  void set_reading(double s_m) { set_reading(s_m, 0, 1); }
+  // The same in `parts` parts, for a filter that shares them out over
+  // threads: calls for every part in [0, parts), in any order, each on any
+  // thread, tabulate the same row (each part writes only its own values).
+  void set_reading(double s_m, std::size_t part, std::size_t parts);
 
   // p(s | d, φ) for the reading set last (a density for an echo, a
   // probability for the max range); `surface` false means nothing within range.
-  // Inline: the filter's inner loop.
   double likelihood(bool surface, double d_m, double incidence_rad) const {
-    const double w = std::min(1.0, std::abs(incidence_rad) * inverse_limit_);  // model_.off_axis_share, by a product
-    if (!surface) return (1.0 - w) * no_surface_[0] + w * no_surface_[1];
-    double position = d_m * inverse_step_;
-    if (position >= last_) position = last_;
-    const auto index = static_cast<std::size_t>(position);
-    const double fraction = position - static_cast<double>(index);
-    if (index == step_index_) return step_cell(position, w);
-    if (w == 0.0) return std::exp(interpolated(&on_axis_log_[index], fraction));
-    if (w == 1.0) return std::exp(interpolated(&off_axis_log_[index], fraction));
-    return (1.0 - w) * std::exp(interpolated(&on_axis_log_[index], fraction)) +
-           w * std::exp(interpolated(&off_axis_log_[index], fraction));
+    double p;
+    likelihoods(1, &surface, &d_m, &incidence_rad, &p);
+    return p;
+  }
+  // likelihood() of `count` echoes at once, the same values: the filter's
+  // inner loop. Every echo's two ends are looked up, then their
+  // exponentials taken side by side, then mixed, with no branch on the
+  // echo but for the rare one in the cell of the step (whether a sample
+  // sees a surface, and how far, varies from sample to sample: a branch on
+  // it would be mispredicted). Inline for that loop.
+  void likelihoods(std::size_t count, const bool* surface, const double* d_m, const double* incidence_rad,
+                   double* p) const {
+    constexpr std::size_t kMost = 64;
+    double ends[2 * kMost], share[kMost], position[kMost];
+    for (std::size_t first = 0; first < count; first += kMost) {
+      const std::size_t n = std::min(kMost, count - first);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t k = first + i;
+        share[i] = std::min(1.0, std::abs(incidence_rad[k]) * inverse_limit_);  // model_.off_axis_share, by a product
+        // In [0, last] whatever d is (NaN included); no surface's value is replaced below.
+        const double at = std::max(0.0, std::min(last_, d_m[k] * inverse_step_));
+        position[i] = at;
+        const auto index = static_cast<std::int32_t>(at);
+        const double fraction = at - static_cast<double>(index);
+        ends[2 * i] = interpolated(&on_axis_log_[static_cast<std::size_t>(index)], fraction);
+        ends[2 * i + 1] = interpolated(&off_axis_log_[static_cast<std::size_t>(index)], fraction);
+      }
+      for (std::size_t j = 0; j < 2 * n; ++j) ends[j] = fast_exp(ends[j]);
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t k = first + i;
+        const double w = share[i];
+        const double echo = (1.0 - w) * ends[2 * i] + w * ends[2 * i + 1];
+        const double none = (1.0 - w) * no_surface_[0] + w * no_surface_[1];
+        p[k] = surface[k] ? echo : none;
+        if (static_cast<std::size_t>(position[i]) == step_index_ && surface[k]) p[k] = step_cell(position[i], w);
+      }
+    }
   }
   double log_likelihood(bool surface, double d_m, double incidence_rad) const {
     return std::log(likelihood(surface, d_m, incidence_rad));
@@ -78,11 +110,15 @@ class SonarLikelihoodRow {
   void tabulate_moments();
   // likelihood() in the cell that holds the reading, at `position` (in steps).
   double step_cell(double position, double w) const;
-  // log p at `fraction` of the way from entry[0] to entry[1]; equal ends
-  // (−∞ where the model gives no chance) come back as they are.
+  // log p at `fraction` of the way from entry[0] to entry[1]. The row
+  // holds kLogOfZero where the model gives no chance, so equal ends come
+  // back as they are and no end is −∞ (which would make NaN of the product).
   static double interpolated(const double* entry, double fraction) {
-    return entry[0] == entry[1] ? entry[0] : entry[0] + fraction * (entry[1] - entry[0]);
+    return entry[0] + fraction * (entry[1] - entry[0]);
   }
+  // Below log of the least double: its exponential is 0.
+  static constexpr double kLogOfZero = -1e4;
+  static double log_or_floor(double p) { return p > 0.0 ? std::log(p) : kLogOfZero; }
 
   SonarModel model_;
   double d_step_m_;

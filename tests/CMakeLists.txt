@@ -31,6 +31,7 @@ driftlab_test(estimators_test
   dead_reckoning_test.cpp
   trajectory_metrics_test.cpp
   random_stream_test.cpp
+  fast_exp_test.cpp
   statistics_test.cpp
   sample_summary_test.cpp
   calibration_test.cpp

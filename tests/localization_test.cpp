@@ -138,6 +138,55 @@ TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPointsAndAtEveryShare) {
   EXPECT_LT(std::sqrt(sum_sq / count), 0.005);
 }
 
+TEST(SonarLikelihoodRow, AChunkAtOnceAndARowInPartsGiveTheSameValuesBitForBit) {
+  // The filter weighs 64 echoes at a time from a row tabulated in parts on
+  // its threads: mixed echoes (no surface, the cell of the step, every
+  // share, d past the row) give each echo's own value, and a row set in 1,
+  // 3 or 4 parts, in any order, is the same row.
+  SonarModelParameters parameters;
+  parameters.uniform_weight = 0.05;
+  const SonarModel model(parameters);
+  SonarLikelihoodRow whole(model), parts(model);
+  RandomStream random(5, "row chunks");
+  for (const double s : {0.7, 2.345, 5.0}) {
+    whole.set_reading(s);
+    for (const std::size_t count : {3u, 4u}) {
+      for (std::size_t k = count; k-- > 0;) parts.set_reading(s, k, count);
+      constexpr std::size_t kEchoes = 150;  // over two chunks and a part of one
+      bool surface[kEchoes];
+      double d[kEchoes], phi[kEchoes], at_once[kEchoes];
+      for (std::size_t i = 0; i < kEchoes; ++i) {
+        surface[i] = i % 5 != 0;
+        d[i] = i % 7 == 0 ? s + 0.004 * random.uniform01() : 6.0 * random.uniform01();  // the step's cell, and past 5 m
+        phi[i] = i % 3 == 0 ? 0.0 : 0.6 * random.uniform01();
+      }
+      parts.likelihoods(kEchoes, surface, d, phi, at_once);
+      for (std::size_t i = 0; i < kEchoes; ++i) {
+        ASSERT_EQ(at_once[i], whole.likelihood(surface[i], d[i], phi[i])) << "s " << s << " echo " << i;
+      }
+    }
+  }
+}
+
+TEST(SonarLikelihoodRow, WhereTheModelGivesNoChanceTheRowGivesZeroNotNaN) {
+  // No uniform share and no false positives: off axis, nothing can come
+  // before the surface, so a reading nearer than d has probability 0 (the
+  // row keeps a floor for log 0, never −∞, whose products would be NaN).
+  SonarModelParameters parameters;
+  parameters.uniform_weight = 0.0;
+  parameters.false_positive_rate_per_m = 0.0;
+  const SonarModel model(parameters);
+  SonarLikelihoodRow row(model);
+  row.set_reading(1.0);
+  for (const double d : {1.5, 2.0, 2.0137, 4.9}) {
+    EXPECT_EQ(model.likelihood(1.0, d, parameters.reflection_limit_rad), 0.0);
+    EXPECT_EQ(row.likelihood(true, d, parameters.reflection_limit_rad), 0.0) << d;
+    const double half = row.likelihood(true, d, 0.5 * parameters.reflection_limit_rad);
+    EXPECT_FALSE(std::isnan(half));
+    EXPECT_NEAR(half, 0.5 * model.likelihood(1.0, d, 0.0), 1e-12) << d;
+  }
+}
+
 TEST(SonarLikelihoodRow, ItsErrorOverRealisticReadingsIsThousandthsOfANat) {
   // What a filter meets in the office: (d, φ) of cones cast from random free
   // poses, readings drawn from the filter's own broadened model there. The
@@ -333,25 +382,41 @@ TEST(MonteCarloLocalization, BadReadingsAreRejectedAndCounted) {
 }
 
 TEST(MonteCarloLocalization, ItsSetIsBitIdenticalForAnyThreadCountAndPrefetchOrNot) {
-  // 10,000 samples over the office (five blocks of the update), 160
-  // readings of a standing robot with resamplings between: every thread
-  // count, and the update without its prefetching, give the same poses and
-  // weights bit for bit (each block writes its own samples and sums, which
-  // are added in block order).
+  // 10,000 samples over the office (ten blocks), 160 readings with
+  // resamplings between, while the odometry turns the set and moves it on
+  // (the motion model's and the roughening's draws, a stream a block), and
+  // the estimate asked after every reading: every thread count, and the
+  // update without its prefetching, give the same poses, weights and
+  // estimates bit for bit (each block writes its own samples and sums,
+  // which are added in block order).
   MclSettings settings = broadened_settings();
   settings.global = true;
-  std::vector<Pose2> poses;
+  std::vector<Pose2> poses, estimates;
   std::vector<double> weights;
   for (const auto& [threads, prefetch] : std::vector<std::pair<int, bool>>{{1, true}, {2, true}, {3, true}, {8, true}, {1, false}}) {
     settings.threads = threads;
     settings.prefetch = prefetch;
     MonteCarloLocalization filter = make_filter(office_map(), {}, 10000, settings, 4);
     StandingRobot robot(office_map(), 4);
-    for (int k = 0; k < 160; ++k) filter.on_sonar(robot.fire({-4.0, 0.2, 0.3}, k % 16, 0.04 * k));
+    std::vector<Pose2> estimated;
+    for (int k = 0; k < 160; ++k) {
+      filter.on_encoder({0.04 * k, 1200 * k, 1500 * k});  // 1.7 m and 1.1 rad in all, a move every 5 readings
+      filter.on_sonar(robot.fire({-4.0, 0.2, 0.3}, k % 16, 0.04 * k));
+      estimated.push_back(filter.pose_map_base());
+      const Eigen::Matrix3d covariance = *filter.covariance_map();
+      estimated.push_back({covariance(0, 0), covariance(1, 1), covariance(2, 2) + covariance(0, 2)});
+    }
     if (poses.empty()) {
       poses = filter.sample_set()->poses();
       weights = filter.sample_set()->weights();
+      estimates = estimated;
+      EXPECT_GT(estimated.front().distance_to(estimated[2 * 159]), 0.5);  // the odometry did move it
       continue;
+    }
+    for (std::size_t i = 0; i < estimates.size(); ++i) {
+      const Pose2& e = estimated[i];
+      ASSERT_TRUE(e.x_m == estimates[i].x_m && e.y_m == estimates[i].y_m && e.theta_rad == estimates[i].theta_rad)
+          << threads << " " << i;
     }
     ASSERT_EQ(filter.sample_set()->size(), poses.size());
     for (std::size_t i = 0; i < poses.size(); ++i) {
@@ -491,9 +556,10 @@ TEST(MonteCarloLocalization, InASymmetricRoomTheHeaviestClusterIsOnTheRobotAndTh
   // robot's pose and its mirror image, the robot's mostly heavier (its north
   // sonars read 6 cm short, about 0.18 nats a reading under the filter's σ
   // of 0.1 m). Where the mirror keeps over 5% of the weight, the weighted
-  // mean lies between the two, off the robot; the heaviest cluster is on
-  // the robot in 9 seeds of 10 (on its mirror image in the other), so at
-  // least 8 here.
+  // mean lies between the two, off the robot by more than the 0.15 m that
+  // counts as on it (5% of the modes' 3.5 m apart is 0.17 m); the heaviest
+  // cluster is on the robot in 8 seeds of 10 here (on its mirror image in
+  // the other two), and the test asks for 8.
   auto room = std::make_shared<Map2D>();
   room->add_rectangle({{0.0, 2.05}, {3.1, 0.05}, 0.0});
   room->add_rectangle({{0.0, -2.05}, {3.1, 0.05}, 0.0});
@@ -523,7 +589,7 @@ TEST(MonteCarloLocalization, InASymmetricRoomTheHeaviestClusterIsOnTheRobotAndTh
     on_robot += within(pose, truth, 0.15, 0.15);
     if (summary.chosen_weight < 0.95) {
       ++bimodal;
-      mean_off += mean.distance_to(truth) > 0.3;
+      mean_off += mean.distance_to(truth) > 0.15;
     }
   }
   EXPECT_GE(on_robot, 8);

@@ -26,6 +26,21 @@ TEST(RandomStream, OtherSeedOrOtherNameGivesOtherDraws) {
   EXPECT_EQ(same_name_matches, 0);
 }
 
+TEST(RandomStream, ADerivedStreamDependsOnTheSeedAndIndexAloneAndDiffersByIndex) {
+  RandomStream parent(42, "estimator/mcl"), same(42, "estimator/mcl");
+  for (int i = 0; i < 50; ++i) parent.uniform01();  // draws from the parent do not move its parts' streams
+  RandomStream a = parent.derived(3), b = same.derived(3), other = parent.derived(4), base = same.derived(0);
+  int other_matches = 0, parent_matches = 0;
+  for (int i = 0; i < 1000; ++i) {
+    const double x = a.uniform01();
+    ASSERT_EQ(x, b.uniform01());
+    other_matches += x == other.uniform01();
+    parent_matches += base.uniform01() == same.uniform01();
+  }
+  EXPECT_EQ(other_matches, 0);
+  EXPECT_EQ(parent_matches, 0);  // part 0 is not the parent's own stream
+}
+
 TEST(RandomStream, NormalDrawsHaveTheRequestedMeanAndVariance) {
   // n = 200000 draws of N(1.5, 0.5²): the sample mean's standard error is
   // 0.5/√n = 0.0011 and the sample variance's is σ²·√(2/n) = 0.00079; the

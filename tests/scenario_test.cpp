@@ -39,14 +39,14 @@ std::size_t count_lines(const std::string& text) {
 // sim/ layers were cut: any change to what a run computes shows here first.
 const std::map<std::string, std::string>& shipped_hashes() {
   static const std::map<std::string, std::string> kHashes = {
-      {"quickstart", "2a357fb5721980af"},    {"corridor_slip", "6989531a50622f45"},
-      {"square_tile", "5f3d36d23d7ab016"},   {"square_carpet", "bd00f0335a6483e9"},
-      {"corridor_long", "1979e135dbc767c2"}, {"office_goto", "b8b0c6511aea183a"},
-      {"corridor_tracking", "b2db5785cb92d268"}, {"office_global", "e544f00ceb709ec6"},
-      {"office_global_kld", "1e10116c2144d4a1"}, {"kidnapped", "8b02ecaefb21531e"},
+      {"quickstart", "230b6f24de26d283"},    {"corridor_slip", "6989531a50622f45"},
+      {"square_tile", "fbc51093aa1601a9"},   {"square_carpet", "423c60bc1cc58e17"},
+      {"corridor_long", "6b8fb8e16f64462a"}, {"office_goto", "b8b0c6511aea183a"},
+      {"corridor_tracking", "15c9418f4876a4ac"}, {"office_global", "33479c9a00cf31be"},
+      {"office_global_kld", "ddda514fd8cc6cba"}, {"kidnapped", "f73f938f34e952a5"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
-      {"office_map_global", "6f395378504429ec"}, {"office_global_laser", "c1472a6459c6ff3c"},
-      {"corridor_tracking_laser", "54788f577a0e11f7"}, {"kidnapped_laser", "98819dc508a22146"},
+      {"office_map_global", "e7559b0230d8fe4a"}, {"office_global_laser", "4c0921145590858e"},
+      {"corridor_tracking_laser", "fafa315c381844d0"}, {"kidnapped_laser", "4b43067310408f2d"},
   };
   return kHashes;
 }

@@ -106,14 +106,15 @@ double rays_per_second(const WorldDescription& world, bool grid) {
 // 10,000 samples, no resampling, so every reading weighs the same set:
 // spread over the free space (the hardest case for the cone table's cache)
 // or all at one pose in the main corridor (the easiest), on `threads`
-// threads, with or without prefetching the cone table. Returns
+// threads, with the cone table prefetched and the set in its cell order,
+// or neither (the memory access of the update before either). Returns
 // particle-beam evaluations per second; `table_s` and `table_bytes` receive
 // the cone table's build time and size, `fixed_us` the reading's fixed part
 // (tabulating its likelihood row).
 struct BeamBench {
   bool spread = true;
   int threads = 1;
-  bool prefetch = true;
+  bool prefetch_in_cell_order = true;
 };
 double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std::size_t* table_bytes, double* fixed_us) {
   const WorldDescription world = load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml");
@@ -130,7 +131,7 @@ double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std:
   settings.sonar_model.range_sigma_m = 0.1;
   settings.sonar_model.uniform_weight = 0.2;
   settings.threads = bench.threads;
-  settings.prefetch = bench.prefetch;
+  settings.prefetch = settings.cell_order = bench.prefetch_in_cell_order;
   SampledPoseSettings samples;
   samples.count = 10'000;
   const auto built = std::chrono::steady_clock::now();
@@ -305,8 +306,9 @@ int run_bench(const std::string& scenario_path, int repeats) {
   std::printf("  ray casting in '%s' (%zu segments): grid walk %.1f, every segment %.2f million rays per second\n",
               scenario.world.name.c_str(), build_map(scenario.world).segments().size(),
               rays_per_second(scenario.world, true) / 1e6, rays_per_second(scenario.world, false) / 1e6);
-  // The sonar update three ways, in the same run: one core without
-  // prefetching (the previous update's memory access), one core, two.
+  // The sonar update three ways, in the same run: one core in the
+  // resampled order without prefetching (the update's memory access before
+  // either), one core, two.
   const BeamBench kinds[] = {{true, 1, false}, {true, 1, true}, {true, 2, true},
                              {false, 1, false}, {false, 1, true}, {false, 2, true}};
   std::vector<std::vector<double>> beams(6);
@@ -321,17 +323,18 @@ int run_bench(const std::string& scenario_path, int repeats) {
     global_2.push_back(office_global_real_time_factor(10'000, 2));
   }
   std::printf("  sonar sensor update, office.yaml, million particle-beam evaluations per second, 10,000 samples:\n"
-              "                                    spread over free space: %5.1f one core without prefetching, %5.1f one core, %5.1f two\n"
-              "                                    all at one pose:        %5.1f one core without prefetching, %5.1f one core, %5.1f two\n",
+              "                                    spread over free space: %5.1f one core, drawn order, no prefetching; %5.1f one core; %5.1f two\n"
+              "                                    all at one pose:        %5.1f one core, drawn order, no prefetching; %5.1f one core; %5.1f two\n",
               median(beams[0]) / 1e6, median(beams[1]) / 1e6, median(beams[2]) / 1e6, median(beams[3]) / 1e6,
               median(beams[4]) / 1e6, median(beams[5]) / 1e6);
   std::printf("  a reading's fixed part:           %6.1f us (tabulating its likelihood row, 502 distances)\n", median(fixed_us));
   std::printf("  sonar cone table, office.yaml:    %6.2f s to build (%u threads), %.1f MB\n", median(table_s),
               std::max(1u, std::min(4u, std::thread::hardware_concurrency())), static_cast<double>(table_bytes) / 1e6);
   std::printf("  localization sample:              %6zu bytes at rest (pose %zu, weight %zu), %zu from the first resampling on"
-              " (a second pose array), %zu at most while resampling KLD-adaptively (a cumulative weight and a bin slot pair)\n",
+              " (a second pose array), %zu at most while resampling KLD-adaptively (a cumulative weight and a bin slot pair);"
+              " and %zu bytes a block of %zu samples (its random stream)\n",
               sizeof(Pose2) + sizeof(double), sizeof(Pose2), sizeof(double), 2 * sizeof(Pose2) + sizeof(double),
-              2 * sizeof(Pose2) + 2 * sizeof(double) + 2 * sizeof(std::uint64_t));
+              2 * sizeof(Pose2) + 2 * sizeof(double) + 2 * sizeof(std::uint64_t), sizeof(RandomStream), kSampleBlock);
   std::printf("  office_global, full run:          %6.1fx real time with 10,000 samples on one core, %.1fx on two; %.1fx with 50,000 on two (once)\n",
               median(global_1), median(global_2), office_global_real_time_factor(50'000, 2));
   for (const NormalSamplerKind kind : {NormalSamplerKind::kPolar, NormalSamplerKind::kTable}) {

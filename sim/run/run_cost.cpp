@@ -25,7 +25,7 @@ constexpr double kSweepRunBytes = 2000.0;        // a sweep's record of a run an
 constexpr double kSweepEstimatorBytes = 1000.0;  // the same for each estimator's metrics
 constexpr double kSnapshotPngBytesPerPixel = 0.25;  // the pictures are mostly flat colour: PNG keeps a twentieth of that
 // In memory.
-constexpr double kSampleBytes = 80.0;            // at the most, while an mcl resamples KLD-adaptively (monte_carlo_localization.h)
+constexpr double kSampleBytes = 83.0;            // at the most, while an mcl resamples KLD-adaptively (monte_carlo_localization.h), and 2.5 KB a block of 1024 (its random stream)
 constexpr double kRecordBytes = 120.0;           // a recorded run's pose, covariance and NEES
 constexpr double kSonarRecordBytes = 64.0;
 constexpr double kEncoderRecordBytes = 56.0;     // a reading and the truth then
