@@ -64,7 +64,7 @@ expect:
     ate_rmse_m: {min: 0.05}
 
 # Over seeds 1..20 (`driftlab sweep scenarios/corridor_tracking.yaml
-# --check`): mcl's ATE 6.9-13.6 mm, mcl_robust's 9.6-24.5 mm, and both held
+# --check`): mcl's ATE 6.9-13.6 mm, mcl_robust's 9.8-23.3 mm, and both held
 # their bounds in every seed. The gate: both hold them in at least 0.9 of
 # the seeds (judged by the Wilson interval, as in office_global.yaml), with
 # the ATE's 95th percentile at most about 1.5 times what the filters do now.

@@ -44,8 +44,8 @@ estimators:
     sensor: laser
     laser_model: {type: beam, max_beams: 10}
 # Seeds 1-20 (`driftlab sweep scenarios/corridor_tracking_laser.yaml
-# --check`): the field's ATE 11 mm on average (95th percentile 14 mm); the
-# beam model's 4 mm (95th percentile 5.7 mm), a ray cast a beam seeing the
+# --check`): the field's ATE 11 mm on average (95th percentile 16 mm); the
+# beam model's 4 mm (95th percentile 6.0 mm), a ray cast a beam seeing the
 # walls where they are, where the field's 5 cm cells put each wall within
 # half a cell. Dead reckoning: 0.15 m. The gate: every run within about 2.5
 # times the worst seen, in at least 0.9 of the seeds, and the ATE's 95th

@@ -40,11 +40,11 @@ estimators:
     recovery: {method: consistency_test}
 
 # Seeds 1-20: the test alarms 0.7-2.1 s after the kidnapping, the re-test on
-# the next 32 readings (1.3 s) confirms it, and 41-56% of the set is
+# the next 32 readings (1.3 s) confirms it, and 41-58% of the set is
 # replaced (1 − e^D̄ of it, D̄ the re-test's mean log-likelihood deficit); on
 # seed 16 the first alarm is not confirmed and the next, 2.6 s later, is.
-# All 20 re-converge, at 27.8-30.5 s (once the robot drives out of its
-# turn); ATE after that 0.010-0.044 m.
+# All 20 re-converge, at 26.8-30.5 s (once the robot drives out of its
+# turn); ATE after that 0.017-0.049 m.
 expect:
   mcl:
     converged: {min: 1}
@@ -54,7 +54,7 @@ expect:
 
 # Over seeds 1..20 (`driftlab sweep scenarios/kidnapped.yaml --check`): see
 # office_global.yaml for how the rates are judged; the re-convergence time's
-# 95th percentile was 30.4 s, bounded at 35 s.
+# 95th percentile was 30.3 s, bounded at 35 s.
 expect_sweep:
   seeds: 20
   mcl:

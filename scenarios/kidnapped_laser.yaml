@@ -9,7 +9,7 @@ name: kidnapped_laser
 description: Markov localization on the laser recovers after the robot is carried from the corridor into a room.
 world: ../worlds/office.yaml
 robot: ../robots/pioneer3dx.urdf
-seed: 2  # seed 1 is one of the 6 runs in 20 that do not recover (below)
+seed: 2  # chosen when seed 1 did not recover; both do now (below)
 duration_s: 45.0
 start: {x: -8.0, y: 0.2, theta: 0.0}
 controller: {max_speed_m_s: 0.4, accel_m_s2: 0.5, max_rot_speed_rad_s: 1.0, rot_accel_rad_s2: 2.0}
@@ -38,15 +38,11 @@ estimators:
     laser_model: {type: likelihood_field, max_beams: 30, sigma_hit_m: 0.5}
     recovery: {method: augmented_mcl, ratio_threshold: 0.8}
 
-# Seeds 1-20: the test alarms 0.7-2.1 s after the kidnapping, the re-test on
-# the next 32 readings (1.3 s) confirms it, and 41-56% of the set is
-# replaced (1 − e^D̄ of it, D̄ the re-test's mean log-likelihood deficit); on
-# seed 16 the first alarm is not confirmed and the next, 2.6 s later, is.
-# All 20 re-converge, at 27.8-30.5 s (once the robot drives out of its
-# turn); ATE after that 0.010-0.044 m.
 # Seeds 1-20 (`driftlab sweep scenarios/kidnapped_laser.yaml --check`): the
-# filter finds the robot again in 14 of 20 (at 17.9 s median, 2.9 s after
-# the carry; 27 s the 95th percentile); in the other 6 the injected samples
+# filter finds the robot again in 10 of 20 (at 18.0 s median, 3.0 s after
+# the carry; 28 s the 95th percentile; 14 of 20 before the motion model
+# drew a random stream a block: over 20 seeds the rate is known to about
+# ±0.2); in the others the injected samples
 # settle in the room that mirrors the robot's across the corridor, or the
 # averages never fall far enough. The sonar filter of `kidnapped`, whose
 # consistency test re-tests its alarms, recovers in 20 of 20. The ratio

@@ -43,7 +43,7 @@ estimators:
     sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
 
 # Seeds 1-20: all 20 converge (within 0.3 m and 10° for good), at
-# 4.2-16.7 s; ATE after convergence 0.026-0.051 m; no recovery fired.
+# 4.5-16.2 s; ATE after convergence 0.026-0.059 m; no recovery fired.
 expect:
   mcl:
     converged: {min: 1}
@@ -52,7 +52,7 @@ expect:
 
 # Over seeds 1..20 (`driftlab sweep scenarios/office_global.yaml --check`):
 # runs that held every bound above, converged runs and the accuracy after
-# convergence (its 95th percentile 0.050 m and mean 0.038 m, bounded at
+# convergence (its 95th percentile 0.048 m and mean 0.039 m, bounded at
 # about 1.5 and 1.3 times those). Rates are judged by their Wilson 95% interval, so this
 # gate fails when the sweep shows the rate is below 0.9 (16 of 20 still
 # passes); the localization test holds the sweep to 18 of 20 as well.

@@ -35,7 +35,7 @@ estimators:
     sonar_model: {range_sigma_m: 0.10, uniform_weight: 0.2}
 
 # Seeds 1-20: all 20 converge (within 0.3 m and 10° for good), at
-# 4.3-18.7 s; ATE after convergence 0.027-0.073 m, on 1739 samples on
+# 3.9-16.0 s; ATE after convergence 0.025-0.064 m, on 1584 samples on
 # average over seeds 1-5 (OfficeGlobalKld.ConvergesAsOftenAsTheFixedCount...).
 expect:
   mcl:

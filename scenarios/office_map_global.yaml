@@ -42,9 +42,9 @@ expect:
     ate_after_convergence_m: {max: 0.1}
 
 # Over seeds 1..20 (`driftlab sweep scenarios/office_map_global.yaml --check`):
-# all 20 converge, at 5.2 s (median) to 12.7 s (95th percentile); the ATE
-# after convergence has its 95th percentile at 0.049 m and its mean at
-# 0.039 m, as on the office drawn in walls (office_global). The gate is
+# all 20 converge, at 5.1 s (median) to 8.0 s (95th percentile); the ATE
+# after convergence has its 95th percentile at 0.056 m and its mean at
+# 0.040 m, as on the office drawn in walls (office_global). The gate is
 # office_global's.
 expect_sweep:
   seeds: 20
