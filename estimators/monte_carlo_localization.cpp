@@ -197,7 +197,7 @@ void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
   const std::size_t blocks = block_count();
   block_sums_.resize(blocks);
   parallel().run(blocks, [&](std::size_t b) {
-    weigh_block(b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock), geometry, &block_sums_[b]);
+    weigh_block(b * kSampleBlock, block_end(b), geometry, &block_sums_[b]);
   });
   BlockSums total;
   for (const BlockSums& b : block_sums_) {
@@ -239,7 +239,7 @@ void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
   parallel().run(blocks, [&](std::size_t b) {
     const SineTable& trig = SineTable::instance();
     double most = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
+    for (std::size_t i = b * kSampleBlock, end = block_end(b); i < end; ++i) {
       const Pose2& p = poses[i];
       double c, s;
       trig.sincos(p.theta_rad, &c, &s);
@@ -265,7 +265,7 @@ void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
     // hundreds of nats never underflow the lot.
     parallel().run(blocks, [&](std::size_t b) {
       double sum = 0.0;
-      for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
+      for (std::size_t i = b * kSampleBlock, end = block_end(b); i < end; ++i) {
         const double w = std::exp(log_likelihoods_[i] - most);
         weights[i] = w;
         sum += w;
@@ -309,7 +309,7 @@ void MonteCarloLocalization::after_weighing(double t_s, const BlockSums& total, 
   block_partials_.resize(block_count());
   parallel().run(block_count(), [&](std::size_t b) {
     double squares = 0.0;  // of the normalized weights: (Σw)²/Σw² would underflow for weights of 1e-200
-    for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
+    for (std::size_t i = b * kSampleBlock, end = block_end(b); i < end; ++i) {
       const double w = weights[i] * scale;
       weights[i] = w < 1e-250 ? 0.0 : w;
       squares += weights[i] * weights[i];
@@ -413,7 +413,7 @@ void MonteCarloLocalization::resample_and_roughen() {
     std::vector<Pose2>& poses = set.mutable_poses();
     parallel().run(blocks, [&](std::size_t b) {
       RandomStream& random = streams[b];
-      for (std::size_t i = b * kSampleBlock, end = std::min(n, (b + 1) * kSampleBlock); i < end; ++i) {
+      for (std::size_t i = b * kSampleBlock, end = block_end(b); i < end; ++i) {
         Pose2& q = poses[i];
         q.x_m += normal()(random, 0.0, h * sd_x);
         q.y_m += normal()(random, 0.0, h * sd_y);

@@ -80,10 +80,10 @@ void SampledPoseEstimator::move_samples() {
   motion.travelled_m = travelled_since_move_m_;
   motion.turned_rad = turned_since_move_rad_;
   // A block at a time, each with its own stream: the same draws on any number of threads.
-  const std::size_t n = samples_.size(), blocks = block_count();
+  const std::size_t blocks = block_count();
   std::vector<RandomStream>& streams = block_streams(blocks);
   threads_->run(blocks, [&](std::size_t b) {
-    sample_motion(samples_, motion, model_, streams[b], normal_, b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock));
+    sample_motion(samples_, motion, model_, streams[b], normal_, b * kSampleBlock, block_end(b));
   });
   estimate_stale_ = true;
   odometry_at_move_ = odometry_now_;
@@ -104,17 +104,17 @@ void SampledPoseEstimator::refresh_estimate() const {
     }
   }
   // Blocks' sums on the threads, added in block order.
-  const std::size_t n = samples_.size(), blocks = block_count();
+  const std::size_t blocks = block_count();
   mean_sums_.resize(blocks);
   covariance_sums_.resize(blocks);
   threads_->run(blocks, [&](std::size_t b) {
-    mean_sums_[b] = samples_.mean_sums(b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock));
+    mean_sums_[b] = samples_.mean_sums(b * kSampleBlock, block_end(b));
   });
   SampleSet::MeanSums mean;
   for (const SampleSet::MeanSums& block : mean_sums_) mean.add(block);
   mean_ = mean.mean();
   threads_->run(blocks, [&](std::size_t b) {
-    covariance_sums_[b] = samples_.covariance_sums_about(mean_, b * kSampleBlock, std::min(n, (b + 1) * kSampleBlock));
+    covariance_sums_[b] = samples_.covariance_sums_about(mean_, b * kSampleBlock, block_end(b));
   });
   SampleSet::CovarianceSums covariance;
   for (const SampleSet::CovarianceSums& block : covariance_sums_) covariance.add(block);

@@ -9,6 +9,7 @@
 // the notes are approximations.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <optional>
 #include <string>
@@ -95,6 +96,8 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   // (of kSampleBlock samples, the last one shorter).
   ParallelBlocks& parallel() const { return *threads_; }
   std::size_t block_count() const { return (samples_.size() + kSampleBlock - 1) / kSampleBlock; }
+  // One past block b's last sample (it starts at b · kSampleBlock).
+  std::size_t block_end(std::size_t b) const { return std::min(samples_.size(), (b + 1) * kSampleBlock); }
   // Each block's own random stream, for blocks [0, blocks) (made as needed;
   // call it before handing the blocks out).
   std::vector<RandomStream>& block_streams(std::size_t blocks);
