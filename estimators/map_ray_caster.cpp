@@ -9,7 +9,37 @@
 namespace driftlab {
 
 namespace {
+
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+// Where the ray from `origin` along `direction` meets the line of segment
+// s: t along the ray, u along the segment (on it for u in [0, 1]); false
+// when they are parallel (grazing rays see the neighbouring edges). One
+// expression for every caller, so that their answers agree bit for bit.
+bool meet(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, const Segment2& s, double* t, double* u) {
+  const Eigen::Vector2d e = s.to_m - s.from_m;
+  const double denominator = cross(direction, e);
+  if (std::abs(denominator) < 1e-15) return false;
+  const Eigen::Vector2d w = s.from_m - origin;
+  *t = cross(w, e) / denominator;
+  *u = cross(w, direction) / denominator;
+  return true;
+}
+
+// atan2(y, x) in [0, 2π) within 0.004 rad (atan z ≈ z·π/4 + 0.273·z·(1 − z)
+// on [0, 1], by octant): only to bound a span that gets a margin.
+double coarse_angle(double y, double x) {
+  const double ax = std::abs(x), ay = std::abs(y);
+  if (ax == 0.0 && ay == 0.0) return 0.0;
+  const bool steep = ay > ax;
+  const double z = steep ? ax / ay : ay / ax;
+  double angle = z * (0.25 * M_PI) + 0.273 * z * (1.0 - z);
+  if (steep) angle = 0.5 * M_PI - angle;
+  if (x < 0.0) angle = M_PI - angle;
+  if (y < 0.0) angle = 2.0 * M_PI - angle;
+  return angle;
+}
+
 }  // namespace
 
 MapRayCaster::MapRayCaster(const Map2D& map, double cell_m) : segments_(map.segments()), cell_m_(cell_m) {
@@ -41,13 +71,8 @@ bool MapRayCaster::nearest(const Eigen::Vector2d& origin, const Eigen::Vector2d&
                            std::uint32_t* which) const {
   bool found = false;
   for (std::size_t k = 0; k < count; ++k) {
-    const Segment2& s = segments_[candidates[k]];
-    const Eigen::Vector2d e = s.to_m - s.from_m;
-    const double denominator = cross(direction, e);
-    if (std::abs(denominator) < 1e-15) continue;  // parallel: grazing rays see the neighbouring edges
-    const Eigen::Vector2d w = s.from_m - origin;
-    const double t = cross(w, e) / denominator;    // along the ray
-    const double u = cross(w, direction) / denominator;  // along the segment
+    double t = 0.0, u = 0.0;
+    if (!meet(origin, direction, segments_[candidates[k]], &t, &u)) continue;
     if (t < 0.0 || t > t_max || u < 0.0 || u > 1.0) continue;
     if (!found || t < *t_hit) {
       *t_hit = t;
@@ -146,6 +171,81 @@ bool MapRayCaster::first_hit(const Eigen::Vector2d& origin_m, const Eigen::Vecto
   *t_hit = best_t;
   *segment = best;
   return true;
+}
+
+std::vector<Eigen::Vector2d> MapRayCaster::circle_directions(int n) {
+  std::vector<Eigen::Vector2d> circle;
+  const double step_rad = 2.0 * M_PI / n;
+  for (int k = 0; k < n; ++k) circle.emplace_back(std::cos(k * step_rad), std::sin(k * step_rad));
+  return circle;
+}
+
+void MapRayCaster::first_hits_around(const Eigen::Vector2d& origin_m, const std::vector<Eigen::Vector2d>& circle,
+                                     double range_m, std::vector<CircleHit>* hits) const {
+  const int n = static_cast<int>(circle.size());
+  hits->assign(circle.size(), CircleHit{});
+  if (n == 0) return;
+  std::vector<double> second_t(circle.size(), std::numeric_limits<double>::infinity());
+  std::vector<double> hit_u(circle.size(), 0.5);  // along the nearest hit's segment
+  const double step_rad = 2.0 * M_PI / n;
+  // The span's ends are coarse_angle()'s: 0.01 rad more each side keeps
+  // every ray that can meet the segment.
+  constexpr double kMargin_rad = 0.01;
+  const double reach_m2 = range_m * range_m * (1.0 + 1e-9) + 1e-12;
+  for (std::uint32_t i = 0; i < segments_.size(); ++i) {
+    const Segment2& s = segments_[i];
+    const Eigen::Vector2d a = s.from_m - origin_m, b = s.to_m - origin_m, e = s.to_m - s.from_m;
+    // Nothing farther than the range can be hit within it.
+    const double length2 = e.squaredNorm();
+    const double along = length2 > 0.0 ? std::clamp(-a.dot(e) / length2, 0.0, 1.0) : 0.0;
+    const double distance_m2 = (a + along * e).squaredNorm();
+    if (distance_m2 > reach_m2) continue;
+    // The rays the segment spans as seen from the origin: the arc from a to b
+    // counterclockwise when b lies left of a. With the origin on or near the
+    // segment's line the arc is 0 or π wide, and on or within a micrometre
+    // of the segment its ends' directions are rounding: every ray is tried.
+    int first = 0, count = n;
+    const double area = cross(a, b);
+    if (distance_m2 > 1e-12 && std::abs(area) > 1e-9 * std::sqrt(a.squaredNorm() * b.squaredNorm())) {
+      double start = coarse_angle(a.y(), a.x()), end = coarse_angle(b.y(), b.x());
+      if (area < 0.0) std::swap(start, end);
+      double span = end - start;
+      if (span < 0.0) span += 2.0 * M_PI;
+      // Rays first .. last, at or within the widened span's ends.
+      const double from_steps = (start - kMargin_rad) / step_rad;
+      first = static_cast<int>(std::ceil(from_steps));
+      count = std::min(n, static_cast<int>(std::floor(from_steps + (span + 2.0 * kMargin_rad) / step_rad)) - first + 1);
+      first = (first % n + n) % n;
+    }
+    for (int j = 0; j < count; ++j) {
+      const int k = first + j < n ? first + j : first + j - n;
+      double t = 0.0, u = 0.0;
+      if (!meet(origin_m, circle[static_cast<std::size_t>(k)], s, &t, &u)) continue;
+      if (t < 0.0 || t > range_m || u < 0.0 || u > 1.0) continue;
+      CircleHit& hit = (*hits)[static_cast<std::size_t>(k)];
+      double& second = second_t[static_cast<std::size_t>(k)];
+      if (!hit.hit || t < hit.t) {
+        second = hit.hit ? hit.t : second;
+        hit = {true, t, i};
+        hit_u[static_cast<std::size_t>(k)] = u;
+      } else if (t < second) {
+        second = t;
+      }
+    }
+  }
+  // Where the walk's cells could decide the answer, ask the walk: two hits
+  // within rounding of each other (a corner, an edge drawn twice), whose
+  // order in the grid picks one; a hit within rounding of its segment's end
+  // (a ray grazing along a wall, a corner) or of the range, where which cell
+  // a rounding puts it in decides whether the walk tests it at all.
+  constexpr double kRounding = 1e-9;
+  for (std::size_t k = 0; k < circle.size(); ++k) {
+    CircleHit& hit = (*hits)[k];
+    if (hit.hit && (second_t[k] - hit.t <= kRounding * (1.0 + hit.t) || hit_u[k] <= kRounding ||
+                    hit_u[k] >= 1.0 - kRounding || hit.t >= range_m * (1.0 - kRounding))) {
+      hit.hit = first_hit(origin_m, circle[k], range_m, &hit.t, &hit.segment);
+    }
+  }
 }
 
 }  // namespace driftlab

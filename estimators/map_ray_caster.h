@@ -7,7 +7,9 @@
 // segments of the cells the ray passes. Both are exact; `driftlab bench`
 // measures them. On office.yaml (132 segments, 8 m rays) the grid walk did
 // 4.4, 4.8, 5.7 and 6.1 million rays a second with 0.1, 0.25, 0.5 and 1 m
-// cells, against 1.2 million for every segment: 0.5 m is the default.
+// cells, against 1.2 million for every segment: 0.5 m is the default. A
+// third answers the grid walk's question for a whole circle of rays from
+// one point, bit for bit and a few times faster, for the sonar cone table.
 #pragma once
 
 #include <cstdint>
@@ -42,6 +44,22 @@ class MapRayCaster {
                  std::uint32_t* segment) const;
   // The RayHit of a first_hit() answer.
   RayHit make_hit(const Eigen::Vector2d& direction, double t, std::uint32_t segment) const;
+
+  // first_hit() of a whole circle of rays from one origin: `circle` is
+  // circle_directions(n), ray k at k·2π/n, and hits[k] is what first_hit()
+  // answers for it, bit for bit. For a caller that casts every heading from
+  // many points (a cone table): each segment within range is met only by
+  // the rays its angle as seen from the origin spans, instead of a grid walk
+  // a ray. A ray whose two nearest hits are within rounding of each other
+  // (a corner) is cast by first_hit() itself, so ties fall the same way.
+  struct CircleHit {
+    bool hit = false;
+    double t = 0.0;  // along the ray, when hit
+    std::uint32_t segment = 0;
+  };
+  static std::vector<Eigen::Vector2d> circle_directions(int n);
+  void first_hits_around(const Eigen::Vector2d& origin_m, const std::vector<Eigen::Vector2d>& circle, double range_m,
+                         std::vector<CircleHit>* hits) const;
   std::size_t segment_count() const { return segments_.size(); }
   const std::vector<Segment2>& segments() const { return segments_; }
 

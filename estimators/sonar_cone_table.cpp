@@ -38,8 +38,6 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
   grid_origin_y_m_ = space.origin_m().y();
 
   // One ray per heading from each cell centre, then each cone from its rays.
-  std::vector<int> ray_index_offsets;
-  for (double offset : offsets_) ray_index_offsets.push_back(static_cast<int>(std::lround(offset / heading_step_rad_)));
   const std::size_t cells = static_cast<std::size_t>(space.columns()) * static_cast<std::size_t>(space.rows());
   row_of_cell_.assign(cells, -1);
   std::int32_t rows = 0;
@@ -63,72 +61,95 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
   }
   row_count_ = static_cast<std::uint32_t>(rows);
   entries_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(headings_));
-  // cone_echo()'s choice, made on first_hit()'s bare answers: a ray returns
-  // directly when |cos φ| = |direction × edge| reaches cos(limit), and only
-  // the chosen ray's incidence and normal are worked out.
-  struct BareRay {
-    bool hit = false;
-    double t = 0.0;
-    std::uint32_t segment = 0;
-    bool direct = false;
+  // cone_echo()'s choice, made on first_hit()'s bare answers, and what an
+  // entry keeps of the chosen ray's hit besides its distance: both depend on
+  // the ray's heading and the segment alone. For a map of up to kMostPairs
+  // heading·segment pairs (16 bytes each while the table builds) they are
+  // worked out once a pair, and each cell's rays are cast at once by
+  // first_hits_around(), whose cost grows with the map's segments; a larger
+  // map's cells cast ray by ray through the caster's grid.
+  struct HitShape {
+    bool direct = false;         // |cos φ| = |direction × edge| reaches cos(limit): a direct return
+    bool plane = false;          // φ within kPlaneLimit_rad: the entry holds the plane
+    std::uint8_t angle = 0;      // the entry's angle: the plane's normal, or φ
+    double cos_incidence = 1.0;  // a plane's D = d · cos φ
   };
-  std::vector<Eigen::Vector2d> directions, edges;
-  for (int h = 0; h < headings_; ++h) directions.emplace_back(std::cos(h * heading_step_rad_), std::sin(h * heading_step_rad_));
+  const std::vector<Eigen::Vector2d> directions = MapRayCaster::circle_directions(headings_);
+  std::vector<Eigen::Vector2d> edges;
   for (const Segment2& segment : caster_.segments()) edges.push_back((segment.to_m - segment.from_m).normalized());
   const double cos_limit = std::cos(settings_.reflection_limit_rad);
+  const auto shape_of = [&](std::size_t h, std::uint32_t segment) {
+    const Eigen::Vector2d& u = directions[h];
+    const Eigen::Vector2d& e = edges[segment];
+    const RayHit hit = caster_.make_hit(u, 0.0, segment);
+    HitShape shape;
+    shape.direct = std::abs(u.x() * e.y() - u.y() * e.x()) >= cos_limit;
+    shape.plane = hit.incidence_rad <= kPlaneLimit_rad;
+    if (shape.plane) {
+      long normal = std::lround(hit.normal_rad / (2.0 * M_PI) * 256.0) % 256;
+      if (normal < 0) normal += 256;
+      shape.angle = static_cast<std::uint8_t>(normal);
+      shape.cos_incidence = std::cos(hit.incidence_rad);
+    } else {
+      shape.angle = static_cast<std::uint8_t>(std::lround(std::min(1.0, hit.incidence_rad / (0.5 * M_PI)) * 255.0));
+    }
+    return shape;
+  };
+  constexpr std::size_t kMostPairs = std::size_t{1} << 20;
+  const std::size_t segment_count = caster_.segment_count();
+  const bool by_pair = static_cast<std::size_t>(headings_) * segment_count <= kMostPairs;
+  std::vector<HitShape> pair_shapes(by_pair ? static_cast<std::size_t>(headings_) * segment_count : 0);
+  for (std::size_t pair = 0; pair < pair_shapes.size(); ++pair) {
+    pair_shapes[pair] = shape_of(pair / segment_count, static_cast<std::uint32_t>(pair % segment_count));
+  }
+  // The cone's rays as offsets into the circle, in [0, headings).
+  std::vector<int> ray_steps;
+  for (const double offset : offsets_) {
+    const int steps = static_cast<int>(std::lround(offset / heading_step_rad_)) % headings_;
+    ray_steps.push_back(steps < 0 ? steps + headings_ : steps);
+  }
   auto fill_cells = [&](std::size_t first, std::size_t last) {
-    std::vector<BareRay> rays(static_cast<std::size_t>(headings_));
+    const auto headings = static_cast<std::size_t>(headings_);
+    std::vector<MapRayCaster::CircleHit> rays(headings);
+    std::vector<HitShape> shapes(headings);
     for (std::size_t c = first; c < last; ++c) {
       if (row_of_cell_[c] < 0) continue;
       const Eigen::Vector2d origin = space.cell_center(static_cast<std::int64_t>(c));
-      for (int h = 0; h < headings_; ++h) {
-        BareRay& ray = rays[static_cast<std::size_t>(h)];
-        const Eigen::Vector2d& u = directions[static_cast<std::size_t>(h)];
-        ray.hit = caster_.first_hit(origin, u, settings_.range_m, &ray.t, &ray.segment);
-        if (ray.hit) {
-          const Eigen::Vector2d& e = edges[ray.segment];
-          ray.direct = std::abs(u.x() * e.y() - u.y() * e.x()) >= cos_limit;
+      if (by_pair) {
+        caster_.first_hits_around(origin, directions, settings_.range_m, &rays);
+      } else {
+        for (std::size_t h = 0; h < headings; ++h) {
+          rays[h].hit = caster_.first_hit(origin, directions[h], settings_.range_m, &rays[h].t, &rays[h].segment);
         }
       }
-      Entry* row = &entries_[static_cast<std::size_t>(row_of_cell_[c]) * static_cast<std::size_t>(headings_)];
-      for (int h = 0; h < headings_; ++h) {
-        int direct = -1, any = -1;
-        std::size_t direct_k = 0, any_k = 0;
-        for (std::size_t k = 0; k < offsets_.size(); ++k) {
-          int index = (h + ray_index_offsets[k]) % headings_;
-          if (index < 0) index += headings_;
-          const BareRay& ray = rays[static_cast<std::size_t>(index)];
+      for (std::size_t h = 0; h < headings; ++h) {
+        if (!rays[h].hit) continue;
+        shapes[h] = by_pair ? pair_shapes[h * segment_count + rays[h].segment] : shape_of(h, rays[h].segment);
+      }
+      Entry* row = &entries_[static_cast<std::size_t>(row_of_cell_[c]) * headings];
+      for (std::size_t h = 0; h < headings; ++h) {
+        // The nearest direct return, or failing one the nearest return.
+        std::size_t direct = headings, any = headings, direct_k = 0, any_k = 0;
+        for (std::size_t k = 0; k < ray_steps.size(); ++k) {
+          std::size_t index = h + static_cast<std::size_t>(ray_steps[k]);
+          if (index >= headings) index -= headings;
+          const MapRayCaster::CircleHit& ray = rays[index];
           if (!ray.hit) continue;
-          if (any < 0 || ray.t < rays[static_cast<std::size_t>(any)].t) any = index, any_k = k;
-          if (ray.direct && (direct < 0 || ray.t < rays[static_cast<std::size_t>(direct)].t)) direct = index, direct_k = k;
+          if (any == headings || ray.t < rays[any].t) any = index, any_k = k;
+          if (shapes[index].direct && (direct == headings || ray.t < rays[direct].t)) direct = index, direct_k = k;
         }
-        const int chosen = direct >= 0 ? direct : any;
-        const std::size_t returning = direct >= 0 ? direct_k : any_k;
-        BeamEcho echo;
-        if (chosen >= 0) {
-          const BareRay& ray = rays[static_cast<std::size_t>(chosen)];
-          const RayHit hit = caster_.make_hit(directions[static_cast<std::size_t>(chosen)], ray.t, ray.segment);
-          echo = {true, hit.distance_m, hit.incidence_rad, hit.normal_rad};
-        }
+        const std::size_t chosen = direct < headings ? direct : any;
         Entry& entry = row[h];
-        if (!echo.surface) {
+        if (chosen == headings) {
           entry = {kNoSurface, 0, 0};
           continue;
         }
-        auto quantized_range = [&](double value_m) {
-          return static_cast<std::uint16_t>(std::lround(std::clamp(value_m / settings_.range_m, 0.0, 1.0) * 65534.0));
-        };
-        if (echo.incidence_rad <= kPlaneLimit_rad) {
-          long normal = std::lround(echo.normal_rad / (2.0 * M_PI) * 256.0) % 256;
-          if (normal < 0) normal += 256;
-          entry.distance = quantized_range(echo.distance_m * std::cos(echo.incidence_rad));
-          entry.angle = static_cast<std::uint8_t>(normal);
-          entry.ray = static_cast<std::uint8_t>(returning);
-        } else {
-          entry.distance = quantized_range(echo.distance_m);
-          entry.angle = static_cast<std::uint8_t>(std::lround(std::min(1.0, echo.incidence_rad / (0.5 * M_PI)) * 255.0));
-          entry.ray = kNotPlane;
-        }
+        const HitShape& shape = shapes[chosen];
+        const double t = rays[chosen].t;
+        const double stored_m = shape.plane ? t * shape.cos_incidence : t;
+        entry.distance = static_cast<std::uint16_t>(std::lround(std::clamp(stored_m / settings_.range_m, 0.0, 1.0) * 65534.0));
+        entry.angle = shape.angle;
+        entry.ray = shape.plane ? static_cast<std::uint8_t>(direct < headings ? direct_k : any_k) : kNotPlane;
       }
     }
   };

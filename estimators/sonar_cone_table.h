@@ -45,8 +45,10 @@ struct SonarConeTableSettings {
 
 class SonarConeTable {
  public:
-  // Casts every cone of the table: about 1 s for the office map at 5 cm.
-  // Keeps neither the map nor the free space: it copies the grid's geometry.
+  // Casts every cone of the table, a whole circle of rays from each cell
+  // centre at once (MapRayCaster::first_hits_around): 0.06 s on two cores
+  // for the office at 10 cm (`driftlab bench`). Keeps neither the map nor
+  // the free space: it copies the grid's geometry.
   SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings);
 
   // The cone from a sonar at (x, y) pointing along `heading_rad` (map frame);

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/random_stream.h"
+#include "sim/model/map_server_map.h"
 #include "sim/model/world_map.h"
 #include "test_support.h"
 
@@ -56,6 +57,94 @@ TEST(MapRayCaster, TheGridWalkAgreesWithTestingEverySegment) {
   }
   EXPECT_GT(hits, 5000);
   EXPECT_EQ(caster.segment_count(), 4 * (world.walls.size() + world.boxes.size()));
+}
+
+// first_hits_around() against first_hit() ray by ray: the same hit, t and
+// segment, to the bit, from origins on a grid over the map's bounds.
+void expect_circle_matches_each_ray(const Map2D& map, double origin_step_m, int rays, double range_m) {
+  const MapRayCaster caster(map);
+  const std::vector<Eigen::Vector2d> circle = MapRayCaster::circle_directions(rays);
+  ASSERT_EQ(circle.size(), static_cast<std::size_t>(rays));
+  Eigen::Vector2d lo, hi;
+  ASSERT_TRUE(map.bounds(&lo, &hi));
+  std::vector<MapRayCaster::CircleHit> hits;
+  long compared = 0, hit_count = 0;
+  for (double y = lo.y() - 0.5; y <= hi.y() + 0.5; y += origin_step_m) {
+    for (double x = lo.x() - 0.5; x <= hi.x() + 0.5; x += origin_step_m) {
+      caster.first_hits_around({x, y}, circle, range_m, &hits);
+      ASSERT_EQ(hits.size(), circle.size());
+      for (int k = 0; k < rays; ++k) {
+        double t = 0.0;
+        std::uint32_t segment = 0;
+        const bool hit = caster.first_hit({x, y}, circle[static_cast<std::size_t>(k)], range_m, &t, &segment);
+        const MapRayCaster::CircleHit& around = hits[static_cast<std::size_t>(k)];
+        ASSERT_EQ(around.hit, hit) << "origin (" << x << ", " << y << ") ray " << k;
+        if (!hit) continue;
+        ASSERT_EQ(around.t, t) << "origin (" << x << ", " << y << ") ray " << k;
+        ASSERT_EQ(around.segment, segment) << "origin (" << x << ", " << y << ") ray " << k;
+        ++hit_count;
+      }
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
+  EXPECT_GT(hit_count, compared * rays / 5);  // many rays meet a wall: the comparison is not of misses
+}
+
+// The same from the ends of every segment of `map` and points a rounding,
+// a micrometre and 2.5 cm from them: rays along walls and into corners.
+void expect_circle_matches_each_ray_at_corners(const Map2D& map, int rays, double range_m) {
+  const MapRayCaster caster(map);
+  const std::vector<Eigen::Vector2d> circle = MapRayCaster::circle_directions(rays);
+  std::vector<MapRayCaster::CircleHit> hits;
+  long hit_count = 0, compared = 0;
+  for (const Segment2& s : caster.segments()) {
+    for (const Eigen::Vector2d& end : {s.from_m, s.to_m}) {
+      for (const double offset : {0.0, 1e-15, 1e-6, 0.025}) {
+        for (const Eigen::Vector2d& way : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1), Eigen::Vector2d(-1, 1)}) {
+          const Eigen::Vector2d origin = end + offset * way;
+          caster.first_hits_around(origin, circle, range_m, &hits);
+          for (int k = 0; k < rays; ++k) {
+            double t = 0.0;
+            std::uint32_t segment = 0;
+            const bool hit = caster.first_hit(origin, circle[static_cast<std::size_t>(k)], range_m, &t, &segment);
+            const MapRayCaster::CircleHit& around = hits[static_cast<std::size_t>(k)];
+            ASSERT_EQ(around.hit, hit) << "origin (" << origin.x() << ", " << origin.y() << ") ray " << k;
+            if (!hit) continue;
+            ASSERT_EQ(around.t, t) << "origin (" << origin.x() << ", " << origin.y() << ") ray " << k;
+            ASSERT_EQ(around.segment, segment) << "origin (" << origin.x() << ", " << origin.y() << ") ray " << k;
+            ++hit_count;
+          }
+          ++compared;
+        }
+      }
+    }
+  }
+  EXPECT_GT(hit_count, compared * rays / 5);
+}
+
+TEST(MapRayCaster, ACircleOfRaysAtOnceGivesEachRaysFirstHitBitForBit) {
+  for (const char* world : {"worlds/office.yaml", "worlds/room.yaml", "worlds/corridor.yaml", "worlds/hall.yaml",
+                            "worlds/lab_floor.yaml"}) {
+    SCOPED_TRACE(world);
+    const Map2D map = build_map(load_world(driftlab::testing::source_path(world)));
+    expect_circle_matches_each_ray(map, 0.13, 72, 5.0);  // the sonar cone table's circle
+  }
+  SCOPED_TRACE("the office as a map_server map");
+  const Map2D grid_map = load_map_server_map(driftlab::testing::source_path("worlds/office_map.yaml")).to_map();
+  expect_circle_matches_each_ray(grid_map, 0.29, 72, 5.0);
+  // Other circles and ranges; origins on the room's diagonals and axes send
+  // rays straight into its corners, where two walls' hits tie.
+  const Map2D room = driftlab::testing::square_room();
+  expect_circle_matches_each_ray(room, 0.05, 8, 10.0);
+  expect_circle_matches_each_ray(room, 0.1, 360, 3.0);
+  expect_circle_matches_each_ray(room, 0.25, 4, 1.0);
+  SCOPED_TRACE("from the walls' corners");
+  expect_circle_matches_each_ray_at_corners(room, 72, 5.0);
+  expect_circle_matches_each_ray_at_corners(room, 8, 5.0);
+  expect_circle_matches_each_ray_at_corners(build_map(load_world(driftlab::testing::source_path("worlds/office.yaml"))),
+                                            72, 5.0);
+  expect_circle_matches_each_ray_at_corners(grid_map, 72, 5.0);
 }
 
 }  // namespace
