@@ -30,26 +30,4 @@ RandomStream RandomStream::derived(std::uint64_t index) const {
   return RandomStream(splitmix64(seed_ ^ splitmix64(index)));
 }
 
-double RandomStream::uniform01() {
-  return static_cast<double>(engine_() >> 11) * (1.0 / 9007199254740992.0);  // 2^-53
-}
-
-double RandomStream::normal(double mean, double stddev) {
-  if (has_spare_) {
-    has_spare_ = false;
-    return mean + stddev * spare_normal_;
-  }
-  // Marsaglia's polar method: two independent standard normals per accepted pair.
-  double u, v, s;
-  do {
-    u = 2.0 * uniform01() - 1.0;
-    v = 2.0 * uniform01() - 1.0;
-    s = u * u + v * v;
-  } while (s >= 1.0 || s == 0.0);
-  const double factor = std::sqrt(-2.0 * std::log(s) / s);
-  spare_normal_ = v * factor;
-  has_spare_ = true;
-  return mean + stddev * u * factor;
-}
-
 }  // namespace driftlab
