@@ -116,27 +116,61 @@ struct BeamBench {
   int threads = 1;
   bool prefetch_in_cell_order = true;
 };
-double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std::size_t* table_bytes, double* fixed_us) {
-  const WorldDescription world = load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml");
-  const auto map = std::make_shared<const Map2D>(build_map(world));
-  const RobotDescription robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
+// The office map and the Pioneer's sonar ring, and a filter of 10,000
+// samples on them with office_global's sonar model.
+struct OfficeSonarInputs {
+  std::shared_ptr<const Map2D> map;
+  RobotDescription robot;
   std::vector<Pose2> sonars;
-  for (const SonarMount& mount : robot.sonars) {
+};
+OfficeSonarInputs office_sonar_inputs() {
+  OfficeSonarInputs in;
+  in.map = std::make_shared<const Map2D>(build_map(load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml")));
+  in.robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
+  for (const SonarMount& mount : in.robot.sonars) {
     const Eigen::Isometry3d& X = mount.X_base_sonar;
-    sonars.push_back({X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
+    in.sonars.push_back({X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
   }
+  return in;
+}
+MclSettings office_sonar_settings() {
   MclSettings settings;
-  settings.global = bench.spread;
-  settings.resample_ess_fraction = 0.0;
   settings.sonar_model.range_sigma_m = 0.1;
   settings.sonar_model.uniform_weight = 0.2;
-  settings.threads = bench.threads;
-  settings.prefetch = settings.cell_order = bench.prefetch_in_cell_order;
+  return settings;
+}
+std::unique_ptr<MonteCarloLocalization> office_sonar_filter(const OfficeSonarInputs& in, const MclSettings& settings) {
   SampledPoseSettings samples;
   samples.count = 10'000;
+  return std::make_unique<MonteCarloLocalization>("bench", in.robot.nominal_geometry(), OdometryErrorModel{1e-4, 1e-3, 1e-3},
+                                                  OdometryCorrection{}, Pose2{-4.0, 0.2, 0.0}, samples,
+                                                  RandomStream(1, "bench_mcl"), in.map, in.sonars, settings);
+}
+
+// office_global's filter built whole, its consistency test armed: the cone
+// table beside the test's calibration and the row's moments (seconds).
+double armed_filter_build_seconds() {
+  const OfficeSonarInputs in = office_sonar_inputs();
+  MclSettings settings = office_sonar_settings();
+  settings.global = true;
+  settings.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
   const auto built = std::chrono::steady_clock::now();
-  MonteCarloLocalization filter("bench", robot.nominal_geometry(), {1e-4, 1e-3, 1e-3}, {}, {-4.0, 0.2, 0.0}, samples,
-                                RandomStream(1, "bench_mcl"), map, sonars, settings);
+  const auto filter = office_sonar_filter(in, settings);
+  return seconds_since(built);
+}
+
+double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std::size_t* table_bytes, double* fixed_us) {
+  const OfficeSonarInputs in = office_sonar_inputs();
+  MclSettings settings = office_sonar_settings();
+  settings.global = bench.spread;
+  settings.resample_ess_fraction = 0.0;
+  settings.threads = bench.threads;
+  settings.prefetch = settings.cell_order = bench.prefetch_in_cell_order;
+  const auto built = std::chrono::steady_clock::now();
+  const auto made = office_sonar_filter(in, settings);
+  MonteCarloLocalization& filter = *made;
+  const std::size_t count = filter.sample_set()->size();
+  const std::vector<Pose2>& sonars = in.sonars;
   *table_s = seconds_since(built);
   *table_bytes = filter.cone_table().memory_bytes();
   const int readings = 400;
@@ -152,7 +186,7 @@ double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std:
   const auto rows = std::chrono::steady_clock::now();
   for (int k = 0; k < readings; ++k) row.set_reading(0.3 + 4.0 * again.uniform01());
   *fixed_us = seconds_since(rows) / readings * 1e6;
-  return static_cast<double>(readings) * static_cast<double>(samples.count) / seconds;
+  return static_cast<double>(readings) * static_cast<double>(count) / seconds;
 }
 
 // Normal draws a second by each sampler, and the Kolmogorov–Smirnov distance
@@ -312,12 +346,13 @@ int run_bench(const std::string& scenario_path, int repeats) {
   const BeamBench kinds[] = {{true, 1, false}, {true, 1, true}, {true, 2, true},
                              {false, 1, false}, {false, 1, true}, {false, 2, true}};
   std::vector<std::vector<double>> beams(6);
-  std::vector<double> table_s, fixed_us, global_1, global_2;
+  std::vector<double> table_s, armed_s, fixed_us, global_1, global_2;
   std::size_t table_bytes = 0;
   for (int i = 0; i < repeats; ++i) {
     double seconds = 0.0, fixed = 0.0;
     for (std::size_t k = 0; k < 6; ++k) beams[k].push_back(beam_evaluations_per_second(kinds[k], &seconds, &table_bytes, &fixed));
     table_s.push_back(seconds);
+    armed_s.push_back(armed_filter_build_seconds());
     fixed_us.push_back(fixed);
     global_1.push_back(office_global_real_time_factor(10'000, 1));
     global_2.push_back(office_global_real_time_factor(10'000, 2));
@@ -330,6 +365,8 @@ int run_bench(const std::string& scenario_path, int repeats) {
   std::printf("  a reading's fixed part:           %6.1f us (tabulating its likelihood row, 502 distances)\n", median(fixed_us));
   std::printf("  sonar cone table, office.yaml:    %6.2f s to build (%u threads), %.1f MB\n", median(table_s),
               std::max(1u, std::min(4u, std::thread::hardware_concurrency())), static_cast<double>(table_bytes) / 1e6);
+  std::printf("  office_global's filter, built:    %6.2f s (its cone table beside its consistency test's calibration and its row's moments)\n",
+              median(armed_s));
   std::printf("  localization sample:              %6zu bytes at rest (pose %zu, weight %zu), %zu from the first resampling on"
               " (a second pose array), %zu at most while resampling KLD-adaptively (a cumulative weight and a bin slot pair);"
               " and %zu bytes a block of %zu samples (its random stream)\n",
