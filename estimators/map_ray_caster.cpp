@@ -180,8 +180,22 @@ std::vector<Eigen::Vector2d> MapRayCaster::circle_directions(int n) {
   return circle;
 }
 
+void MapRayCaster::segments_within(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m, double range_m,
+                                   std::vector<std::uint32_t>* segments) const {
+  segments->clear();
+  const double reach_m2 = range_m * range_m * (1.0 + 1e-9) + 1e-12;
+  for (std::uint32_t i = 0; i < segments_.size(); ++i) {
+    const Segment2& s = segments_[i];
+    // The gap between the two boxes along each axis (0 where they overlap).
+    const double gap_x = std::max({0.0, std::min(s.from_m.x(), s.to_m.x()) - hi_m.x(), lo_m.x() - std::max(s.from_m.x(), s.to_m.x())});
+    const double gap_y = std::max({0.0, std::min(s.from_m.y(), s.to_m.y()) - hi_m.y(), lo_m.y() - std::max(s.from_m.y(), s.to_m.y())});
+    if (gap_x * gap_x + gap_y * gap_y <= reach_m2) segments->push_back(i);
+  }
+}
+
 void MapRayCaster::first_hits_around(const Eigen::Vector2d& origin_m, const std::vector<Eigen::Vector2d>& circle,
-                                     double range_m, std::vector<CircleHit>* hits) const {
+                                     double range_m, const std::vector<std::uint32_t>* candidates,
+                                     std::vector<CircleHit>* hits) const {
   const int n = static_cast<int>(circle.size());
   hits->assign(circle.size(), CircleHit{});
   if (n == 0) return;
@@ -192,7 +206,9 @@ void MapRayCaster::first_hits_around(const Eigen::Vector2d& origin_m, const std:
   // every ray that can meet the segment.
   constexpr double kMargin_rad = 0.01;
   const double reach_m2 = range_m * range_m * (1.0 + 1e-9) + 1e-12;
-  for (std::uint32_t i = 0; i < segments_.size(); ++i) {
+  const std::size_t candidate_count = candidates ? candidates->size() : segments_.size();
+  for (std::size_t c = 0; c < candidate_count; ++c) {
+    const std::uint32_t i = candidates ? (*candidates)[c] : static_cast<std::uint32_t>(c);
     const Segment2& s = segments_[i];
     const Eigen::Vector2d a = s.from_m - origin_m, b = s.to_m - origin_m, e = s.to_m - s.from_m;
     // Nothing farther than the range can be hit within it.

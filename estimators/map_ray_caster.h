@@ -50,8 +50,11 @@ class MapRayCaster {
   // answers for it, bit for bit. For a caller that casts every heading from
   // many points (a cone table): each segment within range is met only by
   // the rays its angle as seen from the origin spans, instead of a grid walk
-  // a ray. A ray whose two nearest hits are within rounding of each other
-  // (a corner) is cast by first_hit() itself, so ties fall the same way.
+  // a ray. `candidates` (segment indices, any order; null for all) must hold
+  // every segment within range of the origin: segments_within() of a box
+  // round it. A ray whose answer could turn on the walk's cells (two hits
+  // within rounding of each other, a hit within rounding of a segment's end
+  // or of the range) is cast by first_hit() itself, so ties fall the same way.
   struct CircleHit {
     bool hit = false;
     double t = 0.0;  // along the ray, when hit
@@ -59,7 +62,11 @@ class MapRayCaster {
   };
   static std::vector<Eigen::Vector2d> circle_directions(int n);
   void first_hits_around(const Eigen::Vector2d& origin_m, const std::vector<Eigen::Vector2d>& circle, double range_m,
-                         std::vector<CircleHit>* hits) const;
+                         const std::vector<std::uint32_t>* candidates, std::vector<CircleHit>* hits) const;
+  // The segments whose bounding boxes come within range_m of the box
+  // [lo_m, hi_m], in index order: every segment within range of a point in it.
+  void segments_within(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m, double range_m,
+                       std::vector<std::uint32_t>* segments) const;
   std::size_t segment_count() const { return segments_.size(); }
   const std::vector<Segment2>& segments() const { return segments_; }
 

@@ -65,9 +65,7 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
   // entry keeps of the chosen ray's hit besides its distance: both depend on
   // the ray's heading and the segment alone. For a map of up to kMostPairs
   // heading·segment pairs (16 bytes each while the table builds) they are
-  // worked out once a pair, and each cell's rays are cast at once by
-  // first_hits_around(), whose cost grows with the map's segments; a larger
-  // map's cells cast ray by ray through the caster's grid.
+  // worked out once a pair, for a larger map once a ray.
   struct HitShape {
     bool direct = false;         // |cos φ| = |direction × edge| reaches cos(limit): a direct return
     bool plane = false;          // φ within kPlaneLimit_rad: the entry holds the plane
@@ -108,64 +106,96 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
     const int steps = static_cast<int>(std::lround(offset / heading_step_rad_)) % headings_;
     ray_steps.push_back(steps < 0 ? steps + headings_ : steps);
   }
-  auto fill_cells = [&](std::size_t first, std::size_t last) {
+  // Each cell's rays are cast at once by first_hits_around(), a tile of
+  // kTile × kTile cells at a time among the segments within range of the
+  // tile (so a cell's cost grows with the walls near it, not with the map's).
+  // Where more than kMostNear segments lie within range (clutter: a pillar
+  // every metre), most are hidden behind nearer ones, which the grid walk
+  // never visits: such a tile's rays, and the reference build's, are cast
+  // one at a time. Both ways give the same table, so the choice is speed's.
+  constexpr int kTile = 16;
+  constexpr std::size_t kMostNear = 640;
+  const int columns_in_tiles = (columns + kTile - 1) / kTile, rows_in_tiles = (grid_rows + kTile - 1) / kTile;
+  const std::size_t tiles = static_cast<std::size_t>(columns_in_tiles) * static_cast<std::size_t>(rows_in_tiles);
+  auto fill_tile = [&](std::size_t tile, std::vector<std::uint32_t>* near, std::vector<MapRayCaster::CircleHit>* hits,
+                       std::vector<HitShape>* hit_shapes) {
+    const int x0 = static_cast<int>(tile % static_cast<std::size_t>(columns_in_tiles)) * kTile;
+    const int y0 = static_cast<int>(tile / static_cast<std::size_t>(columns_in_tiles)) * kTile;
+    const int x1 = std::min(columns, x0 + kTile), y1 = std::min(grid_rows, y0 + kTile);
+    const auto cell_at = [&](int x, int y) { return static_cast<std::size_t>(y) * static_cast<std::size_t>(columns) + static_cast<std::size_t>(x); };
+    bool any_covered = false;
+    for (int y = y0; y < y1 && !any_covered; ++y) {
+      for (int x = x0; x < x1 && !any_covered; ++x) any_covered = row_of_cell_[cell_at(x, y)] >= 0;
+    }
+    if (!any_covered) return;
+    bool by_circle = !settings_.ray_by_ray;
+    if (by_circle) {
+      caster_.segments_within(space.cell_center(static_cast<std::int64_t>(cell_at(x0, y0))),
+                              space.cell_center(static_cast<std::int64_t>(cell_at(x1 - 1, y1 - 1))), settings_.range_m, near);
+      by_circle = near->size() <= kMostNear;
+    }
     const auto headings = static_cast<std::size_t>(headings_);
-    std::vector<MapRayCaster::CircleHit> rays(headings);
-    std::vector<HitShape> shapes(headings);
-    for (std::size_t c = first; c < last; ++c) {
-      if (row_of_cell_[c] < 0) continue;
-      const Eigen::Vector2d origin = space.cell_center(static_cast<std::int64_t>(c));
-      if (by_pair) {
-        caster_.first_hits_around(origin, directions, settings_.range_m, &rays);
-      } else {
+    std::vector<MapRayCaster::CircleHit>& rays = *hits;
+    std::vector<HitShape>& shapes = *hit_shapes;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::size_t c = cell_at(x, y);
+        if (row_of_cell_[c] < 0) continue;
+        const Eigen::Vector2d origin = space.cell_center(static_cast<std::int64_t>(c));
+        if (by_circle) {
+          caster_.first_hits_around(origin, directions, settings_.range_m, near, &rays);
+        } else {
+          for (std::size_t h = 0; h < headings; ++h) {
+            rays[h].hit = caster_.first_hit(origin, directions[h], settings_.range_m, &rays[h].t, &rays[h].segment);
+          }
+        }
         for (std::size_t h = 0; h < headings; ++h) {
-          rays[h].hit = caster_.first_hit(origin, directions[h], settings_.range_m, &rays[h].t, &rays[h].segment);
+          if (!rays[h].hit) continue;
+          shapes[h] = by_pair ? pair_shapes[h * segment_count + rays[h].segment] : shape_of(h, rays[h].segment);
         }
-      }
-      for (std::size_t h = 0; h < headings; ++h) {
-        if (!rays[h].hit) continue;
-        shapes[h] = by_pair ? pair_shapes[h * segment_count + rays[h].segment] : shape_of(h, rays[h].segment);
-      }
-      Entry* row = &entries_[static_cast<std::size_t>(row_of_cell_[c]) * headings];
-      for (std::size_t h = 0; h < headings; ++h) {
-        // The nearest direct return, or failing one the nearest return.
-        std::size_t direct = headings, any = headings, direct_k = 0, any_k = 0;
-        for (std::size_t k = 0; k < ray_steps.size(); ++k) {
-          std::size_t index = h + static_cast<std::size_t>(ray_steps[k]);
-          if (index >= headings) index -= headings;
-          const MapRayCaster::CircleHit& ray = rays[index];
-          if (!ray.hit) continue;
-          if (any == headings || ray.t < rays[any].t) any = index, any_k = k;
-          if (shapes[index].direct && (direct == headings || ray.t < rays[direct].t)) direct = index, direct_k = k;
+        Entry* row = &entries_[static_cast<std::size_t>(row_of_cell_[c]) * headings];
+        for (std::size_t h = 0; h < headings; ++h) {
+          // The nearest direct return, or failing one the nearest return.
+          std::size_t direct = headings, any = headings, direct_k = 0, any_k = 0;
+          for (std::size_t k = 0; k < ray_steps.size(); ++k) {
+            std::size_t index = h + static_cast<std::size_t>(ray_steps[k]);
+            if (index >= headings) index -= headings;
+            const MapRayCaster::CircleHit& ray = rays[index];
+            if (!ray.hit) continue;
+            if (any == headings || ray.t < rays[any].t) any = index, any_k = k;
+            if (shapes[index].direct && (direct == headings || ray.t < rays[direct].t)) direct = index, direct_k = k;
+          }
+          const std::size_t chosen = direct < headings ? direct : any;
+          Entry& entry = row[h];
+          if (chosen == headings) {
+            entry = {kNoSurface, 0, 0};
+            continue;
+          }
+          const HitShape& shape = shapes[chosen];
+          const double t = rays[chosen].t;
+          const double stored_m = shape.plane ? t * shape.cos_incidence : t;
+          entry.distance = static_cast<std::uint16_t>(std::lround(std::clamp(stored_m / settings_.range_m, 0.0, 1.0) * 65534.0));
+          entry.angle = shape.angle;
+          entry.ray = shape.plane ? static_cast<std::uint8_t>(direct < headings ? direct_k : any_k) : kNotPlane;
         }
-        const std::size_t chosen = direct < headings ? direct : any;
-        Entry& entry = row[h];
-        if (chosen == headings) {
-          entry = {kNoSurface, 0, 0};
-          continue;
-        }
-        const HitShape& shape = shapes[chosen];
-        const double t = rays[chosen].t;
-        const double stored_m = shape.plane ? t * shape.cos_incidence : t;
-        entry.distance = static_cast<std::uint16_t>(std::lround(std::clamp(stored_m / settings_.range_m, 0.0, 1.0) * 65534.0));
-        entry.angle = shape.angle;
-        entry.ray = shape.plane ? static_cast<std::uint8_t>(direct < headings ? direct_k : any_k) : kNotPlane;
       }
     }
   };
-  // Cells are independent: a few threads claim runs of 256 cells at a time
-  // until none is left (the covered cells are not spread evenly, nor are
-  // their rays equally long), each writing only its own entries, so the
-  // table is the same on any machine.
-  constexpr std::size_t kRun = 256;
-  std::atomic<std::size_t> next_run{0};
-  auto fill_runs = [&] {
-    for (std::size_t first; (first = next_run.fetch_add(kRun)) < cells;) fill_cells(first, std::min(cells, first + kRun));
+  // Cells are independent: a few threads claim tiles one at a time until
+  // none is left (the covered cells are not spread evenly, nor are their
+  // rays equally long), each writing only its own entries, so the table is
+  // the same on any machine.
+  std::atomic<std::size_t> next_tile{0};
+  auto fill_tiles = [&] {
+    std::vector<std::uint32_t> near;
+    std::vector<MapRayCaster::CircleHit> hits(static_cast<std::size_t>(headings_));
+    std::vector<HitShape> hit_shapes(static_cast<std::size_t>(headings_));
+    for (std::size_t tile; (tile = next_tile.fetch_add(1)) < tiles;) fill_tile(tile, &near, &hits, &hit_shapes);
   };
   const std::size_t workers = std::clamp<std::size_t>(std::thread::hardware_concurrency(), 1, 4);
   std::vector<std::thread> threads;
-  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(fill_runs);
-  fill_runs();
+  for (std::size_t w = 1; w < workers; ++w) threads.emplace_back(fill_tiles);
+  fill_tiles();
   for (std::thread& thread : threads) thread.join();
 }
 

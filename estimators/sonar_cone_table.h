@@ -41,6 +41,9 @@ struct SonarConeTableSettings {
   int rays_per_cone = 7;
   double reflection_limit_rad = 0.2617993877991494;  // cone_echo()'s limit
   double heading_step_rad = 0.08726646259971647;     // 5°: the 7-ray cone's own spacing
+  // Cast every ray by its own grid walk instead of each cell's circle at
+  // once: the same table, slower; the reference the circle is tested against.
+  bool ray_by_ray = false;
 };
 
 class SonarConeTable {

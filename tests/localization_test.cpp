@@ -107,6 +107,63 @@ TEST(SonarConeTable, LooksUpWhatTheConeCastsWithinACentimetreMostly) {
   EXPECT_GT(close, 0.85 * both);
 }
 
+// A room of 12 m with `boxes` random pillars: walls near and far, many
+// corners, more segments than any shipped world.
+Map2D cluttered_room(int boxes) {
+  Map2D map;
+  map.add_rectangle({{0.0, 6.05}, {6.1, 0.05}, 0.0});
+  map.add_rectangle({{0.0, -6.05}, {6.1, 0.05}, 0.0});
+  map.add_rectangle({{6.05, 0.0}, {6.1, 0.05}, M_PI / 2.0});
+  map.add_rectangle({{-6.05, 0.0}, {6.1, 0.05}, M_PI / 2.0});
+  RandomStream random(4, "pillars");
+  for (int i = 0; i < boxes; ++i) {
+    map.add_rectangle({{11.0 * (random.uniform01() - 0.5), 11.0 * (random.uniform01() - 0.5)},
+                       {0.05 + 0.2 * random.uniform01(), 0.05 + 0.2 * random.uniform01()},
+                       M_PI * random.uniform01()});
+  }
+  return map;
+}
+
+TEST(SonarConeTable, CastingEachCellsCircleAtOnceBuildsTheSameTableAsARayAtATime) {
+  // Every entry, read back through lookup() from a grid of poses off the
+  // cells' centres and 40 headings: the same echo to the bit. The room of
+  // 250 pillars has tiles past the circle's limit of segments near, which
+  // are cast ray by ray, beside tiles that are not.
+  for (const auto& [name, map] : {std::pair<const char*, std::shared_ptr<const Map2D>>{"office", office_map()},
+                                  {"150 pillars", std::make_shared<const Map2D>(cluttered_room(150))},
+                                  {"250 pillars", std::make_shared<const Map2D>(cluttered_room(250))}}) {
+    SCOPED_TRACE(name);
+    const FreeSpace space(*map, 0.1, 0.2);
+    SonarConeTableSettings by_circle, by_ray;
+    by_ray.ray_by_ray = true;
+    const SonarConeTable table(*map, space, by_circle), reference(*map, space, by_ray);
+    ASSERT_EQ(table.entry_count(), reference.entry_count());
+    Eigen::Vector2d lo, hi;
+    ASSERT_TRUE(map->bounds(&lo, &hi));
+    long compared = 0, surfaces = 0;
+    for (double y = lo.y(); y < hi.y(); y += 0.07) {
+      for (double x = lo.x(); x < hi.x(); x += 0.07) {
+        for (int h = 0; h < 40; ++h) {
+          const double heading = -M_PI + h * (2.0 * M_PI / 40.0);
+          BeamEcho a, b;
+          const bool in_a = table.lookup(x, y, heading, std::cos(heading), std::sin(heading), &a);
+          const bool in_b = reference.lookup(x, y, heading, std::cos(heading), std::sin(heading), &b);
+          ASSERT_EQ(in_a, in_b) << x << ", " << y;
+          if (!in_a) continue;
+          ASSERT_EQ(a.surface, b.surface) << x << ", " << y << ", " << heading;
+          ASSERT_EQ(a.distance_m, b.distance_m) << x << ", " << y << ", " << heading;
+          ASSERT_EQ(a.incidence_rad, b.incidence_rad) << x << ", " << y << ", " << heading;
+          ASSERT_EQ(a.normal_rad, b.normal_rad) << x << ", " << y << ", " << heading;
+          ++compared;
+          surfaces += a.surface;
+        }
+      }
+    }
+    EXPECT_GT(compared, 100000);
+    EXPECT_GT(surfaces, compared / 2);
+  }
+}
+
 TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPointsAndAtEveryShare) {
   SonarModelParameters parameters;
   parameters.uniform_weight = 0.05;

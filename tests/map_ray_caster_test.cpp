@@ -68,10 +68,13 @@ void expect_circle_matches_each_ray(const Map2D& map, double origin_step_m, int 
   Eigen::Vector2d lo, hi;
   ASSERT_TRUE(map.bounds(&lo, &hi));
   std::vector<MapRayCaster::CircleHit> hits;
+  std::vector<std::uint32_t> near;
   long compared = 0, hit_count = 0;
   for (double y = lo.y() - 0.5; y <= hi.y() + 0.5; y += origin_step_m) {
     for (double x = lo.x() - 0.5; x <= hi.x() + 0.5; x += origin_step_m) {
-      caster.first_hits_around({x, y}, circle, range_m, &hits);
+      // The segments within range of a box round the origin, as a cone table's tile passes them.
+      caster.segments_within({x - 0.3, y - 0.2}, {x + 0.1, y + 0.4}, range_m, &near);
+      caster.first_hits_around({x, y}, circle, range_m, &near, &hits);
       ASSERT_EQ(hits.size(), circle.size());
       for (int k = 0; k < rays; ++k) {
         double t = 0.0;
@@ -103,7 +106,7 @@ void expect_circle_matches_each_ray_at_corners(const Map2D& map, int rays, doubl
       for (const double offset : {0.0, 1e-15, 1e-6, 0.025}) {
         for (const Eigen::Vector2d& way : {Eigen::Vector2d(1, 0), Eigen::Vector2d(0, -1), Eigen::Vector2d(-1, 1)}) {
           const Eigen::Vector2d origin = end + offset * way;
-          caster.first_hits_around(origin, circle, range_m, &hits);
+          caster.first_hits_around(origin, circle, range_m, nullptr, &hits);  // every segment a candidate
           for (int k = 0; k < rays; ++k) {
             double t = 0.0;
             std::uint32_t segment = 0;
@@ -129,6 +132,17 @@ TEST(MapRayCaster, ACircleOfRaysAtOnceGivesEachRaysFirstHitBitForBit) {
     SCOPED_TRACE(world);
     const Map2D map = build_map(load_world(driftlab::testing::source_path(world)));
     expect_circle_matches_each_ray(map, 0.13, 72, 5.0);  // the sonar cone table's circle
+  }
+  {
+    SCOPED_TRACE("a room of 300 random pillars");
+    Map2D pillars = driftlab::testing::square_room();
+    RandomStream random(6, "pillars");
+    for (int i = 0; i < 300; ++i) {
+      pillars.add_rectangle({{3.6 * (random.uniform01() - 0.5), 3.6 * (random.uniform01() - 0.5)},
+                             {0.02 + 0.05 * random.uniform01(), 0.02 + 0.05 * random.uniform01()},
+                             M_PI * random.uniform01()});
+    }
+    expect_circle_matches_each_ray(pillars, 0.07, 72, 5.0);
   }
   SCOPED_TRACE("the office as a map_server map");
   const Map2D grid_map = load_map_server_map(driftlab::testing::source_path("worlds/office_map.yaml")).to_map();
