@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
+#include <vector>
 
 #include "estimators/random_stream.h"
 #include "estimators/statistics.h"
@@ -17,7 +19,40 @@ constexpr double kClip = 2.5;
 constexpr long kCalibrationReadings = 2'000'000;
 constexpr double kNoCalibration = 1e300;  // a calibration's own first stage is not calibrated
 
+// The calibrations made so far in this process: a sweep's worker builds a
+// filter a seed, each with the same test. Keyed by what the simulation
+// reads (the windows and bounds); at most kMostRemembered.
+struct Calibration {
+  double window_readings, slow_window_readings, z, slow_z;
+  double alarms_per_reading;
+};
+constexpr std::size_t kMostRemembered = 64;
+std::mutex calibrations_mutex;
+std::vector<Calibration> calibrations;
+
+double calibrated_alarms_per_reading(const ConsistencyMonitorSettings& settings) {
+  const auto same = [&](const Calibration& c) {
+    return c.window_readings == settings.window_readings && c.slow_window_readings == settings.slow_window_readings &&
+           c.z == settings.z && c.slow_z == settings.slow_z;
+  };
+  {
+    std::lock_guard<std::mutex> lock(calibrations_mutex);
+    const auto found = std::find_if(calibrations.begin(), calibrations.end(), same);
+    if (found != calibrations.end()) return found->alarms_per_reading;
+  }
+  const double rate = ConsistencyMonitor::simulated_alarms_per_reading(settings, kCalibrationReadings);
+  std::lock_guard<std::mutex> lock(calibrations_mutex);
+  if (calibrations.size() >= kMostRemembered) calibrations.erase(calibrations.begin());
+  calibrations.push_back({settings.window_readings, settings.slow_window_readings, settings.z, settings.slow_z, rate});
+  return rate;
+}
+
 }  // namespace
+
+void ConsistencyMonitor::forget_calibrations() {
+  std::lock_guard<std::mutex> lock(calibrations_mutex);
+  calibrations.clear();
+}
 
 ConsistencyMonitor::ConsistencyMonitor(const ConsistencyMonitorSettings& settings) : settings_(settings) {
   if (!(settings.window_readings >= 2.0 && settings.slow_window_readings >= 2.0 && settings.z > 0.0 &&
@@ -25,7 +60,7 @@ ConsistencyMonitor::ConsistencyMonitor(const ConsistencyMonitorSettings& setting
     throw std::invalid_argument("consistency monitor: windows >= 2 readings, bounds, rate and reading rate > 0");
   }
   if (settings.false_alarms_per_hour >= kNoCalibration) return;
-  alarms_per_hour_ = simulated_alarms_per_reading(settings, kCalibrationReadings) * settings.readings_per_second * 3600.0;
+  alarms_per_hour_ = calibrated_alarms_per_reading(settings) * settings.readings_per_second * 3600.0;
   confirmation_level_ = alarms_per_hour_ > 0.0 ? std::min(1.0, settings.false_alarms_per_hour / alarms_per_hour_) : 1.0;
 }
 

@@ -71,6 +71,11 @@ class ConsistencyMonitor {
   // own first stage (re-tests skipped, then a restart) over `readings`
   // seeded standard-normal readings.
   static double simulated_alarms_per_reading(const ConsistencyMonitorSettings& settings, long readings);
+  // The constructor's calibration (2 million such readings, tens of
+  // milliseconds) is made once per process for each set of windows and
+  // bounds, and remembered: the same value, bit for bit. This forgets them
+  // all, for a caller that times a constructor.
+  static void forget_calibrations();
 
  private:
   // One reading into both memories: the memory that alarms first, or −1.

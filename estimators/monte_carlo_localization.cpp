@@ -57,10 +57,10 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
       if (consistency_test) parts.first.emplace(settings_.recovery_test), parts.second.emplace(sonar_model_);
       return parts;
     });
-    cone_table_.emplace(*map, free_space_,
-                        SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad,
-                                               settings.rays_per_cone, settings.sonar_model.reflection_limit_rad,
-                                               settings.heading_step_rad});
+    cone_table_ = SonarConeTable::shared(
+        *map, free_space_,
+        SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad, settings.rays_per_cone,
+                               settings.sonar_model.reflection_limit_rad, settings.heading_step_rad});
     auto parts = test_parts.get();
     if (parts.first) consistency_monitor_ = std::move(parts.first);
     if (parts.second) likelihood_row_ = std::move(*parts.second);

@@ -189,7 +189,7 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   MclSettings settings_;
   SonarModel sonar_model_;
   FreeSpace free_space_;
-  std::optional<SonarConeTable> cone_table_;  // the sonar's
+  std::shared_ptr<const SonarConeTable> cone_table_;  // the sonar's, shared with the process's other filters on the same map
   std::optional<LaserLikelihood> laser_;      // the laser's
   Pose2 laser_base_;
   std::vector<double> log_likelihoods_;       // a scan's, one a sample

@@ -4,10 +4,91 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
 namespace driftlab {
+
+namespace {
+
+// What a table is built from: the walls, the free space's grid and the cells
+// it covers, and the settings. Two equal keys build the same table.
+struct TableKey {
+  std::vector<Segment2> segments;
+  int columns = 0, rows = 0;
+  double cell_m = 0.0, origin_x_m = 0.0, origin_y_m = 0.0;
+  std::vector<bool> covered;
+  SonarConeTableSettings settings;
+
+  bool operator==(const TableKey& o) const {
+    const auto same_segment = [](const Segment2& a, const Segment2& b) { return a.from_m == b.from_m && a.to_m == b.to_m; };
+    const SonarConeTableSettings& s = settings;
+    const SonarConeTableSettings& t = o.settings;
+    return columns == o.columns && rows == o.rows && cell_m == o.cell_m && origin_x_m == o.origin_x_m &&
+           origin_y_m == o.origin_y_m && s.range_m == t.range_m && s.cone_half_angle_rad == t.cone_half_angle_rad &&
+           s.rays_per_cone == t.rays_per_cone && s.reflection_limit_rad == t.reflection_limit_rad &&
+           s.heading_step_rad == t.heading_step_rad && s.ray_by_ray == t.ray_by_ray && covered == o.covered &&
+           std::equal(segments.begin(), segments.end(), o.segments.begin(), o.segments.end(), same_segment);
+  }
+};
+
+std::mutex shared_mutex;
+std::optional<TableKey> shared_key;
+std::shared_ptr<const SonarConeTable> shared_table;
+
+}  // namespace
+
+std::vector<bool> SonarConeTable::covered_cells(const FreeSpace& space) {
+  // The enclosed cells and, for a sonar right up against a wall, their
+  // neighbours that are not inside an obstacle.
+  const int columns = space.columns(), grid_rows = space.rows();
+  const std::size_t cells = static_cast<std::size_t>(columns) * static_cast<std::size_t>(grid_rows);
+  std::vector<bool> covered(cells, false);
+  for (std::size_t c = 0; c < cells; ++c) {
+    const auto cell = static_cast<std::int64_t>(c);
+    bool is_covered = space.enclosed(cell);
+    if (!is_covered && !space.solid(cell)) {
+      const int x = static_cast<int>(cell % columns), y = static_cast<int>(cell / columns);
+      for (int dy = -1; dy <= 1 && !is_covered; ++dy) {
+        for (int dx = -1; dx <= 1 && !is_covered; ++dx) {
+          const int nx = x + dx, ny = y + dy;
+          is_covered = nx >= 0 && ny >= 0 && nx < columns && ny < grid_rows &&
+                       space.enclosed(static_cast<std::int64_t>(ny) * columns + nx);
+        }
+      }
+    }
+    covered[c] = is_covered;
+  }
+  return covered;
+}
+
+std::shared_ptr<const SonarConeTable> SonarConeTable::shared(const Map2D& map, const FreeSpace& space,
+                                                             const SonarConeTableSettings& settings) {
+  TableKey key{map.segments(), space.columns(), space.rows(), space.cell_m(), space.origin_m().x(),
+               space.origin_m().y(), covered_cells(space), settings};
+  {
+    std::lock_guard<std::mutex> lock(shared_mutex);
+    if (shared_key && *shared_key == key) return shared_table;
+    // A table for other walls or settings: let the last one go before
+    // building, so a process holds at most one beyond its filters'.
+    shared_key.reset();
+    shared_table.reset();
+  }
+  auto table = std::make_shared<const SonarConeTable>(map, space, settings);
+  std::lock_guard<std::mutex> lock(shared_mutex);
+  shared_key = std::move(key);
+  shared_table = table;
+  return table;
+}
+
+void SonarConeTable::forget_shared() {
+  std::lock_guard<std::mutex> lock(shared_mutex);
+  shared_key.reset();
+  shared_table.reset();
+}
 
 SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings)
     : settings_(settings),
@@ -38,28 +119,15 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
   grid_origin_y_m_ = space.origin_m().y();
 
   // One ray per heading from each cell centre, then each cone from its rays.
-  const std::size_t cells = static_cast<std::size_t>(space.columns()) * static_cast<std::size_t>(space.rows());
+  const std::vector<bool> covered = covered_cells(space);
+  const std::size_t cells = covered.size();
   row_of_cell_.assign(cells, -1);
   std::int32_t rows = 0;
-  // The enclosed cells and, for a sonar right up against a wall, their
-  // neighbours that are not inside an obstacle.
-  const int columns = space.columns(), grid_rows = space.rows();
   for (std::size_t c = 0; c < cells; ++c) {
-    const auto cell = static_cast<std::int64_t>(c);
-    bool covered = space.enclosed(cell);
-    if (!covered && !space.solid(cell)) {
-      const int x = static_cast<int>(cell % columns), y = static_cast<int>(cell / columns);
-      for (int dy = -1; dy <= 1 && !covered; ++dy) {
-        for (int dx = -1; dx <= 1 && !covered; ++dx) {
-          const int nx = x + dx, ny = y + dy;
-          covered = nx >= 0 && ny >= 0 && nx < columns && ny < grid_rows &&
-                    space.enclosed(static_cast<std::int64_t>(ny) * columns + nx);
-        }
-      }
-    }
-    if (covered) row_of_cell_[c] = rows++;
+    if (covered[c]) row_of_cell_[c] = rows++;
   }
   row_count_ = static_cast<std::uint32_t>(rows);
+  const int columns = space.columns(), grid_rows = space.rows();
   entries_.resize(static_cast<std::size_t>(rows) * static_cast<std::size_t>(headings_));
   // cone_echo()'s choice, made on first_hit()'s bare answers, and what an
   // entry keeps of the chosen ray's hit besides its distance: both depend on

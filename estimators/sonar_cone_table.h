@@ -26,6 +26,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "estimators/free_space.h"
@@ -53,6 +54,14 @@ class SonarConeTable {
   // for the office at 10 cm (`driftlab bench`). Keeps neither the map nor
   // the free space: it copies the grid's geometry.
   SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings);
+  // The same table, shared: a process builds it once and hands the same one
+  // out while the same walls, free space and settings come again (a sweep's
+  // worker runs seed after seed on one map). It keeps the last table it
+  // built and no other; forget_shared() lets that one go, for a caller that
+  // times a build.
+  static std::shared_ptr<const SonarConeTable> shared(const Map2D& map, const FreeSpace& space,
+                                                      const SonarConeTableSettings& settings);
+  static void forget_shared();
 
   // The cone from a sonar at (x, y) pointing along `heading_rad` (map frame);
   // the second form takes the heading's cosine and sine already computed.
@@ -155,6 +164,8 @@ class SonarConeTable {
   static constexpr std::uint8_t kNotPlane = 0x80;
   static constexpr double kPlaneLimit_rad = 1.0471975511965976;  // 60°
   static constexpr std::uint16_t kNoSurface = 65535;
+  // The cells the table covers, by the free space's cell index.
+  static std::vector<bool> covered_cells(const FreeSpace& space);
 
   SonarConeTableSettings settings_;
   MapRayCaster caster_;

@@ -164,6 +164,70 @@ TEST(SonarConeTable, CastingEachCellsCircleAtOnceBuildsTheSameTableAsARayAtATime
   }
 }
 
+TEST(SonarConeTable, OneTableIsSharedForTheSameWallsAndSettingsAndTheLastOnlyIsKept) {
+  SonarConeTable::forget_shared();
+  const Map2D room = square_room(), same_room = square_room();  // equal walls, another object
+  const FreeSpace space(room, 0.1, 0.2), same_space(same_room, 0.1, 0.2);
+  std::shared_ptr<const SonarConeTable> first = SonarConeTable::shared(room, space, SonarConeTableSettings{});
+  EXPECT_EQ(SonarConeTable::shared(same_room, same_space, SonarConeTableSettings{}), first);
+  // What the first table read back, to compare with one built anew.
+  std::vector<BeamEcho> first_echoes;
+  for (double x = -1.75; x < 1.8; x += 0.13) {
+    for (double heading = -3.1; heading < 3.1; heading += 0.37) {
+      BeamEcho echo;
+      ASSERT_TRUE(first->lookup(x, 0.3 * x, heading, std::cos(heading), std::sin(heading), &echo));
+      first_echoes.push_back(echo);
+    }
+  }
+  // Nobody else holds it now: the cache alone keeps it, until other
+  // settings, other walls or another free space come.
+  const std::weak_ptr<const SonarConeTable> kept = first;
+  first.reset();
+  EXPECT_FALSE(kept.expired());
+  SonarConeTableSettings wider;
+  wider.heading_step_rad = 0.1;
+  const auto other_settings = SonarConeTable::shared(room, space, wider);
+  EXPECT_TRUE(kept.expired());
+  EXPECT_EQ(other_settings->heading_count(), 63);
+  Map2D moved = square_room();
+  moved.add_rectangle({{0.5, 0.5}, {0.1, 0.1}, 0.0});
+  const FreeSpace moved_space(moved, 0.1, 0.2);
+  EXPECT_NE(SonarConeTable::shared(moved, moved_space, wider), other_settings);
+  const FreeSpace coarser(room, 0.2, 0.2);
+  const std::weak_ptr<const SonarConeTable> on_coarser = SonarConeTable::shared(room, coarser, SonarConeTableSettings{});
+  EXPECT_FALSE(on_coarser.expired());
+  SonarConeTable::forget_shared();
+  EXPECT_TRUE(on_coarser.expired());
+  // Built anew, it is the same table.
+  const auto again = SonarConeTable::shared(room, space, SonarConeTableSettings{});
+  std::size_t k = 0;
+  for (double x = -1.75; x < 1.8; x += 0.13) {
+    for (double heading = -3.1; heading < 3.1; heading += 0.37) {
+      BeamEcho echo;
+      ASSERT_TRUE(again->lookup(x, 0.3 * x, heading, std::cos(heading), std::sin(heading), &echo));
+      EXPECT_EQ(echo.surface, first_echoes[k].surface);
+      EXPECT_EQ(echo.distance_m, first_echoes[k].distance_m);
+      EXPECT_EQ(echo.incidence_rad, first_echoes[k].incidence_rad);
+      ++k;
+    }
+  }
+}
+
+TEST(MonteCarloLocalization, TwoFiltersOnOneMapShareTheirConeTable) {
+  SonarConeTable::forget_shared();
+  MclSettings settings;
+  settings.global = true;
+  SampledPoseSettings samples;
+  samples.count = 100;
+  const auto make = [&](const char* name) {
+    return MonteCarloLocalization(name, DiffDriveGeometry{}, {1e-4, 1e-3, 1e-3}, {}, {0.0, 0.0, 0.0}, samples,
+                                  RandomStream(1, name), std::make_shared<const Map2D>(square_room()),
+                                  {{0.1, 0.0, 0.0}}, settings);
+  };
+  const MonteCarloLocalization a = make("a"), b = make("b");
+  EXPECT_EQ(&a.cone_table(), &b.cone_table());
+}
+
 TEST(SonarLikelihoodRow, MatchesTheModelBetweenItsGridPointsAndAtEveryShare) {
   SonarModelParameters parameters;
   parameters.uniform_weight = 0.05;
@@ -482,6 +546,22 @@ TEST(MonteCarloLocalization, ItsSetIsBitIdenticalForAnyThreadCountAndPrefetchOrN
       ASSERT_EQ(filter.sample_set()->weights()[i], weights[i]) << threads << " " << i;
     }
   }
+}
+
+TEST(ConsistencyMonitor, ItsCalibrationIsRememberedAsTheSameValueAndRedoneForOtherBounds) {
+  ConsistencyMonitor::forget_calibrations();
+  ConsistencyMonitorSettings settings;
+  const ConsistencyMonitor first(settings), remembered(settings);
+  ConsistencyMonitor::forget_calibrations();
+  const ConsistencyMonitor redone(settings);
+  EXPECT_EQ(remembered.alarms_per_hour(), first.alarms_per_hour());
+  EXPECT_EQ(redone.alarms_per_hour(), first.alarms_per_hour());
+  EXPECT_GT(first.alarms_per_hour(), 0.0);
+  settings.z += 0.5;  // a stricter bound: fewer alarms, not the remembered rate
+  EXPECT_LT(ConsistencyMonitor(settings).alarms_per_hour(), first.alarms_per_hour());
+  settings.z -= 0.5;
+  settings.slow_window_readings *= 2.0;
+  EXPECT_NE(ConsistencyMonitor(settings).alarms_per_hour(), first.alarms_per_hour());
 }
 
 TEST(ConsistencyMonitor, ConfirmedFalseAlarmsComeAtTheRateStatedPerHour) {

@@ -10,6 +10,7 @@
 #include <thread>
 #include <vector>
 
+#include "estimators/consistency_monitor.h"
 #include "estimators/gaussian_pose.h"
 #include "estimators/laser_likelihood.h"
 #include "estimators/map_ray_caster.h"
@@ -18,6 +19,7 @@
 #include "sim/model/world_map.h"
 #include "estimators/normal_sampler.h"
 #include "estimators/sampled_pose.h"
+#include "estimators/sonar_cone_table.h"
 #include "estimators/sonar_likelihood_row.h"
 #include "estimators/statistics.h"
 #include "sim/physics/laser_scanner.h"
@@ -116,6 +118,14 @@ struct BeamBench {
   int threads = 1;
   bool prefetch_in_cell_order = true;
 };
+// What a process builds once and shares between filters (the cone table,
+// the consistency test's calibration), let go: what follows is timed as a
+// run of its own would make it.
+void forget_remembered() {
+  SonarConeTable::forget_shared();
+  ConsistencyMonitor::forget_calibrations();
+}
+
 // The office map and the Pioneer's sonar ring, and a filter of 10,000
 // samples on them with office_global's sonar model.
 struct OfficeSonarInputs {
@@ -154,6 +164,7 @@ double armed_filter_build_seconds() {
   MclSettings settings = office_sonar_settings();
   settings.global = true;
   settings.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
+  forget_remembered();
   const auto built = std::chrono::steady_clock::now();
   const auto filter = office_sonar_filter(in, settings);
   return seconds_since(built);
@@ -166,6 +177,7 @@ double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std:
   settings.resample_ess_fraction = 0.0;
   settings.threads = bench.threads;
   settings.prefetch = settings.cell_order = bench.prefetch_in_cell_order;
+  forget_remembered();
   const auto built = std::chrono::steady_clock::now();
   const auto made = office_sonar_filter(in, settings);
   MonteCarloLocalization& filter = *made;
@@ -211,12 +223,15 @@ void normal_sampler_figures(NormalSamplerKind kind, double* draws_per_second, do
 
 // A full run of office_global (global localization with every sonar reading
 // used) at a given sample count on `threads` threads: its real-time factor,
-// the cone table's build included.
-double office_global_real_time_factor(std::size_t count, int threads) {
+// the cone table's build and the consistency test's calibration included,
+// as a run of its own makes them, or `remembered` from the run before, as a
+// sweep's worker has them from its second seed on.
+double office_global_real_time_factor(std::size_t count, int threads, bool remembered = false) {
   Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
   for (EstimatorConfig& estimator : scenario.estimators) {
     if (estimator.type == EstimatorConfig::Type::kMcl) estimator.samples.count = count, estimator.mcl.threads = threads;
   }
+  if (!remembered) forget_remembered();
   return run_scenario(scenario).real_time_factor();
 }
 
@@ -316,6 +331,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
   run_scenario(plain, keep);
   std::vector<double> runner_s, bare_s;
   for (int i = 0; i < repeats; ++i) {
+    forget_remembered();  // each run as a run of its own
     runner_s.push_back(run_scenario(plain).wall_time_s);
     bare_s.push_back(bare_loop_seconds(scenario, setpoints));
   }
@@ -346,7 +362,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
   const BeamBench kinds[] = {{true, 1, false}, {true, 1, true}, {true, 2, true},
                              {false, 1, false}, {false, 1, true}, {false, 2, true}};
   std::vector<std::vector<double>> beams(6);
-  std::vector<double> table_s, armed_s, fixed_us, global_1, global_2;
+  std::vector<double> table_s, armed_s, fixed_us, global_1, global_2, global_remembered;
   std::size_t table_bytes = 0;
   for (int i = 0; i < repeats; ++i) {
     double seconds = 0.0, fixed = 0.0;
@@ -356,6 +372,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
     fixed_us.push_back(fixed);
     global_1.push_back(office_global_real_time_factor(10'000, 1));
     global_2.push_back(office_global_real_time_factor(10'000, 2));
+    global_remembered.push_back(office_global_real_time_factor(10'000, 2, true));
   }
   std::printf("  sonar sensor update, office.yaml, million particle-beam evaluations per second, 10,000 samples:\n"
               "                                    spread over free space: %5.1f one core, drawn order, no prefetching; %5.1f one core; %5.1f two\n"
@@ -372,8 +389,9 @@ int run_bench(const std::string& scenario_path, int repeats) {
               " and %zu bytes a block of %zu samples (its random stream)\n",
               sizeof(Pose2) + sizeof(double), sizeof(Pose2), sizeof(double), 2 * sizeof(Pose2) + sizeof(double),
               2 * sizeof(Pose2) + 2 * sizeof(double) + 2 * sizeof(std::uint64_t), sizeof(RandomStream), kSampleBlock);
-  std::printf("  office_global, full run:          %6.1fx real time with 10,000 samples on one core, %.1fx on two; %.1fx with 50,000 on two (once)\n",
-              median(global_1), median(global_2), office_global_real_time_factor(50'000, 2));
+  std::printf("  office_global, full run:          %6.1fx real time with 10,000 samples on one core, %.1fx on two; %.1fx with 50,000 on two (once)\n"
+              "                                    %6.1fx with 10,000 on two, its cone table and calibration remembered (a sweep's seeds after its first)\n",
+              median(global_1), median(global_2), office_global_real_time_factor(50'000, 2), median(global_remembered));
   for (const NormalSamplerKind kind : {NormalSamplerKind::kPolar, NormalSamplerKind::kTable}) {
     double rate = 0.0, ks = 0.0;
     normal_sampler_figures(kind, &rate, &ks);
