@@ -9,7 +9,9 @@
 // 4.4, 4.8, 5.7 and 6.1 million rays a second with 0.1, 0.25, 0.5 and 1 m
 // cells, against 1.2 million for every segment: 0.5 m is the default. A
 // third answers the grid walk's question for a whole circle of rays from
-// one point, bit for bit and a few times faster, for the sonar cone table.
+// one point, bit for bit, for the sonar cone table: on office.yaml, 72
+// rays of 5 m from random points, 17.1 million rays a second against 7.0
+// ray by ray (`driftlab bench scenarios/office_global.yaml`).
 #pragma once
 
 #include <cstdint>

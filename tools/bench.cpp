@@ -104,6 +104,41 @@ double rays_per_second(const WorldDescription& world, bool grid) {
   return static_cast<double>(rays.size()) / seconds;
 }
 
+// Rays per second for a circle of 72 from each of 20,000 random origins in
+// the world's bounds, 5 m range (a sonar cone table's cells): ray by ray
+// (first_hit) or the circle at once among the segments within range of
+// the origin (first_hits_around), the same answers.
+double circle_rays_per_second(const WorldDescription& world, bool at_once) {
+  const Map2D map = build_map(world);
+  const MapRayCaster caster(map);
+  Eigen::Vector2d lo(0, 0), hi(0, 0);
+  map.bounds(&lo, &hi);
+  RandomStream random(2, "bench_circles");
+  std::vector<Eigen::Vector2d> origins(20'000);
+  for (Eigen::Vector2d& origin : origins) {
+    origin = lo + Eigen::Vector2d(random.uniform01() * (hi - lo).x(), random.uniform01() * (hi - lo).y());
+  }
+  const std::vector<Eigen::Vector2d> circle = MapRayCaster::circle_directions(72);
+  std::vector<MapRayCaster::CircleHit> hits(circle.size());
+  std::vector<std::uint32_t> near;
+  double checksum = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (const Eigen::Vector2d& origin : origins) {
+    if (at_once) {
+      caster.segments_within(origin, origin, 5.0, &near);
+      caster.first_hits_around(origin, circle, 5.0, &near, &hits);
+    } else {
+      for (std::size_t k = 0; k < circle.size(); ++k) {
+        hits[k].hit = caster.first_hit(origin, circle[k], 5.0, &hits[k].t, &hits[k].segment);
+      }
+    }
+    for (const MapRayCaster::CircleHit& hit : hits) checksum += hit.hit ? hit.t : 0.0;
+  }
+  const double seconds = seconds_since(start);
+  if (!std::isfinite(checksum)) std::printf("(non-finite distance)\n");
+  return static_cast<double>(origins.size() * circle.size()) / seconds;
+}
+
 // The sonar sensor update of Markov localization on the office map with
 // 10,000 samples, no resampling, so every reading weighs the same set:
 // spread over the free space (the hardest case for the cone table's cache)
@@ -356,6 +391,8 @@ int run_bench(const std::string& scenario_path, int repeats) {
   std::printf("  ray casting in '%s' (%zu segments): grid walk %.1f, every segment %.2f million rays per second\n",
               scenario.world.name.c_str(), build_map(scenario.world).segments().size(),
               rays_per_second(scenario.world, true) / 1e6, rays_per_second(scenario.world, false) / 1e6);
+  std::printf("    a circle of 72 from a point, 5 m (a cone table's cell): ray by ray %.1f, the circle at once %.1f million rays per second\n",
+              circle_rays_per_second(scenario.world, false) / 1e6, circle_rays_per_second(scenario.world, true) / 1e6);
   // The sonar update three ways, in the same run: one core in the
   // resampled order without prefetching (the update's memory access before
   // either), one core, two.
