@@ -77,7 +77,7 @@ std::shared_ptr<const SonarConeTable> SonarConeTable::shared(const Map2D& map, c
     shared_key.reset();
     shared_table.reset();
   }
-  auto table = std::make_shared<const SonarConeTable>(map, space, settings);
+  auto table = std::shared_ptr<const SonarConeTable>(new SonarConeTable(map, space, settings, key.covered));
   std::lock_guard<std::mutex> lock(shared_mutex);
   shared_key = std::move(key);
   shared_table = table;
@@ -91,6 +91,10 @@ void SonarConeTable::forget_shared() {
 }
 
 SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings)
+    : SonarConeTable(map, space, settings, covered_cells(space)) {}
+
+SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings,
+                               const std::vector<bool>& covered)
     : settings_(settings),
       caster_(map),
       offsets_(cone_ray_offsets(settings.cone_half_angle_rad, settings.rays_per_cone)) {
@@ -119,7 +123,6 @@ SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const S
   grid_origin_y_m_ = space.origin_m().y();
 
   // One ray per heading from each cell centre, then each cone from its rays.
-  const std::vector<bool> covered = covered_cells(space);
   const std::size_t cells = covered.size();
   row_of_cell_.assign(cells, -1);
   std::int32_t rows = 0;

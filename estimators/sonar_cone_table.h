@@ -166,6 +166,10 @@ class SonarConeTable {
   static constexpr std::uint16_t kNoSurface = 65535;
   // The cells the table covers, by the free space's cell index.
   static std::vector<bool> covered_cells(const FreeSpace& space);
+  // The constructor with covered_cells(space) already worked out (shared()
+  // has them for its key).
+  SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings,
+                 const std::vector<bool>& covered);
 
   SonarConeTableSettings settings_;
   MapRayCaster caster_;

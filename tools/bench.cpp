@@ -81,18 +81,26 @@ double sampled_motions_per_second() {
   return static_cast<double>(moves) * static_cast<double>(samples.size()) / seconds;
 }
 
+// `count` points drawn uniformly over the map's bounds.
+std::vector<Eigen::Vector2d> points_in_bounds(const Map2D& map, std::size_t count, RandomStream& random) {
+  Eigen::Vector2d lo(0, 0), hi(0, 0);
+  map.bounds(&lo, &hi);
+  std::vector<Eigen::Vector2d> points(count);
+  for (Eigen::Vector2d& point : points) {
+    point = lo + Eigen::Vector2d(random.uniform01() * (hi - lo).x(), random.uniform01() * (hi - lo).y());
+  }
+  return points;
+}
+
 // Rays per second through the world's 2-D map: random origins in the map's
 // bounds, random directions, 8 m range; by the grid walk or by every segment.
 double rays_per_second(const WorldDescription& world, bool grid) {
   const Map2D map = build_map(world);
   const MapRayCaster caster(map);
-  Eigen::Vector2d lo(0, 0), hi(0, 0);
-  map.bounds(&lo, &hi);
   RandomStream random(1, "bench_rays");
-  std::vector<std::pair<Eigen::Vector2d, double>> rays(grid ? 2'000'000 : 200'000);
-  for (auto& ray : rays) {
-    ray.first = lo + Eigen::Vector2d(random.uniform01() * (hi - lo).x(), random.uniform01() * (hi - lo).y());
-    ray.second = 2.0 * M_PI * random.uniform01();
+  std::vector<std::pair<Eigen::Vector2d, double>> rays;
+  for (const Eigen::Vector2d& origin : points_in_bounds(map, grid ? 2'000'000 : 200'000, random)) {
+    rays.emplace_back(origin, 2.0 * M_PI * random.uniform01());
   }
   double checksum = 0.0;
   const auto start = std::chrono::steady_clock::now();
@@ -111,13 +119,8 @@ double rays_per_second(const WorldDescription& world, bool grid) {
 double circle_rays_per_second(const WorldDescription& world, bool at_once) {
   const Map2D map = build_map(world);
   const MapRayCaster caster(map);
-  Eigen::Vector2d lo(0, 0), hi(0, 0);
-  map.bounds(&lo, &hi);
   RandomStream random(2, "bench_circles");
-  std::vector<Eigen::Vector2d> origins(20'000);
-  for (Eigen::Vector2d& origin : origins) {
-    origin = lo + Eigen::Vector2d(random.uniform01() * (hi - lo).x(), random.uniform01() * (hi - lo).y());
-  }
+  const std::vector<Eigen::Vector2d> origins = points_in_bounds(map, 20'000, random);
   const std::vector<Eigen::Vector2d> circle = MapRayCaster::circle_directions(72);
   std::vector<MapRayCaster::CircleHit> hits(circle.size());
   std::vector<std::uint32_t> near;
@@ -214,11 +217,11 @@ double beam_evaluations_per_second(const BeamBench& bench, double* table_s, std:
   settings.prefetch = settings.cell_order = bench.prefetch_in_cell_order;
   forget_remembered();
   const auto built = std::chrono::steady_clock::now();
-  const auto made = office_sonar_filter(in, settings);
+  const std::unique_ptr<MonteCarloLocalization> made = office_sonar_filter(in, settings);
+  *table_s = seconds_since(built);
   MonteCarloLocalization& filter = *made;
   const std::size_t count = filter.sample_set()->size();
   const std::vector<Pose2>& sonars = in.sonars;
-  *table_s = seconds_since(built);
   *table_bytes = filter.cone_table().memory_bytes();
   const int readings = 400;
   RandomStream random(2, "bench_readings");
