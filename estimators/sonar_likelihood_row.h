@@ -58,33 +58,48 @@ class SonarLikelihoodRow {
     return p;
   }
   // likelihood() of `count` echoes at once, the same values: the filter's
-  // inner loop. Every echo's two ends are looked up, then their
-  // exponentials taken side by side, then mixed, with no branch on the
+  // inner loop. Every echo's two ends are looked up, then the
+  // exponentials of those its mix needs taken side by side, then mixed, with no branch on the
   // echo but for the rare one in the cell of the step (whether a sample
   // sees a surface, and how far, varies from sample to sample: a branch on
   // it would be mispredicted). Inline for that loop.
   void likelihoods(std::size_t count, const bool* surface, const double* d_m, const double* incidence_rad,
                    double* p) const {
     constexpr std::size_t kMost = 64;
-    double ends[2 * kMost], share[kMost], position[kMost];
+    // Only the ends whose exponential the mix needs, packed: the on-axis
+    // end of an echo at the reflection limit or past it (w = 1), the
+    // off-axis end of one square on (w = 0) and both of no surface are left
+    // out. A left-out end reads another's exponential or the 0 past the
+    // last, finite either way, and its weight of 0 makes that 0: the mix
+    // comes out bit for bit what it is with every end's exponential.
+    double logs[2 * kMost + 1], share[kMost], position[kMost];
+    std::uint8_t at_on[kMost], at_off[kMost];
     for (std::size_t first = 0; first < count; first += kMost) {
       const std::size_t n = std::min(kMost, count - first);
+      std::size_t packed = 0;
       for (std::size_t i = 0; i < n; ++i) {
         const std::size_t k = first + i;
-        share[i] = std::min(1.0, std::abs(incidence_rad[k]) * inverse_limit_);  // model_.off_axis_share, by a product
+        const double w = std::min(1.0, std::abs(incidence_rad[k]) * inverse_limit_);  // model_.off_axis_share, by a product
+        share[i] = w;
         // In [0, last] whatever d is (NaN included); no surface's value is replaced below.
         const double at = std::max(0.0, std::min(last_, d_m[k] * inverse_step_));
         position[i] = at;
         const auto index = static_cast<std::int32_t>(at);
         const double fraction = at - static_cast<double>(index);
-        ends[2 * i] = interpolated(&on_axis_log_[static_cast<std::size_t>(index)], fraction);
-        ends[2 * i + 1] = interpolated(&off_axis_log_[static_cast<std::size_t>(index)], fraction);
+        // Written always, kept (the slot taken) only when needed: no branch on the echo.
+        at_on[i] = static_cast<std::uint8_t>(packed);
+        logs[packed] = interpolated(&on_axis_log_[static_cast<std::size_t>(index)], fraction);
+        packed += static_cast<std::size_t>(surface[k] && w < 1.0);
+        at_off[i] = static_cast<std::uint8_t>(packed);
+        logs[packed] = interpolated(&off_axis_log_[static_cast<std::size_t>(index)], fraction);
+        packed += static_cast<std::size_t>(surface[k] && w > 0.0);
       }
-      for (std::size_t j = 0; j < 2 * n; ++j) ends[j] = fast_exp(ends[j]);
+      for (std::size_t j = 0; j < packed; ++j) logs[j] = fast_exp(logs[j]);
+      logs[packed] = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
         const std::size_t k = first + i;
         const double w = share[i];
-        const double echo = (1.0 - w) * ends[2 * i] + w * ends[2 * i + 1];
+        const double echo = (1.0 - w) * logs[at_on[i]] + w * logs[at_off[i]];
         const double none = (1.0 - w) * no_surface_[0] + w * no_surface_[1];
         p[k] = surface[k] ? echo : none;
         if (static_cast<std::size_t>(position[i]) == step_index_ && surface[k]) p[k] = step_cell(position[i], w);
