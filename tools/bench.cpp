@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/bench.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <cmath>
 #include <chrono>
@@ -259,18 +261,31 @@ void normal_sampler_figures(NormalSamplerKind kind, double* draws_per_second, do
   *ks_distance = worst;
 }
 
+// The CPU time of every thread of this process so far, user and system.
+double process_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const auto seconds = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
 // A full run of office_global (global localization with every sonar reading
 // used) at a given sample count on `threads` threads: its real-time factor,
 // the cone table's build and the consistency test's calibration included,
 // as a run of its own makes them, or `remembered` from the run before, as a
-// sweep's worker has them from its second seed on.
-double office_global_real_time_factor(std::size_t count, int threads, bool remembered = false) {
+// sweep's worker has them from its second seed on. `cores`, when given, gets
+// the CPU time the run took over its wall time: how many cores it kept busy.
+double office_global_real_time_factor(std::size_t count, int threads, bool remembered = false, double* cores = nullptr) {
   Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
   for (EstimatorConfig& estimator : scenario.estimators) {
     if (estimator.type == EstimatorConfig::Type::kMcl) estimator.samples.count = count, estimator.mcl.threads = threads;
   }
   if (!remembered) forget_remembered();
-  return run_scenario(scenario).real_time_factor();
+  const double cpu_before = process_cpu_seconds();
+  const auto start = std::chrono::steady_clock::now();
+  const double real_time_factor = run_scenario(scenario).real_time_factor();
+  if (cores) *cores = (process_cpu_seconds() - cpu_before) / seconds_since(start);
+  return real_time_factor;
 }
 
 // The laser's figures in office.yaml, on one core: a scan simulated in
@@ -402,7 +417,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
   const BeamBench kinds[] = {{true, 1, false}, {true, 1, true}, {true, 2, true},
                              {false, 1, false}, {false, 1, true}, {false, 2, true}};
   std::vector<std::vector<double>> beams(6);
-  std::vector<double> table_s, armed_s, fixed_us, global_1, global_2, global_remembered;
+  std::vector<double> table_s, armed_s, fixed_us, global_1, global_2, global_2_cores, global_remembered;
   std::size_t table_bytes = 0;
   for (int i = 0; i < repeats; ++i) {
     double seconds = 0.0, fixed = 0.0;
@@ -411,7 +426,9 @@ int run_bench(const std::string& scenario_path, int repeats) {
     armed_s.push_back(armed_filter_build_seconds());
     fixed_us.push_back(fixed);
     global_1.push_back(office_global_real_time_factor(10'000, 1));
-    global_2.push_back(office_global_real_time_factor(10'000, 2));
+    double cores = 0.0;
+    global_2.push_back(office_global_real_time_factor(10'000, 2, false, &cores));
+    global_2_cores.push_back(cores);
     global_remembered.push_back(office_global_real_time_factor(10'000, 2, true));
   }
   std::printf("  sonar sensor update, office.yaml, million particle-beam evaluations per second, 10,000 samples:\n"
@@ -430,8 +447,10 @@ int run_bench(const std::string& scenario_path, int repeats) {
               sizeof(Pose2) + sizeof(double), sizeof(Pose2), sizeof(double), 2 * sizeof(Pose2) + sizeof(double),
               2 * sizeof(Pose2) + 2 * sizeof(double) + 2 * sizeof(std::uint64_t), sizeof(RandomStream), kSampleBlock);
   std::printf("  office_global, full run:          %6.1fx real time with 10,000 samples on one core, %.1fx on two; %.1fx with 50,000 on two (once)\n"
-              "                                    %6.1fx with 10,000 on two, its cone table and calibration remembered (a sweep's seeds after its first)\n",
-              median(global_1), median(global_2), office_global_real_time_factor(50'000, 2), median(global_remembered));
+              "                                    %6.1fx with 10,000 on two, its cone table and calibration remembered (a sweep's seeds after its first)\n"
+              "                                    %6.2f cores busy on two (CPU time over wall time, idle threads' spinning included)\n",
+              median(global_1), median(global_2), office_global_real_time_factor(50'000, 2), median(global_remembered),
+              median(global_2_cores));
   for (const NormalSamplerKind kind : {NormalSamplerKind::kPolar, NormalSamplerKind::kTable}) {
     double rate = 0.0, ks = 0.0;
     normal_sampler_figures(kind, &rate, &ks);
