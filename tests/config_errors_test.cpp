@@ -323,8 +323,6 @@ std::vector<BadInput> bad_inputs() {
       {"urdf_sonar_outside_the_chassis", "robot.urdf",
        pioneer_urdf_replacing("<origin xyz=\"0.069 0.136 0.190\"", "<origin xyz=\"1.500 0.136 0.190\""), ":",
        "driftlab.sonar.link 'sonar_0' sits at (1.500, 0.136) m in base_link, outside the chassis"},
-      {"a_50_mb_file", "scenario.yaml", scenario_text() + "# " + std::string(50u << 20, 'x') + "\n", ":",
-       "is 50 MB: a config file may be at most 10 MB"},
       // A world within 10 km of its origin; grids over it within bounds.
       {"world_wall_far_away", "world.yaml", world_text("  - {from: [0, 0], to: [1e300, 0]}\n"), ":6:",
        "walls[0].to must be >= -10000 and <= 10000, got 1e300"},
@@ -379,6 +377,15 @@ void PrintTo(const BadInput& bad, std::ostream* out) { *out << bad.name; }
 
 class BadInputTest : public ::testing::TestWithParam<BadInput> {};
 
+// What every refusal must be: one line that begins with the file and the
+// position, and says what was wrong.
+void expect_one_line_naming(const ConfigError& e, const std::string& file_and_position, const std::string& what) {
+  const std::string message = e.what();
+  EXPECT_EQ(message.rfind(file_and_position, 0), 0u) << message;
+  EXPECT_NE(message.find(what), std::string::npos) << message;
+  EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+}
+
 TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
   const BadInput& bad = GetParam();
   TempDir dir;
@@ -391,18 +398,28 @@ TEST_P(BadInputTest, IsRejectedWithFilePositionAndField) {
     load_scenario(scenario_file);
     FAIL() << "accepted bad input " << bad.name;
   } catch (const ConfigError& e) {
-    const std::string message = e.what();
     const std::string named_file =
         std::string(bad.name) == "missing_world" ? "/nonexistent/world.yaml"
         : bad.names_scenario                    ? scenario_file
         : !bad.names_beside.empty()             ? dir.path(bad.names_beside)
                                                 : file;
-    EXPECT_EQ(message.rfind(named_file + bad.position, 0), 0u) << message;
-    EXPECT_NE(message.find(bad.message), std::string::npos) << message;
-    EXPECT_EQ(message.find('\n'), std::string::npos) << "one line: " << message;
+    expect_one_line_naming(e, named_file + bad.position, bad.message);
     if (bad.position.size() > 1) {
       EXPECT_GT(e.where().line, 0);
     }
+  }
+}
+
+// Outside the table, which every test process of this file builds whole:
+// 50 MB in it made each of them take seconds.
+TEST(ConfigFile, OneOver10MBIsRefusedBeforeItIsRead) {
+  TempDir dir;
+  const std::string file = dir.write("scenario.yaml", scenario_text() + "# " + std::string(50u << 20, 'x') + "\n");
+  try {
+    load_scenario(file);
+    FAIL() << "accepted a 50 MB scenario";
+  } catch (const ConfigError& e) {
+    expect_one_line_naming(e, file + ":", "is 50 MB: a config file may be at most 10 MB");
   }
 }
 
