@@ -58,11 +58,11 @@ class SonarLikelihoodRow {
     return p;
   }
   // likelihood() of `count` echoes at once, the same values: the filter's
-  // inner loop. Every echo's two ends are looked up, then the
-  // exponentials of those its mix needs taken side by side, then mixed, with no branch on the
-  // echo but for the rare one in the cell of the step (whether a sample
-  // sees a surface, and how far, varies from sample to sample: a branch on
-  // it would be mispredicted). Inline for that loop.
+  // inner loop. Every echo's two ends are looked up, then the exponentials
+  // of those its mix needs taken side by side, then mixed, with no branch
+  // on the echo but for the rare one in the cell of the step (whether a
+  // sample sees a surface, and how far, varies from sample to sample: a
+  // branch on it would be mispredicted). Inline for that loop.
   void likelihoods(std::size_t count, const bool* surface, const double* d_m, const double* incidence_rad,
                    double* p) const {
     constexpr std::size_t kMost = 64;
