@@ -12,6 +12,17 @@ endif()
 # make results depend on the instruction set the compiler picks.
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 
+# LLVM's linker where the compiler can use it (tools/dev.sh installs lld):
+# it links the command line and the 60-odd test programs 3-4 times faster
+# than the GNU linker, a minute or two of each `.ci/run`; the code is the same.
+if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.18)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=lld" DRIFTLAB_LINKER_LLD)
+  if(DRIFTLAB_LINKER_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
+
 option(DRIFTLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 # AddressSanitizer and UndefinedBehaviorSanitizer for everything built here.
 # ctest then runs with tests/lsan.supp, which silences the allocations Mesa's
