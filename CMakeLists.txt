@@ -13,7 +13,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wpedantic -ffp-contract=off)
 
 # LLVM's linker where the compiler can use it (tools/dev.sh installs lld):
-# it links the command line and the 60-odd test programs 3-4 times faster
+# it links the command line and the 50-odd programs and plugins 3-4 times faster
 # than the GNU linker, a minute or two of each `.ci/run`; the code is the same.
 if(CMAKE_VERSION VERSION_GREATER_EQUAL 3.18)
   include(CheckLinkerFlag)
