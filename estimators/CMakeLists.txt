@@ -40,6 +40,8 @@ add_library(driftlab_estimators STATIC
   sample_set.cpp
   inverse_cdf_table.cpp
   sampled_pose.cpp
+  sonar_weigher.cpp
+  laser_weigher.cpp
   monte_carlo_localization.cpp
   trajectory_metrics.cpp
   parallel_blocks.cpp

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // What an estimator plugin sees of driftlab: a shared library that registers
 // one or more estimator types, each built from an EstimatorContext (the robot,
-// the map, the start pose, a seeded random stream) and its own `params:`
+// the map, the start pose, a seeded random stream; estimator_context.h) and its own `params:`
 // block, read through a ParamReader with driftlab's file:line:column errors.
 // A plugin includes only headers of estimators/ (Eigen, no simulator) and
 // exports one entry point, DRIFTLAB_ESTIMATOR_PLUGIN(register_function).
@@ -20,46 +20,16 @@
 #include <string_view>
 #include <vector>
 
-#include "estimators/diff_drive_geometry.h"
 #include "estimators/encoder_reading.h"
-#include "estimators/map2d.h"
-#include "estimators/pose2.h"
+#include "estimators/estimator_context.h"
 #include "estimators/pose_estimator.h"
-#include "estimators/random_stream.h"
 #include "estimators/sonar_reading.h"
 #include "estimators/wheel_odometry.h"
 
 namespace driftlab {
 
 // Raised whenever a type or a call crossing the plugin boundary changes.
-inline constexpr std::uint32_t kEstimatorPluginInterfaceVersion = 2;  // 2: the laser
-
-// The robot's sonar ring as an estimator may know it.
-struct SonarRing2D {
-  std::vector<Pose2> X_base_sonar;  // one pose a transducer, by index (SonarReading::transducer)
-  double max_range_m = 0.0;         // a reading with no echo reads this, max_range set
-  double min_range_m = 0.0;         // the blanking: nothing nearer is ever read
-  double cone_half_angle_rad = 0.0;
-  bool fires = false;               // false: no sonar readings will come
-};
-
-// Everything an estimator gets from the session besides its readings.
-struct EstimatorContext {
-  std::string name;              // the key under `estimators:`
-  DiffDriveGeometry geometry;    // the nominal geometry, with odometry_calibration applied
-  SonarRing2D sonars;
-  LaserGeometry laser;           // present: laser scans will come
-  std::shared_ptr<const Map2D> map;  // null when the config names no world
-  Pose2 X_map_base_start;        // the true start pose (a localization filter may ignore it)
-  std::uint64_t seed = 0;        // the run's seed
-  // A stream of its own, named "estimator/<name>[/<suffix>]" under the run's
-  // seed: same seed, same draws; another estimator's draws never shift it.
-  RandomStream random_stream(std::string_view suffix = {}) const {
-    std::string stream = "estimator/" + name;
-    if (!suffix.empty()) stream += "/" + std::string(suffix);
-    return RandomStream(seed, stream);
-  }
-};
+inline constexpr std::uint32_t kEstimatorPluginInterfaceVersion = 3;  // 2: the laser; 3: the start's covariance
 
 // The estimator's `params:` block. Each call reads one key (marking it read)
 // and throws driftlab's ConfigError, with the key's file, line and column,

@@ -17,28 +17,13 @@
 #include <vector>
 
 #include "estimators/laser_beam_model.h"
+#include "estimators/laser_model_settings.h"
 #include "estimators/laser_scan.h"
 #include "estimators/likelihood_field.h"
 #include "estimators/map2d.h"
 #include "estimators/map_ray_caster.h"
 
 namespace driftlab {
-
-struct LaserModelSettings {
-  enum class Model { kLikelihoodField, kBeam };
-  Model model = Model::kLikelihoodField;
-  int max_beams = 30;
-  // The filter's own belief about its laser; σ broader than the sensor's and
-  // a larger random share keep it from overconfidence (AMCL's defaults: σ
-  // 0.2 m, z_hit 0.95, z_rand 0.05 for the field).
-  LaserBeamModelParameters beam = [] {
-    LaserBeamModelParameters p;
-    p.sigma_hit_m = 0.2;
-    p.z_hit = 0.85, p.z_short = 0.05, p.z_max = 0.05, p.z_rand = 0.05;
-    return p;
-  }();
-  LikelihoodFieldSettings field;
-};
 
 class LaserLikelihood {
  public:

@@ -15,15 +15,10 @@
 #include <Eigen/Core>
 
 #include "estimators/laser_beam_model.h"
+#include "estimators/laser_model_settings.h"
 #include "estimators/map2d.h"
 
 namespace driftlab {
-
-struct LikelihoodFieldSettings {
-  double cell_m = 0.05;
-  double max_distance_m = 2.0;  // AMCL's laser_likelihood_max_dist
-  double margin_m = 2.05;       // the field reaches this far past the map's bounds: max_distance and a cell is exact
-};
 
 class LikelihoodField {
  public:

@@ -11,7 +11,9 @@
 #include <thread>
 #include <utility>
 
+#include "estimators/laser_weigher.h"
 #include "estimators/sine_table.h"
+#include "estimators/sonar_weigher.h"
 #include "estimators/statistics.h"
 
 namespace driftlab {
@@ -43,31 +45,22 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
                                                const MclSettings& settings, const LaserGeometry& laser)
     : SampledPoseEstimator(std::move(name), geometry, model, correction, start, with_threads(samples, settings.threads),
                            std::move(random)),
-      sonars_base_(std::move(sonars_base)),
       settings_(settings),
-      sonar_model_(settings.sonar_model),
-      free_space_(free_space_for(*map, settings)),
-      likelihood_row_(sonar_model_, 0.01, 0) {
+      free_space_(free_space_for(*map, settings)) {
   const bool consistency_test = settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest;
   if (settings_.sensor == MclSettings::Sensor::kSonar) {
-    // The consistency test's calibration and the row's moments (tens of
-    // milliseconds each) on a thread of their own while the cone table builds.
-    auto test_parts = std::async(std::launch::async, [&] {
-      std::pair<std::optional<ConsistencyMonitor>, std::optional<SonarLikelihoodRow>> parts;
-      if (consistency_test) parts.first.emplace(settings_.recovery_test), parts.second.emplace(sonar_model_);
-      return parts;
+    // The consistency test's calibration (tens of milliseconds) on a thread
+    // of its own while the weigher builds its cone table.
+    auto monitor = std::async(std::launch::async, [&] {
+      std::optional<ConsistencyMonitor> test;
+      if (consistency_test) test.emplace(settings_.recovery_test);
+      return test;
     });
-    cone_table_ = SonarConeTable::shared(
-        *map, free_space_,
-        SonarConeTableSettings{settings.sonar_model.max_range_m, settings.cone_half_angle_rad, settings.rays_per_cone,
-                               settings.sonar_model.reflection_limit_rad, settings.heading_step_rad});
-    auto parts = test_parts.get();
-    if (parts.first) consistency_monitor_ = std::move(parts.first);
-    if (parts.second) likelihood_row_ = std::move(*parts.second);
+    weigher_ = std::make_unique<SonarWeigher>(*map, free_space_, settings_, std::move(sonars_base), consistency_test);
+    consistency_monitor_ = monitor.get();
   } else {
-    laser_.emplace(*map, laser, settings_.laser);
-    laser_base_ = laser.X_base_laser;
-    if (settings_.recovery == MclSettings::RecoveryMethod::kConsistencyTest) {
+    weigher_ = std::make_unique<LaserWeigher>(*map, free_space_, laser, settings_.laser, this->settings());
+    if (consistency_test) {
       throw std::invalid_argument("mcl: the consistency test weighs sonar readings; on the laser, use augmented_mcl");
     }
   }
@@ -90,207 +83,49 @@ double kld_sample_count(std::size_t occupied_bins, double epsilon, double delta)
   return k1 / (2.0 * epsilon) * cube * cube * cube;
 }
 
-// What every sample's update shares for one reading.
-struct MonteCarloLocalization::ReadingGeometry {
-  Pose2 X_sample_sonar;  // each sample's sonar: sample ∘ (pending odometry ∘ mount)
-  double mount_cos = 1.0, mount_sin = 0.0;
-  bool consistency_test = false;  // the filter runs the consistency test: some samples feed it
-  std::size_t test_stride = 1;    // every test_stride-th sample does
-};
+const SonarConeTable& MonteCarloLocalization::cone_table() const {
+  return dynamic_cast<const SonarWeigher&>(*weigher_).cone_table();
+}
 
-void MonteCarloLocalization::weigh_block(std::size_t first, std::size_t last, const ReadingGeometry& reading,
-                                         BlockSums* sums) {
-  const SineTable& trig = SineTable::instance();
+WeighingSet MonteCarloLocalization::weighing_set() {
   SampleSet& set = mutable_samples();
-  const std::vector<Pose2>& poses = set.poses();
-  std::vector<double>& weights = set.mutable_weights();
-  const Pose2& X = reading.X_sample_sonar;
-  // A chunk at a time: locate every sample's entry (and prefetch it), then
-  // weigh them, so that the chunk's table loads are in flight together.
-  constexpr std::size_t kChunk = 64;
-  struct Located {
-    SonarConeTable::Place place;
-    double heading_rad, heading_cos, heading_sin;
-    bool inside;
-  };
-  Located located[kChunk];
-  bool surface[kChunk];
-  double distance_m[kChunk], incidence_rad[kChunk], likelihood[kChunk];
-  BlockSums block;
-  // Every test_stride-th sample of the set (counted from 0) feeds the test:
-  // a countdown, not a division a sample.
-  std::size_t until_tested = (reading.test_stride - first % reading.test_stride) % reading.test_stride;
-  for (std::size_t chunk = first; chunk < last; chunk += kChunk) {
-    const std::size_t end = std::min(last, chunk + kChunk);
-    for (std::size_t i = chunk; i < end; ++i) {
-      const Pose2& p = poses[i];
-      Located& l = located[i - chunk];
-      double c, s;
-      trig.sincos(p.theta_rad, &c, &s);
-      const double x = p.x_m + c * X.x_m - s * X.y_m;
-      const double y = p.y_m + s * X.x_m + c * X.y_m;
-      l.heading_rad = p.theta_rad + X.theta_rad;
-      l.heading_cos = c * reading.mount_cos - s * reading.mount_sin;
-      l.heading_sin = s * reading.mount_cos + c * reading.mount_sin;
-      l.inside = cone_table_->locate(x, y, l.heading_rad, &l.place);
-      if (l.inside && settings_.prefetch) cone_table_->prefetch(l.place);
-    }
-    // Each sample's echo, then the likelihoods of the chunk's echoes at once.
-    const std::size_t count = end - chunk;
-    for (std::size_t k = 0; k < count; ++k) {
-      const Located& l = located[k];
-      BeamEcho echo;
-      if (l.inside) cone_table_->resolve(l.place, l.heading_rad, l.heading_cos, l.heading_sin, &echo);
-      surface[k] = echo.surface, distance_m[k] = echo.distance_m, incidence_rad[k] = echo.incidence_rad;
-    }
-    likelihood_row_.likelihoods(count, surface, distance_m, incidence_rad, likelihood);
-    for (std::size_t i = chunk; i < end; ++i) {
-      const std::size_t k = i - chunk;
-      const bool tested = until_tested == 0;
-      until_tested = tested ? reading.test_stride - 1 : until_tested - 1;
-      // Inside a wall or outside the building: a pose the robot cannot have.
-      const double p = located[k].inside ? likelihood[k] : 0.0;
-      const double prior = weights[i];
-      if (tested && reading.consistency_test && located[k].inside) {
-        const LogLikelihoodMoments expected = likelihood_row_.moments(surface[k], distance_m[k], incidence_rad[k]);
-        const Pose2& q = poses[i];
-        block.tested_weight += prior, block.tested_deviation += prior * (std::log(p) - expected.mean);
-        block.tested_variance += prior * expected.variance;
-        block.tested_x += prior * q.x_m, block.tested_y += prior * q.y_m;
-        block.tested_xx += prior * q.x_m * q.x_m, block.tested_yy += prior * q.y_m * q.y_m;
-      }
-      const double w = prior * p;  // Eq 5-4
-      weights[i] = w;
-      block.weight += w;
-    }
-  }
-  *sums = block;
+  return {set, parallel(), pending_motion(), odometry_now(), consistency_monitor_.has_value(),
+          std::max<std::size_t>(1, set.size() / kTestedSamples)};
 }
 
 void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
-  if (!cone_table_) return;  // a filter on the laser
-  // A sonar reads no 0 and nothing below its minimum range; such readings
-  // (and NaN, infinite, or an unknown transducer) are faults, not evidence.
-  if (reading.transducer < 0 || static_cast<std::size_t>(reading.transducer) >= sonars_base_.size() ||
-      !std::isfinite(reading.range_m) || !(reading.range_m > 0.0) ||
-      reading.range_m < sonar_model_.parameters().min_range_m) {
-    events_.last_rejected_t_s = reading.t_s;
-    if (events_.rejected_readings++ == 0) {
-      log_event(reading.t_s,
-                "rejected a sonar reading (NaN, 0, below the minimum range or of an unknown transducer); later ones are counted");
-    }
-    return;
-  }
-  SampleSet& set = mutable_samples();
-  const std::size_t n = set.size();
-  ReadingGeometry geometry;
-  geometry.X_sample_sonar = pending_motion().compose(sonars_base_[static_cast<std::size_t>(reading.transducer)]);
-  geometry.mount_cos = std::cos(geometry.X_sample_sonar.theta_rad);
-  geometry.mount_sin = std::sin(geometry.X_sample_sonar.theta_rad);
-  geometry.consistency_test = consistency_monitor_.has_value();
-  geometry.test_stride = std::max<std::size_t>(1, n / kTestedSamples);
-  // The reading's row (tens of microseconds) in a few parts on the threads.
-  constexpr std::size_t kRowParts = 4;
-  parallel().run(kRowParts, [&](std::size_t part) { likelihood_row_.set_reading(reading.range_m, part, kRowParts); });
-  // The weights are kept normalized (Σw = 1), so Σw·p is the reading's
-  // likelihood averaged over the set before it.
-  const std::size_t blocks = block_count();
-  block_sums_.resize(blocks);
-  parallel().run(blocks, [&](std::size_t b) {
-    weigh_block(b * kSampleBlock, block_end(b), geometry, &block_sums_[b]);
-  });
-  BlockSums total;
-  for (const BlockSums& b : block_sums_) {
-    total.weight += b.weight;
-    total.tested_weight += b.tested_weight, total.tested_deviation += b.tested_deviation;
-    total.tested_variance += b.tested_variance;
-    total.tested_x += b.tested_x, total.tested_y += b.tested_y, total.tested_xx += b.tested_xx, total.tested_yy += b.tested_yy;
-  }
-  after_weighing(reading.t_s, total, std::log(total.weight));
+  after_reading(reading.t_s, weigher_->weigh_sonar(reading, weighing_set()));
 }
 
 void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
-  if (!laser_) return;  // a filter on the sonar
-  if (!laser_->set_scan(scan)) {
-    events_.last_rejected_t_s = scan.t_s;
-    if (events_.rejected_readings++ == 0) {
-      log_event(scan.t_s, "rejected a laser scan whose beam count is not the laser's; later ones are counted");
-    }
-    return;
-  }
-  if (laser_->beams_used() == 0) return;  // every beam at max range (the field scores none): no evidence
-  if (laser_weighed_at_) {
-    const Pose2 moved = laser_weighed_at_->between(odometry_now());
-    if (std::hypot(moved.x_m, moved.y_m) < settings().update_distance_m &&
-        std::abs(moved.theta_rad) < settings().update_angle_rad) {
-      return;
-    }
-  }
-  laser_weighed_at_ = odometry_now();
-  SampleSet& set = mutable_samples();
-  const std::size_t n = set.size();
-  const Pose2 X_sample_laser = pending_motion().compose(laser_base_);
-  const std::vector<Pose2>& poses = set.poses();
-  auto& weights = set.mutable_weights();
-  log_likelihoods_.resize(n);
-  const std::size_t blocks = block_count();
-  // Each sample's log w + Σ log p, and per block the largest.
-  block_partials_.resize(blocks);
-  parallel().run(blocks, [&](std::size_t b) {
-    const SineTable& trig = SineTable::instance();
-    double most = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = b * kSampleBlock, end = block_end(b); i < end; ++i) {
-      const Pose2& p = poses[i];
-      double c, s;
-      trig.sincos(p.theta_rad, &c, &s);
-      const double x = p.x_m + c * X_sample_laser.x_m - s * X_sample_laser.y_m;
-      const double y = p.y_m + s * X_sample_laser.x_m + c * X_sample_laser.y_m;
-      double lc, ls;
-      trig.sincos(p.theta_rad + X_sample_laser.theta_rad, &lc, &ls);
-      // A sample inside a wall or outside the building is a pose the robot cannot have.
-      const bool possible = free_space_.enclosed(free_space_.cell_of({p.x_m, p.y_m}));
-      const double prior = weights[i];
-      const double l = possible && prior > 0.0 ? std::log(prior) + laser_->log_likelihood(x, y, lc, ls)
-                                               : -std::numeric_limits<double>::infinity();
-      log_likelihoods_[i] = l;
-      most = std::max(most, l);
-    }
-    block_partials_[b] = most;
-  });
-  double most = -std::numeric_limits<double>::infinity();
-  for (const double m : block_partials_) most = std::max(most, m);
-  BlockSums total;
-  if (std::isfinite(most)) {
-    // Scaled by the largest, so that the best sample's weight is 1: sums of
-    // hundreds of nats never underflow the lot.
-    parallel().run(blocks, [&](std::size_t b) {
-      double sum = 0.0;
-      for (std::size_t i = b * kSampleBlock, end = block_end(b); i < end; ++i) {
-        const double w = std::exp(log_likelihoods_[i] - most);
-        weights[i] = w;
-        sum += w;
-      }
-      block_partials_[b] = sum;
-    });
-    for (const double sum : block_partials_) total.weight += sum;  // in block order: the same for any thread count
-  }
-  // No sample can be where the scan says (each one inside a wall or outside
-  // the building once moved): with a recovery armed, that is being lost.
-  if (!(total.weight > 0.0) && settings_.recovery != MclSettings::RecoveryMethod::kNone &&
-      free_space_.free_cell_count() > 0) {
-    log_event(scan.t_s, "recovery: no sample is possible under the scan; the whole set is replaced from free space");
-    std::fill(weights.begin(), weights.end(), 1.0 / static_cast<double>(n));
-    inject_free_space_samples(scan.t_s, 1.0);
-    return;
-  }
-  // The scan's likelihood averaged over the set (Σ w·p, the weights being
-  // normalized), per beam used: the augmented test's averages would
-  // otherwise swing with the beam count.
-  const double log_mean = total.weight > 0.0 ? (std::log(total.weight) + most) / static_cast<double>(laser_->beams_used()) : 0.0;
-  after_weighing(scan.t_s, total, log_mean);
+  after_reading(scan.t_s, weigher_->weigh_scan(scan, weighing_set()));
 }
 
-void MonteCarloLocalization::after_weighing(double t_s, const BlockSums& total, double log_mean_likelihood) {
+void MonteCarloLocalization::after_reading(double t_s, const Weighing& weighing) {
+  switch (weighing.outcome) {
+    case Weighing::Outcome::kIgnored:
+    case Weighing::Outcome::kSkipped:
+      return;
+    case Weighing::Outcome::kRejected:
+      events_.last_rejected_t_s = t_s;
+      if (events_.rejected_readings++ == 0) log_event(t_s, weighing.rejection);
+      return;
+    case Weighing::Outcome::kWeighed:
+      break;
+  }
+  // No sample can be where the reading says: with a recovery armed, that is being lost.
+  if (weighing.none_possible && settings_.recovery != MclSettings::RecoveryMethod::kNone &&
+      free_space_.free_cell_count() > 0) {
+    log_event(t_s, "recovery: no sample is possible under the scan; the whole set is replaced from free space");
+    std::vector<double>& weights = mutable_samples().mutable_weights();
+    std::fill(weights.begin(), weights.end(), 1.0 / static_cast<double>(weights.size()));
+    inject_free_space_samples(t_s, 1.0);
+    return;
+  }
+  after_weighing(t_s, weighing.total, weighing.log_mean_likelihood);
+}
+
+void MonteCarloLocalization::after_weighing(double t_s, const WeighingSums& total, double log_mean_likelihood) {
   SampleSet& set = mutable_samples();
   const std::size_t n = set.size();
   auto& weights = set.mutable_weights();
@@ -345,16 +180,16 @@ void MonteCarloLocalization::after_weighing(double t_s, const BlockSums& total, 
 }
 
 void MonteCarloLocalization::sort_by_table_cell(const std::vector<Pose2>& from, std::vector<Pose2>* to) {
-  if (!cone_table_ || !settings_.cell_order) {
+  const std::uint32_t rows = weigher_->row_count();
+  if (rows == 0) {
     *to = from;  // the laser's field stays in cache in any order; the bench's baseline keeps resampling's order
     return;
   }
-  const std::uint32_t rows = cone_table_->row_count();
   cell_counts_.assign(static_cast<std::size_t>(rows) + 2, 0);  // one more for samples outside the table
-  for (const Pose2& p : from) ++cell_counts_[cone_table_->row_key(p.x_m, p.y_m) + 1];
+  for (const Pose2& p : from) ++cell_counts_[weigher_->row_key(p.x_m, p.y_m) + 1];
   for (std::size_t r = 1; r < cell_counts_.size(); ++r) cell_counts_[r] += cell_counts_[r - 1];
   to->resize(from.size());
-  for (const Pose2& p : from) (*to)[cell_counts_[cone_table_->row_key(p.x_m, p.y_m)]++] = p;
+  for (const Pose2& p : from) (*to)[cell_counts_[weigher_->row_key(p.x_m, p.y_m)]++] = p;
 }
 
 void MonteCarloLocalization::pick_kld_adaptive() {

@@ -23,6 +23,7 @@
 #include "estimators/random_stream.h"
 #include "estimators/sample_clusters.h"
 #include "estimators/sample_set.h"
+#include "estimators/sampled_pose_settings.h"
 #include "estimators/wheel_odometry.h"
 
 namespace driftlab {
@@ -39,28 +40,6 @@ void sample_motion(SampleSet& samples, const SampledMotion& motion, const Odomet
                    RandomStream& random, const NormalSampler& normal = NormalSampler(), std::size_t first = 0,
                    std::size_t last = static_cast<std::size_t>(-1));
 
-struct SampledPoseSettings {
-  std::size_t count = 1000;
-  // The set moves once the robot has travelled or turned this far since the
-  // last move (as AMCL's update thresholds); between moves the estimate is
-  // the set's mean carried along by the pending odometry.
-  double update_distance_m = 0.05;
-  double update_angle_rad = 0.05;
-  NormalSamplerKind normal_sampler = NormalSamplerKind::kPolar;  // the motion model's draws (and the filter's jitter)
-  // The estimate: the set's weighted mean and covariance, or those of its
-  // heaviest cluster of touching bins (as AMCL reports).
-  enum class Estimate { kMean, kHeaviestCluster };
-  Estimate estimate = Estimate::kMean;
-  PoseBins cluster_bins;
-  // Threads that move the set and sum its mean and covariance (≥ 1). The
-  // set is cut into blocks of kSampleBlock samples, each with a random
-  // stream of its own (RandomStream::derived) and its own partial sums,
-  // added in block order: the result is bit-identical for any count.
-  int threads = 1;
-};
-
-// Samples per block of the work the sampled pose (and the filter) share out over threads.
-inline constexpr std::size_t kSampleBlock = 1024;
 
 // The clusters behind a heaviest-cluster estimate, when it was last made.
 struct ClusterSummary {

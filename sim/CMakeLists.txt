@@ -5,18 +5,20 @@
 #   config   YAML reading with positions, --set overrides, typed errors, JSON text
 #   model    world and robot descriptions, their sensors, the 2-D map (no Bullet)
 #   external estimators driftlab did not build: plugins, programs over a pipe
+#   estimator_types  each type a config names: its settings reader and factory, and their registry
 #   session  the estimation session: setup, estimators, records, scores, hashes, run folder
 #   logs     log readers, replay and fit: recorded logs feeding the session
 #   physics  the Bullet world, robot body, motors, encoders, sonar ring, controller, script
 #   render   off-screen snapshots (OSMesa, PNG, FreeType)
 #   run      a simulated run: the scenario, physics feeding the session
 #   sweep    many runs on worker processes, their folders, aggregates and gates
-# session and logs link neither Bullet nor OSMesa: a replay runs without them.
+# estimator_types, session and logs link neither Bullet nor OSMesa: a replay runs without them.
 find_package(PkgConfig REQUIRED)
 
 add_subdirectory(config)
 add_subdirectory(model)
 add_subdirectory(external)
+add_subdirectory(estimator_types)
 add_subdirectory(session)
 add_subdirectory(logs)
 add_subdirectory(physics)
@@ -52,7 +54,7 @@ function(driftlab_link_closure target out)
   set(${out} "${seen}" PARENT_SCOPE)
 endfunction()
 set(closures "")
-foreach(layer config model external session logs physics render run sweep)
+foreach(layer config model external estimator_types session logs physics render run sweep)
   driftlab_link_closure(driftlab_${layer} closure)
   string(APPEND closures "driftlab_${layer}: ${closure}\n")
 endforeach()

@@ -356,7 +356,7 @@ std::vector<BadInput> bad_inputs() {
        "estimators.m.recovery.method consistency_test weighs sonar readings"},
       {"mcl_laser_model_unknown", "scenario.yaml",
        scenario_text("  m: {type: mcl, sensor: laser, laser_model: {type: icp}, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}}\nlaser: {enabled: true}\n"), ":9:53:",
-       "estimators.m.laser_model.type must be likelihood_field or beam, got 'icp'"},
+       "estimators.m.laser_model.type must be 'likelihood_field' or 'beam', got 'icp'"},
       {"urdf_syntax", "robot.urdf", "<robot name=\"r\">\n  <link name=\"a\">\n</robot>\n", ":", "XML syntax error"},
       {"urdf_no_extension", "robot.urdf", urdf_with("continuous", " "), ":", "<driftlab> extension element"},
       {"urdf_fixed_wheel", "robot.urdf", urdf_with("fixed", ""), ":", "joint 'left_wheel_joint': a drive wheel's joint must be of type continuous"},

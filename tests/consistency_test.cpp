@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/statistics.h"
+#include "sim/estimator_types/gaussian_type.h"
 #include "sim/run/odometry_calibration.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
@@ -61,7 +62,7 @@ TEST(Consistency, MeanFinalNeesOfTheGaussianOverFiftySeedsLiesInTheChiSquareBand
   Scenario scenario = load_scenario(source_path("scenarios/square_tile.yaml"));
   std::vector<EstimatorConfig> gaussian_only;
   for (const auto& config : scenario.estimators) {
-    if (config.type == EstimatorConfig::Type::kGaussian) gaussian_only.push_back(config);
+    if (config.type == &gaussian_estimator_type()) gaussian_only.push_back(config);
   }
   ASSERT_EQ(gaussian_only.size(), 1u);
   scenario.estimators = gaussian_only;

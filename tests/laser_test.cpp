@@ -18,6 +18,7 @@
 #include "estimators/likelihood_field.h"
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/map_ray_caster.h"
+#include "estimators/planar_pose.h"
 #include "estimators/statistics.h"
 #include "sim/model/world_map.h"
 #include "test_support.h"
@@ -129,7 +130,7 @@ TEST(LaserScanner, BulletAndTheMapSeeTheSameRangesOnEveryBeam) {
   for (const Eigen::Isometry3d& X_map_base : {planar(-8.0, 0.0, 0.0), planar(-2.5, 2.5, 1.2), planar(6.0, 6.0, -2.0)}) {
     const std::vector<double> ranges = scanner.true_ranges(X_map_base);
     const Eigen::Isometry3d X_map_laser = X_map_base * robot.laser->X_base_laser;
-    const double heading = std::atan2(X_map_laser.linear()(1, 0), X_map_laser.linear()(0, 0));
+    const double heading = planar_heading(X_map_laser);
     for (int b = 0; b < g.beams; ++b) {
       const RayHit hit = caster.cast({X_map_laser.translation().x(), X_map_laser.translation().y()},
                                      heading + g.beam_angle_rad(b), g.range_max_m);

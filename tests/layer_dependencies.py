@@ -18,15 +18,16 @@ LAYERS = {
     "sim/config": ["estimators"],
     "sim/model": ["estimators", "sim/config"],
     "sim/external": ["estimators", "sim/config"],
-    "sim/session": ["estimators", "sim/config", "sim/model", "sim/external"],
-    "sim/logs": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session"],
+    "sim/estimator_types": ["estimators", "sim/config", "sim/model", "sim/external"],
+    "sim/session": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types"],
+    "sim/logs": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types", "sim/session"],
     "sim/physics": ["estimators", "sim/config", "sim/model"],
-    "sim/render": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session"],
-    "sim/run": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session", "sim/physics", "sim/render"],
-    "sim/sweep": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session", "sim/physics", "sim/render",
+    "sim/render": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types", "sim/session"],
+    "sim/run": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types", "sim/session", "sim/physics", "sim/render"],
+    "sim/sweep": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types", "sim/session", "sim/physics", "sim/render",
                   "sim/run"],
     "tools/plugins": ["estimators"],
-    "tools": ["estimators", "sim/config", "sim/model", "sim/external", "sim/session", "sim/logs", "sim/physics",
+    "tools": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types", "sim/session", "sim/logs", "sim/physics",
               "sim/render", "sim/run", "sim/sweep"],
 }
 
@@ -70,6 +71,7 @@ POSIX = ("unistd.h", "poll.h", "signal.h", "fcntl.h", "sys/", "sched.h", "dlfcn.
 
 # Libraries that the session and log layers must not link.
 FORBIDDEN_LINKS = {"driftlab_external": ["PkgConfig::BULLET", "PkgConfig::OSMESA"],
+                   "driftlab_estimator_types": ["PkgConfig::BULLET", "PkgConfig::OSMESA"],
                    "driftlab_session": ["PkgConfig::BULLET", "PkgConfig::OSMESA"],
                    "driftlab_logs": ["PkgConfig::BULLET", "PkgConfig::OSMESA"]}
 

@@ -10,6 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "sim/run/scenario.h"
+#include "sim/estimator_types/mcl_type.h"
+#include "sim/estimator_types/samples_type.h"
 #include "test_support.h"
 
 namespace driftlab {
@@ -80,9 +82,9 @@ TEST(ReferenceKeyTable, StatesTheDefaultsAScenarioLoadsWith) {
                                                           "  m: {type: mcl, " + model + ", recovery: {}}\n"
                                                           "  a: {type: mcl, " + model + ", recovery: {method: augmented_mcl}}\n");
   const Scenario s = load_scenario(file);
-  const EstimatorConfig& samples = s.estimators[1];
-  const MclSettings& mcl = s.estimators[2].mcl;
-  const MclSettings& augmented = s.estimators[3].mcl;
+  const SampledPoseSettings& samples = s.estimators[1].settings_as<SamplesTypeSettings>()->samples;
+  const MclSettings& mcl = s.estimators[2].settings_as<MclTypeSettings>()->mcl;
+  const MclSettings& augmented = s.estimators[3].settings_as<MclTypeSettings>()->mcl;
   const SonarModelParameters& sonar = s.sonar.model;
   struct Row {
     std::string key, written;
@@ -123,9 +125,9 @@ TEST(ReferenceKeyTable, StatesTheDefaultsAScenarioLoadsWith) {
       {"sonar.beta_at_zero", listed_default("sonar", "beta_at_zero"), sonar.beta_at_zero},
       {"sonar.beta_slope_per_m", listed_default("sonar", "beta_slope_per_m"), sonar.beta_slope_per_m},
       {"sonar.reflection_limit_rad", listed_default("sonar", "reflection_limit_rad"), sonar.reflection_limit_rad},
-      {"estimators.NAME.count", column_default("estimators.NAME.count"), static_cast<double>(samples.samples.count)},
-      {"estimators.NAME.update_distance_m", column_default("estimators.NAME.update_distance_m", 0), samples.samples.update_distance_m},
-      {"estimators.NAME.update_angle_rad", column_default("estimators.NAME.update_distance_m", 1), samples.samples.update_angle_rad},
+      {"estimators.NAME.count", column_default("estimators.NAME.count"), static_cast<double>(samples.count)},
+      {"estimators.NAME.update_distance_m", column_default("estimators.NAME.update_distance_m", 0), samples.update_distance_m},
+      {"estimators.NAME.update_angle_rad", column_default("estimators.NAME.update_distance_m", 1), samples.update_angle_rad},
       {"estimators.NAME.sonar_model.uniform_weight", listed_default("estimators.NAME.sonar_model", "uniform_weight"),
        mcl.sonar_model.uniform_weight},
       {"estimators.NAME.resample_ess_fraction", column_default("estimators.NAME.resample_ess_fraction"), mcl.resample_ess_fraction},

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "estimators/planar_pose.h"
 #include "test_support.h"
 
 namespace driftlab {
@@ -53,7 +54,7 @@ TEST_F(Pioneer3dxTest, SonarRingMatchesThePublishedTable) {
     EXPECT_EQ(robot_.sonars[i].link_name, "sonar_" + std::to_string(i));
     EXPECT_NEAR(X.translation().x(), table[i][0] / 1000.0, 1e-12) << "sonar " << i;
     EXPECT_NEAR(X.translation().y(), table[i][1] / 1000.0, 1e-12) << "sonar " << i;
-    const double heading = std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+    const double heading = planar_heading(X);
     EXPECT_NEAR(heading, table[i][2] * M_PI / 180.0, 1e-6) << "sonar " << i;
   }
 }

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "estimators/planar_pose.h"
 #include "estimators/statistics.h"
 #include "sim/physics/robot_body.h"
 #include "sim/model/world_map.h"
@@ -23,8 +24,7 @@ using driftlab::testing::source_path;
 BeamEcho map_cone(const MapRayCaster& caster, const RobotDescription& robot, int transducer, const Pose2& X_map_base,
                   const SonarSettings& settings) {
   const Eigen::Isometry3d& X_base_sonar = robot.sonars[transducer].X_base_sonar;
-  const Pose2 X_base_sonar_2d{X_base_sonar.translation().x(), X_base_sonar.translation().y(),
-                              std::atan2(X_base_sonar.linear()(1, 0), X_base_sonar.linear()(0, 0))};
+  const Pose2 X_base_sonar_2d = planar(X_base_sonar);
   const Pose2 X_map_sonar = X_map_base.compose(X_base_sonar_2d);
   std::vector<RayHit> hits;
   for (const double offset : cone_ray_offsets(settings.cone_half_angle_rad, settings.rays_per_cone)) {
@@ -73,7 +73,7 @@ TEST(SonarRing, ReadingsFollowTheSonarModel) {
   const RobotDescription robot = load_robot(source_path("robots/pioneer3dx.urdf"));
   const SonarSettings settings;
   const Eigen::Isometry3d& X_base_sonar = robot.sonars[3].X_base_sonar;
-  const double sonar_heading = std::atan2(X_base_sonar.linear()(1, 0), X_base_sonar.linear()(0, 0));
+  const double sonar_heading = planar_heading(X_base_sonar);
   const std::vector<std::pair<double, double>> walls = {{2.0, 0.0}, {2.0, 8.0},  {2.0, 40.0},
                                                         {3.5, 12.0}, {1.0, 20.0}, {0.1, 0.0}};
   const double each_level = 0.01 / static_cast<double>(walls.size());

@@ -17,7 +17,9 @@
 #include "estimators/laser_likelihood.h"
 #include "estimators/map_ray_caster.h"
 #include "estimators/monte_carlo_localization.h"
+#include "estimators/planar_pose.h"
 #include "estimators/random_stream.h"
+#include "sim/estimator_types/mcl_type.h"
 #include "sim/model/world_map.h"
 #include "estimators/normal_sampler.h"
 #include "estimators/sampled_pose.h"
@@ -177,10 +179,7 @@ OfficeSonarInputs office_sonar_inputs() {
   OfficeSonarInputs in;
   in.map = std::make_shared<const Map2D>(build_map(load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml")));
   in.robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
-  for (const SonarMount& mount : in.robot.sonars) {
-    const Eigen::Isometry3d& X = mount.X_base_sonar;
-    in.sonars.push_back({X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))});
-  }
+  for (const SonarMount& mount : in.robot.sonars) in.sonars.push_back(planar(mount.X_base_sonar));
   return in;
 }
 MclSettings office_sonar_settings() {
@@ -278,7 +277,7 @@ double process_cpu_seconds() {
 double office_global_real_time_factor(std::size_t count, int threads, bool remembered = false, double* cores = nullptr) {
   Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
   for (EstimatorConfig& estimator : scenario.estimators) {
-    if (estimator.type == EstimatorConfig::Type::kMcl) estimator.samples.count = count, estimator.mcl.threads = threads;
+    if (auto* mcl = estimator.settings_as<MclTypeSettings>()) mcl->samples.count = count, mcl->mcl.threads = threads;
   }
   if (!remembered) forget_remembered();
   const double cpu_before = process_cpu_seconds();

@@ -11,6 +11,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "sim/estimator_types/gaussian_type.h"
+#include "sim/estimator_types/mcl_type.h"
+#include "sim/estimator_types/plugin_type.h"
+#include "sim/estimator_types/process_type.h"
 #include "sim/external/pipe_protocol.h"
 #include "sim/external/process_estimator.h"
 #include "sim/run/scenario.h"
@@ -49,15 +53,18 @@ YAML::Node correction_yaml(const OdometryCorrection& c) {
 
 // A scenario's Gaussian estimator as the same model in the Gaussian-pose plugin.
 EstimatorConfig as_plugin(const EstimatorConfig& gaussian) {
+  const GaussianTypeSettings& belief = *gaussian.settings_as<GaussianTypeSettings>();
+  PluginTypeSettings settings;
+  settings.library = installed_or_built("lib", "libdriftlab_gaussian_plugin.so", DRIFTLAB_GAUSSIAN_PLUGIN);
+  settings.type = "gaussian";
+  settings.params.node["error_model"] = error_model_yaml(belief.error_model);
+  settings.params.node["correction"] = correction_yaml(belief.correction);
+  settings.params.file = "(bench)";
+  settings.params.field = "params";
   EstimatorConfig plugin;
   plugin.name = gaussian.name;
-  plugin.type = EstimatorConfig::Type::kPlugin;
-  plugin.plugin_library = installed_or_built("lib", "libdriftlab_gaussian_plugin.so", DRIFTLAB_GAUSSIAN_PLUGIN);
-  plugin.plugin_type = "gaussian";
-  plugin.params["error_model"] = error_model_yaml(gaussian.error_model);
-  plugin.params["correction"] = correction_yaml(gaussian.correction);
-  plugin.params_file = "(bench)";
-  plugin.params_field = "params";
+  plugin.type = &plugin_estimator_type();
+  plugin.settings = settings;
   return plugin;
 }
 
@@ -82,7 +89,7 @@ void print_plugin_overhead(int repeats) {
   scenario.snapshots.clear();
   scenario.expectations.clear();
   const auto gaussian = std::find_if(scenario.estimators.begin(), scenario.estimators.end(),
-                                     [](const EstimatorConfig& c) { return c.type == EstimatorConfig::Type::kGaussian; });
+                                     [](const EstimatorConfig& c) { return c.type == &gaussian_estimator_type(); });
   if (gaussian == scenario.estimators.end()) return;
   Scenario built_in = scenario, plugin = scenario;
   built_in.estimators = {*gaussian};
@@ -160,17 +167,20 @@ void print_python_office_global() {
   const std::string example = std::string(DRIFTLAB_SOURCE_DIR) + "/examples/python_ekf";
   Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
   const auto mcl = std::find_if(scenario.estimators.begin(), scenario.estimators.end(),
-                                [](const EstimatorConfig& c) { return c.type == EstimatorConfig::Type::kMcl; });
+                                [](const EstimatorConfig& c) { return c.type == &mcl_estimator_type(); });
   if (mcl == scenario.estimators.end() || !std::filesystem::exists(example + "/sonar_ekf.py")) return;
+  const MclTypeSettings& belief = *mcl->settings_as<MclTypeSettings>();
+  ProcessTypeSettings settings;
+  settings.process.command = {"python3", "sonar_ekf.py"};
+  settings.process.working_directory = example;
+  settings.params.node["error_model"] = error_model_yaml(belief.error_model);
+  settings.params.node["correction"] = correction_yaml(belief.correction);
+  settings.params.file = "(bench)";
+  settings.params.field = "params";
   EstimatorConfig ekf;
   ekf.name = "python_ekf";
-  ekf.type = EstimatorConfig::Type::kProcess;
-  ekf.process.command = {"python3", "sonar_ekf.py"};
-  ekf.process.working_directory = example;
-  ekf.params["error_model"] = error_model_yaml(mcl->error_model);
-  ekf.params["correction"] = correction_yaml(mcl->correction);
-  ekf.params_file = "(bench)";
-  ekf.params_field = "params";
+  ekf.type = &process_estimator_type();
+  ekf.settings = settings;
   scenario.estimators = {ekf};
   scenario.expectations.clear();
   scenario.sweep_expectations.clear();

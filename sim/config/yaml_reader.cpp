@@ -268,4 +268,18 @@ void YamlMap::finish() const {
   }
 }
 
+std::string resolve_config_path(const std::string& config_path, const std::string& relative) {
+  const std::filesystem::path base = std::filesystem::path(config_path).parent_path();
+  return (base / relative).lexically_normal().string();
+}
+
+std::string one_of_text(const std::vector<std::string>& names) {
+  std::string text;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (i > 0) text += i + 1 == names.size() ? " or " : ", ";
+    text += "'" + names[i] + "'";
+  }
+  return text;
+}
+
 }  // namespace driftlab

@@ -6,9 +6,11 @@
 
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 #include <limits>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
@@ -33,6 +35,9 @@ std::string read_config_text(const std::string& path);
 YAML::Node parse_yaml_text(const std::string& text, const std::string& path);
 // Both.
 YAML::Node load_yaml_file(const std::string& path);
+
+// Paths inside a config are relative to the config file.
+std::string resolve_config_path(const std::string& config_path, const std::string& relative);
 
 SourcePosition position_of(const YAML::Node& node, const std::string& file);
 
@@ -98,5 +103,27 @@ class YamlMap {
   // it knows, for suggestions.
   mutable std::set<std::string> asked_keys_;
 };
+
+// The names of `names` as a message lists them: "'a', 'b' or 'c'".
+std::string one_of_text(const std::vector<std::string>& names);
+
+// A key whose value is one of a closed set of names, read as the value it
+// names (an enum, mostly); absent, `default_value`. Any other string is an
+// error at the key: "must be 'a', 'b' or 'c', got 'x'".
+template <typename Value>
+Value choice(YamlMap& map, const std::string& key, Value default_value,
+             std::initializer_list<std::pair<const char*, Value>> options) {
+  if (!map.has(key)) {
+    map.string(key, "");  // marks it read
+    return default_value;
+  }
+  const std::string found = map.string(key, "");
+  std::vector<std::string> names;
+  for (const auto& [name, value] : options) {
+    if (found == name) return value;
+    names.emplace_back(name);
+  }
+  map.fail(key, "must be " + one_of_text(names) + ", got '" + found + "'");
+}
 
 }  // namespace driftlab

@@ -10,6 +10,7 @@
 #include "estimators/dead_reckoning.h"
 #include "estimators/statistics.h"
 #include "sim/config/config_error.h"
+#include "sim/estimator_types/gaussian_type.h"
 
 namespace driftlab {
 
@@ -351,9 +352,8 @@ OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFit
   check.truth_time_offset_s = report.applied_time_offset_s;
   EstimatorConfig gaussian;
   gaussian.name = "gaussian_fitted";
-  gaussian.type = EstimatorConfig::Type::kGaussian;
-  gaussian.error_model = report.fit.model();
-  gaussian.correction = report.fit.correction();
+  gaussian.type = &gaussian_estimator_type();
+  gaussian.settings = GaussianTypeSettings{report.fit.correction(), report.fit.model()};
   check.setup.estimators = {gaussian};
   check.setup.expectations.clear();
   check.setup.snapshots.clear();

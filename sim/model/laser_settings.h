@@ -10,6 +10,7 @@
 
 #include "estimators/laser_beam_model.h"
 #include "estimators/laser_scan.h"
+#include "estimators/planar_pose.h"
 #include "sim/model/robot_description.h"
 
 namespace driftlab {
@@ -28,7 +29,7 @@ inline LaserGeometry laser_geometry(const RobotDescription& robot, const LaserSe
   const LaserMount& mount = *robot.laser;
   g.present = true;
   const auto& X = mount.X_base_laser;
-  g.X_base_laser = {X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))};
+  g.X_base_laser = planar(X);
   g.beams = mount.beams;
   g.angle_min_rad = -0.5 * mount.fov_rad;
   g.angle_increment_rad = mount.beams > 1 ? mount.fov_rad / (mount.beams - 1) : 0.0;

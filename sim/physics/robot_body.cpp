@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 #include <btBulletDynamicsCommon.h>
 
+#include "estimators/planar_pose.h"
 #include "estimators/pose2.h"
 
 namespace driftlab {
@@ -169,8 +170,7 @@ Eigen::Isometry3d RobotBody::X_map_base_3d() const {
 }
 
 Pose2 RobotBody::X_map_base() const {
-  const Eigen::Isometry3d X = X_map_base_3d();
-  return {X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0))};
+  return planar(X_map_base_3d());
 }
 
 void RobotBody::teleport(const Pose2& X_map_base) {

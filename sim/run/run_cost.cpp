@@ -5,8 +5,6 @@
 #include <cmath>
 #include <cstdio>
 
-#include "estimators/free_space.h"
-#include "sim/model/world_map.h"
 #include "sim/session/estimation_session.h"
 
 namespace driftlab {
@@ -25,12 +23,9 @@ constexpr double kSweepRunBytes = 2000.0;        // a sweep's record of a run an
 constexpr double kSweepEstimatorBytes = 1000.0;  // the same for each estimator's metrics
 constexpr double kSnapshotPngBytesPerPixel = 0.25;  // the pictures are mostly flat colour: PNG keeps a twentieth of that
 // In memory.
-constexpr double kSampleBytes = 83.0;            // at the most, while an mcl resamples KLD-adaptively (monte_carlo_localization.h), and 2.5 KB a block of 1024 (its random stream)
 constexpr double kRecordBytes = 120.0;           // a recorded run's pose, covariance and NEES
 constexpr double kSonarRecordBytes = 64.0;
 constexpr double kEncoderRecordBytes = 56.0;     // a reading and the truth then
-constexpr double kFreeSpaceBytesPerCell = 17.0;  // estimators/free_space.h
-constexpr double kConeEntryBytes = 4.0;          // estimators/sonar_cone_table.h, per cell and heading
 
 std::string bytes_text(double bytes) {
   char text[32];
@@ -55,14 +50,6 @@ double snapshot_frames(const Scenario& s) {
     frames += frames_taken(r, s.duration_s);
   }
   return frames;
-}
-
-// The cells of the grids an mcl estimator builds over the map (free space,
-// then its cone table: a row for each cell, at worst, of every heading).
-double mcl_table_bytes(const Scenario& s, const MclSettings& mcl) {
-  const double cells = FreeSpace::cells_over(build_map(s.world), mcl.map_cell_m);
-  const double headings = std::max(4.0, std::round(2.0 * M_PI / mcl.heading_step_rad));
-  return cells * (kFreeSpaceBytesPerCell + headings * kConeEntryBytes);
 }
 
 }  // namespace
@@ -115,15 +102,10 @@ RunCost estimate_run_cost(const Scenario& s, bool record) {
              scans * beams * kLaserBeamRecordBytes,
          "every record and reading of a recorded run over " + number_text(s.duration_s) + " s (duration_s; --record)");
   }
+  // Each estimator's own, as its type counts it (sample sets, a filter's map tables).
   for (const EstimatorConfig& e : s.estimators) {
-    if (e.type == EstimatorConfig::Type::kSamples || e.type == EstimatorConfig::Type::kMcl) {
-      held(static_cast<double>(e.samples.count) * kSampleBytes,
-           std::to_string(e.samples.count) + " samples (estimators." + e.name + ".count)");
-    }
-    if (e.type == EstimatorConfig::Type::kMcl) {
-      held(mcl_table_bytes(s, e.mcl), "estimators." + e.name + "'s map tables over the world at " +
-                                          number_text(e.mcl.map_cell_m) + " m cells");
-    }
+    if (!e.type->held_memory) continue;
+    for (HeldMemory& memory : e.type->held_memory(e, s.world)) held(memory.bytes, std::move(memory.why));
   }
   return cost;
 }

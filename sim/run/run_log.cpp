@@ -6,6 +6,8 @@
 #include <filesystem>
 
 #include "sim/config/yaml_reader.h"
+#include "sim/estimator_types/plugin_type.h"
+#include "sim/estimator_types/process_type.h"
 
 namespace driftlab {
 
@@ -41,10 +43,10 @@ YAML::Node replay_config(const Scenario& scenario, const RunResult& result, cons
   // An estimator's own files were relative to the scenario; the replay config lives in the run folder.
   for (const EstimatorConfig& estimator : scenario.estimators) {
     YAML::Node entry = config["estimators"][estimator.name];
-    if (estimator.type == EstimatorConfig::Type::kPlugin) {
-      entry["library"] = relative_to(estimator.plugin_library, run_folder);
-    } else if (estimator.type == EstimatorConfig::Type::kProcess) {
-      const std::string folder = relative_to(estimator.process.working_directory, run_folder);
+    if (const auto* plugin = estimator.settings_as<PluginTypeSettings>()) {
+      entry["library"] = relative_to(plugin->library, run_folder);
+    } else if (const auto* process = estimator.settings_as<ProcessTypeSettings>()) {
+      const std::string folder = relative_to(process->process.working_directory, run_folder);
       entry["working_directory"] = folder.empty() ? "." : folder;
     }
   }

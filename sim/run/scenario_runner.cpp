@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "estimators/planar_pose.h"
 #include "estimators/random_stream.h"
 #include "sim/config/clock_ns.h"
 #include "sim/physics/command_script.h"
@@ -133,8 +134,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       record.reading = sonar->fire(t_s, X_map_base, &record.kind);
       const Eigen::Isometry3d X_map_sonar =
           X_map_base * scenario.robot.sonars[static_cast<std::size_t>(record.reading.transducer)].X_base_sonar;
-      record.X_map_sonar = {X_map_sonar.translation().x(), X_map_sonar.translation().y(),
-                            std::atan2(X_map_sonar.linear()(1, 0), X_map_sonar.linear()(0, 0))};
+      record.X_map_sonar = planar(X_map_sonar);
       session.on_sonar(record);
     }
     if (laser && step % laser_every == 0) {
@@ -142,8 +142,7 @@ RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
       LaserScanRecord record;
       record.scan = laser->scan(t_s, X_map_base, &record.kinds);
       const Eigen::Isometry3d X_map_laser = X_map_base * scenario.robot.laser->X_base_laser;
-      record.X_map_laser = {X_map_laser.translation().x(), X_map_laser.translation().y(),
-                            std::atan2(X_map_laser.linear()(1, 0), X_map_laser.linear()(0, 0))};
+      record.X_map_laser = planar(X_map_laser);
       session.on_laser_scan(record);
     }
     if (step % control_every == 0) {

@@ -7,4 +7,4 @@ add_library(driftlab_session STATIC
   run_folder.cpp
   owned_folder.cpp
 )
-target_link_libraries(driftlab_session PUBLIC driftlab_model driftlab_external)
+target_link_libraries(driftlab_session PUBLIC driftlab_model driftlab_estimator_types)

@@ -11,14 +11,13 @@
 #include <string>
 #include <vector>
 
-#include "estimators/dead_reckoning.h"
-#include "estimators/monte_carlo_localization.h"
-#include "estimators/odometry_error_model.h"
+#include <Eigen/Core>
+
+#include "estimators/diff_drive_geometry.h"
 #include "estimators/pose2.h"
-#include "estimators/sampled_pose.h"
 #include "sim/config/config_error.h"
 #include "sim/config/yaml_reader.h"
-#include "sim/external/process_estimator.h"
+#include "sim/estimator_types/estimator_type.h"
 #include "sim/model/robot_description.h"
 #include "sim/model/laser_settings.h"
 #include "sim/model/sonar_settings.h"
@@ -26,29 +25,6 @@
 #include "sim/session/snapshot_settings.h"
 
 namespace driftlab {
-
-struct EstimatorConfig {
-  // kPlugin: a type a shared library registers; kProcess: another program over the pipe protocol.
-  enum class Type { kDeadReckoning, kGaussian, kSamples, kMcl, kPlugin, kProcess };
-  std::string name;  // the key under `estimators:`, used in outputs and `expect:`
-  SourcePosition where;  // its entry, for what is found wrong only when it is built
-  Type type = Type::kDeadReckoning;
-  bool localizes = false;  // mcl, or `localizes: true`: its convergence is scored and reported
-  OdometryIntegration integration = OdometryIntegration::kStraightThenTurn;  // dead_reckoning
-  OdometryCorrection correction;    // every built-in type
-  OdometryErrorModel error_model;   // gaussian, samples: the estimator's own belief
-  SampledPoseSettings samples;      // samples, mcl
-  MclSettings mcl;                  // mcl
-  // plugin and process: the `params:` block, kept with its file for positions in errors.
-  YAML::Node params{YAML::NodeType::Map};
-  std::string params_file, params_field;
-  std::string plugin_library;  // plugin: the library, absolute
-  std::string plugin_type;     // plugin: `estimator:`, a type it registers
-  ProcessEstimatorSettings process;  // process
-
-  // The `params:` block as the reader a plugin or a program is given.
-  YamlMap params_map() const { return YamlMap(params, params_file, params_field); }
-};
 
 // `expect: {goals: {...}}` bounds the goto commands' goal errors over all goals.
 inline constexpr const char* kGoalsExpectationKey = "goals";
@@ -136,8 +112,5 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
 // `snapshots:` and `snapshot:`, whose times must fall inside `duration_s`
 // (a replay's is not known until its log is read: it passes a bound).
 void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* setup);
-
-// Paths inside a config are relative to the config file.
-std::string resolve_config_path(const std::string& config_path, const std::string& relative);
 
 }  // namespace driftlab

@@ -85,7 +85,7 @@ RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<doub
   // The sweep spreads its runs over the cores; a filter's own threads would
   // only contend with them (and change nothing in the results).
   for (EstimatorConfig& estimator : scenario.estimators) {
-    if (estimator.mcl.threads == 0) estimator.mcl.threads = 1;
+    if (estimator.type->use_one_thread) estimator.type->use_one_thread(&estimator);
   }
   RunRecord record;
   try {

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: Apache-2.0
+// The laser's sensor update (Eq 5-3/5-4 with the laser's likelihood,
+// laser_likelihood.h): each sample's weight w times p, as
+// exp(log w + Σ log p − the set's largest of those), so that sums of
+// hundreds of nats never underflow the lot. As AMCL, a scan is weighed only
+// once the odometry has moved update_distance_m or turned update_angle_rad
+// since the last one weighed: a standing robot's scans are not independent
+// evidence. A sample inside a wall or outside the building gets weight zero.
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "estimators/free_space.h"
+#include "estimators/laser_likelihood.h"
+#include "estimators/map2d.h"
+#include "estimators/mcl_settings.h"
+#include "estimators/sample_weigher.h"
+
+namespace driftlab {
+
+class LaserWeigher final : public SampleWeigher {
+ public:
+  // `laser` must be present. `free_space` must outlive the weigher (the filter owns both).
+  LaserWeigher(const Map2D& map, const FreeSpace& free_space, const LaserGeometry& laser,
+               const LaserModelSettings& settings, const SampledPoseSettings& update_thresholds);
+
+  Weighing weigh_scan(const LaserScan& scan, const WeighingSet& set) override;
+
+ private:
+  const FreeSpace& free_space_;
+  LaserLikelihood likelihood_;
+  Pose2 laser_base_;
+  double update_distance_m_ = 0.0, update_angle_rad_ = 0.0;
+  std::optional<Pose2> weighed_at_;     // the odometry's pose at the last scan weighed
+  std::vector<double> log_likelihoods_; // a scan's, one a sample
+  std::vector<double> block_partials_;  // one a block: a scan's largest log w + Σ log p, then its weight sum
+};
+
+}  // namespace driftlab
