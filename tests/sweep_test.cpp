@@ -1,5 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // The pieces of a sweep: its plan, overrides, rows, statistics and gate.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <csignal>
 #include <chrono>
 #include <cmath>
@@ -305,6 +309,50 @@ TEST(SweepExecutor, AWorkerThatDiesCostsOnlyItsRunAndIsReplaced) {
       EXPECT_EQ(r.estimators.at(0).metrics.at(0), 0.5);
     }
   }
+}
+
+void marks_sigpipe(int) {}
+
+// The worker pool gives back what it took on every path out: a throw in the
+// coordinator (its progress callback's, after the first run finishes) while
+// the other workers are mid-run leaves no process behind, not even a zombie,
+// and the SIGPIPE handler the caller had.
+TEST(SweepExecutor, AThrowMidSweepLeavesNoWorkerAndTheOldSigpipeHandler) {
+  const std::string file = source_path("scenarios/quickstart.yaml");
+  const Scenario scenario = load_scenario(file);
+  SweepPlan plan;
+  plan.scenario_file = file;
+  plan.seeds = {1, 2, 3, 4, 5, 6};
+  TempDir dir;
+  SweepExecutionOptions options;
+  options.workers = 3;
+  options.records_dir = dir.path();
+  options.on_progress = [](const SweepProgress& p) {
+    if (p.done >= 1) throw std::runtime_error("the coordinator gave up");
+  };
+  // Seed 1 finishes at once; every other run would never end.
+  options.run_one = [](const SweepRun& run, const Scenario& s, std::atomic<double>*) {
+    if (run.seed != 1) ::pause();
+    RunRecord r;
+    r.run = run;
+    r.passed = true;
+    for (const auto& config : s.estimators) {
+      r.estimators.push_back({config.name, 0, std::vector<double>(TrajectoryMetrics::names().size(), 0.5)});
+    }
+    return r;
+  };
+  struct sigaction marker {}, before {};
+  marker.sa_handler = marks_sigpipe;
+  ASSERT_EQ(::sigaction(SIGPIPE, &marker, &before), 0);
+  EXPECT_THROW(execute_sweep(plan, {scenario}, options), std::runtime_error);
+  struct sigaction now {};
+  ::sigaction(SIGPIPE, nullptr, &now);
+  EXPECT_EQ(now.sa_handler, &marks_sigpipe);
+  errno = 0;
+  int status = 0;
+  EXPECT_EQ(::waitpid(-1, &status, WNOHANG), -1) << "a worker outlived the sweep";
+  EXPECT_EQ(errno, ECHILD);
+  ::sigaction(SIGPIPE, &before, nullptr);
 }
 
 // Between finished runs the coordinator reports the runs in flight and how

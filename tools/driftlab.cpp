@@ -22,11 +22,12 @@
 // (a plugin's, a program's) failed, 2 bad input or usage.
 #include <algorithm>
 #include <cerrno>
+#include <functional>
+#include <memory>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <vector>
 #include <limits>
@@ -58,6 +59,7 @@
 #include "sim/sweep/sweep_plan.h"
 #include "tools/bench.h"
 #include "tools/command_output.h"
+#include "tools/completion.h"
 #include "tools/invocation.h"
 #include "tools/output_file.h"
 #include "tools/sweep_bench.h"
@@ -72,9 +74,27 @@ constexpr int kExitPassed = 0;
 constexpr int kExitMissed = 1;
 constexpr int kExitBadInput = 2;
 
-int run_command(const std::string& scenario_path, std::optional<std::uint64_t> seed,
-                const std::vector<std::string>& sets, std::string out_dir, bool record, const std::string& bag_path,
-                bool allow_large) {
+// `driftlab run`'s arguments.
+struct RunCommandOptions {
+  std::string scenario_path;
+  // Read as text and checked digit by digit: "-1" is refused rather than
+  // wrapped to 2^64 - 1, and 2^63 rather than clamped to 2^63 - 1.
+  std::string seed_text;
+  std::string out_dir;
+  std::vector<std::string> sets;
+  bool record = false;
+  std::string bag_path;
+  bool allow_large = false;
+};
+
+int run_command(const RunCommandOptions& o) {
+  const std::string& scenario_path = o.scenario_path;
+  const std::vector<std::string>& sets = o.sets;
+  const bool record = o.record;
+  const std::string& bag_path = o.bag_path;
+  std::optional<std::uint64_t> seed;
+  if (!o.seed_text.empty()) seed = driftlab::parse_seed(o.seed_text, "--seed");
+  std::string out_dir = o.out_dir;
   std::vector<driftlab::ScenarioOverride> overrides;
   for (const std::string& set : sets) overrides.push_back(driftlab::parse_override(set, "--set"));
   const driftlab::Scenario scenario = driftlab::load_scenario(scenario_path, seed, overrides);
@@ -88,7 +108,7 @@ int run_command(const std::string& scenario_path, std::optional<std::uint64_t> s
     return kExitBadInput;
   }
   if (const std::string excess = driftlab::run_cost_excess(driftlab::estimate_run_cost(scenario, keep_everything));
-      !allow_large && !excess.empty()) {
+      !o.allow_large && !excess.empty()) {
     std::fprintf(stderr, "driftlab run: %s: %s; give --allow-large to run it anyway\n", scenario_path.c_str(), excess.c_str());
     return kExitBadInput;
   }
@@ -148,14 +168,21 @@ void print_calibration(const char* what, const driftlab::CalibrationResult& r, d
               r.variance_per_unit * to_seed_unit, seed_unit);
 }
 
-int calibrate_command(const std::string& scenario_path, int trials, const std::string& surface,
-                      const std::string& range_pairs, double range_nominal, const std::string& turn_pairs,
-                      double turn_nominal) {
-  if (!scenario_path.empty()) {
+// `driftlab calibrate`'s arguments: a scenario to measure in the simulator, or measured pairs.
+struct CalibrateCommandOptions {
+  std::string scenario_path, surface, range_pairs, turn_pairs;
+  int trials = 50;
+  double range_nominal = 1.0, turn_nominal = 2.0 * M_PI;
+};
+
+int calibrate_command(const CalibrateCommandOptions& o) {
+  const std::string &range_pairs = o.range_pairs, &turn_pairs = o.turn_pairs;
+  const double range_nominal = o.range_nominal, turn_nominal = o.turn_nominal;
+  if (!o.scenario_path.empty()) {
     driftlab::SimulatedCalibrationSettings settings;
-    settings.trials = trials;
-    if (!surface.empty()) settings.surface = surface;
-    const auto calibration = driftlab::calibrate_in_simulation(driftlab::load_scenario(scenario_path), settings);
+    settings.trials = o.trials;
+    if (!o.surface.empty()) settings.surface = o.surface;
+    const auto calibration = driftlab::calibrate_in_simulation(driftlab::load_scenario(o.scenario_path), settings);
     std::printf("%s", calibration.report().c_str());
     return kExitPassed;
   }
@@ -174,8 +201,17 @@ int calibrate_command(const std::string& scenario_path, int trials, const std::s
   return kExitPassed;
 }
 
-int render_command(const std::string& scenario_path, double at_s, const std::string& size, const std::string& view,
-                   std::string out_file, bool allow_large) {
+// `driftlab render`'s arguments.
+struct RenderCommandOptions {
+  std::string scenario_path, size, view = "map", out_file;
+  double at_s = 0.0;
+  bool allow_large = false;
+};
+
+int render_command(const RenderCommandOptions& o) {
+  const std::string &scenario_path = o.scenario_path, &size = o.size, &view = o.view;
+  const double at_s = o.at_s;
+  std::string out_file = o.out_file;
   driftlab::Scenario scenario = driftlab::load_scenario(scenario_path);
   if (!(at_s >= 0.0 && at_s <= scenario.duration_s)) {
     std::fprintf(stderr, "driftlab render: --at must lie in [0, %g] s (the scenario's duration)\n", scenario.duration_s);
@@ -201,7 +237,7 @@ int render_command(const std::string& scenario_path, double at_s, const std::str
   scenario.duration_s = std::max(at_s, scenario.physics.step_s);
   scenario.snapshots = {{driftlab::SnapshotRequest::Kind::kEnd, 0.0}};
   if (const std::string excess = driftlab::run_cost_excess(driftlab::estimate_run_cost(scenario, false));
-      !allow_large && !excess.empty()) {
+      !o.allow_large && !excess.empty()) {
     std::fprintf(stderr, "driftlab render: %s: %s; give --allow-large to render it anyway\n", scenario_path.c_str(), excess.c_str());
     return kExitBadInput;
   }
@@ -258,10 +294,6 @@ int run_plot_script(const char* command, const std::vector<std::string>& argumen
   return WIFEXITED(status) ? WEXITSTATUS(status) : kExitBadInput;
 }
 
-int plot_command(const std::string& folder, const std::string& format) {
-  return run_plot_script("plot", {folder, "--format", format});
-}
-
 // "driftlab runn" is a mistyped subcommand, not a missing one.
 std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return std::nullopt;
@@ -274,42 +306,205 @@ std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, cha
   return message + " (see driftlab --help)";
 }
 
-// A bash completion script made from the command table: the subcommands,
-// each one's options, file names for its arguments.
-std::string bash_completion(const CLI::App& app) {
-  std::string top;  // --quiet, --json: after any subcommand too
-  for (const CLI::Option* option : app.get_options()) {
-    for (const std::string& name : option->get_lnames()) top += " --" + name;
-  }
-  std::string names, cases;
-  for (const CLI::App* sub : app.get_subcommands({})) {
-    if (sub->get_group().empty()) continue;  // hidden
-    names += (names.empty() ? "" : " ") + sub->get_name();
-    std::string options;
-    for (const CLI::Option* option : sub->get_options()) {
-      for (const std::string& name : option->get_lnames()) options += " --" + name;
-      for (const std::string& name : option->get_snames()) options += " -" + name;
-    }
-    cases += "    " + sub->get_name() + ") options=\"" + (options + top).substr(1) + "\" ;;\n";
-  }
-  return "# bash completion for driftlab, generated by `driftlab completion bash` from its command table.\n"
-         "_driftlab() {\n"
-         "  local cur=${COMP_WORDS[COMP_CWORD]} command=\"\" options i\n"
-         "  for ((i = 1; i < COMP_CWORD; i++)); do\n"
-         "    case ${COMP_WORDS[i]} in\n"
-         "      " + std::regex_replace(names, std::regex(" "), "|") + ") command=${COMP_WORDS[i]}; break ;;\n"
-         "    esac\n"
-         "  done\n"
-         "  case $command in\n" + cases +
-         "    *) options=\"" + names + top + "\" ;;\n"
-         "  esac\n"
-         "  if [[ $cur == -* || -z $command ]]; then\n"
-         "    mapfile -t COMPREPLY < <(compgen -W \"$options\" -- \"$cur\")\n"
-         "  else\n"
-         "    mapfile -t COMPREPLY < <(compgen -f -- \"$cur\")\n"
-         "  fi\n"
-         "}\n"
-         "complete -o filenames -o bashdefault -F _driftlab driftlab\n";
+// One command of the table: its CLI11 subcommand, and what runs it once its
+// arguments are parsed (each add_<command> keeps its options struct alive in it).
+struct Command {
+  CLI::App* app;
+  std::function<int()> execute;
+};
+
+Command add_run(CLI::App& app) {
+  auto o = std::make_shared<RunCommandOptions>();
+  CLI::App* run = app.add_subcommand("run", "Run a scenario, score every estimate and write a run folder");
+  run->add_option("scenario", o->scenario_path, "Scenario YAML file")->required();
+  run->add_option("--seed", o->seed_text, "Replace the scenario's seed (0 to 2^63 - 1)");
+  run->add_option("--out", o->out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
+  run->add_option("--set", o->sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
+  run->add_flag("--record", o->record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
+  run->add_option("--bag", o->bag_path, "Also write the run as a ROS 1 bag (tf, estimates, sonar, laser, map) and replay_bag.yaml");
+  run->add_flag("--allow-large", o->allow_large,
+                "Run even when the estimate is over a day simulated, 4 GB written or 8 GB of memory");
+  return {run, [o] { return run_command(*o); }};
+}
+
+Command add_fit(CLI::App& app) {
+  struct Options {
+    std::string config;
+    driftlab::FitCommand settings;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* fit = app.add_subcommand("fit", "Fit the odometry error model (kR, kθ, kD) to a log with ground truth");
+  fit->add_option("config", o->config, "Replay config with odometry and truth")->required();
+  fit->add_option("--window-s", o->settings.window_s, "Length of the windows the log is cut into, s")
+      ->capture_default_str()->check(CLI::Range(1e-3, 1e6));
+  fit->add_flag("--systematic", o->settings.systematic, "Also fit the systematic correction (distance and turn scales, drift)");
+  fit->add_flag("--robust", o->settings.robust, "Leave out windows beyond 3 sigma of the fit (heavy-tailed residuals)");
+  fit->add_option("--time-offset", o->settings.time_offset,
+                  "The truth's clock minus the odometry's: auto (estimated from the turn rates) or seconds");
+  fit->add_option("--out", o->settings.out_file, "Also write the YAML block to this file");
+  fit->add_option("--plot", o->settings.plot_file, "Also draw the residuals against the model (QQ plot, by window length) as PNG");
+  return {fit, [o] {
+            return driftlab::fit_command(o->config, o->settings, [](const std::vector<std::string>& arguments) {
+              return run_plot_script("fit", arguments);
+            });
+          }};
+}
+
+Command add_umbmark(CLI::App& app) {
+  struct Options {
+    std::string scenario, from;
+    double side_m = 4.0, wheelbase_m = 0.0;
+    int runs = 5;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* umbmark = app.add_subcommand("umbmark", "UMBmark's square test: Ed and Eb, the correction, the test again");
+  umbmark->add_option("scenario", o->scenario, "Scenario whose robot to test in the simulator");
+  umbmark->add_option("--from", o->from, "Instead: a file of logged stops, 'cw X Y' or 'ccw X Y' a line");
+  umbmark->add_option("--side", o->side_m, "Side of the square, m")->capture_default_str()->check(CLI::PositiveNumber);
+  umbmark->add_option("--runs", o->runs, "Runs each way")->capture_default_str()->check(CLI::Range(1, 1000));
+  umbmark->add_option("--wheelbase", o->wheelbase_m, "With --from: the odometry's wheelbase, m")->check(CLI::PositiveNumber);
+  return {umbmark, [o] { return driftlab::umbmark_command(o->scenario, o->from, o->side_m, o->runs, o->wheelbase_m); }};
+}
+
+Command add_replay(CLI::App& app) {
+  struct Options {
+    std::string config, out_dir;
+    bool allow_large = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* replay = app.add_subcommand("replay", "Run a config's estimators over a recorded log, scored against its truth");
+  replay->add_option("config", o->config, "Replay config YAML (docs/guide.md, Score your robot's logs)")->required();
+  replay->add_option("--out", o->out_dir, "Run folder to write (default runs/<name>-replay)");
+  replay->add_flag("--allow-large", o->allow_large, "Replay even when its logs would take over 8 GB of memory");
+  return {replay, [o] { return driftlab::replay_command(o->config, o->out_dir, o->allow_large); }};
+}
+
+Command add_sweep(CLI::App& app) {
+  auto o = std::make_shared<driftlab::SweepCommandOptions>();
+  CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario over many seeds (and a grid of settings) on worker processes");
+  sweep->add_option("scenario", o->scenario_file, "Scenario YAML file")->required();
+  sweep->add_option("--seeds", o->seeds, "Seeds: 1..200, 1,5,9 or 1..10,20..30 (default: expect_sweep.seeds, else 1..10)");
+  sweep->add_option("--set", o->sets, "Replace a key of the scenario in every run: key=value (repeatable)");
+  sweep->add_option("--grid", o->grid, "Run every value of a key: key=v1,v2,... (repeatable: every combination)");
+  sweep->add_option("-j,--jobs", o->workers, "Worker processes (default: the cores this process may use, its CPU affinity)")->check(CLI::Range(1, 1024));
+  sweep->add_option("--shard", o->shard, "Run only the K-th of N deterministic slices: K/N");
+  sweep->add_option("--out", o->out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
+  sweep->add_option("--junit", o->junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
+  sweep->add_flag("--check", o->check, "Exit 1 when an expect_sweep bound of the scenario is missed");
+  sweep->add_flag("--resume", o->resume, "Continue an interrupted sweep (its <out>.partial), skipping finished runs");
+  sweep->add_flag("--restart", o->restart, "Discard an interrupted sweep's finished runs (its <out>.partial) and start over");
+  sweep->add_flag("--allow-large", o->allow_large,
+                  "Run even when the estimate is over a day a run, 30 days in all, 4 GB written or 8 GB of memory");
+  return {sweep, [o] { return driftlab::sweep_command(*o); }};
+}
+
+Command add_merge(CLI::App& app) {
+  struct Options {
+    std::vector<std::string> shards;
+    std::string out_dir, junit_file;
+    bool check = false;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* merge = app.add_subcommand("merge", "Combine the shard folders of a sweep into what the unsharded sweep writes");
+  merge->add_option("shards", o->shards, "Sweep folders written with --shard K/N, one per K")->required();
+  merge->add_option("--out", o->out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
+  merge->add_option("--junit", o->junit_file, "Also write JUnit XML to this file");
+  merge->add_flag("--check", o->check, "Exit 1 when an expect_sweep bound of the scenario is missed");
+  return {merge, [o] { return driftlab::merge_command(o->shards, o->out_dir, o->junit_file, o->check); }};
+}
+
+Command add_compare(CLI::App& app) {
+  struct Options {
+    std::string a, b;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* compare = app.add_subcommand("compare", "Each metric's change from A to B, with its significance for sweeps");
+  compare->add_option("a", o->a, "Run folder or sweep folder (before)")->required();
+  compare->add_option("b", o->b, "Run folder or sweep folder (after)")->required();
+  return {compare, [o] { return driftlab::compare_command(o->a, o->b); }};
+}
+
+Command add_calibrate(CLI::App& app) {
+  auto o = std::make_shared<CalibrateCommandOptions>();
+  CLI::App* calibrate = app.add_subcommand(
+      "calibrate", "Odometry error model by the notes' §1.4.6, from measurements or in the simulator");
+  calibrate->add_option("--scenario", o->scenario_path, "Measure this scenario's robot in the simulator");
+  calibrate->add_option("--trials", o->trials, "Simulated 1 m moves and full turns, each with a fresh seed")
+      ->capture_default_str()->check(CLI::Range(2, 100000));
+  calibrate->add_option("--surface", o->surface, "Surface of the scenario's world to calibrate on (default: its floor)");
+  calibrate->add_option("--range-pairs", o->range_pairs, "File of 'encoder_m measured_m' lines");
+  calibrate->add_option("--range-nominal", o->range_nominal, "Nominal move of the range pairs, m")->capture_default_str();
+  calibrate->add_option("--turn-pairs", o->turn_pairs, "File of 'encoder_rad measured_rad' lines");
+  calibrate->add_option("--turn-nominal", o->turn_nominal, "Nominal turn of the turn pairs, rad")->capture_default_str();
+  return {calibrate, [o] { return calibrate_command(*o); }};
+}
+
+Command add_render(CLI::App& app) {
+  auto o = std::make_shared<RenderCommandOptions>();
+  CLI::App* render = app.add_subcommand("render", "Render one off-screen snapshot of a scenario at a time");
+  render->add_option("scenario", o->scenario_path, "Scenario YAML file")->required();
+  render->add_option("--at", o->at_s, "Simulated time of the snapshot, s")->required();
+  render->add_option("--size", o->size, "Image size WxH (default the scenario's, 1024x1024)");
+  render->add_option("--view", o->view, "map, or robot (the notes' LPS view: robot-centred, x up)")->capture_default_str();
+  render->add_option("--out", o->out_file, "PNG file to write (default <scenario>-t<T>.png)");
+  render->add_flag("--allow-large", o->allow_large, "Render even when the run up to --at is over a day simulated");
+  return {render, [o] { return render_command(*o); }};
+}
+
+Command add_map(CLI::App& app) {
+  struct Options {
+    std::string world, out_yaml, format = "png";
+    double resolution_m = 0.05;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* map = app.add_subcommand("map", "Write a world's map as a map_server map (YAML and PGM or PNG image)");
+  map->add_option("world", o->world, "World file (driftlab's YAML, or a map_server map)")->required();
+  map->add_option("--out", o->out_yaml, "The map's YAML file to write; its image goes beside it")->required();
+  map->add_option("--resolution", o->resolution_m, "Cell size, m")->capture_default_str();
+  map->add_option("--format", o->format, "png or pgm")->capture_default_str()->check(CLI::IsMember({"png", "pgm"}));
+  return {map, [o] { return driftlab::map_command(o->world, o->out_yaml, o->resolution_m, o->format); }};
+}
+
+Command add_plot(CLI::App& app) {
+  struct Options {
+    std::string folder, format = "png";
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* plot = app.add_subcommand(
+      "plot", "Plots of a run folder (errors with ±2σ, NEES, trajectories) or of a sweep folder (each metric per combination)");
+  plot->add_option("folder", o->folder, "Run folder (driftlab run, replay) or sweep folder (driftlab sweep, merge)")->required();
+  plot->add_option("--format", o->format, "png, svg or pdf")->capture_default_str()->check(CLI::IsMember({"png", "svg", "pdf"}));
+  return {plot, [o] { return run_plot_script("plot", {o->folder, "--format", o->format}); }};
+}
+
+Command add_bench(CLI::App& app) {
+  struct Options {
+    std::string scenario = "scenarios/quickstart.yaml";
+    int repeats = 5;
+    int sweep_runs = 0;
+  };
+  auto o = std::make_shared<Options>();
+  CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
+  bench->add_option("scenario", o->scenario, "Scenario YAML file")->capture_default_str();
+  bench->add_option("--repeat", o->repeats, "Runs of each; the median is reported")->capture_default_str()->check(CLI::Range(1, 1000));
+  bench->add_option("--sweep", o->sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
+      ->check(CLI::Range(2, 100000));
+  return {bench, [o] {
+            return o->sweep_runs > 0 ? driftlab::run_sweep_bench(o->scenario, o->sweep_runs, o->repeats)
+                                     : driftlab::run_bench(o->scenario, o->repeats);
+          }};
+}
+
+// Hidden from --help; installed as share/bash-completion/completions/driftlab.
+Command add_completion(CLI::App& app) {
+  auto shell = std::make_shared<std::string>();
+  CLI::App* completion = app.add_subcommand("completion", "Print a shell completion script (bash)");
+  completion->add_option("shell", *shell, "bash")->required()->check(CLI::IsMember({"bash"}));
+  completion->group("");
+  return {completion, [&app, shell] {  // `shell` lives as long as the parser writes to it
+            std::fputs(driftlab::bash_completion(app).c_str(), stdout);
+            return kExitPassed;
+          }};
 }
 
 }  // namespace
@@ -318,138 +513,10 @@ int main(int argc, char** argv) {
   CLI::App app{"driftlab: a headless, deterministic test bed for differential-drive pose estimators"};
   app.require_subcommand(1);
   app.set_version_flag("--version", driftlab::driftlab_version_line(), "Print driftlab's version and git revision, then exit");
-
-  std::string scenario_path;
-  // Read as text and checked digit by digit: "-1" is refused rather than
-  // wrapped to 2^64 - 1, and 2^63 rather than clamped to 2^63 - 1.
-  std::string seed_text;
-  std::string out_dir;
-  CLI::App* run = app.add_subcommand("run", "Run a scenario, score every estimate and write a run folder");
-  run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
-  run->add_option("--seed", seed_text, "Replace the scenario's seed (0 to 2^63 - 1)");
-  run->add_option("--out", out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
-  std::vector<std::string> run_sets;
-  run->add_option("--set", run_sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
-  bool run_record = false;
-  run->add_flag("--record", run_record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
-  std::string run_bag;
-  run->add_option("--bag", run_bag, "Also write the run as a ROS 1 bag (tf, estimates, sonar, laser, map) and replay_bag.yaml");
-  bool run_allow_large = false;
-  run->add_flag("--allow-large", run_allow_large,
-                "Run even when the estimate is over a day simulated, 4 GB written or 8 GB of memory");
-
-  std::string fit_config;
-  driftlab::FitCommand fit_settings;
-  CLI::App* fit = app.add_subcommand("fit", "Fit the odometry error model (kR, kθ, kD) to a log with ground truth");
-  fit->add_option("config", fit_config, "Replay config with odometry and truth")->required();
-  fit->add_option("--window-s", fit_settings.window_s, "Length of the windows the log is cut into, s")
-      ->capture_default_str()->check(CLI::Range(1e-3, 1e6));
-  fit->add_flag("--systematic", fit_settings.systematic, "Also fit the systematic correction (distance and turn scales, drift)");
-  fit->add_flag("--robust", fit_settings.robust, "Leave out windows beyond 3 sigma of the fit (heavy-tailed residuals)");
-  fit->add_option("--time-offset", fit_settings.time_offset,
-                  "The truth's clock minus the odometry's: auto (estimated from the turn rates) or seconds");
-  fit->add_option("--out", fit_settings.out_file, "Also write the YAML block to this file");
-  fit->add_option("--plot", fit_settings.plot_file, "Also draw the residuals against the model (QQ plot, by window length) as PNG");
-
-  std::string umbmark_scenario, umbmark_from;
-  double umbmark_side = 4.0, umbmark_wheelbase = 0.0;
-  int umbmark_runs = 5;
-  CLI::App* umbmark = app.add_subcommand("umbmark", "UMBmark's square test: Ed and Eb, the correction, the test again");
-  umbmark->add_option("scenario", umbmark_scenario, "Scenario whose robot to test in the simulator");
-  umbmark->add_option("--from", umbmark_from, "Instead: a file of logged stops, 'cw X Y' or 'ccw X Y' a line");
-  umbmark->add_option("--side", umbmark_side, "Side of the square, m")->capture_default_str()->check(CLI::PositiveNumber);
-  umbmark->add_option("--runs", umbmark_runs, "Runs each way")->capture_default_str()->check(CLI::Range(1, 1000));
-  umbmark->add_option("--wheelbase", umbmark_wheelbase, "With --from: the odometry's wheelbase, m")->check(CLI::PositiveNumber);
-
-  std::string replay_config, replay_out;
-  CLI::App* replay = app.add_subcommand("replay", "Run a config's estimators over a recorded log, scored against its truth");
-  replay->add_option("config", replay_config, "Replay config YAML (docs/guide.md, Score your robot's logs)")->required();
-  replay->add_option("--out", replay_out, "Run folder to write (default runs/<name>-replay)");
-  bool replay_allow_large = false;
-  replay->add_flag("--allow-large", replay_allow_large, "Replay even when its logs would take over 8 GB of memory");
-
-  driftlab::SweepCommandOptions sweep_options;
-  CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario over many seeds (and a grid of settings) on worker processes");
-  sweep->add_option("scenario", sweep_options.scenario_file, "Scenario YAML file")->required();
-  sweep->add_option("--seeds", sweep_options.seeds, "Seeds: 1..200, 1,5,9 or 1..10,20..30 (default: expect_sweep.seeds, else 1..10)");
-  sweep->add_option("--set", sweep_options.sets, "Replace a key of the scenario in every run: key=value (repeatable)");
-  sweep->add_option("--grid", sweep_options.grid, "Run every value of a key: key=v1,v2,... (repeatable: every combination)");
-  sweep->add_option("-j,--jobs", sweep_options.workers, "Worker processes (default: the cores this process may use, its CPU affinity)")->check(CLI::Range(1, 1024));
-  sweep->add_option("--shard", sweep_options.shard, "Run only the K-th of N deterministic slices: K/N");
-  sweep->add_option("--out", sweep_options.out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
-  sweep->add_option("--junit", sweep_options.junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
-  sweep->add_flag("--check", sweep_options.check, "Exit 1 when an expect_sweep bound of the scenario is missed");
-  sweep->add_flag("--resume", sweep_options.resume, "Continue an interrupted sweep (its <out>.partial), skipping finished runs");
-  sweep->add_flag("--restart", sweep_options.restart, "Discard an interrupted sweep's finished runs (its <out>.partial) and start over");
-  sweep->add_flag("--allow-large", sweep_options.allow_large,
-                  "Run even when the estimate is over a day a run, 30 days in all, 4 GB written or 8 GB of memory");
-
-  std::vector<std::string> merge_dirs;
-  std::string merge_out, merge_junit;
-  bool merge_check = false;
-  CLI::App* merge = app.add_subcommand("merge", "Combine the shard folders of a sweep into what the unsharded sweep writes");
-  merge->add_option("shards", merge_dirs, "Sweep folders written with --shard K/N, one per K")->required();
-  merge->add_option("--out", merge_out, "Sweep folder to write (default runs/<scenario>-sweep)");
-  merge->add_option("--junit", merge_junit, "Also write JUnit XML to this file");
-  merge->add_flag("--check", merge_check, "Exit 1 when an expect_sweep bound of the scenario is missed");
-
-  std::string compare_a, compare_b;
-  CLI::App* compare = app.add_subcommand("compare", "Each metric's change from A to B, with its significance for sweeps");
-  compare->add_option("a", compare_a, "Run folder or sweep folder (before)")->required();
-  compare->add_option("b", compare_b, "Run folder or sweep folder (after)")->required();
-
-  std::string calibrate_scenario, surface, range_pairs, turn_pairs;
-  int trials = 50;
-  double range_nominal = 1.0, turn_nominal = 2.0 * M_PI;
-  CLI::App* calibrate = app.add_subcommand(
-      "calibrate", "Odometry error model by the notes' §1.4.6, from measurements or in the simulator");
-  calibrate->add_option("--scenario", calibrate_scenario, "Measure this scenario's robot in the simulator");
-  calibrate->add_option("--trials", trials, "Simulated 1 m moves and full turns, each with a fresh seed")
-      ->capture_default_str()->check(CLI::Range(2, 100000));
-  calibrate->add_option("--surface", surface, "Surface of the scenario's world to calibrate on (default: its floor)");
-  calibrate->add_option("--range-pairs", range_pairs, "File of 'encoder_m measured_m' lines");
-  calibrate->add_option("--range-nominal", range_nominal, "Nominal move of the range pairs, m")->capture_default_str();
-  calibrate->add_option("--turn-pairs", turn_pairs, "File of 'encoder_rad measured_rad' lines");
-  calibrate->add_option("--turn-nominal", turn_nominal, "Nominal turn of the turn pairs, rad")->capture_default_str();
-
-  std::string render_scenario, render_size, render_view = "map", render_out;
-  double render_at = 0.0;
-  CLI::App* render = app.add_subcommand("render", "Render one off-screen snapshot of a scenario at a time");
-  render->add_option("scenario", render_scenario, "Scenario YAML file")->required();
-  render->add_option("--at", render_at, "Simulated time of the snapshot, s")->required();
-  render->add_option("--size", render_size, "Image size WxH (default the scenario's, 1024x1024)");
-  render->add_option("--view", render_view, "map, or robot (the notes' LPS view: robot-centred, x up)")->capture_default_str();
-  render->add_option("--out", render_out, "PNG file to write (default <scenario>-t<T>.png)");
-  bool render_allow_large = false;
-  render->add_flag("--allow-large", render_allow_large, "Render even when the run up to --at is over a day simulated");
-
-  std::string map_world, map_out, map_format = "png";
-  double map_resolution = 0.05;
-  CLI::App* map = app.add_subcommand("map", "Write a world's map as a map_server map (YAML and PGM or PNG image)");
-  map->add_option("world", map_world, "World file (driftlab's YAML, or a map_server map)")->required();
-  map->add_option("--out", map_out, "The map's YAML file to write; its image goes beside it")->required();
-  map->add_option("--resolution", map_resolution, "Cell size, m")->capture_default_str();
-  map->add_option("--format", map_format, "png or pgm")->capture_default_str()->check(CLI::IsMember({"png", "pgm"}));
-
-  std::string plot_dir, plot_format = "png";
-  CLI::App* plot = app.add_subcommand(
-      "plot", "Plots of a run folder (errors with ±2σ, NEES, trajectories) or of a sweep folder (each metric per combination)");
-  plot->add_option("folder", plot_dir, "Run folder (driftlab run, replay) or sweep folder (driftlab sweep, merge)")->required();
-  plot->add_option("--format", plot_format, "png, svg or pdf")->capture_default_str()->check(CLI::IsMember({"png", "svg", "pdf"}));
-
-  std::string bench_scenario = "scenarios/quickstart.yaml";
-  int repeats = 5;
-  CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
-  bench->add_option("scenario", bench_scenario, "Scenario YAML file")->capture_default_str();
-  bench->add_option("--repeat", repeats, "Runs of each; the median is reported")->capture_default_str()->check(CLI::Range(1, 1000));
-  int sweep_runs = 0;
-  bench->add_option("--sweep", sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
-      ->check(CLI::Range(2, 100000));
-
-  std::string completion_shell;
-  CLI::App* completion = app.add_subcommand("completion", "Print a shell completion script (bash)");
-  completion->add_option("shell", completion_shell, "bash")->required()->check(CLI::IsMember({"bash"}));
-  completion->group("");  // hidden from --help; installed as share/bash-completion/completions/driftlab
+  const std::vector<Command> commands = {add_run(app),     add_fit(app),     add_umbmark(app),   add_replay(app),
+                                         add_sweep(app),   add_merge(app),   add_compare(app),   add_calibrate(app),
+                                         add_render(app),  add_map(app),     add_plot(app),      add_bench(app),
+                                         add_completion(app)};
 
   // Every command: how it speaks on stdout (tools/command_output.h).
   bool quiet = false, json = false;
@@ -473,37 +540,16 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  if (*completion) {
-    std::fputs(bash_completion(app).c_str(), stdout);
-    return kExitPassed;
-  }
-  const std::vector<CLI::App*> chosen = app.get_subcommands();  // the one parsed
+  const auto chosen = std::find_if(commands.begin(), commands.end(), [](const Command& c) { return bool(*c.app); });
+  if (chosen == commands.end()) return kExitBadInput;  // require_subcommand(1) leaves none unparsed
+  if (chosen->app->get_group().empty()) return chosen->execute();  // completion: a script, not a command's output
   driftlab::begin_command_output(json ? driftlab::OutputMode::kJson : quiet ? driftlab::OutputMode::kQuiet
                                                                            : driftlab::OutputMode::kHuman,
-                                 chosen.empty() ? "" : chosen.front()->get_name());
+                                 chosen->app->get_name());
   int code = kExitBadInput;
   std::string error;
   try {
-    std::optional<std::uint64_t> seed;
-    if (!seed_text.empty()) seed = driftlab::parse_seed(seed_text, "--seed");
-    if (*run) code = run_command(scenario_path, seed, run_sets, out_dir, run_record, run_bag, run_allow_large);
-    if (*replay) code = driftlab::replay_command(replay_config, replay_out, replay_allow_large);
-    if (*umbmark) code = driftlab::umbmark_command(umbmark_scenario, umbmark_from, umbmark_side, umbmark_runs, umbmark_wheelbase);
-    if (*fit) {
-      code = driftlab::fit_command(fit_config, fit_settings,
-                                   [](const std::vector<std::string>& arguments) { return run_plot_script("fit", arguments); });
-    }
-    if (*sweep) code = driftlab::sweep_command(sweep_options);
-    if (*merge) code = driftlab::merge_command(merge_dirs, merge_out, merge_junit, merge_check);
-    if (*compare) code = driftlab::compare_command(compare_a, compare_b);
-    if (*calibrate) {
-      code = calibrate_command(calibrate_scenario, trials, surface, range_pairs, range_nominal, turn_pairs, turn_nominal);
-    }
-    if (*plot) code = plot_command(plot_dir, plot_format);
-    if (*map) code = driftlab::map_command(map_world, map_out, map_resolution, map_format);
-    if (*render) code = render_command(render_scenario, render_at, render_size, render_view, render_out, render_allow_large);
-    if (*bench && sweep_runs > 0) code = driftlab::run_sweep_bench(bench_scenario, sweep_runs, repeats);
-    else if (*bench) code = driftlab::run_bench(bench_scenario, repeats);
+    code = chosen->execute();
   } catch (const driftlab::ConfigError& e) {
     error = e.what();
     code = kExitBadInput;

@@ -4,6 +4,7 @@ add_library(driftlab_sweep STATIC
   sweep_record.cpp
   sweep_aggregate.cpp
   sweep_expectations.cpp
+  sweep_worker_pool.cpp
   sweep_executor.cpp
   sweep_folder.cpp
   sweep_compare.cpp

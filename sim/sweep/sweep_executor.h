@@ -1,11 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
-// Runs a sweep's runs on worker processes: each run is forked from the
-// coordinator, runs one scenario with one seed, writes its record (a
-// sweep.csv row) to the records folder under a temporary name and renames it
-// into place, and exits. A worker that crashes costs only its run, which is
-// recorded as an error. Processes, not threads: each run gets its own copy
-// of the process (Bullet's global callbacks, allocators), so runs cannot
-// disturb each other and the outputs do not depend on scheduling.
+// Runs a sweep's runs on a pool of worker processes (sweep_worker_pool.h),
+// forked from the coordinator: a worker is sent run after run, makes each
+// with its scenario and seed, writes its record (a sweep.csv row) to the
+// records folder under a temporary name and renames it into place. A worker
+// that crashes costs only its run, which is recorded as an error, and is
+// replaced. Processes, not threads: each worker has its own copy of the
+// process (Bullet's global callbacks, allocators), so runs cannot disturb
+// each other and the outputs do not depend on scheduling.
 #pragma once
 
 #include <atomic>
