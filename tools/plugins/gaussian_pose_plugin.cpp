@@ -35,7 +35,7 @@ std::unique_ptr<driftlab::PoseEstimator> make_gaussian(const driftlab::Estimator
   correction.drift_rad_per_m = correction_params.number("drift_rad_per_m", correction.drift_rad_per_m, -kInfinity, kInfinity);
   return std::make_unique<driftlab::GaussianPoseEstimator>(
       context.name, context.geometry, error_model, correction,
-      driftlab::GaussianPose{context.X_map_base_start, Eigen::Matrix3d::Zero()});
+      driftlab::GaussianPose{context.X_map_base_start, context.start_covariance});
 }
 
 void register_types(driftlab::EstimatorRegistry& registry) { registry.add("gaussian", make_gaussian); }
