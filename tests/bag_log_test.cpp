@@ -203,7 +203,7 @@ TEST(RosBag, HeaderStampsUnlessToldToUseReceiveTimes) {
   EXPECT_EQ(error_of([&] { logs_of(dir, "u.yaml", "odometry: {bag: s.bag, topic: /unset, format: velocities}\n"); }),
             dir.path("s.bag") + ": topic /unset: every header stamp is zero; give `stamps: receive` to use the bag's receive times");
   EXPECT_EQ(error_of([&] { logs_of(dir, "x.yaml", "odometry: {bag: s.bag, topic: /odom, format: velocities, stamps: sent}\n"); }),
-            dir.path("x.yaml") + ":3:66: odometry.stamps must be header or receive, got 'sent'");
+            dir.path("x.yaml") + ":3:66: odometry.stamps must be 'header' or 'receive', got 'sent'");
 }
 
 sensor_msgs::Range range(double t_s, const std::string& frame, float r) {

@@ -152,6 +152,9 @@ std::vector<BadInput> bad_inputs() {
        ":6:21:", "commands[0].move conflicts"},
       {"unknown_estimator_type", "scenario.yaml", scenario_text("").replace(scenario_text("").find("dead_reckoning: {}"), 18, "dr: {type: kalman}"),
        ":8:14:", "estimators.dr.type must be 'dead_reckoning'"},
+      // A replay's log keys are its own reader's: a scenario's sensor block refuses them.
+      {"scenario_sonar_log_file", "scenario.yaml", scenario_text("sonar: {file: sonar.txt}\n"), ":9:9:",
+       "sonar.file is not a known key"},
       {"expect_unknown_estimator", "scenario.yaml", scenario_text("expect:\n  mcl: {ate_rmse_m: {max: 1}}\n"), ":10:8:",
        "expect.mcl is not one of this scenario's estimators"},
       {"expect_unknown_metric", "scenario.yaml", scenario_text("expect:\n  dead_reckoning: {speed: {max: 1}}\n"), ":10:27:",

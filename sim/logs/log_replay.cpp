@@ -29,7 +29,7 @@ std::string full(double value) { return shortest_text(value); }
 
 ReplayConfig load_replay_config(const std::string& path) {
   const std::string text = read_config_text(path);  // read once: the run folder keeps what was replayed
-  YAML::Node yaml = parse_yaml_text(text, path);
+  const YAML::Node yaml = parse_yaml_text(text, path);
   ReplayConfig c;
   YamlMap root(yaml, path, "");
   if (root.has("duration_s")) root.fail("duration_s", "is not read: a replay lasts as long as its log (end_s stops it earlier)");
@@ -41,9 +41,7 @@ ReplayConfig load_replay_config(const std::string& path) {
     return section.has("file") ? std::string() : root_bag;
   };
   const auto stamps_of = [](YamlMap& section) {
-    const std::string stamps = section.string("stamps", "header");
-    if (stamps != "header" && stamps != "receive") section.fail("stamps", "must be header or receive, got '" + stamps + "'");
-    return stamps == "receive";
+    return choice(section, "stamps", false, {{"header", false}, {"receive", true}});  // true: the receive stamps
   };
   const auto strings_of = [](YamlMap& section, const std::string& key) {
     std::vector<std::string> values;
@@ -70,9 +68,7 @@ ReplayConfig load_replay_config(const std::string& path) {
     c.odometry_from_bag.receive_stamps = stamps_of(odometry);
     c.odometry_from_bag.joints = strings_of(odometry, "joints");
     if (odometry.has("joints") && c.odometry_from_bag.joints.size() != 2) odometry.fail("joints", "must name two joints, the left wheel's and the right's");
-    const std::string units = odometry.string("units", "rad");
-    if (units != "rad" && units != "ticks") odometry.fail("units", "must be rad or ticks, got '" + units + "'");
-    c.odometry_from_bag.positions_in_ticks = units == "ticks";
+    c.odometry_from_bag.positions_in_ticks = choice(odometry, "units", false, {{"rad", false}, {"ticks", true}});
   }
   c.odometry.max_gap_s = odometry.number("max_gap_s", c.odometry.max_gap_s, kPositive);
   odometry.finish();
@@ -81,8 +77,8 @@ ReplayConfig load_replay_config(const std::string& path) {
     c.truth_bag = bag_of(truth);
     if (c.truth_bag.empty()) {
       c.truth_file = resolve_config_path(path, truth.required_string("file"));
-      const std::string truth_format = truth.string("format", "plain");
-      if (!parse_truth_log_format(truth_format, &c.truth_format)) truth.fail("format", "must be tum or plain, got '" + truth_format + "'");
+      c.truth_format = choice(truth, "format", TruthLogFormat::kPlain,
+                              {{"tum", TruthLogFormat::kTum}, {"plain", TruthLogFormat::kPlain}});
     } else {
       BagTruthSource& from = c.truth_from_bag;
       from.where = position_of(root.value("truth"), path);
@@ -126,20 +122,22 @@ ReplayConfig load_replay_config(const std::string& path) {
         }
       }
     }
-    // The rest of the section is the sonar model, read with the setup.
-    for (const char* key : {"file", "bag", "topics", "kind_topic", "stamps", "transducers"}) yaml["sonar"].remove(key);
   }
   if (root.has("laser")) {
     YamlMap laser = root.map("laser");
     if (!laser.has("file")) laser.fail("file", "is required: the log of laser scans (t_s, each beam's range_m [, each beam's kind])");
     c.laser_file = resolve_config_path(path, laser.required_string("file"));
-    yaml["laser"].remove("file");  // the rest is the laser's model, read with the setup
   }
   for (const char* key : {"commands", "repeat_commands", "kidnap", "robot_errors", "physics", "controller",
                           "encoders", "surfaces", "expect_memory"}) {
     if (root.has(key)) root.fail(key, "belongs to a simulation: a replay's robot did what its log says");
   }
-  c.setup = read_estimation_setup(root, {true, {}});
+  // The rest of `sonar:` and `laser:` is the sensor's model, read with the setup.
+  SetupReading reading;
+  reading.replay = true;
+  reading.sonar_source_keys = {"file", "bag", "topics", "kind_topic", "stamps", "transducers"};
+  reading.laser_source_keys = {"file"};
+  c.setup = read_estimation_setup(root, reading);
   c.setup.source_text = text;
   read_snapshot_requests(root, kConfigDuration_s, &c.setup);
   root.finish();

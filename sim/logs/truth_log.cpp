@@ -9,13 +9,6 @@
 
 namespace driftlab {
 
-bool parse_truth_log_format(const std::string& text, TruthLogFormat* format) {
-  if (text == "tum") *format = TruthLogFormat::kTum;
-  else if (text == "plain") *format = TruthLogFormat::kPlain;
-  else return false;
-  return true;
-}
-
 TruthLog read_truth_log(const std::string& path, TruthLogFormat format) {
   if (format == TruthLogFormat::kPlain) return truth_log_from_records(read_log_records(path, {"t_s", "x_m", "y_m", "theta_rad"}), {path, ""});
   std::vector<LogRecord> records = read_log_records(path, {"t_s", "x_m", "y_m", "z_m", "qx", "qy", "qz", "qw"});

@@ -28,7 +28,6 @@ TruthLog read_truth_log(const std::string& path, TruthLogFormat format);
 // The same rules over plain records (t_s x_m y_m theta_rad) from elsewhere
 // (a bag's messages); `source` names them in errors.
 TruthLog truth_log_from_records(const std::vector<LogRecord>& records, const LogSource& source);
-bool parse_truth_log_format(const std::string& text, TruthLogFormat* format);
 
 // The pose at t_s: exactly a logged pose at its own stamp, interpolated
 // between the two around t_s when they are at most max_gap_s apart; false

@@ -90,14 +90,9 @@ void read_physics(YamlMap map, PhysicsSettings* physics) {
   physics->step_s = map.number("step_s", physics->step_s, {1e-5, 0.1, false});
   physics->solver_iterations =
       static_cast<int>(map.integer("solver_iterations", physics->solver_iterations, 1, 10000));
-  const std::string solver = map.string("solver", "dantzig");
-  if (solver == "dantzig") {
-    physics->solver = ConstraintSolverKind::kDantzig;
-  } else if (solver == "sequential_impulse") {
-    physics->solver = ConstraintSolverKind::kSequentialImpulse;
-  } else {
-    map.fail("solver", "must be 'dantzig' or 'sequential_impulse', got '" + solver + "'");
-  }
+  physics->solver = choice(map, "solver", ConstraintSolverKind::kDantzig,
+                           {{"dantzig", ConstraintSolverKind::kDantzig},
+                            {"sequential_impulse", ConstraintSolverKind::kSequentialImpulse}});
   map.finish();
 }
 
@@ -181,67 +176,49 @@ std::int64_t Scenario::total_steps() const { return whole_steps(duration_s, phys
 
 namespace {
 
-Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<std::uint64_t> seed_override) {
-  YamlMap root(yaml, path, "");
-  Scenario s;
-  static_cast<EstimationSetup&>(s) = read_estimation_setup(root, {false, seed_override});
-  if (const std::string problem = start_problem(build_map(s.world), s.X_map_base_start); !problem.empty()) {
-    root.fail("start", "(" + std::to_string(s.X_map_base_start.x_m) + ", " + std::to_string(s.X_map_base_start.y_m) +
-                           ") " + problem);
+void read_surfaces(YamlMap surfaces, WorldDescription* world) {
+  for (const std::string& name : surfaces.keys()) {
+    const std::size_t index = world->find_surface(name);
+    if (index == world->surfaces.size()) surfaces.fail(name, "is not a surface of world '" + world->name + "'");
+    YamlMap entry = surfaces.map(name);
+    world->surfaces[index].friction = entry.number("friction", world->surfaces[index].friction, kNonNegative);
+    entry.finish();
   }
-  // A week of simulated time: over an hour of computing at the runner's
-  // real-time factors, streamed to the run folder as it goes.
-  s.duration_s = root.required_number("duration_s", {0.0, 604800.0, true});
+}
 
-  if (root.has("surfaces")) {
-    YamlMap surfaces = root.map("surfaces");
-    for (const std::string& name : surfaces.keys()) {
-      const std::size_t index = s.world.find_surface(name);
-      if (index == s.world.surfaces.size()) {
-        surfaces.fail(name, "is not a surface of world '" + s.world.name + "'");
-      }
-      YamlMap entry = surfaces.map(name);
-      s.world.surfaces[index].friction = entry.number("friction", s.world.surfaces[index].friction, kNonNegative);
-      entry.finish();
+void read_encoders(YamlMap encoders, Scenario* s) {
+  s->encoder_period_s = encoders.number("period_s", s->encoder_period_s, kPositive);
+  s->encoder_noise.wheel_noise_m2_per_m =
+      encoders.number("wheel_noise_m2_per_m", s->encoder_noise.wheel_noise_m2_per_m, kNonNegative);
+  if (encoders.has("model")) {
+    if (encoders.has("wheel_noise_m2_per_m")) {
+      encoders.fail("model", "replaces the wheels' noise: give model or wheel_noise_m2_per_m, not both");
     }
+    YamlMap model = encoders.map("model");
+    ModelOdometrySettings m;
+    read_odometry_correction(model, &m.systematic);
+    m.error_model = read_odometry_error_model(model);
+    model.finish();
+    s->model_odometry = m;
   }
+  encoders.finish();
+}
 
-  if (root.has("physics")) read_physics(root.map("physics"), &s.physics);
-  if (root.has("controller")) read_controller(root.map("controller"), &s.controller);
+void read_robot_errors(YamlMap errors, RobotBuildErrors* e) {
+  const NumberRule scale{0.5, 1.5, false};
+  e->left_wheel_radius_scale = errors.number("left_wheel_radius_scale", e->left_wheel_radius_scale, scale);
+  e->right_wheel_radius_scale = errors.number("right_wheel_radius_scale", e->right_wheel_radius_scale, scale);
+  e->wheel_separation_scale = errors.number("wheel_separation_scale", e->wheel_separation_scale, scale);
+  errors.finish();
+}
 
-  if (root.has("encoders")) {
-    YamlMap encoders = root.map("encoders");
-    s.encoder_period_s = encoders.number("period_s", s.encoder_period_s, kPositive);
-    s.encoder_noise.wheel_noise_m2_per_m =
-        encoders.number("wheel_noise_m2_per_m", s.encoder_noise.wheel_noise_m2_per_m, kNonNegative);
-    if (encoders.has("model")) {
-      if (encoders.has("wheel_noise_m2_per_m")) {
-        encoders.fail("model", "replaces the wheels' noise: give model or wheel_noise_m2_per_m, not both");
-      }
-      YamlMap model = encoders.map("model");
-      ModelOdometrySettings m;
-      read_odometry_correction(model, &m.systematic);
-      m.error_model = read_odometry_error_model(model);
-      model.finish();
-      s.model_odometry = m;
-    }
-    encoders.finish();
-  }
-  if (root.has("robot_errors")) {
-    YamlMap errors = root.map("robot_errors");
-    const NumberRule scale{0.5, 1.5, false};
-    RobotBuildErrors& e = s.robot_errors;
-    e.left_wheel_radius_scale = errors.number("left_wheel_radius_scale", e.left_wheel_radius_scale, scale);
-    e.right_wheel_radius_scale = errors.number("right_wheel_radius_scale", e.right_wheel_radius_scale, scale);
-    e.wheel_separation_scale = errors.number("wheel_separation_scale", e.wheel_separation_scale, scale);
-    errors.finish();
-  }
-
+// `commands:` in time order, and `repeat_commands:`, whose commands must be paced by the motion before them.
+void read_commands(YamlMap& root, Scenario* s) {
   const auto commands = root.sequence("commands");
   double last_at_s = 0.0;
   for (std::size_t i = 0; i < commands.size(); ++i) {
-    YamlMap entry(commands[i], path, "commands[" + std::to_string(i) + "]");
-    ScriptCommand command = read_command(entry, s.world);
+    YamlMap entry(commands[i], root.file(), "commands[" + std::to_string(i) + "]");
+    ScriptCommand command = read_command(entry, s->world);
     if (command.trigger == ScriptCommand::Trigger::kAtTime) {
       if (command.at_s < last_at_s) {
         throw ConfigError(command.where, "commands[" + std::to_string(i) + "].at must not be earlier than an earlier entry's (" +
@@ -249,24 +226,67 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
       }
       last_at_s = command.at_s;
     }
-    s.commands.push_back(command);
+    s->commands.push_back(command);
   }
-  if (root.has("repeat_commands")) {
-    YamlMap repeat = root.map("repeat_commands");
-    const std::int64_t from = repeat.integer("from", 0, 0, std::numeric_limits<std::int32_t>::max());
-    if (from >= static_cast<std::int64_t>(s.commands.size())) {
-      repeat.fail("from", "must name one of the " + std::to_string(s.commands.size()) + " commands (0-based), got " +
-                              std::to_string(from));
+  if (!root.has("repeat_commands")) return;
+  YamlMap repeat = root.map("repeat_commands");
+  const std::int64_t from = repeat.integer("from", 0, 0, std::numeric_limits<std::int32_t>::max());
+  if (from >= static_cast<std::int64_t>(s->commands.size())) {
+    repeat.fail("from", "must name one of the " + std::to_string(s->commands.size()) + " commands (0-based), got " +
+                            std::to_string(from));
+  }
+  for (std::size_t i = static_cast<std::size_t>(from); i < s->commands.size(); ++i) {
+    if (s->commands[i].trigger != ScriptCommand::Trigger::kAfterPrevious) {
+      throw ConfigError(s->commands[i].where, "commands[" + std::to_string(i) + "] repeats (repeat_commands.from is " +
+                                                  std::to_string(from) + "), so it must be `after: previous`, paced by the motion before it");
     }
-    for (std::size_t i = static_cast<std::size_t>(from); i < s.commands.size(); ++i) {
-      if (s.commands[i].trigger != ScriptCommand::Trigger::kAfterPrevious) {
-        throw ConfigError(s.commands[i].where, "commands[" + std::to_string(i) +
-                                                   "] repeats (repeat_commands.from is " + std::to_string(from) +
-                                                   "), so it must be `after: previous`, paced by the motion before it");
-      }
+  }
+  repeat.finish();
+  s->repeat_commands_from = static_cast<std::size_t>(from);
+}
+
+void read_memory_expectation(YamlMap& root, Scenario* s) {
+  MemoryExpectation e;
+  e.where = position_of(root.value("expect_memory"), root.file());
+  YamlMap memory = root.map("expect_memory");
+  e.every_s = memory.number("every_s", e.every_s, kPositive);
+  e.after_s = memory.number("after_s", e.after_s, kNonNegative);
+  e.max_growth = memory.required_number("max_growth", kNonNegative);
+  if (e.after_s + e.every_s > s->duration_s) {
+    memory.fail("after_s", "needs a run longer than after_s + every_s (" + std::to_string(e.after_s + e.every_s) +
+                               " s) to see any growth; duration_s is " + std::to_string(s->duration_s));
+  }
+  memory.finish();
+  s->memory_expectation = e;
+}
+
+void read_kidnappings(YamlMap& root, Scenario* s) {
+  const auto kidnappings = root.sequence("kidnap");
+  for (std::size_t i = 0; i < kidnappings.size(); ++i) {
+    YamlMap entry(kidnappings[i], root.file(), "kidnap[" + std::to_string(i) + "]");
+    Kidnapping kidnapping;
+    kidnapping.where = position_of(entry.node(), entry.file());
+    kidnapping.at_s = entry.required_number("at", {0.0, s->duration_s, false});
+    kidnapping.to_where = position_of(entry.value("to"), entry.file());
+    YamlMap to = entry.map("to");
+    kidnapping.X_map_base_to = {to.required_number("x"), to.required_number("y"), wrap_angle(to.number("theta", 0.0))};
+    to.finish();
+    entry.finish();
+    if (!s->kidnappings.empty() && kidnapping.at_s < s->kidnappings.back().at_s) {
+      entry.fail("at", "kidnappings must be listed in time order");
     }
-    repeat.finish();
-    s.repeat_commands_from = static_cast<std::size_t>(from);
+    s->kidnappings.push_back(kidnapping);
+  }
+}
+
+// What can be judged only of the whole scenario: where the robot starts and
+// is set down in the world, what the goto commands steer by, and that every
+// sensor's period falls on physics steps.
+void check_scenario(YamlMap& root, const Scenario& s) {
+  const Map2D map = build_map(s.world);
+  if (const std::string problem = start_problem(map, s.X_map_base_start); !problem.empty()) {
+    root.fail("start", "(" + std::to_string(s.X_map_base_start.x_m) + ", " + std::to_string(s.X_map_base_start.y_m) +
+                           ") " + problem);
   }
   for (const ScriptCommand& command : s.commands) {
     if (!command.go_to || command.go_to->estimator.empty()) continue;
@@ -276,51 +296,23 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
       throw ConfigError(command.where, "goto.estimator '" + command.go_to->estimator + "' is not one of this scenario's estimators");
     }
   }
-
-  if (root.has("expect_memory")) {
-    MemoryExpectation e;
-    e.where = position_of(root.value("expect_memory"), path);
-    YamlMap memory = root.map("expect_memory");
-    e.every_s = memory.number("every_s", e.every_s, kPositive);
-    e.after_s = memory.number("after_s", e.after_s, kNonNegative);
-    e.max_growth = memory.required_number("max_growth", kNonNegative);
-    if (e.after_s + e.every_s > s.duration_s) {
-      memory.fail("after_s", "needs a run longer than after_s + every_s (" + std::to_string(e.after_s + e.every_s) +
-                                 " s) to see any growth; duration_s is " + std::to_string(s.duration_s));
-    }
-    memory.finish();
-    s.memory_expectation = e;
-  }
-  const auto kidnappings = root.sequence("kidnap");
+  // Set down inside a wall, Bullet would throw the robot out of it.
   std::optional<FreeSpace> free_space;  // built only when a kidnapping needs checking
-  for (std::size_t i = 0; i < kidnappings.size(); ++i) {
-    YamlMap entry(kidnappings[i], path, "kidnap[" + std::to_string(i) + "]");
-    Kidnapping kidnapping;
-    kidnapping.where = position_of(entry.node(), entry.file());
-    kidnapping.at_s = entry.required_number("at", {0.0, s.duration_s, false});
-    YamlMap to = entry.map("to");
-    kidnapping.X_map_base_to = {to.required_number("x"), to.required_number("y"), wrap_angle(to.number("theta", 0.0))};
-    // Set down inside a wall, Bullet would throw the robot out of it.
+  for (std::size_t i = 0; i < s.kidnappings.size(); ++i) {
+    const Kidnapping& kidnapping = s.kidnappings[i];
+    const std::string field = "kidnap[" + std::to_string(i) + "].to";
     try {
-      if (!free_space) free_space.emplace(build_map(s.world), 0.05, kKidnapClearance_m);
+      if (!free_space) free_space.emplace(map, 0.05, kKidnapClearance_m);
     } catch (const std::invalid_argument& e) {
-      entry.fail("to", std::string("cannot be checked: ") + e.what());
+      throw ConfigError(kidnapping.to_where, field + " cannot be checked: " + e.what());
     }
     if (!free_space->is_free({kidnapping.X_map_base_to.x_m, kidnapping.X_map_base_to.y_m})) {
-      entry.fail("to", "must be a free place: at least 0.2 m from every wall and box, inside the world's walls");
+      throw ConfigError(kidnapping.to_where, field + " must be a free place: at least 0.2 m from every wall and box, inside the world's walls");
     }
-    to.finish();
-    entry.finish();
-    if (!s.kidnappings.empty() && kidnapping.at_s < s.kidnappings.back().at_s) {
-      entry.fail("at", "kidnappings must be listed in time order");
-    }
-    s.kidnappings.push_back(kidnapping);
   }
-  read_snapshot_requests(root, s.duration_s, &s);
-  root.finish();
   // The sonar fires on physics steps.
   if (root.has("sonar") && !is_whole_multiple(s.sonar.slot_s, s.physics.step_s)) {
-    YamlMap(root.value("sonar"), path, "sonar").fail("slot_s", "must be a whole multiple of physics.step_s");
+    YamlMap(root.value("sonar"), root.file(), "sonar").fail("slot_s", "must be a whole multiple of physics.step_s");
   }
   // So does the laser.
   if (s.laser.enabled && !is_whole_multiple(1.0 / s.robot.laser->rate_hz, s.physics.step_s)) {
@@ -328,6 +320,30 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
                            " Hz) must make its period a whole multiple of physics.step_s");
   }
   check_periods(root, s);
+}
+
+// Reads every block (each reader checks what its own keys say), then checks
+// the whole (check_scenario).
+Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<std::uint64_t> seed_override) {
+  YamlMap root(yaml, path, "");
+  Scenario s;
+  SetupReading reading;
+  reading.seed_override = seed_override;
+  static_cast<EstimationSetup&>(s) = read_estimation_setup(root, reading);
+  // A week of simulated time: over an hour of computing at the runner's
+  // real-time factors, streamed to the run folder as it goes.
+  s.duration_s = root.required_number("duration_s", {0.0, 604800.0, true});
+  if (root.has("surfaces")) read_surfaces(root.map("surfaces"), &s.world);
+  if (root.has("physics")) read_physics(root.map("physics"), &s.physics);
+  if (root.has("controller")) read_controller(root.map("controller"), &s.controller);
+  if (root.has("encoders")) read_encoders(root.map("encoders"), &s);
+  if (root.has("robot_errors")) read_robot_errors(root.map("robot_errors"), &s.robot_errors);
+  read_commands(root, &s);
+  if (root.has("expect_memory")) read_memory_expectation(root, &s);
+  read_kidnappings(root, &s);
+  read_snapshot_requests(root, s.duration_s, &s);
+  root.finish();
+  check_scenario(root, s);
   return s;
 }
 

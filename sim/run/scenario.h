@@ -38,7 +38,8 @@ struct MemoryExpectation {
 struct Kidnapping {
   double at_s = 0.0;
   Pose2 X_map_base_to;
-  SourcePosition where;
+  SourcePosition where;     // the entry
+  SourcePosition to_where;  // its `to:`
 };
 
 struct Scenario : EstimationSetup {

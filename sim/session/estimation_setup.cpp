@@ -62,7 +62,15 @@ void check_estimators(YamlMap& root, const SetupReading& reading, const Estimati
   }
 }
 
-void read_sonar(YamlMap sonar, SonarSettings* so) {
+// Marks the caller's keys of a sensor's block read: they are its, not the model's.
+void skip_source_keys(YamlMap& block, const std::vector<std::string>& keys) {
+  for (const std::string& key : keys) {
+    if (block.has(key)) block.value(key);
+  }
+}
+
+void read_sonar(YamlMap sonar, const SetupReading& reading, SonarSettings* so) {
+  skip_source_keys(sonar, reading.sonar_source_keys);
   so->enabled = sonar.boolean("enabled", true);
   // slot_s must be a whole number of physics steps: a scenario checks it.
   so->slot_s = sonar.number("slot_s", so->slot_s, kPositive);
@@ -78,7 +86,8 @@ void read_sonar(YamlMap sonar, SonarSettings* so) {
   sonar.finish();
 }
 
-void read_laser(YamlMap laser, const RobotDescription& robot, LaserSettings* settings) {
+void read_laser(YamlMap laser, const SetupReading& reading, const RobotDescription& robot, LaserSettings* settings) {
+  skip_source_keys(laser, reading.laser_source_keys);
   settings->enabled = laser.boolean("enabled", true);
   LaserBeamModelParameters& m = settings->model;
   m.range_max_m = robot.laser->range_max_m;
@@ -268,12 +277,12 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
     record.finish();
   }
   if (root.has("sonar")) {
-    read_sonar(root.map("sonar"), &s.sonar);
+    read_sonar(root.map("sonar"), reading, &s.sonar);
     if (s.robot.sonars.empty()) root.fail("sonar", "needs a robot whose URDF names sonar transducers");
   }
   if (root.has("laser")) {
     if (!s.robot.laser) root.fail("laser", "needs a robot whose URDF has a <laser> in its <driftlab> element");
-    read_laser(root.map("laser"), s.robot, &s.laser);
+    read_laser(root.map("laser"), reading, s.robot, &s.laser);
   }
   YamlMap estimators = root.map("estimators");
   const EstimatorReading estimator_reading{s.sonar};
@@ -322,14 +331,7 @@ void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* s
     SnapshotOptions& o = s->snapshot_options;
     o.width_px = static_cast<int>(options.integer("width", o.width_px, 16, 8192));
     o.height_px = static_cast<int>(options.integer("height", o.height_px, 16, 8192));
-    const std::string view = options.string("view", "map");
-    if (view == "map") {
-      o.view = SnapshotView::kMap;
-    } else if (view == "robot") {
-      o.view = SnapshotView::kRobot;
-    } else {
-      options.fail("view", "must be 'map' or 'robot', got '" + view + "'");
-    }
+    o.view = choice(options, "view", SnapshotView::kMap, {{"map", SnapshotView::kMap}, {"robot", SnapshotView::kRobot}});
     o.robot_view_span_m = options.number("robot_view_span_m", o.robot_view_span_m, kPositive);
     const double pixels = frames * o.width_px * o.height_px;
     if (pixels > kMostPixels) {

@@ -100,6 +100,10 @@ struct EstimationSetup {
 struct SetupReading {
   bool replay = false;  // a replay's config: the world is optional
   std::optional<std::uint64_t> seed_override;
+  // Keys of `sonar:` and `laser:` that the caller has read itself (a
+  // replay's: where the readings come from); any other key there that the
+  // sensor's model does not know is refused.
+  std::vector<std::string> sonar_source_keys, laser_source_keys;
 };
 
 // Reads the keys a scenario and a replay config share, each block once, from
