@@ -9,6 +9,7 @@
 
 #include "estimators/gaussian_pose.h"
 #include "sim/model/png_codec.h"
+#include "sim/session/snapshot_settings.h"
 
 namespace driftlab {
 namespace {
@@ -90,6 +91,24 @@ std::vector<std::string> legend_words(const SnapshotScene& scene) {
   std::vector<std::string> words;
   for (const SnapshotLegendRow& row : snapshot_legend(scene)) words.push_back(row.words);
   return words;
+}
+
+// Every request's times, in time order: kEvery from one interval on up to
+// the end, kAt past the end at the end's time, kEnd flagged as the end.
+TEST(SnapshotTimes, EveryRequestsTimesInTimeOrderWithTheEndFlagged) {
+  const std::vector<SnapshotRequest> requests = {{SnapshotRequest::Kind::kEnd, 0.0},
+                                                 {SnapshotRequest::Kind::kEvery, 2.5},
+                                                 {SnapshotRequest::Kind::kAt, 7.0},
+                                                 {SnapshotRequest::Kind::kAt, 100.0}};
+  const std::vector<SnapshotTime> times = snapshot_times(requests, 10.0);
+  const std::vector<double> expected_t = {2.5, 5.0, 7.0, 7.5, 10.0, 10.0, 10.0};
+  ASSERT_EQ(times.size(), expected_t.size());
+  for (std::size_t i = 0; i < times.size(); ++i) EXPECT_EQ(times[i].t_s, expected_t[i]) << i;
+  // Among the three at 10 s, in request order: the end first, then every's and at's.
+  EXPECT_TRUE(times[4].end);
+  EXPECT_FALSE(times[5].end);
+  EXPECT_FALSE(times[6].end);
+  EXPECT_TRUE(snapshot_times({}, 10.0).empty());
 }
 
 TEST(SnapshotLegend, ExplainsEveryKindOfMarkThePictureHolds) {

@@ -254,19 +254,11 @@ RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording)
   }
 
   // Snapshot times from the start of the log; taken at the first record at or after each.
-  std::vector<double> snapshot_times;
-  for (const SnapshotRequest& request : setup.snapshots) {
-    if (request.kind == SnapshotRequest::Kind::kAt) snapshot_times.push_back(std::min(request.time_s, setup.duration_s));
-    if (request.kind == SnapshotRequest::Kind::kEnd) snapshot_times.push_back(setup.duration_s);
-    if (request.kind == SnapshotRequest::Kind::kEvery) {
-      for (double t = request.time_s; t <= setup.duration_s + 1e-9; t += request.time_s) snapshot_times.push_back(t);
-    }
-  }
-  std::sort(snapshot_times.begin(), snapshot_times.end());
+  std::vector<SnapshotTime> snapshots = snapshot_times(setup.snapshots, setup.duration_s);
   const bool can_draw = !setup.world.walls.empty() || !setup.world.boxes.empty();
-  if (!snapshot_times.empty() && !can_draw) {
+  if (!snapshots.empty() && !can_draw) {
     session.add_event(t0, "log", "no snapshots: the replay has no world to draw");
-    snapshot_times.clear();
+    snapshots.clear();
   }
   std::size_t next_snapshot = 0;
 
@@ -278,7 +270,7 @@ RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording)
     if (!truth.empty() && !interpolate_truth(truth, t, config.truth_max_gap_s, &truth_pose)) return;
     session.record(t, truth.empty() ? nullptr : &truth_pose);
     last_recorded = t;
-    while (next_snapshot < snapshot_times.size() && t - t0 + tolerance >= snapshot_times[next_snapshot]) {
+    while (next_snapshot < snapshots.size() && t - t0 + tolerance >= snapshots[next_snapshot].t_s) {
       session.take_snapshot(t);
       ++next_snapshot;
     }

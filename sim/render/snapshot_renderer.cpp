@@ -132,14 +132,25 @@ Eigen::Vector2d SnapshotRenderer::to_pixel(const Eigen::Vector2d& p_map) const {
   return offset_ + scale_ * (rotation_ * p_map);
 }
 
-RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOptions& options) {
-  if (!OSMesaMakeCurrent(context_->gl, context_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_)) {
-    throw std::runtime_error("OSMesa: cannot make the context current");
-  }
-  const WorldDescription& world = *scene.world;
-  const Map2D map = build_map(world);
+namespace {
 
-  // The projection.
+// The layout of the legend's rows, in pixels from the top left.
+constexpr int kLegendTop = 44, kLegendRow = 15;
+
+Eigen::Vector2d pose_point(const Pose2& p) { return Eigen::Vector2d(p.x_m, p.y_m); }
+
+// The scale bar's length: 1 m, or 5 m when 1 m is too short to read.
+double scale_bar_m(double pixels_per_metre) { return pixels_per_metre < 20.0 ? 5.0 : 1.0; }
+
+}  // namespace
+
+void SnapshotRenderer::vertex(const Eigen::Vector2d& p_map) const {
+  const Eigen::Vector2d px = to_pixel(p_map);
+  glVertex2d(px.x(), px.y());
+}
+
+void SnapshotRenderer::set_projection(const SnapshotScene& scene, const SnapshotOptions& options, const Map2D& map) {
+  const WorldDescription& world = *scene.world;
   if (options.view == SnapshotView::kRobot) {
     // LPS display: robot at the centre, its x axis up, y to the left.
     const double c = std::cos(scene.truth.theta_rad), s = std::sin(scene.truth.theta_rad);
@@ -172,24 +183,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     const Eigen::Vector2d centre = 0.5 * (lo + hi);
     offset_ = Eigen::Vector2d(0.5 * width_, 0.5 * (height_ + 40.0)) - scale_ * (rotation_ * centre);
   }
-  auto vertex = [&](const Eigen::Vector2d& p_map) {
-    const Eigen::Vector2d px = to_pixel(p_map);
-    glVertex2d(px.x(), px.y());
-  };
-  auto pose_point = [](const Pose2& p) { return Eigen::Vector2d(p.x_m, p.y_m); };
+}
 
-  glViewport(0, 0, width_, height_);
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
-  glOrtho(0, width_, height_, 0, -1, 1);  // pixel coordinates, y down
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
-  glDisable(GL_DEPTH_TEST);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glEnable(GL_LINE_SMOOTH);
-  glEnable(GL_POINT_SMOOTH);
-
+void SnapshotRenderer::draw_floor(const WorldDescription& world) const {
   // Floor: the default surface everywhere, regions on top.
   const Rgba floor = surface_colour(world.surfaces[world.floor_surface_index].name, 0);
   glClearColor(floor.r / 255.0f, floor.g / 255.0f, floor.b / 255.0f, 1.0f);
@@ -203,7 +199,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     vertex({region.min_m[0], region.max_m[1]});
     glEnd();
   }
+}
 
+void SnapshotRenderer::draw_unknown(const Map2D& map) const {
   // What an occupancy grid does not know, in map_server's unknown grey.
   glColor4ub(205, 205, 205, 255);
   for (const MapRectangle& region : map.unknown()) {
@@ -211,30 +209,32 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     for (const Eigen::Vector2d& corner : region.corners()) vertex(corner);
     glEnd();
   }
+}
 
+void SnapshotRenderer::draw_grid() const {
   // A metre grid over what is on screen.
-  {
-    const Eigen::Matrix2d back = rotation_.inverse() / scale_;
-    Eigen::Vector2d lo = back * (Eigen::Vector2d(0, 0) - offset_), hi = lo;
-    for (const Eigen::Vector2d& corner : {Eigen::Vector2d(width_, 0), Eigen::Vector2d(0, height_), Eigen::Vector2d(width_, height_)}) {
-      const Eigen::Vector2d p = back * (corner - offset_);
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    glLineWidth(1.0f);
-    glColor4ub(0, 0, 0, 28);
-    glBegin(GL_LINES);
-    for (double x = std::floor(lo.x()); x <= hi.x(); x += 1.0) {
-      vertex({x, lo.y()});
-      vertex({x, hi.y()});
-    }
-    for (double y = std::floor(lo.y()); y <= hi.y(); y += 1.0) {
-      vertex({lo.x(), y});
-      vertex({hi.x(), y});
-    }
-    glEnd();
+  const Eigen::Matrix2d back = rotation_.inverse() / scale_;
+  Eigen::Vector2d lo = back * (Eigen::Vector2d(0, 0) - offset_), hi = lo;
+  for (const Eigen::Vector2d& corner : {Eigen::Vector2d(width_, 0), Eigen::Vector2d(0, height_), Eigen::Vector2d(width_, height_)}) {
+    const Eigen::Vector2d p = back * (corner - offset_);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
   }
+  glLineWidth(1.0f);
+  glColor4ub(0, 0, 0, 28);
+  glBegin(GL_LINES);
+  for (double x = std::floor(lo.x()); x <= hi.x(); x += 1.0) {
+    vertex({x, lo.y()});
+    vertex({x, hi.y()});
+  }
+  for (double y = std::floor(lo.y()); y <= hi.y(); y += 1.0) {
+    vertex({lo.x(), y});
+    vertex({hi.x(), y});
+  }
+  glEnd();
+}
 
+void SnapshotRenderer::draw_walls(const Map2D& map) const {
   // Walls and boxes.
   colour(kWallColour);
   for (const MapRectangle& rectangle : map.rectangles()) {
@@ -242,7 +242,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     for (const Eigen::Vector2d& corner : rectangle.corners()) vertex(corner);
     glEnd();
   }
+}
 
+void SnapshotRenderer::draw_artifacts(const WorldDescription& world) const {
   // Artifacts: doors as a coloured bar across their opening, corridors and
   // lanes outlined, points as small diamonds.
   glLineWidth(2.0f);
@@ -282,7 +284,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
       }
     }
   }
+}
 
+void SnapshotRenderer::draw_trails(const SnapshotScene& scene) const {
   // Trails: truth wide and pale beneath, so it shows where an estimate lies
   // on it; each estimate in its colour and its own line pattern.
   glLineWidth(5.0f);
@@ -300,7 +304,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     glEnd();
   }
   glDisable(GL_LINE_STIPPLE);
+}
 
+void SnapshotRenderer::draw_sonar(const SnapshotScene& scene) const {
   // Sonar readings: each cone's edges and the arc at the range it read;
   // direct echoes green, multi-reflections orange, false positives red,
   // max-range readings (no echo) grey.
@@ -324,7 +330,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     vertex(at);
     glEnd();
   }
+}
 
+void SnapshotRenderer::draw_laser(const SnapshotScene& scene) const {
   // The latest laser scan: its endpoints, hits green, short and random readings red.
   glPointSize(3.0f);
   glBegin(GL_POINTS);
@@ -333,7 +341,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     vertex(point);
   }
   glEnd();
+}
 
+void SnapshotRenderer::draw_samples(const SnapshotScene& scene) const {
   // Sample clouds, shaded by weight.
   glPointSize(2.0f);
   for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
@@ -348,7 +358,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     }
     glEnd();
   }
+}
 
+void SnapshotRenderer::draw_robot(const SnapshotScene& scene) const {
   // The robot at ground truth: footprint and heading.
   const Eigen::Vector2d robot_at = pose_point(scene.truth);
   const double c = std::cos(scene.truth.theta_rad), s = std::sin(scene.truth.theta_rad);
@@ -367,7 +379,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
   vertex(robot_at);
   vertex(robot_at + R * Eigen::Vector2d(0.3, 0.0));
   glEnd();
+}
 
+void SnapshotRenderer::draw_estimates(const SnapshotScene& scene) const {
   // Estimates: an arrow each, and the 95% ellipse of each covariance.
   for (std::size_t i = 0; i < scene.estimates.size(); ++i) {
     const SnapshotEstimate& e = scene.estimates[i];
@@ -396,9 +410,9 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
       glEnd();
     }
   }
+}
 
-  const std::vector<SnapshotLegendRow> legend = snapshot_legend(scene);
-  constexpr int kLegendTop = 44, kLegendRow = 15;
+void SnapshotRenderer::draw_legend(const std::vector<SnapshotLegendRow>& legend) const {
   {
     // A pale panel behind the legend keeps it readable over the map.
     const int bottom = kLegendTop + kLegendRow * static_cast<int>(legend.size() - 1) + 6;
@@ -464,18 +478,24 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
         break;
     }
   }
+}
 
+void SnapshotRenderer::draw_scale_bar() const {
+  const double bar_m = scale_bar_m(scale_);
   // Scale bar: 1 m (or 5 m when 1 m is too short to read), bottom left.
-  const double bar_m = scale_ < 20.0 ? 5.0 : 1.0;
   glLineWidth(3.0f);
   glColor4ub(20, 20, 20, 255);
   glBegin(GL_LINES);
   glVertex2d(16, height_ - 16);
   glVertex2d(16 + bar_m * scale_, height_ - 16);
   glEnd();
-  glFinish();
+}
 
+RgbaImage SnapshotRenderer::read_back_and_label(const SnapshotScene& scene, const SnapshotOptions& options,
+                                                  const std::vector<SnapshotLegendRow>& legend) {
   // Read back (OSMesa's rows run bottom-up) and draw the text.
+  const WorldDescription& world = *scene.world;
+  const double bar_m = scale_bar_m(scale_);
   RgbaImage image(width_, height_);
   for (int y = 0; y < height_; ++y) {
     std::copy_n(&context_->buffer[static_cast<std::size_t>(height_ - 1 - y) * width_ * 4], width_ * 4,
@@ -500,6 +520,46 @@ RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOpt
     small.draw(image, static_cast<int>(p.x()) + 6, static_cast<int>(p.y()) - 4, a.name, {60, 80, 110, 255});
   }
   return image;
+}
+
+// The layers bottom up: floor, what a grid does not know, the metre grid,
+// walls, artifacts, trails, sonar cones, the laser scan, sample clouds, the
+// robot, the estimates, the legend and the scale bar; then the text.
+RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOptions& options) {
+  if (!OSMesaMakeCurrent(context_->gl, context_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+    throw std::runtime_error("OSMesa: cannot make the context current");
+  }
+  const WorldDescription& world = *scene.world;
+  const Map2D map = build_map(world);
+  set_projection(scene, options, map);
+  glViewport(0, 0, width_, height_);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glOrtho(0, width_, height_, 0, -1, 1);  // pixel coordinates, y down
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glEnable(GL_LINE_SMOOTH);
+  glEnable(GL_POINT_SMOOTH);
+
+  draw_floor(world);
+  draw_unknown(map);
+  draw_grid();
+  draw_walls(map);
+  draw_artifacts(world);
+  draw_trails(scene);
+  draw_sonar(scene);
+  draw_laser(scene);
+  draw_samples(scene);
+  draw_robot(scene);
+  draw_estimates(scene);
+  const std::vector<SnapshotLegendRow> legend = snapshot_legend(scene);
+  draw_legend(legend);
+  draw_scale_bar();
+  glFinish();
+  return read_back_and_label(scene, options, legend);
 }
 
 }  // namespace driftlab

@@ -20,6 +20,7 @@
 
 #include "estimators/pose2.h"
 #include "estimators/laser_beam_model.h"
+#include "estimators/map2d.h"
 #include "estimators/sonar_model.h"
 #include "sim/render/rgba_image.h"
 #include "sim/session/snapshot_settings.h"
@@ -86,6 +87,28 @@ class SnapshotRenderer {
   double pixels_per_metre() const { return scale_; }
 
  private:
+  // The map → pixel transform for this scene: the robot-centred view, or
+  // the whole map (its walls, floor regions and the truth's trail) fitted.
+  void set_projection(const SnapshotScene& scene, const SnapshotOptions& options, const Map2D& map);
+  void vertex(const Eigen::Vector2d& p_map) const;  // glVertex of a map-frame point
+  // One drawing layer each, in the order render() draws them.
+  void draw_floor(const WorldDescription& world) const;
+  void draw_unknown(const Map2D& map) const;
+  void draw_grid() const;
+  void draw_walls(const Map2D& map) const;
+  void draw_artifacts(const WorldDescription& world) const;
+  void draw_trails(const SnapshotScene& scene) const;
+  void draw_sonar(const SnapshotScene& scene) const;
+  void draw_laser(const SnapshotScene& scene) const;
+  void draw_samples(const SnapshotScene& scene) const;
+  void draw_robot(const SnapshotScene& scene) const;
+  void draw_estimates(const SnapshotScene& scene) const;
+  void draw_legend(const std::vector<SnapshotLegendRow>& legend) const;
+  void draw_scale_bar() const;
+  // The frame read back (OSMesa's rows run bottom-up), with its text drawn on.
+  RgbaImage read_back_and_label(const SnapshotScene& scene, const SnapshotOptions& options,
+                                const std::vector<SnapshotLegendRow>& legend);
+
   struct Context;
   std::unique_ptr<Context> context_;
   int width_, height_;

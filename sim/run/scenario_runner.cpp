@@ -34,14 +34,8 @@ std::vector<std::int64_t> snapshot_steps(const Scenario& scenario) {
     return std::min(total, (step + record_every / 2) / record_every * record_every);
   };
   std::vector<std::int64_t> steps;
-  for (const SnapshotRequest& request : scenario.snapshots) {
-    switch (request.kind) {
-      case SnapshotRequest::Kind::kAt: steps.push_back(on_record(request.time_s)); break;
-      case SnapshotRequest::Kind::kEnd: steps.push_back(total); break;
-      case SnapshotRequest::Kind::kEvery:
-        for (double t = request.time_s; t <= scenario.duration_s + 1e-9; t += request.time_s) steps.push_back(on_record(t));
-        break;
-    }
+  for (const SnapshotTime& time : snapshot_times(scenario.snapshots, scenario.duration_s)) {
+    steps.push_back(time.end ? total : on_record(time.t_s));
   }
   std::sort(steps.begin(), steps.end());
   steps.erase(std::unique(steps.begin(), steps.end()), steps.end());

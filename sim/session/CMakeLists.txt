@@ -6,5 +6,6 @@ add_library(driftlab_session STATIC
   expectations.cpp
   run_folder.cpp
   owned_folder.cpp
+  snapshot_settings.cpp
 )
 target_link_libraries(driftlab_session PUBLIC driftlab_model driftlab_estimator_types)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <vector>
 
 namespace driftlab {
 
@@ -20,6 +21,18 @@ struct SnapshotRequest {
 inline double frames_taken(const SnapshotRequest& request, double duration_s) {
   return request.kind == SnapshotRequest::Kind::kEvery ? std::floor(duration_s / request.time_s) + 1.0 : 1.0;
 }
+
+// One snapshot due: at `t_s` from the start, or at the very end (`end`,
+// t_s the duration), whichever record a run or a replay then draws.
+struct SnapshotTime {
+  double t_s = 0.0;
+  bool end = false;
+};
+
+// Every snapshot the requests ask of a run of `duration_s`, in time order
+// (kAt past the end is taken at the end's time; kEvery from one interval
+// on). Computed here once, for the simulator's runs and the replays alike.
+std::vector<SnapshotTime> snapshot_times(const std::vector<SnapshotRequest>& requests, double duration_s);
 
 enum class SnapshotView { kMap, kRobot };
 
