@@ -8,11 +8,17 @@ if(DRIFTLAB_SANITIZE)
   add_compile_options(-O0)
 endif()
 
-# One test binary per module; DRIFTLAB_SOURCE_DIR lets tests find robots/,
-# worlds/ and scenarios/, DRIFTLAB_EXE the command line.
+# One test binary per module, linking only the layer it tests (and what that
+# layer links): driftlab_test(NAME LINKS library... SOURCES file...).
+# DRIFTLAB_SOURCE_DIR lets tests find robots/, worlds/ and scenarios/,
+# DRIFTLAB_EXE the command line (a test that runs it depends on it too).
 function(driftlab_test name)
-  add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE driftlab_sim GTest::gtest_main)
+  cmake_parse_arguments(PARSE_ARGV 1 test "" "" "LINKS;SOURCES")
+  if(NOT test_LINKS OR NOT test_SOURCES)
+    message(FATAL_ERROR "driftlab_test(${name}): give LINKS (the layer it tests) and SOURCES")
+  endif()
+  add_executable(${name} ${test_SOURCES})
+  target_link_libraries(${name} PRIVATE ${test_LINKS} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DRIFTLAB_EXE="$<TARGET_FILE:driftlab>")
@@ -26,7 +32,7 @@ endfunction()
 add_test(NAME NoProcessOutlivesTheTests COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/no_process_outlives.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(NoProcessOutlivesTheTests PROPERTIES FIXTURES_CLEANUP test_processes TIMEOUT 30)
 
-driftlab_test(estimators_test
+driftlab_test(estimators_test LINKS driftlab_estimators SOURCES
   pose2_test.cpp
   dead_reckoning_test.cpp
   trajectory_metrics_test.cpp
@@ -43,23 +49,23 @@ driftlab_test(estimators_test
   local_perceptual_space_test.cpp
   sonar_model_test.cpp)
 
-driftlab_test(physics_test physics_test.cpp)
-driftlab_test(robot_description_test robot_description_test.cpp)
-driftlab_test(wheel_encoders_test wheel_encoders_test.cpp)
-driftlab_test(drive_controller_test drive_controller_test.cpp)
-driftlab_test(config_errors_test config_errors_test.cpp nearest_name_test.cpp)
+driftlab_test(physics_test LINKS driftlab_physics SOURCES physics_test.cpp)
+driftlab_test(robot_description_test LINKS driftlab_model SOURCES robot_description_test.cpp)
+driftlab_test(wheel_encoders_test LINKS driftlab_physics SOURCES wheel_encoders_test.cpp)
+driftlab_test(drive_controller_test LINKS driftlab_physics SOURCES drive_controller_test.cpp)
+driftlab_test(config_errors_test LINKS driftlab_run SOURCES config_errors_test.cpp nearest_name_test.cpp)
 add_dependencies(config_errors_test driftlab)
-driftlab_test(scenario_test scenario_test.cpp reference_defaults_test.cpp)
+driftlab_test(scenario_test LINKS driftlab_run driftlab_logs SOURCES scenario_test.cpp reference_defaults_test.cpp)
 add_dependencies(scenario_test driftlab)
-driftlab_test(consistency_test consistency_test.cpp)
-driftlab_test(world_artifacts_test world_artifacts_test.cpp)
-driftlab_test(occupancy_grid_test occupancy_grid_test.cpp)
-driftlab_test(laser_test laser_test.cpp)
+driftlab_test(consistency_test LINKS driftlab_run SOURCES consistency_test.cpp)
+driftlab_test(world_artifacts_test LINKS driftlab_physics SOURCES world_artifacts_test.cpp)
+driftlab_test(occupancy_grid_test LINKS driftlab_physics SOURCES occupancy_grid_test.cpp)
+driftlab_test(laser_test LINKS driftlab_physics SOURCES laser_test.cpp)
 add_dependencies(occupancy_grid_test driftlab)
-driftlab_test(sweep_test sweep_test.cpp)
-driftlab_test(odometry_fit_test odometry_fit_real_log_test.cpp)
+driftlab_test(sweep_test LINKS driftlab_sweep SOURCES sweep_test.cpp)
+driftlab_test(odometry_fit_test LINKS driftlab_logs SOURCES odometry_fit_real_log_test.cpp)
 add_dependencies(odometry_fit_test driftlab)
-driftlab_test(bag_log_test bag_log_test.cpp)
+driftlab_test(bag_log_test LINKS driftlab_logs SOURCES bag_log_test.cpp)
 target_link_libraries(bag_log_test PRIVATE driftlab_bag_libraries)
 add_dependencies(bag_log_test driftlab)
 
@@ -79,13 +85,13 @@ gtest_discover_tests(replay_without_simulator_test DISCOVERY_TIMEOUT 60 TEST_LIS
 set_property(GLOBAL APPEND PROPERTY DRIFTLAB_GTEST_LISTS replay_without_simulator_test_TESTS)
 add_test(NAME ReplayLoadsNeitherBulletNorOSMesa
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loads_no_simulator_libraries.sh $<TARGET_FILE:replay_without_simulator_test>)
-driftlab_test(snapshot_test snapshot_test.cpp)
-driftlab_test(map_ray_caster_test map_ray_caster_test.cpp)
-driftlab_test(sonar_ring_test sonar_ring_test.cpp)
-driftlab_test(localization_test localization_test.cpp)
-driftlab_test(localization_scenarios_test localization_scenarios_test.cpp)
+driftlab_test(snapshot_test LINKS driftlab_render SOURCES snapshot_test.cpp)
+driftlab_test(map_ray_caster_test LINKS driftlab_model SOURCES map_ray_caster_test.cpp)
+driftlab_test(sonar_ring_test LINKS driftlab_physics SOURCES sonar_ring_test.cpp)
+driftlab_test(localization_test LINKS driftlab_model SOURCES localization_test.cpp)
+driftlab_test(localization_scenarios_test LINKS driftlab_sweep SOURCES localization_scenarios_test.cpp)
 add_dependencies(localization_scenarios_test driftlab)
-driftlab_test(sweep_command_test sweep_command_test.cpp)
+driftlab_test(sweep_command_test LINKS driftlab_config SOURCES sweep_command_test.cpp)
 add_dependencies(sweep_command_test driftlab)
 
 # The Slurm path on a one-node cluster started for the test (skipped, with
@@ -103,19 +109,19 @@ set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleane
                      SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED "slurm_cluster;test_processes"
                      RESOURCE_LOCK slurm_cluster)
 set_tests_properties(SlurmTestsCleanup PROPERTIES FIXTURES_CLEANUP slurm_cluster TIMEOUT 60)
-driftlab_test(run_folder_test run_folder_test.cpp json_text_test.cpp)
+driftlab_test(run_folder_test LINKS driftlab_sweep SOURCES run_folder_test.cpp json_text_test.cpp)
 add_dependencies(run_folder_test driftlab)
-driftlab_test(output_folders_test output_folders_test.cpp)
+driftlab_test(output_folders_test LINKS driftlab_config SOURCES output_folders_test.cpp)
 add_dependencies(output_folders_test driftlab)
-driftlab_test(run_cost_test run_cost_test.cpp)
+driftlab_test(run_cost_test LINKS driftlab_run SOURCES run_cost_test.cpp)
 add_dependencies(run_cost_test driftlab)
-driftlab_test(command_line_errors_test command_line_errors_test.cpp)
+driftlab_test(command_line_errors_test LINKS driftlab_config SOURCES command_line_errors_test.cpp)
 add_dependencies(command_line_errors_test driftlab)
-driftlab_test(survival_test survival_test.cpp)
+driftlab_test(survival_test LINKS driftlab_run SOURCES survival_test.cpp)
 add_dependencies(survival_test driftlab)
-driftlab_test(log_replay_test log_replay_test.cpp)
+driftlab_test(log_replay_test LINKS driftlab_logs SOURCES log_replay_test.cpp)
 add_dependencies(log_replay_test driftlab)
-driftlab_test(odometry_calibration_log_test odometry_calibration_log_test.cpp)
+driftlab_test(odometry_calibration_log_test LINKS driftlab_run driftlab_logs SOURCES odometry_calibration_log_test.cpp)
 add_dependencies(odometry_calibration_log_test driftlab)
 
 # The loaders' fuzz targets, and their kept corpora run as regression tests.
@@ -130,7 +136,7 @@ add_library(driftlab_no_entry_plugin MODULE plugins/no_entry_plugin.cpp)
 foreach(plugin driftlab_test_plugin driftlab_wrong_interface_plugin driftlab_no_entry_plugin)
   target_link_libraries(${plugin} PRIVATE driftlab_plugin)
 endforeach()
-driftlab_test(external_estimators_test external_estimators_test.cpp)
+driftlab_test(external_estimators_test LINKS driftlab_run driftlab_logs SOURCES external_estimators_test.cpp)
 add_dependencies(external_estimators_test driftlab driftlab_test_plugin driftlab_wrong_interface_plugin
                  driftlab_no_entry_plugin driftlab_gaussian_plugin)
 target_compile_definitions(external_estimators_test PRIVATE
@@ -168,9 +174,13 @@ add_test(NAME BagsAndRosPython
 set_tests_properties(BagsAndRosPython PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED test_processes
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 
-# Labels (`ctest -L quick`, -L statistical, -L scenario, -L sanitizer): the
-# GoogleTest cases by name, once CTest has discovered them (test_labels.cmake.in),
-# the others here.
+# The progress bar is the command line's own (tools/), built into its test.
+driftlab_test(progress_bar_test LINKS driftlab_sweep SOURCES progress_bar_test.cpp ${PROJECT_SOURCE_DIR}/tools/progress_bar.cpp)
+
+# Labels (`ctest -L quick`, -L slow, -L statistical, -L scenario, -L long,
+# -L sanitizer): the GoogleTest cases by their suite, once CTest has
+# discovered them (test_labels.cmake.in), the others here; every test has
+# one (EveryTestHasALabel).
 get_property(DRIFTLAB_GTEST_LISTS GLOBAL PROPERTY DRIFTLAB_GTEST_LISTS)
 string(REPLACE ";" " " DRIFTLAB_GTEST_LISTS "${DRIFTLAB_GTEST_LISTS}")
 if(DRIFTLAB_SANITIZE)
@@ -186,22 +196,28 @@ if(DRIFTLAB_SANITIZE)
 endif()
 set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeitherBulletNorOSMesa PythonClientModule
                      JsonOutputsMatchTheirSchemas PROPERTIES LABELS "quick;${sanitizer_label}")
-set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
+set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
                      SlurmTestsCleanup BagsAndRosPython PROPERTIES LABELS "scenario;${sanitizer_label}")
-if(DRIFTLAB_SANITIZE)
-  set_tests_properties(CommandLineConventions PROPERTIES LABELS sanitizer)
-endif()
+# The SDK's examples: a plugin built against an instrumented install would need the sanitizers' flags of its own.
+set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage PROPERTIES LABELS "scenario;long;${sanitizer_label}")
+set_tests_properties(CommandLineConventions PROPERTIES LABELS "slow;${sanitizer_label}")
 # The figures the docs quote against what driftlab computes now (docs/figures.yaml).
 add_test(NAME DocsFiguresAreCurrent
          COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/docs_figures.py $<TARGET_FILE:driftlab> --check)
 set_tests_properties(DocsFiguresAreCurrent PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_processes
-                     LABELS "scenario;${sanitizer_label}"
+                     LABELS "scenario;long;${sanitizer_label}"
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
-# The progress bar is the command line's own (tools/), built into its test.
-driftlab_test(progress_bar_test progress_bar_test.cpp ${PROJECT_SOURCE_DIR}/tools/progress_bar.cpp)
 # Every § and Eq the code and docs cite is explained in docs/model.md.
 add_test(NAME NotesCitationsResolve COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/notes_citations_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(NotesCitationsResolve PROPERTIES LABELS "quick;${sanitizer_label}")
 # No file points outside the repository; "seed" is a random seed, never the notes.
 add_test(NAME RepositoryStandsAlone COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/stands_alone_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(RepositoryStandsAlone PROPERTIES LABELS "quick;${sanitizer_label}")
+# Every test carries one of the labels above: none is quick by default.
+add_test(NAME EveryTestHasALabel
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/every_test_labelled.py ${PROJECT_BINARY_DIR})
+set_tests_properties(EveryTestHasALabel PROPERTIES LABELS "quick;${sanitizer_label}")
+# Functions over 80 lines say why (`// Long:`); tools/function_lengths.py lists them.
+add_test(NAME LongFunctionsSayWhy
+         COMMAND Python3::Interpreter ${PROJECT_SOURCE_DIR}/tools/function_lengths.py ${PROJECT_SOURCE_DIR} --check)
+set_tests_properties(LongFunctionsSayWhy PROPERTIES LABELS "quick;${sanitizer_label}")

@@ -63,28 +63,19 @@ skip_reasons() {
 }
 
 # The suite under AddressSanitizer and UndefinedBehaviorSanitizer (a Debug
-# build, its libraries at -O1; any report fails its test), less the two 20-seed localization tests,
-# which take a quarter of an hour there, and the two 10,000-sample shipped
-# scenarios' run and replay (two minutes each there); all four run in the
-# Release suite, and the filter runs under the sanitizers in its own tests.
-# The SDK examples' test is left out too: a plugin built against an
-# instrumented install would need the sanitizers' flags of its own; the
-# plugin and pipe tests (external_estimators_test) run here. So are the long
-# statistical tests (a minute or two each there: many seeds or long runs of
-# code that shorter tests run under the sanitizers too), which kept the whole
-# of `.ci/run` past its 25 minutes on 2 cores, and the check of the docs'
-# figures (sweeps of shipped scenarios, whose numbers the Release suite checks).
-long_statistical='SimulatedCalibration.RecoversTheErrorModel|Consistency.MeanFinalNees|Survival.TheSoakScenariosShortVersion'
-long_statistical+='|Kidnapped.TheRunReports|TheConsistencyTestNoticesAKidnapping|GlobalLocalizationFindsAStandingRobot'
-long_statistical+='|OdometryFit.RecoversTheInjected|GaussianPose.TenMillionUpdates|DocsFiguresAreCurrent'
-long_statistical+='|OfficeGlobalKld|CorridorTracking.HoldsItsSweepGate|InASymmetricRoom|ItsSetIsBitIdentical'
-long_statistical+='|ConfirmedFalseAlarmsComeAtTheRate|Kld.TheCountFalls'
+# build, its libraries at -O1; any report fails its test), less the tests
+# labelled `long` (tests/test_labels.cmake.in): the 20-seed localization
+# tests, the 10,000-sample shipped scenarios' run and replay, the long
+# statistical tests (many seeds or long runs of code that shorter tests run
+# under the sanitizers too), the check of the docs' figures and the SDK
+# examples (a plugin built against an instrumented install would need the
+# sanitizers' flags of its own). All of them run in the Release suite; with
+# them `.ci/run` would pass its 25 minutes on 2 cores.
 sanitized_tests() {
   # DRIFTLAB_SANITIZE builds the libraries at -O1 and the tests at -O0 (CMakeLists.txt).
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=Debug -DDRIFTLAB_SANITIZE=ON >/dev/null
   cmake --build build-asan -j "$(nproc)"
-  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" \
-    -E 'OfficeGlobal.FindsTheRobot|OfficeMapGlobal|LaserScenarios|Kidnapped.RecoversIn|ShippedScenario\..*/"(office_global|office_global_kld|office_map_global|office_global_laser|kidnapped|kidnapped_laser)"|SdkExamples|'"$long_statistical"
+  ctest --test-dir build-asan --output-on-failure -j "$(nproc)" -LE long
   skip_reasons build-asan
 }
 

@@ -27,102 +27,120 @@ std::string full(double value) { return shortest_text(value); }
 
 }  // namespace
 
+namespace {
+
+// Where a section of a replay config reads from: its file, its bag, or the config's bag.
+struct ReplaySource {
+  std::string path;      // the config
+  std::string root_bag;  // the config's `bag:`, if any
+  std::string bag_of(YamlMap& section) const {
+    if (section.has("file") && section.has("bag")) section.fail("bag", "and file both given: a log comes from one");
+    if (section.has("bag")) return resolve_config_path(path, section.required_string("bag"));
+    return section.has("file") ? std::string() : root_bag;
+  }
+};
+
+// true: the receive stamps (the bag's), false: the messages' header stamps.
+bool receive_stamps(YamlMap& section) { return choice(section, "stamps", false, {{"header", false}, {"receive", true}}); }
+
+std::vector<std::string> names_of(YamlMap& section, const std::string& key) {
+  std::vector<std::string> values;
+  for (const YAML::Node& node : section.sequence(key)) {
+    if (!node.IsScalar() || node.Scalar().empty()) section.fail(key, "must be a list of names");
+    values.push_back(node.Scalar());
+  }
+  return values;
+}
+
+void read_odometry_section(YamlMap odometry, const ReplaySource& source, ReplayConfig* c) {
+  c->odometry_bag = source.bag_of(odometry);
+  const std::string format = odometry.required_string("format");
+  if (!parse_odometry_log_format(format, &c->odometry.format)) {
+    odometry.fail("format", "must be ticks, increments, velocities or poses, got '" + format + "'");
+  }
+  if (c->odometry_bag.empty()) {
+    c->odometry_file = resolve_config_path(source.path, odometry.required_string("file"));
+  } else {
+    if (c->odometry.format == OdometryLogFormat::kPoses) {
+      odometry.fail("format", "poses is a text log's: a bag's nav_msgs/Odometry gives its poses as increments");
+    }
+    BagOdometrySource& from = c->odometry_from_bag;
+    from.topic = odometry.required_string("topic");
+    from.topic_where = position_of(odometry.value("topic"), source.path);
+    from.receive_stamps = receive_stamps(odometry);
+    from.joints = names_of(odometry, "joints");
+    if (odometry.has("joints") && from.joints.size() != 2) odometry.fail("joints", "must name two joints, the left wheel's and the right's");
+    from.positions_in_ticks = choice(odometry, "units", false, {{"rad", false}, {"ticks", true}});
+  }
+  c->odometry.max_gap_s = odometry.number("max_gap_s", c->odometry.max_gap_s, kPositive);
+  odometry.finish();
+}
+
+void read_truth_section(YamlMap& root, const ReplaySource& source, ReplayConfig* c) {
+  YamlMap truth = root.map("truth");
+  c->truth_bag = source.bag_of(truth);
+  if (c->truth_bag.empty()) {
+    c->truth_file = resolve_config_path(source.path, truth.required_string("file"));
+    c->truth_format = choice(truth, "format", TruthLogFormat::kPlain,
+                             {{"tum", TruthLogFormat::kTum}, {"plain", TruthLogFormat::kPlain}});
+  } else {
+    BagTruthSource& from = c->truth_from_bag;
+    from.where = position_of(root.value("truth"), source.path);
+    from.receive_stamps = receive_stamps(truth);
+    if (truth.has("topic") == truth.has("tf")) truth.fail("topic", "or tf: a bag's truth comes from one topic or from a tf transform");
+    if (truth.has("topic")) {
+      from.topic = truth.required_string("topic");
+    } else {
+      YamlMap tf = truth.map("tf");
+      from.tf_parent = tf.required_string("parent");
+      from.tf_child = tf.required_string("child");
+      if (tf.has("topics")) from.tf_topics = names_of(tf, "topics");
+      tf.finish();
+    }
+  }
+  c->truth_max_gap_s = truth.number("max_gap_s", c->truth_max_gap_s, kPositive);
+  c->truth_time_offset_s = truth.number("time_offset_s", 0.0, {-kMostLogStamp_s, kMostLogStamp_s, false});
+  truth.finish();
+}
+
+// Where the sonar readings come from; the rest of the section is the sonar
+// model, read with the setup (SetupReading's sonar_source_keys).
+void read_sonar_source(YamlMap& root, const ReplaySource& source, ReplayConfig* c) {
+  YamlMap sonar = root.map("sonar");
+  c->sonar_bag = source.bag_of(sonar);
+  if (c->sonar_bag.empty()) {
+    if (!sonar.has("file")) sonar.fail("file", "is required: the log of sonar readings (t_s transducer range_m [max_range [kind]]), or a bag");
+    c->sonar_file = resolve_config_path(source.path, sonar.required_string("file"));
+    return;
+  }
+  BagSonarSource& from = c->sonar_from_bag;
+  from.where = position_of(root.value("sonar"), source.path);
+  from.topics = names_of(sonar, "topics");
+  from.kind_topic = sonar.string("kind_topic", "");
+  from.receive_stamps = receive_stamps(sonar);
+  if (sonar.has("transducers")) {
+    YamlMap table = sonar.map("transducers");
+    for (const std::string& frame : table.keys()) from.transducers[frame] = static_cast<int>(table.integer(frame, 0, 0, 1000));
+  }
+}
+
+}  // namespace
+
 ReplayConfig load_replay_config(const std::string& path) {
   const std::string text = read_config_text(path);  // read once: the run folder keeps what was replayed
   const YAML::Node yaml = parse_yaml_text(text, path);
   ReplayConfig c;
   YamlMap root(yaml, path, "");
   if (root.has("duration_s")) root.fail("duration_s", "is not read: a replay lasts as long as its log (end_s stops it earlier)");
-  const std::string root_bag = root.has("bag") ? resolve_config_path(path, root.required_string("bag")) : "";
-  // A section's source: its file, its bag, or the config's bag.
-  const auto bag_of = [&](YamlMap& section) {
-    if (section.has("file") && section.has("bag")) section.fail("bag", "and file both given: a log comes from one");
-    if (section.has("bag")) return resolve_config_path(path, section.required_string("bag"));
-    return section.has("file") ? std::string() : root_bag;
-  };
-  const auto stamps_of = [](YamlMap& section) {
-    return choice(section, "stamps", false, {{"header", false}, {"receive", true}});  // true: the receive stamps
-  };
-  const auto strings_of = [](YamlMap& section, const std::string& key) {
-    std::vector<std::string> values;
-    for (const YAML::Node& node : section.sequence(key)) {
-      if (!node.IsScalar() || node.Scalar().empty()) section.fail(key, "must be a list of names");
-      values.push_back(node.Scalar());
-    }
-    return values;
-  };
-  YamlMap odometry = root.map("odometry");
-  c.odometry_bag = bag_of(odometry);
-  const std::string format = odometry.required_string("format");
-  if (!parse_odometry_log_format(format, &c.odometry.format)) {
-    odometry.fail("format", "must be ticks, increments, velocities or poses, got '" + format + "'");
-  }
-  if (c.odometry_bag.empty()) {
-    c.odometry_file = resolve_config_path(path, odometry.required_string("file"));
-  } else {
-    if (c.odometry.format == OdometryLogFormat::kPoses) {
-      odometry.fail("format", "poses is a text log's: a bag's nav_msgs/Odometry gives its poses as increments");
-    }
-    c.odometry_from_bag.topic = odometry.required_string("topic");
-    c.odometry_from_bag.topic_where = position_of(odometry.value("topic"), path);
-    c.odometry_from_bag.receive_stamps = stamps_of(odometry);
-    c.odometry_from_bag.joints = strings_of(odometry, "joints");
-    if (odometry.has("joints") && c.odometry_from_bag.joints.size() != 2) odometry.fail("joints", "must name two joints, the left wheel's and the right's");
-    c.odometry_from_bag.positions_in_ticks = choice(odometry, "units", false, {{"rad", false}, {"ticks", true}});
-  }
-  c.odometry.max_gap_s = odometry.number("max_gap_s", c.odometry.max_gap_s, kPositive);
-  odometry.finish();
-  if (root.has("truth")) {
-    YamlMap truth = root.map("truth");
-    c.truth_bag = bag_of(truth);
-    if (c.truth_bag.empty()) {
-      c.truth_file = resolve_config_path(path, truth.required_string("file"));
-      c.truth_format = choice(truth, "format", TruthLogFormat::kPlain,
-                              {{"tum", TruthLogFormat::kTum}, {"plain", TruthLogFormat::kPlain}});
-    } else {
-      BagTruthSource& from = c.truth_from_bag;
-      from.where = position_of(root.value("truth"), path);
-      from.receive_stamps = stamps_of(truth);
-      if (truth.has("topic") == truth.has("tf")) truth.fail("topic", "or tf: a bag's truth comes from one topic or from a tf transform");
-      if (truth.has("topic")) {
-        from.topic = truth.required_string("topic");
-      } else {
-        YamlMap tf = truth.map("tf");
-        from.tf_parent = tf.required_string("parent");
-        from.tf_child = tf.required_string("child");
-        if (tf.has("topics")) from.tf_topics = strings_of(tf, "topics");
-        tf.finish();
-      }
-    }
-    c.truth_max_gap_s = truth.number("max_gap_s", c.truth_max_gap_s, kPositive);
-    c.truth_time_offset_s = truth.number("time_offset_s", 0.0, {-kMostLogStamp_s, kMostLogStamp_s, false});
-    truth.finish();
-  }
+  const ReplaySource source{path, root.has("bag") ? resolve_config_path(path, root.required_string("bag")) : ""};
+  read_odometry_section(root.map("odometry"), source, &c);
+  if (root.has("truth")) read_truth_section(root, source, &c);
   if (root.has("end_s")) {
     c.end_s = root.required_number("end_s", {-kMostLogStamp_s, kMostLogStamp_s, false});
     c.end_where = position_of(root.value("end_s"), path);
   }
   c.start_given = root.has("start");
-  if (root.has("sonar")) {
-    YamlMap sonar = root.map("sonar");
-    c.sonar_bag = bag_of(sonar);
-    if (c.sonar_bag.empty()) {
-      if (!sonar.has("file")) sonar.fail("file", "is required: the log of sonar readings (t_s transducer range_m [max_range [kind]]), or a bag");
-      c.sonar_file = resolve_config_path(path, sonar.required_string("file"));
-    } else {
-      BagSonarSource& from = c.sonar_from_bag;
-      from.where = position_of(root.value("sonar"), path);
-      from.topics = strings_of(sonar, "topics");
-      from.kind_topic = sonar.string("kind_topic", "");
-      from.receive_stamps = stamps_of(sonar);
-      if (sonar.has("transducers")) {
-        YamlMap table = sonar.map("transducers");
-        for (const std::string& frame : table.keys()) {
-          from.transducers[frame] = static_cast<int>(table.integer(frame, 0, 0, 1000));
-        }
-      }
-    }
-  }
+  if (root.has("sonar")) read_sonar_source(root, source, &c);
   if (root.has("laser")) {
     YamlMap laser = root.map("laser");
     if (!laser.has("file")) laser.fail("file", "is required: the log of laser scans (t_s, each beam's range_m [, each beam's kind])");

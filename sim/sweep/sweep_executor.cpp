@@ -72,6 +72,45 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// This shard's runs without a record in the folder (an --resume finds the
+// others there); the records found go into `finished`, counted in `progress`.
+// A run that ended in an error is made again: the cause may have been the machine.
+std::vector<std::size_t> runs_to_make(const SweepPlan& plan, const std::string& records_dir,
+                                      const std::vector<std::string>& names, std::map<std::size_t, RunRecord>* finished,
+                                      SweepProgress* progress) {
+  std::vector<std::size_t> pending;
+  for (std::size_t run = 0; run < plan.run_count(); ++run) {
+    if (!plan.in_shard(run)) continue;
+    ++progress->total;
+    RunRecord record;
+    if (read_record(records_dir, plan, names, run, &record) && record.status.rfind("error", 0) != 0) {
+      progress->missed += !record.passed;
+      finished->emplace(run, record);
+    } else {
+      pending.push_back(run);
+    }
+  }
+  return pending;
+}
+
+// The runs in flight and how far their simulated time has come, read from the workers' slots.
+void count_in_flight(const SweepWorkerPool& pool, const SweepPlan& plan, const std::vector<Scenario>& combinations,
+                     SweepProgress* progress) {
+  progress->in_flight = pool.size();
+  progress->in_flight_share = 0.0;
+  for (std::size_t i = 0; i < pool.size(); ++i) {
+    const double duration_s = combinations[plan.run(pool.run_of(i)).combination].duration_s;
+    progress->in_flight_share += std::clamp(pool.sim_time_s(i) / duration_s, 0.0, 1.0);
+  }
+}
+
+// Why a worker that gave no record ended, from its wait status.
+std::string worker_death(int status) {
+  return WIFSIGNALED(status) ? std::string("the worker died of signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                                   strsignal(WTERMSIG(status)) + ")"
+                             : "the worker exited with status " + std::to_string(WEXITSTATUS(status)) + " and no record";
+}
+
 }  // namespace
 
 RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<double>* sim_time_s) {
@@ -110,19 +149,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
   SweepExecution execution;
   SweepProgress progress;
   std::map<std::size_t, RunRecord> finished;
-  std::vector<std::size_t> pending;
-  for (std::size_t run = 0; run < plan.run_count(); ++run) {
-    if (!plan.in_shard(run)) continue;
-    ++progress.total;
-    RunRecord record;
-    // A run that ended in an error is run again: the cause may have been the machine.
-    if (read_record(options.records_dir, plan, names, run, &record) && record.status.rfind("error", 0) != 0) {
-      progress.missed += !record.passed;
-      finished.emplace(run, record);
-    } else {
-      pending.push_back(run);
-    }
-  }
+  const std::vector<std::size_t> pending = runs_to_make(plan, options.records_dir, names, &finished, &progress);
   execution.resumed = progress.resumed = progress.done = finished.size();
   if (options.on_progress) options.on_progress(progress);
 
@@ -138,12 +165,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
   const auto assign = [&](std::size_t index) { pool.assign(index, pending[next++]); };
   const auto report = [&]() {
     progress.elapsed_s = seconds_since(start);
-    progress.in_flight = pool.size();
-    progress.in_flight_share = 0.0;
-    for (std::size_t i = 0; i < pool.size(); ++i) {
-      const double duration_s = combinations[plan.run(pool.run_of(i)).combination].duration_s;
-      progress.in_flight_share += std::clamp(pool.sim_time_s(i) / duration_s, 0.0, 1.0);
-    }
+    count_in_flight(pool, plan, combinations, &progress);
     if (options.on_progress) options.on_progress(progress);
   };
   const auto finish_run = [&](std::size_t run, RunRecord record) {
@@ -176,12 +198,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
         }
       } else {
         // The worker died (or broke its protocol) during its run.
-        const int status = pool.retire(i);
-        const std::string why = WIFSIGNALED(status)
-                                    ? std::string("the worker died of signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                                          strsignal(WTERMSIG(status)) + ")"
-                                    : "the worker exited with status " + std::to_string(WEXITSTATUS(status)) + " and no record";
-        record = error_record(plan.run(run), why);
+        record = error_record(plan.run(run), worker_death(pool.retire(i)));
         write_record(options.records_dir, plan, record);
         finish_run(run, std::move(record));
         if (next < pending.size()) {
@@ -193,9 +210,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
       last_report = std::chrono::steady_clock::now();
     }
   }
-  for (auto& [run, record] : finished) {
-    execution.records.push_back(std::move(record));
-  }
+  for (auto& [run, record] : finished) execution.records.push_back(std::move(record));
   execution.wall_time_s = seconds_since(start);
   return execution;
 }
