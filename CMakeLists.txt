@@ -55,14 +55,13 @@ add_subdirectory(sim)
 add_subdirectory(tools)
 
 # The SDK: `cmake --install build --prefix P` installs the command line, the
-# estimators' headers and library, the Python client module of the pipe
+# estimators' library and its plugin-facing headers (estimators/CMakeLists.txt), the Python client module of the pipe
 # protocol, the Gaussian-pose plugin, and a CMake package (P/lib/cmake/driftlab)
 # whose driftlab::estimators and driftlab::plugin are all a plugin links.
 include(CMakePackageConfigHelpers)
 install(TARGETS driftlab EXPORT driftlabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS driftlab_estimators driftlab_plugin EXPORT driftlabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY estimators/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/driftlab/estimators FILES_MATCHING PATTERN "*.h")
 install(FILES tools/driftlab_estimator.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab/python)
 install(FILES LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(TARGETS driftlab_gaussian_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/driftlab)

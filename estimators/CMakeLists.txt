@@ -56,8 +56,37 @@ set_target_properties(driftlab_estimators PROPERTIES POSITION_INDEPENDENT_CODE O
 find_package(Threads REQUIRED)
 target_link_libraries(driftlab_estimators PUBLIC Eigen3::Eigen Threads::Threads)
 
+# A user's code that includes these headers needs C++17 too, whatever its own default.
+target_compile_features(driftlab_estimators PUBLIC cxx_std_17)
+
 # What an estimator plugin links: the estimators, built position-independent,
 # with the plugin interface (estimators/estimator_plugin.h).
 add_library(driftlab_plugin INTERFACE)
 target_link_libraries(driftlab_plugin INTERFACE driftlab_estimators)
+target_compile_features(driftlab_plugin INTERFACE cxx_std_17)
 set_target_properties(driftlab_plugin PROPERTIES EXPORT_NAME plugin INTERFACE_POSITION_INDEPENDENT_CODE ON)
+
+# The headers the SDK installs: the plugin interface and the models a
+# plugin may build on, with everything they include; the filter's
+# internals (its weighers, tables, settings) stay in the build tree.
+set(sdk_entry_headers
+  estimator_plugin.h gaussian_pose.h sampled_pose.h dead_reckoning.h odometry_driven_estimator.h
+  map_ray_caster.h laser_likelihood.h sonar_model.h statistics.h frame_change.h trajectory_metrics.h
+  occupancy_grid.h)
+set(sdk_headers "")
+set(queue ${sdk_entry_headers})
+while(queue)
+  list(POP_FRONT queue header)
+  if(header IN_LIST sdk_headers)
+    continue()
+  endif()
+  list(APPEND sdk_headers ${header})
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/${header} includes REGEX "^#include \"estimators/[a-z0-9_]+\.h\"")
+  foreach(line ${includes})
+    string(REGEX REPLACE "^#include \"estimators/([a-z0-9_]+\.h)\".*$" "\\1" included "${line}")
+    list(APPEND queue ${included})
+  endforeach()
+endwhile()
+list(SORT sdk_headers)
+list(TRANSFORM sdk_headers PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
+install(FILES ${sdk_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/driftlab/estimators)

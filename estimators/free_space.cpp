@@ -27,6 +27,8 @@ double FreeSpace::cells_over(const Map2D& map, double cell_m) {
   return (std::ceil((hi.x() - lo.x() + cell_m) / cell_m) + 1.0) * (std::ceil((hi.y() - lo.y() + cell_m) / cell_m) + 1.0);
 }
 
+// Long: the grid laid out, the walls rasterized, the outside flooded and
+// the clearance kept, each stage over the grid the one before it left.
 FreeSpace::FreeSpace(const Map2D& map, double cell_m, double clearance_m) : cell_m_(cell_m) {
   if (!(cell_m > 0.0) || !std::isfinite(cell_m)) throw std::invalid_argument("free space: cell size must be > 0");
   if (!(clearance_m >= 0.0) || !std::isfinite(clearance_m)) {

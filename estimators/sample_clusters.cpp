@@ -66,6 +66,8 @@ bool BinCounter::add(const Pose2& pose) {
   return true;
 }
 
+// Long: bins, their 26-neighbour components and each component's weighted
+// moments in one pass over the set, as AMCL clusters.
 std::vector<SampleCluster> cluster_samples(const SampleSet& set, const PoseBins& bins) {
   const std::size_t n = set.size();
   // Each sample's bin, numbered in the order bins are first met.

@@ -93,6 +93,8 @@ void SonarConeTable::forget_shared() {
 SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings)
     : SonarConeTable(map, space, settings, covered_cells(space)) {}
 
+// Long: one build in stages that share the grid's geometry, the heading·segment
+// pairs and the threads' tiles; each stage is named by the comment before it.
 SonarConeTable::SonarConeTable(const Map2D& map, const FreeSpace& space, const SonarConeTableSettings& settings,
                                const std::vector<bool>& covered)
     : settings_(settings),

@@ -97,6 +97,7 @@ std::string map_yaml(const std::string& from = "", const std::string& to = "") {
 }
 std::vector<std::pair<std::string, std::string>> map_image(const std::string& bytes = kSmallPgm) { return {{"m.pgm", bytes}}; }
 
+// Long: the table of bad inputs, a row a case (its file, its text, the position and the words of the one error line).
 std::vector<BadInput> bad_inputs() {
   return {
       // map_server maps as worlds.

@@ -71,6 +71,7 @@ std::string listed_default(const std::string& row_key, const std::string& name) 
   return numbers.empty() ? "" : numbers.front();
 }
 
+// Long: the reference's key table against the loaded defaults, a row a key.
 TEST(ReferenceKeyTable, StatesTheDefaultsAScenarioLoadsWith) {
   TempDir dir;
   const std::string model = "error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}";

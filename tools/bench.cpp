@@ -365,6 +365,7 @@ double median(std::vector<double> values) {
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+// Long: the bench's rows, printed in the order of docs/benchmarks.md's table.
 int run_bench(const std::string& scenario_path, int repeats) {
   const Scenario scenario = load_scenario(scenario_path);
   // Snapshot rendering: 21 frames of the scenario at its snapshot size; the

@@ -198,6 +198,8 @@ std::vector<LogRecord> bag_sonar_records(BagReader& bag, const BagSonarSource& s
   return records;
 }
 
+// Long: a truth topic's messages or a tf chain's, static and moving
+// transforms composed child to parent; the chain's parts share its lookups.
 std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& source) {
   std::vector<LogRecord> records;
   if (!source.topic.empty()) {

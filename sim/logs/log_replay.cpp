@@ -238,6 +238,8 @@ ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar) {
   return logs;
 }
 
+// Long: the replay's loop in stamp order (odometry, sonar, laser, records,
+// snapshots), the same order as the simulator's, which the hashes depend on.
 RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording) {
   const auto wall_start = std::chrono::steady_clock::now();
   ReplayLogs logs = read_replay_logs(config);

@@ -161,6 +161,8 @@ double best_lag(const std::vector<double>& odometry_rate, const std::vector<char
   return 0.5 * (a + b);
 }
 
+// Long: one estimate in stages (cumulative headings, turn rates on a grid,
+// the cross-correlation's peak, its interval from ten stretches).
 TimeOffsetEstimate offset_of(const FitInput& in) {
   TimeOffsetEstimate out;
   if (in.steps.size() < 3 || in.truth.size() < 3) {
@@ -306,6 +308,8 @@ TimeOffsetEstimate estimate_time_offset(const ReplayConfig& config) {
   return estimate;
 }
 
+// Long: the fit in its order (the logs, the clock offset, the windows, the
+// fit at three window lengths, the check replay), each step's result kept in the report.
 OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFitSettings& settings) {
   OdometryFitReport report;
   FitInput in = fit_input(config);
@@ -410,6 +414,7 @@ std::string fit_residuals_csv(const ReplayConfig& config, const OdometryFitSetti
   return csv;
 }
 
+// Long: the report's text, section after section as the user reads it.
 std::string OdometryFitReport::report(const std::string& config_file) const {
   std::string out;
   char line[600];

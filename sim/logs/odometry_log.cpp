@@ -52,6 +52,8 @@ OdometryLog read_odometry_log(const std::string& path, const OdometryLogSettings
   return odometry_log_from_records(read_log_records(path, odometry_log_columns(settings.format)), settings, {path, ""});
 }
 
+// Long: the four formats' records (ticks, increments, velocities, poses)
+// turned into increments under one set of rules for stamps and gaps.
 OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const OdometryLogSettings& settings,
                                       const LogSource& source) {
   OdometryLog log;

@@ -121,6 +121,8 @@ bool is_driftlab_bag(const std::string& path) {
   }
 }
 
+// Long: one writer, its topics' connections and then every message in time
+// order; the bag is renamed into place only after the last.
 void write_run_bag(const std::string& path, const EstimationSetup& setup, const RunResult& result) {
   std::error_code error;
   if (fs::exists(fs::symlink_status(path, error)) && !is_driftlab_bag(path)) {

@@ -84,6 +84,8 @@ OccupancyGridWorld grid_world(const OccupancyGrid& grid, double height_m, const 
   return out;
 }
 
+// Long: a world file's blocks in file order (surfaces first: the floor,
+// walls and boxes name them), each checked as it is read.
 WorldDescription load_world(const std::string& path) {
   const YAML::Node document = load_yaml_file(path);
   if (is_map_server_yaml(document)) return world_of_map_server_map(path);

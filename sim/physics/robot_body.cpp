@@ -39,6 +39,8 @@ Eigen::Isometry3d planar(const Pose2& pose) {
 
 }  // namespace
 
+// Long: the Bullet bodies and joints in the order Bullet needs them
+// (chassis, wheels on their hinges and motors, caster), each owned here.
 RobotBody::RobotBody(PhysicsWorld& physics, const RobotDescription& robot, const Pose2& X_map_base_start,
                      const RobotBuildErrors& errors)
     : physics_(physics), robot_(robot) {

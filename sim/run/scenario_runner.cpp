@@ -45,6 +45,9 @@ std::vector<std::int64_t> snapshot_steps(const Scenario& scenario) {
 
 }  // namespace
 
+// Long: the fixed-step loop, each step's events (encoders, sonar, laser,
+// control, records, snapshots, kidnappings, Bullet) in the order they happen
+// in a step, which is the order the results depend on.
 RunResult run_scenario(const Scenario& scenario, const RunOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   PhysicsWorld physics(scenario.world, scenario.physics);

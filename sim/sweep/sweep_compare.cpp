@@ -74,6 +74,8 @@ void holm(std::vector<MetricComparison>* metrics) {
 
 }  // namespace
 
+// Long: two folders of either kind (run or sweep) read, matched metric by
+// metric and paired over their seeds.
 Comparison compare_folders(const std::string& a, const std::string& b) {
   const auto kind = [](const std::string& dir) {
     if (fs::exists(fs::path(dir) / "sweep.json")) return 's';
