@@ -251,7 +251,7 @@ TEST(ReplayConfig, BadConfigsGetOneLineNamingTheField) {
   const std::string head = "robot: " + robot + "\nestimators: {dead_reckoning: {}}\n";
   EXPECT_EQ(error_of([&] { load_replay_config(dir.write("a.yaml", head)); }), dir.path("a.yaml") + ":1:1: odometry is required");
   EXPECT_EQ(error_of([&] { load_replay_config(dir.write("b.yaml", head + "odometry: {file: x.csv, format: wheels}\n")); }),
-            dir.path("b.yaml") + ":3:33: odometry.format must be ticks, increments, velocities or poses, got 'wheels'");
+            dir.path("b.yaml") + ":3:33: odometry.format must be 'ticks', 'increments', 'velocities' or 'poses', got 'wheels'");
   EXPECT_EQ(error_of([&] { load_replay_config(dir.write("c.yaml", head + "odometry: {file: x.csv, format: ticks}\ncommands: []\n")); }),
             dir.path("c.yaml") + ":4:11: commands belongs to a simulation: a replay's robot did what its log says");
   EXPECT_EQ(error_of([&] { load_replay_config(dir.write("d.yaml", head + "odometry: {file: x.csv, format: ticks}\nduration_s: 3\n")); }),

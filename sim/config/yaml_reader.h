@@ -126,4 +126,11 @@ Value choice(YamlMap& map, const std::string& key, Value default_value,
   map.fail(key, "must be " + one_of_text(names) + ", got '" + found + "'");
 }
 
+// The same for a key that must be given.
+template <typename Value>
+Value required_choice(YamlMap& map, const std::string& key, std::initializer_list<std::pair<const char*, Value>> options) {
+  map.value(key);  // throws when it is missing
+  return choice(map, key, options.begin()->second, options);
+}
+
 }  // namespace driftlab

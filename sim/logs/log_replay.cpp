@@ -54,10 +54,9 @@ std::vector<std::string> names_of(YamlMap& section, const std::string& key) {
 
 void read_odometry_section(YamlMap odometry, const ReplaySource& source, ReplayConfig* c) {
   c->odometry_bag = source.bag_of(odometry);
-  const std::string format = odometry.required_string("format");
-  if (!parse_odometry_log_format(format, &c->odometry.format)) {
-    odometry.fail("format", "must be ticks, increments, velocities or poses, got '" + format + "'");
-  }
+  c->odometry.format = required_choice<OdometryLogFormat>(odometry, "format",
+                                       {{"ticks", OdometryLogFormat::kTicks}, {"increments", OdometryLogFormat::kIncrements},
+                                        {"velocities", OdometryLogFormat::kVelocities}, {"poses", OdometryLogFormat::kPoses}});
   if (c->odometry_bag.empty()) {
     c->odometry_file = resolve_config_path(source.path, odometry.required_string("file"));
   } else {

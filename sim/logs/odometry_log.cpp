@@ -29,15 +29,6 @@ void note_gap(OdometryLog* log, double from_s, double to_s, const std::string& w
 
 }  // namespace
 
-bool parse_odometry_log_format(const std::string& text, OdometryLogFormat* format) {
-  if (text == "ticks") *format = OdometryLogFormat::kTicks;
-  else if (text == "increments") *format = OdometryLogFormat::kIncrements;
-  else if (text == "velocities") *format = OdometryLogFormat::kVelocities;
-  else if (text == "poses") *format = OdometryLogFormat::kPoses;
-  else return false;
-  return true;
-}
-
 std::vector<std::string> odometry_log_columns(OdometryLogFormat format) {
   switch (format) {
     case OdometryLogFormat::kTicks: return {"t_s", "left_ticks", "right_ticks"};

@@ -72,7 +72,4 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
 // The columns of a format: {"t_s", "left_ticks", "right_ticks"} for ticks.
 std::vector<std::string> odometry_log_columns(OdometryLogFormat format);
 
-// Parses "ticks", "increments", "velocities" or "poses"; false otherwise.
-bool parse_odometry_log_format(const std::string& text, OdometryLogFormat* format);
-
 }  // namespace driftlab

@@ -61,16 +61,8 @@ MapServerSettings read_map_server_settings(const YAML::Node& root, const std::st
     map.fail("free_thresh", "must be below occupied_thresh (" + std::to_string(s.occupied_thresh) + "), got " +
                                 std::to_string(s.free_thresh));
   }
-  const std::string mode = map.string("mode", "trinary");
-  if (mode == "trinary") {
-    s.mode = MapServerMode::kTrinary;
-  } else if (mode == "scale") {
-    s.mode = MapServerMode::kScale;
-  } else if (mode == "raw") {
-    s.mode = MapServerMode::kRaw;
-  } else {
-    map.fail("mode", "must be trinary, scale or raw, got '" + mode + "'");
-  }
+  s.mode = choice(map, "mode", MapServerMode::kTrinary,
+                  {{"trinary", MapServerMode::kTrinary}, {"scale", MapServerMode::kScale}, {"raw", MapServerMode::kRaw}});
   map.finish();
   return s;
 }

@@ -156,9 +156,10 @@ WorldDescription load_world(const std::string& path) {
     artifact.name = entry.required_string("name");
     if (world.find_artifact(artifact.name)) entry.fail("name", "'" + artifact.name + "' names an earlier artifact too");
     const std::string kind = entry.required_string("kind");
-    if (!parse_artifact_kind(kind, &artifact.kind)) {
-      entry.fail("kind", "must be point, wall, corridor, lane, door or junction, got '" + kind + "'");
-    }
+    artifact.kind = required_choice<ArtifactKind>(entry, "kind",
+                                    {{"point", ArtifactKind::kPoint}, {"wall", ArtifactKind::kWall},
+                                     {"corridor", ArtifactKind::kCorridor}, {"lane", ArtifactKind::kLane},
+                                     {"door", ArtifactKind::kDoor}, {"junction", ArtifactKind::kJunction}});
     const auto pose = entry.required_vec3("pose", kWorldCoordinate);
     artifact.pose = {pose[0], pose[1], wrap_angle(pose[2])};
     artifact.width_m = entry.number("width", 0.0, kWorldSize);
