@@ -44,6 +44,9 @@ add_library(driftlab_estimators STATIC
   laser_weigher.cpp
   monte_carlo_localization.cpp
   trajectory_metrics.cpp
+  trajectory_alignment.cpp
+  trajectory_association.cpp
+  ape_rpe.cpp
   parallel_blocks.cpp
   random_stream.cpp
 )

@@ -36,6 +36,7 @@ driftlab_test(estimators_test LINKS driftlab_estimators SOURCES
   pose2_test.cpp
   dead_reckoning_test.cpp
   trajectory_metrics_test.cpp
+  trajectory_alignment_test.cpp
   random_stream_test.cpp
   fast_exp_test.cpp
   statistics_test.cpp
@@ -213,6 +214,17 @@ set_tests_properties(NotesCitationsResolve PROPERTIES LABELS "quick;${sanitizer_
 # No file points outside the repository; "seed" is a random seed, never the notes.
 add_test(NAME RepositoryStandsAlone COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/stands_alone_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties(RepositoryStandsAlone PROPERTIES LABELS "quick;${sanitizer_label}")
+# Alignment and evo's APE and RPE against NumPy, on random trajectories.
+add_executable(alignment_probe alignment_probe.cpp)
+target_link_libraries(alignment_probe PRIVATE driftlab_estimators)
+# Debian's python3, which has python3-numpy (tools/dev.sh installs it), before any other on the PATH.
+find_program(DRIFTLAB_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT DRIFTLAB_DEBIAN_PYTHON)
+  set(DRIFTLAB_DEBIAN_PYTHON ${Python3_EXECUTABLE})
+endif()
+add_test(NAME AlignmentAgreesWithNumPy
+         COMMAND ${DRIFTLAB_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/alignment_reference_test.py $<TARGET_FILE:alignment_probe>)
+set_tests_properties(AlignmentAgreesWithNumPy PROPERTIES LABELS "quick;${sanitizer_label}")
 # Every test carries one of the labels above: none is quick by default.
 add_test(NAME EveryTestHasALabel
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/every_test_labelled.py ${PROJECT_BINARY_DIR})

@@ -31,8 +31,8 @@ packages=(
   libros-rosgraph-msgs-dev libvisualization-msgs-dev libsqlite3-dev libfastcdr-dev
 )
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh), validates
-# JSON outputs, and reads driftlab's bags with ROS's own Python reader.
-test_packages=(slurm-wlm munge python3-jsonschema python3-yaml
+# JSON outputs, checks the trajectory alignment against NumPy, and reads driftlab's bags with ROS's own Python reader.
+test_packages=(slurm-wlm munge python3-jsonschema python3-yaml python3-numpy
                python3-rosbag python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-tf2-msgs)
 
 # install_packages [EXTRA...]: the packages above and these.
