@@ -12,8 +12,9 @@ namespace driftlab {
 
 namespace {
 
-const char* const kTypes[] = {"nav_msgs/Odometry", "sensor_msgs/Range", "geometry_msgs/PoseStamped",
-                              "sensor_msgs/JointState", "tf2_msgs/TFMessage", "std_msgs/UInt8"};
+const char* const kTypes[] = {"nav_msgs/Odometry",      "sensor_msgs/Range",  "geometry_msgs/PoseStamped",
+                              "geometry_msgs/PoseWithCovarianceStamped", "sensor_msgs/JointState", "tf2_msgs/TFMessage",
+                              "std_msgs/UInt8"};
 
 }  // namespace
 
@@ -39,8 +40,8 @@ const BagTopic* BagReader::readable_topic(const std::string& topic_name) const {
 }
 
 const char* bag_message_types() {
-  return "nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped, sensor_msgs/JointState, tf2_msgs/TFMessage "
-         "and std_msgs/UInt8";
+  return "nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped, geometry_msgs/PoseWithCovarianceStamped, "
+         "sensor_msgs/JointState, tf2_msgs/TFMessage and std_msgs/UInt8";
 }
 
 bool is_readable_bag_type(const std::string& type) {

@@ -5,12 +5,14 @@
 // SQLite (.db3 files, or the folder holding them and metadata.yaml; CDR
 // messages through eProsima's Fast CDR). Either gives the same messages:
 //   nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped,
-//   sensor_msgs/JointState, tf2_msgs/TFMessage (/tf and /tf_static), and
+//   geometry_msgs/PoseWithCovarianceStamped, sensor_msgs/JointState,
+//   tf2_msgs/TFMessage (/tf and /tf_static), and
 //   std_msgs/UInt8 (driftlab's own bags give each sonar reading's kind so),
 // each with its header stamp and the bag's receive time, in bag order.
 #pragma once
 
 #include <cstddef>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -33,10 +35,15 @@ struct BagPose {
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // as stored: not normalized
 };
 
+// A pose's 6×6 covariance as ROS lays it out: row-major over (x, y, z, roll,
+// pitch, yaw); a first entry of -1 says it is unknown.
+using RosPoseCovariance = std::array<double, 36>;
+
 struct OdometryMessage {  // nav_msgs/Odometry
   BagStamp stamp;
   std::string frame_id, child_frame_id;
   BagPose pose;                                                 // in frame_id
+  RosPoseCovariance pose_covariance{};
   Eigen::Vector3d linear_m_s = Eigen::Vector3d::Zero();         // twist, in child_frame_id
   Eigen::Vector3d angular_rad_s = Eigen::Vector3d::Zero();
 };
@@ -53,6 +60,12 @@ struct PoseStampedMessage {  // geometry_msgs/PoseStamped
   BagPose pose;
 };
 
+struct PoseWithCovarianceStampedMessage {  // geometry_msgs/PoseWithCovarianceStamped
+  BagStamp stamp;
+  std::string frame_id;
+  BagPose pose;
+  RosPoseCovariance covariance{};
+};
 struct JointStateMessage {  // sensor_msgs/JointState
   BagStamp stamp;
   std::vector<std::string> names;
@@ -70,8 +83,8 @@ struct UInt8Message {  // std_msgs/UInt8: no header, so its stamp is the receive
   std::uint8_t value = 0;
 };
 
-using BagMessage =
-    std::variant<OdometryMessage, RangeMessage, PoseStampedMessage, JointStateMessage, TransformMessage, UInt8Message>;
+using BagMessage = std::variant<OdometryMessage, RangeMessage, PoseStampedMessage, PoseWithCovarianceStampedMessage,
+                                JointStateMessage, TransformMessage, UInt8Message>;
 
 struct BagTopic {
   std::string name;

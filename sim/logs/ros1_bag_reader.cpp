@@ -3,10 +3,12 @@
 // (ros1_bag_check.h): the bag's own index gives its topics and types, and each
 // message is deserialized into its generated ROS class (checked by MD5 sum),
 // then copied into driftlab's structs.
+#include <algorithm>
 #include <exception>
 #include <map>
 
 #include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -104,6 +106,7 @@ class Ros1BagReader : public BagReader {
       o.frame_id = msg->header.frame_id;
       o.child_frame_id = msg->child_frame_id;
       o.pose = pose_of(msg->pose.pose);
+      std::copy(msg->pose.covariance.begin(), msg->pose.covariance.end(), o.pose_covariance.begin());
       const auto& twist = msg->twist.twist;
       o.linear_m_s = {twist.linear.x, twist.linear.y, twist.linear.z};
       o.angular_rad_s = {twist.angular.x, twist.angular.y, twist.angular.z};
@@ -115,6 +118,11 @@ class Ros1BagReader : public BagReader {
     } else if (type == "geometry_msgs/PoseStamped") {
       const auto msg = as<geometry_msgs::PoseStamped>(m);
       out->push_back(PoseStampedMessage{stamp_of(msg->header.stamp, receive), msg->header.frame_id, pose_of(msg->pose)});
+    } else if (type == "geometry_msgs/PoseWithCovarianceStamped") {
+      const auto msg = as<geometry_msgs::PoseWithCovarianceStamped>(m);
+      PoseWithCovarianceStampedMessage p{stamp_of(msg->header.stamp, receive), msg->header.frame_id, pose_of(msg->pose.pose), {}};
+      std::copy(msg->pose.covariance.begin(), msg->pose.covariance.end(), p.covariance.begin());
+      out->push_back(p);
     } else if (type == "sensor_msgs/JointState") {
       const auto msg = as<sensor_msgs::JointState>(m);
       out->push_back(JointStateMessage{stamp_of(msg->header.stamp, receive), msg->name, msg->position});

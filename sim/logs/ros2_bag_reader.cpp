@@ -68,9 +68,6 @@ class CdrMessage {
     p.orientation = quaternion();
     return p;
   }
-  void skip_doubles(int n) {
-    for (int i = 0; i < n; ++i) get<double>();
-  }
 
  private:
   std::size_t remaining() const { return size_ - cdr_.getSerializedDataLength(); }
@@ -111,7 +108,7 @@ void decode(const std::string& type, std::int64_t receive_ns, const void* data, 
     o.frame_id = frame_id;
     o.child_frame_id = m.text();
     o.pose = m.pose();
-    m.skip_doubles(36);
+    for (double& c : o.pose_covariance) c = m.get<double>();
     o.linear_m_s = m.vector3();
     o.angular_rad_s = m.vector3();
     out->push_back(o);
@@ -127,6 +124,10 @@ void decode(const std::string& type, std::int64_t receive_ns, const void* data, 
     out->push_back(r);
   } else if (type == "geometry_msgs/PoseStamped") {
     out->push_back(PoseStampedMessage{stamp, frame_id, m.pose()});
+  } else if (type == "geometry_msgs/PoseWithCovarianceStamped") {
+    PoseWithCovarianceStampedMessage p{stamp, frame_id, m.pose(), {}};
+    for (double& c : p.covariance) c = m.get<double>();
+    out->push_back(p);
   } else if (type == "sensor_msgs/JointState") {
     JointStateMessage j;
     j.stamp = stamp;
