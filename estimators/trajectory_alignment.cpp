@@ -43,7 +43,7 @@ Similarity2 umeyama_alignment(const std::vector<Eigen::Vector2d>& from, const st
   Eigen::Vector2d mean_from = Eigen::Vector2d::Zero(), mean_to = Eigen::Vector2d::Zero();
   for (std::size_t i = 0; i < from.size(); ++i) mean_from += from[i], mean_to += to[i];
   mean_from /= n, mean_to /= n;
-  // Eq 36-38: the variance of `from` and the cross-covariance Σ = (1/n) Σ (to − μ_to)(from − μ_from)ᵀ.
+  // Umeyama (36)-(38): the variance of `from` and the cross-covariance Σ = (1/n) Σ (to − μ_to)(from − μ_from)ᵀ.
   double variance_from = 0.0;
   Eigen::Matrix2d cross = Eigen::Matrix2d::Zero();
   for (std::size_t i = 0; i < from.size(); ++i) {
@@ -54,15 +54,15 @@ Similarity2 umeyama_alignment(const std::vector<Eigen::Vector2d>& from, const st
   variance_from /= n, cross /= n;
   if (!(variance_from > 0.0)) throw std::invalid_argument("alignment: the estimate's matched positions are all one point");
   const Eigen::JacobiSVD<Eigen::Matrix2d> svd(cross, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  // Eq 39-40: S flips the last axis when UVᵀ would be a reflection.
+  // Umeyama (39)-(40): S flips the last axis when UVᵀ would be a reflection.
   Eigen::Matrix2d S = Eigen::Matrix2d::Identity();
   if (svd.matrixU().determinant() * svd.matrixV().determinant() < 0.0) S(1, 1) = -1.0;
   const Eigen::Matrix2d R = svd.matrixU() * S * svd.matrixV().transpose();
   Similarity2 out;
   out.rotation_rad = std::atan2(R(1, 0), R(0, 0));
-  // Eq 42: c = tr(DS) / σ²_from.
+  // Umeyama (42): c = tr(DS) / σ²_from.
   out.scale = with_scale ? (svd.singularValues().asDiagonal() * S).trace() / variance_from : 1.0;
-  out.translation_m = mean_to - out.scale * (R * mean_from);  // Eq 41
+  out.translation_m = mean_to - out.scale * (R * mean_from);  // Umeyama (41)
   return out;
 }
 

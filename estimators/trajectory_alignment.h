@@ -36,7 +36,7 @@ struct Similarity2 {
 };
 
 // The similarity (with_scale) or rigid transform minimizing Σ |to_i − (s R from_i + t)|²
-// over matched points (Umeyama's Eq 40-42; a reflection is never returned).
+// over matched points (Umeyama's equations 40-42; a reflection is never returned).
 // std::invalid_argument for fewer than two pairs, unequal counts, or `from`
 // all at one point (no rotation is defined).
 Similarity2 umeyama_alignment(const std::vector<Eigen::Vector2d>& from, const std::vector<Eigen::Vector2d>& to,

@@ -20,6 +20,7 @@
 #include "estimators/planar_pose.h"
 #include "estimators/random_stream.h"
 #include "sim/estimator_types/mcl_type.h"
+#include "sim/logs/trajectory_score.h"
 #include "sim/model/world_map.h"
 #include "estimators/normal_sampler.h"
 #include "estimators/sampled_pose.h"
@@ -353,6 +354,30 @@ double scenario_real_time_factor(const std::string& name) {
   return run_scenario(load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/" + name + ".yaml")).real_time_factor();
 }
 
+// `driftlab score`'s work on a million poses at 100 Hz in memory: matching
+// by nearest stamp, the SE(2) alignment, evo's APE and RPE and driftlab's
+// metrics with a covariance a pose. Its wall time, s.
+double score_seconds(std::size_t poses) {
+  RandomStream random(3, "bench_score");
+  TrajectoryFile truth, estimate;
+  truth.path = "truth", estimate.path = estimate.name = "estimate";
+  Pose2 at;
+  for (std::size_t i = 0; i < poses; ++i) {
+    const double t = 0.01 * static_cast<double>(i);
+    at = at.compose({0.005, 0.0, random.normal(0.0, 0.01)});
+    truth.poses.push_back({t, at});
+    estimate.poses.push_back({t + random.normal(0.0, 0.001), {at.x_m + 1.0 + random.normal(0.0, 0.02), at.y_m - 2.0, at.theta_rad}});
+    if (i > 0 && !(estimate.poses[i].t_s > estimate.poses[i - 1].t_s)) estimate.poses[i].t_s = estimate.poses[i - 1].t_s + 1e-6;
+    estimate.covariances.push_back(Eigen::Vector3d(4e-4, 4e-4, 1e-4).asDiagonal());
+  }
+  ScoreSettings settings;
+  settings.alignment = TrajectoryAlignment::kSe2;
+  const auto start = std::chrono::steady_clock::now();
+  const TrajectoryScore score = score_trajectory(truth, estimate, settings);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return score.matched == 0 ? 0.0 : seconds;
+}
+
 }  // namespace
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -480,6 +505,10 @@ int run_bench(const std::string& scenario_path, int repeats) {
                 scenario.snapshot_options.width_px, scenario.snapshot_options.height_px, median(render_ms),
                 render_ms.size());
   }
+  std::vector<double> score_s;
+  for (int i = 0; i < repeats; ++i) score_s.push_back(score_seconds(1'000'000));
+  std::printf("  score, a million poses:           %6.2f s (nearest stamps, SE(2) alignment, APE, RPE, driftlab's metrics and NEES)\n",
+              median(score_s));
   print_external_estimator_bench(repeats);
   return 0;
 }

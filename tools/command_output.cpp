@@ -19,6 +19,7 @@ struct State {
   OutputMode mode = OutputMode::kHuman;
   std::string command;
   std::string folder;
+  JsonValue values = JsonValue::object();  // note_output_value's
   int saved_stdout = -1;  // the real stdout while fd 1 points at /dev/null
 };
 
@@ -45,6 +46,8 @@ void begin_command_output(OutputMode mode, const std::string& command) {
 OutputMode command_output_mode() { return state().mode; }
 
 void note_output_folder(const std::string& folder) { state().folder = folder; }
+
+void note_output_value(const std::string& key, const JsonValue& value) { state().values[key] = value; }
 
 void end_command_output(int exit_code, const std::string& error) {
   State& s = state();
@@ -75,6 +78,7 @@ void end_command_output(int exit_code, const std::string& error) {
       summary["error"] = e.what();
     }
   }
+  for (const auto& [key, value] : s.values.items()) summary[key] = value;
   std::fputs(json_document(summary).c_str(), stdout);
   std::fflush(stdout);
 }

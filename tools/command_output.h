@@ -12,6 +12,8 @@
 
 #include <string>
 
+#include "sim/config/json_text.h"
+
 namespace driftlab {
 
 enum class OutputMode { kHuman, kQuiet, kJson };
@@ -21,6 +23,8 @@ void begin_command_output(OutputMode mode, const std::string& command);
 OutputMode command_output_mode();
 // The folder the command wrote (a run folder or a sweep folder), for --json.
 void note_output_folder(const std::string& folder);
+// A value the command's --json summary carries under `key` (the scores of `driftlab score`).
+void note_output_value(const std::string& key, const JsonValue& value);
 // After the command: for --json, the summary on the real stdout. `error` is
 // the message printed on stderr, or empty.
 void end_command_output(int exit_code, const std::string& error);

@@ -18,6 +18,7 @@
 //   driftlab ... --quiet | --json                   nothing on stdout, or one JSON summary (tools/command_output.h)
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
 //   driftlab bench [SCENARIO] --sweep N            a sweep's throughput on 1 and 2 workers, its overhead
+//   driftlab score TRUTH ESTIMATE... [--align se2]  trajectories made elsewhere against the truth (evo's APE/RPE)
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed or an estimator
 // (a plugin's, a program's) failed, 2 bad input or usage.
 #include <algorithm>
@@ -66,6 +67,7 @@
 #include "tools/log_commands.h"
 #include "tools/map_command.h"
 #include "tools/run_report.h"
+#include "tools/score_command.h"
 #include "tools/sweep_commands.h"
 
 namespace {
@@ -495,6 +497,36 @@ Command add_bench(CLI::App& app) {
           }};
 }
 
+Command add_score(CLI::App& app) {
+  auto o = std::make_shared<driftlab::ScoreCommandOptions>();
+  CLI::App* score = app.add_subcommand(
+      "score", "Score trajectories made outside driftlab (TUM, KITTI, CSV, a run folder) against the truth, as evo and as a run");
+  score->add_option("truth", o->truth, "The true trajectory's file, or a run folder (then its estimates unless files are named)")->required();
+  score->add_option("estimates", o->estimates, "Estimated trajectories' files, each scored as its file's stem");
+  score->add_option("--format", o->format, "auto (by the file's ending or fields), tum, kitti or csv")
+      ->capture_default_str()->check(CLI::IsMember({"auto", "tum", "kitti", "csv"}));
+  score->add_option("--max-diff", o->settings.max_difference_s, "Match stamps at most this far apart, s (evo's --t_max_diff)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  score->add_option("--offset", o->settings.offset_s, "Add this to the estimates' stamps, s (evo's --t_offset)")
+      ->capture_default_str()->check(CLI::Range(-1e9, 1e9));
+  score->add_flag("--interpolate", o->settings.interpolate, "Interpolate the truth on SE(2) at each estimated stamp instead");
+  score->add_option("--truth-max-gap", o->settings.truth_max_gap_s, "With --interpolate: across gaps in the truth up to this, s")
+      ->capture_default_str()->check(CLI::Range(1e-9, 1e6));
+  score->add_option("--align", o->align, "none, origin (first pose on first pose), se2 or sim2 (Umeyama; sim2 with scale)")
+      ->capture_default_str()->check(CLI::IsMember({"none", "origin", "se2", "sim2"}));
+  score->add_option("--delta", o->settings.rpe_delta, "RPE's pairs this far apart on the truth (evo's --delta)")
+      ->capture_default_str()->check(CLI::Range(1e-9, 1e9));
+  score->add_option("--delta-unit", o->delta_unit, "frames or m")->capture_default_str()->check(CLI::IsMember({"frames", "m"}));
+  score->add_option("--segment-m", o->settings.rpe_segment_m, "driftlab's RPE per metre over stretches of this, m")
+      ->capture_default_str()->check(CLI::Range(1e-6, 1e6));
+  score->add_option("--truth-topic", o->truth_topic, "A bag's true trajectory: Odometry, PoseWithCovarianceStamped or PoseStamped")
+      ->capture_default_str();
+  score->add_option("--truth-tf", o->truth_tf, "Instead: the truth as a tf frame pair of the bag, PARENT:CHILD (map:base_link)");
+  score->add_option("--topic", o->topics, "An estimate's topic in the bags (repeatable; default each /estimate/NAME topic)");
+  score->add_option("--expect", o->expect_file, "YAML of bounds, expect: {NAME: {METRIC: {max: B}}}: exit 1 when one is missed");
+  return {score, [o] { return driftlab::score_command(*o); }};
+}
+
 // Hidden from --help; installed as share/bash-completion/completions/driftlab.
 Command add_completion(CLI::App& app) {
   auto shell = std::make_shared<std::string>();
@@ -516,7 +548,7 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {add_run(app),     add_fit(app),     add_umbmark(app),   add_replay(app),
                                          add_sweep(app),   add_merge(app),   add_compare(app),   add_calibrate(app),
                                          add_render(app),  add_map(app),     add_plot(app),      add_bench(app),
-                                         add_completion(app)};
+                                         add_score(app),   add_completion(app)};
 
   // Every command: how it speaks on stdout (tools/command_output.h).
   bool quiet = false, json = false;

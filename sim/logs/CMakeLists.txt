@@ -3,6 +3,8 @@ add_library(driftlab_logs STATIC
   log_text.cpp
   odometry_log.cpp
   truth_log.cpp
+  trajectory_file.cpp
+  trajectory_score.cpp
   sonar_log.cpp
   laser_log.cpp
   bag_reader.cpp
