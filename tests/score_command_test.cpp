@@ -43,17 +43,30 @@ std::string path_text(double angle = 0.0, double dx = 0.0, double dy = 0.0, doub
   return text;
 }
 
+// A quickstart run made with `run_flags`, and what `driftlab --json score
+// WHAT` says of its outputs (`what` given the run's folder): the summary and
+// the run's metrics.json, each estimate of the one beside the other's.
+struct ScoredRun {
+  JsonValue score, run;
+};
+ScoredRun score_a_run(const TempDir& dir, const std::string& run_flags, const std::string& what) {
+  ScoredRun out;
+  const CommandResult ran = run_driftlab("-q run " + source_path("scenarios/quickstart.yaml") + " --out " + dir.path("run") + run_flags);
+  EXPECT_EQ(ran.exit_code, 0) << ran.out;
+  const CommandResult scored = run_driftlab("--json score " + what);
+  EXPECT_EQ(scored.exit_code, 0) << scored.out;
+  out.score = JsonValue::parse(scored.out);
+  out.run = read_json_file(dir.path("run/metrics.json"));
+  EXPECT_EQ(out.score["scores"].size(), out.run["estimators"].size());
+  return out;
+}
+
 // The run's metrics.json and what score says of the run's own files: the
 // same numbers, to the precision the files keep (9 decimals of a metre, 10
 // significant digits of a covariance).
 TEST(ScoreCommand, ARunFoldersFilesScoreAsTheRunDid) {
   TempDir dir;
-  ASSERT_EQ(run_driftlab("-q run " + source_path("scenarios/quickstart.yaml") + " --out " + dir.path("run")).exit_code, 0);
-  const CommandResult scored = run_driftlab("--json score " + dir.path("run"));
-  ASSERT_EQ(scored.exit_code, 0) << scored.out;
-  const JsonValue score = JsonValue::parse(scored.out);
-  const JsonValue run = read_json_file(dir.path("run/metrics.json"));
-  ASSERT_EQ(score["scores"].size(), run["estimators"].size());
+  const auto [score, run] = score_a_run(dir, "", dir.path("run"));
   for (const JsonValue& s : score["scores"]) {
     const JsonValue& expected = run["estimators"][s["name"].get<std::string>()];
     EXPECT_EQ(s["matched"], 1401);
@@ -172,13 +185,7 @@ TEST(ScoreCommand, BadTrajectoriesAreOneLineEach) {
 // the run's own metrics, to the last bits a double keeps.
 TEST(ScoreCommand, ARunsBagScoresAsTheRunDid) {
   TempDir dir;
-  ASSERT_EQ(run_driftlab("-q run " + source_path("scenarios/quickstart.yaml") + " --out " + dir.path("run") + " --bag " +
-                         dir.path("run.bag")).exit_code, 0);
-  const CommandResult scored = run_driftlab("--json score " + dir.path("run.bag"));
-  ASSERT_EQ(scored.exit_code, 0) << scored.out;
-  const JsonValue score = JsonValue::parse(scored.out);
-  const JsonValue run = read_json_file(dir.path("run/metrics.json"));
-  ASSERT_EQ(score["scores"].size(), run["estimators"].size());
+  const auto [score, run] = score_a_run(dir, " --bag " + dir.path("run.bag"), dir.path("run.bag"));
   for (const JsonValue& s : score["scores"]) {
     const JsonValue& expected = run["estimators"][s["name"].get<std::string>()];
     for (const auto& [metric, value] : expected.items()) {
