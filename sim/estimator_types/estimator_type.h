@@ -88,8 +88,8 @@ class EstimatorType {
 };
 
 // An EstimatorType whose reader returns, and whose factory takes, `Settings`;
-// its other hooks are set on the result, each given the settings by
-// with_settings<Settings>(hook).
+// its other hooks are set on the result (each finds the settings with
+// config.settings_as<Settings>()).
 template <typename Settings>
 EstimatorType typed_estimator_type(std::string name, Settings (*read)(YamlMap& entry, const EstimatorReading& reading),
                                    std::unique_ptr<PoseEstimator> (*make)(const EstimatorContext& context,
@@ -104,16 +104,5 @@ EstimatorType typed_estimator_type(std::string name, Settings (*read)(YamlMap& e
   };
   return type;
 }
-
-// A hook taking (const Settings&, rest...) as one taking (const EstimatorConfig&, rest...).
-template <typename Settings, typename Hook>
-auto with_settings(Hook hook) {
-  return [hook](const EstimatorConfig& config, auto&&... rest) {
-    return hook(*config.settings_as<Settings>(), std::forward<decltype(rest)>(rest)...);
-  };
-}
-
-// An entry's name as messages show it: "estimators.mcl".
-inline std::string estimator_field(const EstimatorConfig& config) { return "estimators." + config.name; }
 
 }  // namespace driftlab
