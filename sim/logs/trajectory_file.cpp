@@ -22,12 +22,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// x, y, yaw of a rotation given as a unit quaternion, and whether it tilts past the bound.
-double yaw_of(double qx, double qy, double qz, double qw, bool* tilted) {
+// The yaw of a unit quaternion's rotation, as the bag readers take it
+// (bag_log.h's yaw_of), and whether its roll or pitch passes the bound.
+double planar_yaw(double qx, double qy, double qz, double qw, bool* tilted) {
   const double roll = std::atan2(2.0 * (qw * qx + qy * qz), 1.0 - 2.0 * (qx * qx + qy * qy));
   const double pitch = std::asin(std::clamp(2.0 * (qw * qy - qz * qx), -1.0, 1.0));
   *tilted = std::abs(roll) > kMostTilt_rad || std::abs(pitch) > kMostTilt_rad;
-  return std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
+  return yaw_of(Eigen::Quaterniond(qw, qx, qy, qz));
 }
 
 // The quaternion's fields normalized, or a ConfigError at its line.
@@ -52,7 +53,7 @@ void read_tum(TrajectoryFile* file) {
     double qx = r.values[4], qy = r.values[5], qz = r.values[6], qw = r.values[7];
     unit_quaternion(file->path, r.line, &qx, &qy, &qz, &qw);
     bool tilted = false;
-    const double yaw = yaw_of(qx, qy, qz, qw, &tilted);
+    const double yaw = planar_yaw(qx, qy, qz, qw, &tilted);
     add_pose(file, r.line, r.values[0], r.values[1], r.values[2], yaw, tilted);
   }
 }
@@ -122,7 +123,7 @@ void read_csv(TrajectoryFile* file) {
       double a = v[static_cast<std::size_t>(qx)], b = v[static_cast<std::size_t>(qy)], c = v[static_cast<std::size_t>(qz)],
              d = v[static_cast<std::size_t>(qw)];
       unit_quaternion(file->path, r.line, &a, &b, &c, &d);
-      heading = yaw_of(a, b, c, d, &tilted);
+      heading = planar_yaw(a, b, c, d, &tilted);
     }
     add_pose(file, r.line, v[0], v[static_cast<std::size_t>(x)], v[static_cast<std::size_t>(y)], heading, tilted);
   }
@@ -250,7 +251,7 @@ TrajectoryFile read_bag_trajectory(const std::string& bag_path, const std::strin
       double qx = pose.orientation.x(), qy = pose.orientation.y(), qz = pose.orientation.z(), qw = pose.orientation.w();
       unit_quaternion(bag_path + ", topic " + topic + ", message " + std::to_string(index), 0, &qx, &qy, &qz, &qw);
       bool tilted = false;
-      const double yaw = yaw_of(qx, qy, qz, qw, &tilted);
+      const double yaw = planar_yaw(qx, qy, qz, qw, &tilted);
       add_pose(&file, index, seconds_from_ns(stamp.header_ns), pose.position.x(), pose.position.y(), yaw, tilted);
       Eigen::Matrix3d c;
       if (planar_covariance(odometry ? odometry->pose_covariance : with->covariance, &c)) {
