@@ -10,9 +10,10 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace driftlab;
-  for (const auto& [name, format] : {std::pair{"traj.tum", TrajectoryFileFormat::kTum}, std::pair{"traj.kitti", TrajectoryFileFormat::kKitti},
-                                     std::pair{"traj.csv", TrajectoryFileFormat::kCsv}, std::pair{"traj.txt", TrajectoryFileFormat::kAuto}}) {
-    const std::string path = fuzz::write_input(std::string("logs/") + name, data, size);
+  for (const auto& as : {std::pair{"traj.tum", TrajectoryFileFormat::kTum}, std::pair{"traj.kitti", TrajectoryFileFormat::kKitti},
+                         std::pair{"traj.csv", TrajectoryFileFormat::kCsv}, std::pair{"traj.txt", TrajectoryFileFormat::kAuto}}) {
+    const TrajectoryFileFormat format = as.second;  // a lambda may not capture a structured binding (C++17)
+    const std::string path = fuzz::write_input(std::string("logs/") + as.first, data, size);
     fuzz::expect_accept_or_config_error(path, [&] {
       const TrajectoryFile file = read_trajectory_file(path, format);
       ScoreSettings settings;
