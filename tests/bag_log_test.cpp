@@ -28,6 +28,7 @@
 #include "sim/logs/bag_log.h"
 #include "sim/logs/log_replay.h"
 #include "sim/logs/ros1_bag_writer.h"
+#include "sim/logs/trajectory_file.h"
 #include "test_support.h"
 
 namespace driftlab {
@@ -417,6 +418,51 @@ class Cdr2 {
   eprosima::fastcdr::FastBuffer buffer_;
   eprosima::fastcdr::Cdr cdr_;
 };
+
+// A ROS 2 Odometry's pose covariance and a PoseWithCovarianceStamped's, as
+// `driftlab score` reads them: the x, y and yaw entries of the 6×6 block, a
+// first entry of -1 meaning unknown.
+TEST(Ros2Bag, PoseCovariancesAreReadFromOdometryAndPoseWithCovariance) {
+  TempDir dir;
+  {
+    Ros2BagWriter bag(dir.path("c.db3"));
+    bag.topic(1, "/odom", "nav_msgs/msg/Odometry");
+    bag.topic(2, "/amcl_pose", "geometry_msgs/msg/PoseWithCovarianceStamped");
+    bag.topic(3, "/unknown", "nav_msgs/msg/Odometry");
+    for (int i = 0; i < 3; ++i) {
+      const double t = 0.1 * i;
+      std::vector<double> covariance(36, 0.0);
+      covariance[0] = 0.01 * (i + 1), covariance[1] = covariance[6] = 0.001, covariance[7] = 0.02;
+      covariance[5] = covariance[30] = 0.003, covariance[35] = 0.04;
+      covariance[14] = 99.0;  // z: not the plane's
+      for (const int topic : {1, 3}) {
+        Cdr2 odom;
+        odom.header(t, "odom") << std::string("base_link");
+        odom.doubles({0.1 * i, 0, 0, 0, 0, 0, 1});
+        for (int c = 0; c < 36; ++c) odom << (topic == 3 && c == 0 ? -1.0 : covariance[static_cast<std::size_t>(c)]);
+        odom.doubles({0, 0, 0, 0, 0, 0});
+        for (int c = 0; c < 36; ++c) odom << 0.0;
+        bag.message(topic, ns_from_seconds(10 + t), odom.bytes());
+      }
+      Cdr2 pose;
+      pose.header(t, "map").doubles({1.0, 0.1 * i, 0, 0, 0, 0, 1});
+      for (const double c : covariance) pose << c;
+      bag.message(2, ns_from_seconds(10 + t), pose.bytes());
+    }
+  }
+  for (const char* topic : {"/odom", "/amcl_pose"}) {
+    const TrajectoryFile file = read_bag_trajectory(dir.path("c.db3"), topic);
+    ASSERT_EQ(file.covariances.size(), 3u) << topic;
+    const Eigen::Matrix3d& c = file.covariances[2];
+    EXPECT_EQ(c(0, 0), 0.03) << topic;
+    EXPECT_EQ(c(0, 1), 0.001) << topic;
+    EXPECT_EQ(c(1, 1), 0.02) << topic;
+    EXPECT_EQ(c(0, 2), 0.003) << topic;
+    EXPECT_EQ(c(2, 2), 0.04) << topic;
+    EXPECT_EQ(file.poses[2].t_s, 0.2) << topic;
+  }
+  EXPECT_TRUE(read_bag_trajectory(dir.path("c.db3"), "/unknown").covariances.empty());
+}
 
 TEST(Ros2Bag, SqliteAndCdrGiveTheSameMessagesAsRos1) {
   TempDir dir;
