@@ -14,7 +14,8 @@ namespace driftlab {
 SonarWeigher::SonarWeigher(const Map2D& map, const FreeSpace& free_space, const MclSettings& settings,
                            std::vector<Pose2> sonars_base, bool with_moments)
     : sonars_base_(std::move(sonars_base)),
-      settings_(settings),
+      prefetch_(settings.prefetch),
+      cell_order_(settings.cell_order),
       sonar_model_(settings.sonar_model),
       likelihood_row_(sonar_model_, 0.01, 0) {
   // The row's moments (tens of milliseconds) on a thread of their own while the cone table builds.
@@ -71,7 +72,7 @@ void SonarWeigher::weigh_block(std::size_t first, std::size_t last, const Weighi
       l.heading_cos = c * reading.mount_cos - s * reading.mount_sin;
       l.heading_sin = s * reading.mount_cos + c * reading.mount_sin;
       l.inside = cone_table_->locate(x, y, l.heading_rad, &l.place);
-      if (l.inside && settings_.prefetch) cone_table_->prefetch(l.place);
+      if (l.inside && prefetch_) cone_table_->prefetch(l.place);
     }
     // Each sample's echo, then the likelihoods of the chunk's echoes at once.
     const std::size_t count = end - chunk;

@@ -32,7 +32,7 @@ class SonarWeigher final : public SampleWeigher {
                std::vector<Pose2> sonars_base, bool with_moments);
 
   Weighing weigh_sonar(const SonarReading& reading, const WeighingSet& set) override;
-  std::uint32_t row_count() const override { return settings_.cell_order ? cone_table_->row_count() : 0; }
+  std::uint32_t row_count() const override { return cell_order_ ? cone_table_->row_count() : 0; }
   std::uint32_t row_key(double x_m, double y_m) const override { return cone_table_->row_key(x_m, y_m); }
   // Shared with the process's other filters on the same map.
   const SonarConeTable& cone_table() const { return *cone_table_; }
@@ -43,7 +43,7 @@ class SonarWeigher final : public SampleWeigher {
                    WeighingSums* sums);
 
   std::vector<Pose2> sonars_base_;
-  MclSettings settings_;
+  bool prefetch_, cell_order_;  // MclSettings' choices of memory access
   SonarModel sonar_model_;
   std::shared_ptr<const SonarConeTable> cone_table_;
   SonarLikelihoodRow likelihood_row_;
