@@ -7,6 +7,7 @@ add_library(driftlab_config STATIC
   scenario_overrides.cpp
   model_parameters.cpp
   json_text.cpp
+  xml_text.cpp
   build_info.cpp
   nearest_name.cpp
   available_cores.cpp

@@ -8,6 +8,7 @@
 
 #include "sim/config/build_info.h"
 #include "sim/config/json_text.h"
+#include "sim/config/xml_text.h"
 #include "sim/session/owned_folder.h"
 
 namespace driftlab {
@@ -32,20 +33,6 @@ JsonValue summary_json(const SampleSummary& s) {
           {"p95", json_number(s.p95)},
           {"min", json_number(s.min)},
           {"max", json_number(s.max)}};
-}
-
-std::string xml_escape(const std::string& text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
-    }
-  }
-  return out;
 }
 
 std::vector<std::string> names_of(const Scenario& scenario) {
@@ -87,7 +74,13 @@ JsonValue sweep_plan_value(const SweepPlan& plan) {
   for (const GridAxis& axis : plan.grid) grid.push_back({{"key", axis.key}, {"values", axis.values}});
   out["grid"] = grid;
   if (plan.shard_count > 1) out["shard"] = std::to_string(plan.shard_index) + "/" + std::to_string(plan.shard_count);
+  if (plan.bags) out["bags"] = true;  // only then: a sweep without bags writes what it always has
   return out;
+}
+
+std::string sweep_bag_name(const SweepPlan& plan, const SweepRun& run) {
+  const std::string seed = "seed" + std::to_string(run.seed);
+  return plan.combination_count() > 1 ? "combination" + std::to_string(run.combination + 1) + "-" + seed : seed;
 }
 
 std::string sweep_plan_json(const SweepPlan& plan) { return json_line(sweep_plan_value(plan)); }
@@ -320,6 +313,7 @@ SweepFolderContents read_sweep_folder(const std::string& dir) {
     std::tie(p.shard_index, p.shard_count) =
         parse_shard(json_member(plan, "shard", "string", json_file, "plan").get<std::string>(), json_file + ": plan.shard");
   }
+  if (plan.contains("bags")) p.bags = json_member(plan, "bags", "boolean", json_file, "plan").get<bool>();
   try {
     p.check_size();
   } catch (const ConfigError& e) {
