@@ -5,6 +5,7 @@ add_library(driftlab_logs STATIC
   truth_log.cpp
   trajectory_file.cpp
   trajectory_score.cpp
+  time_offset.cpp
   sonar_log.cpp
   laser_log.cpp
   bag_reader.cpp

@@ -2,6 +2,7 @@
 #include "sim/logs/trajectory_score.h"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "estimators/trajectory_association.h"
 #include "sim/config/config_error.h"
@@ -75,10 +76,23 @@ std::vector<Pose2> poses_of(const Trajectory& trajectory) {
 
 }  // namespace
 
-TrajectoryScore score_trajectory(const TrajectoryFile& truth, const TrajectoryFile& estimate, const ScoreSettings& settings) {
+TrajectoryScore score_trajectory(const TrajectoryFile& truth, const TrajectoryFile& estimate, const ScoreSettings& given) {
   TrajectoryScore score;
   score.name = estimate.name;
   score.tilted = estimate.tilted;
+  ScoreSettings settings = given;
+  if (settings.offset_search_s > 0.0) {
+    if (!estimate.stamped || !truth.stamped) {
+      throw ConfigError({estimate.path, 0, 0}, "has no stamps (or the truth has none): no time offset can be estimated");
+    }
+    try {
+      score.offset_estimate = estimate_time_offset(truth.poses, estimate.poses, settings.offset_search_s, settings.alignment);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError({estimate.path, 0, 0}, std::string("time offset against the truth (") + truth.path + "): " + e.what());
+    }
+    settings.offset_s = score.offset_estimate->offset_s;
+  }
+  score.offset_s = settings.offset_s;
   Matched m = match(truth, estimate, settings);
   score.matched = m.estimate.size();
   score.unmatched = estimate.poses.size() - score.matched;

@@ -8,12 +8,14 @@
 // a covariance, turned with the alignment).
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "estimators/ape_rpe.h"
 #include "estimators/trajectory_alignment.h"
 #include "estimators/trajectory_metrics.h"
+#include "sim/logs/time_offset.h"
 #include "sim/logs/trajectory_file.h"
 
 namespace driftlab {
@@ -21,6 +23,7 @@ namespace driftlab {
 struct ScoreSettings {
   double max_difference_s = 0.01;  // evo's --t_max_diff
   double offset_s = 0.0;           // added to the estimate's stamps (evo's --t_offset)
+  double offset_search_s = 0.0;    // > 0: the offset estimated within ± this instead (time_offset.h)
   bool interpolate = false;        // the truth interpolated at each estimated stamp, instead of the nearest
   double truth_max_gap_s = 1.0;    // interpolating: across gaps in the truth up to this
   TrajectoryAlignment alignment = TrajectoryAlignment::kNone;
@@ -32,6 +35,8 @@ struct ScoreSettings {
 struct TrajectoryScore {
   std::string name;
   std::size_t matched = 0, unmatched = 0;  // the estimate's poses with a true one, and without
+  double offset_s = 0.0;                    // added to its stamps: given, or estimated
+  std::optional<TimeOffsetEstimate> offset_estimate;
   Similarity2 alignment;
   ErrorStatistics ape_translation_m, ape_rotation_rad, rpe_translation_m, rpe_rotation_rad;
   TrajectoryMetrics metrics;    // driftlab's, over the matched and aligned poses
@@ -40,8 +45,9 @@ struct TrajectoryScore {
 };
 
 // std::invalid_argument never; a ConfigError at the estimate's file for
-// fewer than two matched poses (with the two spans in the message), or for
-// trajectories stamped one way and matched another (KITTI with TUM).
+// fewer than two matched poses (with the two spans in the message), for
+// trajectories stamped one way and matched another (KITTI with TUM), or for
+// an offset that cannot be estimated (unstamped, too short, a truth that holds still).
 TrajectoryScore score_trajectory(const TrajectoryFile& truth, const TrajectoryFile& estimate, const ScoreSettings& settings);
 
 // The metrics a score names, as an expectation names them: evo's
