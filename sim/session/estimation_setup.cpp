@@ -140,6 +140,8 @@ void read_sweep_bounds(YamlMap bounds, SweepExpectation* e, const NumberRule& ru
   bounds.finish();
 }
 
+}  // namespace
+
 void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
   for (const std::string& key : block.keys()) {
     if (key == "seeds") {
@@ -201,8 +203,6 @@ void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
   }
   block.finish();
 }
-
-}  // namespace
 
 const std::vector<std::string>& goal_metric_names() {
   static const std::vector<std::string> kNames = {"max_position_error_m", "max_heading_error_rad"};

@@ -113,6 +113,12 @@ struct SetupReading {
 // root.finish(). Throws ConfigError with file, line, column and field.
 EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading);
 
+// `expect_sweep:` into s->sweep_expectations, its estimators those of
+// s->estimators (a success_rate needs `expect:` bounds on its estimator in
+// s->expectations): a scenario's block, and the one `driftlab score` reads
+// from its bounds file. Throws ConfigError at the key.
+void read_sweep_expectations(YamlMap block, EstimationSetup* s);
+
 // `snapshots:` and `snapshot:`, whose times must fall inside `duration_s`
 // (a replay's is not known until its log is read: it passes a bound).
 void read_snapshot_requests(YamlMap& root, double duration_s, EstimationSetup* setup);

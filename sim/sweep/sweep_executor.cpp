@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <new>
@@ -113,7 +114,8 @@ std::string worker_death(int status) {
 
 }  // namespace
 
-RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<double>* sim_time_s) {
+RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<double>* sim_time_s,
+                        const SweepResultKeeper& keep_result) {
   const auto start = std::chrono::steady_clock::now();
   scenario.seed = run.seed;
   scenario.snapshots.clear();  // a sweep scores; `driftlab run --seed` shows
@@ -126,8 +128,13 @@ RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<doub
   try {
     RunOptions options;
     options.recording.keep_last = 1;  // a row needs the scores, not the trajectories
+    if (keep_result) {
+      options.recording.keep_last = std::numeric_limits<std::size_t>::max();  // a bag needs them all
+      options.keep_encoder_readings = true;
+    }
     options.progress_sim_time_s = sim_time_s;
     const RunResult result = run_scenario(scenario, options);
+    if (keep_result) keep_result(run, scenario, result);
     record = make_run_record(run, result, check_expectations(scenario.expectations, result));
   } catch (const std::bad_alloc&) {
     record = error_record(run, "out of memory");
@@ -159,7 +166,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
     const Scenario& scenario = combinations[sweep_run.combination];
     write_record(options.records_dir, plan,
                  options.run_one ? options.run_one(sweep_run, scenario, sim_time_s)
-                                 : run_sweep_run(sweep_run, scenario, sim_time_s));
+                                 : run_sweep_run(sweep_run, scenario, sim_time_s, options.keep_result));
   };
   std::size_t next = 0;
   const auto assign = [&](std::size_t index) { pool.assign(index, pending[next++]); };

@@ -40,6 +40,8 @@ struct SweepExecution {
   double runs_wall_time_s = 0.0;   // the runs' own wall time, summed (measured in the workers)
 };
 
+using SweepResultKeeper = std::function<void(const SweepRun& run, const Scenario& scenario, const RunResult& result)>;
+
 struct SweepExecutionOptions {
   int workers = 1;
   std::string records_dir;  // must exist; records already there are kept (--resume)
@@ -50,6 +52,10 @@ struct SweepExecutionOptions {
   // What a worker does with a run, given its slot of simulated time; empty:
   // run_sweep_run (tests put crashes and held runs here).
   std::function<RunRecord(const SweepRun&, const Scenario&, std::atomic<double>* sim_time_s)> run_one;
+  // When set, each run keeps every record and encoder reading, and the worker
+  // gives its whole result to this (`--bag` writes the run's bag) before
+  // recording it; what it throws makes the run an error.
+  SweepResultKeeper keep_result;
 };
 
 // `combinations[c]` is the plan's combination c, loaded and validated. Runs
@@ -60,6 +66,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
 // One run in this process: what a worker does (also used by tests). When
 // given, `sim_time_s` is kept at the simulated time the run has reached (a
 // worker's slot in memory its coordinator reads).
-RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<double>* sim_time_s = nullptr);
+RunRecord run_sweep_run(const SweepRun& run, Scenario scenario, std::atomic<double>* sim_time_s = nullptr,
+                        const SweepResultKeeper& keep_result = {});
 
 }  // namespace driftlab

@@ -22,6 +22,12 @@
 namespace driftlab {
 
 std::string sweep_plan_json(const SweepPlan& plan);
+
+// A sweep written with --bag keeps each run as bags/<name>.bag, the name
+// "seed<N>", or "combination<K>-seed<N>" (K from 1) with a grid; the same
+// name is what `driftlab score` looks for among the estimates recorded from it.
+inline constexpr char kSweepBagsFolder[] = "bags";
+std::string sweep_bag_name(const SweepPlan& plan, const SweepRun& run);
 std::string sweep_json(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
                        const std::vector<CombinationAggregate>& combinations,
                        const std::vector<SweepExpectationOutcome>& outcomes);

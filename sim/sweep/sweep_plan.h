@@ -39,6 +39,7 @@ struct SweepPlan {
   std::vector<std::uint64_t> seeds;  // distinct, in the order given
   std::vector<ScenarioOverride> sets;
   std::vector<GridAxis> grid;
+  bool bags = false;    // --bag: each run also written as a ROS 1 bag, into the folder's bags/
   int shard_index = 1;  // 1-based K of --shard K/N
   int shard_count = 1;
 
