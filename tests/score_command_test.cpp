@@ -83,6 +83,52 @@ TEST(ScoreCommand, ARunFoldersFilesScoreAsTheRunDid) {
   }
 }
 
+// An estimator in Python, over the pipe protocol: the trajectory it made, as
+// the run recorded it, scores as the run scored it.
+TEST(ScoreCommand, APythonEstimatorsRecordedTrajectoryScoresAsTheRunDid) {
+  TempDir dir;
+  const CommandResult made =
+      run_driftlab("-q run " + source_path("examples/python_ekf/corridor_python_ekf.yaml") + " --out " + dir.path("run"));
+  ASSERT_EQ(made.exit_code, 0) << made.out;
+  const CommandResult scored = run_driftlab("--json score " + dir.path("run/truth.tum") + " " + dir.path("run/ekf.tum"));
+  ASSERT_EQ(scored.exit_code, 0) << scored.out;
+  const JsonValue score = JsonValue::parse(scored.out);
+  const JsonValue ran = read_json_file(dir.path("run/metrics.json"))["estimators"]["ekf"];
+  ASSERT_EQ(score["scores"].size(), 1u);
+  const JsonValue& s = score["scores"][0];
+  EXPECT_EQ(s["name"], "ekf");
+  for (const char* metric : {"ate_rmse_m", "final_position_error_m", "max_position_error_m", "final_heading_error_rad"}) {
+    EXPECT_NEAR(s["metrics"][metric].get<double>(), ran[metric].get<double>(), 2e-9) << metric;
+  }
+  EXPECT_NEAR(s["metrics"]["nees_mean"].get<double>() / ran["nees_mean"].get<double>(), 1.0, 1e-6);
+}
+
+// A clock 0.137 s behind, found from the trajectories and reported with its
+// interval; the poses are then matched at the offset found.
+TEST(ScoreCommand, AnEstimatedOffsetIsReportedWithItsInterval) {
+  TempDir dir;
+  const std::string truth = dir.write("truth.tum", path_text());
+  std::string late;
+  // The path's pose at t + 0.137 stamped t (its heading along the path): an estimate on a clock behind.
+  for (int i = 0; i < 180; ++i) {
+    const double u = i + 1.37, x = 0.05 * u, y = std::sin(0.05 * u), yaw = std::atan2(0.05 * std::cos(0.05 * u), 0.05);
+    late += tum_line(0.1 * i, x, y, yaw);
+  }
+  const std::string file = dir.write("late.tum", late);
+  const CommandResult r = run_driftlab("--json score " + truth + " " + file + " --estimate-offset 0.5 --interpolate");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  const JsonValue s = JsonValue::parse(r.out)["scores"][0];
+  EXPECT_NEAR(s["offset_s"].get<double>(), 0.137, 2e-3);
+  const JsonValue& interval = s["offset_estimated"]["interval_95_s"];
+  EXPECT_LE(interval[0].get<double>(), s["offset_s"].get<double>());
+  EXPECT_GE(interval[1].get<double>(), s["offset_s"].get<double>());
+  EXPECT_EQ(s["matched"], 180);
+  EXPECT_LT(s["ape_translation_m"]["max"].get<double>(), 5e-3);
+  const CommandResult both = run_driftlab("score " + truth + " " + file + " --estimate-offset 0.5 --offset 0.1");
+  EXPECT_EQ(both.exit_code, 2) << both.out;
+  EXPECT_NE(both.out.find("--offset gives the offset and --estimate-offset estimates it: give one"), std::string::npos) << both.out;
+}
+
 TEST(ScoreCommand, AnEstimateInAnotherFrameScoresAsItsShapeOnceAligned) {
   TempDir dir;
   const std::string truth = dir.write("truth.tum", path_text());
@@ -141,6 +187,21 @@ TEST(ScoreCommand, BoundsAreGatesAndANanNeverPasses) {
   r = run_driftlab("score " + truth + " " + estimate + " --expect " + missed);
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("bounds: 0 of 2 held"), std::string::npos) << r.out;
+  // JUnit: a testcase an estimate, a failure a missed bound.
+  r = run_driftlab("score " + truth + " " + estimate + " --expect " + missed + " --junit " + dir.path("score.xml"));
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  const std::string junit = testing::read_file(dir.path("score.xml"));
+  EXPECT_NE(junit.find("<testsuites name=\"driftlab score\" tests=\"3\" failures=\"2\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("<failure message=\"MISSED: moved.ape_translation_rmse_m = 0.1, expected &lt;= 0.05"), std::string::npos) << junit;
+  // Convergence is a localizer's: bounded only with --localizes.
+  const std::string converged = dir.write("converged.yaml", "expect:\n  moved: {converged: {min: 1}}\n");
+  r = run_driftlab("score " + truth + " " + estimate + " --expect " + converged);
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find(converged + ":2:22: expect.moved.converged applies to localizing estimates only: give --localizes"),
+            std::string::npos) << r.out;
+  r = run_driftlab("score " + truth + " " + estimate + " --expect " + converged + " --localizes");
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("converged at 0.000 s (within 0.3 m and 10 deg from then on)"), std::string::npos) << r.out;
   const std::string unknown = dir.write("unknown.yaml", "expect:\n  moved: {ape_rmse: {max: 0.05}}\n");
   r = run_driftlab("score " + truth + " " + estimate + " --expect " + unknown);
   EXPECT_EQ(r.exit_code, 2) << r.out;

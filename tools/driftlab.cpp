@@ -393,6 +393,7 @@ Command add_sweep(CLI::App& app) {
   sweep->add_option("--out", o->out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
   sweep->add_option("--junit", o->junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
   sweep->add_flag("--check", o->check, "Exit 1 when an expect_sweep bound of the scenario is missed");
+  sweep->add_flag("--bag", o->bags, "Also write each run as a ROS 1 bag, <out>/bags/seed<N>.bag, to play into an estimator");
   sweep->add_flag("--resume", o->resume, "Continue an interrupted sweep (its <out>.partial), skipping finished runs");
   sweep->add_flag("--restart", o->restart, "Discard an interrupted sweep's finished runs (its <out>.partial) and start over");
   sweep->add_flag("--allow-large", o->allow_large,
@@ -501,8 +502,13 @@ Command add_score(CLI::App& app) {
   auto o = std::make_shared<driftlab::ScoreCommandOptions>();
   CLI::App* score = app.add_subcommand(
       "score", "Score trajectories made outside driftlab (TUM, KITTI, CSV, a run folder) against the truth, as evo and as a run");
-  score->add_option("truth", o->truth, "The true trajectory's file, or a run folder (then its estimates unless files are named)")->required();
-  score->add_option("estimates", o->estimates, "Estimated trajectories' files, each scored as its file's stem");
+  score->add_option("truth", o->truth,
+                    "The true trajectory's file or bag, a run folder (then its estimates unless files are named), "
+                    "or a sweep folder written with --bag")
+      ->required();
+  score->add_option("estimates", o->estimates,
+                    "Estimated trajectories' files or bags, each scored as its file's stem (a bag's topic's last name); "
+                    "scoring a sweep folder, one folder of them, a file or bag a run");
   score->add_option("--format", o->format, "auto (by the file's ending or fields), tum, kitti or csv")
       ->capture_default_str()->check(CLI::IsMember({"auto", "tum", "kitti", "csv"}));
   score->add_option("--max-diff", o->settings.max_difference_s, "Match stamps at most this far apart, s (evo's --t_max_diff)")
@@ -523,7 +529,15 @@ Command add_score(CLI::App& app) {
       ->capture_default_str();
   score->add_option("--truth-tf", o->truth_tf, "Instead: the truth as a tf frame pair of the bag, PARENT:CHILD (map:base_link)");
   score->add_option("--topic", o->topics, "An estimate's topic in the bags (repeatable; default each /estimate/NAME topic)");
-  score->add_option("--expect", o->expect_file, "YAML of bounds, expect: {NAME: {METRIC: {max: B}}}: exit 1 when one is missed");
+  score->add_option("--expect", o->expect_file,
+                    "YAML of bounds, expect: {NAME: {METRIC: {max: B}}} (and a sweep's expect_sweep): exit 1 when one is missed");
+  score->add_option("--estimate-offset", o->settings.offset_search_s,
+                    "Estimate the estimates' time offset within +-this, s, and report it with its 95% interval")
+      ->check(CLI::Range(1e-6, driftlab::kMostOffsetSearch_s));
+  score->add_option("--name", o->name, "Score the one estimate of each file or bag as NAME (a sweep's files: default 'estimate')");
+  score->add_flag("--localizes", o->localizes, "The estimates localize: report their convergence, allow bounds on it");
+  score->add_option("--junit", o->junit_file, "Also write JUnit XML (the estimates and the bounds) to this file");
+  score->add_option("--out", o->out_dir, "Scoring a sweep folder: the folder of its scores (sweep.json, sweep.csv) for compare");
   return {score, [o] { return driftlab::score_command(*o); }};
 }
 

@@ -11,7 +11,7 @@ namespace driftlab {
 // How each kind of file driftlab writes begins.
 inline const std::string kPngSignature = "\x89PNG\r\n\x1a\n";
 inline const std::string kFitBlockSignature = "# driftlab fit ";
-inline const std::string kJunitSignature = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"driftlab sweep ";
+inline const std::string kJunitSignature = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites name=\"driftlab ";  // sweep, score
 
 // Writes `text` to `path`. An existing `path` is replaced only when it begins
 // with `signature` (what every file of this kind that driftlab writes begins

@@ -1,33 +1,18 @@
 // SPDX-License-Identifier: Apache-2.0
 // `driftlab score TRUTH ESTIMATE...`: trajectories made outside driftlab
-// (TUM, KITTI, CSV, or a run folder's) scored against the truth with evo's
-// association, alignment, APE and RPE, and driftlab's own metrics, each
-// estimate gated by the bounds of an `expect:` file.
+// (TUM, KITTI, CSV, a bag's topics, or a run folder's) scored against the
+// truth with evo's association, alignment, APE and RPE, and driftlab's own
+// metrics, each estimate gated by the bounds of an `expect:` file. With a
+// sweep folder written with --bag as the truth, a folder of estimates (one a
+// run) is scored as a sweep (tools/score_sweep.h).
 #pragma once
 
-#include <string>
-#include <vector>
-
-#include "sim/logs/trajectory_score.h"
+#include "tools/score_inputs.h"
 
 namespace driftlab {
 
-struct ScoreCommandOptions {
-  std::string truth;                   // a trajectory file, or a run folder (then its estimates by default)
-  std::vector<std::string> estimates;  // trajectory files
-  std::string format = "auto";         // auto, tum, kitti, csv: of every file
-  std::string align = "none";          // none, origin, se2, sim2
-  std::string delta_unit = "frames";   // frames or m
-  std::string expect_file;             // YAML: expect: {NAME: {METRIC: {min: a, max: b}}}
-  // Bags: the truth's topic (or tf frame pair, PARENT:CHILD), and the
-  // estimates' topics (none: every /estimate/NAME topic, as driftlab's bags have them).
-  std::string truth_topic = "/truth";
-  std::string truth_tf;
-  std::vector<std::string> topics;
-  ScoreSettings settings;
-};
-
-// Exit code: 0 scored (every bound held), 1 a bound missed, 2 bad input.
+// Exit code: 0 scored (every bound held), 1 a bound missed (or, scoring a
+// sweep, a run without a scorable estimate), 2 bad input.
 int score_command(const ScoreCommandOptions& options);
 
 }  // namespace driftlab

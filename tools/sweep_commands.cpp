@@ -8,12 +8,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <thread>
 
 #include <unistd.h>
 
 #include "sim/config/config_error.h"
+#include "sim/logs/ros1_bag_writer.h"
 #include "sim/run/run_cost.h"
 #include "sim/run/scenario.h"
 #include "sim/session/owned_folder.h"
@@ -100,7 +102,8 @@ void print_summary(const SweepPlan& plan, const std::vector<RunRecord>& records,
   for (const auto& o : outcomes) std::printf("%s\n", o.describe().c_str());
 }
 
-// Aggregates, writes the folder (and JUnit), prints; the exit code.
+}  // namespace
+
 int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
                  const std::string& out_dir, const std::string& junit_file, bool check, bool quiet) {
   const std::vector<CombinationAggregate> combinations = aggregate_sweep(plan, scenario, records);
@@ -127,6 +130,8 @@ int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vec
   if (check) std::printf("expect_sweep: %zu of %zu held\n", outcomes.size(), outcomes.size());
   return kExitPassed;
 }
+
+namespace {
 
 // A word as the shell reads it back: quoted unless it is plainly safe.
 std::string shell_word(const std::string& word) {
@@ -167,12 +172,22 @@ void print_resume_command_on_interrupt(const std::string& command) {
   ::signal(SIGTERM, on_interrupt);
 }
 
+// --bag: each run's bag written into the staging folder's bags/, renamed with it.
+SweepResultKeeper bag_writer(const SweepPlan& plan, const std::string& out_dir) {
+  const std::filesystem::path bags = std::filesystem::path(sweep_staging_dir(out_dir)) / kSweepBagsFolder;
+  std::filesystem::create_directories(bags);
+  return [bags, plan](const SweepRun& run, const Scenario& scenario, const RunResult& result) {
+    write_run_bag((bags / (sweep_bag_name(plan, run) + ".bag")).string(), scenario, result);
+  };
+}
+
 }  // namespace
 
 int sweep_command(const SweepCommandOptions& options) {
   SweepPlan plan;
   plan.scenario_file = options.scenario_file;
   plan.scenario_digest = file_digest(options.scenario_file);
+  plan.bags = options.bags;
   for (const std::string& set : options.sets) plan.sets.push_back(parse_override(set, "--set"));
   for (const std::string& axis : options.grid) plan.grid.push_back(parse_grid_axis(axis, "--grid"));
   if (!options.shard.empty()) std::tie(plan.shard_index, plan.shard_count) = parse_shard(options.shard, "--shard");
@@ -196,7 +211,9 @@ int sweep_command(const SweepCommandOptions& options) {
     // The costliest combination's, for every run of this shard: an upper bound.
     RunCost worst;
     for (const Scenario& combination : combinations) {
-      const RunCost cost = estimate_run_cost(combination, false);
+      RunCost cost = estimate_run_cost(combination, options.bags);
+      // A run's bag holds about what its recorded run folder would.
+      if (options.bags) cost.sweep_record_bytes += cost.folder_bytes;
       if (cost.memory_bytes > worst.memory_bytes) worst.memory_bytes = cost.memory_bytes, worst.memory_driver = cost.memory_driver;
       worst.simulated_s = std::max(worst.simulated_s, cost.simulated_s);
       worst.physics_steps = std::max(worst.physics_steps, cost.physics_steps);
@@ -224,6 +241,7 @@ int sweep_command(const SweepCommandOptions& options) {
   print_resume_command_on_interrupt(resume_command(options, out_dir));
   execution_options.records_dir = prepare_sweep_staging(
       out_dir, plan, options.resume ? SweepStart::kResume : options.restart ? SweepStart::kRestart : SweepStart::kFresh);
+  if (plan.bags) execution_options.keep_result = bag_writer(plan, out_dir);
   ProgressBar bar(stderr);
   if (!options.quiet && command_output_mode() == OutputMode::kHuman) execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
   std::printf("driftlab sweep: %s, %zu combination(s) x %zu seeds (%s)%s, %d worker process(es)\n",
@@ -260,6 +278,20 @@ int merge_command(const std::vector<std::string>& shard_dirs, std::string out_di
   if (!junit_file.empty()) check_output_file(junit_file, kJunitSignature);
   const FolderLock lock(out_dir, "sweep folder");
   std::printf("driftlab merge: %zu shards, %zu runs\n", shard_dirs.size(), merged.records.size());
+  if (merged.plan.bags) {
+    // Each shard's bags, copied: the shards are left as they are.
+    const std::filesystem::path bags = std::filesystem::path(sweep_staging_dir(out_dir)) / kSweepBagsFolder;
+    std::filesystem::create_directories(bags);
+    for (const std::string& shard : shard_dirs) {
+      std::error_code error;
+      for (std::filesystem::directory_iterator it(std::filesystem::path(shard) / kSweepBagsFolder, error), end; !error && it != end;
+           it.increment(error)) {
+        if (it->path().extension() == ".bag" && it->is_regular_file()) {
+          std::filesystem::copy_file(it->path(), bags / it->path().filename(), std::filesystem::copy_options::overwrite_existing);
+        }
+      }
+    }
+  }
   return finish_sweep(merged.plan, merged.combinations.front(), merged.records, out_dir, junit_file, check, false);
 }
 

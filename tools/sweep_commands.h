@@ -5,6 +5,10 @@
 #include <string>
 #include <vector>
 
+#include "sim/run/scenario.h"
+#include "sim/sweep/sweep_plan.h"
+#include "sim/sweep/sweep_record.h"
+
 namespace driftlab {
 
 struct SweepCommandOptions {
@@ -20,6 +24,7 @@ struct SweepCommandOptions {
   bool resume = false;
   bool restart = false;
   bool allow_large = false;  // run even when the cost estimate is over its limits
+  bool bags = false;         // also write each run as a ROS 1 bag, OUT/bags/<seed>.bag
   bool quiet = false;  // no table (the bench)
 };
 
@@ -29,5 +34,10 @@ int sweep_command(const SweepCommandOptions& options);
 int merge_command(const std::vector<std::string>& shard_dirs, std::string out_dir, const std::string& junit_file,
                   bool check);
 int compare_command(const std::string& a, const std::string& b);
+
+// Aggregates a sweep's records, writes its folder (and JUnit), prints its
+// summary: the end of sweep, merge and a scored sweep; the exit code as sweep_command's.
+int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
+                 const std::string& out_dir, const std::string& junit_file, bool check, bool quiet);
 
 }  // namespace driftlab
