@@ -356,8 +356,9 @@ double scenario_real_time_factor(const std::string& name) {
 
 // `driftlab score`'s work on a million poses at 100 Hz in memory: matching
 // by nearest stamp, the SE(2) alignment, evo's APE and RPE and driftlab's
-// metrics with a covariance a pose. Its wall time, s.
-double score_seconds(std::size_t poses) {
+// metrics with a covariance a pose; with `offset_search_s`, the time offset
+// estimated within ± that first. Its wall time, s.
+double score_seconds(std::size_t poses, double offset_search_s = 0.0) {
   RandomStream random(3, "bench_score");
   TrajectoryFile truth, estimate;
   truth.path = "truth", estimate.path = estimate.name = "estimate";
@@ -372,6 +373,7 @@ double score_seconds(std::size_t poses) {
   }
   ScoreSettings settings;
   settings.alignment = TrajectoryAlignment::kSe2;
+  settings.offset_search_s = offset_search_s;
   const auto start = std::chrono::steady_clock::now();
   const TrajectoryScore score = score_trajectory(truth, estimate, settings);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -509,6 +511,9 @@ int run_bench(const std::string& scenario_path, int repeats) {
   for (int i = 0; i < repeats; ++i) score_s.push_back(score_seconds(1'000'000));
   std::printf("  score, a million poses:           %6.2f s (nearest stamps, SE(2) alignment, APE, RPE, driftlab's metrics and NEES)\n",
               median(score_s));
+  std::vector<double> offset_s;
+  for (int i = 0; i < repeats; ++i) offset_s.push_back(score_seconds(1'000'000, 0.5));
+  std::printf("  score with --estimate-offset 0.5:  %6.2f s (the same, the offset and its interval found first)\n", median(offset_s));
   print_external_estimator_bench(repeats);
   return 0;
 }

@@ -17,7 +17,23 @@ namespace driftlab {
 namespace {
 
 constexpr std::size_t kMostGridOffsets = 2001;
-constexpr std::size_t kGridPoses = 2000;  // poses a grid's error is taken over, evenly strided
+constexpr std::size_t kGridPoses = 2000;       // pairs a grid's error is taken over, evenly strided
+constexpr std::size_t kRefinePairs = 100000;   // and the search's: the whole run's (a tenth of it a stretch's)
+constexpr double kOffsetTolerance_s = 1e-7;    // golden-section search stops here: far below any clock's jitter
+
+// The truth interpolated on SE(2) as interpolate_truth does (a logged pose at
+// its own stamp, bit for bit; gaps bridged), at stamps that never decrease
+// and lie inside the truth's span.
+struct TruthCursor {
+  const Trajectory& truth;
+  std::size_t after = 0;  // the first sample at or after the last stamp asked
+
+  Pose2 pose_at(double t_s) {
+    while (truth[after].t_s < t_s) ++after;
+    if (truth[after].t_s == t_s || after == 0) return truth[after].pose;
+    return interpolate_pose(truth[after - 1], truth[after], t_s);
+  }
+};
 
 // The mean squared relative pose error, at offset δ, of the pose pairs (i, i + span)
 // for i in [first, last) taken every `stride`: E = (Q_i⁻¹ Q_j)⁻¹ (P_i⁻¹ P_j), Q
@@ -25,19 +41,19 @@ constexpr std::size_t kGridPoses = 2000;  // poses a grid's error is taken over,
 // (m²) plus E's angle² (rad², a radian weighed as a metre).
 struct OffsetError {
   const Trajectory& truth;
-  const std::vector<Pose2>& estimate;  // aligned
+  const std::vector<Pose2>& estimate_motion;  // P_i⁻¹ P_(i + span), the estimate aligned
   const std::vector<double>& stamps_s;
   std::size_t span;
 
   double operator()(double offset_s, std::size_t first, std::size_t last, std::size_t stride) const {
-    const double bridge = std::numeric_limits<double>::infinity();  // every stamp kept lies inside the truth
+    // The stamps asked for increase, so each end of the pairs walks the truth
+    // with a cursor of its own instead of searching it.
+    TruthCursor at_i{truth}, at_j{truth};
     double sum = 0.0;
     std::size_t count = 0;
     for (std::size_t i = first; i < last; i += stride) {
-      Pose2 qi, qj;
-      interpolate_truth(truth, stamps_s[i] + offset_s, bridge, &qi);
-      interpolate_truth(truth, stamps_s[i + span] + offset_s, bridge, &qj);
-      const Pose2 e = qi.between(qj).between(estimate[i].between(estimate[i + span]));
+      const Pose2 qi = at_i.pose_at(stamps_s[i] + offset_s), qj = at_j.pose_at(stamps_s[i + span] + offset_s);
+      const Pose2 e = qi.between(qj).between(estimate_motion[i]);
       sum += e.x_m * e.x_m + e.y_m * e.y_m + e.theta_rad * e.theta_rad;
       ++count;
     }
@@ -47,8 +63,10 @@ struct OffsetError {
 
 // The offset minimizing the error over [first, last): the best of the grid,
 // then golden-section search between its neighbours.
-double best_offset(const OffsetError& error, const std::vector<double>& grid, std::size_t first, std::size_t last) {
+double best_offset(const OffsetError& error, const std::vector<double>& grid, std::size_t first, std::size_t last,
+                   std::size_t most_pairs) {
   const std::size_t stride = std::max<std::size_t>(1, (last - first) / kGridPoses);
+  const std::size_t refine_stride = std::max<std::size_t>(1, (last - first) / most_pairs);
   std::size_t best = 0;
   double best_error = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < grid.size(); ++j) {
@@ -58,16 +76,16 @@ double best_offset(const OffsetError& error, const std::vector<double>& grid, st
   double a = grid[best == 0 ? 0 : best - 1], b = grid[std::min(best + 1, grid.size() - 1)];
   const double golden = (std::sqrt(5.0) - 1.0) / 2.0;
   double c = b - golden * (b - a), d = a + golden * (b - a);
-  double fc = error(c, first, last, 1), fd = error(d, first, last, 1);
-  while (b - a > 1e-10) {
+  double fc = error(c, first, last, refine_stride), fd = error(d, first, last, refine_stride);
+  while (b - a > kOffsetTolerance_s) {
     if (fc <= fd) {
       b = d, d = c, fd = fc;
       c = b - golden * (b - a);
-      fc = error(c, first, last, 1);
+      fc = error(c, first, last, refine_stride);
     } else {
       a = c, c = d, fc = fd;
       d = a + golden * (b - a);
-      fd = error(d, first, last, 1);
+      fd = error(d, first, last, refine_stride);
     }
   }
   return (a + b) / 2.0;
@@ -127,16 +145,19 @@ TimeOffsetEstimate estimate_time_offset(const Trajectory& truth, const Trajector
                                                    (last - first) / (2 * kOffsetStretches));
   const std::size_t pairs_end = last - span;  // i of the pairs (i, i + span)
 
-  const OffsetError error{truth, aligned, stamps_s, span};
+  std::vector<Pose2> motion(pairs_end);
+  for (std::size_t i = first; i < pairs_end; ++i) motion[i] = aligned[i].between(aligned[i + span]);
+  const OffsetError error{truth, motion, stamps_s, span};
   TimeOffsetEstimate out;
   out.poses = last - first;
-  out.offset_s = best_offset(error, grid, first, pairs_end);
+  out.offset_s = best_offset(error, grid, first, pairs_end, kRefinePairs);
   out.rms_relative_error = std::sqrt(error(out.offset_s, first, pairs_end, 1));
   // Batch means: the spread of the stretches' own offsets.
   std::vector<double> stretches;
   for (std::size_t k = 0; k < kOffsetStretches; ++k) {
     const std::size_t pairs = pairs_end - first;
-    stretches.push_back(best_offset(error, grid, first + k * pairs / kOffsetStretches, first + (k + 1) * pairs / kOffsetStretches));
+    stretches.push_back(best_offset(error, grid, first + k * pairs / kOffsetStretches, first + (k + 1) * pairs / kOffsetStretches,
+                                    kRefinePairs / kOffsetStretches));
   }
   double mean = 0.0, sq = 0.0;
   for (const double s : stretches) mean += s / kOffsetStretches;

@@ -8,7 +8,8 @@
 // position: an estimate's slow drift would otherwise pull the offset along
 // the direction of travel; what shows an offset is the motion changing
 // (starts, stops, turns). A grid over [−S, S] a truth period apart finds the
-// basin, golden-section search refines it.
+// basin (over 2000 pairs evenly spread), golden-section search refines it to
+// 0.1 µs (over at most 100,000, so that a long trajectory costs no more).
 //
 // The interval: the same search on each of ten stretches of the estimate
 // gives ten estimates; their spread, by Student's t with nine degrees of

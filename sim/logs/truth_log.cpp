@@ -50,10 +50,14 @@ bool interpolate_truth(const Trajectory& truth, double t_s, double max_gap_s, Po
   const TimedPose& a = *(after - 1);
   const TimedPose& b = *after;
   if (b.t_s - a.t_s > max_gap_s) return false;
-  const double u = (t_s - a.t_s) / (b.t_s - a.t_s);
-  *pose = {a.pose.x_m + u * (b.pose.x_m - a.pose.x_m), a.pose.y_m + u * (b.pose.y_m - a.pose.y_m),
-           wrap_angle(a.pose.theta_rad + u * wrap_angle(b.pose.theta_rad - a.pose.theta_rad))};
+  *pose = interpolate_pose(a, b, t_s);
   return true;
+}
+
+Pose2 interpolate_pose(const TimedPose& a, const TimedPose& b, double t_s) {
+  const double u = (t_s - a.t_s) / (b.t_s - a.t_s);
+  return {a.pose.x_m + u * (b.pose.x_m - a.pose.x_m), a.pose.y_m + u * (b.pose.y_m - a.pose.y_m),
+          wrap_angle(a.pose.theta_rad + u * wrap_angle(b.pose.theta_rad - a.pose.theta_rad))};
 }
 
 }  // namespace driftlab

@@ -33,5 +33,7 @@ TruthLog truth_log_from_records(const std::vector<LogRecord>& records, const Log
 // between the two around t_s when they are at most max_gap_s apart; false
 // outside the span or inside a longer gap.
 bool interpolate_truth(const Trajectory& truth, double t_s, double max_gap_s, Pose2* pose);
+// Between two poses a < t_s < b: position linearly, heading along the shorter turn.
+Pose2 interpolate_pose(const TimedPose& a, const TimedPose& b, double t_s);
 
 }  // namespace driftlab
