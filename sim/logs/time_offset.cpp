@@ -29,7 +29,13 @@ struct TruthCursor {
   std::size_t after = 0;  // the first sample at or after the last stamp asked
 
   Pose2 pose_at(double t_s) {
-    while (truth[after].t_s < t_s) ++after;
+    // A few steps on, else a search of the rest: a strided walk skips much of the truth.
+    for (int step = 0; step < 8 && truth[after].t_s < t_s; ++step) ++after;
+    if (truth[after].t_s < t_s) {
+      after = static_cast<std::size_t>(std::lower_bound(truth.begin() + static_cast<std::ptrdiff_t>(after), truth.end(), t_s,
+                                                        [](const TimedPose& p, double t) { return p.t_s < t; }) -
+                                       truth.begin());
+    }
     if (truth[after].t_s == t_s || after == 0) return truth[after].pose;
     return interpolate_pose(truth[after - 1], truth[after], t_s);
   }
