@@ -55,6 +55,19 @@ TEST(ScoreSweep, ASweepsBagsScoreAsTheSweepDid) {
       }
     }
   }
+  // The scenario the bags came from is a bounds file: its own expect: and expect_sweep:.
+  const CommandResult gated =
+      run_driftlab("score " + sweep + " --out " + dir.path("gated") + " --expect " + source_path("scenarios/quickstart.yaml"));
+  EXPECT_EQ(gated.exit_code, 0) << gated.out;
+  EXPECT_NE(gated.out.find("dead_reckoning: its thresholds held in 3 of 3 runs"), std::string::npos) << gated.out;
+  // Scored alone, gaussian keeps its bounds; dead_reckoning's are left out, and said so.
+  const CommandResult alone = run_driftlab("score " + sweep + " --topic /estimate/gaussian --out " + dir.path("alone") + " --expect " +
+                                           source_path("scenarios/quickstart.yaml"));
+  EXPECT_EQ(alone.exit_code, 0) << alone.out;
+  EXPECT_NE(alone.out.find("note: expect.dead_reckoning of " + source_path("scenarios/quickstart.yaml") +
+                           " left out: no estimate is scored as dead_reckoning"),
+            std::string::npos) << alone.out;
+  EXPECT_NE(alone.out.find("gaussian: its thresholds held in 3 of 3 runs"), std::string::npos) << alone.out;
   // The scores are a sweep folder: compare sets them beside the sweep's own.
   const CommandResult compared = run_driftlab("compare " + sweep + " " + dir.path("scored"));
   EXPECT_EQ(compared.exit_code, 0) << compared.out;
@@ -103,6 +116,25 @@ TEST(ScoreSweep, RecordingsAreGatedByExpectSweepAndAMissingOneFails) {
   r = run_driftlab(score + held);
   EXPECT_EQ(r.exit_code, 2) << r.out;
   EXPECT_NE(r.out.find("for the one run seed2: keep one recording a run"), std::string::npos) << r.out;
+}
+
+// Shards of a sweep with bags merge into one folder with every bag, which scores as the unsharded sweep's.
+TEST(ScoreSweep, AMergeOfShardsKeepsTheirBags) {
+  TempDir dir;
+  const std::string sweep = "-q sweep " + source_path("scenarios/quickstart.yaml") + " --seeds 1..3 -j 1 --bag --set duration_s=20";
+  for (const char* shard : {"1/2", "2/2"}) {
+    const std::string out = dir.path(std::string("shard") + shard[0]);
+    const CommandResult r = run_driftlab(sweep + " --shard " + shard + " --out " + out);
+    ASSERT_EQ(r.exit_code, 0) << r.out;
+  }
+  EXPECT_TRUE(fs::is_regular_file(dir.path("shard1/bags/seed1.bag")));
+  EXPECT_TRUE(fs::is_regular_file(dir.path("shard2/bags/seed2.bag")));
+  const CommandResult merged = run_driftlab("-q merge " + dir.path("shard1") + " " + dir.path("shard2") + " --out " + dir.path("merged"));
+  ASSERT_EQ(merged.exit_code, 0) << merged.out;
+  for (const char* bag : {"seed1.bag", "seed2.bag", "seed3.bag"}) EXPECT_TRUE(fs::is_regular_file(dir.path("merged/bags/") + bag)) << bag;
+  const CommandResult scored = run_driftlab("score " + dir.path("merged") + " --out " + dir.path("scored"));
+  EXPECT_EQ(scored.exit_code, 0) << scored.out;
+  EXPECT_NE(scored.out.find("3 runs: 3 passed every threshold"), std::string::npos) << scored.out;
 }
 
 }  // namespace

@@ -55,10 +55,21 @@ ScoreBounds read_score_bounds(const std::string& path, const std::vector<ScoredE
   std::vector<std::string> names;
   for (const ScoredEstimate& e : estimates) names.push_back(e.name);
   const std::vector<std::string> metrics = metric_names();
+  // A scenario (or a replay config) as the bounds file: its blocks, on the
+  // estimates it shares with those scored; its other keys are its own.
+  const bool scenario = root.has("estimators");
+  const auto left_out = [&](const std::string& name, const char* block) {
+    bounds.notes.push_back(std::string(block) + "." + name + " of " + path + " left out: " +
+                           (name == "goals" ? "a scenario's goals are not a trajectory's" : "no estimate is scored as " + name));
+  };
   if (root.has("expect")) {
     YamlMap expect = root.map("expect");
     for (const std::string& name : expect.keys()) {
       const auto scored = std::find(names.begin(), names.end(), name);
+      if (scenario && scored == names.end()) {
+        left_out(name, "expect");
+        continue;
+      }
       if (scored == names.end()) {
         const std::string near = nearest_name(name, names);
         expect.fail(name, "is not one of the estimates scored" + (near.empty() ? std::string() : "; did you mean " + near + "?"));
@@ -82,7 +93,7 @@ ScoreBounds read_score_bounds(const std::string& path, const std::vector<ScoredE
       }
     }
   }
-  if (root.has("expect_sweep")) {
+  if (root.has("expect_sweep") && (sweep || !scenario)) {
     if (!sweep) root.fail("expect_sweep", "bounds a sweep's statistics: score a sweep folder to use it");
     // The sweep's own reader, over the estimates as a scenario's estimators.
     EstimationSetup setup;
@@ -95,10 +106,27 @@ ScoreBounds read_score_bounds(const std::string& path, const std::vector<ScoredE
       setup.estimators.push_back(config);
     }
     for (const ScoreBound& b : bounds.per_run) setup.expectations.push_back({b.estimate, b.metric, b.min, b.max, b.where});
-    read_sweep_expectations(root.map("expect_sweep"), &setup);
+    YAML::Node block = root.value("expect_sweep");
+    if (scenario && block.IsMap()) {
+      // The claims on estimates scored (and `seeds`), the nodes themselves: their positions are kept.
+      YAML::Node kept(YAML::NodeType::Map);
+      for (const auto& entry : block) {
+        const std::string name = entry.first.Scalar();
+        if (name == "seeds" || std::find(names.begin(), names.end(), name) != names.end()) {
+          kept[entry.first] = entry.second;
+        } else {
+          left_out(name, "expect_sweep");
+        }
+      }
+      block = kept;
+    }
+    read_sweep_expectations(YamlMap(block, path, "expect_sweep"), &setup);
     bounds.sweep = setup.sweep_expectations;
+  } else if (scenario && root.has("expect_sweep")) {
+    root.value("expect_sweep");  // a single run's score has no sweep to judge
+    bounds.notes.push_back("expect_sweep of " + path + " left out: no sweep is scored");
   }
-  root.finish();
+  if (!scenario) root.finish();
   return bounds;
 }
 

@@ -5,7 +5,9 @@
 //   expect_sweep: {NAME: {...}}                       a scored sweep's statistics,
 //                 as a scenario's expect_sweep block says them.
 // NAME is what an estimate is scored as. The convergence metrics need
-// --localizes, as a run's need a localizing estimator.
+// --localizes, as a run's need a localizing estimator. The file may be the
+// scenario a bag came from: its `expect:` and `expect_sweep:` blocks are
+// read, those on estimators not scored (and its `goals`) left out and said so.
 #pragma once
 
 #include <optional>
@@ -35,6 +37,7 @@ struct ScoredEstimate {
 struct ScoreBounds {
   std::vector<ScoreBound> per_run;
   std::vector<SweepExpectation> sweep;  // read only when scoring a sweep
+  std::vector<std::string> notes;       // a scenario's bounds left out, and why
 };
 
 // Throws ConfigError at the file, line and key of anything wrong: an

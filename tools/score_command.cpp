@@ -139,6 +139,7 @@ int score_command(const ScoreCommandOptions& options) {
     scored.push_back({e.name, !e.covariances.empty(), options.localizes});
   }
   const ScoreBounds bounds = options.expect_file.empty() ? ScoreBounds{} : read_score_bounds(options.expect_file, scored, false);
+  for (const std::string& note : bounds.notes) std::printf("note: %s\n", note.c_str());
 
   std::printf("driftlab score: truth %s (%zu poses, %s to %s s)\n", truth.path.c_str(), truth.poses.size(),
               shortest_text(truth.poses.front().t_s).c_str(), shortest_text(truth.poses.back().t_s).c_str());
