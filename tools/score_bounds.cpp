@@ -48,86 +48,104 @@ std::string ScoreBound::range_text() const {
                     : "<= " + shortest_text(*max);
 }
 
+namespace {
+
+// What reading one bounds file needs to know and collects.
+struct BoundsReading {
+  const std::string& path;
+  const std::vector<ScoredEstimate>& estimates;
+  std::vector<std::string> names;  // of the estimates
+  bool scenario = false;           // the file is a scenario: bounds on estimates not scored are left out
+  ScoreBounds bounds;
+
+  bool scored(const std::string& name) const { return std::find(names.begin(), names.end(), name) != names.end(); }
+  void left_out(const std::string& name, const char* block) {
+    bounds.notes.push_back(std::string(block) + "." + name + " of " + path + " left out: " +
+                           (name == "goals" ? "a scenario's goals are not a trajectory's" : "no estimate is scored as " + name));
+  }
+};
+
+void read_run_bounds(YamlMap expect, BoundsReading* r) {
+  const std::vector<std::string> metrics = metric_names();
+  for (const std::string& name : expect.keys()) {
+    if (r->scenario && !r->scored(name)) {
+      r->left_out(name, "expect");
+      continue;
+    }
+    if (!r->scored(name)) {
+      const std::string near = nearest_name(name, r->names);
+      expect.fail(name, "is not one of the estimates scored" + (near.empty() ? std::string() : "; did you mean " + near + "?"));
+    }
+    const auto index = static_cast<std::size_t>(std::find(r->names.begin(), r->names.end(), name) - r->names.begin());
+    const bool localizes = r->estimates[index].localizes;
+    YamlMap of = expect.map(name);
+    for (const std::string& metric : of.keys()) {
+      if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
+        const std::string near = nearest_name(metric, metrics);
+        of.fail(metric, "is not a metric of a score (" + (near.empty() ? std::string() : "did you mean " + near + "? ") +
+                            "docs/reference.md lists them)");
+      }
+      if (is_convergence_metric(metric) && !localizes) of.fail(metric, "applies to localizing estimates only: give --localizes");
+      YamlMap range = of.map(metric);
+      ScoreBound b;
+      b.estimate = name, b.metric = metric, b.where = position_of(range.node(), r->path);
+      read_min_max(range, kAnyNumber, "a bound", &b.min, &b.max);
+      range.finish();
+      r->bounds.per_run.push_back(b);
+    }
+  }
+}
+
+// The sweep's own reader, over the estimates as a scenario's estimators.
+void read_sweep_bounds(YAML::Node block, BoundsReading* r) {
+  EstimationSetup setup;
+  setup.source_file = r->path;
+  for (const ScoredEstimate& e : r->estimates) {
+    EstimatorConfig config;
+    config.name = e.name;
+    config.type = recorded_type(e.has_covariance);
+    config.localizes = e.localizes;
+    setup.estimators.push_back(config);
+  }
+  for (const ScoreBound& b : r->bounds.per_run) setup.expectations.push_back({b.estimate, b.metric, b.min, b.max, b.where});
+  if (r->scenario && block.IsMap()) {
+    // The claims on estimates scored (and `seeds`), the nodes themselves: their positions are kept.
+    YAML::Node kept(YAML::NodeType::Map);
+    for (const auto& entry : block) {
+      const std::string name = entry.first.Scalar();
+      if (name == "seeds" || r->scored(name)) {
+        kept[entry.first] = entry.second;
+      } else {
+        r->left_out(name, "expect_sweep");
+      }
+    }
+    block = kept;
+  }
+  read_sweep_expectations(YamlMap(block, r->path, "expect_sweep"), &setup);
+  r->bounds.sweep = setup.sweep_expectations;
+}
+
+}  // namespace
+
 ScoreBounds read_score_bounds(const std::string& path, const std::vector<ScoredEstimate>& estimates, bool sweep) {
   const YAML::Node yaml = load_yaml_file(path);
   YamlMap root(yaml, path, "");
-  ScoreBounds bounds;
-  std::vector<std::string> names;
-  for (const ScoredEstimate& e : estimates) names.push_back(e.name);
-  const std::vector<std::string> metrics = metric_names();
+  BoundsReading r{path, estimates, {}, false, {}};
+  for (const ScoredEstimate& e : estimates) r.names.push_back(e.name);
   // A scenario (or a replay config) as the bounds file: its blocks, on the
   // estimates it shares with those scored; its other keys are its own.
-  const bool scenario = root.has("estimators");
-  const auto left_out = [&](const std::string& name, const char* block) {
-    bounds.notes.push_back(std::string(block) + "." + name + " of " + path + " left out: " +
-                           (name == "goals" ? "a scenario's goals are not a trajectory's" : "no estimate is scored as " + name));
-  };
-  if (root.has("expect")) {
-    YamlMap expect = root.map("expect");
-    for (const std::string& name : expect.keys()) {
-      const auto scored = std::find(names.begin(), names.end(), name);
-      if (scenario && scored == names.end()) {
-        left_out(name, "expect");
-        continue;
-      }
-      if (scored == names.end()) {
-        const std::string near = nearest_name(name, names);
-        expect.fail(name, "is not one of the estimates scored" + (near.empty() ? std::string() : "; did you mean " + near + "?"));
-      }
-      YamlMap of = expect.map(name);
-      for (const std::string& metric : of.keys()) {
-        if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
-          const std::string near = nearest_name(metric, metrics);
-          of.fail(metric, "is not a metric of a score (" + (near.empty() ? std::string() : "did you mean " + near + "? ") +
-                              "docs/reference.md lists them)");
-        }
-        if (is_convergence_metric(metric) && !estimates[static_cast<std::size_t>(scored - names.begin())].localizes) {
-          of.fail(metric, "applies to localizing estimates only: give --localizes");
-        }
-        YamlMap range = of.map(metric);
-        ScoreBound b;
-        b.estimate = name, b.metric = metric, b.where = position_of(range.node(), path);
-        read_min_max(range, kAnyNumber, "a bound", &b.min, &b.max);
-        range.finish();
-        bounds.per_run.push_back(b);
-      }
-    }
-  }
-  if (root.has("expect_sweep") && (sweep || !scenario)) {
-    if (!sweep) root.fail("expect_sweep", "bounds a sweep's statistics: score a sweep folder to use it");
-    // The sweep's own reader, over the estimates as a scenario's estimators.
-    EstimationSetup setup;
-    setup.source_file = path;
-    for (const ScoredEstimate& e : estimates) {
-      EstimatorConfig config;
-      config.name = e.name;
-      config.type = recorded_type(e.has_covariance);
-      config.localizes = e.localizes;
-      setup.estimators.push_back(config);
-    }
-    for (const ScoreBound& b : bounds.per_run) setup.expectations.push_back({b.estimate, b.metric, b.min, b.max, b.where});
-    YAML::Node block = root.value("expect_sweep");
-    if (scenario && block.IsMap()) {
-      // The claims on estimates scored (and `seeds`), the nodes themselves: their positions are kept.
-      YAML::Node kept(YAML::NodeType::Map);
-      for (const auto& entry : block) {
-        const std::string name = entry.first.Scalar();
-        if (name == "seeds" || std::find(names.begin(), names.end(), name) != names.end()) {
-          kept[entry.first] = entry.second;
-        } else {
-          left_out(name, "expect_sweep");
-        }
-      }
-      block = kept;
-    }
-    read_sweep_expectations(YamlMap(block, path, "expect_sweep"), &setup);
-    bounds.sweep = setup.sweep_expectations;
-  } else if (scenario && root.has("expect_sweep")) {
+  r.scenario = root.has("estimators");
+  if (root.has("expect")) read_run_bounds(root.map("expect"), &r);
+  if (root.has("expect_sweep") && sweep) {
+    read_sweep_bounds(root.value("expect_sweep"), &r);
+  } else if (root.has("expect_sweep") && r.scenario) {
     root.value("expect_sweep");  // a single run's score has no sweep to judge
-    bounds.notes.push_back("expect_sweep of " + path + " left out: no sweep is scored");
+    r.bounds.notes.push_back("expect_sweep of " + path + " left out: no sweep is scored");
+  } else if (root.has("expect_sweep")) {
+    root.fail("expect_sweep", "bounds a sweep's statistics: score a sweep folder to use it");
   }
-  if (!scenario) root.finish();
-  return bounds;
+  if (!r.scenario) root.finish();
+  return r.bounds;
 }
 
 std::string ScoreBoundOutcome::describe() const {

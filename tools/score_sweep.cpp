@@ -154,7 +154,9 @@ int score_sweep_command(const ScoreCommandOptions& options) {
     }
     break;
   }
-  const ScoreBounds bounds = options.expect_file.empty() ? ScoreBounds{} : read_score_bounds(options.expect_file, scored, true);
+  // With no run scored there is nothing to bound: the runs' errors are the verdict.
+  const ScoreBounds bounds =
+      options.expect_file.empty() || names.empty() ? ScoreBounds{} : read_score_bounds(options.expect_file, scored, true);
   for (const std::string& note : bounds.notes) std::printf("note: %s\n", note.c_str());
   std::vector<RunRecord> records;
   std::size_t runs_missed = 0;
