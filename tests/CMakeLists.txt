@@ -66,7 +66,7 @@ add_dependencies(occupancy_grid_test driftlab)
 driftlab_test(sweep_test LINKS driftlab_sweep SOURCES sweep_test.cpp)
 driftlab_test(odometry_fit_test LINKS driftlab_logs SOURCES odometry_fit_real_log_test.cpp)
 add_dependencies(odometry_fit_test driftlab)
-driftlab_test(bag_log_test LINKS driftlab_logs SOURCES bag_log_test.cpp)
+driftlab_test(bag_log_test LINKS driftlab_logs SOURCES bag_log_test.cpp mcap_test.cpp)
 target_link_libraries(bag_log_test PRIVATE driftlab_bag_libraries)
 add_dependencies(bag_log_test driftlab)
 

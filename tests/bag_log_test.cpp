@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@
 #include "sim/config/config_error.h"
 #include "sim/logs/bag_log.h"
 #include "sim/logs/log_replay.h"
+#include "sim/logs/mcap_writer.h"
 #include "sim/logs/ros1_bag_writer.h"
 #include "sim/logs/trajectory_file.h"
 #include "test_support.h"
@@ -342,7 +344,7 @@ TEST(RosBag, MalformedBagsAndTopicsAreOneClearError) {
   const auto with = [&](const std::string& bag, const std::string& topic = "/odom") {
     return error_of([&] { logs_of(dir, "c.yaml", "odometry: {bag: " + bag + ", topic: " + topic + ", format: velocities}\n"); });
   };
-  EXPECT_EQ(with("text.bag"), dir.path("text.bag") + ": is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a ROS 2 SQLite file");
+  EXPECT_EQ(with("text.bag"), dir.path("text.bag") + ": is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0), a ROS 2 SQLite file nor an MCAP file");
   EXPECT_EQ(with("cut.bag").rfind(dir.path("cut.bag") + ": is not a well-formed ROS 1 bag: at byte ", 0), 0u) << with("cut.bag");
   EXPECT_EQ(with("field.bag"), dir.path("field.bag") + ": is not a well-formed ROS 1 bag: at byte 21, a header field runs past its header");
   EXPECT_EQ(with("none.bag"), dir.path("none.bag") + ": cannot open file: No such file or directory");
@@ -389,6 +391,36 @@ class Ros2BagWriter {
  private:
   void exec(const std::string& sql) { EXPECT_EQ(sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sql; }
   sqlite3* db_ = nullptr;
+};
+
+// The same CDR messages into a rosbag2 SQLite file and into MCAP files (the
+// ros2 profile), one for each chunk compression and one without a summary.
+class Ros2Twins {
+ public:
+  Ros2Twins(const std::string& db3, const std::vector<std::pair<std::string, McapWriterOptions>>& mcaps) : sqlite_(db3) {
+    for (const auto& [path, options] : mcaps) mcaps_.push_back(std::make_unique<McapWriter>(path, options));
+  }
+  void topic(int id, const std::string& name, const std::string& type) {
+    sqlite_.topic(id, name, type);
+    for (auto& m : mcaps_) {
+      const std::uint16_t schema = m->add_schema(type, "ros2msg", "# " + type);
+      EXPECT_EQ(m->add_channel(name, "cdr", schema), id);
+    }
+  }
+  void message(int topic_id, std::int64_t receive_ns, const std::vector<char>& data) {
+    sqlite_.message(topic_id, receive_ns, data);
+    for (auto& m : mcaps_) {
+      m->write(static_cast<std::uint16_t>(topic_id), static_cast<std::uint64_t>(receive_ns), static_cast<std::uint64_t>(receive_ns),
+               reinterpret_cast<const std::uint8_t*>(data.data()), data.size());
+    }
+  }
+  void close() {
+    for (auto& m : mcaps_) m->close();
+  }
+
+ private:
+  Ros2BagWriter sqlite_;
+  std::vector<std::unique_ptr<McapWriter>> mcaps_;
 };
 
 // Builds one CDR message: the encapsulation, then the fields in order.
@@ -464,11 +496,20 @@ TEST(Ros2Bag, PoseCovariancesAreReadFromOdometryAndPoseWithCovariance) {
   EXPECT_TRUE(read_bag_trajectory(dir.path("c.db3"), "/unknown").covariances.empty());
 }
 
-TEST(Ros2Bag, SqliteAndCdrGiveTheSameMessagesAsRos1) {
-  TempDir dir;
+// The messages of the ROS 2 tests, in CDR: into a rosbag2 SQLite folder b/
+// and MCAP twins, one for each chunk compression, one unindexed (to be
+// scanned) and a rosbag2 folder f/ of MCAP storage.
+void write_ros2_bags(const TempDir& dir) {
   std::filesystem::create_directories(dir.path("b"));
+  std::filesystem::create_directories(dir.path("f"));
+  McapWriterOptions none, zstd, lz4, unindexed;
+  none.compression = "", lz4.compression = "lz4", unindexed.summary = false;
+  zstd.chunk_bytes = 600;  // several chunks, some a message or two
+  const std::vector<std::pair<std::string, McapWriterOptions>> mcaps = {
+      {dir.path("none.mcap"), none}, {dir.path("zstd.mcap"), zstd}, {dir.path("lz4.mcap"), lz4},
+      {dir.path("unindexed.mcap"), unindexed}, {dir.path("f/f_0.mcap"), zstd}};
   {
-    Ros2BagWriter bag(dir.path("b/b_0.db3"));
+    Ros2Twins bag(dir.path("b/b_0.db3"), mcaps);
     bag.topic(1, "/odom", "nav_msgs/msg/Odometry");
     bag.topic(2, "/sonar", "sensor_msgs/msg/Range");
     bag.topic(3, "/truth", "geometry_msgs/msg/PoseStamped");
@@ -506,9 +547,45 @@ TEST(Ros2Bag, SqliteAndCdrGiveTheSameMessagesAsRos1) {
     bag.topic(6, "/broken", "nav_msgs/msg/Odometry");
     bag.message(6, 1, broken.bytes());
     bag.message(6, 2, broken.bytes());
+    bag.close();
   }
   dir.write("b/metadata.yaml", "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n"
                                "  relative_file_paths: [b_0.db3]\n");
+  dir.write("f/metadata.yaml", "rosbag2_bagfile_information:\n  version: 8\n  storage_identifier: mcap\n"
+                               "  relative_file_paths: [f_0.mcap]\n");
+}
+
+// The same messages from a rosbag2 SQLite file and from MCAP files, each
+// chunk compression, indexed or scanned, alone or as a rosbag2 folder's.
+TEST(Ros2Bag, AnMcapTwinGivesTheSameMessagesAsTheSqliteFile) {
+  TempDir dir;
+  write_ros2_bags(dir);
+  for (const char* twin : {"none.mcap", "zstd.mcap", "lz4.mcap", "unindexed.mcap", "f"}) {
+    const ReplayLogs a = logs_of(dir, "t.yaml", "bag: b\nodometry: {topic: /odom, format: velocities}\nsonar: {enabled: true}\ntruth: {topic: /truth}\n");
+    const ReplayLogs m = logs_of(dir, "m.yaml", std::string("bag: ") + twin +
+                                                    "\nodometry: {topic: /odom, format: velocities}\nsonar: {enabled: true}\ntruth: {topic: /truth}\n");
+    ASSERT_EQ(m.odometry.increments.size(), a.odometry.increments.size()) << twin;
+    for (std::size_t i = 0; i < a.odometry.increments.size(); ++i) {
+      EXPECT_EQ(m.odometry.increments[i].t_s, a.odometry.increments[i].t_s) << twin;
+      EXPECT_EQ(m.odometry.increments[i].increment.delta_s_m, a.odometry.increments[i].increment.delta_s_m) << twin;
+    }
+    ASSERT_EQ(m.sonar.size(), a.sonar.size()) << twin;
+    EXPECT_EQ(m.sonar[3].reading.range_m, a.sonar[3].reading.range_m) << twin;
+    ASSERT_EQ(m.truth.size(), a.truth.size()) << twin;
+    EXPECT_EQ(m.truth[2].pose.theta_rad, a.truth[2].pose.theta_rad) << twin;
+    const ReplayLogs ticks = logs_of(dir, "k.yaml", std::string("odometry: {bag: ") + twin + ", topic: /joint_states, format: ticks}\n"
+                                                    "truth: {bag: " + twin + ", tf: {parent: map, child: base_link}}\n");
+    EXPECT_EQ(ticks.odometry.ticks[3].right_ticks, -3) << twin;
+    EXPECT_EQ(ticks.truth[3].pose.y_m, 0.30000000000000004) << twin;
+  }
+  EXPECT_EQ(error_of([&] { logs_of(dir, "c.yaml", "odometry: {bag: zstd.mcap, topic: /broken, format: velocities}\n"); }).rfind(
+                dir.path("zstd.mcap") + ": topic /broken, message 1: does not decode as nav_msgs/Odometry: ", 0),
+            0u);
+}
+
+TEST(Ros2Bag, SqliteAndCdrGiveTheSameMessagesAsRos1) {
+  TempDir dir;
+  write_ros2_bags(dir);
   const ReplayLogs logs = logs_of(dir, "a.yaml", "bag: b\nodometry: {topic: /odom, format: velocities}\n"
                                                  "sonar: {enabled: true}\ntruth: {topic: /truth}\n");
   ASSERT_EQ(logs.odometry.increments.size(), 5u);
@@ -530,10 +607,14 @@ TEST(Ros2Bag, SqliteAndCdrGiveTheSameMessagesAsRos1) {
   EXPECT_EQ(error_of([&] { logs_of(dir, "c.yaml", "odometry: {bag: b, topic: /broken, format: velocities}\n"); }).rfind(
                 dir.path("b/b_0.db3") + ": topic /broken, message 1: does not decode as nav_msgs/Odometry: ", 0),
             0u);
+  // An MCAP folder is read (mcap_test.cpp); one whose file is missing says which, another storage is refused.
   dir.write("m/metadata.yaml", "rosbag2_bagfile_information:\n  storage_identifier: mcap\n  relative_file_paths: [m_0.mcap]\n");
   EXPECT_EQ(error_of([&] { logs_of(dir, "d.yaml", "odometry: {bag: m, topic: /odom, format: velocities}\n"); }),
-            dir.path("m/metadata.yaml") + ":2:23: rosbag2_bagfile_information.storage_identifier is 'mcap': driftlab reads ROS 2 "
-                                          "bags stored as sqlite3 (convert with `ros2 bag convert`)");
+            dir.path("m/m_0.mcap") + ": cannot open file: No such file or directory");
+  dir.write("n/metadata.yaml", "rosbag2_bagfile_information:\n  storage_identifier: hdf5\n  relative_file_paths: [n_0.h5]\n");
+  EXPECT_EQ(error_of([&] { logs_of(dir, "e.yaml", "odometry: {bag: n, topic: /odom, format: velocities}\n"); }),
+            dir.path("n/metadata.yaml") + ":2:23: rosbag2_bagfile_information.storage_identifier is 'hdf5': driftlab reads ROS 2 "
+                                          "bags stored as sqlite3 or mcap");
 }
 
 TEST(BagQuaternion, EveryHeadingReadsBackBitForBit) {

@@ -81,7 +81,7 @@ std::vector<BadCommand> bad_commands() {
       {"replay_stamp_in_nanoseconds", "replay %D/ns.yaml --out %D/run", "t_s must be a time in seconds within +-1e10 s"},
       // Bags: a file that is not one, and a fit offset that is not a number.
       {"replay_a_bag_that_is_not_one", "replay %D/bag.yaml --out %D/run",
-       "notes.txt: is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a ROS 2 SQLite file"},
+       "notes.txt: is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0), a ROS 2 SQLite file nor an MCAP file"},
       {"run_bag_onto_a_users_file", "run %S/quickstart.yaml --bag %D/notes.txt --out %D/run",
        "notes.txt: exists and is not a bag driftlab wrote"},
       {"fit_time_offset_not_a_number", "fit %D/gap_end.yaml --time-offset 1e400",

@@ -65,6 +65,10 @@ EXTERNAL = {
     "sqlite3.h": "sim/logs",
     "roslz4/": "sim/logs",
     "bzlib.h": "sim/logs",
+    # MCAP's chunk compression and CRC.
+    "zstd.h": "sim/logs",
+    "lz4frame.h": "sim/logs",
+    "zlib.h": "sim/logs",
 }
 # POSIX headers: anywhere but estimators/, which must build on any platform Eigen does.
 POSIX = ("unistd.h", "poll.h", "signal.h", "fcntl.h", "sys/", "sched.h", "dlfcn.h", "spawn.h")

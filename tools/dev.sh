@@ -29,6 +29,8 @@ packages=(
   # ROS bags: ROS 1 through rosbag_storage and the message headers, ROS 2 through SQLite and Fast CDR.
   librosbag-storage-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
   libros-rosgraph-msgs-dev libvisualization-msgs-dev libsqlite3-dev libfastcdr-dev
+  # MCAP: zstd and lz4 chunks, zlib's CRC-32.
+  libzstd-dev liblz4-dev zlib1g-dev
 )
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh), validates
 # JSON outputs, checks the trajectory alignment against NumPy, and reads driftlab's bags with ROS's own Python reader.

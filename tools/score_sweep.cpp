@@ -24,7 +24,7 @@ namespace {
 // Where a run's recorded estimate may lie, as the recording tools name their
 // output: rosbag record -O NAME.bag, ros2 bag record -o NAME (a folder), or a
 // trajectory file.
-const char* const kRecordedEndings[] = {".bag", "", ".db3", ".tum", ".csv", ".kitti", ".txt"};
+const char* const kRecordedEndings[] = {".bag", "", ".db3", ".mcap", ".tum", ".csv", ".kitti", ".txt"};
 
 // The recorded estimate of run `name` in `folder`: none (the run's error), or
 // one; two candidates are bad input (which was meant?).
@@ -66,7 +66,7 @@ ScoredRun score_run(const ScoreCommandOptions& options, const ScoreSettings& set
       if (!found) {
         throw ConfigError({options.estimates.front(), 0, 0}, "holds no recording of run " + recorded + " (" + recorded +
                                                                  ".bag, a rosbag2 folder " + recorded + "/, " + recorded +
-                                                                 ".db3, .tum, .csv, .kitti or .txt)");
+                                                                 ".db3, .mcap, .tum, .csv, .kitti or .txt)");
       }
       estimate_path = *found;
     }

@@ -3,7 +3,7 @@
 // whose runs was played into an estimator and its output recorded, scored as
 // a sweep. Run by run, the truth is the run's bag (bags/<name>.bag) and the
 // estimate what RECORDED holds under the same name: <name>.bag, a rosbag2
-// folder <name>/ or <name>.db3, or a trajectory file <name>.tum, .csv,
+// folder <name>/, <name>.db3 or <name>.mcap, or a trajectory file <name>.tum, .csv,
 // .kitti or .txt (without RECORDED, the bags' own /estimate/NAME topics).
 // Each run's scores become its row, the rows a sweep's statistics, and the
 // bounds file's `expect_sweep:` is judged on them as a scenario's is; the

@@ -12,6 +12,11 @@ add_library(driftlab_logs STATIC
   ros1_bag_check.cpp
   ros1_bag_reader.cpp
   ros2_bag_reader.cpp
+  ros2_cdr.cpp
+  ros1_message_decode.cpp
+  mcap_format.cpp
+  mcap_writer.cpp
+  mcap_bag_reader.cpp
   ros1_bag_writer.cpp
   ros_console.cpp
   bag_log.cpp
@@ -44,9 +49,11 @@ endforeach()
 # ROS 2 bags: SQLite and eProsima's Fast CDR.
 find_package(SQLite3 REQUIRED)
 find_package(fastcdr REQUIRED)
+# MCAP: its chunks compressed with zstd or lz4 frames, its CRC-32 zlib's.
+pkg_check_modules(MCAP_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 zlib)
 # The bag libraries as one target, for this layer and for the tests that write bags.
 add_library(driftlab_bag_libraries INTERFACE)
 target_include_directories(driftlab_bag_libraries SYSTEM INTERFACE ${ros_header_dirs})
 target_link_libraries(driftlab_bag_libraries INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} ${ROSLZ4_LIBRARY}
-                      BZip2::BZip2 PkgConfig::ROSBAG SQLite::SQLite3 fastcdr)
+                      BZip2::BZip2 PkgConfig::ROSBAG SQLite::SQLite3 fastcdr PkgConfig::MCAP_CODECS)
 target_link_libraries(driftlab_logs PRIVATE driftlab_bag_libraries)

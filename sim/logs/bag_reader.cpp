@@ -16,7 +16,29 @@ const char* const kTypes[] = {"nav_msgs/Odometry",      "sensor_msgs/Range",  "g
                               "geometry_msgs/PoseWithCovarianceStamped", "sensor_msgs/JointState", "tf2_msgs/TFMessage",
                               "std_msgs/UInt8"};
 
+constexpr std::size_t kMostBagFiles = 10'000;
+
 }  // namespace
+
+Rosbag2Metadata read_rosbag2_metadata(const std::string& folder) {
+  const std::string metadata = (std::filesystem::path(folder) / "metadata.yaml").string();
+  YAML::Node yaml = load_yaml_file(metadata);
+  YamlMap root(yaml, metadata, "");
+  YamlMap info = root.map("rosbag2_bagfile_information");
+  Rosbag2Metadata out;
+  out.storage = info.string("storage_identifier", "sqlite3");
+  if (out.storage != "sqlite3" && out.storage != "mcap") {
+    info.fail("storage_identifier", "is '" + out.storage + "': driftlab reads ROS 2 bags stored as sqlite3 or mcap");
+  }
+  const YAML::Node list = info.value("relative_file_paths");
+  if (!list || !list.IsSequence() || list.size() == 0) info.fail("relative_file_paths", "must list the bag's files");
+  if (list.size() > kMostBagFiles) info.fail("relative_file_paths", "lists over 10,000 files");
+  for (const YAML::Node& entry : list) {
+    if (!entry.IsScalar()) info.fail("relative_file_paths", "must be a list of file names");
+    out.files.push_back((std::filesystem::path(folder) / entry.as<std::string>()).string());
+  }
+  return out;
+}
 
 const BagTopic* BagReader::find(const std::string& topic) const {
   for (const BagTopic& t : topics_) {
@@ -57,6 +79,11 @@ std::unique_ptr<BagReader> open_bag(const std::string& path) {
     if (!std::filesystem::exists(std::filesystem::path(path) / "metadata.yaml", error)) {
       throw ConfigError({path, 0, 0}, "is a folder without metadata.yaml: not a ROS 2 bag");
     }
+    const Rosbag2Metadata metadata = read_rosbag2_metadata(path);
+    if (metadata.storage == "mcap") {
+      for (const std::string& file : metadata.files) check_input_file(file);
+      return open_mcap_bag(path, metadata.files);
+    }
     return open_ros2_bag(path);
   }
   check_input_file(path);
@@ -67,10 +94,9 @@ std::unique_ptr<BagReader> open_bag(const std::string& path) {
   if (std::memcmp(head, "#ROSBAG V2.0\n", 13) == 0) return open_ros1_bag(path);
   if (std::memcmp(head, "SQLite format 3", 16) == 0) return open_ros2_bag(path);
   if (std::memcmp(head, "#ROSBAG V", 9) == 0) throw ConfigError({path, 0, 0}, "is a ROS bag of a version other than 2.0");
-  if (std::memcmp(head, "\x89MCAP", 5) == 0) {
-    throw ConfigError({path, 0, 0}, "is an MCAP file, which driftlab does not read: convert it with `ros2 bag convert` to sqlite3");
-  }
-  throw ConfigError({path, 0, 0}, "is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0) nor a ROS 2 SQLite file");
+  if (std::memcmp(head, "\x89MCAP0\r\n", 8) == 0) return open_mcap_bag(path);
+  if (std::memcmp(head, "\x89MCAP", 5) == 0) throw ConfigError({path, 0, 0}, "is an MCAP file of a major version other than 0");
+  throw ConfigError({path, 0, 0}, "is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0), a ROS 2 SQLite file nor an MCAP file");
 }
 
 }  // namespace driftlab

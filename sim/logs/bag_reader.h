@@ -3,7 +3,8 @@
 // structs: ROS 1 bags (.bag, through Debian's rosbag_storage and the ROS
 // message headers; no ROS installation or master) and ROS 2 bags stored as
 // SQLite (.db3 files, or the folder holding them and metadata.yaml; CDR
-// messages through eProsima's Fast CDR). Either gives the same messages:
+// messages through eProsima's Fast CDR), and MCAP files (.mcap, alone or a
+// rosbag2 folder's; CDR or ROS 1 messages). Each gives the same messages:
 //   nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped,
 //   geometry_msgs/PoseWithCovarianceStamped, sensor_msgs/JointState,
 //   tf2_msgs/TFMessage (/tf and /tf_static), and
@@ -121,7 +122,7 @@ class BagReader {
 const char* bag_message_types();
 bool is_readable_bag_type(const std::string& type);
 
-// Opens a ROS 1 bag, a ROS 2 .db3 file, or a ROS 2 bag folder, told apart by
+// Opens a ROS 1 bag, a ROS 2 .db3 file, an MCAP file, or a ROS 2 bag folder, told apart by
 // their first bytes (and a folder's metadata.yaml); throws ConfigError
 // naming the file for anything else, an unreadable file or a bag that does
 // not open.
@@ -130,5 +131,15 @@ std::unique_ptr<BagReader> open_bag(const std::string& path);
 // The reader of each format (open_bag chooses).
 std::unique_ptr<BagReader> open_ros1_bag(const std::string& path);
 std::unique_ptr<BagReader> open_ros2_bag(const std::string& path);
+// An MCAP file, or (`files` given) a rosbag2 folder's MCAP files as one bag.
+std::unique_ptr<BagReader> open_mcap_bag(const std::string& path, const std::vector<std::string>& files = {});
+
+// A rosbag2 folder's metadata.yaml: its storage ("sqlite3" or "mcap") and its
+// files, in order; ConfigError at the key for anything else.
+struct Rosbag2Metadata {
+  std::string storage;
+  std::vector<std::string> files;
+};
+Rosbag2Metadata read_rosbag2_metadata(const std::string& folder);
 
 }  // namespace driftlab

@@ -8,136 +8,19 @@
 #include <filesystem>
 #include <map>
 
-#include <fastcdr/Cdr.h>
-#include <fastcdr/FastBuffer.h>
 #include <fastcdr/exceptions/Exception.h>
 #include <sqlite3.h>
 
 #include "sim/config/config_error.h"
 #include "sim/config/yaml_reader.h"
 #include "sim/logs/bag_reader.h"
+#include "sim/logs/ros2_cdr.h"
 
 namespace driftlab {
 
 namespace {
 
 namespace fs = std::filesystem;
-using eprosima::fastcdr::Cdr;
-
-constexpr std::size_t kMostBagFiles = 10'000;
-constexpr std::size_t kMostMessageBytes = 64u << 20;  // a message larger than this is no odometry or sonar
-
-// Decodes one CDR message, refusing a sequence longer than its bytes could hold.
-class CdrMessage {
- public:
-  CdrMessage(const void* data, std::size_t size)
-      : size_(size), buffer_(static_cast<char*>(const_cast<void*>(data)), size),
-        cdr_(buffer_, Cdr::DEFAULT_ENDIAN, Cdr::DDS_CDR) {
-    cdr_.read_encapsulation();
-  }
-  template <typename T>
-  T get() {
-    T value;
-    cdr_ >> value;
-    return value;
-  }
-  std::string text() { return get<std::string>(); }
-  std::int64_t stamp_ns() {
-    const std::int32_t sec = get<std::int32_t>();
-    const std::uint32_t nanosec = get<std::uint32_t>();
-    return static_cast<std::int64_t>(sec) * 1'000'000'000 + nanosec;
-  }
-  std::uint32_t count(std::size_t element_bytes) {
-    const std::uint32_t n = get<std::uint32_t>();
-    if (static_cast<double>(n) * static_cast<double>(element_bytes) > static_cast<double>(remaining())) {
-      throw ConfigError({}, "a sequence of " + std::to_string(n) + " elements is longer than the message");
-    }
-    return n;
-  }
-  Eigen::Vector3d vector3() {
-    const double x = get<double>(), y = get<double>(), z = get<double>();
-    return {x, y, z};
-  }
-  Eigen::Quaterniond quaternion() {
-    const double x = get<double>(), y = get<double>(), z = get<double>(), w = get<double>();
-    return Eigen::Quaterniond(w, x, y, z);
-  }
-  BagPose pose() {
-    BagPose p;
-    p.position = vector3();
-    p.orientation = quaternion();
-    return p;
-  }
-
- private:
-  std::size_t remaining() const { return size_ - cdr_.getSerializedDataLength(); }
-  std::size_t size_;
-  eprosima::fastcdr::FastBuffer buffer_;
-  Cdr cdr_;
-};
-
-void decode(const std::string& type, std::int64_t receive_ns, const void* data, std::size_t size,
-            std::vector<BagMessage>* out) {
-  CdrMessage m(data, size);
-  BagStamp stamp;
-  stamp.receive_ns = receive_ns;
-  if (type == "tf2_msgs/TFMessage") {
-    const std::uint32_t n = m.count(8 + 4 + 4 + 4 + 7 * 8);
-    for (std::uint32_t i = 0; i < n; ++i) {
-      TransformMessage t;
-      t.stamp = stamp;
-      t.stamp.header_ns = m.stamp_ns();
-      t.parent_frame = m.text();
-      t.child_frame = m.text();
-      t.transform.position = m.vector3();
-      t.transform.orientation = m.quaternion();
-      out->push_back(t);
-    }
-    return;
-  }
-  if (type == "std_msgs/UInt8") {
-    stamp.header_ns = receive_ns;
-    out->push_back(UInt8Message{stamp, m.get<std::uint8_t>()});
-    return;
-  }
-  stamp.header_ns = m.stamp_ns();
-  const std::string frame_id = m.text();
-  if (type == "nav_msgs/Odometry") {
-    OdometryMessage o;
-    o.stamp = stamp;
-    o.frame_id = frame_id;
-    o.child_frame_id = m.text();
-    o.pose = m.pose();
-    for (double& c : o.pose_covariance) c = m.get<double>();
-    o.linear_m_s = m.vector3();
-    o.angular_rad_s = m.vector3();
-    out->push_back(o);
-  } else if (type == "sensor_msgs/Range") {
-    RangeMessage r;
-    r.stamp = stamp;
-    r.frame_id = frame_id;
-    m.get<std::uint8_t>();  // radiation_type
-    m.get<float>();         // field_of_view
-    r.min_range_m = m.get<float>();
-    r.max_range_m = m.get<float>();
-    r.range_m = m.get<float>();
-    out->push_back(r);
-  } else if (type == "geometry_msgs/PoseStamped") {
-    out->push_back(PoseStampedMessage{stamp, frame_id, m.pose()});
-  } else if (type == "geometry_msgs/PoseWithCovarianceStamped") {
-    PoseWithCovarianceStampedMessage p{stamp, frame_id, m.pose(), {}};
-    for (double& c : p.covariance) c = m.get<double>();
-    out->push_back(p);
-  } else if (type == "sensor_msgs/JointState") {
-    JointStateMessage j;
-    j.stamp = stamp;
-    const std::uint32_t names = m.count(5);
-    for (std::uint32_t i = 0; i < names; ++i) j.names.push_back(m.text());
-    const std::uint32_t positions = m.count(8);
-    for (std::uint32_t i = 0; i < positions; ++i) j.positions.push_back(m.get<double>());
-    out->push_back(j);
-  }
-}
 
 class Database {
  public:
@@ -191,7 +74,14 @@ struct Ros2Topic {
 class Ros2BagReader : public BagReader {
  public:
   explicit Ros2BagReader(const std::string& path) : BagReader(path) {
-    files_ = database_files(path);
+    std::error_code error;
+    if (fs::is_directory(path, error)) {
+      const Rosbag2Metadata metadata = read_rosbag2_metadata(path);
+      if (metadata.storage != "sqlite3") throw ConfigError({path, 0, 0}, "is a rosbag2 folder of " + metadata.storage + " storage, not sqlite3");
+      files_ = metadata.files;
+    } else {
+      files_ = {path};
+    }
     std::map<std::string, BagTopic> topics;
     for (const std::string& file : files_) {
       check_input_file(file);
@@ -237,9 +127,9 @@ class Ros2BagReader : public BagReader {
         const void* data = sqlite3_column_blob(select.get(), 1);
         const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(select.get(), 1));
         const std::string where = "topic " + topic_name + ", message " + std::to_string(index) + ": ";
-        if (size > kMostMessageBytes) throw ConfigError({entry.file, 0, 0}, where + "over 64 MB");
+        if (size > kMostCdrMessageBytes) throw ConfigError({entry.file, 0, 0}, where + "over 64 MB");
         try {
-          decode(topic->type, sqlite3_column_int64(select.get(), 0), data, size, &messages);
+          decode_cdr_message(topic->type, sqlite3_column_int64(select.get(), 0), data, size, &messages);
         } catch (const ConfigError& e) {
           throw ConfigError({entry.file, 0, 0}, where + "does not decode: " + e.message());
         } catch (const eprosima::fastcdr::exception::Exception& e) {
@@ -251,34 +141,6 @@ class Ros2BagReader : public BagReader {
   }
 
  private:
-  // "nav_msgs/msg/Odometry" -> "nav_msgs/Odometry".
-  static std::string ros1_type_name(const std::string& type) {
-    const std::size_t at = type.find("/msg/");
-    return at == std::string::npos ? type : type.substr(0, at) + "/" + type.substr(at + 5);
-  }
-
-  static std::vector<std::string> database_files(const std::string& path) {
-    std::error_code error;
-    if (!fs::is_directory(path, error)) return {path};
-    const std::string metadata = (fs::path(path) / "metadata.yaml").string();
-    YAML::Node yaml = load_yaml_file(metadata);
-    YamlMap root(yaml, metadata, "");
-    YamlMap info = root.map("rosbag2_bagfile_information");
-    const std::string storage = info.string("storage_identifier", "sqlite3");
-    if (storage != "sqlite3") {
-      info.fail("storage_identifier", "is '" + storage + "': driftlab reads ROS 2 bags stored as sqlite3 (convert with `ros2 bag convert`)");
-    }
-    const YAML::Node list = info.value("relative_file_paths");
-    if (!list || !list.IsSequence() || list.size() == 0) info.fail("relative_file_paths", "must list the bag's .db3 files");
-    if (list.size() > kMostBagFiles) info.fail("relative_file_paths", "lists over 10,000 files");
-    std::vector<std::string> files;
-    for (const YAML::Node& entry : list) {
-      if (!entry.IsScalar()) info.fail("relative_file_paths", "must be a list of file names");
-      files.push_back((fs::path(path) / entry.as<std::string>()).string());
-    }
-    return files;
-  }
-
   std::vector<std::string> files_;
   std::map<std::string, std::vector<Ros2Topic>> ids_;
 };

@@ -220,7 +220,7 @@ bool is_bag_path(const std::string& path) {
   std::error_code error;
   if (fs::is_directory(path, error)) return fs::is_regular_file(fs::path(path) / "metadata.yaml", error);
   const std::string ending = fs::path(path).extension().string();
-  return ending == ".bag" || ending == ".db3";
+  return ending == ".bag" || ending == ".db3" || ending == ".mcap";
 }
 
 TrajectoryFile read_bag_trajectory(const std::string& bag_path, const std::string& topic, const std::string& tf_parent,

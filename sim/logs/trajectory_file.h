@@ -50,7 +50,7 @@ TrajectoryFile read_trajectory_file(const std::string& path, TrajectoryFileForma
 // ConfigError that lists the bag's topics and their types.
 TrajectoryFile read_bag_trajectory(const std::string& bag_path, const std::string& topic, const std::string& tf_parent = "",
                                    const std::string& tf_child = "");
-// Whether `path` is a bag (a .bag or .db3 file, or a folder with metadata.yaml).
+// Whether `path` is a bag (a .bag, .db3 or .mcap file, or a folder with metadata.yaml).
 bool is_bag_path(const std::string& path);
 
 // A driftlab run folder: its truth (truth.tum) and each estimate it wrote

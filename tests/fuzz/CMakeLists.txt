@@ -5,7 +5,7 @@
 # and crash reproducers.
 set(DRIFTLAB_FUZZ_TARGETS fuzz_scenario fuzz_world fuzz_robot fuzz_odometry_log fuzz_truth_log fuzz_sonar_log
     fuzz_calibration_pairs fuzz_square_stops fuzz_sweep_folder fuzz_run_metrics fuzz_scenario_overrides
-    fuzz_command_line fuzz_bag fuzz_map_image fuzz_laser_log fuzz_trajectory_file)
+    fuzz_command_line fuzz_bag fuzz_mcap fuzz_map_image fuzz_laser_log fuzz_trajectory_file)
 
 add_library(driftlab_fuzz_input STATIC fuzz_input.cpp)
 target_link_libraries(driftlab_fuzz_input PUBLIC driftlab_sim)
