@@ -228,6 +228,10 @@ endif()
 add_test(NAME AlignmentAgreesWithNumPy
          COMMAND ${DRIFTLAB_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/alignment_reference_test.py $<TARGET_FILE:alignment_probe>)
 set_tests_properties(AlignmentAgreesWithNumPy PROPERTIES LABELS "quick;${sanitizer_label}")
+# driftlab's MCAP as Foxglove's own readers see it (skipped, saying why, without Node or the npm packages).
+add_test(NAME McapReadByFoxglovesReaders
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mcap_independent_test.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(McapReadByFoxglovesReaders PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 LABELS "slow;${sanitizer_label}")
 # Every test carries one of the labels above: none is quick by default.
 add_test(NAME EveryTestHasALabel
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/every_test_labelled.py ${PROJECT_BINARY_DIR})

@@ -26,10 +26,12 @@
 #include "estimators/dead_reckoning.h"
 #include "sim/config/clock_ns.h"
 #include "sim/config/config_error.h"
+#include "sim/config/json_text.h"
 #include "sim/logs/bag_log.h"
 #include "sim/logs/log_replay.h"
 #include "sim/logs/mcap_writer.h"
-#include "sim/logs/ros1_bag_writer.h"
+#include "sim/logs/run_bag.h"
+#include "sim/logs/run_bag_messages.h"
 #include "sim/logs/trajectory_file.h"
 #include "test_support.h"
 
@@ -648,6 +650,49 @@ TEST(RunBag, ReplaysToTheRunsHashAndNeverOverwritesAnotherFile) {
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.out.find("exists and is not a bag driftlab wrote"), std::string::npos) << refused.out;
   EXPECT_EQ(read_file(dir.path("mine.bag")), "precious");
+}
+
+// A run written as ROS 2 bags, an MCAP file and a rosbag2 SQLite folder:
+// each replays to the run's hash and scores as its ROS 1 bag does, exactly;
+// /map is an OccupancyGrid; a folder of the user's is never replaced.
+TEST(RunBag, Ros2BagsReplayToTheRunsHashAndScoreAsTheRos1Bag) {
+  TempDir dir;
+  const std::string scenario = source_path("scenarios/quickstart.yaml") + " --set duration_s=20";
+  std::string hash;
+  std::vector<JsonValue> scores;
+  for (const char* bag : {"run.bag", "run.mcap", "run2"}) {
+    const std::string out = dir.path(std::string("out_") + bag);
+    const CommandResult run = run_driftlab("run " + scenario + " --bag " + dir.path(bag) + " --out " + out);
+    ASSERT_EQ(run.exit_code, 0) << run.out;
+    if (hash.empty()) hash = run.out.substr(run.out.find("hash "), 21);
+    const CommandResult replay = run_driftlab("replay " + out + "/replay_bag.yaml --out " + out + "_replay");
+    EXPECT_EQ(replay.exit_code, 0) << bag << ": " << replay.out;
+    EXPECT_NE(replay.out.find(hash), std::string::npos) << bag << ": " << replay.out;
+    const CommandResult scored = run_driftlab("--json score " + dir.path(bag));
+    ASSERT_EQ(scored.exit_code, 0) << bag << ": " << scored.out;
+    scores.push_back(JsonValue::parse(scored.out)["scores"]);
+  }
+  for (std::size_t i = 1; i < scores.size(); ++i) {
+    ASSERT_EQ(scores[i].size(), scores[0].size());
+    for (std::size_t e = 0; e < scores[0].size(); ++e) EXPECT_EQ(scores[i][e]["metrics"], scores[0][e]["metrics"]) << i;
+  }
+  for (const char* bag : {"run.bag", "run.mcap", "run2"}) {
+    const auto reader = open_bag(dir.path(bag));
+    ASSERT_NE(reader->find("/map"), nullptr) << bag;
+    EXPECT_EQ(reader->find("/map")->type, "nav_msgs/OccupancyGrid") << bag;
+    EXPECT_EQ(reader->find("/joint_states")->messages, 2001u) << bag;
+  }
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.path("run2/metadata.yaml")));
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.path("run2/run2_0.db3")));
+  // The folder again, over itself; never over a folder that holds a file of the user's.
+  EXPECT_EQ(run_driftlab("run " + scenario + " --bag " + dir.path("run2") + " --out " + dir.path("again")).exit_code, 0);
+  dir.write("run2/notes.txt", "mine");
+  const CommandResult refused = run_driftlab("run " + scenario + " --bag " + dir.path("run2") + " --out " + dir.path("refused"));
+  EXPECT_EQ(refused.exit_code, 2) << refused.out;
+  EXPECT_EQ(read_file(dir.path("run2/notes.txt")), "mine");
+  const CommandResult db3 = run_driftlab("run " + scenario + " --bag " + dir.path("x.db3") + " --out " + dir.path("db3"));
+  EXPECT_EQ(db3.exit_code, 2) << db3.out;
+  EXPECT_NE(db3.out.find("a bag is NAME.bag (ROS 1), NAME.mcap (ROS 2, MCAP) or a folder NAME"), std::string::npos) << db3.out;
 }
 
 }  // namespace

@@ -55,7 +55,8 @@ class RunBagInRosPython(unittest.TestCase):
         expected = {"/clock": "rosgraph_msgs/Clock", "/tf": "tf2_msgs/TFMessage", "/tf_static": "tf2_msgs/TFMessage",
                     "/truth": "geometry_msgs/PoseStamped", "/joint_states": "sensor_msgs/JointState",
                     "/sonar": "sensor_msgs/Range", "/driftlab/sonar_kind": "std_msgs/UInt8",
-                    "/map": "visualization_msgs/MarkerArray", "/driftlab/scenario": "std_msgs/String",
+                    "/map": "nav_msgs/OccupancyGrid", "/map_outline": "visualization_msgs/MarkerArray",
+                    "/driftlab/scenario": "std_msgs/String",
                     "/estimate/mcl": "nav_msgs/Odometry", "/estimate/gaussian": "nav_msgs/Odometry"}
         for topic, kind in expected.items():
             self.assertIn(topic, topics)

@@ -82,8 +82,8 @@ std::vector<BadCommand> bad_commands() {
       // Bags: a file that is not one, and a fit offset that is not a number.
       {"replay_a_bag_that_is_not_one", "replay %D/bag.yaml --out %D/run",
        "notes.txt: is not a ROS bag: neither a ROS 1 bag (#ROSBAG V2.0), a ROS 2 SQLite file nor an MCAP file"},
-      {"run_bag_onto_a_users_file", "run %S/quickstart.yaml --bag %D/notes.txt --out %D/run",
-       "notes.txt: exists and is not a bag driftlab wrote"},
+      {"run_bag_of_no_format", "run %S/quickstart.yaml --bag %D/notes.txt --out %D/run",
+       "notes.txt: a bag is NAME.bag (ROS 1), NAME.mcap (ROS 2, MCAP) or a folder NAME (ROS 2, rosbag2 SQLite), not a .txt file"},
       {"fit_time_offset_not_a_number", "fit %D/gap_end.yaml --time-offset 1e400",
        "--time-offset must be auto or seconds within ±1e10, got '1e400'"},
       // Files of the user's, and folders that are not run folders.

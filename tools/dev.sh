@@ -35,7 +35,25 @@ packages=(
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh), validates
 # JSON outputs, checks the trajectory alignment against NumPy, and reads driftlab's bags with ROS's own Python reader.
 test_packages=(slurm-wlm munge python3-jsonschema python3-yaml python3-numpy
-               python3-rosbag python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-tf2-msgs)
+               python3-rosbag python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-tf2-msgs
+               nodejs)
+# Debian's npm, unless an npm is there already (a Node.js of another source brings its own).
+command -v npm >/dev/null || test_packages+=(npm)
+# Foxglove's MCAP readers, from the npm registry, pinned: the check of driftlab's MCAP
+# writer (tests/mcap_independent_test.sh) is skipped, saying why, where they cannot be fetched.
+npm_packages=(@mcap/core@2.2.2 fzstd@0.1.1 @foxglove/rosmsg@5.0.5 @foxglove/rosmsg2-serialization@3.1.0)
+
+install_npm_packages() {
+  local dir=build/npm
+  [ -f "$dir/.installed" ] && [ "$(cat "$dir/.installed")" = "${npm_packages[*]}" ] && return 0
+  command -v npm >/dev/null || return 0
+  mkdir -p "$dir"
+  if (cd "$dir" && timeout 300 npm install --silent --no-audit --no-fund --no-save "${npm_packages[@]}" >/dev/null 2>&1); then
+    echo "${npm_packages[*]}" > "$dir/.installed"
+  else
+    echo "driftlab: could not fetch ${npm_packages[*]} from npm; the MCAP cross-check will be skipped" >&2
+  fi
+}
 
 # install_packages [EXTRA...]: the packages above and these.
 install_packages() {
@@ -62,6 +80,8 @@ build() {
 skip_reasons() {
   grep -h 'cannot host a cluster:' "$1/Testing/Temporary/LastTest.log" 2>/dev/null | sort -u |
     sed 's/^local_cluster.sh: /driftlab: the Slurm tests were skipped: this machine /' || true
+  grep -h '^mcap_independent_test: skipped:' "$1/Testing/Temporary/LastTest.log" 2>/dev/null | sort -u |
+    sed 's/^mcap_independent_test: skipped: /driftlab: the MCAP cross-check was skipped: /' || true
 }
 
 # The suite under AddressSanitizer and UndefinedBehaviorSanitizer (a Debug
@@ -121,6 +141,7 @@ case "${1:-}" in
   test)
     extra_packages=("${test_packages[@]}")
     build
+    install_npm_packages
     ctest --test-dir build --output-on-failure -j "$(nproc)"
     skip_reasons build
     sanitized_tests
@@ -134,6 +155,7 @@ case "${1:-}" in
   test-release)
     extra_packages=("${test_packages[@]}")
     build
+    install_npm_packages
     ctest --test-dir build --output-on-failure -j "$(nproc)"
     skip_reasons build
     ;;

@@ -2,7 +2,7 @@
 // The driftlab command line.
 //   driftlab run SCENARIO [--seed N] [--set K=V]... [--out DIR]   run, score, write a run folder
 //   driftlab run ... --record                       also write the run's log, for replay
-//   driftlab run ... --bag FILE                     also write the run as a ROS 1 bag (and replay_bag.yaml)
+//   driftlab run ... --bag FILE                     also write the run as a bag: .bag (ROS 1), .mcap or a folder (ROS 2)
 //   driftlab run|sweep ... --allow-large            run past the cost estimate's limits (docs/reference.md, Reliability)
 //   driftlab replay CONFIG [--out DIR]              estimators over a recorded log, scored against its truth
 //   driftlab fit CONFIG [--window-s S] [--systematic] [--robust] [--time-offset auto|S] [--plot FILE.png]
@@ -48,7 +48,7 @@
 #include "sim/config/nearest_name.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/logs/calibration_pairs.h"
-#include "sim/logs/ros1_bag_writer.h"
+#include "sim/logs/run_bag.h"
 #include "sim/run/odometry_calibration.h"
 #include "sim/run/run_cost.h"
 #include "sim/run/run_log.h"
@@ -103,6 +103,7 @@ int run_command(const RunCommandOptions& o) {
   // A bag is written from the whole result, as a recorded log is.
   const bool keep_everything = record || !bag_path.empty();
   std::error_code bag_error;
+  if (!bag_path.empty()) driftlab::run_bag_format(bag_path);  // .bag, .mcap or a folder, before the run
   if (!bag_path.empty() && std::filesystem::exists(std::filesystem::symlink_status(bag_path, bag_error)) &&
       !driftlab::is_driftlab_bag(bag_path)) {
     std::fprintf(stderr, "driftlab run: --bag %s: exists and is not a bag driftlab wrote; give another file or remove it\n",
@@ -323,7 +324,9 @@ Command add_run(CLI::App& app) {
   run->add_option("--out", o->out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
   run->add_option("--set", o->sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
   run->add_flag("--record", o->record, "Also write the run's log (log/, replay.yaml) for driftlab replay");
-  run->add_option("--bag", o->bag_path, "Also write the run as a ROS 1 bag (tf, estimates, sonar, laser, map) and replay_bag.yaml");
+  run->add_option("--bag", o->bag_path,
+                  "Also write the run as a bag (tf, estimates, sonar, laser, map) and replay_bag.yaml: NAME.bag (ROS 1), "
+                  "NAME.mcap (ROS 2) or a folder NAME (ROS 2, rosbag2 SQLite)");
   run->add_flag("--allow-large", o->allow_large,
                 "Run even when the estimate is over a day simulated, 4 GB written or 8 GB of memory");
   return {run, [o] { return run_command(*o); }};

@@ -15,7 +15,7 @@
 #include <unistd.h>
 
 #include "sim/config/config_error.h"
-#include "sim/logs/ros1_bag_writer.h"
+#include "sim/logs/run_bag.h"
 #include "sim/run/run_cost.h"
 #include "sim/run/scenario.h"
 #include "sim/session/owned_folder.h"

@@ -18,6 +18,10 @@ add_library(driftlab_logs STATIC
   mcap_writer.cpp
   mcap_bag_reader.cpp
   ros1_bag_writer.cpp
+  ros2_bag_writer.cpp
+  ros2_message_encode.cpp
+  run_bag_messages.cpp
+  run_bag.cpp
   ros_console.cpp
   bag_log.cpp
   log_replay.cpp

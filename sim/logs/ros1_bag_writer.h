@@ -1,26 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// A run as a ROS 1 bag (`driftlab run --bag FILE`), for the tools people
-// look at runs with (rviz, Foxglove, PlotJuggler) and for replay:
-//   /clock                 rosgraph_msgs/Clock at every record
-//   /tf                    map -> base_link: the truth, at every encoder sample;
-//                          map -> NAME/odom -> NAME/base_link for each estimate NAME,
-//                          at every record (odom -> base_link is the raw wheel
-//                          odometry, map -> odom the estimator's correction of it)
-//   /tf_static             base_link -> each sonar link
-//   /truth                 geometry_msgs/PoseStamped, the truth at every encoder sample
-//   /estimate/NAME         nav_msgs/Odometry with the estimate's covariance (x, y, yaw)
-//   /joint_states          sensor_msgs/JointState: the wheel joints' encoder angles
-//                          (ticks times 2π over ticks a revolution: rounding gives the ticks back)
-//   /sonar                 sensor_msgs/Range for every reading, frame_id its sonar link;
-//                          a max-range reading is +Inf (REP 117)
-//   /driftlab/sonar_kind   std_msgs/UInt8, each reading's kind (the simulator's truth
-//                          about the echo), one a reading in the same order
-//   /map                   visualization_msgs/MarkerArray: the map's outlines as a line list
-//   /driftlab/scenario     std_msgs/String: the config the run was made from
-// Header stamps are the run's own (whole nanoseconds), poses exact doubles
-// and each heading a quaternion that reads back to it bit for bit, so the
-// bag replays to the run's hash. The bag's receive times are the stamps (at
-// least 1 ns, the earliest a bag holds).
+// A run's messages (run_bag_messages.h) as a ROS 1 bag, its chunks LZ4
+// compressed, through Debian's rosbag_storage.
 #pragma once
 
 #include <string>
@@ -30,18 +10,10 @@
 
 namespace driftlab {
 
-// Writes the bag to `path` (through a temporary file beside it, renamed at
-// the end: a failed write leaves nothing that passes for a bag). `result`
-// must hold every record and encoder reading (RunOptions::keep_encoder_readings,
-// no keep_last). Refuses a path that holds anything but a bag driftlab wrote.
-// Throws std::runtime_error when it cannot write.
-void write_run_bag(const std::string& path, const EstimationSetup& setup, const RunResult& result);
-
-// The unit quaternion of a heading that yaw_of (sim/logs/bag_log.h) reads
-// back to the same double: among those within a few ulps of (0, 0, sin θ/2, cos θ/2).
-Eigen::Quaterniond quaternion_of_yaw(double yaw_rad);
+// Writes the bag at `path` (a temporary of run_bag.h's); throws std::runtime_error when it cannot.
+void write_ros1_run_bag(const std::string& path, const EstimationSetup& setup, const RunResult& result);
 
 // True when `path` is a ROS 1 bag driftlab wrote (it has /driftlab/scenario).
-bool is_driftlab_bag(const std::string& path);
+bool is_driftlab_ros1_bag(const std::string& path);
 
 }  // namespace driftlab

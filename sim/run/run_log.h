@@ -25,7 +25,7 @@ std::vector<std::pair<std::string, std::string>> record_run_log(const Scenario& 
                                                                 const std::string& run_folder);
 
 // replay_bag.yaml for `driftlab run --bag`: the same config reading the bag
-// at `bag_path` (sim/logs/ros1_bag_writer.h says what it holds): the wheel
+// at `bag_path` (sim/logs/run_bag_messages.h says what it holds): the wheel
 // angles for ticks, the sonar readings with their kinds, and the truth from tf.
 std::string bag_replay_config(const Scenario& scenario, const RunResult& result,
                               const std::vector<ScenarioOverride>& overrides, const std::string& run_folder,
