@@ -20,6 +20,7 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/Range.h>
 #include <sqlite3.h>
+#include <zstd.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
 
@@ -583,6 +584,76 @@ TEST(Ros2Bag, AnMcapTwinGivesTheSameMessagesAsTheSqliteFile) {
   EXPECT_EQ(error_of([&] { logs_of(dir, "c.yaml", "odometry: {bag: zstd.mcap, topic: /broken, format: velocities}\n"); }).rfind(
                 dir.path("zstd.mcap") + ": topic /broken, message 1: does not decode as nav_msgs/Odometry: ", 0),
             0u);
+}
+
+// `ros2 bag record --compression-format zstd`: its files (FILE mode) or its
+// messages (MESSAGE mode) compressed; read, they are the plain bag's.
+std::vector<char> zstd_of(const std::vector<char>& bytes) {
+  std::vector<char> out(ZSTD_compressBound(bytes.size()));
+  out.resize(ZSTD_compress(out.data(), out.size(), bytes.data(), bytes.size(), 3));
+  return out;
+}
+
+TEST(Ros2Bag, ZstdCompressedBagsGiveThePlainBagsMessages) {
+  TempDir dir;
+  write_ros2_bags(dir);
+  const auto compressed_folder = [&](const std::string& name, const std::string& storage, const std::string& from,
+                                     const std::string& file, const std::string& mode) {
+    std::filesystem::create_directories(dir.path(name));
+    std::ifstream in(dir.path(from), std::ios::binary);
+    const std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+    const std::vector<char> written = mode == "FILE" ? zstd_of(bytes) : bytes;
+    std::ofstream(dir.path(name + "/" + file), std::ios::binary).write(written.data(), static_cast<std::streamsize>(written.size()));
+    dir.write(name + "/metadata.yaml", "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: " + storage +
+                                           "\n  compression_format: zstd\n  compression_mode: " + mode +
+                                           "\n  relative_file_paths: [" + file + "]\n");
+  };
+  compressed_folder("fz", "sqlite3", "b/b_0.db3", "fz_0.db3.zstd", "FILE");
+  compressed_folder("mz", "mcap", "f/f_0.mcap", "mz_0.mcap.zstd", "FILE");
+  compressed_folder("pz", "sqlite3", "b/b_0.db3", "pz_0.db3", "MESSAGE");
+  {
+    // MESSAGE mode: each message's CDR a zstd frame of its own.
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(dir.path("pz/pz_0.db3").c_str(), &db), SQLITE_OK);
+    std::vector<std::pair<std::int64_t, std::vector<char>>> rows;
+    sqlite3_stmt* select = nullptr;
+    sqlite3_prepare_v2(db, "SELECT id, data FROM messages", -1, &select, nullptr);
+    while (sqlite3_step(select) == SQLITE_ROW) {
+      const char* data = static_cast<const char*>(sqlite3_column_blob(select, 1));
+      rows.push_back({sqlite3_column_int64(select, 0), zstd_of({data, data + sqlite3_column_bytes(select, 1)})});
+    }
+    sqlite3_finalize(select);
+    for (const auto& [id, data] : rows) {
+      sqlite3_stmt* update = nullptr;
+      sqlite3_prepare_v2(db, "UPDATE messages SET data = ? WHERE id = ?", -1, &update, nullptr);
+      sqlite3_bind_blob(update, 1, data.data(), static_cast<int>(data.size()), SQLITE_TRANSIENT);
+      sqlite3_bind_int64(update, 2, id);
+      EXPECT_EQ(sqlite3_step(update), SQLITE_DONE);
+      sqlite3_finalize(update);
+    }
+    sqlite3_close(db);
+  }
+  const std::string body = "\nodometry: {topic: /odom, format: velocities}\nsonar: {enabled: true}\ntruth: {topic: /truth}\n";
+  const ReplayLogs plain = logs_of(dir, "t.yaml", "bag: b" + body);
+  for (const char* bag : {"fz", "mz", "pz"}) {
+    const ReplayLogs z = logs_of(dir, "z.yaml", std::string("bag: ") + bag + body);
+    ASSERT_EQ(z.odometry.increments.size(), plain.odometry.increments.size()) << bag;
+    EXPECT_EQ(z.odometry.increments[4].increment.delta_theta_rad, plain.odometry.increments[4].increment.delta_theta_rad) << bag;
+    ASSERT_EQ(z.sonar.size(), plain.sonar.size()) << bag;
+    EXPECT_EQ(z.sonar[3].reading.range_m, plain.sonar[3].reading.range_m) << bag;
+    ASSERT_EQ(z.truth.size(), plain.truth.size()) << bag;
+    EXPECT_EQ(z.truth[2].pose.theta_rad, plain.truth[2].pose.theta_rad) << bag;
+  }
+  // A FILE-mode bag whose file is not zstd, and an unknown compression: one line each, naming the file.
+  compressed_folder("nz", "sqlite3", "b/b_0.db3", "nz_0.db3.zstd", "MESSAGE");  // written plain, so not zstd
+  dir.write("nz/metadata.yaml", "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  compression_format: zstd\n"
+                                "  compression_mode: file\n  relative_file_paths: [nz_0.db3.zstd]\n");
+  EXPECT_EQ(error_of([&] { logs_of(dir, "n.yaml", "bag: nz" + body); }).rfind(dir.path("nz/nz_0.db3.zstd") + ": does not decompress as zstd: ", 0), 0u)
+      << error_of([&] { logs_of(dir, "n.yaml", "bag: nz" + body); });
+  dir.write("nz/metadata.yaml", "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  compression_format: lz4\n"
+                                "  compression_mode: FILE\n  relative_file_paths: [nz_0.db3.zstd]\n");
+  EXPECT_EQ(error_of([&] { logs_of(dir, "n.yaml", "bag: nz" + body); }),
+            dir.path("nz/metadata.yaml") + ":3:23: rosbag2_bagfile_information.compression_format is 'lz4': rosbag2 compresses with zstd only");
 }
 
 TEST(Ros2Bag, SqliteAndCdrGiveTheSameMessagesAsRos1) {

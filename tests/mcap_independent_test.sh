@@ -10,6 +10,8 @@
 set -euo pipefail
 source_dir="$1" build_dir="$2"
 npm_dir="$build_dir/npm"
+# The sanitized build shares the Release build's packages (tools/dev.sh installs them once).
+[ -d "$npm_dir/node_modules" ] || npm_dir="$source_dir/build/npm"
 if ! command -v node >/dev/null; then
   echo "mcap_independent_test: skipped: no node on PATH (Debian's nodejs)"
   exit 77

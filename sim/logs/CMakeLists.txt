@@ -13,6 +13,7 @@ add_library(driftlab_logs STATIC
   ros1_bag_reader.cpp
   ros2_bag_reader.cpp
   ros2_cdr.cpp
+  rosbag2_compression.cpp
   ros1_message_decode.cpp
   mcap_format.cpp
   mcap_writer.cpp

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/logs/bag_reader.h"
 
+#include <cctype>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,22 @@ Rosbag2Metadata read_rosbag2_metadata(const std::string& folder) {
   if (out.storage != "sqlite3" && out.storage != "mcap") {
     info.fail("storage_identifier", "is '" + out.storage + "': driftlab reads ROS 2 bags stored as sqlite3 or mcap");
   }
+  // Empty when the bag is not compressed, as rosbag2 writes them.
+  const auto maybe_empty = [&](const char* key) {
+    if (!info.has(key)) return std::string();
+    const YAML::Node value = info.value(key);
+    if (!value.IsScalar()) info.fail(key, "must be a string");
+    return value.Scalar();
+  };
+  const std::string format = maybe_empty("compression_format");
+  std::string mode = maybe_empty("compression_mode");
+  for (char& c : mode) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (format != "" && format != "zstd") info.fail("compression_format", "is '" + format + "': rosbag2 compresses with zstd only");
+  if (format == "zstd" && mode != "FILE" && mode != "MESSAGE") {
+    info.fail("compression_mode", "must be FILE or MESSAGE with compression_format zstd, got '" + mode + "'");
+  }
+  out.zstd_files = format == "zstd" && mode == "FILE";
+  out.zstd_messages = format == "zstd" && mode == "MESSAGE";
   const YAML::Node list = info.value("relative_file_paths");
   if (!list || !list.IsSequence() || list.size() == 0) info.fail("relative_file_paths", "must list the bag's files");
   if (list.size() > kMostBagFiles) info.fail("relative_file_paths", "lists over 10,000 files");
@@ -82,7 +99,7 @@ std::unique_ptr<BagReader> open_bag(const std::string& path) {
     const Rosbag2Metadata metadata = read_rosbag2_metadata(path);
     if (metadata.storage == "mcap") {
       for (const std::string& file : metadata.files) check_input_file(file);
-      return open_mcap_bag(path, metadata.files);
+      return open_mcap_bag(path, &metadata);
     }
     return open_ros2_bag(path);
   }

@@ -128,18 +128,22 @@ bool is_readable_bag_type(const std::string& type);
 // not open.
 std::unique_ptr<BagReader> open_bag(const std::string& path);
 
-// The reader of each format (open_bag chooses).
-std::unique_ptr<BagReader> open_ros1_bag(const std::string& path);
-std::unique_ptr<BagReader> open_ros2_bag(const std::string& path);
-// An MCAP file, or (`files` given) a rosbag2 folder's MCAP files as one bag.
-std::unique_ptr<BagReader> open_mcap_bag(const std::string& path, const std::vector<std::string>& files = {});
-
 // A rosbag2 folder's metadata.yaml: its storage ("sqlite3" or "mcap") and its
 // files, in order; ConfigError at the key for anything else.
 struct Rosbag2Metadata {
   std::string storage;
   std::vector<std::string> files;
+  bool zstd_files = false;     // compression_format zstd, compression_mode FILE (rosbag2_compression.h)
+  bool zstd_messages = false;  // ... MESSAGE
 };
 Rosbag2Metadata read_rosbag2_metadata(const std::string& folder);
+
+// The reader of each format (open_bag chooses).
+std::unique_ptr<BagReader> open_ros1_bag(const std::string& path);
+std::unique_ptr<BagReader> open_ros2_bag(const std::string& path);
+// An MCAP file, or (`metadata` given) a rosbag2 folder's MCAP files as one bag.
+std::unique_ptr<BagReader> open_mcap_bag(const std::string& path, const Rosbag2Metadata* metadata = nullptr);
+
+
 
 }  // namespace driftlab

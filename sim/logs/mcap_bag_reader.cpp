@@ -23,6 +23,7 @@
 #include "sim/logs/mcap_format.h"
 #include "sim/logs/ros1_message_decode.h"
 #include "sim/logs/ros2_cdr.h"
+#include "sim/logs/rosbag2_compression.h"
 
 namespace driftlab {
 
@@ -284,7 +285,16 @@ class McapFile {
 
 class McapBagReader : public BagReader {
  public:
-  McapBagReader(const std::string& path, const std::vector<std::string>& files) : BagReader(path) {
+  McapBagReader(const std::string& path, const Rosbag2Metadata* metadata) : BagReader(path) {
+    std::vector<std::string> files{path};
+    if (metadata) {
+      files = metadata->files;
+      zstd_messages_ = metadata->zstd_messages;
+      if (metadata->zstd_files) {
+        decompressed_ = std::make_unique<DecompressedBagFiles>(metadata->files);
+        files = decompressed_->paths();
+      }
+    }
     std::map<std::string, BagTopic> topics;
     for (const std::string& file : files) {
       files_.push_back(std::make_unique<McapFile>(file));
@@ -324,6 +334,7 @@ class McapBagReader : public BagReader {
         const std::string where = "topic " + topic_name + ", message " + std::to_string(index) + ": ";
         const auto receive_ns = static_cast<std::int64_t>(std::min<std::uint64_t>(raw[i].first, INT64_MAX));
         try {
+          if (zstd_messages_) raw[i].second = zstd_message(raw[i].second.data(), raw[i].second.size());
           if (file->channels().at(channel_of[i]).encoding == "cdr") {
             decode_cdr_message(topic->type, receive_ns, raw[i].second.data(), raw[i].second.size(), &messages);
           } else {
@@ -342,13 +353,15 @@ class McapBagReader : public BagReader {
   }
 
  private:
+  std::unique_ptr<DecompressedBagFiles> decompressed_;  // FILE-compressed: the copies read, removed with the reader
+  bool zstd_messages_ = false;
   std::vector<std::unique_ptr<McapFile>> files_;
 };
 
 }  // namespace
 
-std::unique_ptr<BagReader> open_mcap_bag(const std::string& path, const std::vector<std::string>& files) {
-  return std::make_unique<McapBagReader>(path, files.empty() ? std::vector<std::string>{path} : files);
+std::unique_ptr<BagReader> open_mcap_bag(const std::string& path, const Rosbag2Metadata* metadata) {
+  return std::make_unique<McapBagReader>(path, metadata);
 }
 
 }  // namespace driftlab

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <memory>
 
 #include <fastcdr/exceptions/Exception.h>
 #include <sqlite3.h>
@@ -15,6 +16,7 @@
 #include "sim/config/yaml_reader.h"
 #include "sim/logs/bag_reader.h"
 #include "sim/logs/ros2_cdr.h"
+#include "sim/logs/rosbag2_compression.h"
 
 namespace driftlab {
 
@@ -68,7 +70,8 @@ class Statement {
 
 struct Ros2Topic {
   std::int64_t id = 0;
-  std::string file;
+  std::string file;  // the database opened (a decompressed copy of a FILE-compressed bag's)
+  std::string name;  // the bag's own file, for messages
 };
 
 class Ros2BagReader : public BagReader {
@@ -79,11 +82,20 @@ class Ros2BagReader : public BagReader {
       const Rosbag2Metadata metadata = read_rosbag2_metadata(path);
       if (metadata.storage != "sqlite3") throw ConfigError({path, 0, 0}, "is a rosbag2 folder of " + metadata.storage + " storage, not sqlite3");
       files_ = metadata.files;
+      zstd_messages_ = metadata.zstd_messages;
+      if (metadata.zstd_files) {
+        for (const std::string& file : files_) check_input_file(file);
+        decompressed_ = std::make_unique<DecompressedBagFiles>(metadata.files);
+        names_ = files_;  // messages name the files of the bag, not their copies
+        files_ = decompressed_->paths();
+      }
     } else {
       files_ = {path};
     }
+    if (names_.empty()) names_ = files_;
     std::map<std::string, BagTopic> topics;
-    for (const std::string& file : files_) {
+    for (std::size_t f = 0; f < files_.size(); ++f) {
+      const std::string& file = files_[f];
       check_input_file(file);
       Database db(file);
       Statement list(db, "SELECT id, name, type, serialization_format FROM topics", file);
@@ -91,14 +103,14 @@ class Ros2BagReader : public BagReader {
         const std::string name = list.text(1);
         const std::string type = ros1_type_name(list.text(2));
         const std::string format = list.text(3);
-        if (format != "cdr") throw ConfigError({file, 0, 0}, "topic " + name + " is serialized as '" + format + "', not CDR");
+        if (format != "cdr") throw ConfigError({names_[f], 0, 0}, "topic " + name + " is serialized as '" + format + "', not CDR");
         BagTopic& topic = topics[name];
         if (!topic.type.empty() && topic.type != type) {
-          throw ConfigError({file, 0, 0}, "topic " + name + " holds both " + topic.type + " and " + type + " messages");
+          throw ConfigError({names_[f], 0, 0}, "topic " + name + " holds both " + topic.type + " and " + type + " messages");
         }
         topic.name = name;
         topic.type = type;
-        ids_[name].push_back({sqlite3_column_int64(list.get(), 0), file});
+        ids_[name].push_back({sqlite3_column_int64(list.get(), 0), file, names_[f]});
       }
       Statement counts(db, "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id", file);
       while (counts.step(file)) {
@@ -125,15 +137,22 @@ class Ros2BagReader : public BagReader {
       while (select.step(entry.file)) {
         ++index;
         const void* data = sqlite3_column_blob(select.get(), 1);
-        const std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(select.get(), 1));
+        std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(select.get(), 1));
         const std::string where = "topic " + topic_name + ", message " + std::to_string(index) + ": ";
-        if (size > kMostCdrMessageBytes) throw ConfigError({entry.file, 0, 0}, where + "over 64 MB");
+        if (size > kMostCdrMessageBytes) throw ConfigError({entry.name, 0, 0}, where + "over 64 MB");
+        std::vector<std::uint8_t> decompressed;
         try {
+          if (zstd_messages_) {
+            decompressed = zstd_message(data, size);
+            data = decompressed.data(), size = decompressed.size();
+          }
           decode_cdr_message(topic->type, sqlite3_column_int64(select.get(), 0), data, size, &messages);
         } catch (const ConfigError& e) {
-          throw ConfigError({entry.file, 0, 0}, where + "does not decode: " + e.message());
+          throw ConfigError({entry.name, 0, 0}, where + "does not decode: " + e.message());
         } catch (const eprosima::fastcdr::exception::Exception& e) {
-          throw ConfigError({entry.file, 0, 0}, where + "does not decode as " + topic->type + ": " + e.what());
+          throw ConfigError({entry.name, 0, 0}, where + "does not decode as " + topic->type + ": " + e.what());
+        } catch (const std::runtime_error& e) {
+          throw ConfigError({entry.name, 0, 0}, where + e.what());
         }
       }
     }
@@ -141,7 +160,9 @@ class Ros2BagReader : public BagReader {
   }
 
  private:
-  std::vector<std::string> files_;
+  std::unique_ptr<DecompressedBagFiles> decompressed_;  // FILE-compressed: the copies read, removed with the reader
+  bool zstd_messages_ = false;
+  std::vector<std::string> files_, names_;
   std::map<std::string, std::vector<Ros2Topic>> ids_;
 };
 
