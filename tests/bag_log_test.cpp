@@ -723,6 +723,24 @@ TEST(RunBag, ReplaysToTheRunsHashAndNeverOverwritesAnotherFile) {
   EXPECT_EQ(read_file(dir.path("mine.bag")), "precious");
 }
 
+// A laser run's bag holds its scans and their kinds: each format replays to the run's hash.
+TEST(RunBag, ALaserRunsBagsReplayToItsHash) {
+  TempDir dir;
+  for (const char* bag : {"laser.bag", "laser.mcap", "laser2"}) {
+    const std::string out = dir.path(std::string("out_") + bag);
+    const CommandResult run = run_driftlab("run " + source_path("scenarios/corridor_tracking_laser.yaml") + " --set duration_s=8 --bag " +
+                                           dir.path(bag) + " --out " + out);
+    ASSERT_NE(run.out.find("hash "), std::string::npos) << run.out;
+    const std::string hash = run.out.substr(run.out.find("hash "), 21);
+    const CommandResult replay = run_driftlab("replay " + out + "/replay_bag.yaml --out " + out + "_replay");
+    EXPECT_NE(replay.out.find(hash), std::string::npos) << bag << ": " << run.out << replay.out;
+    EXPECT_EQ(replay.exit_code, run.exit_code) << bag;
+  }
+  const auto reader = open_bag(dir.path("laser.mcap"));
+  EXPECT_EQ(reader->find("/scan")->messages, reader->find("/driftlab/laser_kind")->messages);
+  EXPECT_GT(reader->find("/scan")->messages, 10u);
+}
+
 // A run written as ROS 2 bags, an MCAP file and a rosbag2 SQLite folder:
 // each replays to the run's hash and scores as its ROS 1 bag does, exactly;
 // /map is an OccupancyGrid; a folder of the user's is never replaced.

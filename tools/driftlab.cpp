@@ -137,11 +137,7 @@ int run_command(const RunCommandOptions& o) {
     if (record) files = driftlab::record_run_log(scenario, result, overrides, out_dir);
     if (!bag_path.empty()) {
       driftlab::write_run_bag(bag_path, scenario, result);
-      // A replay does not read laser scans from a bag yet: a run with the
-      // laser gets its bag (/scan for rviz and Foxglove) but no replay_bag.yaml.
-      if (!scenario.laser.enabled) {
-        files.emplace_back("replay_bag.yaml", driftlab::bag_replay_config(scenario, result, overrides, out_dir, bag_path));
-      }
+      files.emplace_back("replay_bag.yaml", driftlab::bag_replay_config(scenario, result, overrides, out_dir, bag_path));
     }
     files.push_back(invocation);
     driftlab::write_run_folder(out_dir, scenario, result, outcomes, files);
@@ -151,12 +147,7 @@ int run_command(const RunCommandOptions& o) {
               result.wall_time_s, result.real_time_factor(),
               static_cast<unsigned long long>(result.trajectory_hash));
   if (record) std::printf("log: %s/log/ (replay it with driftlab replay %s/replay.yaml)\n", out_dir.c_str(), out_dir.c_str());
-  if (!bag_path.empty() && !scenario.laser.enabled) {
-    std::printf("bag: %s (replay it with driftlab replay %s/replay_bag.yaml)\n", bag_path.c_str(), out_dir.c_str());
-  } else if (!bag_path.empty()) {
-    std::printf("bag: %s (its laser scans on /scan; a replay reads scans from --record's log/laser.txt, not from a bag)\n",
-                bag_path.c_str());
-  }
+  if (!bag_path.empty()) std::printf("bag: %s (replay it with driftlab replay %s/replay_bag.yaml)\n", bag_path.c_str(), out_dir.c_str());
   return driftlab::report_run(result, outcomes, out_dir);
 }
 

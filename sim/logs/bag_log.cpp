@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/logs/bag_log.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -196,6 +197,62 @@ std::vector<LogRecord> bag_sonar_records(BagReader& bag, const BagSonarSource& s
     for (std::size_t i = 0; i < kinds.size(); ++i) records[i].values[4] = std::get<UInt8Message>(kinds[i]).value;
   }
   return records;
+}
+
+std::vector<LaserScanRecord> bag_laser_records(BagReader& bag, const BagLaserSource& source, const EstimationSetup& setup) {
+  if (!setup.robot.laser) throw ConfigError(source.where, "laser: a bag's scans, but the robot's URDF has no <laser>");
+  const BagTopic& topic = topic_of(bag, source.topic, source.where, "laser.topic");
+  if (topic.type != "sensor_msgs/LaserScan") {
+    throw ConfigError(source.where, "laser.topic: " + source.topic + " is " + topic.type + ", not sensor_msgs/LaserScan");
+  }
+  const std::vector<BagMessage> messages = bag.read(source.topic);
+  check_stamps<LaserScanMessage>(messages, source.receive_stamps, bag, source.topic);
+  const auto beams = static_cast<std::size_t>(setup.robot.laser->beams);
+  const double range_max = setup.robot.laser->range_max_m;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<LaserScanRecord> scans;
+  int index = 0;
+  for (const BagMessage& m : messages) {
+    const LaserScanMessage& l = std::get<LaserScanMessage>(m);
+    ++index;
+    const std::string where = "topic " + source.topic + ", message " + std::to_string(index) + ": ";
+    if (l.ranges_m.size() != beams) {
+      throw ConfigError({bag.path(), 0, 0}, where + std::to_string(l.ranges_m.size()) + " beams, and the robot's laser has " +
+                                                std::to_string(beams));
+    }
+    LaserScanRecord scan;
+    scan.scan.t_s = stamp_s(l.stamp, source.receive_stamps);
+    scan.scan.ranges_m.resize(beams);
+    for (std::size_t b = 0; b < beams; ++b) {
+      const float z = l.ranges_m[b];
+      if (std::isnan(z) || z < 0.0f) throw ConfigError({bag.path(), 0, 0}, where + "beam " + std::to_string(b) + " is NaN or below 0");
+      scan.scan.ranges_m[b] = static_cast<float>(std::min(static_cast<double>(z), range_max));  // +Inf: nothing returned
+    }
+    scan.X_map_laser = {nan, nan, nan};
+    scans.push_back(std::move(scan));
+  }
+  if (!source.kind_topic.empty()) {
+    const BagTopic& kinds_topic = topic_of(bag, source.kind_topic, source.where, "laser.kind_topic");
+    if (kinds_topic.type != "std_msgs/UInt8MultiArray") {
+      throw ConfigError(source.where, "laser.kind_topic: " + source.kind_topic + " is " + kinds_topic.type + ", not std_msgs/UInt8MultiArray");
+    }
+    const std::vector<BagMessage> kinds = bag.read(source.kind_topic);
+    if (kinds.size() != scans.size()) {
+      throw ConfigError(source.where, "laser.kind_topic: " + source.kind_topic + " holds " + std::to_string(kinds.size()) + " for " +
+                                          std::to_string(scans.size()) + " scans");
+    }
+    for (std::size_t i = 0; i < kinds.size(); ++i) {
+      const std::vector<std::uint8_t>& k = std::get<UInt8ArrayMessage>(kinds[i]).values;
+      if (k.size() != beams || std::any_of(k.begin(), k.end(), [](std::uint8_t v) { return v > 3; })) {
+        throw ConfigError({bag.path(), 0, 0}, "topic " + source.kind_topic + ", message " + std::to_string(i + 1) + ": " +
+                                                  "must hold a kind from 0 to 3 for each of the laser's " + std::to_string(beams) + " beams");
+      }
+      for (const std::uint8_t v : k) scans[i].kinds.push_back(static_cast<LaserReturnKind>(v));
+    }
+  }
+  std::stable_sort(scans.begin(), scans.end(),
+                   [](const LaserScanRecord& a, const LaserScanRecord& b) { return a.scan.t_s < b.scan.t_s; });
+  return scans;
 }
 
 // Long: a truth topic's messages or a tf chain's, static and moving

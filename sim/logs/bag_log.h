@@ -46,6 +46,13 @@ struct BagSonarSource {
   SourcePosition where;  // of the config's sonar section
 };
 
+struct BagLaserSource {
+  std::string topic = "/scan";  // sensor_msgs/LaserScan
+  std::string kind_topic;       // std_msgs/UInt8MultiArray, each scan's beams' kinds in order (driftlab's bags); empty: none
+  bool receive_stamps = false;
+  SourcePosition where;  // of the config's laser section
+};
+
 struct BagTruthSource {
   std::string topic;  // PoseStamped or Odometry; empty: tf
   std::string tf_parent, tf_child;
@@ -60,6 +67,11 @@ std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySou
                                             const EstimationSetup& setup, OdometryLogFormat* format);
 // Records in the sonar log's columns (t_s transducer range_m max_range kind).
 std::vector<LogRecord> bag_sonar_records(BagReader& bag, const BagSonarSource& source, const EstimationSetup& setup);
+// The scans of a LaserScan topic as a laser log's (laser_log.h): as many
+// beams as the robot's laser, each range clamped to its maximum (+Inf,
+// nothing returned, is the maximum); the kinds from `kind_topic` when given.
+// ConfigError at the bag, topic and message (or the config's section).
+std::vector<LaserScanRecord> bag_laser_records(BagReader& bag, const BagLaserSource& source, const EstimationSetup& setup);
 // Records in the plain truth columns (t_s x_m y_m theta_rad).
 std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& source);
 

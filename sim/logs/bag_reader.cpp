@@ -15,7 +15,7 @@ namespace {
 
 const char* const kTypes[] = {"nav_msgs/Odometry",      "sensor_msgs/Range",  "geometry_msgs/PoseStamped",
                               "geometry_msgs/PoseWithCovarianceStamped", "sensor_msgs/JointState", "tf2_msgs/TFMessage",
-                              "std_msgs/UInt8"};
+                              "std_msgs/UInt8", "sensor_msgs/LaserScan", "std_msgs/UInt8MultiArray"};
 
 constexpr std::size_t kMostBagFiles = 10'000;
 
@@ -80,7 +80,7 @@ const BagTopic* BagReader::readable_topic(const std::string& topic_name) const {
 
 const char* bag_message_types() {
   return "nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped, geometry_msgs/PoseWithCovarianceStamped, "
-         "sensor_msgs/JointState, tf2_msgs/TFMessage and std_msgs/UInt8";
+         "sensor_msgs/JointState, tf2_msgs/TFMessage, sensor_msgs/LaserScan, std_msgs/UInt8 and std_msgs/UInt8MultiArray";
 }
 
 bool is_readable_bag_type(const std::string& type) {

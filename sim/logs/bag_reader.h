@@ -7,8 +7,9 @@
 // rosbag2 folder's; CDR or ROS 1 messages). Each gives the same messages:
 //   nav_msgs/Odometry, sensor_msgs/Range, geometry_msgs/PoseStamped,
 //   geometry_msgs/PoseWithCovarianceStamped, sensor_msgs/JointState,
-//   tf2_msgs/TFMessage (/tf and /tf_static), and
-//   std_msgs/UInt8 (driftlab's own bags give each sonar reading's kind so),
+//   tf2_msgs/TFMessage (/tf and /tf_static), sensor_msgs/LaserScan, and
+//   std_msgs/UInt8 and UInt8MultiArray (driftlab's own bags give each sonar
+//   reading's kind and each scan's beams' kinds so),
 // each with its header stamp and the bag's receive time, in bag order.
 #pragma once
 
@@ -84,8 +85,20 @@ struct UInt8Message {  // std_msgs/UInt8: no header, so its stamp is the receive
   std::uint8_t value = 0;
 };
 
+struct LaserScanMessage {  // sensor_msgs/LaserScan
+  BagStamp stamp;
+  std::string frame_id;
+  double angle_min_rad = 0.0, angle_increment_rad = 0.0, range_min_m = 0.0, range_max_m = 0.0;  // float32 in the message
+  std::vector<float> ranges_m;
+};
+
+struct UInt8ArrayMessage {  // std_msgs/UInt8MultiArray (its layout left aside): driftlab's laser return kinds
+  BagStamp stamp;  // the receive time: no header
+  std::vector<std::uint8_t> values;
+};
+
 using BagMessage = std::variant<OdometryMessage, RangeMessage, PoseStampedMessage, PoseWithCovarianceStampedMessage,
-                                JointStateMessage, TransformMessage, UInt8Message>;
+                                JointStateMessage, TransformMessage, UInt8Message, LaserScanMessage, UInt8ArrayMessage>;
 
 struct BagTopic {
   std::string name;

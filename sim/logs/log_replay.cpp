@@ -142,8 +142,17 @@ ReplayConfig load_replay_config(const std::string& path) {
   if (root.has("sonar")) read_sonar_source(root, source, &c);
   if (root.has("laser")) {
     YamlMap laser = root.map("laser");
-    if (!laser.has("file")) laser.fail("file", "is required: the log of laser scans (t_s, each beam's range_m [, each beam's kind])");
-    c.laser_file = resolve_config_path(path, laser.required_string("file"));
+    c.laser_bag = source.bag_of(laser);
+    if (c.laser_bag.empty()) {
+      if (!laser.has("file")) laser.fail("file", "is required: the log of laser scans (t_s, each beam's range_m [, each beam's kind]), or a bag");
+      c.laser_file = resolve_config_path(path, laser.required_string("file"));
+    } else {
+      BagLaserSource& from = c.laser_from_bag;
+      from.where = position_of(root.value("laser"), path);
+      from.topic = laser.string("topic", from.topic);
+      from.kind_topic = laser.string("kind_topic", "");
+      from.receive_stamps = receive_stamps(laser);
+    }
   }
   for (const char* key : {"commands", "repeat_commands", "kidnap", "robot_errors", "physics", "controller",
                           "encoders", "surfaces", "expect_memory"}) {
@@ -153,7 +162,7 @@ ReplayConfig load_replay_config(const std::string& path) {
   SetupReading reading;
   reading.replay = true;
   reading.sonar_source_keys = {"file", "bag", "topics", "kind_topic", "stamps", "transducers"};
-  reading.laser_source_keys = {"file"};
+  reading.laser_source_keys = {"file", "bag", "topic", "kind_topic", "stamps"};
   c.setup = read_estimation_setup(root, reading);
   c.setup.source_text = text;
   read_snapshot_requests(root, kConfigDuration_s, &c.setup);
@@ -192,6 +201,11 @@ double replay_log_memory_bytes(const ReplayConfig& config) {
     std::vector<std::string> topics = config.sonar_from_bag.topics;
     bytes += kReplayMemoryPerBagMessage * messages(config.sonar_bag, topics);
   }
+  if (!config.laser_bag.empty()) {
+    // A scan holds a range a beam (and a kind): beams times a float's worth over a message's.
+    const double beams = config.setup.robot.laser ? config.setup.robot.laser->beams : 0.0;
+    bytes += (kReplayMemoryPerBagMessage + 8.0 * beams) * messages(config.laser_bag, {config.laser_from_bag.topic});
+  }
   if (!config.truth_bag.empty()) {
     const BagTruthSource& from = config.truth_from_bag;
     bytes += kReplayMemoryPerBagMessage * messages(config.truth_bag, from.topic.empty() ? from.tf_topics : std::vector<std::string>{from.topic});
@@ -216,6 +230,7 @@ ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar) {
   }
   if (with_sonar && !config.sonar_file.empty()) logs.sonar = read_sonar_log(config.sonar_file, config.setup);
   if (with_sonar && !config.laser_file.empty()) logs.laser = read_laser_log(config.laser_file, config.setup);
+  if (with_sonar && !config.laser_bag.empty()) logs.laser = bag_laser_records(bag(config.laser_bag), config.laser_from_bag, config.setup);
   if (with_sonar && !config.sonar_bag.empty()) {
     const BagSonarSource& from = config.sonar_from_bag;
     logs.sonar = sonar_log_from_records(bag_sonar_records(bag(config.sonar_bag), from, config.setup), config.setup,

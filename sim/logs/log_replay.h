@@ -45,9 +45,10 @@ struct ReplayConfig {
   std::string laser_file;  // empty: no laser scans
   std::string truth_file;  // empty: no ground truth, nothing scored
   // Each section's bag, instead of its file (empty: the file), and what to read there.
-  std::string odometry_bag, sonar_bag, truth_bag;
+  std::string odometry_bag, sonar_bag, truth_bag, laser_bag;
   BagOdometrySource odometry_from_bag;
   BagSonarSource sonar_from_bag;
+  BagLaserSource laser_from_bag;
   BagTruthSource truth_from_bag;
   bool has_truth() const { return !truth_file.empty() || !truth_bag.empty(); }
   TruthLogFormat truth_format = TruthLogFormat::kPlain;

@@ -89,6 +89,8 @@ class Ros1BagReader : public BagReader {
     if (type == "sensor_msgs/JointState") append_ros1(*as<sensor_msgs::JointState>(m), receive, out);
     if (type == "std_msgs/UInt8") append_ros1(*as<std_msgs::UInt8>(m), receive, out);
     if (type == "tf2_msgs/TFMessage") append_ros1(*as<tf2_msgs::TFMessage>(m), receive, out);
+    if (type == "sensor_msgs/LaserScan") append_ros1(*as<sensor_msgs::LaserScan>(m), receive, out);
+    if (type == "std_msgs/UInt8MultiArray") append_ros1(*as<std_msgs::UInt8MultiArray>(m), receive, out);
   }
 
   mutable rosbag::Bag bag_;

@@ -19,6 +19,7 @@ class Ros1BagSink : public RunBagSink {
   void close() { bag_.close(); }
   void write(const std::string& t, const ros::Time& r, const std_msgs::String& m) override { bag_.write(t, r, m); }
   void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8& m) override { bag_.write(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8MultiArray& m) override { bag_.write(t, r, m); }
   void write(const std::string& t, const ros::Time& r, const rosgraph_msgs::Clock& m) override { bag_.write(t, r, m); }
   void write(const std::string& t, const ros::Time& r, const tf2_msgs::TFMessage& m) override { bag_.write(t, r, m); }
   void write(const std::string& t, const ros::Time& r, const sensor_msgs::JointState& m) override { bag_.write(t, r, m); }

@@ -65,6 +65,20 @@ void append_ros1(const std_msgs::UInt8& msg, const ros::Time& receive, std::vect
   out->push_back(UInt8Message{stamp_of(receive, receive), msg.data});
 }
 
+void append_ros1(const sensor_msgs::LaserScan& msg, const ros::Time& receive, std::vector<BagMessage>* out) {
+  LaserScanMessage l;
+  l.stamp = stamp_of(msg.header.stamp, receive);
+  l.frame_id = msg.header.frame_id;
+  l.angle_min_rad = msg.angle_min, l.angle_increment_rad = msg.angle_increment;
+  l.range_min_m = msg.range_min, l.range_max_m = msg.range_max;
+  l.ranges_m = msg.ranges;
+  out->push_back(std::move(l));
+}
+
+void append_ros1(const std_msgs::UInt8MultiArray& msg, const ros::Time& receive, std::vector<BagMessage>* out) {
+  out->push_back(UInt8ArrayMessage{stamp_of(receive, receive), msg.data});
+}
+
 void append_ros1(const tf2_msgs::TFMessage& msg, const ros::Time& receive, std::vector<BagMessage>* out) {
   for (const geometry_msgs::TransformStamped& t : msg.transforms) {
     TransformMessage transform;
@@ -89,6 +103,8 @@ void decode_ros1_message(const std::string& type, std::int64_t receive_ns, const
   if (type == "sensor_msgs/JointState") deserialized<sensor_msgs::JointState>(data, size, receive, out);
   if (type == "std_msgs/UInt8") deserialized<std_msgs::UInt8>(data, size, receive, out);
   if (type == "tf2_msgs/TFMessage") deserialized<tf2_msgs::TFMessage>(data, size, receive, out);
+  if (type == "sensor_msgs/LaserScan") deserialized<sensor_msgs::LaserScan>(data, size, receive, out);
+  if (type == "std_msgs/UInt8MultiArray") deserialized<std_msgs::UInt8MultiArray>(data, size, receive, out);
 }
 
 }  // namespace driftlab

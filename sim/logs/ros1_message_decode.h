@@ -14,8 +14,10 @@
 #include <geometry_msgs/PoseWithCovarianceStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <sensor_msgs/JointState.h>
+#include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/Range.h>
 #include <std_msgs/UInt8.h>
+#include <std_msgs/UInt8MultiArray.h>
 #include <tf2_msgs/TFMessage.h>
 
 #include "sim/logs/bag_reader.h"
@@ -28,6 +30,8 @@ void append_ros1(const geometry_msgs::PoseStamped& msg, const ros::Time& receive
 void append_ros1(const geometry_msgs::PoseWithCovarianceStamped& msg, const ros::Time& receive, std::vector<BagMessage>* out);
 void append_ros1(const sensor_msgs::JointState& msg, const ros::Time& receive, std::vector<BagMessage>* out);
 void append_ros1(const std_msgs::UInt8& msg, const ros::Time& receive, std::vector<BagMessage>* out);
+void append_ros1(const sensor_msgs::LaserScan& msg, const ros::Time& receive, std::vector<BagMessage>* out);
+void append_ros1(const std_msgs::UInt8MultiArray& msg, const ros::Time& receive, std::vector<BagMessage>* out);
 void append_ros1(const tf2_msgs::TFMessage& msg, const ros::Time& receive, std::vector<BagMessage>* out);  // a message a transform
 
 // Deserializes one message of `type` (a type driftlab reads) and appends it;

@@ -24,6 +24,9 @@ class Ros2Sink : public RunBagSink {
  public:
   void write(const std::string& t, const ros::Time& r, const std_msgs::String& m) override { put(t, "std_msgs/String", r, cdr_of(m)); }
   void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8& m) override { put(t, "std_msgs/UInt8", r, cdr_of(m)); }
+  void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8MultiArray& m) override {
+    put(t, "std_msgs/UInt8MultiArray", r, cdr_of(m));
+  }
   void write(const std::string& t, const ros::Time& r, const rosgraph_msgs::Clock& m) override {
     put(t, "rosgraph_msgs/Clock", r, cdr_of(m));
   }

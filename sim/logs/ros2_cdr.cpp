@@ -61,13 +61,9 @@ class CdrMessage {
   Cdr cdr_;
 };
 
-}  // namespace
-
-void decode_cdr_message(const std::string& type, std::int64_t receive_ns, const void* data, std::size_t size,
-                        std::vector<BagMessage>* out) {
-  CdrMessage m(data, size);
-  BagStamp stamp;
-  stamp.receive_ns = receive_ns;
+// The types without a header (their stamp the receive time, or each
+// transform's own): false for any other type.
+bool decode_headerless(const std::string& type, BagStamp stamp, CdrMessage& m, std::vector<BagMessage>* out) {
   if (type == "tf2_msgs/TFMessage") {
     const std::uint32_t n = m.count(8 + 4 + 4 + 4 + 7 * 8);
     for (std::uint32_t i = 0; i < n; ++i) {
@@ -80,13 +76,36 @@ void decode_cdr_message(const std::string& type, std::int64_t receive_ns, const 
       t.transform.orientation = m.quaternion();
       out->push_back(t);
     }
-    return;
+    return true;
   }
   if (type == "std_msgs/UInt8") {
-    stamp.header_ns = receive_ns;
+    stamp.header_ns = stamp.receive_ns;
     out->push_back(UInt8Message{stamp, m.get<std::uint8_t>()});
-    return;
+    return true;
   }
+  if (type == "std_msgs/UInt8MultiArray") {
+    stamp.header_ns = stamp.receive_ns;
+    const std::uint32_t dims = m.count(4 + 1 + 4 + 4);  // MultiArrayLayout: its dimensions, then data_offset
+    for (std::uint32_t i = 0; i < dims; ++i) m.text(), m.get<std::uint32_t>(), m.get<std::uint32_t>();
+    m.get<std::uint32_t>();
+    UInt8ArrayMessage a{stamp, {}};
+    const std::uint32_t n = m.count(1);
+    a.values.reserve(n);
+    for (std::uint32_t i = 0; i < n; ++i) a.values.push_back(m.get<std::uint8_t>());
+    out->push_back(std::move(a));
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+void decode_cdr_message(const std::string& type, std::int64_t receive_ns, const void* data, std::size_t size,
+                        std::vector<BagMessage>* out) {
+  CdrMessage m(data, size);
+  BagStamp stamp;
+  stamp.receive_ns = receive_ns;
+  if (decode_headerless(type, stamp, m, out)) return;
   stamp.header_ns = m.stamp_ns();
   const std::string frame_id = m.text();
   if (type == "nav_msgs/Odometry") {
@@ -115,6 +134,20 @@ void decode_cdr_message(const std::string& type, std::int64_t receive_ns, const 
     PoseWithCovarianceStampedMessage p{stamp, frame_id, m.pose(), {}};
     for (double& c : p.covariance) c = m.get<double>();
     out->push_back(p);
+  } else if (type == "sensor_msgs/LaserScan") {
+    LaserScanMessage l;
+    l.stamp = stamp;
+    l.frame_id = frame_id;
+    l.angle_min_rad = m.get<float>();
+    m.get<float>();  // angle_max
+    l.angle_increment_rad = m.get<float>();
+    m.get<float>(), m.get<float>();  // time_increment, scan_time
+    l.range_min_m = m.get<float>();
+    l.range_max_m = m.get<float>();
+    const std::uint32_t n = m.count(4);
+    l.ranges_m.reserve(n);
+    for (std::uint32_t i = 0; i < n; ++i) l.ranges_m.push_back(m.get<float>());
+    out->push_back(std::move(l));  // intensities left unread
   } else if (type == "sensor_msgs/JointState") {
     JointStateMessage j;
     j.stamp = stamp;

@@ -62,6 +62,15 @@ std::vector<std::uint8_t> cdr_of(const std_msgs::String& m) { return std::move(C
 
 std::vector<std::uint8_t> cdr_of(const std_msgs::UInt8& m) { return std::move(CdrWriter() << m.data).bytes(); }
 
+std::vector<std::uint8_t> cdr_of(const std_msgs::UInt8MultiArray& m) {
+  CdrWriter w;
+  w << static_cast<std::uint32_t>(m.layout.dim.size());
+  for (const std_msgs::MultiArrayDimension& d : m.layout.dim) w.text(d.label) << d.size << d.stride;
+  w << m.layout.data_offset;
+  w.sequence(m.data);
+  return std::move(w).bytes();
+}
+
 std::vector<std::uint8_t> cdr_of(const rosgraph_msgs::Clock& m) { return std::move(CdrWriter().time(m.clock)).bytes(); }
 
 std::vector<std::uint8_t> cdr_of(const tf2_msgs::TFMessage& m) {
@@ -136,6 +145,9 @@ const std::map<std::string, Definition>& definitions() {
       {"std_msgs/Header", {"builtin_interfaces/Time stamp\nstring frame_id\n", {"builtin_interfaces/Time"}}},
       {"std_msgs/String", {"string data\n", {}}},
       {"std_msgs/UInt8", {"uint8 data\n", {}}},
+      {"std_msgs/MultiArrayDimension", {"string label\nuint32 size\nuint32 stride\n", {}}},
+      {"std_msgs/MultiArrayLayout", {"MultiArrayDimension[] dim\nuint32 data_offset\n", {"std_msgs/MultiArrayDimension"}}},
+      {"std_msgs/UInt8MultiArray", {"MultiArrayLayout layout\nuint8[] data\n", {"std_msgs/MultiArrayLayout"}}},
       {"rosgraph_msgs/Clock", {"builtin_interfaces/Time clock\n", {"builtin_interfaces/Time"}}},
       {"geometry_msgs/Vector3", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},
       {"geometry_msgs/Point", {"float64 x\nfloat64 y\nfloat64 z\n", {}}},

@@ -16,6 +16,7 @@ namespace driftlab {
 
 std::vector<std::uint8_t> cdr_of(const std_msgs::String& m);
 std::vector<std::uint8_t> cdr_of(const std_msgs::UInt8& m);
+std::vector<std::uint8_t> cdr_of(const std_msgs::UInt8MultiArray& m);
 std::vector<std::uint8_t> cdr_of(const rosgraph_msgs::Clock& m);
 std::vector<std::uint8_t> cdr_of(const tf2_msgs::TFMessage& m);
 std::vector<std::uint8_t> cdr_of(const sensor_msgs::JointState& m);

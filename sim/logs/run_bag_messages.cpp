@@ -261,6 +261,10 @@ void write_run_messages(const EstimationSetup& setup, const RunResult& result, R
         scan.ranges.push_back(z >= static_cast<float>(g.range_max_m) ? std::numeric_limits<float>::infinity() : z);
       }
       sink->write("/scan", bag_time(record.scan.t_s), scan);
+      // Each beam's kind, for the hash a replay of the bag reproduces.
+      std_msgs::UInt8MultiArray kinds;
+      for (const LaserReturnKind k : record.kinds) kinds.data.push_back(static_cast<std::uint8_t>(k));
+      if (!kinds.data.empty()) sink->write("/driftlab/laser_kind", bag_time(record.scan.t_s), kinds);
     }
   }
 }

@@ -17,6 +17,7 @@
 //   /driftlab/sonar_kind   std_msgs/UInt8, each reading's kind (the simulator's truth
 //                          about the echo), one a reading in the same order
 //   /scan                  sensor_msgs/LaserScan, when the laser runs (+Inf where nothing returned)
+//   /driftlab/laser_kind   std_msgs/UInt8MultiArray, each scan's beams' kinds, one a scan in the same order
 //   /map                   nav_msgs/OccupancyGrid of the map, 5 cm cells (coarser past 4 million)
 //   /map_outline           visualization_msgs/MarkerArray: the map's outlines as a line list (ROS 1 bags)
 //   /driftlab/scenario     std_msgs/String: the config the run was made from

@@ -18,6 +18,7 @@
 #include <sensor_msgs/Range.h>
 #include <std_msgs/String.h>
 #include <std_msgs/UInt8.h>
+#include <std_msgs/UInt8MultiArray.h>
 #include <tf2_msgs/TFMessage.h>
 #include <visualization_msgs/MarkerArray.h>
 
@@ -29,6 +30,7 @@ class RunBagSink {
   // `receive` is the time the bag says it received the message.
   virtual void write(const std::string& topic, const ros::Time& receive, const std_msgs::String& m) = 0;
   virtual void write(const std::string& topic, const ros::Time& receive, const std_msgs::UInt8& m) = 0;
+  virtual void write(const std::string& topic, const ros::Time& receive, const std_msgs::UInt8MultiArray& m) = 0;
   virtual void write(const std::string& topic, const ros::Time& receive, const rosgraph_msgs::Clock& m) = 0;
   virtual void write(const std::string& topic, const ros::Time& receive, const tf2_msgs::TFMessage& m) = 0;
   virtual void write(const std::string& topic, const ros::Time& receive, const sensor_msgs::JointState& m) = 0;

@@ -134,6 +134,10 @@ std::string bag_replay_config(const Scenario& scenario, const RunResult& result,
     config["sonar"]["topics"].push_back("/sonar");
     config["sonar"]["kind_topic"] = "/driftlab/sonar_kind";
   }
+  if (config["laser"]) {
+    config["laser"]["topic"] = "/scan";
+    config["laser"]["kind_topic"] = "/driftlab/laser_kind";
+  }
   YAML::Node truth(YAML::NodeType::Map);
   truth["tf"]["parent"] = "map";
   truth["tf"]["child"] = "base_link";
