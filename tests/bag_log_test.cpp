@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -20,9 +21,10 @@
 #include <sensor_msgs/JointState.h>
 #include <sensor_msgs/Range.h>
 #include <sqlite3.h>
-#include <zstd.h>
 #include <std_msgs/String.h>
 #include <tf2_msgs/TFMessage.h>
+#include <yaml-cpp/yaml.h>
+#include <zstd.h>
 
 #include "estimators/dead_reckoning.h"
 #include "sim/config/clock_ns.h"
@@ -721,6 +723,63 @@ TEST(RunBag, ReplaysToTheRunsHashAndNeverOverwritesAnotherFile) {
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.out.find("exists and is not a bag driftlab wrote"), std::string::npos) << refused.out;
   EXPECT_EQ(read_file(dir.path("mine.bag")), "precious");
+}
+
+// The viewers' layouts in examples/viewers name only topics a driftlab bag
+// of office_global holds (and the laser's /scan): they cannot drift from the bag.
+TEST(RunBag, ViewerLayoutsNameTheBagsTopics) {
+  TempDir dir;
+  for (const char* bag : {"og.bag", "og.mcap"}) {
+    const CommandResult run = run_driftlab("-q run " + source_path("scenarios/office_global.yaml") + " --set duration_s=3 --bag " +
+                                           dir.path(bag) + " --out " + dir.path(std::string("out_") + bag));
+    ASSERT_LE(run.exit_code, 1) << run.out;
+  }
+  const auto topics_of = [&](const char* bag) {
+    std::set<std::string> topics{"/scan"};  // a laser run's (RunBag.ALaserRunsBagsReplayToItsHash)
+    const auto reader = open_bag(dir.path(bag));  // held: a temporary's topics would dangle in the loop
+    for (const BagTopic& t : reader->topics()) topics.insert(t.name);
+    return topics;
+  };
+  const std::set<std::string> ros1 = topics_of("og.bag"), ros2 = topics_of("og.mcap");
+  // rviz: every display's topic (ROS 2: Topic.Value; ROS 1: Topic, Marker Topic).
+  const auto rviz_topics = [](const std::string& file) {
+    std::vector<std::string> topics;
+    const YAML::Node config = YAML::LoadFile(file);
+    for (const YAML::Node& display : config["Visualization Manager"]["Displays"]) {
+      for (const char* key : {"Topic", "Marker Topic"}) {
+        const YAML::Node topic = display[key];
+        if (topic && topic.IsMap()) topics.push_back(topic["Value"].as<std::string>());
+        if (topic && topic.IsScalar()) topics.push_back(topic.as<std::string>());
+      }
+    }
+    return topics;
+  };
+  const std::vector<std::string> in_ros2 = rviz_topics(source_path("examples/viewers/driftlab_ros2.rviz"));
+  const std::vector<std::string> in_ros1 = rviz_topics(source_path("examples/viewers/driftlab_ros1.rviz"));
+  EXPECT_EQ(in_ros2.size(), 6u);  // map, truth, two estimates, sonar, scan
+  EXPECT_EQ(in_ros1.size(), 7u);  // and the outline
+  for (const std::string& t : in_ros2) EXPECT_TRUE(ros2.count(t)) << "driftlab_ros2.rviz names " << t;
+  for (const std::string& t : in_ros1) EXPECT_TRUE(ros1.count(t)) << "driftlab_ros1.rviz names " << t;
+  // Foxglove: the 3-D panel's topics and the plot's message paths.
+  const JsonValue layout = read_json_file(source_path("examples/viewers/driftlab_foxglove_layout.json"));
+  std::size_t named = 0;
+  for (const auto& [id, panel] : layout["configById"].items()) {
+    if (panel.contains("topics")) {
+      for (const auto& [topic, settings] : panel["topics"].items()) {
+        (void)settings;
+        ++named;
+        EXPECT_TRUE(ros2.count(topic)) << id << " names " << topic;
+      }
+    }
+    if (panel.contains("paths")) {
+      for (const JsonValue& path : panel["paths"]) {
+        const std::string value = path["value"].get<std::string>();
+        ++named;
+        EXPECT_TRUE(ros2.count(value.substr(0, value.find('.')))) << id << " plots " << value;
+      }
+    }
+  }
+  EXPECT_GE(named, 10u);
 }
 
 // A laser run's bag holds its scans and their kinds: each format replays to the run's hash.
