@@ -118,6 +118,21 @@ TEST(ScoreSweep, RecordingsAreGatedByExpectSweepAndAMissingOneFails) {
   EXPECT_NE(r.out.find("for the one run seed2: keep one recording a run"), std::string::npos) << r.out;
 }
 
+// --bag-format mcap: the bags are ROS 2 MCAP files, and the sweep scores from them as from ROS 1 bags.
+TEST(ScoreSweep, ASweepOfMcapBagsScoresAsItsRos1Twin) {
+  TempDir dir;
+  const std::string sweep = "-q sweep " + source_path("scenarios/quickstart.yaml") + " --seeds 1..2 -j 2 --set duration_s=20 --bag";
+  ASSERT_EQ(run_driftlab(sweep + " --out " + dir.path("ros1")).exit_code, 0);
+  ASSERT_EQ(run_driftlab(sweep + " --bag-format mcap --out " + dir.path("ros2")).exit_code, 0);
+  EXPECT_TRUE(fs::is_regular_file(dir.path("ros2/bags/seed2.mcap")));
+  ASSERT_EQ(run_driftlab("score " + dir.path("ros1") + " --out " + dir.path("s1")).exit_code, 0);
+  ASSERT_EQ(run_driftlab("score " + dir.path("ros2") + " --out " + dir.path("s2")).exit_code, 0);
+  EXPECT_EQ(testing::read_file(dir.path("s1/sweep.csv")), testing::read_file(dir.path("s2/sweep.csv")));
+  const CommandResult alone = run_driftlab(sweep.substr(0, sweep.size() - 6) + " --bag-format mcap --out " + dir.path("no"));
+  EXPECT_EQ(alone.exit_code, 2) << alone.out;
+  EXPECT_NE(alone.out.find("--bag-format mcap names the format of --bag's bags: give --bag too"), std::string::npos) << alone.out;
+}
+
 // Shards of a sweep with bags merge into one folder with every bag, which scores as the unsharded sweep's.
 TEST(ScoreSweep, AMergeOfShardsKeepsTheirBags) {
   TempDir dir;

@@ -387,7 +387,9 @@ Command add_sweep(CLI::App& app) {
   sweep->add_option("--out", o->out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
   sweep->add_option("--junit", o->junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
   sweep->add_flag("--check", o->check, "Exit 1 when an expect_sweep bound of the scenario is missed");
-  sweep->add_flag("--bag", o->bags, "Also write each run as a ROS 1 bag, <out>/bags/seed<N>.bag, to play into an estimator");
+  sweep->add_flag("--bag", o->bags, "Also write each run as a bag, <out>/bags/seed<N>.bag (or .mcap), to play into an estimator");
+  sweep->add_option("--bag-format", o->bag_format, "bag (ROS 1, rosbag play) or mcap (ROS 2, ros2 bag play)")
+      ->capture_default_str()->check(CLI::IsMember({"bag", "mcap"}));
   sweep->add_flag("--resume", o->resume, "Continue an interrupted sweep (its <out>.partial), skipping finished runs");
   sweep->add_flag("--restart", o->restart, "Discard an interrupted sweep's finished runs (its <out>.partial) and start over");
   sweep->add_flag("--allow-large", o->allow_large,

@@ -138,7 +138,7 @@ int score_sweep_command(const ScoreCommandOptions& options) {
   std::printf("driftlab score: sweep %s (%zu runs), estimates from %s\n", options.truth.c_str(), sweep.records.size(),
               options.estimates.empty() ? "its bags' /estimate topics" : options.estimates.front().c_str());
   const auto bag_of = [&](const RunRecord& r) {
-    return (fs::path(options.truth) / kSweepBagsFolder / (sweep_bag_name(sweep.plan, r.run) + ".bag")).string();
+    return (fs::path(options.truth) / kSweepBagsFolder / sweep_bag_file(sweep.plan, r.run)).string();
   };
   std::vector<ScoredRun> runs;
   for (const RunRecord& r : sweep.records) runs.push_back(score_run(options, settings, r, bag_of(r), sweep_bag_name(sweep.plan, r.run)));

@@ -177,7 +177,7 @@ SweepResultKeeper bag_writer(const SweepPlan& plan, const std::string& out_dir) 
   const std::filesystem::path bags = std::filesystem::path(sweep_staging_dir(out_dir)) / kSweepBagsFolder;
   std::filesystem::create_directories(bags);
   return [bags, plan](const SweepRun& run, const Scenario& scenario, const RunResult& result) {
-    write_run_bag((bags / (sweep_bag_name(plan, run) + ".bag")).string(), scenario, result);
+    write_run_bag((bags / sweep_bag_file(plan, run)).string(), scenario, result);
   };
 }
 
@@ -188,6 +188,11 @@ int sweep_command(const SweepCommandOptions& options) {
   plan.scenario_file = options.scenario_file;
   plan.scenario_digest = file_digest(options.scenario_file);
   plan.bags = options.bags;
+  if (options.bag_format != "bag" && !options.bags) {
+    std::fprintf(stderr, "driftlab sweep: --bag-format %s names the format of --bag's bags: give --bag too\n", options.bag_format.c_str());
+    return kExitBadInput;
+  }
+  plan.bag_ending = options.bag_format == "mcap" ? ".mcap" : ".bag";
   for (const std::string& set : options.sets) plan.sets.push_back(parse_override(set, "--set"));
   for (const std::string& axis : options.grid) plan.grid.push_back(parse_grid_axis(axis, "--grid"));
   if (!options.shard.empty()) std::tie(plan.shard_index, plan.shard_count) = parse_shard(options.shard, "--shard");
@@ -286,7 +291,7 @@ int merge_command(const std::vector<std::string>& shard_dirs, std::string out_di
       std::error_code error;
       for (std::filesystem::directory_iterator it(std::filesystem::path(shard) / kSweepBagsFolder, error), end; !error && it != end;
            it.increment(error)) {
-        if (it->path().extension() == ".bag" && it->is_regular_file()) {
+        if (it->path().extension() == merged.plan.bag_ending && it->is_regular_file()) {
           std::filesystem::copy_file(it->path(), bags / it->path().filename(), std::filesystem::copy_options::overwrite_existing);
         }
       }

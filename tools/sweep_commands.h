@@ -24,7 +24,8 @@ struct SweepCommandOptions {
   bool resume = false;
   bool restart = false;
   bool allow_large = false;  // run even when the cost estimate is over its limits
-  bool bags = false;         // also write each run as a ROS 1 bag, OUT/bags/<seed>.bag
+  bool bags = false;         // also write each run as a bag, OUT/bags/<seed>.bag (or .mcap)
+  std::string bag_format = "bag";  // bag (ROS 1) or mcap (ROS 2)
   bool quiet = false;  // no table (the bench)
 };
 

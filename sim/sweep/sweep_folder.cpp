@@ -75,8 +75,11 @@ JsonValue sweep_plan_value(const SweepPlan& plan) {
   out["grid"] = grid;
   if (plan.shard_count > 1) out["shard"] = std::to_string(plan.shard_index) + "/" + std::to_string(plan.shard_count);
   if (plan.bags) out["bags"] = true;  // only then: a sweep without bags writes what it always has
+  if (plan.bags && plan.bag_ending == ".mcap") out["bag_format"] = "mcap";
   return out;
 }
+
+std::string sweep_bag_file(const SweepPlan& plan, const SweepRun& run) { return sweep_bag_name(plan, run) + plan.bag_ending; }
 
 std::string sweep_bag_name(const SweepPlan& plan, const SweepRun& run) {
   const std::string seed = "seed" + std::to_string(run.seed);
@@ -314,6 +317,12 @@ SweepFolderContents read_sweep_folder(const std::string& dir) {
         parse_shard(json_member(plan, "shard", "string", json_file, "plan").get<std::string>(), json_file + ": plan.shard");
   }
   if (plan.contains("bags")) p.bags = json_member(plan, "bags", "boolean", json_file, "plan").get<bool>();
+  if (plan.contains("bag_format")) {
+    if (json_member(plan, "bag_format", "string", json_file, "plan").get<std::string>() != "mcap") {
+      throw ConfigError({json_file, 0, 0}, "plan.bag_format must be mcap (a ROS 1 sweep's bags say nothing)");
+    }
+    p.bag_ending = ".mcap";
+  }
   try {
     p.check_size();
   } catch (const ConfigError& e) {

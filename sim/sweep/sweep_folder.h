@@ -28,6 +28,8 @@ std::string sweep_plan_json(const SweepPlan& plan);
 // name is what `driftlab score` looks for among the estimates recorded from it.
 inline constexpr char kSweepBagsFolder[] = "bags";
 std::string sweep_bag_name(const SweepPlan& plan, const SweepRun& run);
+// The bag's file in bags/: the name and the plan's ending (.bag, or .mcap with --bag-format mcap).
+std::string sweep_bag_file(const SweepPlan& plan, const SweepRun& run);
 std::string sweep_json(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
                        const std::vector<CombinationAggregate>& combinations,
                        const std::vector<SweepExpectationOutcome>& outcomes);

@@ -182,7 +182,8 @@ std::string SweepPlan::seeds_text() const {
 
 bool SweepPlan::same_sweep(const SweepPlan& other) const {
   if (scenario_file != other.scenario_file || scenario_digest != other.scenario_digest || seeds != other.seeds || sets.size() != other.sets.size() ||
-      grid.size() != other.grid.size() || shard_count != other.shard_count || bags != other.bags) {
+      grid.size() != other.grid.size() || shard_count != other.shard_count || bags != other.bags ||
+      bag_ending != other.bag_ending) {
     return false;
   }
   for (std::size_t i = 0; i < sets.size(); ++i) {

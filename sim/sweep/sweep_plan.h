@@ -39,7 +39,8 @@ struct SweepPlan {
   std::vector<std::uint64_t> seeds;  // distinct, in the order given
   std::vector<ScenarioOverride> sets;
   std::vector<GridAxis> grid;
-  bool bags = false;    // --bag: each run also written as a ROS 1 bag, into the folder's bags/
+  bool bags = false;    // --bag: each run also written as a bag, into the folder's bags/
+  std::string bag_ending = ".bag";  // --bag-format: ".bag" (ROS 1) or ".mcap" (ROS 2)
   int shard_index = 1;  // 1-based K of --shard K/N
   int shard_count = 1;
 
