@@ -10,6 +10,10 @@
 
 namespace driftlab {
 
+bool is_convergence_metric(const std::string& name) {
+  return name == "converged" || name == "convergence_time_s" || name == "ate_after_convergence_m";
+}
+
 const std::vector<std::string>& TrajectoryMetrics::names() {
   static const std::vector<std::string> kNames = {
       "ate_rmse_m",           "rpe_trans_m_per_m",       "rpe_rot_rad_per_m",

@@ -48,6 +48,11 @@ struct TrajectoryMetrics {
   static const std::vector<std::string>& names();
 };
 
+// Whether a metric of names() is one of localization's (converged,
+// convergence_time_s, ate_after_convergence_m): reported and bounded for a
+// localizing estimate only.
+bool is_convergence_metric(const std::string& name);
+
 // eᵀC⁻¹e for e = estimate − truth (θ wrapped); NaN when C is not positive
 // definite or a variance is below (1 µm)², (1 µrad)².
 double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance);

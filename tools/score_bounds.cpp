@@ -20,10 +20,6 @@ std::vector<std::string> metric_names() {
   return names;
 }
 
-bool is_convergence_metric(const std::string& metric) {
-  return metric == "converged" || metric == "convergence_time_s" || metric == "ate_after_convergence_m";
-}
-
 // The types the sweep's reader checks a claim against: an estimate with a covariance or without.
 const EstimatorType* recorded_type(bool has_covariance) {
   static const EstimatorType kWith = [] {

@@ -51,16 +51,6 @@ geometry_msgs::TransformStamped transform(double t_s, const std::string& parent,
   return m;
 }
 
-Pose2 compose(const Pose2& a, const Pose2& b) {
-  const double c = std::cos(a.theta_rad), s = std::sin(a.theta_rad);
-  return {a.x_m + c * b.x_m - s * b.y_m, a.y_m + s * b.x_m + c * b.y_m, wrap_angle(a.theta_rad + b.theta_rad)};
-}
-
-Pose2 inverse(const Pose2& a) {
-  const double c = std::cos(a.theta_rad), s = std::sin(a.theta_rad);
-  return {-c * a.x_m - s * a.y_m, s * a.x_m - c * a.y_m, wrap_angle(-a.theta_rad)};
-}
-
 // The smallest float32 at or above x: a Range's max_range that no reading below the model's maximum reaches.
 float float_at_or_above(double x) {
   float f = static_cast<float>(x);
@@ -94,28 +84,8 @@ bool occupancy_grid(const EstimationSetup& setup, double t0, nav_msgs::Occupancy
   return true;
 }
 
-}  // namespace
-
-Eigen::Quaterniond quaternion_of_yaw(double yaw_rad) {
-  const double z = std::sin(0.5 * yaw_rad), w = std::cos(0.5 * yaw_rad);
-  for (int dz = 0; dz <= 8; ++dz) {
-    for (int dw = 0; dw <= 8; ++dw) {
-      // Search outwards: 0, +1, -1, +2, -2 ulps.
-      double zz = z, ww = w;
-      for (int i = 0; i < (dz + 1) / 2; ++i) zz = std::nextafter(zz, dz % 2 ? 2.0 : -2.0);
-      for (int i = 0; i < (dw + 1) / 2; ++i) ww = std::nextafter(ww, dw % 2 ? 2.0 : -2.0);
-      const Eigen::Quaterniond q(ww, 0.0, 0.0, zz);
-      if (yaw_of(q) == yaw_rad) return q;
-    }
-  }
-  return Eigen::Quaterniond(w, 0.0, 0.0, z);  // not found (a heading off ±π): the nearest
-}
-
-// Long: every topic of the bag in turn, each message built from the result
-// as the header says; a sink of each format writes them.
-void write_run_messages(const EstimationSetup& setup, const RunResult& result, RunBagSink* sink) {
-  const double t0 = result.encoder_readings.empty() ? 0.0 : result.encoder_readings.front().t_s;
-
+// What holds for the whole run, at its start: the config, the sensors' mounts, the map.
+void write_static_messages(const EstimationSetup& setup, double t0, RunBagSink* sink) {
   std_msgs::String scenario;
   scenario.data = setup.source_text;
   sink->write("/driftlab/scenario", bag_time(t0), scenario);
@@ -162,8 +132,10 @@ void write_run_messages(const EstimationSetup& setup, const RunResult& result, R
     sink->write("/map_outline", bag_time(t0), map);
   }
   if (nav_msgs::OccupancyGrid grid; occupancy_grid(setup, t0, &grid)) sink->write("/map", bag_time(t0), grid);
+}
 
-  // Encoder samples: the wheel angles, and the truth at each.
+// At every encoder sample: the wheel angles, and the truth.
+void write_encoder_samples(const EstimationSetup& setup, const RunResult& result, RunBagSink* sink) {
   const DiffDriveGeometry geometry = setup.robot.nominal_geometry();
   const double rad_per_tick = 2.0 * M_PI / geometry.ticks_per_wheel_rev;
   for (std::size_t i = 0; i < result.encoder_readings.size(); ++i) {
@@ -185,8 +157,10 @@ void write_run_messages(const EstimationSetup& setup, const RunResult& result, R
       sink->write("/truth", bag_time(truth.t_s), pose);
     }
   }
+}
 
-  // Records: the clock, and each estimate with its frames.
+// At every record: the clock, and each estimate with its frames.
+void write_records(const EstimationSetup& setup, const RunResult& result, RunBagSink* sink) {
   const DiffDriveGeometry odometry_geometry = setup.odometry_geometry();
   Pose2 X_odom_base;  // the raw wheel odometry up to the record
   std::size_t next_reading = 0;
@@ -206,7 +180,7 @@ void write_run_messages(const EstimationSetup& setup, const RunResult& result, R
     tf2_msgs::TFMessage tf;
     for (const EstimateResult& estimate : result.estimates) {
       const Pose2& X_map_base = estimate.trajectory[k].pose;
-      tf.transforms.push_back(transform(t, "map", estimate.name + "/odom", compose(X_map_base, inverse(X_odom_base))));
+      tf.transforms.push_back(transform(t, "map", estimate.name + "/odom", X_map_base.compose(X_odom_base.inverse())));
       tf.transforms.push_back(transform(t, estimate.name + "/odom", estimate.name + "/base_link", X_odom_base));
       nav_msgs::Odometry odometry;
       odometry.header.stamp = stamp_of(t);
@@ -226,7 +200,10 @@ void write_run_messages(const EstimationSetup& setup, const RunResult& result, R
     }
     if (!tf.transforms.empty()) sink->write("/tf", bag_time(t), tf);
   }
+}
 
+// Every sonar reading and laser scan, each with its kinds.
+void write_sensor_readings(const EstimationSetup& setup, const RunResult& result, RunBagSink* sink) {
   // Sonar readings and their kinds.
   const float max_range = float_at_or_above(setup.sonar.model.max_range_m);
   for (const SonarRecord& record : result.sonar) {
@@ -268,5 +245,31 @@ void write_run_messages(const EstimationSetup& setup, const RunResult& result, R
     }
   }
 }
+
+}  // namespace
+
+Eigen::Quaterniond quaternion_of_yaw(double yaw_rad) {
+  const double z = std::sin(0.5 * yaw_rad), w = std::cos(0.5 * yaw_rad);
+  for (int dz = 0; dz <= 8; ++dz) {
+    for (int dw = 0; dw <= 8; ++dw) {
+      // Search outwards: 0, +1, -1, +2, -2 ulps.
+      double zz = z, ww = w;
+      for (int i = 0; i < (dz + 1) / 2; ++i) zz = std::nextafter(zz, dz % 2 ? 2.0 : -2.0);
+      for (int i = 0; i < (dw + 1) / 2; ++i) ww = std::nextafter(ww, dw % 2 ? 2.0 : -2.0);
+      const Eigen::Quaterniond q(ww, 0.0, 0.0, zz);
+      if (yaw_of(q) == yaw_rad) return q;
+    }
+  }
+  return Eigen::Quaterniond(w, 0.0, 0.0, z);  // not found (a heading off ±π): the nearest
+}
+
+void write_run_messages(const EstimationSetup& setup, const RunResult& result, RunBagSink* sink) {
+  const double t0 = result.encoder_readings.empty() ? 0.0 : result.encoder_readings.front().t_s;
+  write_static_messages(setup, t0, sink);
+  write_encoder_samples(setup, result, sink);
+  write_records(setup, result, sink);
+  write_sensor_readings(setup, result, sink);
+}
+
 
 }  // namespace driftlab

@@ -84,9 +84,7 @@ std::vector<CombinationAggregate> aggregate_sweep(const SweepPlan& plan, const S
       a.success = wilson_interval(successes, runs.size());
       a.converged = wilson_interval(converged, runs.size());
       for (std::size_t m = 0; m < names.size(); ++m) {
-        const bool convergence_metric = names[m] == "converged" || names[m] == "convergence_time_s" ||
-                                        names[m] == "ate_after_convergence_m";
-        if (convergence_metric && !a.localizes) continue;
+        if (is_convergence_metric(names[m]) && !a.localizes) continue;
         MetricAggregate metric{names[m], summarize(values[m])};
         if (metric.summary.count > 0) a.metrics.push_back(metric);
       }
