@@ -69,6 +69,8 @@ add_dependencies(odometry_fit_test driftlab)
 driftlab_test(bag_log_test LINKS driftlab_logs SOURCES bag_log_test.cpp mcap_test.cpp)
 target_link_libraries(bag_log_test PRIVATE driftlab_bag_libraries)
 add_dependencies(bag_log_test driftlab)
+driftlab_test(ros1_bag_file_test LINKS driftlab_logs SOURCES ros1_bag_file_test.cpp serialized_messages_test.cpp)
+target_link_libraries(ros1_bag_file_test PRIVATE driftlab_bag_libraries)
 
 # The layers' dependency rule (the README's layout): includes, include
 # cycles and what each layer's library links.
@@ -179,7 +181,9 @@ set_tests_properties(BagsAndRosPython PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED t
                      ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 
 # The progress bar is the command line's own (tools/), built into its test.
-driftlab_test(progress_bar_test LINKS driftlab_sweep SOURCES progress_bar_test.cpp ${PROJECT_SOURCE_DIR}/tools/progress_bar.cpp)
+driftlab_test(progress_bar_test LINKS driftlab_sweep SOURCES progress_bar_test.cpp ${PROJECT_SOURCE_DIR}/tools/progress_bar.cpp
+              read_progress_line_test.cpp ${PROJECT_SOURCE_DIR}/tools/read_progress_line.cpp)
+target_link_libraries(progress_bar_test PRIVATE driftlab_logs)
 
 # Labels (`ctest -L quick`, -L slow, -L statistical, -L scenario, -L long,
 # -L sanitizer): the GoogleTest cases by their suite, once CTest has

@@ -656,6 +656,39 @@ TEST(Ros2Bag, ZstdCompressedBagsGiveThePlainBagsMessages) {
                                 "  compression_mode: FILE\n  relative_file_paths: [nz_0.db3.zstd]\n");
   EXPECT_EQ(error_of([&] { logs_of(dir, "n.yaml", "bag: nz" + body); }),
             dir.path("nz/metadata.yaml") + ":3:23: rosbag2_bagfile_information.compression_format is 'lz4': rosbag2 compresses with zstd only");
+  // At the command line: exit 2, one line naming the file.
+  const CommandResult r = run_driftlab("score " + dir.path("nz") + " " + dir.path("nz") + " --truth-topic /truth --topic /truth");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_EQ(r.out, dir.path("nz/metadata.yaml") +
+                       ":3:23: rosbag2_bagfile_information.compression_format is 'lz4': rosbag2 compresses with zstd only\n");
+}
+
+// metadata.yaml's message counts (rosbag2 writes them) stand in for a count
+// of every file; a bag holding more than they say is refused as it is read.
+TEST(Ros2Bag, MetadataCountsAreTakenAndHeldToTheFiles) {
+  TempDir dir;
+  write_ros2_bags(dir);
+  const auto counted = [&](int odom_messages) {
+    std::string topics;
+    for (const auto& [name, count] : std::vector<std::pair<std::string, int>>{
+             {"/odom", odom_messages}, {"/sonar", 5}, {"/truth", 5}, {"/tf", 5}, {"/joint_states", 5}, {"/broken", 2}}) {
+      topics += "    - topic_metadata: {name: " + name + ", type: x, serialization_format: cdr}\n      message_count: " +
+                std::to_string(count) + "\n";
+    }
+    dir.write("b/metadata.yaml", "rosbag2_bagfile_information:\n  version: 5\n  storage_identifier: sqlite3\n"
+                                 "  relative_file_paths: [b_0.db3]\n  topics_with_message_count:\n" + topics);
+    return open_bag(dir.path("b"));
+  };
+  EXPECT_EQ(counted(5)->find("/odom")->messages, 5u);
+  EXPECT_EQ(counted(5)->read("/odom").size(), 5u);
+  EXPECT_EQ(counted(7)->find("/odom")->messages, 7u);  // fewer than said: read as they are
+  EXPECT_EQ(counted(7)->read("/odom").size(), 5u);
+  EXPECT_EQ(error_of([&] { counted(4)->read("/odom"); }),
+            dir.path("b/metadata.yaml") + ": topic /odom: the bag holds more messages than its message_count, 4");
+  dir.write("b/metadata.yaml", "rosbag2_bagfile_information:\n  storage_identifier: sqlite3\n  relative_file_paths: [b_0.db3]\n"
+                               "  topics_with_message_count:\n    - topic_metadata: {name: /odom}\n      message_count: -1\n");
+  EXPECT_EQ(error_of([&] { open_bag(dir.path("b")); }).rfind(dir.path("b/metadata.yaml") + ":6:22: ", 0), 0u)
+      << error_of([&] { open_bag(dir.path("b")); });
 }
 
 TEST(Ros2Bag, SqliteAndCdrGiveTheSameMessagesAsRos1) {

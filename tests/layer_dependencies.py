@@ -63,7 +63,6 @@ EXTERNAL = {
     "visualization_msgs/": "sim/logs",
     "fastcdr/": "sim/logs",
     "sqlite3.h": "sim/logs",
-    "roslz4/": "sim/logs",
     "bzlib.h": "sim/logs",
     # MCAP's chunk compression and CRC.
     "zstd.h": "sim/logs",

@@ -146,6 +146,14 @@ std::size_t find_bytes(const std::vector<char>& bytes, const std::string& what) 
   return static_cast<std::size_t>(at - bytes.begin());
 }
 
+// `driftlab score` of a broken bag: exit 2 and one line that names it.
+void expect_exit_two_naming(const std::string& bag) {
+  const CommandResult r = run_driftlab("score " + bag + " " + bag + " --truth-topic /pose --topic /pose");
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.out.find(bag + ": "), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << r.out;
+}
+
 TEST(McapBag, ABrokenFileIsOneLineNamingTheByte) {
   TempDir dir;
   const std::string good = small_mcap(dir, "good.mcap", "");
@@ -180,11 +188,13 @@ TEST(McapBag, ABrokenFileIsOneLineNamingTheByte) {
     if (c.name != "magic.mcap") {
       EXPECT_NE(error.find(": byte "), std::string::npos) << c.name << ": " << error;
     }
+    expect_exit_two_naming(path);
   }
   // An lz4 chunk whose compression is named wrong, and a channel whose schema no record defines.
   std::vector<char> named = bytes_of(small_mcap(dir, "lz4.mcap", "lz4"));
   named[find_bytes(named, "lz4")] = 'x';
   EXPECT_NE(error_of([&] { read_all(written(dir, "xz4.mcap", named)); }).find("a chunk compressed with 'xz4'"), std::string::npos);
+  expect_exit_two_naming(dir.path("xz4.mcap"));
   McapBytes file, header, channel, data_end, footer;
   file.raw(reinterpret_cast<const std::uint8_t*>(kMcapMagic), kMcapMagicBytes);
   header.string("ros1"), header.string("hand");
@@ -201,6 +211,7 @@ TEST(McapBag, ABrokenFileIsOneLineNamingTheByte) {
   EXPECT_NE(error_of([&] { open_bag(path); }).find(path + ": byte 33: channel /x names schema 7, which no record before it defines"),
             std::string::npos)
       << error_of([&] { open_bag(path); });
+  expect_exit_two_naming(path);
 }
 
 }  // namespace

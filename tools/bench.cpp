@@ -33,6 +33,7 @@
 #include "sim/physics/robot_body.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
+#include "tools/bag_bench.h"
 #include "tools/external_bench.h"
 
 namespace driftlab {
@@ -514,6 +515,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
   std::vector<double> offset_s;
   for (int i = 0; i < repeats; ++i) offset_s.push_back(score_seconds(1'000'000, 0.5));
   std::printf("  score with --estimate-offset 0.5:  %6.2f s (the same, the offset and its interval found first)\n", median(offset_s));
+  print_bag_bench(repeats);
   print_external_estimator_bench(repeats);
   return 0;
 }

@@ -4,8 +4,9 @@
 // own motor setpoints) with nothing else, and the runner's overhead over it;
 // then the Gaussian update and the sampling motion model, per core; the
 // sonar sensor update of localization, its cone table, a sample's memory and
-// office_global's real-time factor at 10,000 and 50,000 samples; then the
-// figures of estimators from outside (external_bench.h).
+// office_global's real-time factor at 10,000 and 50,000 samples; scoring;
+// bags against text (bag_bench.h); then the figures of estimators from
+// outside (external_bench.h).
 #pragma once
 
 #include <chrono>

@@ -18,6 +18,7 @@
 //   driftlab ... --quiet | --json                   nothing on stdout, or one JSON summary (tools/command_output.h)
 //   driftlab bench [SCENARIO] [--repeat N]         real-time factor against a bare loop
 //   driftlab bench [SCENARIO] --sweep N            a sweep's throughput on 1 and 2 workers, its overhead
+//   driftlab bench --bags                          replay and fit from each bag format against text
 //   driftlab score TRUTH ESTIMATE... [--align se2]  trajectories made elsewhere against the truth (evo's APE/RPE)
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed or an estimator
 // (a plugin's, a program's) failed, 2 bad input or usage.
@@ -58,6 +59,7 @@
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
 #include "sim/sweep/sweep_plan.h"
+#include "tools/bag_bench.h"
 #include "tools/bench.h"
 #include "tools/command_output.h"
 #include "tools/completion.h"
@@ -481,6 +483,7 @@ Command add_bench(CLI::App& app) {
     std::string scenario = "scenarios/quickstart.yaml";
     int repeats = 5;
     int sweep_runs = 0;
+    bool bags = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
@@ -488,7 +491,13 @@ Command add_bench(CLI::App& app) {
   bench->add_option("--repeat", o->repeats, "Runs of each; the median is reported")->capture_default_str()->check(CLI::Range(1, 1000));
   bench->add_option("--sweep", o->sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
       ->check(CLI::Range(2, 100000));
+  bench->add_flag("--bags", o->bags, "Instead: only bags against text (replay and fit of a 21-minute log from each bag format)")
+      ->excludes("--sweep");
   return {bench, [o] {
+            if (o->bags) {
+              driftlab::print_bag_bench(o->repeats);
+              return 0;
+            }
             return o->sweep_runs > 0 ? driftlab::run_sweep_bench(o->scenario, o->sweep_runs, o->repeats)
                                      : driftlab::run_bench(o->scenario, o->repeats);
           }};

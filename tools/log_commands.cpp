@@ -23,6 +23,7 @@
 #include "sim/run/umbmark_runner.h"
 #include "tools/invocation.h"
 #include "tools/output_file.h"
+#include "tools/read_progress_line.h"
 #include "tools/run_report.h"
 
 namespace driftlab {
@@ -36,6 +37,8 @@ constexpr int kExitBadInput = 2;
 
 int fit_command(const std::string& config_path, const FitCommand& command,
                 const std::function<int(const std::vector<std::string>&)>& plot) {
+  ReadProgressLine progress(stderr);
+  const ReadProgressListening listening(progress.listener());
   const ReplayConfig config = load_replay_config(config_path);
   if (!command.out_file.empty()) check_output_file(command.out_file, kFitBlockSignature);
   if (!command.plot_file.empty()) {
@@ -127,6 +130,8 @@ int umbmark_command(const std::string& scenario_path, const std::string& stops_f
 }
 
 int replay_command(const std::string& config_path, std::string out_dir, bool allow_large) {
+  ReadProgressLine progress(stderr);
+  const ReadProgressListening listening(progress.listener());
   const ReplayConfig config = load_replay_config(config_path);
   const double memory_bytes = replay_log_memory_bytes(config);
   if (!allow_large && memory_bytes > CostLimits{}.memory_bytes) {

@@ -13,6 +13,7 @@
 #include "sim/logs/log_text.h"
 #include "tools/command_output.h"
 #include "tools/output_file.h"
+#include "tools/read_progress_line.h"
 #include "tools/score_bounds.h"
 #include "tools/score_junit.h"
 #include "tools/score_sweep.h"
@@ -122,6 +123,8 @@ JsonValue score_json(const TrajectoryScore& s, const TrajectoryFile& estimate) {
 }  // namespace
 
 int score_command(const ScoreCommandOptions& options) {
+  ReadProgressLine progress(stderr);
+  const ReadProgressListening listening(progress.listener());
   if (is_sweep_with_bags(options.truth)) return score_sweep_command(options);
   if (!options.out_dir.empty()) throw std::invalid_argument("score: --out writes a scored sweep's folder: the truth must be a sweep folder");
   const ScoreSettings settings = score_settings(options);

@@ -9,12 +9,13 @@ add_library(driftlab_logs STATIC
   sonar_log.cpp
   laser_log.cpp
   bag_reader.cpp
-  ros1_bag_check.cpp
+  ros1_bag_file.cpp
   ros1_bag_reader.cpp
   ros2_bag_reader.cpp
-  ros2_cdr.cpp
+  bag_message_decode.cpp
+  serialized_messages.cpp
+  read_progress.cpp
   rosbag2_compression.cpp
-  ros1_message_decode.cpp
   mcap_format.cpp
   mcap_writer.cpp
   mcap_bag_reader.cpp
@@ -32,14 +33,13 @@ add_library(driftlab_logs STATIC
 )
 target_link_libraries(driftlab_logs PUBLIC driftlab_session)
 
-# ROS 1 bags: Debian's rosbag_storage and the message headers, without a ROS
+# ROS 1 bags: read by driftlab (ros1_bag_file.h, its chunks bz2 or LZ4 frames),
+# written by Debian's rosbag_storage; the message headers for both, without a ROS
 # installation. Its headers reach ROS 2's pluginlib (for bag encryption
 # plugins), whose own headers sit one folder down in each package.
 pkg_check_modules(ROSBAG REQUIRED IMPORTED_TARGET roscpp_serialization rostime cpp_common)
 find_library(ROSBAG_STORAGE_LIBRARY rosbag_storage REQUIRED)
 find_library(CONSOLE_BRIDGE_LIBRARY console_bridge REQUIRED)
-# The structure check decompresses chunks as rosbag_storage does: bz2, and roslz4's LZ4 framing.
-find_library(ROSLZ4_LIBRARY roslz4 REQUIRED)
 find_package(BZip2 REQUIRED)
 find_path(PLUGINLIB_INCLUDE_DIR pluginlib/class_loader.hpp PATHS /usr/include/pluginlib REQUIRED)
 find_path(ROSBAG_INCLUDE_DIR rosbag/bag.h REQUIRED)
@@ -59,6 +59,6 @@ pkg_check_modules(MCAP_CODECS REQUIRED IMPORTED_TARGET libzstd liblz4 zlib)
 # The bag libraries as one target, for this layer and for the tests that write bags.
 add_library(driftlab_bag_libraries INTERFACE)
 target_include_directories(driftlab_bag_libraries SYSTEM INTERFACE ${ros_header_dirs})
-target_link_libraries(driftlab_bag_libraries INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY} ${ROSLZ4_LIBRARY}
+target_link_libraries(driftlab_bag_libraries INTERFACE ${ROSBAG_STORAGE_LIBRARY} ${CONSOLE_BRIDGE_LIBRARY}
                       BZip2::BZip2 PkgConfig::ROSBAG SQLite::SQLite3 fastcdr PkgConfig::MCAP_CODECS)
 target_link_libraries(driftlab_logs PRIVATE driftlab_bag_libraries)

@@ -32,15 +32,27 @@ const BagTopic& topic_of(const BagReader& bag, const std::string& name, const So
   return *topic;
 }
 
-// Header stamps that were never set (all zero) would make one instant of the whole log.
-template <typename Message>
-void check_stamps(const std::vector<BagMessage>& messages, bool receive, const BagReader& bag, const std::string& topic) {
-  if (receive || messages.size() < 2) return;
-  for (const BagMessage& m : messages) {
-    if (std::get<Message>(m).stamp.header_ns != 0) return;
+// Header stamps that were never set (all zero) would make one instant of the
+// whole log: seen message by message, then checked.
+class StampCheck {
+ public:
+  StampCheck(bool receive, const BagReader& bag, std::string topic) : receive_(receive), bag_(bag), topic_(std::move(topic)) {}
+  void see(const BagStamp& stamp) {
+    ++messages_;
+    any_set_ = any_set_ || stamp.header_ns != 0;
   }
-  throw ConfigError({bag.path(), 0, 0}, "topic " + topic + ": every header stamp is zero; give `stamps: receive` to use the bag's receive times");
-}
+  void check() const {
+    if (receive_ || messages_ < 2 || any_set_) return;
+    throw ConfigError({bag_.path(), 0, 0}, "topic " + topic_ + ": every header stamp is zero; give `stamps: receive` to use the bag's receive times");
+  }
+
+ private:
+  bool receive_;
+  const BagReader& bag_;
+  std::string topic_;
+  std::size_t messages_ = 0;
+  bool any_set_ = false;
+};
 
 // A message's values must be finite numbers, as a text log's fields must, and
 // an orientation that is used a rotation (a unit quaternion, within the
@@ -86,12 +98,13 @@ std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySou
                                                 " is nav_msgs/Odometry, which gives velocities (its twist) or increments "
                                                 "(its pose); ticks come from a sensor_msgs/JointState topic");
     }
-    const std::vector<BagMessage> messages = bag.read(source.topic);
-    check_stamps<OdometryMessage>(messages, source.receive_stamps, bag, source.topic);
+    StampCheck stamps(source.receive_stamps, bag, source.topic);
+    records.reserve(topic.messages);
     const bool from_pose = *format != OdometryLogFormat::kVelocities;
     int index = 0;
-    for (const BagMessage& m : messages) {
+    bag.for_each(source.topic, [&](BagMessage& m) {
       const OdometryMessage& o = std::get<OdometryMessage>(m);
+      stamps.see(o.stamp);
       const double t = stamp_s(o.stamp, source.receive_stamps);
       if (from_pose) {
         ++index;
@@ -100,7 +113,8 @@ std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySou
       } else {
         records.push_back({++index, {t, o.linear_m_s.x(), o.angular_rad_s.z()}});
       }
-    }
+    });
+    stamps.check();
     if (from_pose) *format = OdometryLogFormat::kPoses;
   } else if (topic.type == "sensor_msgs/JointState") {
     if (*format != OdometryLogFormat::kTicks) {
@@ -112,11 +126,12 @@ std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySou
                               : source.joints;
     const double ticks_per_rad =
         source.positions_in_ticks ? 1.0 : setup.robot.nominal_geometry().ticks_per_wheel_rev / (2.0 * M_PI);
-    const std::vector<BagMessage> messages = bag.read(source.topic);
-    check_stamps<JointStateMessage>(messages, source.receive_stamps, bag, source.topic);
+    StampCheck stamps(source.receive_stamps, bag, source.topic);
+    records.reserve(topic.messages);
     int index = 0;
-    for (const BagMessage& m : messages) {
+    bag.for_each(source.topic, [&](BagMessage& m) {
       const JointStateMessage& j = std::get<JointStateMessage>(m);
+      stamps.see(j.stamp);
       ++index;
       LogRecord record{index, {stamp_s(j.stamp, source.receive_stamps), 0.0, 0.0}};
       for (int wheel = 0; wheel < 2; ++wheel) {
@@ -130,8 +145,9 @@ std::vector<LogRecord> bag_odometry_records(BagReader& bag, const BagOdometrySou
         // Positions in radians are whole ticks times 2π/N: rounding recovers the count.
         record.values[1 + wheel] = source.positions_in_ticks ? ticks : static_cast<double>(std::llround(ticks));
       }
-      records.push_back(record);
-    }
+      records.push_back(std::move(record));
+    });
+    stamps.check();
   } else {
     throw ConfigError(source.topic_where, "odometry.topic: " + source.topic + " is " + topic.type +
                                               "; odometry comes from nav_msgs/Odometry or sensor_msgs/JointState");
@@ -158,11 +174,11 @@ std::vector<LogRecord> bag_sonar_records(BagReader& bag, const BagSonarSource& s
   for (const std::string& name : topics) {
     const BagTopic& topic = topic_of(bag, name, source.where, "sonar.topics");
     if (topic.type != "sensor_msgs/Range") throw ConfigError(source.where, "sonar.topics: " + name + " is " + topic.type + ", not sensor_msgs/Range");
-    const std::vector<BagMessage> messages = bag.read(name);
-    check_stamps<RangeMessage>(messages, source.receive_stamps, bag, name);
+    StampCheck stamps(source.receive_stamps, bag, name);
     int index = 0;
-    for (const BagMessage& m : messages) {
+    bag.for_each(name, [&](BagMessage& m) {
       const RangeMessage& r = std::get<RangeMessage>(m);
+      stamps.see(r.stamp);
       ++index;
       const std::string where = "topic " + name + ", message " + std::to_string(index) + ": ";
       const auto transducer = transducers.find(r.frame_id);
@@ -183,7 +199,8 @@ std::vector<LogRecord> bag_sonar_records(BagReader& bag, const BagSonarSource& s
       }
       records.push_back({index, {stamp_s(r.stamp, source.receive_stamps), static_cast<double>(transducer->second), range_m,
                                  max_range ? 1.0 : 0.0, nan}});
-    }
+    });
+    stamps.check();
   }
   if (!source.kind_topic.empty()) {
     const BagTopic& topic = topic_of(bag, source.kind_topic, source.where, "sonar.kind_topic");
@@ -205,15 +222,15 @@ std::vector<LaserScanRecord> bag_laser_records(BagReader& bag, const BagLaserSou
   if (topic.type != "sensor_msgs/LaserScan") {
     throw ConfigError(source.where, "laser.topic: " + source.topic + " is " + topic.type + ", not sensor_msgs/LaserScan");
   }
-  const std::vector<BagMessage> messages = bag.read(source.topic);
-  check_stamps<LaserScanMessage>(messages, source.receive_stamps, bag, source.topic);
+  StampCheck stamps(source.receive_stamps, bag, source.topic);
   const auto beams = static_cast<std::size_t>(setup.robot.laser->beams);
   const double range_max = setup.robot.laser->range_max_m;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::vector<LaserScanRecord> scans;
   int index = 0;
-  for (const BagMessage& m : messages) {
+  bag.for_each(source.topic, [&](BagMessage& m) {
     const LaserScanMessage& l = std::get<LaserScanMessage>(m);
+    stamps.see(l.stamp);
     ++index;
     const std::string where = "topic " + source.topic + ", message " + std::to_string(index) + ": ";
     if (l.ranges_m.size() != beams) {
@@ -230,7 +247,8 @@ std::vector<LaserScanRecord> bag_laser_records(BagReader& bag, const BagLaserSou
     }
     scan.X_map_laser = {nan, nan, nan};
     scans.push_back(std::move(scan));
-  }
+  });
+  stamps.check();
   if (!source.kind_topic.empty()) {
     const BagTopic& kinds_topic = topic_of(bag, source.kind_topic, source.where, "laser.kind_topic");
     if (kinds_topic.type != "std_msgs/UInt8MultiArray") {
@@ -265,20 +283,21 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
       throw ConfigError(source.where, "truth.topic: " + source.topic + " is " + topic.type +
                                           "; truth comes from geometry_msgs/PoseStamped, nav_msgs/Odometry or tf");
     }
-    const std::vector<BagMessage> messages = bag.read(source.topic);
+    StampCheck stamps(source.receive_stamps, bag, source.topic);
+    records.reserve(topic.messages);
     int index = 0;
     const auto add = [&](const BagStamp& stamp, const BagPose& pose) {
+      stamps.see(stamp);
       ++index;
       records.push_back({index, {stamp_s(stamp, source.receive_stamps), pose.position.x(), pose.position.y(),
                                  checked_yaw(pose.orientation, bag, message_name(source.topic, index))}});
     };
-    if (topic.type == "geometry_msgs/PoseStamped") {
-      check_stamps<PoseStampedMessage>(messages, source.receive_stamps, bag, source.topic);
-      for (const BagMessage& m : messages) add(std::get<PoseStampedMessage>(m).stamp, std::get<PoseStampedMessage>(m).pose);
-    } else {
-      check_stamps<OdometryMessage>(messages, source.receive_stamps, bag, source.topic);
-      for (const BagMessage& m : messages) add(std::get<OdometryMessage>(m).stamp, std::get<OdometryMessage>(m).pose);
-    }
+    const bool pose_stamped = topic.type == "geometry_msgs/PoseStamped";
+    bag.for_each(source.topic, [&](BagMessage& m) {
+      if (pose_stamped) add(std::get<PoseStampedMessage>(m).stamp, std::get<PoseStampedMessage>(m).pose);
+      if (!pose_stamped) add(std::get<OdometryMessage>(m).stamp, std::get<OdometryMessage>(m).pose);
+    });
+    stamps.check();
     check_records(records, bag, "topic " + source.topic);
     return records;
   }
@@ -297,7 +316,7 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
     if (topic->type != "tf2_msgs/TFMessage") throw ConfigError(source.where, "truth.tf: " + name + " is " + topic->type + ", not tf2_msgs/TFMessage");
     any_topic = true;
     const bool is_static = name.find("static") != std::string::npos;
-    for (BagMessage& m : bag.read(name)) {
+    bag.for_each(name, [&](BagMessage& m) {
       TransformMessage& t = std::get<TransformMessage>(m);
       Edge& edge = edges[t.child_frame];
       if (!edge.parent.empty() && edge.parent != t.parent_frame) {
@@ -307,7 +326,7 @@ std::vector<LogRecord> bag_truth_records(BagReader& bag, const BagTruthSource& s
       edge.parent = t.parent_frame;
       edge.is_static = edge.is_static && is_static;
       edge.transforms.push_back(std::move(t));
-    }
+    });
   }
   if (!any_topic) throw ConfigError(source.where, "truth.tf: " + bag.path() + " has none of the tf topics; its topics: " + topic_list(bag));
   // The chain from the child up to the parent.

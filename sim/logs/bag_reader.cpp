@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/logs/bag_reader.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <filesystem>
@@ -54,6 +55,16 @@ Rosbag2Metadata read_rosbag2_metadata(const std::string& folder) {
     if (!entry.IsScalar()) info.fail("relative_file_paths", "must be a list of file names");
     out.files.push_back((std::filesystem::path(folder) / entry.as<std::string>()).string());
   }
+  if (info.has("topics_with_message_count")) {
+    const std::vector<YAML::Node> topics = info.sequence("topics_with_message_count");
+    for (std::size_t i = 0; i < topics.size(); ++i) {
+      const std::string where = info.field("topics_with_message_count") + "[" + std::to_string(i) + "]";
+      YamlMap entry(topics[i], metadata, where);
+      const std::string name = entry.map("topic_metadata").required_string("name");
+      if (!entry.has("message_count")) entry.fail("message_count", "is missing");
+      out.message_counts[name] += static_cast<std::size_t>(entry.integer("message_count", 0, 0, static_cast<std::int64_t>(kMostBagMessages)));
+    }
+  }
   return out;
 }
 
@@ -76,6 +87,13 @@ const BagTopic* BagReader::readable_topic(const std::string& topic_name) const {
                                          std::to_string(kMostBagMessages) + " driftlab reads");
   }
   return topic;
+}
+
+std::vector<BagMessage> BagReader::read(const std::string& topic) {
+  std::vector<BagMessage> messages;
+  if (const BagTopic* t = find(topic)) messages.reserve(std::min(t->messages, kMostBagMessages));
+  for_each(topic, [&](BagMessage& m) { messages.push_back(std::move(m)); });
+  return messages;
 }
 
 const char* bag_message_types() {

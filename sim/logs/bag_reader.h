@@ -16,6 +16,8 @@
 #include <cstddef>
 #include <array>
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <variant>
@@ -38,14 +40,17 @@ struct BagPose {
 };
 
 // A pose's 6×6 covariance as ROS lays it out: row-major over (x, y, z, roll,
-// pitch, yaw); a first entry of -1 says it is unknown.
-using RosPoseCovariance = std::array<double, 36>;
+// pitch, yaw), 36 entries; a first entry of -1 says it is unknown. On the
+// heap, so that BagMessage is the size of its small members (152 bytes, not
+// 496: a long bag's /tf read faster by a third).
+using RosPoseCovariance = std::vector<double>;
+constexpr std::size_t kRosPoseCovarianceEntries = 36;
 
 struct OdometryMessage {  // nav_msgs/Odometry
   BagStamp stamp;
   std::string frame_id, child_frame_id;
   BagPose pose;                                                 // in frame_id
-  RosPoseCovariance pose_covariance{};
+  RosPoseCovariance pose_covariance = RosPoseCovariance(kRosPoseCovarianceEntries, 0.0);
   Eigen::Vector3d linear_m_s = Eigen::Vector3d::Zero();         // twist, in child_frame_id
   Eigen::Vector3d angular_rad_s = Eigen::Vector3d::Zero();
 };
@@ -66,7 +71,7 @@ struct PoseWithCovarianceStampedMessage {  // geometry_msgs/PoseWithCovarianceSt
   BagStamp stamp;
   std::string frame_id;
   BagPose pose;
-  RosPoseCovariance covariance{};
+  RosPoseCovariance covariance = RosPoseCovariance(kRosPoseCovarianceEntries, 0.0);
 };
 struct JointStateMessage {  // sensor_msgs/JointState
   BagStamp stamp;
@@ -109,6 +114,9 @@ struct BagTopic {
 // The most messages driftlab reads from one topic (as many as a text log's records).
 constexpr std::size_t kMostBagMessages = 50'000'000;
 
+// Handed each message in turn; it may move from it.
+using BagMessageVisitor = std::function<void(BagMessage& message)>;
+
 class BagReader {
  public:
   virtual ~BagReader() = default;
@@ -116,11 +124,13 @@ class BagReader {
   const std::vector<BagTopic>& topics() const { return topics_; }
   // Nullptr when the bag has no such topic.
   const BagTopic* find(const std::string& topic) const;
-  // Every message of `topic` in bag order (a TFMessage gives one entry a
-  // transform). Throws ConfigError naming the bag, topic and message for a
-  // missing topic, a type driftlab does not read, or a message that does not
-  // decode.
-  virtual std::vector<BagMessage> read(const std::string& topic) = 0;
+  // Every message of `topic` in bag order (receive-time order; a TFMessage
+  // gives one entry a transform), each decoded as it is handed on. Throws
+  // ConfigError naming the bag, topic and message for a missing topic, a type
+  // driftlab does not read, or a message that does not decode.
+  virtual void for_each(const std::string& topic, const BagMessageVisitor& visit) = 0;
+  // for_each's messages, all of them.
+  std::vector<BagMessage> read(const std::string& topic);
 
  protected:
   explicit BagReader(std::string path) : path_(std::move(path)) {}
@@ -148,6 +158,9 @@ struct Rosbag2Metadata {
   std::vector<std::string> files;
   bool zstd_files = false;     // compression_format zstd, compression_mode FILE (rosbag2_compression.h)
   bool zstd_messages = false;  // ... MESSAGE
+  // topics_with_message_count, by topic name (empty when it is not given):
+  // what a reader need not count, and a bound it then holds the files to.
+  std::map<std::string, std::size_t> message_counts;
 };
 Rosbag2Metadata read_rosbag2_metadata(const std::string& folder);
 

@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "sim/config/config_error.h"
 #include "sim/config/yaml_reader.h"
+#include "sim/logs/read_progress.h"
 
 namespace driftlab {
 
@@ -60,7 +62,13 @@ std::vector<LogRecord> read_log_records(const std::string& path, const std::vect
   std::vector<LogRecord> records;
   std::string text;
   bool first = true;
+  std::error_code size_error;
+  const std::uintmax_t size = std::filesystem::file_size(path, size_error);
+  ReadProgressReporter progress(path, size_error ? 0 : size);
+  std::uint64_t bytes_read = 0;
   for (int line = 1; read_line(in, &text, path, line); ++line) {
+    bytes_read += text.size() + 1;
+    progress.at(bytes_read);
     if (text.find('\0') != std::string::npos) throw ConfigError({path, line, 1}, "binary data, not a text log");
     if (line == kMostLogLines) throw ConfigError({path, line, 1}, "more than 1000000000 lines; not a log driftlab reads");
     const std::string content = text.substr(0, text.find('#'));

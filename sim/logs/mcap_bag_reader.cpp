@@ -21,8 +21,9 @@
 #include "sim/config/yaml_reader.h"
 #include "sim/logs/bag_reader.h"
 #include "sim/logs/mcap_format.h"
-#include "sim/logs/ros1_message_decode.h"
-#include "sim/logs/ros2_cdr.h"
+#include "sim/logs/bag_message_decode.h"
+#include "sim/logs/read_progress.h"
+#include "sim/logs/serialized_messages.h"
 #include "sim/logs/rosbag2_compression.h"
 
 namespace driftlab {
@@ -74,20 +75,19 @@ class McapFile {
   const std::map<std::uint16_t, std::uint64_t>& counts() const { return counts_; }
 
   // Every message of these channels, with its log time, in the file's order.
-  void read(const std::vector<std::uint16_t>& wanted, std::vector<std::pair<std::uint64_t, std::vector<std::uint8_t>>>* messages,
-            std::vector<std::uint16_t>* channel_of) {
+  void read(const std::vector<std::uint16_t>& wanted, SerializedMessages* messages) {
     const auto want = [&](std::uint16_t id) { return std::find(wanted.begin(), wanted.end(), id) != wanted.end(); };
     for (const McapChunkPlace& chunk : chunks_) {
       if (!chunk.channels.empty() && std::none_of(chunk.channels.begin(), chunk.channels.end(), want)) continue;
       const std::vector<std::uint8_t> records = chunk_records(chunk.offset, chunk.length);
       for_each_record(records.data(), records.size(), 0, [&](McapOp op, McapCursor& c) {
-        if (op == McapOp::kMessage) take_message(c, want, messages, channel_of);
+        if (op == McapOp::kMessage) take_message(c, want, messages);
       });
     }
     for (const std::uint64_t at : loose_) {
       const std::vector<std::uint8_t> record = record_at(at);
       McapCursor c(record.data() + 9, record.size() - 9, at + 9);
-      take_message(c, want, messages, channel_of);
+      take_message(c, want, messages);
     }
   }
 
@@ -259,18 +259,17 @@ class McapFile {
     }
   }
 
-  void take_message(McapCursor& c, const std::function<bool(std::uint16_t)>& want,
-                    std::vector<std::pair<std::uint64_t, std::vector<std::uint8_t>>>* messages, std::vector<std::uint16_t>* channel_of) {
+  void take_message(McapCursor& c, const std::function<bool(std::uint16_t)>& want, SerializedMessages* messages) {
     const std::uint16_t channel = c.u16();
     if (!want(channel)) return;
     c.u32();
     const std::uint64_t log_time = c.u64();
     c.u64();
     const std::size_t size = c.left();
-    if (size > kMostCdrMessageBytes) fail(c.offset(), "a message of over 64 MB");
+    if (size > kMostBagMessageBytes) fail(c.offset(), "a message of over 64 MB");
     const std::uint8_t* data = c.take(size);
-    messages->emplace_back(log_time, std::vector<std::uint8_t>(data, data + size));
-    channel_of->push_back(channel);
+    const auto receive_ns = static_cast<std::int64_t>(std::min<std::uint64_t>(log_time, INT64_MAX));
+    messages->add(receive_ns, channels_.at(channel).encoding == "cdr" ? MessageEncoding::kCdr : MessageEncoding::kRos1, data, size);
   }
 
   std::string path_;
@@ -312,34 +311,33 @@ class McapBagReader : public BagReader {
     for (auto& [name, topic] : topics) topics_.push_back(topic);
   }
 
-  std::vector<BagMessage> read(const std::string& topic_name) override {
+  void for_each(const std::string& topic_name, const BagMessageVisitor& visit) override {
     const BagTopic* topic = readable_topic(topic_name);
-    std::vector<BagMessage> messages;
+    std::vector<BagMessage> decoded;
+    ReadProgressReporter progress(path_ + ", topic " + topic_name, 2 * topic->messages);  // gathered, then decoded
+    std::size_t done = 0;
     for (const std::unique_ptr<McapFile>& file : files_) {
       std::vector<std::uint16_t> wanted;
       for (const auto& [id, channel] : file->channels()) {
         if (channel.topic == topic_name) wanted.push_back(id);
       }
       if (wanted.empty()) continue;
-      std::vector<std::pair<std::uint64_t, std::vector<std::uint8_t>>> raw;
-      std::vector<std::uint16_t> channel_of;
-      file->read(wanted, &raw, &channel_of);
+      SerializedMessages serialized;
+      file->read(wanted, &serialized);
+      progress.at(2 * done + serialized.size());
       // In log-time order, as a bag plays: chunks may overlap in time.
-      std::vector<std::size_t> order(raw.size());
-      for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return raw[a].first < raw[b].first; });
-      std::size_t index = 0;
-      for (const std::size_t i : order) {
-        ++index;
+      serialized.for_each_in_time_order([&](std::size_t index, std::int64_t receive_ns, MessageEncoding encoding, const std::uint8_t* data,
+                                            std::size_t size) {
+        progress.at(2 * done + serialized.size() + index);
         const std::string where = "topic " + topic_name + ", message " + std::to_string(index) + ": ";
-        const auto receive_ns = static_cast<std::int64_t>(std::min<std::uint64_t>(raw[i].first, INT64_MAX));
+        decoded.clear();
         try {
-          if (zstd_messages_) raw[i].second = zstd_message(raw[i].second.data(), raw[i].second.size());
-          if (file->channels().at(channel_of[i]).encoding == "cdr") {
-            decode_cdr_message(topic->type, receive_ns, raw[i].second.data(), raw[i].second.size(), &messages);
-          } else {
-            decode_ros1_message(topic->type, receive_ns, raw[i].second.data(), raw[i].second.size(), &messages);
+          std::vector<std::uint8_t> decompressed;
+          if (zstd_messages_) {
+            decompressed = zstd_message(data, size);
+            data = decompressed.data(), size = decompressed.size();
           }
+          decode_bag_message(encoding, topic->type, receive_ns, data, size, &decoded);
         } catch (const ConfigError& e) {
           throw ConfigError({path_, 0, 0}, where + "does not decode: " + e.message());
         } catch (const eprosima::fastcdr::exception::Exception& e) {
@@ -347,9 +345,10 @@ class McapBagReader : public BagReader {
         } catch (const std::exception& e) {
           throw ConfigError({path_, 0, 0}, where + "does not decode as " + topic->type + ": " + e.what());
         }
-      }
+        for (BagMessage& m : decoded) visit(m);
+      });
+      done += serialized.size();
     }
-    return messages;
   }
 
  private:

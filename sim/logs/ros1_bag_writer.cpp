@@ -2,10 +2,7 @@
 #include "sim/logs/ros1_bag_writer.h"
 
 #include <rosbag/bag.h>
-#include <rosbag/view.h>
 
-#include "sim/config/config_error.h"
-#include "sim/logs/ros1_bag_check.h"
 #include "sim/logs/ros_console.h"
 #include "sim/logs/run_bag_messages.h"
 
@@ -44,21 +41,6 @@ void write_ros1_run_bag(const std::string& path, const EstimationSetup& setup, c
     sink.close();
   } catch (const std::exception& e) {
     throw std::runtime_error(std::string(e.what()) + console.said());
-  }
-}
-
-bool is_driftlab_ros1_bag(const std::string& path) {
-  try {
-    check_ros1_bag_structure(path);  // a file of the user's could be anything
-  } catch (const ConfigError&) {
-    return false;
-  }
-  CapturedRosConsole console;  // a file that is not a bag is an answer, not an error to print
-  try {
-    rosbag::Bag bag(path, rosbag::bagmode::Read);
-    return rosbag::View(bag, rosbag::TopicQuery("/driftlab/scenario")).size() > 0;
-  } catch (const std::exception&) {
-    return false;
   }
 }
 

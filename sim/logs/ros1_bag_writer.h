@@ -13,7 +13,4 @@ namespace driftlab {
 // Writes the bag at `path` (a temporary of run_bag.h's); throws std::runtime_error when it cannot.
 void write_ros1_run_bag(const std::string& path, const EstimationSetup& setup, const RunResult& result);
 
-// True when `path` is a ROS 1 bag driftlab wrote (it has /driftlab/scenario).
-bool is_driftlab_ros1_bag(const std::string& path);
-
 }  // namespace driftlab

@@ -15,7 +15,9 @@
 #include "sim/config/config_error.h"
 #include "sim/config/yaml_reader.h"
 #include "sim/logs/bag_reader.h"
-#include "sim/logs/ros2_cdr.h"
+#include "sim/logs/bag_message_decode.h"
+#include "sim/logs/read_progress.h"
+#include "sim/logs/serialized_messages.h"
 #include "sim/logs/rosbag2_compression.h"
 
 namespace driftlab {
@@ -83,6 +85,7 @@ class Ros2BagReader : public BagReader {
       if (metadata.storage != "sqlite3") throw ConfigError({path, 0, 0}, "is a rosbag2 folder of " + metadata.storage + " storage, not sqlite3");
       files_ = metadata.files;
       zstd_messages_ = metadata.zstd_messages;
+      counts_ = metadata.message_counts;
       if (metadata.zstd_files) {
         for (const std::string& file : files_) check_input_file(file);
         decompressed_ = std::make_unique<DecompressedBagFiles>(metadata.files);
@@ -112,6 +115,14 @@ class Ros2BagReader : public BagReader {
         topic.type = type;
         ids_[name].push_back({sqlite3_column_int64(list.get(), 0), file, names_[f]});
       }
+    }
+    // metadata.yaml's counts spare a scan of every file (a third of a
+    // replay's time); for_each holds the files to them.
+    bool counted = !counts_.empty();
+    for (const auto& [name, topic] : topics) counted = counted && counts_.count(name) > 0;
+    for (std::size_t f = 0; f < files_.size() && !counted; ++f) {
+      const std::string& file = files_[f];
+      Database db(file);
       Statement counts(db, "SELECT topic_id, COUNT(*) FROM messages GROUP BY topic_id", file);
       while (counts.step(file)) {
         for (auto& [name, entries] : ids_) {
@@ -123,30 +134,51 @@ class Ros2BagReader : public BagReader {
         }
       }
     }
-    for (auto& [name, topic] : topics) topics_.push_back(topic);
+    for (auto& [name, topic] : topics) {
+      if (counted) topic.messages = counts_.at(name);
+      topics_.push_back(topic);
+    }
+    if (!counted) counts_.clear();
   }
 
-  std::vector<BagMessage> read(const std::string& topic_name) override {
+  void for_each(const std::string& topic_name, const BagMessageVisitor& visit) override {
     const BagTopic* topic = readable_topic(topic_name);
-    std::vector<BagMessage> messages;
-    std::size_t index = 0;
+    std::vector<BagMessage> decoded;
+    std::size_t earlier_files = 0;  // messages of the topic in the bag's earlier files
+    ReadProgressReporter progress(path_ + ", topic " + topic_name, 2 * topic->messages);  // gathered, then decoded
     for (const Ros2Topic& entry : ids_.at(topic_name)) {
       Database db(entry.file);
-      Statement select(db, "SELECT timestamp, data FROM messages WHERE topic_id = ? ORDER BY timestamp, id", entry.file);
+      // In the table's order, then sorted by time here: ORDER BY timestamp
+      // walks rosbag2's timestamp index and fetches each row apart, 45% slower.
+      Statement select(db, "SELECT timestamp, data FROM messages WHERE topic_id = ? ORDER BY id", entry.file);
       sqlite3_bind_int64(select.get(), 1, entry.id);
+      SerializedMessages serialized;
       while (select.step(entry.file)) {
-        ++index;
         const void* data = sqlite3_column_blob(select.get(), 1);
-        std::size_t size = static_cast<std::size_t>(sqlite3_column_bytes(select.get(), 1));
-        const std::string where = "topic " + topic_name + ", message " + std::to_string(index) + ": ";
-        if (size > kMostCdrMessageBytes) throw ConfigError({entry.name, 0, 0}, where + "over 64 MB");
+        const auto size = static_cast<std::size_t>(sqlite3_column_bytes(select.get(), 1));
+        if (!counts_.empty() && earlier_files + serialized.size() == topic->messages) {
+          throw ConfigError({(fs::path(path_) / "metadata.yaml").string(), 0, 0},
+                            "topic " + topic_name + ": the bag holds more messages than its message_count, " + std::to_string(topic->messages));
+        }
+        if (size > kMostBagMessageBytes) {
+          throw ConfigError({entry.name, 0, 0}, "topic " + topic_name + ", message " + std::to_string(earlier_files + serialized.size() + 1) +
+                                                    " (in the file's order): over 64 MB");
+        }
+        serialized.add(sqlite3_column_int64(select.get(), 0), MessageEncoding::kCdr, data, size);
+        progress.at(2 * earlier_files + serialized.size());
+      }
+      serialized.for_each_in_time_order([&](std::size_t index, std::int64_t receive_ns, MessageEncoding encoding, const std::uint8_t* data,
+                                            std::size_t size) {
+        progress.at(2 * earlier_files + serialized.size() + index);
+        const std::string where = "topic " + topic_name + ", message " + std::to_string(earlier_files + index) + ": ";
         std::vector<std::uint8_t> decompressed;
+        decoded.clear();
         try {
           if (zstd_messages_) {
             decompressed = zstd_message(data, size);
             data = decompressed.data(), size = decompressed.size();
           }
-          decode_cdr_message(topic->type, sqlite3_column_int64(select.get(), 0), data, size, &messages);
+          decode_bag_message(encoding, topic->type, receive_ns, data, size, &decoded);
         } catch (const ConfigError& e) {
           throw ConfigError({entry.name, 0, 0}, where + "does not decode: " + e.message());
         } catch (const eprosima::fastcdr::exception::Exception& e) {
@@ -154,9 +186,10 @@ class Ros2BagReader : public BagReader {
         } catch (const std::runtime_error& e) {
           throw ConfigError({entry.name, 0, 0}, where + e.what());
         }
-      }
+        for (BagMessage& m : decoded) visit(m);
+      });
+      earlier_files += serialized.size();
     }
-    return messages;
   }
 
  private:
@@ -164,6 +197,7 @@ class Ros2BagReader : public BagReader {
   bool zstd_messages_ = false;
   std::vector<std::string> files_, names_;
   std::map<std::string, std::vector<Ros2Topic>> ids_;
+  std::map<std::string, std::size_t> counts_;  // metadata.yaml's, when it gives every topic's
 };
 
 }  // namespace

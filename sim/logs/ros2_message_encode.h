@@ -3,7 +3,7 @@
 // as ROS 2 would: CDR in the layout of each type's ROS 2 definition
 // (Header without seq, builtin_interfaces/Time), the type's ROS 2 name, and
 // its definition with those it uses, as an MCAP file's ros2msg schema holds
-// it. Decoding is ros2_cdr.h's, so a bag written here reads back bit for bit.
+// it. Decoding is bag_message_decode.h's, so a bag written here reads back bit for bit.
 #pragma once
 
 #include <cstdint>

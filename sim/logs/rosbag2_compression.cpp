@@ -13,7 +13,7 @@
 #include <zstd.h>
 
 #include "sim/config/config_error.h"
-#include "sim/logs/ros2_cdr.h"
+#include "sim/logs/bag_message_decode.h"
 
 namespace driftlab {
 
@@ -76,7 +76,7 @@ DecompressedBagFiles::~DecompressedBagFiles() {
 std::vector<std::uint8_t> zstd_message(const void* data, std::size_t size) {
   const unsigned long long n = ZSTD_getFrameContentSize(data, size);
   if (n == ZSTD_CONTENTSIZE_ERROR) throw std::runtime_error("is not a zstd frame (the bag says its messages are compressed)");
-  if (n == ZSTD_CONTENTSIZE_UNKNOWN || n > kMostCdrMessageBytes) {
+  if (n == ZSTD_CONTENTSIZE_UNKNOWN || n > kMostBagMessageBytes) {
     throw std::runtime_error("is a zstd frame of unknown size or over 64 MB");
   }
   std::vector<std::uint8_t> out(static_cast<std::size_t>(n));

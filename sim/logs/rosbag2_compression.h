@@ -32,7 +32,7 @@ class DecompressedBagFiles {
 
 // One message's zstd frame decompressed; std::runtime_error (for the reader
 // to put at its message) for bytes that are not one, or that would pass
-// kMostCdrMessageBytes.
+// kMostBagMessageBytes.
 std::vector<std::uint8_t> zstd_message(const void* data, std::size_t size);
 
 }  // namespace driftlab

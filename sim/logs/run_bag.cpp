@@ -36,9 +36,8 @@ RunBagFormat run_bag_format(const std::string& path) {
 
 bool is_driftlab_bag(const std::string& path) {
   std::error_code error;
-  if (run_bag_format(path) == RunBagFormat::kRos1) return is_driftlab_ros1_bag(path);
   const fs::path target = without_slash(path);
-  if (fs::is_directory(target, error)) {
+  if (run_bag_format(path) != RunBagFormat::kRos1 && fs::is_directory(target, error)) {
     // Only what driftlab writes there: its metadata.yaml and one .db3.
     std::size_t entries = 0;
     for (fs::directory_iterator it(target, error), end; !error && it != end; it.increment(error)) {
