@@ -245,18 +245,26 @@ ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar) {
   }
   logs.truth = std::move(truth.poses);
   logs.truth_dropped = truth.dropped;
-  // The truth's clock runs time_offset_s ahead of the odometry's: its stamp t is odometry time t − offset.
-  if (config.truth_time_offset_s != 0.0) {
-    for (TimedPose& pose : logs.truth) pose.t_s -= config.truth_time_offset_s;
-  }
+  apply_truth_time_offset(config.truth_time_offset_s, &logs.truth);
   return logs;
+}
+
+void apply_truth_time_offset(double offset_s, Trajectory* truth) {
+  if (offset_s == 0.0) return;
+  for (TimedPose& pose : *truth) pose.t_s -= offset_s;
+}
+
+RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunResult result = replay_log(config, read_replay_logs(config), recording);
+  result.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();  // the reading too
+  return result;
 }
 
 // Long: the replay's loop in stamp order (odometry, sonar, laser, records,
 // snapshots), the same order as the simulator's, which the hashes depend on.
-RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording) {
+RunResult replay_log(const ReplayConfig& config, ReplayLogs logs, const RecordOptions& recording) {
   const auto wall_start = std::chrono::steady_clock::now();
-  ReplayLogs logs = read_replay_logs(config);
   const OdometryLog& odometry = logs.odometry;
   const std::vector<SonarRecord>& sonar = logs.sonar;
   const Trajectory& truth = logs.truth;

@@ -86,9 +86,15 @@ struct ReplayLogs {
 // Throws ConfigError for a malformed log or bag.
 ReplayLogs read_replay_logs(const ReplayConfig& config, bool with_sonar = true);
 
+// The logs' truth stamps moved onto the odometry's clock: a truth clock
+// offset_s ahead gives stamp t at odometry time t − offset_s.
+void apply_truth_time_offset(double offset_s, Trajectory* truth);
+
 // Reads the logs and replays them through one estimation session; throws
 // ConfigError for a malformed log. `recording` as in a run: what to keep, the
 // run folder to stream to, and what draws the snapshots (none: no snapshots).
 RunResult replay_log(const ReplayConfig& config, const RecordOptions& recording = {});
+// The same over logs already read for `config` (read_replay_logs's).
+RunResult replay_log(const ReplayConfig& config, ReplayLogs logs, const RecordOptions& recording = {});
 
 }  // namespace driftlab

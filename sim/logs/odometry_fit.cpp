@@ -23,14 +23,18 @@ struct FitInput {
   std::vector<bool> unintegrated;
   Trajectory truth;
   double truth_max_gap_s = 1.0;
+  ReplayLogs logs;  // as read, the truth on its own clock: the fit's check replays them
 };
 
 FitInput fit_input(const ReplayConfig& config) {
   if (!config.has_truth()) throw ConfigError({config.setup.source_file, 0, 0}, "truth: is needed to fit odometry against");
-  const ReplayLogs logs = read_replay_logs(config, false);
+  ReplayConfig unshifted = config;
+  unshifted.truth_time_offset_s = 0.0;
+  FitInput in;
+  in.logs = read_replay_logs(unshifted, false);
+  const ReplayLogs& logs = in.logs;
   const OdometryLog& log = logs.odometry;
   const DiffDriveGeometry geometry = config.setup.odometry_geometry();
-  FitInput in;
   for (std::size_t i = 0; i < log.size(); ++i) {
     if (log.format == OdometryLogFormat::kTicks) {
       in.steps.push_back({log.ticks[i].t_s, i == 0 ? OdometryIncrement{} : wheel_increment(geometry, log.ticks[i - 1], log.ticks[i])});
@@ -41,6 +45,7 @@ FitInput fit_input(const ReplayConfig& config) {
   in.unintegrated.assign(in.steps.size(), false);
   for (std::size_t i : log.unintegrated) in.unintegrated[i] = true;
   in.truth = logs.truth;
+  apply_truth_time_offset(config.truth_time_offset_s, &in.truth);
   in.truth_max_gap_s = config.truth_max_gap_s;
   return in;
 }
@@ -363,10 +368,14 @@ OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFit
   check.setup.snapshots.clear();
   check.sonar_file.clear();
   check.sonar_bag.clear();
+  check.laser_file.clear();
+  check.laser_bag.clear();
   check.setup.sonar.enabled = false;
   RunResult result;
   try {
-    result = replay_log(check);
+    ReplayLogs logs = std::move(in.logs);  // the fit's, read once
+    apply_truth_time_offset(check.truth_time_offset_s, &logs.truth);
+    result = replay_log(check, std::move(logs));
   } catch (const ConfigError& e) {
     report.not_checked_because = e.message();  // the truth does not cover the log's start, and no start is given
     return report;
