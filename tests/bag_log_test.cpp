@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -865,6 +866,34 @@ TEST(RunBag, Ros2BagsReplayToTheRunsHashAndScoreAsTheRos1Bag) {
   }
   EXPECT_TRUE(std::filesystem::is_regular_file(dir.path("run2/metadata.yaml")));
   EXPECT_TRUE(std::filesystem::is_regular_file(dir.path("run2/run2_0.db3")));
+  // Each topic's offered QoS, in metadata.yaml and the topics table alike: the
+  // map, static transforms and scenario latched, the rest reliable and volatile.
+  std::map<std::string, std::string> in_table;
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open_v2(dir.path("run2/run2_0.db3").c_str(), &db, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* select = nullptr;
+    sqlite3_prepare_v2(db, "SELECT name, offered_qos_profiles FROM topics", -1, &select, nullptr);
+    while (sqlite3_step(select) == SQLITE_ROW) {
+      in_table[reinterpret_cast<const char*>(sqlite3_column_text(select, 0))] = reinterpret_cast<const char*>(sqlite3_column_text(select, 1));
+    }
+    sqlite3_finalize(select);
+    sqlite3_close(db);
+  }
+  const YAML::Node metadata = YAML::LoadFile(dir.path("run2/metadata.yaml"));
+  std::size_t checked = 0;
+  for (const YAML::Node& topic : metadata["rosbag2_bagfile_information"]["topics_with_message_count"]) {
+    const std::string name = topic["topic_metadata"]["name"].as<std::string>();
+    const std::string qos = topic["topic_metadata"]["offered_qos_profiles"].as<std::string>();
+    EXPECT_EQ(in_table.at(name), qos) << name;
+    const YAML::Node profile = YAML::Load(qos)[0];
+    const bool latched = name == "/map" || name == "/tf_static" || name == "/driftlab/scenario";
+    EXPECT_EQ(profile["durability"].as<int>(), latched ? 1 : 2) << name;  // rmw: transient local, volatile
+    EXPECT_EQ(profile["reliability"].as<int>(), 1) << name;              // reliable
+    EXPECT_EQ(profile["depth"].as<int>(), latched ? 1 : 10) << name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, in_table.size());
   // The folder again, over itself; never over a folder that holds a file of the user's.
   EXPECT_EQ(run_driftlab("run " + scenario + " --bag " + dir.path("run2") + " --out " + dir.path("again")).exit_code, 0);
   dir.write("run2/notes.txt", "mine");

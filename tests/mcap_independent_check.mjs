@@ -62,4 +62,9 @@ for (const path of process.argv.slice(2)) {
   for (const topic of [...first.keys()].sort()) {
     if (topic !== "/driftlab/scenario") console.log(`FIRST ${topic} ${JSON.stringify(first.get(topic), replacer)}`);
   }
+  // Each channel's offered QoS as `ros2 bag play` takes it: its durability (1 transient local, 2 volatile).
+  for (const channel of [...indexed.channelsById.values()].sort((a, b) => (a.topic < b.topic ? -1 : 1))) {
+    const qos = channel.metadata.get("offered_qos_profiles") ?? "";
+    console.log(`QOS ${channel.topic} durability=${/durability: (\d)/.exec(qos)?.[1] ?? "none"} reliability=${/reliability: (\d)/.exec(qos)?.[1] ?? "none"}`);
+  }
 }

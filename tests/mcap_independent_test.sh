@@ -43,4 +43,8 @@ grep -q '^FIRST /truth {"header":{"stamp":{"sec":0,"nanosec":0},"frame_id":"map"
 grep -q '^FIRST /map {"header":{"stamp":{"sec":0,"nanosec":0},"frame_id":"map"},"info":{"map_load_time":{"sec":0,"nanosec":0},"resolution":0.05' \
   "$work/check.txt" || fail "the /map grid decodes otherwise"
 grep -q '^FIRST /sonar {"header":{"stamp":.*"variance":0}' "$work/check.txt" || fail "no /sonar message decoded, with its variance"
+# Latched as map_server and static_transform_publisher offer them; the rest reliable and volatile.
+for expected in "/map durability=1" "/tf_static durability=1" "/driftlab/scenario durability=1" "/tf durability=2" "/joint_states durability=2"; do
+  grep -q "^QOS $expected reliability=1$" "$work/check.txt" || fail "expected QOS $expected reliability=1 in: $(grep '^QOS' "$work/check.txt" | tr '\n' ' ')"
+done
 echo "mcap_independent_test: Foxglove's readers take driftlab's MCAP: $(wc -l < "$work/check.txt") lines"

@@ -19,6 +19,21 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// The QoS a topic's publisher offers, as rosbag2 records it (its integer
+// form, which every distribution from Humble reads): `ros2 bag play`
+// publishes each topic so. The map, the static transforms and the scenario
+// are latched (transient local, the last message kept for a late
+// subscriber, as map_server and static_transform_publisher offer them);
+// every other topic is reliable and volatile, rclcpp's default. Durations
+// are left unspecified (0), which means the middleware's default.
+std::string offered_qos_profiles(const std::string& topic) {
+  const bool latched = topic == "/map" || topic == "/tf_static" || topic == "/driftlab/scenario";
+  const std::string unspecified = "\n    sec: 0\n    nsec: 0\n";
+  return std::string("- history: 1\n  depth: ") + (latched ? "1" : "10") + "\n  reliability: 1\n  durability: " + (latched ? "1" : "2") +
+         "\n  deadline:" + unspecified + "  lifespan:" + unspecified + "  liveliness: 1\n  liveliness_lease_duration:" + unspecified +
+         "  avoid_ros_namespace_conventions: false";
+}
+
 // Every message as its ROS 2 type and CDR bytes; a format's sink stores them.
 class Ros2Sink : public RunBagSink {
  public:
@@ -67,7 +82,8 @@ class McapSink : public Ros2Sink {
       if (schema == schemas_.end()) {
         schema = schemas_.emplace(type, mcap_.add_schema(ros2_type_name(type), "ros2msg", ros2_message_definition(type))).first;
       }
-      channel = channels_.emplace(topic, mcap_.add_channel(topic, "cdr", schema->second)).first;
+      channel = channels_.emplace(topic, mcap_.add_channel(topic, "cdr", schema->second, {{"offered_qos_profiles", offered_qos_profiles(topic)}}))
+                    .first;
     }
     mcap_.write(channel->second, receive.toNSec(), receive.toNSec(), cdr.data(), cdr.size());
   }
@@ -119,10 +135,11 @@ class SqliteSink : public Ros2Sink {
     if (t == topics_.end()) {
       Topic entry{static_cast<int>(topics_.size()) + 1, ros2_type_name(type), 0};
       sqlite3_stmt* add = nullptr;  // bound, not spliced: a name may hold a quote
-      sqlite3_prepare_v2(db_, "INSERT INTO topics VALUES(?, ?, ?, 'cdr', '')", -1, &add, nullptr);
+      sqlite3_prepare_v2(db_, "INSERT INTO topics VALUES(?, ?, ?, 'cdr', ?)", -1, &add, nullptr);
       sqlite3_bind_int(add, 1, entry.id);
       sqlite3_bind_text(add, 2, topic.c_str(), -1, SQLITE_TRANSIENT);
       sqlite3_bind_text(add, 3, entry.type.c_str(), -1, SQLITE_TRANSIENT);
+      sqlite3_bind_text(add, 4, offered_qos_profiles(topic).c_str(), -1, SQLITE_TRANSIENT);
       const int done = sqlite3_step(add);
       sqlite3_finalize(add);
       if (done != SQLITE_DONE) throw std::runtime_error(path_ + ": " + sqlite3_errmsg(db_));
@@ -167,8 +184,10 @@ void write_ros2_sqlite_run_bag(const std::string& folder, const std::string& nam
        << "  starting_time:\n    nanoseconds_since_epoch: " << sink.first_ns << "\n"
        << "  message_count: " << sink.messages << "\n  topics_with_message_count:\n";
   for (const auto& [topic, t] : sink.topics()) {
+    std::string qos;  // a double-quoted YAML string, its line breaks escaped
+    for (const char c : offered_qos_profiles(topic)) qos += c == '\n' ? std::string("\\n") : std::string(1, c);
     meta << "    - topic_metadata:\n        name: " << topic << "\n        type: " << t.type
-         << "\n        serialization_format: cdr\n        offered_qos_profiles: \"\"\n      message_count: " << t.count << "\n";
+         << "\n        serialization_format: cdr\n        offered_qos_profiles: \"" << qos << "\"\n      message_count: " << t.count << "\n";
   }
   meta << "  compression_format: \"\"\n  compression_mode: \"\"\n  relative_file_paths:\n    - " << db3 << "\n"
        << "  files:\n    - path: " << db3 << "\n      starting_time:\n        nanoseconds_since_epoch: " << sink.first_ns
