@@ -13,6 +13,7 @@ namespace {
 
 // Fills interval and p-value for an estimate with standard error `se`.
 void finish(double se, double confidence, MeanDifference* d) {
+  d->standard_error = se;
   if (se == 0.0) {
     d->low = d->high = d->difference;
     d->p_value = d->difference == 0.0 ? 1.0 : 0.0;

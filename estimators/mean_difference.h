@@ -18,6 +18,7 @@ struct MeanDifference {
   double high = 0.0;
   double p_value = 1.0;     // two-sided, for "no difference"
   double degrees_of_freedom = 0.0;
+  double standard_error = 0.0;  // of the difference
 };
 
 // b[i] − a[i] over the pairs where both are finite; needs equal sizes and at

@@ -63,7 +63,7 @@ driftlab_test(world_artifacts_test LINKS driftlab_physics SOURCES world_artifact
 driftlab_test(occupancy_grid_test LINKS driftlab_physics SOURCES occupancy_grid_test.cpp)
 driftlab_test(laser_test LINKS driftlab_physics SOURCES laser_test.cpp)
 add_dependencies(occupancy_grid_test driftlab)
-driftlab_test(sweep_test LINKS driftlab_sweep SOURCES sweep_test.cpp)
+driftlab_test(sweep_test LINKS driftlab_sweep SOURCES sweep_test.cpp compare_margins_test.cpp)
 driftlab_test(odometry_fit_test LINKS driftlab_logs SOURCES odometry_fit_real_log_test.cpp)
 add_dependencies(odometry_fit_test driftlab)
 driftlab_test(bag_log_test LINKS driftlab_logs SOURCES bag_log_test.cpp mcap_test.cpp)

@@ -160,5 +160,91 @@ TEST(CompareCommand, FindsAWiderAxleAndNothingBetweenASweepAndItself) {
   EXPECT_NE(runs.out.find("say nothing of significance"), std::string::npos) << runs.out;
 }
 
+// One verdict: a missed bound is FAILED only where the command fails on it
+// (--check, or --junit, whose report names it); unchecked, it is "missed (not checked)".
+TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {
+  TempDir dir;
+  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
+  for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  dir.write("missed.yaml", scenario + "expect_sweep:\n  dead_reckoning:\n    ate_rmse_m: {mean: {max: -1}}\n");
+  const std::string sweep = "sweep " + dir.path("missed.yaml") + " --seeds 1..3 -j 2 --set duration_s=10 --out ";
+  const CommandResult unchecked = run_driftlab(sweep + dir.path("a"));
+  EXPECT_EQ(unchecked.exit_code, 0) << unchecked.out;
+  EXPECT_NE(unchecked.out.find("missed (not checked): dead_reckoning.ate_rmse_m.mean = "), std::string::npos) << unchecked.out;
+  EXPECT_EQ(unchecked.out.find("FAILED"), std::string::npos) << unchecked.out;
+  const CommandResult reported = run_driftlab(sweep + dir.path("b") + " --junit " + dir.path("b.xml"));
+  EXPECT_EQ(reported.exit_code, 1) << reported.out;
+  EXPECT_NE(reported.out.find("FAILED dead_reckoning.ate_rmse_m.mean = "), std::string::npos) << reported.out;
+  EXPECT_NE(reported.out.find("FAILED 1 of 1 expect_sweep bound(s) missed"), std::string::npos) << reported.out;
+  EXPECT_NE(read_file(dir.path("b.xml")).find("expect_sweep\" tests=\"1\" failures=\"1\""), std::string::npos);
+}
+
+// The baseline gate: a Gaussian pose made overconfident (its error model a
+// quarter of the calibrated one) is failed against main's sweep, and main's
+// sweep passes against itself, by `compare --check` and by `sweep --baseline`;
+// both say it in their lines, their JUnit and their exit code.
+TEST(CompareCommand, TheBaselineGateFailsAnOverconfidentGaussianAndPassesItself) {
+  TempDir dir;
+  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
+  for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  dir.write("gated.yaml", scenario + "expect_compare:\n  gaussian:\n    nees_mean: {rise_at_most: 1.0}\n"
+                                     "    ate_rmse_m: {worse_by_at_most: 10%}\n");
+  const std::string gated = dir.path("gated.yaml");
+  const std::string seeds = " --seeds 1..6 -j 2 --set duration_s=30";
+  const std::string overconfident = " --set estimators.gaussian.error_model.k_range_m2_per_m=2.4e-7"
+                                    " --set estimators.gaussian.error_model.k_turn_rad2_per_rad=1.4e-6"
+                                    " --set estimators.gaussian.error_model.k_drift_rad2_per_m=8.8e-6";
+  ASSERT_EQ(run_driftlab("-q sweep " + gated + seeds + " --out " + dir.path("main")).exit_code, 0);
+  ASSERT_EQ(run_driftlab("-q sweep " + gated + seeds + overconfident + " --out " + dir.path("pr")).exit_code, 0);
+
+  const CommandResult caught = run_driftlab("compare " + dir.path("main") + " " + dir.path("pr") + " --check --junit " + dir.path("c.xml"));
+  EXPECT_EQ(caught.exit_code, 1) << caught.out;
+  EXPECT_NE(caught.out.find("  FAILED gaussian.nees_mean rises at most 1: change +"), std::string::npos) << caught.out;
+  EXPECT_NE(caught.out.find("  PASSED gaussian.ate_rmse_m rises at most 10%: change +0,"), std::string::npos) << caught.out;
+  EXPECT_NE(caught.out.find("FAILED 1 of 2 expect_compare margin(s)"), std::string::npos) << caught.out;
+  const std::string junit = read_file(dir.path("c.xml"));
+  EXPECT_NE(junit.find("name=\"quickstart.expect_compare\" tests=\"3\" failures=\"1\""), std::string::npos) << junit;
+  EXPECT_NE(junit.find("name=\"gaussian.nees_mean rises at most 1\" time=\"0.000\"><failure message=\"gaussian.nees_mean"), std::string::npos)
+      << junit;
+  const JsonValue json = JsonValue::parse(run_driftlab("--json compare " + dir.path("main") + " " + dir.path("pr") + " --check").out);
+  EXPECT_EQ(json["exit_code"], 1);
+  ASSERT_EQ(json["comparison"]["margins"].size(), 2u);
+  EXPECT_EQ(json["comparison"]["margins"][0]["margin"], "gaussian.nees_mean rises at most 1");
+  EXPECT_EQ(json["comparison"]["margins"][0]["passed"], false);
+  EXPECT_GT(json["comparison"]["rows"].size(), 20u);
+
+  const CommandResult itself = run_driftlab("compare " + dir.path("main") + " " + dir.path("main") + " --check");
+  EXPECT_EQ(itself.exit_code, 0) << itself.out;
+  EXPECT_NE(itself.out.find("expect_compare: 2 of 2 held"), std::string::npos) << itself.out;
+  const CommandResult unchecked = run_driftlab("compare " + dir.path("main") + " " + dir.path("pr"));
+  EXPECT_EQ(unchecked.exit_code, 0);
+  EXPECT_EQ(unchecked.out.find("FAILED"), std::string::npos) << "nothing is FAILED that does not fail: " << unchecked.out;
+
+  // The same gate run by the sweep itself, its JUnit holding both suites.
+  const CommandResult sweep_caught = run_driftlab("sweep " + gated + seeds + overconfident + " --out " + dir.path("pr2") + " --baseline " +
+                                                  dir.path("main") + " --check --junit " + dir.path("s.xml"));
+  EXPECT_EQ(sweep_caught.exit_code, 1) << sweep_caught.out;
+  EXPECT_NE(read_file(dir.path("s.xml")).find("quickstart.expect_sweep"), std::string::npos);
+  EXPECT_NE(read_file(dir.path("s.xml")).find("quickstart.expect_compare\" tests=\"3\" failures=\"1\""), std::string::npos);
+  EXPECT_EQ(run_driftlab("sweep " + gated + seeds + " --out " + dir.path("main2") + " --baseline " + dir.path("main") + " --check").exit_code, 0);
+
+  // Bad input: exit 2, before any run.
+  for (const auto& [arguments, words] : std::vector<std::pair<std::string, std::string>>{
+           {"compare " + dir.path("main") + " " + dir.path("pr") + " --check --expect " + source_path("scenarios/quickstart.yaml"),
+            "states no expect_compare margins to check"},
+           {"sweep " + gated + seeds + " --out " + dir.path("x") + " --baseline " + dir.path("main"), "is judged by --check: give it"},
+           {"sweep " + gated + seeds + " --out " + dir.path("y") + " --baseline " + dir.path("none") + " --check", dir.path("none")}}) {
+    const CommandResult bad = run_driftlab(arguments);
+    EXPECT_EQ(bad.exit_code, 2) << arguments << ": " << bad.out;
+    EXPECT_NE(bad.out.find(words), std::string::npos) << bad.out;
+    EXPECT_FALSE(std::filesystem::exists(dir.path("x")) || std::filesystem::exists(dir.path("y")));
+  }
+  dir.write("bad_margin.yaml", scenario + "expect_compare:\n  gaussian:\n    nees_mean: {worse_by_at_most: 1}\n");
+  const CommandResult bad_margin = run_driftlab("compare " + dir.path("main") + " " + dir.path("pr") + " --check --expect " + dir.path("bad_margin.yaml"));
+  EXPECT_EQ(bad_margin.exit_code, 2);
+  EXPECT_NE(bad_margin.out.find("bad_margin.yaml:"), std::string::npos) << bad_margin.out;
+  EXPECT_NE(bad_margin.out.find("a NEES is worse either way"), std::string::npos) << bad_margin.out;
+}
+
 }  // namespace
 }  // namespace driftlab

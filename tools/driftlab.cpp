@@ -11,7 +11,7 @@
 //   driftlab sweep SCENARIO [--seeds 1..N] [--set K=V]... [--grid K=V1,V2]... [-j N] [--shard K/N] [--check]
 //                                                  many seeded runs on worker processes, statistics, a CI gate
 //   driftlab merge DIR... [--out DIR]              shards of a sweep into what the whole sweep writes
-//   driftlab compare A B                           each metric's change between two runs or two sweeps
+//   driftlab compare A B [--check]                 each metric's change between two runs or two sweeps; B held to expect_compare
 //   driftlab calibrate ...                         §1.4.6 from measurements or in the simulator
 //   driftlab render SCENARIO --at T [...]          one off-screen snapshot at time T
 //   driftlab plot FOLDER [--format png|svg|pdf]    a run's errors, NEES, trajectories; a sweep's metrics (matplotlib)
@@ -389,6 +389,8 @@ Command add_sweep(CLI::App& app) {
   sweep->add_option("--out", o->out_dir, "Sweep folder to write (default runs/<scenario>-sweep)");
   sweep->add_option("--junit", o->junit_file, "Also write JUnit XML (runs and expect_sweep bounds) to this file");
   sweep->add_flag("--check", o->check, "Exit 1 when an expect_sweep bound of the scenario is missed");
+  sweep->add_option("--baseline", o->baseline,
+                    "A sweep folder (kept from main, or a release's) the new sweep is held to by the scenario's expect_compare (with --check)");
   sweep->add_flag("--bag", o->bags, "Also write each run as a bag, <out>/bags/seed<N>.bag (or .mcap), to play into an estimator");
   sweep->add_option("--bag-format", o->bag_format, "bag (ROS 1, rosbag play) or mcap (ROS 2, ros2 bag play)")
       ->capture_default_str()->check(CLI::IsMember({"bag", "mcap"}));
@@ -415,14 +417,14 @@ Command add_merge(CLI::App& app) {
 }
 
 Command add_compare(CLI::App& app) {
-  struct Options {
-    std::string a, b;
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<driftlab::CompareCommandOptions>();
   CLI::App* compare = app.add_subcommand("compare", "Each metric's change from A to B, with its significance for sweeps");
-  compare->add_option("a", o->a, "Run folder or sweep folder (before)")->required();
-  compare->add_option("b", o->b, "Run folder or sweep folder (after)")->required();
-  return {compare, [o] { return driftlab::compare_command(o->a, o->b); }};
+  compare->add_option("a", o->a, "Run folder or sweep folder (before: the baseline)")->required();
+  compare->add_option("b", o->b, "Run folder or sweep folder (after: the candidate)")->required();
+  compare->add_flag("--check", o->check, "Exit 1 when B is shown beyond a margin of its scenario's expect_compare (sweeps)");
+  compare->add_option("--expect", o->expect_file, "The scenario whose expect_compare margins --check judges (default: B's)");
+  compare->add_option("--junit", o->junit_file, "Also write JUnit XML of the margins to this file (implies --check)");
+  return {compare, [o] { return driftlab::compare_command(*o); }};
 }
 
 Command add_calibrate(CLI::App& app) {

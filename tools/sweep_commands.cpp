@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <thread>
 
@@ -51,7 +53,7 @@ std::string reproduce_command(const SweepPlan& plan, const RunRecord& r) {
 
 void print_summary(const SweepPlan& plan, const std::vector<RunRecord>& records,
                    const std::vector<CombinationAggregate>& combinations,
-                   const std::vector<SweepExpectationOutcome>& outcomes) {
+                   const std::vector<SweepExpectationOutcome>& outcomes, bool check) {
   for (const CombinationAggregate& c : combinations) {
     std::string values;
     for (const ScenarioOverride& o : c.values) values += (values.empty() ? "" : ", ") + o.describe();
@@ -99,13 +101,20 @@ void print_summary(const SweepPlan& plan, const std::vector<RunRecord>& records,
                 reproduce_command(plan, r).c_str());
   }
   if (not_passed > listed) std::printf("... and %zu more runs that did not pass (sweep.csv)\n", not_passed - listed);
-  for (const auto& o : outcomes) std::printf("%s\n", o.describe().c_str());
+  for (const auto& o : outcomes) {
+    // Unchecked, a bound is reported as held or missed, never as PASSED or FAILED: that is the exit code's to say.
+    std::string line = o.describe();
+    if (!check) line = (o.passed ? "held (not checked): " : "missed (not checked): ") + line.substr(line.find(' ') + 1);
+    std::printf("%s\n", line.c_str());
+  }
 }
 
 }  // namespace
 
 int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
                  const std::string& out_dir, const std::string& junit_file, bool check, bool quiet) {
+  // A report that names a failure fails the command (one verdict); a shard is judged once merged.
+  check = check || (!junit_file.empty() && plan.shard_count == 1);
   const std::vector<CombinationAggregate> combinations = aggregate_sweep(plan, scenario, records);
   const std::vector<SweepExpectationOutcome> outcomes = check_sweep_expectations(scenario.sweep_expectations, combinations);
   finish_sweep_folder(out_dir, {{"sweep.json", sweep_json(plan, scenario, records, combinations, outcomes)},
@@ -114,7 +123,7 @@ int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vec
   if (!junit_file.empty()) {
     write_output_file(junit_file, sweep_junit(plan, scenario, records, outcomes), kJunitSignature);
   }
-  if (!quiet) print_summary(plan, records, combinations, outcomes);
+  if (!quiet) print_summary(plan, records, combinations, outcomes, check);
   std::size_t errors = 0, missed = 0;
   for (const RunRecord& r : records) errors += r.status.rfind("error", 0) == 0;
   for (const auto& o : outcomes) missed += !o.passed;
@@ -181,6 +190,46 @@ SweepResultKeeper bag_writer(const SweepPlan& plan, const std::string& out_dir) 
   };
 }
 
+// What of the sweep's cost is over its limits (empty: none), from the
+// costliest combination's run, for every run of this shard: an upper bound.
+std::string sweep_cost_excess_of(const SweepPlan& plan, const std::vector<Scenario>& combinations, bool bags, int workers) {
+  RunCost worst;
+  for (const Scenario& combination : combinations) {
+    RunCost cost = estimate_run_cost(combination, bags);
+    // A run's bag holds about what its recorded run folder would.
+    if (bags) cost.sweep_record_bytes += cost.folder_bytes;
+    if (cost.memory_bytes > worst.memory_bytes) worst.memory_bytes = cost.memory_bytes, worst.memory_driver = cost.memory_driver;
+    worst.simulated_s = std::max(worst.simulated_s, cost.simulated_s);
+    worst.physics_steps = std::max(worst.physics_steps, cost.physics_steps);
+    worst.sweep_record_bytes = std::max(worst.sweep_record_bytes, cost.sweep_record_bytes);
+  }
+  const double runs = std::ceil(static_cast<double>(plan.run_count()) / plan.shard_count);
+  return sweep_cost_excess(worst, runs, workers);
+}
+
+// --baseline's options, checked before any run: bad input, never a sweep's worth of work first.
+void check_baseline(const SweepCommandOptions& options, const SweepPlan& plan, const Scenario& base) {
+  if (!options.check) throw std::invalid_argument("sweep --baseline " + options.baseline + ": the comparison is judged by --check: give it");
+  if (plan.shard_count > 1) throw std::invalid_argument("sweep --baseline judges a whole sweep, not one shard");
+  if (base.compare_margins.empty()) {
+    throw std::invalid_argument("sweep --baseline: " + plan.scenario_file + " states no expect_compare margins to check");
+  }
+  read_sweep_folder(options.baseline);
+}
+
+// The new sweep against the baseline, by the scenario's margins; its JUnit suite beside the sweep's own.
+int judge_against_baseline(const SweepCommandOptions& options, const SweepPlan& plan, const std::string& out_dir) {
+  CompareCommandOptions compare;
+  compare.a = options.baseline;
+  compare.b = out_dir;
+  compare.check = true;
+  compare.expect_file = plan.scenario_file;
+  compare.junit_file = options.junit_file;
+  compare.junit_beside_sweep = true;
+  std::printf("against the baseline %s:\n", options.baseline.c_str());
+  return compare_command(compare);
+}
+
 }  // namespace
 
 int sweep_command(const SweepCommandOptions& options) {
@@ -205,27 +254,16 @@ int sweep_command(const SweepCommandOptions& options) {
   const std::uint64_t default_count = base.sweep_seed_count ? base.sweep_seed_count : kDefaultSeedCount;
   plan.seeds = parse_seeds(options.seeds.empty() ? "1.." + std::to_string(default_count) : options.seeds, "--seeds");
   plan.check_size();
-  if (options.check && base.sweep_expectations.empty()) {
+  if (options.check && base.sweep_expectations.empty() && options.baseline.empty()) {
     std::fprintf(stderr, "driftlab sweep: --check: %s states no expect_sweep bounds to check\n", plan.scenario_file.c_str());
     return kExitBadInput;
   }
+  if (!options.baseline.empty()) check_baseline(options, plan, base);
   const std::vector<Scenario> combinations = load_combinations(plan);
   SweepExecutionOptions execution_options;
   execution_options.workers = options.workers > 0 ? options.workers : available_cores();
   if (!options.allow_large) {
-    // The costliest combination's, for every run of this shard: an upper bound.
-    RunCost worst;
-    for (const Scenario& combination : combinations) {
-      RunCost cost = estimate_run_cost(combination, options.bags);
-      // A run's bag holds about what its recorded run folder would.
-      if (options.bags) cost.sweep_record_bytes += cost.folder_bytes;
-      if (cost.memory_bytes > worst.memory_bytes) worst.memory_bytes = cost.memory_bytes, worst.memory_driver = cost.memory_driver;
-      worst.simulated_s = std::max(worst.simulated_s, cost.simulated_s);
-      worst.physics_steps = std::max(worst.physics_steps, cost.physics_steps);
-      worst.sweep_record_bytes = std::max(worst.sweep_record_bytes, cost.sweep_record_bytes);
-    }
-    const double runs = std::ceil(static_cast<double>(plan.run_count()) / plan.shard_count);
-    if (const std::string excess = sweep_cost_excess(worst, runs, execution_options.workers); !excess.empty()) {
+    if (const std::string excess = sweep_cost_excess_of(plan, combinations, options.bags, execution_options.workers); !excess.empty()) {
       std::fprintf(stderr, "driftlab sweep: %s: %s; give --allow-large to run it anyway\n", plan.scenario_file.c_str(),
                    excess.c_str());
       return kExitBadInput;
@@ -255,8 +293,9 @@ int sweep_command(const SweepCommandOptions& options) {
   std::fflush(stdout);
   const SweepExecution execution = execute_sweep(plan, combinations, execution_options);
   bar.finish();
-  const int code = finish_sweep(plan, combinations.front(), execution.records, out_dir, options.junit_file, options.check,
-                                options.quiet);
+  int code = finish_sweep(plan, combinations.front(), execution.records, out_dir, options.junit_file, options.check,
+                          options.quiet);
+  if (!options.baseline.empty()) code = std::max(code, judge_against_baseline(options, plan, out_dir));  // the worse verdict
   const std::size_t made = execution.records.size() - execution.resumed;
   std::printf("%zu runs (%zu resumed) in %.2f s on %d workers: %.2f runs/s; the runs' own time %.2f s\n",
               execution.records.size(), execution.resumed, execution.wall_time_s, execution_options.workers,
@@ -300,8 +339,48 @@ int merge_command(const std::vector<std::string>& shard_dirs, std::string out_di
   return finish_sweep(merged.plan, merged.combinations.front(), merged.records, out_dir, junit_file, check, false);
 }
 
-int compare_command(const std::string& a, const std::string& b) {
-  std::printf("%s", compare_folders(a, b).report().c_str());
+int compare_command(const CompareCommandOptions& options) {
+  const bool check = options.check || !options.junit_file.empty();  // a report that says FAILED fails the command
+  if (!options.junit_file.empty() && !options.junit_beside_sweep) check_output_file(options.junit_file, kJunitSignature);
+  Comparison c = compare_folders(options.a, options.b);
+  if (check) {
+    if (!c.sweeps) throw std::invalid_argument("compare --check judges two sweep folders, not run folders");
+    std::string expect_file = options.expect_file;
+    std::vector<ScenarioOverride> sets;
+    if (expect_file.empty()) {
+      const SweepFolderContents candidate = read_sweep_folder(options.b);
+      expect_file = candidate.plan.scenario_file;
+      sets = candidate.plan.sets;
+    }
+    const Scenario scenario = load_scenario(expect_file, {}, sets);
+    if (scenario.compare_margins.empty()) {
+      throw std::invalid_argument("compare --check: " + expect_file + " states no expect_compare margins to check");
+    }
+    judge_margins(scenario.compare_margins, &c);
+    if (!options.junit_file.empty()) {
+      std::string report = comparison_junit(c, scenario.name);
+      if (options.junit_beside_sweep) {
+        std::ifstream in(options.junit_file, std::ios::binary);
+        report.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+        report.insert(report.rfind("</testsuites>"), comparison_junit_suite(c, scenario.name));
+      }
+      write_output_file(options.junit_file, report, kJunitSignature);
+    }
+  }
+  std::printf("%s", c.report().c_str());
+  note_output_value("comparison", c.json());
+  if (!check) {
+    if (!c.margins.empty()) std::printf("expect_compare: not checked (give --check)\n");
+    return kExitPassed;
+  }
+  std::size_t passed = 0;
+  for (const MarginJudgement& j : c.margins) passed += j.passed();
+  if (!c.margins_hold()) {
+    std::printf("FAILED %zu of %zu expect_compare margin(s)%s\n", c.margins.size() - passed, c.margins.size(),
+                c.errors_b > 0 ? ", and runs of the candidate ended in an error" : "");
+    return kExitFailed;
+  }
+  std::printf("expect_compare: %zu of %zu held\n", passed, c.margins.size());
   return kExitPassed;
 }
 

@@ -27,6 +27,7 @@ struct SweepCommandOptions {
   bool bags = false;         // also write each run as a bag, OUT/bags/<seed>.bag (or .mcap)
   std::string bag_format = "bag";  // bag (ROS 1) or mcap (ROS 2)
   bool quiet = false;  // no table (the bench)
+  std::string baseline;  // a sweep folder the new sweep is compared to, by the scenario's expect_compare (with --check)
 };
 
 // Exit codes: 0 done (and with --check every expect_sweep bound held), 1 a
@@ -34,7 +35,18 @@ struct SweepCommandOptions {
 int sweep_command(const SweepCommandOptions& options);
 int merge_command(const std::vector<std::string>& shard_dirs, std::string out_dir, const std::string& junit_file,
                   bool check);
-int compare_command(const std::string& a, const std::string& b);
+// `driftlab compare A B`: the table; with `check`, B held to the margins of
+// `expect_file`'s expect_compare (default: the scenario B was swept from),
+// exit 1 when one is not passed or a run of B ended in an error; JUnit to
+// `junit_file` when given (which implies the check).
+struct CompareCommandOptions {
+  std::string a, b;
+  bool check = false;
+  std::string expect_file;
+  std::string junit_file;
+  bool junit_beside_sweep = false;  // junit_file holds the sweep's report: the suite goes in beside its own
+};
+int compare_command(const CompareCommandOptions& options);
 
 // Aggregates a sweep's records, writes its folder (and JUnit), prints its
 // summary: the end of sweep, merge and a scored sweep; the exit code as sweep_command's.

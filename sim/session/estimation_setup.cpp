@@ -140,7 +140,68 @@ void read_sweep_bounds(YamlMap bounds, SweepExpectation* e, const NumberRule& ru
   bounds.finish();
 }
 
+// A margin's amount: a number in the metric's unit, or a percentage of the
+// baseline's mean ("10%").
+void read_margin_amount(YamlMap& margin, const std::string& key, CompareMargin* m) {
+  const YAML::Node value = margin.value(key);
+  if (value.IsScalar() && !value.Scalar().empty() && value.Scalar().back() == '%') {
+    const std::string digits = value.Scalar().substr(0, value.Scalar().size() - 1);
+    char* end = nullptr;
+    const double percent = std::strtod(digits.c_str(), &end);
+    if (digits.empty() || *end != '\0' || !(percent >= 0.0 && percent <= 1000.0)) {
+      margin.fail(key, "must be a number in the metric's unit or a percentage from 0% to 1000%, got '" + value.Scalar() + "'");
+    }
+    m->amount = percent / 100.0;
+    m->relative = true;
+    return;
+  }
+  m->amount = margin.required_number(key, {0.0, 1e12, false});
+}
+
 }  // namespace
+
+std::string CompareMargin::name() const {
+  char amount_text[32];
+  std::snprintf(amount_text, sizeof amount_text, relative ? "%.6g%%" : "%.6g", relative ? 100.0 * amount : amount);
+  return estimator + "." + metric + (rise ? " rises" : " drops") + " at most " + std::string(amount_text) + (prove ? " (to be shown)" : "");
+}
+
+void read_compare_margins(YamlMap block, EstimationSetup* s) {
+  for (const std::string& key : block.keys()) {
+    bool known_estimator = false;
+    for (const auto& c : s->estimators) known_estimator = known_estimator || c.name == key;
+    if (!known_estimator) block.fail(key, "is not one of this scenario's estimators");
+    YamlMap metrics = block.map(key);
+    for (const std::string& metric : metrics.keys()) {
+      bool known = false;
+      for (const auto& name : TrajectoryMetrics::names()) known = known || name == metric;
+      if (!known) metrics.fail(metric, "is not a metric (docs/reference.md lists them)");
+      YamlMap margin = metrics.map(metric);
+      CompareMargin m;
+      m.estimator = key;
+      m.metric = metric;
+      m.where = position_of(metrics.value(metric), s->source_file);
+      const bool higher_is_better = metric == "converged" || metric == "in_95_ellipse_fraction";
+      const int given = margin.has("rise_at_most") + margin.has("drop_at_most") + margin.has("worse_by_at_most");
+      if (given != 1) margin.fail("rise_at_most", "exactly one of rise_at_most, drop_at_most or worse_by_at_most is required");
+      if (margin.has("worse_by_at_most")) {
+        if (metric == "nees_mean" || metric == "nees_final") {
+          margin.fail("worse_by_at_most", "a NEES is worse either way (over- or underconfident): say rise_at_most or drop_at_most");
+        }
+        m.rise = !higher_is_better;
+        read_margin_amount(margin, "worse_by_at_most", &m);
+      } else {
+        m.rise = margin.has("rise_at_most");
+        read_margin_amount(margin, m.rise ? "rise_at_most" : "drop_at_most", &m);
+      }
+      m.prove = margin.boolean("prove", false);
+      margin.finish();
+      s->compare_margins.push_back(m);
+    }
+    metrics.finish();
+  }
+  block.finish();
+}
 
 void read_sweep_expectations(YamlMap block, EstimationSetup* s) {
   for (const std::string& key : block.keys()) {
@@ -290,6 +351,7 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   if (s.estimators.empty()) root.fail("estimators", "must name at least one estimator");
   if (root.has("expect")) read_expectations(root.map("expect"), &s);
   if (root.has("expect_sweep")) read_sweep_expectations(root.map("expect_sweep"), &s);
+  if (root.has("expect_compare")) read_compare_margins(root.map("expect_compare"), &s);
   check_estimators(root, reading, s);
   return s;
 }

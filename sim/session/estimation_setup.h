@@ -62,6 +62,24 @@ struct SweepExpectation {
   std::string name() const;  // "mcl.success_rate", "dead_reckoning.ate_rmse_m.mean"
 };
 
+// A margin a candidate's sweep may not be shown to exceed against a
+// baseline's (`expect_compare:`), judged by `driftlab compare BASE CANDIDATE
+// --check`: per grid combination, the change of the metric's mean from the
+// baseline to the candidate, tested one-sided (paired by seed when both swept
+// the same seeds) for exceeding the margin, Holm-corrected across every margin
+// and combination at 5%.
+struct CompareMargin {
+  std::string estimator;
+  std::string metric;      // a per-run metric (TrajectoryMetrics::names())
+  bool rise = true;        // the margin bounds a rise of the mean (else a drop)
+  double amount = 0.0;     // absolute, in the metric's unit, or a fraction of the baseline's mean
+  bool relative = false;   // amount a fraction ("10%")
+  bool prove = false;      // pass only when shown within the margin, not merely not shown beyond it
+  SourcePosition where;
+
+  std::string name() const;  // "gaussian.ate_rmse_m rises at most 10%"
+};
+
 struct EstimationSetup {
   std::string name;
   std::string description;
@@ -89,6 +107,7 @@ struct EstimationSetup {
   std::vector<Expectation> expectations;
   std::vector<SweepExpectation> sweep_expectations;
   std::uint64_t sweep_seed_count = 0;  // expect_sweep.seeds: sweeps default to seeds 1..this (0: unset)
+  std::vector<CompareMargin> compare_margins;
   std::vector<SnapshotRequest> snapshots;
   SnapshotOptions snapshot_options;
 
@@ -108,7 +127,7 @@ struct SetupReading {
 
 // Reads the keys a scenario and a replay config share, each block once, from
 // the config's top-level map: name, description, robot, world, seed, start,
-// odometry_calibration, record, sonar, laser, estimators, expect, expect_sweep. The
+// odometry_calibration, record, sonar, laser, estimators, expect, expect_sweep, expect_compare. The
 // caller reads its own keys from the same map, then the snapshots, and calls
 // root.finish(). Throws ConfigError with file, line, column and field.
 EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading);
@@ -118,6 +137,10 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
 // s->expectations): a scenario's block, and the one `driftlab score` reads
 // from its bounds file. Throws ConfigError at the key.
 void read_sweep_expectations(YamlMap block, EstimationSetup* s);
+// `expect_compare:` into s->compare_margins: per estimator, per metric, one
+// of rise_at_most, drop_at_most or worse_by_at_most (a number in the
+// metric's unit or a percentage of the baseline's mean) and `prove`.
+void read_compare_margins(YamlMap block, EstimationSetup* s);
 
 // `snapshots:` and `snapshot:`, whose times must fall inside `duration_s`
 // (a replay's is not known until its log is read: it passes a bound).

@@ -9,10 +9,12 @@
 #include <numeric>
 
 #include "estimators/sample_summary.h"
+#include "estimators/statistics.h"
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/config_error.h"
 #include "sim/sweep/sweep_folder.h"
 #include "sim/config/json_text.h"
+#include "sim/config/xml_text.h"
 
 namespace driftlab {
 
@@ -116,6 +118,7 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
     c.notes.push_back("a shard holds only part of its sweep: merge the shards (driftlab merge) first to compare whole sweeps");
   }
   const SweepValues va = sweep_values(sa), vb = sweep_values(sb);
+  for (const RunRecord& r : sb.records) c.errors_b += !r.ok();
   const bool same_seeds = sa.plan.seeds == sb.plan.seeds;
   for (const auto& [combination, estimators] : va) {
     if (!vb.count(combination)) {
@@ -146,6 +149,12 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
             pb.push_back(other->second);
           }
         }
+        if (same_seeds) {
+          for (const auto& [seed, value] : by_seed_a) {
+            const auto other = by_seed_b.find(seed);
+            m.lost_in_b += std::isfinite(value) && (other == by_seed_b.end() || !std::isfinite(other->second));
+          }
+        }
         if (same_seeds && pa.size() >= 2) {
           m.change = paired_mean_difference(pa, pb);
           m.tested = true;
@@ -162,6 +171,155 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
   }
   holm(&c.metrics);
   return c;
+}
+
+void judge_margins(const std::vector<CompareMargin>& margins, Comparison* c) {
+  using Verdict = MarginJudgement::Verdict;
+  for (const CompareMargin& margin : margins) {
+    bool found = false;
+    for (const MetricComparison& m : c->metrics) {
+      if (m.estimator != margin.estimator || m.metric != margin.metric) continue;
+      found = true;
+      MarginJudgement j;
+      j.margin = margin;
+      j.combination = m.combination;
+      j.margin_abs = margin.relative ? margin.amount * std::abs(m.mean_a) : margin.amount;
+      j.change = m.mean_b - m.mean_a;
+      if (m.lost_in_b > 0) {
+        j.verdict = Verdict::kExceeded;
+        j.why = "the candidate has no value on " + std::to_string(m.lost_in_b) + " seed(s) the baseline scored";
+      } else if (!m.tested) {
+        j.why = "too few values to test (two a side are needed)";
+      } else {
+        j.paired = m.change.paired;
+        const double sign = margin.rise ? 1.0 : -1.0;
+        const double d = sign * m.change.difference, se = m.change.standard_error, df = m.change.degrees_of_freedom;
+        if (se > 0.0) {
+          j.p_exceeds = student_t_cdf(-(d - j.margin_abs) / se, df);  // P(T ≥ t) for t = (d − margin) / se
+          j.bound = sign * (d + student_t_quantile(0.95, df) * se);
+        } else {
+          j.p_exceeds = d > j.margin_abs ? 0.0 : 1.0;
+          j.bound = sign * d;
+        }
+        j.verdict = sign * j.bound <= j.margin_abs ? Verdict::kWithin : Verdict::kUndecided;
+      }
+      c->margins.push_back(j);
+    }
+    if (!found) {
+      MarginJudgement j;
+      j.margin = margin;
+      j.why = "the metric is not in both sweeps";
+      c->margins.push_back(j);
+    }
+  }
+  // Holm over the judgements tested: a family of every margin and combination.
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < c->margins.size(); ++i) {
+    const Verdict v = c->margins[i].verdict;
+    if ((v == Verdict::kWithin || v == Verdict::kUndecided) && c->margins[i].why.empty()) order.push_back(i);
+  }
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return c->margins[x].p_exceeds < c->margins[y].p_exceeds; });
+  double running = 0.0;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    MarginJudgement& j = c->margins[order[k]];
+    running = std::max(running, std::min(1.0, static_cast<double>(order.size() - k) * j.p_exceeds));
+    j.holm_p = running;
+    if (running < 0.05) j.verdict = Verdict::kExceeded;
+  }
+}
+
+std::string MarginJudgement::verdict_text() const {
+  switch (verdict) {
+    case Verdict::kWithin: return "within the margin (shown)";
+    case Verdict::kUndecided: return margin.prove ? "not shown within the margin" : "not shown beyond the margin";
+    case Verdict::kExceeded: return "beyond the margin";
+    case Verdict::kNotJudged: break;
+  }
+  return "not judged";
+}
+
+std::string MarginJudgement::text() const {
+  char line[400];
+  const std::string where = combination.empty() ? "" : " [" + combination + "]";
+  if (!why.empty()) return margin.name() + where + ": " + verdict_text() + ": " + why;
+  std::snprintf(line, sizeof line, "%s%s: change %+.4g, one-sided 95%% bound %+.4g against the margin %s%.4g (%s, p %.3g, Holm %.3g): %s",
+                margin.name().c_str(), where.c_str(), change, bound, margin.rise ? "+" : "-", margin_abs,
+                paired ? "paired by seed" : "Welch", p_exceeds, holm_p, verdict_text().c_str());
+  return line;
+}
+
+bool Comparison::margins_hold() const {
+  if (errors_b > 0) return false;
+  for (const MarginJudgement& j : margins) {
+    if (!j.passed()) return false;
+  }
+  return true;
+}
+
+JsonValue Comparison::json() const {
+  JsonValue rows = JsonValue::array();
+  for (const MetricComparison& m : metrics) {
+    JsonValue row = JsonValue::object();
+    row["combination"] = m.combination;
+    row["estimator"] = m.estimator;
+    row["metric"] = m.metric;
+    row["mean_a"] = json_number(m.mean_a);
+    row["mean_b"] = json_number(m.mean_b);
+    row["tested"] = m.tested;
+    if (m.tested) {
+      row["change"] = json_number(m.change.difference);
+      row["low"] = json_number(m.change.low);
+      row["high"] = json_number(m.change.high);
+      row["p"] = json_number(m.change.p_value);
+      row["holm_p"] = json_number(m.holm_p);
+      row["paired"] = m.change.paired;
+    }
+    row["significant"] = m.significant;
+    rows.push_back(row);
+  }
+  JsonValue judged = JsonValue::array();
+  for (const MarginJudgement& j : margins) {
+    JsonValue row = JsonValue::object();
+    row["margin"] = j.margin.name();
+    row["combination"] = j.combination;
+    row["estimator"] = j.margin.estimator;
+    row["metric"] = j.margin.metric;
+    row["verdict"] = j.verdict_text();
+    row["passed"] = j.passed();
+    row["margin_abs"] = json_number(j.margin_abs);
+    row["change"] = json_number(j.change);
+    row["bound"] = json_number(j.bound);
+    row["p_exceeds"] = json_number(j.p_exceeds);
+    row["holm_p"] = json_number(j.holm_p);
+    if (!j.why.empty()) row["why"] = j.why;
+    judged.push_back(row);
+  }
+  JsonValue out = JsonValue::object();
+  out["rows"] = rows;
+  out["margins"] = judged;
+  out["candidate_errors"] = static_cast<double>(errors_b);
+  return out;
+}
+
+std::string comparison_junit(const Comparison& c, const std::string& name) {
+  return "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n" + comparison_junit_suite(c, name) + "</testsuites>\n";
+}
+
+std::string comparison_junit_suite(const Comparison& c, const std::string& name) {
+  std::size_t failures = c.errors_b > 0;
+  for (const MarginJudgement& j : c.margins) failures += !j.passed();
+  std::string out = "  <testsuite name=\"" + xml_escape(name) + ".expect_compare\" tests=\"" + std::to_string(c.margins.size() + 1) +
+         "\" failures=\"" + std::to_string(failures) + "\">\n";
+  out += "    <testcase classname=\"" + xml_escape(name) + ".expect_compare\" name=\"the candidate's runs finished\" time=\"0.000\">";
+  if (c.errors_b > 0) out += "<failure message=\"" + std::to_string(c.errors_b) + " run(s) of the candidate ended in an error\"/>";
+  out += "</testcase>\n";
+  for (const MarginJudgement& j : c.margins) {
+    const std::string label = j.margin.name() + (j.combination.empty() ? "" : " [" + j.combination + "]");
+    out += "    <testcase classname=\"" + xml_escape(name) + ".expect_compare\" name=\"" + xml_escape(label) + "\" time=\"0.000\">";
+    if (!j.passed()) out += "<failure message=\"" + xml_escape(j.text()) + "\"/>";
+    out += "</testcase>\n";
+  }
+  return out + "  </testsuite>\n";
 }
 
 std::string Comparison::report() const {
@@ -208,6 +366,11 @@ std::string Comparison::report() const {
     out += line;
   }
   for (const std::string& note : notes) out += "note: " + note + "\n";
+  if (!margins.empty()) {
+    out += "expect_compare:\n";
+    if (errors_b > 0) out += "  FAILED " + std::to_string(errors_b) + " run(s) of the candidate ended in an error\n";
+    for (const MarginJudgement& j : margins) out += std::string(j.passed() ? "  PASSED " : "  FAILED ") + j.text() + "\n";
+  }
   return out;
 }
 
