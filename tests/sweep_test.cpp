@@ -16,6 +16,10 @@
 
 #include <gtest/gtest.h>
 
+#include "estimators/random_stream.h"
+#include "estimators/sample_summary.h"
+#include "estimators/statistics.h"
+
 #include "sim/config/config_error.h"
 #include "sim/run/scenario.h"
 #include "sim/sweep/sweep_aggregate.h"
@@ -194,6 +198,58 @@ CombinationAggregate rate_sweep(std::size_t successes) {
   return c;
 }
 
+// A gate's power, exactly: at the rate it states, the binomial puts 80% on
+// the counts it calls missed; at that mean, 80% of seeded sweeps miss it.
+TEST(SweepExpectations, EachGateStatesTheDepartureItCatches80PercentOfTheTime) {
+  // min 0.9 over 20 runs: 15 of 20 is the most successes whose Wilson interval lies wholly below 0.9.
+  EXPECT_LT(wilson_interval(15, 20).high, 0.9);
+  EXPECT_GT(wilson_interval(16, 20).high, 0.9);
+  const double p = rate_detectable_80(0.9, true, 20);
+  double at_most_15 = 0.0, term = std::pow(1.0 - p, 20);  // P(K ≤ 15) for K ~ Binomial(20, p), term by term
+  for (int k = 0; k <= 15; ++k) {
+    at_most_15 += term;
+    term *= (20.0 - k) / (k + 1.0) * p / (1.0 - p);
+  }
+  EXPECT_NEAR(at_most_15, 0.8, 1e-9) << p;
+  EXPECT_NEAR(p, 0.6867, 5e-4);  // what office_global's 20 seeds can show of its 90%
+  // A max on a rate, mirrored; no count of 3 runs can show a rate below 0.9 missed.
+  EXPECT_NEAR(rate_detectable_80(0.1, false, 20), 1.0 - p, 1e-9);
+  EXPECT_TRUE(std::isnan(rate_detectable_80(0.2, true, 3)));
+  // A mean over 10 runs of spread 1: missed by the t interval 80% of the time
+  // at the stated departure (0.995 above a max). Over 4000 seeded sweeps the
+  // share is 0.78 to 0.81 (the t quantiles stand in for the noncentral t);
+  // outside 0.75 to 0.85 has p < 1e-5.
+  const double at = mean_detectable_80(0.0, false, 1.0, 10);
+  EXPECT_NEAR(at, (student_t_quantile(0.975, 9) + student_t_quantile(0.8, 9)) / std::sqrt(10.0), 1e-12);
+  RandomStream random(5, "power");
+  int missed = 0;
+  for (int r = 0; r < 4000; ++r) {
+    std::vector<double> values;
+    for (int i = 0; i < 10; ++i) values.push_back(random.normal(at, 1.0));
+    missed += summarize(values).mean_low > 0.0;
+  }
+  EXPECT_GT(missed, 3000);
+  EXPECT_LT(missed, 3400);
+}
+
+// prove: true passes only a bound the whole interval shows.
+TEST(SweepExpectations, ProvePassesOnlyWhatTheIntervalShows) {
+  SweepExpectation rate;
+  rate.estimator = "mcl";
+  rate.kind = SweepExpectation::Kind::kSuccessRate;
+  rate.min = 0.8;
+  rate.where = {"x.yaml", 4, 7};
+  rate.prove = true;
+  const auto straddles = check_sweep_expectations({rate}, {rate_sweep(43)});  // 0.86 [0.738, 0.930]
+  EXPECT_FALSE(straddles[0].passed);
+  EXPECT_NE(straddles[0].describe().find(": not shown (prove: the whole interval must lie at or above 0.8)"), std::string::npos)
+      << straddles[0].describe();
+  rate.min = 0.7;
+  const auto shown = check_sweep_expectations({rate}, {rate_sweep(43)});
+  EXPECT_TRUE(shown[0].passed);
+  EXPECT_NE(shown[0].describe().find(": the whole interval lies at or above 0.7 (shown)"), std::string::npos) << shown[0].describe();
+}
+
 TEST(SweepExpectations, ABoundFailsOnlyWhenTheWholeIntervalLiesBeyondIt) {
   SweepExpectation rate;
   rate.estimator = "mcl";
@@ -208,7 +264,8 @@ TEST(SweepExpectations, ABoundFailsOnlyWhenTheWholeIntervalLiesBeyondIt) {
   const auto missed = check_sweep_expectations({rate}, {rate_sweep(40)});
   EXPECT_FALSE(missed[0].passed);
   EXPECT_EQ(missed[0].describe(),
-            "FAILED mcl.success_rate = 0.8 [0.6696, 0.8876] (Wilson 95%): the whole interval lies below 0.9 (x.yaml:4:7)");
+            "FAILED mcl.success_rate = 0.8 [0.6696, 0.8876] (Wilson 95%): the whole interval lies below 0.9; 80% sure to catch a "
+            "rate below 0.7586 (x.yaml:4:7)");
   // The mean 0.025 with t interval [0.0045, 0.0455]; a median as measured.
   SweepExpectation mean = rate;
   mean.kind = SweepExpectation::Kind::kMetric;

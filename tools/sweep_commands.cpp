@@ -85,7 +85,8 @@ void print_summary(const SweepPlan& plan, const std::vector<RunRecord>& records,
       }
       if (a.has_nees) {
         const NeesConsistency& n = a.nees;
-        std::printf("  %s: mean NEES %.4g, chi-square 95%% band [%.3f, %.3f] for %zu runs x 3 dof: %s; final NEES %.4g: %s\n",
+        std::printf("  %s: NEES over time, mean of the runs %.4g (what nees_consistent judges), chi-square 95%% band [%.3f, %.3f] "
+                    "for %zu runs x 3 dof: %s; NEES at the end, mean of the runs %.4g: %s\n",
                     a.name.c_str(), n.mean, n.band_low, n.band_high, n.runs, n.verdict.c_str(), n.final_mean,
                     n.final_verdict.c_str());
       }

@@ -137,6 +137,7 @@ void read_expectations(YamlMap expect, EstimationSetup* s) {
 
 void read_sweep_bounds(YamlMap bounds, SweepExpectation* e, const NumberRule& rule) {
   read_min_max(bounds, rule, "a bound", &e->min, &e->max);
+  e->prove = bounds.boolean("prove", false);
   bounds.finish();
 }
 

@@ -57,6 +57,9 @@ struct SweepExpectation {
   std::string statistic;  // kMetric
   std::optional<double> min;
   std::optional<double> max;
+  // `prove: true`: passed only when the whole interval lies on the bound's
+  // side (the sweep shows the bound holds), not merely when it reaches it.
+  bool prove = false;
   SourcePosition where;
 
   std::string name() const;  // "mcl.success_rate", "dead_reckoning.ate_rmse_m.mean"

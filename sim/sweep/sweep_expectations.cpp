@@ -5,6 +5,9 @@
 #include <limits>
 #include <sstream>
 
+#include "estimators/sample_summary.h"
+#include "estimators/statistics.h"
+
 namespace driftlab {
 
 namespace {
@@ -16,7 +19,56 @@ std::string number(double value) {
   return out.str();
 }
 
+// P(K ≤ k) for K ~ Binomial(n, p), summed in logs (n is at most 100,000).
+double binomial_cdf(std::size_t k, std::size_t n, double p) {
+  if (p <= 0.0) return 1.0;
+  if (p >= 1.0) return k >= n ? 1.0 : 0.0;
+  double total = 0.0;
+  for (std::size_t i = 0; i <= k && i <= n; ++i) {
+    const double log_term = std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) + i * std::log(p) + (n - i) * std::log1p(-p);
+    total += std::exp(log_term);
+  }
+  return std::min(total, 1.0);
+}
+
 }  // namespace
+
+double rate_detectable_80(double bound, bool below, std::size_t runs) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (runs == 0) return nan;
+  // The counts the gate calls missed: for a min, those whose whole interval lies below it.
+  if (below) {
+    long long k_missed = -1;
+    for (std::size_t k = 0; k <= runs; ++k) {
+      if (wilson_interval(k, runs).high < bound) k_missed = static_cast<long long>(k);
+    }
+    if (k_missed < 0) return nan;
+    double lo = 0.0, hi = bound;  // P(K ≤ k_missed) falls as p rises: the largest p where it is still 0.8
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (binomial_cdf(static_cast<std::size_t>(k_missed), runs, mid) >= 0.8 ? lo : hi) = mid;
+    }
+    return lo;
+  }
+  std::size_t k_missed = runs + 1;
+  for (std::size_t k = runs + 1; k-- > 0;) {
+    if (wilson_interval(k, runs).low > bound) k_missed = k;
+  }
+  if (k_missed > runs) return nan;
+  double lo = bound, hi = 1.0;  // P(K ≥ k_missed) rises with p: the smallest p where it reaches 0.8
+  for (int i = 0; i < 60; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (k_missed == 0 || 1.0 - binomial_cdf(k_missed - 1, runs, mid) >= 0.8 ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+double mean_detectable_80(double bound, bool below, double sd, std::size_t runs) {
+  if (runs < 2 || !std::isfinite(sd)) return std::numeric_limits<double>::quiet_NaN();
+  const double df = static_cast<double>(runs) - 1.0;
+  const double departure = (student_t_quantile(0.975, df) + student_t_quantile(0.8, df)) * sd / std::sqrt(static_cast<double>(runs));
+  return below ? bound - departure : bound + departure;
+}
 
 std::string SweepExpectationOutcome::describe() const {
   std::ostringstream out;
@@ -27,23 +79,37 @@ std::string SweepExpectationOutcome::describe() const {
   out << " (" << interval << ")";
   const SweepExpectation& e = expectation;
   if (e.kind == SweepExpectation::Kind::kNeesConsistent) {
-    out << (passed ? ": inside the band" : ": outside the band");
+    out << (passed ? ": the runs' NEES over time, averaged, is inside the band" : ": the runs' NEES over time, averaged, is outside the band");
   } else if (interval == "as measured") {
     out << ", expected";
     if (e.min) out << " >= " << number(*e.min);
     if (e.min && e.max) out << " and";
     if (e.max) out << " <= " << number(*e.max);
+  } else if (passed && e.prove) {
+    out << ": the whole interval lies";
+    if (e.min) out << " at or above " << number(*e.min);
+    if (e.min && e.max) out << " and";
+    if (e.max) out << " at or below " << number(*e.max);
+    out << " (shown)";
   } else if (passed) {
     out << ": the interval reaches";
     if (e.min) out << " >= " << number(*e.min);
     if (e.min && e.max) out << " and";
     if (e.max) out << " <= " << number(*e.max);
+  } else if (e.prove && std::isfinite(value) && !(e.min && high < *e.min) && !(e.max && low > *e.max)) {
+    out << ": not shown (prove: the whole interval must lie";
+    if (e.min) out << " at or above " << number(*e.min);
+    if (e.max) out << (e.min ? " and" : "") << " at or below " << number(*e.max);
+    out << ")";
   } else if (e.min && high < *e.min) {
     out << ": the whole interval lies below " << number(*e.min);
   } else if (e.max && low > *e.max) {
     out << ": the whole interval lies above " << number(*e.max);
   } else {
     out << ": no value";
+  }
+  if (std::isfinite(detectable_80)) {
+    out << "; 80% sure to catch a " << (interval == "t 95%" ? "mean" : "rate") << (e.min ? " below " : " above ") << number(detectable_80);
   }
   out << " (" << format_position(e.where) << ")";
   return out.str();
@@ -61,7 +127,7 @@ std::vector<SweepExpectationOutcome> check_sweep_expectations(const std::vector<
       o.expectation = e;
       o.combination = c.index;
       o.combination_text = text;
-      o.value = o.low = o.high = nan;
+      o.value = o.low = o.high = o.detectable_80 = nan;
       const EstimatorAggregate* a = nullptr;
       for (const auto& candidate : c.estimators) {
         if (candidate.name == e.estimator) a = &candidate;
@@ -75,6 +141,7 @@ std::vector<SweepExpectationOutcome> check_sweep_expectations(const std::vector<
           o.low = p.low;
           o.high = p.high;
           o.interval = "Wilson 95%";
+          o.detectable_80 = rate_detectable_80(e.min ? *e.min : e.max.value_or(nan), e.min.has_value(), p.trials);
           break;
         }
         case SweepExpectation::Kind::kNeesConsistent:
@@ -94,6 +161,7 @@ std::vector<SweepExpectationOutcome> check_sweep_expectations(const std::vector<
               o.low = s.mean_low;
               o.high = s.mean_high;
               o.interval = "t 95%";
+              o.detectable_80 = mean_detectable_80(e.min ? *e.min : e.max.value_or(nan), e.min.has_value(), s.standard_deviation, s.count);
             } else {
               o.value = e.statistic == "median" ? s.median : e.statistic == "p5" ? s.p5 : s.p95;
             }
@@ -105,8 +173,9 @@ std::vector<SweepExpectationOutcome> check_sweep_expectations(const std::vector<
       // Without one (a percentile, or a mean of one run): the value itself.
       const bool interval = std::isfinite(o.low) && std::isfinite(o.high);
       if (!interval && o.interval != "as measured") o.interval = "as measured";
-      const double above = interval ? o.high : o.value;  // the most favourable end for a min
-      const double below = interval ? o.low : o.value;   // ... for a max
+      // `prove`: the least favourable end instead.
+      const double above = interval ? (e.prove ? o.low : o.high) : o.value;  // the most favourable end for a min
+      const double below = interval ? (e.prove ? o.high : o.low) : o.value;  // ... for a max
       o.passed = std::isfinite(o.value) && (!e.min || above >= *e.min) && (!e.max || below <= *e.max);
       outcomes.push_back(o);
     }

@@ -140,6 +140,8 @@ std::string sweep_json(const SweepPlan& plan, const Scenario& scenario, const st
                       {"judged_by", o.interval},
                       {"min", o.expectation.min ? json_number(*o.expectation.min) : JsonValue()},
                       {"max", o.expectation.max ? json_number(*o.expectation.max) : JsonValue()},
+                      {"prove", o.expectation.prove},
+                      {"detectable_80", json_number(o.detectable_80)},
                       {"passed", o.passed}});
   }
   out["expect_sweep"] = bounds;
@@ -228,6 +230,7 @@ std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const s
     if (!o.combination_text.empty()) label += " [" + o.combination_text + "]";
     out << "    <testcase classname=\"" << name << ".expect_sweep\" name=\"" << xml_escape(label) << "\" time=\"0.000\">";
     if (!o.passed) out << "<failure message=\"" << xml_escape(o.describe()) << "\"/>";
+    out << "<system-out>" << xml_escape(o.describe()) << "</system-out>";  // the value, its interval and the gate's power
     out << "</testcase>\n";
   }
   out << "  </testsuite>\n</testsuites>\n";
