@@ -232,13 +232,19 @@ TEST(SweepExpectations, EachGateStatesTheDepartureItCatches80PercentOfTheTime) {
   EXPECT_LT(missed, 3400);
 }
 
-// prove: true passes only a bound the whole interval shows.
-TEST(SweepExpectations, ProvePassesOnlyWhatTheIntervalShows) {
+// mcl's success rate at least `min`, stated at x.yaml:4:7.
+SweepExpectation success_rate_at_least(double min) {
   SweepExpectation rate;
   rate.estimator = "mcl";
   rate.kind = SweepExpectation::Kind::kSuccessRate;
-  rate.min = 0.8;
+  rate.min = min;
   rate.where = {"x.yaml", 4, 7};
+  return rate;
+}
+
+// prove: true passes only a bound the whole interval shows.
+TEST(SweepExpectations, ProvePassesOnlyWhatTheIntervalShows) {
+  SweepExpectation rate = success_rate_at_least(0.8);
   rate.prove = true;
   const auto straddles = check_sweep_expectations({rate}, {rate_sweep(43)});  // 0.86 [0.738, 0.930]
   EXPECT_FALSE(straddles[0].passed);
@@ -251,11 +257,7 @@ TEST(SweepExpectations, ProvePassesOnlyWhatTheIntervalShows) {
 }
 
 TEST(SweepExpectations, ABoundFailsOnlyWhenTheWholeIntervalLiesBeyondIt) {
-  SweepExpectation rate;
-  rate.estimator = "mcl";
-  rate.kind = SweepExpectation::Kind::kSuccessRate;
-  rate.min = 0.9;
-  rate.where = {"x.yaml", 4, 7};
+  const SweepExpectation rate = success_rate_at_least(0.9);
   // 43/50 = 0.86 with Wilson [0.738, 0.930]: not shown to miss 0.9.
   const auto held = check_sweep_expectations({rate}, {rate_sweep(43)});
   ASSERT_EQ(held.size(), 1u);
