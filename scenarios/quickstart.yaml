@@ -84,3 +84,14 @@ expect:
   gaussian:
     ate_rmse_m: {max: 0.30}
     nees_mean: {min: 0.5, max: 25.0}
+
+# The baseline gate (`driftlab compare MAIN PR --check`, or `driftlab sweep
+# scenarios/quickstart.yaml --baseline MAIN --check`): over seeds 1-10 the
+# Gaussian's NEES over time may not be shown to rise by more than 0.1, nor
+# its ATE to grow by more than 2%. Its error model's kR halved (an
+# overconfident filter) raises the NEES by 0.17 and is caught; the same
+# filter on seeds 11-20 against seeds 1-10 is not.
+expect_compare:
+  gaussian:
+    nees_mean: {rise_at_most: 0.1}
+    ate_rmse_m: {worse_by_at_most: 2%}

@@ -160,6 +160,23 @@ TEST(CompareCommand, FindsAWiderAxleAndNothingBetweenASweepAndItself) {
   EXPECT_NE(runs.out.find("say nothing of significance"), std::string::npos) << runs.out;
 }
 
+// The shipped quickstart gate, over its default seeds 1-10: kR halved (an
+// overconfident Gaussian) is caught; the unchanged filter on other seeds passes.
+TEST(CompareCommand, QuickstartsGateCatchesAHalvedKrAndPassesFreshSeeds) {
+  TempDir dir;
+  const std::string quickstart = source_path("scenarios/quickstart.yaml");
+  ASSERT_EQ(run_driftlab("-q sweep " + quickstart + " -j 2 --out " + dir.path("main")).exit_code, 0);
+  const CommandResult halved = run_driftlab("sweep " + quickstart + " -j 2 --out " + dir.path("pr") +
+                                            " --set estimators.gaussian.error_model.k_range_m2_per_m=4.79614e-07 --baseline " +
+                                            dir.path("main") + " --check");
+  EXPECT_EQ(halved.exit_code, 1) << halved.out;
+  EXPECT_NE(halved.out.find("  FAILED gaussian.nees_mean rises at most 0.1: change +0.169"), std::string::npos) << halved.out;
+  const CommandResult fresh = run_driftlab("sweep " + quickstart + " -j 2 --seeds 11..20 --out " + dir.path("fresh") + " --baseline " +
+                                           dir.path("main") + " --check");
+  EXPECT_EQ(fresh.exit_code, 0) << fresh.out;
+  EXPECT_NE(fresh.out.find("(Welch, p "), std::string::npos) << fresh.out;
+}
+
 // One verdict: a missed bound is FAILED only where the command fails on it
 // (--check, or --junit, whose report names it); unchecked, it is "missed (not checked)".
 TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {
