@@ -183,6 +183,9 @@ TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {
   TempDir dir;
   std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
   for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  // And every run misses a per-run bound, which its JUnit testcase names with its value.
+  const std::string gaussian_ate = "    ate_rmse_m: {max: 0.30}\n    nees_mean";
+  scenario.replace(scenario.find(gaussian_ate), gaussian_ate.size(), "    ate_rmse_m: {max: 0.001}\n    nees_mean");
   dir.write("missed.yaml", scenario + "expect_sweep:\n  dead_reckoning:\n    ate_rmse_m: {mean: {max: -1}}\n");
   const std::string sweep = "sweep " + dir.path("missed.yaml") + " --seeds 1..3 -j 2 --set duration_s=10 --out ";
   const CommandResult unchecked = run_driftlab(sweep + dir.path("a"));
@@ -193,7 +196,11 @@ TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {
   EXPECT_EQ(reported.exit_code, 1) << reported.out;
   EXPECT_NE(reported.out.find("FAILED dead_reckoning.ate_rmse_m.mean = "), std::string::npos) << reported.out;
   EXPECT_NE(reported.out.find("FAILED 1 of 1 expect_sweep bound(s) missed"), std::string::npos) << reported.out;
-  EXPECT_NE(read_file(dir.path("b.xml")).find("expect_sweep\" tests=\"1\" failures=\"1\""), std::string::npos);
+  const std::string junit = read_file(dir.path("b.xml"));
+  EXPECT_NE(junit.find("expect_sweep\" tests=\"1\" failures=\"1\""), std::string::npos);
+  EXPECT_TRUE(std::regex_search(junit, std::regex("<system-out>1 expect: threshold\\(s\\) missed: gaussian.ate_rmse_m = 0\\.[0-9]+, "
+                                                  "expected &lt;= 0.001 \\([^)]*missed.yaml:85:17\\)\\. Reproduce: driftlab run ")))
+      << junit;
 }
 
 // The baseline gate: a Gaussian pose made overconfident (its error model a
@@ -204,6 +211,7 @@ TEST(CompareCommand, TheBaselineGateFailsAnOverconfidentGaussianAndPassesItself)
   TempDir dir;
   std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
   for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  scenario = scenario.substr(0, scenario.find("\n# The baseline gate")) + "\n";  // its own margins, replaced by these
   dir.write("gated.yaml", scenario + "expect_compare:\n  gaussian:\n    nees_mean: {rise_at_most: 1.0}\n"
                                      "    ate_rmse_m: {worse_by_at_most: 10%}\n");
   const std::string gated = dir.path("gated.yaml");
@@ -247,7 +255,7 @@ TEST(CompareCommand, TheBaselineGateFailsAnOverconfidentGaussianAndPassesItself)
 
   // Bad input: exit 2, before any run.
   for (const auto& [arguments, words] : std::vector<std::pair<std::string, std::string>>{
-           {"compare " + dir.path("main") + " " + dir.path("pr") + " --check --expect " + source_path("scenarios/quickstart.yaml"),
+           {"compare " + dir.path("main") + " " + dir.path("pr") + " --check --expect " + source_path("scenarios/square_tile.yaml"),
             "states no expect_compare margins to check"},
            {"sweep " + gated + seeds + " --out " + dir.path("x") + " --baseline " + dir.path("main"), "is judged by --check: give it"},
            {"sweep " + gated + seeds + " --out " + dir.path("y") + " --baseline " + dir.path("none") + " --check", dir.path("none")}}) {

@@ -1,14 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/sweep/sweep_folder.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "estimators/trajectory_metrics.h"
 #include "sim/config/build_info.h"
 #include "sim/config/json_text.h"
 #include "sim/config/xml_text.h"
+#include "sim/session/expectations.h"
 #include "sim/session/owned_folder.h"
 
 namespace driftlab {
@@ -174,6 +177,29 @@ std::string reproduce_command(const SweepPlan& plan, const RunRecord& r) {
   return command;
 }
 
+// The run's missed `expect:` bounds on estimators, each with its value, from
+// the record's metrics (so a merged sweep names them too): "gaussian.ate_rmse_m
+// = 0.34, expected <= 0.3 (x.yaml:85:5)"; the goals' are counted, not named.
+std::string missed_thresholds(const Scenario& scenario, const RunRecord& r) {
+  std::string text;
+  int named = 0;
+  const auto& names = TrajectoryMetrics::names();
+  for (const Expectation& e : scenario.expectations) {
+    for (const EstimatorRecord& estimator : r.estimators) {
+      if (estimator.name != e.estimator) continue;
+      for (std::size_t m = 0; m < names.size() && m < estimator.metrics.size(); ++m) {
+        if (names[m] != e.metric) continue;
+        ExpectationOutcome outcome{e, estimator.metrics[m], false};
+        outcome.passed = std::isfinite(outcome.value) && (!e.min || outcome.value >= *e.min) && (!e.max || outcome.value <= *e.max);
+        if (outcome.passed) continue;
+        text += (named++ ? "; " : "") + outcome.describe();
+      }
+    }
+  }
+  if (r.thresholds_missed > named) text += (named ? "; and " : "") + std::to_string(r.thresholds_missed - named) + " of its goals";
+  return text;
+}
+
 std::string junit_seconds(double seconds) {
   char text[32];
   std::snprintf(text, sizeof text, "%.3f", seconds);
@@ -217,7 +243,9 @@ std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const s
     }
     if (!r.ok() || r.thresholds_missed > 0) {
       out << "<system-out>";
-      if (r.thresholds_missed > 0) out << r.thresholds_missed << " expect: threshold(s) missed. ";
+      if (r.thresholds_missed > 0) {
+        out << r.thresholds_missed << " expect: threshold(s) missed: " << xml_escape(missed_thresholds(scenario, r)) << ". ";
+      }
       out << "Reproduce: " << xml_escape(reproduce_command(plan, r)) << "</system-out>";
     }
     out << "</testcase>\n";
