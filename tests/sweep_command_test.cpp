@@ -177,6 +177,39 @@ TEST(CompareCommand, QuickstartsGateCatchesAHalvedKrAndPassesFreshSeeds) {
   EXPECT_NE(fresh.out.find("(Welch, p "), std::string::npos) << fresh.out;
 }
 
+// --seeds auto: batches of the scenario's expect_sweep.seeds until every
+// bound is decided at the split level, or the cap; the folder is the sweep of
+// the seeds it ran.
+TEST(SweepCommand, SeedsAutoRunsBatchesUntilEveryBoundIsDecided) {
+  TempDir dir;
+  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
+  for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  dir.write("auto.yaml", scenario + "expect_sweep:\n  seeds: 5\n  dead_reckoning:\n    ate_rmse_m: {mean: {max: 0.2}}\n"
+                                    "  gaussian:\n    success_rate: {min: 0.6}\n");
+  const std::string sweep = "sweep " + dir.path("auto.yaml") + " --set duration_s=30 -j 2 --check --out ";
+  const CommandResult decided = run_driftlab(sweep + dir.path("a") + " --seeds auto:40");
+  EXPECT_EQ(decided.exit_code, 0) << decided.out;
+  // 8 looks at most: each at 1 - 0.05/8. 15 of 15 successes is the first count whose interval clears 0.6.
+  EXPECT_NE(decided.out.find("seeds 1..5: 1 of 2 bound(s) decided at 99.38% (look 1 of at most 8)"), std::string::npos) << decided.out;
+  EXPECT_NE(decided.out.find("seeds 1..15: 2 of 2 bound(s) decided at 99.38% (look 3 of at most 8)"), std::string::npos) << decided.out;
+  EXPECT_EQ(decided.out.find("seeds 1..20"), std::string::npos) << decided.out;
+  EXPECT_NE(decided.out.find("PASSED gaussian.success_rate = 1 [0.6674, 1] (Wilson 99.38%): the whole interval lies at or above 0.6 (shown)"),
+            std::string::npos)
+      << decided.out;
+  const JsonValue json = JsonValue::parse(read_file(dir.path("a/sweep.json")));
+  EXPECT_EQ(json["plan"]["seeds"], "1..15");
+  EXPECT_EQ(json["expect_sweep"][1]["judged_by"], "Wilson 99.38%");
+  // The folder's rows are seeds 1..15 in order, as `sweep --seeds 1..15` writes them.
+  ASSERT_EQ(run_driftlab("-q " + sweep + dir.path("b") + " --seeds 1..15").exit_code, 0);
+  EXPECT_EQ(read_file(dir.path("a/sweep.csv")), read_file(dir.path("b/sweep.csv")));
+  // A bound at the mean itself is never decided: the sweep stops at its cap.
+  dir.write("close.yaml", scenario + "expect_sweep:\n  seeds: 5\n  dead_reckoning:\n    ate_rmse_m: {mean: {max: 0.034}}\n");
+  const CommandResult capped = run_driftlab("sweep " + dir.path("close.yaml") + " --set duration_s=30 -j 2 --check --seeds auto:10 --out " +
+                                            dir.path("c"));
+  EXPECT_NE(capped.out.find("seeds 1..10: 0 of 1 bound(s) decided at 97.5% (look 2 of at most 2)"), std::string::npos) << capped.out;
+  EXPECT_EQ(run_driftlab(sweep + dir.path("d") + " --seeds auto:1").exit_code, 2);
+}
+
 // One verdict: a missed bound is FAILED only where the command fails on it
 // (--check, or --junit, whose report names it); unchecked, it is "missed (not checked)".
 TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {

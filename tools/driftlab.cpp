@@ -381,7 +381,7 @@ Command add_sweep(CLI::App& app) {
   auto o = std::make_shared<driftlab::SweepCommandOptions>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario over many seeds (and a grid of settings) on worker processes");
   sweep->add_option("scenario", o->scenario_file, "Scenario YAML file")->required();
-  sweep->add_option("--seeds", o->seeds, "Seeds: 1..200, 1,5,9 or 1..10,20..30 (default: expect_sweep.seeds, else 1..10)");
+  sweep->add_option("--seeds", o->seeds, "Seeds: 1..200, 1,5,9 or 1..10,20..30 (default: expect_sweep.seeds, else 1..10); auto[:CAP]: batches until every bound is decided (with --check)");
   sweep->add_option("--set", o->sets, "Replace a key of the scenario in every run: key=value (repeatable)");
   sweep->add_option("--grid", o->grid, "Run every value of a key: key=v1,v2,... (repeatable: every combination)");
   sweep->add_option("-j,--jobs", o->workers, "Worker processes (default: the cores this process may use, its CPU affinity)")->check(CLI::Range(1, 1024));

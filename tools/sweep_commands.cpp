@@ -113,11 +113,11 @@ void print_summary(const SweepPlan& plan, const std::vector<RunRecord>& records,
 }  // namespace
 
 int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
-                 const std::string& out_dir, const std::string& junit_file, bool check, bool quiet) {
+                 const std::string& out_dir, const std::string& junit_file, bool check, bool quiet, double confidence) {
   // A report that names a failure fails the command (one verdict); a shard is judged once merged.
   check = check || (!junit_file.empty() && plan.shard_count == 1);
   const std::vector<CombinationAggregate> combinations = aggregate_sweep(plan, scenario, records);
-  const std::vector<SweepExpectationOutcome> outcomes = check_sweep_expectations(scenario.sweep_expectations, combinations);
+  const std::vector<SweepExpectationOutcome> outcomes = check_sweep_expectations(scenario.sweep_expectations, combinations, confidence);
   finish_sweep_folder(out_dir, {{"sweep.json", sweep_json(plan, scenario, records, combinations, outcomes)},
                                 {"sweep.csv", sweep_csv(plan, scenario, records)}});
   note_output_folder(out_dir);
@@ -191,6 +191,71 @@ SweepResultKeeper bag_writer(const SweepPlan& plan, const std::string& out_dir) 
   };
 }
 
+// `--seeds auto[:CAP]`: seeds in batches (the scenario's expect_sweep.seeds,
+// else 10, a batch) until every bound is decided either way, or CAP seeds
+// (default 200) have run. Each look judges the bounds at 1 − 0.05/K
+// confidence for the K looks the cap allows (Bonferroni across the looks), so
+// the chance of any wrong verdict over the whole sequence stays under 5%.
+struct SequentialSeeds {
+  bool on = false;
+  std::size_t batch = 10, cap = 200;
+  std::size_t looks() const { return (cap + batch - 1) / batch; }
+  double confidence() const { return 1.0 - 0.05 / static_cast<double>(looks()); }
+};
+
+SequentialSeeds sequential_seeds(const std::string& text, const Scenario& base) {
+  SequentialSeeds s;
+  if (text.rfind("auto", 0) != 0) return s;
+  s.on = true;
+  if (text != "auto") {
+    const std::string cap = text.rfind("auto:", 0) == 0 ? text.substr(5) : "";
+    char* end = nullptr;
+    const unsigned long long value = std::strtoull(cap.c_str(), &end, 10);
+    if (cap.empty() || *end != '\0' || value < 2 || value > 100000) {
+      throw std::invalid_argument("--seeds " + text + ": auto, or auto:CAP with CAP a whole number from 2 to 100000");
+    }
+    s.cap = static_cast<std::size_t>(value);
+  }
+  s.batch = std::min<std::size_t>(base.sweep_seed_count ? base.sweep_seed_count : kDefaultSeedCount, s.cap);
+  return s;
+}
+
+// Runs the looks of a sequential sweep into `out_dir` (each batch's staging
+// afresh, the records kept) and finishes it as a sweep of seeds 1..N.
+int run_sequential_sweep(const SweepCommandOptions& options, SweepPlan plan, const std::vector<Scenario>& combinations,
+                         SweepExecutionOptions execution_options, const std::string& out_dir, const SequentialSeeds& sequential) {
+  std::vector<RunRecord> records;
+  std::size_t seeds = 0;
+  double wall_s = 0.0;
+  while (true) {
+    SweepPlan batch = plan;
+    batch.seeds.clear();
+    for (std::size_t s = seeds + 1; s <= std::min(seeds + sequential.batch, sequential.cap); ++s) batch.seeds.push_back(s);
+    execution_options.records_dir = prepare_sweep_staging(out_dir, batch, SweepStart::kRestart);
+    if (batch.bags) execution_options.keep_result = bag_writer(batch, out_dir);
+    const SweepExecution execution = execute_sweep(batch, combinations, execution_options);
+    wall_s += execution.wall_time_s;
+    records.insert(records.end(), execution.records.begin(), execution.records.end());
+    seeds += batch.seeds.size();
+    plan.seeds.clear();
+    for (std::size_t s = 1; s <= seeds; ++s) plan.seeds.push_back(s);
+    for (RunRecord& r : records) r.run = plan.run(r.run.combination * seeds + (r.run.seed - 1));  // seeds 1..N: seed s at s − 1
+    std::sort(records.begin(), records.end(), [](const RunRecord& a, const RunRecord& b) { return a.run.index < b.run.index; });
+    const auto outcomes = check_sweep_expectations(combinations.front().sweep_expectations,
+                                                   aggregate_sweep(plan, combinations.front(), records), sequential.confidence());
+    std::size_t decided = 0;
+    for (const auto& o : outcomes) decided += outcome_decided(o);
+    std::printf("seeds 1..%zu: %zu of %zu bound(s) decided at %.4g%% (look %zu of at most %zu)\n", seeds, decided, outcomes.size(),
+                100.0 * sequential.confidence(), (seeds + sequential.batch - 1) / sequential.batch, sequential.looks());
+    std::fflush(stdout);
+    if (decided == outcomes.size() || seeds >= sequential.cap) break;
+  }
+  const int code = finish_sweep(plan, combinations.front(), records, out_dir, options.junit_file, true, options.quiet,
+                                sequential.confidence());
+  std::printf("%zu runs in %.2f s on %d workers\n", records.size(), wall_s, execution_options.workers);
+  return code;
+}
+
 // What of the sweep's cost is over its limits (empty: none), from the
 // costliest combination's run, for every run of this shard: an upper bound.
 std::string sweep_cost_excess_of(const SweepPlan& plan, const std::vector<Scenario>& combinations, bool bags, int workers) {
@@ -206,6 +271,15 @@ std::string sweep_cost_excess_of(const SweepPlan& plan, const std::vector<Scenar
   }
   const double runs = std::ceil(static_cast<double>(plan.run_count()) / plan.shard_count);
   return sweep_cost_excess(worst, runs, workers);
+}
+
+// --seeds auto's options, checked before any run.
+void check_sequential(const SweepCommandOptions& options, const SweepPlan& plan, const Scenario& base) {
+  if (!options.check) throw std::invalid_argument("--seeds auto decides the expect_sweep bounds: give --check");
+  if (base.sweep_expectations.empty()) throw std::invalid_argument("--seeds auto: " + plan.scenario_file + " states no expect_sweep bounds");
+  if (plan.shard_count > 1 || options.resume || options.restart || !options.baseline.empty()) {
+    throw std::invalid_argument("--seeds auto runs its own batches: not with --shard, --resume, --restart or --baseline");
+  }
 }
 
 // --baseline's options, checked before any run: bad input, never a sweep's worth of work first.
@@ -253,7 +327,12 @@ int sweep_command(const SweepCommandOptions& options) {
   // Seeds default to the scenario's own claim (expect_sweep.seeds).
   const Scenario base = load_scenario(plan.scenario_file, {}, plan.sets);
   const std::uint64_t default_count = base.sweep_seed_count ? base.sweep_seed_count : kDefaultSeedCount;
-  plan.seeds = parse_seeds(options.seeds.empty() ? "1.." + std::to_string(default_count) : options.seeds, "--seeds");
+  const SequentialSeeds sequential = sequential_seeds(options.seeds, base);
+  if (sequential.on) check_sequential(options, plan, base);
+  // A sequential sweep is sized, and costed, at its cap.
+  plan.seeds = parse_seeds(sequential.on ? "1.." + std::to_string(sequential.cap)
+                                         : options.seeds.empty() ? "1.." + std::to_string(default_count) : options.seeds,
+                           "--seeds");
   plan.check_size();
   if (options.check && base.sweep_expectations.empty() && options.baseline.empty()) {
     std::fprintf(stderr, "driftlab sweep: --check: %s states no expect_sweep bounds to check\n", plan.scenario_file.c_str());
@@ -282,6 +361,7 @@ int sweep_command(const SweepCommandOptions& options) {
   if (!options.junit_file.empty()) check_output_file(options.junit_file, kJunitSignature);
   // One sweep at a time writes OUT and OUT.partial.
   const FolderLock lock(out_dir, "sweep folder");
+  if (sequential.on) return run_sequential_sweep(options, plan, combinations, execution_options, out_dir, sequential);
   print_resume_command_on_interrupt(resume_command(options, out_dir));
   execution_options.records_dir = prepare_sweep_staging(
       out_dir, plan, options.resume ? SweepStart::kResume : options.restart ? SweepStart::kRestart : SweepStart::kFresh);

@@ -13,7 +13,7 @@ namespace driftlab {
 
 struct SweepCommandOptions {
   std::string scenario_file;
-  std::string seeds;  // empty: expect_sweep.seeds, else 1..10
+  std::string seeds;  // empty: expect_sweep.seeds, else 1..10; "auto" or "auto:CAP": sequential
   std::vector<std::string> sets;
   std::vector<std::string> grid;
   int workers = 0;    // 0: every core
@@ -50,7 +50,9 @@ int compare_command(const CompareCommandOptions& options);
 
 // Aggregates a sweep's records, writes its folder (and JUnit), prints its
 // summary: the end of sweep, merge and a scored sweep; the exit code as sweep_command's.
+// `confidence`: of the bounds' intervals (0.95; a sequential sweep's split over its looks).
 int finish_sweep(const SweepPlan& plan, const Scenario& scenario, const std::vector<RunRecord>& records,
-                 const std::string& out_dir, const std::string& junit_file, bool check, bool quiet);
+                 const std::string& out_dir, const std::string& junit_file, bool check, bool quiet,
+                 double confidence = 0.95);
 
 }  // namespace driftlab

@@ -2,6 +2,7 @@
 #include "sim/sweep/sweep_expectations.h"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -85,7 +86,7 @@ std::string SweepExpectationOutcome::describe() const {
     if (e.min) out << " >= " << number(*e.min);
     if (e.min && e.max) out << " and";
     if (e.max) out << " <= " << number(*e.max);
-  } else if (passed && e.prove) {
+  } else if (passed && (e.prove || outcome_decided(*this))) {
     out << ": the whole interval lies";
     if (e.min) out << " at or above " << number(*e.min);
     if (e.min && e.max) out << " and";
@@ -109,75 +110,116 @@ std::string SweepExpectationOutcome::describe() const {
     out << ": no value";
   }
   if (std::isfinite(detectable_80)) {
-    out << "; 80% sure to catch a " << (interval == "t 95%" ? "mean" : "rate") << (e.min ? " below " : " above ") << number(detectable_80);
+    out << "; 80% sure to catch a " << (interval.rfind("t ", 0) == 0 ? "mean" : "rate") << (e.min ? " below " : " above ") << number(detectable_80);
   }
   out << " (" << format_position(e.where) << ")";
   return out.str();
 }
 
-std::vector<SweepExpectationOutcome> check_sweep_expectations(const std::vector<SweepExpectation>& expectations,
-                                                              const std::vector<CombinationAggregate>& combinations) {
+bool outcome_decided(const SweepExpectationOutcome& o) {
+  const SweepExpectation& e = o.expectation;
+  if (e.kind == SweepExpectation::Kind::kNeesConsistent || o.interval == "as measured") return true;
+  if (!std::isfinite(o.low) || !std::isfinite(o.high)) return false;
+  const bool missed = (e.min && o.high < *e.min) || (e.max && o.low > *e.max);
+  const bool shown = (!e.min || o.low >= *e.min) && (!e.max || o.high <= *e.max);
+  return missed || shown;
+}
+
+namespace {
+
+// A rate's or a mean's value and interval at `confidence`.
+void measure_rate(const Proportion& p, double confidence, const std::string& level, SweepExpectationOutcome* o) {
+  o->value = p.rate;
+  o->low = p.low;
+  o->high = p.high;
+  o->interval = "Wilson 95%";
+  if (confidence != 0.95) {
+    const Proportion q = wilson_interval(p.successes, p.trials, confidence);
+    o->low = q.low, o->high = q.high;
+    o->interval = "Wilson " + level;
+  }
+}
+
+void measure_mean(const SampleSummary& s, double confidence, const std::string& level, SweepExpectationOutcome* o) {
+  o->value = s.mean;
+  o->low = s.mean_low;
+  o->high = s.mean_high;
+  o->interval = "t 95%";
+  if (confidence != 0.95 && s.count >= 2) {
+    const double half = student_t_quantile(0.5 + 0.5 * confidence, static_cast<double>(s.count) - 1.0) * s.standard_deviation /
+                        std::sqrt(static_cast<double>(s.count));
+    o->low = s.mean - half, o->high = s.mean + half;
+    o->interval = "t " + level;
+  }
+}
+
+// The outcome of one bound on one combination's estimator.
+SweepExpectationOutcome judge(const SweepExpectation& e, const EstimatorAggregate& a, double confidence) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  char level[32];
+  std::snprintf(level, sizeof level, "%.4g%%", 100.0 * confidence);
+  SweepExpectationOutcome o;
+  o.expectation = e;
+  o.value = o.low = o.high = o.detectable_80 = nan;
+  const double bound = e.min ? *e.min : e.max.value_or(nan);
+  switch (e.kind) {
+    case SweepExpectation::Kind::kSuccessRate:
+    case SweepExpectation::Kind::kConvergedRate: {
+      const Proportion& p = e.kind == SweepExpectation::Kind::kSuccessRate ? a.success : a.converged;
+      measure_rate(p, confidence, level, &o);
+      o.detectable_80 = rate_detectable_80(bound, e.min.has_value(), p.trials);
+      break;
+    }
+    case SweepExpectation::Kind::kNeesConsistent:
+      o.value = a.has_nees ? a.nees.mean : nan;
+      o.low = a.nees.band_low;
+      o.high = a.nees.band_high;
+      o.interval = "chi-square 95% band, " + std::to_string(3 * a.nees.runs) + " dof";
+      o.passed = a.nees.verdict == "consistent";
+      return o;
+    case SweepExpectation::Kind::kMetric:
+      for (const MetricAggregate& m : a.metrics) {
+        if (m.metric != e.metric) continue;
+        const SampleSummary& s = m.summary;
+        if (e.statistic == "mean") {
+          measure_mean(s, confidence, level, &o);
+          o.detectable_80 = mean_detectable_80(bound, e.min.has_value(), s.standard_deviation, s.count);
+        } else {
+          o.value = e.statistic == "median" ? s.median : e.statistic == "p5" ? s.p5 : s.p95;
+        }
+      }
+      if (o.interval.empty()) o.interval = "as measured";
+      break;
+  }
+  // With an interval: missed only when it lies wholly beyond the bound.
+  // Without one (a percentile, or a mean of one run): the value itself.
+  const bool interval = std::isfinite(o.low) && std::isfinite(o.high);
+  if (!interval && o.interval != "as measured") o.interval = "as measured";
+  // `prove`: the least favourable end instead.
+  const double above = interval ? (e.prove ? o.low : o.high) : o.value;  // the most favourable end for a min
+  const double below = interval ? (e.prove ? o.high : o.low) : o.value;  // ... for a max
+  o.passed = std::isfinite(o.value) && (!e.min || above >= *e.min) && (!e.max || below <= *e.max);
+  return o;
+}
+
+}  // namespace
+
+std::vector<SweepExpectationOutcome> check_sweep_expectations(const std::vector<SweepExpectation>& expectations,
+                                                              const std::vector<CombinationAggregate>& combinations,
+                                                              double confidence) {
   std::vector<SweepExpectationOutcome> outcomes;
   for (const CombinationAggregate& c : combinations) {
     std::string text;
     for (const ScenarioOverride& o : c.values) text += (text.empty() ? "" : ", ") + o.describe();
     for (const SweepExpectation& e : expectations) {
-      SweepExpectationOutcome o;
-      o.expectation = e;
-      o.combination = c.index;
-      o.combination_text = text;
-      o.value = o.low = o.high = o.detectable_80 = nan;
-      const EstimatorAggregate* a = nullptr;
-      for (const auto& candidate : c.estimators) {
-        if (candidate.name == e.estimator) a = &candidate;
+      for (const auto& a : c.estimators) {
+        if (a.name != e.estimator) continue;  // load_scenario checked the names
+        SweepExpectationOutcome o = judge(e, a, confidence);
+        o.combination = c.index;
+        o.combination_text = text;
+        outcomes.push_back(o);
+        break;
       }
-      if (!a) continue;  // load_scenario checked the names
-      switch (e.kind) {
-        case SweepExpectation::Kind::kSuccessRate:
-        case SweepExpectation::Kind::kConvergedRate: {
-          const Proportion& p = e.kind == SweepExpectation::Kind::kSuccessRate ? a->success : a->converged;
-          o.value = p.rate;
-          o.low = p.low;
-          o.high = p.high;
-          o.interval = "Wilson 95%";
-          o.detectable_80 = rate_detectable_80(e.min ? *e.min : e.max.value_or(nan), e.min.has_value(), p.trials);
-          break;
-        }
-        case SweepExpectation::Kind::kNeesConsistent:
-          o.value = a->has_nees ? a->nees.mean : nan;
-          o.low = a->nees.band_low;
-          o.high = a->nees.band_high;
-          o.interval = "chi-square 95% band, " + std::to_string(3 * a->nees.runs) + " dof";
-          o.passed = a->nees.verdict == "consistent";
-          outcomes.push_back(o);
-          continue;
-        case SweepExpectation::Kind::kMetric:
-          for (const MetricAggregate& m : a->metrics) {
-            if (m.metric != e.metric) continue;
-            const SampleSummary& s = m.summary;
-            if (e.statistic == "mean") {
-              o.value = s.mean;
-              o.low = s.mean_low;
-              o.high = s.mean_high;
-              o.interval = "t 95%";
-              o.detectable_80 = mean_detectable_80(e.min ? *e.min : e.max.value_or(nan), e.min.has_value(), s.standard_deviation, s.count);
-            } else {
-              o.value = e.statistic == "median" ? s.median : e.statistic == "p5" ? s.p5 : s.p95;
-            }
-          }
-          if (o.interval.empty()) o.interval = "as measured";
-          break;
-      }
-      // With an interval: missed only when it lies wholly beyond the bound.
-      // Without one (a percentile, or a mean of one run): the value itself.
-      const bool interval = std::isfinite(o.low) && std::isfinite(o.high);
-      if (!interval && o.interval != "as measured") o.interval = "as measured";
-      // `prove`: the least favourable end instead.
-      const double above = interval ? (e.prove ? o.low : o.high) : o.value;  // the most favourable end for a min
-      const double below = interval ? (e.prove ? o.high : o.low) : o.value;  // ... for a max
-      o.passed = std::isfinite(o.value) && (!e.min || above >= *e.min) && (!e.max || below <= *e.max);
-      outcomes.push_back(o);
     }
   }
   return outcomes;

@@ -37,7 +37,15 @@ double rate_detectable_80(double bound, bool below, std::size_t runs);
 // standard deviation: (t_0.975 + t_0.8) · sd / √runs beyond the bound.
 double mean_detectable_80(double bound, bool below, double sd, std::size_t runs);
 
+// `confidence`: of the rates' and means' intervals (0.95 unless a sequential
+// sweep splits its error over its looks).
 std::vector<SweepExpectationOutcome> check_sweep_expectations(const std::vector<SweepExpectation>& expectations,
-                                                              const std::vector<CombinationAggregate>& combinations);
+                                                              const std::vector<CombinationAggregate>& combinations,
+                                                              double confidence = 0.95);
+
+// Whether an outcome is decided either way at its interval: shown missed,
+// or its whole interval on the bound's side (percentiles and the NEES band,
+// judged as they are, always are).
+bool outcome_decided(const SweepExpectationOutcome& outcome);
 
 }  // namespace driftlab
