@@ -208,6 +208,11 @@ TEST(SweepCommand, SeedsAutoRunsBatchesUntilEveryBoundIsDecided) {
                                             dir.path("c"));
   EXPECT_NE(capped.out.find("seeds 1..10: 0 of 1 bound(s) decided at 97.5% (look 2 of at most 2)"), std::string::npos) << capped.out;
   EXPECT_EQ(run_driftlab(sweep + dir.path("d") + " --seeds auto:1").exit_code, 2);
+  const CommandResult with_bags = run_driftlab(sweep + dir.path("e") + " --seeds auto --bag");
+  EXPECT_EQ(with_bags.exit_code, 2);
+  EXPECT_NE(with_bags.out.find("--seeds auto runs its own batches: not with --shard, --resume, --restart, --baseline or --bag"),
+            std::string::npos)
+      << with_bags.out;
 }
 
 // One verdict: a missed bound is FAILED only where the command fails on it

@@ -232,7 +232,6 @@ int run_sequential_sweep(const SweepCommandOptions& options, SweepPlan plan, con
     batch.seeds.clear();
     for (std::size_t s = seeds + 1; s <= std::min(seeds + sequential.batch, sequential.cap); ++s) batch.seeds.push_back(s);
     execution_options.records_dir = prepare_sweep_staging(out_dir, batch, SweepStart::kRestart);
-    if (batch.bags) execution_options.keep_result = bag_writer(batch, out_dir);
     const SweepExecution execution = execute_sweep(batch, combinations, execution_options);
     wall_s += execution.wall_time_s;
     records.insert(records.end(), execution.records.begin(), execution.records.end());
@@ -277,8 +276,8 @@ std::string sweep_cost_excess_of(const SweepPlan& plan, const std::vector<Scenar
 void check_sequential(const SweepCommandOptions& options, const SweepPlan& plan, const Scenario& base) {
   if (!options.check) throw std::invalid_argument("--seeds auto decides the expect_sweep bounds: give --check");
   if (base.sweep_expectations.empty()) throw std::invalid_argument("--seeds auto: " + plan.scenario_file + " states no expect_sweep bounds");
-  if (plan.shard_count > 1 || options.resume || options.restart || !options.baseline.empty()) {
-    throw std::invalid_argument("--seeds auto runs its own batches: not with --shard, --resume, --restart or --baseline");
+  if (plan.shard_count > 1 || options.resume || options.restart || !options.baseline.empty() || options.bags) {
+    throw std::invalid_argument("--seeds auto runs its own batches: not with --shard, --resume, --restart, --baseline or --bag");
   }
 }
 
