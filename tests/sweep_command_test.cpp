@@ -33,6 +33,14 @@ std::string cell(const std::string& row, std::size_t index) {
   return row.substr(start, row.find(',', start) - start);
 }
 
+// quickstart.yaml's text, its world and robot at absolute paths so that it
+// may be written anywhere, and without its own expect_compare block.
+std::string quickstart_text_elsewhere() {
+  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
+  for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  return scenario.substr(0, scenario.find("\n# The baseline gate")) + "\n";
+}
+
 TEST(SweepCommand, OutputsDoNotDependOnWorkersAndEachRowIsTheRunOfItsSeed) {
   TempDir dir;
   const CommandResult one = run_driftlab("sweep " + kShort + " --seeds 1..4 -j 1 --out " + dir.path("one"));
@@ -182,8 +190,7 @@ TEST(CompareCommand, QuickstartsGateCatchesAHalvedKrAndPassesFreshSeeds) {
 // the seeds it ran.
 TEST(SweepCommand, SeedsAutoRunsBatchesUntilEveryBoundIsDecided) {
   TempDir dir;
-  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
-  for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  std::string scenario = quickstart_text_elsewhere();
   dir.write("auto.yaml", scenario + "expect_sweep:\n  seeds: 5\n  dead_reckoning:\n    ate_rmse_m: {mean: {max: 0.2}}\n"
                                     "  gaussian:\n    success_rate: {min: 0.6}\n");
   const std::string sweep = "sweep " + dir.path("auto.yaml") + " --set duration_s=30 -j 2 --check --out ";
@@ -215,12 +222,27 @@ TEST(SweepCommand, SeedsAutoRunsBatchesUntilEveryBoundIsDecided) {
       << with_bags.out;
 }
 
+// A success rate compared run by run: every run of the candidate missing its
+// bound is a drop of 1, failed against a margin of 0.05 however few the seeds.
+TEST(CompareCommand, ASuccessRateThatDropsIsCaught) {
+  TempDir dir;
+  std::string scenario = quickstart_text_elsewhere();
+  dir.write("rate.yaml", scenario + "expect_compare:\n  gaussian:\n    success_rate: {drop_at_most: 0.05}\n");
+  const std::string sweep = "-q sweep " + dir.path("rate.yaml") + " --seeds 1..4 -j 2 --set duration_s=20";
+  ASSERT_EQ(run_driftlab(sweep + " --out " + dir.path("main")).exit_code, 0);
+  ASSERT_EQ(run_driftlab(sweep + " --set expect.gaussian.ate_rmse_m.max=0.001 --out " + dir.path("pr")).exit_code, 0);
+  const CommandResult r = run_driftlab("compare " + dir.path("main") + " " + dir.path("pr") + " --check");
+  EXPECT_EQ(r.exit_code, 1) << r.out;
+  EXPECT_NE(r.out.find("  FAILED gaussian.success_rate drops at most 0.05: change -1,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\ngaussian         success_rate "), std::string::npos) << "a row of the table: " << r.out;
+  EXPECT_EQ(run_driftlab("compare " + dir.path("main") + " " + dir.path("main") + " --check").exit_code, 0);
+}
+
 // One verdict: a missed bound is FAILED only where the command fails on it
 // (--check, or --junit, whose report names it); unchecked, it is "missed (not checked)".
 TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {
   TempDir dir;
-  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
-  for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
+  std::string scenario = quickstart_text_elsewhere();
   // And every run misses a per-run bound, which its JUnit testcase names with its value.
   const std::string gaussian_ate = "    ate_rmse_m: {max: 0.30}\n    nees_mean";
   scenario.replace(scenario.find(gaussian_ate), gaussian_ate.size(), "    ate_rmse_m: {max: 0.001}\n    nees_mean");
@@ -247,9 +269,7 @@ TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {
 // both say it in their lines, their JUnit and their exit code.
 TEST(CompareCommand, TheBaselineGateFailsAnOverconfidentGaussianAndPassesItself) {
   TempDir dir;
-  std::string scenario = read_file(source_path("scenarios/quickstart.yaml"));
-  for (const char* key : {"world: ../", "robot: ../"}) scenario.replace(scenario.find(key), 10, std::string(key, 7) + source_path("") + "/");
-  scenario = scenario.substr(0, scenario.find("\n# The baseline gate")) + "\n";  // its own margins, replaced by these
+  std::string scenario = quickstart_text_elsewhere();  // its own margins left out, replaced by these
   dir.write("gated.yaml", scenario + "expect_compare:\n  gaussian:\n    nees_mean: {rise_at_most: 1.0}\n"
                                      "    ate_rmse_m: {worse_by_at_most: 10%}\n");
   const std::string gated = dir.path("gated.yaml");

@@ -174,15 +174,15 @@ void read_compare_margins(YamlMap block, EstimationSetup* s) {
     if (!known_estimator) block.fail(key, "is not one of this scenario's estimators");
     YamlMap metrics = block.map(key);
     for (const std::string& metric : metrics.keys()) {
-      bool known = false;
+      bool known = metric == "success_rate";  // a run's success (1 or 0): its mean the success rate
       for (const auto& name : TrajectoryMetrics::names()) known = known || name == metric;
-      if (!known) metrics.fail(metric, "is not a metric (docs/reference.md lists them)");
+      if (!known) metrics.fail(metric, "is not success_rate or a metric (docs/reference.md lists them)");
       YamlMap margin = metrics.map(metric);
       CompareMargin m;
       m.estimator = key;
       m.metric = metric;
       m.where = position_of(metrics.value(metric), s->source_file);
-      const bool higher_is_better = metric == "converged" || metric == "in_95_ellipse_fraction";
+      const bool higher_is_better = metric == "converged" || metric == "in_95_ellipse_fraction" || metric == "success_rate";
       const int given = margin.has("rise_at_most") + margin.has("drop_at_most") + margin.has("worse_by_at_most");
       if (given != 1) margin.fail("rise_at_most", "exactly one of rise_at_most, drop_at_most or worse_by_at_most is required");
       if (margin.has("worse_by_at_most")) {

@@ -73,7 +73,7 @@ struct SweepExpectation {
 // and combination at 5%.
 struct CompareMargin {
   std::string estimator;
-  std::string metric;      // a per-run metric (TrajectoryMetrics::names())
+  std::string metric;      // a per-run metric (TrajectoryMetrics::names()), or success_rate
   bool rise = true;        // the margin bounds a rise of the mean (else a drop)
   double amount = 0.0;     // absolute, in the metric's unit, or a fraction of the baseline's mean
   bool relative = false;   // amount a fraction ("10%")

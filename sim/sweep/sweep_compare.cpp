@@ -49,10 +49,16 @@ SweepValues sweep_values(const SweepFolderContents& sweep) {
   SweepValues out;
   const auto& names = TrajectoryMetrics::names();
   for (const RunRecord& r : sweep.records) {
-    if (!r.ok()) continue;
     const std::string combination = combination_text(sweep.plan, r.run.combination);
+    // success_rate: 1 for a run that finished with every `expect:` bound of
+    // the estimator held, 0 otherwise (an error or a tipped robot included).
+    if (!r.ok()) {
+      for (const std::string& name : sweep.estimator_names) out[combination][name][kSuccessRateMetric][r.run.seed] = 0.0;
+      continue;
+    }
     for (const EstimatorRecord& e : r.estimators) {
       for (std::size_t m = 0; m < names.size(); ++m) out[combination][e.name][names[m]][r.run.seed] = e.metrics[m];
+      out[combination][e.name][kSuccessRateMetric][r.run.seed] = e.thresholds_missed == 0 ? 1.0 : 0.0;
     }
   }
   return out;

@@ -20,6 +20,10 @@
 
 namespace driftlab {
 
+// Besides the per-run metrics, each run's success for an estimator (1 or 0),
+// whose mean is its success rate.
+inline constexpr char kSuccessRateMetric[] = "success_rate";
+
 struct MetricComparison {
   std::string combination;  // grid values, empty without a grid
   std::string estimator;
