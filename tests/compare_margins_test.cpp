@@ -44,6 +44,7 @@ Comparison synthetic(RandomStream& random, int seeds, double change) {
   m.mean_b = m.mean_a + change;
   m.change = paired_mean_difference(a, b);
   m.tested = true;
+  m.same_seeds = true;
   Comparison c;
   c.sweeps = true;
   c.metrics.push_back(m);

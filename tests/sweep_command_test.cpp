@@ -236,6 +236,15 @@ TEST(CompareCommand, ASuccessRateThatDropsIsCaught) {
   EXPECT_NE(r.out.find("  FAILED gaussian.success_rate drops at most 0.05: change -1,"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\ngaussian         success_rate "), std::string::npos) << "a row of the table: " << r.out;
   EXPECT_EQ(run_driftlab("compare " + dir.path("main") + " " + dir.path("main") + " --check").exit_code, 0);
+  // On other seeds, a candidate whose runs are too short for an RPE has lost it: failed, never averaged away.
+  dir.write("rpe.yaml", scenario + "expect_compare:\n  dead_reckoning:\n    rpe_trans_m_per_m: {rise_at_most: 1.0}\n");
+  ASSERT_EQ(run_driftlab("-q sweep " + dir.path("rpe.yaml") + " --seeds 5..8 -j 2 --set duration_s=1 --out " + dir.path("short")).exit_code, 0);
+  const CommandResult lost = run_driftlab("compare " + dir.path("main") + " " + dir.path("short") + " --check --expect " + dir.path("rpe.yaml"));
+  EXPECT_EQ(lost.exit_code, 1) << lost.out;
+  EXPECT_NE(lost.out.find("FAILED dead_reckoning.rpe_trans_m_per_m rises at most 1: beyond the margin: the candidate has no value on 4 of "
+                          "its runs, and the baseline has one on every run"),
+            std::string::npos)
+      << lost.out;
 }
 
 // One verdict: a missed bound is FAILED only where the command fails on it

@@ -146,6 +146,7 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
         m.metric = metric;
         m.mean_a = sum_a.mean;
         m.mean_b = sum_b.mean;
+        m.same_seeds = same_seeds;
         // Paired over the seeds both finished, when both swept the same seeds.
         std::vector<double> pa, pb;
         for (const auto& [seed, value] : by_seed_a) {
@@ -160,6 +161,8 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
             const auto other = by_seed_b.find(seed);
             m.lost_in_b += std::isfinite(value) && (other == by_seed_b.end() || !std::isfinite(other->second));
           }
+        } else if (sum_a.non_finite == 0 && sum_a.count > 0) {
+          m.lost_in_b = sum_b.non_finite;  // other seeds: B's NaNs where A never had one
         }
         if (same_seeds && pa.size() >= 2) {
           m.change = paired_mean_difference(pa, pb);
@@ -193,7 +196,8 @@ void judge_margins(const std::vector<CompareMargin>& margins, Comparison* c) {
       j.change = m.mean_b - m.mean_a;
       if (m.lost_in_b > 0) {
         j.verdict = Verdict::kExceeded;
-        j.why = "the candidate has no value on " + std::to_string(m.lost_in_b) + " seed(s) the baseline scored";
+        j.why = "the candidate has no value on " + std::to_string(m.lost_in_b) +
+                (m.same_seeds ? " seed(s) the baseline scored" : " of its runs, and the baseline has one on every run");
       } else if (!m.tested) {
         j.why = "too few values to test (two a side are needed)";
       } else {

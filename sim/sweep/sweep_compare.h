@@ -36,7 +36,9 @@ struct MetricComparison {
   bool significant = false; // holm_p < 0.05
   // Seeds both swept where A has a finite value and B none (an error, or NaN):
   // what a candidate that breaks on some seeds would otherwise drop unseen.
+  // Over other seeds: B's NaNs when A has none.
   std::size_t lost_in_b = 0;
+  bool same_seeds = false;  // both swept the same seeds
 };
 
 // One margin of `expect_compare:` judged for one grid combination.
