@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // driftlab sweep, merge and compare end to end, through the command line.
 #include <filesystem>
+#include <iostream>
 #include <regex>
 #include <string>
 
@@ -245,6 +246,30 @@ TEST(CompareCommand, ASuccessRateThatDropsIsCaught) {
                           "its runs, and the baseline has one on every run"),
             std::string::npos)
       << lost.out;
+}
+
+// The baseline gate's false alarms on real sweeps: the unchanged estimator on
+// fresh seeds (40 pairs of disjoint 5-seed sweeps, Welch's test) against
+// margins of zero, where the true change is exactly the margin, so each pair
+// fails at most 5% of the time (Holm over its two margins). 2 failing pairs
+// expected at most; 9 or more would have p < 3e-4 at a 5% rate.
+TEST(BaselineFalseAlarms, AnUnchangedEstimatorOnFreshSeedsFailsNoMoreOftenThanTheLevel) {
+  TempDir dir;
+  dir.write("zero.yaml", quickstart_text_elsewhere() +
+                             "expect_compare:\n  gaussian:\n    ate_rmse_m: {rise_at_most: 0}\n    nees_mean: {rise_at_most: 0}\n");
+  const std::string sweep = "-q sweep " + dir.path("zero.yaml") + " -j 2 --set duration_s=20 --seeds ";
+  int failed = 0;
+  for (int pair = 0; pair < 40; ++pair) {
+    const int first = 10 * pair + 1;
+    const std::string a = dir.path("a" + std::to_string(pair)), b = dir.path("b" + std::to_string(pair));
+    ASSERT_EQ(run_driftlab(sweep + std::to_string(first) + ".." + std::to_string(first + 4) + " --out " + a).exit_code, 0);
+    ASSERT_EQ(run_driftlab(sweep + std::to_string(first + 5) + ".." + std::to_string(first + 9) + " --out " + b).exit_code, 0);
+    const CommandResult r = run_driftlab("compare " + a + " " + b + " --check");
+    ASSERT_TRUE(r.exit_code == 0 || r.exit_code == 1) << r.out;
+    failed += r.exit_code == 1;
+  }
+  std::cout << "[ figure ] " << failed << " of 40 fresh-seed pairs failed the zero margins\n";
+  EXPECT_LT(failed, 9);
 }
 
 // One verdict: a missed bound is FAILED only where the command fails on it
