@@ -2,8 +2,9 @@
 // ROS 1 bags read by driftlab's own walk of the format (ros1_bag_file.h),
 // their messages decoded by bag_message_decode.h once each connection's MD5
 // sum is found to be that of the ROS message headers' definition.
-// rosbag_storage read them before, but fetched every message through its
-// chunk cache and took 38 times as long as the same log as text.
+// rosbag_storage read them before: on a 21-minute log its View spent 77% of
+// the time in roslz4's checksum, decompressing chunks again as it fetched
+// messages, and took 38 times as long as the same log as text.
 #include <map>
 #include <set>
 

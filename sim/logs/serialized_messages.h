@@ -2,8 +2,8 @@
 // One topic's serialized messages, gathered from a bag's chunks into one
 // buffer and handed back in receive-time order, to be decoded one at a time:
 // a long topic is held as its bytes (about 100 a JointState), never all
-// decoded at once (a decoded message and the vector of them cost twice the
-// time of a replay from text in page faults alone).
+// decoded at once (decoded all at once, a 21-minute log's two topics cost,
+// in page faults alone, half the time of its whole replay from text).
 #pragma once
 
 #include <cstddef>
