@@ -295,6 +295,15 @@ TEST(SweepCommand, AReportThatSaysFailedFailsTheCommand) {
   EXPECT_TRUE(std::regex_search(junit, std::regex("<system-out>1 expect: threshold\\(s\\) missed: gaussian.ate_rmse_m = 0\\.[0-9]+, "
                                                   "expected &lt;= 0.001 \\([^)]*missed.yaml:85:17\\)\\. Reproduce: driftlab run ")))
       << junit;
+  // A shard's bound is judged when the shards are merged: skipped in its JUnit, neither failed nor passed.
+  const CommandResult shard = run_driftlab(sweep + dir.path("c") + " --shard 1/2 --junit " + dir.path("c.xml"));
+  EXPECT_EQ(shard.exit_code, 0) << shard.out;
+  const std::string shard_junit = read_file(dir.path("c.xml"));
+  EXPECT_NE(shard_junit.find("expect_sweep\" tests=\"1\" failures=\"0\" errors=\"0\" skipped=\"1\""), std::string::npos) << shard_junit;
+  EXPECT_NE(shard_junit.find("<skipped message=\"a shard is judged when the shards are merged (driftlab merge --check)\"/>"),
+            std::string::npos)
+      << shard_junit;
+  EXPECT_EQ(shard_junit.find("<failure"), std::string::npos) << shard_junit;
 }
 
 // The baseline gate: a Gaussian pose made overconfident (its error model a

@@ -216,7 +216,10 @@ std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const s
     errors += !r.ok();
     total_s += r.wall_time_s;
   }
-  for (const auto& o : outcomes) failures += !o.passed;
+  // A shard holds part of the sweep: its bounds are judged when the shards are
+  // merged, so here they are skipped, never failed (nor passed).
+  const bool shard = plan.shard_count > 1;
+  for (const auto& o : outcomes) failures += !shard && !o.passed;
   const std::string name = xml_escape(scenario.name);
   // Wall times are measured by the workers of this process; a merged sweep
   // has none (sweep.csv does not keep them), and its time attributes say 0.
@@ -252,12 +255,13 @@ std::string sweep_junit(const SweepPlan& plan, const Scenario& scenario, const s
   }
   out << "  </testsuite>\n";
   out << "  <testsuite name=\"" << name << ".expect_sweep\" tests=\"" << outcomes.size() << "\" failures=\"" << failures
-      << "\" errors=\"0\" time=\"0.000\">\n";
+      << "\" errors=\"0\"" << (shard ? " skipped=\"" + std::to_string(outcomes.size()) + "\"" : std::string()) << " time=\"0.000\">\n";
   for (const auto& o : outcomes) {
     std::string label = o.expectation.name();
     if (!o.combination_text.empty()) label += " [" + o.combination_text + "]";
     out << "    <testcase classname=\"" << name << ".expect_sweep\" name=\"" << xml_escape(label) << "\" time=\"0.000\">";
-    if (!o.passed) out << "<failure message=\"" << xml_escape(o.describe()) << "\"/>";
+    if (shard) out << "<skipped message=\"a shard is judged when the shards are merged (driftlab merge --check)\"/>";
+    if (!shard && !o.passed) out << "<failure message=\"" << xml_escape(o.describe()) << "\"/>";
     out << "<system-out>" << xml_escape(o.describe()) << "</system-out>";  // the value, its interval and the gate's power
     out << "</testcase>\n";
   }
