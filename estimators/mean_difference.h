@@ -27,6 +27,11 @@ struct MeanDifference {
 MeanDifference paired_mean_difference(const std::vector<double>& a, const std::vector<double>& b,
                                       double confidence = 0.95);
 
+// Holm's step-down adjustment of a family of p-values, in their order: each
+// the running maximum of (m − rank) · p over the p-values sorted up, at most
+// 1. Rejecting those under α holds the chance of any false rejection to α.
+std::vector<double> holm_adjusted(const std::vector<double>& p_values);
+
 // Welch's unequal-variance test with the Welch–Satterthwaite degrees of
 // freedom; needs two finite values on each side.
 MeanDifference welch_mean_difference(const std::vector<double>& a, const std::vector<double>& b,

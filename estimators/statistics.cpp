@@ -13,7 +13,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include <boost/math/distributions/binomial.hpp>
 #include <boost/math/distributions/chi_squared.hpp>
+#include <boost/math/special_functions/beta.hpp>
 #include <boost/math/distributions/normal.hpp>
 #include <boost/math/distributions/students_t.hpp>
 
@@ -59,6 +61,20 @@ double student_t_quantile(double p, double degrees_of_freedom) {
   if (!(p > 0.0 && p < 1.0)) throw std::invalid_argument("student_t_quantile needs 0 < p < 1");
   if (!(degrees_of_freedom > 0.0)) throw std::invalid_argument("Student's t needs degrees of freedom > 0");
   return boost::math::quantile(boost::math::students_t_distribution<double>(degrees_of_freedom), p);
+}
+
+double binomial_cdf(std::size_t k, std::size_t n, double p) {
+  if (!(p >= 0.0 && p <= 1.0)) throw std::invalid_argument("binomial_cdf needs 0 <= p <= 1");
+  if (k >= n) return 1.0;
+  if (p == 0.0) return 1.0;
+  if (p == 1.0) return 0.0;
+  return boost::math::cdf(boost::math::binomial_distribution<double>(static_cast<double>(n), p), static_cast<double>(k));
+}
+
+double binomial_p_at_cdf(std::size_t k, std::size_t n, double probability) {
+  if (!(probability > 0.0 && probability < 1.0)) throw std::invalid_argument("binomial_p_at_cdf needs 0 < probability < 1");
+  if (k >= n) return 1.0;
+  return boost::math::ibeta_inv(static_cast<double>(k) + 1.0, static_cast<double>(n - k), 1.0 - probability);
 }
 
 }  // namespace driftlab

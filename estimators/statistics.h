@@ -4,6 +4,8 @@
 // Boost.Math: exact to near double precision.
 #pragma once
 
+#include <cstddef>
+
 namespace driftlab {
 
 // Φ(z) = (erf(z/√2) + 1)/2, Eq 3-10.
@@ -20,5 +22,11 @@ double chi_square_quantile(double p, double degrees_of_freedom);
 double student_t_cdf(double t, double degrees_of_freedom);
 // The t with P(T ≤ t) = p, 0 < p < 1.
 double student_t_quantile(double p, double degrees_of_freedom);
+// P(K ≤ k) for K ~ Binomial(n, p), 0 ≤ p ≤ 1.
+double binomial_cdf(std::size_t k, std::size_t n, double p);
+// The success probability p with P(K ≤ k) = probability for K ~ Binomial(n,
+// p), 0 < probability < 1: the regularized incomplete beta function's
+// inverse, p = I⁻¹(k + 1, n − k; 1 − probability); 1 for k ≥ n.
+double binomial_p_at_cdf(std::size_t k, std::size_t n, double probability);
 
 }  // namespace driftlab

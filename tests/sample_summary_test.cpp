@@ -80,6 +80,20 @@ TEST(WilsonInterval, MatchesItsFormulaAndKeepsTheEndsOfAllOrNothing) {
   EXPECT_TRUE(std::isnan(wilson_interval(0, 0).rate));
 }
 
+// Holm's step-down: sorted, 0.01 · 4, max(0.04, 0.02 · 3), 0.03 · 2, then 0.5,
+// each the running maximum, in the family's own order.
+TEST(MeanDifference, HolmAdjustsAFamilyStepDown) {
+  const std::vector<double> adjusted = holm_adjusted({0.03, 0.01, 0.5, 0.02});
+  ASSERT_EQ(adjusted.size(), 4u);
+  EXPECT_DOUBLE_EQ(adjusted[1], 0.04);
+  EXPECT_DOUBLE_EQ(adjusted[3], 0.06);
+  EXPECT_DOUBLE_EQ(adjusted[0], 0.06);
+  EXPECT_DOUBLE_EQ(adjusted[2], 0.5);
+  EXPECT_DOUBLE_EQ(holm_adjusted({0.6, 0.9})[0], 1.0);  // 1.2, at most 1
+  EXPECT_DOUBLE_EQ(holm_adjusted({0.6, 0.9})[1], 1.0);  // the running maximum
+  EXPECT_TRUE(holm_adjusted({}).empty());
+}
+
 TEST(MeanDifference, PairedTestOfThreePairsMatchesTheTwoDegreeClosedForm) {
   // Changes 1, 2, 6: mean 3, s = √7, t = 3/(√7/√3), two degrees of freedom.
   const MeanDifference d = paired_mean_difference({10, 20, 30}, {11, 22, 36});

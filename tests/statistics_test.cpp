@@ -50,5 +50,18 @@ TEST(StudentTDistribution, QuantilesOfTheTablesAndTheNormalLimit) {
   EXPECT_NEAR(student_t_cdf(student_t_quantile(0.3, 3.5), 3.5), 0.3, 1e-11);
 }
 
+// Binomial(10, 1/2): P(K ≤ 3) = (1 + 10 + 45 + 120) / 1024 exactly; the
+// inverse gives back the p of a cdf, at either end.
+TEST(BinomialDistribution, TheCdfCountsAndItsInverseFindsThePAgain) {
+  EXPECT_NEAR(binomial_cdf(3, 10, 0.5), 176.0 / 1024.0, 1e-15);
+  EXPECT_EQ(binomial_cdf(10, 10, 0.3), 1.0);
+  EXPECT_EQ(binomial_cdf(0, 10, 0.0), 1.0);
+  EXPECT_EQ(binomial_cdf(9, 10, 1.0), 0.0);
+  EXPECT_NEAR(binomial_cdf(0, 20, 0.1), std::pow(0.9, 20), 1e-15);
+  for (const double p : {0.5, 0.6867, 0.9}) EXPECT_NEAR(binomial_p_at_cdf(15, 20, binomial_cdf(15, 20, p)), p, 1e-12) << p;
+  EXPECT_NEAR(binomial_p_at_cdf(0, 20, 0.5), 1.0 - std::pow(0.5, 1.0 / 20.0), 1e-12);  // (1 − p)^20 = 0.5
+  EXPECT_EQ(binomial_p_at_cdf(20, 20, 0.8), 1.0);
+}
+
 }  // namespace
 }  // namespace driftlab

@@ -13,6 +13,7 @@ add_library(driftlab_logs STATIC
   ros1_bag_reader.cpp
   ros2_bag_reader.cpp
   bag_message_decode.cpp
+  lz4_frame.cpp
   serialized_messages.cpp
   read_progress.cpp
   rosbag2_compression.cpp

@@ -15,8 +15,6 @@
 #include <memory>
 #include <optional>
 
-#include <fastcdr/exceptions/Exception.h>
-
 #include "sim/config/config_error.h"
 #include "sim/config/yaml_reader.h"
 #include "sim/logs/bag_reader.h"
@@ -329,7 +327,8 @@ class McapBagReader : public BagReader {
       serialized.for_each_in_time_order([&](std::size_t index, std::int64_t receive_ns, MessageEncoding encoding, const std::uint8_t* data,
                                             std::size_t size) {
         progress.at(2 * done + serialized.size() + index);
-        const std::string where = "topic " + topic_name + ", message " + std::to_string(index) + ": ";
+        // Named only for an error: a long topic's messages build no strings.
+        const auto where = [&] { return "topic " + topic_name + ", message " + std::to_string(index) + ": "; };
         decoded.clear();
         try {
           std::vector<std::uint8_t> decompressed;
@@ -339,11 +338,9 @@ class McapBagReader : public BagReader {
           }
           decode_bag_message(encoding, topic->type, receive_ns, data, size, &decoded);
         } catch (const ConfigError& e) {
-          throw ConfigError({path_, 0, 0}, where + "does not decode: " + e.message());
-        } catch (const eprosima::fastcdr::exception::Exception& e) {
-          throw ConfigError({path_, 0, 0}, where + "does not decode as " + topic->type + ": " + e.what());
-        } catch (const std::exception& e) {
-          throw ConfigError({path_, 0, 0}, where + "does not decode as " + topic->type + ": " + e.what());
+          throw ConfigError({path_, 0, 0}, where() + "does not decode: " + e.message());
+        } catch (const std::exception& e) {  // Fast CDR's, for bytes that end early, and zstd's
+          throw ConfigError({path_, 0, 0}, where() + "does not decode as " + topic->type + ": " + e.what());
         }
         for (BagMessage& m : decoded) visit(m);
       });

@@ -8,6 +8,8 @@
 #include <zlib.h>
 #include <zstd.h>
 
+#include "sim/logs/lz4_frame.h"
+
 namespace driftlab {
 
 std::uint32_t mcap_crc32(const std::uint8_t* data, std::size_t size, std::uint32_t crc) {
@@ -171,22 +173,12 @@ std::vector<std::uint8_t> mcap_decompress(const std::string& compression, const 
     return out;
   }
   if (compression == "lz4") {
-    LZ4F_dctx* context = nullptr;
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&context, LZ4F_VERSION))) throw std::bad_alloc();
-    std::size_t written = 0, read = 0;
-    std::size_t result = 1;
-    while (result != 0 && read < size && written <= out.size()) {
-      std::size_t out_room = out.size() - written, in_left = size - read;
-      result = LZ4F_decompress(context, out.data() + written, &out_room, data + read, &in_left, nullptr);
-      if (LZ4F_isError(result)) break;
-      written += out_room, read += in_left;
-      if (out_room == 0 && in_left == 0) break;  // no progress: output full or input exhausted
-    }
-    LZ4F_freeDecompressionContext(context);
-    if (LZ4F_isError(result)) throw McapError(offset, std::string("an lz4 chunk does not decompress: ") + LZ4F_getErrorName(result));
-    if (result != 0 || written != out.size()) {
-      throw McapError(offset, "an lz4 chunk decompresses to " + std::to_string(written) + " bytes" +
-                                  (result != 0 ? " and an unfinished frame" : "") + ", not the " + std::to_string(out.size()) +
+    Lz4FrameDecoder decoder;
+    const Lz4FrameDecoder::Result r = decoder.decode(data, size, out.data(), out.size(), true);
+    if (!r.error.empty()) throw McapError(offset, "an lz4 chunk does not decompress: " + r.error);
+    if (!r.finished || r.written != out.size()) {
+      throw McapError(offset, "an lz4 chunk decompresses to " + std::to_string(r.written) + " bytes" +
+                                  (!r.finished ? " and an unfinished frame" : "") + ", not the " + std::to_string(out.size()) +
                                   " it says");
     }
     return out;

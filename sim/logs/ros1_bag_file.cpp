@@ -6,7 +6,6 @@
 #include <cstring>
 
 #include <bzlib.h>
-#include <lz4frame.h>
 
 #include "sim/config/config_error.h"
 
@@ -28,29 +27,7 @@ std::uint32_t u32(const char* p) {
   return v;
 }
 
-// roslz4 writes the LZ4 frame format, so liblz4 reads it. Its 1 MB blocks
-// are larger than a 768 KB chunk, so the context decodes through a buffer of
-// its own: one context for the file, not a fresh buffer's page faults a chunk.
-// `verify`: check the frame's checksum (not again where opening checked it).
-bool lz4_frame_decompress(LZ4F_dctx* context, const std::vector<char>& in, bool verify, std::vector<char>* out) {
-  LZ4F_resetDecompressionContext(context);
-  LZ4F_decompressOptions_t options{};
-  options.skipChecksums = verify ? 0 : 1;
-  std::size_t in_at = 0, out_at = 0;
-  std::size_t hint = 1;
-  while (hint != 0 && in_at < in.size()) {
-    std::size_t out_n = out->size() - out_at, in_n = in.size() - in_at;
-    hint = LZ4F_decompress(context, out->data() + out_at, &out_n, in.data() + in_at, &in_n, &options);
-    if (LZ4F_isError(hint) || (in_n == 0 && out_n == 0)) return false;  // corrupt, or more than its size
-    in_at += in_n;
-    out_at += out_n;
-  }
-  return hint == 0 && out_at == out->size();
-}
-
 }  // namespace
-
-void Ros1BagFile::Lz4ContextFree::operator()(LZ4F_dctx_s* context) const { LZ4F_freeDecompressionContext(context); }
 
 const std::string_view* Ros1BagFile::Fields::find(std::string_view name) const {
   for (auto entry = entries.rbegin(); entry != entries.rend(); ++entry) {
@@ -123,12 +100,9 @@ const std::vector<char>& Ros1BagFile::decompressed(const Chunk& chunk, bool veri
       fail(chunk.offset, "a bz2 chunk does not decompress to its size");
     }
   } else if (chunk.compression == "lz4") {
-    if (!lz4_context_) {
-      LZ4F_dctx* context = nullptr;
-      if (LZ4F_isError(LZ4F_createDecompressionContext(&context, LZ4F_VERSION))) fail(chunk.offset, "no memory to decompress an lz4 chunk");
-      lz4_context_.reset(context);
-    }
-    if (!lz4_frame_decompress(lz4_context_.get(), data, verify, out)) fail(chunk.offset, "an lz4 chunk does not decompress to its size");
+    // roslz4 writes LZ4 frames, which liblz4 reads.
+    const Lz4FrameDecoder::Result r = lz4_.decode(data.data(), data.size(), out->data(), out->size(), verify);
+    if (!r.error.empty() || !r.finished || r.written != out->size()) fail(chunk.offset, "an lz4 chunk does not decompress to its size");
   } else {
     fail(chunk.offset, "a chunk compressed as '" + chunk.compression + "', which rosbag does not read");
   }

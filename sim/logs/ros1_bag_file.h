@@ -16,14 +16,13 @@
 #include <fstream>
 #include <functional>
 #include <map>
-#include <memory>
 #include <set>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
-struct LZ4F_dctx_s;  // lz4frame.h's LZ4F_dctx
+#include "sim/logs/lz4_frame.h"
 
 namespace driftlab {
 
@@ -80,10 +79,7 @@ class Ros1BagFile {
   std::vector<Chunk> chunks_;
   bool checksums_checked_ = false;  // every chunk decompressed once (a bag without its index), its LZ4 checksum checked
   mutable std::vector<char> compressed_buffer_, chunk_buffer_;  // reused from chunk to chunk
-  struct Lz4ContextFree {
-    void operator()(LZ4F_dctx_s* context) const;
-  };
-  mutable std::unique_ptr<LZ4F_dctx_s, Lz4ContextFree> lz4_context_;
+  mutable Lz4FrameDecoder lz4_;
 };
 
 }  // namespace driftlab

@@ -170,7 +170,8 @@ class Ros2BagReader : public BagReader {
       serialized.for_each_in_time_order([&](std::size_t index, std::int64_t receive_ns, MessageEncoding encoding, const std::uint8_t* data,
                                             std::size_t size) {
         progress.at(2 * earlier_files + serialized.size() + index);
-        const std::string where = "topic " + topic_name + ", message " + std::to_string(earlier_files + index) + ": ";
+        // Named only for an error: a long topic's messages build no strings.
+        const auto where = [&] { return "topic " + topic_name + ", message " + std::to_string(earlier_files + index) + ": "; };
         std::vector<std::uint8_t> decompressed;
         decoded.clear();
         try {
@@ -180,11 +181,11 @@ class Ros2BagReader : public BagReader {
           }
           decode_bag_message(encoding, topic->type, receive_ns, data, size, &decoded);
         } catch (const ConfigError& e) {
-          throw ConfigError({entry.name, 0, 0}, where + "does not decode: " + e.message());
+          throw ConfigError({entry.name, 0, 0}, where() + "does not decode: " + e.message());
         } catch (const eprosima::fastcdr::exception::Exception& e) {
-          throw ConfigError({entry.name, 0, 0}, where + "does not decode as " + topic->type + ": " + e.what());
+          throw ConfigError({entry.name, 0, 0}, where() + "does not decode as " + topic->type + ": " + e.what());
         } catch (const std::runtime_error& e) {
-          throw ConfigError({entry.name, 0, 0}, where + e.what());
+          throw ConfigError({entry.name, 0, 0}, where() + e.what());
         }
         for (BagMessage& m : decoded) visit(m);
       });

@@ -65,18 +65,15 @@ SweepValues sweep_values(const SweepFolderContents& sweep) {
 }
 
 void holm(std::vector<MetricComparison>* metrics) {
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < metrics->size(); ++i) {
-    if ((*metrics)[i].tested) order.push_back(i);
+  std::vector<MetricComparison*> tested;
+  std::vector<double> p;
+  for (MetricComparison& m : *metrics) {
+    if (m.tested) tested.push_back(&m), p.push_back(m.change.p_value);
   }
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t x, std::size_t y) { return (*metrics)[x].change.p_value < (*metrics)[y].change.p_value; });
-  double running = 0.0;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    MetricComparison& m = (*metrics)[order[k]];
-    running = std::max(running, std::min(1.0, static_cast<double>(order.size() - k) * m.change.p_value));
-    m.holm_p = running;
-    m.significant = running < 0.05;
+  const std::vector<double> adjusted = holm_adjusted(p);
+  for (std::size_t i = 0; i < tested.size(); ++i) {
+    tested[i]->holm_p = adjusted[i];
+    tested[i]->significant = adjusted[i] < 0.05;
   }
 }
 
@@ -147,23 +144,16 @@ Comparison compare_folders(const std::string& a, const std::string& b) {
         m.mean_a = sum_a.mean;
         m.mean_b = sum_b.mean;
         m.same_seeds = same_seeds;
-        // Paired over the seeds both finished, when both swept the same seeds.
+        // Paired over the seeds both finished, when both swept the same
+        // seeds; a seed A scored and B did not is B's loss.
         std::vector<double> pa, pb;
         for (const auto& [seed, value] : by_seed_a) {
           const auto other = by_seed_b.find(seed);
-          if (other != by_seed_b.end() && std::isfinite(value) && std::isfinite(other->second)) {
-            pa.push_back(value);
-            pb.push_back(other->second);
-          }
+          const bool b_finite = other != by_seed_b.end() && std::isfinite(other->second);
+          if (std::isfinite(value) && b_finite) pa.push_back(value), pb.push_back(other->second);
+          m.lost_in_b += same_seeds && std::isfinite(value) && !b_finite;
         }
-        if (same_seeds) {
-          for (const auto& [seed, value] : by_seed_a) {
-            const auto other = by_seed_b.find(seed);
-            m.lost_in_b += std::isfinite(value) && (other == by_seed_b.end() || !std::isfinite(other->second));
-          }
-        } else if (sum_a.non_finite == 0 && sum_a.count > 0) {
-          m.lost_in_b = sum_b.non_finite;  // other seeds: B's NaNs where A never had one
-        }
+        if (!same_seeds && sum_a.non_finite == 0 && sum_a.count > 0) m.lost_in_b = sum_b.non_finite;  // B's NaNs where A never had one
         if (same_seeds && pa.size() >= 2) {
           m.change = paired_mean_difference(pa, pb);
           m.tested = true;
@@ -223,18 +213,15 @@ void judge_margins(const std::vector<CompareMargin>& margins, Comparison* c) {
     }
   }
   // Holm over the judgements tested: a family of every margin and combination.
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < c->margins.size(); ++i) {
-    const Verdict v = c->margins[i].verdict;
-    if ((v == Verdict::kWithin || v == Verdict::kUndecided) && c->margins[i].why.empty()) order.push_back(i);
+  std::vector<MarginJudgement*> tested;
+  std::vector<double> p;
+  for (MarginJudgement& j : c->margins) {
+    if ((j.verdict == Verdict::kWithin || j.verdict == Verdict::kUndecided) && j.why.empty()) tested.push_back(&j), p.push_back(j.p_exceeds);
   }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return c->margins[x].p_exceeds < c->margins[y].p_exceeds; });
-  double running = 0.0;
-  for (std::size_t k = 0; k < order.size(); ++k) {
-    MarginJudgement& j = c->margins[order[k]];
-    running = std::max(running, std::min(1.0, static_cast<double>(order.size() - k) * j.p_exceeds));
-    j.holm_p = running;
-    if (running < 0.05) j.verdict = Verdict::kExceeded;
+  const std::vector<double> adjusted = holm_adjusted(p);
+  for (std::size_t i = 0; i < tested.size(); ++i) {
+    tested[i]->holm_p = adjusted[i];
+    if (adjusted[i] < 0.05) tested[i]->verdict = Verdict::kExceeded;
   }
 }
 

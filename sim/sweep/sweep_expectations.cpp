@@ -20,18 +20,6 @@ std::string number(double value) {
   return out.str();
 }
 
-// P(K ≤ k) for K ~ Binomial(n, p), summed in logs (n is at most 100,000).
-double binomial_cdf(std::size_t k, std::size_t n, double p) {
-  if (p <= 0.0) return 1.0;
-  if (p >= 1.0) return k >= n ? 1.0 : 0.0;
-  double total = 0.0;
-  for (std::size_t i = 0; i <= k && i <= n; ++i) {
-    const double log_term = std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) + i * std::log(p) + (n - i) * std::log1p(-p);
-    total += std::exp(log_term);
-  }
-  return std::min(total, 1.0);
-}
-
 }  // namespace
 
 double rate_detectable_80(double bound, bool below, std::size_t runs) {
@@ -44,24 +32,17 @@ double rate_detectable_80(double bound, bool below, std::size_t runs) {
       if (wilson_interval(k, runs).high < bound) k_missed = static_cast<long long>(k);
     }
     if (k_missed < 0) return nan;
-    double lo = 0.0, hi = bound;  // P(K ≤ k_missed) falls as p rises: the largest p where it is still 0.8
-    for (int i = 0; i < 60; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (binomial_cdf(static_cast<std::size_t>(k_missed), runs, mid) >= 0.8 ? lo : hi) = mid;
-    }
-    return lo;
+    // P(K ≤ k_missed) falls as p rises: the p where it is 0.8.
+    return std::min(bound, binomial_p_at_cdf(static_cast<std::size_t>(k_missed), runs, 0.8));
   }
   std::size_t k_missed = runs + 1;
   for (std::size_t k = runs + 1; k-- > 0;) {
     if (wilson_interval(k, runs).low > bound) k_missed = k;
   }
   if (k_missed > runs) return nan;
-  double lo = bound, hi = 1.0;  // P(K ≥ k_missed) rises with p: the smallest p where it reaches 0.8
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (k_missed == 0 || 1.0 - binomial_cdf(k_missed - 1, runs, mid) >= 0.8 ? hi : lo) = mid;
-  }
-  return hi;
+  if (k_missed == 0) return bound;  // every count is called missed
+  // P(K ≥ k_missed) = 1 − P(K ≤ k_missed − 1) rises with p: the p where it is 0.8.
+  return std::max(bound, binomial_p_at_cdf(k_missed - 1, runs, 0.2));
 }
 
 double mean_detectable_80(double bound, bool below, double sd, std::size_t runs) {
