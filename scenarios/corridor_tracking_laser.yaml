@@ -68,3 +68,16 @@ expect_sweep:
   mcl_beam:
     success_rate: {min: 0.9}
     ate_rmse_m: {p95: {max: 0.01}}
+
+# The baseline gate (`driftlab sweep scenarios/corridor_tracking_laser.yaml
+# --baseline MAIN --check`): over seeds 1-20 neither filter's ATE nor its
+# rotational drift (RPE, rad/m) may be shown to grow by more than 5%. The
+# RPE is the sharper of the two: the field's σ doubled (0.4 m) grows the
+# field filter's ATE by 9% (paired p 0.035) and its RPE by 18% (p 2e-9).
+expect_compare:
+  mcl:
+    ate_rmse_m: {worse_by_at_most: 5%}
+    rpe_rot_rad_per_m: {worse_by_at_most: 5%}
+  mcl_beam:
+    ate_rmse_m: {worse_by_at_most: 5%}
+    rpe_rot_rad_per_m: {worse_by_at_most: 5%}
