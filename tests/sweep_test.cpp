@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <chrono>
@@ -232,6 +233,61 @@ TEST(SweepExpectations, EachGateStatesTheDepartureItCatches80PercentOfTheTime) {
   EXPECT_LT(missed, 3400);
 }
 
+// The power of the other verdicts. A percentile, judged as measured: at the
+// stated share of runs beyond its bound it fails at least 80% of the time,
+// whatever the distribution (the count that makes it certain; interpolation
+// can fail it sooner). The NEES band, under its own model (each run's NEES
+// χ²(3) times the covariance's error): left at the stated averages 80% of the
+// time. A sequential look's level widens each; `prove` catches any departure.
+TEST(SweepExpectations, PercentilesTheNeesBandAndEachLooksLevelStateTheirPower) {
+  // p95 of 20 runs: ⌊0.95 · 19⌋ = 18, so 2 runs above a max fail it for certain; P(K ≥ 2) = 0.8.
+  const double share = percentile_share_detectable_80(0.95, false, 20);
+  EXPECT_NEAR(1.0 - std::pow(1.0 - share, 20) - 20.0 * share * std::pow(1.0 - share, 19), 0.8, 1e-9) << share;
+  EXPECT_NEAR(share, 0.1424, 5e-4);
+  // A median of 5 below a min: ⌈2⌉ + 1 = 3 of 5 below it; the mirror of the same count above a max.
+  EXPECT_NEAR(percentile_share_detectable_80(0.5, true, 5), percentile_share_detectable_80(0.5, false, 5), 1e-12);
+  RandomStream random(11, "percentile power");
+  int failed = 0;
+  for (int r = 0; r < 4000; ++r) {
+    std::vector<double> values;
+    for (int i = 0; i < 20; ++i) values.push_back(random.uniform01());  // a share `share` lies above 1 − share
+    std::sort(values.begin(), values.end());
+    failed += percentile(values, 0.95) > 1.0 - share;
+  }
+  // At least 0.8 (3135 or fewer of 4000 has p < 1e-4 at 0.8); interpolation adds a little.
+  EXPECT_GT(failed, 3135);
+  EXPECT_LT(failed, 3500);
+
+  const NeesBandPower nees = nees_band_detectable_80(10);
+  EXPECT_NEAR(nees.above, 3.0 * chi_square_quantile(0.975, 30) / chi_square_quantile(0.2, 30), 1e-12);
+  const double band_low = chi_square_quantile(0.025, 30) / 10.0, band_high = chi_square_quantile(0.975, 30) / 10.0;
+  int above = 0, below = 0;
+  for (int r = 0; r < 4000; ++r) {
+    double sum_above = 0.0, sum_below = 0.0;
+    for (int run = 0; run < 10; ++run) {
+      double chi2 = 0.0;
+      for (int d = 0; d < 3; ++d) chi2 += std::pow(random.normal(0.0, 1.0), 2);
+      sum_above += nees.above / 3.0 * chi2;
+      sum_below += nees.below / 3.0 * chi2;
+    }
+    above += sum_above / 10.0 > band_high;
+    below += sum_below / 10.0 < band_low;
+  }
+  // 0.8 each: outside 3135 to 3265 has p < 1e-4.
+  EXPECT_GT(above, 3135);
+  EXPECT_LT(above, 3265);
+  EXPECT_GT(below, 3135);
+  EXPECT_LT(below, 3265);
+
+  // A look at 99% needs a larger departure than one at 95%; `prove` fails at the bound itself.
+  EXPECT_LT(rate_detectable_80(0.9, true, 40, 0.99), rate_detectable_80(0.9, true, 40, 0.95));
+  EXPECT_NEAR(mean_detectable_80(0.0, false, 1.0, 10, 0.99), (student_t_quantile(0.995, 9) + student_t_quantile(0.8, 9)) / std::sqrt(10.0),
+              1e-12);
+  EXPECT_EQ(mean_detectable_80(0.5, false, 1.0, 10, 0.95, true), 0.5);
+  // 20 of 20 is 0.839 at its low end: `min: 0.9, prove: true` fails every count of 20 runs.
+  EXPECT_EQ(rate_detectable_80(0.9, true, 20, 0.95, true), 0.9);
+}
+
 // mcl's success rate at least `min`, stated at x.yaml:4:7.
 SweepExpectation success_rate_at_least(double min) {
   SweepExpectation rate;
@@ -283,7 +339,9 @@ TEST(SweepExpectations, ABoundFailsOnlyWhenTheWholeIntervalLiesBeyondIt) {
   median.max = 0.024;
   const auto measured = check_sweep_expectations({median}, {rate_sweep(50)});
   EXPECT_FALSE(measured[0].passed);
-  EXPECT_EQ(measured[0].describe(), "FAILED mcl.ate_rmse_m.median = 0.025 (as measured), expected <= 0.024 (x.yaml:4:7)");
+  EXPECT_EQ(measured[0].describe(),
+            "FAILED mcl.ate_rmse_m.median = 0.025 (as measured), expected <= 0.024; 80% sure to catch it once 78.77% of runs lie above "
+            "0.024 (x.yaml:4:7)");
 }
 
 TEST(SweepAggregate, StatisticsPerCombinationWithFailuresCountedAndErrorsLeftOutOfMetrics) {

@@ -22,34 +22,69 @@ std::string number(double value) {
 
 }  // namespace
 
-double rate_detectable_80(double bound, bool below, std::size_t runs) {
+double rate_detectable_80(double bound, bool below, std::size_t runs, double confidence, bool prove) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (runs == 0) return nan;
-  // The counts the gate calls missed: for a min, those whose whole interval lies below it.
+  // The counts the gate fails: for a min, those whose whole interval lies
+  // below it (with `prove`, whose interval reaches below it).
+  const auto fails = [&](std::size_t k) {
+    const Proportion p = wilson_interval(k, runs, confidence);
+    return below ? (prove ? p.low < bound : p.high < bound) : (prove ? p.high > bound : p.low > bound);
+  };
   if (below) {
-    long long k_missed = -1;
+    long long k_failed = -1;
     for (std::size_t k = 0; k <= runs; ++k) {
-      if (wilson_interval(k, runs).high < bound) k_missed = static_cast<long long>(k);
+      if (fails(k)) k_failed = static_cast<long long>(k);
     }
-    if (k_missed < 0) return nan;
-    // P(K ≤ k_missed) falls as p rises: the p where it is 0.8.
-    return std::min(bound, binomial_p_at_cdf(static_cast<std::size_t>(k_missed), runs, 0.8));
+    if (k_failed < 0) return nan;
+    if (static_cast<std::size_t>(k_failed) == runs) return bound;  // every count fails
+    // P(K ≤ k_failed) falls as p rises: the p where it is 0.8.
+    return std::min(bound, binomial_p_at_cdf(static_cast<std::size_t>(k_failed), runs, 0.8));
   }
-  std::size_t k_missed = runs + 1;
+  std::size_t k_failed = runs + 1;
   for (std::size_t k = runs + 1; k-- > 0;) {
-    if (wilson_interval(k, runs).low > bound) k_missed = k;
+    if (fails(k)) k_failed = k;
   }
-  if (k_missed > runs) return nan;
-  if (k_missed == 0) return bound;  // every count is called missed
-  // P(K ≥ k_missed) = 1 − P(K ≤ k_missed − 1) rises with p: the p where it is 0.8.
-  return std::max(bound, binomial_p_at_cdf(k_missed - 1, runs, 0.2));
+  if (k_failed > runs) return nan;
+  if (k_failed == 0) return bound;  // every count fails
+  // P(K ≥ k_failed) = 1 − P(K ≤ k_failed − 1) rises with p: the p where it is 0.8.
+  return std::max(bound, binomial_p_at_cdf(k_failed - 1, runs, 0.2));
 }
 
-double mean_detectable_80(double bound, bool below, double sd, std::size_t runs) {
+double mean_detectable_80(double bound, bool below, double sd, std::size_t runs, double confidence, bool prove) {
   if (runs < 2 || !std::isfinite(sd)) return std::numeric_limits<double>::quiet_NaN();
+  // `prove` fails a mean at the bound itself (x̄ ± t_c·se straddles it) far
+  // more often than 80%: every departure beyond it is caught.
+  if (prove) return bound;
   const double df = static_cast<double>(runs) - 1.0;
-  const double departure = (student_t_quantile(0.975, df) + student_t_quantile(0.8, df)) * sd / std::sqrt(static_cast<double>(runs));
+  const double departure =
+      (student_t_quantile(0.5 + 0.5 * confidence, df) + student_t_quantile(0.8, df)) * sd / std::sqrt(static_cast<double>(runs));
   return below ? bound - departure : bound + departure;
+}
+
+double percentile_share_detectable_80(double percentile_p, bool below, std::size_t runs) {
+  if (runs == 0) return std::numeric_limits<double>::quiet_NaN();
+  // percentile() interpolates between the sorted values at ⌊h⌋ and ⌊h⌋ + 1,
+  // h = p·(n − 1): it lies above a max for certain once the value at ⌊h⌋
+  // does, that is once n − ⌊h⌋ runs do; below a min once the value at
+  // ⌈h⌉ does, that is once ⌈h⌉ + 1 runs do.
+  const double rank = percentile_p * static_cast<double>(runs - 1);
+  const std::size_t beyond = below ? static_cast<std::size_t>(std::ceil(rank)) + 1 : runs - static_cast<std::size_t>(std::floor(rank));
+  // P(K ≥ beyond) = 0.8 for K ~ Binomial(runs, share).
+  return binomial_p_at_cdf(beyond - 1, runs, 0.2);
+}
+
+NeesBandPower nees_band_detectable_80(std::size_t runs) {
+  NeesBandPower power;
+  if (runs == 0) return power;
+  // The band's model: each run's NEES χ²(3), their sum χ²(3N). A covariance
+  // c times too small scales the sum by c; it leaves the band above with
+  // probability 0.8 at c = χ²(0.975) / χ²(0.2), below at χ²(0.025) / χ²(0.8).
+  constexpr double kStateDimension = 3.0;
+  const double dof = kStateDimension * static_cast<double>(runs);
+  power.above = kStateDimension * chi_square_quantile(0.975, dof) / chi_square_quantile(0.2, dof);
+  power.below = kStateDimension * chi_square_quantile(0.025, dof) / chi_square_quantile(0.8, dof);
+  return power;
 }
 
 std::string SweepExpectationOutcome::describe() const {
@@ -90,8 +125,13 @@ std::string SweepExpectationOutcome::describe() const {
   } else {
     out << ": no value";
   }
-  if (std::isfinite(detectable_80)) {
+  if (e.kind == SweepExpectation::Kind::kNeesConsistent && std::isfinite(detectable_80)) {
+    out << "; 80% sure to catch a NEES averaging above " << number(detectable_80) << " or below " << number(detectable_80_below);
+  } else if (std::isfinite(detectable_80)) {
     out << "; 80% sure to catch a " << (interval.rfind("t ", 0) == 0 ? "mean" : "rate") << (e.min ? " below " : " above ") << number(detectable_80);
+  } else if (std::isfinite(detectable_share_80)) {
+    out << "; 80% sure to catch it once " << number(100.0 * detectable_share_80) << "% of runs lie" << (e.min ? " below " : " above ")
+        << number(e.min ? *e.min : *e.max);
   }
   out << " (" << format_position(e.where) << ")";
   return out.str();
@@ -141,14 +181,14 @@ SweepExpectationOutcome judge(const SweepExpectation& e, const EstimatorAggregat
   std::snprintf(level, sizeof level, "%.4g%%", 100.0 * confidence);
   SweepExpectationOutcome o;
   o.expectation = e;
-  o.value = o.low = o.high = o.detectable_80 = nan;
+  o.value = o.low = o.high = o.detectable_80 = o.detectable_80_below = o.detectable_share_80 = nan;
   const double bound = e.min ? *e.min : e.max.value_or(nan);
   switch (e.kind) {
     case SweepExpectation::Kind::kSuccessRate:
     case SweepExpectation::Kind::kConvergedRate: {
       const Proportion& p = e.kind == SweepExpectation::Kind::kSuccessRate ? a.success : a.converged;
       measure_rate(p, confidence, level, &o);
-      o.detectable_80 = rate_detectable_80(bound, e.min.has_value(), p.trials);
+      o.detectable_80 = rate_detectable_80(bound, e.min.has_value(), p.trials, confidence, e.prove);
       break;
     }
     case SweepExpectation::Kind::kNeesConsistent:
@@ -157,6 +197,11 @@ SweepExpectationOutcome judge(const SweepExpectation& e, const EstimatorAggregat
       o.high = a.nees.band_high;
       o.interval = "chi-square 95% band, " + std::to_string(3 * a.nees.runs) + " dof";
       o.passed = a.nees.verdict == "consistent";
+      if (a.has_nees) {
+        const NeesBandPower power = nees_band_detectable_80(a.nees.runs);
+        o.detectable_80 = power.above;
+        o.detectable_80_below = power.below;
+      }
       return o;
     case SweepExpectation::Kind::kMetric:
       for (const MetricAggregate& m : a.metrics) {
@@ -164,9 +209,11 @@ SweepExpectationOutcome judge(const SweepExpectation& e, const EstimatorAggregat
         const SampleSummary& s = m.summary;
         if (e.statistic == "mean") {
           measure_mean(s, confidence, level, &o);
-          o.detectable_80 = mean_detectable_80(bound, e.min.has_value(), s.standard_deviation, s.count);
+          o.detectable_80 = mean_detectable_80(bound, e.min.has_value(), s.standard_deviation, s.count, confidence, e.prove);
         } else {
           o.value = e.statistic == "median" ? s.median : e.statistic == "p5" ? s.p5 : s.p95;
+          const double p = e.statistic == "median" ? 0.5 : e.statistic == "p5" ? 0.05 : 0.95;
+          o.detectable_share_80 = percentile_share_detectable_80(p, e.min.has_value(), s.count);
         }
       }
       if (o.interval.empty()) o.interval = "as measured";

@@ -145,6 +145,8 @@ std::string sweep_json(const SweepPlan& plan, const Scenario& scenario, const st
                       {"max", o.expectation.max ? json_number(*o.expectation.max) : JsonValue()},
                       {"prove", o.expectation.prove},
                       {"detectable_80", json_number(o.detectable_80)},
+                      {"detectable_80_below", json_number(o.detectable_80_below)},
+                      {"detectable_share_80", json_number(o.detectable_share_80)},
                       {"passed", o.passed}});
   }
   out["expect_sweep"] = bounds;
