@@ -28,6 +28,7 @@ SampleSummary summarize(const std::vector<double>& values, double confidence) {
       finite.push_back(v);
     } else {
       ++s.non_finite;
+      s.infinite += std::isinf(v);
     }
   }
   s.count = finite.size();

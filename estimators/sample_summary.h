@@ -12,6 +12,7 @@ namespace driftlab {
 struct SampleSummary {
   std::size_t count = 0;       // finite values summarized
   std::size_t non_finite = 0;  // NaN or infinite values left out of everything below
+  std::size_t infinite = 0;    // of those, ±∞ (a worst-case score), which a bound must not ignore
   double mean = 0.0;
   double standard_deviation = 0.0;  // divides by n − 1 (Eq 1-6); NaN for one value
   double median = 0.0;

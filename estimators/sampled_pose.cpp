@@ -9,6 +9,7 @@
 #include <Eigen/Cholesky>
 
 #include "estimators/dead_reckoning.h"
+#include "estimators/gaussian_pose.h"
 #include "estimators/sine_table.h"
 
 namespace driftlab {
@@ -129,7 +130,16 @@ std::optional<ClusterSummary> SampledPoseEstimator::cluster_summary() const {
 
 std::optional<Eigen::Matrix3d> SampledPoseEstimator::covariance_map() const {
   refresh_estimate();
-  return covariance_;
+  if (travelled_since_move_m_ == 0.0 && turned_since_move_rad_ == 0.0) return covariance_;
+  // The pose is the mean carried by the motion not yet applied to the set;
+  // its covariance is the set's carried the same way, with the noise that
+  // motion will draw (Eq 4.19, as the Gaussian pose propagates). The set's
+  // own spread alone would claim a pose it has not moved yet exactly known.
+  const OdometryIncrement pending = increment_between(odometry_at_move_, odometry_now_);
+  const Eigen::Matrix3d F = exact_motion_jacobian(mean_.theta_rad, pending.delta_s_m, pending.alpha_rad);
+  const Eigen::Matrix3d carried = F * covariance_ * F.transpose() +
+                                  motion_noise_covariance(model_, travelled_since_move_m_, turned_since_move_rad_, mean_.theta_rad + pending.alpha_rad);
+  return Eigen::Matrix3d(0.5 * (carried + carried.transpose()));  // symmetric to the bit, as the set's own
 }
 
 Pose2 SampledPoseEstimator::pose_map_base() const {

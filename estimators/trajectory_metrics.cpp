@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 namespace driftlab {
 
@@ -19,7 +20,7 @@ const std::vector<std::string>& TrajectoryMetrics::names() {
       "ate_rmse_m",           "rpe_trans_m_per_m",       "rpe_rot_rad_per_m",
       "final_position_error_m", "final_heading_error_rad", "max_position_error_m",
       "max_heading_error_rad", "nees_mean", "nees_final", "in_95_ellipse_fraction",
-      "converged",            "convergence_time_s",      "ate_after_convergence_m"};
+      "converged",            "convergence_time_s",      "ate_after_convergence_m", "degenerate_covariance_samples"};
   return kNames;
 }
 
@@ -27,7 +28,7 @@ std::vector<std::pair<std::string, double>> TrajectoryMetrics::named_values() co
   const double values[] = {ate_rmse_m,           rpe_trans_m_per_m,       rpe_rot_rad_per_m,
                            final_position_error_m, final_heading_error_rad, max_position_error_m,
                            max_heading_error_rad, nees_mean, nees_final, in_95_ellipse_fraction,
-                           converged,            convergence_time_s,      ate_after_convergence_m};
+                           converged,            convergence_time_s,      ate_after_convergence_m, degenerate_covariance_samples};
   std::vector<std::pair<std::string, double>> out;
   for (std::size_t i = 0; i < names().size(); ++i) out.emplace_back(names()[i], values[i]);
   return out;
@@ -39,33 +40,66 @@ TrajectoryMetrics unscored_metrics() {
   m.ate_rmse_m = m.rpe_trans_m_per_m = m.rpe_rot_rad_per_m = m.final_position_error_m = m.final_heading_error_rad = nan;
   m.max_position_error_m = m.max_heading_error_rad = m.nees_mean = m.nees_final = m.in_95_ellipse_fraction = nan;
   m.converged = m.convergence_time_s = m.ate_after_convergence_m = m.truth_path_length_m = nan;
+  m.degenerate_covariance_samples = nan;
   return m;
 }
 
-// Variances below (1 µm)² or (1 µrad)² are numerical dust (a set of identical
-// samples, a covariance that has not grown yet), not an estimate of error.
-constexpr double kSmallestVariance = 1e-12;
+// The resolution of a score: 10 µm and 10 µrad, about an encoder tick and
+// above the simulator's contact jitter (µm), neither of which the notes'
+// error model holds. A covariance may claim less (a known start, the first
+// moves of a set of samples) where the error is that small too: it is
+// scored as if it claimed the resolution.
+constexpr double kResolution = 1e-5;
+constexpr double kResolutionVariance = kResolution * kResolution;
+// A direction claimed below the resolution is degenerate where the error
+// along it exceeds ten resolutions (0.1 mm, 0.1 mrad): the claim is then
+// certainly wrong, and no NEES says by how much.
+constexpr double kDegenerateError = 10.0 * kResolution;
+
+namespace {
+
+template <int N>
+double error_squared(const Eigen::Matrix<double, N, 1>& e, const Eigen::Matrix<double, N, N>& covariance) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (!e.allFinite() || !covariance.allFinite()) return inf;
+  // Symmetric to rounding: a covariance that is not is no covariance.
+  const double scale = covariance.cwiseAbs().maxCoeff();
+  if (!((covariance - covariance.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return inf;
+  // The usual case, every variance above the resolution: the Cholesky solve.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eigen;
+  eigen.computeDirect(covariance, Eigen::EigenvaluesOnly);
+  if (eigen.eigenvalues().minCoeff() >= 2.0 * kResolutionVariance) {
+    const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(covariance);
+    const double d2 = llt.info() == Eigen::Success ? e.dot(llt.solve(e)) : inf;
+    return std::isfinite(d2) ? d2 : inf;
+  }
+  eigen.compute(covariance);
+  if (eigen.info() != Eigen::Success) return inf;
+  const Eigen::Matrix<double, N, 1> along = eigen.eigenvectors().transpose() * e;
+  double d2 = 0.0;
+  for (int i = 0; i < N; ++i) {
+    const double variance = eigen.eigenvalues()(i);
+    // Negative beyond rounding: not positive semi-definite.
+    if (variance < -1e-9 * scale) return inf;
+    if (variance < kResolutionVariance && std::abs(along(i)) > kDegenerateError) return inf;
+    d2 += along(i) * along(i) / std::max(variance, kResolutionVariance);
+  }
+  return std::isfinite(d2) ? d2 : inf;
+}
+
+}  // namespace
 
 double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance) {
-  const Eigen::LLT<Eigen::Matrix3d> llt(covariance);
-  if (llt.info() != Eigen::Success || !(covariance.diagonal().minCoeff() > kSmallestVariance)) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
   const Eigen::Vector3d e(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m,
                           wrap_angle(estimate.theta_rad - truth.theta_rad));
-  return e.dot(llt.solve(e));
+  return error_squared<3>(e, covariance);
 }
 
 namespace {
-// Mahalanobis distance² of the position error in the x-y block, NaN if singular.
+// Mahalanobis distance² of the position error in the x-y block, by the same rule.
 double position_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance) {
-  const Eigen::Matrix2d C = covariance.topLeftCorner<2, 2>();
-  const Eigen::LLT<Eigen::Matrix2d> llt(C);
-  if (llt.info() != Eigen::Success || !(C.diagonal().minCoeff() > kSmallestVariance)) {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
   const Eigen::Vector2d e(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
-  return e.dot(llt.solve(e));
+  return error_squared<2>(e, Eigen::Matrix2d(covariance.topLeftCorner<2, 2>()));
 }
 }  // namespace
 
@@ -124,18 +158,14 @@ double TrajectoryMetricsAccumulator::add(const TimedPose& truth, const TimedPose
   rpe_open_.push_back({path_length_m_, truth.pose, estimate.pose});
 
   if (!covariance) return std::numeric_limits<double>::quiet_NaN();
+  // Every sample counts: a degenerate one (NEES +∞) makes the mean +∞ and lies outside the ellipse.
   const double nees = normalized_error_squared(truth.pose, estimate.pose, *covariance);
   nees_final_ = nees;
-  if (std::isfinite(nees)) {
-    nees_sum_ += nees;
-    ++nees_count_;
-  }
+  nees_sum_ += nees;
+  ++nees_count_;
+  degenerate_ += !std::isfinite(nees);
   const double chi2_2_95 = -2.0 * std::log(0.05);  // χ²₂ 95% quantile
-  const double d2 = position_error_squared(truth.pose, estimate.pose, *covariance);
-  if (std::isfinite(d2)) {
-    ++ellipse_count_;
-    inside_ += d2 <= chi2_2_95;
-  }
+  inside_ += position_error_squared(truth.pose, estimate.pose, *covariance) <= chi2_2_95;
   return nees;
 }
 
@@ -157,11 +187,12 @@ TrajectoryMetrics TrajectoryMetricsAccumulator::metrics() const {
     m.convergence_time_s = settled_from_t_s_ - first_t_s_;
     m.ate_after_convergence_m = std::sqrt(settled_sq_m2_ / static_cast<double>(settled_samples_));
   }
-  m.nees_mean = m.nees_final = m.in_95_ellipse_fraction = nan;
+  m.nees_mean = m.nees_final = m.in_95_ellipse_fraction = m.degenerate_covariance_samples = nan;
   if (has_covariance_) {
     m.nees_final = nees_final_;
-    if (nees_count_) m.nees_mean = nees_sum_ / static_cast<double>(nees_count_);
-    if (ellipse_count_) m.in_95_ellipse_fraction = static_cast<double>(inside_) / static_cast<double>(ellipse_count_);
+    m.nees_mean = nees_sum_ / static_cast<double>(nees_count_);
+    m.in_95_ellipse_fraction = static_cast<double>(inside_) / static_cast<double>(nees_count_);
+    m.degenerate_covariance_samples = static_cast<double>(degenerate_);
   }
   return m;
 }

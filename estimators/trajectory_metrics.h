@@ -27,12 +27,15 @@ struct TrajectoryMetrics {
   double max_position_error_m = 0.0;
   double max_heading_error_rad = 0.0;
   // For estimators with a covariance (NaN otherwise): the normalized
-  // estimation error squared eᵀC⁻¹e over (x, y, θ), averaged over the samples
-  // where C is positive definite, and at the last sample; and the fraction of
-  // those samples whose true position lies inside the 95% error ellipse.
+  // estimation error squared eᵀC⁻¹e over (x, y, θ), averaged over every
+  // sample, and at the last sample; and the fraction of the samples whose
+  // true position lies inside the 95% error ellipse. A degenerate sample
+  // (normalized_error_squared +∞) is the worst case: NEES +∞, outside.
   double nees_mean = 0.0;
   double nees_final = 0.0;
   double in_95_ellipse_fraction = 0.0;
+  // How many samples were degenerate, for a gate to bound (max: 0).
+  double degenerate_covariance_samples = 0.0;
   // Localization (§5): the estimate has converged from the first sample
   // after which its error stays under 0.3 m and 10° to the end of the run.
   // `converged` is 1 when that happened (the last sample is within both),
@@ -53,8 +56,12 @@ struct TrajectoryMetrics {
 // localizing estimate only.
 bool is_convergence_metric(const std::string& name);
 
-// eᵀC⁻¹e for e = estimate − truth (θ wrapped); NaN when C is not positive
-// definite or a variance is below (1 µm)², (1 µrad)².
+// eᵀC⁻¹e for e = estimate − truth (θ wrapped), C's variance along each of
+// its axes taken as at least the resolution, (10 µm)² or (10 µrad)², so a
+// known start scores 0. +∞ (degenerate) when C is not finite, symmetric and
+// positive semi-definite, when the error along a direction C claims below
+// the resolution exceeds 0.1 mm or 0.1 mrad (a filter certain of what is
+// wrong, samples on a line), or when the product overflows.
 double normalized_error_squared(const Pose2& truth, const Pose2& estimate, const Eigen::Matrix3d& covariance);
 
 // Requires truth.size() == estimate.size() > 0 and equal time stamps, and
@@ -76,7 +83,7 @@ class TrajectoryMetricsAccumulator {
   explicit TrajectoryMetricsAccumulator(double rpe_segment_m = 1.0);  // throws std::invalid_argument unless > 0
 
   // Adds the next sample (stamps must increase, and be equal for truth and
-  // estimate); returns its NEES (NaN without a covariance or where it is singular).
+  // estimate); returns its NEES (NaN without a covariance, +∞ where it is degenerate).
   double add(const TimedPose& truth, const TimedPose& estimate, const Eigen::Matrix3d* covariance = nullptr);
 
   std::size_t samples() const { return samples_; }
@@ -106,7 +113,7 @@ class TrajectoryMetricsAccumulator {
   std::size_t rpe_pairs_ = 0;
   bool has_covariance_ = false;
   double nees_sum_ = 0.0, nees_final_ = 0.0;
-  std::size_t nees_count_ = 0, ellipse_count_ = 0, inside_ = 0;
+  std::size_t nees_count_ = 0, inside_ = 0, degenerate_ = 0;
 };
 
 TrajectoryMetrics compute_trajectory_metrics(const Trajectory& truth, const Trajectory& estimate,

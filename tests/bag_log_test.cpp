@@ -316,6 +316,36 @@ TEST(RosBag, TruthFromPosesOrFromTfThroughStaticFrames) {
 }
 
 // A bag that is not one, a cut-off bag, a missing topic and a type driftlab does not read: one line each.
+// A truth no robot can have (±1e308 m, or beyond 10,000 km) is bad input,
+// named by its message, never scored as an overflow (NEES 0, in95 100%).
+TEST(RosBag, AnAbsurdTruthIsRefusedWithItsMessage) {
+  TempDir dir;
+  for (const double x : {1e308, -1e308, 2e7}) {
+    {
+      rosbag::Bag bag(dir.path("far.bag"), rosbag::bagmode::Write);
+      for (int i = 0; i < 5; ++i) {
+        geometry_msgs::PoseStamped pose;
+        pose.header.stamp = at(0.1 * i);
+        pose.pose.position.x = i == 3 ? x : 0.1 * i;
+        pose.pose.orientation = yaw_quaternion(0.0);
+        bag.write("/mocap", at(1.0 + 0.1 * i), pose);
+      }
+    }
+    dir.write("o.txt", "0 0 0\n0.9 0 0\n");
+    const std::string error =
+        error_of([&] { logs_of(dir, "far.yaml", "odometry: {file: o.txt, format: velocities}\ntruth: {bag: far.bag, topic: /mocap}\n"); });
+    EXPECT_NE(error.find("topic /mocap, message 4: x_m must be a finite position within +-1e7 m (10,000 km), got "), std::string::npos)
+        << x << ": " << error;
+    const CommandResult r = run_driftlab("score " + dir.path("far.bag") + " " + dir.path("far.bag") + " --truth-topic /mocap --topic /mocap");
+    EXPECT_EQ(r.exit_code, 2) << r.out;
+  }
+  dir.write("far.tum", "0 0 0 0 0 0 0 1\n0.1 0 1e308 0 0 0 0 1\n");
+  const CommandResult text = run_driftlab("score " + dir.path("far.tum") + " " + dir.path("far.tum"));
+  EXPECT_EQ(text.exit_code, 2) << text.out;
+  EXPECT_NE(text.out.find(dir.path("far.tum") + ":2: y_m must be a finite position within +-1e7 m (10,000 km), got 1e+308"), std::string::npos)
+      << text.out;
+}
+
 TEST(RosBag, MalformedBagsAndTopicsAreOneClearError) {
   TempDir dir;
   {

@@ -39,14 +39,14 @@ std::size_t count_lines(const std::string& text) {
 // sim/ layers were cut: any change to what a run computes shows here first.
 const std::map<std::string, std::string>& shipped_hashes() {
   static const std::map<std::string, std::string> kHashes = {
-      {"quickstart", "230b6f24de26d283"},    {"corridor_slip", "6989531a50622f45"},
-      {"square_tile", "fbc51093aa1601a9"},   {"square_carpet", "423c60bc1cc58e17"},
-      {"corridor_long", "6b8fb8e16f64462a"}, {"office_goto", "b8b0c6511aea183a"},
-      {"corridor_tracking", "15c9418f4876a4ac"}, {"office_global", "33479c9a00cf31be"},
-      {"office_global_kld", "ddda514fd8cc6cba"}, {"kidnapped", "f73f938f34e952a5"},
+      {"quickstart", "7d805f2c963b8f41"},    {"corridor_slip", "6989531a50622f45"},
+      {"square_tile", "77d1bddc643556b8"},   {"square_carpet", "58ee6d0eb470a81f"},
+      {"corridor_long", "42c8e453380a3d2e"}, {"office_goto", "b8b0c6511aea183a"},
+      {"corridor_tracking", "0fe9f6c80a7a9acc"}, {"office_global", "d2e266a4767602d8"},
+      {"office_global_kld", "74557bb7c62dd093"}, {"kidnapped", "5aa0b06a7801e2c9"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
-      {"office_map_global", "e7559b0230d8fe4a"}, {"office_global_laser", "4c0921145590858e"},
-      {"corridor_tracking_laser", "fafa315c381844d0"}, {"kidnapped_laser", "4b43067310408f2d"},
+      {"office_map_global", "c126bbfb5c622aff"}, {"office_global_laser", "be04a58e6a58680e"},
+      {"corridor_tracking_laser", "e46746b4d3de259f"}, {"kidnapped_laser", "f7d81f4e12b91eff"},
   };
   return kHashes;
 }

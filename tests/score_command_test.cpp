@@ -231,14 +231,22 @@ TEST(ScoreCommand, BadTrajectoriesAreOneLineEach) {
     EXPECT_NE(r.out.find(c.words), std::string::npos) << c.name << ": " << r.out;
     EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << c.name << ": one line: " << r.out;
   }
-  // A covariance that is not one: scored, without NEES, and said so.
+  // A covariance that is not one: that sample is degenerate (NEES inf, outside
+  // the ellipse), the others scored, and said so; a bound on the count fails it.
   const std::string estimate = dir.write("est.tum", path_text());
   std::string cov = "# t xx xy xt yy yt tt\n";
   for (int i = 0; i < 200; ++i) cov += std::to_string(0.1 * i).substr(0, 8) + (i == 5 ? " -1 0 0 1 0 1\n" : " 1e-4 0 0 1e-4 0 1e-4\n");
   dir.write("est.cov", cov);
   const CommandResult r = run_driftlab("score " + truth + " " + estimate);
   EXPECT_EQ(r.exit_code, 0) << r.out;
-  EXPECT_NE(r.out.find("no NEES: the covariance at 0.5 s (" + dir.path("est.cov") + ")"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the covariance at 0.5 s (" + dir.path("est.cov") + ") is not positive semi-definite (smallest eigenvalue -1): scored as degenerate (NEES inf)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find(", NEES inf, in95 100%, 1 sample(s) with a degenerate covariance (NEES inf)"), std::string::npos)
+      << "199 of 200 inside: " << r.out;
+  const std::string none = dir.write("none.yaml", "expect:\n  est: {degenerate_covariance_samples: {max: 0}}\n");
+  const CommandResult gated = run_driftlab("score " + truth + " " + estimate + " --expect " + none);
+  EXPECT_EQ(gated.exit_code, 1) << gated.out;
 }
 
 // A run's bag holds its truth (/truth) and its estimates (/estimate/NAME, as

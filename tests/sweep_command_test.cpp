@@ -179,7 +179,7 @@ TEST(CompareCommand, QuickstartsGateCatchesAHalvedKrAndPassesFreshSeeds) {
                                             " --set estimators.gaussian.error_model.k_range_m2_per_m=4.79614e-07 --baseline " +
                                             dir.path("main") + " --check");
   EXPECT_EQ(halved.exit_code, 1) << halved.out;
-  EXPECT_NE(halved.out.find("  FAILED gaussian.nees_mean rises at most 0.1: change +0.169"), std::string::npos) << halved.out;
+  EXPECT_NE(halved.out.find("  FAILED gaussian.nees_mean rises at most 0.1: change +0.172"), std::string::npos) << halved.out;
   const CommandResult fresh = run_driftlab("sweep " + quickstart + " -j 2 --seeds 11..20 --out " + dir.path("fresh") + " --baseline " +
                                            dir.path("main") + " --check");
   EXPECT_EQ(fresh.exit_code, 0) << fresh.out;

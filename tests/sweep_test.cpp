@@ -174,7 +174,7 @@ TEST(SweepRecord, ARowOfAnotherPlanIsRejectedWithItsCell) {
   EXPECT_EQ(error_of([&] { parse_sweep_csv_row(other, {"dr", "kf"}, row, "sweep.csv", 3); }),
             "sweep.csv:3:3: does not match the plan's seed of this run");
   EXPECT_EQ(error_of([&] { parse_sweep_csv_row(plan, {"dr"}, row, "sweep.csv", 3); }).substr(0, 30),
-            "sweep.csv:3:1: expected 22 cel");
+            "sweep.csv:3:1: expected 23 cel");
 }
 
 TEST(NeesConsistency, TheBandOfFiftyRunsAndItsThreeVerdicts) {
@@ -342,6 +342,30 @@ TEST(SweepExpectations, ABoundFailsOnlyWhenTheWholeIntervalLiesBeyondIt) {
   EXPECT_EQ(measured[0].describe(),
             "FAILED mcl.ate_rmse_m.median = 0.025 (as measured), expected <= 0.024; 80% sure to catch it once 78.77% of runs lie above "
             "0.024 (x.yaml:4:7)");
+  // A run that scored +∞ (a degenerate covariance) is never averaged away: a generous bound on any statistic fails.
+  CombinationAggregate worst = rate_sweep(50);
+  worst.estimators[0].metrics[0].summary = summarize({0.01, 0.02, std::numeric_limits<double>::infinity(), 0.04});
+  for (const char* statistic : {"mean", "median", "p5"}) {
+    SweepExpectation generous = mean;
+    generous.statistic = statistic;
+    generous.max = 100.0;
+    const auto outcome = check_sweep_expectations({generous}, {worst});
+    EXPECT_FALSE(outcome[0].passed) << statistic;
+    EXPECT_NE(outcome[0].describe().find(": 1 run(s) scored infinite (a degenerate covariance or an overflowing error)"), std::string::npos)
+        << outcome[0].describe();
+  }
+}
+
+// The NEES test counts a run whose NEES is +∞ as what it is, the most
+// optimistic there is, instead of calling the rest of the runs pessimistic.
+TEST(SweepAggregate, ARunWhoseNeesIsInfiniteMakesTheFilterOptimistic) {
+  const double inf = std::numeric_limits<double>::infinity();
+  const NeesConsistency c = nees_consistency({0.5, 0.4, inf, 0.6}, {0.5, inf, 0.4, 0.6});
+  EXPECT_EQ(c.runs, 4u);
+  EXPECT_EQ(c.mean, inf);
+  EXPECT_EQ(c.verdict, "optimistic");
+  EXPECT_EQ(c.final_verdict, "optimistic");
+  EXPECT_EQ(nees_consistency({0.5, 0.4, 0.6}, {0.5, 0.4, 0.6}).verdict, "pessimistic");
 }
 
 TEST(SweepAggregate, StatisticsPerCombinationWithFailuresCountedAndErrorsLeftOutOfMetrics) {

@@ -2,6 +2,7 @@
 #include "estimators/trajectory_metrics.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include <gtest/gtest.h>
@@ -76,6 +77,74 @@ TEST(TrajectoryMetrics, RelativeErrorIsUndefinedBelowOneStretch) {
   const TrajectoryMetrics m = compute_trajectory_metrics(straight_line(0.5), straight_line(0.5));
   EXPECT_TRUE(std::isnan(m.rpe_trans_m_per_m));
   EXPECT_TRUE(std::isnan(m.rpe_rot_rad_per_m));
+}
+
+// Every sample with a covariance counts. The worst case (NEES +∞, outside
+// the ellipse, counted as degenerate) is what a covariance earns that is not
+// one, or that claims below the resolution (10 µm) what the error (over
+// 0.1 mm) disproves; a claim below the resolution that the error bears out
+// (a known start) is scored as if it claimed the resolution.
+TEST(TrajectoryMetrics, NoSampleIsDroppedAndADegenerateCovarianceScoresTheWorstCase) {
+  const Pose2 truth{1.0, 2.0, 0.3};
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::Matrix3d good = Eigen::Vector3d(0.01, 0.02, 0.001).asDiagonal();
+  EXPECT_NEAR(normalized_error_squared(truth, {1.1, 2.0, 0.3}, good), 1.0, 1e-12);  // 0.1² / 0.01
+  // A known start: zero covariance, zero error (and a µm of jitter) score 0 and nearly 0.
+  EXPECT_EQ(normalized_error_squared(truth, truth, Eigen::Matrix3d::Zero()), 0.0);
+  EXPECT_NEAR(normalized_error_squared(truth, {1.0 + 4e-6, 2.0, 0.3}, Eigen::Matrix3d::Zero()), 0.16, 1e-9);  // (4 µm / 10 µm)²
+  // Claimed certain, and wrong: by 0.5 m, by 0.2 mm, by a heading of 1 mrad; 1e-13 m² claimed is no better than 0.
+  EXPECT_EQ(normalized_error_squared(truth, {1.5, 2.0, 0.3}, Eigen::Matrix3d::Identity() * 1e-13), inf);
+  EXPECT_EQ(normalized_error_squared(truth, {1.0, 2.0002, 0.3}, Eigen::Matrix3d::Zero()), inf);
+  EXPECT_EQ(normalized_error_squared(truth, {1.0, 2.0, 0.301}, Eigen::Vector3d(0.01, 0.01, 0.0).asDiagonal()), inf);
+  // Samples on a line (x = y): off the line is degenerate, never 1e15; along it the NEES is finite.
+  Eigen::Matrix3d line = Eigen::Matrix3d::Zero();
+  line.topLeftCorner<2, 2>() << 0.01, 0.01, 0.01, 0.01;
+  line(2, 2) = 1e-3;
+  EXPECT_EQ(normalized_error_squared(truth, {1.05, 1.95, 0.3}, line), inf);
+  EXPECT_NEAR(normalized_error_squared(truth, {1.05, 2.05, 0.3}, line), 0.05 * 0.05 * 2 / 0.02, 1e-6);
+  // Not a covariance: NaN or ∞ in it, asymmetric, a negative variance.
+  Eigen::Matrix3d bad = good;
+  bad(0, 1) = std::nan("");
+  EXPECT_EQ(normalized_error_squared(truth, truth, bad), inf);
+  bad = good;
+  bad(1, 1) = inf;
+  EXPECT_EQ(normalized_error_squared(truth, truth, bad), inf);
+  bad = good;
+  bad(0, 1) = 0.001;
+  EXPECT_EQ(normalized_error_squared(truth, truth, bad), inf);
+  bad = good;
+  bad(2, 2) = -0.001;
+  EXPECT_EQ(normalized_error_squared(truth, truth, bad), inf);
+  // 1e300 m off: under a covariance to match, a NEES of 1e300; under a sane one its square overflows.
+  EXPECT_GT(normalized_error_squared(truth, {1e300, 2.0, 0.3}, Eigen::Matrix3d::Identity() * 1e300), 1e299);
+  EXPECT_EQ(normalized_error_squared(truth, {1e300, 2.0, 0.3}, good), inf);
+
+  // Over a run: an estimator that stays at the start claiming 1e-13 m² while
+  // the robot drives 1 m fails in95 ≥ 0.9 and NEES ≤ 5 on every sample that moved.
+  const Trajectory moving = straight_line(1.0);
+  Trajectory standing;
+  for (const TimedPose& sample : moving) standing.push_back({sample.t_s, {0.0, 0.0, 0.0}});
+  const std::vector<Eigen::Matrix3d> claimed(moving.size(), Eigen::Matrix3d::Identity() * 1e-13);
+  const TrajectoryMetrics stuck = compute_trajectory_metrics(moving, standing, claimed);
+  EXPECT_EQ(stuck.degenerate_covariance_samples, 10.0);  // all but the first, at the start itself
+  EXPECT_EQ(stuck.nees_mean, inf);
+  EXPECT_EQ(stuck.in_95_ellipse_fraction, 1.0 / 11.0);
+  // 1e300 m off: outside every time, never "100% inside", whether the covariance is huge too or sane.
+  Trajectory far;
+  for (const TimedPose& sample : moving) far.push_back({sample.t_s, {1e300, 0.0, 0.0}});
+  const TrajectoryMetrics huge = compute_trajectory_metrics(moving, far, std::vector<Eigen::Matrix3d>(moving.size(), good * 1e298));
+  EXPECT_EQ(huge.in_95_ellipse_fraction, 0.0);
+  EXPECT_GT(huge.nees_mean, 1e300);
+  EXPECT_EQ(huge.degenerate_covariance_samples, 0.0);
+  const TrajectoryMetrics overflow = compute_trajectory_metrics(moving, far, std::vector<Eigen::Matrix3d>(moving.size(), good));
+  EXPECT_EQ(overflow.in_95_ellipse_fraction, 0.0);
+  EXPECT_EQ(overflow.degenerate_covariance_samples, 11.0);
+  // A consistent estimate with a good covariance: none degenerate, every sample in the mean.
+  const TrajectoryMetrics fine = compute_trajectory_metrics(moving, straight_line(1.0, 0.1), std::vector<Eigen::Matrix3d>(moving.size(), good));
+  EXPECT_EQ(fine.degenerate_covariance_samples, 0.0);
+  EXPECT_NEAR(fine.nees_mean, 0.5, 1e-12);  // 0.1² / 0.02
+  // Without covariances there is nothing to count.
+  EXPECT_TRUE(std::isnan(compute_trajectory_metrics(moving, standing).degenerate_covariance_samples));
 }
 
 TEST(TrajectoryMetrics, RefusesTrajectoriesSampledDifferently) {

@@ -20,9 +20,8 @@ void print_table(const RunResult& result) {
     std::printf("%-18s %9.4f %9.4f %9.4f %7.4f rad %4.1f° %9.4f", estimate.name.c_str(), m.ate_rmse_m,
                 m.rpe_trans_m_per_m, m.final_position_error_m, m.final_heading_error_rad,
                 m.final_heading_error_rad * 180.0 / M_PI, m.max_position_error_m);
-    // NEES and the time inside the 95% ellipse apart: a NEES mean that is undefined (a singular
-    // covariance somewhere) leaves the ellipse's share standing.
-    if (std::isfinite(m.nees_mean)) {
+    // A NEES of inf is a degenerate covariance somewhere (counted below); "-" no covariance.
+    if (std::isfinite(m.nees_mean) || std::isinf(m.nees_mean)) {
       std::printf(" %8.2f", m.nees_mean);
     } else {
       std::printf(" %8s", "-");
@@ -31,6 +30,14 @@ void print_table(const RunResult& result) {
       std::printf(" %5.0f%%\n", 100.0 * m.in_95_ellipse_fraction);
     } else {
       std::printf(" %6s\n", "-");
+    }
+  }
+  for (const auto& estimate : result.estimates) {
+    const double degenerate = estimate.metrics.degenerate_covariance_samples;
+    if (degenerate > 0) {
+      std::printf("%s: %.0f sample(s) with a degenerate covariance (claimed below 10 um or 10 urad where the error was over 0.1 mm "
+                  "or 0.1 mrad, or no covariance at all), each scored NEES inf and outside the ellipse\n",
+                  estimate.name.c_str(), degenerate);
     }
   }
   // Localization: when an estimate first settled within 0.3 m and 10° for good.

@@ -58,7 +58,10 @@ void print_score(const TrajectoryScore& s, const ScoreSettings& settings, const 
   const TrajectoryMetrics& m = s.metrics;
   std::printf("  driftlab: ATE %.4f m, RPE %.4f m/m, final %.4f m %.4f rad, max %.4f m", m.ate_rmse_m, m.rpe_trans_m_per_m,
               m.final_position_error_m, m.final_heading_error_rad, m.max_position_error_m);
-  if (std::isfinite(m.nees_mean)) std::printf(", NEES %.2f, in95 %.0f%%", m.nees_mean, 100.0 * m.in_95_ellipse_fraction);
+  if (!std::isnan(m.nees_mean)) std::printf(", NEES %.2f, in95 %.0f%%", m.nees_mean, 100.0 * m.in_95_ellipse_fraction);
+  if (m.degenerate_covariance_samples > 0) {
+    std::printf(", %.0f sample(s) with a degenerate covariance (NEES inf)", m.degenerate_covariance_samples);
+  }
   std::printf("\n");
   if (!s.covariance_note.empty()) std::printf("  %s\n", s.covariance_note.c_str());
   if (localizes && m.converged == 0.0) {

@@ -125,6 +125,15 @@ std::vector<LogRecord> read_log_records(const std::string& path, const std::vect
   return records;
 }
 
+void check_planar_pose(double x_m, double y_m, double theta_rad, const SourcePosition& where, const std::string& prefix) {
+  for (const auto& [name, value] : {std::pair<const char*, double>{"x_m", x_m}, {"y_m", y_m}}) {
+    if (!(std::abs(value) <= kMostPlanarCoordinate_m)) {
+      throw ConfigError(where, prefix + name + " must be a finite position within +-1e7 m (10,000 km), got " + shortest_text(value));
+    }
+  }
+  if (!std::isfinite(theta_rad)) throw ConfigError(where, prefix + "the heading must be finite, got " + shortest_text(theta_rad));
+}
+
 void for_each_content_line(const std::string& path, const std::function<void(int, const std::string&)>& take) {
   check_input_file(path);
   std::ifstream in(path);

@@ -15,6 +15,7 @@
 namespace driftlab {
 
 constexpr double kMostLogStamp_s = 1e10;                // about 317 years either side of 0
+constexpr double kMostPlanarCoordinate_m = 1e7;         // 10,000 km: a pose beyond it is no robot's
 constexpr std::size_t kMostLogRecords = 50'000'000;     // a week at 80 Hz; about 5 GB in memory
 
 struct LogRecord {
@@ -35,6 +36,11 @@ struct LogSource {
     return topic.empty() ? "" : "topic " + topic + ", message " + std::to_string(record) + ": ";
   }
 };
+
+// Throws ConfigError at `where` (with `prefix`, a bag's topic and message)
+// unless x and y are finite and within ±kMostPlanarCoordinate_m and the
+// heading is finite: an absurd pose would score as overflow, not as error.
+void check_planar_pose(double x_m, double y_m, double theta_rad, const SourcePosition& where, const std::string& prefix = "");
 
 // Reads every record of `path`, each with exactly `columns.size()` fields
 // (`min_columns` or more when given: trailing ones optional, NaN when absent).

@@ -39,6 +39,7 @@ void unit_quaternion(const std::string& path, int line, double* qx, double* qy, 
 }
 
 void add_pose(TrajectoryFile* file, int line, double t_s, double x, double y, double yaw, bool tilted) {
+  check_planar_pose(x, y, yaw, {file->path, line, 0});
   if (!file->poses.empty() && !(t_s > file->poses.back().t_s)) {
     throw ConfigError({file->path, line, 0}, "stamp " + shortest_text(t_s) + (t_s == file->poses.back().t_s ? " repeats" : " goes back from") +
                                                  " the one before (" + shortest_text(file->poses.back().t_s) + " s): stamps must increase");

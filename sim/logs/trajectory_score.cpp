@@ -117,18 +117,18 @@ TrajectoryScore score_trajectory(const TrajectoryFile& truth, const TrajectoryFi
   score.ape_rotation_rad = error_statistics(ape.rotation_rad);
   score.rpe_translation_m = error_statistics(rpe.translation_m);
   score.rpe_rotation_rad = error_statistics(rpe.rotation_rad);
-  // NEES needs every matched pose's covariance, and each a covariance.
+  // Every matched pose's covariance, each scored: one that is no covariance
+  // is degenerate (NEES +∞, outside the ellipse, counted), never dropped.
   std::vector<Eigen::Matrix3d> covariances;
   if (!estimate.covariances.empty()) {
     for (const std::size_t i : m.estimate_index) {
       const Eigen::Matrix3d& c = estimate.covariances[i];
-      if (const std::string problem = covariance_problem(c); !problem.empty()) {
-        score.covariance_note = "no NEES: the covariance at " + shortest_text(estimate.poses[i].t_s) + " s (" +
-                                estimate.covariance_path + ") " + problem;
-        covariances.clear();
-        break;
+      const std::string problem = covariance_problem(c);
+      if (!problem.empty() && score.covariance_note.empty()) {
+        score.covariance_note = "the covariance at " + shortest_text(estimate.poses[i].t_s) + " s (" + estimate.covariance_path + ") " +
+                                problem + ": scored as degenerate (NEES inf), as is every such sample";
       }
-      covariances.push_back(score.alignment.apply_covariance(c));
+      covariances.push_back(problem.empty() ? score.alignment.apply_covariance(c) : c);
     }
   }
   score.metrics = compute_trajectory_metrics(m.truth, m.estimate, covariances, settings.rpe_segment_m);

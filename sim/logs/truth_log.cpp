@@ -30,6 +30,7 @@ TruthLog truth_log_from_records(const std::vector<LogRecord>& records, const Log
       ++log.dropped;
       continue;
     }
+    check_planar_pose(v[1], v[2], v[3], source.at(r.line), source.prefix(r.line));
     log.poses.push_back({v[0], {v[1], v[2], wrap_angle(v[3])}});
   }
   if (log.poses.size() < 2) {

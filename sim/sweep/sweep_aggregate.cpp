@@ -2,6 +2,7 @@
 #include "sim/sweep/sweep_aggregate.h"
 
 #include <cmath>
+#include <limits>
 
 #include "estimators/statistics.h"
 #include "estimators/trajectory_metrics.h"
@@ -19,7 +20,7 @@ std::size_t metric_index(const std::string& metric) {
 }
 
 std::string verdict(double mean, double low, double high) {
-  if (!std::isfinite(mean)) return "";
+  if (std::isnan(mean)) return "";
   return mean > high ? "optimistic" : mean < low ? "pessimistic" : "consistent";
 }
 
@@ -28,19 +29,20 @@ std::string verdict(double mean, double low, double high) {
 NeesConsistency nees_consistency(const std::vector<double>& mean_nees, const std::vector<double>& final_nees) {
   NeesConsistency c;
   const SampleSummary mean = summarize(mean_nees), last = summarize(final_nees);
-  c.runs = mean.count;
+  // A run whose NEES is +∞ (a degenerate covariance) is the most optimistic there is: counted, never dropped.
+  c.runs = mean.count + mean.infinite;
   if (c.runs == 0) return c;
   constexpr double kStateDimension = 3.0;
   const double n = static_cast<double>(c.runs);
   c.band_low = chi_square_quantile(0.025, kStateDimension * n) / n;
   c.band_high = chi_square_quantile(0.975, kStateDimension * n) / n;
-  c.mean = mean.mean;
+  c.mean = mean.infinite > 0 ? std::numeric_limits<double>::infinity() : mean.mean;
   c.verdict = verdict(c.mean, c.band_low, c.band_high);
   // The final-NEES band has its own N when some runs ended without one.
-  c.final_mean = last.mean;
-  if (last.count > 0) {
-    const double m = static_cast<double>(last.count);
-    c.final_verdict = verdict(last.mean, chi_square_quantile(0.025, kStateDimension * m) / m,
+  c.final_mean = last.infinite > 0 ? std::numeric_limits<double>::infinity() : last.mean;
+  if (last.count + last.infinite > 0) {
+    const double m = static_cast<double>(last.count + last.infinite);
+    c.final_verdict = verdict(c.final_mean, chi_square_quantile(0.025, kStateDimension * m) / m,
                               chi_square_quantile(0.975, kStateDimension * m) / m);
   }
   return c;
@@ -86,7 +88,7 @@ std::vector<CombinationAggregate> aggregate_sweep(const SweepPlan& plan, const S
       for (std::size_t m = 0; m < names.size(); ++m) {
         if (is_convergence_metric(names[m]) && !a.localizes) continue;
         MetricAggregate metric{names[m], summarize(values[m])};
-        if (metric.summary.count > 0) a.metrics.push_back(metric);
+        if (metric.summary.count + metric.summary.infinite > 0) a.metrics.push_back(metric);
       }
       a.nees = nees_consistency(values[metric_index("nees_mean")], values[metric_index("nees_final")]);
       a.has_nees = a.nees.runs > 0;

@@ -97,6 +97,8 @@ std::string SweepExpectationOutcome::describe() const {
   const SweepExpectation& e = expectation;
   if (e.kind == SweepExpectation::Kind::kNeesConsistent) {
     out << (passed ? ": the runs' NEES over time, averaged, is inside the band" : ": the runs' NEES over time, averaged, is outside the band");
+  } else if (infinite_runs > 0) {
+    out << ": " << infinite_runs << " run(s) scored infinite (a degenerate covariance or an overflowing error)";
   } else if (interval == "as measured") {
     out << ", expected";
     if (e.min) out << " >= " << number(*e.min);
@@ -207,6 +209,8 @@ SweepExpectationOutcome judge(const SweepExpectation& e, const EstimatorAggregat
       for (const MetricAggregate& m : a.metrics) {
         if (m.metric != e.metric) continue;
         const SampleSummary& s = m.summary;
+        o.infinite_runs = s.infinite;
+        if (s.infinite > 0) break;  // judged below: a bound never passes over a worst-case score
         if (e.statistic == "mean") {
           measure_mean(s, confidence, level, &o);
           o.detectable_80 = mean_detectable_80(bound, e.min.has_value(), s.standard_deviation, s.count, confidence, e.prove);
@@ -227,6 +231,7 @@ SweepExpectationOutcome judge(const SweepExpectation& e, const EstimatorAggregat
   const double above = interval ? (e.prove ? o.low : o.high) : o.value;  // the most favourable end for a min
   const double below = interval ? (e.prove ? o.high : o.low) : o.value;  // ... for a max
   o.passed = std::isfinite(o.value) && (!e.min || above >= *e.min) && (!e.max || below <= *e.max);
+  if (o.infinite_runs > 0) o.value = std::numeric_limits<double>::infinity(), o.passed = false;
   return o;
 }
 

@@ -30,6 +30,8 @@ struct SweepExpectationOutcome {
   // A percentile's (judged as measured): the share of runs beyond the bound
   // at which the gate fails with 80% probability, whatever the distribution.
   double detectable_share_80 = 0.0;
+  // Runs whose value of the metric was ±∞ (the worst case): the bound fails.
+  std::size_t infinite_runs = 0;
   // "FAILED mcl.success_rate = 0.8 [0.67, 0.89] (Wilson 95%): the whole interval lies below 0.9 (scenarios/x.yaml:60:19)"
   std::string describe() const;
 };

@@ -378,13 +378,16 @@ SweepFolderContents read_sweep_folder(const std::string& dir) {
       contents.estimator_names.push_back(column.substr(0, column.size() - suffix.size()));
     }
   }
-  if (header != sweep_csv_header(p, contents.estimator_names)) {
+  // A folder kept from before degenerate_covariance_samples reads with it NaN, so an old baseline still compares.
+  std::vector<std::string> metrics = TrajectoryMetrics::names();
+  if (header != sweep_csv_header(p, contents.estimator_names, metrics)) metrics = metrics_before_degenerate_count();
+  if (header != sweep_csv_header(p, contents.estimator_names, metrics)) {
     throw ConfigError({csv_file, 1, 1}, "the header row is not that of this sweep's plan (" + json_file + ")");
   }
   std::string row;
   for (int line = 2; std::getline(csv, row); ++line) {
     if (row.empty()) continue;
-    RunRecord r = parse_sweep_csv_row(p, contents.estimator_names, row, csv_file, line);
+    RunRecord r = parse_sweep_csv_row(p, contents.estimator_names, row, csv_file, line, metrics);
     if (!p.in_shard(r.run.index)) throw ConfigError({csv_file, line, 1}, "run " + std::to_string(r.run.index) + " is not in this shard");
     if (!contents.records.empty() && r.run.index <= contents.records.back().run.index) {
       throw ConfigError({csv_file, line, 1}, "rows must be in ascending run order, without repeats");

@@ -15,6 +15,7 @@ constexpr int kFixedColumnsBeforeGrid = 2;  // run, combination
 constexpr int kFixedColumnsAfterGrid = 6;   // seed ... sim_time_s
 
 std::string number_cell(double value) {
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";  // a worst-case score, kept as one
   if (!std::isfinite(value)) return "";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.17g", value);
@@ -91,13 +92,22 @@ RunRecord error_record(const SweepRun& run, const std::string& message) {
   return r;
 }
 
-std::string sweep_csv_header(const SweepPlan& plan, const std::vector<std::string>& estimator_names) {
+std::vector<std::string> metrics_before_degenerate_count() {
+  std::vector<std::string> metrics;
+  for (const std::string& name : TrajectoryMetrics::names()) {
+    if (name != "degenerate_covariance_samples") metrics.push_back(name);
+  }
+  return metrics;
+}
+
+std::string sweep_csv_header(const SweepPlan& plan, const std::vector<std::string>& estimator_names,
+                             const std::vector<std::string>& metrics) {
   std::string header = "run,combination";
   for (const GridAxis& axis : plan.grid) header += "," + csv_cell(axis.key);
   header += ",seed,status,passed,thresholds_missed,trajectory_hash,sim_time_s";
   for (const std::string& name : estimator_names) {
     header += "," + name + ".thresholds_missed";
-    for (const std::string& metric : TrajectoryMetrics::names()) header += "," + name + "." + metric;
+    for (const std::string& metric : metrics) header += "," + name + "." + metric;
   }
   return header;
 }
@@ -118,10 +128,11 @@ std::string sweep_csv_row(const SweepPlan& plan, const RunRecord& r) {
 }
 
 RunRecord parse_sweep_csv_row(const SweepPlan& plan, const std::vector<std::string>& estimator_names,
-                              const std::string& row, const std::string& file, int line) {
+                              const std::string& row, const std::string& file, int line,
+                              const std::vector<std::string>& metrics) {
   const std::vector<std::string> cells = split_csv_row(row);
   const std::size_t grid = plan.grid.size();
-  const std::size_t per_estimator = 1 + TrajectoryMetrics::names().size();
+  const std::size_t per_estimator = 1 + metrics.size();
   const std::size_t fixed = kFixedColumnsBeforeGrid + grid + kFixedColumnsAfterGrid;
   const auto fail = [&](std::size_t column, const std::string& message) {
     throw ConfigError({file, line, static_cast<int>(column + 1)}, message);
@@ -173,7 +184,12 @@ RunRecord parse_sweep_csv_row(const SweepPlan& plan, const std::vector<std::stri
     EstimatorRecord e;
     e.name = name;
     e.thresholds_missed = static_cast<int>(whole(c++, "thresholds_missed"));
-    for (std::size_t m = 0; m < TrajectoryMetrics::names().size(); ++m) e.metrics.push_back(number(c++));
+    std::size_t next = 0;  // of `metrics`
+    for (const std::string& name : TrajectoryMetrics::names()) {
+      const bool present = next < metrics.size() && metrics[next] == name;
+      e.metrics.push_back(present ? number(c++) : std::numeric_limits<double>::quiet_NaN());
+      next += present;
+    }
     r.estimators.push_back(e);
   }
   return r;

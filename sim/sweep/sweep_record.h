@@ -45,15 +45,23 @@ RunRecord make_run_record(const SweepRun& run, const RunResult& result, const st
 // A run that produced no result (an exception, a worker that died).
 RunRecord error_record(const SweepRun& run, const std::string& message);
 
+// The metric columns a sweep folder's sweep.csv may hold: TrajectoryMetrics::names(),
+// or those before degenerate_covariance_samples was one (whose value is then NaN).
+std::vector<std::string> metrics_before_degenerate_count();
+
 // The header line (no newline) for a sweep of these grid keys and estimators.
-std::string sweep_csv_header(const SweepPlan& plan, const std::vector<std::string>& estimator_names);
+std::string sweep_csv_header(const SweepPlan& plan, const std::vector<std::string>& estimator_names,
+                             const std::vector<std::string>& metrics = TrajectoryMetrics::names());
 // One row (no newline); the grid columns come from the plan.
 std::string sweep_csv_row(const SweepPlan& plan, const RunRecord& record);
 // Parses one row written by sweep_csv_row under `header`; throws ConfigError
 // positioned at `file`:`line` naming the column when a cell does not parse or
 // the row does not belong to the plan.
+// `metrics`: the header's metric columns, of TrajectoryMetrics::names() in its
+// order; the record's metrics are all of names(), NaN for those not there.
 RunRecord parse_sweep_csv_row(const SweepPlan& plan, const std::vector<std::string>& estimator_names,
-                              const std::string& row, const std::string& file, int line);
+                              const std::string& row, const std::string& file, int line,
+                              const std::vector<std::string>& metrics = TrajectoryMetrics::names());
 
 // RFC 4180 cells: quoted when they hold a comma, a quote or a line break.
 std::string csv_cell(const std::string& text);
