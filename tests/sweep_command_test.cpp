@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <iostream>
 #include <regex>
+#include <sstream>
+#include <algorithm>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -274,6 +276,39 @@ TEST(CompareCommand, TheLaserGateCatchesABroaderFieldAndPassesFewerSamples) {
   const CommandResult fresh = run_driftlab("sweep " + laser + " -j 2 --seeds 21..40 --out " + dir.path("fresh") + against_main);
   EXPECT_EQ(fresh.exit_code, 0) << fresh.out;
   EXPECT_NE(fresh.out.find("(Welch, p "), std::string::npos) << fresh.out;
+}
+
+// A baseline kept from before degenerate_covariance_samples was a column
+// still reads (that metric NaN) and compares against a sweep of today.
+TEST(CompareCommand, ABaselineWithoutTheDegenerateCountStillCompares) {
+  TempDir dir;
+  const std::string sweep = "-q sweep " + source_path("scenarios/quickstart.yaml") + " --seeds 1..3 -j 2 --set duration_s=10 --out ";
+  ASSERT_EQ(run_driftlab(sweep + dir.path("old")).exit_code, 0);
+  ASSERT_EQ(run_driftlab(sweep + dir.path("new")).exit_code, 0);
+  // The old folder's sweep.csv without the column, as an earlier driftlab wrote it.
+  std::istringstream csv(read_file(dir.path("old/sweep.csv")));
+  std::string line, old_csv;
+  std::vector<bool> keep;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    if (keep.empty()) {
+      for (const std::string& cell : cells) keep.push_back(cell.find(".degenerate_covariance_samples") == std::string::npos);
+    }
+    std::string kept;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (keep[i]) kept += (kept.empty() ? "" : ",") + cells[i];
+    }
+    old_csv += kept + "\n";
+  }
+  ASSERT_LT(std::count(keep.begin(), keep.end(), true), static_cast<long>(keep.size()));
+  dir.write("old/sweep.csv", old_csv);
+  const CommandResult r = run_driftlab("compare " + dir.path("old") + " " + dir.path("new"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find("gaussian         ate_rmse_m "), std::string::npos) << r.out;
+  EXPECT_TRUE(std::regex_search(r.out, std::regex("\ngaussian +degenerate_covariance_samples +nan +0 +nan +\\(too few values to test\\)")))
+      << "no value on the old side: " << r.out;
 }
 
 // The baseline gate's false alarms on real sweeps: the unchanged estimator on
