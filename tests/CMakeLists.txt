@@ -139,16 +139,18 @@ add_subdirectory(fuzz)
 add_library(driftlab_test_plugin MODULE plugins/test_estimators_plugin.cpp)
 add_library(driftlab_wrong_interface_plugin MODULE plugins/wrong_interface_plugin.cpp)
 add_library(driftlab_no_entry_plugin MODULE plugins/no_entry_plugin.cpp)
-foreach(plugin driftlab_test_plugin driftlab_wrong_interface_plugin driftlab_no_entry_plugin)
+add_library(driftlab_exit_on_load_plugin MODULE plugins/exit_on_load_plugin.cpp)
+foreach(plugin driftlab_test_plugin driftlab_wrong_interface_plugin driftlab_no_entry_plugin driftlab_exit_on_load_plugin)
   target_link_libraries(${plugin} PRIVATE driftlab_plugin)
 endforeach()
 driftlab_test(external_estimators_test LINKS driftlab_run driftlab_logs SOURCES external_estimators_test.cpp)
 add_dependencies(external_estimators_test driftlab driftlab_test_plugin driftlab_wrong_interface_plugin
-                 driftlab_no_entry_plugin driftlab_gaussian_plugin)
+                 driftlab_no_entry_plugin driftlab_exit_on_load_plugin driftlab_gaussian_plugin)
 target_compile_definitions(external_estimators_test PRIVATE
   DRIFTLAB_TEST_PLUGIN="$<TARGET_FILE:driftlab_test_plugin>"
   DRIFTLAB_WRONG_INTERFACE_PLUGIN="$<TARGET_FILE:driftlab_wrong_interface_plugin>"
   DRIFTLAB_NO_ENTRY_PLUGIN="$<TARGET_FILE:driftlab_no_entry_plugin>"
+  DRIFTLAB_EXIT_ON_LOAD_PLUGIN="$<TARGET_FILE:driftlab_exit_on_load_plugin>"
   DRIFTLAB_GAUSSIAN_PLUGIN="$<TARGET_FILE:driftlab_gaussian_plugin>")
 # The Python client module of the pipe protocol, on its own.
 add_test(NAME PythonClientModule

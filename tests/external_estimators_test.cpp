@@ -5,6 +5,7 @@
 // deterministic as the built-in estimators'.
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -27,6 +28,7 @@ using driftlab::testing::error_of;
 using driftlab::testing::read_file;
 using driftlab::testing::run_driftlab;
 using driftlab::testing::source_path;
+using driftlab::testing::CommandResult;
 using driftlab::testing::TempDir;
 
 // A short run in the corridor with the sonars on, and `estimators` (YAML,
@@ -140,7 +142,7 @@ TEST(PluginEstimator, ALibraryThatCannotServeIsRefusedAtItsKey) {
             std::string::npos);
   EXPECT_EQ(error_for(DRIFTLAB_TEST_PLUGIN, "ekf"),
             file + ":13:16: estimators.mine.estimator 'ekf' is not a type the library registers (it registers "
-                   "'nan_pose', 'needs_map', 'non_psd', 'random_walk', 'still', 'throws_on_sonar')");
+                   "'faulty', 'nan_pose', 'needs_map', 'non_psd', 'random_walk', 'still', 'throws_on_sonar')");
 }
 
 TEST(PluginEstimator, AFactoryThatRefusesIsAConfigErrorNamingTheEstimator) {
@@ -187,6 +189,77 @@ TEST(PluginEstimator, AFailedRunIsAnErrorRowOfASweep) {
   const std::string rows = read_file(dir.path("sweep/sweep.csv"));
   EXPECT_NE(rows.find("0,0,1,error: estimator 'mine' (plugin type throws_on_sonar): on_sonar"), std::string::npos) << rows;
   EXPECT_NE(rows.find("1,0,2,error: estimator 'mine' (plugin type throws_on_sonar): on_sonar"), std::string::npos) << rows;
+}
+
+// A plugin that ends driftlab's process (exit(0), _exit(0)), crashes or
+// never returns, wherever it does it (its library's loading, its factory, a
+// call mid-run), fails the command with one line naming it and the call:
+// never exit 0, never a run folder that passes for a result. A hang is
+// stopped at the plugin's timeout_s.
+TEST(PluginEstimator, AFaultThatEndsOrStopsTheProcessFailsNamingTheEstimatorAndTheCall) {
+  TempDir dir;
+  struct Case {
+    std::string fault, in, words;
+  };
+  const std::vector<Case> cases = {
+      {"exit", "sonar", "in on_sonar at t = 1."},          {"quick_exit", "sonar", "in on_sonar at t = 1."},
+      {"exit", "encoder", "in on_encoder at t = 0."},      {"quick_exit", "factory", "in its factory"},
+      {"segfault", "sonar", "in on_sonar at t = 1."},      {"abort", "encoder", "in on_encoder at t = 0."},
+      {"spin", "sonar", "in on_sonar at t = 1."},          {"sleep", "factory", "in its factory"},
+  };
+  for (const Case& c : cases) {
+    const std::string name = c.fault + "_" + c.in;
+    const std::string params = "{fault: " + c.fault + ", in: " + c.in + "}";
+    const std::string path = dir.write(name + ".yaml", scenario_text(plugin_estimator("faulty", params) + "    timeout_s: 1\n"));
+    const CommandResult run = run_driftlab("run " + path + " --out " + dir.path(name));
+    EXPECT_EQ(run.exit_code, 1) << name << ": " << run.out;
+    EXPECT_NE(run.out.find("driftlab: estimator 'mine' (plugin type faulty) " + c.words), std::string::npos) << name << ": " << run.out;
+    if (c.fault == "spin" || c.fault == "sleep") {
+      EXPECT_NE(run.out.find("did not return within its timeout_s (1 s)"), std::string::npos) << name << ": " << run.out;
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir.path(name))) << name;
+    // In a sweep: the run is an error row naming the same, and the sweep goes on.
+    if (c.in == "factory") continue;  // refused as the scenario is read, before any worker
+    const CommandResult sweep = run_driftlab("sweep " + path + " --seeds 1..2 -j 2 --out " + dir.path(name + "_sweep"));
+    EXPECT_EQ(sweep.exit_code, 1) << name << ": " << sweep.out;
+    const std::string rows = read_file(dir.path(name + "_sweep/sweep.csv"));
+    EXPECT_NE(rows.find("estimator 'mine' (plugin type faulty) " + c.words), std::string::npos) << name << ": " << rows;
+  }
+  // A library whose constructor calls exit(0) as it is loaded.
+  const std::string on_load = dir.write("load.yaml", scenario_text("  mine:\n    type: plugin\n    library: " DRIFTLAB_EXIT_ON_LOAD_PLUGIN
+                                                                    "\n    estimator: none\n"));
+  const CommandResult loaded = run_driftlab("run " + on_load + " --out " + dir.path("load"));
+  EXPECT_EQ(loaded.exit_code, 1) << loaded.out;
+  EXPECT_NE(loaded.out.find("driftlab: plugin library '" DRIFTLAB_EXIT_ON_LOAD_PLUGIN "' in its loading exited (status 0)"),
+            std::string::npos)
+      << loaded.out;
+  // --json says so too, with the exit code.
+  const CommandResult json = run_driftlab("--json run " + dir.path("exit_sonar.yaml") + " --out " + dir.path("json"));
+  EXPECT_EQ(json.exit_code, 1);
+  EXPECT_NE(json.out.find("\"exit_code\": 1"), std::string::npos) << json.out;
+}
+
+// A process estimator's child in its own session (setsid) leaves the
+// estimator's process group, so stopping the group misses it; driftlab is its
+// subreaper and kills it when the run ends, in a run and in a sweep's workers.
+TEST(ProcessEstimator, AChildInItsOwnSessionDoesNotOutliveTheRun) {
+  TempDir dir;
+  const auto alive = [](const std::string& pid_file) {
+    const std::string pid = read_file(pid_file);
+    std::ifstream stat("/proc/" + pid + "/stat");
+    std::string text;
+    std::getline(stat, text);
+    // Gone, or a zombie not yet reaped by whoever inherited it.
+    return !text.empty() && text.substr(text.rfind(')') + 2, 1) != "Z";
+  };
+  const std::string run = dir.write("run.yaml", scenario_text(process_estimator("setsid_child, " + dir.path("run.pid"))));
+  const CommandResult r = run_driftlab("run " + run + " --out " + dir.path("run"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_FALSE(alive(dir.path("run.pid"))) << "pid " << read_file(dir.path("run.pid"));
+  const std::string sweep = dir.write("sweep.yaml", scenario_text(process_estimator("setsid_child, " + dir.path("sweep.pid"))));
+  const CommandResult s = run_driftlab("sweep " + sweep + " --seeds 1..2 -j 1 --out " + dir.path("sweep"));
+  EXPECT_EQ(s.exit_code, 0) << s.out;
+  EXPECT_FALSE(alive(dir.path("sweep.pid"))) << "pid " << read_file(dir.path("sweep.pid"));
 }
 
 TEST(PluginEstimator, ItsDiagnosticsAreKeptInTheRunFolder) {

@@ -51,6 +51,8 @@ EXTERNAL = {
     "png.h": "sim/model",
     "nlohmann/": "sim/config",
     "CLI/": "tools",
+    # The sanitizers' own interface (a sanitized build's leak check before a quick exit).
+    "sanitizer/": "tools",
     # ROS bags: rosbag_storage and the ROS 1 message headers, SQLite and Fast CDR for ROS 2.
     "rosbag/": "sim/logs",
     "ros/": "sim/logs",

@@ -5,7 +5,10 @@
 // the user says otherwise; inputs are read once, at the start.
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <regex>
 #include <string>
 #include <thread>
 
@@ -156,10 +159,17 @@ TEST(RunFolder, OneWriterAtATimeAndStaleStagingIsCleared) {
   ASSERT_TRUE(eventually([&] { return fs::exists(dir.path(".run.driftlab-lock")); }));
   const auto second = run_driftlab("run " + scenario + " --seed 2 --out " + dir.path("run"));
   EXPECT_EQ(second.exit_code, 2) << second.out;
-  EXPECT_NE(second.out.find(dir.path("run") + ": another driftlab (pid " + std::to_string(first) +
-                            ") is writing this run folder; refusing to share it"),
-            std::string::npos)
+  // The writer is the process `first` watches its command in (tools/supervised_command.h).
+  std::smatch writer;
+  ASSERT_TRUE(std::regex_search(second.out, writer, std::regex(": another driftlab \\(pid ([0-9]+)\\) is writing this run folder; refusing to share it")))
       << second.out;
+  EXPECT_NE(second.out.find(dir.path("run") + ": another driftlab (pid "), std::string::npos) << second.out;
+  std::ifstream stat("/proc/" + writer[1].str() + "/stat");
+  std::string stat_text;
+  std::getline(stat, stat_text);
+  long parent = 0;
+  ASSERT_EQ(std::sscanf(stat_text.c_str() + stat_text.rfind(')') + 1, " %*c %ld", &parent), 1) << stat_text;
+  EXPECT_EQ(parent, first) << "pid " << writer[1] << " is not the child of the driftlab started";
   EXPECT_EQ(wait_exit_code(first), 0) << read_file(dir.path("log"));
   EXPECT_FALSE(fs::exists(dir.path("run.partial-" + std::to_string(gone))));
   EXPECT_FALSE(fs::exists(dir.path(".run.driftlab-lock")));

@@ -65,6 +65,7 @@
 #include "tools/completion.h"
 #include "tools/invocation.h"
 #include "tools/output_file.h"
+#include "tools/supervised_command.h"
 #include "tools/sweep_bench.h"
 #include "tools/log_commands.h"
 #include "tools/map_command.h"
@@ -560,6 +561,38 @@ Command add_completion(CLI::App& app) {
           }};
 }
 
+// The command, its errors each one line on stderr with the exit code they
+// mean, and its --json summary.
+int execute_command(const Command& chosen) {
+  int code = kExitBadInput;
+  std::string error;
+  try {
+    code = chosen.execute();
+  } catch (const driftlab::ConfigError& e) {
+    error = e.what();
+    code = kExitBadInput;
+  } catch (const driftlab::EstimatorFailure& e) {
+    // An estimator driftlab did not build failed: the run has no result.
+    error = std::string("driftlab: ") + e.what();
+    code = kExitMissed;
+  } catch (const std::bad_alloc&) {
+    // What the bounds at load let through and this machine cannot hold.
+    error = "driftlab: out of memory: the settings ask for more than this machine holds "
+            "(smaller counts, sizes or durations; nothing was written as a result)";
+    code = kExitBadInput;
+  } catch (const std::length_error&) {
+    error = "driftlab: out of memory: a setting sizes a table past what this machine can address "
+            "(smaller counts, sizes or durations; nothing was written as a result)";
+    code = kExitBadInput;
+  } catch (const std::exception& e) {
+    error = std::string("driftlab: ") + e.what();
+    code = kExitBadInput;
+  }
+  if (!error.empty()) std::fprintf(stderr, "%s\n", error.c_str());
+  driftlab::end_command_output(code, error);
+  return code;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -599,31 +632,11 @@ int main(int argc, char** argv) {
   driftlab::begin_command_output(json ? driftlab::OutputMode::kJson : quiet ? driftlab::OutputMode::kQuiet
                                                                            : driftlab::OutputMode::kHuman,
                                  chosen->app->get_name());
-  int code = kExitBadInput;
-  std::string error;
-  try {
-    code = chosen->execute();
-  } catch (const driftlab::ConfigError& e) {
-    error = e.what();
-    code = kExitBadInput;
-  } catch (const driftlab::EstimatorFailure& e) {
-    // An estimator driftlab did not build failed: the run has no result.
-    error = std::string("driftlab: ") + e.what();
-    code = kExitMissed;
-  } catch (const std::bad_alloc&) {
-    // What the bounds at load let through and this machine cannot hold.
-    error = "driftlab: out of memory: the settings ask for more than this machine holds "
-            "(smaller counts, sizes or durations; nothing was written as a result)";
-    code = kExitBadInput;
-  } catch (const std::length_error&) {
-    error = "driftlab: out of memory: a setting sizes a table past what this machine can address "
-            "(smaller counts, sizes or durations; nothing was written as a result)";
-    code = kExitBadInput;
-  } catch (const std::exception& e) {
-    error = std::string("driftlab: ") + e.what();
-    code = kExitBadInput;
-  }
-  if (!error.empty()) std::fprintf(stderr, "%s\n", error.c_str());
-  driftlab::end_command_output(code, error);
-  return code;
+  // Watched from a parent process: a plugin that ends driftlab, crashes or
+  // hangs is named and fails the command (tools/supervised_command.h).
+  return driftlab::run_supervised([&] { return execute_command(*chosen); },
+                                  [](const std::string& fault) {
+                                    std::fprintf(stderr, "%s\n", fault.c_str());
+                                    driftlab::end_command_output(kExitMissed, fault);
+                                  });
 }

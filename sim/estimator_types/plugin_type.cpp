@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/estimator_types/plugin_type.h"
 
+#include <cmath>
 #include <filesystem>
 #include <stdexcept>
 
 #include "sim/external/checked_estimator.h"
+#include "sim/external/estimator_call_watch.h"
 #include "sim/external/plugin_library.h"
 
 namespace driftlab {
@@ -21,8 +23,11 @@ PluginTypeSettings read_plugin(YamlMap& entry, const EstimatorReading&) {
   PluginTypeSettings settings;
   const std::string& source = entry.file();
   settings.library = std::filesystem::absolute(resolve_config_path(source, entry.required_string("library"))).string();
+  settings.timeout_s = entry.number("timeout_s", settings.timeout_s, {1e-3, 3600.0, false});
   const PluginLibrary* library = nullptr;
   try {
+    // Its constructors run here: watched, as every call into it is.
+    const WatchedCall watched("plugin library '" + settings.library + "'", "its loading", settings.timeout_s, std::nan(""));
     library = &load_plugin_library(settings.library);
   } catch (const std::runtime_error& e) {
     entry.fail("library", "'" + settings.library + "' " + e.what());
@@ -48,6 +53,7 @@ std::unique_ptr<PoseEstimator> build_plugin(const EstimatorContext& context, con
   YamlParamReader params(settings.params.map());
   std::unique_ptr<PoseEstimator> estimator;
   try {
+    const WatchedCall watched(plugin_label(context.name, settings), "its factory", settings.timeout_s, std::nan(""));
     estimator = library.types.at(settings.type)(context, params);
   } catch (const ConfigError&) {
     throw;
@@ -75,7 +81,7 @@ std::unique_ptr<PoseEstimator> make_plugin(const EstimatorContext& context, cons
   const std::string label = plugin_label(context.name, settings);
   std::unique_ptr<PoseEstimator> plugin =
       build_plugin(context, settings, [&](const std::string& why) -> void { throw EstimatorFailure(label + ": " + why); });
-  return std::make_unique<CheckedEstimator>(context.name, label, std::move(plugin));
+  return std::make_unique<CheckedEstimator>(context.name, label, std::move(plugin), settings.timeout_s);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@ add_library(driftlab_external STATIC
   yaml_param_reader.cpp
   plugin_library.cpp
   checked_estimator.cpp
+  estimator_call_watch.cpp
   child_process.cpp
   pipe_protocol.cpp
   process_estimator.cpp

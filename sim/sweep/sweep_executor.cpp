@@ -105,11 +105,25 @@ void count_in_flight(const SweepWorkerPool& pool, const SweepPlan& plan, const s
   }
 }
 
-// Why a worker that gave no record ended, from its wait status.
-std::string worker_death(int status) {
+// Why a worker that gave no record ended, from its wait status and the
+// estimator call it had in flight (a plugin's, which can end its process).
+std::string worker_death(int status, const std::string& in_flight) {
+  const std::string where = in_flight.empty() ? "" : " in " + in_flight;
   return WIFSIGNALED(status) ? std::string("the worker died of signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                                   strsignal(WTERMSIG(status)) + ")"
-                             : "the worker exited with status " + std::to_string(WEXITSTATUS(status)) + " and no record";
+                                   strsignal(WTERMSIG(status)) + ")" + where
+                             : "the worker exited with status " + std::to_string(WEXITSTATUS(status)) + where + " and no record";
+}
+
+// Kills each worker whose estimator call has run past its limit, noting why by its run.
+void stop_overrun_calls(SweepWorkerPool* pool, std::map<std::size_t, std::string>* stopped) {
+  for (std::size_t i = 0; i < pool->size(); ++i) {
+    const EstimatorCallWatch& watch = pool->watch(i);
+    if (stopped->count(pool->run_of(i)) || !call_overran(watch, monotonic_seconds())) continue;
+    char limit[64];
+    std::snprintf(limit, sizeof limit, " did not return within its timeout_s (%g s)", watch.limit_s.load());
+    (*stopped)[pool->run_of(i)] = call_in_flight(watch) + limit;
+    pool->stop(i);  // its closed pipe shows in a later wait
+  }
 }
 
 }  // namespace
@@ -186,13 +200,15 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
   for (std::size_t i = 0; i < pool.size(); ++i) assign(i);
   const int interval_ms = std::max(1, static_cast<int>(std::lround(1000.0 * options.progress_interval_s)));
   auto last_report = std::chrono::steady_clock::now();
+  std::map<std::size_t, std::string> stopped;  // run → the call that ran past its limit
   while (pool.size() > 0) {
-    const std::vector<std::size_t> ready = pool.wait(interval_ms);
-    if (ready.empty() || seconds_since(last_report) >= options.progress_interval_s) {
+    const std::vector<std::size_t> ready = pool.wait(std::min(interval_ms, 500));
+    stop_overrun_calls(&pool, &stopped);
+    if (seconds_since(last_report) >= options.progress_interval_s) {
       report();  // runs in flight: the bar moves between finished runs too
       last_report = std::chrono::steady_clock::now();
-      if (ready.empty()) continue;
     }
+    if (ready.empty()) continue;
     for (const std::size_t i : ready) {  // highest first: retiring one keeps the others' indices
       const std::size_t run = pool.run_of(i);
       RunRecord record;
@@ -204,8 +220,10 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
           pool.retire(i);  // EOF on its pipe: the worker exits
         }
       } else {
-        // The worker died (or broke its protocol) during its run.
-        record = error_record(plan.run(run), worker_death(pool.retire(i)));
+        // The worker died (or broke its protocol, or ran past a call's limit) during its run.
+        const std::string in_flight = call_in_flight(pool.watch(i));
+        const int status = pool.retire(i);
+        record = error_record(plan.run(run), stopped.count(run) ? stopped[run] : worker_death(status, in_flight));
         write_record(options.records_dir, plan, record);
         finish_run(run, std::move(record));
         if (next < pending.size()) {

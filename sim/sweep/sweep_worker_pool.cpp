@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/external/child_process.h"
+
 namespace driftlab {
 
 namespace {
@@ -35,6 +37,7 @@ SweepWorkerPool::SweepWorkerPool(std::size_t capacity) : capacity_(std::max<std:
   if (shared == MAP_FAILED) throw std::runtime_error(std::string("cannot share memory with the workers: ") + std::strerror(errno));
   slots_ = static_cast<std::atomic<double>*>(shared);
   for (std::size_t i = 0; i < capacity_; ++i) new (&slots_[i]) std::atomic<double>(0.0);
+  for (std::size_t i = 0; i < capacity_; ++i) watches_.push_back(make_shared_call_watch());
   struct sigaction ignore {};
   ignore.sa_handler = SIG_IGN;
   ::sigaction(SIGPIPE, &ignore, &previous_sigpipe_);
@@ -46,6 +49,7 @@ SweepWorkerPool::~SweepWorkerPool() {
   for (const Worker& w : workers_) ::kill(w.pid, SIGKILL);
   while (!workers_.empty()) retire(workers_.size() - 1);
   ::munmap(slots_, capacity_ * sizeof(std::atomic<double>));
+  for (EstimatorCallWatch* watch : watches_) release_call_watch(watch);
   ::sigaction(SIGPIPE, &previous_sigpipe_, nullptr);
 }
 
@@ -79,6 +83,10 @@ void SweepWorkerPool::start(const Work& work) {
       ::close(w.to_worker);
       ::close(w.from_worker);
     }
+    // Its estimators' calls are watched by the coordinator, and what their
+    // programs leave behind is this worker's to kill after each run.
+    set_call_watch(watches_[slot]);
+    become_subreaper();
     std::size_t run = 0;
     int status = 0;
     while (::read(down[0], &run, sizeof run) == static_cast<ssize_t>(sizeof run)) {
@@ -88,6 +96,7 @@ void SweepWorkerPool::start(const Work& work) {
         status = 3;  // no record: the coordinator records the error
         break;
       }
+      kill_stray_children();
       if (::write(up[1], &run, sizeof run) != static_cast<ssize_t>(sizeof run)) break;
     }
     std::fflush(nullptr);
@@ -110,6 +119,10 @@ void SweepWorkerPool::assign(std::size_t index, std::size_t run) {
   slots_[w.slot].store(0.0, std::memory_order_relaxed);
   (void)!::write(w.to_worker, &w.run, sizeof w.run);
 }
+
+const EstimatorCallWatch& SweepWorkerPool::watch(std::size_t index) const { return *watches_[workers_.at(index).slot]; }
+
+void SweepWorkerPool::stop(std::size_t index) { ::kill(workers_.at(index).pid, SIGKILL); }
 
 double SweepWorkerPool::sim_time_s(std::size_t index) const {
   return slots_[workers_.at(index).slot].load(std::memory_order_relaxed);

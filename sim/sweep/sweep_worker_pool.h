@@ -20,6 +20,8 @@
 #include <functional>
 #include <vector>
 
+#include "sim/external/estimator_call_watch.h"
+
 namespace driftlab {
 
 class SweepWorkerPool {
@@ -50,6 +52,10 @@ class SweepWorkerPool {
   // their indices, highest first (so retiring one leaves the others' indices
   // as they were). Empty on a timeout or a signal.
   std::vector<std::size_t> wait(int timeout_ms);
+  // What estimator call worker `index` has in flight (EstimatorCallWatch).
+  const EstimatorCallWatch& watch(std::size_t index) const;
+  // Kills worker `index` (a call of its ran past its limit); its closed pipe then shows in wait().
+  void stop(std::size_t index);
   // Reads worker `index`'s answer: true when it is the number of its run.
   bool answered(std::size_t index);
   // Closes the worker's pipes (it exits at their end, or has died), reaps it
@@ -66,6 +72,7 @@ class SweepWorkerPool {
   };
   std::size_t capacity_;
   std::atomic<double>* slots_ = nullptr;  // shared with the workers (mmap)
+  std::vector<EstimatorCallWatch*> watches_;  // a slot each, shared too
   std::vector<bool> slot_taken_;
   std::vector<Worker> workers_;
   struct sigaction previous_sigpipe_ {};

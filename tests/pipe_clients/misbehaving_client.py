@@ -11,6 +11,8 @@ Usage: misbehaving_client.py MODE [FILE]. Modes:
   record FILE      answers the start pose and writes every line it got to FILE
   pid FILE         writes its pid to FILE, answers the hello, then hangs
   stderr           writes to stderr, then behaves
+  setsid_child FILE  starts a child in its own session (setsid) that sleeps
+                   for 10 minutes, writes that child's pid to FILE, then behaves
 """
 import json
 import os
@@ -34,6 +36,12 @@ if mode == "refuse_param":
 if mode == "stderr":
     print("hello from stderr", file=sys.stderr, flush=True)
     sys.exit(dl.serve(dl.Estimator))
+
+if mode == "setsid_child":
+    import subprocess
+    child = subprocess.Popen(["sleep", "600"], start_new_session=True)
+    with open(out, "w") as f:
+        f.write(str(child.pid))
 
 record = open(out, "w") if mode == "record" else None
 if mode == "pid":

@@ -1,10 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 // Estimators that misbehave on purpose, and one that reads every kind of
 // parameter, for the plugin tests (external_estimators_test.cpp).
+#include <unistd.h>
+
 #include <cmath>
+#include <csignal>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "estimators/estimator_plugin.h"
 
@@ -73,6 +78,42 @@ class NonPsd final : public Still {
   }
 };
 
+// Ends or stops its process on purpose, where `in` says (its factory, its
+// first encoder reading, a sonar reading after 1 s): `fault` exit (exit(0)),
+// quick_exit (_exit(0)), segfault, abort, spin (a busy loop) or sleep (forever).
+[[noreturn]] void commit_fault(const std::string& fault) {
+  if (fault == "exit") std::exit(0);
+  if (fault == "quick_exit") ::_exit(0);
+  if (fault == "segfault") std::raise(SIGSEGV);
+  if (fault == "abort") std::abort();
+  volatile bool forever = true;
+  while (forever) {
+    if (fault == "sleep") ::sleep(1);
+  }
+  std::abort();
+}
+
+class Faulty final : public Still {
+ public:
+  Faulty(const EstimatorContext& context, ParamReader& params)
+      : Still(context, params),
+        fault_(params.string("fault", "exit", {"exit", "quick_exit", "segfault", "abort", "spin", "sleep"})),
+        in_(params.string("in", "sonar", {"factory", "encoder", "sonar"})) {
+    // Its factory runs when the config is read (once, to check its params) and again for the run.
+    if (in_ == "factory") commit_fault(fault_);
+  }
+  void on_encoder(const driftlab::EncoderReading& reading) override {
+    Still::on_encoder(reading);
+    if (in_ == "encoder") commit_fault(fault_);
+  }
+  void on_sonar(const driftlab::SonarReading& reading) override {
+    if (in_ == "sonar" && reading.t_s > 1.0) commit_fault(fault_);
+  }
+
+ private:
+  std::string fault_, in_;
+};
+
 // A random walk from its own stream: deterministic for a seed.
 class RandomWalk final : public driftlab::PoseEstimator {
  public:
@@ -104,6 +145,7 @@ void register_types(driftlab::EstimatorRegistry& registry) {
   registry.add("nan_pose", factory<NanPose>());
   registry.add("non_psd", factory<NonPsd>());
   registry.add("random_walk", factory<RandomWalk>());
+  registry.add("faulty", factory<Faulty>());
   registry.add("needs_map", [](const EstimatorContext& context, ParamReader& params) -> std::unique_ptr<driftlab::PoseEstimator> {
     if (!context.map) throw std::invalid_argument("needs a map (the config names no world)");
     return std::make_unique<Still>(context, params);
