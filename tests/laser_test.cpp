@@ -165,6 +165,27 @@ TEST(LaserScanner, ItsReadingsFollowTheBeamModel) {
   }
 }
 
+// A beam nearer than range_min_m measures nothing: its reading is 0, below
+// range_min as a driver reports it, never the range it could not measure.
+TEST(LaserScanner, ABeamNearerThanItsMinimumRangeReadsZero) {
+  OfficeWithLaser office;
+  office.robot.laser->range_min_m = 1.5;
+  LaserScanner scanner = office.scanner(RandomStream(4, "laser_min"), 0.01);
+  const Eigen::Isometry3d X_map_base = planar(-4.0, 0.0, 0.0);  // mid-corridor: its walls within 1.5 m on both sides
+  const std::vector<double> z_true = scanner.true_ranges(X_map_base);
+  int near = 0, far = 0;
+  for (int scan = 0; scan < 20; ++scan) {
+    const LaserScan s = scanner.scan(0.0, X_map_base);
+    for (std::size_t b = 0; b < s.ranges_m.size(); ++b) {
+      EXPECT_TRUE(s.ranges_m[b] == 0.0f || s.ranges_m[b] >= 1.5f) << "beam " << b << ": " << s.ranges_m[b];
+      if (z_true[b] < 1.4) near += s.ranges_m[b] == 0.0f;
+      if (std::isfinite(z_true[b]) && z_true[b] > 1.6) far += s.ranges_m[b] != 0.0f;
+    }
+  }
+  EXPECT_GT(near, 20 * 10) << "the walls beside the robot read 0";
+  EXPECT_GT(far, 20 * 10) << "the rest still read";
+}
+
 TEST(LikelihoodField, ItsDistancesAreTheExactTransformOfTheObstacleCells) {
   // Two boxes in a small room: every cell's distance against the brute-force
   // nearest obstacle cell, and the log-likelihood from it.

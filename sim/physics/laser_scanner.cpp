@@ -64,6 +64,9 @@ LaserScan LaserScanner::scan(double t_s, const Eigen::Isometry3d& X_map_base, st
         static_cast<double>(reading) >= geometry_.range_max_m) {
       reading = std::nextafter(static_cast<float>(geometry_.range_max_m), 0.0f);
     }
+    // Nearer than the scanner can measure: no range, but 0, below range_min
+    // as a driver reports it, for every reader to discard (REP 117).
+    if (static_cast<double>(reading) < geometry_.range_min_m) reading = 0.0f;
     scan.ranges_m[b] = reading;
     if (kinds) (*kinds)[b] = kind;
   }
