@@ -3,6 +3,10 @@
 // that names the flag or the file and the field, starts no work and writes
 // nothing (no run or sweep folder, no partial one, nothing of the user's
 // touched).
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <utility>
@@ -144,6 +148,26 @@ TEST_P(BadCommandTest, ExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_EQ(result.out.find('\n'), result.out.size() - 1) << "one line: " << result.out;
   EXPECT_EQ(entries(), entries_before) << "something was written";
   EXPECT_EQ(read_file(dir.path("notes.txt")), "mine\n");
+}
+
+// A report or a --json summary that cannot be written (stdout a full disk)
+// is a result lost: the command fails and says so, whatever its outcome was.
+TEST(CommandOutput, AStdoutThatCannotBeWrittenFailsTheCommand) {
+  TempDir dir;
+  const std::string path = dir.write("path.tum", "0 0 0 0 0 0 0 1\n1 1 0 0 0 0 0 1\n2 2 0 0 0 0 0 1\n");
+  const auto exit_code = [&](const std::string& flags, const std::string& out) {
+    const int status = std::system((std::string(DRIFTLAB_EXE) + " " + flags + " score " + path + " " + path + " > " + out + " 2> " +
+                                    dir.path("err")).c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  for (const char* flags : {"", "--json"}) {
+    EXPECT_EQ(exit_code(flags, "/dev/null"), 0) << flags << ": " << read_file(dir.path("err"));
+    EXPECT_EQ(exit_code(flags, "/dev/full"), 1) << flags;
+    EXPECT_NE(read_file(dir.path("err")).find("driftlab: cannot write "), std::string::npos) << read_file(dir.path("err"));
+    EXPECT_NE(read_file(dir.path("err")).find(" to stdout: No space left on device"), std::string::npos) << read_file(dir.path("err"));
+  }
+  // --quiet writes nothing there: the command's own exit code.
+  EXPECT_EQ(exit_code("-q", "/dev/full"), 0) << read_file(dir.path("err"));
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, BadCommandTest, ::testing::ValuesIn(bad_commands()),

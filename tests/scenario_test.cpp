@@ -45,8 +45,8 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"corridor_tracking", "0fe9f6c80a7a9acc"}, {"office_global", "d2e266a4767602d8"},
       {"office_global_kld", "74557bb7c62dd093"}, {"kidnapped", "5aa0b06a7801e2c9"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
-      {"office_map_global", "c126bbfb5c622aff"}, {"office_global_laser", "be04a58e6a58680e"},
-      {"corridor_tracking_laser", "e46746b4d3de259f"}, {"kidnapped_laser", "f7d81f4e12b91eff"},
+      {"office_map_global", "c126bbfb5c622aff"}, {"office_global_laser", "9436d856f83eba9e"},
+      {"corridor_tracking_laser", "99b188ed69c29f4d"}, {"kidnapped_laser", "7fde1bdf5c72c705"},
   };
   return kHashes;
 }

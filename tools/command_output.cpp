@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/command_output.h"
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 
 #include <fcntl.h>
@@ -49,16 +51,23 @@ void note_output_folder(const std::string& folder) { state().folder = folder; }
 
 void note_output_value(const std::string& key, const JsonValue& value) { state().values[key] = value; }
 
-void end_command_output(int exit_code, const std::string& error) {
+int end_command_output(int exit_code, const std::string& error) {
   State& s = state();
-  if (s.mode == OutputMode::kHuman) return;
+  // What a command printed and could not write (a full disk, a closed pipe)
+  // is a result lost: never exit 0 over it.
+  const auto delivered = [&](const char* what) {
+    if (std::fflush(stdout) == 0 && !std::ferror(stdout)) return exit_code;
+    std::fprintf(stderr, "driftlab: cannot write %s to stdout: %s\n", what, std::strerror(errno));
+    return exit_code == 0 ? 1 : exit_code;
+  };
+  if (s.mode == OutputMode::kHuman) return delivered("the report");
   std::fflush(stdout);
   if (s.saved_stdout >= 0) {
     ::dup2(s.saved_stdout, STDOUT_FILENO);
     ::close(s.saved_stdout);
     s.saved_stdout = -1;
   }
-  if (s.mode == OutputMode::kQuiet) return;
+  if (s.mode == OutputMode::kQuiet) return exit_code;
   JsonValue summary = {{"schema_version", kJsonSchemaVersion},
                        {"driftlab_version", driftlab_version()},
                        {"driftlab_revision", driftlab_revision()},
@@ -80,7 +89,7 @@ void end_command_output(int exit_code, const std::string& error) {
   }
   for (const auto& [key, value] : s.values.items()) summary[key] = value;
   std::fputs(json_document(summary).c_str(), stdout);
-  std::fflush(stdout);
+  return delivered("the --json summary");
 }
 
 }  // namespace driftlab

@@ -26,7 +26,8 @@ void note_output_folder(const std::string& folder);
 // A value the command's --json summary carries under `key` (the scores of `driftlab score`).
 void note_output_value(const std::string& key, const JsonValue& value);
 // After the command: for --json, the summary on the real stdout. `error` is
-// the message printed on stderr, or empty.
-void end_command_output(int exit_code, const std::string& error);
+// the message printed on stderr, or empty. Returns the exit code to end
+// with: `exit_code`, or 1 in its place when stdout could not be written.
+int end_command_output(int exit_code, const std::string& error);
 
 }  // namespace driftlab

@@ -589,8 +589,7 @@ int execute_command(const Command& chosen) {
     code = kExitBadInput;
   }
   if (!error.empty()) std::fprintf(stderr, "%s\n", error.c_str());
-  driftlab::end_command_output(code, error);
-  return code;
+  return driftlab::end_command_output(code, error);
 }
 
 }  // namespace
