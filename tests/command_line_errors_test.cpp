@@ -42,6 +42,12 @@ std::vector<BadCommand> bad_commands() {
   std::string eight_axes;
   for (int a = 0; a < 8; ++a) eight_axes += " --grid k" + std::to_string(a) + "=" + grid_of(256);
   return {
+      // An empty value is a mistake (an unset variable), never the option left out.
+      {"empty_seed", "run %S/quickstart.yaml --seed '' --out %D/r", "driftlab run: --seed was given an empty value"},
+      {"empty_out", "run %S/quickstart.yaml --out ''", "driftlab run: --out was given an empty value"},
+      {"empty_bag", "run %S/quickstart.yaml --bag '' --out %D/r", "driftlab run: --bag was given an empty value"},
+      {"empty_junit", "sweep %S/quickstart.yaml --junit '' --out %D/sw", "driftlab sweep: --junit was given an empty value"},
+      {"empty_scenario", "run '' --out %D/r", "driftlab run: scenario was given an empty value"},
       // Sweep sizes: checked before anything is loaded, counted without overflow.
       {"seeds_times_grid", "sweep %S/quickstart.yaml --seeds 1..1000000 --grid duration_s=" + grid_of(1000) + " --out %D/sw",
        "1000000 seeds x 1000 combinations make 1e+09 runs; at most 1000000 a sweep"},

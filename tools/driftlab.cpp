@@ -292,6 +292,21 @@ int run_plot_script(const char* command, const std::vector<std::string>& argumen
 }
 
 // "driftlab runn" is a mistyped subcommand, not a missing one.
+// An option given an empty value (`--out ""`, `--seed ""`) is a mistake
+// (an unset shell variable, usually), never the same as leaving it out.
+std::optional<std::string> empty_value(const CLI::App& command) {
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0 || option->get_type_size_max() == 0) continue;  // not given, or a flag
+    for (const std::string& value : option->results()) {
+      if (value.empty()) {
+        return "driftlab " + command.get_name() + ": " + option->get_name() +
+               " was given an empty value (an unset variable?): give one, or leave the option out";
+      }
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return std::nullopt;
   std::vector<std::string> names;
@@ -627,6 +642,10 @@ int main(int argc, char** argv) {
 
   const auto chosen = std::find_if(commands.begin(), commands.end(), [](const Command& c) { return bool(*c.app); });
   if (chosen == commands.end()) return kExitBadInput;  // require_subcommand(1) leaves none unparsed
+  if (const auto empty = empty_value(*chosen->app)) {
+    std::fprintf(stderr, "%s\n", empty->c_str());
+    return kExitBadInput;
+  }
   if (chosen->app->get_group().empty()) return chosen->execute();  // completion: a script, not a command's output
   driftlab::begin_command_output(json ? driftlab::OutputMode::kJson : quiet ? driftlab::OutputMode::kQuiet
                                                                            : driftlab::OutputMode::kHuman,
