@@ -155,6 +155,12 @@ TEST(RunFolder, OneWriterAtATimeAndStaleStagingIsCleared) {
   if (gone == 0) ::_exit(0);
   ::waitpid(gone, nullptr, 0);
   dir.write("run.partial-" + std::to_string(gone) + "/truth.tum", "half\n");
+  dir.write("run.partial-" + std::to_string(gone) + "/.driftlab-staging", "# driftlab staging folder: removed if its run ends unfinished\n");
+  // A folder of the user's with such a name, but no staging marker: never removed.
+  const pid_t also_gone = ::fork();
+  if (also_gone == 0) ::_exit(0);
+  ::waitpid(also_gone, nullptr, 0);
+  dir.write("run.partial-" + std::to_string(also_gone) + "/thesis.tex", "mine\n");
   const pid_t first = start_driftlab("run " + scenario + " --out " + dir.path("run"), dir.path("log"));
   ASSERT_TRUE(eventually([&] { return fs::exists(dir.path(".run.driftlab-lock")); }));
   const auto second = run_driftlab("run " + scenario + " --seed 2 --out " + dir.path("run"));
@@ -172,6 +178,7 @@ TEST(RunFolder, OneWriterAtATimeAndStaleStagingIsCleared) {
   EXPECT_EQ(parent, first) << "pid " << writer[1] << " is not the child of the driftlab started";
   EXPECT_EQ(wait_exit_code(first), 0) << read_file(dir.path("log"));
   EXPECT_FALSE(fs::exists(dir.path("run.partial-" + std::to_string(gone))));
+  EXPECT_EQ(read_file(dir.path("run.partial-" + std::to_string(also_gone) + "/thesis.tex")), "mine\n");
   EXPECT_FALSE(fs::exists(dir.path(".run.driftlab-lock")));
   EXPECT_NE(read_file(dir.path("run/metrics.json")).find("\"seed\": 1"), std::string::npos);
 }

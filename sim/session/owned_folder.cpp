@@ -132,6 +132,38 @@ void write_owned_marker(const fs::path& folder, const std::string& kind) {
   if (!out) throw std::runtime_error((folder / kOwnedFolderMarker).string() + ": cannot write file");
 }
 
+namespace {
+
+const char kStagingHeader[] = "# driftlab staging folder: removed if its run ends unfinished\n";
+
+bool is_staging_folder(const fs::path& folder) {
+  std::error_code error;
+  if (fs::is_symlink(folder, error) || !fs::is_directory(folder, error)) return false;
+  std::ifstream marker(folder / kStagingMarker, std::ios::binary);
+  std::string first;
+  return marker && std::getline(marker, first) && first + "\n" == kStagingHeader;
+}
+
+}  // namespace
+
+void create_staging_folder(const fs::path& staging) {
+  std::error_code error;
+  if (fs::symlink_status(staging, error).type() != fs::file_type::not_found) {
+    if (!is_staging_folder(staging)) {
+      throw std::runtime_error(staging.string() + ": exists and is not a staging folder driftlab made (no " + kStagingMarker +
+                               " marker); refusing to remove it");
+    }
+    fs::remove_all(staging);
+  }
+  if (!fs::create_directory(staging, error)) throw std::runtime_error(staging.string() + ": cannot create directory: " + error.message());
+  std::ofstream out(staging / kStagingMarker, std::ios::binary | std::ios::trunc);
+  out << kStagingHeader;
+  out.close();
+  if (!out) throw std::runtime_error((staging / kStagingMarker).string() + ": cannot write file");
+}
+
+void seal_staging_folder(const fs::path& staging) { fs::remove(staging / kStagingMarker); }
+
 std::size_t remove_stale_staging(const fs::path& target) {
   const fs::path absolute = absolute_normal(target);
   const std::string prefix = absolute.filename().string() + ".partial-";
@@ -145,7 +177,7 @@ std::size_t remove_stale_staging(const fs::path& target) {
     const pid_t pid = static_cast<pid_t>(std::stol(digits));
     if (pid <= 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
     std::error_code ignored;
-    if (it->is_directory(ignored) && !it->is_symlink(ignored)) removed += fs::remove_all(it->path(), ignored) > 0;
+    if (is_staging_folder(it->path())) removed += fs::remove_all(it->path(), ignored) > 0;
   }
   return removed;
 }

@@ -41,9 +41,22 @@ class FolderLock {
   int fd_ = -1;
 };
 
-// Removes `<target>.partial-PID` folders whose process has ended: the
-// half-written staging of a run that was killed, never a result. Call it
-// holding the target's FolderLock. Returns how many it removed.
+// A staging folder (`<target>.partial-PID`, where a run folder is written
+// before it is renamed into place) carries its own marker from the moment it
+// is made, `.driftlab-staging`, so that only driftlab's own is ever removed.
+inline constexpr char kStagingMarker[] = ".driftlab-staging";
+
+// Makes `staging`, marked. One already there is removed when it carries the
+// marker; anything else of that name is the user's: std::runtime_error.
+void create_staging_folder(const std::filesystem::path& staging);
+// Takes the staging marker out, before the folder's own marker is written.
+void seal_staging_folder(const std::filesystem::path& staging);
+
+// Removes `<target>.partial-PID` folders whose process has ended and that
+// carry the staging marker: the half-written staging of a run that was
+// killed, never a result, and never a folder of the user's that happens to
+// have such a name. Call it holding the target's FolderLock. Returns how
+// many it removed.
 std::size_t remove_stale_staging(const std::filesystem::path& target);
 
 // Replaces `target` (checked again) by `staging`, which carries its marker.

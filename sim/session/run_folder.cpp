@@ -251,10 +251,7 @@ RunFolderWriter::RunFolderWriter(const std::string& directory) {
   if (target.has_parent_path()) fs::create_directories(target.parent_path(), error);
   target_ = target.string();
   staging_ = target_ + ".partial-" + std::to_string(::getpid());
-  fs::remove_all(staging_, error);
-  if (!fs::create_directory(staging_, error)) {
-    throw std::runtime_error(staging_ + ": cannot create directory: " + error.message());
-  }
+  create_staging_folder(staging_);
 }
 
 RunFolderWriter::~RunFolderWriter() {
@@ -350,6 +347,7 @@ void RunFolderWriter::finish(const EstimationSetup& setup, const RunResult& resu
     write_file(staging / name, text);
   }
   write_file(staging / "metrics.json", metrics_json(setup, result, outcomes));
+  seal_staging_folder(staging);
   write_owned_marker(staging, kRunFolderKind);
   replace_owned_folder(staging, target_, kRunFolderKind);
   finished_ = true;
