@@ -48,6 +48,13 @@ std::vector<BadCommand> bad_commands() {
       {"empty_bag", "run %S/quickstart.yaml --bag '' --out %D/r", "driftlab run: --bag was given an empty value"},
       {"empty_junit", "sweep %S/quickstart.yaml --junit '' --out %D/sw", "driftlab sweep: --junit was given an empty value"},
       {"empty_scenario", "run '' --out %D/r", "driftlab run: scenario was given an empty value"},
+      // Paths that could only fail once the work is done are refused before it starts.
+      {"junit_in_missing_folder", "sweep %S/quickstart.yaml --seeds 1..2 --junit %D/none/j.xml --out %D/sw",
+       "%D/none/j.xml: its folder %D/none does not exist (or is not a folder); make it first"},
+      {"score_junit_in_missing_folder", "score %D/truth.txt %D/truth.txt --junit %D/none/j.xml",
+       "%D/none/j.xml: its folder %D/none does not exist"},
+      {"bag_inside_out", "run %S/quickstart.yaml --bag %D/r/run.bag --out %D/r",
+       "driftlab run: --bag %D/r/run.bag lies inside --out %D/r, which is written whole; give a path outside it"},
       // Sweep sizes: checked before anything is loaded, counted without overflow.
       {"seeds_times_grid", "sweep %S/quickstart.yaml --seeds 1..1000000 --grid duration_s=" + grid_of(1000) + " --out %D/sw",
        "1000000 seeds x 1000 combinations make 1e+09 runs; at most 1000000 a sweep"},

@@ -59,6 +59,7 @@
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
 #include "sim/sweep/sweep_plan.h"
+#include "sim/session/owned_folder.h"
 #include "tools/bag_bench.h"
 #include "tools/bench.h"
 #include "tools/command_output.h"
@@ -119,6 +120,12 @@ int run_command(const RunCommandOptions& o) {
     return kExitBadInput;
   }
   if (out_dir.empty()) out_dir = "runs/" + scenario.name + "-seed" + std::to_string(scenario.seed);
+  if (!bag_path.empty() && driftlab::same_or_inside(bag_path, out_dir)) {
+    // Said now, not after the run: the run folder is replaced whole, and a bag inside it is no file of its.
+    std::fprintf(stderr, "driftlab run: --bag %s lies inside --out %s, which is written whole; give a path outside it\n",
+                 bag_path.c_str(), out_dir.c_str());
+    return kExitBadInput;
+  }
   driftlab::RunOptions options;
   options.keep_encoder_readings = keep_everything;
   // The trajectories stream into the run folder as the run goes, so a run of

@@ -13,6 +13,10 @@ namespace driftlab {
 void check_output_file(const std::string& path, const std::string& signature) {
   namespace fs = std::filesystem;
   std::error_code error;
+  const fs::path folder = fs::path(path).parent_path();
+  if (!folder.empty() && !fs::is_directory(folder, error)) {
+    throw std::runtime_error(path + ": its folder " + folder.string() + " does not exist (or is not a folder); make it first");
+  }
   const fs::file_status status = fs::symlink_status(path, error);
   if (fs::exists(status)) {
     if (!fs::is_regular_file(status)) {

@@ -18,7 +18,8 @@ inline const std::string kJunitSignature = "<?xml version=\"1.0\" encoding=\"UTF
 // with); anything else there, a folder or a special file, is refused with a
 // std::runtime_error naming the path, and left as it is.
 void write_output_file(const std::string& path, const std::string& text, const std::string& signature);
-// The same refusal, before the work that makes the file starts.
+// The same refusal, and one for a folder to write it in that is not there,
+// before the work that makes the file starts.
 void check_output_file(const std::string& path, const std::string& signature);
 
 }  // namespace driftlab
