@@ -48,6 +48,11 @@ std::vector<BadCommand> bad_commands() {
       {"empty_bag", "run %S/quickstart.yaml --bag '' --out %D/r", "driftlab run: --bag was given an empty value"},
       {"empty_junit", "sweep %S/quickstart.yaml --junit '' --out %D/sw", "driftlab sweep: --junit was given an empty value"},
       {"empty_scenario", "run '' --out %D/r", "driftlab run: scenario was given an empty value"},
+      // A key swept twice, or swept and set, would label runs with values they did not run.
+      {"grid_twice", "sweep %S/quickstart.yaml --grid duration_s=5,6 --grid duration_s=7 --out %D/sw",
+       "--grid duration_s: this key is swept twice: give each axis once, all its values in one list"},
+      {"grid_and_set", "sweep %S/quickstart.yaml --set duration_s=5 --grid duration_s=6,7 --out %D/sw",
+       "--grid duration_s: this key is also given by --set duration_s=5: give it one way"},
       // Paths that could only fail once the work is done are refused before it starts.
       {"junit_in_missing_folder", "sweep %S/quickstart.yaml --seeds 1..2 --junit %D/none/j.xml --out %D/sw",
        "%D/none/j.xml: its folder %D/none does not exist (or is not a folder); make it first"},

@@ -332,6 +332,7 @@ int sweep_command(const SweepCommandOptions& options) {
   plan.seeds = parse_seeds(sequential.on ? "1.." + std::to_string(sequential.cap)
                                          : options.seeds.empty() ? "1.." + std::to_string(default_count) : options.seeds,
                            "--seeds");
+  plan.check_axes();
   plan.check_size();
   if (options.check && base.sweep_expectations.empty() && options.baseline.empty()) {
     std::fprintf(stderr, "driftlab sweep: --check: %s states no expect_sweep bounds to check\n", plan.scenario_file.c_str());

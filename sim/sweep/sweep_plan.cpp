@@ -125,6 +125,22 @@ std::size_t SweepPlan::combination_count() const {
   return count;
 }
 
+void SweepPlan::check_axes() const {
+  // A key swept twice, or swept and set, would label runs with values they did not run.
+  for (std::size_t i = 0; i < grid.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (grid[j].key == grid[i].key) {
+        throw ConfigError({"--grid " + grid[i].key, 0, 0}, "this key is swept twice: give each axis once, all its values in one list");
+      }
+    }
+    for (const ScenarioOverride& set : sets) {
+      if (set.key == grid[i].key) {
+        throw ConfigError({"--grid " + grid[i].key, 0, 0}, "this key is also given by --set " + set.describe() + ": give it one way");
+      }
+    }
+  }
+}
+
 void SweepPlan::check_size() const {
   // Counted in long double: eight axes of 256 values overflow 64 bits.
   long double combinations = 1.0L;

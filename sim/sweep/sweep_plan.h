@@ -57,6 +57,8 @@ struct SweepPlan {
   std::vector<ScenarioOverride> overrides(std::size_t combination) const;
   // "1..20,40": the seeds as parse_seeds reads them back.
   std::string seeds_text() const;
+  // Throws ConfigError for a key swept twice, or swept and set by --set.
+  void check_axes() const;
   // At most kMostCombinations grid points (each is loaded and checked before
   // the first run) and kMostSweepRuns runs; throws ConfigError naming --grid or --seeds.
   void check_size() const;
