@@ -37,6 +37,7 @@ std::string grid_of(int values) {
   return text;
 }
 
+// Long: a table, one row a class of bad command line; splitting it would only scatter it.
 std::vector<BadCommand> bad_commands() {
   const std::string axis100 = grid_of(100);
   std::string eight_axes;

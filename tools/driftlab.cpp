@@ -55,11 +55,11 @@
 #include "sim/run/run_log.h"
 #include "sim/session/expectations.h"
 #include "sim/logs/log_replay.h"
+#include "sim/session/owned_folder.h"
 #include "sim/session/run_folder.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
 #include "sim/sweep/sweep_plan.h"
-#include "sim/session/owned_folder.h"
 #include "tools/bag_bench.h"
 #include "tools/bench.h"
 #include "tools/command_output.h"
@@ -298,7 +298,6 @@ int run_plot_script(const char* command, const std::vector<std::string>& argumen
   return WIFEXITED(status) ? WEXITSTATUS(status) : kExitBadInput;
 }
 
-// "driftlab runn" is a mistyped subcommand, not a missing one.
 // An option given an empty value (`--out ""`, `--seed ""`) is a mistake
 // (an unset shell variable, usually), never the same as leaving it out.
 std::optional<std::string> empty_value(const CLI::App& command) {
@@ -314,6 +313,7 @@ std::optional<std::string> empty_value(const CLI::App& command) {
   return std::nullopt;
 }
 
+// "driftlab runn" is a mistyped subcommand, not a missing one.
 std::optional<std::string> unknown_subcommand(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return std::nullopt;
   std::vector<std::string> names;
