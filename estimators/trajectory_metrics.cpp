@@ -65,15 +65,19 @@ double error_squared(const Eigen::Matrix<double, N, 1>& e, const Eigen::Matrix<d
   // Symmetric to rounding: a covariance that is not is no covariance.
   const double scale = covariance.cwiseAbs().maxCoeff();
   if (!((covariance - covariance.transpose()).cwiseAbs().maxCoeff() <= 1e-9 * scale)) return inf;
-  // The usual case, every variance above the resolution: the Cholesky solve.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eigen;
-  eigen.computeDirect(covariance, Eigen::EigenvaluesOnly);
-  if (eigen.eigenvalues().minCoeff() >= 2.0 * kResolutionVariance) {
-    const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(covariance);
-    const double d2 = llt.info() == Eigen::Success ? e.dot(llt.solve(e)) : inf;
-    return std::isfinite(d2) ? d2 : inf;
+  // The usual case, every variance above the resolution: the Cholesky solve
+  // alone. Its diagonal gives the determinant, and the smallest variance is
+  // at least det / (trace / (N − 1))^(N − 1) (the others' product is at most
+  // that, by the means' inequality): a bound at no cost beyond the solve.
+  const Eigen::LLT<Eigen::Matrix<double, N, N>> llt(covariance);
+  if (llt.info() == Eigen::Success) {
+    const double root_det = llt.matrixLLT().diagonal().prod();
+    if (root_det * root_det >= kResolutionVariance * std::pow(covariance.trace() / (N - 1), N - 1)) {
+      const double d2 = e.dot(llt.solve(e));
+      return std::isfinite(d2) ? d2 : inf;
+    }
   }
-  eigen.compute(covariance);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> eigen(covariance);
   if (eigen.info() != Eigen::Success) return inf;
   const Eigen::Matrix<double, N, 1> along = eigen.eigenvectors().transpose() * e;
   double d2 = 0.0;

@@ -225,6 +225,17 @@ TEST(PluginEstimator, AFaultThatEndsOrStopsTheProcessFailsNamingTheEstimatorAndT
     const std::string rows = read_file(dir.path(name + "_sweep/sweep.csv"));
     EXPECT_NE(rows.find("estimator 'mine' (plugin type faulty) " + c.words), std::string::npos) << name << ": " << rows;
   }
+  // A worker that replaces one stopped mid-call starts with no call in flight: the runs after are their own.
+  const CommandResult after = run_driftlab("sweep " + dir.path("spin_sonar.yaml") +
+                                           " --seeds 1..3 -j 1 --grid estimators.mine.params.fault=spin,none --out " + dir.path("after"));
+  EXPECT_EQ(after.exit_code, 1) << after.out;
+  const std::string after_rows = read_file(dir.path("after/sweep.csv"));
+  for (const char* seed : {"1", "2", "3"}) {
+    EXPECT_NE(after_rows.find(std::string(",0,spin,") + seed + ",error: estimator 'mine' (plugin type faulty) in on_sonar"),
+              std::string::npos)
+        << after_rows;
+    EXPECT_NE(after_rows.find(std::string(",1,none,") + seed + ",ok,"), std::string::npos) << after_rows;
+  }
   // A library whose constructor calls exit(0) as it is loaded.
   const std::string on_load = dir.write("load.yaml", scenario_text("  mine:\n    type: plugin\n    library: " DRIFTLAB_EXIT_ON_LOAD_PLUGIN
                                                                     "\n    estimator: none\n"));

@@ -64,6 +64,7 @@ void SweepWorkerPool::start(const Work& work) {
     ::close(down[0]), ::close(down[1]);
     throw std::runtime_error(std::string("cannot make a pipe: ") + std::strerror(error));
   }
+  clear_call_watch(watches_[slot]);  // the slot's last worker may have died inside a call
   std::fflush(nullptr);  // the child must not write the parent's buffered output again
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();

@@ -80,8 +80,10 @@ class NonPsd final : public Still {
 
 // Ends or stops its process on purpose, where `in` says (its factory, its
 // first encoder reading, a sonar reading after 1 s): `fault` exit (exit(0)),
-// quick_exit (_exit(0)), segfault, abort, spin (a busy loop) or sleep (forever).
-[[noreturn]] void commit_fault(const std::string& fault) {
+// quick_exit (_exit(0)), segfault, abort, spin (a busy loop), sleep (forever)
+// or none (behaves: a run beside the faulty ones).
+void commit_fault(const std::string& fault) {
+  if (fault == "none") return;
   if (fault == "exit") std::exit(0);
   if (fault == "quick_exit") ::_exit(0);
   if (fault == "segfault") std::raise(SIGSEGV);
@@ -97,7 +99,7 @@ class Faulty final : public Still {
  public:
   Faulty(const EstimatorContext& context, ParamReader& params)
       : Still(context, params),
-        fault_(params.string("fault", "exit", {"exit", "quick_exit", "segfault", "abort", "spin", "sleep"})),
+        fault_(params.string("fault", "exit", {"exit", "quick_exit", "segfault", "abort", "spin", "sleep", "none"})),
         in_(params.string("in", "sonar", {"factory", "encoder", "sonar"})) {
     // Its factory runs when the config is read (once, to check its params) and again for the run.
     if (in_ == "factory") commit_fault(fault_);
