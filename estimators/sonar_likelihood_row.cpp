@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace driftlab {
 
@@ -16,12 +17,33 @@ SonarLikelihoodRow::SonarLikelihoodRow(const SonarModel& model, double d_step_m,
   if (!(d_step_m > 0.0) || moment_levels == 1 || moment_levels < 0) {
     throw std::invalid_argument("sonar likelihood row: d step must be > 0 and moment levels 0 or >= 2");
   }
-  const auto steps = static_cast<std::size_t>(std::ceil(model_.parameters().max_range_m / d_step_m_));
+  // A surface past the max range still returns an echo before it (N(d, σ²)
+  // reaches back): the row runs on to 10σ past it, beyond which the model no
+  // longer depends on d (by less than Φ(−10) ≈ 8e-24), so a lookup there
+  // takes the last value. σ ≤ the max range (SonarModelParameters) bounds it.
+  const SonarModelParameters& p = model_.parameters();
+  const auto steps = static_cast<std::size_t>(std::ceil((p.max_range_m + 10.0 * p.range_sigma_m) / d_step_m_));
+  if (steps > kMostSteps) throw std::invalid_argument("sonar likelihood row: over " + std::to_string(kMostSteps) + " d steps");
   stride_ = steps + 2;  // d = 0 .. steps·step, and one more so the last index has a right neighbour
   last_ = static_cast<double>(steps);
   on_axis_log_.assign(stride_, 0.0);
   off_axis_log_.assign(stride_, 0.0);
   if (moment_levels_ > 0) tabulate_moments();
+}
+
+void SonarLikelihoodRow::log_ends(double s_m, double d_m, double* log_on, double* log_off) const {
+  double on = 0.0, off = 0.0;
+  model_.likelihood_ends(s_m, d_m, &on, &off);
+  // Where the linear form underflows, the model's own logs: a positive
+  // chance is never tabulated as none.
+  if (!(on >= std::numeric_limits<double>::min() && off >= std::numeric_limits<double>::min())) {
+    double exact_on = 0.0, exact_off = 0.0;
+    model_.log_likelihood_ends(s_m, d_m, &exact_on, &exact_off);
+    if (!(on >= std::numeric_limits<double>::min())) on = 0.0, *log_on = std::max(kLogOfZero, exact_on);
+    if (!(off >= std::numeric_limits<double>::min())) off = 0.0, *log_off = std::max(kLogOfZero, exact_off);
+  }
+  if (on > 0.0) *log_on = std::log(on);
+  if (off > 0.0) *log_off = std::log(off);
 }
 
 void SonarLikelihoodRow::tabulate_moments() {
@@ -70,39 +92,45 @@ void SonarLikelihoodRow::tabulate_moments() {
 }
 
 void SonarLikelihoodRow::set_reading(double s_m, std::size_t part, std::size_t parts) {
-  double on = 0.0, off = 0.0;
+  // The cell that holds s, by the same product a lookup takes (d·(1/step)),
+  // not by j·step: where the two round apart (s = 0.29 lies at 28.999...
+  // steps), the grid points each side of the step still hold their side's
+  // value, d ≤ s at and below the cell, d > s above it.
+  const bool echo = s_m < model_.parameters().max_range_m && s_m >= 0.0;
+  const double step_position = echo ? s_m * inverse_step_ : 0.0;
+  const std::size_t step_index = echo ? static_cast<std::size_t>(step_position) : static_cast<std::size_t>(-1);
+  const double just_above = std::nextafter(s_m, std::numeric_limits<double>::infinity());
   for (std::size_t j = stride_ * part / parts, last = stride_ * (part + 1) / parts; j < last; ++j) {
-    model_.likelihood_ends(s_m, static_cast<double>(j) * d_step_m_, &on, &off);
-    on_axis_log_[j] = log_or_floor(on);
-    off_axis_log_[j] = log_or_floor(off);
+    double d = static_cast<double>(j) * d_step_m_;
+    if (echo) d = j <= step_index ? std::min(d, s_m) : std::max(d, just_above);
+    log_ends(s_m, d, &on_axis_log_[j], &off_axis_log_[j]);
   }
   if (part != 0) return;
   model_.likelihood_ends(s_m, std::numeric_limits<double>::infinity(), &no_surface_[0], &no_surface_[1]);
-  step_index_ = static_cast<std::size_t>(-1);
-  if (!(s_m < model_.parameters().max_range_m) || !(s_m >= 0.0)) return;
-  step_position_ = s_m * inverse_step_;
-  step_index_ = static_cast<std::size_t>(step_position_);
+  step_index_ = step_index;
+  if (!echo) return;
+  step_position_ = step_position;
+  step_reading_m_ = s_m;
   // The model's d ≤ s side holds at s itself (the echo has come), its d > s
   // side from just above it.
-  model_.likelihood_ends(s_m, s_m, &on, &off);
-  below_step_log_[0] = log_or_floor(on), below_step_log_[1] = log_or_floor(off);
-  model_.likelihood_ends(s_m, std::nextafter(s_m, std::numeric_limits<double>::infinity()), &on, &off);
-  above_step_log_[0] = log_or_floor(on), above_step_log_[1] = log_or_floor(off);
+  log_ends(s_m, s_m, &below_step_log_[0], &below_step_log_[1]);
+  log_ends(s_m, just_above, &above_step_log_[0], &above_step_log_[1]);
 }
 
-double SonarLikelihoodRow::step_cell(double position, double w) const {
+double SonarLikelihoodRow::step_cell(double position, double d_m, double w) const {
   // Interpolate between the grid point and the model's value at s on the
-  // sample's side of s.
+  // sample's side of s (d ≤ s below, d > s above; position is monotone in
+  // d, so each side's fraction lies in [0, 1]).
   auto end = [&](const std::vector<double>& row, int e) {
     const double lo = static_cast<double>(step_index_);
-    if (position <= step_position_) {
+    if (d_m <= step_reading_m_) {
       const double span = step_position_ - lo;
       const double entry[2] = {row[step_index_], below_step_log_[e]};
-      return fast_exp(interpolated(entry, span > 0.0 ? (position - lo) / span : 0.0));
+      return fast_exp(interpolated(entry, span > 0.0 ? std::min(1.0, (position - lo) / span) : 0.0));
     }
     const double span = lo + 1.0 - step_position_;
     const double entry[2] = {above_step_log_[e], row[step_index_ + 1]};
-    return fast_exp(interpolated(entry, span > 0.0 ? (position - step_position_) / span : 0.0));
+    return fast_exp(interpolated(entry, span > 0.0 ? std::max(0.0, (position - step_position_) / span) : 0.0));
   };
   if (w == 0.0) return end(on_axis_log_, 0);
   if (w == 1.0) return end(off_axis_log_, 1);

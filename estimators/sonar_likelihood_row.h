@@ -7,7 +7,7 @@
 // The model is linear in its off-axis share w(φ) (§5.4.3):
 //   p(s | d, φ) = (1 − w)·p(s | d, 0) + w·p(s | d, limit),
 // so the row holds just the two ends, as logs, for d on a fixed step from 0
-// to the maximum range, plus the values for no surface within range. A
+// to 10σ past the maximum range, plus the values for no surface within range. A
 // lookup interpolates each end's log in d and mixes the two in w exactly.
 // Interpolating log p in d is accurate to (step/σ)²/8 nats for the normal
 // echo, 0.014 nats at the default 1 cm and σ = 3 cm, and to about four times
@@ -102,7 +102,7 @@ class SonarLikelihoodRow {
         const double echo = (1.0 - w) * logs[at_on[i]] + w * logs[at_off[i]];
         const double none = (1.0 - w) * no_surface_[0] + w * no_surface_[1];
         p[k] = surface[k] ? echo : none;
-        if (static_cast<std::size_t>(position[i]) == step_index_ && surface[k]) p[k] = step_cell(position[i], w);
+        if (static_cast<std::size_t>(position[i]) == step_index_ && surface[k]) p[k] = step_cell(position[i], d_m[k], w);
       }
     }
   }
@@ -123,8 +123,10 @@ class SonarLikelihoodRow {
 
  private:
   void tabulate_moments();
-  // likelihood() in the cell that holds the reading, at `position` (in steps).
-  double step_cell(double position, double w) const;
+  // likelihood() in the cell that holds the reading, at `position` (in
+  // steps): the side of the step by d itself, which d·(1/step) can round
+  // onto s's own position from either side.
+  double step_cell(double position, double d_m, double w) const;
   // log p at `fraction` of the way from entry[0] to entry[1]. The row
   // holds kLogOfZero where the model gives no chance, so equal ends come
   // back as they are and no end is −∞ (which would make NaN of the product).
@@ -133,7 +135,10 @@ class SonarLikelihoodRow {
   }
   // Below log of the least double: its exponential is 0.
   static constexpr double kLogOfZero = -1e4;
-  static double log_or_floor(double p) { return p > 0.0 ? std::log(p) : kLogOfZero; }
+  // d steps at most: 10 million (160 MB), a 1 cm step out to 100 km.
+  static constexpr std::size_t kMostSteps = 10'000'000;
+  // Each end's log p(s | d), floored at kLogOfZero.
+  void log_ends(double s_m, double d_m, double* log_on, double* log_off) const;
 
   SonarModel model_;
   double d_step_m_;
@@ -148,6 +153,7 @@ class SonarLikelihoodRow {
   // log at s (the d ≤ s side) and just above it.
   std::size_t step_index_ = static_cast<std::size_t>(-1);
   double step_position_ = 0.0;  // s in steps
+  double step_reading_m_ = 0.0;  // s
   double below_step_log_[2] = {0.0, 0.0}, above_step_log_[2] = {0.0, 0.0};
   std::vector<LogLikelihoodMoments> moments_;
   std::vector<LogLikelihoodMoments> no_surface_moments_;

@@ -10,6 +10,27 @@
 
 namespace driftlab {
 
+namespace {
+
+double log_add(double a, double b) {  // log(e^a + e^b)
+  if (a < b) std::swap(a, b);
+  if (a == -std::numeric_limits<double>::infinity()) return a;
+  return a + std::log1p(std::exp(b - a));
+}
+
+double log_or_minus_infinity(double x) { return x > 0.0 ? std::log(x) : -std::numeric_limits<double>::infinity(); }
+
+// log P(Z > z) for a standard normal Z, past where the tail underflows by
+// the asymptotic series of the Mills ratio (relative error < 1e-9 at z ≥ 30).
+double log_normal_upper_tail(double z) {
+  if (z < 30.0) return std::log(normal_cdf(-z));
+  const double inverse_z2 = 1.0 / (z * z);
+  return -0.5 * z * z - std::log(z) - 0.5 * std::log(2.0 * M_PI) +
+         std::log1p(inverse_z2 * (-1.0 + inverse_z2 * (3.0 - 15.0 * inverse_z2)));
+}
+
+}  // namespace
+
 std::string SonarModelParameters::validate() const {
   const std::pair<const char*, double> positive[] = {{"max_range_m", max_range_m},
                                                      {"range_sigma_m", range_sigma_m},
@@ -22,6 +43,9 @@ std::string SonarModelParameters::validate() const {
   for (const auto& [name, value] : non_negative) {
     if (!(std::isfinite(value) && value >= 0.0)) return std::string(name) + " must be a finite number >= 0";
   }
+  // A wider echo is no range reading; the bound also sizes the likelihood
+  // row, which tabulates d up to 10σ past the max range.
+  if (range_sigma_m > max_range_m) return "range_sigma_m must not exceed max_range_m";
   if (!std::isfinite(beta_at_zero) || !std::isfinite(beta_slope_per_m)) return "beta_at_zero and beta_slope_per_m must be finite";
   if (!(uniform_weight >= 0.0 && uniform_weight <= 1.0)) return "uniform_weight must lie in [0, 1]";
   if (!(min_range_m >= 0.0 && min_range_m < max_range_m)) return "min_range_m must lie in [0, max_range_m)";
@@ -29,7 +53,8 @@ std::string SonarModelParameters::validate() const {
 }
 
 double SonarModelParameters::beta(double d_m) const {
-  return std::clamp(beta_at_zero + beta_slope_per_m * d_m, 0.0, 1.0);
+  // No surface (d = ∞) with no slope is β0, not 0·∞.
+  return std::clamp(beta_at_zero + (beta_slope_per_m == 0.0 ? 0.0 : beta_slope_per_m * d_m), 0.0, 1.0);
 }
 
 SonarModel::SonarModel(const SonarModelParameters& parameters) : p_(parameters) {
@@ -123,6 +148,58 @@ double SonarModel::sample(double d_m, double incidence_rad, RandomStream& random
 
 double SonarModel::likelihood(double s_m, double d_m, double incidence_rad) const {
   return s_m >= p_.max_range_m ? max_range_mass(d_m, incidence_rad) : density(s_m, d_m, incidence_rad);
+}
+
+double SonarModel::log_no_false_positive(double s, double d) const {
+  return -p_.false_positive_rate_per_m * std::max(0.0, std::min(s, d) - p_.min_range_m);
+}
+
+double SonarModel::log_on_axis_density(double s, double d) const {
+  const double sigma = p_.range_sigma_m, z = (s - d) / sigma;
+  const double log_echo = log_or_minus_infinity(p_.beta(d)) - 0.5 * z * z - std::log(std::sqrt(2.0 * M_PI) * sigma);
+  if (!(s < d)) return log_echo + log_no_false_positive(s, d);  // Eq 5-10, second line
+  // Before the echo 1 − G(s) ≥ 1 − β/2: no underflow there.
+  const double log_false_positive = log_or_minus_infinity(p_.false_positive_rate_per_m * (1.0 - echo_cdf(s, d)));
+  return log_add(log_false_positive, log_echo) + log_no_false_positive(s, d);
+}
+
+double SonarModel::log_off_axis_density(double s, double d) const {
+  if (s < d) return log_or_minus_infinity(p_.false_positive_rate_per_m) + log_no_false_positive(s, d);
+  if (s < p_.min_range_m) return -std::numeric_limits<double>::infinity();
+  const double lambda = p_.multi_reflection_rate_per_m;
+  return log_or_minus_infinity(lambda) - lambda * (s - d) + log_no_false_positive(s, d);
+}
+
+double SonarModel::log_on_axis_survival(double d) const {
+  // 1 − G(m) = (1 − β) + β·(P(echo > m) + P(echo < s_min)), each term kept as a log.
+  const double m = p_.max_range_m, sigma = p_.range_sigma_m, beta = p_.beta(d);
+  const double log_beta = log_or_minus_infinity(beta);
+  const double missed = log_or_minus_infinity(1.0 - beta);
+  const double late = log_beta + log_normal_upper_tail((m - d) / sigma);
+  const double early = log_beta + log_normal_upper_tail((d - p_.min_range_m) / sigma);
+  return log_add(missed, log_add(late, early)) + log_no_false_positive(m, d);
+}
+
+double SonarModel::log_off_axis_survival(double d) const {
+  // 1 − (e^{−λR(a−d)} − e^{−λR(m−d)}), as off_axis_survival, without the cancellation.
+  const double m = p_.max_range_m, a = std::max(d, p_.min_range_m);
+  if (m <= a) return log_no_false_positive(m, d);
+  const double lambda = p_.multi_reflection_rate_per_m;
+  return log_add(log_or_minus_infinity(-std::expm1(-lambda * (a - d))), -lambda * (m - d)) + log_no_false_positive(m, d);
+}
+
+void SonarModel::log_likelihood_ends(double s_m, double d_m, double* log_on_axis, double* log_off_axis) const {
+  const double log_keep = std::log1p(-p_.uniform_weight);  // −∞ at a share of 1
+  if (s_m >= p_.max_range_m) {
+    *log_on_axis = log_keep + log_on_axis_survival(d_m);
+    *log_off_axis = log_keep + log_off_axis_survival(d_m);
+  } else if (!(s_m >= p_.min_range_m)) {
+    *log_on_axis = *log_off_axis = -std::numeric_limits<double>::infinity();
+  } else {
+    const double log_uniform = log_or_minus_infinity(p_.uniform_weight / (p_.max_range_m - p_.min_range_m));
+    *log_on_axis = log_add(log_keep + log_on_axis_density(s_m, d_m), log_uniform);
+    *log_off_axis = log_add(log_keep + log_off_axis_density(s_m, d_m), log_uniform);
+  }
 }
 
 void SonarModel::likelihood_ends(double s_m, double d_m, double* on_axis, double* off_axis) const {

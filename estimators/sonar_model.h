@@ -32,7 +32,7 @@ namespace driftlab {
 
 struct SonarModelParameters {
   double max_range_m = 5.0;                  // m: the reading when no echo returns
-  double range_sigma_m = 0.03;               // σ of the direct echo
+  double range_sigma_m = 0.03;               // σ of the direct echo, at most max_range_m
   double false_positive_rate_per_m = 0.05;   // λF
   double multi_reflection_rate_per_m = 0.5;  // λR
   double beta_at_zero = 0.95;                // β(d) = clamp(β0 + β1·d, 0, 1): the direct
@@ -66,6 +66,11 @@ class SonarModel {
   // likelihood() on axis (φ = 0) and off axis (|φ| ≥ the limit) at once:
   // the ends that every φ's likelihood is the blend of (§5.4.3).
   void likelihood_ends(double s_m, double d_m, double* on_axis, double* off_axis) const;
+  // The logs of likelihood_ends(), taken in log space: finite wherever the
+  // model gives a chance, however small (a normal echo 40σ away, a false
+  // positive rate of thousands per metre), where the linear form underflows
+  // to 0; −∞ only where the model gives none.
+  void log_likelihood_ends(double s_m, double d_m, double* log_on_axis, double* log_off_axis) const;
   // A reading drawn from the model by its generative story: the uniform
   // share, else the first of a false positive (Exp(λF), before d) and the
   // echo (direct: N(d, σ²) with probability β(d); multi-reflection: d +
@@ -85,6 +90,11 @@ class SonarModel {
   double no_false_positive(double s, double d) const;  // P(no false positive in [s_min, min(s, d)))
   double off_axis_survival(double s, double d) const;
   double echo_cdf(double s, double d) const;  // G(s)
+  double log_no_false_positive(double s, double d) const;
+  double log_on_axis_density(double s, double d) const;
+  double log_off_axis_density(double s, double d) const;
+  double log_on_axis_survival(double d) const;  // at the max range
+  double log_off_axis_survival(double d) const;
 
   SonarModelParameters p_;
 };

@@ -308,6 +308,69 @@ TEST(SonarLikelihoodRow, WhereTheModelGivesNoChanceTheRowGivesZeroNotNaN) {
   }
 }
 
+TEST(SonarLikelihoodRow, KeepsTheStepOnItsGridReachesPastTheMaxRangeAndNeverLosesAChance) {
+  // Every reading on the row's 1 cm grid (where s·100 rounds either way:
+  // 0.29 lies at 28.999... steps), a few between, and surfaces from 0 to
+  // 0.4 m past the max range (the cone table returns up to 5.02 m), close
+  // to each side of d = s; invented variants with no uniform share (where
+  // a normal echo 40σ away underflows the linear model), a minimum range and
+  // a broad echo. The row holds 0.06 nats of the model's own logs wherever
+  // the chance is one a double holds, and gives exactly 0 where there is none.
+  std::vector<SonarModelParameters> variants(4);
+  variants[1].uniform_weight = 0.0;
+  variants[2].uniform_weight = 0.0, variants[2].false_positive_rate_per_m = 0.0, variants[2].min_range_m = 0.15;
+  variants[3].range_sigma_m = 0.1, variants[3].uniform_weight = 0.01;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const SonarModel model(variants[v]);
+    SonarLikelihoodRow row(model, 0.01, 0);
+    const double limit = variants[v].reflection_limit_rad;
+    double worst = 0.0;
+    std::vector<double> readings;
+    for (int k = 1; k < 500; ++k) readings.push_back(k * 0.01);
+    for (const double s : {0.123456, 2.71828, 4.999999}) readings.push_back(s);
+    for (const double s : readings) {
+      row.set_reading(s);
+      std::vector<double> surfaces;
+      for (double d = 0.0; d < 5.4; d += 0.0173) surfaces.push_back(d);
+      for (const double offset : {1e-12, 1e-6, 2e-3}) surfaces.push_back(s + offset), surfaces.push_back(s - offset);
+      surfaces.push_back(s), surfaces.push_back(std::nextafter(s, 10.0));
+      for (const double d : surfaces) {
+        for (const double share : {0.0, 0.5, 1.0}) {
+          // The model's log in log space, mixed: the linear form loses
+          // digits in subnormals that the row's logs keep.
+          double log_on = 0.0, log_off = 0.0;
+          model.log_likelihood_ends(s, d, &log_on, &log_off);
+          const double most = std::max(log_on, log_off);
+          const double expected = share == 0.0 ? log_on
+                                  : share == 1.0 || most == -INFINITY
+                                      ? (share == 1.0 ? log_off : most)
+                                      : std::log(0.5) + most + std::log1p(std::exp(std::min(log_on, log_off) - most));
+          const double got = row.likelihood(true, d, share * limit);
+          if (expected == -INFINITY) {  // no chance
+            ASSERT_EQ(got, 0.0) << "variant " << v << " s " << s << " d " << d << " share " << share;
+            continue;
+          }
+          if (d > variants[v].max_range_m + 10.0 * variants[v].range_sigma_m) {
+            // Past the row's end it takes the last value: the model moves by
+            // the normal's tail beyond 10σ, no more.
+            ASSERT_LT(std::abs(got - std::exp(expected)), 1e-12 * std::exp(expected) + 1e-20) << "variant " << v << " s " << s << " d " << d;
+            continue;
+          }
+          if (expected < -700.0) {  // less than a double holds
+            ASSERT_LT(got, 1e-300) << "variant " << v << " s " << s << " d " << d << " share " << share;
+            continue;
+          }
+          ASSERT_GT(got, 0.0) << "variant " << v << " s " << s << " d " << d << " share " << share;
+          const double error = std::abs(std::log(got) - expected);
+          ASSERT_LT(error, 0.06) << "variant " << v << " s " << s << " d " << d << " share " << share;
+          worst = std::max(worst, error);
+        }
+      }
+    }
+    std::printf("likelihood row, variant %zu: worst error %.4f nats over %zu readings\n", v, worst, readings.size());
+  }
+}
+
 TEST(SonarLikelihoodRow, ItsErrorOverRealisticReadingsIsThousandthsOfANat) {
   // What a filter meets in the office: (d, φ) of cones cast from random free
   // poses, readings drawn from the filter's own broadened model there. The
@@ -694,9 +757,12 @@ TEST(MonteCarloLocalization, InASymmetricRoomTheHeaviestClusterIsOnTheRobotAndTh
   // sonars read 6 cm short, about 0.18 nats a reading under the filter's σ
   // of 0.1 m). Where the mirror keeps over 5% of the weight, the weighted
   // mean lies between the two, off the robot by more than the 0.15 m that
-  // counts as on it (5% of the modes' 3.5 m apart is 0.17 m); the heaviest
-  // cluster is on the robot in 8 seeds of 10 here (on its mirror image in
-  // the other two), and the test asks for 8.
+  // counts as on it (5% of the modes' 3.5 m apart is 0.17 m). The heaviest
+  // cluster is on the robot or its mirror in every seed, on the robot in 47
+  // of seeds 1-60 (78%). The test asks, of seeds 1-30, for 20 on the robot
+  // (were the panel no evidence, a coin toss between the two would give 20
+  // with probability 4.9%; at 78%, 93%; these give 23) and for the mean
+  // off the robot in every seed the mirror keeps over 5% (19 here).
   auto room = std::make_shared<Map2D>();
   room->add_rectangle({{0.0, 2.05}, {3.1, 0.05}, 0.0});
   room->add_rectangle({{0.0, -2.05}, {3.1, 0.05}, 0.0});
@@ -706,7 +772,7 @@ TEST(MonteCarloLocalization, InASymmetricRoomTheHeaviestClusterIsOnTheRobotAndTh
   const std::shared_ptr<const Map2D> map = room;
   const Pose2 truth{1.5, 0.9, 0.3}, mirror{-1.5, -0.9, wrap_angle(0.3 + M_PI)};
   int on_robot = 0, bimodal = 0, mean_off = 0;
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
     MclSettings settings = broadened_settings();
     settings.global = true;
     settings.roughening = 0.1;  // a kernel a fraction of the modes' distance wide blurs the panel away
@@ -729,8 +795,8 @@ TEST(MonteCarloLocalization, InASymmetricRoomTheHeaviestClusterIsOnTheRobotAndTh
       mean_off += mean.distance_to(truth) > 0.15;
     }
   }
-  EXPECT_GE(on_robot, 8);
-  EXPECT_GE(bimodal, 5);
+  EXPECT_GE(on_robot, 20);
+  EXPECT_GE(bimodal, 10);
   EXPECT_EQ(mean_off, bimodal);
 }
 

@@ -42,10 +42,10 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"quickstart", "7d805f2c963b8f41"},    {"corridor_slip", "6989531a50622f45"},
       {"square_tile", "77d1bddc643556b8"},   {"square_carpet", "58ee6d0eb470a81f"},
       {"corridor_long", "42c8e453380a3d2e"}, {"office_goto", "b8b0c6511aea183a"},
-      {"corridor_tracking", "0fe9f6c80a7a9acc"}, {"office_global", "d2e266a4767602d8"},
-      {"office_global_kld", "74557bb7c62dd093"}, {"kidnapped", "5aa0b06a7801e2c9"},
+      {"corridor_tracking", "52c5ff1fea279400"}, {"office_global", "63317be760f94cf1"},
+      {"office_global_kld", "9e30449f236fb1ef"}, {"kidnapped", "4049292b3dda6aee"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
-      {"office_map_global", "c126bbfb5c622aff"}, {"office_global_laser", "9436d856f83eba9e"},
+      {"office_map_global", "87e980d2a0697161"}, {"office_global_laser", "9436d856f83eba9e"},
       {"corridor_tracking_laser", "99b188ed69c29f4d"}, {"kidnapped_laser", "7fde1bdf5c72c705"},
   };
   return kHashes;

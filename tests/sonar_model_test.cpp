@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -63,6 +64,53 @@ TEST(SonarModel, DensityPlusMaxRangeMassIsOneAndNeverNegative) {
     }
     std::cout << "[ figure ] sonar model, min range " << min_range << " m: worst |∫p + P(max) − 1| over 42 (d, φ) "
               << worst << "\n";
+  }
+}
+
+TEST(SonarModel, ItsLogsAreTheLogsOfItsValuesAndStayFiniteWhereTheyUnderflow) {
+  // Invented variants: no uniform share, a false positive rate that empties
+  // the beam, a sure echo (β = 1, so only the normal's tail misses), a
+  // minimum range, and no slope (β at d = ∞ is β0, not 0·∞).
+  std::vector<SonarModelParameters> variants(5);
+  variants[0].uniform_weight = 0.0;
+  variants[1].uniform_weight = 0.0, variants[1].false_positive_rate_per_m = 400.0;
+  variants[2].uniform_weight = 0.0, variants[2].beta_at_zero = 1.0, variants[2].beta_slope_per_m = 0.0;
+  variants[3].min_range_m = 0.15, variants[3].uniform_weight = 0.0, variants[3].false_positive_rate_per_m = 0.0;
+  variants[4].beta_slope_per_m = 0.0;
+  int underflowed = 0;
+  for (std::size_t v = 0; v < variants.size(); ++v) {
+    const SonarModel model(variants[v]);
+    for (const double s : {0.05, 0.16, 1.0, 2.5, 4.99, 5.0}) {
+      for (const double d : {0.0, 0.1, 0.5, 1.0, 2.5, 4.0, 5.02, 6.0, double{INFINITY}}) {
+        double on = 0.0, off = 0.0, log_on = 0.0, log_off = 0.0;
+        model.likelihood_ends(s, d, &on, &off);
+        model.log_likelihood_ends(s, d, &log_on, &log_off);
+        for (const auto& [p, log_p] : {std::pair{on, log_on}, std::pair{off, log_off}}) {
+          ASSERT_FALSE(std::isnan(log_p)) << "variant " << v << " s " << s << " d " << d;
+          if (p >= 1e-300) {
+            ASSERT_NEAR(log_p, std::log(p), 1e-9 * std::max(1.0, std::abs(log_p))) << "variant " << v << " s " << s << " d " << d;
+          } else if (log_p > -std::numeric_limits<double>::infinity()) {
+            // Lost by the linear form: too small for a double, or (a sure
+            // echo's 1 − G) below its rounding next to 1.
+            ++underflowed;
+            ASSERT_LT(log_p, std::log(1e-16)) << "variant " << v << " s " << s << " d " << d;
+          }
+        }
+      }
+    }
+  }
+  // The linear form gives 0 for a chance the logs still carry: a normal echo
+  // over 38σ away, e^{−400·s} false positives, a sure echo's missed tail.
+  EXPECT_GT(underflowed, 20);
+  // A tail by the asymptotic series and by erfc agree where both hold.
+  SonarModelParameters sure;
+  sure.beta_at_zero = 1.0, sure.beta_slope_per_m = 0.0, sure.uniform_weight = 0.0, sure.false_positive_rate_per_m = 0.0;
+  const SonarModel model(sure);
+  for (const double d : {5.0 - 29.9 * 0.03, 5.0 - 30.1 * 0.03}) {
+    double on = 0.0, off = 0.0, log_on = 0.0, log_off = 0.0;
+    model.likelihood_ends(5.0, d, &on, &off);
+    model.log_likelihood_ends(5.0, d, &log_on, &log_off);
+    EXPECT_NEAR(log_on, std::log(0.5 * std::erfc((5.0 - d) / 0.03 / std::sqrt(2.0))), 1e-8) << d;
   }
 }
 
@@ -163,6 +211,11 @@ TEST(SonarModel, RejectsParametersThatMakeNoDistribution) {
   EXPECT_THROW(SonarModel{p}, std::invalid_argument);
   p.min_range_m = -0.1;
   EXPECT_THROW(SonarModel{p}, std::invalid_argument);
+  p = {};
+  p.range_sigma_m = 5.5;  // wider than the max range: no range reading
+  EXPECT_THROW(SonarModel{p}, std::invalid_argument);
+  p.range_sigma_m = 5.0;
+  EXPECT_NO_THROW(SonarModel{p});
 }
 
 }  // namespace

@@ -94,7 +94,7 @@ TEST(Survival, TheSoakScenariosShortVersionHoldsItsMemoryBound) {
   EXPECT_NE(metrics.find("\"non_finite_records\": 0"), std::string::npos);
   EXPECT_NE(metrics.find("\"records\": 1201"), std::string::npos);
   // Its hash on seed 1, pinned: a change to anything it computes shows here.
-  EXPECT_NE(metrics.find("\"trajectory_hash\": \"65cd97eee8f21706\""), std::string::npos);
+  EXPECT_NE(metrics.find("\"trajectory_hash\": \"f05db7607a9d8cc5\""), std::string::npos);
   // Every record streamed to the files: a header and 1201 rows.
   const std::string csv = read_file(dir.path("run/trajectory.csv"));
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1202);

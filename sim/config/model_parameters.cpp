@@ -20,7 +20,8 @@ OdometryErrorModel read_odometry_error_model(YamlMap& map) {
 }
 
 void read_sonar_echo(YamlMap& map, SonarModelParameters* p) {
-  p->range_sigma_m = map.number("range_sigma_m", p->range_sigma_m, kPositive);
+  // An echo wider than the max range is no range reading (SonarModelParameters).
+  p->range_sigma_m = map.number("range_sigma_m", p->range_sigma_m, {0.0, p->max_range_m, true});
   p->false_positive_rate_per_m = map.number("false_positive_rate_per_m", p->false_positive_rate_per_m, kNonNegative);
   p->multi_reflection_rate_per_m = map.number("multi_reflection_rate_per_m", p->multi_reflection_rate_per_m, kNonNegative);
   p->beta_at_zero = map.number("beta_at_zero", p->beta_at_zero, {0.0, 1.0, false});

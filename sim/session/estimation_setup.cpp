@@ -78,7 +78,9 @@ void read_sonar(YamlMap sonar, const SetupReading& reading, SonarSettings* so) {
   // The filter's cone table holds at most 127 rays a cone; the simulated sonar casts as many.
   so->rays_per_cone = static_cast<int>(sonar.integer("rays_per_cone", so->rays_per_cone, 1, 127));
   SonarModelParameters& m = so->model;
-  m.max_range_m = sonar.number("max_range_m", m.max_range_m, kPositive);
+  // A Polaroid transducer hears to about 10 m; the filter's cone table and
+  // likelihood row grow with the range.
+  m.max_range_m = sonar.number("max_range_m", m.max_range_m, {0.0, 100.0, true});
   m.min_range_m = sonar.number("min_range_m", m.min_range_m, {0.0, m.max_range_m, false});
   if (!(m.min_range_m < m.max_range_m)) sonar.fail("min_range_m", "must be below max_range_m");
   read_sonar_echo(sonar, &m);
