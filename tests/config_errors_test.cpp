@@ -195,9 +195,19 @@ std::vector<BadInput> bad_inputs() {
        ":12:10:", "expect_sweep.seeds must be <= 100000, got 10000000"},
       // The start: not in or against a wall or a box, not out of the world.
       {"start_in_a_box", "scenario.yaml", scenario_text("start: {x: 3.5, y: -2.5}\n"), ":9:8:",
-       "start (3.500000, -2.500000) is inside or within 0.19 m (the robot's half-width) of a wall or a box"},
+       "start (3.500000, -2.500000) puts the robot's footprint (pioneer3dx's chassis and wheels) inside or within 1 cm "
+       "of a wall or a box"},
       {"start_against_a_wall", "scenario.yaml", scenario_text("start: {x: 4.8, y: 0.0}\n"), ":9:8:",
-       "start (4.800000, 0.000000) is inside or within 0.19 m"},
+       "start (4.800000, 0.000000) puts the robot's footprint"},
+      // 0.25 m from the wall: clear of the Pioneer's half-width, not of its tail (0.2725 m behind base_link).
+      {"start_backed_into_a_wall", "scenario.yaml", scenario_text("start: {x: 4.7, y: 0.0, theta: 3.14159}\n"), ":9:8:",
+       "start (4.700000, 0.000000) puts the robot's footprint"},
+      // Where the Pioneer starts clear (GoodInput), a robot with a chassis 0.5 m longer does not.
+      {"start_clear_of_a_pioneer_not_of_a_longer_robot", "robot.urdf",
+       replaced(driftlab::testing::read_file(source_path("robots/pioneer3dx.urdf")),
+                "<collision>\n      <origin xyz=\"-0.045 0 0.145\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.455",
+                "<collision>\n      <origin xyz=\"-0.045 0 0.145\" rpy=\"0 0 0\"/>\n      <geometry><box size=\"0.955"),
+       ":9:8:", "start (4.550000, 0.000000) puts the robot's footprint", "start: {x: 4.55, y: 0.0}\n", true},
       {"start_far_away", "scenario.yaml", scenario_text("start: {x: 1e300, y: 0.0}\n"), ":9:8:",
        "lies more than 1000 m from every wall and box of the world"},
       {"plugin_without_library", "scenario.yaml", scenario_text("  mine: {type: plugin, estimator: e}\n"), ":9:9:",
@@ -250,7 +260,13 @@ std::vector<BadInput> bad_inputs() {
       {"sonar_unknown_key", "scenario.yaml", scenario_text("sonar: {beam_width: 0.3}\n"), ":9:9:",
        "sonar.beam_width is not a known key"},
       {"sonar_negative_sigma", "scenario.yaml", scenario_text("sonar: {range_sigma_m: -0.01}\n"), ":9:24:",
-       "sonar.range_sigma_m must be > 0, got -0.01"},
+       "sonar.range_sigma_m must be > 0 and <= 5, got -0.01"},
+      {"sonar_echo_wider_than_its_range", "scenario.yaml", scenario_text("sonar: {range_sigma_m: 6}\n"), ":9:24:",
+       "sonar.range_sigma_m must be > 0 and <= 5, got 6"},
+      {"sonar_range_absurd", "scenario.yaml", scenario_text("sonar: {max_range_m: 1e300}\n"), ":9:22:",
+       "sonar.max_range_m must be > 0 and <= 100, got 1e300"},
+      {"wheel_noise_absurd", "scenario.yaml", scenario_text("encoders: {wheel_noise_m2_per_m: 1e300}\n"), ":9:34:",
+       "encoders.wheel_noise_m2_per_m must be >= 0 and <= 1, got 1e300"},
       {"sonar_blind_to_its_range", "scenario.yaml", scenario_text("sonar: {min_range_m: 5.0}\n"), ":9:22:",
        "sonar.min_range_m must be below max_range_m"},
       {"mcl_without_sonar", "scenario.yaml",
@@ -368,7 +384,32 @@ std::vector<BadInput> bad_inputs() {
        urdf_with("continuous", "<driftlab><drive left_wheel_joint=\"left_wheel_joint\" right_wheel_joint=\"right_wheel_joint\" "
                                "encoder_ticks_per_motor_rev=\"2000\" gear_ratio=\"38.3\" max_wheel_torque_nm=\"-3\" "
                                "max_wheel_speed_rad_s=\"12\"/></driftlab>"),
-       ":", "drive.max_wheel_torque_nm must be a finite number > 0, got '-3'"},
+       ":", "drive.max_wheel_torque_nm must be a finite number > 0 and <= 1e5, got '-3'"},
+      // What overflowed the model: a tick count past int64, odometry frozen, NaN truth.
+      {"urdf_gear_absurd", "robot.urdf", pioneer_urdf_replacing("gear_ratio=\"38.3\"", "gear_ratio=\"1e15\""), ":",
+       "drive.gear_ratio must be a finite number > 0 and <= 1e4, got '1e15'"},
+      {"urdf_ticks_absurd", "robot.urdf",
+       pioneer_urdf_replacing("encoder_ticks_per_motor_rev=\"2000\"", "encoder_ticks_per_motor_rev=\"1e308\""), ":",
+       "drive.encoder_ticks_per_motor_rev must be a finite number > 0 and <= 1e7, got '1e308'"},
+      {"urdf_ticks_per_wheel_turn_absurd", "robot.urdf",
+       pioneer_urdf_replacing("encoder_ticks_per_motor_rev=\"2000\" gear_ratio=\"38.3\"",
+                              "encoder_ticks_per_motor_rev=\"1e7\" gear_ratio=\"1000\""),
+       ":", "ticks a wheel turn) must be at most 1e9"},
+      {"urdf_wheel_huge", "robot.urdf",
+       pioneer_urdf_replacing("<cylinder radius=\"0.0975\" length=\"0.047\"/></geometry>\n    </collision>",
+                              "<cylinder radius=\"1e300\" length=\"0.047\"/></geometry>\n    </collision>"),
+       ":", "cylinder radius and length must be > 0 and <= 100 m"},
+      {"urdf_wheel_tiny", "robot.urdf",
+       pioneer_urdf_replacing("<cylinder radius=\"0.0975\" length=\"0.047\"/></geometry>\n    </collision>",
+                              "<cylinder radius=\"1e-5\" length=\"0.047\"/></geometry>\n    </collision>"),
+       ":", "a drive wheel's radius must be at least 1 mm"},
+      {"urdf_wheel_mass_absurd", "robot.urdf", pioneer_urdf_replacing("<mass value=\"0.5\"/>", "<mass value=\"1e300\"/>"), ":",
+       "a wheel needs an <inertial> with mass in (0, 1e6] kg"},
+      {"urdf_chassis_mass_absurd", "robot.urdf", pioneer_urdf_replacing("<mass value=\"8.0\"/>", "<mass value=\"1e300\"/>"), ":",
+       "inertial mass must lie in [0, 1e6] kg"},
+      {"urdf_joint_far_away", "robot.urdf",
+       pioneer_urdf_replacing("<origin xyz=\"0 0.167 0.0975\"", "<origin xyz=\"0 1e300 0.0975\""), ":",
+       "origin must be finite and within 100 m"},
       {"urdf_same_joint_twice", "robot.urdf",
        urdf_with("continuous", "<driftlab><drive left_wheel_joint=\"left_wheel_joint\" right_wheel_joint=\"left_wheel_joint\" "
                                "encoder_ticks_per_motor_rev=\"2000\" gear_ratio=\"38.3\" max_wheel_torque_nm=\"3\" "
@@ -474,6 +515,20 @@ TEST(GoodInput, TheShippedScenariosWorldsAndRobotLoad) {
   EXPECT_NO_THROW(load_scenario(source_path("scenarios/quickstart.yaml")));
   EXPECT_NO_THROW(load_world(source_path("worlds/corridor.yaml")));
   EXPECT_NO_THROW(load_robot(source_path("robots/pioneer3dx.urdf")));
+}
+
+TEST(GoodInput, ThePioneerStartsWhereItsFootprintClearsTheWalls) {
+  // The room's east wall's inner face is at x = 4.95; the Pioneer reaches
+  // 0.1825 m ahead of base_link, 0.2725 m behind and 0.19 m to each side.
+  // Its nose 2.3 cm from the wall, sideways 3.5 cm from it, and its tail
+  // 6 cm from it each load; each backed 2.25 cm nearer does not
+  // (start_backed_into_a_wall, start_clear_of_a_pioneer_not_of_a_longer_robot).
+  TempDir dir;
+  for (const char* start : {"{x: 4.745, y: 0.0}", "{x: 4.725, y: 0.0, theta: 1.5707963}", "{x: 4.6175, y: 0.0, theta: 3.14159265}",
+                            "{x: 4.55, y: 0.0}"}) {
+    const std::string file = dir.write("scenario.yaml", scenario_text(std::string("start: ") + start + "\n"));
+    EXPECT_NO_THROW(load_scenario(file)) << start;
+  }
 }
 
 }  // namespace

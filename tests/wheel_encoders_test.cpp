@@ -2,6 +2,8 @@
 #include "sim/physics/wheel_encoders.h"
 
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 #include <iostream>
 
 #include <gtest/gtest.h>
@@ -58,6 +60,21 @@ TEST(WheelEncoders, SameSeedGivesTheSameTicks) {
     ASSERT_EQ(ra.left_ticks, rb.left_ticks);
     ASSERT_EQ(ra.right_ticks, rb.right_ticks);
   }
+}
+
+TEST(WheelEncoders, ACountPastWhatADoubleHoldsExactlyOrANanAngleIsAnErrorNotAWrappedCount) {
+  // 1e9 ticks a turn (the URDF's bound) counts exactly to 2^52 ticks, 4.5
+  // million turns: one past it is refused, as is the NaN of a diverged
+  // physics step; up to it the count is exact.
+  const double ticks_per_rev = 1e9, per_rad = ticks_per_rev / (2.0 * M_PI);
+  WheelEncoders exact(ticks_per_rev, 0.1, {0.0}, RandomStream(1, "e"));
+  const double last_exact_rad = 4503599627370496.0 / per_rad * (1.0 - 1e-12);
+  EXPECT_EQ(exact.sample(1.0, last_exact_rad, 0.0).left_ticks,
+            static_cast<std::int64_t>(std::floor(last_exact_rad * per_rad)));
+  WheelEncoders past(ticks_per_rev, 0.1, {0.0}, RandomStream(1, "e"));
+  EXPECT_THROW(past.sample(1.0, 0.0, 4503599627370496.0 / per_rad * (1.0 + 1e-9)), std::runtime_error);
+  WheelEncoders diverged(ticks_per_rev, 0.1, {0.0}, RandomStream(1, "e"));
+  EXPECT_THROW(diverged.sample(1.0, std::nan(""), 0.0), std::runtime_error);
 }
 
 }  // namespace

@@ -140,12 +140,23 @@ urdf::ModelInterfaceSharedPtr parse_with_urdfdom(const std::string& xml, std::st
   return model;
 }
 
+// A robot's size, masses and drive have upper bounds, so that no product of
+// them overflows a tick count or a physics step (a wheel of radius 1e300 made
+// NaN of the truth): generous for any mobile robot, Pioneer-class or not.
+constexpr double kMostRobotExtent_m = 100.0;         // a shape's size, an origin's offset
+constexpr double kLeastWheelRadius_m = 1e-3;
+constexpr double kMostMass_kg = 1e6;
+constexpr double kMostInertia_kgm2 = 1e8;
+constexpr double kMostTicksPerWheelRev = 1e9;        // with the speed bound: ticks stay far inside int64
+
+// Finite, and no farther from its parent than a robot is large.
 bool is_finite(const urdf::Pose& pose) {
   for (const double v : {pose.position.x, pose.position.y, pose.position.z, pose.rotation.x, pose.rotation.y,
                          pose.rotation.z, pose.rotation.w}) {
     if (!std::isfinite(v)) return false;
   }
-  return true;
+  return std::abs(pose.position.x) <= kMostRobotExtent_m && std::abs(pose.position.y) <= kMostRobotExtent_m &&
+         std::abs(pose.position.z) <= kMostRobotExtent_m;
 }
 
 Eigen::Isometry3d to_isometry(const urdf::Pose& pose) {
@@ -181,15 +192,16 @@ class UrdfPositions {
 };
 
 double positive_attribute(const UrdfPositions& where, const TiXmlElement* element,
-                          const std::string& attribute) {
+                          const std::string& attribute, double most = INFINITY, const char* most_text = "") {
   const std::string field = std::string(element->Value()) + "." + attribute;
   const char* text = element->Attribute(attribute.c_str());
   if (!text) throw ConfigError(where.element(element), field + " is required");
   char* end = nullptr;
   const double value = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(value) || !(value > 0.0)) {
-    throw ConfigError(where.element(element),
-                      field + " must be a finite number > 0, got '" + std::string(text) + "'");
+  if (end == text || *end != '\0' || !std::isfinite(value) || !(value > 0.0 && value <= most)) {
+    throw ConfigError(where.element(element), field + " must be a finite number > 0" +
+                                                  (std::isinf(most) ? std::string() : " and <= " + std::string(most_text)) +
+                                                  ", got '" + std::string(text) + "'");
   }
   return value;
 }
@@ -251,10 +263,15 @@ class RobotLoader {
     if (!element) throw ConfigError(where_.element(extension), "driftlab.drive is required");
     left_joint_ = required_attribute(where_, element, "left_wheel_joint");
     right_joint_ = required_attribute(where_, element, "right_wheel_joint");
-    drive->encoder_ticks_per_motor_rev = positive_attribute(where_, element, "encoder_ticks_per_motor_rev");
-    drive->gear_ratio = positive_attribute(where_, element, "gear_ratio");
-    drive->max_wheel_torque_nm = positive_attribute(where_, element, "max_wheel_torque_nm");
-    drive->max_wheel_speed_rad_s = positive_attribute(where_, element, "max_wheel_speed_rad_s");
+    drive->encoder_ticks_per_motor_rev = positive_attribute(where_, element, "encoder_ticks_per_motor_rev", 1e7, "1e7");
+    drive->gear_ratio = positive_attribute(where_, element, "gear_ratio", 1e4, "1e4");
+    drive->max_wheel_torque_nm = positive_attribute(where_, element, "max_wheel_torque_nm", 1e5, "1e5");
+    drive->max_wheel_speed_rad_s = positive_attribute(where_, element, "max_wheel_speed_rad_s", 1e3, "1000");
+    if (!(drive->ticks_per_wheel_rev() <= kMostTicksPerWheelRev)) {
+      throw ConfigError(where_.element(element), "driftlab.drive: encoder_ticks_per_motor_rev times gear_ratio (" +
+                                                     std::to_string(drive->ticks_per_wheel_rev()) +
+                                                     " ticks a wheel turn) must be at most 1e9");
+    }
     for (const std::string& joint : {left_joint_, right_joint_}) {
       const auto found = model_.getJoint(joint);
       if (!found) {
@@ -277,7 +294,7 @@ class RobotLoader {
     link_poses_[link->name] = X_base_link;
     for (const auto& joint : link->child_joints) {
       if (!is_finite(joint->parent_to_joint_origin_transform)) {
-        throw ConfigError(where_.of("joint", joint->name), "joint '" + joint->name + "': origin must be finite");
+        throw ConfigError(where_.of("joint", joint->name), "joint '" + joint->name + "': origin must be finite and within 100 m");
       }
       const Eigen::Isometry3d X_base_child = X_base_link * to_isometry(joint->parent_to_joint_origin_transform);
       if (joint->type == urdf::Joint::FIXED) {
@@ -300,7 +317,7 @@ class RobotLoader {
                             const std::string& link_name) const {
     CollisionShape shape;
     if (!is_finite(collision.origin)) {
-      throw ConfigError(where_.of("link", link_name), "link '" + link_name + "': collision origin must be finite");
+      throw ConfigError(where_.of("link", link_name), "link '" + link_name + "': collision origin must be finite and within 100 m");
     }
     shape.X_base_shape = X_base_link * to_isometry(collision.origin);
     const urdf::Geometry* geometry = collision.geometry.get();
@@ -312,8 +329,8 @@ class RobotLoader {
         const auto& dim = static_cast<const urdf::Box*>(geometry)->dim;
         shape.kind = CollisionShape::Kind::kBox;
         shape.box_size_m = Eigen::Vector3d(dim.x, dim.y, dim.z);
-        if (!(shape.box_size_m.minCoeff() > 0.0)) {
-          throw ConfigError(where_.of("link", link_name), "link '" + link_name + "': box size must be > 0");
+        if (!(shape.box_size_m.minCoeff() > 0.0 && shape.box_size_m.maxCoeff() <= kMostRobotExtent_m)) {
+          throw ConfigError(where_.of("link", link_name), "link '" + link_name + "': box size must be > 0 and <= 100 m");
         }
         break;
       }
@@ -322,17 +339,18 @@ class RobotLoader {
         shape.kind = CollisionShape::Kind::kCylinder;
         shape.radius_m = cylinder->radius;
         shape.length_m = cylinder->length;
-        if (!(shape.radius_m > 0.0 && shape.length_m > 0.0)) {
+        if (!(shape.radius_m > 0.0 && shape.length_m > 0.0 && shape.radius_m <= kMostRobotExtent_m &&
+              shape.length_m <= kMostRobotExtent_m)) {
           throw ConfigError(where_.of("link", link_name),
-                            "link '" + link_name + "': cylinder radius and length must be > 0");
+                            "link '" + link_name + "': cylinder radius and length must be > 0 and <= 100 m");
         }
         break;
       }
       case urdf::Geometry::SPHERE:
         shape.kind = CollisionShape::Kind::kSphere;
         shape.radius_m = static_cast<const urdf::Sphere*>(geometry)->radius;
-        if (!(shape.radius_m > 0.0)) {
-          throw ConfigError(where_.of("link", link_name), "link '" + link_name + "': sphere radius must be > 0");
+        if (!(shape.radius_m > 0.0 && shape.radius_m <= kMostRobotExtent_m)) {
+          throw ConfigError(where_.of("link", link_name), "link '" + link_name + "': sphere radius must be > 0 and <= 100 m");
         }
         break;
       default:
@@ -348,10 +366,11 @@ class RobotLoader {
     }
     if (!part.link->inertial) return;
     const urdf::Inertial& inertial = *part.link->inertial;
-    if (!(inertial.mass >= 0.0) || !std::isfinite(inertial.mass) || !is_finite(inertial.origin) ||
-        !inertia_matrix(inertial).allFinite()) {
+    if (!(inertial.mass >= 0.0 && inertial.mass <= kMostMass_kg) || !is_finite(inertial.origin) ||
+        !(inertia_matrix(inertial).cwiseAbs().maxCoeff() <= kMostInertia_kgm2)) {
       throw ConfigError(where_.of("link", part.link->name),
-                        "link '" + part.link->name + "': inertial mass must be finite and >= 0, origin and inertia finite");
+                        "link '" + part.link->name + "': inertial mass must lie in [0, 1e6] kg, its origin within 100 m "
+                        "and its inertia within 1e8 kg m2");
     }
     // Combine about the joint centre of mass (parallel-axis theorem).
     const Eigen::Isometry3d X_base_inertial = part.X_base_link * to_isometry(inertial.origin);
@@ -401,10 +420,15 @@ class RobotLoader {
     }
     wheel.p_base_wheel_m = tyre.X_base_shape.translation();
     wheel.radius_m = tyre.radius_m;
+    if (!(wheel.radius_m >= kLeastWheelRadius_m)) {
+      throw ConfigError(where_.of("link", link->name), "link '" + link->name + "': a drive wheel's radius must be at least 1 mm");
+    }
     wheel.width_m = tyre.length_m;
-    if (!link->inertial || !(link->inertial->mass > 0.0) || !std::isfinite(link->inertial->mass) ||
-        !is_finite(link->inertial->origin)) {
-      throw ConfigError(where_.of("link", link->name), "link '" + link->name + "': a wheel needs an <inertial> with mass > 0");
+    if (!link->inertial || !(link->inertial->mass > 0.0 && link->inertial->mass <= kMostMass_kg) ||
+        !is_finite(link->inertial->origin) || !(inertia_matrix(*link->inertial).cwiseAbs().maxCoeff() <= kMostInertia_kgm2)) {
+      throw ConfigError(where_.of("link", link->name), "link '" + link->name +
+                                                           "': a wheel needs an <inertial> with mass in (0, 1e6] kg, its origin "
+                                                           "within 100 m and its inertia within 1e8 kg m2");
     }
     wheel.mass_kg = link->inertial->mass;
     const Eigen::Matrix3d R = X_base_joint.linear() * to_isometry(link->inertial->origin).linear();

@@ -2,6 +2,8 @@
 #include "sim/physics/wheel_encoders.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 namespace driftlab {
@@ -23,6 +25,16 @@ EncoderReading WheelEncoders::sample(double t_s, double left_angle_rad, double r
     count_[i] += delta_rad * ticks_per_rad_;
     if (noise_ticks2_per_rad_ > 0.0 && delta_rad != 0.0) {
       count_[i] += random_.normal(0.0, std::sqrt(noise_ticks2_per_rad_ * std::abs(delta_rad)));
+    }
+    // Past 2^52 a double no longer counts single ticks (and past 2^63 the
+    // cast wraps): refused, not wrapped or frozen; a NaN wheel angle (the
+    // physics diverged) fails here too.
+    constexpr double kMostExactCount = 4503599627370496.0;  // 2^52
+    if (!(std::abs(count_[i]) <= kMostExactCount)) {
+      throw std::runtime_error("the " + std::string(i == 0 ? "left" : "right") + " wheel's encoder count is " +
+                               std::to_string(count_[i]) + " ticks at t = " + std::to_string(t_s) +
+                               " s, past the 2^52 a tick count holds exactly (fewer ticks a wheel turn, less "
+                               "noise or a shorter run)");
     }
     ticks[i] = static_cast<std::int64_t>(std::floor(count_[i]));
   }

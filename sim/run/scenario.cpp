@@ -15,17 +15,32 @@ namespace driftlab {
 
 namespace {
 
-// A kidnapped robot is set down with its centre this far from every surface
-// (the Pioneer's half-width is 0.19 m).
-constexpr double kKidnapClearance_m = 0.2;
+// The robot's footprint must clear every wall and box by this much where it
+// starts or is set down (Bullet throws a body out of one it overlaps).
+constexpr double kFootprintClearance_m = 0.01;
 
-// Why the robot cannot start at `start` in this map, or empty: inside or
-// within its half-width of a wall or a box (Bullet would throw it out), or
-// so far from every wall and box that the pictures' extent and the physics'
-// precision are lost (a start at 1e300).
-std::string start_problem(const Map2D& map, const Pose2& start) {
-  const Eigen::Vector2d p(start.x_m, start.y_m);
-  constexpr double kHalfWidth_m = 0.19;   // the Pioneer's
+// Whether two convex outlines (corners in order) lie more than `gap_m` apart
+// along one of their edges' normals (separating axes).
+bool apart(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, double gap_m) {
+  for (const std::vector<Eigen::Vector2d>* outline : {&a, &b}) {
+    for (std::size_t i = 0; i < outline->size(); ++i) {
+      const Eigen::Vector2d edge = (*outline)[(i + 1) % outline->size()] - (*outline)[i];
+      const Eigen::Vector2d normal = Eigen::Vector2d(-edge.y(), edge.x()).normalized();
+      double a_lo = INFINITY, a_hi = -INFINITY, b_lo = INFINITY, b_hi = -INFINITY;
+      for (const Eigen::Vector2d& p : a) a_lo = std::min(a_lo, normal.dot(p)), a_hi = std::max(a_hi, normal.dot(p));
+      for (const Eigen::Vector2d& p : b) b_lo = std::min(b_lo, normal.dot(p)), b_hi = std::max(b_hi, normal.dot(p));
+      if (a_lo > b_hi + gap_m || b_lo > a_hi + gap_m) return true;
+    }
+  }
+  return false;
+}
+
+// Why the robot cannot stand at `X_map_base` in this map, or empty: its
+// footprint (the URDF's chassis and wheels) overlaps or lies within 1 cm of
+// a wall or a box, or it stands so far from every wall and box that the
+// pictures' extent and the physics' precision are lost (a start at 1e300).
+std::string placement_problem(const Map2D& map, const RobotDescription& robot, const Pose2& X_map_base) {
+  const Eigen::Vector2d p(X_map_base.x_m, X_map_base.y_m);
   constexpr double kMostAway_m = 1000.0;  // from the map's outlines
   Eigen::Vector2d lo, hi;
   if (map.bounds(&lo, &hi)) {
@@ -35,14 +50,14 @@ std::string start_problem(const Map2D& map, const Pose2& start) {
   } else if (p.cwiseAbs().maxCoeff() > kMostAway_m) {
     return "lies more than 1000 m from the world's origin";
   }
+  std::vector<Eigen::Vector2d> footprint_map;
+  for (const Eigen::Vector2d& corner : robot.footprint_base()) {
+    const Pose2 at = X_map_base.compose({corner.x(), corner.y(), 0.0});
+    footprint_map.emplace_back(at.x_m, at.y_m);
+  }
   for (const MapRectangle& r : map.rectangles()) {
-    const Eigen::Vector2d d = p - r.center_m;
-    const double c = std::cos(r.yaw_rad), s = std::sin(r.yaw_rad);
-    const Eigen::Vector2d local(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-    // The distance from the rectangle (0 inside it).
-    const Eigen::Vector2d outside = (local.cwiseAbs() - r.half_extents_m).cwiseMax(0.0);
-    if (outside.norm() < kHalfWidth_m) {
-      return "is inside or within 0.19 m (the robot's half-width) of a wall or a box";
+    if (!apart(footprint_map, r.corners(), kFootprintClearance_m)) {
+      return "puts the robot's footprint (" + robot.name + "'s chassis and wheels) inside or within 1 cm of a wall or a box";
     }
   }
   return {};
@@ -189,7 +204,8 @@ void read_surfaces(YamlMap surfaces, WorldDescription* world) {
 void read_encoders(YamlMap encoders, Scenario* s) {
   s->encoder_period_s = encoders.number("period_s", s->encoder_period_s, kPositive);
   s->encoder_noise.wheel_noise_m2_per_m =
-      encoders.number("wheel_noise_m2_per_m", s->encoder_noise.wheel_noise_m2_per_m, kNonNegative);
+      // σ² of a wheel's distance per metre rolled: 1 m²/m (σ = 1 m after a metre) is already no encoder.
+      encoders.number("wheel_noise_m2_per_m", s->encoder_noise.wheel_noise_m2_per_m, {0.0, 1.0, false});
   if (encoders.has("model")) {
     if (encoders.has("wheel_noise_m2_per_m")) {
       encoders.fail("model", "replaces the wheels' noise: give model or wheel_noise_m2_per_m, not both");
@@ -284,7 +300,7 @@ void read_kidnappings(YamlMap& root, Scenario* s) {
 // sensor's period falls on physics steps.
 void check_scenario(YamlMap& root, const Scenario& s) {
   const Map2D map = build_map(s.world);
-  if (const std::string problem = start_problem(map, s.X_map_base_start); !problem.empty()) {
+  if (const std::string problem = placement_problem(map, s.robot, s.X_map_base_start); !problem.empty()) {
     root.fail("start", "(" + std::to_string(s.X_map_base_start.x_m) + ", " + std::to_string(s.X_map_base_start.y_m) +
                            ") " + problem);
   }
@@ -302,12 +318,15 @@ void check_scenario(YamlMap& root, const Scenario& s) {
     const Kidnapping& kidnapping = s.kidnappings[i];
     const std::string field = "kidnap[" + std::to_string(i) + "].to";
     try {
-      if (!free_space) free_space.emplace(map, 0.05, kKidnapClearance_m);
+      if (!free_space) free_space.emplace(map, 0.05, kFootprintClearance_m);
     } catch (const std::invalid_argument& e) {
       throw ConfigError(kidnapping.to_where, field + " cannot be checked: " + e.what());
     }
     if (!free_space->is_free({kidnapping.X_map_base_to.x_m, kidnapping.X_map_base_to.y_m})) {
-      throw ConfigError(kidnapping.to_where, field + " must be a free place: at least 0.2 m from every wall and box, inside the world's walls");
+      throw ConfigError(kidnapping.to_where, field + " must be a free place inside the world's walls");
+    }
+    if (const std::string problem = placement_problem(map, s.robot, kidnapping.X_map_base_to); !problem.empty()) {
+      throw ConfigError(kidnapping.to_where, field + " " + problem);
     }
   }
   // The sonar fires on physics steps.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "estimators/sampled_pose.h"
@@ -106,6 +107,12 @@ void EstimationSession::record(double t_s, const Pose2* truth) {
     if (options_.folder) options_.folder->begin_trajectories(names, has_covariance_, sample_columns);
   }
   ++records_;
+  if (truth && !finite(*truth)) {
+    // The simulated robot left the reals (the physics diverged): no estimate can be scored against it.
+    throw std::runtime_error("the truth is not finite at t = " + std::to_string(t_s) + " s (" +
+                             std::to_string(truth->x_m) + ", " + std::to_string(truth->y_m) + ", " +
+                             std::to_string(truth->theta_rad) + "): the run has no result");
+  }
   if (truth) {
     result_.truth.push_back({t_s, *truth});
     truth_hash_ = hash_timed_pose({t_s, *truth}, truth_hash_);
