@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 
 namespace driftlab {
 
@@ -64,10 +65,17 @@ void solve_exact(double side_m, const double centroid[4], double* alpha, double*
 }  // namespace
 
 UmbmarkResult umbmark(const std::vector<SquareRunEnd>& runs, double side_m, double wheelbase_m) {
-  if (!(side_m > 0.0) || !(wheelbase_m > 0.0)) throw std::invalid_argument("umbmark needs a side and a wheelbase > 0");
+  if (!(side_m > 0.0 && side_m <= 1000.0) || !(wheelbase_m > 0.0 && wheelbase_m <= 100.0)) {
+    throw std::invalid_argument("umbmark needs a side in (0, 1000] m and a wheelbase in (0, 100] m");
+  }
   UmbmarkResult r;
   for (const SquareRunEnd& run : runs) {
     if (!std::isfinite(run.x_m) || !std::isfinite(run.y_m)) throw std::invalid_argument("umbmark: a stop is not finite");
+    // The odometry drove 4L: its stop can be no farther than that from the start.
+    if (std::hypot(run.x_m, run.y_m) > 4.0 * side_m) {
+      throw std::invalid_argument("umbmark: a stop lies " + std::to_string(std::hypot(run.x_m, run.y_m)) +
+                                  " m from the start, farther than the square's path (4 x " + std::to_string(side_m) + " m)");
+    }
     if (run.clockwise) {
       ++r.clockwise_runs;
       r.x_cg_cw_m += run.x_m;
@@ -105,6 +113,16 @@ UmbmarkResult umbmark(const std::vector<SquareRunEnd>& runs, double side_m, doub
   r.left_wheel_scale = 2.0 / (r.e_d + 1.0);
   r.right_wheel_scale = 2.0 / (1.0 / r.e_d + 1.0);
   r.wheel_separation_scale = r.e_b;
+  // Stops this far off (a turn short by 90°, a leg curving on a circle the
+  // wheelbase's size, a wheelbase or a wheel off by a factor of 2) are no
+  // small error, which UMBmark's geometry assumes: no calibration, said so.
+  for (const double v : {r.alpha_rad, r.beta_rad, r.e_b, r.e_d, r.left_wheel_scale, r.right_wheel_scale}) {
+    if (!std::isfinite(v) || !(r.e_b >= 0.5 && r.e_b <= 2.0 && r.e_d >= 0.5 && r.e_d <= 2.0)) {
+      throw std::invalid_argument("umbmark: these stops give no calibration (alpha " + std::to_string(r.alpha_rad) + " rad, beta " +
+                                  std::to_string(r.beta_rad) +
+                                  " rad): errors this large lie outside UMBmark's model of small wheel and wheelbase errors");
+    }
+  }
   return r;
 }
 

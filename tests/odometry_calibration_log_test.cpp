@@ -66,6 +66,21 @@ TEST(Umbmark, TheExactSolutionRecoversEdAndEbWhereTheFirstOrderFormulasAreOff) {
   EXPECT_THROW(umbmark({stops[0]}, kSide_m, kWheelbase_m), std::invalid_argument);
 }
 
+TEST(Umbmark, StopsNoSquareCouldEndAtOrAnErrorNoSmallOneGiveNoCalibration) {
+  // Past the 4L of path the odometry drove (1e300 overflowed the centroid
+  // into infinite scales); a wheelbase 3.5 times the odometry's; a side or a
+  // wheelbase out of bounds. Each refused, never printed as a calibration.
+  const SquareRunEnd cw = square_stop(alpha_of(1.01), beta_of(0.998), kSide_m, true);
+  const SquareRunEnd ccw = square_stop(alpha_of(1.01), beta_of(0.998), kSide_m, false);
+  for (const double x : {4.0 * kSide_m + 0.01, 1e300}) {
+    EXPECT_THROW(umbmark({{true, x, 0.0}, ccw}, kSide_m, kWheelbase_m), std::invalid_argument) << x;
+  }
+  EXPECT_THROW(umbmark({{true, 15.0, 0.0}, {false, 0.0, 15.0}}, kSide_m, kWheelbase_m), std::invalid_argument);
+  EXPECT_THROW(umbmark({cw, ccw}, 1e308, kWheelbase_m), std::invalid_argument);
+  EXPECT_THROW(umbmark({cw, ccw}, kSide_m, 1e308), std::invalid_argument);
+  EXPECT_NO_THROW(umbmark({cw, ccw}, kSide_m, kWheelbase_m));
+}
+
 TEST(Umbmark, FromLoggedStopsOnTheCommandLine) {
   TempDir dir;
   const SquareRunEnd cw = square_stop(alpha_of(1.01), beta_of(0.998), kSide_m, true);
