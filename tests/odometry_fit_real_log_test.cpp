@@ -251,6 +251,13 @@ TEST(FitOnRealLogs, TheCommandLineAppliesTheOffsetAndDrawsTheResiduals) {
   EXPECT_NE(fit.out.find("robust: 3σ trimming"), std::string::npos) << fit.out;
   EXPECT_EQ(read_file(dir.path("r.png")).rfind("\x89PNG", 0), 0u);
   EXPECT_NE(read_file(dir.path("model.yaml")).find("time_offset_s: 0.1"), std::string::npos);
+  // Its own plot it replaces; a PNG of the user's, which begins as every PNG does, it does not.
+  EXPECT_EQ(run_driftlab("fit " + config + " --plot " + dir.path("r.png")).exit_code, 0);
+  const std::string mine = dir.write("mine.png", std::string("\x89PNG\r\n\x1a\n\0\0\0\0IEND\xae\x42\x60\x82", 20));
+  const CommandResult refused = run_driftlab("fit " + config + " --plot " + mine);
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.out.find(mine + ": exists and is not a file driftlab wrote"), std::string::npos) << refused.out;
+  EXPECT_EQ(read_file(mine).size(), 20u);
   const CommandResult bad = run_driftlab("fit " + config + " --time-offset soon");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.out.find("--time-offset must be auto or seconds within ±1e10, got 'soon'"), std::string::npos) << bad.out;

@@ -231,6 +231,45 @@ TEST(OutputFile, AFileOfTheUsersIsNeverOverwritten) {
   EXPECT_EQ(read_file(notes), "mine\n");
 }
 
+// A PNG of the user's begins with the same eight bytes as driftlab's: what
+// says driftlab wrote one is its text chunk "Software: driftlab" before the
+// image (render, map and fit's C++; plot's matplotlib).
+TEST(OutputFile, APngOfTheUsersIsAPngAndStillNotDriftlabs) {
+  TempDir dir;
+  const std::string scenario = dir.write("short.yaml", short_scenario());
+  const std::string signature("\x89PNG\r\n\x1a\n", 8), end("\0\0\0\0IEND\xae\x42\x60\x82", 12);
+  const std::string header = std::string("\0\0\0\x0dIHDR", 8) + std::string(17, '\x01');
+  const std::string text = std::string("\0\0\0\x0dtEXtSoftware\0GIMP", 21) + std::string(4, '\x02');
+  const std::string late = std::string("\0\0\0\0IDAT\0\0\0\0", 12) + std::string("\0\0\0\x11tEXtSoftware\0driftlab", 25) +
+                           std::string(4, '\x03');  // after the image: not where driftlab's is
+  const std::vector<std::string> users = {signature + end, signature + header + end, signature + header + text + end,
+                                          signature + header + late + end};
+  for (std::size_t i = 0; i < users.size(); ++i) {
+    const std::string png = dir.write("mine" + std::to_string(i) + ".png", users[i]);
+    const auto result = run_driftlab("render " + scenario + " --at 1 --size 64x64 --out " + png);
+    EXPECT_EQ(result.exit_code, 2) << i;
+    EXPECT_EQ(result.out, "driftlab: " + png + ": exists and is not a file driftlab wrote; refusing to replace it\n");
+    EXPECT_EQ(read_file(png), users[i]);
+  }
+  const std::string map_png = dir.write("m.png", users[1]);
+  const auto map = run_driftlab("map " + source_path("worlds/room.yaml") + " --out " + dir.path("m.yaml"));
+  EXPECT_EQ(map.exit_code, 2) << map.out;
+  EXPECT_NE(map.out.find(map_png + ": exists and is not a file driftlab wrote"), std::string::npos) << map.out;
+  EXPECT_EQ(read_file(map_png), users[1]);
+
+  // plot writes errors.png and its siblings into a run folder: a user's file
+  // of that name there stays; once gone, plot writes its own, and replaces them.
+  ASSERT_EQ(run_driftlab("run " + scenario + " --out " + dir.path("run")).exit_code, 0);
+  dir.write("run/errors.png", users[2]);
+  const auto refused = run_driftlab("plot " + dir.path("run"));
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_EQ(refused.out, "driftlab plot: " + dir.path("run/errors.png") + ": exists and is not a file driftlab wrote; refusing to replace it\n");
+  EXPECT_EQ(read_file(dir.path("run/errors.png")), users[2]);
+  fs::remove(dir.path("run/errors.png"));
+  for (int i = 0; i < 2; ++i) ASSERT_EQ(run_driftlab("plot " + dir.path("run")).exit_code, 0);
+  EXPECT_NE(read_file(dir.path("run/errors.png")).find(std::string("tEXtSoftware\0driftlab", 21)), std::string::npos);
+}
+
 TEST(SweepFolder, AnInterruptedSweepsRunsAreKeptUntilTheUserSaysOtherwise) {
   TempDir dir;
   const std::string scenario = dir.write("s.yaml", short_scenario(60.0));

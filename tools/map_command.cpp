@@ -6,6 +6,7 @@
 
 #include "estimators/occupancy_grid.h"
 #include "sim/config/config_error.h"
+#include "sim/model/map_image.h"
 #include "sim/model/map_server_map.h"
 #include "sim/model/world_description.h"
 #include "sim/model/world_map.h"
@@ -30,7 +31,7 @@ int map_command(const std::string& world_path, const std::string& out_yaml, doub
   if (yaml_path.extension() != ".yaml") throw ConfigError({out_yaml, 0, 0}, "--out must name a .yaml file");
   const bool png = image_format == "png";
   const std::filesystem::path image_path = std::filesystem::path(yaml_path).replace_extension(png ? ".png" : ".pgm");
-  const std::string image_signature = png ? kPngSignature : "P5\n";
+  const std::string image_signature = png ? kPngSignature : kDriftlabPgmSignature;
   check_output_file(out_yaml, kMapServerYamlSignature);
   check_output_file(image_path.string(), image_signature);
 

@@ -1,12 +1,15 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/output_file.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 #include <unistd.h>
+
+#include "sim/model/png_codec.h"
 
 namespace driftlab {
 
@@ -22,10 +25,15 @@ void check_output_file(const std::string& path, const std::string& signature) {
     if (!fs::is_regular_file(status)) {
       throw std::runtime_error(path + ": exists and is not a plain file; refusing to replace it");
     }
+    // Enough of the file for its signature and, in a PNG, the chunks before
+    // its image (a PNG of the user's begins as driftlab's do: its text says whose).
     std::ifstream in(path, std::ios::binary);
-    std::string head(signature.size(), '\0');
+    std::string head(std::max<std::size_t>(signature.size(), 64 << 10), '\0');
     in.read(head.data(), static_cast<std::streamsize>(head.size()));
-    if (!in || head != signature) {
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    const bool ours = head.compare(0, signature.size(), signature) == 0 && head.size() >= signature.size() &&
+                      (signature != kPngSignature || png_written_by_driftlab(head));
+    if (!ours) {
       throw std::runtime_error(path + ": exists and is not a file driftlab wrote; refusing to replace it");
     }
   }

@@ -47,6 +47,9 @@ NEES_BAND = (0.2158, 9.3484)
 RUN_PLOTS = ("errors", "nees", "trajectories")
 SWEEP_PLOTS = ("sweep_metrics", "sweep_rates")
 COLOURS = ["#d62728", "#1f77b4", "#2ca02c", "#ff7f0e", "#9467bd", "#17becf"]  # as the snapshots
+# A PNG whose text says driftlab wrote it is one driftlab may replace; a
+# user's PNG of the same name is left alone (tools/output_file.h).
+METADATA = {"png": {"Software": "driftlab"}}
 # Overlapping estimates (dead reckoning two ways, say) stay apart in print and
 # for readers who do not tell the colours apart.
 STYLES = ["-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (3, 1, 1, 1, 1, 1))]
@@ -83,7 +86,7 @@ def column(rows, name):
 def save(fig, folder, name, fmt):
     """Writes the figure beside its final name, then renames: never a half-written file."""
     path = os.path.join(folder, name + "." + fmt)
-    fig.savefig(path + ".partial." + fmt, dpi=80, format=fmt)
+    fig.savefig(path + ".partial." + fmt, dpi=80, format=fmt, metadata=METADATA.get(fmt))
     plt.close(fig)
     os.replace(path + ".partial." + fmt, path)
 
@@ -120,7 +123,7 @@ def plot_fit_residuals(csv_path, out):
         scatter.set_title("%s residuals against the window's motion (±2σ, ±3σ)" % label)
     fig.tight_layout()
     partial = out + ".partial.png"
-    fig.savefig(partial, dpi=110)
+    fig.savefig(partial, dpi=110, metadata=METADATA["png"])
     plt.close(fig)
     os.replace(partial, out)
     print(out)
@@ -144,12 +147,15 @@ def main(argv):
         return 2
     sweep = os.path.exists(os.path.join(folder, "sweep.json"))
     kind = "sweep folder" if sweep else "run folder"
+    files = [n + "." + fmt for n in (SWEEP_PLOTS if sweep else RUN_PLOTS)]
+    refused = not_ours(folder, files)
+    if refused:
+        print("driftlab plot: %s: exists and is not a file driftlab wrote; refusing to replace it" % refused, file=sys.stderr)
+        return 2
     try:
         if sweep:
-            names = SWEEP_PLOTS
             plot_sweep(folder, fmt, *load_sweep(folder))
         else:
-            names = RUN_PLOTS
             rows, metrics, segments = load(folder)
             plot(folder, fmt, rows, metrics, segments)
     except FileNotFoundError as e:
@@ -160,11 +166,46 @@ def main(argv):
         what = "no column or key %s" % e if isinstance(e, KeyError) else str(e)
         print("driftlab plot: %s: not a %s driftlab wrote: %s" % (folder, kind, what), file=sys.stderr)
         return 2
-    files = [n + "." + fmt for n in names]
     claim(folder, files)
     for name in files:
         print(os.path.join(folder, name))
     return 0
+
+
+def png_written_by_driftlab(path):
+    """Whether a PNG's chunks before its image hold tEXt "Software: driftlab"
+    (as sim/model/png_codec.cpp checks): a PNG of the user's is a PNG too."""
+    with open(path, "rb") as f:
+        head = f.read(64 << 10)
+    if not head.startswith(b"\x89PNG\r\n\x1a\n"):
+        return False
+    at = 8
+    while at + 8 <= len(head):
+        length = int.from_bytes(head[at:at + 4], "big")
+        kind = head[at + 4:at + 8]
+        if kind in (b"IDAT", b"IEND"):
+            return False
+        if kind == b"tEXt" and head[at + 8:at + 8 + length] == b"Software\0driftlab":
+            return True
+        at += 12 + length
+    return False
+
+
+def not_ours(folder, names):
+    """The first of the plots to write whose path holds something driftlab
+    did not write (not in the folder's .driftlab marker, nor a PNG of
+    driftlab's), or None: nothing of the user's is replaced."""
+    marker = os.path.join(folder, ".driftlab")
+    listed = set(open(marker).read().splitlines()) if os.path.isfile(marker) else set()
+    for name in names:
+        path = os.path.join(folder, name)
+        if not os.path.lexists(path):
+            continue
+        if not os.path.isfile(path) or os.path.islink(path):
+            return path
+        if name not in listed and not (name.endswith(".png") and png_written_by_driftlab(path)):
+            return path
+    return None
 
 
 def claim(run_dir, names):

@@ -140,7 +140,7 @@ PixelImage read_map_image(const std::string& path) {
 
 std::string encode_pgm(const PixelImage& grey) {
   if (grey.channels != 1) throw std::invalid_argument("encode_pgm: a grey image has 1 channel");
-  std::string out = "P5\n" + std::to_string(grey.width) + " " + std::to_string(grey.height) + "\n255\n";
+  std::string out = kDriftlabPgmSignature + std::to_string(grey.width) + " " + std::to_string(grey.height) + "\n255\n";
   out.append(reinterpret_cast<const char*>(grey.pixels.data()), grey.pixels.size());
   return out;
 }

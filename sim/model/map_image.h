@@ -27,5 +27,8 @@ PixelImage decode_map_image(const std::string& bytes, const std::string& path);
 
 // A grey image (1 channel) as a binary PGM file's bytes.
 std::string encode_pgm(const PixelImage& grey);
+// How each PGM encode_pgm writes begins (a comment names driftlab): one
+// that begins so is driftlab's to replace.
+inline const std::string kDriftlabPgmSignature = "P5\n# driftlab\n";
 
 }  // namespace driftlab

@@ -44,6 +44,22 @@ int color_type_of(int channels) {
 
 }  // namespace
 
+bool png_written_by_driftlab(const std::string& head) {
+  static const std::string kSignature = "\x89PNG\r\n\x1a\n", kSoftware("Software\0driftlab", 17);
+  if (head.compare(0, kSignature.size(), kSignature) != 0) return false;
+  // Chunks: a 4-byte big-endian length, a 4-byte type, the data, a CRC.
+  for (std::size_t at = kSignature.size(); at + 8 <= head.size();) {
+    std::uint32_t length = 0;
+    for (int i = 0; i < 4; ++i) length = length << 8 | static_cast<unsigned char>(head[at + static_cast<std::size_t>(i)]);
+    const std::string type = head.substr(at + 4, 4);
+    if (type == "IDAT" || type == "IEND") return false;  // libpng writes text before the image
+    if (type == "tEXt" && length == kSoftware.size() && head.compare(at + 8, kSoftware.size(), kSoftware) == 0) return true;
+    if (length > head.size()) return false;
+    at += 12 + static_cast<std::size_t>(length);
+  }
+  return false;
+}
+
 std::string encode_png(int width, int height, int channels, const std::uint8_t* pixels) {
   const int color_type = color_type_of(channels);
   std::string out;
@@ -60,6 +76,12 @@ std::string encode_png(int width, int height, int channels, const std::uint8_t* 
   png_set_write_fn(png, &out, append, flush);
   png_set_IHDR(png, info, static_cast<png_uint_32>(width), static_cast<png_uint_32>(height), 8, color_type,
                PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+  char key[] = "Software", text[] = "driftlab";
+  png_text software{};
+  software.compression = PNG_TEXT_COMPRESSION_NONE;
+  software.key = key;
+  software.text = text;
+  png_set_text(png, info, &software, 1);
   png_write_info(png, info);
   const std::size_t row_bytes = static_cast<std::size_t>(width) * static_cast<std::size_t>(channels);
   for (int y = 0; y < height; ++y) png_write_row(png, const_cast<png_bytep>(pixels + static_cast<std::size_t>(y) * row_bytes));

@@ -19,8 +19,14 @@ struct PixelImage {
   std::vector<std::uint8_t> pixels;  // width·height·channels
 };
 
-// The PNG file's bytes; throws std::runtime_error if libpng fails.
+// The PNG file's bytes, with a tEXt chunk "Software: driftlab" before the
+// image data; throws std::runtime_error if libpng fails.
 std::string encode_png(int width, int height, int channels, const std::uint8_t* pixels);
+
+// Whether the start of a PNG file (its first 64 KB will do) holds that
+// chunk: driftlab replaces a PNG of its own, not one that merely is a PNG.
+// Its plots (tools/plot_run.py) carry the same.
+bool png_written_by_driftlab(const std::string& head);
 
 // A PNG file's image, any colour type and depth brought to 8 bits (a
 // palette expanded to RGB(A), 16 bits cut to their high byte). Images of
