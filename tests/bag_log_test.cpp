@@ -3,7 +3,11 @@
 // for ROS 1; SQLite and Fast CDR in rosbag2's layout for ROS 2), read back
 // through a replay config, must give what the text logs' rules give; and a
 // run's own bag must replay to the run's hash.
+#include <sys/wait.h>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -787,6 +791,30 @@ TEST(RunBag, ReplaysToTheRunsHashAndNeverOverwritesAnotherFile) {
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_NE(refused.out.find("exists and is not a bag driftlab wrote"), std::string::npos) << refused.out;
   EXPECT_EQ(read_file(dir.path("mine.bag")), "precious");
+}
+
+// A disk that fills while the bag is written (here a 64 KB limit on the
+// size of any file, RLIMIT_FSIZE, with SIGXFSZ ignored so that a write fails
+// as on a full disk): one line naming the bag, exit 2, and nothing left
+// behind, neither the bag nor its partial file nor the run folder. rosbag
+// threw from its destructor on it (std::terminate, exit 134).
+TEST(RunBag, ADiskThatFillsWhileTheBagIsWrittenIsAnErrorAndLeavesNothing) {
+  for (const char* name : {"run.bag", "run.mcap", "ros2_folder"}) {
+    TempDir dir;
+    const std::string command = "bash -c 'trap \"\" XFSZ; ulimit -f 64; exec " + std::string(DRIFTLAB_EXE) + " run " +
+                                source_path("scenarios/quickstart.yaml") + " --bag " + dir.path(name) + " --out " +
+                                dir.path("run") + "' 2>&1";
+    FILE* pipe = ::popen(command.c_str(), "r");
+    std::string out;
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+    const int status = ::pclose(pipe);
+    ASSERT_TRUE(WIFEXITED(status)) << name << ": " << out;
+    EXPECT_EQ(WEXITSTATUS(status), 2) << name << ": " << out;
+    EXPECT_NE(out.find("cannot write the bag " + dir.path(name)), std::string::npos) << name << ": " << out;
+    EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << name << ": " << out;
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path())) ADD_FAILURE() << name << " left " << entry.path();
+  }
 }
 
 // The viewers' layouts in examples/viewers name only topics a driftlab bag

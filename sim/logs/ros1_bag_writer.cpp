@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/logs/ros1_bag_writer.h"
 
+#include <memory>
+
 #include <rosbag/bag.h>
 
 #include "sim/logs/ros_console.h"
@@ -12,23 +14,44 @@ namespace {
 
 class Ros1BagSink : public RunBagSink {
  public:
-  explicit Ros1BagSink(const std::string& path) : bag_(path, rosbag::bagmode::Write) { bag_.setCompression(rosbag::compression::LZ4); }
-  void close() { bag_.close(); }
-  void write(const std::string& t, const ros::Time& r, const std_msgs::String& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8MultiArray& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const rosgraph_msgs::Clock& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const tf2_msgs::TFMessage& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const sensor_msgs::JointState& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const geometry_msgs::PoseStamped& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const nav_msgs::Odometry& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const sensor_msgs::Range& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const sensor_msgs::LaserScan& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const nav_msgs::OccupancyGrid& m) override { bag_.write(t, r, m); }
-  void write(const std::string& t, const ros::Time& r, const visualization_msgs::MarkerArray& m) override { bag_.write(t, r, m); }
+  explicit Ros1BagSink(const std::string& path) : bag_(std::make_unique<rosbag::Bag>(path, rosbag::bagmode::Write)) {
+    bag_->setCompression(rosbag::compression::LZ4);
+  }
+  // A bag whose write failed (a full disk) would try again to write its
+  // index when destroyed, and throw from the destructor (std::terminate,
+  // exit 134): it is let go instead. Its file is removed by the caller, and
+  // its descriptor, with the space, goes when driftlab exits on the error.
+  ~Ros1BagSink() {
+    if (failed_) static_cast<void>(bag_.release());
+  }
+  void close() {
+    failed_ = true;
+    bag_->close();
+    failed_ = false;
+  }
+  void write(const std::string& t, const ros::Time& r, const std_msgs::String& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const std_msgs::UInt8MultiArray& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const rosgraph_msgs::Clock& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const tf2_msgs::TFMessage& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const sensor_msgs::JointState& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const geometry_msgs::PoseStamped& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const nav_msgs::Odometry& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const sensor_msgs::Range& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const sensor_msgs::LaserScan& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const nav_msgs::OccupancyGrid& m) override { write_message(t, r, m); }
+  void write(const std::string& t, const ros::Time& r, const visualization_msgs::MarkerArray& m) override { write_message(t, r, m); }
 
  private:
-  rosbag::Bag bag_;
+  template <typename Message>
+  void write_message(const std::string& topic, const ros::Time& time, const Message& message) {
+    failed_ = true;
+    bag_->write(topic, time, message);
+    failed_ = false;
+  }
+
+  std::unique_ptr<rosbag::Bag> bag_;
+  bool failed_ = false;
 };
 
 }  // namespace
