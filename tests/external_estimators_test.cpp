@@ -3,6 +3,7 @@
 // programs over the pipe protocol. Their params are checked like any key,
 // their faults end a run with one line naming them, and their runs are as
 // deterministic as the built-in estimators'.
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -420,13 +421,27 @@ TEST(ProcessEstimator, EachWayOfGoingWrongIsOneLineNamingTheMessage) {
   EXPECT_NE(m.find("answered a number that is not finite (NaN or Infinity)"), std::string::npos) << m;
 }
 
+TEST(ProcessEstimator, AStartUpSlowerThanAnAnswerIsNoHangTheHelloHasItsOwnTimeout) {
+  // 2.5 s before it reads the hello, 2 s allowed an answer: the hello's own
+  // 60 s covers it; limited to 2 s too, it is the hello that fails (it
+  // cannot answer before 2.5 s, however idle the machine).
+  TempDir dir;
+  const std::string slow = dir.write("s.yaml", scenario_text(process_estimator("slow_start", "    timeout_s: 2\n")));
+  EXPECT_EQ(failure_of([&] { run_file(slow); }), "(no failure)");
+  const std::string strict =
+      dir.write("t.yaml", scenario_text(process_estimator("slow_start", "    timeout_s: 2\n    hello_timeout_s: 2\n")));
+  const std::string m = failure_of([&] { run_file(strict); });
+  EXPECT_NE(m.find("message 1 (hello): sent no answer within 2 s"), std::string::npos) << m;
+}
+
 TEST(ProcessEstimator, AProgramThatHangsIsKilledAndReaped) {
   TempDir dir;
   const std::string pid_file = dir.path("pid");
   const std::string path = dir.write("p.yaml", scenario_text(process_estimator("pid, " + pid_file, "    timeout_s: 2\n")));
   const std::string m = failure_of([&] { run_file(path); });
   EXPECT_NE(m.find("sent no answer within 2 s"), std::string::npos) << m;
-  // The program wrote its pid before it answered the hello (2 s leaves time to start on a loaded machine).
+  // The program wrote its pid before it answered the hello, which has its own
+  // 60 s (hello_timeout_s): a start-up slowed by a loaded machine is no hang.
   const pid_t pid = std::stoi(read_file(pid_file));
   EXPECT_NE(::kill(pid, 0), 0);  // gone, and not a zombie of ours either
   EXPECT_EQ(errno, ESRCH);
@@ -436,6 +451,13 @@ TEST(ProcessEstimator, ARefusedParameterIsAConfigErrorAtItsLine) {
   TempDir dir;
   const std::string path = dir.write("p.yaml", scenario_text(process_estimator("refuse_param", "    params:\n      gate: 3.0\n")));
   EXPECT_EQ(error_of([&] { run_file(path); }), path + ":14:13: estimators.mine.params.gate must lie in [0, 1], got 3");
+  // Set by an override, the refusal names the override, whether it set the key or the map holding it.
+  const std::string fine = dir.write("q.yaml", scenario_text(process_estimator("refuse_param", "    params:\n      gate: 0.5\n")));
+  EXPECT_EQ(error_of([&] { driftlab::run_scenario(driftlab::load_scenario(fine)); }), "(no error)");
+  for (const std::string set : {"estimators.mine.params.gate=3", "estimators.mine.params={gate: 3}"}) {
+    EXPECT_EQ(error_of([&] { driftlab::run_scenario(driftlab::load_scenario(fine, {}, {driftlab::parse_override(set, "--set")})); }),
+              fine + ", --set " + set + ": estimators.mine.params.gate must lie in [0, 1], got 3");
+  }
 }
 
 TEST(ProcessEstimator, AProgramThatCannotStartIsRefusedWithTheConfig) {
@@ -455,6 +477,38 @@ TEST(ProcessEstimator, AProgramThatCannotStartIsRefusedWithTheConfig) {
   } catch (const std::runtime_error& e) {
     EXPECT_EQ(std::string(e.what()), "cannot start '" + dir.path("gone") + "': No such file or directory");
   }
+}
+
+TEST(ProcessEstimator, AFailedRunKeepsTheProgramsWholeStderrBesideItsFolder) {
+  // A Python estimator that raises: the error line quotes the traceback's
+  // last line; DIR.failed keeps all of it, with error.json saying status
+  // error, and no run folder passes for a result. Again, it replaces its own.
+  TempDir dir;
+  const std::string path = dir.write("t.yaml", scenario_text(process_estimator("traceback")));
+  for (int i = 0; i < 2; ++i) {
+    const auto result = run_driftlab("run " + path + " --out " + dir.path("run"));
+    EXPECT_EQ(result.exit_code, 1) << result.out;
+    EXPECT_EQ(std::count(result.out.begin(), result.out.end(), '\n'), 1) << result.out;
+    EXPECT_NE(result.out.find("its stderr ends: ValueError: the filter diverged on purpose"), std::string::npos) << result.out;
+    EXPECT_NE(result.out.find("its whole log: " + dir.path("run.failed") + "/mine.log"), std::string::npos) << result.out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path("run")));
+  const std::string log = read_file(dir.path("run.failed/mine.log"));
+  EXPECT_EQ(log.rfind("Traceback (most recent call last):", 0), 0u) << log;
+  EXPECT_GE(std::count(log.begin(), log.end(), '\n'), 10) << log;  // 24 lines from Python 3.11, which folds the recursion
+  EXPECT_NE(log.find("in deeper"), std::string::npos);
+  EXPECT_NE(log.find("ValueError: the filter diverged on purpose\n"), std::string::npos);
+  const std::string error = read_file(dir.path("run.failed/error.json"));
+  EXPECT_NE(error.find("\"status\": \"error\""), std::string::npos) << error;
+  EXPECT_NE(error.find("\"estimator\": \"mine\""), std::string::npos) << error;
+  EXPECT_FALSE(std::filesystem::exists(dir.path("run.failed/metrics.json")));
+  // A folder of the user's of that name is not replaced: the failure is still the line.
+  std::filesystem::remove_all(dir.path("run.failed"));
+  dir.write("run.failed/notes.txt", "mine\n");
+  const auto kept = run_driftlab("run " + path + " --out " + dir.path("run"));
+  EXPECT_EQ(kept.exit_code, 1) << kept.out;
+  EXPECT_NE(kept.out.find("its log could not be kept"), std::string::npos) << kept.out;
+  EXPECT_EQ(read_file(dir.path("run.failed/notes.txt")), "mine\n");
 }
 
 TEST(ProcessEstimator, ItsStderrIsKeptInTheRunFolder) {

@@ -7,7 +7,9 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <algorithm>
 #include <limits>
+#include <sstream>
 
 #include "sim/session/expectations.h"
 #include "sim/session/run_folder.h"
@@ -163,6 +165,78 @@ TEST(EstimationSession, CountsRecordsWithANonFiniteEstimateAndFailsTheRun) {
   EXPECT_FALSE(run_passed(result, {}));
   result.non_finite_records = 0;
   EXPECT_TRUE(run_passed(result, {}));
+}
+
+// An estimator whose answers are finite and absurd: 1e308 m east, 1e40 m south.
+class FarEstimator : public PoseEstimator {
+ public:
+  const std::string& name() const override { return name_; }
+  void on_encoder(const EncoderReading&) override {}
+  void on_odometry(double, const OdometryIncrement&) override {}
+  Pose2 pose_map_base() const override { return {1e308, -1e40, 3.0}; }
+  std::optional<Eigen::Matrix3d> covariance_map() const override { return Eigen::Matrix3d::Identity() * 1e300; }
+
+ private:
+  std::string name_ = "far";
+};
+
+std::size_t fields(const std::string& line, char separator) {
+  return static_cast<std::size_t>(std::count(line.begin(), line.end(), separator)) + 1;
+}
+
+TEST(RunFolder, AnAbsurdButFiniteEstimateIsWrittenWholeEveryRowItsFieldsAndItsNewline) {
+  TempDir dir;
+  Scenario setup = load_scenario(source_path("scenarios/quickstart.yaml"));
+  setup.estimators.clear();  // the one below instead
+  setup.expectations = {};
+  {
+    RunFolderWriter writer(dir.path("run"));
+    RecordOptions options;
+    options.folder = &writer;
+    std::vector<std::unique_ptr<PoseEstimator>> estimators;
+    estimators.push_back(std::make_unique<FarEstimator>());
+    EstimationSession session(setup, std::move(estimators), true, options);
+    const Pose2 truth{1.0, 2.0, 0.5};
+    for (int i = 0; i < 3; ++i) session.record(0.1 * i, &truth);
+    const RunResult result = session.finish();
+    EXPECT_GT(result.estimates[0].metrics.ate_rmse_m, 1e307);  // scored as it is: the worst there is
+    writer.finish(setup, result, check_expectations(setup.expectations, result));
+  }
+  std::istringstream csv(read_file(dir.path("run/trajectory.csv")));
+  std::string header, line;
+  std::getline(csv, header);
+  std::size_t rows = 0;
+  for (; std::getline(csv, line); ++rows) {
+    ASSERT_EQ(fields(line, ','), fields(header, ',')) << line.substr(0, 200);
+    std::istringstream cells(line);
+    std::string t, x, y, theta, far_x, far_y;
+    std::getline(cells, t, ','), std::getline(cells, x, ','), std::getline(cells, y, ','), std::getline(cells, theta, ',');
+    std::getline(cells, far_x, ','), std::getline(cells, far_y, ',');
+    EXPECT_EQ(std::strtod(far_x.c_str(), nullptr), 1e308);
+    EXPECT_EQ(std::strtod(far_y.c_str(), nullptr), -1e40);
+  }
+  EXPECT_EQ(rows, 3u);
+  std::istringstream tum(read_file(dir.path("run/far.tum")));
+  std::size_t poses = 0;
+  for (; std::getline(tum, line);) {
+    if (line.rfind("#", 0) == 0) continue;
+    ASSERT_EQ(fields(line, ' '), 8u) << line.substr(0, 200);
+    EXPECT_EQ(std::strtod(line.substr(line.find(' ') + 1).c_str(), nullptr), 1e308);
+    ++poses;
+  }
+  EXPECT_EQ(poses, 3u);
+}
+
+TEST(EstimationSession, ATruthThatIsNotFiniteEndsTheRunAsAnError) {
+  // The physics diverged: nothing can be scored against it, and it is no result.
+  std::vector<std::unique_ptr<PoseEstimator>> estimators;
+  estimators.push_back(std::make_unique<FarEstimator>());
+  const EstimationSetup setup;
+  EstimationSession session(setup, std::move(estimators), true);
+  const Pose2 truth{};
+  session.record(0.0, &truth);
+  const Pose2 diverged{std::nan(""), 0.0, 0.0};
+  EXPECT_THROW(session.record(0.1, &diverged), std::runtime_error);
 }
 
 TEST(MemoryExpectation, JudgesTheGrowthFromTheFirstSampleAfterSettlingToThePeak) {

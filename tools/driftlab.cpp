@@ -137,7 +137,12 @@ int run_command(const RunCommandOptions& o) {
     options.recording.folder = &*folder;
     options.recording.keep_last = driftlab::kTrailRecords;
   }
-  const driftlab::RunResult result = driftlab::run_scenario(scenario, options);
+  driftlab::RunResult result;
+  try {
+    result = driftlab::run_scenario(scenario, options);
+  } catch (const driftlab::EstimatorFailure& failure) {
+    driftlab::keep_failed_run(failure, out_dir, scenario);
+  }
   const auto outcomes = driftlab::check_expectations(scenario.expectations, result);
   const std::pair<std::string, std::string> invocation{"invocation.json", driftlab::invocation_json(sets)};
   if (folder) {

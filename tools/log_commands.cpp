@@ -149,7 +149,12 @@ int replay_command(const std::string& config_path, std::string out_dir, bool all
   recording.snapshots = &snapshots;
   recording.folder = &folder;
   recording.keep_last = kTrailRecords;
-  const RunResult result = replay_log(config, recording);
+  RunResult result;
+  try {
+    result = replay_log(config, recording);
+  } catch (const EstimatorFailure& failure) {
+    keep_failed_run(failure, out_dir, config.setup);
+  }
   const auto outcomes = check_expectations(config.setup.expectations, result);
   folder.finish(config.setup, result, outcomes, {{"invocation.json", invocation_json({})}});
   std::printf("driftlab replay: %s: %.1f s of log (%zu estimates recorded%s) in %.2f s, hash %016llx\n",

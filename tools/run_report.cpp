@@ -2,6 +2,8 @@
 #include "tools/run_report.h"
 #include "tools/command_output.h"
 
+#include "sim/session/run_folder.h"
+
 #include <cmath>
 #include <cstdio>
 
@@ -104,6 +106,17 @@ int report_run(const RunResult& result, const std::vector<ExpectationOutcome>& o
   }
   std::printf("run folder: %s\n", out_dir.c_str());
   return failed ? kExitThresholdMissed : kExitPassed;
+}
+
+void keep_failed_run(const EstimatorFailure& failure, const std::string& out_dir, const EstimationSetup& setup) {
+  if (failure.estimator().empty() || failure.log().empty()) throw failure;
+  std::string kept;
+  try {
+    kept = write_failed_run_folder(out_dir, setup, failure.what(), failure.estimator(), failure.log());
+  } catch (const std::exception& e) {
+    throw EstimatorFailure(std::string(failure.what()) + " (its log could not be kept: " + e.what() + ")");
+  }
+  throw EstimatorFailure(std::string(failure.what()) + "; its whole log: " + kept + "/" + failure.estimator() + ".log");
 }
 
 }  // namespace driftlab

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/external/checked_estimator.h"
 #include "sim/session/expectations.h"
 #include "sim/run/scenario_runner.h"
 
@@ -16,5 +17,10 @@ namespace driftlab {
 // its exit code: 0 when every threshold held, 1 when one was missed or the
 // robot tipped over. Notes the folder for --json (command_output.h).
 int report_run(const RunResult& result, const std::vector<ExpectationOutcome>& outcomes, const std::string& out_dir);
+
+// A run an estimator failed: keeps `<out_dir>.failed` with the estimator's
+// whole log when the failure carries one (write_failed_run_folder), then
+// throws the failure again, its line naming that log. The run has no result.
+[[noreturn]] void keep_failed_run(const EstimatorFailure& failure, const std::string& out_dir, const EstimationSetup& setup);
 
 }  // namespace driftlab

@@ -11,7 +11,7 @@ namespace driftlab {
 
 namespace {
 
-// command, working_directory and timeout_s; the program is looked for here,
+// command, working_directory, timeout_s and hello_timeout_s; the program is looked for here,
 // its params are read when it starts.
 ProcessTypeSettings read_process(YamlMap& entry, const EstimatorReading&) {
   ProcessTypeSettings settings;
@@ -35,6 +35,7 @@ ProcessTypeSettings read_process(YamlMap& entry, const EstimatorReading&) {
     entry.fail("command", "'" + p.command[0] + "' " + problem);
   }
   p.timeout_s = entry.number("timeout_s", p.timeout_s, {1e-3, 3600.0, false});
+  p.hello_timeout_s = entry.number("hello_timeout_s", p.hello_timeout_s, {1e-3, 3600.0, false});
   settings.params.file = source;
   settings.params.field = entry.field("params");
   if (entry.has("params")) settings.params.node = entry.map("params").node();

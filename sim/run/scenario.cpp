@@ -385,6 +385,7 @@ Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> see
     apply_overrides(yaml, {overrides.begin(), overrides.begin() + static_cast<std::ptrdiff_t>(count)}, path);
     Scenario scenario = read_scenario(yaml, path, seed_override);
     scenario.source_text = text;
+    for (const ScenarioOverride& o : overrides) scenario.override_origins.emplace_back(o.key, o.origin());
     return scenario;
   };
   try {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -88,6 +89,10 @@ struct EstimationSetup {
   std::string description;
   std::string source_file;
   std::string source_text;  // the config as it was read at load: the copy a run folder keeps
+  // Each --set and --grid override's key and origin ("--set k=v"), in order:
+  // an error found only when the run starts (a program refusing its params)
+  // names the override that set the value, as one found at load does.
+  std::vector<std::pair<std::string, std::string>> override_origins;
   WorldDescription world;  // a scenario's with its surface overrides applied; empty in a replay without one
   RobotDescription robot;
   std::uint64_t seed = 1;

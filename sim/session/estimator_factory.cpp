@@ -40,6 +40,17 @@ std::vector<std::unique_ptr<PoseEstimator>> make_estimators(const EstimationSetu
     } catch (const std::invalid_argument& e) {
       // What the reader could not check at load (a map too large to lay out then) is refused here.
       throw ConfigError(config.where, "estimators." + config.name + ": " + e.what());
+    } catch (const ConfigError& e) {
+      // A value an override set (a program refusing --set estimators.NAME.params.gate=3)
+      // is named by that override, the last to set the field or a map above it.
+      for (auto o = setup.override_origins.rbegin(); o != setup.override_origins.rend(); ++o) {
+        const std::string& field = e.message();
+        if (field.rfind(o->first, 0) == 0 && field.size() > o->first.size() &&
+            (field[o->first.size()] == ' ' || field[o->first.size()] == '.')) {
+          throw ConfigError({setup.source_file + ", " + o->second, 0, 0}, e.message());
+        }
+      }
+      throw;
     }
   }
   return estimators;

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/session/run_folder.h"
 
+#include <algorithm>
 #include <cinttypes>
+#include <cstdarg>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -23,6 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr char kRunFolderKind[] = "run folder";
+constexpr char kFailedRunKind[] = "failed run's folder";
 
 void write_file(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
@@ -33,12 +36,25 @@ void write_file(const fs::path& path, const std::string& text) {
 
 constexpr char kTumHeader[] = "# timestamp tx ty tz qx qy qz qw (map frame; planar: z = 0, rotation about z)\n";
 
+// printf into a string as long as the text: an estimate may be any finite
+// number, and %.9f of 1e308 is 319 characters (a fixed buffer cut the row,
+// its newline with it).
+std::string printed(const char* format, ...) __attribute__((format(printf, 1, 2)));
+std::string printed(const char* format, ...) {
+  std::va_list arguments, again;
+  va_start(arguments, format);
+  va_copy(again, arguments);
+  const int length = std::vsnprintf(nullptr, 0, format, arguments);
+  va_end(arguments);
+  std::string text(static_cast<std::size_t>(std::max(length, 0)), '\0');
+  std::vsnprintf(text.data(), text.size() + 1, format, again);
+  va_end(again);
+  return text;
+}
+
 std::string tum_row(double t_s, const Pose2& pose) {
-  char line[256];
   const double half = 0.5 * pose.theta_rad;
-  std::snprintf(line, sizeof line, "%.6f %.9f %.9f 0 0 0 %.12f %.12f\n", t_s, pose.x_m, pose.y_m, std::sin(half),
-                std::cos(half));
-  return line;
+  return printed("%.6f %.9f %.9f 0 0 0 %.12f %.12f\n", t_s, pose.x_m, pose.y_m, std::sin(half), std::cos(half));
 }
 
 // The six distinct entries of a symmetric (x, y, θ) covariance.
@@ -83,10 +99,7 @@ std::string csv_row(double t_s, const Pose2* truth, const std::vector<RecordedEs
   char cell[64];
   std::snprintf(cell, sizeof cell, "%.6f", t_s);
   std::string text = cell;
-  auto add_pose = [&](const Pose2& pose) {
-    std::snprintf(cell, sizeof cell, ",%.9f,%.9f,%.9f", pose.x_m, pose.y_m, pose.theta_rad);
-    text += cell;
-  };
+  auto add_pose = [&](const Pose2& pose) { text += printed(",%.9f,%.9f,%.9f", pose.x_m, pose.y_m, pose.theta_rad); };
   if (truth) {
     add_pose(*truth);
   } else {
@@ -351,6 +364,38 @@ void RunFolderWriter::finish(const EstimationSetup& setup, const RunResult& resu
   write_owned_marker(staging, kRunFolderKind);
   replace_owned_folder(staging, target_, kRunFolderKind);
   finished_ = true;
+}
+
+std::string write_failed_run_folder(const std::string& directory, const EstimationSetup& setup, const std::string& error,
+                                    const std::string& estimator, const std::string& log) {
+  fs::path target = fs::path(directory).lexically_normal();
+  if (target.filename().empty()) target = target.parent_path();
+  target += ".failed";
+  const FolderLock lock(target, kFailedRunKind);
+  check_replaceable(target, kFailedRunKind);
+  remove_stale_staging(target);
+  std::error_code ignored;
+  if (target.has_parent_path()) fs::create_directories(target.parent_path(), ignored);
+  const fs::path staging = target.string() + ".partial-" + std::to_string(::getpid());
+  create_staging_folder(staging);
+  try {
+    JsonValue out = JsonValue::object();
+    out["status"] = "error";
+    out["error"] = error;
+    out["estimator"] = estimator;
+    out["log"] = estimator + ".log";
+    out["scenario"] = setup.name;
+    write_file(staging / "error.json", json_document(out));
+    write_file(staging / (estimator + ".log"), log);
+    if (!setup.source_text.empty()) write_file(staging / "scenario.yaml", setup.source_text);
+    seal_staging_folder(staging);
+    write_owned_marker(staging, kFailedRunKind);
+    replace_owned_folder(staging, target, kFailedRunKind);
+  } catch (...) {
+    fs::remove_all(staging, ignored);
+    throw;
+  }
+  return target.string();
 }
 
 void write_run_folder(const std::string& directory, const EstimationSetup& setup, const RunResult& result,

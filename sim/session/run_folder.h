@@ -85,6 +85,15 @@ class RunFolderWriter {
   std::vector<std::ofstream> estimate_tum_, estimate_cov_;
 };
 
+// What is left of a run an estimator failed: `<directory>.failed`, a folder
+// of its own kind (never read as a result), holding error.json (`status:
+// error`, the message, the estimator), the estimator's whole log as
+// <estimator>.log (a program's stderr: its traceback, where the error line
+// quotes only its end) and the scenario as read. It replaces only a failed
+// run's folder driftlab wrote. Returns its path.
+std::string write_failed_run_folder(const std::string& directory, const EstimationSetup& setup, const std::string& error,
+                                    const std::string& estimator, const std::string& log);
+
 // The whole folder of a finished run kept in memory: a RunFolderWriter fed
 // from the result. Throws std::runtime_error (naming the path) when the folder
 // cannot be written.

@@ -11,6 +11,8 @@ Usage: misbehaving_client.py MODE [FILE]. Modes:
   record FILE      answers the start pose and writes every line it got to FILE
   pid FILE         writes its pid to FILE, answers the hello, then hangs
   stderr           writes to stderr, then behaves
+  slow_start       sleeps 2.5 s before it reads the hello (a slow import), then behaves
+  traceback        raises 18 calls deep in its estimate (a traceback of many lines)
   setsid_child FILE  starts a child in its own session (setsid) that sleeps
                    for 10 minutes, writes that child's pid to FILE, then behaves
 """
@@ -33,6 +35,18 @@ if mode == "refuse_param":
             super().__init__(hello)
             hello.params.number("gate", 3.0, 0.0, 1.0)
     sys.exit(dl.serve(Refuses))
+if mode == "slow_start":
+    time.sleep(2.5)
+if mode == "traceback":
+    def deeper(level):
+        if level == 0:
+            raise ValueError("the filter diverged on purpose")
+        return deeper(level - 1)
+
+    class Breaks(dl.Estimator):
+        def estimate(self):
+            return deeper(18)
+    sys.exit(dl.serve(Breaks))
 if mode == "stderr":
     print("hello from stderr", file=sys.stderr, flush=True)
     sys.exit(dl.serve(dl.Estimator))
