@@ -78,6 +78,68 @@ class RobotTest(unittest.TestCase):
         self.assertAlmostEqual(delta_s, 200 * per_tick, places=15)
         self.assertAlmostEqual(delta_theta, 200 * per_tick / 0.5, places=15)
 
+    def test_an_encoder_only_estimator_follows_increments_by_default(self):
+        # Dead reckoning from counts alone, fed a replayed log's increments
+        # instead: the default on_odometry turns them into the counts that give
+        # them back (to a tick), so it drives, where it stood still before.
+        class Counts(dl.Estimator):
+            def __init__(self, hello):
+                super().__init__(hello)
+                self.pose, self.last = list(hello.start), None
+
+            def on_encoder(self, t_s, left_ticks, right_ticks):
+                if self.last is not None:
+                    ds, dtheta = self.hello.robot.increment(left_ticks - self.last[0], right_ticks - self.last[1])
+                    self.pose[0] += ds * math.cos(self.pose[2])
+                    self.pose[1] += ds * math.sin(self.pose[2])
+                    self.pose[2] += dtheta
+                self.last = (left_ticks, right_ticks)
+
+        hello = dl.Hello(HELLO)
+        estimator = Counts(hello)
+        truth = list(hello.start)
+        estimator.on_odometry(0.0, 0.0, 0.0, 0.0)
+        for k in range(1, 2001):  # 20 m of 1 cm steps, turning 0.3 rad a metre
+            estimator.on_odometry(0.01 * k, 0.01, 0.003, 0.0)
+            truth[0] += 0.01 * math.cos(truth[2])
+            truth[1] += 0.01 * math.sin(truth[2])
+            truth[2] += 0.003
+        per_tick = 2.0 * math.pi * 0.1 / 1000.0
+        # Each wheel's count is within half a tick of its distance at every step.
+        self.assertLess(math.hypot(estimator.pose[0] - truth[0], estimator.pose[1] - truth[1]), 0.02)
+        self.assertLess(abs(estimator.pose[2] - truth[2]), per_tick / 0.5)
+        # One that reads neither counts nor increments is left alone.
+        still = dl.Estimator(hello)
+        still.on_odometry(1.0, 5.0, 1.0, 0.0)
+        self.assertEqual(still.estimate(), hello.start)
+
+    def test_numpy_poses_and_covariances_are_answered(self):
+        class ArrayLike:  # what a NumPy array offers: rows that are arrays, and tolist()
+            def __init__(self, rows):
+                self.rows = rows
+
+            def tolist(self):
+                return [r.tolist() if hasattr(r, "tolist") else r for r in self.rows]
+
+            def __iter__(self):
+                return iter(self.rows)
+
+            def __len__(self):
+                return len(self.rows)
+
+        covariance = ArrayLike([ArrayLike([1.0, 0.0, 0.0]), ArrayLike([0.0, 2.0, 0.0]), ArrayLike([0.0, 0.0, 3.0])])
+        answer = dl._answer(4, (ArrayLike([1.0, 2.0, 0.5]), covariance))
+        self.assertEqual(answer, {"type": "estimate", "seq": 4, "pose": [1.0, 2.0, 0.5],
+                                  "covariance": [1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0]})
+        try:
+            import numpy
+        except ImportError:
+            return  # the NumPy case itself runs where NumPy is (python3-numpy, which the test set-up installs)
+        answer = dl._answer(5, (numpy.array([1.0, 2.0, 0.5]), numpy.diag([1.0, 2.0, 3.0])))
+        self.assertEqual(answer["covariance"], [1.0, 0.0, 0.0, 0.0, 2.0, 0.0, 0.0, 0.0, 3.0])
+        self.assertEqual(dl._answer(6, numpy.array([1.0, 2.0, 0.5]))["pose"], [1.0, 2.0, 0.5])
+        self.assertEqual(dl._answer(7, (numpy.float64(1.0), 2, 3))["pose"], [1.0, 2.0, 3.0])
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -167,7 +167,30 @@ class Estimator:
         """Cumulative encoder counts at t_s (forward positive)."""
 
     def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad):
-        """In place of encoder readings: one motion as a log's odometry reported it."""
+        """In place of encoder readings: one motion as a log's odometry reported it.
+
+        By default, for an estimator that overrides on_encoder and not this,
+        the motion becomes the cumulative counts that give it back through
+        Robot.increment (Eq 1.1 inverted: each wheel's distance over its metres
+        a tick; the fractions carried, so the counts never drift by half a
+        tick), and on_encoder is called with them: an encoder-only estimator
+        follows a replayed log's increments instead of standing still. Wheel
+        counts hold no sideways motion: an increment whose alpha_rad (the
+        move's direction off the heading) is not 0 is said once on stderr. An
+        estimator that uses neither ignores it.
+        """
+        if type(self).on_encoder is Estimator.on_encoder:
+            return
+        robot = self.hello.robot
+        state = self.__dict__.setdefault("_odometry_as_ticks", {"left": 0.0, "right": 0.0, "said": False})
+        half_track = 0.5 * robot.wheel_separation_m * delta_theta_rad
+        state["left"] += (delta_s_m - half_track) / (robot.left_wheel_scale * robot._metres_per_tick)
+        state["right"] += (delta_s_m + half_track) / (robot.right_wheel_scale * robot._metres_per_tick)
+        if not state["said"] and abs(alpha_rad) > 1e-6:
+            state["said"] = True
+            print("driftlab_estimator: on_odometry is not overridden; increments become encoder counts for on_encoder, "
+                  "which leave out their alpha_rad (%g at t = %g s)" % (alpha_rad, t_s), file=sys.stderr)
+        self.on_encoder(t_s, int(round(state["left"])), int(round(state["right"])))
 
     def on_sonar(self, t_s, transducer, range_m, max_range):
         """A sonar reading; transducer indexes hello.robot.sonars; max_range: no echo."""
@@ -185,15 +208,26 @@ def _write(stream, message):
     stream.flush()
 
 
+def _numbers(value):
+    """A pose or a covariance as a flat list of floats, whatever holds it:
+    lists, tuples, NumPy arrays (a 3 x 3 or 9), NumPy scalars."""
+    if hasattr(value, "tolist"):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [number for item in value for number in _numbers(item)]
+    return [float(value)]
+
+
 def _answer(seq, result):
+    if hasattr(result, "tolist"):
+        result = result.tolist()
     if len(result) == 2 and not isinstance(result[0], (int, float)):
         pose, covariance = result
     else:
         pose, covariance = result, None
-    message = {"type": "estimate", "seq": seq, "pose": [float(v) for v in pose]}
+    message = {"type": "estimate", "seq": seq, "pose": _numbers(pose)}
     if covariance is not None:
-        flat = [float(v) for row in covariance for v in (row if isinstance(row, (list, tuple)) else [row])]
-        message["covariance"] = flat
+        message["covariance"] = _numbers(covariance)
     return message
 
 
