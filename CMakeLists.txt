@@ -64,6 +64,9 @@ install(TARGETS driftlab_estimators driftlab_plugin EXPORT driftlabTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES tools/driftlab_estimator.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab/python)
 install(FILES LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The shipped robots, worlds, scenarios and examples, which names find
+# (`driftlab run office_global`, `world: office`: sim/config/shipped_data.h).
+install(DIRECTORY robots worlds scenarios examples DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab)
 install(TARGETS driftlab_gaussian_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/driftlab)
 install(TARGETS driftlab_pipe_null_client RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/driftlab)
 install(EXPORT driftlabTargets NAMESPACE driftlab:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab)

@@ -45,4 +45,17 @@ echo "== the installed command line: plot from ../share/driftlab, bash completio
 [ -f "$prefix/share/bash-completion/completions/driftlab" ] || { echo "no bash completion installed"; exit 1; }
 "$driftlab" plot "$work/run" >/dev/null
 [ -f "$work/run/trajectories.png" ] || { echo "the installed driftlab did not plot"; exit 1; }
+echo "== shipped data by name, from an empty folder, from the install and not the source tree"
+mkdir -p "$work/empty"
+(
+  cd "$work/empty"
+  listed=$("$driftlab" list robots)
+  [ "$listed" = "pioneer3dx  $prefix/share/driftlab/robots/pioneer3dx.urdf" ] || { echo "list robots said: $listed"; exit 1; }
+  "$driftlab" run quickstart --out "$work/by_name" | grep -q 'hash 7d805f2c963b8f41' || { echo "quickstart by name"; exit 1; }
+  grep -q "^name: quickstart" "$work/by_name/scenario.yaml"
+  printf 'name: mine\nworld: room\nrobot: pioneer3dx\nduration_s: 2\ncommands:\n  - {at: 0.5, move: 0.5}\nestimators:\n  dead_reckoning: {}\n' > mine.yaml
+  "$driftlab" run mine.yaml --out "$work/mine" >/dev/null
+  if "$driftlab" run quikstart --out "$work/none" 2>"$work/none.err"; then echo "a misspelt name ran"; exit 1; fi
+  grep -q "did you mean 'quickstart'" "$work/none.err" || { cat "$work/none.err"; exit 1; }
+)
 echo "the SDK examples build against the installed package and meet their thresholds"

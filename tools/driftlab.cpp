@@ -20,6 +20,7 @@
 //   driftlab bench [SCENARIO] --sweep N            a sweep's throughput on 1 and 2 workers, its overhead
 //   driftlab bench --bags                          replay and fit from each bag format against text
 //   driftlab score TRUTH ESTIMATE... [--align se2]  trajectories made elsewhere against the truth (evo's APE/RPE)
+//   driftlab list scenarios|worlds|robots          what a name finds (SCENARIO, world:, robot: may be names)
 // Exit codes: 0 all thresholds hold, 1 a threshold was missed or an estimator
 // (a plugin's, a program's) failed, 2 bad input or usage.
 #include <algorithm>
@@ -47,6 +48,7 @@
 #include "sim/config/build_info.h"
 #include "sim/config/config_error.h"
 #include "sim/config/nearest_name.h"
+#include "sim/config/shipped_data.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/logs/calibration_pairs.h"
 #include "sim/logs/run_bag.h"
@@ -577,6 +579,27 @@ Command add_score(CLI::App& app) {
 }
 
 // Hidden from --help; installed as share/bash-completion/completions/driftlab.
+// What a name in a config or on the command line finds (sim/config/shipped_data.h).
+Command add_list(CLI::App& app) {
+  auto kind = std::make_shared<std::string>();
+  CLI::App* list = app.add_subcommand("list", "The scenarios, worlds or robots driftlab and DRIFTLAB_PATH ship, by name");
+  list->add_option("kind", *kind, "scenarios, worlds or robots")->required()->check(CLI::IsMember({"scenarios", "worlds", "robots"}));
+  return {list, [kind] {
+            const driftlab::DataKind k = *kind == "scenarios" ? driftlab::DataKind::kScenario
+                                         : *kind == "worlds"  ? driftlab::DataKind::kWorld
+                                                              : driftlab::DataKind::kRobot;
+            const auto found = driftlab::list_data(k);
+            std::size_t width = 0;
+            for (const auto& [name, path] : found) width = std::max(width, name.size());
+            for (const auto& [name, path] : found) std::printf("%-*s  %s\n", static_cast<int>(width), name.c_str(), path.c_str());
+            if (found.empty()) {
+              std::fprintf(stderr, "driftlab list: no %s found (DRIFTLAB_PATH's folders and driftlab's own)\n", kind->c_str());
+              return kExitBadInput;
+            }
+            return kExitPassed;
+          }};
+}
+
 Command add_completion(CLI::App& app) {
   auto shell = std::make_shared<std::string>();
   CLI::App* completion = app.add_subcommand("completion", "Print a shell completion script (bash)");
@@ -628,7 +651,7 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {add_run(app),     add_fit(app),     add_umbmark(app),   add_replay(app),
                                          add_sweep(app),   add_merge(app),   add_compare(app),   add_calibrate(app),
                                          add_render(app),  add_map(app),     add_plot(app),      add_bench(app),
-                                         add_score(app),   add_completion(app)};
+                                         add_score(app),   add_list(app),    add_completion(app)};
 
   // Every command: how it speaks on stdout (tools/command_output.h).
   bool quiet = false, json = false;

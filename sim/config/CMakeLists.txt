@@ -10,6 +10,7 @@ add_library(driftlab_config STATIC
   xml_text.cpp
   build_info.cpp
   nearest_name.cpp
+  shipped_data.cpp
   available_cores.cpp
   clock_ns.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
@@ -22,6 +23,7 @@ add_custom_target(driftlab_build_revision
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
   VERBATIM)
 add_dependencies(driftlab_config driftlab_build_revision)
-target_compile_definitions(driftlab_config PRIVATE DRIFTLAB_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(driftlab_config PRIVATE DRIFTLAB_VERSION="${PROJECT_VERSION}"
+                                                  DRIFTLAB_SOURCE_TREE="${PROJECT_SOURCE_DIR}")  # shipped_data: a build's own data
 target_include_directories(driftlab_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(driftlab_config PUBLIC driftlab_estimators yaml-cpp nlohmann_json::nlohmann_json)

@@ -69,7 +69,8 @@ struct Scenario : EstimationSetup {
 // ConfigError with file, line, column and field. `seed_override` replaces the
 // file's seed (the command line's --seed); `overrides` replace keys of the file
 // before validation (--set, --grid), and an error in an overriding value names
-// the override instead of a line.
+// the override instead of a line. `path` may be a name, a scenario that
+// DRIFTLAB_PATH or driftlab ships (`office_global`: shipped_data.h).
 Scenario load_scenario(const std::string& path, std::optional<std::uint64_t> seed_override = {},
                        const std::vector<ScenarioOverride>& overrides = {});
 

@@ -11,6 +11,7 @@
 #include "estimators/sonar_model.h"
 #include "estimators/trajectory_metrics.h"
 #include "sim/config/model_parameters.h"
+#include "sim/config/shipped_data.h"
 #include "sim/config/nearest_name.h"
 #include "sim/estimator_types/estimator_types.h"
 #include "sim/model/world_map.h"
@@ -19,6 +20,17 @@
 namespace driftlab {
 
 namespace {
+
+// A world or robot key's file: a path relative to the config, or a name
+// (`world: office`) looked up as shipped_data.h says.
+std::string data_file(YamlMap& root, const char* key, DataKind kind) {
+  const std::string value = root.required_string(key);
+  if (!is_data_name(value)) return resolve_config_path(root.file(), value);
+  const std::string folder = std::filesystem::path(root.file()).parent_path().string();
+  const std::string file = find_data_file(kind, value, folder);
+  if (file.empty()) root.fail(key, "'" + value + "' " + data_not_found(kind, value, folder));
+  return file;
+}
 
 constexpr std::int64_t kMostSweepSeeds = 100'000;
 
@@ -303,8 +315,8 @@ EstimationSetup read_estimation_setup(YamlMap& root, const SetupReading& reading
   s.description = root.string("description", "");
 
   // World and robot first: later keys refer to them.
-  const std::string robot_file = resolve_config_path(path, root.required_string("robot"));
-  if (!reading.replay || root.has("world")) s.world = load_world(resolve_config_path(path, root.required_string("world")));
+  const std::string robot_file = data_file(root, "robot", DataKind::kRobot);
+  if (!reading.replay || root.has("world")) s.world = load_world(data_file(root, "world", DataKind::kWorld));
   s.robot = load_robot(robot_file);
 
   s.seed = static_cast<std::uint64_t>(
