@@ -58,6 +58,9 @@ target_include_directories(driftlab_estimators PUBLIC $<BUILD_INTERFACE:${PROJEC
 set_target_properties(driftlab_estimators PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME estimators)
 find_package(Threads REQUIRED)
 target_link_libraries(driftlab_estimators PUBLIC Eigen3::Eigen Threads::Threads)
+# Eigen and the standard library, parsed once for every file here (not the
+# installed SDK's concern: a plugin builds as its author's build says).
+target_precompile_headers(driftlab_estimators PRIVATE <Eigen/Core> <Eigen/Dense> <algorithm> <cmath> <string> <vector>)
 
 # A user's code that includes these headers needs C++17 too, whatever its own default.
 target_compile_features(driftlab_estimators PUBLIC cxx_std_17)

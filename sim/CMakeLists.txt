@@ -14,6 +14,23 @@
 #   sweep    many runs on worker processes, their folders, aggregates and gates
 # estimator_types, session and logs link neither Bullet nor OSMesa: a replay runs without them.
 find_package(PkgConfig REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+# The headers nearly every file of sim/ and tools/ parses (Eigen, yaml-cpp,
+# JSON, the standard library's), precompiled once for all their layers: they
+# were a sixth to a half of each file's compile, twice over in CI. Layers
+# that never include yaml-cpp or JSON see their declarations, not their code:
+# what a layer may include is still tests/layer_dependencies.py's to say.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/sim_headers.cpp "// the precompiled headers' own unit\n")
+add_library(driftlab_sim_headers OBJECT ${CMAKE_CURRENT_BINARY_DIR}/sim_headers.cpp)
+target_link_libraries(driftlab_sim_headers PRIVATE driftlab_estimators yaml-cpp nlohmann_json::nlohmann_json)
+target_precompile_headers(driftlab_sim_headers PRIVATE
+  <Eigen/Core> <Eigen/Dense> <yaml-cpp/yaml.h> <nlohmann/json.hpp>
+  <algorithm> <cmath> <cstdint> <filesystem> <fstream> <functional> <map> <memory> <optional> <sstream> <string> <vector>)
+function(driftlab_use_sim_headers target)
+  target_precompile_headers(${target} REUSE_FROM driftlab_sim_headers)
+endfunction()
 
 add_subdirectory(config)
 add_subdirectory(model)
@@ -25,6 +42,10 @@ add_subdirectory(physics)
 add_subdirectory(render)
 add_subdirectory(run)
 add_subdirectory(sweep)
+
+foreach(layer config model external estimator_types session logs physics render run sweep)
+  driftlab_use_sim_headers(driftlab_${layer})
+endforeach()
 
 # Every layer, for the test binaries and the command line.
 add_library(driftlab_sim INTERFACE)

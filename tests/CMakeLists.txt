@@ -12,6 +12,18 @@ endif()
 # layer links): driftlab_test(NAME LINKS library... SOURCES file...).
 # DRIFTLAB_SOURCE_DIR lets tests find robots/, worlds/ and scenarios/,
 # DRIFTLAB_EXE the command line (a test that runs it depends on it too).
+# The headers every test includes (gtest, Eigen, the standard library's)
+# parse once, into a header precompiled for all the test binaries: they were
+# a third of each test file's compile, twice over in CI (the build and the
+# sanitized build). Nothing of a layer above the estimators goes in it, so a
+# test sees only what its own layer includes. Built with the tests' flags.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/test_headers.cpp "// the precompiled test headers' own unit\n")
+add_library(driftlab_test_headers OBJECT ${CMAKE_CURRENT_BINARY_DIR}/test_headers.cpp)
+target_link_libraries(driftlab_test_headers PRIVATE GTest::gtest driftlab_estimators)  # for Eigen's headers
+target_precompile_headers(driftlab_test_headers PRIVATE
+  <gtest/gtest.h> <Eigen/Core> <Eigen/Dense>
+  <algorithm> <cmath> <filesystem> <fstream> <functional> <map> <memory> <optional> <sstream> <string> <vector>)
+
 function(driftlab_test name)
   cmake_parse_arguments(PARSE_ARGV 1 test "" "" "LINKS;SOURCES")
   if(NOT test_LINKS OR NOT test_SOURCES)
@@ -19,6 +31,7 @@ function(driftlab_test name)
   endif()
   add_executable(${name} ${test_SOURCES})
   target_link_libraries(${name} PRIVATE ${test_LINKS} GTest::gtest_main)
+  target_precompile_headers(${name} REUSE_FROM driftlab_test_headers)
   target_compile_definitions(${name} PRIVATE
     DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     DRIFTLAB_EXE="$<TARGET_FILE:driftlab>")

@@ -5,6 +5,7 @@ find_package(Threads REQUIRED)
 add_executable(driftlab driftlab.cpp completion.cpp score_command.cpp score_inputs.cpp score_bounds.cpp score_junit.cpp score_sweep.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp map_command.cpp bench.cpp bag_bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp read_progress_line.cpp command_output.cpp supervised_command.cpp)
 target_link_libraries(driftlab PRIVATE driftlab_sim Threads::Threads)
 target_link_libraries(driftlab PRIVATE CLI11::CLI11)
+driftlab_use_sim_headers(driftlab)
 # The bench finds its scenarios in the source tree.
 target_compile_definitions(driftlab PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # `driftlab plot` runs plot_run.py from beside its executable: copied there in
