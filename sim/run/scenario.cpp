@@ -396,7 +396,7 @@ Scenario load_scenario(const std::string& path_or_name, std::optional<std::uint6
     apply_overrides(yaml, {overrides.begin(), overrides.begin() + static_cast<std::ptrdiff_t>(count)}, path);
     Scenario scenario = read_scenario(yaml, path, seed_override);
     scenario.source_text = text;
-    for (const ScenarioOverride& o : overrides) scenario.override_origins.emplace_back(o.key, o.origin());
+    for (std::size_t i = 0; i < count; ++i) scenario.override_origins.emplace_back(overrides[i].key, overrides[i].origin());
     return scenario;
   };
   try {
