@@ -51,8 +51,9 @@ EXTERNAL = {
     "png.h": "sim/model",
     "nlohmann/": "sim/config",
     "CLI/": "tools",
-    # The sanitizers' own interface (a sanitized build's leak check before a quick exit).
-    "sanitizer/": "tools",
+    # The sanitizers' own interface (a sanitized build's leak check before a
+    # quick exit; a rosbag writer let go on purpose after a failed write).
+    "sanitizer/": "sim/logs",
     # ROS bags: rosbag_storage and the ROS 1 message headers, SQLite and Fast CDR for ROS 2.
     "rosbag/": "sim/logs",
     "ros/": "sim/logs",

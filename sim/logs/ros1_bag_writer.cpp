@@ -4,6 +4,9 @@
 #include <memory>
 
 #include <rosbag/bag.h>
+#if defined(__SANITIZE_ADDRESS__)
+#include <sanitizer/lsan_interface.h>
+#endif
 
 #include "sim/logs/ros_console.h"
 #include "sim/logs/run_bag_messages.h"
@@ -22,7 +25,12 @@ class Ros1BagSink : public RunBagSink {
   // exit 134): it is let go instead. Its file is removed by the caller, and
   // its descriptor, with the space, goes when driftlab exits on the error.
   ~Ros1BagSink() {
-    if (failed_) static_cast<void>(bag_.release());
+    if (!failed_) return;
+    rosbag::Bag* abandoned = bag_.release();
+#if defined(__SANITIZE_ADDRESS__)
+    __lsan_ignore_object(abandoned);  // let go on purpose: no leak to report
+#endif
+    static_cast<void>(abandoned);
   }
   void close() {
     failed_ = true;
