@@ -464,7 +464,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
               "                                    all at one pose:        %5.1f one core, drawn order, no prefetching; %5.1f one core; %5.1f two\n",
               median(beams[0]) / 1e6, median(beams[1]) / 1e6, median(beams[2]) / 1e6, median(beams[3]) / 1e6,
               median(beams[4]) / 1e6, median(beams[5]) / 1e6);
-  std::printf("  a reading's fixed part:           %6.1f us (tabulating its likelihood row, 502 distances)\n", median(fixed_us));
+  std::printf("  a reading's fixed part:           %6.1f us (tabulating its likelihood row, 532 distances: to 10σ past the max range)\n", median(fixed_us));
   std::printf("  sonar cone table, office.yaml:    %6.2f s to build (%u threads), %.1f MB\n", median(table_s),
               std::max(1u, std::min(4u, std::thread::hardware_concurrency())), static_cast<double>(table_bytes) / 1e6);
   std::printf("  office_global's filter, built:    %6.2f s (its cone table beside its consistency test's calibration and its row's moments)\n",
