@@ -116,12 +116,11 @@ UmbmarkResult umbmark(const std::vector<SquareRunEnd>& runs, double side_m, doub
   // Stops this far off (a turn short by 90°, a leg curving on a circle the
   // wheelbase's size, a wheelbase or a wheel off by a factor of 2) are no
   // small error, which UMBmark's geometry assumes: no calibration, said so.
-  for (const double v : {r.alpha_rad, r.beta_rad, r.e_b, r.e_d, r.left_wheel_scale, r.right_wheel_scale}) {
-    if (!std::isfinite(v) || !(r.e_b >= 0.5 && r.e_b <= 2.0 && r.e_d >= 0.5 && r.e_d <= 2.0)) {
-      throw std::invalid_argument("umbmark: these stops give no calibration (alpha " + std::to_string(r.alpha_rad) + " rad, beta " +
-                                  std::to_string(r.beta_rad) +
-                                  " rad): errors this large lie outside UMBmark's model of small wheel and wheelbase errors");
-    }
+  // Eb and Ed in range (NaN is not) make α, β and both wheel scales finite.
+  if (!(r.e_b >= 0.5 && r.e_b <= 2.0 && r.e_d >= 0.5 && r.e_d <= 2.0)) {
+    throw std::invalid_argument("umbmark: these stops give no calibration (alpha " + std::to_string(r.alpha_rad) + " rad, beta " +
+                                std::to_string(r.beta_rad) +
+                                " rad): errors this large lie outside UMBmark's model of small wheel and wheelbase errors");
   }
   return r;
 }
