@@ -48,35 +48,55 @@ if(DRIFTLAB_FUZZ)
 endif()
 
 include(GNUInstallDirs)
+# Where the Python client module installs, relative to the prefix: Debian's
+# python3 imports from lib/python3/dist-packages under /usr with no
+# PYTHONPATH; under any other prefix driftlab puts that folder on its
+# programs' PYTHONPATH (sim/config/install_layout.h).
+set(DRIFTLAB_INSTALL_PYTHONDIR "lib/python3/dist-packages" CACHE STRING
+    "Where the Python client module goes, relative to the install prefix")
 
 # Modules in dependency order: estimators (Eigen only) <- sim <- tools.
 add_subdirectory(estimators)
 add_subdirectory(sim)
 add_subdirectory(tools)
 
-# The SDK: `cmake --install build --prefix P` installs the command line, the
-# estimators' library and its plugin-facing headers (estimators/CMakeLists.txt), the Python client module of the pipe
-# protocol, the Gaussian-pose plugin, and a CMake package (P/lib/cmake/driftlab)
-# whose driftlab::estimators and driftlab::plugin are all a plugin links.
+# What `cmake --install build --prefix P` installs, in three components, one
+# Debian package each (cmake/debian_packages.cmake, `bash tools/dev.sh package`):
+#   cli     (driftlab): the command line, its plot script, bash completion and
+#           manual page, the bench's helpers, and share/driftlab/ with the
+#           robots, worlds, scenarios, examples and Slurm scripts, which names
+#           find (`driftlab run office_global`, `world: office`: sim/config/shipped_data.h);
+#   sdk     (libdriftlab-dev): the estimators' library and its plugin-facing headers
+#           (estimators/CMakeLists.txt), the CMake package (P/lib/cmake/driftlab) whose
+#           driftlab::estimators and driftlab::plugin are all a plugin links, and the
+#           Gaussian-pose plugin's source to start from;
+#   python  (python3-driftlab): the pipe protocol's Python client module.
 include(CMakePackageConfigHelpers)
-install(TARGETS driftlab EXPORT driftlabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS driftlab EXPORT driftlabTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cli)
 install(TARGETS driftlab_estimators driftlab_plugin EXPORT driftlabTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(FILES tools/driftlab_estimator.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab/python)
-install(FILES LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR})
-# The shipped robots, worlds, scenarios and examples, which names find
-# (`driftlab run office_global`, `world: office`: sim/config/shipped_data.h).
-install(DIRECTORY robots worlds scenarios examples DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab)
-install(TARGETS driftlab_gaussian_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/driftlab)
-install(TARGETS driftlab_pipe_null_client RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/driftlab)
-install(EXPORT driftlabTargets NAMESPACE driftlab:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab)
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT sdk)
+install(FILES tools/driftlab_estimator.py DESTINATION ${DRIFTLAB_INSTALL_PYTHONDIR} COMPONENT python)
+install(FILES LICENSE CITATION.cff DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT cli)
+install(DIRECTORY robots worlds scenarios examples DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab USE_SOURCE_PERMISSIONS
+        COMPONENT cli)
+install(PROGRAMS tools/slurm/submit.sh tools/slurm/local_cluster.sh tools/slurm/sweep.sbatch tools/slurm/merge.sbatch
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab/slurm COMPONENT cli)
+# In a folder of driftlab's own, not ldconfig's: a module to dlopen, not a library to link.
+install(TARGETS driftlab_gaussian_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/driftlab/plugins COMPONENT cli)
+install(TARGETS driftlab_pipe_null_client RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/driftlab COMPONENT cli)
+set(plugin_template ${CMAKE_INSTALL_DATADIR}/doc/libdriftlab-dev/examples/gaussian_plugin)
+install(FILES tools/plugins/gaussian_pose_plugin.cpp tools/plugins/gaussian_plugin.yaml DESTINATION ${plugin_template}
+        COMPONENT sdk)
+install(FILES tools/plugins/CMakeLists.standalone.txt DESTINATION ${plugin_template} RENAME CMakeLists.txt COMPONENT sdk)
+install(EXPORT driftlabTargets NAMESPACE driftlab:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab COMPONENT sdk)
 configure_package_config_file(cmake/driftlabConfig.cmake.in ${PROJECT_BINARY_DIR}/driftlabConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab
-                              PATH_VARS CMAKE_INSTALL_DATADIR)
+                              PATH_VARS DRIFTLAB_INSTALL_PYTHONDIR)
 # 0.x: a minor version may change the plugin interface, so only 0.2.* satisfies 0.2.
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/driftlabConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/driftlabConfig.cmake ${PROJECT_BINARY_DIR}/driftlabConfigVersion.cmake
-        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab)
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/driftlab COMPONENT sdk)
+include(cmake/debian_packages.cmake)
 
 if(DRIFTLAB_BUILD_TESTS)
   enable_testing()

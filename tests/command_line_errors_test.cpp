@@ -117,6 +117,9 @@ std::vector<BadCommand> bad_commands() {
       {"plot_of_nothing", "plot %D/none", "driftlab plot: %D/none: not a folder"},
       // Typos: the nearest command, and the flag a value came from.
       {"mistyped_command", "runn %S/quickstart.yaml --out %D/run", "driftlab: 'runn' is not a driftlab command; did you mean run?"},
+      // Names: a shipped world or scenario misspelt, where map and sweep take a name.
+      {"map_of_a_misspelt_world", "map offce --out %D/map.yaml", "did you mean 'office'"},
+      {"sweep_of_a_misspelt_scenario", "sweep quikstart --out %D/sw --seeds 1..2", "did you mean 'quickstart'"},
       {"grid_value_of_the_wrong_type", "sweep %S/quickstart.yaml --out %D/sw --seeds 1..2 --grid duration_s=abc,2",
        "quickstart.yaml, --grid duration_s=abc: duration_s must be a number, got 'abc'"},
   };

@@ -2,24 +2,28 @@
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-add_executable(driftlab driftlab.cpp completion.cpp score_command.cpp score_inputs.cpp score_bounds.cpp score_junit.cpp score_sweep.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp map_command.cpp bench.cpp bag_bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp read_progress_line.cpp command_output.cpp supervised_command.cpp)
+add_executable(driftlab driftlab.cpp completion.cpp man_page.cpp score_command.cpp score_inputs.cpp score_bounds.cpp score_junit.cpp score_sweep.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp map_command.cpp bench.cpp bag_bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp read_progress_line.cpp command_output.cpp supervised_command.cpp)
 target_link_libraries(driftlab PRIVATE driftlab_sim Threads::Threads)
 target_link_libraries(driftlab PRIVATE CLI11::CLI11)
 driftlab_use_sim_headers(driftlab)
-# The bench finds its scenarios in the source tree.
-target_compile_definitions(driftlab PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # `driftlab plot` runs plot_run.py from beside its executable: copied there in
-# the build tree, installed to share/driftlab (found as ../share/driftlab).
+# the build tree, installed to share/driftlab (sim/config/install_layout.h).
 configure_file(plot_run.py ${CMAKE_CURRENT_BINARY_DIR}/plot_run.py COPYONLY)
-install(FILES plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab)
+install(FILES plot_run.py DESTINATION ${CMAKE_INSTALL_DATADIR}/driftlab COMPONENT cli)
 # Bash completion, generated from the command table at every build.
 add_custom_command(TARGET driftlab POST_BUILD
   COMMAND sh -c "\"$1\" completion bash > \"$2\"" sh $<TARGET_FILE:driftlab> ${CMAKE_CURRENT_BINARY_DIR}/driftlab.bash
   VERBATIM)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/driftlab.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
-        RENAME driftlab)
+        RENAME driftlab COMPONENT cli)
+# The manual page, generated from the same table, gzipped as Debian's policy
+# asks (-n: no time stamp, so the same build gives the same bytes).
+add_custom_command(TARGET driftlab POST_BUILD
+  COMMAND sh -c "\"$1\" manual | gzip -9n > \"$2\"" sh $<TARGET_FILE:driftlab> ${CMAKE_CURRENT_BINARY_DIR}/driftlab.1.gz
+  VERBATIM)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/driftlab.1.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT cli)
 
-# The built-in Gaussian pose as a plugin (installed to lib/driftlab/): the
+# The built-in Gaussian pose as a plugin (installed to lib/driftlab/plugins/): the
 # bench's measure of the plugin boundary, and a plugin to start from.
 add_library(driftlab_gaussian_plugin MODULE plugins/gaussian_pose_plugin.cpp)
 target_link_libraries(driftlab_gaussian_plugin PRIVATE driftlab_plugin)

@@ -58,7 +58,7 @@ void print_bag_bench(int repeats) {
   char folder_template[] = "/tmp/driftlab-bag-bench-XXXXXX";
   if (!::mkdtemp(folder_template)) throw std::runtime_error("bench: cannot make a temporary folder");
   const fs::path dir = folder_template;
-  const std::string scenario = std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/fit_drive.yaml";
+  const std::string scenario = shipped_file("scenarios/fit_drive.yaml");
   struct Form {
     const char* name;
     std::string config;

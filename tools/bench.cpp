@@ -19,6 +19,7 @@
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/planar_pose.h"
 #include "estimators/random_stream.h"
+#include "sim/config/install_layout.h"
 #include "sim/estimator_types/mcl_type.h"
 #include "sim/logs/trajectory_score.h"
 #include "sim/model/world_map.h"
@@ -179,8 +180,8 @@ struct OfficeSonarInputs {
 };
 OfficeSonarInputs office_sonar_inputs() {
   OfficeSonarInputs in;
-  in.map = std::make_shared<const Map2D>(build_map(load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml")));
-  in.robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
+  in.map = std::make_shared<const Map2D>(build_map(load_world(shipped_file("worlds/office.yaml"))));
+  in.robot = load_robot(shipped_file("robots/pioneer3dx.urdf"));
   for (const SonarMount& mount : in.robot.sonars) in.sonars.push_back(planar(mount.X_base_sonar));
   return in;
 }
@@ -277,7 +278,7 @@ double process_cpu_seconds() {
 // sweep's worker has them from its second seed on. `cores`, when given, gets
 // the CPU time the run took over its wall time: how many cores it kept busy.
 double office_global_real_time_factor(std::size_t count, int threads, bool remembered = false, double* cores = nullptr) {
-  Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
+  Scenario scenario = load_scenario(shipped_file("scenarios/office_global.yaml"));
   for (EstimatorConfig& estimator : scenario.estimators) {
     if (auto* mcl = estimator.settings_as<MclTypeSettings>()) mcl->samples.count = count, mcl->mcl.threads = threads;
   }
@@ -303,8 +304,8 @@ struct LaserBench {
 
 LaserBench laser_figures() {
   LaserBench out;
-  const WorldDescription world = load_world(std::string(DRIFTLAB_SOURCE_DIR) + "/worlds/office.yaml");
-  const RobotDescription robot = load_robot(std::string(DRIFTLAB_SOURCE_DIR) + "/robots/pioneer3dx.urdf");
+  const WorldDescription world = load_world(shipped_file("worlds/office.yaml"));
+  const RobotDescription robot = load_robot(shipped_file("robots/pioneer3dx.urdf"));
   PhysicsWorld physics(world, PhysicsSettings{});
   LaserSettings settings;
   settings.enabled = true;
@@ -352,7 +353,7 @@ LaserBench laser_figures() {
 }
 
 double scenario_real_time_factor(const std::string& name) {
-  return run_scenario(load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/" + name + ".yaml")).real_time_factor();
+  return run_scenario(load_scenario(shipped_file("scenarios/" + name + ".yaml"))).real_time_factor();
 }
 
 // `driftlab score`'s work on a million poses at 100 Hz in memory: matching
@@ -385,6 +386,15 @@ double score_seconds(std::size_t poses, double offset_search_s = 0.0) {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+std::string shipped_file(const std::string& relative) {
+  const std::string folder = shipped_data_folder();
+  if (folder.empty()) {
+    throw std::runtime_error("bench: the shipped scenarios are neither in this install's share/driftlab nor in the "
+                             "source tree it was built from (reinstall driftlab)");
+  }
+  return folder + "/" + relative;
 }
 
 double median(std::vector<double> values) {

@@ -21,4 +21,8 @@ int run_bench(const std::string& scenario_path, int repeats);
 double seconds_since(std::chrono::steady_clock::time_point start);
 double median(std::vector<double> values);
 
+// A file of the data driftlab ships, which the bench's rows run on
+// ("scenarios/office_global.yaml"): from the install, else the source tree.
+std::string shipped_file(const std::string& relative);
+
 }  // namespace driftlab

@@ -47,6 +47,7 @@
 #include "estimators/calibration.h"
 #include "sim/config/build_info.h"
 #include "sim/config/config_error.h"
+#include "sim/config/install_layout.h"
 #include "sim/config/nearest_name.h"
 #include "sim/config/shipped_data.h"
 #include "sim/external/checked_estimator.h"
@@ -67,6 +68,7 @@
 #include "tools/command_output.h"
 #include "tools/completion.h"
 #include "tools/invocation.h"
+#include "tools/man_page.h"
 #include "tools/output_file.h"
 #include "tools/supervised_command.h"
 #include "tools/sweep_bench.h"
@@ -263,18 +265,14 @@ int render_command(const RenderCommandOptions& o) {
   return kExitPassed;
 }
 
-// The plot script lies beside the executable (the build tree) or in
-// ../share/driftlab (an installed one); found from the executable's own path,
-// so an installed or copied driftlab plots without its source tree.
+// The plot script lies beside the executable (the build tree) or in the
+// install's share/driftlab, so an installed or copied driftlab plots without
+// its source tree.
 std::string plot_script() {
   std::error_code error;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
-  if (error) return "";
-  for (const std::filesystem::path& candidate :
-       {exe.parent_path() / "plot_run.py", exe.parent_path().parent_path() / "share" / "driftlab" / "plot_run.py"}) {
-    if (std::filesystem::is_regular_file(candidate, error)) return candidate.string();
-  }
-  return "";
+  const std::filesystem::path beside = std::filesystem::read_symlink("/proc/self/exe", error).parent_path() / "plot_run.py";
+  if (!error && std::filesystem::is_regular_file(beside, error)) return beside.string();
+  return driftlab::installed_file(driftlab::InstallFolder::kData, "plot_run.py");
 }
 
 // Runs the plot script with Debian's python3 (which has python3-matplotlib)
@@ -342,7 +340,7 @@ struct Command {
 Command add_run(CLI::App& app) {
   auto o = std::make_shared<RunCommandOptions>();
   CLI::App* run = app.add_subcommand("run", "Run a scenario, score every estimate and write a run folder");
-  run->add_option("scenario", o->scenario_path, "Scenario YAML file")->required();
+  run->add_option("scenario", o->scenario_path, "Scenario YAML file, or a shipped scenario's name")->required();
   run->add_option("--seed", o->seed_text, "Replace the scenario's seed (0 to 2^63 - 1)");
   run->add_option("--out", o->out_dir, "Run folder to write (default runs/<scenario>-seed<N>)");
   run->add_option("--set", o->sets, "Replace a key of the scenario: estimators.mcl.count=5000 (repeatable)");
@@ -410,7 +408,7 @@ Command add_replay(CLI::App& app) {
 Command add_sweep(CLI::App& app) {
   auto o = std::make_shared<driftlab::SweepCommandOptions>();
   CLI::App* sweep = app.add_subcommand("sweep", "Run a scenario over many seeds (and a grid of settings) on worker processes");
-  sweep->add_option("scenario", o->scenario_file, "Scenario YAML file")->required();
+  sweep->add_option("scenario", o->scenario_file, "Scenario YAML file, or a shipped scenario's name")->required();
   sweep->add_option("--seeds", o->seeds, "Seeds: 1..200, 1,5,9 or 1..10,20..30 (default: expect_sweep.seeds, else 1..10); auto[:CAP]: batches until every bound is decided (with --check)");
   sweep->add_option("--set", o->sets, "Replace a key of the scenario in every run: key=value (repeatable)");
   sweep->add_option("--grid", o->grid, "Run every value of a key: key=v1,v2,... (repeatable: every combination)");
@@ -475,7 +473,7 @@ Command add_calibrate(CLI::App& app) {
 Command add_render(CLI::App& app) {
   auto o = std::make_shared<RenderCommandOptions>();
   CLI::App* render = app.add_subcommand("render", "Render one off-screen snapshot of a scenario at a time");
-  render->add_option("scenario", o->scenario_path, "Scenario YAML file")->required();
+  render->add_option("scenario", o->scenario_path, "Scenario YAML file, or a shipped scenario's name")->required();
   render->add_option("--at", o->at_s, "Simulated time of the snapshot, s")->required();
   render->add_option("--size", o->size, "Image size WxH (default the scenario's, 1024x1024)");
   render->add_option("--view", o->view, "map, or robot (the notes' LPS view: robot-centred, x up)")->capture_default_str();
@@ -491,7 +489,7 @@ Command add_map(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* map = app.add_subcommand("map", "Write a world's map as a map_server map (YAML and PGM or PNG image)");
-  map->add_option("world", o->world, "World file (driftlab's YAML, or a map_server map)")->required();
+  map->add_option("world", o->world, "World file (driftlab's YAML, or a map_server map), or a shipped world's name")->required();
   map->add_option("--out", o->out_yaml, "The map's YAML file to write; its image goes beside it")->required();
   map->add_option("--resolution", o->resolution_m, "Cell size, m")->capture_default_str();
   map->add_option("--format", o->format, "png or pgm")->capture_default_str()->check(CLI::IsMember({"png", "pgm"}));
@@ -512,14 +510,14 @@ Command add_plot(CLI::App& app) {
 
 Command add_bench(CLI::App& app) {
   struct Options {
-    std::string scenario = "scenarios/quickstart.yaml";
+    std::string scenario = "quickstart";
     int repeats = 5;
     int sweep_runs = 0;
     bool bags = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* bench = app.add_subcommand("bench", "Real-time factor of a scenario and of the bare Bullet loop");
-  bench->add_option("scenario", o->scenario, "Scenario YAML file")->capture_default_str();
+  bench->add_option("scenario", o->scenario, "Scenario YAML file, or a shipped scenario's name")->capture_default_str();
   bench->add_option("--repeat", o->repeats, "Runs of each; the median is reported")->capture_default_str()->check(CLI::Range(1, 1000));
   bench->add_option("--sweep", o->sweep_runs, "Instead: a sweep of this many seeds on 1 and on 2 worker processes")
       ->check(CLI::Range(2, 100000));
@@ -578,7 +576,6 @@ Command add_score(CLI::App& app) {
   return {score, [o] { return driftlab::score_command(*o); }};
 }
 
-// Hidden from --help; installed as share/bash-completion/completions/driftlab.
 // What a name in a config or on the command line finds (sim/config/shipped_data.h).
 Command add_list(CLI::App& app) {
   auto kind = std::make_shared<std::string>();
@@ -600,6 +597,7 @@ Command add_list(CLI::App& app) {
           }};
 }
 
+// Hidden from --help; installed as share/bash-completion/completions/driftlab.
 Command add_completion(CLI::App& app) {
   auto shell = std::make_shared<std::string>();
   CLI::App* completion = app.add_subcommand("completion", "Print a shell completion script (bash)");
@@ -607,6 +605,16 @@ Command add_completion(CLI::App& app) {
   completion->group("");
   return {completion, [&app, shell] {  // `shell` lives as long as the parser writes to it
             std::fputs(driftlab::bash_completion(app).c_str(), stdout);
+            return kExitPassed;
+          }};
+}
+
+// Hidden from --help; installed, gzipped, as share/man/man1/driftlab.1.gz.
+Command add_manual(CLI::App& app) {
+  CLI::App* manual = app.add_subcommand("manual", "Print the manual page driftlab(1), in roff");
+  manual->group("");
+  return {manual, [&app] {
+            std::fputs(driftlab::man_page(app, driftlab::driftlab_version()).c_str(), stdout);
             return kExitPassed;
           }};
 }
@@ -651,7 +659,8 @@ int main(int argc, char** argv) {
   const std::vector<Command> commands = {add_run(app),     add_fit(app),     add_umbmark(app),   add_replay(app),
                                          add_sweep(app),   add_merge(app),   add_compare(app),   add_calibrate(app),
                                          add_render(app),  add_map(app),     add_plot(app),      add_bench(app),
-                                         add_score(app),   add_list(app),    add_completion(app)};
+                                         add_score(app),   add_list(app),    add_completion(app),
+                                         add_manual(app)};
 
   // Every command: how it speaks on stdout (tools/command_output.h).
   bool quiet = false, json = false;
@@ -681,7 +690,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", empty->c_str());
     return kExitBadInput;
   }
-  if (chosen->app->get_group().empty()) return chosen->execute();  // completion: a script, not a command's output
+  if (chosen->app->get_group().empty()) return chosen->execute();  // completion, manual: a script, not a command's output
   driftlab::begin_command_output(json ? driftlab::OutputMode::kJson : quiet ? driftlab::OutputMode::kQuiet
                                                                            : driftlab::OutputMode::kHuman,
                                  chosen->app->get_name());

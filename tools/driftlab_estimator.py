@@ -18,8 +18,9 @@ Readings come in time order. estimate() is called at every record instant and
 returns (x, y, theta) in the map frame, or ((x, y, theta), covariance) with
 the covariance of (x, y, theta) as 3 rows of 3 or 9 numbers, row-major.
 Write diagnostics to stderr (driftlab keeps it in the run folder as
-<estimator>.log): stdout is the protocol's. Standard library only; driftlab
-puts this module's folder on PYTHONPATH. Run as a program, it serves an
+<estimator>.log): stdout is the protocol's. Standard library only. The
+python3-driftlab package installs it where Debian's python3 imports it, and
+driftlab puts its folder on its programs' PYTHONPATH too. Run as a program, it serves an
 estimator that reports the start pose (the bench's do-nothing client).
 """
 import json

@@ -11,6 +11,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "sim/config/install_layout.h"
 #include "sim/estimator_types/gaussian_type.h"
 #include "sim/estimator_types/mcl_type.h"
 #include "sim/estimator_types/plugin_type.h"
@@ -26,13 +27,11 @@ namespace driftlab {
 
 namespace {
 
-// A helper installed next to the command line (<prefix>/lib/driftlab/NAME or
-// <prefix>/libexec/driftlab/NAME), else the one in this build tree.
-std::string installed_or_built(const std::string& installed_folder, const std::string& name, const char* built) {
-  std::error_code error;
-  const std::filesystem::path executable = std::filesystem::read_symlink("/proc/self/exe", error);
-  const std::filesystem::path installed = executable.parent_path().parent_path() / installed_folder / "driftlab" / name;
-  return !error && std::filesystem::exists(installed, error) ? installed.string() : std::string(built);
+// A helper installed next to the command line (PREFIX/lib/driftlab/plugins/NAME or
+// PREFIX/libexec/driftlab/NAME), else the one in this build tree.
+std::string installed_or_built(InstallFolder folder, const std::string& name, const char* built) {
+  const std::string installed = installed_file(folder, name);
+  return installed.empty() ? std::string(built) : installed;
 }
 
 YAML::Node error_model_yaml(const OdometryErrorModel& m) {
@@ -55,7 +54,7 @@ YAML::Node correction_yaml(const OdometryCorrection& c) {
 EstimatorConfig as_plugin(const EstimatorConfig& gaussian) {
   const GaussianTypeSettings& belief = *gaussian.settings_as<GaussianTypeSettings>();
   PluginTypeSettings settings;
-  settings.library = installed_or_built("lib", "libdriftlab_gaussian_plugin.so", DRIFTLAB_GAUSSIAN_PLUGIN);
+  settings.library = installed_or_built(InstallFolder::kLib, "plugins/libdriftlab_gaussian_plugin.so", DRIFTLAB_GAUSSIAN_PLUGIN);
   settings.type = "gaussian";
   settings.params.node["error_model"] = error_model_yaml(belief.error_model);
   settings.params.node["correction"] = correction_yaml(belief.correction);
@@ -85,7 +84,7 @@ double nanoseconds_per_reading(const EstimationSetup& setup, const std::vector<E
 }
 
 void print_plugin_overhead(int repeats) {
-  Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/quickstart.yaml");
+  Scenario scenario = load_scenario(shipped_file("scenarios/quickstart.yaml"));
   scenario.snapshots.clear();
   scenario.expectations.clear();
   const auto gaussian = std::find_if(scenario.estimators.begin(), scenario.estimators.end(),
@@ -143,13 +142,13 @@ double pipe_readings_per_second(const EstimationSetup& setup, const std::vector<
 }
 
 void print_pipe_throughput(int repeats) {
-  const Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/quickstart.yaml");
+  const Scenario scenario = load_scenario(shipped_file("scenarios/quickstart.yaml"));
   // The messages' sizes, for a reading of a 10-minute run's magnitudes.
   std::string encoder, request, answer = "{\"type\":\"estimate\",\"seq\":123457,\"pose\":[1.2345678901234567,-0.1234567890123456,0.5]}\n";
   append_encoder(123456, {612.34, 4567890, 4568012}, &encoder);
   append_estimate_request(123457, 612.34, &request);
   const std::string null_client =
-      installed_or_built("libexec", "driftlab_pipe_null_client", DRIFTLAB_PIPE_NULL_CLIENT);
+      installed_or_built(InstallFolder::kLibexec, "driftlab_pipe_null_client", DRIFTLAB_PIPE_NULL_CLIENT);
   std::vector<double> cpp, python;
   for (int i = 0; i < std::min(repeats, 3); ++i) {
     cpp.push_back(pipe_readings_per_second(scenario, {null_client}, 1'000'000));
@@ -164,8 +163,8 @@ void print_pipe_throughput(int repeats) {
 }
 
 void print_python_office_global() {
-  const std::string example = std::string(DRIFTLAB_SOURCE_DIR) + "/examples/python_ekf";
-  Scenario scenario = load_scenario(std::string(DRIFTLAB_SOURCE_DIR) + "/scenarios/office_global.yaml");
+  const std::string example = shipped_file("examples/python_ekf");
+  Scenario scenario = load_scenario(shipped_file("scenarios/office_global.yaml"));
   const auto mcl = std::find_if(scenario.estimators.begin(), scenario.estimators.end(),
                                 [](const EstimatorConfig& c) { return c.type == &mcl_estimator_type(); });
   if (mcl == scenario.estimators.end() || !std::filesystem::exists(example + "/sonar_ekf.py")) return;

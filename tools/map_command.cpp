@@ -6,6 +6,7 @@
 
 #include "estimators/occupancy_grid.h"
 #include "sim/config/config_error.h"
+#include "sim/config/shipped_data.h"
 #include "sim/model/map_image.h"
 #include "sim/model/map_server_map.h"
 #include "sim/model/world_description.h"
@@ -22,7 +23,7 @@ std::string metres(double value) {
 }
 }  // namespace
 
-int map_command(const std::string& world_path, const std::string& out_yaml, double resolution_m,
+int map_command(const std::string& world_argument, const std::string& out_yaml, double resolution_m,
                 const std::string& image_format) {
   if (!(resolution_m >= 0.001 && resolution_m <= 10.0)) {
     throw ConfigError({"--resolution", 0, 0}, "must lie in [0.001, 10] m, got " + metres(resolution_m));
@@ -35,6 +36,7 @@ int map_command(const std::string& world_path, const std::string& out_yaml, doub
   check_output_file(out_yaml, kMapServerYamlSignature);
   check_output_file(image_path.string(), image_signature);
 
+  const std::string world_path = argument_file(DataKind::kWorld, world_argument);  // a file, or `office`
   const WorldDescription world = load_world(world_path);
   OccupancyGrid grid;
   try {

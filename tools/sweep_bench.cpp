@@ -45,10 +45,9 @@ SweepTiming time_sweep(const SweepPlan& plan, const Scenario& scenario, int work
 
 int run_sweep_bench(const std::string& scenario_path, int runs, int repeats) {
   SweepPlan plan;
-  plan.scenario_file = scenario_path;
-  plan.scenario_digest = file_digest(scenario_path);
+  plan.set_scenario(scenario_path);
   for (int seed = 1; seed <= runs; ++seed) plan.seeds.push_back(static_cast<std::uint64_t>(seed));
-  const Scenario scenario = load_scenario(scenario_path);
+  const Scenario scenario = load_scenario(plan.scenario_file);
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("driftlab-sweep-bench-" + std::to_string(::getpid()))).string();
   std::printf("sweep bench: %d runs of %s (%.0f s simulated each), median of %d, on %u cores\n", runs,

@@ -308,8 +308,7 @@ int judge_against_baseline(const SweepCommandOptions& options, const SweepPlan& 
 
 int sweep_command(const SweepCommandOptions& options) {
   SweepPlan plan;
-  plan.scenario_file = options.scenario_file;
-  plan.scenario_digest = file_digest(options.scenario_file);
+  plan.set_scenario(options.scenario_file);
   plan.bags = options.bags;
   if (options.bag_format != "bag" && !options.bags) {
     std::fprintf(stderr, "driftlab sweep: --bag-format %s names the format of --bag's bags: give --bag too\n", options.bag_format.c_str());

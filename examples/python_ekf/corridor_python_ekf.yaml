@@ -6,8 +6,8 @@
 # The program runs in this file's folder.
 name: corridor_python_ekf
 description: An EKF in Python, over the pipe protocol, on sonar ranges keeps the robot in the corridor while odometry drifts.
-world: ../../worlds/corridor.yaml
-robot: ../../robots/pioneer3dx.urdf
+world: corridor
+robot: pioneer3dx
 seed: 1
 duration_s: 85.0
 start: {x: 0.0, y: 0.0, theta: 0.0}

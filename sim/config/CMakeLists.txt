@@ -11,6 +11,7 @@ add_library(driftlab_config STATIC
   build_info.cpp
   nearest_name.cpp
   shipped_data.cpp
+  install_layout.cpp
   available_cores.cpp
   clock_ns.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/build_revision.cpp
@@ -24,6 +25,9 @@ add_custom_target(driftlab_build_revision
   VERBATIM)
 add_dependencies(driftlab_config driftlab_build_revision)
 target_compile_definitions(driftlab_config PRIVATE DRIFTLAB_VERSION="${PROJECT_VERSION}"
-                                                  DRIFTLAB_SOURCE_TREE="${PROJECT_SOURCE_DIR}")  # shipped_data: a build's own data
+                                                  DRIFTLAB_SOURCE_TREE="${PROJECT_SOURCE_DIR}")  # install_layout: a build's own data
+# install_layout: where an installed driftlab finds its files, relative to its prefix.
+set_source_files_properties(install_layout.cpp PROPERTIES COMPILE_DEFINITIONS
+  "DRIFTLAB_INSTALL_DATADIR=\"${CMAKE_INSTALL_DATADIR}\";DRIFTLAB_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\";DRIFTLAB_INSTALL_LIBEXECDIR=\"${CMAKE_INSTALL_LIBEXECDIR}\";DRIFTLAB_INSTALL_PYTHONDIR=\"${DRIFTLAB_INSTALL_PYTHONDIR}\"")
 target_include_directories(driftlab_config PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(driftlab_config PUBLIC driftlab_estimators yaml-cpp nlohmann_json::nlohmann_json)

@@ -8,6 +8,8 @@
 #include <map>
 #include <utility>
 
+#include "sim/config/config_error.h"
+#include "sim/config/install_layout.h"
 #include "sim/config/nearest_name.h"
 
 namespace driftlab {
@@ -17,19 +19,6 @@ namespace fs = std::filesystem;
 namespace {
 
 const char* extension_of(DataKind kind) { return kind == DataKind::kRobot ? ".urdf" : ".yaml"; }
-
-// share/driftlab beside an installed driftlab (PREFIX/bin/driftlab), else
-// the source tree this one was built from, if it is still there.
-std::string shipped_folder() {
-  std::error_code error;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", error);
-  if (!error) {
-    const fs::path share = exe.parent_path().parent_path() / "share" / "driftlab";
-    if (fs::is_directory(share / "scenarios", error)) return share.string();
-  }
-  if (fs::is_directory(fs::path(DRIFTLAB_SOURCE_TREE) / "scenarios", error)) return DRIFTLAB_SOURCE_TREE;
-  return {};
-}
 
 bool is_file(const fs::path& path) {
   std::error_code error;
@@ -47,7 +36,7 @@ std::vector<std::string> installed_folders() {
       begin = end + 1;
     }
   }
-  if (const std::string shipped = shipped_folder(); !shipped.empty()) folders.push_back(shipped);
+  if (const std::string shipped = shipped_data_folder(); !shipped.empty()) folders.push_back(shipped);
   return folders;
 }
 
@@ -111,6 +100,14 @@ std::vector<std::pair<std::string, std::string>> list_data(DataKind kind) {
     }
   }
   return {found.begin(), found.end()};
+}
+
+std::string argument_file(DataKind kind, const std::string& path_or_name) {
+  std::error_code error;
+  if (!is_data_name(path_or_name) || fs::exists(path_or_name, error)) return path_or_name;
+  const std::string path = find_data_file(kind, path_or_name, ".");
+  if (path.empty()) throw ConfigError({path_or_name, 0, 0}, "is no file, and " + data_not_found(kind, path_or_name, "."));
+  return path;
 }
 
 }  // namespace driftlab

@@ -35,6 +35,11 @@ std::string find_data_file(DataKind kind, const std::string& name, const std::st
 // Why `name` resolved nowhere: the folders looked in, and a near name if one is there.
 std::string data_not_found(DataKind kind, const std::string& name, const std::string& config_folder);
 
+// A command line's argument: the file it names where one is there, else the
+// file a name resolves to (from the current folder); a ConfigError naming
+// the places looked in when it resolves nowhere.
+std::string argument_file(DataKind kind, const std::string& path_or_name);
+
 // Every name of this kind in DRIFTLAB_PATH's folders and driftlab's own,
 // sorted, each with its file (the first folder that holds it wins, as in
 // find_data_file): what is installed, wherever a config sits.

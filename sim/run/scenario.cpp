@@ -373,14 +373,7 @@ Scenario read_scenario(YAML::Node yaml, const std::string& path, std::optional<s
 Scenario load_scenario(const std::string& path_or_name, std::optional<std::uint64_t> seed_override,
                        const std::vector<ScenarioOverride>& overrides) {
   // A name that is no file here is a scenario driftlab or DRIFTLAB_PATH ships (shipped_data.h).
-  std::error_code error;
-  std::string path = path_or_name;
-  if (is_data_name(path_or_name) && !std::filesystem::exists(path_or_name, error)) {
-    path = find_data_file(DataKind::kScenario, path_or_name, ".");
-    if (path.empty()) {
-      throw ConfigError({path_or_name, 0, 0}, "is no file, and " + data_not_found(DataKind::kScenario, path_or_name, "."));
-    }
-  }
+  const std::string path = argument_file(DataKind::kScenario, path_or_name);
   // The file is read once: what the run keeps is what it ran. Each read
   // parses the text afresh (a copy of a parsed document loses its positions)
   // and applies the first `count` overrides.

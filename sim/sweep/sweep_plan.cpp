@@ -10,6 +10,7 @@
 #include <set>
 
 #include "sim/config/config_error.h"
+#include "sim/config/shipped_data.h"
 
 namespace driftlab {
 
@@ -52,6 +53,11 @@ std::string file_digest(const std::string& path) {
   char text[24];
   std::snprintf(text, sizeof text, "%016" PRIx64, hash);
   return text;
+}
+
+void SweepPlan::set_scenario(const std::string& path_or_name) {
+  scenario_file = argument_file(DataKind::kScenario, path_or_name);
+  scenario_digest = file_digest(scenario_file);
 }
 
 std::vector<std::uint64_t> parse_seeds(const std::string& text, const std::string& flag) {

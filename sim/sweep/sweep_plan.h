@@ -64,6 +64,9 @@ struct SweepPlan {
   void check_size() const;
   // The same sweep, shards aside: what merge requires of its inputs.
   bool same_sweep(const SweepPlan& other) const;
+  // scenario_file and scenario_digest from a command line's scenario: a
+  // file, or a shipped scenario's name (sim/config/shipped_data.h).
+  void set_scenario(const std::string& path_or_name);
 };
 
 // FNV-1a (64 bits) of a file's bytes as 16 hex digits; throws ConfigError when unreadable.

@@ -5,7 +5,7 @@
 //   estimators:
 //     gaussian_plugin:
 //       type: plugin
-//       library: <prefix>/lib/driftlab/libdriftlab_gaussian_plugin.so
+//       library: <prefix>/lib/driftlab/plugins/libdriftlab_gaussian_plugin.so
 //       estimator: gaussian
 //       params:
 //         error_model: {k_range_m2_per_m: 1e-6, k_turn_rad2_per_rad: 5e-6, k_drift_rad2_per_m: 3e-5}

@@ -2,21 +2,24 @@
 # SPDX-License-Identifier: Apache-2.0
 # Submits a driftlab sweep to Slurm: a job array of N shards
 # (tools/slurm/sweep.sbatch), then a merge job that runs once every shard has
-# succeeded (tools/slurm/merge.sbatch). Run it from the driftlab checkout,
-# on a file system the compute nodes share.
+# succeeded (tools/slurm/merge.sbatch). Run it from a driftlab checkout or
+# as installed (PREFIX/share/driftlab/slurm/), on a file system the compute
+# nodes share.
 #   bash tools/slurm/submit.sh --shards N --out DIR [--cpus C] [--check] [--wait]
 #        [--sbatch 'OPTIONS'] SCENARIO [--seeds 1..200] [--set K=V]... [--grid K=V1,V2]...
 # --cpus: worker processes per shard (default 2); --check: the merge job fails
 # when an expect_sweep bound is missed; --wait: return when the merge job
 # ends, with its exit code; --sbatch: further options for both jobs
 # (--partition=..., --time=..., --account=...). DRIFTLAB names the binary
-# (default build/tools/driftlab). The merged sweep is DIR/sweep, its JUnit
+# (default: the installed driftlab these scripts came with, PREFIX/bin/driftlab
+# for PREFIX/share/driftlab/slurm/, else build/tools/driftlab in a checkout,
+# else driftlab on the PATH). The merged sweep is DIR/sweep, its JUnit
 # XML DIR/junit.xml, each task's log under DIR/logs.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 usage() {
-  sed -n '2,16p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
+  sed -n '2,17p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
 shards="" out="" cpus=2 check=0 wait=() extra_sbatch=()
@@ -36,7 +39,13 @@ done
 [ $# -ge 1 ] && [ -n "$shards" ] && [ -n "$out" ] || usage
 [[ "$shards" =~ ^[1-9][0-9]*$ ]] || { echo "submit.sh: --shards must be a whole number >= 1" >&2; exit 2; }
 
-export DRIFTLAB="$(realpath "${DRIFTLAB:-build/tools/driftlab}")"
+if [ -z "${DRIFTLAB:-}" ]; then
+  for DRIFTLAB in "$here/../../../bin/driftlab" build/tools/driftlab "$(command -v driftlab || true)"; do
+    [ -x "$DRIFTLAB" ] && break
+  done
+fi
+[ -x "$DRIFTLAB" ] || { echo "submit.sh: no driftlab at '$DRIFTLAB' (install or build it, or set DRIFTLAB)" >&2; exit 2; }
+export DRIFTLAB="$(realpath "$DRIFTLAB")"
 export DRIFTLAB_SCENARIO="$1"
 shift
 DRIFTLAB_ARGS=$(printf '%s\n' "$@")
@@ -44,7 +53,6 @@ export DRIFTLAB_ARGS="${DRIFTLAB_ARGS%$'\n'}"
 mkdir -p "$out/logs"
 export DRIFTLAB_OUT="$(realpath "$out")"
 export DRIFTLAB_CHECK=$check
-[ -x "$DRIFTLAB" ] || { echo "submit.sh: $DRIFTLAB is not an executable (build first, or set DRIFTLAB)" >&2; exit 2; }
 
 array=$(sbatch --parsable --array="1-$shards" --cpus-per-task="$cpus" --output="$DRIFTLAB_OUT/logs/shard-%a.out" \
   "${extra_sbatch[@]}" "$here/sweep.sbatch")
