@@ -177,6 +177,12 @@ add_test(NAME SdkExamplesBuildAgainstTheInstalledPackage
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sdk_examples_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/sdk-examples)
 set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_processes)
+# The Debian packages (cmake/debian_packages.cmake) built from this tree, checked, unpacked
+# into an empty root and run from there; the CI kit (examples/ci/) against them.
+add_test(NAME DebianPackagesWorkFromAnEmptyRoot
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/debian_packages_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 ${PROJECT_BINARY_DIR}/debian-packages-test)
+set_tests_properties(DebianPackagesWorkFromAnEmptyRoot PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED test_processes)
 # The JSON outputs against their published schemas (docs/schema/), and the JUnit file.
 add_test(NAME JsonOutputsMatchTheirSchemas
          COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/json_schema_test.py $<TARGET_FILE:driftlab>
@@ -221,8 +227,10 @@ set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeit
                      JsonOutputsMatchTheirSchemas PROPERTIES LABELS "quick;${sanitizer_label}")
 set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
                      SlurmTestsCleanup BagsAndRosPython PROPERTIES LABELS "scenario;${sanitizer_label}")
-# The SDK's examples: a plugin built against an instrumented install would need the sanitizers' flags of its own.
-set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage PROPERTIES LABELS "scenario;long;${sanitizer_label}")
+# The SDK's examples and the packages: a plugin built against an instrumented install would need the
+# sanitizers' flags of its own, and nobody ships an instrumented package.
+set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage DebianPackagesWorkFromAnEmptyRoot
+                     PROPERTIES LABELS "scenario;long;${sanitizer_label}")
 set_tests_properties(CommandLineConventions PROPERTIES LABELS "slow;${sanitizer_label}")
 # The figures the docs quote against what driftlab computes now (docs/figures.yaml).
 add_test(NAME DocsFiguresAreCurrent
