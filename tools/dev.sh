@@ -8,6 +8,10 @@
 #   bash tools/dev.sh test-release the Release suite only (the quicker half of `test`)
 #   bash tools/dev.sh test-quick   the tests labelled quick (ctest -L quick), under a minute
 #   bash tools/dev.sh build        install and build only
+#   bash tools/dev.sh package      the Debian packages (driftlab, libdriftlab-dev, python3-driftlab)
+#                                  from a build without tests (build-package/), checked by lintian
+#   bash tools/dev.sh bare-check   those packages installed with apt into a bare Debian 12
+#                                  (debootstrap minbase, build-package/bare-root) and run there
 #   bash tools/dev.sh readme-images  regenerate the README's pictures in tools/readme/
 #   bash tools/dev.sh docs         recompute the figures the docs quote (docs/figures.yaml)
 #   bash tools/dev.sh fuzz [SECONDS] [TARGET...]
@@ -101,6 +105,50 @@ sanitized_tests() {
   skip_reasons build-asan
 }
 
+# The Debian packages (cmake/debian_packages.cmake) from a build of the
+# command line alone, into build-package/packages beside the CI kit's
+# script (the Dockerfile's build context); lintian fails them on any error
+# or warning (DRIFTLAB_LINTIAN=0 skips it, as the CI kit does).
+package() {
+  install_packages
+  cmake -S . -B build-package -DCMAKE_BUILD_TYPE=Release -DDRIFTLAB_BUILD_TESTS=OFF >/dev/null
+  cmake --build build-package -j "$(nproc)"
+  rm -rf build-package/packages
+  (cd build-package && cpack -G DEB >/dev/null)
+  rm -rf build-package/packages/_CPack_Packages
+  cp examples/ci/driftlab_gate.sh build-package/packages/
+  if [ "${DRIFTLAB_LINTIAN:-1}" = 1 ]; then
+    install_packages lintian
+    lintian --fail-on error,warning build-package/packages/*.deb
+  fi
+  ls -l build-package/packages
+}
+
+# tools/bare_system_check.sh inside a fresh debootstrap root of Debian 12
+# (minbase), made from the mirror apt uses here; needs root (chroot, mount).
+bare_check() {
+  package
+  install_packages debootstrap
+  local root="$here/build-package/bare-root" mirror
+  mirror=$(grep -hoE '^(URIs:|deb) *https?://[^ ]*debian/?( |$)' /etc/apt/sources.list /etc/apt/sources.list.d/*.sources 2>/dev/null |
+           grep -oE 'https?://[^ ]*' | head -n 1 || true)
+  mirror=${mirror:-http://deb.debian.org/debian}
+  local sudo=()
+  [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  "${sudo[@]}" umount "$root/dev/pts" "$root/proc" 2>/dev/null || true
+  "${sudo[@]}" rm -rf --one-file-system "$root"
+  "${sudo[@]}" debootstrap --variant=minbase bookworm "$root" "$mirror" >/dev/null
+  "${sudo[@]}" mkdir -p "$root/tmp/driftlab"
+  "${sudo[@]}" cp build-package/packages/* tools/bare_system_check.sh "$root/tmp/driftlab/"
+  "${sudo[@]}" cp /etc/resolv.conf "$root/etc/resolv.conf"
+  "${sudo[@]}" mount -t proc proc "$root/proc"
+  "${sudo[@]}" mount --bind /dev/pts "$root/dev/pts"
+  local status=0
+  "${sudo[@]}" chroot "$root" /bin/bash /tmp/driftlab/bare_system_check.sh /tmp/driftlab || status=$?
+  "${sudo[@]}" umount "$root/dev/pts" "$root/proc"
+  return "$status"
+}
+
 # fuzz SECONDS TARGET...: each target from its kept corpus (tests/fuzz/corpus/)
 # into a working corpus in build-fuzz/; a crash, leak, hang (10 s) or sanitizer
 # report leaves its input in build-fuzz/crashes/TARGET/ and fails the command.
@@ -162,6 +210,12 @@ case "${1:-}" in
   build)
     build
     ;;
+  package)
+    package
+    ;;
+  bare-check)
+    bare_check
+    ;;
   docs)
     # Rewrites the figures the docs quote (docs/figures.yaml) from what driftlab computes now.
     build driftlab
@@ -188,7 +242,7 @@ case "${1:-}" in
     fuzz "$seconds" "${targets[@]}"
     ;;
   *)
-    echo "usage: bash tools/dev.sh quickstart|test|test-release|build|readme-images|fuzz" >&2
+    echo "usage: bash tools/dev.sh quickstart|test|test-quick|test-release|build|package|bare-check|docs|readme-images|fuzz" >&2
     exit 2
     ;;
 esac
