@@ -34,6 +34,7 @@ add_library(driftlab_estimators STATIC
   mean_difference.cpp
   calibration.cpp
   error_model_fit.cpp
+  error_model_bootstrap.cpp
   umbmark.cpp
   gaussian_pose.cpp
   sample_clusters.cpp

@@ -39,6 +39,8 @@
 namespace driftlab {
 
 struct MotionWindow {
+  double start_t_s = 0.0;        // the window's odometry stamps (windows come in time order)
+  double end_t_s = 0.0;
   double travelled_m = 0.0;      // s = Σ|Δs| of odometry
   double turned_rad = 0.0;       // a = Σ|Δθ|
   double signed_travel_m = 0.0;  // S = ΣΔs
