@@ -127,15 +127,15 @@ TEST(OdometryFit, RecoversTheInjectedErrorModelWithin15Percent) {
     const ErrorModelFit& f = report.fit;
     std::printf("[ figure ] fit_drive seed %d: kR %.4g, kθ %.4g, kD %.4g, scales %.5f %.5f, NEES %.2f, in95 %.1f%%\n",
                 static_cast<int>(seed), f.k_range_m2_per_m.value, f.k_turn_rad2_per_rad.value, f.k_drift_rad2_per_m.value,
-                f.distance_scale.value, f.turn_scale.value, report.gaussian_nees_mean, 100.0 * report.gaussian_in_95_fraction);
+                f.distance_scale.value, f.turn_scale.value, report.in_sample.nees_mean, 100.0 * report.in_sample.in_95_fraction);
     EXPECT_NEAR(f.k_range_m2_per_m.value / 2.0e-6, 1.0, 0.15);
     EXPECT_NEAR(f.k_turn_rad2_per_rad.value / 1.0e-5, 1.0, 0.15);
     EXPECT_NEAR(f.k_drift_rad2_per_m.value / 4.0e-5, 1.0, 0.15);
     EXPECT_NEAR(f.distance_scale.value, 1.01, 0.001);
     EXPECT_NEAR(f.turn_scale.value, 0.99, 0.001);
-    EXPECT_GT(report.gaussian_nees_mean, 0.5);
-    EXPECT_LT(report.gaussian_nees_mean, 9.0);
-    EXPECT_GT(report.gaussian_in_95_fraction, 0.75);
+    EXPECT_GT(report.in_sample.nees_mean, 0.5);
+    EXPECT_LT(report.in_sample.nees_mean, 9.0);
+    EXPECT_GT(report.in_sample.in_95_fraction, 0.75);
   }
 }
 

@@ -33,6 +33,7 @@ struct LogOptions {
   double outlier_share = 0.0;     // truth samples thrown 5 cm off
   bool heading_from_odometry = false;
   double duration_s = 600.0;
+  double drift_second_half_rad_per_m = 0.0;  // a systematic heading drift the odometry gains halfway (a load, a tyre)
 };
 
 // A robot at 50 Hz driving 3 s straight at up to 0.3 m/s, then turning 2 s
@@ -70,7 +71,8 @@ std::string write_log(TempDir& dir, const std::string& name, const LogOptions& o
     // The true motion is the trapezoid of the true speeds; the odometry's speeds err so that its steps err as the model says.
     const double ds = 0.5 * (v_before + v) * dt, dtheta = 0.5 * (w_before + w) * dt;
     const double v_odo = v + normal(random) * std::sqrt(kRange * std::abs(v) * dt) / dt;
-    const double w_odo = w + normal(random) * std::sqrt(kTurn * std::abs(w) * dt + kDrift * std::abs(v) * dt) / dt;
+    const double drift = t > 0.5 * o.duration_s ? o.drift_second_half_rad_per_m * v : 0.0;
+    const double w_odo = w + drift + normal(random) * std::sqrt(kTurn * std::abs(w) * dt + kDrift * std::abs(v) * dt) / dt;
     const double ds_odo = 0.5 * (v_odo_before + v_odo) * dt, dtheta_odo = 0.5 * (w_odo_before + w_odo) * dt;
     v_before = v, w_before = w, v_odo_before = v_odo, w_odo_before = w_odo;
     true_pose = integrate_increment(true_pose, ds, dtheta, OdometryIntegration::kArc);
@@ -138,8 +140,8 @@ TEST(FitOnRealLogs, FindsTheClockOffsetAndFitsOnceItIsApplied) {
   EXPECT_NEAR(ratio(aligned.fit.k_drift_rad2_per_m, kDrift), 1.0, 0.2);
   EXPECT_TRUE(aligned.window_lengths_agree) << aligned.window_lengths_differ;
   EXPECT_FALSE(unaligned.window_lengths_agree);
-  EXPECT_GT(aligned.gaussian_in_band, 0.85);
-  EXPECT_NEAR(aligned.gaussian_in_band + aligned.gaussian_below_band + aligned.gaussian_above_band, 1.0, 1e-12);
+  EXPECT_GT(aligned.in_sample.in_band, 0.85);
+  EXPECT_NEAR(aligned.in_sample.in_band + aligned.in_sample.below_band + aligned.in_sample.above_band, 1.0, 1e-12);
   EXPECT_NE(aligned.report("offset.yaml").find("clocks: the truth's runs 0.1"), std::string::npos) << aligned.report("offset.yaml");
 }
 
@@ -198,7 +200,7 @@ TEST(FitOnRealLogs, ATruthHeadingTakenFromTheOdometryIsRefusedWithItsReason) {
   EXPECT_FALSE(report.fit.heading_fitted);
   EXPECT_TRUE(std::isnan(report.fit.k_turn_rad2_per_rad.value));
   EXPECT_NE(report.fit.heading_not_fitted_because.find("follows the odometry's"), std::string::npos);
-  EXPECT_FALSE(report.checked);
+  EXPECT_FALSE(report.in_sample.checked);
   const std::string block = report.yaml_block("derived.yaml");
   EXPECT_EQ(block.find("error_model:"), std::string::npos) << block;
   EXPECT_NE(block.find("kθ and kD were not fitted"), std::string::npos) << block;
@@ -261,6 +263,72 @@ TEST(FitOnRealLogs, TheCommandLineAppliesTheOffsetAndDrawsTheResiduals) {
   const CommandResult bad = run_driftlab("fit " + config + " --time-offset soon");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.out.find("--time-offset must be auto or seconds within ±1e10, got 'soon'"), std::string::npos) << bad.out;
+}
+
+// The model is checked on blocks of the log it was not fitted on (5-fold
+// by time): on a log that errs as one model says, it holds there too, and
+// the block to paste says so.
+TEST(FitOnRealLogs, TheModelIsCheckedOnBlocksItWasNotFittedOnAndHoldsThere) {
+  TempDir dir;
+  const ReplayConfig config = load_replay_config(write_log(dir, "held", LogOptions{}));
+  OdometryFitSettings settings;
+  settings.systematic = true;
+  const OdometryFitReport report = fit_odometry_log(config, settings);
+  const HeldOutCheck& held = report.held_out;
+  std::printf("[ figure ] held out (5-fold): NEES mean %.3f, in band %.1f%%, above %.1f%%, in ellipse %.1f%%; in sample: "
+              "NEES mean %.3f, in band %.1f%%\n", held.pooled.nees_mean, 100.0 * held.pooled.in_band,
+              100.0 * held.pooled.above_band, 100.0 * held.pooled.in_95_fraction, report.in_sample.nees_mean,
+              100.0 * report.in_sample.in_band);
+  EXPECT_EQ(held.folds, 5);
+  EXPECT_EQ(held.folds_checked, 5);
+  EXPECT_TRUE(held.holds) << held.fails_because;
+  EXPECT_GT(held.pooled.in_band, 0.85);
+  EXPECT_GT(held.pooled.samples, 500u);  // 600 s at the replay's 0.1 s record period, in five blocks
+  EXPECT_NE(report.report("held.yaml").find("held out (5-fold by time, 5 of 5 blocks)"), std::string::npos)
+      << report.report("held.yaml");
+  EXPECT_NE(report.yaml_block("held.yaml").find("# held out (5-fold by time): NEES mean"), std::string::npos);
+  EXPECT_NE(report.yaml_block("held.yaml").find("it holds"), std::string::npos);
+  // The intervals are the block bootstrap's.
+  EXPECT_TRUE(report.bootstrap.applied);
+  EXPECT_NE(report.report("held.yaml").find("a block bootstrap over time"), std::string::npos);
+}
+
+// A heading drift the odometry gains halfway (4 mrad a metre): fitted on
+// the first half, the model claims far less heading error than the second
+// half shows; fit says so, the block to paste carries the warning, and the
+// command exits 1. The check on the data it was fitted on sees the miss too,
+// halved: there the fit's mean drift splits the difference between the halves.
+TEST(FitOnRealLogs, ASystematicErrorThatChangesHalfwayFailsOnHeldOutData) {
+  TempDir dir;
+  LogOptions o;
+  o.drift_second_half_rad_per_m = 0.004;
+  const std::string file = write_log(dir, "drifts", o);
+  const ReplayConfig config = load_replay_config(file);
+  OdometryFitSettings settings;
+  settings.systematic = true;
+  settings.validation = FitValidation::kFirstHalf;
+  const OdometryFitReport report = fit_odometry_log(config, settings);
+  const HeldOutCheck& held = report.held_out;
+  std::printf("[ figure ] drift from halfway: held out (first half against second): NEES mean %.1f, above band %.1f%%, in "
+              "ellipse %.1f%%; in sample: NEES mean %.2f, in band %.1f%%\n", held.pooled.nees_mean,
+              100.0 * held.pooled.above_band, 100.0 * held.pooled.in_95_fraction, report.in_sample.nees_mean,
+              100.0 * report.in_sample.in_band);
+  EXPECT_EQ(held.folds_checked, 1);
+  EXPECT_FALSE(held.holds);
+  EXPECT_GT(held.pooled.above_band, 0.5);  // 64.8%
+  EXPECT_GT(held.pooled.above_band, report.in_sample.above_band);
+  EXPECT_GT(held.pooled.nees_mean, 2.0 * report.in_sample.nees_mean);  // 22.9 against 10.3
+  EXPECT_NE(report.yaml_block("drifts.yaml").find("# WARNING: this model FAILS on held-out data"), std::string::npos);
+  const CommandResult fit = run_driftlab("fit " + file + " --systematic --validate first-half");
+  EXPECT_EQ(fit.exit_code, 1) << fit.out;
+  EXPECT_NE(fit.out.find("the model FAILS on data it was not fitted on"), std::string::npos) << fit.out;
+  for (const char* bad : {"kfold:1", "kfold:21", "kfold:x", "kfold:", "halves"}) {
+    const CommandResult refused = run_driftlab("fit " + file + " --validate " + bad);
+    EXPECT_EQ(refused.exit_code, 2) << bad;
+    EXPECT_NE(refused.out.find("--validate must be kfold, kfold:K (K from 2 to 20), first-half or none"), std::string::npos)
+        << refused.out;
+  }
+  EXPECT_EQ(run_driftlab("fit " + file + " --validate none").exit_code, 0);
 }
 
 }  // namespace

@@ -367,6 +367,9 @@ Command add_fit(CLI::App& app) {
   fit->add_flag("--robust", o->settings.robust, "Leave out windows beyond 3 sigma of the fit (heavy-tailed residuals)");
   fit->add_option("--time-offset", o->settings.time_offset,
                   "The truth's clock minus the odometry's: auto (estimated from the turn rates) or seconds");
+  fit->add_option("--validate", o->settings.validate,
+                  "Check the model on data it was not fitted on: kfold (5 blocks in time), kfold:K, first-half or none")
+      ->capture_default_str();
   fit->add_option("--out", o->settings.out_file, "Also write the YAML block to this file");
   fit->add_option("--plot", o->settings.plot_file, "Also draw the residuals against the model (QQ plot, by window length) as PNG");
   return {fit, [o] {

@@ -31,7 +31,28 @@ namespace driftlab {
 namespace {
 
 constexpr int kExitPassed = 0;
+constexpr int kExitMissed = 1;
 constexpr int kExitBadInput = 2;
+
+// --validate: kfold, kfold:K, first-half or none; false for anything else.
+bool read_validation(const std::string& text, OdometryFitSettings* settings) {
+  if (text == "none" || text == "first-half") {
+    settings->validation = text == "none" ? FitValidation::kNone : FitValidation::kFirstHalf;
+    return true;
+  }
+  int folds = 5;
+  if (text.rfind("kfold:", 0) == 0) {
+    const std::string k = text.substr(6);
+    if (k.empty() || k.size() > 2 || k.find_first_not_of("0123456789") != std::string::npos) return false;
+    folds = std::stoi(k);
+  } else if (text != "kfold") {
+    return false;
+  }
+  if (folds < kFewestFolds || folds > kMostFolds) return false;
+  settings->validation = FitValidation::kKFold;
+  settings->folds = folds;
+  return true;
+}
 
 }  // namespace
 
@@ -64,6 +85,11 @@ int fit_command(const std::string& config_path, const FitCommand& command,
     }
     settings.time_offset_s = offset;
   }
+  if (!read_validation(command.validate, &settings)) {
+    std::fprintf(stderr, "driftlab fit: --validate must be kfold, kfold:K (K from 2 to 20), first-half or none, got '%s'\n",
+                 command.validate.c_str());
+    return kExitBadInput;
+  }
   OdometryFitReport report;
   try {
     report = fit_odometry_log(config, settings);
@@ -86,7 +112,9 @@ int fit_command(const std::string& config_path, const FitCommand& command,
     std::filesystem::remove(csv, error);
     if (code != kExitPassed) return code;
   }
-  return kExitPassed;
+  // A model that fails on data it did not see is a missed check, as a missed threshold is.
+  const bool failed = report.held_out.scheme != FitValidation::kNone && report.held_out.pooled.checked && !report.held_out.holds;
+  return failed ? kExitMissed : kExitPassed;
 }
 
 int umbmark_command(const std::string& scenario_path, const std::string& stops_file, double side_m, int runs,

@@ -22,7 +22,9 @@ struct FitCommand {
   std::string time_offset;
   std::string out_file;
   std::string plot_file;
+  std::string validate = "kfold";  // kfold, kfold:K, first-half or none
 };
+// Exit 1 when the model fails its held-out check (it is still printed, marked so).
 int fit_command(const std::string& config_path, const FitCommand& command,
                 const std::function<int(const std::vector<std::string>&)>& plot);
 int umbmark_command(const std::string& scenario_path, const std::string& stops_file, double side_m, int runs,

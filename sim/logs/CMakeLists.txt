@@ -29,6 +29,7 @@ add_library(driftlab_logs STATIC
   bag_log.cpp
   log_replay.cpp
   odometry_fit.cpp
+  fit_validation.cpp
   calibration_pairs.cpp
   square_stops.cpp
 )

@@ -10,7 +10,6 @@
 #include "estimators/dead_reckoning.h"
 #include "estimators/statistics.h"
 #include "sim/config/config_error.h"
-#include "sim/estimator_types/gaussian_type.h"
 
 namespace driftlab {
 
@@ -86,6 +85,8 @@ std::vector<MotionWindow> cut_windows(const FitInput& in, double window_s, std::
       w.odometry_distance_m = sign * std::hypot(odometry.x_m, odometry.y_m);
       w.true_distance_m = sign * std::hypot(relative.x_m, relative.y_m);
       w.true_turn_rad = relative.theta_rad;
+      w.start_t_s = steps[start].t_s;
+      w.end_t_s = steps[end].t_s;
       windows.push_back(w);
     }
     start = end;
@@ -340,11 +341,14 @@ OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFit
   report.windows = windows.size();
   report.window_s = settings.window_s;
   report.fit = fit_error_model(windows, options);
+  report.bootstrap = bootstrap_intervals(windows, options, &report.fit, {settings.bootstrap_replicates, 0});
   report.window_lengths.push_back({settings.window_s, windows.size(), report.fit});
   for (double factor : {0.5, 2.0, 4.0}) {
     const std::vector<MotionWindow> other = cut_windows(in, factor * settings.window_s, nullptr);
     try {
-      report.window_lengths.push_back({factor * settings.window_s, other.size(), fit_error_model(other, options)});
+      ErrorModelFit at_length = fit_error_model(other, options);
+      bootstrap_intervals(other, options, &at_length, {settings.bootstrap_replicates, 0});
+      report.window_lengths.push_back({factor * settings.window_s, other.size(), at_length});
     } catch (const std::invalid_argument&) {
       // Too few windows at this length: it says nothing.
     }
@@ -352,56 +356,24 @@ OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFit
   report.window_lengths_differ = lengths_differ(report.window_lengths);
   report.window_lengths_agree = report.window_lengths_differ.empty();
   if (!report.fit.heading_fitted) {
-    report.not_checked_because = "it needs kθ and kD";
+    report.in_sample.not_checked_because = "it needs kθ and kD";
     return report;
   }
 
-  // The Gaussian pose with the fitted model, over the same log.
-  ReplayConfig check = config;
-  check.truth_time_offset_s = report.applied_time_offset_s;
-  EstimatorConfig gaussian;
-  gaussian.name = "gaussian_fitted";
-  gaussian.type = &gaussian_estimator_type();
-  gaussian.settings = GaussianTypeSettings{report.fit.correction(), report.fit.model()};
-  check.setup.estimators = {gaussian};
-  check.setup.expectations.clear();
-  check.setup.snapshots.clear();
-  check.sonar_file.clear();
-  check.sonar_bag.clear();
-  check.laser_file.clear();
-  check.laser_bag.clear();
-  check.setup.sonar.enabled = false;
-  RunResult result;
-  try {
-    ReplayLogs logs = std::move(in.logs);  // the fit's, read once
-    apply_truth_time_offset(check.truth_time_offset_s, &logs.truth);
-    result = replay_log(check, std::move(logs));
-  } catch (const ConfigError& e) {
-    report.not_checked_because = e.message();  // the truth does not cover the log's start, and no start is given
-    return report;
-  }
-  const EstimateResult& estimate = result.estimates.at(0);
-  const TrajectoryMetrics& m = estimate.metrics;
-  report.checked = true;
-  report.gaussian_nees_mean = m.nees_mean;
-  report.gaussian_in_95_fraction = m.in_95_ellipse_fraction;
-  report.gaussian_ate_m = m.ate_rmse_m;
-  std::vector<double> nees;
-  for (double x : estimate.nees) {
-    if (std::isfinite(x)) nees.push_back(x);
-  }
-  if (!nees.empty()) {
-    const double low = chi_square_quantile(0.025, 3.0), high = chi_square_quantile(0.975, 3.0);
-    for (double x : nees) {
-      report.gaussian_below_band += x < low;
-      report.gaussian_above_band += x > high;
-    }
-    const double n = static_cast<double>(nees.size());
-    report.gaussian_below_band /= n;
-    report.gaussian_above_band /= n;
-    report.gaussian_in_band = 1.0 - report.gaussian_below_band - report.gaussian_above_band;
-    std::nth_element(nees.begin(), nees.begin() + static_cast<long>(nees.size() / 2), nees.end());
-    report.gaussian_nees_median = nees[nees.size() / 2];
+  // The Gaussian pose with the fitted model, over the same log, then over blocks the fit did not see.
+  ReplayLogs logs = std::move(in.logs);  // the fit's, read once
+  apply_truth_time_offset(report.applied_time_offset_s, &logs.truth);
+  report.in_sample = consistency_over(gaussian_check_config(config, report.fit, report.applied_time_offset_s), logs);
+  report.held_out = validate_out_of_sample(config, logs, report.applied_time_offset_s, windows, options, settings.validation,
+                                           settings.folds);
+  // Heavy tails: the robust fit is worth suggesting only if it predicts new data better.
+  const bool heavy = std::max(report.fit.range_spread.excess_kurtosis, report.fit.heading_spread.excess_kurtosis) > 3.0;
+  if (heavy && !settings.robust && settings.validation != FitValidation::kNone) {
+    ErrorModelFitOptions robust = options;
+    robust.robust = true;
+    report.robust_held_out = validate_out_of_sample(config, logs, report.applied_time_offset_s, windows, robust,
+                                                    settings.validation, settings.folds);
+    report.robust_held_out_checked = true;
   }
   return report;
 }
@@ -476,10 +448,21 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
       scale("drift_rad_per_m", fit.drift_rad_per_m, "rad/m");
     }
   }
+  if (bootstrap.applied) {
+    std::snprintf(line, sizeof line,
+                  "  (95%% intervals: a block bootstrap over time, %d resampled logs of blocks of %zu consecutive windows; "
+                  "variances clipped at 0; %s%d rounds of the alternating fit)\n",
+                  bootstrap.replicates, bootstrap.block_windows, fit.robust ? "robust: 3σ trimming; " : "", fit.iterations);
+  } else {
+    std::snprintf(line, sizeof line,
+                  "  (95%% intervals: kR chi-square, the rest from the Fisher information, taking the windows as independent; "
+                  "variances clipped at 0; %s%d rounds of the alternating fit)\n",
+                  fit.robust ? "robust: 3σ trimming; " : "", fit.iterations);
+  }
+  out += line;
   std::snprintf(line, sizeof line,
-                "  (95%% intervals: kR chi-square, the rest from the Fisher information, variances clipped at 0; %s%d rounds "
-                "of the alternating fit)\n",
-                fit.robust ? "robust: 3σ trimming; " : "", fit.iterations);
+                "  consecutive windows' residuals correlate at %.2f (distance) and %.2f (heading): 0 if they are independent\n",
+                bootstrap.range_lag1_correlation, bootstrap.heading_lag1_correlation);
   out += line;
   const auto spread = [&](const char* what, const ResidualSpread& r) {
     if (r.windows == 0) return;
@@ -493,7 +476,17 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
   spread("distance", fit.range_spread);
   spread("heading", fit.heading_spread);
   if (std::max(fit.range_spread.excess_kurtosis, fit.heading_spread.excess_kurtosis) > 3.0 && !fit.robust) {
-    out += "  the residuals are heavy-tailed: a few windows set the variances; --robust leaves out those beyond 3σ\n";
+    out += "  the residuals are heavy-tailed: a few windows set the variances";
+    if (!robust_held_out_checked) {
+      out += "; --robust leaves out those beyond 3σ\n";
+    } else if (robust_held_out.pooled.checked && held_out.pooled.checked &&
+               robust_held_out.pooled.in_band > held_out.pooled.in_band) {
+      std::snprintf(line, sizeof line, "; --robust (3σ trimming) predicts the held-out data better: %.1f%% inside the χ² band "
+                    "against %.1f%%\n", 100.0 * robust_held_out.pooled.in_band, 100.0 * held_out.pooled.in_band);
+      out += line;
+    } else {
+      out += "; --robust (3σ trimming) would not predict the held-out data better, so this fit stands\n";
+    }
   }
   out += "window lengths:";
   for (const WindowLengthFit& w : window_lengths) {
@@ -504,16 +497,33 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
   out += window_lengths_agree ? "  they agree (their intervals share a value)\n"
                               : "  they differ (" + window_lengths_differ + "): the errors do not grow with the motion as the "
                                 "model says (correlated over time?)\n";
-  if (checked) {
+  const auto consistency = [&](const char* what, const FitConsistency& c) {
     std::snprintf(line, sizeof line,
-                  "the Gaussian pose with this model over the log: NEES mean %.3f, median %.3f (3 and 2.37 when consistent); "
-                  "inside the 3-dof χ² band %.1f%% (95%%), below %.1f%% (2.5%%), above %.1f%% (2.5%%); inside its 95%% ellipse "
-                  "%.1f%% of the time; ATE %.4f m\n",
-                  gaussian_nees_mean, gaussian_nees_median, 100.0 * gaussian_in_band, 100.0 * gaussian_below_band,
-                  100.0 * gaussian_above_band, 100.0 * gaussian_in_95_fraction, gaussian_ate_m);
+                  "%s: NEES mean %.3f, median %.3f (3 and 2.37 when consistent); inside the 3-dof χ² band %.1f%% (95%%), "
+                  "below %.1f%% (2.5%%), above %.1f%% (2.5%%); inside its 95%% ellipse %.1f%% of the time; ATE %.4f m",
+                  what, c.nees_mean, c.nees_median, 100.0 * c.in_band, 100.0 * c.below_band, 100.0 * c.above_band,
+                  100.0 * c.in_95_fraction, c.ate_m);
     out += line;
+    if (c.degenerate > 0) out += "; " + std::to_string(c.degenerate) + " samples degenerate (counted above the band)";
+    out += "\n";
+  };
+  if (!in_sample.checked) {
+    out += "the Gaussian pose was not checked: " + in_sample.not_checked_because + "\n";
+    return out;
+  }
+  consistency("the Gaussian pose with this model over the log it was fitted on", in_sample);
+  if (held_out.scheme == FitValidation::kNone) {
+    out += "held out: not validated (--validate none): nothing says this model predicts motion it was not fitted on\n";
+  } else if (!held_out.pooled.checked) {
+    out += "held out (" + held_out.scheme_text() + "): " + held_out.fails_because + "\n";
   } else {
-    out += "the Gaussian pose was not checked: " + not_checked_because + "\n";
+    const std::string label = "held out (" + held_out.scheme_text() + ", " + std::to_string(held_out.folds_checked) + " of " +
+                              std::to_string(held_out.folds) + (held_out.folds == 1 ? " block)" : " blocks)");
+    consistency(label.c_str(), held_out.pooled);
+    out += held_out.holds ? "  the model holds on data it was not fitted on\n"
+                          : "  the model FAILS on data it was not fitted on: " + held_out.fails_because +
+                                "; it claims less error than the robot makes (a systematic error that changes, or errors "
+                                "that grow faster than the model's)\n";
   }
   return out;
 }
@@ -526,11 +536,25 @@ std::string OdometryFitReport::yaml_block(const std::string& config_file) const 
                   config_file.c_str(), windows, window_s, fit.k_range_m2_per_m.value, fit.heading_not_fitted_because.c_str());
     return text;
   }
+  std::string verdict;
+  if (held_out.scheme == FitValidation::kNone) {
+    verdict = "# not validated on held-out data (--validate none)\n";
+  } else if (!held_out.pooled.checked) {
+    verdict = "# not validated on held-out data: " + held_out.fails_because + "\n";
+  } else if (held_out.holds) {
+    std::snprintf(text, sizeof text, "# held out (%s): NEES mean %.2f, %.1f%% inside the χ² band: it holds\n",
+                  held_out.scheme_text().c_str(), held_out.pooled.nees_mean, 100.0 * held_out.pooled.in_band);
+    verdict = text;
+  } else {
+    verdict = "# WARNING: this model FAILS on held-out data (" + held_out.scheme_text() + "): " + held_out.fails_because +
+              ". A filter with it will be overconfident on new data.\n";
+  }
   std::snprintf(text, sizeof text,
                 "# driftlab fit %s: %zu windows of %.3g s; put under a gaussian or samples estimator\n"
+                "%s"
                 "error_model: {k_range_m2_per_m: %.6g, k_turn_rad2_per_rad: %.6g, k_drift_rad2_per_m: %.6g}\n",
-                config_file.c_str(), windows, window_s, fit.k_range_m2_per_m.value, fit.k_turn_rad2_per_rad.value,
-                fit.k_drift_rad2_per_m.value);
+                config_file.c_str(), windows, window_s, verdict.c_str(), fit.k_range_m2_per_m.value,
+                fit.k_turn_rad2_per_rad.value, fit.k_drift_rad2_per_m.value);
   std::string block = text;
   if (fit.systematic) {
     std::snprintf(text, sizeof text, "correction: {distance_scale: %.9g, turn_scale: %.9g, drift_rad_per_m: %.6g}\n",

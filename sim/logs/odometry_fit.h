@@ -21,16 +21,22 @@
 //     trimming, estimators/error_model_fit.h) when asked;
 //   - the constants at half, twice and four times the window: if the model
 //     holds they agree (their 95% intervals share a value);
+//   - the constants' 95% intervals come from a block bootstrap over time
+//     (estimators/error_model_bootstrap.h): consecutive windows err together;
 //   - the Gaussian pose with the fitted model replays the log: its mean and
 //     median NEES and the shares of samples inside, below and above the 3-dof
-//     χ² band (2.5% to 97.5%), and its time inside the 95% ellipse.
+//     χ² band (2.5% to 97.5%), and its time inside the 95% ellipse; and the
+//     same on blocks of the log the fit did not see (sim/logs/fit_validation.h),
+//     whose verdict the block to paste carries.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "estimators/error_model_bootstrap.h"
 #include "estimators/error_model_fit.h"
+#include "sim/logs/fit_validation.h"
 #include "sim/logs/log_replay.h"
 
 namespace driftlab {
@@ -46,6 +52,10 @@ struct OdometryFitSettings {
   // (the config's truth.time_offset_s), a value, or the estimate.
   std::optional<double> time_offset_s;
   bool time_offset_auto = false;
+  // The held-out check (sim/logs/fit_validation.h): k-fold by time by default.
+  FitValidation validation = FitValidation::kKFold;
+  int folds = 5;
+  int bootstrap_replicates = 200;  // of the intervals' block bootstrap (estimators/error_model_bootstrap.h)
 };
 
 struct TimeOffsetEstimate {
@@ -72,14 +82,13 @@ struct OdometryFitReport {
   std::vector<WindowLengthFit> window_lengths;  // this window, then ½, 2 and 4 times it where they have windows
   bool window_lengths_agree = true;
   std::string window_lengths_differ;  // which constants differ, when they do
-  // The Gaussian pose with the fit, over the log (not run when the heading was not fitted).
-  bool checked = false;
-  std::string not_checked_because;
-  double gaussian_nees_mean = 0.0;
-  double gaussian_nees_median = 0.0;
-  double gaussian_in_band = 0.0, gaussian_below_band = 0.0, gaussian_above_band = 0.0;
-  double gaussian_in_95_fraction = 0.0;
-  double gaussian_ate_m = 0.0;
+  BlockBootstrap bootstrap;  // where the intervals come from
+  // The Gaussian pose with the fit, over the log it was fitted on (not run when the heading was not fitted).
+  FitConsistency in_sample;
+  // The same on data the fit did not see; and, for heavy-tailed residuals, the robust fit's.
+  HeldOutCheck held_out;
+  bool robust_held_out_checked = false;
+  HeldOutCheck robust_held_out;
   // The readable report (SI and the notes' units, intervals, consistency).
   std::string report(const std::string& config_file) const;
   // A block to paste under a gaussian or samples estimator of a scenario or
