@@ -200,16 +200,24 @@ ResidualSpread spread_of(const std::vector<NormalizedResidual>& residuals) {
 }
 
 // Why the heading's variances cannot be fitted from these windows, or "".
-std::string heading_unidentifiable(const std::vector<const MotionWindow*>& heading) {
-  double squares = 0.0, aa = 0.0, ss = 0.0, as = 0.0;
+// RMS over the windows of the truth's turn less the odometry's.
+double turn_difference_rms(const std::vector<const MotionWindow*>& heading) {
+  double squares = 0.0;
   for (const MotionWindow* w : heading) {
     const double e = wrap_angle(w->true_turn_rad - w->odometry_turn_rad);
     squares += e * e;
+  }
+  return std::sqrt(squares / static_cast<double>(heading.size()));
+}
+
+std::string heading_unidentifiable(const std::vector<const MotionWindow*>& heading) {
+  double aa = 0.0, ss = 0.0, as = 0.0;
+  for (const MotionWindow* w : heading) {
     aa += w->turned_rad * w->turned_rad;
     ss += w->travelled_m * w->travelled_m;
     as += w->turned_rad * w->travelled_m;
   }
-  const double rms = std::sqrt(squares / static_cast<double>(heading.size()));
+  const double rms = turn_difference_rms(heading);
   char text[300];
   if (rms < kFollowsOdometry_rad) {
     std::snprintf(text, sizeof text,
@@ -254,6 +262,14 @@ std::vector<NormalizedResidual> heading_residuals(const std::vector<MotionWindow
     out.push_back({e / std::sqrt(std::max(variance, kSmallestVariance)), w.travelled_m, w.turned_rad});
   }
   return out;
+}
+
+bool truth_heading_follows_odometry(const std::vector<MotionWindow>& windows) {
+  std::vector<const MotionWindow*> heading;
+  for (const MotionWindow& w : windows) {
+    if (is_heading_window(w)) heading.push_back(&w);
+  }
+  return !heading.empty() && turn_difference_rms(heading) < kFollowsOdometry_rad;
 }
 
 ErrorModelFit fit_error_model(const std::vector<MotionWindow>& windows, const ErrorModelFitOptions& options) {

@@ -98,6 +98,12 @@ struct ErrorModelFitOptions {
   double max_turn_for_range_rad = 0.1;
 };
 
+// Whether the truth's heading follows the odometry's over the windows that
+// move (their turns differ by under a microradian RMS): a truth heading
+// derived from the odometry, which says nothing of its heading error, nor of
+// the clocks' offset (its turn rate is the odometry's own).
+bool truth_heading_follows_odometry(const std::vector<MotionWindow>& windows);
+
 // Needs at least 3 range windows and 3 heading windows with motion; throws
 // std::invalid_argument otherwise.
 ErrorModelFit fit_error_model(const std::vector<MotionWindow>& windows, const ErrorModelFitOptions& options = {});

@@ -190,7 +190,8 @@ TEST(FitOnRealLogs, HeavyTailsAreReportedAndTheRobustFitSeesThroughThem) {
 }
 
 // A data set whose truth heading is the odometry's: kθ and kD cannot be
-// fitted, and the fit says so rather than report 1e-24 and a block to paste.
+// fitted, and the fit says so rather than report 1e-24 and a block to paste;
+// nor can the clocks' offset, which the turn rates would otherwise give.
 TEST(FitOnRealLogs, ATruthHeadingTakenFromTheOdometryIsRefusedWithItsReason) {
   TempDir dir;
   LogOptions o;
@@ -201,6 +202,10 @@ TEST(FitOnRealLogs, ATruthHeadingTakenFromTheOdometryIsRefusedWithItsReason) {
   EXPECT_TRUE(std::isnan(report.fit.k_turn_rad2_per_rad.value));
   EXPECT_NE(report.fit.heading_not_fitted_because.find("follows the odometry's"), std::string::npos);
   EXPECT_FALSE(report.in_sample.checked);
+  // Nor is a clock offset reported from a heading that is the odometry's own.
+  EXPECT_FALSE(report.time_offset.estimated);
+  EXPECT_NE(report.report("derived.yaml").find("their offset was not estimated (the truth's heading is the odometry's own"),
+            std::string::npos) << report.report("derived.yaml");
   const std::string block = report.yaml_block("derived.yaml");
   EXPECT_EQ(block.find("error_model:"), std::string::npos) << block;
   EXPECT_NE(block.find("kθ and kD were not fitted"), std::string::npos) << block;

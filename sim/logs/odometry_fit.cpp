@@ -175,6 +175,11 @@ TimeOffsetEstimate offset_of(const FitInput& in) {
     out.why_not = "too few samples";
     return out;
   }
+  if (truth_heading_follows_odometry(cut_windows(in, 1.0, nullptr))) {
+    out.why_not = "the truth's heading is the odometry's own (see kθ and kD below), so its turn rate is the odometry's "
+                  "and cannot tell the clocks apart";
+    return out;
+  }
   // Cumulative headings: the odometry's, and the truth's unwrapped.
   std::vector<double> to, ho, tt, ht;
   double heading = 0.0;
