@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include "estimators/random_stream.h"
 
@@ -44,7 +45,7 @@ BlockBootstrap bootstrap_intervals(const std::vector<MotionWindow>& windows, con
                                    ErrorModelFit* fit, const BlockBootstrapSettings& settings) {
   BlockBootstrap result;
   result.range_lag1_correlation = lag1_correlation(range_residuals(windows, *fit, options));
-  result.heading_lag1_correlation = fit->heading_fitted ? lag1_correlation(heading_residuals(windows, *fit)) : 0.0;
+  result.heading_lag1_correlation = lag1_correlation(heading_residuals(windows, *fit));
   const std::size_t n = windows.size();
   if (n < 2 || settings.replicates < 2) return result;
   std::size_t block = settings.block_windows;
@@ -52,18 +53,17 @@ BlockBootstrap bootstrap_intervals(const std::vector<MotionWindow>& windows, con
   block = std::min(block, n);
   result.block_windows = block;
 
-  std::vector<Constant> constants = {{&ErrorModelFit::k_range_m2_per_m, true}};
-  if (fit->heading_fitted) {
-    constants.push_back({&ErrorModelFit::k_turn_rad2_per_rad, true});
-    constants.push_back({&ErrorModelFit::k_drift_rad2_per_m, true});
+  // The constants the fit identified (a log of one kind of motion has some only).
+  std::vector<Constant> constants;
+  for (const auto& [fitted, variance, scale] :
+       {std::tuple{fit->range_fitted, &ErrorModelFit::k_range_m2_per_m, &ErrorModelFit::distance_scale},
+        std::tuple{fit->turn_fitted, &ErrorModelFit::k_turn_rad2_per_rad, &ErrorModelFit::turn_scale},
+        std::tuple{fit->drift_fitted, &ErrorModelFit::k_drift_rad2_per_m, &ErrorModelFit::drift_rad_per_m}}) {
+    if (!fitted) continue;
+    constants.push_back({variance, true});
+    if (fit->systematic) constants.push_back({scale, false});
   }
-  if (fit->systematic) {
-    constants.push_back({&ErrorModelFit::distance_scale, false});
-    if (fit->heading_fitted) {
-      constants.push_back({&ErrorModelFit::turn_scale, false});
-      constants.push_back({&ErrorModelFit::drift_rad_per_m, false});
-    }
-  }
+  if (constants.empty()) return result;
   std::vector<std::vector<double>> draws(constants.size());
   RandomStream random(0, "error_model_bootstrap");
   std::vector<MotionWindow> resampled;
@@ -81,7 +81,10 @@ BlockBootstrap bootstrap_intervals(const std::vector<MotionWindow>& windows, con
     } catch (const std::invalid_argument&) {
       continue;  // too few windows of a kind drawn: this replicate says nothing
     }
-    if (replicate.heading_fitted != fit->heading_fitted) continue;
+    if (replicate.range_fitted != fit->range_fitted || replicate.turn_fitted != fit->turn_fitted ||
+        replicate.drift_fitted != fit->drift_fitted) {
+      continue;  // a resample that identifies other constants
+    }
     for (std::size_t c = 0; c < constants.size(); ++c) draws[c].push_back((replicate.*constants[c].member).value);
   }
   result.replicates = static_cast<int>(draws[0].size());

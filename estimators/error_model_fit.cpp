@@ -98,6 +98,11 @@ RangeFit fit_range(const std::vector<const MotionWindow*>& range, bool systemati
   return r;
 }
 
+struct SingleHeadingFit {
+  FittedParameter k;          // kθ or kD, χ² interval
+  FittedParameter mean_term;  // c_θ or δ
+};
+
 struct HeadingFit {
   double k_turn = 0.0, k_drift = 0.0, c_theta = 1.0, drift = 0.0;
   Eigen::Matrix2d mean_information = Eigen::Matrix2d::Zero();
@@ -235,11 +240,126 @@ std::string heading_unidentifiable(const std::vector<const MotionWindow*>& headi
   return "";
 }
 
+// What kinds of motion the windows hold, for a heading fit of one constant alone.
+struct HeadingKinds {
+  bool follows_odometry = false;
+  bool turns_only = false;     // no window travels: kθ alone
+  bool straight_only = false;  // no window turns: kD alone
+};
+
+HeadingKinds heading_kinds(const std::vector<const MotionWindow*>& heading) {
+  HeadingKinds k;
+  k.follows_odometry = turn_difference_rms(heading) < kFollowsOdometry_rad;
+  double aa = 0.0, ss = 0.0;
+  for (const MotionWindow* w : heading) {
+    aa += w->turned_rad * w->turned_rad;
+    ss += w->travelled_m * w->travelled_m;
+  }
+  k.turns_only = ss == 0.0 && aa > 0.0;
+  k.straight_only = aa == 0.0 && ss > 0.0;
+  return k;
+}
+
+// One heading variance alone, var = k·x with x the window's corrected turn
+// (turns) or travel: the maximum-likelihood k = Σ(e²/x)/dof with its χ²
+// interval, as kR's; when systematic, the mean's one term too (c_θ, or δ per
+// corrected metre) by weighted least squares (weights 1/x: the variance's
+// own, up to k), with its Wald interval.
+SingleHeadingFit fit_heading_alone(const std::vector<const MotionWindow*>& heading, bool turns, double c_s, bool systematic) {
+  SingleHeadingFit one;
+  double term = turns ? 1.0 : 0.0;  // c_θ or δ, as the estimators' default correction has them
+  const auto regressor = [&](const MotionWindow& w) { return turns ? w.odometry_turn_rad : c_s * w.signed_travel_m; };
+  const auto target = [](const MotionWindow& w) {  // the truth's turn, unwrapped to lie near the odometry's
+    return w.odometry_turn_rad + wrap_angle(w.true_turn_rad - w.odometry_turn_rad);
+  };
+  const auto size = [&](const MotionWindow& w, double c) {
+    return std::max(turns ? std::abs(c) * w.turned_rad : std::abs(c_s) * w.travelled_m, kSmallestVariance);
+  };
+  if (systematic) {
+    double num = 0.0, den = 0.0;
+    for (const MotionWindow* w : heading) {
+      const double r = regressor(*w), x = size(*w, 1.0);
+      num += r * (target(*w) - (turns ? 0.0 : w->odometry_turn_rad)) / x;
+      den += r * r / x;
+    }
+    term = num / den;
+  }
+  double sum = 0.0, information = 0.0;
+  for (const MotionWindow* w : heading) {
+    const double predicted = turns ? term * w->odometry_turn_rad : w->odometry_turn_rad + term * c_s * w->signed_travel_m;
+    const double e = target(*w) - predicted, x = size(*w, term);
+    sum += e * e / x;
+    information += regressor(*w) * regressor(*w) / x;
+  }
+  const double dof = static_cast<double>(heading.size()) - (systematic ? 1.0 : 0.0);
+  const double k = sum / dof;
+  one.k = {k, sum / chi_square_quantile(0.975, dof), sum / chi_square_quantile(0.025, dof)};
+  one.mean_term = systematic ? wald(term, k / information) : FittedParameter{term, term, term};
+  return one;
+}
+
+// kR and c_s into `fit` (trimmed when robust: the windows kept are those
+// within ±3σ of the fit of the last round), or why not; returns c_s (1 when
+// not fitted), which the heading's fit needs.
+double fit_distance(const std::vector<const MotionWindow*>& range, const ErrorModelFitOptions& options, double variance_factor,
+                    ErrorModelFit* out) {
+  ErrorModelFit& fit = *out;
+  const double nan = std::nan("");
+  std::vector<const MotionWindow*> kept = range;
+  RangeFit r;
+  if (range.size() < 3) {
+    fit.range_fitted = false;
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "the log never drives straight: kR needs windows that travel at least %g cm turning under %g rad, and %zu "
+                  "do (3 are needed)", 100.0 * options.min_travel_m, options.max_turn_for_range_rad, range.size());
+    fit.range_not_fitted_because = why;
+    fit.k_range_m2_per_m = {nan, nan, nan};
+    fit.distance_scale = options.systematic ? FittedParameter{nan, nan, nan} : FittedParameter{1.0, 1.0, 1.0};
+    return 1.0;
+  }
+  r = fit_range(kept, options.systematic);
+  for (int round = 0; options.robust && round < kMostTrimRounds; ++round) {
+    const double k = r.k_range.value * variance_factor;
+    std::vector<const MotionWindow*> next;
+    for (const MotionWindow* w : range) {
+      const double e = w->true_distance_m - r.c_s * w->odometry_distance_m;
+      if (e * e <= kTrimZ * kTrimZ * k * std::abs(r.c_s) * w->travelled_m) next.push_back(w);
+    }
+    if (next == kept || next.size() < 3) break;
+    kept = next;
+    r = fit_range(kept, options.systematic);
+  }
+  fit.k_range_m2_per_m = scaled(r.k_range, variance_factor);
+  fit.distance_scale = r.distance_scale;
+  fit.range_spread.trimmed = range.size() - kept.size();
+  return r.c_s;
+}
+
+// Windows of one kind only (and a truth heading measured apart): that
+// kind's constant alone, kθ for turns in place, kD for straight stretches.
+void fit_one_kind_of_heading(const std::vector<const MotionWindow*>& heading, const ErrorModelFitOptions& options, double c_s,
+                             double variance_factor, ErrorModelFit* fit) {
+  const HeadingKinds kinds = heading_kinds(heading);
+  if (kinds.follows_odometry || !(kinds.turns_only || kinds.straight_only)) return;
+  const SingleHeadingFit one = fit_heading_alone(heading, kinds.turns_only, c_s, options.systematic);
+  if (kinds.turns_only) {
+    fit->turn_fitted = true;
+    fit->k_turn_rad2_per_rad = scaled(one.k, variance_factor);
+    if (options.systematic) fit->turn_scale = one.mean_term;
+  } else {
+    fit->drift_fitted = true;
+    fit->k_drift_rad2_per_m = scaled(one.k, variance_factor);
+    if (options.systematic) fit->drift_rad_per_m = one.mean_term;
+  }
+}
+
 }  // namespace
 
 std::vector<NormalizedResidual> range_residuals(const std::vector<MotionWindow>& windows, const ErrorModelFit& fit,
                                                 const ErrorModelFitOptions& options) {
   std::vector<NormalizedResidual> out;
+  if (!fit.range_fitted) return out;
   const double c_s = fit.distance_scale.value;
   for (const MotionWindow& w : windows) {
     if (!is_range_window(w, options)) continue;
@@ -252,13 +372,16 @@ std::vector<NormalizedResidual> range_residuals(const std::vector<MotionWindow>&
 
 std::vector<NormalizedResidual> heading_residuals(const std::vector<MotionWindow>& windows, const ErrorModelFit& fit) {
   std::vector<NormalizedResidual> out;
-  if (!fit.heading_fitted) return out;
-  const double c_s = fit.distance_scale.value, c_theta = fit.turn_scale.value;
+  if (!fit.turn_fitted && !fit.drift_fitted) return out;
+  // A constant not fitted (a log of one kind of motion) contributes nothing: its windows have none of that motion.
+  const auto or_zero = [](double x) { return std::isnan(x) ? 0.0 : x; };
+  const double c_s = std::isnan(fit.distance_scale.value) ? 1.0 : fit.distance_scale.value;
+  const double c_theta = std::isnan(fit.turn_scale.value) ? 1.0 : fit.turn_scale.value;
   for (const MotionWindow& w : windows) {
     if (!is_heading_window(w)) continue;
-    const double e = heading_residual(w, c_theta, fit.drift_rad_per_m.value, c_s);
-    const double variance = fit.k_turn_rad2_per_rad.value * std::abs(c_theta) * w.turned_rad +
-                            fit.k_drift_rad2_per_m.value * std::abs(c_s) * w.travelled_m;
+    const double e = heading_residual(w, c_theta, or_zero(fit.drift_rad_per_m.value), c_s);
+    const double variance = or_zero(fit.k_turn_rad2_per_rad.value) * std::abs(c_theta) * w.turned_rad +
+                            or_zero(fit.k_drift_rad2_per_m.value) * std::abs(c_s) * w.travelled_m;
     out.push_back({e / std::sqrt(std::max(variance, kSmallestVariance)), w.travelled_m, w.turned_rad});
   }
   return out;
@@ -278,9 +401,10 @@ ErrorModelFit fit_error_model(const std::vector<MotionWindow>& windows, const Er
     if (is_range_window(w, options)) range.push_back(&w);
     if (is_heading_window(w)) heading.push_back(&w);
   }
-  if (range.size() < 3 || heading.size() < 3) {
-    throw std::invalid_argument("fit_error_model needs at least 3 straight windows that travel and 3 that move; got " +
-                                std::to_string(range.size()) + " and " + std::to_string(heading.size()));
+  if (range.size() < 3 && heading.size() < 3) {
+    throw std::invalid_argument("the log has too few windows that move to fit anything: " + std::to_string(range.size()) +
+                                " drive straight (3 are needed for kR) and " + std::to_string(heading.size()) +
+                                " move at all (3 are needed for kθ and kD); give a longer log or a shorter --window-s");
   }
   ErrorModelFit fit;
   fit.systematic = options.systematic;
@@ -289,45 +413,32 @@ ErrorModelFit fit_error_model(const std::vector<MotionWindow>& windows, const Er
   fit.heading_windows = heading.size();
   const double variance_factor = options.robust ? 1.0 / kTrimmedVariance : 1.0;
 
-  // Distance, trimmed when robust: the windows kept are those within ±3σ of the fit of the last round.
-  std::vector<const MotionWindow*> kept = range;
-  RangeFit r = fit_range(kept, options.systematic);
-  for (int round = 0; options.robust && round < kMostTrimRounds; ++round) {
-    const double k = r.k_range.value * variance_factor;
-    std::vector<const MotionWindow*> next;
-    for (const MotionWindow* w : range) {
-      const double e = w->true_distance_m - r.c_s * w->odometry_distance_m;
-      if (e * e <= kTrimZ * kTrimZ * k * std::abs(r.c_s) * w->travelled_m) next.push_back(w);
-    }
-    if (next == kept || next.size() < 3) break;
-    kept = next;
-    r = fit_range(kept, options.systematic);
-  }
-  fit.k_range_m2_per_m = scaled(r.k_range, variance_factor);
-  fit.distance_scale = r.distance_scale;
-  fit.range_spread.trimmed = range.size() - kept.size();
-
-  fit.heading_not_fitted_because = heading_unidentifiable(heading);
-  fit.heading_fitted = fit.heading_not_fitted_because.empty();
   const double nan = std::nan("");
+  const double c_s = fit_distance(range, options, variance_factor, &fit);
+  fit.heading_not_fitted_because = heading.size() < 3 ? "only " + std::to_string(heading.size()) +
+                                                            " windows move (3 are needed for kθ and kD)"
+                                                      : heading_unidentifiable(heading);
+  fit.heading_fitted = fit.heading_not_fitted_because.empty();
   if (!fit.heading_fitted) {
     fit.k_turn_rad2_per_rad = fit.k_drift_rad2_per_m = {nan, nan, nan};
     fit.turn_scale = options.systematic ? FittedParameter{nan, nan, nan} : FittedParameter{1.0, 1.0, 1.0};
     fit.drift_rad_per_m = options.systematic ? FittedParameter{nan, nan, nan} : FittedParameter{0.0, 0.0, 0.0};
+    fit.turn_fitted = fit.drift_fitted = false;
+    if (heading.size() >= 3) fit_one_kind_of_heading(heading, options, c_s, variance_factor, &fit);
   } else {
     std::vector<const MotionWindow*> kept_heading = heading;
-    HeadingFit h = fit_heading(kept_heading, r.c_s, options.systematic);
+    HeadingFit h = fit_heading(kept_heading, c_s, options.systematic);
     for (int round = 0; options.robust && round < kMostTrimRounds; ++round) {
       std::vector<const MotionWindow*> next;
       for (const MotionWindow* w : heading) {
-        const double e = heading_residual(*w, h.c_theta, h.drift, r.c_s);
+        const double e = heading_residual(*w, h.c_theta, h.drift, c_s);
         const double variance = variance_factor * (h.k_turn * std::abs(h.c_theta) * w->turned_rad +
-                                                   h.k_drift * std::abs(r.c_s) * w->travelled_m);
+                                                   h.k_drift * std::abs(c_s) * w->travelled_m);
         if (e * e <= kTrimZ * kTrimZ * variance) next.push_back(w);
       }
       if (next == kept_heading || next.size() < 3) break;
       kept_heading = next;
-      h = fit_heading(kept_heading, r.c_s, options.systematic);
+      h = fit_heading(kept_heading, c_s, options.systematic);
     }
     fit.heading_spread.trimmed = heading.size() - kept_heading.size();
     fit.iterations = h.iterations;

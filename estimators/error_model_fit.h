@@ -81,9 +81,18 @@ struct ErrorModelFit {
   FittedParameter turn_scale;       // c_θ
   FittedParameter drift_rad_per_m;  // δ, per corrected metre
   int iterations = 0;               // of the alternating fit, until it settled
-  // False when kθ and kD could not be identified (NaN, and the reason).
-  bool heading_fitted = true;
-  std::string heading_not_fitted_because;
+  // What the windows could identify; a constant that is not fitted is NaN
+  // and the reason says why in a user's words. kR needs windows that drive
+  // straight; kθ and kD together need turns in place beside straight
+  // stretches, either alone only its own kind of window (a log that only
+  // turns in place gives kθ, with c_θ; one that only drives straight, kD, with δ).
+  bool range_fitted = true;
+  std::string range_not_fitted_because;
+  bool turn_fitted = true, drift_fitted = true;
+  bool heading_fitted = true;  // both kθ and kD
+  std::string heading_not_fitted_because;  // why one or both are not
+  // Every constant fitted: a model to paste, and to check.
+  bool complete() const { return range_fitted && heading_fitted; }
   bool robust = false;
   ResidualSpread range_spread, heading_spread;  // over every window used, trimmed ones too
 
@@ -104,8 +113,9 @@ struct ErrorModelFitOptions {
 // the clocks' offset (its turn rate is the odometry's own).
 bool truth_heading_follows_odometry(const std::vector<MotionWindow>& windows);
 
-// Needs at least 3 range windows and 3 heading windows with motion; throws
-// std::invalid_argument otherwise.
+// Fits what the windows identify (above). Throws std::invalid_argument, in
+// words, when they identify nothing: fewer than 3 windows drive straight
+// and fewer than 3 move at all.
 ErrorModelFit fit_error_model(const std::vector<MotionWindow>& windows, const ErrorModelFitOptions& options = {});
 
 // The normalized residuals of the windows under a fit: distance (over the

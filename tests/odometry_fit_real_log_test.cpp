@@ -34,6 +34,7 @@ struct LogOptions {
   bool heading_from_odometry = false;
   double duration_s = 600.0;
   double drift_second_half_rad_per_m = 0.0;  // a systematic heading drift the odometry gains halfway (a load, a tyre)
+  bool turns_only = false;                   // turns in place, no straight stretch (a spin calibration)
 };
 
 // A robot at 50 Hz driving 3 s straight at up to 0.3 m/s, then turning 2 s
@@ -53,7 +54,7 @@ std::string write_log(TempDir& dir, const std::string& name, const LogOptions& o
   const auto speeds = [&](double t, double* v, double* w) {
     const double phase = std::fmod(t, 5.0);
     const int turn = static_cast<int>(t / 5.0) % 2 ? 1 : -1;
-    *v = phase < 3.0 ? 0.3 * ease(phase, 3.0) : 0.0;
+    *v = phase < 3.0 && !o.turns_only ? 0.3 * ease(phase, 3.0) : 0.0;
     *w = phase < 3.0 ? 0.0 : 0.8 * turn * ease(phase - 3.0, 2.0);
   };
   std::string odometry, truth;
@@ -334,6 +335,42 @@ TEST(FitOnRealLogs, ASystematicErrorThatChangesHalfwayFailsOnHeldOutData) {
         << refused.out;
   }
   EXPECT_EQ(run_driftlab("fit " + file + " --validate none").exit_code, 0);
+}
+
+// A log that only turns in place (a spin calibration): kθ (and the turn
+// scale) from its turning windows; kR and kD it cannot give, and the report
+// says why in the words of the motion, not of the fit's internals; no block
+// to paste, since a model needs all three.
+TEST(FitOnRealLogs, ALogOfTurnsInPlaceOnlyFitsKThetaAndSaysWhyNotTheRest) {
+  TempDir dir;
+  LogOptions o;
+  o.turns_only = true;
+  const ReplayConfig config = load_replay_config(write_log(dir, "spins", o));
+  OdometryFitSettings settings;
+  settings.systematic = true;
+  const OdometryFitReport report = fit_odometry_log(config, settings);
+  const ErrorModelFit& f = report.fit;
+  std::printf("[ figure ] turns only: kθ %.4g [%.4g, %.4g] (true %.4g), turn scale %.6f\n", f.k_turn_rad2_per_rad.value,
+              f.k_turn_rad2_per_rad.low, f.k_turn_rad2_per_rad.high, kTurn, f.turn_scale.value);
+  EXPECT_TRUE(f.turn_fitted);
+  EXPECT_FALSE(f.range_fitted);
+  EXPECT_FALSE(f.drift_fitted);
+  EXPECT_FALSE(f.complete());
+  EXPECT_NEAR(ratio(f.k_turn_rad2_per_rad, kTurn), 1.0, 0.2);
+  EXPECT_LE(f.k_turn_rad2_per_rad.low, kTurn);
+  EXPECT_GE(f.k_turn_rad2_per_rad.high, kTurn);
+  EXPECT_NEAR(f.turn_scale.value, 1.0, 1e-3);  // this odometry has no turn scale error
+  EXPECT_TRUE(std::isnan(f.k_range_m2_per_m.value));
+  EXPECT_TRUE(std::isnan(f.k_drift_rad2_per_m.value));
+  const std::string text = report.report("spins.yaml");
+  EXPECT_NE(text.find("kR                     not fitted: the log never drives straight"), std::string::npos) << text;
+  EXPECT_NE(text.find("kD                     not fitted: no window travels"), std::string::npos) << text;
+  EXPECT_EQ(text.find("fit_error_model"), std::string::npos) << text;
+  EXPECT_NE(text.find("the Gaussian pose was not checked: it needs kR, kθ and kD"), std::string::npos) << text;
+  const std::string block = report.yaml_block("spins.yaml");
+  EXPECT_EQ(block.find("error_model:"), std::string::npos) << block;
+  EXPECT_NE(block.find("not a whole model: kθ = "), std::string::npos) << block;
+  EXPECT_NE(block.find("# kR was not fitted: the log never drives straight"), std::string::npos) << block;
 }
 
 }  // namespace

@@ -170,8 +170,8 @@ HeldOutCheck validate_out_of_sample(const ReplayConfig& config, const ReplayLogs
       skipped = e.what();
       continue;
     }
-    if (!fit.heading_fitted) {
-      skipped = fit.heading_not_fitted_because;
+    if (!fit.complete()) {
+      skipped = fit.range_fitted ? fit.heading_not_fitted_because : fit.range_not_fitted_because;
       continue;
     }
     ReplayConfig replay = gaussian_check_config(config, fit, truth_time_offset_s);

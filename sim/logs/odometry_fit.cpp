@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <tuple>
 
 #include "estimators/dead_reckoning.h"
 #include "estimators/statistics.h"
@@ -360,8 +361,8 @@ OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFit
   }
   report.window_lengths_differ = lengths_differ(report.window_lengths);
   report.window_lengths_agree = report.window_lengths_differ.empty();
-  if (!report.fit.heading_fitted) {
-    report.in_sample.not_checked_because = "it needs kθ and kD";
+  if (!report.fit.complete()) {
+    report.in_sample.not_checked_because = "it needs kR, kθ and kD";
     return report;
   }
 
@@ -435,23 +436,26 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
     out += line;
   };
   const double deg = 180.0 / M_PI;
-  row("kR (range)", fit.k_range_m2_per_m, "m²/m", 1e6, "mm²/m");
-  if (fit.heading_fitted) {
-    row("kθ (turn)", fit.k_turn_rad2_per_rad, "rad²/rad", deg, "deg²/deg");
-    row("kD (drift)", fit.k_drift_rad2_per_m, "rad²/m", deg * deg, "deg²/m");
+  if (fit.range_fitted) {
+    row("kR (range)", fit.k_range_m2_per_m, "m²/m", 1e6, "mm²/m");
   } else {
-    out += "  kθ, kD                 not fitted: " + fit.heading_not_fitted_because + "\n";
+    out += "  kR                     not fitted: " + fit.range_not_fitted_because + "\n";
+  }
+  if (fit.turn_fitted) row("kθ (turn)", fit.k_turn_rad2_per_rad, "rad²/rad", deg, "deg²/deg");
+  if (fit.drift_fitted) row("kD (drift)", fit.k_drift_rad2_per_m, "rad²/m", deg * deg, "deg²/m");
+  if (!fit.heading_fitted) {
+    const char* which = fit.turn_fitted ? "kD" : fit.drift_fitted ? "kθ" : "kθ, kD";
+    std::snprintf(line, sizeof line, "  %-22s not fitted: ", which);
+    out += line + fit.heading_not_fitted_because + "\n";
   }
   if (fit.systematic) {
     const auto scale = [&](const char* name, const FittedParameter& p, const char* unit) {
       std::snprintf(line, sizeof line, "  %-22s %12.8g %-9s [%.8g, %.8g]\n", name, p.value, unit, p.low, p.high);
       out += line;
     };
-    scale("distance_scale", fit.distance_scale, "");
-    if (fit.heading_fitted) {
-      scale("turn_scale", fit.turn_scale, "");
-      scale("drift_rad_per_m", fit.drift_rad_per_m, "rad/m");
-    }
+    if (fit.range_fitted) scale("distance_scale", fit.distance_scale, "");
+    if (fit.turn_fitted) scale("turn_scale", fit.turn_scale, "");
+    if (fit.drift_fitted) scale("drift_rad_per_m", fit.drift_rad_per_m, "rad/m");
   }
   if (bootstrap.applied) {
     std::snprintf(line, sizeof line,
@@ -535,11 +539,24 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
 
 std::string OdometryFitReport::yaml_block(const std::string& config_file) const {
   char text[800];
-  if (!fit.heading_fitted) {
-    std::snprintf(text, sizeof text,
-                  "# driftlab fit %s: %zu windows of %.3g s; kR = %.6g m²/m, but kθ and kD were not fitted:\n# %s\n",
-                  config_file.c_str(), windows, window_s, fit.k_range_m2_per_m.value, fit.heading_not_fitted_because.c_str());
-    return text;
+  if (!fit.complete()) {  // no model to paste: what was fitted, and why the rest was not
+    std::snprintf(text, sizeof text, "# driftlab fit %s: %zu windows of %.3g s; not a whole model:", config_file.c_str(), windows,
+                  window_s);
+    std::string block = text;
+    for (const auto& [fitted, name, value] : {std::tuple{fit.range_fitted, "kR", fit.k_range_m2_per_m.value},
+                                              std::tuple{fit.turn_fitted, "kθ", fit.k_turn_rad2_per_rad.value},
+                                              std::tuple{fit.drift_fitted, "kD", fit.k_drift_rad2_per_m.value}}) {
+      if (!fitted) continue;
+      std::snprintf(text, sizeof text, " %s = %.6g,", name, value);
+      block += text;
+    }
+    block += " but\n";
+    if (!fit.range_fitted) block += "# kR was not fitted: " + fit.range_not_fitted_because + "\n";
+    if (!fit.heading_fitted) {
+      block += std::string("# ") + (fit.turn_fitted ? "kD was" : fit.drift_fitted ? "kθ was" : "kθ and kD were") +
+               " not fitted: " + fit.heading_not_fitted_because + "\n";
+    }
+    return block;
   }
   std::string verdict;
   if (held_out.scheme == FitValidation::kNone) {
