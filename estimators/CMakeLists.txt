@@ -37,6 +37,7 @@ add_library(driftlab_estimators STATIC
   error_model_bootstrap.cpp
   umbmark.cpp
   gaussian_pose.cpp
+  augmented_gaussian_pose.cpp
   sample_clusters.cpp
   sample_set.cpp
   inverse_cdf_table.cpp

@@ -62,7 +62,8 @@ driftlab_test(estimators_test LINKS driftlab_estimators SOURCES
   frame_change_test.cpp
   local_perceptual_space_test.cpp
   sonar_model_test.cpp
-  error_model_bootstrap_test.cpp)
+  error_model_bootstrap_test.cpp
+  augmented_gaussian_pose_test.cpp)
 
 driftlab_test(physics_test LINKS driftlab_physics SOURCES physics_test.cpp)
 driftlab_test(robot_description_test LINKS driftlab_model SOURCES robot_description_test.cpp)

@@ -173,6 +173,15 @@ std::vector<BadInput> bad_inputs() {
        "estimators.mine.error_model is not a known key"},
       {"process_program_missing", "scenario.yaml", scenario_text("  mine: {type: process, command: [no_such_program]}\n"),
        ":9:34:", "estimators.mine.command 'no_such_program' is not a program on PATH"},
+      // The augmented Gaussian pose's prior: a scale's 1σ of 2 is no calibration; a key misspelt is named.
+      {"systematic_prior_absurd", "scenario.yaml",
+       scenario_text("  g: {type: gaussian, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}, "
+                     "systematic_prior: {distance_scale_sigma: 2}}\n"),
+       ":9:147:", "estimators.g.systematic_prior.distance_scale_sigma must be >= 0 and <= 1, got 2"},
+      {"systematic_prior_misspelt", "scenario.yaml",
+       scenario_text("  g: {type: gaussian, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}, "
+                     "systematic_prior: {turn_sigma: 0.01}}\n"),
+       ":9:125:", "estimators.g.systematic_prior.turn_sigma is not a known key"},
       {"robot_nests_too_deep", "robot.urdf",
        "<robot name=\"x\">" + repeated("<a>", 50000) + repeated("</a>", 50000) + "</robot>\n", ":1:314:",
        "elements nest deeper than 100 levels; a URDF needs a handful"},

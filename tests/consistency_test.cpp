@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/statistics.h"
+#include "estimators/augmented_gaussian_pose.h"
 #include "sim/estimator_types/gaussian_type.h"
 #include "sim/run/odometry_calibration.h"
 #include "sim/run/scenario.h"
@@ -80,6 +81,56 @@ TEST(Consistency, MeanFinalNeesOfTheGaussianOverFiftySeedsLiesInTheChiSquareBand
             << high << "]\n";
   EXPECT_GT(mean, low);
   EXPECT_LT(mean, high);
+}
+
+// A robot whose build has drifted from its calibration: its axle 1% longer
+// (it turns 1% less than the correction says) and its wheels 0.5% larger.
+// The plain Gaussian pose, which believes the correction exact, grows
+// overconfident lap after lap; the augmented one, told the correction may be
+// off by 1% either way (systematic_prior), carries that in its covariance
+// and stays consistent. Over seeds 2000-2019 (measured: plain NEES mean 14.2,
+// truth inside its 95% ellipse 34% of the time; augmented 2.35 and 96%):
+// the plain pose's mean NEES lies above the 3-dof χ² band (9.35 at 97.5%)
+// and its ellipse misses the truth most of the time; the augmented one's
+// lies inside the band and its ellipse holds the truth over 90% of the time.
+// Seeded; each figure is a mean over 20 runs, far from its bound.
+TEST(Consistency, ACalibrationThatIsOffBreaksThePlainGaussianPoseAndTheAugmentedOneCoversIt) {
+  Scenario scenario = load_scenario(source_path("scenarios/square_tile.yaml"));
+  scenario.robot_errors.wheel_separation_scale = 1.01;
+  scenario.robot_errors.left_wheel_radius_scale = scenario.robot_errors.right_wheel_radius_scale = 1.005;
+  EstimatorConfig plain;
+  for (const auto& config : scenario.estimators) {
+    if (config.type == &gaussian_estimator_type()) plain = config;
+  }
+  ASSERT_EQ(plain.type, &gaussian_estimator_type());
+  EstimatorConfig augmented = plain;
+  augmented.name = "augmented";
+  GaussianTypeSettings settings = *plain.settings_as<GaussianTypeSettings>();
+  SystematicErrorPrior prior;
+  prior.distance_scale_sigma = 0.01;
+  prior.turn_scale_sigma = 0.01;
+  settings.systematic_prior = prior;
+  augmented.settings = settings;
+  scenario.estimators = {plain, augmented};
+  scenario.expectations.clear();
+  const int runs = 20;
+  double plain_nees = 0.0, augmented_nees = 0.0, augmented_in_95 = 0.0, plain_in_95 = 0.0;
+  for (int i = 0; i < runs; ++i) {
+    scenario.seed = 2000 + static_cast<std::uint64_t>(i);
+    const RunResult result = run_scenario(scenario);
+    plain_nees += result.estimates[0].metrics.nees_mean / runs;
+    plain_in_95 += result.estimates[0].metrics.in_95_ellipse_fraction / runs;
+    augmented_nees += result.estimates[1].metrics.nees_mean / runs;
+    augmented_in_95 += result.estimates[1].metrics.in_95_ellipse_fraction / runs;
+  }
+  std::cout << "[ figure ] a calibration 1% off, over " << runs << " seeds: plain Gaussian NEES mean " << plain_nees
+            << ", inside its 95% ellipse " << 100.0 * plain_in_95 << "%; augmented NEES mean " << augmented_nees << ", inside "
+            << 100.0 * augmented_in_95 << "%\n";
+  EXPECT_GT(plain_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_LT(plain_in_95, 0.6);
+  EXPECT_GT(augmented_nees, 0.5);
+  EXPECT_LT(augmented_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_GT(augmented_in_95, 0.9);
 }
 
 }  // namespace

@@ -294,6 +294,8 @@ TEST(FitOnRealLogs, TheModelIsCheckedOnBlocksItWasNotFittedOnAndHoldsThere) {
       << report.report("held.yaml");
   EXPECT_NE(report.yaml_block("held.yaml").find("# held out (5-fold by time): NEES mean"), std::string::npos);
   EXPECT_NE(report.yaml_block("held.yaml").find("it holds"), std::string::npos);
+  // With --systematic, the correction's 1σ as a prior for the augmented Gaussian pose.
+  EXPECT_NE(report.yaml_block("held.yaml").find("# systematic_prior: {distance_scale_sigma: "), std::string::npos);
   // The intervals are the block bootstrap's.
   EXPECT_TRUE(report.bootstrap.applied);
   EXPECT_NE(report.report("held.yaml").find("a block bootstrap over time"), std::string::npos);

@@ -117,7 +117,7 @@ ReplayConfig gaussian_check_config(const ReplayConfig& config, const ErrorModelF
   EstimatorConfig gaussian;
   gaussian.name = "gaussian_fitted";
   gaussian.type = &gaussian_estimator_type();
-  gaussian.settings = GaussianTypeSettings{fit.correction(), fit.model()};
+  gaussian.settings = GaussianTypeSettings{fit.correction(), fit.model(), std::nullopt};
   check.setup.estimators = {gaussian};
   check.setup.expectations.clear();
   check.setup.snapshots.clear();

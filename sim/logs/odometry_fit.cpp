@@ -582,6 +582,15 @@ std::string OdometryFitReport::yaml_block(const std::string& config_file) const 
     std::snprintf(text, sizeof text, "correction: {distance_scale: %.9g, turn_scale: %.9g, drift_rad_per_m: %.6g}\n",
                   fit.distance_scale.value, fit.turn_scale.value, fit.drift_rad_per_m.value);
     block += text;
+    // The correction's own 1σ (from its 95% interval), as the augmented Gaussian pose's prior.
+    const auto sigma = [](const FittedParameter& p) { return (p.high - p.low) / (2.0 * 1.959963984540054); };
+    std::snprintf(text, sizeof text,
+                  "# systematic_prior: {distance_scale_sigma: %.3g, turn_scale_sigma: %.3g, drift_sigma_rad_per_m: %.3g}\n"
+                  "#   (the correction's 1σ on this log: for a gaussian that carries it in its state; widen it where the robot,\n"
+                  "#   its load or its floor may change)\n",
+                  sigma(fit.distance_scale) / std::abs(fit.distance_scale.value),
+                  sigma(fit.turn_scale) / std::abs(fit.turn_scale.value), sigma(fit.drift_rad_per_m));
+    block += text;
   }
   if (std::abs(applied_time_offset_s) >= 5e-7) {  // what a microsecond's resolution shows
     std::snprintf(text, sizeof text, "# and under the replay config's truth: time_offset_s: %.6f\n", applied_time_offset_s);
