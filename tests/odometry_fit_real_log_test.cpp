@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/dead_reckoning.h"
+#include "sim/estimator_types/gaussian_type.h"
 #include "sim/logs/odometry_fit.h"
 #include "test_support.h"
 
@@ -373,6 +374,40 @@ TEST(FitOnRealLogs, ALogOfTurnsInPlaceOnlyFitsKThetaAndSaysWhyNotTheRest) {
   EXPECT_EQ(block.find("error_model:"), std::string::npos) << block;
   EXPECT_NE(block.find("not a whole model: kθ = "), std::string::npos) << block;
   EXPECT_NE(block.find("# kR was not fitted: the log never drives straight"), std::string::npos) << block;
+}
+
+// A drift of 10 mrad a metre gained halfway, replayed with the model the
+// robot had before it (no drift) in a plain Gaussian pose and in an
+// augmented one whose drift may wander (a random walk of 4e-6 (rad/m)² a
+// metre, no prior): the plain one's heading grows overconfident once the
+// drift sets in (measured: NEES mean 28.6; its position ellipse, which the
+// heading error has not yet left, still holds the truth); the augmented
+// one's covariance grows with what the drift could have become (3.27, inside
+// the 3-dof χ² band).
+TEST(FitOnRealLogs, AnAugmentedGaussianPoseWhoseDriftMayWanderStaysConsistentWhenTheDriftChanges) {
+  TempDir dir;
+  LogOptions o;
+  o.drift_second_half_rad_per_m = 0.01;
+  ReplayConfig config = load_replay_config(write_log(dir, "wanders", o));
+  EstimatorConfig plain;
+  plain.name = "plain";
+  plain.type = &gaussian_estimator_type();
+  plain.settings = GaussianTypeSettings{OdometryCorrection{}, OdometryErrorModel{kRange, kTurn, kDrift}, std::nullopt};
+  EstimatorConfig augmented = plain;
+  augmented.name = "augmented";
+  SystematicErrorPrior walk;
+  walk.drift_walk_rad2_per_m3 = 4e-6;
+  augmented.settings = GaussianTypeSettings{OdometryCorrection{}, OdometryErrorModel{kRange, kTurn, kDrift}, walk};
+  config.setup.estimators = {plain, augmented};
+  const RunResult result = replay_log(config);
+  const TrajectoryMetrics& p = result.estimates.at(0).metrics;
+  const TrajectoryMetrics& a = result.estimates.at(1).metrics;
+  std::printf("[ figure ] drift from halfway: plain NEES mean %.1f, inside its ellipse %.1f%%; augmented (drift walk) %.2f, "
+              "%.1f%%\n", p.nees_mean, 100.0 * p.in_95_ellipse_fraction, a.nees_mean, 100.0 * a.in_95_ellipse_fraction);
+  EXPECT_GT(p.nees_mean, 9.35);  // above the 3-dof χ² band (97.5%)
+  EXPECT_LT(a.nees_mean, 9.35);
+  EXPECT_GT(a.nees_mean, 0.5);
+  EXPECT_GT(a.in_95_ellipse_fraction, 0.9);
 }
 
 }  // namespace
