@@ -22,6 +22,7 @@
 #include "estimators/statistics.h"
 
 #include "sim/config/config_error.h"
+#include "sim/estimator_types/samples_type.h"
 #include "sim/run/scenario.h"
 #include "sim/sweep/sweep_aggregate.h"
 #include "sim/sweep/sweep_executor.h"
@@ -103,6 +104,31 @@ TEST(ScenarioOverrides, ReplaceAddAndIndexBeforeValidation) {
   EXPECT_NE(plain.duration_s, 12.5);
   EXPECT_EQ(changed.commands.at(0).translation->value, 1.5);
   EXPECT_EQ(changed.sonar.model.range_sigma_m, 0.05);  // a block the file lacks, added
+}
+
+// `key=null` removes a key, so its default applies again: office_global's
+// fixed count gives way to KLD-adaptive counts without a copied scenario.
+TEST(ScenarioOverrides, NullRemovesAKeySoItsDefaultApplies) {
+  const std::string file = source_path("scenarios/office_global.yaml");
+  const std::string kld_only = error_of([&] { load_scenario(file, {}, {parse_override("estimators.mcl.min_count=500", "--set")}); });
+  EXPECT_NE(kld_only.find("count cannot be given with min_count and max_count"), std::string::npos) << kld_only;
+  const Scenario kld = load_scenario(file, {}, {parse_override("estimators.mcl.count=null", "--set"),
+                                                parse_override("estimators.mcl.min_count=500", "--set"),
+                                                parse_override("estimators.mcl.max_count=10000", "--set")});
+  EXPECT_EQ(kld.estimators.size(), load_scenario(file).estimators.size());
+  const Scenario quick = load_scenario(source_path("scenarios/quickstart.yaml"), {},
+                                       {parse_override("estimators.samples.count=~", "--set")});
+  for (const EstimatorConfig& e : quick.estimators) {
+    if (e.name == "samples") {
+      EXPECT_EQ(e.settings_as<SamplesTypeSettings>()->samples.count, 1000u);  // the reference's default
+    }
+  }
+  EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("estimators.mcl.cont=null", "--set")}); }),
+            file + ", --set estimators.mcl.cont=null: there is no key estimators.mcl.cont to remove");
+  EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("commands.0=null", "--set")}); }),
+            file + ", --set commands.0=null: an entry of the list commands cannot be removed: set the whole list");
+  EXPECT_EQ(error_of([&] { load_scenario(file, {}, {parse_override("duration_s=", "--set")}); }),
+            file + ", --set duration_s=: give a value, or null to remove the key");
 }
 
 TEST(ScenarioOverrides, ABadValueNamesTheOverrideNotALineOfTheFile) {

@@ -87,6 +87,11 @@ void apply_overrides(YAML::Node root, const std::vector<ScenarioOverride>& overr
     } catch (const YAML::Exception& e) {
       throw ConfigError(where, "the value is not YAML: " + e.msg);
     }
+    // `key=null` (or `~`) removes the key, as a value left out of the file: its default applies again.
+    const bool remove = value.IsNull();
+    if (remove && o.value.find_first_not_of(" \t") == std::string::npos) {
+      throw ConfigError(where, "give a value, or null to remove the key");
+    }
     const std::vector<std::string> parts = split_key(o.key);
     YAML::Node node = root;
     std::string walked;
@@ -99,13 +104,20 @@ void apply_overrides(YAML::Node root, const std::vector<ScenarioOverride>& overr
                                        " entries: '" + part + "' is not an index into it");
         }
         const std::size_t index = std::stoul(part);
-        if (last) {
+        if (last && remove) {
+          throw ConfigError(where, "an entry of the list " + walked + " cannot be removed: set the whole list");
+        } else if (last) {
           node[index] = value;
         } else {
           node.reset(node[index]);  // rebinds; plain = would overwrite what node refers to
         }
       } else if (node.IsMap() || node.IsNull()) {
-        if (last) {
+        if (last && remove) {
+          if (!node.IsMap() || !node[part]) {
+            throw ConfigError(where, "there is no key " + (walked.empty() ? "" : walked + ".") + part + " to remove");
+          }
+          node.remove(part);
+        } else if (last) {
           node[part] = value;
         } else {
           if (!node[part]) node[part] = YAML::Node(YAML::NodeType::Map);

@@ -15,7 +15,8 @@ struct ScenarioOverride {
   // Dotted path into the scenario's YAML: maps by key, lists by index
   // (`estimators.mcl.count`, `commands.0.move`, `sonar.range_sigma_m`).
   std::string key;
-  // YAML text of the new value: `0.1`, `true`, `[1, 2]`, `{x: 1, y: 2}`.
+  // YAML text of the new value: `0.1`, `true`, `[1, 2]`, `{x: 1, y: 2}`;
+  // `null` (or `~`) removes the key, so that its default applies.
   std::string value;
 
   // Where it came from on the command line, for messages: "--set" or "--grid".
@@ -30,7 +31,8 @@ struct ScenarioOverride {
 // are the sweep's own axis, given by --seed or --seeds).
 ScenarioOverride parse_override(const std::string& text, const std::string& flag);
 
-// Applies the overrides in order to a scenario's root map. The new nodes carry
+// Applies the overrides in order to a scenario's root map; a null value
+// removes its key (a key that is not there, or a list's entry, is an error). The new nodes carry
 // no file position, which is how load_scenario tells an override's bad value
 // from the file's. Throws ConfigError (file `file`) when a path runs through a
 // value or past the end of a list, or a value is not YAML.
