@@ -70,7 +70,13 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
   const std::size_t cells = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
 
   // Obstacle cells: those whose centres lie inside an obstacle, and those a
-  // thin obstacle passes through (a rectangle's outline sampled at half a cell).
+  // thin obstacle passes through, whose centres it may miss: the cells each
+  // rectangle's midline along its longer side crosses, found by sampling it
+  // at 1/64 of a cell between its ends, never on them (a tip shorter than
+  // that may go unmarked). Not its outline: a face lying on a cell line would
+  // mark the cell beyond it, outside the obstacle, so +x and +y faces would
+  // read a cell further out than -x and -y faces. Where an obstacle is a cell
+  // thick or more, its midline's cells are among those whose centres it holds.
   distance_.assign(cells, std::numeric_limits<float>::infinity());
   const auto mark = [&](double x, double y) {
     const double fx = (x - origin_x_m_) * inverse_cell_m_, fy = (y - origin_y_m_) * inverse_cell_m_;
@@ -78,11 +84,14 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
       distance_[static_cast<std::size_t>(fy) * static_cast<std::size_t>(columns_) + static_cast<std::size_t>(fx)] = 0.0f;
     }
   };
-  for (const Segment2& s : map.segments()) {
-    const double length = (s.to_m - s.from_m).norm();
-    const int steps = std::max(1, static_cast<int>(std::ceil(2.0 * length / cell_m_)));
-    for (int k = 0; k <= steps; ++k) {
-      const Eigen::Vector2d p = s.from_m + (s.to_m - s.from_m) * (static_cast<double>(k) / steps);
+  for (const MapRectangle& r : map.rectangles()) {
+    const bool along_x = r.half_extents_m.x() >= r.half_extents_m.y();
+    const double half_length = along_x ? r.half_extents_m.x() : r.half_extents_m.y();
+    const double yaw = r.yaw_rad + (along_x ? 0.0 : M_PI / 2.0);
+    const Eigen::Vector2d half(half_length * std::cos(yaw), half_length * std::sin(yaw));
+    const int steps = std::max(1, static_cast<int>(std::ceil(128.0 * half_length / cell_m_)));
+    for (int k = 0; k < steps; ++k) {
+      const Eigen::Vector2d p = r.center_m - half + 2.0 * half * ((k + 0.5) / steps);
       mark(p.x(), p.y());
     }
   }

@@ -186,6 +186,48 @@ TEST(LaserScanner, ABeamNearerThanItsMinimumRangeReadsZero) {
   EXPECT_GT(far, 20 * 10) << "the rest still read";
 }
 
+// The field's obstacle cells against cells found independently: a cell is
+// an obstacle when its centre lies inside a rectangle, or when a rectangle
+// too thin to hold any centre across its width crosses it. Walls whose faces
+// lie on cell lines and off them, and a wall 1 cm thin; then the distances
+// either side of a wall, which must agree (+x and +y faces as far as -x and -y).
+TEST(LikelihoodField, ItsObstacleCellsAreTheCellsInsideTheObstaclesOnCellLinesAndOff) {
+  LaserBeamModelParameters model;
+  LikelihoodFieldSettings settings;
+  settings.cell_m = 0.05, settings.max_distance_m = 2.0, settings.margin_m = 0.5;
+  for (const double offset : {0.0, 0.013, 0.025}) {
+    Map2D map;
+    // The bounds start at the first wall's -x face, so with offset 0 every face below lies on a cell line.
+    const MapRectangle thick{{0.1 + offset, 1.0}, {0.1, 1.0}, 0.0};     // x in [offset, 0.2 + offset]
+    const MapRectangle slab{{1.5 + offset, 0.2 + offset}, {1.0, 0.15}, 0.0};  // y in [0.05 + offset, 0.35 + offset]
+    const MapRectangle thin{{1.5, 1.51}, {0.79, 0.005}, 0.0};             // 1 cm: no centre inside it
+    for (const MapRectangle& r : {thick, slab, thin}) map.add_rectangle(r);
+    const LikelihoodField field(map, model, settings);
+    const double x0 = offset - 0.5, y0 = -0.5;  // the bounds (the thick wall's -x face and its foot) less the margin
+    int expected_cells = 0, field_cells = 0;
+    for (int y = 0; y < field.rows(); ++y) {
+      for (int x = 0; x < field.columns(); ++x) {
+        const Eigen::Vector2d c(x0 + (x + 0.5) * 0.05, y0 + (y + 0.5) * 0.05);
+        bool obstacle = thick.contains(c) || slab.contains(c);
+        // The thin wall's midline crosses the cells of the row holding y = 1.51, from x = 0.71 to 2.29.
+        const double row_low = y0 + y * 0.05, column_low = x0 + x * 0.05;
+        obstacle = obstacle || (row_low <= 1.51 && 1.51 < row_low + 0.05 && column_low + 0.05 > 0.71 && column_low < 2.29);
+        const bool marked = field.distance_m(c.x(), c.y()) == 0.0;
+        EXPECT_EQ(marked, obstacle) << "offset " << offset << ", cell centre (" << c.x() << ", " << c.y() << ")";
+        expected_cells += obstacle;
+        field_cells += marked;
+      }
+    }
+    EXPECT_EQ(field_cells, expected_cells) << "offset " << offset;
+    // Either face of the thick wall, from cell centres the same distance away.
+    if (offset == 0.0) {
+      EXPECT_FLOAT_EQ(field.distance_m(-0.125, 1.0), field.distance_m(0.325, 1.0));  // 0.125 m from each face
+      EXPECT_FLOAT_EQ(field.distance_m(-0.125, 1.0), 0.15f);                      // to the nearest obstacle cell's centre
+      EXPECT_FLOAT_EQ(field.distance_m(1.5, -0.075), field.distance_m(1.5, 0.475));  // the slab's -y and +y faces
+    }
+  }
+}
+
 TEST(LikelihoodField, ItsDistancesAreTheExactTransformOfTheObstacleCells) {
   // Two boxes in a small room: every cell's distance against the brute-force
   // nearest obstacle cell, and the log-likelihood from it.
