@@ -2,11 +2,14 @@
 // The likelihood field of a laser (Thrun, Burgard and Fox, Probabilistic
 // Robotics, §6.4; AMCL's likelihood_field model): a beam's endpoint is
 // scored by its distance d to the nearest obstacle, log(z_hit·N(d; 0, σ²) +
-// z_rand/z_max), with d capped at max_distance. The distances are a
-// distance transform of the map's obstacles, rasterized on a grid (exact
-// Euclidean, Felzenszwalb and Huttenlocher's two passes), and the field
-// keeps the log-likelihood itself a cell, so scoring a beam is a bilinear
-// read of four neighbouring cells: no ray is cast.
+// z_rand/z_max), with d capped at max_distance. d is exact at every cell
+// centre: the distance to the nearest obstacle's surface (0 inside one),
+// found through a distance transform of the obstacles rasterized on the
+// grid (exact Euclidean, Felzenszwalb and Huttenlocher's two passes, which
+// also say which obstacle cell is nearest) and then measured to the
+// rectangles around that cell. The field keeps the log-likelihood itself a
+// cell, so scoring a beam is a bilinear read of four neighbouring cells: no
+// ray is cast.
 #pragma once
 
 #include <cstddef>
@@ -43,8 +46,8 @@ class LikelihoodField {
     const double below = row[0] + tx * (row[1] - row[0]), above = next[0] + tx * (next[1] - next[0]);
     return below + ty * (above - below);
   }
-  // The distance (m) from a point's cell to the nearest obstacle cell, capped
-  // at max_distance; infinite past the field's edge.
+  // The distance (m) from the centre of a point's cell to the nearest
+  // obstacle, capped at max_distance; infinite past the field's edge.
   double distance_m(double x_m, double y_m) const;
   int columns() const { return columns_; }
   int rows() const { return rows_; }

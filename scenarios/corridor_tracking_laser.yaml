@@ -44,10 +44,9 @@ estimators:
     sensor: laser
     laser_model: {type: beam, max_beams: 10}
 # Seeds 1-20 (`driftlab sweep scenarios/corridor_tracking_laser.yaml
-# --check`): the field's ATE 12 mm on average (95th percentile 15 mm); the
+# --check`): the field's ATE 12 mm on average (95th percentile 16 mm); the
 # beam model's 4 mm (95th percentile 6.0 mm), a ray cast a beam seeing the
-# walls where they are, where the field's 5 cm cells put each wall within
-# half a cell. Dead reckoning: 0.15 m. The gate: every run within about 2.5
+# walls where they are, where the field is read between its 5 cm cells' centres. Dead reckoning: 0.15 m. The gate: every run within about 2.5
 # times the worst seen, in at least 0.9 of the seeds, and the ATE's 95th
 # percentile under about 1.5 times what the filters do.
 expect:
@@ -73,7 +72,7 @@ expect_sweep:
 # --baseline MAIN --check`): over seeds 1-20 neither filter's ATE nor its
 # rotational drift (RPE, rad/m) may be shown to grow by more than 5%. The
 # RPE is the sharper of the two: the field's σ doubled (0.4 m) grows the
-# field filter's ATE a little and its RPE by 17% (p 1e-7).
+# field filter's ATE by a third and its RPE by 18% (p 1e-8).
 expect_compare:
   mcl:
     ate_rmse_m: {worse_by_at_most: 5%}

@@ -39,8 +39,8 @@ estimators:
     recovery: {method: augmented_mcl, ratio_threshold: 0.8}
 
 # Seeds 1-20 (`driftlab sweep scenarios/kidnapped_laser.yaml --check`): the
-# filter finds the robot again in 13 of 20 (at 18.0 s median, 3.0 s after
-# the carry; 28 s the 95th percentile; over 20 seeds the rate is known to
+# filter finds the robot again in 11 of 20 (at 17.8 s median, 2.8 s after
+# the carry; 22 s the 95th percentile; over 20 seeds the rate is known to
 # about ±0.2); in the others the injected samples
 # settle in the room that mirrors the robot's across the corridor, or the
 # averages never fall far enough. The sonar filter of `kidnapped`, whose

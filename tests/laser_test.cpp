@@ -186,51 +186,60 @@ TEST(LaserScanner, ABeamNearerThanItsMinimumRangeReadsZero) {
   EXPECT_GT(far, 20 * 10) << "the rest still read";
 }
 
-// The field's obstacle cells against cells found independently: a cell is
-// an obstacle when its centre lies inside a rectangle, or when a rectangle
-// too thin to hold any centre across its width crosses it. Walls whose faces
-// lie on cell lines and off them, and a wall 1 cm thin; then the distances
-// either side of a wall, which must agree (+x and +y faces as far as -x and -y).
-TEST(LikelihoodField, ItsObstacleCellsAreTheCellsInsideTheObstaclesOnCellLinesAndOff) {
+// The distance from a point to a rectangle found another way than the
+// field's: 0 inside, else the nearest of its four edges (point to segment).
+double brute_distance(const MapRectangle& r, const Eigen::Vector2d& p) {
+  if (r.contains(p)) return 0.0;
+  const std::vector<Eigen::Vector2d> corners = r.corners();
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < corners.size(); ++i) {
+    const Eigen::Vector2d a = corners[i], ab = corners[(i + 1) % corners.size()] - a;
+    const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (a + t * ab - p).norm());
+  }
+  return best;
+}
+
+// The field's distances against distances found independently, at every
+// cell centre: to the nearest rectangle (its edges, above), capped.
+// Walls whose faces lie on cell lines and off them, and a wall 1 cm thin
+// that no centre lies inside; then either side of a wall, which must agree
+// (+x and +y faces no further than -x and -y).
+TEST(LikelihoodField, ItsDistancesAreExactToTheObstaclesOnCellLinesAndOff) {
   LaserBeamModelParameters model;
   LikelihoodFieldSettings settings;
-  settings.cell_m = 0.05, settings.max_distance_m = 2.0, settings.margin_m = 0.5;
+  settings.cell_m = 0.05, settings.max_distance_m = 0.6, settings.margin_m = 0.5;
   for (const double offset : {0.0, 0.013, 0.025}) {
     Map2D map;
-    // The bounds start at the first wall's -x face, so with offset 0 every face below lies on a cell line.
-    const MapRectangle thick{{0.1 + offset, 1.0}, {0.1, 1.0}, 0.0};     // x in [offset, 0.2 + offset]
+    // The field starts half a metre before the thick wall's -x face and its foot: its faces, and the slab's
+    // ±x faces, lie on cell lines; the slab's ±y faces do with offset 0 only.
+    const MapRectangle thick{{0.1 + offset, 1.0}, {0.1, 1.0}, 0.0};          // x in [offset, 0.2 + offset], y in [0, 2]
     const MapRectangle slab{{1.5 + offset, 0.2 + offset}, {1.0, 0.15}, 0.0};  // y in [0.05 + offset, 0.35 + offset]
-    const MapRectangle thin{{1.5, 1.51}, {0.79, 0.005}, 0.0};             // 1 cm: no centre inside it
+    const MapRectangle thin{{1.5, 1.51}, {0.79, 0.005}, 0.0};               // 1 cm
     for (const MapRectangle& r : {thick, slab, thin}) map.add_rectangle(r);
     const LikelihoodField field(map, model, settings);
-    const double x0 = offset - 0.5, y0 = -0.5;  // the bounds (the thick wall's -x face and its foot) less the margin
-    int expected_cells = 0, field_cells = 0;
+    const double x0 = offset - 0.5, y0 = -0.5;
     for (int y = 0; y < field.rows(); ++y) {
       for (int x = 0; x < field.columns(); ++x) {
         const Eigen::Vector2d c(x0 + (x + 0.5) * 0.05, y0 + (y + 0.5) * 0.05);
-        bool obstacle = thick.contains(c) || slab.contains(c);
-        // The thin wall's midline crosses the cells of the row holding y = 1.51, from x = 0.71 to 2.29.
-        const double row_low = y0 + y * 0.05, column_low = x0 + x * 0.05;
-        obstacle = obstacle || (row_low <= 1.51 && 1.51 < row_low + 0.05 && column_low + 0.05 > 0.71 && column_low < 2.29);
-        const bool marked = field.distance_m(c.x(), c.y()) == 0.0;
-        EXPECT_EQ(marked, obstacle) << "offset " << offset << ", cell centre (" << c.x() << ", " << c.y() << ")";
-        expected_cells += obstacle;
-        field_cells += marked;
+        double expected = 0.6;
+        for (const MapRectangle& r : {thick, slab, thin}) expected = std::min(expected, brute_distance(r, c));
+        ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, 1e-6) << "offset " << offset << ", cell centre (" << c.x() << ", "
+                                                                  << c.y() << ")";
       }
     }
-    EXPECT_EQ(field_cells, expected_cells) << "offset " << offset;
-    // Either face of the thick wall, from cell centres the same distance away.
     if (offset == 0.0) {
-      EXPECT_FLOAT_EQ(field.distance_m(-0.125, 1.0), field.distance_m(0.325, 1.0));  // 0.125 m from each face
-      EXPECT_FLOAT_EQ(field.distance_m(-0.125, 1.0), 0.15f);                      // to the nearest obstacle cell's centre
+      EXPECT_FLOAT_EQ(field.distance_m(-0.125, 1.0), 0.125f);  // 0.125 m before the -x face
+      EXPECT_FLOAT_EQ(field.distance_m(0.325, 1.0), 0.125f);   // and after the +x face
       EXPECT_FLOAT_EQ(field.distance_m(1.5, -0.075), field.distance_m(1.5, 0.475));  // the slab's -y and +y faces
+      EXPECT_FLOAT_EQ(field.distance_m(1.5, 1.575), 0.06f);    // above the thin wall's top face, 1.515
     }
   }
 }
 
-TEST(LikelihoodField, ItsDistancesAreTheExactTransformOfTheObstacleCells) {
-  // Two boxes in a small room: every cell's distance against the brute-force
-  // nearest obstacle cell, and the log-likelihood from it.
+TEST(LikelihoodField, ItsLogLikelihoodsAreTheModelsAtTheExactDistances) {
+  // A wall and a turned box: every other cell's distance against the
+  // brute-force distance to the nearer rectangle, and the log-likelihood from it.
   Map2D map;
   map.add_rectangle({{0.0, 0.0}, {0.05, 2.0}, 0.0});
   map.add_rectangle({{3.0, 1.0}, {0.3, 0.2}, 0.4});
@@ -239,20 +248,12 @@ TEST(LikelihoodField, ItsDistancesAreTheExactTransformOfTheObstacleCells) {
   LikelihoodFieldSettings settings;
   settings.cell_m = 0.1, settings.max_distance_m = 1.5, settings.margin_m = 1.0;
   const LikelihoodField field(map, model, settings);
-  std::vector<Eigen::Vector2d> obstacle;
   const double x0 = -0.05 - 1.0, y0 = -2.0 - 1.0;  // the field's corner: the bounds less the margin
-  for (int y = 0; y < field.rows(); ++y) {
-    for (int x = 0; x < field.columns(); ++x) {
-      const Eigen::Vector2d c(x0 + (x + 0.5) * 0.1, y0 + (y + 0.5) * 0.1);
-      if (field.distance_m(c.x(), c.y()) == 0.0) obstacle.push_back(c);
-    }
-  }
-  ASSERT_GT(obstacle.size(), 40u);
   for (int y = 0; y < field.rows(); y += 2) {
     for (int x = 0; x < field.columns(); x += 2) {
       const Eigen::Vector2d c(x0 + (x + 0.5) * 0.1, y0 + (y + 0.5) * 0.1);
       double nearest = std::numeric_limits<double>::infinity();
-      for (const Eigen::Vector2d& o : obstacle) nearest = std::min(nearest, (o - c).norm());
+      for (const MapRectangle& r : map.rectangles()) nearest = std::min(nearest, brute_distance(r, c));
       const double expected = std::min(1.5, nearest);
       ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, 1e-6) << x << ", " << y;
       const double p = model.z_hit * std::exp(-0.5 * expected * expected / 0.04) + model.z_rand / model.range_max_m;
