@@ -26,22 +26,11 @@
 
 #include "estimators/gaussian_pose.h"
 #include "estimators/odometry_driven_estimator.h"
+#include "estimators/systematic_error_prior.h"
 
 namespace driftlab {
 
 using Matrix6d = Eigen::Matrix<double, 6, 6>;
-
-// What the systematic correction may still be off by (1σ, constant over a
-// run), and how fast that may change (random walk: variance per metre
-// travelled for ε_s and ε_δ, per radian turned for ε_θ).
-struct SystematicErrorPrior {
-  double distance_scale_sigma = 0.0;
-  double turn_scale_sigma = 0.0;
-  double drift_sigma_rad_per_m = 0.0;
-  double distance_scale_walk_per_m = 0.0;     // 1/m
-  double turn_scale_walk_per_rad = 0.0;       // 1/rad
-  double drift_walk_rad2_per_m3 = 0.0;        // (rad/m)² per m
-};
 
 struct AugmentedGaussianPose {
   Pose2 mean;  // ε's mean is 0 and stays so

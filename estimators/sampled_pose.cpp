@@ -35,6 +35,36 @@ void sample_motion(SampleSet& samples, const SampledMotion& motion, const Odomet
   }
 }
 
+void sample_motion_with_systematic_error(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
+                                         std::vector<SampleSystematicError>& errors, const SystematicErrorPrior& prior,
+                                         RandomStream& random, const NormalSampler& normal, std::size_t first,
+                                         std::size_t last) {
+  const double ds_sd = std::sqrt(model.range_variance_m2(motion.travelled_m));
+  const double dtheta_sd = std::sqrt(model.heading_variance_rad2(motion.travelled_m, motion.turned_rad));
+  const double walk_s = std::sqrt(prior.distance_scale_walk_per_m * motion.travelled_m);
+  const double walk_theta = std::sqrt(prior.turn_scale_walk_per_rad * motion.turned_rad);
+  const double walk_drift = std::sqrt(prior.drift_walk_rad2_per_m3 * motion.travelled_m);
+  const OdometryIncrement& mean = motion.increment;
+  std::vector<Pose2>& poses = samples.mutable_poses();
+  last = std::min(last, poses.size());
+  for (std::size_t i = first; i < last; ++i) {
+    SampleSystematicError& e = errors[i];
+    Pose2& pose = poses[i];
+    // The sample's own mean motion (systematic_error_prior.h), then Eq 3-4's draws about it.
+    const double ds_mean = (1.0 + e.distance_scale) * mean.delta_s_m;
+    const double dtheta_mean = (1.0 + e.turn_scale) * mean.delta_theta_rad + e.drift_rad_per_m * mean.delta_s_m;
+    const double ds = normal(random, ds_mean, ds_sd);
+    const double dtheta = normal(random, dtheta_mean, dtheta_sd);
+    const double direction = pose.theta_rad + mean.alpha_rad;  // Eq 3-7
+    pose.x_m += ds * std::cos(direction);
+    pose.y_m += ds * std::sin(direction);
+    pose.theta_rad = wrap_angle(pose.theta_rad + dtheta);
+    if (walk_s > 0.0) e.distance_scale += normal(random, 0.0, walk_s);
+    if (walk_theta > 0.0) e.turn_scale += normal(random, 0.0, walk_theta);
+    if (walk_drift > 0.0) e.drift_rad_per_m += normal(random, 0.0, walk_drift);
+  }
+}
+
 SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,
                                            OdometryCorrection correction, const Pose2& start,
                                            const SampledPoseSettings& settings, RandomStream random)
@@ -46,6 +76,18 @@ SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry g
       samples_(std::vector<Pose2>(settings.count, start)),
       mean_(start),
       threads_(std::make_unique<ParallelBlocks>(std::max(1, settings.threads))) {}
+
+void SampledPoseEstimator::carry_systematic_error(const SystematicErrorPrior& prior) {
+  systematic_prior_ = prior;
+  // A stream no block uses (blocks are numbered from 0 up to 10^4).
+  RandomStream draws = random_.derived(std::uint64_t{1} << 40);
+  systematic_errors_.resize(samples_.size());
+  for (SampleSystematicError& e : systematic_errors_) {
+    e.distance_scale = normal_(draws, 0.0, prior.distance_scale_sigma);
+    e.turn_scale = normal_(draws, 0.0, prior.turn_scale_sigma);
+    e.drift_rad_per_m = normal_(draws, 0.0, prior.drift_sigma_rad_per_m);
+  }
+}
 
 std::vector<RandomStream>& SampledPoseEstimator::block_streams(std::size_t blocks) {
   while (block_streams_.size() < blocks) block_streams_.push_back(random_.derived(block_streams_.size()));
@@ -84,7 +126,12 @@ void SampledPoseEstimator::move_samples() {
   const std::size_t blocks = block_count();
   std::vector<RandomStream>& streams = block_streams(blocks);
   threads_->run(blocks, [&](std::size_t b) {
-    sample_motion(samples_, motion, model_, streams[b], normal_, b * kSampleBlock, block_end(b));
+    if (systematic_prior_) {
+      sample_motion_with_systematic_error(samples_, motion, model_, systematic_errors_, *systematic_prior_, streams[b], normal_,
+                                          b * kSampleBlock, block_end(b));
+    } else {
+      sample_motion(samples_, motion, model_, streams[b], normal_, b * kSampleBlock, block_end(b));
+    }
   });
   estimate_stale_ = true;
   odometry_at_move_ = odometry_now_;

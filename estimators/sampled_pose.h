@@ -24,6 +24,7 @@
 #include "estimators/sample_clusters.h"
 #include "estimators/sample_set.h"
 #include "estimators/sampled_pose_settings.h"
+#include "estimators/systematic_error_prior.h"
 #include "estimators/wheel_odometry.h"
 
 namespace driftlab {
@@ -39,6 +40,20 @@ struct SampledMotion {
 void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
                    RandomStream& random, const NormalSampler& normal = NormalSampler(), std::size_t first = 0,
                    std::size_t last = static_cast<std::size_t>(-1));
+
+// A sample's own systematic error (systematic_error_prior.h): ε_s, ε_θ, ε_δ.
+struct SampleSystematicError {
+  double distance_scale = 0.0;
+  double turn_scale = 0.0;
+  double drift_rad_per_m = 0.0;
+};
+
+// sample_motion with each sample's mean motion off by its own systematic
+// error (errors[i] for sample i), which then takes its random walk's step.
+void sample_motion_with_systematic_error(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
+                                         std::vector<SampleSystematicError>& errors, const SystematicErrorPrior& prior,
+                                         RandomStream& random, const NormalSampler& normal, std::size_t first,
+                                         std::size_t last);
 
 
 // The clusters behind a heaviest-cluster estimate, when it was last made.
@@ -61,6 +76,11 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   const SampledPoseSettings& settings() const { return settings_; }
   // For a heaviest-cluster estimate, its clusters; nullopt for the mean.
   std::optional<ClusterSummary> cluster_summary() const;
+  // Carry the systematic error the correction may still hold: each sample
+  // draws its own ε from the prior (from a stream of its own), moves by it,
+  // and lets it wander by the prior's random walk. For a set that is never
+  // resampled (`type: samples`); before any motion.
+  void carry_systematic_error(const SystematicErrorPrior& prior);
 
  protected:
   // Moves the set by the odometry gathered since its last move (if any).
@@ -102,6 +122,8 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   mutable ClusterSummary clusters_;
   std::unique_ptr<ParallelBlocks> threads_;
   std::vector<RandomStream> block_streams_;
+  std::optional<SystematicErrorPrior> systematic_prior_;
+  std::vector<SampleSystematicError> systematic_errors_;  // a sample each, when carried
   mutable std::vector<SampleSet::MeanSums> mean_sums_;  // a block each, for refresh_estimate
   mutable std::vector<SampleSet::CovarianceSums> covariance_sums_;
   // Odometry since the last move of the set, in the odometry's own frame.

@@ -9,6 +9,7 @@
 #include "estimators/statistics.h"
 #include "estimators/augmented_gaussian_pose.h"
 #include "sim/estimator_types/gaussian_type.h"
+#include "sim/estimator_types/samples_type.h"
 #include "sim/run/odometry_calibration.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
@@ -83,54 +84,78 @@ TEST(Consistency, MeanFinalNeesOfTheGaussianOverFiftySeedsLiesInTheChiSquareBand
   EXPECT_LT(mean, high);
 }
 
-// A robot whose build has drifted from its calibration: its axle 1% longer
-// (it turns 1% less than the correction says) and its wheels 0.5% larger.
-// The plain Gaussian pose, which believes the correction exact, grows
-// overconfident lap after lap; the augmented one, told the correction may be
-// off by 1% either way (systematic_prior), carries that in its covariance
-// and stays consistent. Over seeds 2000-2019 (measured: plain NEES mean 14.2,
-// truth inside its 95% ellipse 34% of the time; augmented 2.35 and 96%):
-// the plain pose's mean NEES lies above the 3-dof χ² band (9.35 at 97.5%)
-// and its ellipse misses the truth most of the time; the augmented one's
-// lies inside the band and its ellipse holds the truth over 90% of the time.
-// Seeded; each figure is a mean over 20 runs, far from its bound.
-TEST(Consistency, ACalibrationThatIsOffBreaksThePlainGaussianPoseAndTheAugmentedOneCoversIt) {
+// Means over seeds 2000-2019 of an estimator of square_tile with the
+// estimators' calibration and the same one told the correction may be off by
+// 1% either way (systematic_prior), on a robot whose build has drifted from
+// that calibration: its axle 1% longer (it turns 1% less than the correction
+// says) and its wheels 0.5% larger.
+struct OffCalibration {
+  double plain_nees = 0.0, plain_in_95 = 0.0, carried_nees = 0.0, carried_in_95 = 0.0;
+};
+
+template <typename Settings>
+OffCalibration off_calibration(const EstimatorType& type) {
   Scenario scenario = load_scenario(source_path("scenarios/square_tile.yaml"));
   scenario.robot_errors.wheel_separation_scale = 1.01;
   scenario.robot_errors.left_wheel_radius_scale = scenario.robot_errors.right_wheel_radius_scale = 1.005;
   EstimatorConfig plain;
   for (const auto& config : scenario.estimators) {
-    if (config.type == &gaussian_estimator_type()) plain = config;
+    if (config.type == &type) plain = config;
   }
-  ASSERT_EQ(plain.type, &gaussian_estimator_type());
-  EstimatorConfig augmented = plain;
-  augmented.name = "augmented";
-  GaussianTypeSettings settings = *plain.settings_as<GaussianTypeSettings>();
+  EXPECT_EQ(plain.type, &type);
+  EstimatorConfig carried = plain;
+  carried.name = "carried";
+  Settings settings = *plain.template settings_as<Settings>();
   SystematicErrorPrior prior;
   prior.distance_scale_sigma = 0.01;
   prior.turn_scale_sigma = 0.01;
   settings.systematic_prior = prior;
-  augmented.settings = settings;
-  scenario.estimators = {plain, augmented};
+  carried.settings = settings;
+  scenario.estimators = {plain, carried};
   scenario.expectations.clear();
   const int runs = 20;
-  double plain_nees = 0.0, augmented_nees = 0.0, augmented_in_95 = 0.0, plain_in_95 = 0.0;
+  OffCalibration out;
   for (int i = 0; i < runs; ++i) {
     scenario.seed = 2000 + static_cast<std::uint64_t>(i);
     const RunResult result = run_scenario(scenario);
-    plain_nees += result.estimates[0].metrics.nees_mean / runs;
-    plain_in_95 += result.estimates[0].metrics.in_95_ellipse_fraction / runs;
-    augmented_nees += result.estimates[1].metrics.nees_mean / runs;
-    augmented_in_95 += result.estimates[1].metrics.in_95_ellipse_fraction / runs;
+    out.plain_nees += result.estimates[0].metrics.nees_mean / runs;
+    out.plain_in_95 += result.estimates[0].metrics.in_95_ellipse_fraction / runs;
+    out.carried_nees += result.estimates[1].metrics.nees_mean / runs;
+    out.carried_in_95 += result.estimates[1].metrics.in_95_ellipse_fraction / runs;
   }
-  std::cout << "[ figure ] a calibration 1% off, over " << runs << " seeds: plain Gaussian NEES mean " << plain_nees
-            << ", inside its 95% ellipse " << 100.0 * plain_in_95 << "%; augmented NEES mean " << augmented_nees << ", inside "
-            << 100.0 * augmented_in_95 << "%\n";
-  EXPECT_GT(plain_nees, chi_square_quantile(0.975, 3.0));
-  EXPECT_LT(plain_in_95, 0.6);
-  EXPECT_GT(augmented_nees, 0.5);
-  EXPECT_LT(augmented_nees, chi_square_quantile(0.975, 3.0));
-  EXPECT_GT(augmented_in_95, 0.9);
+  std::cout << "[ figure ] a calibration 1% off, " << type.name << " over " << runs << " seeds: plain NEES mean " << out.plain_nees
+            << ", inside its 95% ellipse " << 100.0 * out.plain_in_95 << "%; carrying it, " << out.carried_nees << " and "
+            << 100.0 * out.carried_in_95 << "%\n";
+  return out;
+}
+
+// The plain Gaussian pose, which believes the correction exact, grows
+// overconfident lap after lap; the augmented one carries the error in its
+// covariance and stays consistent. Measured: plain NEES mean 14.2, truth
+// inside its 95% ellipse 34% of the time; augmented 2.35 and 96%. The plain
+// pose's mean NEES lies above the 3-dof χ² band (9.35 at 97.5%) and its
+// ellipse misses the truth most of the time; the augmented one's lies inside
+// the band and its ellipse holds the truth over 90% of the time. Seeded; each
+// figure is a mean over 20 runs, far from its bound.
+TEST(Consistency, ACalibrationThatIsOffBreaksThePlainGaussianPoseAndTheAugmentedOneCoversIt) {
+  const OffCalibration g = off_calibration<GaussianTypeSettings>(gaussian_estimator_type());
+  EXPECT_GT(g.plain_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_LT(g.plain_in_95, 0.6);
+  EXPECT_GT(g.carried_nees, 0.5);
+  EXPECT_LT(g.carried_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_GT(g.carried_in_95, 0.9);
+}
+
+// The same in the sampled pose: each sample draws its own systematic error
+// and moves by it, so the set spreads as the augmented Gaussian's covariance
+// grows. Measured: the Gaussian's figures to two digits (14.2; 2.35 and 96%).
+TEST(Consistency, TheSampledPoseCarriesTheSameSystematicErrorAsASampleEach) {
+  const OffCalibration s = off_calibration<SamplesTypeSettings>(samples_estimator_type());
+  EXPECT_GT(s.plain_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_LT(s.plain_in_95, 0.6);
+  EXPECT_GT(s.carried_nees, 0.5);
+  EXPECT_LT(s.carried_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_GT(s.carried_in_95, 0.9);
 }
 
 }  // namespace

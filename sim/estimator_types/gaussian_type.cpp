@@ -7,27 +7,9 @@ namespace driftlab {
 
 namespace {
 
-SystematicErrorPrior read_systematic_prior(YamlMap& map) {
-  const NumberRule up_to_one{0.0, 1.0, false};
-  SystematicErrorPrior p;
-  p.distance_scale_sigma = map.number("distance_scale_sigma", 0.0, up_to_one);
-  p.turn_scale_sigma = map.number("turn_scale_sigma", 0.0, up_to_one);
-  p.drift_sigma_rad_per_m = map.number("drift_sigma_rad_per_m", 0.0, up_to_one);
-  p.distance_scale_walk_per_m = map.number("distance_scale_walk_per_m", 0.0, up_to_one);
-  p.turn_scale_walk_per_rad = map.number("turn_scale_walk_per_rad", 0.0, up_to_one);
-  p.drift_walk_rad2_per_m3 = map.number("drift_walk_rad2_per_m3", 0.0, up_to_one);
-  return p;
-}
-
 GaussianTypeSettings read_gaussian(YamlMap& entry, const EstimatorReading&) {
   const OdometryBelief belief = read_odometry_belief(entry);
-  GaussianTypeSettings settings{belief.correction, belief.error_model, std::nullopt};
-  if (entry.has("systematic_prior")) {
-    YamlMap prior = entry.map("systematic_prior");
-    settings.systematic_prior = read_systematic_prior(prior);
-    prior.finish();
-  }
-  return settings;
+  return {belief.correction, belief.error_model, read_systematic_prior_block(entry)};
 }
 
 std::unique_ptr<PoseEstimator> make_gaussian(const EstimatorContext& context, const GaussianTypeSettings& settings) {

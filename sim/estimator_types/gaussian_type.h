@@ -5,7 +5,7 @@
 // systematic error the correction may still hold is carried in the state:
 //   systematic_prior: {distance_scale_sigma: 0.01, turn_scale_sigma: 0.01, drift_sigma_rad_per_m: 0.001,
 //                      distance_scale_walk_per_m: 0, turn_scale_walk_per_rad: 0, drift_walk_rad2_per_m3: 0}
-// (each optional, default 0; sigmas at most 1, or 1 rad/m; walks at most 1 a unit).
+// (each optional, default 0; at most 1 each: odometry_belief.h). `type: samples` takes it too.
 #pragma once
 
 #include <optional>

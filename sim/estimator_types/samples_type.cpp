@@ -15,7 +15,8 @@ constexpr double kSampleBytes = 83.0;
 
 SamplesTypeSettings read_samples(YamlMap& entry, const EstimatorReading&) {
   const OdometryBelief belief = read_odometry_belief(entry);
-  return {belief.correction, belief.error_model, read_sampled_pose_settings(entry)};
+  SampledPoseSettings samples = read_sampled_pose_settings(entry);
+  return {belief.correction, belief.error_model, samples, read_systematic_prior_block(entry)};
 }
 
 std::unique_ptr<PoseEstimator> make_samples(const EstimatorContext& context, const SamplesTypeSettings& settings) {
@@ -23,6 +24,7 @@ std::unique_ptr<PoseEstimator> make_samples(const EstimatorContext& context, con
                                                         settings.correction, context.X_map_base_start,
                                                         settings.samples, context.random_stream());
   if (!context.start_covariance.isZero()) samples->spread_start(context.start_covariance);
+  if (settings.systematic_prior) samples->carry_systematic_error(*settings.systematic_prior);
   return samples;
 }
 

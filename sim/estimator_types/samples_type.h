@@ -3,6 +3,8 @@
 // the sampling motion model, spread over the start covariance when it has one.
 #pragma once
 
+#include <optional>
+
 #include "estimators/sampled_pose_settings.h"
 #include "sim/estimator_types/estimator_type.h"
 #include "sim/estimator_types/odometry_belief.h"
@@ -13,6 +15,7 @@ struct SamplesTypeSettings {
   OdometryCorrection correction;
   OdometryErrorModel error_model;
   SampledPoseSettings samples;
+  std::optional<SystematicErrorPrior> systematic_prior;  // a draw a sample, when given (sampled_pose.h)
 };
 
 // The most samples a set may hold: 32 bytes a sample at rest, 56 from a
