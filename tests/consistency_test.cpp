@@ -129,21 +129,25 @@ OffCalibration off_calibration(const EstimatorType& type) {
   return out;
 }
 
+// The plain estimator's mean NEES above the 3-dof χ² band (9.35 at 97.5%)
+// and its ellipse missing the truth most of the time; the one that carries
+// the error inside the band, its ellipse holding the truth over 90% of the time.
+void expect_plain_breaks_and_carried_holds(const OffCalibration& o) {
+  EXPECT_GT(o.plain_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_LT(o.plain_in_95, 0.6);
+  EXPECT_GT(o.carried_nees, 0.5);
+  EXPECT_LT(o.carried_nees, chi_square_quantile(0.975, 3.0));
+  EXPECT_GT(o.carried_in_95, 0.9);
+}
+
 // The plain Gaussian pose, which believes the correction exact, grows
 // overconfident lap after lap; the augmented one carries the error in its
 // covariance and stays consistent. Measured: plain NEES mean 14.2, truth
-// inside its 95% ellipse 34% of the time; augmented 2.35 and 96%. The plain
-// pose's mean NEES lies above the 3-dof χ² band (9.35 at 97.5%) and its
-// ellipse misses the truth most of the time; the augmented one's lies inside
-// the band and its ellipse holds the truth over 90% of the time. Seeded; each
-// figure is a mean over 20 runs, far from its bound.
+// inside its 95% ellipse 34% of the time; augmented 2.35 and 96%. Seeded;
+// each figure is a mean over 20 runs, far from its bound.
 TEST(Consistency, ACalibrationThatIsOffBreaksThePlainGaussianPoseAndTheAugmentedOneCoversIt) {
   const OffCalibration g = off_calibration<GaussianTypeSettings>(gaussian_estimator_type());
-  EXPECT_GT(g.plain_nees, chi_square_quantile(0.975, 3.0));
-  EXPECT_LT(g.plain_in_95, 0.6);
-  EXPECT_GT(g.carried_nees, 0.5);
-  EXPECT_LT(g.carried_nees, chi_square_quantile(0.975, 3.0));
-  EXPECT_GT(g.carried_in_95, 0.9);
+  expect_plain_breaks_and_carried_holds(g);
 }
 
 // The same in the sampled pose: each sample draws its own systematic error
@@ -151,11 +155,7 @@ TEST(Consistency, ACalibrationThatIsOffBreaksThePlainGaussianPoseAndTheAugmented
 // grows. Measured: the Gaussian's figures to two digits (14.2; 2.35 and 96%).
 TEST(Consistency, TheSampledPoseCarriesTheSameSystematicErrorAsASampleEach) {
   const OffCalibration s = off_calibration<SamplesTypeSettings>(samples_estimator_type());
-  EXPECT_GT(s.plain_nees, chi_square_quantile(0.975, 3.0));
-  EXPECT_LT(s.plain_in_95, 0.6);
-  EXPECT_GT(s.carried_nees, 0.5);
-  EXPECT_LT(s.carried_nees, chi_square_quantile(0.975, 3.0));
-  EXPECT_GT(s.carried_in_95, 0.9);
+  expect_plain_breaks_and_carried_holds(s);
 }
 
 }  // namespace
