@@ -204,7 +204,6 @@ ResidualSpread spread_of(const std::vector<NormalizedResidual>& residuals) {
   return r;
 }
 
-// Why the heading's variances cannot be fitted from these windows, or "".
 // RMS over the windows of the truth's turn less the odometry's.
 double turn_difference_rms(const std::vector<const MotionWindow*>& heading) {
   double squares = 0.0;
@@ -215,6 +214,7 @@ double turn_difference_rms(const std::vector<const MotionWindow*>& heading) {
   return std::sqrt(squares / static_cast<double>(heading.size()));
 }
 
+// Why the heading's variances cannot be fitted from these windows, or "".
 std::string heading_unidentifiable(const std::vector<const MotionWindow*>& heading) {
   double aa = 0.0, ss = 0.0, as = 0.0;
   for (const MotionWindow* w : heading) {

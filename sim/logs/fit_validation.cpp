@@ -148,7 +148,7 @@ HeldOutCheck validate_out_of_sample(const ReplayConfig& config, const ReplayLogs
   check.scheme = scheme;
   if (scheme == FitValidation::kNone || windows.empty()) return check;
   if (scheme == FitValidation::kKFold && (folds < kFewestFolds || folds > kMostFolds)) {
-    throw std::invalid_argument("--validate kfold " + std::to_string(folds) + ": the folds must number 2 to 20");
+    throw std::invalid_argument("--validate kfold:" + std::to_string(folds) + ": the folds must number 2 to 20");
   }
   const std::vector<std::pair<double, double>> blocks = blocks_of(windows, scheme, folds);
   check.folds = static_cast<int>(blocks.size());
