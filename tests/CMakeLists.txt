@@ -107,8 +107,11 @@ driftlab_test(snapshot_test LINKS driftlab_render SOURCES snapshot_test.cpp)
 driftlab_test(map_ray_caster_test LINKS driftlab_model SOURCES map_ray_caster_test.cpp)
 driftlab_test(sonar_ring_test LINKS driftlab_physics SOURCES sonar_ring_test.cpp)
 driftlab_test(localization_test LINKS driftlab_model SOURCES localization_test.cpp)
-driftlab_test(localization_scenarios_test LINKS driftlab_sweep SOURCES localization_scenarios_test.cpp)
-add_dependencies(localization_scenarios_test driftlab)
+# Every case here is `long` (tests/test_labels.cmake.in), which the sanitized suite leaves out: not built there.
+if(NOT DRIFTLAB_SANITIZE)
+  driftlab_test(localization_scenarios_test LINKS driftlab_sweep SOURCES localization_scenarios_test.cpp)
+  add_dependencies(localization_scenarios_test driftlab)
+endif()
 driftlab_test(sweep_command_test LINKS driftlab_config SOURCES sweep_command_test.cpp)
 add_dependencies(sweep_command_test driftlab)
 
