@@ -94,20 +94,21 @@ WeighingSet MonteCarloLocalization::weighing_set() {
 }
 
 void MonteCarloLocalization::on_sonar(const SonarReading& reading) {
-  after_reading(reading.t_s, weigher_->weigh_sonar(reading, weighing_set()));
+  after_reading(reading.t_s, weigher_->weigh_sonar(reading, weighing_set()), "sonar readings");
 }
 
 void MonteCarloLocalization::on_laser_scan(const LaserScan& scan) {
-  after_reading(scan.t_s, weigher_->weigh_scan(scan, weighing_set()));
+  after_reading(scan.t_s, weigher_->weigh_scan(scan, weighing_set()), "laser scans");
 }
 
-void MonteCarloLocalization::after_reading(double t_s, const Weighing& weighing) {
+void MonteCarloLocalization::after_reading(double t_s, const Weighing& weighing, const char* readings) {
   switch (weighing.outcome) {
     case Weighing::Outcome::kIgnored:
     case Weighing::Outcome::kSkipped:
       return;
     case Weighing::Outcome::kRejected:
       events_.last_rejected_t_s = t_s;
+      events_.rejected_what = readings;
       if (events_.rejected_readings++ == 0) log_event(t_s, weighing.rejection);
       return;
     case Weighing::Outcome::kWeighed:
@@ -332,7 +333,8 @@ void MonteCarloLocalization::log_event(double t_s, std::string what) {
 std::vector<EstimatorEvent> MonteCarloLocalization::events() const {
   std::vector<EstimatorEvent> out = events_.log;
   if (events_.rejected_readings > 1) {
-    out.push_back({events_.last_rejected_t_s, std::to_string(events_.rejected_readings) + " sonar readings rejected in all"});
+    out.push_back({events_.last_rejected_t_s,
+                   std::to_string(events_.rejected_readings) + " " + events_.rejected_what + " rejected in all"});
   }
   return out;
 }

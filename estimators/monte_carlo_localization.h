@@ -60,6 +60,7 @@ struct MclEvents {
   int injections = 0;       // recoveries that replaced samples by free-space ones
   int rejected_readings = 0;  // NaN, infinite, 0, below the minimum range, or of an unknown transducer
   double last_rejected_t_s = 0.0;
+  const char* rejected_what = "sonar readings";  // or "laser scans": what the filter weighs
   std::vector<EstimatorEvent> log;  // the first kMostLogged of them, each with its time
   static constexpr std::size_t kMostLogged = 200;
 };
@@ -87,7 +88,8 @@ class MonteCarloLocalization final : public SampledPoseEstimator {
   // What the weigher gets of the set for one reading.
   WeighingSet weighing_set();
   // After a reading's weighing: a rejection counted, or the weights carried on.
-  void after_reading(double t_s, const Weighing& weighing);
+  // `readings`: what they were ("sonar readings", "laser scans"), for the events.
+  void after_reading(double t_s, const Weighing& weighing, const char* readings);
   // After a reading's weights: normalize, test for a lost set, resample.
   void after_weighing(double t_s, const WeighingSums& total, double log_mean_likelihood);
   // Systematic resampling (or KLD-adaptive picking), then the roughening jitter.

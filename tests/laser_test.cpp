@@ -303,6 +303,29 @@ TEST(LaserLikelihood, TheTruePoseScoresHighestAndBeamsAreSubsampledEvenly) {
   }
 }
 
+// Scans a laser filter cannot weigh (another laser's beam count) are
+// refused, the first named and the rest counted as scans, not sonar readings.
+TEST(MonteCarloLocalization, OnTheLaserRefusedScansAreCountedAsScans) {
+  OfficeWithLaser office;
+  LaserScanner scanner = office.scanner(RandomStream(5, "laser"));
+  const auto map = std::make_shared<const Map2D>(build_map(office.world));
+  MclSettings settings;
+  settings.sensor = MclSettings::Sensor::kLaser;
+  SampledPoseSettings samples;
+  samples.count = 100;
+  MonteCarloLocalization filter("mcl", office.robot.nominal_geometry(), OdometryErrorModel{}, OdometryCorrection{},
+                                {-6.0, 0.2, 0.0}, samples, RandomStream(6, "mcl"), map, {}, settings, scanner.geometry());
+  for (int k = 0; k < 3; ++k) {
+    LaserScan scan = scanner.scan(0.1 * (k + 1), planar(-6.0, 0.2, 0.0));
+    scan.ranges_m.pop_back();
+    filter.on_laser_scan(scan);
+  }
+  const std::vector<EstimatorEvent> events = filter.events();
+  ASSERT_EQ(events.size(), 2u);  // the first, then the count
+  EXPECT_NE(events[0].what.find("rejected a laser scan whose beam count is not the laser's"), std::string::npos);
+  EXPECT_EQ(events[1].what, "3 laser scans rejected in all");
+}
+
 TEST(MonteCarloLocalization, OnTheLaserItsSetIsBitIdenticalForAnyThreadCount) {
   OfficeWithLaser office;
   const RobotDescription& robot = office.robot;
