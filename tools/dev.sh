@@ -146,6 +146,8 @@ bare_check() {
   local status=0
   "${sudo[@]}" chroot "$root" /bin/bash /tmp/driftlab/bare_system_check.sh /tmp/driftlab || status=$?
   "${sudo[@]}" umount "$root/dev/pts" "$root/proc"
+  # A root that failed is kept to look into (the next run replaces it); one that passed is 1 GB of nothing.
+  [ "$status" -ne 0 ] || "${sudo[@]}" rm -rf --one-file-system "$root"
   return "$status"
 }
 
