@@ -2,7 +2,7 @@
 find_package(CLI11 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 
-add_executable(driftlab driftlab.cpp completion.cpp man_page.cpp score_command.cpp score_inputs.cpp score_bounds.cpp score_junit.cpp score_sweep.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp map_command.cpp bench.cpp bag_bench.cpp external_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp read_progress_line.cpp command_output.cpp supervised_command.cpp)
+add_executable(driftlab driftlab.cpp completion.cpp man_page.cpp score_command.cpp score_inputs.cpp score_bounds.cpp score_junit.cpp score_sweep.cpp invocation.cpp output_file.cpp run_report.cpp log_commands.cpp map_command.cpp bench.cpp bag_bench.cpp external_bench.cpp fixed_cost_bench.cpp sweep_bench.cpp sweep_commands.cpp progress_bar.cpp read_progress_line.cpp command_output.cpp supervised_command.cpp)
 target_link_libraries(driftlab PRIVATE driftlab_sim Threads::Threads)
 target_link_libraries(driftlab PRIVATE CLI11::CLI11)
 driftlab_use_sim_headers(driftlab)

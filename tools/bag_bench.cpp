@@ -1,12 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/bag_bench.h"
 
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -16,42 +12,7 @@
 
 #include "tools/bench.h"
 
-extern char** environ;
-
 namespace driftlab {
-
-namespace {
-
-// This executable run with `args`, its output thrown away; its wall seconds.
-double driftlab_seconds(const std::vector<std::string>& args) {
-  std::vector<char*> argv;
-  std::string self = "/proc/self/exe";
-  argv.push_back(self.data());
-  std::vector<std::string> copies = args;
-  for (std::string& a : copies) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  const auto start = std::chrono::steady_clock::now();
-  pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (spawned != 0) throw std::runtime_error("bench: cannot start driftlab");
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
-  const double seconds = seconds_since(start);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string command = "driftlab";
-    for (const std::string& a : args) command += " " + a;
-    throw std::runtime_error("bench: `" + command + "` failed");
-  }
-  return seconds;
-}
-
-}  // namespace
 
 void print_bag_bench(int repeats) {
   namespace fs = std::filesystem;
@@ -66,9 +27,9 @@ void print_bag_bench(int repeats) {
   };
   std::vector<Form> forms;
   try {
-    driftlab_seconds({"-q", "run", scenario, "--record", "--bag", (dir / "fit.bag").string(), "--out", (dir / "ros1").string()});
-    driftlab_seconds({"-q", "run", scenario, "--bag", (dir / "fit.mcap").string(), "--out", (dir / "mcap").string()});
-    driftlab_seconds({"-q", "run", scenario, "--bag", (dir / "fit_sqlite").string(), "--out", (dir / "sqlite").string()});
+    driftlab_command_seconds({"-q", "run", scenario, "--record", "--bag", (dir / "fit.bag").string(), "--out", (dir / "ros1").string()});
+    driftlab_command_seconds({"-q", "run", scenario, "--bag", (dir / "fit.mcap").string(), "--out", (dir / "mcap").string()});
+    driftlab_command_seconds({"-q", "run", scenario, "--bag", (dir / "fit_sqlite").string(), "--out", (dir / "sqlite").string()});
     forms = {{"text", (dir / "ros1" / "replay.yaml").string(), {}, {}},
              {"ROS 1 bag (LZ4)", (dir / "ros1" / "replay_bag.yaml").string(), {}, {}},
              {"MCAP (zstd)", (dir / "mcap" / "replay_bag.yaml").string(), {}, {}},
@@ -77,8 +38,8 @@ void print_bag_bench(int repeats) {
     for (int r = 0; r < repeats; ++r) {
       for (Form& form : forms) {  // interleaved, so a slow minute falls on every form alike
         const std::string out = (dir / ("replay" + std::to_string(++replays))).string();
-        form.replay_s.push_back(driftlab_seconds({"-q", "replay", form.config, "--out", out}));
-        form.fit_s.push_back(driftlab_seconds({"-q", "fit", form.config, "--window-s", "0.5", "--systematic"}));
+        form.replay_s.push_back(driftlab_command_seconds({"-q", "replay", form.config, "--out", out}));
+        form.fit_s.push_back(driftlab_command_seconds({"-q", "fit", form.config, "--window-s", "0.5", "--systematic"}));
       }
     }
   } catch (...) {

@@ -1,13 +1,17 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/bench.h"
 
+#include <fcntl.h>
+#include <spawn.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,6 +40,9 @@
 #include "sim/run/scenario_runner.h"
 #include "tools/bag_bench.h"
 #include "tools/external_bench.h"
+#include "tools/fixed_cost_bench.h"
+
+extern char** environ;
 
 namespace driftlab {
 
@@ -388,6 +395,35 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// This executable run with `args`, its output thrown away; its wall seconds.
+double driftlab_command_seconds(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string self = "/proc/self/exe";
+  argv.push_back(self.data());
+  std::vector<std::string> copies = args;
+  for (std::string& a : copies) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  const auto start = std::chrono::steady_clock::now();
+  pid_t pid = 0;
+  const int spawned = posix_spawn(&pid, "/proc/self/exe", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (spawned != 0) throw std::runtime_error("bench: cannot start driftlab");
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  const double seconds = seconds_since(start);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::string command = "driftlab";
+    for (const std::string& a : args) command += " " + a;
+    throw std::runtime_error("bench: `" + command + "` failed");
+  }
+  return seconds;
+}
+
 std::string shipped_file(const std::string& relative) {
   const std::string folder = shipped_data_folder();
   if (folder.empty()) {
@@ -527,6 +563,7 @@ int run_bench(const std::string& scenario_path, int repeats) {
   std::printf("  score with --estimate-offset 0.5:  %6.2f s (the same, the offset and its interval found first)\n", median(offset_s));
   print_bag_bench(repeats);
   print_external_estimator_bench(repeats);
+  print_fixed_cost_bench(repeats);
   return 0;
 }
 

@@ -5,8 +5,8 @@
 // then the Gaussian update and the sampling motion model, per core; the
 // sonar sensor update of localization, its cone table, a sample's memory and
 // office_global's real-time factor at 10,000 and 50,000 samples; scoring;
-// bags against text (bag_bench.h); then the figures of estimators from
-// outside (external_bench.h).
+// bags against text (bag_bench.h); the figures of estimators from
+// outside (external_bench.h); then the commands' fixed costs (fixed_cost_bench.h).
 #pragma once
 
 #include <chrono>
@@ -20,6 +20,10 @@ int run_bench(const std::string& scenario_path, int repeats);
 // What every bench figure is taken with: wall seconds, and the median of repeats.
 double seconds_since(std::chrono::steady_clock::time_point start);
 double median(std::vector<double> values);
+
+// This executable run with `args`, its output thrown away: its wall
+// seconds; std::runtime_error when it cannot start or does not exit 0.
+double driftlab_command_seconds(const std::vector<std::string>& args);
 
 // A file of the data driftlab ships, which the bench's rows run on
 // ("scenarios/office_global.yaml"): from the install, else the source tree.
