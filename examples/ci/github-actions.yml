@@ -7,6 +7,9 @@
 # seconds. The JUnit report shows on the run's summary page.
 name: driftlab gate
 on: [push, pull_request]
+permissions:
+  contents: read
+  checks: write          # the JUnit report, as a check run
 env:
   DRIFTLAB_REPOSITORY: your-org/driftlab   # a GitHub repository holding driftlab's source
   DRIFTLAB_REF: v0.2.0
