@@ -3,8 +3,8 @@
 # it to .github/workflows/driftlab.yml and driftlab_gate.sh to ci/, and set
 # the three values under env: where you get driftlab's source, which version,
 # and your scenario. driftlab's packages are built once per version (about
-# five minutes) and kept in the cache; every later job installs them in
-# seconds. The JUnit report shows on the run's summary page.
+# five minutes) and kept in the cache; every later job installs them instead
+# (apt fetches their dependencies). The JUnit report shows as a check run.
 name: driftlab gate
 on: [push, pull_request]
 permissions:

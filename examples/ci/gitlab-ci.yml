@@ -3,7 +3,8 @@
 # your .gitlab-ci.yml and driftlab_gate.sh to ci/, and set the three
 # variables: where you get driftlab's source, which version, and your
 # scenario. driftlab's packages are built once per version (about five
-# minutes) and kept in the cache; every later job installs them in seconds.
+# minutes) and kept in the cache; every later job installs them instead (apt
+# fetches their dependencies).
 # The JUnit report shows in the merge request and on the pipeline's Tests tab.
 driftlab-gate:
   image: debian:12
