@@ -236,5 +236,29 @@ TEST(SampledPoseEstimator, ASpreadStartDrawsItsSamplesFromTheStartsCovariance) {
   EXPECT_THROW(estimator.spread_start(Eigen::Matrix3d::Zero()), std::invalid_argument);
 }
 
+// Each sample's own systematic error (systematic_error_prior.h): with no
+// random error in the model, a straight 5 m drive spreads the set along x
+// only by ε_s·5 m, so its variance is σ_s²·25 m², and its heading by
+// ε_δ·5 m. 20,000 samples: a sample variance's standard error is
+// √(2/19999) = 1%, and the ±5% bounds are 5 of them (p < 6e-7).
+TEST(SampledPoseEstimator, CarryingASystematicErrorSpreadsTheSetAsItsPriorSays) {
+  SampledPoseSettings settings;
+  settings.count = 20000;
+  settings.update_distance_m = 0.0;  // the set moves at every reading
+  SampledPoseEstimator estimator("samples", DiffDriveGeometry{}, OdometryErrorModel{}, OdometryCorrection{}, {0.0, 0.0, 0.0},
+                                 settings, RandomStream(8, "systematic"));
+  SystematicErrorPrior prior;
+  prior.distance_scale_sigma = 0.01;
+  prior.drift_sigma_rad_per_m = 0.002;
+  estimator.carry_systematic_error(prior);
+  for (int k = 1; k <= 100; ++k) estimator.on_odometry(0.01 * k, {0.05, 0.0, 0.0});
+  const Eigen::Matrix3d c = *estimator.covariance_map();
+  std::printf("[ figure ] carried systematic error over 5 m: var x %.4g (expected %.4g), var theta %.4g (expected %.4g)\n",
+              c(0, 0), 0.01 * 0.01 * 25.0, c(2, 2), 0.002 * 0.002 * 25.0);
+  EXPECT_NEAR(c(0, 0) / (0.01 * 0.01 * 25.0), 1.0, 0.05);
+  EXPECT_NEAR(c(2, 2) / (0.002 * 0.002 * 25.0), 1.0, 0.05);
+  EXPECT_NEAR(estimator.pose_map_base().x_m, 5.0, 5.0 * 0.05 / std::sqrt(20000.0));  // ε's mean is 0
+}
+
 }  // namespace
 }  // namespace driftlab
