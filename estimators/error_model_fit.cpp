@@ -214,50 +214,46 @@ double turn_difference_rms(const std::vector<const MotionWindow*>& heading) {
   return std::sqrt(squares / static_cast<double>(heading.size()));
 }
 
+// What motion the windows that move hold: whether the truth's heading
+// follows the odometry's, and the sums that say whether kθ can be told from
+// kD (the columns a and s of the heading's variance, Σa², Σs², Σa·s).
+struct HeadingMotion {
+  double turn_difference_rms = 0.0;
+  double aa = 0.0, ss = 0.0, as = 0.0;
+  bool follows_odometry() const { return turn_difference_rms < kFollowsOdometry_rad; }
+  bool turns_only() const { return ss == 0.0 && aa > 0.0; }     // no window travels: kθ alone
+  bool straight_only() const { return aa == 0.0 && ss > 0.0; }  // no window turns: kD alone
+};
+
+HeadingMotion heading_motion(const std::vector<const MotionWindow*>& heading) {
+  HeadingMotion m;
+  m.turn_difference_rms = turn_difference_rms(heading);
+  for (const MotionWindow* w : heading) {
+    m.aa += w->turned_rad * w->turned_rad;
+    m.ss += w->travelled_m * w->travelled_m;
+    m.as += w->turned_rad * w->travelled_m;
+  }
+  return m;
+}
+
 // Why the heading's variances cannot be fitted from these windows, or "".
 std::string heading_unidentifiable(const std::vector<const MotionWindow*>& heading) {
-  double aa = 0.0, ss = 0.0, as = 0.0;
-  for (const MotionWindow* w : heading) {
-    aa += w->turned_rad * w->turned_rad;
-    ss += w->travelled_m * w->travelled_m;
-    as += w->turned_rad * w->travelled_m;
-  }
-  const double rms = turn_difference_rms(heading);
+  const HeadingMotion m = heading_motion(heading);
   char text[300];
-  if (rms < kFollowsOdometry_rad) {
+  if (m.follows_odometry()) {
     std::snprintf(text, sizeof text,
                   "the truth's heading follows the odometry's (the turns differ by %.2g rad RMS over %zu windows): it was "
                   "not measured apart from the odometry (derived from it?), so it says nothing of the odometry's heading error",
-                  rms, heading.size());
+                  m.turn_difference_rms, heading.size());
     return text;
   }
-  if (aa == 0.0) return "no window turns: kθ cannot be told from kD (drive turns in place as well as straight stretches)";
-  if (ss == 0.0) return "no window travels: kD cannot be told from kθ (drive straight stretches as well as turns)";
-  if (as / std::sqrt(aa * ss) > 0.9999) {
+  if (m.aa == 0.0) return "no window turns: kθ cannot be told from kD (drive turns in place as well as straight stretches)";
+  if (m.ss == 0.0) return "no window travels: kD cannot be told from kθ (drive straight stretches as well as turns)";
+  if (m.as / std::sqrt(m.aa * m.ss) > 0.9999) {
     return "every window turns in proportion to its travel: kθ cannot be told from kD (drive turns in place and straight "
            "stretches)";
   }
   return "";
-}
-
-// What kinds of motion the windows hold, for a heading fit of one constant alone.
-struct HeadingKinds {
-  bool follows_odometry = false;
-  bool turns_only = false;     // no window travels: kθ alone
-  bool straight_only = false;  // no window turns: kD alone
-};
-
-HeadingKinds heading_kinds(const std::vector<const MotionWindow*>& heading) {
-  HeadingKinds k;
-  k.follows_odometry = turn_difference_rms(heading) < kFollowsOdometry_rad;
-  double aa = 0.0, ss = 0.0;
-  for (const MotionWindow* w : heading) {
-    aa += w->turned_rad * w->turned_rad;
-    ss += w->travelled_m * w->travelled_m;
-  }
-  k.turns_only = ss == 0.0 && aa > 0.0;
-  k.straight_only = aa == 0.0 && ss > 0.0;
-  return k;
 }
 
 // One heading variance alone, var = k·x with x the window's corrected turn
@@ -340,10 +336,10 @@ double fit_distance(const std::vector<const MotionWindow*>& range, const ErrorMo
 // kind's constant alone, kθ for turns in place, kD for straight stretches.
 void fit_one_kind_of_heading(const std::vector<const MotionWindow*>& heading, const ErrorModelFitOptions& options, double c_s,
                              double variance_factor, ErrorModelFit* fit) {
-  const HeadingKinds kinds = heading_kinds(heading);
-  if (kinds.follows_odometry || !(kinds.turns_only || kinds.straight_only)) return;
-  const SingleHeadingFit one = fit_heading_alone(heading, kinds.turns_only, c_s, options.systematic);
-  if (kinds.turns_only) {
+  const HeadingMotion motion = heading_motion(heading);
+  if (motion.follows_odometry() || !(motion.turns_only() || motion.straight_only())) return;
+  const SingleHeadingFit one = fit_heading_alone(heading, motion.turns_only(), c_s, options.systematic);
+  if (motion.turns_only()) {
     fit->turn_fitted = true;
     fit->k_turn_rad2_per_rad = scaled(one.k, variance_factor);
     if (options.systematic) fit->turn_scale = one.mean_term;
@@ -392,7 +388,7 @@ bool truth_heading_follows_odometry(const std::vector<MotionWindow>& windows) {
   for (const MotionWindow& w : windows) {
     if (is_heading_window(w)) heading.push_back(&w);
   }
-  return !heading.empty() && turn_difference_rms(heading) < kFollowsOdometry_rad;
+  return !heading.empty() && heading_motion(heading).follows_odometry();
 }
 
 ErrorModelFit fit_error_model(const std::vector<MotionWindow>& windows, const ErrorModelFitOptions& options) {

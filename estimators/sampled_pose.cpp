@@ -14,55 +14,66 @@
 
 namespace driftlab {
 
-void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
-                   RandomStream& random, const NormalSampler& normal, std::size_t first, std::size_t last) {
+namespace {
+
+// Eq 3-4 and 3-7 for samples [first, last): sample i's mean motion is
+// mean_of(i) (its travel and turn), about which its draws are made; after(i)
+// follows each move. One loop for the plain motion and for a sample's own
+// systematic error, inlined into each.
+template <typename MeanOf, typename After>
+void draw_motions(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model, RandomStream& random,
+                  const NormalSampler& normal, std::size_t first, std::size_t last, MeanOf mean_of, After after) {
   const double ds_sd = std::sqrt(model.range_variance_m2(motion.travelled_m));
   const double dtheta_sd = std::sqrt(model.heading_variance_rad2(motion.travelled_m, motion.turned_rad));
-  const OdometryIncrement& mean = motion.increment;
   const SineTable& trig = SineTable::instance();
   std::vector<Pose2>& poses = samples.mutable_poses();
   last = std::min(last, poses.size());
   for (std::size_t i = first; i < last; ++i) {
     Pose2& pose = poses[i];
-    const double ds = normal(random, mean.delta_s_m, ds_sd);  // Eq 3-4
-    const double dtheta = normal(random, mean.delta_theta_rad, dtheta_sd);
-    const double direction = pose.theta_rad + mean.alpha_rad;            // Eq 3-7
+    const auto [ds_mean, dtheta_mean] = mean_of(i);
+    const double ds = normal(random, ds_mean, ds_sd);  // Eq 3-4
+    const double dtheta = normal(random, dtheta_mean, dtheta_sd);
+    const double direction = pose.theta_rad + motion.increment.alpha_rad;  // Eq 3-7
     double c, s;
     trig.sincos(direction, &c, &s);
     pose.x_m += ds * c;
     pose.y_m += ds * s;
     pose.theta_rad = wrap_angle(pose.theta_rad + dtheta);
+    after(i);
   }
+}
+
+}  // namespace
+
+void sample_motion(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
+                   RandomStream& random, const NormalSampler& normal, std::size_t first, std::size_t last) {
+  const OdometryIncrement& mean = motion.increment;
+  draw_motions(
+      samples, motion, model, random, normal, first, last,
+      [&](std::size_t) { return std::pair{mean.delta_s_m, mean.delta_theta_rad}; }, [](std::size_t) {});
 }
 
 void sample_motion_with_systematic_error(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model,
                                          std::vector<SampleSystematicError>& errors, const SystematicErrorPrior& prior,
                                          RandomStream& random, const NormalSampler& normal, std::size_t first,
                                          std::size_t last) {
-  const double ds_sd = std::sqrt(model.range_variance_m2(motion.travelled_m));
-  const double dtheta_sd = std::sqrt(model.heading_variance_rad2(motion.travelled_m, motion.turned_rad));
   const double walk_s = std::sqrt(prior.distance_scale_walk_per_m * motion.travelled_m);
   const double walk_theta = std::sqrt(prior.turn_scale_walk_per_rad * motion.turned_rad);
   const double walk_drift = std::sqrt(prior.drift_walk_rad2_per_m3 * motion.travelled_m);
   const OdometryIncrement& mean = motion.increment;
-  std::vector<Pose2>& poses = samples.mutable_poses();
-  last = std::min(last, poses.size());
-  for (std::size_t i = first; i < last; ++i) {
-    SampleSystematicError& e = errors[i];
-    Pose2& pose = poses[i];
-    // The sample's own mean motion (systematic_error_prior.h), then Eq 3-4's draws about it.
-    const double ds_mean = (1.0 + e.distance_scale) * mean.delta_s_m;
-    const double dtheta_mean = (1.0 + e.turn_scale) * mean.delta_theta_rad + e.drift_rad_per_m * mean.delta_s_m;
-    const double ds = normal(random, ds_mean, ds_sd);
-    const double dtheta = normal(random, dtheta_mean, dtheta_sd);
-    const double direction = pose.theta_rad + mean.alpha_rad;  // Eq 3-7
-    pose.x_m += ds * std::cos(direction);
-    pose.y_m += ds * std::sin(direction);
-    pose.theta_rad = wrap_angle(pose.theta_rad + dtheta);
-    if (walk_s > 0.0) e.distance_scale += normal(random, 0.0, walk_s);
-    if (walk_theta > 0.0) e.turn_scale += normal(random, 0.0, walk_theta);
-    if (walk_drift > 0.0) e.drift_rad_per_m += normal(random, 0.0, walk_drift);
-  }
+  draw_motions(
+      samples, motion, model, random, normal, first, last,
+      [&](std::size_t i) {  // the sample's own mean motion (systematic_error_prior.h)
+        const SampleSystematicError& e = errors[i];
+        return std::pair{(1.0 + e.distance_scale) * mean.delta_s_m,
+                         (1.0 + e.turn_scale) * mean.delta_theta_rad + e.drift_rad_per_m * mean.delta_s_m};
+      },
+      [&](std::size_t i) {  // then its random walk's step
+        SampleSystematicError& e = errors[i];
+        if (walk_s > 0.0) e.distance_scale += normal(random, 0.0, walk_s);
+        if (walk_theta > 0.0) e.turn_scale += normal(random, 0.0, walk_theta);
+        if (walk_drift > 0.0) e.drift_rad_per_m += normal(random, 0.0, walk_drift);
+      });
 }
 
 SampledPoseEstimator::SampledPoseEstimator(std::string name, DiffDriveGeometry geometry, OdometryErrorModel model,

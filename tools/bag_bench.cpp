@@ -1,12 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "tools/bag_bench.h"
 
-#include <unistd.h>
-
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,37 +12,29 @@ namespace driftlab {
 
 void print_bag_bench(int repeats) {
   namespace fs = std::filesystem;
-  char folder_template[] = "/tmp/driftlab-bag-bench-XXXXXX";
-  if (!::mkdtemp(folder_template)) throw std::runtime_error("bench: cannot make a temporary folder");
-  const fs::path dir = folder_template;
+  const BenchFolder folder("bag-bench");
+  const fs::path& dir = folder.path();
   const std::string scenario = shipped_file("scenarios/fit_drive.yaml");
   struct Form {
     const char* name;
     std::string config;
     std::vector<double> replay_s, fit_s;
   };
-  std::vector<Form> forms;
-  try {
-    driftlab_command_seconds({"-q", "run", scenario, "--record", "--bag", (dir / "fit.bag").string(), "--out", (dir / "ros1").string()});
-    driftlab_command_seconds({"-q", "run", scenario, "--bag", (dir / "fit.mcap").string(), "--out", (dir / "mcap").string()});
-    driftlab_command_seconds({"-q", "run", scenario, "--bag", (dir / "fit_sqlite").string(), "--out", (dir / "sqlite").string()});
-    forms = {{"text", (dir / "ros1" / "replay.yaml").string(), {}, {}},
-             {"ROS 1 bag (LZ4)", (dir / "ros1" / "replay_bag.yaml").string(), {}, {}},
-             {"MCAP (zstd)", (dir / "mcap" / "replay_bag.yaml").string(), {}, {}},
-             {"rosbag2 SQLite", (dir / "sqlite" / "replay_bag.yaml").string(), {}, {}}};
-    int replays = 0;
-    for (int r = 0; r < repeats; ++r) {
-      for (Form& form : forms) {  // interleaved, so a slow minute falls on every form alike
-        const std::string out = (dir / ("replay" + std::to_string(++replays))).string();
-        form.replay_s.push_back(driftlab_command_seconds({"-q", "replay", form.config, "--out", out}));
-        form.fit_s.push_back(driftlab_command_seconds({"-q", "fit", form.config, "--window-s", "0.5", "--systematic"}));
-      }
+  driftlab_command_seconds({"-q", "run", scenario, "--record", "--bag", (dir / "fit.bag").string(), "--out", (dir / "ros1").string()});
+  driftlab_command_seconds({"-q", "run", scenario, "--bag", (dir / "fit.mcap").string(), "--out", (dir / "mcap").string()});
+  driftlab_command_seconds({"-q", "run", scenario, "--bag", (dir / "fit_sqlite").string(), "--out", (dir / "sqlite").string()});
+  std::vector<Form> forms = {{"text", (dir / "ros1" / "replay.yaml").string(), {}, {}},
+                             {"ROS 1 bag (LZ4)", (dir / "ros1" / "replay_bag.yaml").string(), {}, {}},
+                             {"MCAP (zstd)", (dir / "mcap" / "replay_bag.yaml").string(), {}, {}},
+                             {"rosbag2 SQLite", (dir / "sqlite" / "replay_bag.yaml").string(), {}, {}}};
+  int replays = 0;
+  for (int r = 0; r < repeats; ++r) {
+    for (Form& form : forms) {  // interleaved, so a slow minute falls on every form alike
+      const std::string out = (dir / ("replay" + std::to_string(++replays))).string();
+      form.replay_s.push_back(driftlab_command_seconds({"-q", "replay", form.config, "--out", out}));
+      form.fit_s.push_back(driftlab_command_seconds({"-q", "fit", form.config, "--window-s", "0.5", "--systematic"}));
     }
-  } catch (...) {
-    fs::remove_all(dir);
-    throw;
   }
-  fs::remove_all(dir);
   std::printf("  bags against text, fit_drive (21 min: 126,001 encoder readings, as many truth poses), `driftlab replay` and `driftlab fit`"
               " of each, interleaved, median of %d:\n",
               repeats);

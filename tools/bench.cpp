@@ -5,6 +5,7 @@
 #include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -422,6 +423,17 @@ double driftlab_command_seconds(const std::vector<std::string>& args) {
     throw std::runtime_error("bench: `" + command + "` failed");
   }
   return seconds;
+}
+
+BenchFolder::BenchFolder(const std::string& name) {
+  std::string folder_template = "/tmp/driftlab-" + name + "-XXXXXX";
+  if (!::mkdtemp(folder_template.data())) throw std::runtime_error("bench: cannot make a temporary folder");
+  path_ = folder_template;
+}
+
+BenchFolder::~BenchFolder() {
+  std::error_code error;
+  std::filesystem::remove_all(path_, error);
 }
 
 std::string shipped_file(const std::string& relative) {

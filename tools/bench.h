@@ -10,6 +10,7 @@
 #pragma once
 
 #include <chrono>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,20 @@ double median(std::vector<double> values);
 // This executable run with `args`, its output thrown away: its wall
 // seconds; std::runtime_error when it cannot start or does not exit 0.
 double driftlab_command_seconds(const std::vector<std::string>& args);
+
+// A temporary folder for a bench's runs (/tmp/driftlab-NAME-XXXXXX),
+// removed with all it holds when the bench is done or fails.
+class BenchFolder {
+ public:
+  explicit BenchFolder(const std::string& name);
+  ~BenchFolder();
+  BenchFolder(const BenchFolder&) = delete;
+  BenchFolder& operator=(const BenchFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
 
 // A file of the data driftlab ships, which the bench's rows run on
 // ("scenarios/office_global.yaml"): from the install, else the source tree.

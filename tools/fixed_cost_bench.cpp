@@ -2,9 +2,7 @@
 #include "tools/fixed_cost_bench.h"
 
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -14,9 +12,8 @@ namespace driftlab {
 
 void print_fixed_cost_bench(int repeats) {
   namespace fs = std::filesystem;
-  char folder_template[] = "/tmp/driftlab-fixed-cost-bench-XXXXXX";
-  if (!::mkdtemp(folder_template)) throw std::runtime_error("bench: cannot make a temporary folder");
-  const fs::path dir = folder_template;
+  const BenchFolder folder("fixed-cost-bench");
+  const fs::path& dir = folder.path();
   const std::string quickstart = shipped_file("scenarios/quickstart.yaml");
   // A tenth of a second, no snapshot, no bounds (a run that short meets none).
   const std::vector<std::string> short_run = {"--set", "duration_s=0.1", "--set", "snapshots=null", "--set", "expect=null"};
@@ -36,8 +33,6 @@ void print_fixed_cost_bench(int repeats) {
     sweep_s.push_back(driftlab_command_seconds(
         with({"-q", "sweep", quickstart, "--seeds", "1", "-j", "1", "--out", (dir / "sweep").string()}, short_run)));
   }
-  std::error_code error;
-  fs::remove_all(dir, error);
   std::printf("  fixed costs, each command started afresh, median of %d:\n"
               "    the process alone (driftlab --version):       %6.3f s\n"
               "    run, 0.1 s of quickstart, no snapshot:        %6.3f s\n"
