@@ -173,6 +173,16 @@ std::vector<BadInput> bad_inputs() {
        "estimators.mine.error_model is not a known key"},
       {"process_program_missing", "scenario.yaml", scenario_text("  mine: {type: process, command: [no_such_program]}\n"),
        ":9:34:", "estimators.mine.command 'no_such_program' is not a program on PATH"},
+      // `type: python`: a module and a class by name, an interpreter that is there.
+      {"python_without_module", "scenario.yaml", scenario_text("  mine: {type: python, class: F}\n"), ":9:9:",
+       "estimators.mine.module is required"},
+      {"python_module_not_a_name", "scenario.yaml", scenario_text("  mine: {type: python, module: my-filter, class: F}\n"),
+       ":9:32:", "estimators.mine.module must be a Python module name (my_filter, labs.filters), got 'my-filter'"},
+      {"python_class_not_a_name", "scenario.yaml", scenario_text("  mine: {type: python, module: f, class: a.B}\n"),
+       ":9:42:", "estimators.mine.class must be a Python class name (MyFilter), got 'a.B'"},
+      {"python_interpreter_missing", "scenario.yaml",
+       scenario_text("  mine: {type: python, module: f, class: F, python: no_such_python}\n"), ":9:53:",
+       "estimators.mine.python 'no_such_python' is not a program on PATH"},
       // The augmented Gaussian pose's prior: a scale's 1σ of 2 is no calibration; a key misspelt is named.
       {"systematic_prior_absurd", "scenario.yaml",
        scenario_text("  g: {type: gaussian, error_model: {k_range_m2_per_m: 0, k_turn_rad2_per_rad: 0, k_drift_rad2_per_m: 0}, "

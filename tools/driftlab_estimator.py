@@ -20,16 +20,19 @@ the covariance of (x, y, theta) as 3 rows of 3 or 9 numbers, row-major.
 Write diagnostics to stderr (driftlab keeps it in the run folder as
 <estimator>.log): stdout is the protocol's. Standard library only. The
 python3-driftlab package installs it where Debian's python3 imports it, and
-driftlab puts its folder on its programs' PYTHONPATH too. Run as a program, it serves an
-estimator that reports the start pose (the bench's do-nothing client).
+driftlab puts its folder on its programs' PYTHONPATH too. Run as a program, `python3 -m driftlab_estimator MODULE:CLASS` serves that
+class (what a scenario's `type: python` entry runs over the pipe); with no
+argument, an estimator that reports the start pose (the bench's do-nothing
+client). The Python module `driftlab` runs the same classes in-process.
 """
+import importlib
 import json
 import math
 import sys
 
 PROTOCOL = 1
 
-__all__ = ["PROTOCOL", "Estimator", "Hello", "ParamError", "Params", "Robot", "serve"]
+__all__ = ["PROTOCOL", "Estimator", "Hello", "ParamError", "Params", "Robot", "import_estimator", "serve"]
 
 
 class ParamError(Exception):
@@ -269,5 +272,40 @@ def serve(factory, stdin=None, stdout=None):
     return 0
 
 
+def import_estimator(module_name, class_name):
+    """The class `class_name` of module `module_name` (imported as `import` would).
+
+    A module that is not there, or has no such class, is a ParamError
+    (driftlab reports it as bad input, exit 2); an error inside the module as
+    it is imported is the module's own and propagates.
+    """
+    try:
+        module = importlib.import_module(module_name)
+    except ModuleNotFoundError as e:
+        if e.name is None or not (module_name == e.name or module_name.startswith(e.name + ".")):
+            raise  # the module is there and one of its own imports is not
+        raise ParamError("", f"module: cannot import {module_name!r} ({e}); it is looked for in the config's "
+                             f"folder and on PYTHONPATH") from None
+    factory = getattr(module, class_name, None)
+    if not callable(factory):
+        raise ParamError("", f"class: module {module_name!r} ({getattr(module, '__file__', '?')}) has no class "
+                             f"{class_name!r}")
+    return factory
+
+
+def _main(argv):
+    """`python3 -m driftlab_estimator [MODULE:CLASS]`."""
+    if not argv:
+        return serve(Estimator)
+    module_name, _, class_name = argv[0].partition(":")
+    if len(argv) > 1 or not module_name or not class_name:
+        print("usage: python3 -m driftlab_estimator [MODULE:CLASS]", file=sys.stderr)
+        return 2
+    return serve(lambda hello: import_estimator(module_name, class_name)(hello))
+
+
 if __name__ == "__main__":
-    sys.exit(serve(Estimator))
+    # Through the imported module, not __main__: the estimator's own
+    # `import driftlab_estimator` then names the same classes (Hello, Estimator).
+    import driftlab_estimator
+    sys.exit(driftlab_estimator._main(sys.argv[1:]))

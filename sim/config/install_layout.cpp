@@ -9,8 +9,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// PREFIX, where this executable is PREFIX/bin/NAME.
+fs::path& module_prefix() {
+  static fs::path prefix;
+  return prefix;
+}
+
+// PREFIX, where this executable is PREFIX/bin/NAME (or the Python module says).
 fs::path install_prefix() {
+  if (!module_prefix().empty()) return module_prefix();
   std::error_code error;
   const fs::path exe = fs::read_symlink("/proc/self/exe", error);
   if (error || exe.parent_path().filename() != "bin") return {};
@@ -28,6 +34,17 @@ const char* relative_folder(InstallFolder folder) {
 }
 
 }  // namespace
+
+void use_prefix_of_python_module(const std::string& module_file) {
+  const fs::path folder = fs::path(module_file).lexically_normal().parent_path();
+  if (folder.filename() != "driftlab") return;
+  fs::path prefix = folder.parent_path();
+  for (fs::path part = DRIFTLAB_INSTALL_PYTHONDIR; !part.empty() && part != part.root_path(); part = part.parent_path()) {
+    if (prefix.filename() != part.filename()) return;
+    prefix = prefix.parent_path();
+  }
+  module_prefix() = prefix;
+}
 
 std::string installed_file(InstallFolder folder, const std::string& name) {
   const fs::path prefix = install_prefix();

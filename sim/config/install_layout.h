@@ -17,6 +17,12 @@ enum class InstallFolder { kData, kLib, kLibexec, kPython };
 // executable is PREFIX/bin/driftlab and that file exists, else empty.
 std::string installed_file(InstallFolder folder, const std::string& name);
 
+// For driftlab inside another program (the Python module in python3): its
+// prefix is that of `module_file` where that is
+// PREFIX/<python folder>/driftlab/FILE, not the executable's. Another path
+// (the build tree's module) changes nothing.
+void use_prefix_of_python_module(const std::string& module_file);
+
 // The folder of the robots, worlds, scenarios and examples driftlab ships:
 // PREFIX/share/driftlab, else the source tree this build was made from, if it
 // is still there, else empty.

@@ -11,5 +11,6 @@ add_library(driftlab_estimator_types STATIC
   mcl_type.cpp
   plugin_type.cpp
   process_type.cpp
+  python_type.cpp
 )
 target_link_libraries(driftlab_estimator_types PUBLIC driftlab_model driftlab_external)

@@ -6,6 +6,7 @@
 #include "sim/estimator_types/mcl_type.h"
 #include "sim/estimator_types/plugin_type.h"
 #include "sim/estimator_types/process_type.h"
+#include "sim/estimator_types/python_type.h"
 #include "sim/estimator_types/samples_type.h"
 
 namespace driftlab {
@@ -14,6 +15,7 @@ const std::vector<const EstimatorType*>& estimator_types() {
   static const std::vector<const EstimatorType*> kTypes = {
       &dead_reckoning_estimator_type(), &gaussian_estimator_type(), &samples_estimator_type(),
       &mcl_estimator_type(),            &plugin_estimator_type(),   &process_estimator_type(),
+      &python_estimator_type(),
   };
   return kTypes;
 }

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The registry of estimator types a config may name: the built-in ones (the
-// notes' estimators), `plugin` and `process`. A new type registers here.
+// notes' estimators), `plugin`, `process` and `python`. A new type registers here.
 #pragma once
 
 #include <string>

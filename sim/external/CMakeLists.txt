@@ -12,4 +12,5 @@ add_library(driftlab_external STATIC
   process_estimator.cpp
 )
 target_link_libraries(driftlab_external PUBLIC driftlab_config ${CMAKE_DL_LIBS} PRIVATE nlohmann_json::nlohmann_json)
-target_compile_definitions(driftlab_external PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(driftlab_external PRIVATE DRIFTLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           DRIFTLAB_BUILD_PYTHON_DIR="${PROJECT_BINARY_DIR}/tools/python")

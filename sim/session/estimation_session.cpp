@@ -93,6 +93,7 @@ void EstimationSession::on_laser_scan(const LaserScanRecord& record) {
 
 void EstimationSession::record(double t_s, const Pose2* truth) {
   if (has_truth_ != (truth != nullptr)) throw std::invalid_argument("EstimationSession: a record's truth must match has_truth");
+  if (options_.before_record) options_.before_record();
   if (records_ == 0) {
     std::vector<std::string> names;
     std::vector<SampleColumns> sample_columns(estimators_.size());

@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
@@ -45,6 +46,9 @@ struct RecordOptions {
   std::size_t keep_last = std::numeric_limits<std::size_t>::max();
   RunFolderWriter* folder = nullptr;  // when set, every record and reading is written there as it comes
   SnapshotTaker* snapshots = nullptr;  // draws take_snapshot()'s; none: snapshots are not taken
+  // Called at every record, before it is taken; what it throws ends the run
+  // (the Python module's check for Ctrl-C). Empty: nothing is called.
+  std::function<void()> before_record;
 };
 
 class EstimationSession {

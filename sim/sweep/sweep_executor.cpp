@@ -174,7 +174,7 @@ SweepExecution execute_sweep(const SweepPlan& plan, const std::vector<Scenario>&
   execution.resumed = progress.resumed = progress.done = finished.size();
   if (options.on_progress) options.on_progress(progress);
 
-  SweepWorkerPool pool(static_cast<std::size_t>(options.workers));  // gives everything back on every path out
+  SweepWorkerPool pool(static_cast<std::size_t>(options.workers), options.fork_hooks);  // gives everything back on every path out
   const SweepWorkerPool::Work work = [&](std::size_t run, std::atomic<double>* sim_time_s) {
     const SweepRun sweep_run = plan.run(run);
     const Scenario& scenario = combinations[sweep_run.combination];

@@ -19,6 +19,7 @@
 #include "sim/run/scenario.h"
 #include "sim/sweep/sweep_plan.h"
 #include "sim/sweep/sweep_record.h"
+#include "sim/sweep/sweep_worker_pool.h"
 
 namespace driftlab {
 
@@ -56,6 +57,7 @@ struct SweepExecutionOptions {
   // gives its whole result to this (`--bag` writes the run's bag) before
   // recording it; what it throws makes the run an error.
   SweepResultKeeper keep_result;
+  ForkHooks fork_hooks;  // around each worker's fork (sweep_worker_pool.h)
 };
 
 // `combinations[c]` is the plan's combination c, loaded and validated. Runs

@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <utility>
 #include <new>
 #include <stdexcept>
 #include <string>
@@ -30,7 +31,8 @@ int reap(pid_t pid) {
 
 }  // namespace
 
-SweepWorkerPool::SweepWorkerPool(std::size_t capacity) : capacity_(std::max<std::size_t>(1, capacity)), slot_taken_(capacity_, false) {
+SweepWorkerPool::SweepWorkerPool(std::size_t capacity, ForkHooks hooks)
+    : capacity_(std::max<std::size_t>(1, capacity)), hooks_(std::move(hooks)), slot_taken_(capacity_, false) {
   static_assert(std::atomic<double>::is_always_lock_free, "a slot must work across processes");
   void* shared = ::mmap(nullptr, capacity_ * sizeof(std::atomic<double>), PROT_READ | PROT_WRITE,
                         MAP_SHARED | MAP_ANONYMOUS, -1, 0);
@@ -67,13 +69,16 @@ void SweepWorkerPool::start(const Work& work) {
   clear_call_watch(watches_[slot]);  // the slot's last worker may have died inside a call
   std::fflush(nullptr);  // the child must not write the parent's buffered output again
   const pid_t parent = ::getpid();
+  if (hooks_.before) hooks_.before();
   const pid_t pid = ::fork();
+  if (pid != 0 && hooks_.in_parent) hooks_.in_parent();
   if (pid < 0) {
     const int error = errno;
     for (const int fd : {down[0], down[1], up[0], up[1]}) ::close(fd);
     throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(error));
   }
   if (pid == 0) {
+    if (hooks_.in_child) hooks_.in_child();
     // A worker dies with its coordinator, mid-run or not: nothing is left
     // computing (or holding the sweep folder's lock) for a sweep that is gone.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);

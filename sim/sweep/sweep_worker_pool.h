@@ -24,6 +24,15 @@
 
 namespace driftlab {
 
+// What a process holding more than driftlab's C++ must do around each fork
+// of a worker (the Python module: its interpreter's lock and state, as
+// os.fork does); each may be empty.
+struct ForkHooks {
+  std::function<void()> before;     // in the coordinator, just before fork()
+  std::function<void()> in_parent;  // in the coordinator, just after (a failed fork too)
+  std::function<void()> in_child;   // first thing in the worker
+};
+
 class SweepWorkerPool {
  public:
   // What a worker does with one run: make it and write its record; `sim_time_s`
@@ -34,7 +43,7 @@ class SweepWorkerPool {
   // Room for `capacity` workers at once (≥ 1), each with a slot of memory
   // shared with the coordinator. Throws std::runtime_error when the memory
   // cannot be had.
-  explicit SweepWorkerPool(std::size_t capacity);
+  explicit SweepWorkerPool(std::size_t capacity, ForkHooks hooks = {});
   ~SweepWorkerPool();
   SweepWorkerPool(const SweepWorkerPool&) = delete;
   SweepWorkerPool& operator=(const SweepWorkerPool&) = delete;
@@ -71,6 +80,7 @@ class SweepWorkerPool {
     std::size_t slot = 0;
   };
   std::size_t capacity_;
+  ForkHooks hooks_;
   std::atomic<double>* slots_ = nullptr;  // shared with the workers (mmap)
   std::vector<EstimatorCallWatch*> watches_;  // a slot each, shared too
   std::vector<bool> slot_taken_;
