@@ -47,6 +47,22 @@ if(DRIFTLAB_FUZZ)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# The Python module `driftlab` (tools/python/, pybind11): driftlab's libraries
+# linked into a Python extension, so everything is compiled -fPIC, the
+# programs too, so that the precompiled headers the libraries and programs
+# share stay valid for both (-fno-semantic-interposition: calls within the
+# libraries stay direct, as in an executable). Not under the sanitizers: an
+# instrumented extension cannot be loaded into Debian's uninstrumented python3.
+if(DRIFTLAB_SANITIZE OR DRIFTLAB_FUZZ)
+  set(python_default OFF)
+else()
+  set(python_default ON)
+endif()
+option(DRIFTLAB_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, python3-numpy)" ${python_default})
+if(DRIFTLAB_BUILD_PYTHON)
+  add_compile_options(-fPIC -fno-semantic-interposition)
+endif()
+
 include(GNUInstallDirs)
 # Where the Python client module installs, relative to the prefix: Debian's
 # python3 imports from lib/python3/dist-packages under /usr with no

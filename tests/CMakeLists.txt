@@ -175,6 +175,30 @@ add_test(NAME PythonClientModule
          COMMAND Python3::Interpreter -m unittest -v driftlab_estimator_test
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 set_tests_properties(PythonClientModule PROPERTIES ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/tools")
+# The Python module `driftlab` (tools/python/), by Debian's python3 with the
+# build's module first on its path: each test function of tests/python/ a
+# test of its own (so ctest spreads them over the cores), then the examples
+# that use it (examples/python_pytest/), as a user runs them.
+if(DRIFTLAB_BUILD_PYTHON)
+  find_program(DRIFTLAB_MODULE_TEST_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  set(python_test_environment "PYTHONPATH=${PROJECT_BINARY_DIR}/tools/python" "DRIFTLAB_EXE=$<TARGET_FILE:driftlab>"
+      "DRIFTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
+  file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_driftlab_module.py python_tests REGEX "^def test_")
+  foreach(line ${python_tests})
+    string(REGEX REPLACE "^def (test_[a-z0-9_]*).*" "\\1" python_test "${line}")
+    add_test(NAME PythonModule.${python_test}
+             COMMAND ${DRIFTLAB_MODULE_TEST_PYTHON} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_driftlab_module.py -k ${python_test}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(PythonModule.${python_test} PROPERTIES ENVIRONMENT "${python_test_environment}" LABELS slow
+                         TIMEOUT 600 FIXTURES_REQUIRED test_processes)
+  endforeach()
+  add_test(NAME PythonModuleExamples
+           COMMAND ${DRIFTLAB_MODULE_TEST_PYTHON} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/examples/python_pytest
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(PythonModuleExamples PROPERTIES ENVIRONMENT "${python_test_environment}" LABELS scenario
+                       TIMEOUT 900 FIXTURES_REQUIRED test_processes)
+endif()
 # The SDK as a user meets it: installed into a fresh prefix, the C++ plugin
 # example built against the installed package alone, both examples' scenarios
 # and sweep gates.

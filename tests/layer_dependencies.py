@@ -29,6 +29,9 @@ LAYERS = {
     "tools/plugins": ["estimators"],
     "tools": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types", "sim/session", "sim/logs", "sim/physics",
               "sim/render", "sim/run", "sim/sweep"],
+    # The Python module: the commands' library (tools) inside an interpreter.
+    "tools/python": ["estimators", "sim/config", "sim/model", "sim/external", "sim/estimator_types", "sim/session", "sim/logs",
+                     "sim/physics", "sim/render", "sim/run", "sim/sweep", "tools"],
 }
 
 # Angle-bracket includes beyond the C++ standard library (<name>), by prefix,
@@ -51,6 +54,8 @@ EXTERNAL = {
     "png.h": "sim/model",
     "nlohmann/": "sim/config",
     "CLI/": "tools",
+    "pybind11/": "tools/python",
+    "Python.h": "tools/python",
     # The sanitizers' own interface (a sanitized build's leak check before a
     # quick exit; a rosbag writer let go on purpose after a failed write).
     "sanitizer/": "sim/logs",

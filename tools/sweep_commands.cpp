@@ -323,7 +323,8 @@ int sweep_command(const SweepCommandOptions& options) {
     return kExitBadInput;
   }
   // Seeds default to the scenario's own claim (expect_sweep.seeds).
-  const Scenario base = load_scenario(plan.scenario_file, {}, plan.sets);
+  Scenario base = load_scenario(plan.scenario_file, {}, plan.sets);
+  if (options.adjust_scenario) options.adjust_scenario(&base);
   const std::uint64_t default_count = base.sweep_seed_count ? base.sweep_seed_count : kDefaultSeedCount;
   const SequentialSeeds sequential = sequential_seeds(options.seeds, base);
   if (sequential.on) check_sequential(options, plan, base);
@@ -338,8 +339,13 @@ int sweep_command(const SweepCommandOptions& options) {
     return kExitBadInput;
   }
   if (!options.baseline.empty()) check_baseline(options, plan, base);
-  const std::vector<Scenario> combinations = load_combinations(plan);
+  std::vector<Scenario> combinations = load_combinations(plan);
+  if (options.adjust_scenario) {
+    for (Scenario& combination : combinations) options.adjust_scenario(&combination);
+  }
   SweepExecutionOptions execution_options;
+  execution_options.fork_hooks = options.fork_hooks;
+  execution_options.on_progress = options.on_progress;
   execution_options.workers = options.workers > 0 ? options.workers : available_cores();
   if (!options.allow_large) {
     if (const std::string excess = sweep_cost_excess_of(plan, combinations, options.bags, execution_options.workers); !excess.empty()) {
@@ -361,12 +367,14 @@ int sweep_command(const SweepCommandOptions& options) {
   // One sweep at a time writes OUT and OUT.partial.
   const FolderLock lock(out_dir, "sweep folder");
   if (sequential.on) return run_sequential_sweep(options, plan, combinations, execution_options, out_dir, sequential);
-  print_resume_command_on_interrupt(resume_command(options, out_dir));
+  if (options.handle_signals) print_resume_command_on_interrupt(resume_command(options, out_dir));
   execution_options.records_dir = prepare_sweep_staging(
       out_dir, plan, options.resume ? SweepStart::kResume : options.restart ? SweepStart::kRestart : SweepStart::kFresh);
   if (plan.bags) execution_options.keep_result = bag_writer(plan, out_dir);
   ProgressBar bar(stderr);
-  if (!options.quiet && command_output_mode() == OutputMode::kHuman) execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
+  if (!options.on_progress && !options.quiet && command_output_mode() == OutputMode::kHuman) {
+    execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
+  }
   std::printf("driftlab sweep: %s, %zu combination(s) x %zu seeds (%s)%s, %d worker process(es)\n",
               plan.scenario_file.c_str(), plan.combination_count(), plan.seeds.size(), plan.seeds_text().c_str(),
               plan.shard_count > 1 ? (", shard " + options.shard).c_str() : "", execution_options.workers);

@@ -2,10 +2,12 @@
 // driftlab sweep, merge and compare: the command-line side of sim/sweep_*.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "sim/run/scenario.h"
+#include "sim/sweep/sweep_executor.h"
 #include "sim/sweep/sweep_plan.h"
 #include "sim/sweep/sweep_record.h"
 
@@ -28,6 +30,16 @@ struct SweepCommandOptions {
   std::string bag_format = "bag";  // bag (ROS 1) or mcap (ROS 2)
   bool quiet = false;  // no table (the bench)
   std::string baseline;  // a sweep folder the new sweep is compared to, by the scenario's expect_compare (with --check)
+
+  // For a caller in its own process (the Python module), each may be empty:
+  // applied to every scenario loaded (the estimators it adds);
+  std::function<void(Scenario*)> adjust_scenario;
+  // in place of the progress bar (may throw, which ends the sweep: Ctrl-C);
+  std::function<void(const SweepProgress&)> on_progress;
+  ForkHooks fork_hooks;
+  // and false: SIGINT and SIGTERM are left as they are (the command line's
+  // handler prints how to resume and ends the process).
+  bool handle_signals = true;
 };
 
 // Exit codes: 0 done (and with --check every expect_sweep bound held), 1 a

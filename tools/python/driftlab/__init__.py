@@ -1,0 +1,297 @@
+# SPDX-License-Identifier: Apache-2.0
+"""driftlab from Python: run, sweep and score scenarios from pytest or a notebook.
+
+    import driftlab
+
+    scenario = driftlab.load_scenario("quickstart", overrides={"duration_s": 30}, seed=3)
+    result = driftlab.run(scenario)                  # the command line's run, in this process
+    result.hash_hex                                  # the same hash as `driftlab run --seed 3`
+    result.estimates["gaussian"].poses               # (N, 3) NumPy array: x_m, y_m, theta_rad
+    result.metrics["gaussian"]["ate_rmse_m"]
+
+    class StandStill(driftlab.Estimator):            # the pipe client's interface
+        def estimate(self):
+            return self.hello.start
+
+    result = driftlab.run("quickstart", estimators={"still": StandStill})
+    sweep = driftlab.sweep("quickstart", seeds=range(1, 11), estimators={"still": StandStill})
+    sweep.passed, sweep.verdicts
+
+Estimators written in Python run in-process: a subclass of
+driftlab.Estimator (driftlab_estimator.Estimator, so one class also serves
+over the pipe), given to run(), sweep() or replay() by name, or named in a
+scenario as `type: python, module: my_filter, class: MyFilter`. The
+interpreter's lock is held only while Python code runs. Errors: ConfigError
+(bad input, the command line's exit 2: file, line, column), EstimatorError
+(an estimator failed the run; a Python estimator's exception is its
+__cause__), TypeError (a wrong type in estimators= or overrides=, naming the
+key), KeyboardInterrupt (Ctrl-C: the run stops, a sweep's workers are
+reaped, no folder is left looking finished).
+"""
+import json
+import math
+import numbers
+import os
+import re
+import tempfile
+
+from driftlab_estimator import Estimator, Hello, ParamError, Params, Robot
+
+from . import _driftlab
+from ._errors import ConfigError, EstimatorError
+from ._results import Estimate, RunResult, SweepResult, Verdict, open_run, open_sweep
+from ._results import _from_memory
+
+__version__ = _driftlab.version().split(" ")[0]
+
+__all__ = ["ConfigError", "Estimate", "Estimator", "EstimatorError", "Hello", "ParamError", "Params", "Robot",
+           "RunResult", "Scenario", "SweepResult", "Verdict", "load_scenario", "open_run", "open_sweep", "replay",
+           "run", "sweep"]
+
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
+_MAX_ESTIMATORS = 64
+
+
+class Scenario:
+    """A scenario loaded and validated by the command line's reader (load_scenario())."""
+
+    def __init__(self, loaded):
+        self._loaded = loaded
+        facts = loaded.facts
+        self.name = facts["name"]
+        self.description = facts["description"]
+        self.path = facts["source_file"]
+        self.seed = facts["seed"]
+        self.duration_s = facts["duration_s"]
+        self.record_period_s = facts["record_period_s"]
+        self.estimators = list(facts["estimators"])
+        self.world = facts["world"]
+        self.robot = facts["robot"]
+        self.overrides = dict(loaded.overrides)
+        self._facts = facts
+
+    def __repr__(self):
+        return f"<Scenario {self.name} ({self.path}), seed {self.seed}, {self.duration_s:g} s, estimators {self.estimators}>"
+
+
+def _yaml_text(key, value):
+    """An override's value as the YAML text `--set KEY=VALUE` would give."""
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError(f"overrides[{key!r}]: {value!r} is not a finite number")
+        return repr(value)
+    if isinstance(value, str):
+        return json.dumps(value)  # quoted: a string stays a string, whatever it spells
+    if isinstance(value, (list, tuple, dict)):
+        try:
+            return json.dumps(_plain(value, f"overrides[{key!r}]"), allow_nan=False)
+        except ValueError as e:
+            raise ValueError(f"overrides[{key!r}]: {e}") from None
+    raise TypeError(f"overrides[{key!r}]: a {type(value).__name__} is no scenario value "
+                    f"(give a number, bool, str, None, list or dict)")
+
+
+def _plain(value, where):
+    """A value of plain Python types (NumPy scalars and arrays become numbers and lists)."""
+    if hasattr(value, "tolist"):
+        value = value.tolist()
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, numbers.Integral):
+        return int(value)
+    if isinstance(value, numbers.Real):
+        return float(value)
+    if isinstance(value, (list, tuple)):
+        return [_plain(v, f"{where}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, dict):
+        out = {}
+        for k, v in value.items():
+            if not isinstance(k, str):
+                raise TypeError(f"{where}: key {k!r} is a {type(k).__name__}, not a str")
+            out[k] = _plain(v, f"{where}[{k!r}]")
+        return out
+    raise TypeError(f"{where}: a {type(value).__name__} is not a number, bool, str, None, list or dict")
+
+
+def _override_pairs(overrides):
+    if overrides is None:
+        return []
+    if not isinstance(overrides, dict):
+        raise TypeError(f"overrides must be a dict of dotted key to value, not a {type(overrides).__name__}")
+    pairs = []
+    for key, value in overrides.items():
+        if not isinstance(key, str):
+            raise TypeError(f"overrides: key {key!r} is a {type(key).__name__}, not a str (e.g. 'estimators.mcl.count')")
+        if key == "seed":
+            raise TypeError("overrides['seed']: give seed= (load_scenario) or seeds= (sweep), as the command line's --seed")
+        pairs.append((key, _yaml_text(key, value)))
+    return pairs
+
+
+def _seed(seed):
+    if seed is None:
+        return None
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+        raise TypeError(f"seed must be an int, not a {type(seed).__name__}")
+    if not 0 <= int(seed) < 2 ** 64:
+        raise ValueError(f"seed must lie in [0, 2^64), got {seed}")
+    return int(seed)
+
+
+def load_scenario(path, overrides=None, seed=None):
+    """The scenario at `path` (or shipped under that name: 'office_global'), loaded and validated.
+
+    overrides: {dotted key: value} replaced before validation, as --set does
+    ({'estimators.mcl.count': 2000, 'duration_s': 30}; None removes a key);
+    seed: replaces the file's, as --seed does. Bad input is a ConfigError
+    with file, line and column; a wrong type in overrides a TypeError naming the key.
+    """
+    return Scenario(_driftlab.load_scenario(os.fspath(path), _override_pairs(overrides), _seed(seed)))
+
+
+def _scenario(scenario):
+    if isinstance(scenario, Scenario):
+        return scenario
+    if isinstance(scenario, (str, os.PathLike)):
+        return load_scenario(scenario)
+    raise TypeError(f"scenario must be a Scenario (load_scenario()) or a path, not a {type(scenario).__name__}")
+
+
+def _estimator_entries(estimators):
+    """estimators= as (name, factory, qualname, params JSON, localizes) each.
+
+    Each value is a class (or any callable taking the hello), or a dict
+    {'class': cls, 'params': {...}, 'localizes': bool}.
+    """
+    if estimators is None:
+        return []
+    if not isinstance(estimators, dict):
+        raise TypeError(f"estimators must be a dict of name to estimator class, not a {type(estimators).__name__}")
+    if len(estimators) > _MAX_ESTIMATORS:
+        raise ValueError(f"estimators: {len(estimators)} given, at most {_MAX_ESTIMATORS}")
+    entries = []
+    for name, spec in estimators.items():
+        if not isinstance(name, str):
+            raise TypeError(f"estimators: key {name!r} is a {type(name).__name__}, not a str")
+        if not _NAME.match(name):
+            raise ValueError(f"estimators[{name!r}]: a name is letters, digits and '_', not starting with a digit")
+        params, localizes = {}, False
+        if isinstance(spec, dict):
+            unknown = set(spec) - {"class", "params", "localizes"}
+            if unknown or "class" not in spec:
+                raise TypeError(f"estimators[{name!r}]: a dict takes 'class' (required), 'params' and 'localizes'"
+                                + (f", not {sorted(unknown)}" if unknown else ""))
+            params = spec.get("params", {})
+            localizes = spec.get("localizes", False)
+            spec = spec["class"]
+            if not isinstance(params, dict):
+                raise TypeError(f"estimators[{name!r}]['params']: must be a dict, not a {type(params).__name__}")
+            if not isinstance(localizes, bool):
+                raise TypeError(f"estimators[{name!r}]['localizes']: must be a bool, not a {type(localizes).__name__}")
+        if not callable(spec):
+            raise TypeError(f"estimators[{name!r}]: a {type(spec).__name__} is not an estimator class "
+                            f"(a driftlab.Estimator subclass, or a callable taking the hello)")
+        qualname = f"{getattr(spec, '__module__', '?')}.{getattr(spec, '__qualname__', type(spec).__name__)}"
+        params_json = json.dumps(_plain(params, f"estimators[{name!r}]['params']"), allow_nan=False)
+        entries.append((name, spec, qualname, params_json, localizes))
+    return entries
+
+
+def _out(out):
+    return "" if out is None else os.fspath(out)
+
+
+def run(scenario, estimators=None, out=None, allow_large=False):
+    """Runs the scenario (a Scenario, or a path or name) here, as `driftlab run` does.
+
+    estimators: {name: class} (or {name: {'class': cls, 'params': {...},
+    'localizes': bool}}) run in-process beside the scenario's own; one of a
+    scenario estimator's name takes its place. out: a run folder to write,
+    as the command line's (a failed run writes OUT.failed with the
+    traceback). Returns a RunResult; the same scenario and seed give the
+    command line's hash. Raises ConfigError, EstimatorError, TypeError, or
+    ValueError for a run over the cost limits without allow_large.
+    """
+    scenario = _scenario(scenario)
+    d = _driftlab.run(scenario._loaded, _estimator_entries(estimators), _out(out), bool(allow_large))
+    return _from_memory(d, _out(out) or None)
+
+
+def replay(config, estimators=None, out=None, allow_large=False):
+    """Replays a recorded log (a replay config's path) through its estimators and these, as `driftlab replay`."""
+    if not isinstance(config, (str, os.PathLike)):
+        raise TypeError(f"config must be a replay config's path, not a {type(config).__name__}")
+    d = _driftlab.replay(os.fspath(config), _estimator_entries(estimators), _out(out), bool(allow_large))
+    return _from_memory(d, _out(out) or None)
+
+
+def _seeds_text(seeds):
+    if seeds is None:
+        return ""
+    if isinstance(seeds, str):
+        return seeds  # as --seeds: "1..20", "1,5,9", "auto", "auto:100"
+    if isinstance(seeds, numbers.Integral) and not isinstance(seeds, bool):
+        return f"1..{int(seeds)}"
+    if isinstance(seeds, range) and seeds.step == 1 and len(seeds) > 0:
+        return f"{seeds.start}..{seeds.stop - 1}"
+    try:
+        values = [_seed(s) for s in seeds]
+    except TypeError:
+        raise TypeError(f"seeds must be a count, a range, a list of ints or --seeds text, not a {type(seeds).__name__}")
+    if not values:
+        raise ValueError("seeds: none given")
+    return ",".join(str(s) for s in values)
+
+
+def _grid_axes(grid):
+    if grid is None:
+        return []
+    if not isinstance(grid, dict):
+        raise TypeError(f"grid must be a dict of dotted key to a list of values, not a {type(grid).__name__}")
+    axes = []
+    for key, values in grid.items():
+        if not isinstance(key, str):
+            raise TypeError(f"grid: key {key!r} is a {type(key).__name__}, not a str")
+        if isinstance(values, (str, bytes)) or not hasattr(values, "__iter__"):
+            raise TypeError(f"grid[{key!r}]: must be a list of values, not a {type(values).__name__}")
+        texts = [_yaml_text(key, v) for v in values]
+        if not texts:
+            raise ValueError(f"grid[{key!r}]: no values")
+        axes.append(f"{key}=" + ",".join(texts) if all("," not in t for t in texts) else None)
+        if axes[-1] is None:
+            raise ValueError(f"grid[{key!r}]: a value holding ',' cannot be a grid value (give it with overrides=)")
+    return axes
+
+
+def sweep(scenario, seeds=None, grid=None, workers=None, out=None, estimators=None, check=False, resume=False,
+          allow_large=False, junit=None):
+    """Sweeps the scenario over seeds (and a grid), as `driftlab sweep` does, in worker processes forked from here.
+
+    seeds: a count (1..N), a range, a list, or --seeds text ('1..20',
+    'auto'); default the scenario's expect_sweep.seeds, else 1..10. grid:
+    {dotted key: [values]} (--grid). workers: processes (default every
+    core). out: the sweep folder (default a temporary one, kept: its path is
+    the result's folder). estimators: as run()'s, made in each worker.
+    check: judge expect_sweep (an error without bounds); the verdicts are
+    the result's either way. Returns a SweepResult.
+    """
+    scenario = _scenario(scenario)
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, numbers.Integral) or not 1 <= workers <= 1024):
+        raise ValueError(f"workers must be an int from 1 to 1024, got {workers!r}")
+    if check and not scenario._facts["has_sweep_bounds"]:
+        raise ValueError(f"check=True: {scenario.path} states no expect_sweep bounds to check")
+    folder = _out(out) or os.path.join(tempfile.mkdtemp(prefix=f"driftlab-{scenario.name}-"), "sweep")
+    code = _driftlab.sweep(scenario.path, list(scenario._loaded.overrides), _seeds_text(seeds), _grid_axes(grid),
+                           int(workers or 0), folder, bool(check), bool(resume), bool(allow_large),
+                           "" if junit is None else os.fspath(junit), _estimator_entries(estimators))
+    if code == 2:
+        raise ValueError(f"driftlab sweep refused {scenario.path} (its reason is on stderr above)")
+    result = SweepResult(folder, code)
+    return result
