@@ -3,7 +3,7 @@
 # by CPack: `bash tools/dev.sh package`, or `cpack -G DEB` in a build folder.
 #   driftlab          (cli)    the command line and the data it ships
 #   libdriftlab-dev   (sdk)    what a plugin builds against
-#   python3-driftlab  (python) the pipe protocol's client module, Architecture: all
+#   python3-driftlab  (python) the Python module driftlab and the pipe protocol's client module
 # Installed under /usr. The version is the project's, as a native package's
 # (0.2.0): these are driftlab's own packages, not Debian's. Each package's
 # Depends come from its binaries (dpkg-shlibdeps) and the lines below.
@@ -67,15 +67,25 @@ source as a starting point.")
 
 set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-driftlab)
 set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
-set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE all)
-set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS OFF)
-set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3:any")
-set(CPACK_COMPONENT_PYTHON_DESCRIPTION "test bed that scores pose estimators - Python client
+if(DRIFTLAB_BUILD_PYTHON)
+  # The extension is built for one Python (cpython-311 in Debian 12): that one, and NumPy.
+  set(python_abi ${DRIFTLAB_MODULE_PYTHON_VERSION})
+  string(REGEX REPLACE "^3\\." "" python_minor ${python_abi})
+  math(EXPR python_next "${python_minor} + 1")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= ${python_abi}), python3 (<< 3.${python_next}), python3-numpy")
+else()
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE all)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS OFF)
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3:any")
+endif()
+set(CPACK_COMPONENT_PYTHON_DESCRIPTION "test bed that scores pose estimators - Python module
 ${driftlab_in_short}
-This package holds the Python module driftlab_estimator, which speaks
-driftlab's pipe protocol, so that an estimator written in Python runs under
-driftlab as a program of its own (standard library only; NumPy arrays are
-accepted where it is installed).")
+This package holds the Python module driftlab, which loads, runs, sweeps
+and replays scenarios in-process, with results as NumPy arrays and
+estimators written as Python classes run in the interpreter; and the module
+driftlab_estimator, which speaks driftlab's pipe protocol, so that the same
+classes run under the command line as programs of their own.")
 
 # Each package's copyright and changelog, as Debian's policy asks.
 configure_file(${CMAKE_CURRENT_LIST_DIR}/debian/changelog.in ${PROJECT_BINARY_DIR}/debian/changelog @ONLY)

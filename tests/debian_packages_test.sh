@@ -26,7 +26,7 @@ rm -rf "$build/packages"
 (cd "$build" && cpack -G DEB >/dev/null)
 debs="$build/packages"
 cli="$debs/driftlab_${version}_${arch}.deb" dev="$debs/libdriftlab-dev_${version}_${arch}.deb"
-python="$debs/python3-driftlab_${version}_all.deb"
+python="$debs/python3-driftlab_${version}_${arch}.deb"  # the Python module's extension is built for this machine
 for deb in "$cli" "$dev" "$python"; do [ -f "$deb" ] || fail "cpack made no $(basename "$deb"): $(ls "$debs")"; done
 
 echo "== control fields"
@@ -38,8 +38,11 @@ for depends in libbullet libyaml-cpp libosmesa6 liburdfdom-model librosbag-stora
 done
 field "$dev" Depends | grep -q "driftlab (= $version)" || fail "libdriftlab-dev does not depend on this very driftlab"
 field "$dev" Depends | grep -q "libeigen3-dev" || fail "libdriftlab-dev does not depend on Eigen"
-[ "$(field "$python" Architecture)" = all ] || fail "python3-driftlab is not Architecture: all"
-field "$python" Depends | grep -q "python3" || fail "python3-driftlab does not depend on python3"
+[ "$(field "$python" Architecture)" = "$arch" ] || fail "python3-driftlab is not Architecture: $arch"
+abi=$(/usr/bin/python3 -c 'import sys; print("%d.%d" % sys.version_info[:2])')
+for depends in "python3 (>= $abi)" "python3-numpy" libyaml-cpp libbullet; do
+  field "$python" Depends | grep -qF "$depends" || fail "python3-driftlab does not depend on $depends: $(field "$python" Depends)"
+done
 
 echo "== contents"
 contains() { dpkg-deb -c "$1" | awk '{print $6}' | grep -qx "./usr/$2" || fail "$(basename "$1") lacks /usr/$2"; }
@@ -55,6 +58,11 @@ for path in include/driftlab/estimators/estimator_plugin.h lib/libdriftlab_estim
   contains "$dev" "$path"
 done
 contains "$python" lib/python3/dist-packages/driftlab_estimator.py
+for path in __init__.py _results.py _errors.py _bench.py _driftlab.pyi py.typed; do
+  contains "$python" "lib/python3/dist-packages/driftlab/$path"
+done
+dpkg-deb -c "$python" | awk '{print $6}' | grep -qE '^\./usr/lib/python3/dist-packages/driftlab/_driftlab\.cpython-[0-9]+-[^/]*\.so$' ||
+  fail "python3-driftlab lacks the extension _driftlab"
 contains "$python" share/doc/python3-driftlab/copyright
 # Nothing of the build or source tree, and no file in two packages (apt would refuse the second).
 for deb in "$cli" "$dev" "$python"; do
@@ -90,6 +98,18 @@ bash -c "source '$root/usr/share/bash-completion/completions/driftlab' && comple
   fail "the bash completion does not complete driftlab"
 cmp -s <("$driftlab" completion bash) "$root/usr/share/bash-completion/completions/driftlab" || fail "the installed completion is stale"
 "$driftlab" bench quickstart --sweep 2 --repeat 1 >/dev/null
+
+# The Python module from the root: the command line's hash, an in-process estimator.
+PYTHONPATH="$root/usr/lib/python3/dist-packages" /usr/bin/python3 - "$root" <<'PY' || fail "the Python module from the root"
+import sys, driftlab
+assert driftlab.__file__.startswith(sys.argv[1]), driftlab.__file__
+result = driftlab.run("quickstart")
+assert result.hash_hex == "7d805f2c963b8f41", result.hash_hex
+class Still(driftlab.Estimator):
+    def estimate(self):
+        return self.hello.start
+assert driftlab.run("quickstart", estimators={"still": Still}).metrics["still"]["ate_rmse_m"] > 1.0
+PY
 
 # A user's estimator in Python: the module comes from the root, not the source tree.
 cat > mine.py <<'PY'

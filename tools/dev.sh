@@ -30,6 +30,8 @@ packages=(
   libbullet-dev libeigen3-dev liburdfdom-dev libtinyxml-dev libconsole-bridge-dev
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
   libyaml-cpp-dev libgtest-dev libcli11-dev nlohmann-json3-dev libboost-math-dev python3-matplotlib
+  # The Python module (tools/python/): pybind11 against Debian's python3, with NumPy.
+  pybind11-dev python3-dev python3-numpy
   # ROS bags: ROS 1 through rosbag_storage and the message headers, ROS 2 through SQLite and Fast CDR.
   librosbag-storage-dev libstd-msgs-dev libgeometry-msgs-dev libnav-msgs-dev libsensor-msgs-dev libtf2-msgs-dev
   libros-rosgraph-msgs-dev libvisualization-msgs-dev libsqlite3-dev libfastcdr-dev
@@ -37,8 +39,9 @@ packages=(
   libzstd-dev liblz4-dev zlib1g-dev
 )
 # The test suite also starts a one-node Slurm cluster (tests/slurm_sweep_test.sh), validates
-# JSON outputs, checks the trajectory alignment against NumPy, and reads driftlab's bags with ROS's own Python reader.
-test_packages=(slurm-wlm munge python3-jsonschema python3-yaml python3-numpy
+# JSON outputs, checks the trajectory alignment against NumPy, reads driftlab's bags with ROS's own Python reader,
+# and runs the Python module's tests with pytest.
+test_packages=(slurm-wlm munge python3-jsonschema python3-yaml python3-numpy python3-pytest
                python3-rosbag python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs python3-tf2-msgs
                nodejs)
 # Debian's npm, unless an npm is there already (a Node.js of another source brings its own).
