@@ -184,6 +184,7 @@ if(DRIFTLAB_BUILD_PYTHON)
   set(python_test_environment "PYTHONPATH=${PROJECT_BINARY_DIR}/tools/python" "DRIFTLAB_EXE=$<TARGET_FILE:driftlab>"
       "DRIFTLAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}" "MPLBACKEND=Agg" "PYTHONDONTWRITEBYTECODE=1")
   file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_driftlab_module.py python_tests REGEX "^def test_")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_driftlab_module.py)
   foreach(line ${python_tests})
     string(REGEX REPLACE "^def (test_[a-z0-9_]*).*" "\\1" python_test "${line}")
     add_test(NAME PythonModule.${python_test}

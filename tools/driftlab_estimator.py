@@ -32,7 +32,8 @@ import sys
 
 PROTOCOL = 1
 
-__all__ = ["PROTOCOL", "Estimator", "Hello", "ParamError", "Params", "Robot", "import_estimator", "serve"]
+__all__ = ["PROTOCOL", "Estimator", "Hello", "MapCaster", "ParamError", "Params", "RandomStream", "Robot",
+           "import_estimator", "serve"]
 
 
 class ParamError(Exception):
@@ -119,6 +120,101 @@ class Params:
             nested.finish()
 
 
+_MASK64 = (1 << 64) - 1
+
+
+def _splitmix64(x):
+    x = (x + 0x9E3779B97F4A7C15) & _MASK64
+    x = ((x ^ (x >> 30)) * 0xBF58476D1CE4E5B9) & _MASK64
+    x = ((x ^ (x >> 27)) * 0x94D049BB133111EB) & _MASK64
+    return x ^ (x >> 31)
+
+
+def _derive_seed(scenario_seed, name):
+    """driftlab's seed of a named stream: FNV-1a of the name, mixed with the run's seed by SplitMix64."""
+    h = 0xCBF29CE484222325
+    for byte in name.encode():
+        h = ((h ^ byte) * 0x100000001B3) & _MASK64
+    return _splitmix64(_splitmix64(scenario_seed) ^ h)
+
+
+class RandomStream:
+    """A named random stream, the draws of driftlab's own (a plugin's context.random_stream()) bit for bit:
+    a 64-bit Mersenne Twister seeded from (the run's seed, the name), uniform01() of its top 53 bits and
+    normal() by Marsaglia's polar method. Pure Python: about a microsecond a draw."""
+
+    def __init__(self, scenario_seed, name):
+        state = [_derive_seed(scenario_seed, name)]
+        for i in range(1, 312):
+            previous = state[-1]
+            state.append((6364136223846793005 * (previous ^ (previous >> 62)) + i) & _MASK64)
+        self._state = state
+        self._index = 312
+        self._spare = None
+
+    def _twist(self):
+        state = self._state
+        for i in range(312):
+            x = (state[i] & 0xFFFFFFFF80000000) | (state[(i + 1) % 312] & 0x7FFFFFFF)
+            state[i] = state[(i + 156) % 312] ^ (x >> 1) ^ (0xB5026F5AA96619E9 if x & 1 else 0)
+        self._index = 0
+
+    def next_u64(self):
+        if self._index >= 312:
+            self._twist()
+        y = self._state[self._index]
+        self._index += 1
+        y ^= (y >> 29) & 0x5555555555555555
+        y ^= (y << 17) & 0x71D67FFFEDA60000
+        y ^= (y << 37) & 0xFFF7EEE000000000
+        return (y ^ (y >> 43)) & _MASK64
+
+    def uniform01(self):
+        """Uniform in [0, 1), 53 random bits."""
+        return (self.next_u64() >> 11) * (1.0 / 9007199254740992.0)
+
+    def normal(self, mean=0.0, stddev=1.0):
+        """Normal with the given mean and standard deviation (two a pair, the spare kept for the next call)."""
+        if self._spare is not None:
+            spare, self._spare = self._spare, None
+            return mean + stddev * spare
+        while True:
+            u = 2.0 * self.uniform01() - 1.0
+            v = 2.0 * self.uniform01() - 1.0
+            s = u * u + v * v
+            if 0.0 < s < 1.0:
+                break
+        factor = math.sqrt(-2.0 * math.log(s) / s)
+        self._spare = v * factor
+        return mean + stddev * u * factor
+
+
+class MapCaster:
+    """Ray casting in the map's segments (the notes' sonar model's d, §5.4), as driftlab's own ray caster
+    answers it, bit for bit: the same arithmetic in the same order over every segment."""
+
+    def __init__(self, segments):
+        self.segments = [tuple(float(v) for v in s) for s in segments]
+
+    def cast(self, x_m, y_m, angle_rad, range_m):
+        """Distance along the ray from (x_m, y_m) at angle_rad (map frame) to the first surface within range_m, or None."""
+        dx, dy = math.cos(angle_rad), math.sin(angle_rad)
+        nearest = None
+        for x0, y0, x1, y1 in self.segments:
+            ex, ey = x1 - x0, y1 - y0
+            denominator = dx * ey - dy * ex
+            if abs(denominator) < 1e-15:
+                continue  # parallel: a grazing ray sees the neighbouring edges
+            wx, wy = x0 - x_m, y0 - y_m
+            t = (wx * ey - wy * ex) / denominator
+            u = (wx * dy - wy * dx) / denominator
+            if t < 0.0 or t > range_m or u < 0.0 or u > 1.0:
+                continue
+            if nearest is None or t < nearest:
+                nearest = t
+        return nearest
+
+
 class Robot:
     """The robot as the hello describes it: drive geometry (Eq 1.1), sonar mounts and the laser."""
 
@@ -147,7 +243,8 @@ class Robot:
 
 
 class Hello:
-    """What driftlab says first: the estimator's name, seed, params, robot, map and start pose."""
+    """What driftlab says first: the estimator's name, seed, params, robot, map (segments and a ray caster)
+    and start pose, and its random stream."""
 
     def __init__(self, message):
         self.name = message["estimator"]
@@ -159,6 +256,12 @@ class Hello:
         world_map = message.get("map")
         # Each wall edge as (x0, y0, x1, y1) in the map frame; empty without a world.
         self.segments = [tuple(s) for s in world_map["segments"]] if world_map else []
+        self.map = MapCaster(self.segments)
+
+    def random_stream(self, suffix=""):
+        """The estimator's own stream, "estimator/<name>[/<suffix>]" under the run's seed (a plugin's
+        context.random_stream(suffix)): same seed, same draws; another estimator's draws never shift it."""
+        return RandomStream(self.seed, "estimator/" + self.name + ("/" + suffix if suffix else ""))
 
 
 class Estimator:

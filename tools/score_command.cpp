@@ -125,11 +125,7 @@ JsonValue score_json(const TrajectoryScore& s, const TrajectoryFile& estimate) {
 
 }  // namespace
 
-int score_command(const ScoreCommandOptions& options) {
-  ReadProgressLine progress(stderr);
-  const ReadProgressListening listening(progress.listener());
-  if (is_sweep_with_bags(options.truth)) return score_sweep_command(options);
-  if (!options.out_dir.empty()) throw std::invalid_argument("score: --out writes a scored sweep's folder: the truth must be a sweep folder");
+FileScores score_files(const ScoreCommandOptions& options, bool report) {
   const ScoreSettings settings = score_settings(options);
   if (!options.junit_file.empty()) check_output_file(options.junit_file, kJunitSignature);
   TrajectoryFile truth;
@@ -145,32 +141,45 @@ int score_command(const ScoreCommandOptions& options) {
     scored.push_back({e.name, !e.covariances.empty(), options.localizes});
   }
   const ScoreBounds bounds = options.expect_file.empty() ? ScoreBounds{} : read_score_bounds(options.expect_file, scored, false);
-  for (const std::string& note : bounds.notes) std::printf("note: %s\n", note.c_str());
-
-  std::printf("driftlab score: truth %s (%zu poses, %s to %s s)\n", truth.path.c_str(), truth.poses.size(),
-              shortest_text(truth.poses.front().t_s).c_str(), shortest_text(truth.poses.back().t_s).c_str());
-  JsonValue scores = JsonValue::array(), verdicts = JsonValue::array();
+  if (report) {
+    for (const std::string& note : bounds.notes) std::printf("note: %s\n", note.c_str());
+    std::printf("driftlab score: truth %s (%zu poses, %s to %s s)\n", truth.path.c_str(), truth.poses.size(),
+                shortest_text(truth.poses.front().t_s).c_str(), shortest_text(truth.poses.back().t_s).c_str());
+  }
+  FileScores out;
+  out.scores = JsonValue::array();
+  out.verdicts = JsonValue::array();
   std::vector<TrajectoryScore> results;
   for (const TrajectoryFile& estimate : estimates) {
     results.push_back(score_trajectory(truth, estimate, settings));
-    print_score(results.back(), settings, estimate, options.localizes);
-    scores.push_back(score_json(results.back(), estimate));
+    if (report) print_score(results.back(), settings, estimate, options.localizes);
+    out.scores.push_back(score_json(results.back(), estimate));
   }
   const std::vector<ScoreBoundOutcome> outcomes = judge_score_bounds(bounds.per_run, names, results);
   std::size_t missed = 0;
   for (const ScoreBoundOutcome& o : outcomes) {
     missed += !o.held;
-    std::printf("%s\n", o.describe().c_str());
-    verdicts.push_back({{"estimate", o.bound.estimate}, {"metric", o.bound.metric}, {"value", json_number(o.value)},
-                        {"min", o.bound.min ? json_number(*o.bound.min) : JsonValue()},
-                        {"max", o.bound.max ? json_number(*o.bound.max) : JsonValue()}, {"passed", o.held}});
+    if (report) std::printf("%s\n", o.describe().c_str());
+    out.verdicts.push_back({{"estimate", o.bound.estimate}, {"metric", o.bound.metric}, {"value", json_number(o.value)},
+                            {"min", o.bound.min ? json_number(*o.bound.min) : JsonValue()},
+                            {"max", o.bound.max ? json_number(*o.bound.max) : JsonValue()}, {"passed", o.held}});
   }
-  if (!outcomes.empty()) std::printf("bounds: %zu of %zu held\n", outcomes.size() - missed, outcomes.size());
+  if (report && !outcomes.empty()) std::printf("bounds: %zu of %zu held\n", outcomes.size() - missed, outcomes.size());
   if (!options.junit_file.empty()) write_output_file(options.junit_file, score_junit(truth.path, results, outcomes), kJunitSignature);
-  note_output_value("scores", scores);
-  note_output_value("expectations", verdicts);
-  note_output_value("passed", missed == 0);
-  return missed == 0 ? 0 : 1;
+  out.passed = missed == 0;
+  return out;
+}
+
+int score_command(const ScoreCommandOptions& options) {
+  ReadProgressLine progress(stderr);
+  const ReadProgressListening listening(progress.listener());
+  if (is_sweep_with_bags(options.truth)) return score_sweep_command(options);
+  if (!options.out_dir.empty()) throw std::invalid_argument("score: --out writes a scored sweep's folder: the truth must be a sweep folder");
+  const FileScores scores = score_files(options, true);
+  note_output_value("scores", scores.scores);
+  note_output_value("expectations", scores.verdicts);
+  note_output_value("passed", scores.passed);
+  return scores.passed ? 0 : 1;
 }
 
 }  // namespace driftlab

@@ -306,6 +306,15 @@ int judge_against_baseline(const SweepCommandOptions& options, const SweepPlan& 
 
 }  // namespace
 
+// The plan's combinations, each as the caller adjusts it (the Python module adds its estimators).
+std::vector<Scenario> adjusted_combinations(const SweepPlan& plan, const SweepCommandOptions& options) {
+  std::vector<Scenario> combinations = load_combinations(plan);
+  if (options.adjust_scenario) {
+    for (Scenario& combination : combinations) options.adjust_scenario(&combination);
+  }
+  return combinations;
+}
+
 int sweep_command(const SweepCommandOptions& options) {
   SweepPlan plan;
   plan.set_scenario(options.scenario_file);
@@ -339,10 +348,7 @@ int sweep_command(const SweepCommandOptions& options) {
     return kExitBadInput;
   }
   if (!options.baseline.empty()) check_baseline(options, plan, base);
-  std::vector<Scenario> combinations = load_combinations(plan);
-  if (options.adjust_scenario) {
-    for (Scenario& combination : combinations) options.adjust_scenario(&combination);
-  }
+  const std::vector<Scenario> combinations = adjusted_combinations(plan, options);
   SweepExecutionOptions execution_options;
   execution_options.fork_hooks = options.fork_hooks;
   execution_options.on_progress = options.on_progress;
@@ -372,9 +378,7 @@ int sweep_command(const SweepCommandOptions& options) {
       out_dir, plan, options.resume ? SweepStart::kResume : options.restart ? SweepStart::kRestart : SweepStart::kFresh);
   if (plan.bags) execution_options.keep_result = bag_writer(plan, out_dir);
   ProgressBar bar(stderr);
-  if (!options.on_progress && !options.quiet && command_output_mode() == OutputMode::kHuman) {
-    execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
-  }
+  if (!options.on_progress && !options.quiet && command_output_mode() == OutputMode::kHuman) execution_options.on_progress = [&](const SweepProgress& p) { bar.update(p); };
   std::printf("driftlab sweep: %s, %zu combination(s) x %zu seeds (%s)%s, %d worker process(es)\n",
               plan.scenario_file.c_str(), plan.combination_count(), plan.seeds.size(), plan.seeds_text().c_str(),
               plan.shard_count > 1 ? (", shard " + options.shard).c_str() : "", execution_options.workers);

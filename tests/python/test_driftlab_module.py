@@ -317,3 +317,52 @@ def test_ctrl_c_stops_a_run_or_sweep_and_leaves_no_folder_looking_finished(tmp_p
             child.wait()
     assert child.returncode == 5 and "interrupted; no child left" in output
     assert not (out / "metrics.json").exists() and not (out / "sweep.json").exists()
+
+
+def test_score_gives_the_command_lines_scores_and_verdicts(tmp_path):
+    cli("run", "quickstart", "--set", "duration_s=30", "--out", str(tmp_path / "run"))
+    expect = tmp_path / "expect.yaml"
+    expect.write_text("expect:\n  gaussian: {ape_translation_rmse_m: {max: 1.0}}\n  dead_reckoning: {ate_rmse_m: {max: 1e-6}}\n")
+    run_folder = tmp_path / "run"
+    estimates = [run_folder / "gaussian.tum", run_folder / "dead_reckoning.tum"]
+    scored = driftlab.score(run_folder / "truth.tum", estimates, align="se2", expect=expect)
+    done = cli("score", str(run_folder / "truth.tum"), *map(str, estimates), "--align", "se2", "--expect", str(expect),
+               "--json", check=False)
+    summary = json.loads(done.stdout)
+    assert done.returncode == 1 and scored.passed is False
+    assert scored.scores == {s["name"]: s for s in summary["scores"]}
+    assert [(v.estimator, v.metric, v.passed) for v in scored.verdicts] == \
+        [(v["estimate"], v["metric"], v["passed"]) for v in summary["expectations"]]
+    with pytest.raises(ValueError, match="align must be one of none, origin, se2, sim2, got 'affine'"):
+        driftlab.score(run_folder / "truth.tum", estimates, align="affine")
+    with pytest.raises(driftlab.ConfigError, match="no_such.tum"):
+        driftlab.score(run_folder / "truth.tum", [tmp_path / "no_such.tum"])
+
+
+def test_the_hellos_random_stream_draws_what_a_plugins_context_draws():
+    import driftlab_estimator
+    for seed, name in ((1, "estimator/mine"), (2 ** 64 - 1, "estimator/mine/motion"), (0, "")):
+        uniform_reference, normal_reference = driftlab._driftlab.reference_draws(seed, name, 700)  # past one twist (312)
+        uniform = driftlab_estimator.RandomStream(seed, name)
+        normal = driftlab_estimator.RandomStream(seed, name)
+        assert [uniform.uniform01() for _ in range(700)] == uniform_reference
+        assert [normal.normal() for _ in range(700)] == normal_reference
+
+
+def test_the_hellos_map_casts_as_driftlabs_ray_caster(filter_module):
+    scenario = driftlab.load_scenario("office_global")
+    seen = {}
+
+    class Caster(driftlab.Estimator):
+        def __init__(self, hello):
+            super().__init__(hello)
+            seen["map"] = hello.map
+            seen["stream"] = hello.random_stream("rays")
+
+    driftlab.run(driftlab.load_scenario("office_global", overrides={"duration_s": 0.2}), estimators={"c": Caster})
+    caster, stream = seen["map"], seen["stream"]
+    assert len(caster.segments) > 100
+    rays = [(stream.uniform01() * 30 - 5, stream.uniform01() * 20 - 5, stream.uniform01() * 6.3, 8.0) for _ in range(2000)]
+    reference = driftlab._driftlab.reference_casts(scenario._loaded, rays)
+    assert [caster.cast(*ray) for ray in rays] == reference
+    assert sum(r is not None for r in reference) > 500 and sum(r is None for r in reference) > 50

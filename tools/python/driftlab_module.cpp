@@ -12,6 +12,7 @@
 #include <dlfcn.h>
 #include <signal.h>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -26,12 +27,15 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "estimators/map_ray_caster.h"
+#include "estimators/random_stream.h"
 #include "sim/config/build_info.h"
 #include "sim/config/config_error.h"
 #include "sim/config/install_layout.h"
 #include "sim/estimator_types/python_type.h"
 #include "sim/external/checked_estimator.h"
 #include "sim/logs/log_replay.h"
+#include "sim/model/world_map.h"
 #include "sim/run/run_cost.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
@@ -39,6 +43,8 @@
 #include "sim/session/expectations.h"
 #include "sim/session/run_folder.h"
 #include "tools/python/python_estimator.h"
+#include "tools/score_command.h"
+#include "tools/score_sweep.h"
 #include "tools/sweep_commands.h"
 
 namespace py = pybind11;
@@ -347,6 +353,17 @@ std::unique_ptr<PoseEstimator> make_named_python(const EstimatorContext& context
                                "estimator '" + context.name + "' (python " + settings.module + "." + settings.class_name + ")");
 }
 
+// `driftlab score` of files (not a sweep folder): its --json summary's scores,
+// verdicts and whether every bound held, as JSON text.
+std::string score_binding(const ScoreCommandOptions& options) {
+  if (is_sweep_with_bags(options.truth)) {
+    throw std::invalid_argument(options.truth + ": a sweep folder: score it with `driftlab score` (its scores are a sweep "
+                                "folder, which driftlab.open_sweep reads)");
+  }
+  const FileScores scores = score_files(options, false);
+  return JsonValue{{"scores", scores.scores}, {"expectations", scores.verdicts}, {"passed", scores.passed}}.dump();
+}
+
 // `driftlab bench`'s in-process figure: readings a second into a Python
 // estimator made from `factory`, with the quickstart's context, an estimate
 // after every tenth (pipe_readings_per_second's workload, tools/external_bench.cpp).
@@ -366,6 +383,30 @@ double bench_readings_per_second(const LoadedScenario& loaded, const py::object&
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sink == 12345.678 ? 0.0 : static_cast<double>(readings) / seconds;
+}
+
+// The C++ answers the pipe client's pure-Python RandomStream and MapCaster
+// must give bit for bit (the test suite compares them): n uniform01() draws,
+// then n normal() draws of a fresh stream of the same name.
+py::tuple reference_draws(std::uint64_t seed, const std::string& name, std::size_t n) {
+  if (n > 10'000'000) throw std::invalid_argument("n must be at most 1e7");
+  RandomStream uniform(seed, name), normal(seed, name);
+  py::list u, g;
+  for (std::size_t i = 0; i < n; ++i) u.append(uniform.uniform01());
+  for (std::size_t i = 0; i < n; ++i) g.append(normal.normal(0.0, 1.0));
+  return py::make_tuple(u, g);
+}
+
+// Each ray (x_m, y_m, angle_rad, range_m) cast in the scenario's map by the
+// grid walk: its distance, or None where nothing lies within range.
+py::list reference_casts(const LoadedScenario& loaded, const std::vector<std::array<double, 4>>& rays) {
+  const MapRayCaster caster(build_map(loaded.scenario->world));
+  py::list out;
+  for (const auto& [x, y, angle, range] : rays) {
+    const RayHit hit = caster.cast({x, y}, angle, range);
+    out.append(hit.hit ? py::object(py::float_(hit.distance_m)) : py::object(py::none()));
+  }
+  return out;
 }
 
 // driftlab's C++ errors as the module's Python ones (driftlab/_errors.py).
@@ -425,6 +466,40 @@ PYBIND11_MODULE(_driftlab, m) {
         return loaded;
       },
       py::arg("path"), py::arg("overrides"), py::arg("seed"));
+  py::class_<ScoreCommandOptions>(m, "ScoreOptions")
+      .def(py::init<>())
+      .def_readwrite("truth", &ScoreCommandOptions::truth)
+      .def_readwrite("estimates", &ScoreCommandOptions::estimates)
+      .def_readwrite("format", &ScoreCommandOptions::format)
+      .def_readwrite("align", &ScoreCommandOptions::align)
+      .def_readwrite("delta_unit", &ScoreCommandOptions::delta_unit)
+      .def_readwrite("expect_file", &ScoreCommandOptions::expect_file)
+      .def_readwrite("truth_topic", &ScoreCommandOptions::truth_topic)
+      .def_readwrite("truth_tf", &ScoreCommandOptions::truth_tf)
+      .def_readwrite("topics", &ScoreCommandOptions::topics)
+      .def_readwrite("name", &ScoreCommandOptions::name)
+      .def_readwrite("localizes", &ScoreCommandOptions::localizes)
+      .def_readwrite("junit_file", &ScoreCommandOptions::junit_file)
+      .def_property("max_difference_s", [](const ScoreCommandOptions& o) { return o.settings.max_difference_s; },
+                    [](ScoreCommandOptions& o, double v) { o.settings.max_difference_s = v; })
+      .def_property("offset_s", [](const ScoreCommandOptions& o) { return o.settings.offset_s; },
+                    [](ScoreCommandOptions& o, double v) { o.settings.offset_s = v; })
+      .def_property("offset_search_s", [](const ScoreCommandOptions& o) { return o.settings.offset_search_s; },
+                    [](ScoreCommandOptions& o, double v) { o.settings.offset_search_s = v; })
+      .def_property("interpolate", [](const ScoreCommandOptions& o) { return o.settings.interpolate; },
+                    [](ScoreCommandOptions& o, bool v) { o.settings.interpolate = v; })
+      .def_property("truth_max_gap_s", [](const ScoreCommandOptions& o) { return o.settings.truth_max_gap_s; },
+                    [](ScoreCommandOptions& o, double v) { o.settings.truth_max_gap_s = v; })
+      .def_property("delta", [](const ScoreCommandOptions& o) { return o.settings.rpe_delta; },
+                    [](ScoreCommandOptions& o, double v) { o.settings.rpe_delta = v; })
+      .def_property("segment_m", [](const ScoreCommandOptions& o) { return o.settings.rpe_segment_m; },
+                    [](ScoreCommandOptions& o, double v) { o.settings.rpe_segment_m = v; });
+  m.def("score", [](const ScoreCommandOptions& options) {
+    py::gil_scoped_release unlocked;
+    return score_binding(options);
+  }, py::arg("options"));
+  m.def("reference_draws", &reference_draws, py::arg("seed"), py::arg("name"), py::arg("n"));
+  m.def("reference_casts", &reference_casts, py::arg("scenario"), py::arg("rays"));
   m.def("bench_readings_per_second", &bench_readings_per_second, py::arg("scenario"), py::arg("factory"),
         py::arg("readings"));
   m.def("run", &run_binding, py::arg("scenario"), py::arg("estimators"), py::arg("out"), py::arg("allow_large"));

@@ -39,14 +39,14 @@ from driftlab_estimator import Estimator, Hello, ParamError, Params, Robot
 
 from . import _driftlab
 from ._errors import ConfigError, EstimatorError
-from ._results import Estimate, RunResult, SweepResult, Verdict, open_run, open_sweep
+from ._results import Estimate, RunResult, ScoreResult, SweepResult, Verdict, open_run, open_sweep
 from ._results import _from_memory
 
 __version__ = _driftlab.version().split(" ")[0]
 
 __all__ = ["ConfigError", "Estimate", "Estimator", "EstimatorError", "Hello", "ParamError", "Params", "Robot",
-           "RunResult", "Scenario", "SweepResult", "Verdict", "load_scenario", "open_run", "open_sweep", "replay",
-           "run", "sweep"]
+           "RunResult", "Scenario", "ScoreResult", "SweepResult", "Verdict", "load_scenario", "open_run", "open_sweep",
+           "replay", "run", "score", "sweep"]
 
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _MAX_ESTIMATORS = 64
@@ -295,3 +295,58 @@ def sweep(scenario, seeds=None, grid=None, workers=None, out=None, estimators=No
         raise ValueError(f"driftlab sweep refused {scenario.path} (its reason is on stderr above)")
     result = SweepResult(folder, code)
     return result
+
+
+def _choice(name, value, allowed):
+    if value not in allowed:
+        raise ValueError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+    return value
+
+
+def _number_in(name, value, low, high):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a number, not a {type(value).__name__}")
+    if not low <= float(value) <= high:
+        raise ValueError(f"{name} must lie in [{low:g}, {high:g}], got {value!r}")
+    return float(value)
+
+
+def score(truth, estimates=(), *, align="none", format="auto", max_difference_s=0.01, offset_s=0.0,
+          estimate_offset_s=None, interpolate=False, truth_max_gap_s=1.0, delta=1.0, delta_unit="frames",
+          segment_m=1.0, expect=None, truth_topic="/truth", truth_tf=None, topics=(), name=None, localizes=False,
+          junit=None):
+    """Scores trajectories made outside driftlab against the truth, as `driftlab score` does.
+
+    truth: a trajectory file (TUM, KITTI, CSV), a bag or a run folder (then
+    its estimates, unless `estimates` names files); estimates: files or
+    bags, each scored as its stem (a bag's topic's last name). The keywords
+    are the command's options (align: none, origin, se2 or sim2; delta and
+    delta_unit: RPE's pairs; expect: a YAML file of bounds). Returns a
+    ScoreResult: scores by estimate (evo's APE and RPE statistics and
+    driftlab's metrics), verdicts, passed. A sweep folder is the command's
+    to score (`driftlab score SWEEP FOLDER --out OUT`, then open_sweep(OUT)).
+    """
+    if isinstance(estimates, (str, os.PathLike)):
+        estimates = [estimates]
+    options = _driftlab.ScoreOptions()
+    options.truth = os.fspath(truth)
+    options.estimates = [os.fspath(e) for e in estimates]
+    options.format = _choice("format", format, ("auto", "tum", "kitti", "csv"))
+    options.align = _choice("align", align, ("none", "origin", "se2", "sim2"))
+    options.delta_unit = _choice("delta_unit", delta_unit, ("frames", "m"))
+    options.max_difference_s = _number_in("max_difference_s", max_difference_s, 0.0, 1e6)
+    options.offset_s = _number_in("offset_s", offset_s, -1e9, 1e9)
+    if estimate_offset_s is not None:
+        options.offset_search_s = _number_in("estimate_offset_s", estimate_offset_s, 1e-6, 3600.0)
+    options.interpolate = bool(interpolate)
+    options.truth_max_gap_s = _number_in("truth_max_gap_s", truth_max_gap_s, 1e-9, 1e6)
+    options.delta = _number_in("delta", delta, 1e-9, 1e9)
+    options.segment_m = _number_in("segment_m", segment_m, 1e-6, 1e6)
+    options.expect_file = "" if expect is None else os.fspath(expect)
+    options.truth_topic = truth_topic
+    options.truth_tf = truth_tf or ""
+    options.topics = list(topics)
+    options.name = name or ""
+    options.localizes = bool(localizes)
+    options.junit_file = "" if junit is None else os.fspath(junit)
+    return ScoreResult(json.loads(_driftlab.score(options)))

@@ -7,7 +7,7 @@ import os
 
 import numpy as np
 
-__all__ = ["Estimate", "RunResult", "SweepResult", "Verdict", "open_run", "open_sweep"]
+__all__ = ["Estimate", "RunResult", "ScoreResult", "SweepResult", "Verdict", "open_run", "open_sweep"]
 
 _COVARIANCE_COLUMNS = (("xx_m2", 0, 0), ("xy_m2", 0, 1), ("xtheta_m_rad", 0, 2),
                        ("yy_m2", 1, 1), ("ytheta_m_rad", 1, 2), ("thetatheta_rad2", 2, 2))
@@ -18,7 +18,7 @@ class Verdict:
 
     def __init__(self, fields):
         self.fields = dict(fields)
-        self.estimator = fields.get("estimator")
+        self.estimator = fields.get("estimator", fields.get("estimate"))
         self.metric = fields.get("metric") or fields.get("name")
         self.value = fields.get("value")
         self.min = fields.get("min")
@@ -201,3 +201,22 @@ def open_sweep(folder):
         why = f" (an unfinished sweep is in {partial})" if os.path.isdir(partial) else ""
         raise ValueError(f"{folder}: has no sweep.json: not a finished sweep folder{why}")
     return SweepResult(folder)
+
+
+class ScoreResult:
+    """What driftlab.score() gives: `driftlab score --json`'s summary.
+
+    scores: by estimate, its matched and unmatched poses, alignment, evo's
+    APE and RPE statistics (ape_translation_m: rmse, mean, median, std, min,
+    max) and driftlab's metrics; verdicts: the `expect` file's bounds,
+    judged; passed: every bound held (the command's exit 0).
+    """
+
+    def __init__(self, summary):
+        self.summary = summary
+        self.scores = {s["name"]: s for s in summary["scores"]}
+        self.verdicts = [Verdict(v) for v in summary["expectations"]]
+        self.passed = bool(summary["passed"])
+
+    def __repr__(self):
+        return f"<ScoreResult {sorted(self.scores)}: {'passed' if self.passed else 'FAILED'}>"
