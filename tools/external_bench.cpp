@@ -6,12 +6,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <yaml-cpp/yaml.h>
 
 #include "sim/config/install_layout.h"
+#include "sim/config/json_text.h"
 #include "sim/estimator_types/gaussian_type.h"
 #include "sim/estimator_types/mcl_type.h"
 #include "sim/estimator_types/plugin_type.h"
@@ -141,6 +143,8 @@ double pipe_readings_per_second(const EstimationSetup& setup, const std::vector<
   return sink == 12345.678 ? 0.0 : static_cast<double>(readings) / seconds;
 }
 
+void print_python_module(int repeats, double pipe_python_readings_per_second);
+
 void print_pipe_throughput(int repeats) {
   const Scenario scenario = load_scenario(shipped_file("scenarios/quickstart.yaml"));
   // The messages' sizes, for a reading of a 10-minute run's magnitudes.
@@ -160,6 +164,33 @@ void print_pipe_throughput(int repeats) {
               "    %.0f readings a second to a minimal C++ client, %.0f to the Python client module"
               " (a do-nothing estimator), median of %zu\n",
               encoder.size(), request.size(), answer.size(), median(cpp), median(python), cpp.size());
+  print_python_module(repeats, median(python));
+}
+
+// The Python module's figures (driftlab/_bench.py), beside the pipe's: the
+// same do-nothing workload in-process, and quickstart run from Python.
+void print_python_module(int repeats, double pipe_python_readings_per_second) {
+  const std::string folder = python_client_directory();
+  if (!std::filesystem::exists(folder + "/driftlab/__init__.py")) {
+    std::printf("  Python module: not built here (DRIFTLAB_BUILD_PYTHON=OFF, or not installed beside this driftlab)\n");
+    return;
+  }
+  const std::string command = "PYTHONPATH='" + folder + "' python3 -m driftlab._bench " + std::to_string(std::min(repeats, 3));
+  std::string text;
+  if (FILE* pipe = ::popen(command.c_str(), "r")) {
+    char buffer[4096];
+    while (std::fgets(buffer, sizeof buffer, pipe)) text += buffer;
+    if (::pclose(pipe) != 0) text.clear();
+  }
+  if (text.empty()) throw std::runtime_error("bench: `" + command + "` failed");
+  const JsonValue figures = JsonValue::parse(text);
+  const double rate = figures.at("in_process_readings_per_second").get<double>();
+  const double call_s = figures.at("run_call_s").get<double>(), own_s = figures.at("run_own_s").get<double>();
+  std::printf("  Python module, in-process: %.0f readings a second to a do-nothing Python estimator (%.1fx the pipe's"
+              " to the Python client); quickstart from Python %.3f s a call, the run's own time %.3f s (+%.1f%%),"
+              " median of %d\n",
+              rate, rate / pipe_python_readings_per_second, call_s, own_s, 100.0 * (call_s / own_s - 1.0),
+              figures.at("repeats").get<int>());
 }
 
 void print_python_office_global() {
