@@ -11,10 +11,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <utility>
 #include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "sim/external/child_process.h"
 
@@ -71,9 +71,10 @@ void SweepWorkerPool::start(const Work& work) {
   const pid_t parent = ::getpid();
   if (hooks_.before) hooks_.before();
   const pid_t pid = ::fork();
+  const int fork_error = errno;
   if (pid != 0 && hooks_.in_parent) hooks_.in_parent();
   if (pid < 0) {
-    const int error = errno;
+    const int error = fork_error;
     for (const int fd : {down[0], down[1], up[0], up[1]}) ::close(fd);
     throw std::runtime_error(std::string("cannot start a worker process: ") + std::strerror(error));
   }

@@ -366,3 +366,39 @@ def test_the_hellos_map_casts_as_driftlabs_ray_caster(filter_module):
     reference = driftlab._driftlab.reference_casts(scenario._loaded, rays)
     assert [caster.cast(*ray) for ray in rays] == reference
     assert sum(r is not None for r in reference) > 500 and sum(r is None for r in reference) > 50
+
+
+def test_a_folder_of_the_users_is_refused_before_the_run_and_left_as_it_was(tmp_path):
+    mine = tmp_path / "mine"
+    mine.mkdir()
+    (mine / "notes.txt").write_text("my notes")
+    with pytest.raises(RuntimeError, match="mine"):
+        driftlab.run(driftlab.load_scenario("quickstart", overrides=SHORT), out=mine)
+    assert os.listdir(mine) == ["notes.txt"] and (mine / "notes.txt").read_text() == "my notes"
+
+
+def test_a_call_that_never_returns_is_its_runs_error_in_a_sweep_and_the_sweep_ends(tmp_path):
+    class Hangs(driftlab.Estimator):
+        def on_encoder(self, t_s, left_ticks, right_ticks):
+            while t_s > 1.0:
+                pass
+
+    result = driftlab.sweep(driftlab.load_scenario("quickstart", overrides=SHORT), seeds=2, workers=2, out=tmp_path / "s",
+                            estimators={"hangs": {"class": Hangs, "timeout_s": 0.5}})
+    assert len(result.errors) == 2 and result.exit_code == 1
+    assert all("on_encoder" in r["status"] and "hangs" in r["status"] for r in result.errors), result.errors
+
+
+def test_params_arrive_as_given_a_string_stays_a_string():
+    seen = {}
+
+    class Reads(driftlab.Estimator):
+        def __init__(self, hello):
+            super().__init__(hello)
+            seen["flag"] = hello.params.string("flag")
+            seen["gain"] = hello.params.number("gain")
+            seen["nested"] = hello.params.map("nested").integer("n")
+
+    driftlab.run(driftlab.load_scenario("quickstart", overrides={"duration_s": 0.2}),
+                 estimators={"r": {"class": Reads, "params": {"flag": "true", "gain": np.float64(0.25), "nested": {"n": 3}}}})
+    assert seen == {"flag": "true", "gain": 0.25, "nested": 3}

@@ -41,6 +41,7 @@
 #include "sim/run/scenario_runner.h"
 #include "sim/session/estimator_factory.h"
 #include "sim/session/expectations.h"
+#include "sim/session/owned_folder.h"
 #include "sim/session/run_folder.h"
 #include "tools/python/python_estimator.h"
 #include "tools/score_command.h"
@@ -75,6 +76,7 @@ struct ObjectSettings {
   std::string qualname;  // for messages: my_filter.MyFilter
   YAML::Node params;
   std::string params_field;  // estimators.mine.params
+  double call_limit_s = 0.0;
 };
 
 const EstimatorType& object_estimator_type() {
@@ -87,7 +89,8 @@ const EstimatorType& object_estimator_type() {
       const auto& settings = *config.settings_as<ObjectSettings>();
       py::gil_scoped_acquire lock;
       return make_python_estimator(context, *settings.factory, YamlMap(settings.params, "estimators= (Python)", settings.params_field),
-                                   "estimator '" + context.name + "' (python " + settings.qualname + ")");
+                                   "estimator '" + context.name + "' (python " + settings.qualname + ")",
+                                   settings.call_limit_s);
     };
     return t;
   }();
@@ -108,17 +111,22 @@ YAML::Node yaml_of_json(const nlohmann::json& value) {
     return list;
   }
   if (value.is_null()) return YAML::Node(YAML::NodeType::Null);
-  if (value.is_string()) return YAML::Node(value.get<std::string>());
+  if (value.is_string()) {
+    YAML::Node text(value.get<std::string>());
+    text.SetTag("!");  // as a quoted scalar: a string, whatever it spells ("true", "1e3")
+    return text;
+  }
   return YAML::Node(value.dump());  // a number or a bool, as its shortest text
 }
 
-// estimators=: (name, factory, qualname, params as JSON text, localizes) each, checked in Python.
+// estimators=: (name, factory, qualname, params as JSON text, localizes, timeout_s) each, checked in Python.
 struct GivenEstimator {
   std::string name;
   SharedPyObject factory;
   std::string qualname;
   YAML::Node params;
   bool localizes = false;
+  double timeout_s = 0.0;
 };
 
 std::vector<GivenEstimator> given_estimators(const py::list& entries) {
@@ -131,6 +139,7 @@ std::vector<GivenEstimator> given_estimators(const py::list& entries) {
     g.qualname = t[2].cast<std::string>();
     g.params = yaml_of_json(nlohmann::json::parse(t[3].cast<std::string>()));
     g.localizes = t[4].cast<bool>();
+    g.timeout_s = t[5].cast<double>();
     given.push_back(std::move(g));
   }
   return given;
@@ -143,7 +152,7 @@ void add_estimators(EstimationSetup* setup, const std::vector<GivenEstimator>& g
     config.name = g.name;
     config.type = &object_estimator_type();
     config.localizes = g.localizes;
-    config.settings = ObjectSettings{g.factory, g.qualname, g.params, "estimators." + g.name + ".params"};
+    config.settings = ObjectSettings{g.factory, g.qualname, g.params, "estimators." + g.name + ".params", g.timeout_s};
     auto same = std::find_if(setup->estimators.begin(), setup->estimators.end(),
                              [&](const EstimatorConfig& c) { return c.name == g.name; });
     if (same != setup->estimators.end()) {
@@ -218,8 +227,11 @@ void write_folder(const std::string& out, const EstimationSetup& setup, const Ru
   write_run_folder(out, setup, result, check_expectations(setup.expectations, result));
 }
 
+// A run's out= refused before the run, not after it: a folder of the user's
+// is never replaced (std::runtime_error naming it, as the command line's).
 template <typename Body>
 RunResult run_unlocked(const std::string& out, const EstimationSetup& setup, Body&& body) {
+  if (!out.empty()) check_replaceable(out, "run folder");
   py::gil_scoped_release unlocked;
   try {
     return body();
@@ -350,7 +362,8 @@ std::unique_ptr<PoseEstimator> make_named_python(const EstimatorContext& context
   }
   path.attr("remove")(settings.folder);
   return make_python_estimator(context, factory, settings.params.map(),
-                               "estimator '" + context.name + "' (python " + settings.module + "." + settings.class_name + ")");
+                               "estimator '" + context.name + "' (python " + settings.module + "." + settings.class_name + ")",
+                               settings.process.timeout_s);
 }
 
 // `driftlab score` of files (not a sweep folder): its --json summary's scores,
@@ -372,7 +385,7 @@ double bench_readings_per_second(const LoadedScenario& loaded, const py::object&
   const YAML::Node params(YAML::NodeType::Map);
   EstimatorContext context = estimator_context(*loaded.scenario, "bench", nullptr);
   const std::unique_ptr<PoseEstimator> estimator =
-      make_python_estimator(context, factory, YamlMap(params, "(bench)", "params"), "estimator 'bench' (python)");
+      make_python_estimator(context, factory, YamlMap(params, "(bench)", "params"), "estimator 'bench' (python)", 0.0);
   py::gil_scoped_release unlocked;
   const auto start = std::chrono::steady_clock::now();
   double sink = 0.0;

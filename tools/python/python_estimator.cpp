@@ -215,9 +215,9 @@ SharedPyObject share_py_object(py::object object) {
 }
 
 std::unique_ptr<PoseEstimator> make_python_estimator(const EstimatorContext& context, const py::object& factory,
-                                                     const YamlMap& params, const std::string& label) {
+                                                     const YamlMap& params, const std::string& label, double call_limit_s) {
   auto estimator = std::make_unique<PythonEstimator>(context, factory, params, label);
-  return std::make_unique<CheckedEstimator>(context.name, label, std::move(estimator));
+  return std::make_unique<CheckedEstimator>(context.name, label, std::move(estimator), call_limit_s);
 }
 
 py::object take_python_error() {

@@ -29,9 +29,11 @@ SharedPyObject share_py_object(pybind11::object object);
 // Made behind a CheckedEstimator (finite poses, covariances that are
 // covariances). `params` is the entry's `params:` (a refused one is a
 // ConfigError at its key); `label` names it in messages:
-// "estimator 'mine' (python my_filter.MyFilter)". Needs the lock.
+// "estimator 'mine' (python my_filter.MyFilter)"; a call that runs past
+// `call_limit_s` in a sweep's worker is stopped as its run's error (the
+// coordinator watches). Needs the lock.
 std::unique_ptr<PoseEstimator> make_python_estimator(const EstimatorContext& context, const pybind11::object& factory,
-                                                     const YamlMap& params, const std::string& label);
+                                                     const YamlMap& params, const std::string& label, double call_limit_s);
 
 // The Python exception that ended the last failed run (None when there is
 // none), taken: the module raises its error from it. Needs the lock.

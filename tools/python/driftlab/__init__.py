@@ -34,6 +34,7 @@ import numbers
 import os
 import re
 import tempfile
+from typing import Any, Callable, Dict, Optional, Sequence, Union
 
 from driftlab_estimator import Estimator, Hello, ParamError, Params, Robot
 
@@ -48,8 +49,17 @@ __all__ = ["ConfigError", "Estimate", "Estimator", "EstimatorError", "Hello", "P
            "RunResult", "Scenario", "ScoreResult", "SweepResult", "Verdict", "load_scenario", "open_run", "open_sweep",
            "replay", "run", "score", "sweep"]
 
+PathLike = Union[str, "os.PathLike[str]"]
+# A scenario: loaded, or its path or shipped name.
+ScenarioLike = Union["Scenario", PathLike]
+# estimators=: a class (or any callable taking the hello) by name, or a dict with its params.
+Estimators = Dict[str, Union[Callable[[Hello], Any], Dict[str, Any]]]
+
 _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 _MAX_ESTIMATORS = 64
+# How long one call into a Python estimator may run in a sweep's worker before
+# its run is stopped as an error (a `type: python` entry's timeout_s default, as the pipe's).
+_CALL_LIMIT_S = 5.0
 
 
 class Scenario:
@@ -145,7 +155,7 @@ def _seed(seed):
     return int(seed)
 
 
-def load_scenario(path, overrides=None, seed=None):
+def load_scenario(path: PathLike, overrides: Optional[Dict[str, Any]] = None, seed: Optional[int] = None) -> "Scenario":
     """The scenario at `path` (or shipped under that name: 'office_global'), loaded and validated.
 
     overrides: {dotted key: value} replaced before validation, as --set does
@@ -165,10 +175,10 @@ def _scenario(scenario):
 
 
 def _estimator_entries(estimators):
-    """estimators= as (name, factory, qualname, params JSON, localizes) each.
+    """estimators= as (name, factory, qualname, params JSON, localizes, timeout_s) each.
 
     Each value is a class (or any callable taking the hello), or a dict
-    {'class': cls, 'params': {...}, 'localizes': bool}.
+    {'class': cls, 'params': {...}, 'localizes': bool, 'timeout_s': s}.
     """
     if estimators is None:
         return []
@@ -182,14 +192,15 @@ def _estimator_entries(estimators):
             raise TypeError(f"estimators: key {name!r} is a {type(name).__name__}, not a str")
         if not _NAME.match(name):
             raise ValueError(f"estimators[{name!r}]: a name is letters, digits and '_', not starting with a digit")
-        params, localizes = {}, False
+        params, localizes, timeout_s = {}, False, _CALL_LIMIT_S
         if isinstance(spec, dict):
-            unknown = set(spec) - {"class", "params", "localizes"}
+            unknown = set(spec) - {"class", "params", "localizes", "timeout_s"}
             if unknown or "class" not in spec:
-                raise TypeError(f"estimators[{name!r}]: a dict takes 'class' (required), 'params' and 'localizes'"
-                                + (f", not {sorted(unknown)}" if unknown else ""))
+                raise TypeError(f"estimators[{name!r}]: a dict takes 'class' (required), 'params', 'localizes' and "
+                                f"'timeout_s'" + (f", not {sorted(unknown)}" if unknown else ""))
             params = spec.get("params", {})
             localizes = spec.get("localizes", False)
+            timeout_s = _number_in(f"estimators[{name!r}]['timeout_s']", spec.get("timeout_s", timeout_s), 1e-3, 3600.0)
             spec = spec["class"]
             if not isinstance(params, dict):
                 raise TypeError(f"estimators[{name!r}]['params']: must be a dict, not a {type(params).__name__}")
@@ -200,7 +211,7 @@ def _estimator_entries(estimators):
                             f"(a driftlab.Estimator subclass, or a callable taking the hello)")
         qualname = f"{getattr(spec, '__module__', '?')}.{getattr(spec, '__qualname__', type(spec).__name__)}"
         params_json = json.dumps(_plain(params, f"estimators[{name!r}]['params']"), allow_nan=False)
-        entries.append((name, spec, qualname, params_json, localizes))
+        entries.append((name, spec, qualname, params_json, localizes, timeout_s))
     return entries
 
 
@@ -208,7 +219,8 @@ def _out(out):
     return "" if out is None else os.fspath(out)
 
 
-def run(scenario, estimators=None, out=None, allow_large=False):
+def run(scenario: ScenarioLike, estimators: Optional[Estimators] = None, out: Optional[PathLike] = None,
+        allow_large: bool = False) -> RunResult:
     """Runs the scenario (a Scenario, or a path or name) here, as `driftlab run` does.
 
     estimators: {name: class} (or {name: {'class': cls, 'params': {...},
@@ -224,7 +236,8 @@ def run(scenario, estimators=None, out=None, allow_large=False):
     return _from_memory(d, _out(out) or None)
 
 
-def replay(config, estimators=None, out=None, allow_large=False):
+def replay(config: PathLike, estimators: Optional[Estimators] = None, out: Optional[PathLike] = None,
+           allow_large: bool = False) -> RunResult:
     """Replays a recorded log (a replay config's path) through its estimators and these, as `driftlab replay`."""
     if not isinstance(config, (str, os.PathLike)):
         raise TypeError(f"config must be a replay config's path, not a {type(config).__name__}")
@@ -270,8 +283,10 @@ def _grid_axes(grid):
     return axes
 
 
-def sweep(scenario, seeds=None, grid=None, workers=None, out=None, estimators=None, check=False, resume=False,
-          allow_large=False, junit=None):
+def sweep(scenario: ScenarioLike, seeds: Union[None, int, str, range, Sequence[int]] = None,
+          grid: Optional[Dict[str, Sequence[Any]]] = None, workers: Optional[int] = None, out: Optional[PathLike] = None,
+          estimators: Optional[Estimators] = None, check: bool = False, resume: bool = False,
+          allow_large: bool = False, junit: Optional[PathLike] = None) -> SweepResult:
     """Sweeps the scenario over seeds (and a grid), as `driftlab sweep` does, in worker processes forked from here.
 
     seeds: a count (1..N), a range, a list, or --seeds text ('1..20',
@@ -311,10 +326,12 @@ def _number_in(name, value, low, high):
     return float(value)
 
 
-def score(truth, estimates=(), *, align="none", format="auto", max_difference_s=0.01, offset_s=0.0,
-          estimate_offset_s=None, interpolate=False, truth_max_gap_s=1.0, delta=1.0, delta_unit="frames",
-          segment_m=1.0, expect=None, truth_topic="/truth", truth_tf=None, topics=(), name=None, localizes=False,
-          junit=None):
+def score(truth: PathLike, estimates: Union[PathLike, Sequence[PathLike]] = (), *, align: str = "none",
+          format: str = "auto", max_difference_s: float = 0.01, offset_s: float = 0.0,
+          estimate_offset_s: Optional[float] = None, interpolate: bool = False, truth_max_gap_s: float = 1.0,
+          delta: float = 1.0, delta_unit: str = "frames", segment_m: float = 1.0, expect: Optional[PathLike] = None,
+          truth_topic: str = "/truth", truth_tf: Optional[str] = None, topics: Sequence[str] = (),
+          name: Optional[str] = None, localizes: bool = False, junit: Optional[PathLike] = None) -> ScoreResult:
     """Scores trajectories made outside driftlab against the truth, as `driftlab score` does.
 
     truth: a trajectory file (TUM, KITTI, CSV), a bag or a run folder (then

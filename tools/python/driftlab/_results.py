@@ -107,7 +107,7 @@ def _column_table(path):
     return {name: values[:, i] for i, name in enumerate(header)}
 
 
-def open_run(folder):
+def open_run(folder) -> "RunResult":
     """The run (or replay) folder the command line (or run(out=...)) wrote, as a RunResult.
 
     Its arrays are read from trajectory.csv: positions to 1e-9 m, as written.
@@ -193,7 +193,7 @@ def _number(key, value):
         return value
 
 
-def open_sweep(folder):
+def open_sweep(folder) -> "SweepResult":
     """The sweep folder the command line (or sweep(out=...)) wrote, as a SweepResult."""
     folder = os.fspath(folder)
     if not os.path.isfile(os.path.join(folder, "sweep.json")):
