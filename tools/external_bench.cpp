@@ -175,7 +175,10 @@ void print_python_module(int repeats, double pipe_python_readings_per_second) {
     std::printf("  Python module: not built here (DRIFTLAB_BUILD_PYTHON=OFF, or not installed beside this driftlab)\n");
     return;
   }
-  const std::string command = "PYTHONPATH='" + folder + "' python3 -m driftlab._bench " + std::to_string(std::min(repeats, 3));
+  // Debian's python3, the one the module is built for, before another on the PATH.
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command =
+      "PYTHONPATH='" + folder + "' " + python + " -m driftlab._bench " + std::to_string(std::min(repeats, 3));
   std::string text;
   if (FILE* pipe = ::popen(command.c_str(), "r")) {
     char buffer[4096];
