@@ -4,8 +4,12 @@ include(GoogleTest)
 
 # The sanitized build optimizes the libraries at -O1 (see the top level); the
 # tests' own code builds three times faster at -O0 and runs little of the time.
+# The Release build's tests build at -O1: a third less compile than -O3, in
+# code whose time is the libraries' (which stay at -O3).
 if(DRIFTLAB_SANITIZE)
   add_compile_options(-O0)
+else()
+  add_compile_options(-O1)
 endif()
 
 # One test binary per module, linking only the layer it tests (and what that
