@@ -31,7 +31,8 @@ set(CPACK_DEBIAN_COMPRESSION_TYPE xz)
 set(CPACK_DEBIAN_CLI_PACKAGE_NAME driftlab)
 # The snapshots' labels are set in DejaVu Sans (sim/render/text_rasterizer.cpp);
 # `driftlab plot` runs Debian's python3 with matplotlib.
-set(CPACK_DEBIAN_CLI_PACKAGE_DEPENDS "fonts-dejavu-core")
+# libosmesa6: loaded when a snapshot is drawn (dlopen), so dpkg-shlibdeps does not see it.
+set(CPACK_DEBIAN_CLI_PACKAGE_DEPENDS "fonts-dejavu-core, libosmesa6")
 set(CPACK_DEBIAN_CLI_PACKAGE_RECOMMENDS "python3, python3-matplotlib, python3-driftlab")
 set(CPACK_DEBIAN_CLI_PACKAGE_SUGGESTS "libdriftlab-dev, slurm-client")
 set(CPACK_COMPONENT_CLI_DESCRIPTION "test bed that scores differential-drive pose estimators
@@ -73,7 +74,7 @@ if(DRIFTLAB_BUILD_PYTHON)
   string(REGEX REPLACE "^3\\." "" python_minor ${python_abi})
   math(EXPR python_next "${python_minor} + 1")
   set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS ON)
-  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= ${python_abi}), python3 (<< 3.${python_next}), python3-numpy")
+  set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= ${python_abi}), python3 (<< 3.${python_next}), python3-numpy, libosmesa6")
 else()
   set(CPACK_DEBIAN_PYTHON_PACKAGE_ARCHITECTURE all)
   set(CPACK_DEBIAN_PYTHON_PACKAGE_SHLIBDEPS OFF)

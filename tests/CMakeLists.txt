@@ -107,6 +107,8 @@ gtest_discover_tests(replay_without_simulator_test DISCOVERY_TIMEOUT 60 TEST_LIS
 set_property(GLOBAL APPEND PROPERTY DRIFTLAB_GTEST_LISTS replay_without_simulator_test_TESTS)
 add_test(NAME ReplayLoadsNeitherBulletNorOSMesa
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loads_no_simulator_libraries.sh $<TARGET_FILE:replay_without_simulator_test>)
+add_test(NAME OsmesaIsLoadedByTheFirstSnapshot
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loads_osmesa_on_first_use.sh $<TARGET_FILE:driftlab>)
 driftlab_test(snapshot_test LINKS driftlab_render SOURCES snapshot_test.cpp)
 driftlab_test(map_ray_caster_test LINKS driftlab_model SOURCES map_ray_caster_test.cpp)
 driftlab_test(sonar_ring_test LINKS driftlab_physics SOURCES sonar_ring_test.cpp)
@@ -257,7 +259,7 @@ set(sanitizer_label "")
 if(DRIFTLAB_SANITIZE)
   set(sanitizer_label sanitizer)
 endif()
-set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeitherBulletNorOSMesa PythonClientModule
+set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeitherBulletNorOSMesa OsmesaIsLoadedByTheFirstSnapshot PythonClientModule
                      JsonOutputsMatchTheirSchemas PROPERTIES LABELS "quick;${sanitizer_label}")
 set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
                      SlurmTestsCleanup BagsAndRosPython PROPERTIES LABELS "scenario;${sanitizer_label}")

@@ -1,19 +1,44 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/render/snapshot_renderer.h"
 
-#include <GL/osmesa.h>
-#include <GL/gl.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
 #include "estimators/gaussian_pose.h"
+#include "sim/render/osmesa_library.h"
 #include "sim/render/text_rasterizer.h"
 #include "sim/model/world_map.h"
 
 namespace driftlab {
+
+namespace {
+
+// The GL calls below, by the names GL gives them, through the library
+// loaded on first use (osmesa_library.h): unqualified, they find these
+// before GL's own declarations (their arguments are numbers, so no other
+// lookup finds those), and this file links none of OSMesa. The OSMesa calls,
+// whose context argument would find GL's own too, name the library.
+void glBegin(GLenum mode) { osmesa_library().Begin(mode); }
+void glEnd() { osmesa_library().End(); }
+void glVertex2d(GLdouble x, GLdouble y) { osmesa_library().Vertex2d(x, y); }
+void glColor4ub(GLubyte r, GLubyte g, GLubyte b, GLubyte a) { osmesa_library().Color4ub(r, g, b, a); }
+void glLineWidth(GLfloat width) { osmesa_library().LineWidth(width); }
+void glPointSize(GLfloat size) { osmesa_library().PointSize(size); }
+void glLineStipple(GLint factor, GLushort pattern) { osmesa_library().LineStipple(factor, pattern); }
+void glEnable(GLenum capability) { osmesa_library().Enable(capability); }
+void glDisable(GLenum capability) { osmesa_library().Disable(capability); }
+void glBlendFunc(GLenum source, GLenum destination) { osmesa_library().BlendFunc(source, destination); }
+void glMatrixMode(GLenum mode) { osmesa_library().MatrixMode(mode); }
+void glLoadIdentity() { osmesa_library().LoadIdentity(); }
+void glOrtho(GLdouble l, GLdouble r, GLdouble b, GLdouble t, GLdouble n, GLdouble f) { osmesa_library().Ortho(l, r, b, t, n, f); }
+void glViewport(GLint x, GLint y, GLsizei width, GLsizei height) { osmesa_library().Viewport(x, y, width, height); }
+void glClearColor(GLfloat r, GLfloat g, GLfloat b, GLfloat a) { osmesa_library().ClearColor(r, g, b, a); }
+void glClear(GLbitfield mask) { osmesa_library().Clear(mask); }
+void glFinish() { osmesa_library().Finish(); }
+
+}  // namespace
 
 struct SnapshotRenderer::Context {
   OSMesaContext gl = nullptr;
@@ -116,15 +141,15 @@ SnapshotRenderer::SnapshotRenderer(int width_px, int height_px)
   if (width_px < 16 || height_px < 16 || width_px > 8192 || height_px > 8192) {
     throw std::runtime_error("snapshot size must be between 16 and 8192 pixels a side");
   }
-  context_->gl = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
+  context_->gl = osmesa_library().CreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
   if (!context_->gl) throw std::runtime_error("OSMesa: cannot create an off-screen GL context");
   context_->buffer.resize(static_cast<std::size_t>(width_px) * height_px * 4);
 }
 
 SnapshotRenderer::~SnapshotRenderer() {
   if (context_ && context_->gl) {
-    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);  // releases the framebuffer bound to our buffer
-    OSMesaDestroyContext(context_->gl);
+    osmesa_library().MakeCurrent(nullptr, nullptr, 0, 0, 0);  // releases the framebuffer bound to our buffer
+    osmesa_library().DestroyContext(context_->gl);
   }
 }
 
@@ -526,7 +551,7 @@ RgbaImage SnapshotRenderer::read_back_and_label(const SnapshotScene& scene, cons
 // walls, artifacts, trails, sonar cones, the laser scan, sample clouds, the
 // robot, the estimates, the legend and the scale bar; then the text.
 RgbaImage SnapshotRenderer::render(const SnapshotScene& scene, const SnapshotOptions& options) {
-  if (!OSMesaMakeCurrent(context_->gl, context_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_)) {
+  if (!osmesa_library().MakeCurrent(context_->gl, context_->buffer.data(), GL_UNSIGNED_BYTE, width_, height_)) {
     throw std::runtime_error("OSMesa: cannot make the context current");
   }
   const WorldDescription& world = *scene.world;
