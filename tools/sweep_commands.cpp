@@ -304,8 +304,6 @@ int judge_against_baseline(const SweepCommandOptions& options, const SweepPlan& 
   return compare_command(compare);
 }
 
-}  // namespace
-
 // The plan's combinations, each as the caller adjusts it (the Python module adds its estimators).
 std::vector<Scenario> adjusted_combinations(const SweepPlan& plan, const SweepCommandOptions& options) {
   std::vector<Scenario> combinations = load_combinations(plan);
@@ -314,6 +312,8 @@ std::vector<Scenario> adjusted_combinations(const SweepPlan& plan, const SweepCo
   }
   return combinations;
 }
+
+}  // namespace
 
 int sweep_command(const SweepCommandOptions& options) {
   SweepPlan plan;

@@ -402,3 +402,21 @@ def test_params_arrive_as_given_a_string_stays_a_string():
     driftlab.run(driftlab.load_scenario("quickstart", overrides={"duration_s": 0.2}),
                  estimators={"r": {"class": Reads, "params": {"flag": "true", "gain": np.float64(0.25), "nested": {"n": 3}}}})
     assert seen == {"flag": "true", "gain": 0.25, "nested": 3}
+
+
+def test_runs_from_two_threads_take_turns_and_each_gives_its_hash(filter_module):
+    import threading
+    expected = {seed: driftlab.run(driftlab.load_scenario("quickstart", overrides=SHORT, seed=seed),
+                                   estimators={"py_dr": filter_module.PyDeadReckoning}).hash_hex for seed in (1, 2)}
+    got = {}
+
+    def one(seed):
+        got[seed] = driftlab.run(driftlab.load_scenario("quickstart", overrides=SHORT, seed=seed),
+                                 estimators={"py_dr": filter_module.PyDeadReckoning}).hash_hex
+
+    threads = [threading.Thread(target=one, args=(seed,)) for seed in (1, 2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(timeout=300)
+    assert got == expected and expected[1] != expected[2]

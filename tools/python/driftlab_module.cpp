@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <utility>
@@ -227,12 +228,22 @@ void write_folder(const std::string& out, const EstimationSetup& setup, const Ru
   write_run_folder(out, setup, result, check_expectations(setup.expectations, result));
 }
 
+// One run or replay at a time in this process: Bullet and the renderer keep
+// process-wide state (a sweep's runs are processes for the same reason).
+// Taken with the interpreter's lock let go, so that a run waiting here never
+// holds up the Python estimators of the one in progress.
+std::mutex& one_run_at_a_time() {
+  static std::mutex mutex;
+  return mutex;
+}
+
 // A run's out= refused before the run, not after it: a folder of the user's
 // is never replaced (std::runtime_error naming it, as the command line's).
 template <typename Body>
 RunResult run_unlocked(const std::string& out, const EstimationSetup& setup, Body&& body) {
   if (!out.empty()) check_replaceable(out, "run folder");
   py::gil_scoped_release unlocked;
+  const std::lock_guard<std::mutex> only_run(one_run_at_a_time());
   try {
     return body();
   } catch (const EstimatorFailure& failure) {
