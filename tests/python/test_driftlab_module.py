@@ -285,7 +285,8 @@ INTERRUPTED = textwrap.dedent('''
             driftlab.sweep(scenario, seeds=4, workers=2, out=sys.argv[3], estimators={"slow": Slow}, allow_large=True)
         else:
             driftlab.run(scenario, estimators={"slow": Slow}, out=sys.argv[3], allow_large=True)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as e:
+        print("".join(getattr(e, "__notes__", [])))
         try:
             os.waitpid(-1, os.WNOHANG)
             print("a child is left")
@@ -315,8 +316,10 @@ def test_ctrl_c_stops_a_run_or_sweep_and_leaves_no_folder_looking_finished(tmp_p
         if child.poll() is None:
             os.killpg(child.pid, signal.SIGKILL)
             child.wait()
-    assert child.returncode == 5 and "interrupted; no child left" in output
+    assert child.returncode == 5 and "interrupted; no child left" in output, output
     assert not (out / "metrics.json").exists() and not (out / "sweep.json").exists()
+    if what == "sweep":  # it says where its finished runs wait, as the command line does
+        assert f"kept in {out}.partial" in output and "resume=True" in output
 
 
 def test_score_gives_the_command_lines_scores_and_verdicts(tmp_path):
@@ -420,3 +423,15 @@ def test_runs_from_two_threads_take_turns_and_each_gives_its_hash(filter_module)
     for t in threads:
         t.join(timeout=300)
     assert got == expected and expected[1] != expected[2]
+
+
+def test_a_grid_sweeps_each_combination_as_the_command_lines_grid(tmp_path):
+    grid = {"encoders.wheel_noise_m2_per_m": [1e-6, 4e-6]}
+    result = driftlab.sweep(driftlab.load_scenario("quickstart", overrides=SHORT), seeds=2, grid=grid, workers=2,
+                            out=tmp_path / "py")
+    cli("sweep", "quickstart", "--seeds", "1..2", "--set", "duration_s=30", "--grid",
+        "encoders.wheel_noise_m2_per_m=1e-06,4e-06", "-j", "2", "--out", str(tmp_path / "cli"))
+    assert len(result.combinations) == 2 and len(result.runs) == 4
+    assert result.combinations == driftlab.open_sweep(tmp_path / "cli").combinations
+    with pytest.raises(TypeError, match=r"grid\['duration_s'\]: must be a list of values, not a str"):
+        driftlab.sweep("quickstart", grid={"duration_s": "10,20"})

@@ -224,8 +224,9 @@ def run(scenario: ScenarioLike, estimators: Optional[Estimators] = None, out: Op
     """Runs the scenario (a Scenario, or a path or name) here, as `driftlab run` does.
 
     estimators: {name: class} (or {name: {'class': cls, 'params': {...},
-    'localizes': bool}}) run in-process beside the scenario's own; one of a
-    scenario estimator's name takes its place. out: a run folder to write,
+    'localizes': bool, 'timeout_s': a call's limit in a sweep}}) run
+    in-process beside the scenario's own; one of a scenario estimator's
+    name takes its place. out: a run folder to write,
     as the command line's (a failed run writes OUT.failed with the
     traceback). Returns a RunResult; the same scenario and seed give the
     command line's hash. Raises ConfigError, EstimatorError, TypeError, or
@@ -257,7 +258,7 @@ def _seeds_text(seeds):
     try:
         values = [_seed(s) for s in seeds]
     except TypeError:
-        raise TypeError(f"seeds must be a count, a range, a list of ints or --seeds text, not a {type(seeds).__name__}")
+        raise TypeError(f"seeds must be a count, a range, a list of ints or --seeds text, not a {type(seeds).__name__}") from None
     if not values:
         raise ValueError("seeds: none given")
     return ",".join(str(s) for s in values)
@@ -277,9 +278,9 @@ def _grid_axes(grid):
         texts = [_yaml_text(key, v) for v in values]
         if not texts:
             raise ValueError(f"grid[{key!r}]: no values")
-        axes.append(f"{key}=" + ",".join(texts) if all("," not in t for t in texts) else None)
-        if axes[-1] is None:
+        if any("," in t for t in texts):
             raise ValueError(f"grid[{key!r}]: a value holding ',' cannot be a grid value (give it with overrides=)")
+        axes.append(f"{key}=" + ",".join(texts))
     return axes
 
 
@@ -302,14 +303,20 @@ def sweep(scenario: ScenarioLike, seeds: Union[None, int, str, range, Sequence[i
         raise ValueError(f"workers must be an int from 1 to 1024, got {workers!r}")
     if check and not scenario._facts["has_sweep_bounds"]:
         raise ValueError(f"check=True: {scenario.path} states no expect_sweep bounds to check")
+    arguments = (list(scenario._loaded.overrides), _seeds_text(seeds), _grid_axes(grid), int(workers or 0))
+    entries = _estimator_entries(estimators)
     folder = _out(out) or os.path.join(tempfile.mkdtemp(prefix=f"driftlab-{scenario.name}-"), "sweep")
-    code = _driftlab.sweep(scenario.path, list(scenario._loaded.overrides), _seeds_text(seeds), _grid_axes(grid),
-                           int(workers or 0), folder, bool(check), bool(resume), bool(allow_large),
-                           "" if junit is None else os.fspath(junit), _estimator_entries(estimators))
+    try:
+        code = _driftlab.sweep(scenario.path, *arguments, folder, bool(check), bool(resume), bool(allow_large),
+                               "" if junit is None else os.fspath(junit), entries)
+    except KeyboardInterrupt as e:
+        # As the command line says how to continue: the finished runs are kept.
+        e.add_note(f"driftlab: the sweep's finished runs are kept in {folder}.partial; continue with "
+                   f"driftlab.sweep(..., out={folder!r}, resume=True)")
+        raise
     if code == 2:
         raise ValueError(f"driftlab sweep refused {scenario.path} (its reason is on stderr above)")
-    result = SweepResult(folder, code)
-    return result
+    return SweepResult(folder, code)
 
 
 def _choice(name, value, allowed):
