@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/estimator_types/process_type.h"
 
-#include <cstdlib>
 #include <filesystem>
 
 #include "sim/external/checked_estimator.h"
@@ -45,9 +44,7 @@ ProcessTypeSettings read_process(YamlMap& entry, const EstimatorReading&) {
 std::unique_ptr<PoseEstimator> make_process(const EstimatorContext& context, const ProcessTypeSettings& settings) {
   ProcessEstimatorSettings process = settings.process;
   // `import driftlab_estimator` works in every program driftlab starts.
-  const char* existing = std::getenv("PYTHONPATH");
-  process.environment.push_back(
-      {"PYTHONPATH", python_client_directory() + (existing && *existing ? ":" + std::string(existing) : "")});
+  process.environment.push_back({"PYTHONPATH", python_path_for_programs()});
   auto estimator = std::make_unique<ProcessEstimator>(context, process, settings.params.map());
   const std::string label = "estimator '" + context.name + "' (process)";
   return std::make_unique<CheckedEstimator>(context.name, label, std::move(estimator));

@@ -1,7 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/estimator_types/python_type.h"
 
-#include <cstdlib>
 #include <filesystem>
 #include <utility>
 
@@ -65,9 +64,7 @@ std::unique_ptr<PoseEstimator> make_python_process(const EstimatorContext& conte
   ProcessEstimatorSettings process = settings.process;
   process.command = {settings.python, "-m", "driftlab_estimator", settings.module + ":" + settings.class_name};
   process.working_directory = settings.folder;
-  const char* existing = std::getenv("PYTHONPATH");
-  process.environment.push_back({"PYTHONPATH", settings.folder + ":" + python_client_directory() +
-                                                   (existing && *existing ? ":" + std::string(existing) : "")});
+  process.environment.push_back({"PYTHONPATH", python_path_for_programs(settings.folder)});
   auto estimator = std::make_unique<ProcessEstimator>(context, process, settings.params.map());
   const std::string label = "estimator '" + context.name + "' (python " + settings.module + "." + settings.class_name + ")";
   return std::make_unique<CheckedEstimator>(context.name, label, std::move(estimator));

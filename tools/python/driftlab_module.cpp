@@ -184,8 +184,8 @@ py::array_t<double> poses_array(const Trajectory& trajectory) {
 }
 
 // A run's (or replay's) arrays and its metrics.json text, for driftlab.RunResult.
-py::dict result_dict(const EstimationSetup& setup, const RunResult& result) {
-  const std::vector<ExpectationOutcome> outcomes = check_expectations(setup.expectations, result);
+py::dict result_dict(const EstimationSetup& setup, const RunResult& result,
+                     const std::vector<ExpectationOutcome>& outcomes) {
   py::dict d;
   d["metrics_json"] = metrics_json(setup, result, outcomes);
   d["passed"] = run_passed(result, outcomes);
@@ -222,10 +222,12 @@ py::dict result_dict(const EstimationSetup& setup, const RunResult& result) {
   return d;
 }
 
-// A run folder written from the whole result (or, for a failed run, DIR.failed).
-void write_folder(const std::string& out, const EstimationSetup& setup, const RunResult& result) {
-  if (out.empty()) return;
-  write_run_folder(out, setup, result, check_expectations(setup.expectations, result));
+// The result judged by the setup's bounds, its run folder written (when
+// out= names one) from the whole result, and its arrays for Python.
+py::dict finish_run(const std::string& out, const EstimationSetup& setup, const RunResult& result) {
+  const std::vector<ExpectationOutcome> outcomes = check_expectations(setup.expectations, result);
+  if (!out.empty()) write_run_folder(out, setup, result, outcomes);
+  return result_dict(setup, result, outcomes);
 }
 
 // One run or replay at a time in this process: Bullet and the renderer keep
@@ -261,8 +263,7 @@ py::dict run_binding(const LoadedScenario& loaded, const py::list& estimators, c
   RunOptions options;
   options.recording.before_record = check_signals;
   const RunResult result = run_unlocked(out, scenario, [&] { return run_scenario(scenario, options); });
-  write_folder(out, scenario, result);
-  return result_dict(scenario, result);
+  return finish_run(out, scenario, result);
 }
 
 py::dict replay_binding(const std::string& config_path, const py::list& estimators, const std::string& out, bool allow_large) {
@@ -275,8 +276,7 @@ py::dict replay_binding(const std::string& config_path, const py::list& estimato
   RecordOptions recording;
   recording.before_record = check_signals;
   const RunResult result = run_unlocked(out, config.setup, [&] { return replay_log(config, recording); });
-  write_folder(out, config.setup, result);
-  return result_dict(config.setup, result);
+  return finish_run(out, config.setup, result);
 }
 
 // The state os.fork keeps right around a fork, for each sweep worker.
@@ -375,6 +375,13 @@ std::unique_ptr<PoseEstimator> make_named_python(const EstimatorContext& context
   return make_python_estimator(context, factory, settings.params.map(),
                                "estimator '" + context.name + "' (python " + settings.module + "." + settings.class_name + ")",
                                settings.process.timeout_s);
+}
+
+// One of the score's settings (ScoreCommandOptions::settings) as an attribute of ScoreOptions.
+template <typename Value>
+void def_setting(py::class_<ScoreCommandOptions>& options, const char* name, Value ScoreSettings::*field) {
+  options.def_property(name, [field](const ScoreCommandOptions& o) { return o.settings.*field; },
+                       [field](ScoreCommandOptions& o, Value v) { o.settings.*field = v; });
 }
 
 // `driftlab score` of files (not a sweep folder): its --json summary's scores,
@@ -490,7 +497,8 @@ PYBIND11_MODULE(_driftlab, m) {
         return loaded;
       },
       py::arg("path"), py::arg("overrides"), py::arg("seed"));
-  py::class_<ScoreCommandOptions>(m, "ScoreOptions")
+  py::class_<ScoreCommandOptions> score_options(m, "ScoreOptions");
+  score_options
       .def(py::init<>())
       .def_readwrite("truth", &ScoreCommandOptions::truth)
       .def_readwrite("estimates", &ScoreCommandOptions::estimates)
@@ -503,21 +511,14 @@ PYBIND11_MODULE(_driftlab, m) {
       .def_readwrite("topics", &ScoreCommandOptions::topics)
       .def_readwrite("name", &ScoreCommandOptions::name)
       .def_readwrite("localizes", &ScoreCommandOptions::localizes)
-      .def_readwrite("junit_file", &ScoreCommandOptions::junit_file)
-      .def_property("max_difference_s", [](const ScoreCommandOptions& o) { return o.settings.max_difference_s; },
-                    [](ScoreCommandOptions& o, double v) { o.settings.max_difference_s = v; })
-      .def_property("offset_s", [](const ScoreCommandOptions& o) { return o.settings.offset_s; },
-                    [](ScoreCommandOptions& o, double v) { o.settings.offset_s = v; })
-      .def_property("offset_search_s", [](const ScoreCommandOptions& o) { return o.settings.offset_search_s; },
-                    [](ScoreCommandOptions& o, double v) { o.settings.offset_search_s = v; })
-      .def_property("interpolate", [](const ScoreCommandOptions& o) { return o.settings.interpolate; },
-                    [](ScoreCommandOptions& o, bool v) { o.settings.interpolate = v; })
-      .def_property("truth_max_gap_s", [](const ScoreCommandOptions& o) { return o.settings.truth_max_gap_s; },
-                    [](ScoreCommandOptions& o, double v) { o.settings.truth_max_gap_s = v; })
-      .def_property("delta", [](const ScoreCommandOptions& o) { return o.settings.rpe_delta; },
-                    [](ScoreCommandOptions& o, double v) { o.settings.rpe_delta = v; })
-      .def_property("segment_m", [](const ScoreCommandOptions& o) { return o.settings.rpe_segment_m; },
-                    [](ScoreCommandOptions& o, double v) { o.settings.rpe_segment_m = v; });
+      .def_readwrite("junit_file", &ScoreCommandOptions::junit_file);
+  def_setting(score_options, "max_difference_s", &ScoreSettings::max_difference_s);
+  def_setting(score_options, "offset_s", &ScoreSettings::offset_s);
+  def_setting(score_options, "offset_search_s", &ScoreSettings::offset_search_s);
+  def_setting(score_options, "interpolate", &ScoreSettings::interpolate);
+  def_setting(score_options, "truth_max_gap_s", &ScoreSettings::truth_max_gap_s);
+  def_setting(score_options, "delta", &ScoreSettings::rpe_delta);
+  def_setting(score_options, "segment_m", &ScoreSettings::rpe_segment_m);
   m.def("score", [](const ScoreCommandOptions& options) {
     py::gil_scoped_release unlocked;
     return score_binding(options);
