@@ -17,6 +17,8 @@ add_library(driftlab_estimators STATIC
   sonar_model.cpp
   laser_beam_model.cpp
   likelihood_field.cpp
+  likelihood_field_batch.cpp
+  simd_path.cpp
   laser_likelihood.cpp
   sonar_beam.cpp
   free_space.cpp

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 namespace driftlab {
 
@@ -32,6 +33,7 @@ LaserLikelihood::LaserLikelihood(const Map2D& map, const LaserGeometry& geometry
 
 bool LaserLikelihood::set_scan(const LaserScan& scan) {
   beams_.clear();
+  beam_u_m_.clear(), beam_v_m_.clear();
   if (static_cast<int>(scan.ranges_m.size()) != geometry_.beams) return false;
   const int n = geometry_.beams, wanted = std::min(n, settings_.max_beams);
   const bool field = settings_.model == LaserModelSettings::Model::kLikelihoodField;
@@ -44,17 +46,34 @@ bool LaserLikelihood::set_scan(const LaserScan& scan) {
     const double a = geometry_.beam_angle_rad(b);
     const double range = std::min(z, geometry_.range_max_m);
     beams_.push_back({range * std::cos(a), range * std::sin(a), std::cos(a), std::sin(a), range});
+    beam_u_m_.push_back(beams_.back().u_m), beam_v_m_.push_back(beams_.back().v_m);
   }
   return true;
+}
+
+void LaserLikelihood::use_simd_path(SimdPath path) {
+  if (!simd_path_available(path)) {
+    throw std::invalid_argument(std::string("laser likelihood: this processor has no ") + simd_path_name(path) + " path");
+  }
+  simd_path_ = path;
+}
+
+void LaserLikelihood::log_likelihoods(const ScannerPoses& poses, double* sums) const {
+  if (field_) {
+    sum_field_log_likelihoods(field_->lookup(), {beam_u_m_.data(), beam_v_m_.data(), beams_.size()}, poses, sums,
+                              simd_path_);
+    return;
+  }
+  for (std::size_t i = 0; i < poses.count; ++i) {
+    sums[i] = log_likelihood(poses.x_m[i], poses.y_m[i], poses.cos_theta[i], poses.sin_theta[i]);
+  }
 }
 
 double LaserLikelihood::log_likelihood(double x_m, double y_m, double c, double s) const {
   double sum = 0.0;
   if (field_) {
-    for (const Beam& beam : beams_) {
-      // The endpoint: the scanner's pose applied to (z cos a, z sin a).
-      sum += field_->log_likelihood(x_m + c * beam.u_m - s * beam.v_m, y_m + s * beam.u_m + c * beam.v_m);
-    }
+    // One pose: the batch's plain loop.
+    log_likelihoods({&x_m, &y_m, &c, &s, 1}, &sum);
     return sum;
   }
   for (const Beam& beam : beams_) {

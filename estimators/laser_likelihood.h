@@ -20,6 +20,7 @@
 #include "estimators/laser_model_settings.h"
 #include "estimators/laser_scan.h"
 #include "estimators/likelihood_field.h"
+#include "estimators/likelihood_field_batch.h"
 #include "estimators/map2d.h"
 #include "estimators/map_ray_caster.h"
 
@@ -39,6 +40,13 @@ class LaserLikelihood {
   // Σ log p over the used beams for the scanner at (x, y) heading θ in the
   // map frame (c = cos θ, s = sin θ). Thread-safe between set_scan calls.
   double log_likelihood(double x_m, double y_m, double c, double s) const;
+  // The same at each of `poses`, into sums[i]: the field's by its batch
+  // (likelihood_field_batch.h), the same bits as one pose at a time.
+  void log_likelihoods(const ScannerPoses& poses, double* sums) const;
+  // The vector path the field's batch takes: the best this processor has,
+  // unless set (std::invalid_argument for one it lacks).
+  void use_simd_path(SimdPath path);
+  SimdPath simd_path() const { return simd_path_; }
   const LaserModelSettings& settings() const { return settings_; }
   const LikelihoodField* field() const { return field_.get(); }
 
@@ -54,6 +62,8 @@ class LaserLikelihood {
   std::unique_ptr<LikelihoodField> field_;  // the field model's
   std::unique_ptr<MapRayCaster> caster_;    // the beam model's
   std::vector<Beam> beams_;
+  std::vector<double> beam_u_m_, beam_v_m_;  // beams_' endpoints, for the batch
+  SimdPath simd_path_ = best_simd_path();
 };
 
 }  // namespace driftlab

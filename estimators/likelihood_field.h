@@ -36,15 +36,32 @@ class LikelihoodField {
   // interpolated bilinearly between the four cell centres around it (a
   // nearest-cell read would bias the filter by up to half a cell); past the
   // field's edge, that of the capped distance.
-  double log_likelihood(double x_m, double y_m) const {
-    const double fx = x_m * inverse_cell_m_ - centre_x_, fy = y_m * inverse_cell_m_ - centre_y_;
-    if (!(fx >= 0.0 && fy >= 0.0 && fx < last_x_ && fy < last_y_)) return far_log_likelihood_;
-    const auto x = static_cast<int>(fx), y = static_cast<int>(fy);
-    const double tx = fx - x, ty = fy - y;
-    const float* row = table_.data() + (y * columns_ + x);
-    const float* next = row + columns_;
-    const double below = row[0] + tx * (row[1] - row[0]), above = next[0] + tx * (next[1] - next[0]);
-    return below + ty * (above - below);
+  double log_likelihood(double x_m, double y_m) const { return lookup().log_likelihood(x_m, y_m); }
+
+  // What the read needs, for loops that read many (likelihood_field_batch.h).
+  struct Lookup {
+    const float* table;  // row-major, `columns` a row
+    int columns;
+    double inverse_cell_m;
+    double centre_x, centre_y;  // the first cell centre, in cells (origin/cell + ½)
+    double last_x, last_y;      // the last cell centre with a neighbour beyond, in cells from the first
+    double far_log_likelihood;
+
+    // Each vector path of the batch does these operations in this order
+    // (the row differences in float, the rest in double): the same bits.
+    double log_likelihood(double x_m, double y_m) const {
+      const double fx = x_m * inverse_cell_m - centre_x, fy = y_m * inverse_cell_m - centre_y;
+      if (!(fx >= 0.0 && fy >= 0.0 && fx < last_x && fy < last_y)) return far_log_likelihood;
+      const auto x = static_cast<int>(fx), y = static_cast<int>(fy);
+      const double tx = fx - x, ty = fy - y;
+      const float* row = table + (y * columns + x);
+      const float* next = row + columns;
+      const double below = row[0] + tx * (row[1] - row[0]), above = next[0] + tx * (next[1] - next[0]);
+      return below + ty * (above - below);
+    }
+  };
+  Lookup lookup() const {
+    return {table_.data(), columns_, inverse_cell_m_, centre_x_, centre_y_, last_x_, last_y_, far_log_likelihood_};
   }
   // The distance (m) from the centre of a point's cell to the nearest
   // obstacle, capped at max_distance; infinite past the field's edge.
@@ -57,7 +74,7 @@ class LikelihoodField {
   double origin_x_m_ = 0.0, origin_y_m_ = 0.0, cell_m_ = 0.05, inverse_cell_m_ = 20.0;
   int columns_ = 0, rows_ = 0;
   double far_log_likelihood_ = 0.0;
-  // For the lookup: the first cell centre in cells (origin/cell + ½) and the last that has a neighbour beyond.
+  // For the lookup (Lookup's fields).
   double centre_x_ = 0.0, centre_y_ = 0.0, last_x_ = 0.0, last_y_ = 0.0;
   std::vector<float> table_;     // log-likelihood a cell
   std::vector<float> distance_;  // capped distance a cell, m

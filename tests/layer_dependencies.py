@@ -41,6 +41,9 @@ LAYERS = {
 EXTERNAL = {
     "Eigen/": "estimators",
     "boost/math/": "estimators",
+    # The compiler's vector intrinsics, for the estimators' runtime-dispatched
+    # paths (simd_path.h), each behind an x86-64 guard.
+    "immintrin.h": "estimators",
     "yaml-cpp/": "sim/config",
     "urdf_parser/": "sim/model",
     "tinyxml.h": "sim/model",

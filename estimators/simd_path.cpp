@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "estimators/simd_path.h"
+
+#include <algorithm>
+
+namespace driftlab {
+
+namespace {
+std::vector<SimdPath> detect() {
+  std::vector<SimdPath> paths{SimdPath::kScalar};
+#if defined(__x86_64__) && defined(__GNUC__)
+  // libgcc's answers count the system's support too (XGETBV): a processor
+  // whose registers the kernel does not save reports none.
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx2")) paths.push_back(SimdPath::kAvx2);
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) paths.push_back(SimdPath::kAvx512);
+#endif
+  return paths;
+}
+}  // namespace
+
+const char* simd_path_name(SimdPath path) {
+  switch (path) {
+    case SimdPath::kAvx2: return "avx2";
+    case SimdPath::kAvx512: return "avx512";
+    case SimdPath::kScalar: break;
+  }
+  return "scalar";
+}
+
+std::optional<SimdPath> simd_path_named(const std::string& name) {
+  for (const SimdPath path : {SimdPath::kScalar, SimdPath::kAvx2, SimdPath::kAvx512}) {
+    if (name == simd_path_name(path)) return path;
+  }
+  return std::nullopt;
+}
+
+const std::vector<SimdPath>& simd_paths_available() {
+  static const std::vector<SimdPath> paths = detect();
+  return paths;
+}
+
+bool simd_path_available(SimdPath path) {
+  const std::vector<SimdPath>& paths = simd_paths_available();
+  return std::find(paths.begin(), paths.end(), path) != paths.end();
+}
+
+SimdPath best_simd_path() { return simd_paths_available().back(); }
+
+}  // namespace driftlab
