@@ -18,6 +18,7 @@ add_library(driftlab_estimators STATIC
   laser_beam_model.cpp
   likelihood_field.cpp
   likelihood_field_batch.cpp
+  scanner_poses.cpp
   simd_path.cpp
   laser_likelihood.cpp
   sonar_beam.cpp

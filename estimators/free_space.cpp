@@ -129,12 +129,6 @@ FreeSpace::FreeSpace(const Map2D& map, double cell_m, double clearance_m) : cell
   }
 }
 
-std::int64_t FreeSpace::cell_of(const Eigen::Vector2d& p_map_m) const {
-  const double fx = (p_map_m.x() - origin_m_.x()) / cell_m_, fy = (p_map_m.y() - origin_m_.y()) / cell_m_;
-  if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return -1;
-  return static_cast<std::int64_t>(fy) * columns_ + static_cast<std::int64_t>(fx);
-}
-
 Eigen::Vector2d FreeSpace::cell_center(std::int64_t cell) const {
   const auto x = static_cast<double>(cell % columns_), y = static_cast<double>(cell / columns_);
   return origin_m_ + cell_m_ * Eigen::Vector2d(x + 0.5, y + 0.5);

@@ -37,8 +37,12 @@ class FreeSpace {
   int columns() const { return columns_; }
   int rows() const { return rows_; }
   const Eigen::Vector2d& origin_m() const { return origin_m_; }
-  // The cell holding a point, or -1 outside the grid.
-  std::int64_t cell_of(const Eigen::Vector2d& p_map_m) const;
+  // The cell holding a point, or -1 outside the grid. Inline: a filter asks it of every sample.
+  std::int64_t cell_of(const Eigen::Vector2d& p_map_m) const {
+    const double fx = (p_map_m.x() - origin_m_.x()) / cell_m_, fy = (p_map_m.y() - origin_m_.y()) / cell_m_;
+    if (!(fx >= 0.0 && fy >= 0.0 && fx < columns_ && fy < rows_)) return -1;
+    return static_cast<std::int64_t>(fy) * columns_ + static_cast<std::int64_t>(fx);
+  }
   Eigen::Vector2d cell_center(std::int64_t cell) const;
   bool enclosed(std::int64_t cell) const { return cell >= 0 && enclosed_[static_cast<std::size_t>(cell)]; }
   bool free(std::int64_t cell) const { return cell >= 0 && free_[static_cast<std::size_t>(cell)]; }

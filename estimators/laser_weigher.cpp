@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "estimators/sine_table.h"
+#include "estimators/scanner_poses.h"
 
 namespace driftlab {
 
@@ -16,6 +16,43 @@ LaserWeigher::LaserWeigher(const Map2D& map, const FreeSpace& free_space, const 
       laser_base_(laser.X_base_laser),
       update_distance_m_(update_thresholds.update_distance_m),
       update_angle_rad_(update_thresholds.update_angle_rad) {}
+
+double LaserWeigher::score_block(std::size_t b, const WeighingSet& set, const Pose2& X_sample_laser) {
+  const std::size_t first = b * kSampleBlock, end = set.block_end(b);
+  const std::vector<Pose2>& poses = set.samples.poses();
+  const std::vector<double>& weights = set.samples.weights();
+  // The block's possible samples, by their place in it, from its first index on.
+  std::uint32_t* const chosen = chosen_.data() + first;
+  std::size_t count = 0;
+  for (std::size_t i = first; i < end; ++i) {
+    const Pose2& p = poses[i];
+    // A sample inside a wall or outside the building is a pose the robot cannot have.
+    if (weights[i] > 0.0 && free_space_.enclosed(free_space_.cell_of({p.x_m, p.y_m}))) {
+      chosen[count++] = static_cast<std::uint32_t>(i - first);
+    } else {
+      log_likelihoods_[i] = -std::numeric_limits<double>::infinity();
+    }
+  }
+  const ScannerPoseArrays at{scanner_x_m_.data() + first, scanner_y_m_.data() + first, scanner_cos_.data() + first,
+                             scanner_sin_.data() + first};
+  scanner_poses_of(poses.data() + first, chosen, count, X_sample_laser, at, simd_path_);
+  double* const sums = sums_.data() + first;
+  likelihood_.log_likelihoods({at.x_m, at.y_m, at.cos_theta, at.sin_theta, count}, sums);
+  // log w + Σ log p, and the block's largest.
+  double most = -std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t i = first + chosen[k];
+    const double l = std::log(weights[i]) + sums[k];
+    log_likelihoods_[i] = l;
+    most = std::max(most, l);
+  }
+  return most;
+}
+
+void LaserWeigher::use_simd_path(SimdPath path) {
+  likelihood_.use_simd_path(path);
+  simd_path_ = path;
+}
 
 Weighing LaserWeigher::weigh_scan(const LaserScan& scan, const WeighingSet& set) {
   Weighing result;
@@ -35,33 +72,13 @@ Weighing LaserWeigher::weigh_scan(const LaserScan& scan, const WeighingSet& set)
   weighed_at_ = set.odometry_now;
   const std::size_t n = set.samples.size();
   const Pose2 X_sample_laser = set.pending_motion.compose(laser_base_);
-  const std::vector<Pose2>& poses = set.samples.poses();
   auto& weights = set.samples.mutable_weights();
   log_likelihoods_.resize(n);
+  for (std::vector<double>* scratch : {&scanner_x_m_, &scanner_y_m_, &scanner_cos_, &scanner_sin_, &sums_}) scratch->resize(n);
+  chosen_.resize(n);
   const std::size_t blocks = set.blocks();
-  // Each sample's log w + Σ log p, and per block the largest.
   block_partials_.resize(blocks);
-  set.parallel.run(blocks, [&](std::size_t b) {
-    const SineTable& trig = SineTable::instance();
-    double most = -std::numeric_limits<double>::infinity();
-    for (std::size_t i = b * kSampleBlock, end = set.block_end(b); i < end; ++i) {
-      const Pose2& p = poses[i];
-      double c, s;
-      trig.sincos(p.theta_rad, &c, &s);
-      const double x = p.x_m + c * X_sample_laser.x_m - s * X_sample_laser.y_m;
-      const double y = p.y_m + s * X_sample_laser.x_m + c * X_sample_laser.y_m;
-      double lc, ls;
-      trig.sincos(p.theta_rad + X_sample_laser.theta_rad, &lc, &ls);
-      // A sample inside a wall or outside the building is a pose the robot cannot have.
-      const bool possible = free_space_.enclosed(free_space_.cell_of({p.x_m, p.y_m}));
-      const double prior = weights[i];
-      const double l = possible && prior > 0.0 ? std::log(prior) + likelihood_.log_likelihood(x, y, lc, ls)
-                                               : -std::numeric_limits<double>::infinity();
-      log_likelihoods_[i] = l;
-      most = std::max(most, l);
-    }
-    block_partials_[b] = most;
-  });
+  set.parallel.run(blocks, [&](std::size_t b) { block_partials_[b] = score_block(b, set, X_sample_laser); });
   double most = -std::numeric_limits<double>::infinity();
   for (const double m : block_partials_) most = std::max(most, m);
   if (std::isfinite(most)) {

@@ -8,6 +8,8 @@
 // evidence. A sample inside a wall or outside the building gets weight zero.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -26,6 +28,9 @@ class LaserWeigher final : public SampleWeigher {
                const LaserModelSettings& settings, const SampledPoseSettings& update_thresholds);
 
   Weighing weigh_scan(const LaserScan& scan, const WeighingSet& set) override;
+  // The vector path of the scanner's poses and the field's batch
+  // (std::invalid_argument for one this processor lacks): the same weights on each.
+  void use_simd_path(SimdPath path);
 
  private:
   const FreeSpace& free_space_;
@@ -33,7 +38,15 @@ class LaserWeigher final : public SampleWeigher {
   Pose2 laser_base_;
   double update_distance_m_ = 0.0, update_angle_rad_ = 0.0;
   std::optional<Pose2> weighed_at_;     // the odometry's pose at the last scan weighed
+  // Block b's samples (from b · kSampleBlock): each one's log w + Σ log p, and the largest.
+  double score_block(std::size_t b, const WeighingSet& set, const Pose2& X_sample_laser);
+
   std::vector<double> log_likelihoods_; // a scan's, one a sample
+  // Per block, from its first index on: its possible samples (by their place
+  // in the block), their scanner poses and their sums Σ log p.
+  std::vector<std::uint32_t> chosen_;
+  std::vector<double> scanner_x_m_, scanner_y_m_, scanner_cos_, scanner_sin_, sums_;
+  SimdPath simd_path_ = best_simd_path();
   std::vector<double> block_partials_;  // one a block: a scan's largest log w + Σ log p, then its weight sum
 };
 

@@ -51,6 +51,9 @@ class SineTable {
     sincos(angle_rad, &c, &s);
     return c;
   }
+  // The entries, kSteps + 1 of each (the last is the first again), for vector paths that do sincos lane by lane.
+  const double* cos_entries() const { return cos_.data(); }
+  const double* sin_entries() const { return sin_.data(); }
   // The one table all users share.
   static const SineTable& instance() {
     static const SineTable table;

@@ -4,6 +4,8 @@
 #include "sim/physics/laser_scanner.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -16,6 +18,14 @@
 #include "estimators/laser_beam_model.h"
 #include "estimators/laser_likelihood.h"
 #include "estimators/likelihood_field.h"
+#include "estimators/free_space.h"
+#include "estimators/laser_weigher.h"
+#include "estimators/likelihood_field_batch.h"
+#include "estimators/parallel_blocks.h"
+#include "estimators/random_stream.h"
+#include "estimators/scanner_poses.h"
+#include "estimators/sine_table.h"
+#include "estimators/simd_path.h"
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/map_ray_caster.h"
 #include "estimators/planar_pose.h"
@@ -272,6 +282,181 @@ TEST(LikelihoodField, ItsLogLikelihoodsAreTheModelsAtTheExactDistances) {
   // Past the field's edge: the capped distance's.
   const double far = model.z_hit * std::exp(-0.5 * 1.5 * 1.5 / 0.04) + model.z_rand / model.range_max_m;
   EXPECT_NEAR(field.log_likelihood(100.0, 100.0), std::log(far), 1e-6);
+}
+
+// The batch's answer for one pose, written out here from the field's
+// single read: what every vector path must give to the bit.
+double plain_sum(const LikelihoodField& field, const std::vector<double>& u, const std::vector<double>& v, double x,
+                 double y, double c, double s) {
+  double sum = 0.0;
+  for (std::size_t b = 0; b < u.size(); ++b) sum += field.log_likelihood(x + c * u[b] - s * v[b], y + s * u[b] + c * v[b]);
+  return sum;
+}
+
+std::uint64_t bits_of(double value) {
+  std::uint64_t bits;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+TEST(LikelihoodFieldBatch, EveryVectorPathGivesThePlainLoopsBitsInsideOutsideAndOnTheEdges) {
+  Map2D map;
+  map.add_rectangle({{0.0, 0.0}, {0.05, 2.0}, 0.0});
+  map.add_rectangle({{3.0, 1.0}, {0.3, 0.2}, 0.4});
+  LaserBeamModelParameters model;
+  model.sigma_hit_m = 0.2;
+  LikelihoodFieldSettings settings;
+  settings.cell_m = 0.1, settings.max_distance_m = 1.5, settings.margin_m = 1.0;
+  const LikelihoodField field(map, model, settings);
+  const LikelihoodField::Lookup lookup = field.lookup();
+  // Poses over the field and past it on every side, headings all round, beams up to 4 m.
+  RandomStream random(11, "batch");
+  const int most_poses = 1003;
+  std::vector<double> x, y, c, s;
+  for (int i = 0; i < most_poses; ++i) {
+    const double theta = 2.0 * M_PI * random.uniform01();
+    x.push_back(-4.0 + 11.0 * random.uniform01()), y.push_back(-6.0 + 12.0 * random.uniform01());
+    c.push_back(std::cos(theta)), s.push_back(std::sin(theta));
+  }
+  // Poses whose first endpoint lies on the field's first and last cell
+  // centres with a neighbour (the bounds test's edges), on a cell line, and
+  // on nothing a number can say.
+  const double first_x = (lookup.centre_x) / lookup.inverse_cell_m, first_y = lookup.centre_y / lookup.inverse_cell_m;
+  const double last_x = (lookup.centre_x + lookup.last_x) / lookup.inverse_cell_m;
+  const double last_y = (lookup.centre_y + lookup.last_y) / lookup.inverse_cell_m;
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const std::vector<std::pair<double, double>> edges{
+      {first_x, first_y}, {last_x, last_y}, {std::nextafter(last_x, 0.0), std::nextafter(last_y, 0.0)},
+      {std::nextafter(first_x, -inf), first_y}, {0.05, 0.3}, {nan, 0.0}, {0.0, nan}, {inf, 0.0}, {-inf, 0.0}, {1e300, -1e300}};
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    x[k * 3] = edges[k].first, y[k * 3] = edges[k].second, c[k * 3] = 1.0, s[k * 3] = 0.0;
+  }
+  std::vector<double> u{0.0}, v{0.0};  // the first beam ends at the scanner
+  for (int b = 1; b < 30; ++b) {
+    const double a = 2.0 * M_PI * random.uniform01(), range = 4.0 * random.uniform01();
+    u.push_back(range * std::cos(a)), v.push_back(range * std::sin(a));
+  }
+  std::size_t inside = 0, outside = 0;
+  for (int i = 0; i < most_poses; ++i) {
+    for (std::size_t b = 0; b < u.size(); ++b) {
+      const double ex = x[i] + c[i] * u[b] - s[i] * v[b], ey = y[i] + s[i] * u[b] + c[i] * v[b];
+      (field.log_likelihood(ex, ey) == lookup.far_log_likelihood ? outside : inside) += 1;
+    }
+  }
+  ASSERT_GT(inside, outside / 4) << "the poses must reach in";  // both branches, many times over
+  ASSERT_GT(outside, inside / 4) << "and out";
+  std::cout << "paths on this processor:";
+  for (const SimdPath path : simd_paths_available()) std::cout << " " << simd_path_name(path);
+  std::cout << "\n";
+  // Lane counts' remainders (0-9, 15-17) and the beam counts a scan may have.
+  for (const std::size_t beams : {0u, 1u, 2u, 7u, 30u}) {
+    const std::vector<double> beam_u(u.begin(), u.begin() + beams), beam_v(v.begin(), v.begin() + beams);
+    for (const std::size_t count : {0u, 1u, 3u, 4u, 5u, 7u, 8u, 9u, 15u, 16u, 17u, 1003u}) {
+      for (const SimdPath path : simd_paths_available()) {
+        std::vector<double> sums(count + 1, -123.0);
+        sum_field_log_likelihoods(lookup, {beam_u.data(), beam_v.data(), beams}, {x.data(), y.data(), c.data(), s.data(), count},
+                                  sums.data(), path);
+        for (std::size_t i = 0; i < count; ++i) {
+          ASSERT_EQ(bits_of(sums[i]), bits_of(plain_sum(field, beam_u, beam_v, x[i], y[i], c[i], s[i])))
+              << simd_path_name(path) << ": pose " << i << " of " << count << ", " << beams << " beams";
+        }
+        ASSERT_EQ(sums[count], -123.0) << "no write past the last pose";
+      }
+    }
+  }
+  // A path the processor lacks is refused, not run.
+  for (const SimdPath path : {SimdPath::kAvx2, SimdPath::kAvx512}) {
+    if (simd_path_available(path)) continue;
+    double sum = 0.0;
+    EXPECT_THROW(sum_field_log_likelihoods(lookup, {u.data(), v.data(), 1}, {x.data(), y.data(), c.data(), s.data(), 1},
+                                           &sum, path),
+                 std::invalid_argument);
+  }
+}
+
+TEST(ScannerPoses, EveryVectorPathGivesTheSineTablesAndPose2sBits) {
+  // Headings all round and far past it, on table entries and between, ±0,
+  // with samples chosen out of order and some left out.
+  RandomStream random(12, "scanner poses");
+  std::vector<Pose2> samples;
+  for (int i = 0; i < 1000; ++i) {
+    const double scale = i % 3 == 0 ? 1e6 : 4.0;
+    samples.push_back({-20.0 + 40.0 * random.uniform01(), -20.0 + 40.0 * random.uniform01(), scale * (random.uniform01() - 0.5)});
+  }
+  const double step = 2.0 * M_PI / SineTable::kSteps;
+  for (const double theta : {0.0, -0.0, step, 0.5 * step, -0.5 * step, M_PI, -M_PI, 1e12, -1e12}) samples.push_back({1.0, 2.0, theta});
+  std::vector<std::uint32_t> chosen;
+  for (std::uint32_t i = 0; i < samples.size(); ++i) {
+    if (i % 7 != 3) chosen.push_back(static_cast<std::uint32_t>(samples.size() - 1 - i));
+  }
+  const SineTable& trig = SineTable::instance();
+  for (const Pose2 X : {Pose2{0.0, 0.0, 0.0}, Pose2{0.12, -0.03, 0.0}, Pose2{0.2, 0.05, -2.9}}) {
+    for (const std::size_t count : {std::size_t{0}, std::size_t{1}, std::size_t{3}, std::size_t{4}, std::size_t{5}, std::size_t{7},
+                                    std::size_t{8}, std::size_t{9}, std::size_t{17}, chosen.size()}) {
+      for (const SimdPath path : simd_paths_available()) {
+        std::vector<double> x(count + 1, -1.0), y(count + 1, -1.0), c(count + 1, -1.0), s(count + 1, -1.0);
+        scanner_poses_of(samples.data(), chosen.data(), count, X, {x.data(), y.data(), c.data(), s.data()}, path);
+        for (std::size_t k = 0; k < count; ++k) {
+          const Pose2& p = samples[chosen[k]];
+          double pc, ps, lc, ls;
+          trig.sincos(p.theta_rad, &pc, &ps);
+          trig.sincos(p.theta_rad + X.theta_rad, &lc, &ls);
+          ASSERT_EQ(bits_of(x[k]), bits_of(p.x_m + pc * X.x_m - ps * X.y_m)) << simd_path_name(path) << " " << k;
+          ASSERT_EQ(bits_of(y[k]), bits_of(p.y_m + ps * X.x_m + pc * X.y_m)) << simd_path_name(path) << " " << k;
+          ASSERT_EQ(bits_of(c[k]), bits_of(lc)) << simd_path_name(path) << " " << k << " at " << p.theta_rad;
+          ASSERT_EQ(bits_of(s[k]), bits_of(ls)) << simd_path_name(path) << " " << k << " at " << p.theta_rad;
+        }
+        ASSERT_EQ(x[count], -1.0) << "no write past the last";
+      }
+    }
+  }
+}
+
+// The laser's whole sensor update on each vector path: the same weights to
+// the bit, over a set with samples in walls, outside the building and of
+// weight zero (left out of the batch), in blocks of uneven fill.
+TEST(LaserWeigher, EveryVectorPathGivesTheSameWeights) {
+  OfficeWithLaser office;
+  LaserScanner scanner = office.scanner(RandomStream(7, "laser"));
+  const Map2D map = build_map(office.world);
+  const MclSettings mcl;
+  const FreeSpace space(map, mcl.map_cell_m, mcl.clearance_m);
+  RandomStream random(8, "weigher poses");
+  Eigen::Vector2d lo, hi;
+  map.bounds(&lo, &hi);
+  std::vector<Pose2> poses;
+  std::vector<double> weights;
+  for (int i = 0; i < 2500; ++i) {
+    // Two in three over the free space; the rest anywhere round the map, walls and outside included.
+    poses.push_back(i % 3 != 0 ? space.sample_pose(random)
+                               : Pose2{lo.x() - 1.0 + (hi.x() - lo.x() + 2.0) * random.uniform01(),
+                                       lo.y() - 1.0 + (hi.y() - lo.y() + 2.0) * random.uniform01(), 7.0 * random.uniform01()});
+    weights.push_back(i % 11 == 0 ? 0.0 : 0.5 + random.uniform01());
+  }
+  const LaserScan scan = scanner.scan(0.0, planar(-2.5, 2.5, 1.2));
+  SampledPoseSettings every_scan;
+  every_scan.update_distance_m = every_scan.update_angle_rad = 0.0;
+  std::vector<std::vector<double>> results;
+  for (const SimdPath path : simd_paths_available()) {
+    LaserWeigher weigher(map, space, scanner.geometry(), LaserModelSettings{}, every_scan);
+    weigher.use_simd_path(path);
+    SampleSet samples(poses, weights);
+    ParallelBlocks threads(2);
+    const Weighing weighing = weigher.weigh_scan(scan, {samples, threads, Pose2{0.05, -0.01, 0.02}, Pose2{}});
+    ASSERT_EQ(weighing.outcome, Weighing::Outcome::kWeighed);
+    results.push_back(samples.weights());
+    results.back().push_back(weighing.total.weight);
+    results.back().push_back(weighing.log_mean_likelihood);
+  }
+  std::size_t zero = 0, positive = 0;
+  for (const double w : results[0]) (w > 0.0 ? positive : zero) += 1;
+  ASSERT_GT(zero, 500u) << "samples left out";  // the walls, outside and the zero weights
+  ASSERT_GT(positive, 100u) << "and samples weighed";
+  for (std::size_t p = 1; p < results.size(); ++p) {
+    for (std::size_t i = 0; i < results[0].size(); ++i) {
+      ASSERT_EQ(bits_of(results[p][i]), bits_of(results[0][i])) << simd_path_name(simd_paths_available()[p]) << " " << i;
+    }
+  }
 }
 
 TEST(LaserLikelihood, TheTruePoseScoresHighestAndBeamsAreSubsampledEvenly) {
