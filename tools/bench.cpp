@@ -19,7 +19,10 @@
 
 #include "estimators/consistency_monitor.h"
 #include "estimators/gaussian_pose.h"
+#include "estimators/free_space.h"
 #include "estimators/laser_likelihood.h"
+#include "estimators/laser_weigher.h"
+#include "estimators/parallel_blocks.h"
 #include "estimators/map_ray_caster.h"
 #include "estimators/monte_carlo_localization.h"
 #include "estimators/planar_pose.h"
@@ -30,6 +33,7 @@
 #include "sim/model/world_map.h"
 #include "estimators/normal_sampler.h"
 #include "estimators/sampled_pose.h"
+#include "estimators/simd_path.h"
 #include "estimators/sonar_cone_table.h"
 #include "estimators/sonar_likelihood_row.h"
 #include "estimators/statistics.h"
@@ -304,11 +308,46 @@ double office_global_real_time_factor(std::size_t count, int threads, bool remem
 // space, 30 beams of a real scan each for the field, 10 for the beam model.
 struct LaserBench {
   double scan_us = 0.0;
-  double field_evaluations_per_second = 0.0;
+  // The field's kernel and the filter's whole update, by each vector path
+  // this processor has, narrowest first.
+  std::vector<std::pair<SimdPath, double>> field_evaluations_per_second, update_evaluations_per_second;
   double beam_evaluations_per_second = 0.0;
   double field_build_s = 0.0;
   std::size_t field_bytes = 0;
 };
+
+// The filter's whole laser update (LaserWeigher::weigh_scan: each sample's
+// scanner pose and heading, the free-space test, Σ log p by the field over
+// 30 beams, the weights' exponentials and their sum) on one thread by
+// `path`, over `poses` with equal weights each time: particle·beam
+// evaluations a second.
+double laser_update_evaluations_per_second(const Map2D& map, const LaserGeometry& laser, const LaserScan& scan,
+                                           const std::vector<Pose2>& poses, SimdPath path) {
+  const MclSettings mcl;
+  const FreeSpace space(map, mcl.map_cell_m, mcl.clearance_m);
+  LaserModelSettings ls;
+  ls.max_beams = 30;
+  SampledPoseSettings every_scan;
+  every_scan.update_distance_m = every_scan.update_angle_rad = 0.0;
+  LaserWeigher weigher(map, space, laser, ls, every_scan);
+  weigher.use_simd_path(path);
+  SampleSet samples(poses);
+  ParallelBlocks one_thread(1);
+  const WeighingSet set{samples, one_thread, Pose2{}, Pose2{}};
+  LaserLikelihood beams_of(map, laser, ls);
+  beams_of.set_scan(scan);
+  const auto beams = static_cast<double>(beams_of.beams_used());
+  const int rounds = 60;
+  double seconds = 0.0, checksum = 0.0;
+  for (int r = 0; r < rounds; ++r) {
+    std::fill(samples.mutable_weights().begin(), samples.mutable_weights().end(), 1.0);
+    const auto start = std::chrono::steady_clock::now();
+    checksum += weigher.weigh_scan(scan, set).total.weight;
+    seconds += seconds_since(start);
+  }
+  if (!std::isfinite(checksum)) std::printf("(non-finite weights)\n");  // keeps the loop
+  return static_cast<double>(rounds) * static_cast<double>(poses.size()) * beams / seconds;
+}
 
 LaserBench laser_figures() {
   LaserBench out;
@@ -342,20 +381,34 @@ LaserBench laser_figures() {
     }
     likelihood.set_scan(scan);
     const int rounds = model == LaserModelSettings::Model::kBeam ? 3 : 60;
-    // A filter has each sample's heading's sine and cosine at hand (its table): not timed here.
-    std::vector<double> cosines, sines;
-    for (const Pose2& p : poses) cosines.push_back(std::cos(p.theta_rad)), sines.push_back(std::sin(p.theta_rad));
-    double checksum = 0.0;
-    start = std::chrono::steady_clock::now();
-    for (int r = 0; r < rounds; ++r) {
-      for (std::size_t i = 0; i < poses.size(); ++i) {
-        checksum += likelihood.log_likelihood(poses[i].x_m, poses[i].y_m, cosines[i], sines[i]);
+    // A filter has each sample's scanner pose, sine and cosine at hand (its table): not timed here.
+    std::vector<double> xs, ys, cosines, sines, sums(poses.size());
+    for (const Pose2& p : poses) {
+      xs.push_back(p.x_m), ys.push_back(p.y_m), cosines.push_back(std::cos(p.theta_rad)), sines.push_back(std::sin(p.theta_rad));
+    }
+    const ScannerPoses at{xs.data(), ys.data(), cosines.data(), sines.data(), poses.size()};
+    const bool field = model == LaserModelSettings::Model::kLikelihoodField;
+    for (const SimdPath path : field ? simd_paths_available() : std::vector<SimdPath>{SimdPath::kScalar}) {
+      likelihood.use_simd_path(path);
+      double checksum = 0.0;
+      start = std::chrono::steady_clock::now();
+      for (int r = 0; r < rounds; ++r) {
+        likelihood.log_likelihoods(at, sums.data());
+        checksum += sums[static_cast<std::size_t>(r) % sums.size()];
+      }
+      const double rate = static_cast<double>(rounds) * static_cast<double>(poses.size()) *
+                          static_cast<double>(likelihood.beams_used()) / seconds_since(start);
+      if (!std::isfinite(checksum)) std::printf("(non-finite likelihood)\n");  // keeps the loop
+      if (field) {
+        out.field_evaluations_per_second.emplace_back(path, rate);
+      } else {
+        out.beam_evaluations_per_second = rate;
       }
     }
-    const double rate = static_cast<double>(rounds) * static_cast<double>(poses.size()) *
-                        static_cast<double>(likelihood.beams_used()) / seconds_since(start);
-    if (!std::isfinite(checksum)) std::printf("(non-finite likelihood)\n");  // keeps the loop
-    (model == LaserModelSettings::Model::kBeam ? out.beam_evaluations_per_second : out.field_evaluations_per_second) = rate;
+  }
+  for (const SimdPath path : simd_paths_available()) {
+    out.update_evaluations_per_second.emplace_back(
+        path, laser_update_evaluations_per_second(map, scanner.geometry(), scan, poses, path));
   }
   return out;
 }
@@ -544,20 +597,40 @@ int run_bench(const std::string& scenario_path, int repeats) {
                 kind == NormalSamplerKind::kPolar ? "polar:" : "table:", rate / 1e6, ks);
   }
   {
-    std::vector<double> scan_us, field, beam, laser_rtf;
-    LaserBench last;
+    std::vector<double> scan_us, beam, laser_rtf;
+    std::vector<LaserBench> runs;
     for (int r = 0; r < repeats; ++r) {
-      last = laser_figures();
-      scan_us.push_back(last.scan_us);
-      field.push_back(last.field_evaluations_per_second);
-      beam.push_back(last.beam_evaluations_per_second);
+      runs.push_back(laser_figures());
+      scan_us.push_back(runs.back().scan_us);
+      beam.push_back(runs.back().beam_evaluations_per_second);
       laser_rtf.push_back(scenario_real_time_factor("office_global_laser"));
     }
+    // The median over the repeats of row k of a per-path list.
+    const auto median_of = [&](auto member, std::size_t k) {
+      std::vector<double> rates;
+      for (const LaserBench& run : runs) rates.push_back((run.*member)[k].second);
+      return median(rates);
+    };
     std::printf("  laser scan, office.yaml:          %6.1f us to simulate (181 Bullet rays, the beam model's draws)\n", median(scan_us));
-    std::printf("  laser update, office.yaml, million particle-beam evaluations per second on one core, 10,000 poses:\n"
-                "    likelihood field (30 beams):   %6.1f  (its table: %.2f s to build, %.1f MB)\n"
-                "    beam model (10 beams):         %6.2f  (a ray cast each)\n",
-                median(field) / 1e6, last.field_build_s, static_cast<double>(last.field_bytes) / 1e6, median(beam) / 1e6);
+    std::printf("  laser update, office.yaml, on one core, 10,000 poses over the free space, 30 beams (10 for the beam model):\n"
+                "                                    million particle-beam evaluations a second, and ns each\n");
+    for (std::size_t k = 0; k < runs.back().field_evaluations_per_second.size(); ++k) {
+      const double rate = median_of(&LaserBench::field_evaluations_per_second, k);
+      std::printf("    field's kernel, %-7s          %6.1f  %5.2f ns  (Σ log p at given scanner poses)\n",
+                  (std::string(simd_path_name(runs.back().field_evaluations_per_second[k].first)) + ":").c_str(),
+                  rate / 1e6, 1e9 / rate);
+    }
+    for (std::size_t k = 0; k < runs.back().update_evaluations_per_second.size(); ++k) {
+      const double rate = median_of(&LaserBench::update_evaluations_per_second, k);
+      const SimdPath path = runs.back().update_evaluations_per_second[k].first;
+      std::printf("    filter's update, %-7s         %6.1f  %5.2f ns  (weigh_scan whole: scanner poses, free space, weights)%s\n",
+                  (std::string(simd_path_name(path)) + ":").c_str(), rate / 1e6, 1e9 / rate,
+                  path == best_simd_path() ? ", a filter's path here" : "");
+    }
+    std::printf("    the field's table:              %.2f s to build, %.1f MB\n"
+                "    beam model's kernel:           %6.2f  %5.0f ns  (a ray cast each)\n",
+                runs.back().field_build_s, static_cast<double>(runs.back().field_bytes) / 1e6, median(beam) / 1e6,
+                1e9 / median(beam));
     std::printf("  office_global_laser, full run:    %6.1fx real time with 10,000 samples (the cores this process may use)\n",
                 median(laser_rtf));
   }
