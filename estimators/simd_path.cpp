@@ -2,6 +2,7 @@
 #include "estimators/simd_path.h"
 
 #include <algorithm>
+#include <cstdlib>
 
 namespace driftlab {
 
@@ -15,7 +16,7 @@ std::vector<SimdPath> detect() {
   if (__builtin_cpu_supports("avx2")) paths.push_back(SimdPath::kAvx2);
   if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl")) paths.push_back(SimdPath::kAvx512);
 #endif
-  return paths;
+  return simd_paths_capped(paths, std::getenv(kSimdCapVariable));
 }
 }  // namespace
 
@@ -33,6 +34,20 @@ std::optional<SimdPath> simd_path_named(const std::string& name) {
     if (name == simd_path_name(path)) return path;
   }
   return std::nullopt;
+}
+
+std::vector<SimdPath> simd_paths_capped(std::vector<SimdPath> detected, const char* cap) {
+  if (cap == nullptr) return detected;
+  if (const std::optional<SimdPath> widest = simd_path_named(cap)) {
+    while (detected.size() > 1 && detected.back() > *widest) detected.pop_back();
+  }
+  return detected;
+}
+
+std::string simd_cap_error() {
+  const char* cap = std::getenv(kSimdCapVariable);
+  if (cap == nullptr || *cap == '\0' || simd_path_named(cap)) return "";  // set empty: unset
+  return std::string(kSimdCapVariable) + "='" + cap + "': not a vector path (scalar, avx2 or avx512)";
 }
 
 const std::vector<SimdPath>& simd_paths_available() {

@@ -19,9 +19,21 @@ enum class SimdPath {
   kAvx512,  // 8 doubles a vector, masked gathers (x86-64 AVX-512 F and VL)
 };
 
+// The environment variable that caps the widest path (scalar, avx2,
+// avx512): to time a narrower one, or to see a run's result on it.
+inline constexpr const char* kSimdCapVariable = "DRIFTLAB_SIMD";
+
 const char* simd_path_name(SimdPath path);
 std::optional<SimdPath> simd_path_named(const std::string& name);
-// The paths this processor can run, narrowest first (kScalar always).
+// When DRIFTLAB_SIMD is set to no path's name, what is wrong, in one line
+// (the command line and the Python module refuse it: a cap misspelt would
+// go unnoticed); otherwise (unset, empty or a name) empty.
+std::string simd_cap_error();
+// `detected` (narrowest first) less the paths wider than `cap` names; all
+// of them for no cap (nullptr or empty) or one that names no path.
+std::vector<SimdPath> simd_paths_capped(std::vector<SimdPath> detected, const char* cap);
+// The paths this processor can run, narrowest first (kScalar always), none
+// wider than DRIFTLAB_SIMD names (an unknown name caps nothing: see simd_cap_error).
 const std::vector<SimdPath>& simd_paths_available();
 bool simd_path_available(SimdPath path);
 // The widest of them.

@@ -109,6 +109,8 @@ add_test(NAME ReplayLoadsNeitherBulletNorOSMesa
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loads_no_simulator_libraries.sh $<TARGET_FILE:replay_without_simulator_test>)
 add_test(NAME OsmesaIsLoadedByTheFirstSnapshot
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/loads_osmesa_on_first_use.sh $<TARGET_FILE:driftlab>)
+add_test(NAME SameHashOnEveryVectorPath
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/same_hash_on_every_vector_path.sh $<TARGET_FILE:driftlab>)
 driftlab_test(snapshot_test LINKS driftlab_render SOURCES snapshot_test.cpp)
 driftlab_test(map_ray_caster_test LINKS driftlab_model SOURCES map_ray_caster_test.cpp)
 driftlab_test(sonar_ring_test LINKS driftlab_physics SOURCES sonar_ring_test.cpp)
@@ -262,7 +264,7 @@ endif()
 set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeitherBulletNorOSMesa OsmesaIsLoadedByTheFirstSnapshot PythonClientModule
                      JsonOutputsMatchTheirSchemas PROPERTIES LABELS "quick;${sanitizer_label}")
 set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
-                     SlurmTestsCleanup BagsAndRosPython PROPERTIES LABELS "scenario;${sanitizer_label}")
+                     SlurmTestsCleanup BagsAndRosPython SameHashOnEveryVectorPath PROPERTIES LABELS "scenario;${sanitizer_label}")
 # The SDK's examples and the packages: a plugin built against an instrumented install would need the
 # sanitizers' flags of its own, and nobody ships an instrumented package.
 set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage DebianPackagesWorkFromAnEmptyRoot

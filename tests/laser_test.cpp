@@ -374,6 +374,20 @@ TEST(LikelihoodFieldBatch, EveryVectorPathGivesThePlainLoopsBitsInsideOutsideAnd
   }
 }
 
+TEST(SimdPath, DriftlabSimdCapsTheWidestPathAndAnUnknownNameCapsNothing) {
+  using P = SimdPath;
+  const std::vector<P> all{P::kScalar, P::kAvx2, P::kAvx512};
+  EXPECT_EQ(simd_paths_capped(all, nullptr), all);
+  EXPECT_EQ(simd_paths_capped(all, "scalar"), std::vector<P>{P::kScalar});
+  EXPECT_EQ(simd_paths_capped(all, "avx2"), (std::vector<P>{P::kScalar, P::kAvx2}));
+  EXPECT_EQ(simd_paths_capped(all, "avx512"), all);
+  EXPECT_EQ(simd_paths_capped({P::kScalar, P::kAvx2}, "avx512"), (std::vector<P>{P::kScalar, P::kAvx2}));
+  EXPECT_EQ(simd_paths_capped(all, "sse9"), all);  // refused where it is read (simd_cap_error)
+  EXPECT_EQ(simd_paths_capped(all, ""), all);
+  for (const P path : all) EXPECT_EQ(simd_path_named(simd_path_name(path)), path);
+  EXPECT_FALSE(simd_path_named("AVX2").has_value());
+}
+
 TEST(ScannerPoses, EveryVectorPathGivesTheSineTablesAndPose2sBits) {
   // Headings all round and far past it, on table entries and between, ±0,
   // with samples chosen out of order and some left out.

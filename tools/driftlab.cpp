@@ -45,6 +45,7 @@
 #include <unistd.h>
 
 #include "estimators/calibration.h"
+#include "estimators/simd_path.h"
 #include "sim/config/build_info.h"
 #include "sim/config/config_error.h"
 #include "sim/config/install_layout.h"
@@ -691,6 +692,10 @@ int main(int argc, char** argv) {
   if (chosen == commands.end()) return kExitBadInput;  // require_subcommand(1) leaves none unparsed
   if (const auto empty = empty_value(*chosen->app)) {
     std::fprintf(stderr, "%s\n", empty->c_str());
+    return kExitBadInput;
+  }
+  if (const std::string cap = driftlab::simd_cap_error(); !cap.empty()) {
+    std::fprintf(stderr, "driftlab: %s\n", cap.c_str());
     return kExitBadInput;
   }
   if (chosen->app->get_group().empty()) return chosen->execute();  // completion, manual: a script, not a command's output

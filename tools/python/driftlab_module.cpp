@@ -30,6 +30,7 @@
 
 #include "estimators/map_ray_caster.h"
 #include "estimators/random_stream.h"
+#include "estimators/simd_path.h"
 #include "sim/config/build_info.h"
 #include "sim/config/config_error.h"
 #include "sim/config/install_layout.h"
@@ -472,6 +473,8 @@ void translate_errors() {
 PYBIND11_MODULE(_driftlab, m) {
   m.doc() = "driftlab's C++ under the Python module driftlab (use driftlab, not this)";
   py::module_::import("numpy");
+  // A vector-path cap that names none would otherwise be run past unread, as the command line refuses it.
+  if (const std::string cap = simd_cap_error(); !cap.empty()) throw py::value_error("driftlab: " + cap);
   translate_errors();
   set_python_estimator_maker(make_named_python);
   // Installed (PREFIX/lib/python3/dist-packages/driftlab/), its data are PREFIX's, not python3's prefix's.
