@@ -21,6 +21,7 @@ add_library(driftlab_estimators STATIC
   scanner_poses.cpp
   simd_path.cpp
   laser_likelihood.cpp
+  laser_field_moments.cpp
   sonar_beam.cpp
   free_space.cpp
   sonar_cone_table.cpp

@@ -19,16 +19,34 @@ LaserModelSettings with_range(LaserModelSettings settings, const LaserGeometry& 
 }  // namespace
 
 LaserLikelihood::LaserLikelihood(const Map2D& map, const LaserGeometry& geometry, const LaserModelSettings& settings)
-    : geometry_(geometry), settings_(with_range(settings, geometry)), model_(settings_.beam) {
+    : geometry_(geometry), settings_(with_range(settings, geometry)), model_(settings_.beam), caster_(map) {
   if (settings_.model == LaserModelSettings::Model::kLikelihoodField) {
     // Past max_distance from the map's bounds every distance is capped: the
     // field needs no more margin than that to be exact everywhere.
     LikelihoodFieldSettings field = settings_.field;
     field.margin_m = field.max_distance_m + field.cell_m;
     field_ = std::make_unique<LikelihoodField>(map, settings_.beam, field);
-  } else {
-    caster_ = std::make_unique<MapRayCaster>(map);
+    field_cell_m_ = field.cell_m;
   }
+}
+
+FieldScoreMoments LaserLikelihood::field_score_moments(double x_m, double y_m, double c, double s,
+                                                       const LaserBeamModel& sensor) const {
+  if (!field_) throw std::logic_error("laser likelihood: moments are the likelihood field's");
+  FieldScoreMoments scan;
+  for (const Beam& beam : beams_) {
+    const Eigen::Vector2d direction(c * beam.cos_a - s * beam.sin_a, s * beam.cos_a + c * beam.sin_a);
+    double t = 0.0;
+    std::uint32_t segment = 0;
+    const double range = sensor.parameters().range_max_m;
+    const double z_true = caster_.first_hit({x_m, y_m}, direction, range, &t, &segment)
+                              ? t
+                              : std::numeric_limits<double>::infinity();
+    const FieldScoreMoments one = field_beam_score_moments(*field_, field_cell_m_, sensor, x_m, y_m, direction.x(),
+                                                           direction.y(), z_true, geometry_.range_min_m);
+    scan.mean += one.mean, scan.variance += one.variance;
+  }
+  return scan;
 }
 
 bool LaserLikelihood::set_scan(const LaserScan& scan) {
@@ -80,7 +98,7 @@ double LaserLikelihood::log_likelihood(double x_m, double y_m, double c, double 
     const Eigen::Vector2d direction(c * beam.cos_a - s * beam.sin_a, s * beam.cos_a + c * beam.sin_a);
     double t = 0.0;
     std::uint32_t segment = 0;
-    const double z_true = caster_->first_hit({x_m, y_m}, direction, geometry_.range_max_m, &t, &segment)
+    const double z_true = caster_.first_hit({x_m, y_m}, direction, geometry_.range_max_m, &t, &segment)
                               ? t
                               : std::numeric_limits<double>::infinity();
     sum += std::log(model_.likelihood(beam.range_m, z_true));

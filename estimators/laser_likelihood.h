@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "estimators/laser_beam_model.h"
+#include "estimators/laser_field_moments.h"
 #include "estimators/laser_model_settings.h"
 #include "estimators/laser_scan.h"
 #include "estimators/likelihood_field.h"
@@ -43,6 +44,10 @@ class LaserLikelihood {
   // The same at each of `poses`, into sums[i]: the field's by its batch
   // (likelihood_field_batch.h), the same bits as one pose at a time.
   void log_likelihoods(const ScannerPoses& poses, double* sums) const;
+  // Field model only: the mean and variance log_likelihood(x, y, c, s)
+  // would have over scans that `sensor` reads at that pose, each used beam
+  // cast in the map for its z* (laser_field_moments.h).
+  FieldScoreMoments field_score_moments(double x_m, double y_m, double c, double s, const LaserBeamModel& sensor) const;
   // The vector path the field's batch takes: the best this processor has,
   // unless set (std::invalid_argument for one it lacks).
   void use_simd_path(SimdPath path);
@@ -60,7 +65,8 @@ class LaserLikelihood {
   LaserModelSettings settings_;
   LaserBeamModel model_;
   std::unique_ptr<LikelihoodField> field_;  // the field model's
-  std::unique_ptr<MapRayCaster> caster_;    // the beam model's
+  MapRayCaster caster_;                     // the beam model's z*, and the field's moments'
+  double field_cell_m_ = 0.0;
   std::vector<Beam> beams_;
   std::vector<double> beam_u_m_, beam_v_m_;  // beams_' endpoints, for the batch
   SimdPath simd_path_ = best_simd_path();

@@ -4,20 +4,31 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "estimators/scanner_poses.h"
 
 namespace driftlab {
 
 LaserWeigher::LaserWeigher(const Map2D& map, const FreeSpace& free_space, const LaserGeometry& laser,
-                           const LaserModelSettings& settings, const SampledPoseSettings& update_thresholds)
+                           const LaserModelSettings& settings, const SampledPoseSettings& update_thresholds,
+                           const std::optional<LaserBeamModelParameters>& test_sensor)
     : free_space_(free_space),
       likelihood_(map, laser, settings),
       laser_base_(laser.X_base_laser),
       update_distance_m_(update_thresholds.update_distance_m),
-      update_angle_rad_(update_thresholds.update_angle_rad) {}
+      update_angle_rad_(update_thresholds.update_angle_rad) {
+  if (test_sensor) {
+    if (settings.model != LaserModelSettings::Model::kLikelihoodField) {
+      throw std::invalid_argument("laser weigher: the consistency test needs the likelihood field's moments");
+    }
+    LaserBeamModelParameters sensor = *test_sensor;
+    sensor.range_max_m = laser.range_max_m;
+    test_sensor_.emplace(sensor);
+  }
+}
 
-double LaserWeigher::score_block(std::size_t b, const WeighingSet& set, const Pose2& X_sample_laser) {
+double LaserWeigher::score_block(std::size_t b, const WeighingSet& set, const Pose2& X_sample_laser, TestSums* test) {
   const std::size_t first = b * kSampleBlock, end = set.block_end(b);
   const std::vector<Pose2>& poses = set.samples.poses();
   const std::vector<double>& weights = set.samples.weights();
@@ -46,7 +57,43 @@ double LaserWeigher::score_block(std::size_t b, const WeighingSet& set, const Po
     log_likelihoods_[i] = l;
     most = std::max(most, l);
   }
+  if (test) {
+    TestSums t;
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t i = first + chosen[k];
+      const double w = weights[i];
+      const Pose2& p = poses[i];
+      t.weight += w, t.score += w * sums[k];
+      t.x += w * p.x_m, t.y += w * p.y_m, t.xx += w * p.x_m * p.x_m, t.yy += w * p.y_m * p.y_m;
+      t.scanner_x += w * at.x_m[k], t.scanner_y += w * at.y_m[k];
+      t.scanner_cos += w * at.cos_theta[k], t.scanner_sin += w * at.sin_theta[k];
+    }
+    *test = t;
+  }
   return most;
+}
+
+WeighingSums LaserWeigher::test_sums(const std::vector<TestSums>& blocks) const {
+  TestSums all;
+  for (const TestSums& t : blocks) {
+    all.weight += t.weight, all.score += t.score;
+    all.x += t.x, all.y += t.y, all.xx += t.xx, all.yy += t.yy;
+    all.scanner_x += t.scanner_x, all.scanner_y += t.scanner_y;
+    all.scanner_cos += t.scanner_cos, all.scanner_sin += t.scanner_sin;
+  }
+  WeighingSums sums;
+  if (!(all.weight > 0.0)) return sums;
+  // The scan's expected score where the samples put the scanner on average
+  // (a set the test judges is compact: MclSettings::recovery_spread_m).
+  const double heading = std::atan2(all.scanner_sin, all.scanner_cos);
+  const FieldScoreMoments expected =
+      likelihood_.field_score_moments(all.scanner_x / all.weight, all.scanner_y / all.weight, std::cos(heading),
+                                      std::sin(heading), *test_sensor_);
+  sums.tested_weight = all.weight;
+  sums.tested_deviation = all.score - all.weight * expected.mean;
+  sums.tested_variance = all.weight * expected.variance;
+  sums.tested_x = all.x, sums.tested_y = all.y, sums.tested_xx = all.xx, sums.tested_yy = all.yy;
+  return sums;
 }
 
 void LaserWeigher::use_simd_path(SimdPath path) {
@@ -78,7 +125,12 @@ Weighing LaserWeigher::weigh_scan(const LaserScan& scan, const WeighingSet& set)
   chosen_.resize(n);
   const std::size_t blocks = set.blocks();
   block_partials_.resize(blocks);
-  set.parallel.run(blocks, [&](std::size_t b) { block_partials_[b] = score_block(b, set, X_sample_laser); });
+  const bool testing = set.consistency_test && test_sensor_;
+  block_tests_.assign(testing ? blocks : 0, TestSums{});
+  set.parallel.run(blocks, [&](std::size_t b) {
+    block_partials_[b] = score_block(b, set, X_sample_laser, testing ? &block_tests_[b] : nullptr);
+  });
+  if (testing) result.total = test_sums(block_tests_);
   double most = -std::numeric_limits<double>::infinity();
   for (const double m : block_partials_) most = std::max(most, m);
   if (std::isfinite(most)) {

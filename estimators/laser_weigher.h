@@ -24,8 +24,14 @@ namespace driftlab {
 class LaserWeigher final : public SampleWeigher {
  public:
   // `laser` must be present. `free_space` must outlive the weigher (the filter owns both).
+  // With `test_sensor`, a weighed scan also gives the consistency test its
+  // sums (WeighingSet::consistency_test): Σw·(Σ log p − its mean) over the
+  // possible samples, the mean and variance being the field's own moments
+  // (laser_field_moments.h) at the samples' mean scanner pose, ranges read
+  // as `test_sensor` says (its range_max is the laser's).
   LaserWeigher(const Map2D& map, const FreeSpace& free_space, const LaserGeometry& laser,
-               const LaserModelSettings& settings, const SampledPoseSettings& update_thresholds);
+               const LaserModelSettings& settings, const SampledPoseSettings& update_thresholds,
+               const std::optional<LaserBeamModelParameters>& test_sensor = std::nullopt);
 
   Weighing weigh_scan(const LaserScan& scan, const WeighingSet& set) override;
   // The vector path of the scanner's poses and the field's batch
@@ -38,8 +44,18 @@ class LaserWeigher final : public SampleWeigher {
   Pose2 laser_base_;
   double update_distance_m_ = 0.0, update_angle_rad_ = 0.0;
   std::optional<Pose2> weighed_at_;     // the odometry's pose at the last scan weighed
-  // Block b's samples (from b · kSampleBlock): each one's log w + Σ log p, and the largest.
-  double score_block(std::size_t b, const WeighingSet& set, const Pose2& X_sample_laser);
+  // The consistency test's sums of a block, over its possible samples (prior weight w).
+  struct TestSums {
+    double weight = 0.0, score = 0.0;                  // Σw, Σw·Σ log p
+    double x = 0.0, y = 0.0, xx = 0.0, yy = 0.0;       // Σw·x, Σw·y, Σw·x², Σw·y² of the samples
+    double scanner_x = 0.0, scanner_y = 0.0;           // Σw·x, Σw·y of their scanner's position
+    double scanner_cos = 0.0, scanner_sin = 0.0;       // Σw·cos θ, Σw·sin θ of its heading
+  };
+  // Block b's samples (from b · kSampleBlock): each one's log w + Σ log p,
+  // and the largest; with `test`, the test's sums too.
+  double score_block(std::size_t b, const WeighingSet& set, const Pose2& X_sample_laser, TestSums* test);
+  // The weighed scan's test sums, from the blocks' (in block order).
+  WeighingSums test_sums(const std::vector<TestSums>& blocks) const;
 
   std::vector<double> log_likelihoods_; // a scan's, one a sample
   // Per block, from its first index on: its possible samples (by their place
@@ -47,6 +63,8 @@ class LaserWeigher final : public SampleWeigher {
   std::vector<std::uint32_t> chosen_;
   std::vector<double> scanner_x_m_, scanner_y_m_, scanner_cos_, scanner_sin_, sums_;
   SimdPath simd_path_ = best_simd_path();
+  std::optional<LaserBeamModel> test_sensor_;
+  std::vector<TestSums> block_tests_;
   std::vector<double> block_partials_;  // one a block: a scan's largest log w + Σ log p, then its weight sum
 };
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 
 #include "estimators/consistency_monitor.h"
 #include "estimators/laser_model_settings.h"
@@ -67,6 +68,10 @@ struct MclSettings {
   ConsistencyMonitorSettings recovery_test;
   double recovery_injected_share = 1.0;
   double recovery_spread_m = 1.0;  // tested only while the samples' position spread (RMS) is under this
+  // On the laser, the model of the ranges whose field-score moments the test
+  // expects (laser_field_moments.h): the laser model's own (laser.beam) when
+  // absent, whose σ a filter may widen for the field beyond the sensor's.
+  std::optional<LaserBeamModelParameters> laser_test_sensor;
   // kAugmentedMcl (Table 8.3): averages of the readings' likelihood; lost
   // when w_fast/w_slow falls below the threshold (Table 8.3 uses 1).
   double recovery_alpha_slow = 0.001;

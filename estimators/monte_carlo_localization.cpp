@@ -59,10 +59,16 @@ MonteCarloLocalization::MonteCarloLocalization(std::string name, DiffDriveGeomet
     weigher_ = std::make_unique<SonarWeigher>(*map, free_space_, settings_, std::move(sonars_base), consistency_test);
     consistency_monitor_ = monitor.get();
   } else {
-    weigher_ = std::make_unique<LaserWeigher>(*map, free_space_, laser, settings_.laser, this->settings());
+    std::optional<LaserBeamModelParameters> test_sensor;
     if (consistency_test) {
-      throw std::invalid_argument("mcl: the consistency test weighs sonar readings; on the laser, use augmented_mcl");
+      // The scanner's own rate bounds the scans weighed a second, unless the settings say otherwise.
+      if (!(settings_.recovery_test.readings_per_second > 0.0)) {
+        settings_.recovery_test.readings_per_second = 1.0 / laser.period_s;
+      }
+      test_sensor = settings_.laser_test_sensor ? *settings_.laser_test_sensor : settings_.laser.beam;
+      consistency_monitor_.emplace(settings_.recovery_test);
     }
+    weigher_ = std::make_unique<LaserWeigher>(*map, free_space_, laser, settings_.laser, this->settings(), test_sensor);
   }
   SampleSet& set = mutable_samples();
   if (settings_.global) {

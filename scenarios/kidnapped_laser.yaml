@@ -1,15 +1,16 @@
 # kidnapped with the laser: the robot is carried from the corridor into a
 # room at 15 s. The filter weighs the laser through the likelihood field;
-# the recovery is augmented MCL's (Probabilistic Robotics, Table 8.3, as
-# AMCL): short- and long-term averages of the scans' likelihood per beam,
-# and free-space samples injected while the short one falls below the long.
-# (The consistency test weighs sonar readings against the sonar model's
-# own moments; it has no laser counterpart here.)
+# the recovery is the consistency test, as the sonar filter's in
+# kidnapped.yaml: each weighed scan's field score at the samples against
+# the mean and variance the laser model predicts for it at their mean pose
+# (docs/model.md, "The laser's consistency test"), alarms re-tested on as
+# many fresh scans, at the level that lets 0.1 confirmed false alarms an
+# hour through under a right belief.
 name: kidnapped_laser
 description: Markov localization on the laser recovers after the robot is carried from the corridor into a room.
 world: ../worlds/office.yaml
 robot: ../robots/pioneer3dx.urdf
-seed: 2  # chosen when seed 1 did not recover; both do now (below)
+seed: 2  # chosen when seed 1 did not recover under augmented MCL; both do now (below)
 duration_s: 45.0
 start: {x: -8.0, y: 0.2, theta: 0.0}
 controller: {max_speed_m_s: 0.4, accel_m_s2: 0.5, max_rot_speed_rad_s: 1.0, rot_accel_rad_s2: 2.0}
@@ -36,19 +37,22 @@ estimators:
     correction: {distance_scale: 0.9999556, turn_scale: 0.99978317, drift_rad_per_m: -0.0002445}
     sensor: laser
     laser_model: {type: likelihood_field, max_beams: 30, sigma_hit_m: 0.5}
-    recovery: {method: augmented_mcl, ratio_threshold: 0.8}
+    recovery: {method: consistency_test}
 
 # Seeds 1-20 (`driftlab sweep scenarios/kidnapped_laser.yaml --check`): the
-# filter finds the robot again in 11 of 20 (at 17.8 s median, 2.8 s after
-# the carry; 22 s the 95th percentile; over 20 seeds the rate is known to
-# about ±0.2); in the others the injected samples
-# settle in the room that mirrors the robot's across the corridor, or the
-# averages never fall far enough. The sonar filter of `kidnapped`, whose
-# consistency test re-tests its alarms, recovers in 20 of 20. The ratio
-# threshold is 0.8 (0.5 never fires here: w_fast/w_slow bottoms out at 0.52).
-# A set none of whose samples the scan allows is replaced whole. The gate
-# holds what the filter does, not what it should: a rate whose Wilson
-# interval lies wholly below 0.4 fails.
+# filter finds the robot again in 19 of 20 (at 28.3 s median, 13 s after
+# the carry: the first alarm 4-5 s after it, the re-test's 32 fresh scans
+# 7-8 s more; 29.7 s the 95th percentile), and in 37 of seeds
+# 21-60. Augmented MCL (`recovery: {method: augmented_mcl,
+# ratio_threshold: 0.8}`) recovered in 11 of 20. The seeds that fail have
+# their set settle in the room that mirrors the robot's across the
+# corridor, which the scans cannot tell apart before the robot leaves it.
+# The same test with the scanner's own 1 cm in its model (`sensor:
+# {sigma_hit_m: 0.01}`) confirms 4 s sooner, while the robot still turns
+# in the room, and recovers in only 11: the injected set settles in the
+# mirror room sooner than the robot's path can tell the two apart. The
+# gate: a rate whose Wilson interval lies wholly below 0.9 fails (16 of 20
+# passes, 15 fails).
 expect:
   mcl:
     converged: {min: 1}
@@ -59,5 +63,5 @@ expect:
 expect_sweep:
   seeds: 20
   mcl:
-    converged_rate: {min: 0.4}
+    converged_rate: {min: 0.9}
     convergence_time_s: {p95: {max: 35.0}}

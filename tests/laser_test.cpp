@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 
 #include "estimators/laser_beam_model.h"
+#include "estimators/laser_field_moments.h"
 #include "estimators/laser_likelihood.h"
 #include "estimators/likelihood_field.h"
 #include "estimators/free_space.h"
@@ -54,9 +55,16 @@ struct OfficeWithLaser {
   PhysicsWorld physics{world, PhysicsSettings{}};
 
   LaserScanner scanner(RandomStream random, double sigma_hit_m = LaserBeamModelParameters{}.sigma_hit_m) {
+    LaserBeamModelParameters model;
+    model.sigma_hit_m = sigma_hit_m;
+    return scanner_reading(model, std::move(random));
+  }
+  // A scanner whose readings follow `model` (its range is the robot's laser's).
+  LaserScanner scanner_reading(const LaserBeamModelParameters& model, RandomStream random) {
     LaserSettings settings;
     settings.enabled = true;
-    settings.model.sigma_hit_m = sigma_hit_m;
+    settings.model = model;
+    settings.model.range_max_m = robot.laser->range_max_m;
     return LaserScanner(physics, robot, settings, std::move(random));
   }
 };
@@ -499,6 +507,46 @@ TEST(LaserLikelihood, TheTruePoseScoresHighestAndBeamsAreSubsampledEvenly) {
     LaserScan short_scan = scan;
     short_scan.ranges_m.pop_back();
     EXPECT_FALSE(likelihood.set_scan(short_scan));
+  }
+}
+
+// The field's per-scan moments (laser_field_moments.h) against scans that
+// follow the model they assume: at each pose, 1500 scans from a scanner
+// reading as the filter's laser model says, each scan's score standardized
+// by the moments of its own used beams. Right moments give a mean of 0
+// (standard error 1/√1500 = 0.026: bound 0.13, 5 of them) and a variance of
+// 1 (the standardized score is nearly normal, a sum of 30 beams: standard
+// error √(2/1500) = 0.037; bound 0.15, 4 of them). A bin of the sum or a
+// beam's conditioning wrong by a tenth of a nat moves the mean past the bound.
+TEST(LaserFieldMoments, TheFieldsScoreOfScansThatFollowTheModelHasTheMomentsDerived) {
+  OfficeWithLaser office;
+  const Map2D map = build_map(office.world);
+  const LaserModelSettings ls;  // σ 0.2, z_hit 0.85: the filter's own belief, which the scans now follow
+  LaserScanner scanner = office.scanner_reading(ls.beam, RandomStream(9, "moments"));
+  LaserLikelihood likelihood(map, scanner.geometry(), ls);
+  LaserBeamModelParameters sensor = ls.beam;
+  sensor.range_max_m = scanner.geometry().range_max_m;
+  const LaserBeamModel model(sensor);
+  const int scans = 1500;
+  // In a room, in the corridor facing along it, and near a wall (beams short and long, some past the range).
+  for (const auto& [x, y, theta] : {std::tuple{-2.5, 2.5, 1.2}, {-6.0, 0.2, 0.0}, {1.0, -2.0, 2.5}}) {
+    const Eigen::Isometry3d X_map_base = planar(x, y, theta);
+    const Eigen::Isometry3d X_map_laser = X_map_base * office.robot.laser->X_base_laser;
+    const double lx = X_map_laser.translation().x(), ly = X_map_laser.translation().y();
+    double sum = 0.0, squares = 0.0, mean_score = 0.0;
+    for (int k = 0; k < scans; ++k) {
+      ASSERT_TRUE(likelihood.set_scan(scanner.scan(0.1 * k, X_map_base)));
+      const double score = likelihood.log_likelihood(lx, ly, std::cos(theta), std::sin(theta));
+      const FieldScoreMoments expected = likelihood.field_score_moments(lx, ly, std::cos(theta), std::sin(theta), model);
+      ASSERT_GT(expected.variance, 0.0);
+      const double z = (score - expected.mean) / std::sqrt(expected.variance);
+      sum += z, squares += z * z, mean_score += score / scans;
+    }
+    const double mean = sum / scans, variance = squares / scans - mean * mean;
+    std::printf("[ figure ] field score at (%.1f, %.1f, %.1f): mean %.2f nats over %zu beams; standardized mean %.4f, variance %.4f\n",
+                x, y, theta, mean_score, likelihood.beams_used(), mean, variance);
+    EXPECT_NEAR(mean, 0.0, 0.13) << x << ", " << y;
+    EXPECT_NEAR(variance, 1.0, 0.15) << x << ", " << y;
   }
 }
 

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "sim/estimator_types/mcl_type.h"
 #include "sim/run/scenario.h"
 #include "sim/run/scenario_runner.h"
 #include "sim/sweep/sweep_record.h"
@@ -83,6 +84,41 @@ TEST(LaserScenarios, HoldTheirSweepGates) {
                                              " -j 2 --check --out " + dir.path("sweep"));
     EXPECT_EQ(sweep.exit_code, 0) << name << ": " << sweep.out;
   }
+}
+
+// The laser's consistency test under a right belief: corridor_tracking_laser's
+// field filter with the test armed (its defaults) over seeds 1-5, 7 minutes
+// of tracking along a corridor that looks alike all along, raises no alarm;
+// kidnapped_laser's alarms after the carry and confirms it before the robot
+// stops, and the filter ends where the robot is.
+TEST(LaserScenarios, TheConsistencyTestStaysQuietWhileTrackingAndConfirmsTheCarry) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    Scenario scenario = load_scenario(source_path("scenarios/corridor_tracking_laser.yaml"));
+    scenario.seed = seed;
+    for (EstimatorConfig& estimator : scenario.estimators) {
+      auto* mcl = estimator.settings_as<MclTypeSettings>();
+      if (estimator.name != "mcl" || mcl == nullptr) continue;
+      mcl->mcl.recovery = MclSettings::RecoveryMethod::kConsistencyTest;
+      mcl->mcl.recovery_test.readings_per_second = 0.0;  // the scanner's rate, as the scenario key's default
+    }
+    const RunResult result = run_scenario(scenario);
+    for (const RunEvent& event : result.events) {
+      EXPECT_EQ(event.what.find("recovery"), std::string::npos) << "seed " << seed << " at " << event.t_s << ": " << event.what;
+    }
+  }
+  const RunResult kidnapped = run_scenario(load_scenario(source_path("scenarios/kidnapped_laser.yaml")));
+  std::vector<RunEvent> tests;
+  for (const RunEvent& event : kidnapped.events) {
+    if (event.source == "mcl") tests.push_back(event);
+  }
+  ASSERT_EQ(tests.size(), 2u);
+  EXPECT_GT(tests[0].t_s, 15.0);
+  EXPECT_NE(tests[0].what.find("recovery test: readings inconsistent with the samples"), std::string::npos) << tests[0].what;
+  EXPECT_LT(tests[1].t_s, 30.0);  // the robot stops moving at about 31 s
+  EXPECT_NE(tests[1].what.find("recovery: confirmed by fresh readings"), std::string::npos) << tests[1].what;
+  const EstimateResult& mcl = kidnapped.estimates.at(1);
+  ASSERT_EQ(mcl.name, "mcl");
+  EXPECT_LT(mcl.metrics.final_position_error_m, 0.3);
 }
 
 TEST(OfficeGlobalKld, ConvergesAsOftenAsTheFixedCountOnAFractionOfItsSamples) {

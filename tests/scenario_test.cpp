@@ -46,7 +46,7 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"office_global_kld", "9e30449f236fb1ef"}, {"kidnapped", "4049292b3dda6aee"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
       {"office_map_global", "87e980d2a0697161"}, {"office_global_laser", "91de41913ca29ad9"},
-      {"corridor_tracking_laser", "a999edfd60bbcc79"}, {"kidnapped_laser", "b62dcf57d6ef1160"},
+      {"corridor_tracking_laser", "a999edfd60bbcc79"}, {"kidnapped_laser", "b4fe93ef0042256c"},
   };
   return kHashes;
 }

@@ -38,23 +38,28 @@ void read_sonar_belief(YamlMap& entry, const SonarSettings& sonar, MclSettings* 
   }
 }
 
+// The beam model's mixture and σ, λ (the laser model's, or the ranges the consistency test assumes).
+void read_laser_beam_parameters(YamlMap& lm, LaserBeamModelParameters* beam) {
+  const NumberRule share{0.0, 1.0, false};
+  beam->z_hit = lm.number("z_hit", beam->z_hit, share);
+  beam->z_short = lm.number("z_short", beam->z_short, share);
+  beam->z_max = lm.number("z_max", beam->z_max, share);
+  beam->z_rand = lm.number("z_rand", beam->z_rand, share);
+  beam->sigma_hit_m = lm.number("sigma_hit_m", beam->sigma_hit_m, {0.0, 100.0, true});
+  beam->lambda_short_per_m = lm.number("lambda_short_per_m", beam->lambda_short_per_m, {0.0, 1000.0, true});
+  LaserBeamModelParameters checked = *beam;
+  checked.range_max_m = 100.0;  // the laser's own is checked against σ when the filter is built
+  if (const std::string problem = checked.validate(); !problem.empty()) lm.fail("z_hit", problem);
+}
+
 void read_laser_model(YamlMap lm, LaserModelSettings* l) {
   l->model = choice(lm, "type", l->model,
                     {{"likelihood_field", LaserModelSettings::Model::kLikelihoodField},
                      {"beam", LaserModelSettings::Model::kBeam}});
   l->max_beams = static_cast<int>(lm.integer("max_beams", l->max_beams, 1, LaserMount::kMostBeams));
-  const NumberRule share{0.0, 1.0, false};
-  l->beam.z_hit = lm.number("z_hit", l->beam.z_hit, share);
-  l->beam.z_short = lm.number("z_short", l->beam.z_short, share);
-  l->beam.z_max = lm.number("z_max", l->beam.z_max, share);
-  l->beam.z_rand = lm.number("z_rand", l->beam.z_rand, share);
-  l->beam.sigma_hit_m = lm.number("sigma_hit_m", l->beam.sigma_hit_m, {0.0, 100.0, true});
-  l->beam.lambda_short_per_m = lm.number("lambda_short_per_m", l->beam.lambda_short_per_m, {0.0, 1000.0, true});
+  read_laser_beam_parameters(lm, &l->beam);
   l->field.max_distance_m = lm.number("max_distance_m", l->field.max_distance_m, {0.0, 100.0, true});
   l->field.cell_m = lm.number("cell_m", l->field.cell_m, {0.005, 10.0, false});
-  LaserBeamModelParameters checked = l->beam;
-  checked.range_max_m = 100.0;  // the laser's own is checked against σ when the filter is built
-  if (const std::string problem = checked.validate(); !problem.empty()) lm.fail("z_hit", problem);
   lm.finish();
 }
 
@@ -83,8 +88,9 @@ void read_recovery(YamlMap recovery, const SonarSettings& sonar, MclSettings* m)
                         {"augmented_mcl", MclSettings::RecoveryMethod::kAugmentedMcl},
                         {"none", MclSettings::RecoveryMethod::kNone}});
   if (m->recovery == MclSettings::RecoveryMethod::kConsistencyTest) {
-    if (m->sensor == MclSettings::Sensor::kLaser) {
-      recovery.fail("method", "consistency_test weighs sonar readings against the sonar model's moments; on the laser, use augmented_mcl");
+    const bool laser = m->sensor == MclSettings::Sensor::kLaser;
+    if (laser && m->laser.model != LaserModelSettings::Model::kLikelihoodField) {
+      recovery.fail("method", "on the laser, consistency_test expects the likelihood field's moments (laser_model: {type: likelihood_field})");
     }
     ConsistencyMonitorSettings& t = m->recovery_test;
     t.window_readings = recovery.number("window_readings", t.window_readings, {2.0, 1e6, false});
@@ -92,8 +98,17 @@ void read_recovery(YamlMap recovery, const SonarSettings& sonar, MclSettings* m)
     t.slow_window_readings = recovery.number("slow_window_readings", t.slow_window_readings, {2.0, 1e6, false});
     t.slow_z = recovery.number("slow_z", t.slow_z, {0.0, 40.0, true});
     t.false_alarms_per_hour = recovery.number("false_alarms_per_hour", t.false_alarms_per_hour, {0.0, 1e6, true});
-    // The ring's rate: one reading a slot, unless the scenario says otherwise (a replayed log's own rate).
-    t.readings_per_second = recovery.number("readings_per_second", 1.0 / sonar.slot_s, {0.0, 1e6, true});
+    // The ring's rate: one reading a slot, unless the scenario says otherwise
+    // (a replayed log's own rate); on the laser, the scanner's (0 here: the filter knows it).
+    t.readings_per_second = recovery.number("readings_per_second", laser ? 0.0 : 1.0 / sonar.slot_s, {0.0, 1e6, true});
+    if (recovery.has("sensor")) {
+      if (!laser) recovery.fail("sensor", "is the laser's ranges' model (sensor: laser); the sonar test uses the sonar model");
+      YamlMap sensor = recovery.map("sensor");
+      LaserBeamModelParameters beam = m->laser.beam;  // what it does not say is the laser model's
+      read_laser_beam_parameters(sensor, &beam);
+      sensor.finish();
+      m->laser_test_sensor = beam;
+    }
     m->recovery_injected_share = recovery.number("injected_share", m->recovery_injected_share, {0.0, 1.0, true});
     m->recovery_spread_m = recovery.number("spread_m", m->recovery_spread_m, kPositive);
   } else if (m->recovery == MclSettings::RecoveryMethod::kAugmentedMcl) {
