@@ -16,6 +16,8 @@ add_library(driftlab_estimators STATIC
   map_ray_caster.cpp
   sonar_model.cpp
   laser_beam_model.cpp
+  box_buckets.cpp
+  obstacle_outline.cpp
   likelihood_field.cpp
   likelihood_field_batch.cpp
   scanner_poses.cpp

@@ -8,6 +8,9 @@
 #include <stdexcept>
 #include <utility>
 
+#include "estimators/box_buckets.h"
+#include "estimators/obstacle_outline.h"
+
 
 namespace driftlab {
 
@@ -64,53 +67,22 @@ class RectangleBuckets {
 
   RectangleBuckets(const std::vector<MapRectangle>& rectangles, const Eigen::Vector2d& origin_m, double cell_m, int columns,
                    int rows)
-      : rectangles_(rectangles), origin_m_(origin_m), size_m_(kBucketCells * cell_m),
-        columns_(columns / kBucketCells + 1), rows_(rows / kBucketCells + 1), buckets_(static_cast<std::size_t>(columns_) * rows_),
-        visited_(rectangles.size(), 0) {
-    for (std::size_t i = 0; i < rectangles.size(); ++i) {
-      Eigen::Vector2d lo = rectangles[i].center_m, hi = lo;
-      for (const Eigen::Vector2d& corner : rectangles[i].corners()) lo = lo.cwiseMin(corner), hi = hi.cwiseMax(corner);
-      boxes_.push_back({lo, hi});
-      for (int y = bucket(lo.y(), origin_m_.y(), rows_); y <= bucket(hi.y(), origin_m_.y(), rows_); ++y) {
-        for (int x = bucket(lo.x(), origin_m_.x(), columns_); x <= bucket(hi.x(), origin_m_.x(), columns_); ++x) {
-          buckets_[static_cast<std::size_t>(y) * columns_ + x].push_back(static_cast<int>(i));
-        }
-      }
-    }
-  }
+      : rectangles_(rectangles),
+        buckets_(boxes_of(rectangles), origin_m, kBucketCells * cell_m, columns / kBucketCells + 1, rows / kBucketCells + 1) {}
 
   // The distance from p to the nearest rectangle, given that it is at most `bound`; `bound` when none is nearer.
   double nearest(const Eigen::Vector2d& p, double bound) {
-    ++stamp_;
     double best = bound;
-    for (int y = bucket(p.y() - bound, origin_m_.y(), rows_); y <= bucket(p.y() + bound, origin_m_.y(), rows_); ++y) {
-      for (int x = bucket(p.x() - bound, origin_m_.x(), columns_); x <= bucket(p.x() + bound, origin_m_.x(), columns_); ++x) {
-        for (const int i : buckets_[static_cast<std::size_t>(y) * columns_ + x]) {
-          if (visited_[static_cast<std::size_t>(i)] == stamp_) continue;
-          visited_[static_cast<std::size_t>(i)] = stamp_;
-          const auto& [lo, hi] = boxes_[static_cast<std::size_t>(i)];
-          const double dx = std::max({lo.x() - p.x(), 0.0, p.x() - hi.x()}), dy = std::max({lo.y() - p.y(), 0.0, p.y() - hi.y()});
-          if (dx * dx + dy * dy >= best * best) continue;  // its box is no nearer
-          best = std::min(best, distance_to(rectangles_[static_cast<std::size_t>(i)], p));
-        }
-      }
-    }
+    buckets_.near(p, p, bound, [&](std::size_t i) {
+      if (buckets_.squared_distance(i, p) >= best * best) return;  // its box is no nearer
+      best = std::min(best, distance_to(rectangles_[i], p));
+    });
     return best;
   }
 
  private:
-  int bucket(double v, double origin, int count) const {
-    return std::clamp(static_cast<int>(std::floor((v - origin) / size_m_)), 0, count - 1);
-  }
-
   const std::vector<MapRectangle>& rectangles_;
-  Eigen::Vector2d origin_m_;
-  double size_m_;
-  int columns_, rows_;
-  std::vector<std::vector<int>> buckets_;
-  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> boxes_;
-  std::vector<std::uint64_t> visited_;
-  std::uint64_t stamp_ = 0;
+  BoxBuckets buckets_;
 };
 
 // The obstacle cells of a grid (0, the rest +∞): those whose centres lie
@@ -184,19 +156,14 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
   const std::size_t cells = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
 
   distance_ = obstacle_cells(map, origin_x_m_, origin_y_m_, cell_m_, columns_, rows_);
-  // Squared distances in cells: columns, then rows.
-  const std::size_t longest = static_cast<std::size_t>(std::max(columns_, rows_));
-  std::vector<double> d(longest), z(longest + 1);
-  std::vector<int> v(longest);
-  for (int x = 0; x < columns_; ++x) squared_distance_pass(&distance_[static_cast<std::size_t>(x)], rows_, columns_, d, v, z);
-  for (int y = 0; y < rows_; ++y) squared_distance_pass(&distance_[static_cast<std::size_t>(y) * columns_], columns_, 1, d, v, z);
+  squared_grid_distances(&distance_);
 
   const double sigma = model.sigma_hit_m, z_max = model.range_max_m;
   const auto log_p = [&](double distance) {
     return std::log(model.z_hit * std::exp(-0.5 * distance * distance / (sigma * sigma)) + model.z_rand / z_max);
   };
   // The field's distance: from each cell centre to the nearest obstacle's
-  // surface, exactly (0 inside one), not to the nearest obstacle cell's
+  // surface, exactly (inside one, below), not to the nearest obstacle cell's
   // centre, which lies up to half a cell inside the wall and would put each
   // face that much behind where it is. The grid's distance g to the nearest
   // obstacle cell bounds it: that cell's centre lies inside its obstacle, or
@@ -216,9 +183,44 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
       distance = std::min(settings.max_distance_m, buckets.nearest(centre, grid_m + 0.75 * cell_m_));
     }
     distance_[c] = static_cast<float>(distance);
-    table_[c] = static_cast<float>(log_p(distance));
   }
+  measure_depths(map, settings.max_distance_m);
+  for (std::size_t c = 0; c < cells; ++c) table_[c] = static_cast<float>(log_p(distance_[c]));
   far_log_likelihood_ = log_p(settings.max_distance_m);
+}
+
+void LikelihoodField::squared_grid_distances(std::vector<float>* cells) const {
+  // Columns, then rows.
+  const std::size_t longest = static_cast<std::size_t>(std::max(columns_, rows_));
+  std::vector<double> d(longest), z(longest + 1);
+  std::vector<int> v(longest);
+  float* f = cells->data();
+  for (int x = 0; x < columns_; ++x) squared_distance_pass(f + x, rows_, columns_, d, v, z);
+  for (int y = 0; y < rows_; ++y) squared_distance_pass(f + static_cast<std::size_t>(y) * columns_, columns_, 1, d, v, z);
+}
+
+void LikelihoodField::measure_depths(const Map2D& map, double max_distance_m) {
+  // The grid's distance from each cell to the nearest cell outside every
+  // obstacle bounds a centre's depth: the outline lies between the two.
+  std::vector<float> outside(distance_.size());
+  for (std::size_t c = 0; c < distance_.size(); ++c) {
+    outside[c] = distance_[c] > 0.0f ? 0.0f : std::numeric_limits<float>::infinity();
+  }
+  squared_grid_distances(&outside);
+  constexpr int kBucketCells = 16;
+  ObstacleOutline outline(map.rectangles(), {origin_x_m_, origin_y_m_}, kBucketCells * cell_m_,
+                          columns_ / kBucketCells + 1, rows_ / kBucketCells + 1);
+  for (std::size_t c = 0; c < distance_.size(); ++c) {
+    if (distance_[c] > 0.0f) continue;
+    const double bound = std::sqrt(static_cast<double>(outside[c])) * cell_m_;
+    if (!(bound < max_distance_m)) {
+      distance_[c] = static_cast<float>(max_distance_m);
+      continue;
+    }
+    const Eigen::Vector2d centre(origin_x_m_ + (static_cast<double>(c % columns_) + 0.5) * cell_m_,
+                                 origin_y_m_ + (static_cast<double>(c / columns_) + 0.5) * cell_m_);
+    distance_[c] = static_cast<float>(std::min(max_distance_m, outline.nearest(centre, bound)));
+  }
 }
 
 double LikelihoodField::distance_m(double x_m, double y_m) const {

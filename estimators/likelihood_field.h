@@ -3,11 +3,15 @@
 // Robotics, §6.4; AMCL's likelihood_field model): a beam's endpoint is
 // scored by its distance d to the nearest obstacle, log(z_hit·N(d; 0, σ²) +
 // z_rand/z_max), with d capped at max_distance. d is exact at every cell
-// centre: the distance to the nearest obstacle's surface (0 inside one),
-// found through a distance transform of the obstacles rasterized on the
-// grid (exact Euclidean, Felzenszwalb and Huttenlocher's two passes, which
-// also say which obstacle cell is nearest) and then measured to the
-// rectangles around that cell. The field keeps the log-likelihood itself a
+// centre: the distance to the nearest obstacle's surface, found through a
+// distance transform of the obstacles rasterized on the grid (exact
+// Euclidean, Felzenszwalb and Huttenlocher's two passes, which also say
+// which obstacle cell is nearest) and then measured to the rectangles
+// around that cell. Inside an obstacle, d is the depth to its surface (to
+// the outline of the obstacles taken together, obstacle_outline.h), so a
+// beam's endpoint past a face costs as much as one short of it: with 0
+// inside, the score's peak at the true pose would be a plateau on each
+// wall's side, and a pose that pushes endpoints into walls would go unpunished. The field keeps the log-likelihood itself a
 // cell, so scoring a beam is a bilinear read of four neighbouring cells: no
 // ray is cast.
 #pragma once
@@ -64,13 +68,20 @@ class LikelihoodField {
     return {table_.data(), columns_, inverse_cell_m_, centre_x_, centre_y_, last_x_, last_y_, far_log_likelihood_};
   }
   // The distance (m) from the centre of a point's cell to the nearest
-  // obstacle, capped at max_distance; infinite past the field's edge.
+  // obstacle's surface (inside one, its depth), capped at max_distance;
+  // infinite past the field's edge.
   double distance_m(double x_m, double y_m) const;
   int columns() const { return columns_; }
   int rows() const { return rows_; }
   std::size_t bytes() const { return table_.size() * sizeof(float) + distance_.size() * sizeof(float); }
 
  private:
+  // Felzenszwalb and Huttenlocher's two passes over a grid of this field's
+  // size: 0 cells stay, +∞ cells get the squared distance (cells²) to the nearest 0.
+  void squared_grid_distances(std::vector<float>* cells) const;
+  // distance_'s cells inside an obstacle (0) get their depth, capped.
+  void measure_depths(const Map2D& map, double max_distance_m);
+
   double origin_x_m_ = 0.0, origin_y_m_ = 0.0, cell_m_ = 0.05, inverse_cell_m_ = 20.0;
   int columns_ = 0, rows_ = 0;
   double far_log_likelihood_ = 0.0;

@@ -40,19 +40,18 @@ estimators:
     recovery: {method: consistency_test}
 
 # Seeds 1-20 (`driftlab sweep scenarios/kidnapped_laser.yaml --check`): the
-# filter finds the robot again in 19 of 20 (at 28.3 s median, 13 s after
+# filter finds the robot again in 20 of 20 (at 28.3 s median, 13 s after
 # the carry: the first alarm 4-5 s after it, the re-test's 32 fresh scans
-# 7-8 s more; 29.7 s the 95th percentile), and in 37 of seeds
-# 21-60. Augmented MCL (`recovery: {method: augmented_mcl,
-# ratio_threshold: 0.8}`) recovered in 11 of 20. The seeds that fail have
-# their set settle in the room that mirrors the robot's across the
-# corridor, which the scans cannot tell apart before the robot leaves it.
-# The same test with the scanner's own 1 cm in its model (`sensor:
-# {sigma_hit_m: 0.01}`) confirms 4 s sooner, while the robot still turns
-# in the room, and recovers in only 11: the injected set settles in the
-# mirror room sooner than the robot's path can tell the two apart. The
-# gate: a rate whose Wilson interval lies wholly below 0.9 fails (16 of 20
-# passes, 15 fails).
+# 7-8 s more; 30.1 s the 95th percentile), and in 36 of seeds 21-60.
+# Augmented MCL (`recovery: {method: augmented_mcl, ratio_threshold: 0.8}`)
+# recovers in 12 of 20. A seed that fails has its set settle in the room
+# that mirrors the robot's across the corridor, which the scans cannot
+# tell apart before the robot leaves it. The same test with the scanner's
+# own 1 cm in its model (`sensor: {sigma_hit_m: 0.01}`) confirms 4 s
+# sooner, while the robot still turns in the room, and recovers in only 9:
+# the injected set settles in the mirror room before the robot's path can
+# tell the two apart. The gate: a rate whose Wilson interval lies wholly
+# below 0.9 fails (16 of 20 passes, 15 fails).
 expect:
   mcl:
     converged: {min: 1}

@@ -36,9 +36,9 @@ estimators:
     laser_model: {type: likelihood_field, max_beams: 30, sigma_hit_m: 0.5}
 
 # Seeds 1-20 (`driftlab sweep scenarios/office_global_laser.yaml --check`):
-# all 20 converge, at 2.7 s (median; 3.9 s the 95th percentile), twice as
+# all 20 converge, at 2.6 s (median; 3.7 s the 95th percentile), twice as
 # fast as the sonar ring's 5.1 s in office_global; the ATE after
-# convergence 0.047 m on average (95th percentile 0.071 m), against the
+# convergence 0.047 m on average (95th percentile 0.069 m), against the
 # sonar's 0.039 m: a scan is weighed only every 0.1 m of travel (the sonar
 # weighs 25 readings a second) and the field's σ is broad. That σ is 0.5 m:
 # with 0.2 m (AMCL's default) the set settled on a look-alike place down

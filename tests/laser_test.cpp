@@ -218,11 +218,77 @@ double brute_distance(const MapRectangle& r, const Eigen::Vector2d& p) {
   return best;
 }
 
+// How deep a point lies inside the obstacles taken together, found another
+// way than the field's: the shortest way out over 3600 directions and those
+// towards every corner and every crossing of two edges (where a way out
+// through a concave corner ends), each walked out of one rectangle after
+// another until it stands in none (exact along a direction: a rectangle's
+// exit is a slab's). Past a face the best of the 3600 is within π/3600 of
+// its normal: 4e-7 of the depth short.
+double brute_depth(const std::vector<MapRectangle>& rectangles, const Eigen::Vector2d& p, double cap) {
+  std::vector<Eigen::Vector2d> directions;
+  for (int k = 0; k < 3600; ++k) directions.emplace_back(std::cos(2.0 * M_PI * k / 3600), std::sin(2.0 * M_PI * k / 3600));
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> edges;
+  for (const MapRectangle& r : rectangles) {
+    const std::vector<Eigen::Vector2d> corners = r.corners();
+    for (std::size_t i = 0; i < corners.size(); ++i) edges.emplace_back(corners[i], corners[(i + 1) % corners.size()]);
+  }
+  const auto towards = [&](const Eigen::Vector2d& q) {
+    if ((q - p).norm() > 1e-12) directions.push_back((q - p).normalized());
+  };
+  for (const auto& [a, b] : edges) {
+    towards(a);
+    for (const auto& [c, d] : edges) {
+      // a + t(b − a) = c + u(d − c), both within their edges.
+      const Eigen::Vector2d r = b - a, s = d - c;
+      const double cross = r.x() * s.y() - r.y() * s.x();
+      if (std::abs(cross) < 1e-15) continue;
+      const double t = ((c - a).x() * s.y() - (c - a).y() * s.x()) / cross, u = ((c - a).x() * r.y() - (c - a).y() * r.x()) / cross;
+      if (t >= 0.0 && t <= 1.0 && u >= 0.0 && u <= 1.0) towards(a + t * r);
+    }
+  }
+  double best = cap;
+  for (const Eigen::Vector2d& direction : directions) {
+    double t = 0.0;
+    for (bool inside = true; inside && t < best;) {
+      inside = false;
+      for (const MapRectangle& r : rectangles) {
+        const Eigen::Vector2d q = p + t * direction;
+        if (!r.contains(q)) continue;
+        // Leave r along the direction: the nearer of its two slabs' exits, in its frame.
+        const double c = std::cos(r.yaw_rad), s = std::sin(r.yaw_rad);
+        const Eigen::Vector2d local(c * (q - r.center_m).x() + s * (q - r.center_m).y(),
+                                    -s * (q - r.center_m).x() + c * (q - r.center_m).y());
+        const Eigen::Vector2d d(c * direction.x() + s * direction.y(), -s * direction.x() + c * direction.y());
+        double exit = std::numeric_limits<double>::infinity();
+        for (int axis = 0; axis < 2; ++axis) {
+          if (d[axis] > 1e-12) exit = std::min(exit, (r.half_extents_m[axis] - local[axis]) / d[axis]);
+          if (d[axis] < -1e-12) exit = std::min(exit, (-r.half_extents_m[axis] - local[axis]) / d[axis]);
+        }
+        t += exit + 1e-12;
+        inside = true;
+      }
+    }
+    best = std::min(best, t);
+  }
+  return best;
+}
+
+// The distance from a point to the nearest obstacle's surface, found
+// independently: the nearest rectangle's edges outside, the depth inside; capped.
+double brute_surface_distance(const std::vector<MapRectangle>& rectangles, const Eigen::Vector2d& p, double cap) {
+  double outside = cap;
+  for (const MapRectangle& r : rectangles) outside = std::min(outside, brute_distance(r, p));
+  return outside > 0.0 ? outside : brute_depth(rectangles, p, cap);
+}
+
 // The field's distances against distances found independently, at every
-// cell centre: to the nearest rectangle (its edges, above), capped.
-// Walls whose faces lie on cell lines and off them, and a wall 1 cm thin
-// that no centre lies inside; then either side of a wall, which must agree
-// (+x and +y faces no further than -x and -y).
+// cell centre: to the nearest rectangle (its edges, above), capped, and
+// inside, the depth to the obstacles' outline. Walls whose faces lie on cell
+// lines and off them, a wall 1 cm thin that no centre lies inside, and a
+// wall in two abutting pieces with a post over its end (their faces inside
+// the wall are no surface); then either side of a wall, which must agree
+// (+x and +y faces no further than -x and -y), and inside.
 TEST(LikelihoodField, ItsDistancesAreExactToTheObstaclesOnCellLinesAndOff) {
   LaserBeamModelParameters model;
   LikelihoodFieldSettings settings;
@@ -234,30 +300,40 @@ TEST(LikelihoodField, ItsDistancesAreExactToTheObstaclesOnCellLinesAndOff) {
     const MapRectangle thick{{0.1 + offset, 1.0}, {0.1, 1.0}, 0.0};          // x in [offset, 0.2 + offset], y in [0, 2]
     const MapRectangle slab{{1.5 + offset, 0.2 + offset}, {1.0, 0.15}, 0.0};  // y in [0.05 + offset, 0.35 + offset]
     const MapRectangle thin{{1.5, 1.51}, {0.79, 0.005}, 0.0};               // 1 cm
-    for (const MapRectangle& r : {thick, slab, thin}) map.add_rectangle(r);
+    const MapRectangle piece_a{{2.9, 0.6}, {0.4, 0.1}, 0.0}, piece_b{{3.7, 0.6}, {0.4, 0.1}, 0.0};  // abutting at x = 3.3
+    const MapRectangle post{{4.05, 0.9}, {0.1, 0.4}, 0.0};                  // over piece_b's end
+    const std::vector<MapRectangle> all{thick, slab, thin, piece_a, piece_b, post};
+    for (const MapRectangle& r : all) map.add_rectangle(r);
     const LikelihoodField field(map, model, settings);
     const double x0 = offset - 0.5, y0 = -0.5;
+    int inside = 0;
     for (int y = 0; y < field.rows(); ++y) {
       for (int x = 0; x < field.columns(); ++x) {
         const Eigen::Vector2d c(x0 + (x + 0.5) * 0.05, y0 + (y + 0.5) * 0.05);
-        double expected = 0.6;
-        for (const MapRectangle& r : {thick, slab, thin}) expected = std::min(expected, brute_distance(r, c));
-        ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, 1e-6) << "offset " << offset << ", cell centre (" << c.x() << ", "
-                                                                  << c.y() << ")";
+        const double expected = brute_surface_distance(all, c, 0.6);
+        const bool within = std::any_of(all.begin(), all.end(), [&](const MapRectangle& r) { return r.contains(c); });
+        inside += within;
+        ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, within ? 2e-6 : 1e-6)
+            << "offset " << offset << ", cell centre (" << c.x() << ", " << c.y() << ")" << (within ? " inside" : "");
       }
     }
+    ASSERT_GT(inside, 300);  // the walls' and the post's inner cells
     if (offset == 0.0) {
       EXPECT_FLOAT_EQ(field.distance_m(-0.125, 1.0), 0.125f);  // 0.125 m before the -x face
       EXPECT_FLOAT_EQ(field.distance_m(0.325, 1.0), 0.125f);   // and after the +x face
       EXPECT_FLOAT_EQ(field.distance_m(1.5, -0.075), field.distance_m(1.5, 0.475));  // the slab's -y and +y faces
       EXPECT_FLOAT_EQ(field.distance_m(1.5, 1.575), 0.06f);    // above the thin wall's top face, 1.515
+      EXPECT_FLOAT_EQ(field.distance_m(0.025, 1.0), 0.025f);   // inside the thick wall, by its -x face
+      EXPECT_FLOAT_EQ(field.distance_m(0.175, 1.0), 0.025f);   // and by its +x face
+      EXPECT_FLOAT_EQ(field.distance_m(3.275, 0.625), 0.075f);  // by the pieces' shared face, 0.025 away: no surface
+      EXPECT_FLOAT_EQ(field.distance_m(4.025, 0.575), 0.075f);  // where the post meets piece_b: its -y face
     }
   }
 }
 
 TEST(LikelihoodField, ItsLogLikelihoodsAreTheModelsAtTheExactDistances) {
   // A wall and a turned box: every other cell's distance against the
-  // brute-force distance to the nearer rectangle, and the log-likelihood from it.
+  // brute-force distance to the nearer rectangle (inside, the depth), and the log-likelihood from it.
   Map2D map;
   map.add_rectangle({{0.0, 0.0}, {0.05, 2.0}, 0.0});
   map.add_rectangle({{3.0, 1.0}, {0.3, 0.2}, 0.4});
@@ -270,10 +346,8 @@ TEST(LikelihoodField, ItsLogLikelihoodsAreTheModelsAtTheExactDistances) {
   for (int y = 0; y < field.rows(); y += 2) {
     for (int x = 0; x < field.columns(); x += 2) {
       const Eigen::Vector2d c(x0 + (x + 0.5) * 0.1, y0 + (y + 0.5) * 0.1);
-      double nearest = std::numeric_limits<double>::infinity();
-      for (const MapRectangle& r : map.rectangles()) nearest = std::min(nearest, brute_distance(r, c));
-      const double expected = std::min(1.5, nearest);
-      ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, 1e-6) << x << ", " << y;
+      const double expected = brute_surface_distance(map.rectangles(), c, 1.5);
+      ASSERT_NEAR(field.distance_m(c.x(), c.y()), expected, 2e-6) << x << ", " << y;
       const double p = model.z_hit * std::exp(-0.5 * expected * expected / 0.04) + model.z_rand / model.range_max_m;
       // At a cell centre the interpolation is the cell's own value (not at the edge rows and columns, which blend with what lies past the field).
       if (x > 0 && y > 0 && x + 1 < field.columns() && y + 1 < field.rows()) {

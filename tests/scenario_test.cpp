@@ -45,8 +45,8 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"corridor_tracking", "52c5ff1fea279400"}, {"office_global", "63317be760f94cf1"},
       {"office_global_kld", "9e30449f236fb1ef"}, {"kidnapped", "4049292b3dda6aee"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
-      {"office_map_global", "87e980d2a0697161"}, {"office_global_laser", "91de41913ca29ad9"},
-      {"corridor_tracking_laser", "a999edfd60bbcc79"}, {"kidnapped_laser", "b4fe93ef0042256c"},
+      {"office_map_global", "87e980d2a0697161"}, {"office_global_laser", "1e3def6ee0c625d6"},
+      {"corridor_tracking_laser", "276676eaacf33080"}, {"kidnapped_laser", "484861a7b477957e"},
   };
   return kHashes;
 }

@@ -264,13 +264,13 @@ TEST(CompareCommand, TheLaserGateCatchesABroaderFieldAndPassesFewerSamples) {
   const CommandResult broader =
       run_driftlab("sweep " + laser + " -j 2 --set estimators.mcl.laser_model.sigma_hit_m=0.4 --out " + dir.path("sigma") + against_main);
   EXPECT_EQ(broader.exit_code, 1) << broader.out;
-  EXPECT_NE(broader.out.find("  FAILED mcl.rpe_rot_rad_per_m rises at most 5%: change +0.000988"), std::string::npos) << broader.out;
-  EXPECT_NE(broader.out.find("  FAILED mcl.ate_rmse_m rises at most 5%: change +0.0038"), std::string::npos) << broader.out;
+  EXPECT_NE(broader.out.find("  FAILED mcl.rpe_rot_rad_per_m rises at most 5%: change +0.001012"), std::string::npos) << broader.out;
+  EXPECT_NE(broader.out.find("  FAILED mcl.ate_rmse_m rises at most 5%: change +0.00443"), std::string::npos) << broader.out;
   EXPECT_NE(broader.out.find("FAILED 2 of 4 expect_compare margin(s)"), std::string::npos) << broader.out;
   const CommandResult fewer = run_driftlab("sweep " + laser + " -j 2 --set estimators.mcl.count=400 --set estimators.mcl_beam.count=400 --out " +
                                            dir.path("fewer") + against_main);
   EXPECT_EQ(fewer.exit_code, 0) << fewer.out;
-  EXPECT_NE(fewer.out.find("  PASSED mcl.rpe_rot_rad_per_m rises at most 5%: change +1.28"), std::string::npos) << fewer.out;
+  EXPECT_NE(fewer.out.find("  PASSED mcl.rpe_rot_rad_per_m rises at most 5%: change +5.817e-05"), std::string::npos) << fewer.out;
   EXPECT_NE(fewer.out.find("within the margin (shown)"), std::string::npos) << fewer.out;
   EXPECT_NE(fewer.out.find("expect_compare: 4 of 4 held"), std::string::npos) << fewer.out;
   // The unchanged filters on seeds 21-40 (Welch's test, the seeds' luck uncancelled) pass too.
