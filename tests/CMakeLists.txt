@@ -264,7 +264,9 @@ endif()
 set_tests_properties(NoProcessOutlivesTheTests LayerDependencies ReplayLoadsNeitherBulletNorOSMesa OsmesaIsLoadedByTheFirstSnapshot PythonClientModule
                      JsonOutputsMatchTheirSchemas PROPERTIES LABELS "quick;${sanitizer_label}")
 set_tests_properties(SlurmSweepOnALocalCluster SlurmClusterOfAKilledTestIsCleanedUp
-                     SlurmTestsCleanup BagsAndRosPython SameHashOnEveryVectorPath PROPERTIES LABELS "scenario;${sanitizer_label}")
+                     SlurmTestsCleanup BagsAndRosPython PROPERTIES LABELS "scenario;${sanitizer_label}")
+# Nine laser runs: the vector paths' bits are the unit tests' under the sanitizers.
+set_tests_properties(SameHashOnEveryVectorPath PROPERTIES LABELS "scenario;long;${sanitizer_label}")
 # The SDK's examples and the packages: a plugin built against an instrumented install would need the
 # sanitizers' flags of its own, and nobody ships an instrumented package.
 set_tests_properties(SdkExamplesBuildAgainstTheInstalledPackage DebianPackagesWorkFromAnEmptyRoot
