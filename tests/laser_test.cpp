@@ -219,15 +219,14 @@ double brute_distance(const MapRectangle& r, const Eigen::Vector2d& p) {
 }
 
 // How deep a point lies inside the obstacles taken together, found another
-// way than the field's: the shortest way out over 3600 directions and those
-// towards every corner and every crossing of two edges (where a way out
-// through a concave corner ends), each walked out of one rectangle after
-// another until it stands in none (exact along a direction: a rectangle's
-// exit is a slab's). Past a face the best of the 3600 is within π/3600 of
-// its normal: 4e-7 of the depth short.
+// way than the field's: the shortest of the ways out towards every point
+// the nearest way out can end on (the foot of the perpendicular on every
+// edge, every corner, every crossing of two edges: where a way out through
+// a concave corner ends), each walked out of one rectangle after another
+// until it stands in none (exact along a direction: a rectangle's exit is a
+// slab's).
 double brute_depth(const std::vector<MapRectangle>& rectangles, const Eigen::Vector2d& p, double cap) {
   std::vector<Eigen::Vector2d> directions;
-  for (int k = 0; k < 3600; ++k) directions.emplace_back(std::cos(2.0 * M_PI * k / 3600), std::sin(2.0 * M_PI * k / 3600));
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> edges;
   for (const MapRectangle& r : rectangles) {
     const std::vector<Eigen::Vector2d> corners = r.corners();
@@ -238,6 +237,8 @@ double brute_depth(const std::vector<MapRectangle>& rectangles, const Eigen::Vec
   };
   for (const auto& [a, b] : edges) {
     towards(a);
+    const double along = (p - a).dot(b - a) / (b - a).squaredNorm();
+    if (along > 0.0 && along < 1.0) towards(a + along * (b - a));
     for (const auto& [c, d] : edges) {
       // a + t(b − a) = c + u(d − c), both within their edges.
       const Eigen::Vector2d r = b - a, s = d - c;
