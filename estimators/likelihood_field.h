@@ -11,7 +11,8 @@
 // the outline of the obstacles taken together, obstacle_outline.h), so a
 // beam's endpoint past a face costs as much as one short of it: with 0
 // inside, the score's peak at the true pose would be a plateau on each
-// wall's side, and a pose that pushes endpoints into walls would go unpunished. The field keeps the log-likelihood itself a
+// wall's side, and a pose that pushes endpoints into walls would go
+// unpunished. The field keeps the log-likelihood itself a
 // cell, so scoring a beam is a bilinear read of four neighbouring cells: no
 // ray is cast.
 #pragma once

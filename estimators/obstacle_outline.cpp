@@ -65,7 +65,8 @@ std::vector<Segment2> outline_pieces(const std::vector<MapRectangle>& rectangles
         if (!(cuts[c + 1] - cuts[c] > 1e-12)) continue;
         const Eigen::Vector2d middle = a + 0.5 * (cuts[c] + cuts[c + 1]) * along;
         const Eigen::Vector2d outside = middle + kOuterStep_m * outward;
-        const bool covered = std::any_of(others.begin(), others.end(), [&](std::size_t j) { return rectangles[j].contains(outside); });
+        const bool covered =
+            std::any_of(others.begin(), others.end(), [&](std::size_t j) { return rectangles[j].contains(outside); });
         if (!covered) pieces.push_back({a + cuts[c] * along, a + cuts[c + 1] * along});
       }
     }
