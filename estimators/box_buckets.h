@@ -5,6 +5,7 @@
 // cell's distance on maps of many obstacles.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <utility>
@@ -30,6 +31,12 @@ class BoxBuckets {
   // farther (the visitor measures).
   template <typename Visit>
   void near(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double reach, Visit&& visit);
+
+  // The least distance(i) over the boxes near p, given that it is at most
+  // `bound` (`bound` when none is nearer); distance(i) is measured only for
+  // a box nearer than the best so far, and must be at least the box's own.
+  template <typename Distance>
+  double nearest(const Eigen::Vector2d& p, double bound, Distance&& distance);
 
   const Box& box(std::size_t i) const { return boxes_[i]; }
   // The squared distance from p to box i (0 inside it).
@@ -62,6 +69,16 @@ void BoxBuckets::near(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, doub
       }
     }
   }
+}
+
+template <typename Distance>
+double BoxBuckets::nearest(const Eigen::Vector2d& p, double bound, Distance&& distance) {
+  double best = bound;
+  near(p, p, bound, [&](std::size_t i) {
+    if (squared_distance(i, p) >= best * best) return;  // its box is no nearer
+    best = std::min(best, distance(i));
+  });
+  return best;
 }
 
 }  // namespace driftlab

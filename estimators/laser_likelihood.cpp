@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
-#include <string>
 
 namespace driftlab {
 
@@ -34,11 +33,11 @@ FieldScoreMoments LaserLikelihood::field_score_moments(double x_m, double y_m, d
                                                        const LaserBeamModel& sensor) const {
   if (!field_) throw std::logic_error("laser likelihood: moments are the likelihood field's");
   FieldScoreMoments scan;
+  const double range = sensor.parameters().range_max_m;
   for (const Beam& beam : beams_) {
     const Eigen::Vector2d direction(c * beam.cos_a - s * beam.sin_a, s * beam.cos_a + c * beam.sin_a);
     double t = 0.0;
     std::uint32_t segment = 0;
-    const double range = sensor.parameters().range_max_m;
     const double z_true = caster_.first_hit({x_m, y_m}, direction, range, &t, &segment)
                               ? t
                               : std::numeric_limits<double>::infinity();
@@ -70,9 +69,7 @@ bool LaserLikelihood::set_scan(const LaserScan& scan) {
 }
 
 void LaserLikelihood::use_simd_path(SimdPath path) {
-  if (!simd_path_available(path)) {
-    throw std::invalid_argument(std::string("laser likelihood: this processor has no ") + simd_path_name(path) + " path");
-  }
+  require_simd_path(path, "laser likelihood");
   simd_path_ = path;
 }
 

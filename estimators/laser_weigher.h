@@ -37,6 +37,8 @@ class LaserWeigher final : public SampleWeigher {
   // The vector path of the scanner's poses and the field's batch
   // (std::invalid_argument for one this processor lacks): the same weights on each.
   void use_simd_path(SimdPath path);
+  // The beams the last scan given had scored.
+  std::size_t beams_used() const { return likelihood_.beams_used(); }
 
  private:
   const FreeSpace& free_space_;

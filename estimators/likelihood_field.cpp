@@ -59,31 +59,8 @@ double distance_to(const MapRectangle& r, const Eigen::Vector2d& p_m) {
   return std::hypot(std::max(along, 0.0), std::max(across, 0.0));
 }
 
-// The rectangles of a map filed by the square buckets of kBucketCells
-// cells their bounding boxes touch, for the ones near a point.
-class RectangleBuckets {
- public:
-  static constexpr int kBucketCells = 16;
-
-  RectangleBuckets(const std::vector<MapRectangle>& rectangles, const Eigen::Vector2d& origin_m, double cell_m, int columns,
-                   int rows)
-      : rectangles_(rectangles),
-        buckets_(boxes_of(rectangles), origin_m, kBucketCells * cell_m, columns / kBucketCells + 1, rows / kBucketCells + 1) {}
-
-  // The distance from p to the nearest rectangle, given that it is at most `bound`; `bound` when none is nearer.
-  double nearest(const Eigen::Vector2d& p, double bound) {
-    double best = bound;
-    buckets_.near(p, p, bound, [&](std::size_t i) {
-      if (buckets_.squared_distance(i, p) >= best * best) return;  // its box is no nearer
-      best = std::min(best, distance_to(rectangles_[i], p));
-    });
-    return best;
-  }
-
- private:
-  const std::vector<MapRectangle>& rectangles_;
-  BoxBuckets buckets_;
-};
+// Each distance search files its boxes in square buckets of this many cells.
+constexpr int kBucketCells = 16;
 
 // The obstacle cells of a grid (0, the rest +∞): those whose centres lie
 // inside an obstacle, and those a thin obstacle passes through, whose
@@ -172,7 +149,9 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
   // boxes lie that near (or, where g is past max_distance by more than the
   // √½ + ½ cells a thin obstacle's cell can sit from its surface, none: the
   // distance is capped).
-  RectangleBuckets buckets(map.rectangles(), {origin_x_m_, origin_y_m_}, cell_m_, columns_, rows_);
+  const std::vector<MapRectangle>& rectangles = map.rectangles();
+  BoxBuckets buckets(boxes_of(rectangles), {origin_x_m_, origin_y_m_}, kBucketCells * cell_m_,
+                     columns_ / kBucketCells + 1, rows_ / kBucketCells + 1);
   table_.resize(cells);
   for (std::size_t c = 0; c < cells; ++c) {
     const double grid_m = std::sqrt(static_cast<double>(distance_[c])) * cell_m_;
@@ -180,7 +159,9 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
     if (grid_m < settings.max_distance_m + 1.25 * cell_m_) {
       const Eigen::Vector2d centre(origin_x_m_ + (static_cast<double>(c % columns_) + 0.5) * cell_m_,
                                    origin_y_m_ + (static_cast<double>(c / columns_) + 0.5) * cell_m_);
-      distance = std::min(settings.max_distance_m, buckets.nearest(centre, grid_m + 0.75 * cell_m_));
+      const double nearest = buckets.nearest(centre, grid_m + 0.75 * cell_m_,
+                                             [&](std::size_t i) { return distance_to(rectangles[i], centre); });
+      distance = std::min(settings.max_distance_m, nearest);
     }
     distance_[c] = static_cast<float>(distance);
   }
@@ -207,7 +188,6 @@ void LikelihoodField::measure_depths(const Map2D& map, double max_distance_m) {
     outside[c] = distance_[c] > 0.0f ? 0.0f : std::numeric_limits<float>::infinity();
   }
   squared_grid_distances(&outside);
-  constexpr int kBucketCells = 16;
   ObstacleOutline outline(map.rectangles(), {origin_x_m_, origin_y_m_}, kBucketCells * cell_m_,
                           columns_ / kBucketCells + 1, rows_ / kBucketCells + 1);
   for (std::size_t c = 0; c < distance_.size(); ++c) {

@@ -1,16 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "estimators/likelihood_field_batch.h"
 
-#include <stdexcept>
-#include <string>
-
-#if defined(__x86_64__) && defined(__GNUC__)
-// GCC 12's own AVX-512 conversions start from an undefined register and
-// then warn that it may be used uninitialized; it is not.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#define DRIFTLAB_X86_PATHS 1
-#endif
+#include "estimators/x86_intrinsics.h"
 
 namespace driftlab {
 
@@ -141,9 +132,7 @@ __attribute__((target("avx2,avx512f,avx512vl"))) void sum_avx512(const Lookup& f
 
 void sum_field_log_likelihoods(const Lookup& field, const BeamEndpoints& beams, const ScannerPoses& poses, double* sums,
                                SimdPath path) {
-  if (!simd_path_available(path)) {
-    throw std::invalid_argument(std::string("likelihood field: this processor has no ") + simd_path_name(path) + " path");
-  }
+  require_simd_path(path, "likelihood field");
   switch (path) {
 #ifdef DRIFTLAB_X86_PATHS
     case SimdPath::kAvx512: return sum_avx512(field, beams, poses, sums);

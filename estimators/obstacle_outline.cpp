@@ -98,12 +98,7 @@ ObstacleOutline::ObstacleOutline(const std::vector<MapRectangle>& rectangles, co
 }
 
 double ObstacleOutline::nearest(const Eigen::Vector2d& p, double bound) {
-  double best = bound;
-  buckets_.near(p, p, bound, [&](std::size_t i) {
-    if (buckets_.squared_distance(i, p) >= best * best) return;  // its box is no nearer
-    best = std::min(best, distance_to_segment(pieces_[i], p));
-  });
-  return best;
+  return buckets_.nearest(p, bound, [&](std::size_t i) { return distance_to_segment(pieces_[i], p); });
 }
 
 }  // namespace driftlab

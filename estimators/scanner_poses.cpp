@@ -1,18 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "estimators/scanner_poses.h"
 
-#include <stdexcept>
-#include <string>
-
 #include "estimators/sine_table.h"
-
-#if defined(__x86_64__) && defined(__GNUC__)
-// GCC 12's AVX-512 conversions start from an undefined register and then
-// warn that it may be used uninitialized; it is not.
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#include <immintrin.h>
-#define DRIFTLAB_X86_PATHS 1
-#endif
+#include "estimators/x86_intrinsics.h"
 
 namespace driftlab {
 
@@ -126,9 +116,7 @@ __attribute__((target("avx2,avx512f,avx512vl"))) void poses_avx512(const Pose2* 
 
 void scanner_poses_of(const Pose2* samples, const std::uint32_t* chosen, std::size_t count, const Pose2& X_sample_scanner,
                       const ScannerPoseArrays& out, SimdPath path) {
-  if (!simd_path_available(path)) {
-    throw std::invalid_argument(std::string("scanner poses: this processor has no ") + simd_path_name(path) + " path");
-  }
+  require_simd_path(path, "scanner poses");
   switch (path) {
 #ifdef DRIFTLAB_X86_PATHS
     case SimdPath::kAvx512: return poses_avx512(samples, chosen, count, X_sample_scanner, out);

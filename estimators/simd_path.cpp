@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace driftlab {
 
@@ -58,6 +59,12 @@ const std::vector<SimdPath>& simd_paths_available() {
 bool simd_path_available(SimdPath path) {
   const std::vector<SimdPath>& paths = simd_paths_available();
   return std::find(paths.begin(), paths.end(), path) != paths.end();
+}
+
+void require_simd_path(SimdPath path, const char* who) {
+  if (!simd_path_available(path)) {
+    throw std::invalid_argument(std::string(who) + ": this processor has no " + simd_path_name(path) + " path");
+  }
 }
 
 SimdPath best_simd_path() { return simd_paths_available().back(); }

@@ -36,6 +36,8 @@ std::vector<SimdPath> simd_paths_capped(std::vector<SimdPath> detected, const ch
 // wider than DRIFTLAB_SIMD names (an unknown name caps nothing: see simd_cap_error).
 const std::vector<SimdPath>& simd_paths_available();
 bool simd_path_available(SimdPath path);
+// std::invalid_argument, "WHO: this processor has no PATH path", unless it has it.
+void require_simd_path(SimdPath path, const char* who);
 // The widest of them.
 SimdPath best_simd_path();
 

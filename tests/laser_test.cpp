@@ -332,17 +332,30 @@ TEST(LikelihoodField, ItsDistancesAreExactToTheObstaclesOnCellLinesAndOff) {
   }
 }
 
+// A wall and a turned box, on a field of 10 cm cells reaching 1 m past
+// them, distances capped at 1.5 m, σ 0.2 m.
+struct WallAndTurnedBox {
+  Map2D map = [] {
+    Map2D m;
+    m.add_rectangle({{0.0, 0.0}, {0.05, 2.0}, 0.0});
+    m.add_rectangle({{3.0, 1.0}, {0.3, 0.2}, 0.4});
+    return m;
+  }();
+  LaserBeamModelParameters model = [] {
+    LaserBeamModelParameters p;
+    p.sigma_hit_m = 0.2;
+    return p;
+  }();
+  LikelihoodField field{map, model, LikelihoodFieldSettings{0.1, 1.5, 1.0}};
+};
+
 TEST(LikelihoodField, ItsLogLikelihoodsAreTheModelsAtTheExactDistances) {
   // A wall and a turned box: every other cell's distance against the
   // brute-force distance to the nearer rectangle (inside, the depth), and the log-likelihood from it.
-  Map2D map;
-  map.add_rectangle({{0.0, 0.0}, {0.05, 2.0}, 0.0});
-  map.add_rectangle({{3.0, 1.0}, {0.3, 0.2}, 0.4});
-  LaserBeamModelParameters model;
-  model.sigma_hit_m = 0.2;
-  LikelihoodFieldSettings settings;
-  settings.cell_m = 0.1, settings.max_distance_m = 1.5, settings.margin_m = 1.0;
-  const LikelihoodField field(map, model, settings);
+  const WallAndTurnedBox scene;
+  const Map2D& map = scene.map;
+  const LaserBeamModelParameters& model = scene.model;
+  const LikelihoodField& field = scene.field;
   const double x0 = -0.05 - 1.0, y0 = -2.0 - 1.0;  // the field's corner: the bounds less the margin
   for (int y = 0; y < field.rows(); y += 2) {
     for (int x = 0; x < field.columns(); x += 2) {
@@ -383,14 +396,8 @@ std::uint64_t bits_of(double value) {
 }
 
 TEST(LikelihoodFieldBatch, EveryVectorPathGivesThePlainLoopsBitsInsideOutsideAndOnTheEdges) {
-  Map2D map;
-  map.add_rectangle({{0.0, 0.0}, {0.05, 2.0}, 0.0});
-  map.add_rectangle({{3.0, 1.0}, {0.3, 0.2}, 0.4});
-  LaserBeamModelParameters model;
-  model.sigma_hit_m = 0.2;
-  LikelihoodFieldSettings settings;
-  settings.cell_m = 0.1, settings.max_distance_m = 1.5, settings.margin_m = 1.0;
-  const LikelihoodField field(map, model, settings);
+  const WallAndTurnedBox scene;
+  const LikelihoodField& field = scene.field;
   const LikelihoodField::Lookup lookup = field.lookup();
   // Poses over the field and past it on every side, headings all round, beams up to 4 m.
   RandomStream random(11, "batch");

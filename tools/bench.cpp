@@ -334,9 +334,6 @@ double laser_update_evaluations_per_second(const Map2D& map, const LaserGeometry
   SampleSet samples(poses);
   ParallelBlocks one_thread(1);
   const WeighingSet set{samples, one_thread, Pose2{}, Pose2{}};
-  LaserLikelihood beams_of(map, laser, ls);
-  beams_of.set_scan(scan);
-  const auto beams = static_cast<double>(beams_of.beams_used());
   const int rounds = 60;
   double seconds = 0.0, checksum = 0.0;
   for (int r = 0; r < rounds; ++r) {
@@ -346,7 +343,8 @@ double laser_update_evaluations_per_second(const Map2D& map, const LaserGeometry
     seconds += seconds_since(start);
   }
   if (!std::isfinite(checksum)) std::printf("(non-finite weights)\n");  // keeps the loop
-  return static_cast<double>(rounds) * static_cast<double>(poses.size()) * beams / seconds;
+  return static_cast<double>(rounds) * static_cast<double>(poses.size()) * static_cast<double>(weigher.beams_used()) /
+         seconds;
 }
 
 LaserBench laser_figures() {
