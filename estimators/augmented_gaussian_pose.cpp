@@ -35,6 +35,9 @@ AugmentedGaussianPose propagate_augmented(const AugmentedGaussianPose& pose, con
   // Eq 4.10-4.11's added error of the move, as propagate() adds it.
   Q.topLeftCorner<3, 3>() = motion_noise_covariance(model, increment.delta_s_m, increment.delta_theta_rad,
                                                     pose.mean.theta_rad + increment.alpha_rad);
+  if (!increment.added.is_zero()) {
+    Q.topLeftCorner<3, 3>() += added_motion_covariance(increment.added, pose.mean.theta_rad + increment.alpha_rad);
+  }
   const double travelled = std::abs(increment.delta_s_m), turned = std::abs(increment.delta_theta_rad);
   Q(3, 3) = prior.distance_scale_walk_per_m * travelled;
   Q(4, 4) = prior.turn_scale_walk_per_rad * turned;

@@ -13,10 +13,11 @@
 // itself, not its square root, which is what a systematic error does and
 // Eq 4.19's noise alone cannot say. Eq 4.19 extended to the augmented state
 // (docs/model.md, "The augmented Gaussian pose"):
-//   P' = F·P·Fᵀ + blockdiag(R(−θ)·diag(kR·s, 0, kθ·|Δθ| + kD·s)·R(θ), Q_ε)
+//   P' = F·P·Fᵀ + blockdiag(R(−θ)·diag(kR·s, 0, kθ·|Δθ| + kD·s)·R(θ) + Q_u, Q_ε)
 //   F  = [[F_pose, F_ε], [0, I]],  F_pose Eq 4.16's,
 //   F_ε = [[Δs·cos(θ+α), 0, 0], [Δs·sin(θ+α), 0, 0], [0, Δθ, Δs]],
-//   Q_ε = diag(w_s·s, w_θ·|Δθ|, w_δ·s), the random walk's.
+//   Q_ε = diag(w_s·s, w_θ·|Δθ|, w_δ·s), the random walk's,
+//   Q_u the increment's own added covariance (added_motion_covariance).
 #pragma once
 
 #include <optional>

@@ -29,7 +29,7 @@
 namespace driftlab {
 
 // Raised whenever a type or a call crossing the plugin boundary changes.
-inline constexpr std::uint32_t kEstimatorPluginInterfaceVersion = 3;  // 2: the laser; 3: the start's covariance
+inline constexpr std::uint32_t kEstimatorPluginInterfaceVersion = 4;  // 2: the laser; 3: the start's covariance; 4: an increment's added variance
 
 // The estimator's `params:` block. Each call reads one key (marking it read)
 // and throws driftlab's ConfigError, with the key's file, line and column,

@@ -29,6 +29,15 @@ Eigen::Matrix3d motion_noise_covariance(const OdometryErrorModel& model, double 
   return Q;
 }
 
+Eigen::Matrix3d added_motion_covariance(const IncrementVariance& added, double direction_rad) {
+  // (dx, dy, dθ) = (cos·dΔs, sin·dΔs, dΔθ), so the covariance is J·C·Jᵀ with J = [[cos, 0], [sin, 0], [0, 1]].
+  const double c = std::cos(direction_rad), s = std::sin(direction_rad);
+  const double a = added.s_m2, k = added.s_theta_m_rad;
+  Eigen::Matrix3d Q;
+  Q << a * c * c, a * c * s, k * c, a * c * s, a * s * s, k * s, k * c, k * s, added.theta_rad2;
+  return Q;
+}
+
 Eigen::Matrix3d exact_motion_jacobian(double heading_rad, double distance_m, double alpha_rad) {
   Eigen::Matrix3d F = Eigen::Matrix3d::Identity();
   F(0, 2) = -distance_m * std::sin(heading_rad + alpha_rad);
@@ -61,6 +70,7 @@ GaussianPose propagate(const GaussianPose& pose, const OdometryIncrement& increm
   P(0, 1) += range_var * c * s;
   P(1, 0) = P(0, 1);
   P(2, 2) += model.heading_variance_rad2(ds, increment.delta_theta_rad);
+  if (!increment.added.is_zero()) P += added_motion_covariance(increment.added, direction);
   next.covariance = P;
   return next;
 }

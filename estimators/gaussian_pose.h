@@ -29,10 +29,16 @@ Eigen::Matrix3d rotate_covariance(const Eigen::Matrix3d& covariance, double alph
 // direction of motion.
 Eigen::Matrix3d motion_noise_covariance(const OdometryErrorModel& model, double distance_m, double turned_rad,
                                         double direction_rad);
+// The report's own covariance of (Δs, Δθ) (a bridged gap's) in the map
+// frame, for a motion in the direction θ + α: Δs's variance along that
+// direction as in Eq 4.10-4.11, Δθ's on the heading, and their covariance
+// between the two.
+Eigen::Matrix3d added_motion_covariance(const IncrementVariance& added, double direction_rad);
 // Eq 4.16 for motion Δs in the direction θ + α: ∂f/∂(x, y, θ) at the mean.
 Eigen::Matrix3d exact_motion_jacobian(double heading_rad, double distance_m, double alpha_rad = 0.0);
 // Eq 4.19: C' = F·C·Fᵀ + R(−θ)·diag(kR·s, 0, kθ·|Δθ| + kD·s)·R(θ), the mean
-// moved as in Eq 3-7. The result is symmetrized.
+// moved as in Eq 3-7, plus the increment's added covariance when it has
+// one. The result is symmetrized.
 GaussianPose propagate(const GaussianPose& pose, const OdometryIncrement& increment, const OdometryErrorModel& model);
 
 // The error ellipse of a 2×2 position covariance holding `confidence` of the

@@ -23,8 +23,15 @@ namespace {
 template <typename MeanOf, typename After>
 void draw_motions(SampleSet& samples, const SampledMotion& motion, const OdometryErrorModel& model, RandomStream& random,
                   const NormalSampler& normal, std::size_t first, std::size_t last, MeanOf mean_of, After after) {
-  const double ds_sd = std::sqrt(model.range_variance_m2(motion.travelled_m));
-  const double dtheta_sd = std::sqrt(model.heading_variance_rad2(motion.travelled_m, motion.turned_rad));
+  // The increment's own added covariance (a bridged gap's) joins the model's:
+  // Δθ is drawn given Δs's draw, with the conditional mean and variance of
+  // the pair's joint normal.
+  const IncrementVariance& added = motion.increment.added;
+  const double ds_var = model.range_variance_m2(motion.travelled_m) + added.s_m2;
+  const double ds_sd = std::sqrt(ds_var);
+  const double dtheta_given_ds = added.s_theta_m_rad != 0.0 ? added.s_theta_m_rad / ds_var : 0.0;
+  const double dtheta_sd = std::sqrt(model.heading_variance_rad2(motion.travelled_m, motion.turned_rad) + added.theta_rad2 -
+                                     dtheta_given_ds * added.s_theta_m_rad);
   const SineTable& trig = SineTable::instance();
   std::vector<Pose2>& poses = samples.mutable_poses();
   last = std::min(last, poses.size());
@@ -32,7 +39,8 @@ void draw_motions(SampleSet& samples, const SampledMotion& motion, const Odometr
     Pose2& pose = poses[i];
     const auto [ds_mean, dtheta_mean] = mean_of(i);
     const double ds = normal(random, ds_mean, ds_sd);  // Eq 3-4
-    const double dtheta = normal(random, dtheta_mean, dtheta_sd);
+    const double dtheta = normal(random, dtheta_given_ds != 0.0 ? dtheta_mean + dtheta_given_ds * (ds - ds_mean) : dtheta_mean,
+                                 dtheta_sd);
     const double direction = pose.theta_rad + motion.increment.alpha_rad;  // Eq 3-7
     double c, s;
     trig.sincos(direction, &c, &s);
@@ -121,6 +129,7 @@ void SampledPoseEstimator::on_increment(const OdometryIncrement& step) {
   odometry_now_ = integrate_increment(odometry_now_, step.delta_s_m, step.delta_theta_rad, OdometryIntegration::kArc);
   travelled_since_move_m_ += std::abs(step.delta_s_m);
   turned_since_move_rad_ += std::abs(step.delta_theta_rad);
+  added_since_move_ += step.added;
   if (travelled_since_move_m_ >= settings_.update_distance_m || turned_since_move_rad_ >= settings_.update_angle_rad) {
     move_samples();
   }
@@ -131,6 +140,7 @@ void SampledPoseEstimator::move_samples() {
   // taken relative to the heading so it applies to samples of any heading.
   SampledMotion motion;
   motion.increment = increment_between(odometry_at_move_, odometry_now_);
+  motion.increment.added = added_since_move_;  // summed, as s and the turn are (§3.4's approximation)
   motion.travelled_m = travelled_since_move_m_;
   motion.turned_rad = turned_since_move_rad_;
   // A block at a time, each with its own stream: the same draws on any number of threads.
@@ -148,6 +158,7 @@ void SampledPoseEstimator::move_samples() {
   odometry_at_move_ = odometry_now_;
   travelled_since_move_m_ = 0.0;
   turned_since_move_rad_ = 0.0;
+  added_since_move_ = {};
 }
 
 void SampledPoseEstimator::refresh_estimate() const {
@@ -195,8 +206,10 @@ std::optional<Eigen::Matrix3d> SampledPoseEstimator::covariance_map() const {
   // own spread alone would claim a pose it has not moved yet exactly known.
   const OdometryIncrement pending = increment_between(odometry_at_move_, odometry_now_);
   const Eigen::Matrix3d F = exact_motion_jacobian(mean_.theta_rad, pending.delta_s_m, pending.alpha_rad);
-  const Eigen::Matrix3d carried = F * covariance_ * F.transpose() +
-                                  motion_noise_covariance(model_, travelled_since_move_m_, turned_since_move_rad_, mean_.theta_rad + pending.alpha_rad);
+  const double direction = mean_.theta_rad + pending.alpha_rad;
+  Eigen::Matrix3d carried = F * covariance_ * F.transpose() +
+                            motion_noise_covariance(model_, travelled_since_move_m_, turned_since_move_rad_, direction);
+  if (!added_since_move_.is_zero()) carried += added_motion_covariance(added_since_move_, direction);
   return Eigen::Matrix3d(0.5 * (carried + carried.transpose()));  // symmetric to the bit, as the set's own
 }
 

@@ -6,7 +6,8 @@
 // where α is the extended motion's direction off the heading (§3.4). s and the
 // amount turned enter only the variances: for a motion gathered over several
 // encoder readings they are the distance travelled and the total turn, which
-// the notes are approximations.
+// the notes are approximations. An increment's own added covariance (a
+// bridged gap's, wheel_odometry.h) is added to the pair's, summed likewise.
 #pragma once
 
 #include <algorithm>
@@ -131,6 +132,7 @@ class SampledPoseEstimator : public OdometryDrivenEstimator {
   Pose2 odometry_now_;
   double travelled_since_move_m_ = 0.0;
   double turned_since_move_rad_ = 0.0;
+  IncrementVariance added_since_move_;
 };
 
 }  // namespace driftlab

@@ -20,6 +20,15 @@ OdometryIncrement corrected_increment(const OdometryIncrement& raw, const Odomet
   OdometryIncrement increment = raw;
   increment.delta_s_m = correction.distance_scale * raw.delta_s_m;
   increment.delta_theta_rad = correction.turn_scale * raw.delta_theta_rad + correction.drift_rad_per_m * increment.delta_s_m;
+  if (!raw.added.is_zero()) {
+    // J = [[a, 0], [a·d, b]] with a the distance scale, b the turn scale, d the drift.
+    const double js = correction.distance_scale;
+    const double jt_s = correction.drift_rad_per_m * correction.distance_scale, jt_t = correction.turn_scale;
+    const IncrementVariance& c = raw.added;
+    increment.added.s_m2 = js * js * c.s_m2;
+    increment.added.s_theta_m_rad = js * (jt_s * c.s_m2 + jt_t * c.s_theta_m_rad);
+    increment.added.theta_rad2 = jt_s * jt_s * c.s_m2 + 2.0 * jt_s * jt_t * c.s_theta_m_rad + jt_t * jt_t * c.theta_rad2;
+  }
   return increment;
 }
 

@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """The pipe protocol's Python client module (tools/driftlab_estimator.py) on its own."""
+import contextlib
 import io
 import json
 import math
@@ -112,6 +113,34 @@ class RobotTest(unittest.TestCase):
         still = dl.Estimator(hello)
         still.on_odometry(1.0, 5.0, 1.0, 0.0)
         self.assertEqual(still.estimate(), hello.start)
+
+    def test_a_bridged_gaps_variance_reaches_an_on_odometry_that_takes_it_and_is_said_once_to_one_that_does_not(self):
+        bridged = {"type": "odometry", "seq": 2, "t_s": 0.5, "delta_s_m": 0.1, "delta_theta_rad": 0.02, "alpha_rad": 0.0,
+                   "added": {"s_m2": 4e-4, "theta_rad2": 9e-4, "s_theta_m_rad": -3e-4}}
+        plain = {"type": "odometry", "seq": 3, "t_s": 0.6, "delta_s_m": 0.01, "delta_theta_rad": 0.0, "alpha_rad": 0.0}
+        calls = []
+
+        class Takes(dl.Estimator):
+            def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad, added=None):
+                calls.append((t_s, added))
+
+        class Ignores(dl.Estimator):
+            def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad):
+                calls.append((t_s, "four numbers"))
+
+        messages = [dict(HELLO, params={}), bridged, plain, dict(bridged, seq=4, t_s=0.9), {"type": "end", "seq": 5}]
+        self.assertEqual(transcript(Takes, messages)[0], 0)
+        self.assertEqual(calls, [(0.5, dl.IncrementVariance(4e-4, 9e-4, -3e-4)), (0.6, None),
+                                 (0.9, dl.IncrementVariance(4e-4, 9e-4, -3e-4))])
+        self.assertEqual(calls[0][1].s_theta_m_rad, -3e-4)
+        calls.clear()
+        stderr = io.StringIO()
+        with contextlib.redirect_stderr(stderr):
+            self.assertEqual(transcript(Ignores, messages)[0], 0)
+        self.assertEqual(calls, [(0.5, "four numbers"), (0.6, "four numbers"), (0.9, "four numbers")])
+        said = stderr.getvalue().splitlines()
+        self.assertEqual(said, ["driftlab_estimator: Ignores.on_odometry takes no `added`: a bridged gap's variance "
+                                "(from t = 0.5 s on) is not passed to it"])
 
     def test_numpy_poses_and_covariances_are_answered(self):
         class ArrayLike:  # what a NumPy array offers: rows that are arrays, and tolist()

@@ -327,12 +327,15 @@ TEST(PipeProtocol, ReadingsAreWrittenShortestRoundTrip) {
   std::string out;
   driftlab::append_encoder(7, {0.01, -3, 5}, &out);
   driftlab::append_odometry(8, 0.1, {0.25, -0.125, 0.0}, &out);
+  driftlab::append_odometry(8, 0.2, {0.25, -0.125, 0.0, {4e-4, 9e-4, -0.0003}}, &out);  // a bridged gap's
   driftlab::append_sonar(9, {0.3, 4, 5.0, true}, &out);
   driftlab::append_estimate_request(10, 1.0 / 3.0, &out);
   driftlab::append_end(11, &out);
   EXPECT_EQ(out,
             "{\"type\":\"encoder\",\"seq\":7,\"t_s\":0.01,\"left_ticks\":-3,\"right_ticks\":5}\n"
             "{\"type\":\"odometry\",\"seq\":8,\"t_s\":0.1,\"delta_s_m\":0.25,\"delta_theta_rad\":-0.125,\"alpha_rad\":0}\n"
+            "{\"type\":\"odometry\",\"seq\":8,\"t_s\":0.2,\"delta_s_m\":0.25,\"delta_theta_rad\":-0.125,\"alpha_rad\":0,"
+            "\"added\":{\"s_m2\":4e-04,\"theta_rad2\":9e-04,\"s_theta_m_rad\":-3e-04}}\n"
             "{\"type\":\"sonar\",\"seq\":9,\"t_s\":0.3,\"transducer\":4,\"range_m\":5,\"max_range\":true}\n"
             "{\"type\":\"estimate\",\"seq\":10,\"t_s\":0.3333333333333333}\n"
             "{\"type\":\"end\",\"seq\":11}\n");

@@ -56,6 +56,50 @@ TEST(GaussianPose, PropagationIsTheJacobianProductPlusTheMotionNoise) {
   EXPECT_NEAR(next.mean.theta_rad, 2.4, 1e-15);
 }
 
+// A bridged gap's increment carries a covariance of (Δs, Δθ): Eq 4.19 adds
+// J·C·Jᵀ with J = ∂(x, y, θ)/∂(Δs, Δθ) = [[cos, 0], [sin, 0], [0, 1]] at the
+// direction of motion, to the bit of the same product written as matrices;
+// an increment without one propagates exactly as before.
+TEST(GaussianPose, AnIncrementsAddedCovarianceIsAddedThroughTheMotionsJacobian) {
+  Eigen::Matrix3d A;
+  A << 0.3, 0.1, -0.2, 0.05, 0.2, 0.1, 0.0, -0.1, 0.4;
+  const GaussianPose start{{1.0, -2.0, 2.5}, 0.01 * A * A.transpose()};
+  const IncrementVariance added{4e-4, 9e-4, -3e-4};
+  const OdometryIncrement plain{0.25, -0.1, 0.05};
+  const OdometryIncrement bridged{0.25, -0.1, 0.05, added};
+  const double direction = start.mean.theta_rad + plain.alpha_rad;
+  Eigen::Matrix<double, 3, 2> J;
+  J << std::cos(direction), 0.0, std::sin(direction), 0.0, 0.0, 1.0;
+  Eigen::Matrix2d C;
+  C << added.s_m2, added.s_theta_m_rad, added.s_theta_m_rad, added.theta_rad2;
+  const Eigen::Matrix3d expected = propagate(start, plain, kModel).covariance + J * C * J.transpose();
+  const GaussianPose next = propagate(start, bridged, kModel);
+  EXPECT_LT((next.covariance - expected).norm(), 1e-18);
+  EXPECT_EQ(next.covariance, next.covariance.transpose());
+  EXPECT_EQ(next.mean.x_m, propagate(start, plain, kModel).mean.x_m);  // the mean does not move for it
+  // The straight move of a zero model: var x is the added variance, exactly.
+  const GaussianPose moved = propagate({}, {0.5, 0.0, 0.0, {2.5e-3, 0.0, 0.0}}, OdometryErrorModel{0.0, 0.0, 0.0});
+  EXPECT_EQ(moved.covariance(0, 0), 2.5e-3);
+  EXPECT_EQ(moved.covariance(1, 1), 0.0);
+}
+
+// The systematic correction carries the added covariance through its own
+// linear map: Δs' = a·Δs, Δθ' = b·Δθ + d·Δs'.
+TEST(GaussianPose, TheCorrectionCarriesAnIncrementsAddedCovarianceThroughItsLinearMap) {
+  const OdometryCorrection correction{1.02, 0.97, 0.004};
+  const IncrementVariance added{4e-4, 9e-4, -3e-4};
+  const OdometryIncrement raw{0.25, -0.1, 0.0, added};
+  const OdometryIncrement corrected = corrected_increment(raw, correction);
+  Eigen::Matrix2d J, C;
+  J << correction.distance_scale, 0.0, correction.drift_rad_per_m * correction.distance_scale, correction.turn_scale;
+  C << added.s_m2, added.s_theta_m_rad, added.s_theta_m_rad, added.theta_rad2;
+  const Eigen::Matrix2d expected = J * C * J.transpose();
+  EXPECT_NEAR(corrected.added.s_m2, expected(0, 0), 1e-15 * expected(0, 0));
+  EXPECT_NEAR(corrected.added.s_theta_m_rad, expected(0, 1), 1e-15 * std::abs(expected(0, 1)));
+  EXPECT_NEAR(corrected.added.theta_rad2, expected(1, 1), 1e-15 * expected(1, 1));
+  EXPECT_TRUE(corrected_increment({0.25, -0.1, 0.0}, correction).added.is_zero());
+}
+
 TEST(GaussianPose, RangeVarianceAfterTwoMetresIsTwiceThatAfterOne) {
   // Straight along x with range error only: var(x) = kR·s exactly (Eq 1-7).
   const OdometryErrorModel range_only{1e-4, 0.0, 0.0};

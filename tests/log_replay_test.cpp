@@ -2,10 +2,13 @@
 // Logs of real robots: their readers' rules for messy stamps, ground truth
 // interpolation, and replay, which must give a simulated run's estimates bit
 // for bit from its recorded log.
+#include <array>
 #include <cmath>
 #include <filesystem>
+#include <random>
 #include <string>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include "sim/config/config_error.h"
@@ -77,6 +80,105 @@ TEST(OdometryLog, VelocitiesIntegrateByTheTrapezoidAndNotAcrossAGap) {
   EXPECT_DOUBLE_EQ(log.increments[5].increment.delta_theta_rad, 0.125);
   ASSERT_EQ(log.gaps, 1u);
   EXPECT_EQ(log.events[0].what, "gap of 2.500 s after 2.000 s: not integrated (5.000 m and 1.2500 rad at the speeds either side)");
+}
+
+// A 0.5 s hole in a 10 Hz velocity log (five median steps): bridged by the
+// trapezoid of the speeds either side, with q·T³/12 added, q the speeds'
+// Σ(Δv)²/ΣΔt over the steps around it and the gap's own change (the whole
+// log lies within 2 s of it here).
+TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSpeedsAroundIt) {
+  TempDir dir;
+  std::vector<std::array<double, 3>> lines;
+  for (int k = 0; k <= 10; ++k) lines.push_back({0.1 * k, 0.2 + 0.01 * (k % 3), 0.1 - 0.02 * (k % 2)});
+  for (int k = 15; k <= 20; ++k) lines.push_back({0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)});
+  std::string text;
+  char line[96];
+  for (const auto& [t, v, w] : lines) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", t, v, w);
+    text += line;
+  }
+  const OdometryLog log = read_odometry_log(dir.write("vel.txt", text), {OdometryLogFormat::kVelocities, 1.0});
+  ASSERT_EQ(log.bridged.size(), 1u);
+  EXPECT_EQ(log.bridged[0], 11u);
+  EXPECT_TRUE(log.unintegrated.empty());
+  EXPECT_NEAR(log.gap_threshold_s, 0.3, 1e-12);  // three median steps
+  const double T = lines[11][0] - lines[10][0];
+  EXPECT_NEAR(log.bridged_s, T, 1e-15);
+  double v2 = 0.0, w2 = 0.0, vw = 0.0, dt = 0.0;
+  for (std::size_t j = 1; j < lines.size(); ++j) {  // every step, the gap's own included
+    const double dv = lines[j][1] - lines[j - 1][1], dw = lines[j][2] - lines[j - 1][2];
+    v2 += dv * dv, w2 += dw * dw, vw += dv * dw, dt += lines[j][0] - lines[j - 1][0];
+  }
+  const TimedIncrement& step = log.increments[11];
+  EXPECT_DOUBLE_EQ(step.increment.delta_s_m, 0.5 * (lines[10][1] + lines[11][1]) * T);
+  EXPECT_DOUBLE_EQ(step.increment.delta_theta_rad, 0.5 * (lines[10][2] + lines[11][2]) * T);
+  const double cube = T * T * T / 12.0;
+  EXPECT_NEAR(step.increment.added.s_m2, v2 / dt * cube, 1e-15 * v2 / dt * cube);
+  EXPECT_NEAR(step.increment.added.theta_rad2, w2 / dt * cube, 1e-15 * w2 / dt * cube);
+  EXPECT_NEAR(step.increment.added.s_theta_m_rad, vw / dt * cube, 1e-15 * std::abs(vw / dt * cube));
+  EXPECT_EQ(log.bridged_variance.s_m2, step.increment.added.s_m2);
+  for (std::size_t i = 0; i < log.increments.size(); ++i) {
+    if (i != 11) {
+      EXPECT_TRUE(log.increments[i].increment.added.is_zero()) << i;
+    }
+  }
+  ASSERT_EQ(log.events.size(), 2u);
+  EXPECT_EQ(log.events[0].what.rfind("gap of 0.500 s after 1.000 s: bridged at the speeds either side (0.125 m and 0.0375 rad, σ ", 0), 0u)
+      << log.events[0].what;
+  EXPECT_EQ(log.events[1].what.rfind("1 gaps (steps over 0.300 s) bridged, 0.500 s in all, adding variance ", 0), 0u)
+      << log.events[1].what;
+  // A gap longer than max_gap_s is a break, not bridged.
+  const OdometryLog broken = read_odometry_log(dir.path("vel.txt"), {OdometryLogFormat::kVelocities, 0.4});
+  EXPECT_TRUE(broken.bridged.empty());
+  ASSERT_EQ(broken.unintegrated.size(), 1u);
+  EXPECT_EQ(broken.increments[11].increment.delta_s_m, 0.0);
+}
+
+// The bridge's variance is right for the speeds it assumes: speeds that
+// wander as correlated Brownian motions (diffusions 0.02 m²/s³ and 0.05
+// rad²/s³, correlation 0.6), integrated on a 1 ms grid, logged at 50 Hz with
+// 0.6 s missing. Over 1500 logs the bridged increment's error, standardized
+// by its 2×2 covariance, has a mean square of 2 (χ² of 2 degrees of
+// freedom): its standard error there is √(4/1500) = 0.052, and q's own
+// estimate from 200 steps adds about 1% to the mean; ±0.25 is 4.8
+// standard errors (p < 2e-6).
+TEST(OdometryLog, ABridgedGapsVarianceHoldsForSpeedsThatWanderAsItAssumes) {
+  std::mt19937_64 random(11);
+  std::normal_distribution<double> normal;
+  const double q_v = 0.02, q_w = 0.05, rho = 0.6, fine = 0.001;
+  const int per_record = 20, before = 200, gap = 30, after = 200;  // 50 Hz; 4 s, 0.6 s, 4 s
+  double sum = 0.0;
+  const int logs = 1500;
+  for (int n = 0; n < logs; ++n) {
+    std::vector<LogRecord> records;
+    double v = 0.3, w = 0.0, s_in_gap = 0.0, theta_in_gap = 0.0;
+    const int steps = (before + gap + after) * per_record;
+    for (int k = 0; k <= steps; ++k) {
+      if (k % per_record == 0) {
+        const int record = k / per_record;
+        if (record <= before || record >= before + gap) {
+          records.push_back({static_cast<int>(records.size()) + 1, {k * fine, v, w}});
+        }
+      }
+      const double z1 = normal(random), z2 = rho * z1 + std::sqrt(1.0 - rho * rho) * normal(random);
+      const double v_next = v + std::sqrt(q_v * fine) * z1, w_next = w + std::sqrt(q_w * fine) * z2;
+      if (k >= before * per_record && k < (before + gap) * per_record) {
+        s_in_gap += 0.5 * (v + v_next) * fine;
+        theta_in_gap += 0.5 * (w + w_next) * fine;
+      }
+      v = v_next, w = w_next;
+    }
+    const OdometryLog log = odometry_log_from_records(records, {OdometryLogFormat::kVelocities, 1.0}, {"brownian", ""});
+    ASSERT_EQ(log.bridged.size(), 1u);
+    const OdometryIncrement& bridged = log.increments[log.bridged[0]].increment;
+    Eigen::Matrix2d C;
+    C << bridged.added.s_m2, bridged.added.s_theta_m_rad, bridged.added.s_theta_m_rad, bridged.added.theta_rad2;
+    const Eigen::Vector2d e(s_in_gap - bridged.delta_s_m, theta_in_gap - bridged.delta_theta_rad);
+    sum += e.dot(C.inverse() * e);
+  }
+  const double mean_square = sum / logs;
+  std::printf("[ figure ] bridged gaps of Brownian speeds: standardized mean square %.3f (2 when right)\n", mean_square);
+  EXPECT_NEAR(mean_square, 2.0, 0.25);
 }
 
 TEST(OdometryLog, AMalformedLineNamesItsFileLineAndColumn) {

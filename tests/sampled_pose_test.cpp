@@ -65,6 +65,52 @@ TEST(SampledPose, RangeVarianceAfterTwoMetresIsTwiceThatAfterOne) {
   EXPECT_NEAR(after_one, 1e-4, 1e-4 * 5 * std::sqrt(2.0 / 19999));  // var(s) = kR·s, 5 standard errors
 }
 
+// A bridged gap's covariance of (Δs, Δθ), correlated, drawn with the
+// model's: with a zero model on a straight move from the origin at heading
+// 0, each sample's x − Δs is its Δs error and θ its Δθ error. n = 40,000:
+// a sample variance's standard error is √(2/n) = 0.71%, 4% is 5.6 of them;
+// a correlation's is (1 − ρ²)/√n = 0.0042 at ρ = −0.5, and 0.025 is 6 of
+// them (each p < 1e-7).
+TEST(SampledPose, AnIncrementsAddedCovarianceIsDrawnWithItsCorrelation) {
+  const IncrementVariance added{4e-4, 9e-4, -3e-4};  // ρ = −3e-4 / √(4e-4 · 9e-4) = −0.5
+  RandomStream random(3, "added_covariance");
+  SampleSet set(std::vector<Pose2>(40000));
+  const OdometryIncrement step{0.5, 0.0, 0.0, added};
+  sample_motion(set, {step, 0.5, 0.0}, OdometryErrorModel{0.0, 0.0, 0.0}, random);
+  double ss = 0.0, tt = 0.0, st = 0.0, ms = 0.0, mt = 0.0;
+  const double n = static_cast<double>(set.size());
+  for (const Pose2& p : set.poses()) ms += (p.x_m - 0.5) / n, mt += p.theta_rad / n;
+  for (const Pose2& p : set.poses()) {
+    const double e_s = p.x_m - 0.5 - ms, e_t = p.theta_rad - mt;
+    ss += e_s * e_s / (n - 1.0), tt += e_t * e_t / (n - 1.0), st += e_s * e_t / (n - 1.0);
+  }
+  std::printf("[ figure ] added covariance drawn: var Δs %.4g (4e-4), var Δθ %.4g (9e-4), ρ %.4f (-0.5)\n", ss, tt,
+              st / std::sqrt(ss * tt));
+  EXPECT_NEAR(ss / added.s_m2, 1.0, 0.04);
+  EXPECT_NEAR(tt / added.theta_rad2, 1.0, 0.04);
+  EXPECT_NEAR(st / std::sqrt(ss * tt), -0.5, 0.025);
+  // Summed with the model's own: var Δs = kR·s + the added.
+  SampleSet with_model(std::vector<Pose2>(40000));
+  sample_motion(with_model, {step, 0.5, 0.0}, OdometryErrorModel{1e-3, 0.0, 0.0}, random);
+  EXPECT_NEAR(with_model.covariance()(0, 0) / (1e-3 * 0.5 + added.s_m2), 1.0, 0.04);
+}
+
+// The estimator gathers the increments between moves of its set: their
+// added covariances are summed into the move, and the estimate's covariance
+// between moves holds them too (carried as the Gaussian pose does).
+TEST(SampledPoseEstimator, AddedCovarianceGatheredBetweenMovesReachesTheSetAndTheEstimate) {
+  SampledPoseSettings settings;
+  settings.count = 20000;
+  settings.update_distance_m = 1.0;  // four increments before the set moves
+  SampledPoseEstimator estimator("s", DiffDriveGeometry{}, OdometryErrorModel{0.0, 0.0, 0.0}, {}, {}, settings,
+                                 RandomStream(5, "gathered"));
+  for (int k = 1; k <= 3; ++k) estimator.on_odometry(0.1 * k, {0.25, 0.0, 0.0, {1e-4, 0.0, 0.0}});
+  EXPECT_NEAR(estimator.covariance_map()->coeff(0, 0), 3e-4, 1e-18);  // not yet moved: carried
+  estimator.on_odometry(0.4, {0.25, 0.0, 0.0, {1e-4, 0.0, 0.0}});
+  // Moved once by the four's sum, 4e-4; n = 20,000: 5 standard errors of a variance are 5%.
+  EXPECT_NEAR(estimator.covariance_map()->coeff(0, 0) / 4e-4, 1.0, 0.05);
+}
+
 struct Path {
   const char* name;
   std::vector<OdometryIncrement> steps;

@@ -25,15 +25,21 @@ class (what a scenario's `type: python` entry runs over the pipe); with no
 argument, an estimator that reports the start pose (the bench's do-nothing
 client). The Python module `driftlab` runs the same classes in-process.
 """
+import collections
 import importlib
+import inspect
 import json
 import math
 import sys
 
 PROTOCOL = 1
 
-__all__ = ["PROTOCOL", "Estimator", "Hello", "MapCaster", "ParamError", "Params", "RandomStream", "Robot",
-           "import_estimator", "serve"]
+__all__ = ["PROTOCOL", "Estimator", "Hello", "IncrementVariance", "MapCaster", "ParamError", "Params", "RandomStream",
+           "Robot", "import_estimator", "serve"]
+
+# The covariance of (delta_s_m, delta_theta_rad) a motion carries beyond the estimator's own error model:
+# a gap in a velocity log bridged from the speeds either side. Units m², rad², m·rad.
+IncrementVariance = collections.namedtuple("IncrementVariance", ["s_m2", "theta_rad2", "s_theta_m_rad"])
 
 
 class ParamError(Exception):
@@ -273,8 +279,13 @@ class Estimator:
     def on_encoder(self, t_s, left_ticks, right_ticks):
         """Cumulative encoder counts at t_s (forward positive)."""
 
-    def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad):
+    def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad, added=None):
         """In place of encoder readings: one motion as a log's odometry reported it.
+
+        added: None, or an IncrementVariance when the motion carries a
+        covariance of its own (a bridged gap's), to add to the motion noise.
+        An override that leaves out the `added` parameter is never passed one
+        (what it misses is said once on stderr).
 
         By default, for an estimator that overrides on_encoder and not this,
         the motion becomes the cumulative counts that give it back through
@@ -297,6 +308,10 @@ class Estimator:
             state["said"] = True
             print("driftlab_estimator: on_odometry is not overridden; increments become encoder counts for on_encoder, "
                   "which leave out their alpha_rad (%g at t = %g s)" % (alpha_rad, t_s), file=sys.stderr)
+        if added is not None and not state.get("said_added"):
+            state["said_added"] = True
+            print("driftlab_estimator: on_odometry is not overridden; increments become encoder counts for on_encoder, "
+                  "which leave out a bridged gap's variance (at t = %g s)" % t_s, file=sys.stderr)
         self.on_encoder(t_s, int(round(state["left"])), int(round(state["right"])))
 
     def on_sonar(self, t_s, transducer, range_m, max_range):
@@ -338,6 +353,41 @@ def _answer(seq, result):
     return message
 
 
+def _odometry_caller(estimator):
+    """call(t_s, delta_s_m, delta_theta_rad, alpha_rad, added): the estimator's on_odometry, given `added`
+    (an IncrementVariance or None) only when it takes that parameter; else said once on stderr."""
+    method = estimator.on_odometry
+    try:
+        parameters = inspect.signature(method).parameters.values()
+        takes = any(p.name == "added" or p.kind == p.VAR_KEYWORD for p in parameters)
+    except (TypeError, ValueError):  # a builtin without a signature: the four numbers only
+        takes = False
+    if takes:
+        def call(t_s, delta_s_m, delta_theta_rad, alpha_rad, added):
+            if added is None:
+                method(t_s, delta_s_m, delta_theta_rad, alpha_rad)
+            else:
+                method(t_s, delta_s_m, delta_theta_rad, alpha_rad, added=added)
+        return call
+    said = []
+
+    def call_without(t_s, delta_s_m, delta_theta_rad, alpha_rad, added):
+        if added is not None and not said:
+            said.append(True)
+            print("driftlab_estimator: %s.on_odometry takes no `added`: a bridged gap's variance (from t = %g s on) "
+                  "is not passed to it" % (type(estimator).__name__, t_s), file=sys.stderr)
+        method(t_s, delta_s_m, delta_theta_rad, alpha_rad)
+    return call_without
+
+
+def _increment_variance(message):
+    """An odometry message's `added`, as an IncrementVariance, or None."""
+    added = message.get("added")
+    if added is None:
+        return None
+    return IncrementVariance(added["s_m2"], added["theta_rad2"], added["s_theta_m_rad"])
+
+
 def serve(factory, stdin=None, stdout=None):
     """Answers driftlab until it says end: factory(hello) makes the estimator."""
     stdin = stdin or sys.stdin.buffer
@@ -356,7 +406,7 @@ def serve(factory, stdin=None, stdout=None):
         return 0
     _write(stdout, {"type": "ready", "protocol": PROTOCOL})
     loads = json.loads
-    on_encoder, on_odometry, on_sonar = estimator.on_encoder, estimator.on_odometry, estimator.on_sonar
+    on_encoder, on_odometry, on_sonar = estimator.on_encoder, _odometry_caller(estimator), estimator.on_sonar
     for line in lines:
         m = loads(line)
         kind = m["type"]
@@ -367,7 +417,7 @@ def serve(factory, stdin=None, stdout=None):
         elif kind == "laser":
             estimator.on_laser_scan(m["t_s"], m["ranges_m"])
         elif kind == "odometry":
-            on_odometry(m["t_s"], m["delta_s_m"], m["delta_theta_rad"], m["alpha_rad"])
+            on_odometry(m["t_s"], m["delta_s_m"], m["delta_theta_rad"], m["alpha_rad"], _increment_variance(m))
         elif kind == "estimate":
             _write(stdout, _answer(m["seq"], estimator.estimate()))
         elif kind == "end":

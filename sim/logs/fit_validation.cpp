@@ -20,8 +20,9 @@ namespace {
 OdometryLog odometry_between(const OdometryLog& log, double t0_s, double t1_s) {
   OdometryLog part;
   part.format = log.format;
-  std::vector<bool> unintegrated(log.size(), false);
+  std::vector<bool> unintegrated(log.size(), false), bridged(log.size(), false);
   for (std::size_t i : log.unintegrated) unintegrated[i] = true;
+  for (std::size_t i : log.bridged) bridged[i] = true;
   for (std::size_t i = 0; i < log.size(); ++i) {
     const double t = log.stamp(i);
     if (t < t0_s || t > t1_s) continue;
@@ -31,6 +32,7 @@ OdometryLog odometry_between(const OdometryLog& log, double t0_s, double t1_s) {
       TimedIncrement step = log.increments[i];
       if (part.increments.empty()) step.increment = OdometryIncrement{};
       if (unintegrated[i]) part.unintegrated.push_back(part.increments.size());
+      if (bridged[i] && !part.increments.empty()) part.bridged.push_back(part.increments.size());  // its variance with it
       part.increments.push_back(step);
     }
   }

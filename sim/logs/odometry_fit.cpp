@@ -17,7 +17,8 @@ namespace driftlab {
 namespace {
 
 // A log as the fit reads it: raw increments (no correction), each ending at
-// its stamp, which ones crossed a gap unintegrated, and the truth.
+// its stamp, which ones crossed a gap (unintegrated, or bridged: motion
+// nobody measured either way), and the truth.
 struct FitInput {
   std::vector<TimedIncrement> steps;
   std::vector<bool> unintegrated;
@@ -44,6 +45,7 @@ FitInput fit_input(const ReplayConfig& config) {
   }
   in.unintegrated.assign(in.steps.size(), false);
   for (std::size_t i : log.unintegrated) in.unintegrated[i] = true;
+  for (std::size_t i : log.bridged) in.unintegrated[i] = true;
   in.truth = logs.truth;
   apply_truth_time_offset(config.truth_time_offset_s, &in.truth);
   in.truth_max_gap_s = config.truth_max_gap_s;
@@ -325,6 +327,8 @@ TimeOffsetEstimate estimate_time_offset(const ReplayConfig& config) {
 OdometryFitReport fit_odometry_log(const ReplayConfig& config, const OdometryFitSettings& settings) {
   OdometryFitReport report;
   FitInput in = fit_input(config);
+  const OdometryLog& log = in.logs.odometry;
+  report.gaps = {log.bridged.size(), log.bridged_s, log.bridged_variance, log.unintegrated.size(), log.gap_threshold_s};
   report.time_offset = offset_of(in);
   if (report.time_offset.estimated) {
     for (double* x : {&report.time_offset.value_s, &report.time_offset.low_s, &report.time_offset.high_s}) {
@@ -408,8 +412,20 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
   std::snprintf(line, sizeof line, "driftlab fit: %s: %zu windows of %.3g s (%zu straight ones for kR, %zu moving for kθ and kD)\n",
                 config_file.c_str(), windows, window_s, fit.range_windows, fit.heading_windows);
   out += line;
+  if (gaps.bridged > 0) {
+    std::snprintf(line, sizeof line,
+                  "gaps: %zu in the velocities (steps over %.3g s) bridged, %.3g s in all, adding σ %.3g m and %.3g rad "
+                  "(their variances summed) to the replays\n",
+                  gaps.bridged, gaps.threshold_s, gaps.bridged_s, std::sqrt(gaps.added.s_m2), std::sqrt(gaps.added.theta_rad2));
+    out += line;
+  }
+  if (gaps.unintegrated > 0) {
+    std::snprintf(line, sizeof line, "gaps: %zu in the velocities longer than max_gap_s, not integrated (each a break)\n",
+                  gaps.unintegrated);
+    out += line;
+  }
   if (windows_across_gaps > 0) {
-    std::snprintf(line, sizeof line, "  %zu windows left out: each spans a gap the velocities were not integrated across\n",
+    std::snprintf(line, sizeof line, "  %zu windows left out: each spans a gap in the velocities (its motion was not measured)\n",
                   windows_across_gaps);
     out += line;
   }

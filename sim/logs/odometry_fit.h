@@ -72,7 +72,17 @@ struct WindowLengthFit {
   ErrorModelFit fit;
 };
 
+// A velocity log's gaps (odometry_log.h): bridged, and longer than max_gap_s.
+struct OdometryGaps {
+  std::size_t bridged = 0;
+  double bridged_s = 0.0;
+  IncrementVariance added;  // summed over the bridged gaps
+  std::size_t unintegrated = 0;
+  double threshold_s = 0.0;
+};
+
 struct OdometryFitReport {
+  OdometryGaps gaps;
   std::size_t windows = 0;
   std::size_t windows_across_gaps = 0;  // left out
   double window_s = 0.0;

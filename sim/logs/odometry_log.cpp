@@ -27,7 +27,61 @@ void note_gap(OdometryLog* log, double from_s, double to_s, const std::string& w
   }
 }
 
+// The median of the positive steps between consecutive stamps (0 when none).
+double median_positive_step(const std::vector<LogRecord>& records) {
+  std::vector<double> steps;
+  for (std::size_t i = 1; i < records.size(); ++i) {
+    const double dt = records[i].values[0] - records[i - 1].values[0];
+    if (dt > 0.0) steps.push_back(dt);
+  }
+  if (steps.empty()) return 0.0;
+  std::nth_element(steps.begin(), steps.begin() + static_cast<long>(steps.size() / 2), steps.end());
+  return steps[steps.size() / 2];
+}
+
+// Speed changes over the ordinary steps (0 < Δt ≤ gap_threshold_s) of
+// velocity records [from, to): the change into record j is over (j−1, j].
+SpeedChangeSums speed_changes(const std::vector<LogRecord>& records, std::size_t from, std::size_t to, double gap_threshold_s) {
+  SpeedChangeSums sums;
+  for (std::size_t j = std::max<std::size_t>(from, 1); j < to; ++j) {
+    const std::vector<double>& a = records[j - 1].values;
+    const std::vector<double>& b = records[j].values;
+    const double dt = b[0] - a[0];
+    if (dt > 0.0 && dt <= gap_threshold_s) sums.add(b[1] - a[1], b[2] - a[2], dt);
+  }
+  return sums;
+}
+
+// The speed changes that size the variance of the gap ending at record i:
+// those within kBridgeWindow_s either side, and the gap's own; the whole
+// log's when too few lie near it.
+SpeedChangeSums speed_changes_around(const std::vector<LogRecord>& records, std::size_t i, double gap_threshold_s,
+                                     const SpeedChangeSums& whole_log) {
+  std::size_t from = i - 1, to = i + 1;
+  while (from > 0 && records[from - 1].values[0] >= records[i - 1].values[0] - kBridgeWindow_s) --from;
+  while (to < records.size() && records[to].values[0] <= records[i].values[0] + kBridgeWindow_s) ++to;
+  SpeedChangeSums sums = speed_changes(records, from, i, gap_threshold_s);
+  const SpeedChangeSums after = speed_changes(records, i + 1, to, gap_threshold_s);
+  sums.v2 += after.v2, sums.w2 += after.w2, sums.vw += after.vw, sums.dt_s += after.dt_s, sums.steps += after.steps;
+  constexpr std::size_t kFewestNear = 4;
+  if (sums.steps < kFewestNear) sums = whole_log;
+  const std::vector<double>& a = records[i - 1].values;
+  const std::vector<double>& b = records[i].values;
+  sums.add(b[1] - a[1], b[2] - a[2], b[0] - a[0]);
+  return sums;
+}
+
 }  // namespace
+
+IncrementVariance bridge_variance(const SpeedChangeSums& sums, double gap_s) {
+  IncrementVariance added;
+  if (!(sums.dt_s > 0.0)) return added;
+  const double cube = gap_s * gap_s * gap_s / 12.0;  // Var ∫ of a unit Brownian bridge over T
+  added.s_m2 = sums.v2 / sums.dt_s * cube;
+  added.theta_rad2 = sums.w2 / sums.dt_s * cube;
+  added.s_theta_m_rad = sums.vw / sums.dt_s * cube;
+  return added;
+}
 
 std::vector<std::string> odometry_log_columns(OdometryLogFormat format) {
   switch (format) {
@@ -89,6 +143,11 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
   }
   log.first_t_s = kept.front().values[0];
   log.last_t_s = kept.back().values[0];
+  SpeedChangeSums whole_log;
+  if (settings.format == OdometryLogFormat::kVelocities) {
+    log.gap_threshold_s = kGapSteps * median_positive_step(kept);
+    whole_log = speed_changes(kept, 0, kept.size(), log.gap_threshold_s);
+  }
 
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const double t = kept[i].values[0];
@@ -124,6 +183,16 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
           note_gap(&log, t - gap, t, what);
           step.increment = {};
           log.unintegrated.push_back(log.increments.size());
+        } else if (gap > log.gap_threshold_s) {
+          step.increment.added = bridge_variance(speed_changes_around(kept, i, log.gap_threshold_s, whole_log), gap);
+          log.bridged.push_back(log.increments.size());
+          log.bridged_s += gap;
+          log.bridged_variance += step.increment.added;
+          char what[200];
+          std::snprintf(what, sizeof what, "bridged at the speeds either side (%.3f m and %.4f rad, σ %.3f m and %.4f rad)",
+                        step.increment.delta_s_m, step.increment.delta_theta_rad, std::sqrt(step.increment.added.s_m2),
+                        std::sqrt(step.increment.added.theta_rad2));
+          note_gap(&log, t - gap, t, what);
         }
         log.increments.push_back(step);
         break;
@@ -131,8 +200,16 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
     }
   }
   if (log.gaps > kGapEventsListed) {
-    log.events.push_back({log.last_t_s, "log", std::to_string(log.gaps - kGapEventsListed) + " more gaps over " +
-                                                   seconds(settings.max_gap_s) + " not listed"});
+    log.events.push_back({log.last_t_s, "log", std::to_string(log.gaps - kGapEventsListed) + " more gaps not listed"});
+  }
+  if (!log.bridged.empty()) {
+    char what[240];
+    std::snprintf(what, sizeof what,
+                  "%zu gaps (steps over %.3f s) bridged, %.3f s in all, adding variance %.3g m² and %.3g rad² "
+                  "(σ %.3f m and %.4f rad)",
+                  log.bridged.size(), log.gap_threshold_s, log.bridged_s, log.bridged_variance.s_m2,
+                  log.bridged_variance.theta_rad2, std::sqrt(log.bridged_variance.s_m2), std::sqrt(log.bridged_variance.theta_rad2));
+    log.events.push_back({log.last_t_s, "log", what});
   }
   if (log.repeats_dropped > 0 || log.out_of_order > 0) {
     const char* rule = settings.format == OdometryLogFormat::kTicks ? "dropped" : "put back in order";

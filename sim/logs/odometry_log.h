@@ -14,8 +14,12 @@
 //     are put back in stamp order (a stable sort), since dropping would lose motion;
 //   - a gap longer than max_gap_s: ticks, increments and poses keep it (its
 //     motion is in the counts, the increment or the two poses, taken as one step); velocities are not
-//     integrated across it (the robot's speed there is unknown), and the
+//     integrated across it (a break: the robot's speed there is unknown), and the
 //     motion a hold would have given is reported;
+//   - velocities: a gap up to max_gap_s (a step over kGapSteps times the log's
+//     median step) is bridged: the trapezoid of the speeds either side, with
+//     the variance of not knowing the speeds between them added to the
+//     increment (bridge_variance below);
 //   - velocities use the trapezoid rule between stamps; a repeated stamp with
 //     new values adds no motion and starts the next interval.
 #pragma once
@@ -32,6 +36,28 @@
 namespace driftlab {
 
 enum class OdometryLogFormat { kTicks, kIncrements, kVelocities, kPoses };
+
+// A velocity step is a gap when it is longer than this many median steps.
+constexpr double kGapSteps = 3.0;
+// The speeds either side of a gap, this long each way, size its variance.
+constexpr double kBridgeWindow_s = 2.0;
+
+// The variance a bridged gap of `gap_s` adds to its trapezoid increment. The
+// speeds across it are taken as a Brownian bridge between the two measured
+// either side: v(t) = the line between them plus a bridge of diffusion q,
+// whose integral has variance q·T³/12 (and likewise ω, and their covariance).
+// q is estimated from the speeds around it: Σ(Δv)²/ΣΔt over the steps
+// within kBridgeWindow_s either side (the gap's own change included).
+// `sums` holds Σ(Δv)², Σ(Δω)², ΣΔv·Δω and ΣΔt.
+struct SpeedChangeSums {
+  double v2 = 0.0, w2 = 0.0, vw = 0.0, dt_s = 0.0;
+  std::size_t steps = 0;
+  void add(double dv, double dw, double dt) {
+    v2 += dv * dv, w2 += dw * dw, vw += dv * dw, dt_s += dt;
+    ++steps;
+  }
+};
+IncrementVariance bridge_variance(const SpeedChangeSums& sums, double gap_s);
 
 struct OdometryLogSettings {
   OdometryLogFormat format = OdometryLogFormat::kTicks;
@@ -53,9 +79,15 @@ struct OdometryLog {
   std::size_t lines = 0;
   std::size_t repeats_dropped = 0;
   std::size_t out_of_order = 0;  // dropped (ticks) or put back in order
-  std::size_t gaps = 0;
+  std::size_t gaps = 0;  // steps over max_gap_s, and (velocities) the gaps bridged
   // Velocities: the steps (indices of increments) that cross a gap and carry no motion.
   std::vector<std::size_t> unintegrated;
+  // Velocities: the steps bridged across a gap (each increment carries its
+  // added variance), their total time and the variance they added in all.
+  std::vector<std::size_t> bridged;
+  double bridged_s = 0.0;
+  IncrementVariance bridged_variance;
+  double gap_threshold_s = 0.0;  // velocities: a step longer than this is a gap
   std::vector<RunEvent> events;  // source "log": each gap, and a summary of the rest
 
   std::size_t size() const { return format == OdometryLogFormat::kTicks ? ticks.size() : increments.size(); }

@@ -273,6 +273,29 @@ def test_a_replay_scores_as_the_command_lines_replay(tmp_path, filter_module):
     assert with_python.metrics["py_dr"]["ate_rmse_m"] < 0.2
 
 
+def test_a_bridged_gaps_variance_reaches_an_in_process_estimator(tmp_path):
+    # 10 Hz speeds with 0.5 s missing after t = 1 s: bridged, with q·T³/12 from the speeds' changes (all within 2 s).
+    records = [(0.1 * k, 0.2 + 0.01 * (k % 3), 0.1 - 0.02 * (k % 2)) for k in range(0, 11)]
+    records += [(0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)) for k in range(15, 21)]
+    (tmp_path / "vel.txt").write_text("".join("%.17g %.17g %.17g\n" % r for r in records))
+    (tmp_path / "replay.yaml").write_text(f"name: gap\nrobot: {SOURCE}/robots/pioneer3dx.urdf\n"
+                                          "odometry: {file: vel.txt, format: velocities}\nestimators: {dead_reckoning: {}}\n")
+    seen = []
+
+    class Records(driftlab.Estimator):
+        def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad, added=None):
+            if added is not None:
+                seen.append((t_s, added))
+
+    driftlab.replay(tmp_path / "replay.yaml", estimators={"records": Records})
+    assert len(seen) == 1 and seen[0][0] == records[11][0]
+    steps = list(zip(records, records[1:]))
+    dt = sum(b[0] - a[0] for a, b in steps)
+    T = records[11][0] - records[10][0]
+    expected = [sum((b[i] - a[i]) * (b[j] - a[j]) for a, b in steps) / dt * T ** 3 / 12 for i, j in ((1, 1), (2, 2), (1, 2))]
+    assert seen[0][1] == pytest.approx(expected, rel=1e-12)
+
+
 INTERRUPTED = textwrap.dedent('''
     import os, sys, driftlab
     class Slow(driftlab.Estimator):

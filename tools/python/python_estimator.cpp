@@ -60,7 +60,8 @@ class PythonEstimator final : public PoseEstimator {
     // The base class's on_encoder, on_sonar and on_laser_scan do nothing: not called (its on_odometry may call on_encoder).
     const bool skip_encoder = inherited(instance_, base, "on_encoder");
     if (!skip_encoder) on_encoder_ = instance_.attr("on_encoder");
-    if (!(skip_encoder && inherited(instance_, base, "on_odometry"))) on_odometry_ = instance_.attr("on_odometry");
+    if (!(skip_encoder && inherited(instance_, base, "on_odometry"))) on_odometry_ = client.attr("_odometry_caller")(instance_);
+    increment_variance_ = client.attr("IncrementVariance");
     if (!inherited(instance_, base, "on_sonar")) on_sonar_ = instance_.attr("on_sonar");
     if (!inherited(instance_, base, "on_laser_scan")) on_laser_scan_ = instance_.attr("on_laser_scan");
     estimate_ = instance_.attr("estimate");
@@ -69,7 +70,8 @@ class PythonEstimator final : public PoseEstimator {
 
   ~PythonEstimator() override {
     py::gil_scoped_acquire lock;
-    for (py::object* o : {&instance_, &on_encoder_, &on_odometry_, &on_sonar_, &on_laser_scan_, &estimate_, &answer_}) {
+    for (py::object* o : {&instance_, &on_encoder_, &on_odometry_, &on_sonar_, &on_laser_scan_, &estimate_, &answer_,
+                          &increment_variance_}) {
       *o = py::object();
     }
   }
@@ -85,7 +87,11 @@ class PythonEstimator final : public PoseEstimator {
   void on_odometry(double t_s, const OdometryIncrement& raw) override {
     after_reading(t_s);
     if (!on_odometry_) return;
-    call("on_odometry", [&] { on_odometry_(t_s, raw.delta_s_m, raw.delta_theta_rad, raw.alpha_rad); });
+    call("on_odometry", [&] {
+      const py::object added = raw.added.is_zero() ? py::none()
+                                                   : increment_variance_(raw.added.s_m2, raw.added.theta_rad2, raw.added.s_theta_m_rad);
+      on_odometry_(t_s, raw.delta_s_m, raw.delta_theta_rad, raw.alpha_rad, added);
+    });
   }
 
   void on_sonar(const SonarReading& reading) override {
@@ -197,7 +203,7 @@ class PythonEstimator final : public PoseEstimator {
   }
 
   std::string name_, label_;
-  py::object instance_, on_encoder_, on_odometry_, on_sonar_, on_laser_scan_, estimate_, answer_;
+  py::object instance_, on_encoder_, on_odometry_, on_sonar_, on_laser_scan_, estimate_, answer_, increment_variance_;
   double t_s_ = 0.0;
   mutable std::string doing_;
   mutable bool answered_ = false;
