@@ -83,14 +83,14 @@ TEST(OdometryLog, VelocitiesIntegrateByTheTrapezoidAndNotAcrossAGap) {
 }
 
 // A 0.5 s hole in a 10 Hz velocity log (five median steps): bridged by the
-// trapezoid of the speeds either side, with q·T³/12 added, q the speeds'
-// Σ(Δv)²/ΣΔt over the steps around it and the gap's own change (the whole
-// log lies within 2 s of it here).
-TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSpeedsAroundIt) {
+// trapezoid of the speeds either side, with the mean square error the same
+// bridge makes over every gap-free stretch of at least 0.5 s around it (the
+// whole log lies within 10 s of it here), computed here stretch by stretch.
+TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundIt) {
   TempDir dir;
   std::vector<std::array<double, 3>> lines;
   for (int k = 0; k <= 10; ++k) lines.push_back({0.1 * k, 0.2 + 0.01 * (k % 3), 0.1 - 0.02 * (k % 2)});
-  for (int k = 15; k <= 20; ++k) lines.push_back({0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)});
+  for (int k = 15; k <= 30; ++k) lines.push_back({0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)});
   std::string text;
   char line[96];
   for (const auto& [t, v, w] : lines) {
@@ -104,18 +104,30 @@ TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSpeedsAroundIt) {
   EXPECT_NEAR(log.gap_threshold_s, 0.3, 1e-12);  // three median steps
   const double T = lines[11][0] - lines[10][0];
   EXPECT_NEAR(log.bridged_s, T, 1e-15);
-  double v2 = 0.0, w2 = 0.0, vw = 0.0, dt = 0.0;
-  for (std::size_t j = 1; j < lines.size(); ++j) {  // every step, the gap's own included
-    const double dv = lines[j][1] - lines[j - 1][1], dw = lines[j][2] - lines[j - 1][2];
-    v2 += dv * dv, w2 += dw * dw, vw += dv * dw, dt += lines[j][0] - lines[j - 1][0];
+  double ss = 0.0, tt = 0.0, st = 0.0;
+  int stretches = 0;
+  for (std::size_t a = 0; a < lines.size(); ++a) {
+    std::size_t b = a + 1;
+    while (b < lines.size() && lines[b][0] < lines[a][0] + T) ++b;
+    if (b == lines.size() || (a < 11 && b >= 11)) continue;  // past the end, or across the gap
+    double s = 0.0, theta = 0.0;
+    for (std::size_t j = a + 1; j <= b; ++j) {
+      s += 0.5 * (lines[j - 1][1] + lines[j][1]) * (lines[j][0] - lines[j - 1][0]);
+      theta += 0.5 * (lines[j - 1][2] + lines[j][2]) * (lines[j][0] - lines[j - 1][0]);
+    }
+    const double e_s = s - 0.5 * (lines[a][1] + lines[b][1]) * (lines[b][0] - lines[a][0]);
+    const double e_t = theta - 0.5 * (lines[a][2] + lines[b][2]) * (lines[b][0] - lines[a][0]);
+    ss += e_s * e_s, tt += e_t * e_t, st += e_s * e_t;
+    ++stretches;
   }
+  EXPECT_EQ(stretches, 17);  // 6 before the gap, 11 after
   const TimedIncrement& step = log.increments[11];
   EXPECT_DOUBLE_EQ(step.increment.delta_s_m, 0.5 * (lines[10][1] + lines[11][1]) * T);
   EXPECT_DOUBLE_EQ(step.increment.delta_theta_rad, 0.5 * (lines[10][2] + lines[11][2]) * T);
-  const double cube = T * T * T / 12.0;
-  EXPECT_NEAR(step.increment.added.s_m2, v2 / dt * cube, 1e-15 * v2 / dt * cube);
-  EXPECT_NEAR(step.increment.added.theta_rad2, w2 / dt * cube, 1e-15 * w2 / dt * cube);
-  EXPECT_NEAR(step.increment.added.s_theta_m_rad, vw / dt * cube, 1e-15 * std::abs(vw / dt * cube));
+  EXPECT_NEAR(step.increment.added.s_m2, ss / stretches, 1e-12 * ss / stretches);
+  EXPECT_NEAR(step.increment.added.theta_rad2, tt / stretches, 1e-12 * tt / stretches);
+  EXPECT_NEAR(step.increment.added.s_theta_m_rad, st / stretches, 1e-12 * std::sqrt(ss * tt) / stretches);
+  EXPECT_GT(step.increment.added.s_m2, 0.0);
   EXPECT_EQ(log.bridged_variance.s_m2, step.increment.added.s_m2);
   for (std::size_t i = 0; i < log.increments.size(); ++i) {
     if (i != 11) {
@@ -125,6 +137,7 @@ TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSpeedsAroundIt) {
   ASSERT_EQ(log.events.size(), 2u);
   EXPECT_EQ(log.events[0].what.rfind("gap of 0.500 s after 1.000 s: bridged at the speeds either side (0.125 m and 0.0375 rad, σ ", 0), 0u)
       << log.events[0].what;
+  EXPECT_NE(log.events[0].what.find(", from 17 stretches around it)"), std::string::npos) << log.events[0].what;
   EXPECT_EQ(log.events[1].what.rfind("1 gaps (steps over 0.300 s) bridged, 0.500 s in all, adding variance ", 0), 0u)
       << log.events[1].what;
   // A gap longer than max_gap_s is a break, not bridged.
@@ -132,15 +145,28 @@ TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSpeedsAroundIt) {
   EXPECT_TRUE(broken.bridged.empty());
   ASSERT_EQ(broken.unintegrated.size(), 1u);
   EXPECT_EQ(broken.increments[11].increment.delta_s_m, 0.0);
+  // So is one with fewer than ten stretches to size it: here the log after it cut to 0.7 s.
+  lines.resize(19);
+  text.clear();
+  for (const auto& [t, v, w] : lines) {
+    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", t, v, w);
+    text += line;
+  }
+  const OdometryLog short_log = read_odometry_log(dir.write("short.txt", text), {OdometryLogFormat::kVelocities, 1.0});
+  EXPECT_TRUE(short_log.bridged.empty());
+  ASSERT_EQ(short_log.unintegrated.size(), 1u);
+  EXPECT_NE(short_log.events[0].what.find("too few stretches of its length measured around it to bridge it"), std::string::npos)
+      << short_log.events[0].what;
 }
 
-// The bridge's variance is right for the speeds it assumes: speeds that
-// wander as correlated Brownian motions (diffusions 0.02 m²/s³ and 0.05
-// rad²/s³, correlation 0.6), integrated on a 1 ms grid, logged at 50 Hz with
-// 0.6 s missing. Over 1500 logs the bridged increment's error, standardized
-// by its 2×2 covariance, has a mean square of 2 (χ² of 2 degrees of
-// freedom): its standard error there is √(4/1500) = 0.052, and q's own
-// estimate from 200 steps adds about 1% to the mean; ±0.25 is 4.8
+// Speeds whose changes are alike everywhere, so that the stretches around a
+// gap err as its bridge does: speeds that wander as correlated Brownian
+// motions (diffusions 0.02 m²/s³ and 0.05 rad²/s³, correlation 0.6),
+// integrated on a 1 ms grid, logged at 50 Hz with 0.6 s missing. Over 1500
+// logs the bridged increment's error, standardized by its 2×2 covariance,
+// has a mean square of 2 (χ² of 2 degrees of freedom): its standard error
+// there is √(4/1500) = 0.052, and a covariance taken from some 340
+// overlapping stretches adds a few percent to the mean; ±0.25 is 4.8
 // standard errors (p < 2e-6).
 TEST(OdometryLog, ABridgedGapsVarianceHoldsForSpeedsThatWanderAsItAssumes) {
   std::mt19937_64 random(11);

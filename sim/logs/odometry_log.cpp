@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "sim/config/config_error.h"
 #include "sim/logs/log_text.h"
@@ -39,49 +40,61 @@ double median_positive_step(const std::vector<LogRecord>& records) {
   return steps[steps.size() / 2];
 }
 
-// Speed changes over the ordinary steps (0 < Δt ≤ gap_threshold_s) of
-// velocity records [from, to): the change into record j is over (j−1, j].
-SpeedChangeSums speed_changes(const std::vector<LogRecord>& records, std::size_t from, std::size_t to, double gap_threshold_s) {
-  SpeedChangeSums sums;
-  for (std::size_t j = std::max<std::size_t>(from, 1); j < to; ++j) {
-    const std::vector<double>& a = records[j - 1].values;
-    const std::vector<double>& b = records[j].values;
-    const double dt = b[0] - a[0];
-    if (dt > 0.0 && dt <= gap_threshold_s) sums.add(b[1] - a[1], b[2] - a[2], dt);
-  }
-  return sums;
-}
+// Velocity records' running trapezoid integrals (Δs and Δθ from the first
+// record to each) and running counts of the gaps among their steps: a
+// stretch (a, b] holds no gap when the counts at a and b are equal.
+struct SpeedIntegrals {
+  std::vector<double> s_m, theta_rad;
+  std::vector<std::size_t> gaps;
 
-// The speed changes that size the variance of the gap ending at record i:
-// those within kBridgeWindow_s either side, and the gap's own; the whole
-// log's when too few lie near it.
-SpeedChangeSums speed_changes_around(const std::vector<LogRecord>& records, std::size_t i, double gap_threshold_s,
-                                     const SpeedChangeSums& whole_log) {
-  std::size_t from = i - 1, to = i + 1;
-  while (from > 0 && records[from - 1].values[0] >= records[i - 1].values[0] - kBridgeWindow_s) --from;
-  while (to < records.size() && records[to].values[0] <= records[i].values[0] + kBridgeWindow_s) ++to;
-  SpeedChangeSums sums = speed_changes(records, from, i, gap_threshold_s);
-  const SpeedChangeSums after = speed_changes(records, i + 1, to, gap_threshold_s);
-  sums.v2 += after.v2, sums.w2 += after.w2, sums.vw += after.vw, sums.dt_s += after.dt_s, sums.steps += after.steps;
-  constexpr std::size_t kFewestNear = 4;
-  if (sums.steps < kFewestNear) sums = whole_log;
-  const std::vector<double>& a = records[i - 1].values;
-  const std::vector<double>& b = records[i].values;
-  sums.add(b[1] - a[1], b[2] - a[2], b[0] - a[0]);
-  return sums;
+  SpeedIntegrals(const std::vector<LogRecord>& records, double gap_threshold_s)
+      : s_m(records.size(), 0.0), theta_rad(records.size(), 0.0), gaps(records.size(), 0) {
+    for (std::size_t j = 1; j < records.size(); ++j) {
+      const std::vector<double>& p = records[j - 1].values;
+      const std::vector<double>& v = records[j].values;
+      const double dt = v[0] - p[0];
+      s_m[j] = s_m[j - 1] + 0.5 * (p[1] + v[1]) * dt;
+      theta_rad[j] = theta_rad[j - 1] + 0.5 * (p[2] + v[2]) * dt;
+      gaps[j] = gaps[j - 1] + (dt > gap_threshold_s);
+    }
+  }
+};
+
+// The variance of bridging the gap that ends at record i (its step from
+// record i − 1): the mean square error (about 0, so that a bias counts) of
+// the same bridge over each stretch of at least its length, with no gap in
+// it, that starts and ends within kBridgeWindow_s of the gap; their count
+// in *stretches.
+IncrementVariance bridge_variance(const std::vector<LogRecord>& records, const SpeedIntegrals& integrals, std::size_t i,
+                                  std::size_t* stretches) {
+  const double gap_s = records[i].values[0] - records[i - 1].values[0];
+  const double from_s = records[i - 1].values[0] - kBridgeWindow_s, to_s = records[i].values[0] + kBridgeWindow_s;
+  std::size_t a = static_cast<std::size_t>(
+      std::lower_bound(records.begin(), records.end(), from_s, [](const LogRecord& r, double t) { return r.values[0] < t; }) -
+      records.begin());
+  double ss = 0.0, tt = 0.0, st = 0.0;
+  std::size_t n = 0, b = a;
+  for (; a < records.size(); ++a) {
+    const double t_a = records[a].values[0];
+    b = std::max(b, a + 1);
+    while (b < records.size() && records[b].values[0] < t_a + gap_s) ++b;
+    if (b == records.size() || records[b].values[0] > to_s) break;
+    if (integrals.gaps[b] != integrals.gaps[a]) continue;  // it crosses a gap (this one, or another)
+    const std::vector<double>& u = records[a].values;
+    const std::vector<double>& v = records[b].values;
+    const double length = v[0] - u[0];
+    const double e_s = integrals.s_m[b] - integrals.s_m[a] - 0.5 * (u[1] + v[1]) * length;
+    const double e_theta = integrals.theta_rad[b] - integrals.theta_rad[a] - 0.5 * (u[2] + v[2]) * length;
+    ss += e_s * e_s, tt += e_theta * e_theta, st += e_s * e_theta;
+    ++n;
+  }
+  *stretches = n;
+  if (n == 0) return {};
+  const double count = static_cast<double>(n);
+  return {ss / count, tt / count, st / count};
 }
 
 }  // namespace
-
-IncrementVariance bridge_variance(const SpeedChangeSums& sums, double gap_s) {
-  IncrementVariance added;
-  if (!(sums.dt_s > 0.0)) return added;
-  const double cube = gap_s * gap_s * gap_s / 12.0;  // Var ∫ of a unit Brownian bridge over T
-  added.s_m2 = sums.v2 / sums.dt_s * cube;
-  added.theta_rad2 = sums.w2 / sums.dt_s * cube;
-  added.s_theta_m_rad = sums.vw / sums.dt_s * cube;
-  return added;
-}
 
 std::vector<std::string> odometry_log_columns(OdometryLogFormat format) {
   switch (format) {
@@ -143,10 +156,10 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
   }
   log.first_t_s = kept.front().values[0];
   log.last_t_s = kept.back().values[0];
-  SpeedChangeSums whole_log;
+  std::optional<SpeedIntegrals> integrals;
   if (settings.format == OdometryLogFormat::kVelocities) {
     log.gap_threshold_s = kGapSteps * median_positive_step(kept);
-    whole_log = speed_changes(kept, 0, kept.size(), log.gap_threshold_s);
+    integrals.emplace(kept, log.gap_threshold_s);
   }
 
   for (std::size_t i = 0; i < kept.size(); ++i) {
@@ -176,22 +189,26 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
         }
         const std::vector<double>& p = kept[i - 1].values;
         TimedIncrement step{t, {0.5 * (p[1] + v[1]) * gap, 0.5 * (p[2] + v[2]) * gap, 0.0}};  // trapezoid
-        if (gap > settings.max_gap_s) {
-          char what[160];
-          std::snprintf(what, sizeof what, "not integrated (%.3f m and %.4f rad at the speeds either side)",
-                        step.increment.delta_s_m, step.increment.delta_theta_rad);
+        std::size_t stretches = 0;
+        if (gap > log.gap_threshold_s && gap <= settings.max_gap_s) {
+          step.increment.added = bridge_variance(kept, *integrals, i, &stretches);
+        }
+        char what[240];
+        if (gap > settings.max_gap_s || (gap > log.gap_threshold_s && stretches < kFewestBridgeStretches)) {
+          std::snprintf(what, sizeof what, "not integrated (%.3f m and %.4f rad at the speeds either side)%s",
+                        step.increment.delta_s_m, step.increment.delta_theta_rad,
+                        gap > settings.max_gap_s ? "" : ": too few stretches of its length measured around it to bridge it");
           note_gap(&log, t - gap, t, what);
           step.increment = {};
           log.unintegrated.push_back(log.increments.size());
         } else if (gap > log.gap_threshold_s) {
-          step.increment.added = bridge_variance(speed_changes_around(kept, i, log.gap_threshold_s, whole_log), gap);
           log.bridged.push_back(log.increments.size());
           log.bridged_s += gap;
           log.bridged_variance += step.increment.added;
-          char what[200];
-          std::snprintf(what, sizeof what, "bridged at the speeds either side (%.3f m and %.4f rad, σ %.3f m and %.4f rad)",
+          std::snprintf(what, sizeof what,
+                        "bridged at the speeds either side (%.3f m and %.4f rad, σ %.3f m and %.4f rad, from %zu stretches around it)",
                         step.increment.delta_s_m, step.increment.delta_theta_rad, std::sqrt(step.increment.added.s_m2),
-                        std::sqrt(step.increment.added.theta_rad2));
+                        std::sqrt(step.increment.added.theta_rad2), stretches);
           note_gap(&log, t - gap, t, what);
         }
         log.increments.push_back(step);

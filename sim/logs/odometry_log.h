@@ -17,9 +17,11 @@
 //     integrated across it (a break: the robot's speed there is unknown), and the
 //     motion a hold would have given is reported;
 //   - velocities: a gap up to max_gap_s (a step over kGapSteps times the log's
-//     median step) is bridged: the trapezoid of the speeds either side, with
-//     the variance of not knowing the speeds between them added to the
-//     increment (bridge_variance below);
+//     median step) is bridged: the trapezoid of the speeds either side, as
+//     every step. The increment carries the variance of not knowing the
+//     speeds between: the mean square error the same bridge makes over
+//     every stretch of the gap's length within kBridgeWindow_s either side,
+//     where the speeds were measured (Δs and Δθ each, and their product);
 //   - velocities use the trapezoid rule between stamps; a repeated stamp with
 //     new values adds no motion and starts the next interval.
 #pragma once
@@ -39,25 +41,11 @@ enum class OdometryLogFormat { kTicks, kIncrements, kVelocities, kPoses };
 
 // A velocity step is a gap when it is longer than this many median steps.
 constexpr double kGapSteps = 3.0;
-// The speeds either side of a gap, this long each way, size its variance.
-constexpr double kBridgeWindow_s = 2.0;
-
-// The variance a bridged gap of `gap_s` adds to its trapezoid increment. The
-// speeds across it are taken as a Brownian bridge between the two measured
-// either side: v(t) = the line between them plus a bridge of diffusion q,
-// whose integral has variance q·T³/12 (and likewise ω, and their covariance).
-// q is estimated from the speeds around it: Σ(Δv)²/ΣΔt over the steps
-// within kBridgeWindow_s either side (the gap's own change included).
-// `sums` holds Σ(Δv)², Σ(Δω)², ΣΔv·Δω and ΣΔt.
-struct SpeedChangeSums {
-  double v2 = 0.0, w2 = 0.0, vw = 0.0, dt_s = 0.0;
-  std::size_t steps = 0;
-  void add(double dv, double dw, double dt) {
-    v2 += dv * dv, w2 += dw * dw, vw += dv * dw, dt_s += dt;
-    ++steps;
-  }
-};
-IncrementVariance bridge_variance(const SpeedChangeSums& sums, double gap_s);
+// The stretches of speeds this long either side of a gap size its variance.
+constexpr double kBridgeWindow_s = 10.0;
+// The fewest such stretches a gap's variance is taken from; with fewer
+// (near the log's ends, the whole log too short), the gap is a break.
+constexpr std::size_t kFewestBridgeStretches = 10;
 
 struct OdometryLogSettings {
   OdometryLogFormat format = OdometryLogFormat::kTicks;

@@ -274,9 +274,10 @@ def test_a_replay_scores_as_the_command_lines_replay(tmp_path, filter_module):
 
 
 def test_a_bridged_gaps_variance_reaches_an_in_process_estimator(tmp_path):
-    # 10 Hz speeds with 0.5 s missing after t = 1 s: bridged, with q·T³/12 from the speeds' changes (all within 2 s).
+    # 10 Hz speeds with 0.5 s missing after t = 1 s: bridged, with the mean square error of the same bridge over
+    # the gap-free stretches of its length around it (the whole log lies within 10 s).
     records = [(0.1 * k, 0.2 + 0.01 * (k % 3), 0.1 - 0.02 * (k % 2)) for k in range(0, 11)]
-    records += [(0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)) for k in range(15, 21)]
+    records += [(0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)) for k in range(15, 31)]
     (tmp_path / "vel.txt").write_text("".join("%.17g %.17g %.17g\n" % r for r in records))
     (tmp_path / "replay.yaml").write_text(f"name: gap\nrobot: {SOURCE}/robots/pioneer3dx.urdf\n"
                                           "odometry: {file: vel.txt, format: velocities}\nestimators: {dead_reckoning: {}}\n")
@@ -289,11 +290,18 @@ def test_a_bridged_gaps_variance_reaches_an_in_process_estimator(tmp_path):
 
     driftlab.replay(tmp_path / "replay.yaml", estimators={"records": Records})
     assert len(seen) == 1 and seen[0][0] == records[11][0]
-    steps = list(zip(records, records[1:]))
-    dt = sum(b[0] - a[0] for a, b in steps)
-    T = records[11][0] - records[10][0]
-    expected = [sum((b[i] - a[i]) * (b[j] - a[j]) for a, b in steps) / dt * T ** 3 / 12 for i, j in ((1, 1), (2, 2), (1, 2))]
-    assert seen[0][1] == pytest.approx(expected, rel=1e-12)
+    gap = records[11][0] - records[10][0]
+    errors = []
+    for a in range(len(records)):
+        b = next((j for j in range(a + 1, len(records)) if records[j][0] >= records[a][0] + gap), None)
+        if b is None or a < 11 <= b:
+            continue
+        inside = [sum(0.5 * (records[j - 1][i] + records[j][i]) * (records[j][0] - records[j - 1][0]) for j in range(a + 1, b + 1))
+                  for i in (1, 2)]
+        errors.append([inside[i - 1] - 0.5 * (records[a][i] + records[b][i]) * (records[b][0] - records[a][0]) for i in (1, 2)])
+    expected = [sum(e[0] ** 2 for e in errors) / len(errors), sum(e[1] ** 2 for e in errors) / len(errors)]
+    assert [seen[0][1].s_m2, seen[0][1].theta_rad2] == pytest.approx(expected, rel=1e-12)
+    assert seen[0][1].s_m2 > 0
 
 
 INTERRUPTED = textwrap.dedent('''
