@@ -59,11 +59,11 @@ class SonarEkf(dl.Estimator):
         dtheta = dtheta * self.turn_scale + self.drift_per_m * ds
         self.propagate(ds, dtheta)
 
-    def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad):
+    def on_odometry(self, t_s, delta_s_m, delta_theta_rad, alpha_rad, added=None):
         ds = delta_s_m * self.distance_scale
-        self.propagate(ds, delta_theta_rad * self.turn_scale + self.drift_per_m * ds, alpha_rad)
+        self.propagate(ds, delta_theta_rad * self.turn_scale + self.drift_per_m * ds, alpha_rad, added)
 
-    def propagate(self, ds, dtheta, alpha=0.0):
+    def propagate(self, ds, dtheta, alpha=0.0, added=None):
         heading = self.theta + alpha
         c, s = math.cos(heading), math.sin(heading)
         # F of Eq 4.16, and the move's own noise rotated into the map frame (Eq 4.10-4.11).
@@ -71,6 +71,10 @@ class SonarEkf(dl.Estimator):
         q_range = self.k_range * abs(ds)
         q_turn = self.k_turn * abs(dtheta) + self.k_drift * abs(ds)
         Q = [[c * c * q_range, c * s * q_range, 0.0], [c * s * q_range, s * s * q_range, 0.0], [0.0, 0.0, q_turn]]
+        if added is not None:  # a bridged gap's covariance of (Δs, Δθ), rotated alike (the drift's small share left out)
+            a, k = added.s_m2 * self.distance_scale ** 2, added.s_theta_m_rad * self.distance_scale * self.turn_scale
+            Q = add(Q, [[c * c * a, c * s * a, c * k], [c * s * a, s * s * a, s * k],
+                        [c * k, s * k, added.theta_rad2 * self.turn_scale ** 2]])
         self.P = add(matmul(matmul(F, self.P), transpose(F)), Q)
         self.x += ds * c
         self.y += ds * s
