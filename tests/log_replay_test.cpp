@@ -2,6 +2,7 @@
 // Logs of real robots: their readers' rules for messy stamps, ground truth
 // interpolation, and replay, which must give a simulated run's estimates bit
 // for bit from its recorded log.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <filesystem>
@@ -85,7 +86,8 @@ TEST(OdometryLog, VelocitiesIntegrateByTheTrapezoidAndNotAcrossAGap) {
 // A 0.5 s hole in a 10 Hz velocity log (five median steps): bridged by the
 // trapezoid of the speeds either side, with the mean square error the same
 // bridge makes over every gap-free stretch of at least 0.5 s around it (the
-// whole log lies within 10 s of it here), computed here stretch by stretch.
+// whole log lies within 10 s of it here), each widened until ±1.96σ holds
+// 95% of the errors; computed here stretch by stretch.
 TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundIt) {
   TempDir dir;
   std::vector<std::array<double, 3>> lines;
@@ -106,6 +108,7 @@ TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundI
   EXPECT_NEAR(log.bridged_s, T, 1e-15);
   double ss = 0.0, tt = 0.0, st = 0.0;
   int stretches = 0;
+  std::vector<double> sizes_s, sizes_t;
   for (std::size_t a = 0; a < lines.size(); ++a) {
     std::size_t b = a + 1;
     while (b < lines.size() && lines[b][0] < lines[a][0] + T) ++b;
@@ -118,15 +121,23 @@ TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundI
     const double e_s = s - 0.5 * (lines[a][1] + lines[b][1]) * (lines[b][0] - lines[a][0]);
     const double e_t = theta - 0.5 * (lines[a][2] + lines[b][2]) * (lines[b][0] - lines[a][0]);
     ss += e_s * e_s, tt += e_t * e_t, st += e_s * e_t;
+    sizes_s.push_back(std::abs(e_s));
+    sizes_t.push_back(std::abs(e_t));
     ++stretches;
   }
+  // The 95th percentile of 17 sizes is the 17th smallest (⌈0.95·17⌉ = 17): the largest.
+  const double wide_s = std::pow(*std::max_element(sizes_s.begin(), sizes_s.end()) / 1.959963984540054, 2);
+  const double wide_t = std::pow(*std::max_element(sizes_t.begin(), sizes_t.end()) / 1.959963984540054, 2);
+  const double scale_s = std::max(1.0, wide_s / (ss / stretches)), scale_t = std::max(1.0, wide_t / (tt / stretches));
   EXPECT_EQ(stretches, 17);  // 6 before the gap, 11 after
   const TimedIncrement& step = log.increments[11];
   EXPECT_DOUBLE_EQ(step.increment.delta_s_m, 0.5 * (lines[10][1] + lines[11][1]) * T);
   EXPECT_DOUBLE_EQ(step.increment.delta_theta_rad, 0.5 * (lines[10][2] + lines[11][2]) * T);
-  EXPECT_NEAR(step.increment.added.s_m2, ss / stretches, 1e-12 * ss / stretches);
-  EXPECT_NEAR(step.increment.added.theta_rad2, tt / stretches, 1e-12 * tt / stretches);
-  EXPECT_NEAR(step.increment.added.s_theta_m_rad, st / stretches, 1e-12 * std::sqrt(ss * tt) / stretches);
+  EXPECT_GT(scale_s, 1.0);  // this log's errors are not normal: its largest is over 1.96 root mean squares
+  EXPECT_NEAR(step.increment.added.s_m2, scale_s * ss / stretches, 1e-12 * scale_s * ss / stretches);
+  EXPECT_NEAR(step.increment.added.theta_rad2, scale_t * tt / stretches, 1e-12 * scale_t * tt / stretches);
+  EXPECT_NEAR(step.increment.added.s_theta_m_rad, std::sqrt(scale_s * scale_t) * st / stretches,
+              1e-12 * std::sqrt(scale_s * scale_t * ss * tt) / stretches);
   EXPECT_GT(step.increment.added.s_m2, 0.0);
   EXPECT_EQ(log.bridged_variance.s_m2, step.increment.added.s_m2);
   for (std::size_t i = 0; i < log.increments.size(); ++i) {
@@ -162,11 +173,13 @@ TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundI
 // Speeds whose changes are alike everywhere, so that the stretches around a
 // gap err as its bridge does: speeds that wander as correlated Brownian
 // motions (diffusions 0.02 m²/s³ and 0.05 rad²/s³, correlation 0.6),
-// integrated on a 1 ms grid, logged at 50 Hz with 0.6 s missing. Over 1500
-// logs the bridged increment's error, standardized by its 2×2 covariance,
-// has a mean square of 2 (χ² of 2 degrees of freedom): its standard error
-// there is √(4/1500) = 0.052, and a covariance taken from some 340
-// overlapping stretches adds a few percent to the mean; ±0.25 is 4.8
+// integrated on a 1 ms grid, logged at 50 Hz with 0.6 s missing. Their
+// errors are normal, so the widening to a 95% interval barely acts. Over
+// 1500 logs the bridged increment's error, standardized by its 2×2
+// covariance, has a mean square of 2 (χ² of 2 degrees of freedom): its
+// standard error there is √(4/1500) = 0.052, and a covariance taken from
+// some 340 overlapping stretches, widened where their 95th percentile
+// happens to lie high, moves the mean by a few percent; ±0.25 is 4.8
 // standard errors (p < 2e-6).
 TEST(OdometryLog, ABridgedGapsVarianceHoldsForSpeedsThatWanderAsItAssumes) {
   std::mt19937_64 random(11);

@@ -177,6 +177,8 @@ TEST(FitOnRealLogs, WindowsAcrossAnUnintegratedGapAreLeftOutAndCounted) {
   const OdometryFitReport report = fit_odometry_log(config, settings);
   EXPECT_EQ(report.windows_across_gaps, 9u);
   EXPECT_NE(report.report("gaps.yaml").find("9 windows left out: each spans a gap"), std::string::npos);
+  EXPECT_NE(report.report("gaps.yaml").find("gaps: 9 in the velocities longer than max_gap_s, not integrated (each a break)"),
+            std::string::npos) << report.report("gaps.yaml");
   EXPECT_NEAR(ratio(report.fit.k_range_m2_per_m, kRange), 1.0, 0.2);
 }
 
@@ -427,16 +429,17 @@ TEST(FitOnRealLogs, AnAugmentedGaussianPoseWhoseDriftMayWanderStaysConsistentWhe
 
 // A robot at 50 Hz whose speeds ease in and out, with a gap of 0.3 to 0.8 s
 // every 20 s (780 gaps over 20 logs of 800 s): the error each bridge makes
-// against the speeds the log lost, standardized by the σ it carries, has a
-// mean square of 1 for Δs and for Δθ. The variance is the bridge's mean
-// square error over the stretches around each gap: a gap in a turn's
-// easing errs by more than its σ, one in a steady drive by less, as the
-// figures of each gap show; on average it holds. The mean of z² over 780
-// gaps of this mix (measured 1.04 and 0.99) has a standard error near
-// 0.08: ±0.3 is over 3.5 of them.
-TEST(FitOnRealLogs, ABridgedGapsVarianceIsTheMeanSquareOfTheErrorsItMakes) {
+// against the speeds the log lost, standardized by the σ it carries. The
+// bridge's variance is the mean square of the same bridge's errors over
+// the stretches around the gap; alone, that holds on average (mean z² 1.04
+// for Δs and 0.99 for Δθ) but a gap in a turn's easing errs by more than
+// its σ and one in a steady drive by less, so that only 87.6% and 88.8% of
+// the errors lay within ±1.96σ. Widened until ±1.96σ holds 95% of the
+// stretches' errors, 96.8% and 95.4% do (mean z² 0.75: cautious). Were the
+// share truly 95%, one below 93% among 780 would come with p < 0.5%.
+TEST(FitOnRealLogs, ABridgedGapsNinetyFivePercentIntervalHoldsTheErrorsItMakes) {
   double sum_s = 0.0, sum_theta = 0.0;
-  std::size_t gaps = 0;
+  std::size_t gaps = 0, inside_s = 0, inside_theta = 0;
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     TempDir dir;
     LogOptions o;
@@ -464,14 +467,20 @@ TEST(FitOnRealLogs, ABridgedGapsVarianceIsTheMeanSquareOfTheErrorsItMakes) {
       const double z_s = (lost_s - b.delta_s_m) / std::sqrt(b.added.s_m2);
       const double z_theta = (lost_theta - b.delta_theta_rad) / std::sqrt(b.added.theta_rad2);
       sum_s += z_s * z_s, sum_theta += z_theta * z_theta;
+      inside_s += std::abs(z_s) <= 1.959963984540054, inside_theta += std::abs(z_theta) <= 1.959963984540054;
       ++gaps;
     }
   }
-  std::printf("[ figure ] %zu bridged gaps: mean z² of Δs %.3f, of Δθ %.3f (1 when their σ is right)\n", gaps,
-              sum_s / static_cast<double>(gaps), sum_theta / static_cast<double>(gaps));
+  std::printf("[ figure ] %zu bridged gaps: mean z² of Δs %.3f, of Δθ %.3f; inside ±1.96σ %.1f%% and %.1f%%\n", gaps,
+              sum_s / static_cast<double>(gaps), sum_theta / static_cast<double>(gaps), 100.0 * inside_s / gaps,
+              100.0 * inside_theta / gaps);
   EXPECT_EQ(gaps, 780u);
-  EXPECT_NEAR(sum_s / static_cast<double>(gaps), 1.0, 0.3);
-  EXPECT_NEAR(sum_theta / static_cast<double>(gaps), 1.0, 0.3);
+  EXPECT_GT(static_cast<double>(inside_s) / static_cast<double>(gaps), 0.93);
+  EXPECT_GT(static_cast<double>(inside_theta) / static_cast<double>(gaps), 0.93);
+  EXPECT_LT(sum_s / static_cast<double>(gaps), 1.0);  // cautious, not overconfident, on average
+  EXPECT_LT(sum_theta / static_cast<double>(gaps), 1.0);
+  EXPECT_GT(sum_s / static_cast<double>(gaps), 0.5);  // nor needlessly wide
+  EXPECT_GT(sum_theta / static_cast<double>(gaps), 0.5);
 }
 
 // The held-out figures of a fit on a log's first part, over seeds.
@@ -516,6 +525,11 @@ HeldOutFigures held_out_over_seeds(int seeds, const std::string& max_gap) {
     settings.systematic = true;
     settings.time_offset_auto = true;
     const OdometryFitReport report = fit_odometry_log(fit_config, settings);
+    if (max_gap.empty()) {
+      EXPECT_NE(report.report("first.yaml").find("gaps: " + std::to_string(report.gaps.bridged) + " in the velocities (steps over 0.06 s) bridged"),
+                std::string::npos) << report.report("first.yaml");
+      EXPECT_EQ(report.gaps.bridged, 30u);  // one in each 20 s of the 600
+    }
     // The block to paste, as a user pastes it: the model, the correction and the prior, uncommented.
     const std::string block = std::regex_replace(report.yaml_block("first.yaml"), std::regex("# systematic_prior"), "systematic_prior");
     std::string model;
@@ -549,22 +563,19 @@ HeldOutFigures held_out_over_seeds(int seeds, const std::string& max_gap) {
 // The whole thing, over 20 seeds (4,000 held-out records of 200 s each).
 // A held-out replay is one path of a random walk: its records' NEES rise
 // and fall together, so the figures are pooled over seeds. Measured:
-// augmented NEES mean 4.52 and 87.9% inside the 95% region (plain 4.56,
-// 87.7%). The goal (a mean in [2, 4.5], 90% inside) is not met:
-// the bridges hold on average (the test above), yet logs with none of the
-// four troubles, replayed with the true model instead of a fit, give 3.9
-// and 90.5% here, and the fit's 1σ prior widened threefold still gives 4.28
-// and 88.7%. The
-// bounds below hold what is reached. With the gaps as breaks, as before
-// they were bridged, the same logs give a NEES mean in the thousands.
+// augmented NEES mean 3.67 and 92.2% of the records inside the 95% region
+// (plain 3.70, 92.1%); the goal is a mean in [2, 4.5] and 90%.
+// With the bridges' variance their plain mean square (not widened to their
+// 95% interval), 4.52 and 87.9%; with the gaps as breaks, as before they
+// were bridged, a NEES mean in the thousands.
 TEST(FitOnRealLogs, AModelFittedOnTheFirstPartPredictsTheRestAcrossGapsSlipsAClockOffsetAndAChangedDrift) {
   const HeldOutFigures bridged = held_out_over_seeds(20, "");
   std::printf("[ figure ] held out over 20 seeds: augmented NEES mean %.3f, %.1f%% inside the 95%% region; plain %.3f, "
               "%.1f%%\n", bridged.augmented_nees_mean, 100.0 * bridged.augmented_inside, bridged.plain_nees_mean,
               100.0 * bridged.plain_inside);
-  EXPECT_GT(bridged.augmented_nees_mean, 2.0);
-  EXPECT_LT(bridged.augmented_nees_mean, 5.0);
-  EXPECT_GT(bridged.augmented_inside, 0.85);
+  EXPECT_GE(bridged.augmented_nees_mean, 2.0);
+  EXPECT_LE(bridged.augmented_nees_mean, 4.5);
+  EXPECT_GE(bridged.augmented_inside, 0.90);
   EXPECT_LE(bridged.augmented_nees_mean, bridged.plain_nees_mean);
   const HeldOutFigures broken = held_out_over_seeds(5, ", max_gap_s: 0.2");
   std::printf("[ figure ] the same with every gap a break (5 seeds): augmented NEES mean %.0f, %.1f%% inside\n",

@@ -64,7 +64,10 @@ struct SpeedIntegrals {
 // record i − 1): the mean square error (about 0, so that a bias counts) of
 // the same bridge over each stretch of at least its length, with no gap in
 // it, that starts and ends within kBridgeWindow_s of the gap; their count
-// in *stretches.
+// in *stretches. A filter's 95% region is what a gate or a score reads, so
+// each variance is widened, where its errors have heavier tails than a
+// normal's, until ±1.96σ holds 95% of them (the covariance keeps its
+// correlation).
 IncrementVariance bridge_variance(const std::vector<LogRecord>& records, const SpeedIntegrals& integrals, std::size_t i,
                                   std::size_t* stretches) {
   const double gap_s = records[i].values[0] - records[i - 1].values[0];
@@ -74,6 +77,7 @@ IncrementVariance bridge_variance(const std::vector<LogRecord>& records, const S
       records.begin());
   double ss = 0.0, tt = 0.0, st = 0.0;
   std::size_t n = 0, b = a;
+  std::vector<double> abs_s, abs_theta;
   for (; a < records.size(); ++a) {
     const double t_a = records[a].values[0];
     b = std::max(b, a + 1);
@@ -86,12 +90,25 @@ IncrementVariance bridge_variance(const std::vector<LogRecord>& records, const S
     const double e_s = integrals.s_m[b] - integrals.s_m[a] - 0.5 * (u[1] + v[1]) * length;
     const double e_theta = integrals.theta_rad[b] - integrals.theta_rad[a] - 0.5 * (u[2] + v[2]) * length;
     ss += e_s * e_s, tt += e_theta * e_theta, st += e_s * e_theta;
+    abs_s.push_back(std::abs(e_s));
+    abs_theta.push_back(std::abs(e_theta));
     ++n;
   }
   *stretches = n;
   if (n == 0) return {};
   const double count = static_cast<double>(n);
-  return {ss / count, tt / count, st / count};
+  IncrementVariance added{ss / count, tt / count, st / count};
+  const auto q95 = [](std::vector<double>& x) {
+    const std::size_t k = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(x.size()))) - 1;
+    std::nth_element(x.begin(), x.begin() + static_cast<long>(k), x.end());
+    return x[k] / 1.959963984540054;
+  };
+  const double scale_s = added.s_m2 > 0.0 ? std::max(1.0, std::pow(q95(abs_s), 2) / added.s_m2) : 1.0;
+  const double scale_theta = added.theta_rad2 > 0.0 ? std::max(1.0, std::pow(q95(abs_theta), 2) / added.theta_rad2) : 1.0;
+  added.s_m2 *= scale_s;
+  added.theta_rad2 *= scale_theta;
+  added.s_theta_m_rad *= std::sqrt(scale_s * scale_theta);
+  return added;
 }
 
 }  // namespace

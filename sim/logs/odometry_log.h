@@ -21,7 +21,9 @@
 //     every step. The increment carries the variance of not knowing the
 //     speeds between: the mean square error the same bridge makes over
 //     every stretch of the gap's length within kBridgeWindow_s either side,
-//     where the speeds were measured (Δs and Δθ each, and their product);
+//     where the speeds were measured (Δs and Δθ each, and their product),
+//     widened where those errors have heavier tails than a normal's until
+//     ±1.96σ holds 95% of them;
 //   - velocities use the trapezoid rule between stamps; a repeated stamp with
 //     new values adds no motion and starts the next interval.
 #pragma once

@@ -275,7 +275,7 @@ def test_a_replay_scores_as_the_command_lines_replay(tmp_path, filter_module):
 
 def test_a_bridged_gaps_variance_reaches_an_in_process_estimator(tmp_path):
     # 10 Hz speeds with 0.5 s missing after t = 1 s: bridged, with the mean square error of the same bridge over
-    # the gap-free stretches of its length around it (the whole log lies within 10 s).
+    # the gap-free stretches of its length around it (the whole log lies within 10 s), widened to a 95% interval.
     records = [(0.1 * k, 0.2 + 0.01 * (k % 3), 0.1 - 0.02 * (k % 2)) for k in range(0, 11)]
     records += [(0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)) for k in range(15, 31)]
     (tmp_path / "vel.txt").write_text("".join("%.17g %.17g %.17g\n" % r for r in records))
@@ -299,7 +299,11 @@ def test_a_bridged_gaps_variance_reaches_an_in_process_estimator(tmp_path):
         inside = [sum(0.5 * (records[j - 1][i] + records[j][i]) * (records[j][0] - records[j - 1][0]) for j in range(a + 1, b + 1))
                   for i in (1, 2)]
         errors.append([inside[i - 1] - 0.5 * (records[a][i] + records[b][i]) * (records[b][0] - records[a][0]) for i in (1, 2)])
-    expected = [sum(e[0] ** 2 for e in errors) / len(errors), sum(e[1] ** 2 for e in errors) / len(errors)]
+    expected = []
+    for i in (0, 1):  # the mean square, widened until ±1.96σ holds the 95th percentile of the errors' sizes
+        sizes = sorted(abs(e[i]) for e in errors)
+        q95 = sizes[math.ceil(0.95 * len(sizes)) - 1] / 1.959963984540054
+        expected.append(max(sum(e[i] ** 2 for e in errors) / len(errors), q95 ** 2))
     assert [seen[0][1].s_m2, seen[0][1].theta_rad2] == pytest.approx(expected, rel=1e-12)
     assert seen[0][1].s_m2 > 0
 
