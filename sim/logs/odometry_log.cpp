@@ -75,10 +75,13 @@ IncrementVariance bridge_variance(const std::vector<LogRecord>& records, const S
   std::size_t a = static_cast<std::size_t>(
       std::lower_bound(records.begin(), records.end(), from_s, [](const LogRecord& r, double t) { return r.values[0] < t; }) -
       records.begin());
+  // At most kMostBridgeStretches / 2 starts either side: a gap's work is bounded however dense the log.
+  a = std::max(a, i - 1 - std::min(i - 1, kMostBridgeStretches / 2));
+  const std::size_t last_start = std::min(records.size(), i + kMostBridgeStretches / 2);
   double ss = 0.0, tt = 0.0, st = 0.0;
   std::size_t n = 0, b = a;
   std::vector<double> abs_s, abs_theta;
-  for (; a < records.size(); ++a) {
+  for (; a < last_start; ++a) {
     const double t_a = records[a].values[0];
     b = std::max(b, a + 1);
     while (b < records.size() && records[b].values[0] < t_a + gap_s) ++b;

@@ -48,6 +48,8 @@ constexpr double kBridgeWindow_s = 10.0;
 // The fewest such stretches a gap's variance is taken from; with fewer
 // (near the log's ends, the whole log too short), the gap is a break.
 constexpr std::size_t kFewestBridgeStretches = 10;
+// And the most, the nearest in time (half starting before the gap).
+constexpr std::size_t kMostBridgeStretches = 2000;
 
 struct OdometryLogSettings {
   OdometryLogFormat format = OdometryLogFormat::kTicks;
