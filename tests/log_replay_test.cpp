@@ -88,18 +88,22 @@ TEST(OdometryLog, VelocitiesIntegrateByTheTrapezoidAndNotAcrossAGap) {
 // bridge makes over every gap-free stretch of at least 0.5 s around it (the
 // whole log lies within 10 s of it here), each widened until ±1.96σ holds
 // 95% of the errors; computed here stretch by stretch.
-TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundIt) {
-  TempDir dir;
-  std::vector<std::array<double, 3>> lines;
-  for (int k = 0; k <= 10; ++k) lines.push_back({0.1 * k, 0.2 + 0.01 * (k % 3), 0.1 - 0.02 * (k % 2)});
-  for (int k = 15; k <= 30; ++k) lines.push_back({0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)});
+std::string velocity_log(TempDir& dir, const std::string& name, const std::vector<std::array<double, 3>>& lines) {
   std::string text;
   char line[96];
   for (const auto& [t, v, w] : lines) {
     std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", t, v, w);
     text += line;
   }
-  const OdometryLog log = read_odometry_log(dir.write("vel.txt", text), {OdometryLogFormat::kVelocities, 1.0});
+  return dir.write(name, text);
+}
+
+TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundIt) {
+  TempDir dir;
+  std::vector<std::array<double, 3>> lines;
+  for (int k = 0; k <= 10; ++k) lines.push_back({0.1 * k, 0.2 + 0.01 * (k % 3), 0.1 - 0.02 * (k % 2)});
+  for (int k = 15; k <= 30; ++k) lines.push_back({0.1 * k, 0.3 - 0.01 * (k % 2), 0.05 + 0.01 * (k % 3)});
+  const OdometryLog log = read_odometry_log(velocity_log(dir, "vel.txt", lines), {OdometryLogFormat::kVelocities, 1.0});
   ASSERT_EQ(log.bridged.size(), 1u);
   EXPECT_EQ(log.bridged[0], 11u);
   EXPECT_TRUE(log.unintegrated.empty());
@@ -158,12 +162,7 @@ TEST(OdometryLog, AGapInVelocitiesIsBridgedWithTheVarianceOfTheSameBridgeAroundI
   EXPECT_EQ(broken.increments[11].increment.delta_s_m, 0.0);
   // So is one with fewer than ten stretches to size it: here the log after it cut to 0.7 s.
   lines.resize(19);
-  text.clear();
-  for (const auto& [t, v, w] : lines) {
-    std::snprintf(line, sizeof line, "%.17g %.17g %.17g\n", t, v, w);
-    text += line;
-  }
-  const OdometryLog short_log = read_odometry_log(dir.write("short.txt", text), {OdometryLogFormat::kVelocities, 1.0});
+  const OdometryLog short_log = read_odometry_log(velocity_log(dir, "short.txt", lines), {OdometryLogFormat::kVelocities, 1.0});
   EXPECT_TRUE(short_log.bridged.empty());
   ASSERT_EQ(short_log.unintegrated.size(), 1u);
   EXPECT_NE(short_log.events[0].what.find("too few stretches of its length measured around it to bridge it"), std::string::npos)

@@ -71,7 +71,7 @@ struct OdometryLog {
   std::size_t lines = 0;
   std::size_t repeats_dropped = 0;
   std::size_t out_of_order = 0;  // dropped (ticks) or put back in order
-  std::size_t gaps = 0;  // steps over max_gap_s, and (velocities) the gaps bridged
+  std::size_t gaps = 0;  // every gap listed: steps over max_gap_s, and (velocities) those bridged or too little measured around to be
   // Velocities: the steps (indices of increments) that cross a gap and carry no motion.
   std::vector<std::size_t> unintegrated;
   // Velocities: the steps bridged across a gap (each increment carries its
