@@ -226,7 +226,7 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
           log.bridged_s += gap;
           log.bridged_variance += step.increment.added;
           std::snprintf(what, sizeof what,
-                        "bridged at the speeds either side (%.3f m and %.4f rad, σ %.3f m and %.4f rad, from %zu stretches around it)",
+                        "bridged at the speeds either side (%.3f m and %.4f rad, σ %.3g m and %.3g rad, from %zu stretches around it)",
                         step.increment.delta_s_m, step.increment.delta_theta_rad, std::sqrt(step.increment.added.s_m2),
                         std::sqrt(step.increment.added.theta_rad2), stretches);
           note_gap(&log, t - gap, t, what);
@@ -243,7 +243,7 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
     char what[240];
     std::snprintf(what, sizeof what,
                   "%zu gaps (steps over %.3f s) bridged, %.3f s in all, adding variance %.3g m² and %.3g rad² "
-                  "(σ %.3f m and %.4f rad)",
+                  "(σ %.3g m and %.3g rad)",
                   log.bridged.size(), log.gap_threshold_s, log.bridged_s, log.bridged_variance.s_m2,
                   log.bridged_variance.theta_rad2, std::sqrt(log.bridged_variance.s_m2), std::sqrt(log.bridged_variance.theta_rad2));
     log.events.push_back({log.last_t_s, "log", what});
