@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <cstring>
 #include <random>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -516,10 +515,10 @@ HeldOutFigures held_out_over_seeds(int seeds, const std::string& max_gap) {
     dir.write("first.txt", first);
     dir.write("rest.txt", rest);
     const std::string robot = "robot: " + source_path("robots/pioneer3dx.urdf") + "\n";
-    const std::string odometry = "odometry: {file: FILE, format: velocities" + max_gap + "}\n";
+    const auto odometry = [&](const std::string& file) { return "odometry: {file: " + file + ", format: velocities" + max_gap + "}\n"; };
     const ReplayConfig fit_config = load_replay_config(dir.write(
         "first.yaml", "name: first\n" + robot + "start: {x: 0, y: 0, theta: 0}\n" +
-                          std::regex_replace(odometry, std::regex("FILE"), "first.txt") +
+                          odometry("first.txt") +
                           "truth: {file: all_truth.txt}\nestimators: {dead_reckoning: {}}\n"));
     OdometryFitSettings settings;
     settings.systematic = true;
@@ -530,8 +529,8 @@ HeldOutFigures held_out_over_seeds(int seeds, const std::string& max_gap) {
                 std::string::npos) << report.report("first.yaml");
       EXPECT_EQ(report.gaps.bridged, 30u);  // one in each 20 s of the 600
     }
-    // The block to paste, as a user pastes it: the model, the correction and the prior, uncommented.
-    const std::string block = std::regex_replace(report.yaml_block("first.yaml"), std::regex("# systematic_prior"), "systematic_prior");
+    // The block to paste, as a user pastes it: the model, the correction and the prior (its commented line).
+    const std::string block = report.yaml_block("first.yaml");
     std::string model;
     for (const char* key : {"error_model: ", "correction: ", "systematic_prior: "}) {
       const std::size_t at = block.find(key);
@@ -541,7 +540,7 @@ HeldOutFigures held_out_over_seeds(int seeds, const std::string& max_gap) {
     const std::size_t prior_at = model.find("systematic_prior: ");
     char truth[160];
     std::snprintf(truth, sizeof truth, "truth: {file: all_truth.txt, time_offset_s: %.9g}\n", report.applied_time_offset_s);
-    const std::string config = "name: rest\n" + robot + std::regex_replace(odometry, std::regex("FILE"), "rest.txt") + truth +
+    const std::string config = "name: rest\n" + robot + odometry("rest.txt") + truth +
                                "estimators:\n  plain: {type: gaussian, " + model.substr(0, prior_at - 2) + "}\n" +
                                "  augmented: {type: gaussian, " + model.substr(0, model.size() - 2) + "}\n";
     const RunResult result = replay_log(load_replay_config(dir.write("rest.yaml", config)));

@@ -21,7 +21,7 @@ namespace {
 // nobody measured either way), and the truth.
 struct FitInput {
   std::vector<TimedIncrement> steps;
-  std::vector<bool> unintegrated;
+  std::vector<bool> unmeasured;
   Trajectory truth;
   double truth_max_gap_s = 1.0;
   ReplayLogs logs;  // as read, the truth on its own clock: the fit's check replays them
@@ -43,9 +43,9 @@ FitInput fit_input(const ReplayConfig& config) {
       in.steps.push_back(log.increments[i]);
     }
   }
-  in.unintegrated.assign(in.steps.size(), false);
-  for (std::size_t i : log.unintegrated) in.unintegrated[i] = true;
-  for (std::size_t i : log.bridged) in.unintegrated[i] = true;
+  in.unmeasured.assign(in.steps.size(), false);
+  for (std::size_t i : log.unintegrated) in.unmeasured[i] = true;
+  for (std::size_t i : log.bridged) in.unmeasured[i] = true;
   in.truth = logs.truth;
   apply_truth_time_offset(config.truth_time_offset_s, &in.truth);
   in.truth_max_gap_s = config.truth_max_gap_s;
@@ -69,7 +69,7 @@ std::vector<MotionWindow> cut_windows(const FitInput& in, double window_s, std::
     std::size_t end = start + 1;
     for (; end < steps.size(); ++end) {
       const OdometryIncrement& d = steps[end].increment;
-      gap = gap || in.unintegrated[end];
+      gap = gap || in.unmeasured[end];
       odometry = integrate_increment(odometry, d.delta_s_m, d.delta_theta_rad, OdometryIntegration::kArc);
       w.travelled_m += std::abs(d.delta_s_m);
       w.turned_rad += std::abs(d.delta_theta_rad);
@@ -215,8 +215,8 @@ TimeOffsetEstimate offset_of(const FitInput& in) {
   std::vector<char> odometry_valid(grid, 1), truth_valid(truth_rate.size(), 1);
   std::size_t at = 0, gap_at = 0;
   std::vector<std::size_t> gaps;
-  for (std::size_t i = 0; i < in.unintegrated.size(); ++i) {
-    if (in.unintegrated[i]) gaps.push_back(i);
+  for (std::size_t i = 0; i < in.unmeasured.size(); ++i) {
+    if (in.unmeasured[i]) gaps.push_back(i);
   }
   double previous = interpolate(to, ho, start, &at);
   double turning = 0.0;  // Σω²·Δt
@@ -226,7 +226,7 @@ TimeOffsetEstimate offset_of(const FitInput& in) {
     odometry_rate[k] = (next - previous) / h;
     previous = next;
     while (gap_at < gaps.size() && to[gaps[gap_at]] < t - h) ++gap_at;
-    if (gap_at < gaps.size() && to[gaps[gap_at] - 1] < t) odometry_valid[k] = 0;  // an unintegrated step reaches here
+    if (gap_at < gaps.size() && to[gaps[gap_at] - 1] < t) odometry_valid[k] = 0;  // an unmeasured step reaches here
     if (odometry_valid[k]) turning += odometry_rate[k] * odometry_rate[k] * h;
   }
   at = 0;

@@ -114,6 +114,41 @@ IncrementVariance bridge_variance(const std::vector<LogRecord>& records, const S
   return added;
 }
 
+// The velocity step that ends at record i: the trapezoid of the speeds at
+// its ends; across a gap bridged with its variance, or, past max_gap_s or
+// with too little measured around it, a break that carries no motion.
+void add_velocity_step(const std::vector<LogRecord>& kept, std::size_t i, const SpeedIntegrals& integrals, double max_gap_s,
+                       OdometryLog* log) {
+  const double t = kept[i].values[0];
+  const double gap = t - kept[i - 1].values[0];
+  const std::vector<double>& v = kept[i].values;
+  const std::vector<double>& p = kept[i - 1].values;
+  TimedIncrement step{t, {0.5 * (p[1] + v[1]) * gap, 0.5 * (p[2] + v[2]) * gap, 0.0}};  // trapezoid
+  std::size_t stretches = 0;
+  if (gap > log->gap_threshold_s && gap <= max_gap_s) {
+    step.increment.added = bridge_variance(kept, integrals, i, &stretches);
+  }
+  char what[240];
+  if (gap > max_gap_s || (gap > log->gap_threshold_s && stretches < kFewestBridgeStretches)) {
+    std::snprintf(what, sizeof what, "not integrated (%.3f m and %.4f rad at the speeds either side)%s",
+                  step.increment.delta_s_m, step.increment.delta_theta_rad,
+                  gap > max_gap_s ? "" : ": too few stretches of its length measured around it to bridge it");
+    note_gap(log, t - gap, t, what);
+    step.increment = {};
+    log->unintegrated.push_back(log->increments.size());
+  } else if (gap > log->gap_threshold_s) {
+    log->bridged.push_back(log->increments.size());
+    log->bridged_s += gap;
+    log->bridged_variance += step.increment.added;
+    std::snprintf(what, sizeof what,
+                  "bridged at the speeds either side (%.3f m and %.4f rad, σ %.3g m and %.3g rad, from %zu stretches around it)",
+                  step.increment.delta_s_m, step.increment.delta_theta_rad, std::sqrt(step.increment.added.s_m2),
+                  std::sqrt(step.increment.added.theta_rad2), stretches);
+    note_gap(log, t - gap, t, what);
+  }
+  log->increments.push_back(step);
+}
+
 }  // namespace
 
 std::vector<std::string> odometry_log_columns(OdometryLogFormat format) {
@@ -207,31 +242,7 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
           log.increments.push_back({t, {}});
           break;
         }
-        const std::vector<double>& p = kept[i - 1].values;
-        TimedIncrement step{t, {0.5 * (p[1] + v[1]) * gap, 0.5 * (p[2] + v[2]) * gap, 0.0}};  // trapezoid
-        std::size_t stretches = 0;
-        if (gap > log.gap_threshold_s && gap <= settings.max_gap_s) {
-          step.increment.added = bridge_variance(kept, *integrals, i, &stretches);
-        }
-        char what[240];
-        if (gap > settings.max_gap_s || (gap > log.gap_threshold_s && stretches < kFewestBridgeStretches)) {
-          std::snprintf(what, sizeof what, "not integrated (%.3f m and %.4f rad at the speeds either side)%s",
-                        step.increment.delta_s_m, step.increment.delta_theta_rad,
-                        gap > settings.max_gap_s ? "" : ": too few stretches of its length measured around it to bridge it");
-          note_gap(&log, t - gap, t, what);
-          step.increment = {};
-          log.unintegrated.push_back(log.increments.size());
-        } else if (gap > log.gap_threshold_s) {
-          log.bridged.push_back(log.increments.size());
-          log.bridged_s += gap;
-          log.bridged_variance += step.increment.added;
-          std::snprintf(what, sizeof what,
-                        "bridged at the speeds either side (%.3f m and %.4f rad, σ %.3g m and %.3g rad, from %zu stretches around it)",
-                        step.increment.delta_s_m, step.increment.delta_theta_rad, std::sqrt(step.increment.added.s_m2),
-                        std::sqrt(step.increment.added.theta_rad2), stretches);
-          note_gap(&log, t - gap, t, what);
-        }
-        log.increments.push_back(step);
+        add_velocity_step(kept, i, *integrals, settings.max_gap_s, &log);
         break;
       }
     }
