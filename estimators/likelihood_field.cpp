@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <utility>
 
@@ -71,9 +72,12 @@ constexpr int kBucketCells = 16;
 // obstacle, so +x and +y faces would read a cell further out than -x and -y
 // faces. Where an obstacle is a cell thick or more, its midline's cells are
 // among those whose centres it holds.
-std::vector<float> obstacle_cells(const Map2D& map, double origin_x_m, double origin_y_m, double cell_m, int columns, int rows) {
+// `centre_inside` says which cells' centres an obstacle holds.
+std::vector<float> obstacle_cells(const Map2D& map, double origin_x_m, double origin_y_m, double cell_m, int columns,
+                                  int rows, std::vector<std::uint8_t>* centre_inside) {
   std::vector<float> distance(static_cast<std::size_t>(columns) * static_cast<std::size_t>(rows),
                              std::numeric_limits<float>::infinity());
+  centre_inside->assign(distance.size(), 0);
   const double inverse_cell_m = 1.0 / cell_m;
   const auto mark = [&](double x, double y) {
     const double fx = (x - origin_x_m) * inverse_cell_m, fy = (y - origin_y_m) * inverse_cell_m;
@@ -101,7 +105,9 @@ std::vector<float> obstacle_cells(const Map2D& map, double origin_x_m, double or
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
         const Eigen::Vector2d centre(origin_x_m + (x + 0.5) * cell_m, origin_y_m + (y + 0.5) * cell_m);
-        if (r.contains(centre)) distance[static_cast<std::size_t>(y) * columns + x] = 0.0f;
+        if (!r.contains(centre)) continue;
+        distance[static_cast<std::size_t>(y) * columns + x] = 0.0f;
+        (*centre_inside)[static_cast<std::size_t>(y) * columns + x] = 1;
       }
     }
   }
@@ -132,7 +138,8 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
   last_x_ = columns_ - 1, last_y_ = rows_ - 1;
   const std::size_t cells = static_cast<std::size_t>(columns_) * static_cast<std::size_t>(rows_);
 
-  distance_ = obstacle_cells(map, origin_x_m_, origin_y_m_, cell_m_, columns_, rows_);
+  std::vector<std::uint8_t> centre_inside;
+  distance_ = obstacle_cells(map, origin_x_m_, origin_y_m_, cell_m_, columns_, rows_, &centre_inside);
   squared_grid_distances(&distance_);
 
   const double sigma = model.sigma_hit_m, z_max = model.range_max_m;
@@ -166,8 +173,34 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
     distance_[c] = static_cast<float>(distance);
   }
   measure_depths(map, settings.max_distance_m);
-  for (std::size_t c = 0; c < cells; ++c) table_[c] = static_cast<float>(log_p(distance_[c]));
+  for (std::size_t c = 0; c < cells; ++c) table_[c] = centre_inside[c] ? -distance_[c] : distance_[c];
+  build_profile(log_p, std::min(cell_m_, sigma), settings.max_distance_m);
   far_log_likelihood_ = log_p(settings.max_distance_m);
+}
+
+void LikelihoodField::build_profile(const std::function<double(double)>& log_p, double scale_m, double max_distance_m) {
+  // The step: halved from an eighth of the cell or of σ (scale_m),
+  // whichever is finer, until reading the profile linearly is within
+  // kProfileTolerance of log p midway between its points (where a linear
+  // read of a smooth curve errs most), or it has kMostProfileSteps.
+  const auto score = [&](double d) { return log_p(std::min(max_distance_m, d)); };
+  const auto within_tolerance = [&](double step) {
+    for (double d = 0.0; d < max_distance_m; d += step) {
+      if (std::abs(0.5 * (score(d) + score(d + step)) - score(d + 0.5 * step)) > kProfileTolerance) return false;
+    }
+    return true;
+  };
+  double step_m = scale_m / 8.0;
+  while (max_distance_m / step_m < 0.5 * kMostProfileSteps && !within_tolerance(step_m)) step_m *= 0.5;
+  step_m = std::max(step_m, max_distance_m / kMostProfileSteps);
+  const auto steps = static_cast<std::size_t>(std::ceil(max_distance_m / step_m));
+  inverse_step_m_ = 1.0 / step_m;
+  profile_.resize(steps);
+  slope_.resize(steps);
+  for (std::size_t k = 0; k < steps; ++k) {
+    profile_[k] = score(k * step_m);
+    slope_[k] = score((k + 1) * step_m) - profile_[k];
+  }
 }
 
 void LikelihoodField::squared_grid_distances(std::vector<float>* cells) const {
