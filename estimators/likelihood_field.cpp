@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <cstdint>
-#include <functional>
 #include <stdexcept>
 #include <utility>
 
@@ -173,34 +172,14 @@ LikelihoodField::LikelihoodField(const Map2D& map, const LaserBeamModelParameter
     distance_[c] = static_cast<float>(distance);
   }
   measure_depths(map, settings.max_distance_m);
-  for (std::size_t c = 0; c < cells; ++c) table_[c] = centre_inside[c] ? -distance_[c] : distance_[c];
-  build_profile(log_p, std::min(cell_m_, sigma), settings.max_distance_m);
-  far_log_likelihood_ = log_p(settings.max_distance_m);
-}
-
-void LikelihoodField::build_profile(const std::function<double(double)>& log_p, double scale_m, double max_distance_m) {
-  // The step: halved from an eighth of the cell or of σ (scale_m),
-  // whichever is finer, until reading the profile linearly is within
-  // kProfileTolerance of log p midway between its points (where a linear
-  // read of a smooth curve errs most), or it has kMostProfileSteps.
-  const auto score = [&](double d) { return log_p(std::min(max_distance_m, d)); };
-  const auto within_tolerance = [&](double step) {
-    for (double d = 0.0; d < max_distance_m; d += step) {
-      if (std::abs(0.5 * (score(d) + score(d + step)) - score(d + 0.5 * step)) > kProfileTolerance) return false;
-    }
-    return true;
-  };
-  double step_m = scale_m / 8.0;
-  while (max_distance_m / step_m < 0.5 * kMostProfileSteps && !within_tolerance(step_m)) step_m *= 0.5;
-  step_m = std::max(step_m, max_distance_m / kMostProfileSteps);
-  const auto steps = static_cast<std::size_t>(std::ceil(max_distance_m / step_m));
-  inverse_step_m_ = 1.0 / step_m;
-  profile_.resize(steps);
-  slope_.resize(steps);
-  for (std::size_t k = 0; k < steps; ++k) {
-    profile_[k] = score(k * step_m);
-    slope_[k] = score((k + 1) * step_m) - profile_[k];
+  // ℓ(0) − ℓ(d) ≥ 0, ℓ falling with d; its root is ∝ d near a face, where
+  // ℓ is quadratic in d, and its sign says which side of the face.
+  peak_log_likelihood_ = log_p(0.0);
+  for (std::size_t c = 0; c < cells; ++c) {
+    const double root = std::sqrt(std::max(0.0, peak_log_likelihood_ - log_p(distance_[c])));
+    table_[c] = static_cast<float>(centre_inside[c] ? -root : root);
   }
+  far_log_likelihood_ = log_p(settings.max_distance_m);
 }
 
 void LikelihoodField::squared_grid_distances(std::vector<float>* cells) const {

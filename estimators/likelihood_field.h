@@ -12,15 +12,13 @@
 // beam's endpoint past a face costs as much as one short of it: with 0
 // inside, the score's peak at the true pose would be a plateau on each
 // wall's side, and a pose that pushes endpoints into walls would go
-// unpunished. The field keeps the signed distance a cell (negative inside)
-// and the score of a distance as a fine profile, so scoring a beam is a
-// bilinear read of four neighbouring cells and a linear one of the
-// profile: no ray is cast.
+// unpunished. The field keeps a cell's score ℓ(d) as its signed root,
+// r = ±√(ℓ(0) − ℓ(d)), negative where the centre lies inside an obstacle:
+// scoring a beam is a bilinear read of four neighbouring cells' roots and
+// ℓ(0) − r². No ray is cast.
 #pragma once
 
-#include <cmath>
 #include <cstddef>
-#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -34,8 +32,6 @@ namespace driftlab {
 class LikelihoodField {
  public:
   static constexpr std::size_t kMostCells = 100'000'000;  // 400 MB of floats
-  static constexpr double kMostProfileSteps = 262'144;     // 2 MB of doubles
-  static constexpr double kProfileTolerance = 1e-6;        // the profile's linear read of log p, at most this far off
 
   // `model`'s z_hit, z_rand, σ and z_max (its short and max parts do not
   // apply: the field scores endpoints). std::invalid_argument for an empty
@@ -43,30 +39,25 @@ class LikelihoodField {
   LikelihoodField(const Map2D& map, const LaserBeamModelParameters& model, const LikelihoodFieldSettings& settings);
 
   // The log-likelihood of a beam ending at (x, y) in the map frame: the
-  // signed distance (negative inside obstacles) interpolated bilinearly
-  // between the four cell centres around it, then scored. Interpolating the
-  // score itself would flatten its peak at every face: the centres either
-  // side of a face on a cell line are equally far from it, so the score
-  // would be level for half a cell each side, and the endpoints of a pose a
-  // centimetre off would score as the true pose's. The signed distance is
-  // linear across a face, so its interpolation puts the face where it is.
-  // (A nearest-cell read would bias the filter by up to half a cell.) Past
-  // the field's edge, that of the capped distance.
+  // signed roots of the four cell centres around it interpolated
+  // bilinearly, and ℓ(0) less the square. Near a face the root is linear in
+  // the signed distance (ℓ is quadratic in d there), so its read puts the
+  // face where it is. Reading the score itself bilinearly would flatten its
+  // peak at every face on a cell line: the centres either side are equally
+  // far from it, so the read would be level for half a cell each side, and
+  // the endpoints of a pose a centimetre off would score as the true
+  // pose's. (A nearest-cell read would bias the filter by up to half a
+  // cell.) Past the field's edge, that of the capped distance.
   double log_likelihood(double x_m, double y_m) const { return lookup().log_likelihood(x_m, y_m); }
 
   // What the read needs, for loops that read many (likelihood_field_batch.h).
   struct Lookup {
-    const float* table;  // the signed distance a cell (m), row-major, `columns` a row
+    const float* table;  // the signed root a cell, row-major, `columns` a row
     int columns;
     double inverse_cell_m;
     double centre_x, centre_y;  // the first cell centre, in cells (origin/cell + ½)
     double last_x, last_y;      // the last cell centre with a neighbour beyond, in cells from the first
-    // The score of a distance d: log p at d = k·step for k < profile_steps,
-    // read linearly between (profile[k] + t·slope[k]).
-    const double* profile;
-    const double* slope;
-    double inverse_step_m;
-    double profile_steps;
+    double peak_log_likelihood;  // ℓ(0)
     double far_log_likelihood;
 
     // Each vector path of the batch does these operations in this order
@@ -79,15 +70,12 @@ class LikelihoodField {
       const float* row = table + (y * columns + x);
       const float* next = row + columns;
       const double below = row[0] + tx * (row[1] - row[0]), above = next[0] + tx * (next[1] - next[0]);
-      const double steps = std::abs(below + ty * (above - below)) * inverse_step_m;
-      if (!(steps < profile_steps)) return far_log_likelihood;
-      const auto k = static_cast<int>(steps);
-      return profile[k] + (steps - k) * slope[k];
+      const double root = below + ty * (above - below);
+      return peak_log_likelihood - root * root;
     }
   };
   Lookup lookup() const {
-    return {table_.data(),   columns_,        inverse_cell_m_, centre_x_, centre_y_,          last_x_,
-            last_y_,         profile_.data(), slope_.data(),   inverse_step_m_, static_cast<double>(profile_.size()),
+    return {table_.data(), columns_, inverse_cell_m_, centre_x_, centre_y_, last_x_, last_y_, peak_log_likelihood_,
             far_log_likelihood_};
   }
   // The distance (m) from the centre of a point's cell to the nearest
@@ -96,28 +84,22 @@ class LikelihoodField {
   double distance_m(double x_m, double y_m) const;
   int columns() const { return columns_; }
   int rows() const { return rows_; }
-  std::size_t bytes() const {
-    return (table_.size() + distance_.size()) * sizeof(float) + (profile_.size() + slope_.size()) * sizeof(double);
-  }
+  std::size_t bytes() const { return table_.size() * sizeof(float) + distance_.size() * sizeof(float); }
 
  private:
   // Felzenszwalb and Huttenlocher's two passes over a grid of this field's
   // size: 0 cells stay, +∞ cells get the squared distance (cells²) to the nearest 0.
   void squared_grid_distances(std::vector<float>* cells) const;
-  // profile_, slope_ and inverse_step_m_ for the score log_p(d), d in [0, max_distance].
-  void build_profile(const std::function<double(double)>& log_p, double scale_m, double max_distance_m);
   // distance_'s cells inside an obstacle (0) get their depth, capped.
   void measure_depths(const Map2D& map, double max_distance_m);
 
   double origin_x_m_ = 0.0, origin_y_m_ = 0.0, cell_m_ = 0.05, inverse_cell_m_ = 20.0;
   int columns_ = 0, rows_ = 0;
-  double far_log_likelihood_ = 0.0;
+  double peak_log_likelihood_ = 0.0, far_log_likelihood_ = 0.0;
   // For the lookup (Lookup's fields).
   double centre_x_ = 0.0, centre_y_ = 0.0, last_x_ = 0.0, last_y_ = 0.0;
-  std::vector<float> table_;     // signed distance a cell, m: negative where the centre lies inside an obstacle
+  std::vector<float> table_;     // signed root of the score a cell: negative where the centre lies inside an obstacle
   std::vector<float> distance_;  // capped distance a cell, m
-  std::vector<double> profile_, slope_;  // Lookup's
-  double inverse_step_m_ = 0.0;
 };
 
 }  // namespace driftlab

@@ -30,10 +30,9 @@ void sum_scalar(const Lookup& field, const BeamEndpoints& beams, const ScannerPo
 // The vector paths below follow Lookup::log_likelihood step by step: the
 // endpoint ((x + c·u) − s·v, (y + s·u) + c·v), the cell coordinates, the
 // bounds test (false for NaN, as the plain test), truncation to the cell,
-// the row differences in float, the bilinear blend in double, its magnitude
-// (the sign bit cleared, as std::abs) in profile steps, the profile's bound
-// test, truncation and linear read. A lane outside the field or past the
-// profile reads nothing there and gets the far value.
+// the row differences in float, the bilinear blend in double, the peak
+// less its square. A lane outside the field reads nothing and gets the far
+// value.
 
 __attribute__((target("avx2"))) void sum_avx2(const Lookup& field, const BeamEndpoints& beams,
                                               const ScannerPoses& poses, double* sums) {
@@ -42,8 +41,7 @@ __attribute__((target("avx2"))) void sum_avx2(const Lookup& field, const BeamEnd
   const __m256d centre_x = _mm256_set1_pd(field.centre_x), centre_y = _mm256_set1_pd(field.centre_y);
   const __m256d last_x = _mm256_set1_pd(field.last_x), last_y = _mm256_set1_pd(field.last_y);
   const __m256d far = _mm256_set1_pd(field.far_log_likelihood), zero = _mm256_setzero_pd();
-  const __m256d inverse_step = _mm256_set1_pd(field.inverse_step_m), profile_steps = _mm256_set1_pd(field.profile_steps);
-  const __m256d sign_bit = _mm256_set1_pd(-0.0);
+  const __m256d peak = _mm256_set1_pd(field.peak_log_likelihood);
   const __m128i columns = _mm_set1_epi32(field.columns), one = _mm_set1_epi32(1);
   // The low 32 bits of each 64-bit lane: a double's mask as an int's.
   const __m256i low_halves = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
@@ -77,17 +75,9 @@ __attribute__((target("avx2"))) void sum_avx2(const Lookup& field, const BeamEnd
       const __m128 n1 = _mm_mask_i32gather_ps(none, field.table, _mm_add_epi32(above_at, one), mask, 4);
       const __m256d below = _mm256_add_pd(_mm256_cvtps_pd(r0), _mm256_mul_pd(tx, _mm256_cvtps_pd(_mm_sub_ps(r1, r0))));
       const __m256d above = _mm256_add_pd(_mm256_cvtps_pd(n0), _mm256_mul_pd(tx, _mm256_cvtps_pd(_mm_sub_ps(n1, n0))));
-      const __m256d signed_distance = _mm256_add_pd(below, _mm256_mul_pd(ty, _mm256_sub_pd(above, below)));
-      const __m256d steps = _mm256_mul_pd(_mm256_andnot_pd(sign_bit, signed_distance), inverse_step);
-      const __m256d scored = _mm256_and_pd(inside, _mm256_cmp_pd(steps, profile_steps, _CMP_LT_OQ));
-      const __m128i scored32 =
-          _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(scored), low_halves));
-      const __m128i k = _mm_and_si128(_mm256_cvttpd_epi32(steps), scored32);
-      const __m256d t = _mm256_sub_pd(steps, _mm256_cvtepi32_pd(k));
-      const __m256d score = _mm256_mask_i32gather_pd(zero, field.profile, k, scored, 8);
-      const __m256d slope = _mm256_mask_i32gather_pd(zero, field.slope, k, scored, 8);
-      const __m256d l = _mm256_add_pd(score, _mm256_mul_pd(t, slope));
-      sum = _mm256_add_pd(sum, _mm256_blendv_pd(far, l, scored));
+      const __m256d root = _mm256_add_pd(below, _mm256_mul_pd(ty, _mm256_sub_pd(above, below)));
+      const __m256d l = _mm256_sub_pd(peak, _mm256_mul_pd(root, root));
+      sum = _mm256_add_pd(sum, _mm256_blendv_pd(far, l, inside));
     }
     _mm256_storeu_pd(sums + i, sum);
   }
@@ -101,7 +91,7 @@ __attribute__((target("avx2,avx512f,avx512vl"))) void sum_avx512(const Lookup& f
   const __m512d centre_x = _mm512_set1_pd(field.centre_x), centre_y = _mm512_set1_pd(field.centre_y);
   const __m512d last_x = _mm512_set1_pd(field.last_x), last_y = _mm512_set1_pd(field.last_y);
   const __m512d far = _mm512_set1_pd(field.far_log_likelihood), zero = _mm512_setzero_pd();
-  const __m512d inverse_step = _mm512_set1_pd(field.inverse_step_m), profile_steps = _mm512_set1_pd(field.profile_steps);
+  const __m512d peak = _mm512_set1_pd(field.peak_log_likelihood);
   const __m256i columns = _mm256_set1_epi32(field.columns);
   std::size_t i = 0;
   for (; i + kLanes <= poses.count; i += kLanes) {
@@ -133,15 +123,9 @@ __attribute__((target("avx2,avx512f,avx512vl"))) void sum_avx512(const Lookup& f
       const __m256 n1 = _mm256_castsi256_ps(_mm512_cvtepi64_epi32(_mm512_srli_epi64(next_pairs, 32)));
       const __m512d below = _mm512_add_pd(_mm512_cvtps_pd(r0), _mm512_mul_pd(tx, _mm512_cvtps_pd(_mm256_sub_ps(r1, r0))));
       const __m512d above = _mm512_add_pd(_mm512_cvtps_pd(n0), _mm512_mul_pd(tx, _mm512_cvtps_pd(_mm256_sub_ps(n1, n0))));
-      const __m512d signed_distance = _mm512_add_pd(below, _mm512_mul_pd(ty, _mm512_sub_pd(above, below)));
-      const __m512d steps = _mm512_mul_pd(_mm512_abs_pd(signed_distance), inverse_step);
-      const __mmask8 scored = _mm512_mask_cmp_pd_mask(inside, steps, profile_steps, _CMP_LT_OQ);
-      const __m256i k = _mm512_maskz_cvttpd_epi32(scored, steps);
-      const __m512d t = _mm512_sub_pd(steps, _mm512_cvtepi32_pd(k));
-      const __m512d score = _mm512_mask_i32gather_pd(zero, scored, k, field.profile, 8);
-      const __m512d slope = _mm512_mask_i32gather_pd(zero, scored, k, field.slope, 8);
-      const __m512d l = _mm512_add_pd(score, _mm512_mul_pd(t, slope));
-      sum = _mm512_add_pd(sum, _mm512_mask_blend_pd(scored, far, l));
+      const __m512d root = _mm512_add_pd(below, _mm512_mul_pd(ty, _mm512_sub_pd(above, below)));
+      const __m512d l = _mm512_sub_pd(peak, _mm512_mul_pd(root, root));
+      sum = _mm512_add_pd(sum, _mm512_mask_blend_pd(inside, far, l));
     }
     _mm512_storeu_pd(sums + i, sum);
   }

@@ -6,7 +6,7 @@
 // one pose in each lane and walk the beams as the plain loop does, so each
 // pose's sum is the plain loop's to the bit, on every path (simd_path.h).
 // The batch is the laser's sensor update's inner loop: at 30 beams a pose,
-// four table reads and two of the profile a beam, it is most of a filter's time on the laser.
+// four table reads a beam, it is most of a filter's time on the laser.
 #pragma once
 
 #include <cstddef>

@@ -44,20 +44,20 @@ estimators:
     sensor: laser
     laser_model: {type: beam, max_beams: 10}
 # Seeds 1-20 (`driftlab sweep scenarios/corridor_tracking_laser.yaml
-# --check`): the field's ATE 6.1 mm on average (95th percentile 9.2 mm);
+# --check`): the field's ATE 6.3 mm on average (95th percentile 9.8 mm);
 # the beam model's 4.4 mm (95th percentile 6.0 mm), a ray cast a beam. The
 # field's σ is AMCL's default, 0.2 m; with 0.1 m its ATE is 3.0 mm on
-# average. Until the field read its signed distance between cell centres
-# and scored that, it read the score itself, which is level across a face
-# on a cell line for half a cell either side: 10.9 mm at σ 0.2 m, 5.9 mm at
-# 0.1 m. Dead reckoning: 0.15 m. The gate: every run within about 2.5 times
-# the worst seen, in at least 0.9 of the seeds, and the ATE's 95th
-# percentile under about 1.5 times what the filters do (the level read's
-# 17 mm fails it).
+# average. Until the field read its cells' signed roots of the score
+# between their centres, it read the score itself, which is level across a
+# face on a cell line for half a cell either side: 10.9 mm at σ 0.2 m,
+# 5.9 mm at 0.1 m. Dead reckoning: 0.15 m. The gate: every run within
+# about 2.5 times the worst seen, in at least 0.9 of the seeds, and the
+# ATE's 95th percentile under about 1.5 times what the filters do (the
+# level read's 17 mm fails it).
 expect:
   mcl:
-    ate_rmse_m: {max: 0.027}
-    max_position_error_m: {max: 0.08}
+    ate_rmse_m: {max: 0.03}
+    max_position_error_m: {max: 0.09}
   mcl_beam:
     ate_rmse_m: {max: 0.015}
     max_position_error_m: {max: 0.03}
@@ -68,7 +68,7 @@ expect_sweep:
   seeds: 20
   mcl:
     success_rate: {min: 0.9}
-    ate_rmse_m: {p95: {max: 0.014}}
+    ate_rmse_m: {p95: {max: 0.015}}
   mcl_beam:
     success_rate: {min: 0.9}
     ate_rmse_m: {p95: {max: 0.01}}
@@ -76,7 +76,7 @@ expect_sweep:
 # The baseline gate (`driftlab sweep scenarios/corridor_tracking_laser.yaml
 # --baseline MAIN --check`): over seeds 1-20 neither filter's ATE nor its
 # rotational drift (RPE, rad/m) may be shown to grow by more than 5%: the
-# field's σ doubled (0.4 m) doubles the field filter's ATE (p 6e-8) and
+# field's σ doubled (0.4 m) doubles the field filter's ATE (p 1e-7) and
 # grows its RPE by 24% (p 3e-8).
 expect_compare:
   mcl:

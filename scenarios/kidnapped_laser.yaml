@@ -40,14 +40,14 @@ estimators:
     recovery: {method: consistency_test}
 
 # Seeds 1-20 (`driftlab sweep scenarios/kidnapped_laser.yaml --check`): the
-# filter finds the robot again in 18 of 20 (at 28.2 s median, 13 s after
+# filter finds the robot again in 18 of 20 (at 28.0 s median, 13 s after
 # the carry: the first alarm 4-5 s after it, the re-test's 32 fresh scans
-# 7-8 s more; 30.1 s the 95th percentile), and in 35 of seeds 21-60 (20
-# and 36 while the field read its score between cell centres). Seeds 4
-# and 20 gather after the re-test in the corridor and in a north room,
-# and no second alarm is confirmed before the run ends.
+# 7-8 s more; 29.9 s the 95th percentile), and in 36 of seeds 21-60 (20
+# and 36 while the field read its score between cell centres). After the
+# re-test, seed 15's set gathers 7.9 m from the robot, and seed
+# 20's ends 0.8 m from the robot, still gathering, when the run ends.
 # Augmented MCL (`recovery: {method: augmented_mcl, ratio_threshold: 0.8}`)
-# recovers in 11 of 20 (12 before). The same test with the scanner's own
+# recovers in 9 of 20 (12 before). The same test with the scanner's own
 # 1 cm in its model (`sensor: {sigma_hit_m: 0.01}`) confirms sooner, while
 # the robot still turns in the room (converged at 27.1 s median), and
 # recovers in only 9: when measured before, its injected set settled in

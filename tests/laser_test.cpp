@@ -369,27 +369,30 @@ TEST(LikelihoodField, ItsLogLikelihoodsAreTheModelsAtTheExactDistances) {
       }
     }
   }
-  // Between centres, the score of the blend of the four distances around
-  // (all outside obstacles here, by the turned box).
+  // Between centres, the peak less the square of the blend of the four
+  // centres' roots √(ℓ(0) − ℓ(d)) (all outside obstacles here, by the turned box).
   const auto log_p = [&](double d) {
     return std::log(model.z_hit * std::exp(-0.5 * d * d / 0.04) + model.z_rand / model.range_max_m);
   };
   const Eigen::Vector2d a(x0 + 33.5 * 0.1, y0 + 36.5 * 0.1);
   const auto d = [&](double dx, double dy) { return brute_surface_distance(map.rectangles(), a + Eigen::Vector2d(dx, dy), 1.5); };
-  const double bottom = d(0, 0) + 0.25 * (d(0.1, 0) - d(0, 0)), top = d(0, 0.1) + 0.25 * (d(0.1, 0.1) - d(0, 0.1));
+  const auto root = [&](double dx, double dy) { return std::sqrt(log_p(0.0) - log_p(d(dx, dy))); };
   ASSERT_GT(std::min({d(0, 0), d(0.1, 0), d(0, 0.1), d(0.1, 0.1)}), 0.0);
   ASSERT_LT(std::max({d(0, 0), d(0.1, 0), d(0, 0.1), d(0.1, 0.1)}), 1.0);  // none capped
-  EXPECT_NEAR(field.log_likelihood(a.x() + 0.025, a.y() + 0.07), log_p(bottom + 0.7 * (top - bottom)), 5e-5);
+  const double bottom = root(0, 0) + 0.25 * (root(0.1, 0) - root(0, 0));
+  const double top = root(0, 0.1) + 0.25 * (root(0.1, 0.1) - root(0, 0.1));
+  const double blend = bottom + 0.7 * (top - bottom);
+  EXPECT_NEAR(field.log_likelihood(a.x() + 0.025, a.y() + 0.07), log_p(0.0) - blend * blend, 5e-5);
   // Past the field's edge: the capped distance's.
   const double far = model.z_hit * std::exp(-0.5 * 1.5 * 1.5 / 0.04) + model.z_rand / model.range_max_m;
   EXPECT_NEAR(field.log_likelihood(100.0, 100.0), std::log(far), 1e-6);
 }
 
 // Either side of a face that lies on a cell line, an endpoint scores by its
-// own distance to the face: the two cell centres beside it are equally far
-// from it (one inside the wall, one out), so a blend of their scores would
-// be level across the face, and a blend of their signed distances is the
-// endpoint's. Off the face's line, toward the turned box's edge, the same.
+// own distance to the face, within the float table's 5e-5: the two cell
+// centres beside it are equally far from it (one inside the wall, one out),
+// so a blend of their scores would be level across the face, where a blend
+// of their signed roots (linear in the distance there) is the endpoint's.
 TEST(LikelihoodField, AFaceOnACellLineScoresEndpointsByTheirOwnDistanceEitherSide) {
   const WallAndTurnedBox scene;
   const LaserBeamModelParameters& model = scene.model;
@@ -456,25 +459,15 @@ TEST(LikelihoodFieldBatch, EveryVectorPathGivesThePlainLoopsBitsInsideOutsideAnd
     const double a = 2.0 * M_PI * random.uniform01(), range = 4.0 * random.uniform01();
     u.push_back(range * std::cos(a)), v.push_back(range * std::sin(a));
   }
-  // Each branch of the read, many times over: endpoints past the field's
-  // edge, inside it but past the profile (at the capped distance), and scored.
-  std::size_t outside = 0, capped = 0, scored = 0;
+  std::size_t inside = 0, outside = 0;
   for (int i = 0; i < most_poses; ++i) {
     for (std::size_t b = 0; b < u.size(); ++b) {
       const double ex = x[i] + c[i] * u[b] - s[i] * v[b], ey = y[i] + s[i] * u[b] + c[i] * v[b];
-      const double fx = ex * lookup.inverse_cell_m - lookup.centre_x, fy = ey * lookup.inverse_cell_m - lookup.centre_y;
-      if (!(fx >= 0.0 && fy >= 0.0 && fx < lookup.last_x && fy < lookup.last_y)) {
-        ++outside;
-      } else {
-        (field.log_likelihood(ex, ey) == lookup.far_log_likelihood ? capped : scored) += 1;
-      }
+      (field.log_likelihood(ex, ey) == lookup.far_log_likelihood ? outside : inside) += 1;
     }
   }
-  const std::size_t endpoints = static_cast<std::size_t>(most_poses) * u.size();
-  ASSERT_GT(outside, endpoints / 10) << "the poses must reach out";
-  ASSERT_GT(capped, endpoints / 100) << "past the capped distance";
-  ASSERT_GT(scored, endpoints / 10) << "and in";
-  std::cout << "endpoints past the field " << outside << ", capped " << capped << ", scored " << scored << "\n";
+  ASSERT_GT(inside, outside / 4) << "the poses must reach in";  // both branches, many times over
+  ASSERT_GT(outside, inside / 4) << "and out";
   std::cout << "paths on this processor:";
   for (const SimdPath path : simd_paths_available()) std::cout << " " << simd_path_name(path);
   std::cout << "\n";

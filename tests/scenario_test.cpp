@@ -45,8 +45,8 @@ const std::map<std::string, std::string>& shipped_hashes() {
       {"corridor_tracking", "52c5ff1fea279400"}, {"office_global", "63317be760f94cf1"},
       {"office_global_kld", "9e30449f236fb1ef"}, {"kidnapped", "4049292b3dda6aee"},
       {"umbmark", "dc59631a75d5eba2"},       {"fit_drive", "febb69ce375d0def"},
-      {"office_map_global", "87e980d2a0697161"}, {"office_global_laser", "ccca97516bc6285d"},
-      {"corridor_tracking_laser", "83f23aad7e434aeb"}, {"kidnapped_laser", "c0594580929734b6"},
+      {"office_map_global", "87e980d2a0697161"}, {"office_global_laser", "2308c85ff3cba184"},
+      {"corridor_tracking_laser", "5c49126841bc1b16"}, {"kidnapped_laser", "c27173920a401d2a"},
   };
   return kHashes;
 }

@@ -251,8 +251,8 @@ TEST(CompareCommand, ASuccessRateThatDropsIsCaught) {
 }
 
 // corridor_tracking_laser's shipped gate over its seeds 1-20: the likelihood
-// field's σ doubled (0.2 to 0.4 m) doubles the field filter's ATE (6.1 to
-// 12.8 mm) and grows its rotational drift by 24%, and is caught on both;
+// field's σ doubled (0.2 to 0.4 m) doubles the field filter's ATE (6.3 to
+// 12.5 mm) and grows its rotational drift by 24%, and is caught on both;
 // the same filters with 20% fewer samples (400 for 500) move no metric
 // beyond its noise, and the gate shows each change within its margin
 // rather than raising a false alarm; and
@@ -265,13 +265,13 @@ TEST(CompareCommand, TheLaserGateCatchesABroaderFieldAndPassesFewerSamples) {
   const CommandResult broader =
       run_driftlab("sweep " + laser + " -j 2 --set estimators.mcl.laser_model.sigma_hit_m=0.4 --out " + dir.path("sigma") + against_main);
   EXPECT_EQ(broader.exit_code, 1) << broader.out;
-  EXPECT_NE(broader.out.find("  FAILED mcl.rpe_rot_rad_per_m rises at most 5%: change +0.001268"), std::string::npos) << broader.out;
-  EXPECT_NE(broader.out.find("  FAILED mcl.ate_rmse_m rises at most 5%: change +0.006727"), std::string::npos) << broader.out;
+  EXPECT_NE(broader.out.find("  FAILED mcl.rpe_rot_rad_per_m rises at most 5%: change +0.001262"), std::string::npos) << broader.out;
+  EXPECT_NE(broader.out.find("  FAILED mcl.ate_rmse_m rises at most 5%: change +0.006244"), std::string::npos) << broader.out;
   EXPECT_NE(broader.out.find("FAILED 2 of 4 expect_compare margin(s)"), std::string::npos) << broader.out;
   const CommandResult fewer = run_driftlab("sweep " + laser + " -j 2 --set estimators.mcl.count=400 --set estimators.mcl_beam.count=400 --out " +
                                            dir.path("fewer") + against_main);
   EXPECT_EQ(fewer.exit_code, 0) << fewer.out;
-  EXPECT_NE(fewer.out.find("  PASSED mcl.rpe_rot_rad_per_m rises at most 5%: change -4.508e-07"), std::string::npos) << fewer.out;
+  EXPECT_NE(fewer.out.find("  PASSED mcl.rpe_rot_rad_per_m rises at most 5%: change +1.679e-05"), std::string::npos) << fewer.out;
   EXPECT_NE(fewer.out.find("within the margin (shown)"), std::string::npos) << fewer.out;
   EXPECT_NE(fewer.out.find("expect_compare: 4 of 4 held"), std::string::npos) << fewer.out;
   // The unchanged filters on seeds 21-40 (Welch's test, the seeds' luck uncancelled) pass too.
