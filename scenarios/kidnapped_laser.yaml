@@ -43,9 +43,10 @@ estimators:
 # filter finds the robot again in 18 of 20 (at 28.0 s median, 13 s after
 # the carry: the first alarm 4-5 s after it, the re-test's 32 fresh scans
 # 7-8 s more; 29.9 s the 95th percentile), and in 36 of seeds 21-60 (20
-# and 36 while the field read its score between cell centres). After the
-# re-test, seed 15's set gathers 7.9 m from the robot, and seed
-# 20's ends 0.8 m from the robot, still gathering, when the run ends.
+# and 36 while the field read its score between cell centres). The robot
+# stands still from 31.8 s, 3.5 s after a re-test confirms, and no scan is
+# weighed after that: seed 15's injected set has gathered 7.9 m from the
+# robot by then, and seed 20's is 0.8 m off, still gathering.
 # Augmented MCL (`recovery: {method: augmented_mcl, ratio_threshold: 0.8}`)
 # recovers in 9 of 20 (12 before). The same test with the scanner's own
 # 1 cm in its model (`sensor: {sigma_hit_m: 0.01}`) confirms sooner, while
