@@ -306,6 +306,25 @@ std::string lengths_differ(const std::vector<WindowLengthFit>& fits) {
   return "";
 }
 
+// The report's lines on a velocity log's gaps: those bridged, and the breaks.
+std::string gap_lines(const OdometryGaps& gaps) {
+  std::string out;
+  char line[320];
+  if (gaps.bridged > 0) {
+    std::snprintf(line, sizeof line,
+                  "gaps: %zu in the velocities (steps over %.3g s) bridged, %.3g s in all, adding σ %.3g m and %.3g rad "
+                  "(their variances summed) to the replays\n",
+                  gaps.bridged, gaps.threshold_s, gaps.bridged_s, std::sqrt(gaps.added.s_m2), std::sqrt(gaps.added.theta_rad2));
+    out += line;
+  }
+  if (gaps.unintegrated > 0) {
+    std::snprintf(line, sizeof line, "gaps: %zu in the velocities longer than max_gap_s, not integrated (each a break)\n",
+                  gaps.unintegrated);
+    out += line;
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<MotionWindow> motion_windows(const ReplayConfig& config, double window_s, std::size_t* across_gaps) {
@@ -412,18 +431,7 @@ std::string OdometryFitReport::report(const std::string& config_file) const {
   std::snprintf(line, sizeof line, "driftlab fit: %s: %zu windows of %.3g s (%zu straight ones for kR, %zu moving for kθ and kD)\n",
                 config_file.c_str(), windows, window_s, fit.range_windows, fit.heading_windows);
   out += line;
-  if (gaps.bridged > 0) {
-    std::snprintf(line, sizeof line,
-                  "gaps: %zu in the velocities (steps over %.3g s) bridged, %.3g s in all, adding σ %.3g m and %.3g rad "
-                  "(their variances summed) to the replays\n",
-                  gaps.bridged, gaps.threshold_s, gaps.bridged_s, std::sqrt(gaps.added.s_m2), std::sqrt(gaps.added.theta_rad2));
-    out += line;
-  }
-  if (gaps.unintegrated > 0) {
-    std::snprintf(line, sizeof line, "gaps: %zu in the velocities longer than max_gap_s, not integrated (each a break)\n",
-                  gaps.unintegrated);
-    out += line;
-  }
+  out += gap_lines(gaps);
   if (windows_across_gaps > 0) {
     std::snprintf(line, sizeof line, "  %zu windows left out: each spans a gap in the velocities (its motion was not measured)\n",
                   windows_across_gaps);

@@ -149,6 +149,28 @@ void add_velocity_step(const std::vector<LogRecord>& kept, std::size_t i, const 
   log->increments.push_back(step);
 }
 
+// The log's summary events, after its steps: the gaps not listed one by
+// one, the bridged gaps in all, and the lines dropped or put back in order.
+void note_log_summary(OdometryLog* log) {
+  if (log->gaps > kGapEventsListed) {
+    log->events.push_back({log->last_t_s, "log", std::to_string(log->gaps - kGapEventsListed) + " more gaps not listed"});
+  }
+  if (!log->bridged.empty()) {
+    char what[240];
+    std::snprintf(what, sizeof what,
+                  "%zu gaps (steps over %.3f s) bridged, %.3f s in all, adding variance %.3g m² and %.3g rad² "
+                  "(σ %.3g m and %.3g rad)",
+                  log->bridged.size(), log->gap_threshold_s, log->bridged_s, log->bridged_variance.s_m2,
+                  log->bridged_variance.theta_rad2, std::sqrt(log->bridged_variance.s_m2), std::sqrt(log->bridged_variance.theta_rad2));
+    log->events.push_back({log->last_t_s, "log", what});
+  }
+  if (log->repeats_dropped > 0 || log->out_of_order > 0) {
+    const char* rule = log->format == OdometryLogFormat::kTicks ? "dropped" : "put back in order";
+    log->events.push_back({log->first_t_s, "log", std::to_string(log->repeats_dropped) + " repeated lines dropped, " +
+                                                    std::to_string(log->out_of_order) + " out-of-order stamps " + rule});
+  }
+}
+
 }  // namespace
 
 std::vector<std::string> odometry_log_columns(OdometryLogFormat format) {
@@ -247,23 +269,7 @@ OdometryLog odometry_log_from_records(std::vector<LogRecord> records, const Odom
       }
     }
   }
-  if (log.gaps > kGapEventsListed) {
-    log.events.push_back({log.last_t_s, "log", std::to_string(log.gaps - kGapEventsListed) + " more gaps not listed"});
-  }
-  if (!log.bridged.empty()) {
-    char what[240];
-    std::snprintf(what, sizeof what,
-                  "%zu gaps (steps over %.3f s) bridged, %.3f s in all, adding variance %.3g m² and %.3g rad² "
-                  "(σ %.3g m and %.3g rad)",
-                  log.bridged.size(), log.gap_threshold_s, log.bridged_s, log.bridged_variance.s_m2,
-                  log.bridged_variance.theta_rad2, std::sqrt(log.bridged_variance.s_m2), std::sqrt(log.bridged_variance.theta_rad2));
-    log.events.push_back({log.last_t_s, "log", what});
-  }
-  if (log.repeats_dropped > 0 || log.out_of_order > 0) {
-    const char* rule = settings.format == OdometryLogFormat::kTicks ? "dropped" : "put back in order";
-    log.events.push_back({log.first_t_s, "log", std::to_string(log.repeats_dropped) + " repeated lines dropped, " +
-                                                    std::to_string(log.out_of_order) + " out-of-order stamps " + rule});
-  }
+  note_log_summary(&log);
   return log;
 }
 
